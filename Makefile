@@ -1,0 +1,67 @@
+# mayaio — the two commands that matter: `make demo` and `make test`.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV ?= .venv
+VPY := $(VENV)/bin/python
+export MAYAIO_SHARED ?= $(abspath ../shared)
+FUZZ_SECONDS ?= 30
+FUZZ_TARGETS = $(notdir $(basename $(wildcard crates/mayaio/fuzz/fuzz_targets/*.rs)))
+
+.PHONY: demo test lint rust-test py-test develop install bench fuzz examples clean
+
+$(VENV)/.dev-ready: requirements-dev.txt
+	$(PYTHON) -m venv $(VENV)
+	$(VPY) -m pip install -q --upgrade pip
+	$(VPY) -m pip install -q -r requirements-dev.txt
+	touch $@
+
+## demo: set up .venv, install mayaio (release build), run it on examples/.
+demo:
+	$(PYTHON) -m venv $(VENV)
+	$(VPY) -m pip install -q --upgrade pip
+	$(VPY) -m pip install -q .
+	PATH="$(abspath $(VENV))/bin:$$PATH" bash examples/demo.sh
+
+## test: formatting, lints, Rust tests, Python and CLI tests (what CI runs).
+test: lint rust-test py-test
+
+lint: $(VENV)/.dev-ready
+	cargo fmt --all -- --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	$(VENV)/bin/ruff check python tests benches examples
+	$(VENV)/bin/ruff format --check python tests benches examples
+
+rust-test:
+	cargo test
+
+# The extension is built with the dev profile so that it reuses what `cargo test` built.
+develop: $(VENV)/.dev-ready
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --quiet --profile dev
+
+py-test: develop
+	PATH="$(abspath $(VENV))/bin:$$PATH" $(VENV)/bin/pytest -q tests
+
+## install: an optimised build into .venv (what demo uses).
+install:
+	$(VPY) -m pip install -q .
+
+## bench: criterion benchmarks and the Python peer comparisons (see BENCHMARKS.md).
+bench: $(VENV)/.dev-ready
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --quiet --release
+	cargo bench -p mayaio-benches
+	for b in benches/python/*.py; do [ -e "$$b" ] || continue; $(VPY) "$$b" || exit 1; done
+
+## fuzz: a short run of every cargo-fuzz target (FUZZ_SECONDS each, default 30).
+fuzz:
+	command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+	cd crates/mayaio/fuzz && for t in $(FUZZ_TARGETS); do \
+	  cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 || exit 1; \
+	done
+
+## examples: regenerate the files in examples/ (they are committed).
+examples: develop
+	$(VPY) examples/generate.py
+
+clean:
+	cargo clean
+	rm -rf $(VENV) demo-out

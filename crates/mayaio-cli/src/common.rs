@@ -1,0 +1,84 @@
+//! What every subcommand shares: the opener, failures and exit codes, JSON and progress.
+
+use std::io::{IsTerminal, Write};
+
+/// Context for a command run.
+pub struct Ctx {
+    pub opener: mayaio::io::Opener,
+}
+
+/// How a command failed.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad arguments: exit 2.
+    Usage(String),
+    /// A library error; exit 1 for input problems, 2 for usage problems.
+    Error(mayaio::Error),
+    /// Problems were already printed (a check found errors): exit 1.
+    Reported,
+}
+
+impl From<mayaio::Error> for Failure {
+    fn from(e: mayaio::Error) -> Self {
+        Failure::Error(e)
+    }
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Failure::Error(mayaio::Error::io("output", e))
+    }
+}
+
+pub type CmdResult = Result<(), Failure>;
+
+pub(crate) fn finish(result: CmdResult) -> i32 {
+    match result {
+        Ok(()) => 0,
+        Err(Failure::Usage(msg)) => {
+            eprintln!("mayaio: {msg}");
+            2
+        }
+        Err(Failure::Error(e)) => {
+            eprintln!("mayaio: {e}");
+            match e {
+                mayaio::Error::Invalid(_) | mayaio::Error::NotPermitted(_) => 2,
+                _ => 1,
+            }
+        }
+        Err(Failure::Reported) => 1,
+    }
+}
+
+/// Prints a JSON value on stdout, pretty, with a final newline.
+pub fn print_json(value: &impl serde::Serialize) -> CmdResult {
+    let mut out = std::io::stdout().lock();
+    serde_json::to_writer_pretty(&mut out, value)
+        .map_err(|e| Failure::Error(mayaio::Error::io("stdout", e.into())))?;
+    writeln!(out)?;
+    Ok(())
+}
+
+/// A progress bar on stderr for batch work, shown only on a terminal and for more than a
+/// handful of items.
+pub fn progress(len: usize) -> indicatif::ProgressBar {
+    if len < 8 || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} {wide_msg} [{elapsed_precise}]",
+    ) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Writes bytes to an output name (atomic for paths; `-` is stdout).
+pub fn write_output(ctx: &Ctx, name: &str, bytes: &[u8]) -> CmdResult {
+    let mut out = ctx.opener.create(name)?;
+    out.write_all(bytes)
+        .map_err(|e| mayaio::Error::io(name, e))?;
+    out.commit()?;
+    Ok(())
+}

@@ -1,0 +1,69 @@
+//! The `mayaio` command. The binary and the Python console script both call [`run`].
+//!
+//! Exit codes: 0 success, 1 a problem in an input file (or a check that found problems),
+//! 2 a usage error (bad arguments, unknown file kind, disabled capability).
+
+mod common;
+mod iff_cmd;
+
+use std::ffi::OsString;
+
+use clap::{Parser, Subcommand};
+
+pub use common::{Ctx, Failure};
+
+/// Maya's file formats without Maya: inspect, check, convert and edit scenes, images,
+/// animation and structured IFF files.
+#[derive(Parser, Debug)]
+#[command(name = "mayaio", version, about, long_about = None, propagate_version = true)]
+#[command(after_help = "Exit status: 0 success, 1 problems in an input file, 2 usage error.")]
+struct Cli {
+    /// Allow `pipe:` names and external filters to run shell commands.
+    #[arg(long, global = true)]
+    allow_exec: bool,
+    /// Allow `host:path` names to be read and written through ssh.
+    #[arg(long, global = true)]
+    allow_remote: bool,
+    /// Directories searched for relative input names (like flib's FLsetpath); repeatable.
+    #[arg(long = "search-path", global = true, value_name = "DIR")]
+    search_path: Vec<String>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Generic IFF (flib) structured files: Maya images, .mb scenes, nCache.
+    #[command(subcommand)]
+    Iff(iff_cmd::IffCommand),
+}
+
+/// Runs the command line `args` (including the program name) and returns the exit code.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let mut search = mayaio::io::SearchPath::new();
+    for dir in &cli.search_path {
+        search.add_list(dir);
+    }
+    let ctx = Ctx {
+        opener: mayaio::io::Opener::new()
+            .allow_exec(cli.allow_exec)
+            .allow_remote(cli.allow_remote)
+            .search_path(search),
+    };
+    let result = match cli.command {
+        Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),
+    };
+    common::finish(result)
+}

@@ -1,0 +1,16 @@
+//! `mayaio._native`: the PyO3 face of the mayaio library. Each module registers its own
+//! functions and classes into one flat native module; the Python package `mayaio`
+//! arranges them into `mayaio.iff`, `mayaio.image`, ... with types and docs.
+
+use pyo3::prelude::*;
+
+mod cli;
+mod errors;
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    cli::register(m)?;
+    Ok(())
+}

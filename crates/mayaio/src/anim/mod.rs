@@ -1,0 +1,1 @@
+//! Animation curves: model, tangents, evaluation, `.anim` and `.mov` files.

@@ -1,0 +1,1 @@
+//! Maya ASCII scenes (.ma): lexer, statements, lossless document, scene model.

@@ -1,0 +1,285 @@
+//! The one error type of the library, and located diagnostics for checkers.
+//!
+//! Every error that comes from input bytes carries a [`Location`]: the source (a path or a
+//! logical name such as `mem:` or `stdin`), the byte offset, and for text formats the
+//! 1-based line and column. Parsers usually do not know the name of what they parse; the
+//! caller that opened the source fills it in with [`Error::with_source`].
+
+use std::fmt;
+
+/// Where in a source something is.
+#[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize)]
+pub struct Location {
+    /// Path or logical name of the source; `None` until the caller that opened it says.
+    pub source: Option<String>,
+    /// Byte offset from the start of the (decompressed) source.
+    pub offset: u64,
+    /// 1-based line, for text formats.
+    pub line: Option<u32>,
+    /// 1-based column in bytes, for text formats.
+    pub column: Option<u32>,
+}
+
+impl Location {
+    /// A location known only by its byte offset.
+    pub fn at(offset: u64) -> Self {
+        Location {
+            offset,
+            ..Location::default()
+        }
+    }
+
+    /// A location in a text source.
+    pub fn text(offset: u64, line: u32, column: u32) -> Self {
+        Location {
+            source: None,
+            offset,
+            line: Some(line),
+            column: Some(column),
+        }
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let source = self.source.as_deref().unwrap_or("<input>");
+        match (self.line, self.column) {
+            (Some(line), Some(column)) => {
+                write!(f, "{source}:{line}:{column} (byte {})", self.offset)
+            }
+            (Some(line), None) => write!(f, "{source}:{line} (byte {})", self.offset),
+            _ => write!(f, "{source}: byte {}", self.offset),
+        }
+    }
+}
+
+/// A problem found in input bytes: where, what was expected and what was there instead.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FormatError {
+    pub location: Location,
+    pub expected: String,
+    pub found: String,
+}
+
+/// The library's error.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The input is not what the format allows.
+    #[error("{}: expected {}, found {}", .0.location, .0.expected, .0.found)]
+    Format(Box<FormatError>),
+    /// The input uses a part of the format this library does not implement.
+    #[error("{location}: {what} is not supported")]
+    Unsupported { location: Location, what: String },
+    /// Reading or writing failed at the operating-system level.
+    #[error("{name}: {source}")]
+    Io {
+        name: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The operation needs a capability the caller did not enable (running commands,
+    /// remote access). Nothing was executed.
+    #[error("{0}")]
+    NotPermitted(String),
+    /// The caller passed something unusable (not a problem in a file).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The library's result.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// An error at a byte offset of the input.
+    pub fn format(offset: u64, expected: impl Into<String>, found: impl Into<String>) -> Self {
+        Error::Format(Box::new(FormatError {
+            location: Location::at(offset),
+            expected: expected.into(),
+            found: found.into(),
+        }))
+    }
+
+    /// An error at a full location.
+    pub fn format_at(
+        location: Location,
+        expected: impl Into<String>,
+        found: impl Into<String>,
+    ) -> Self {
+        Error::Format(Box::new(FormatError {
+            location,
+            expected: expected.into(),
+            found: found.into(),
+        }))
+    }
+
+    /// An unsupported feature at a byte offset.
+    pub fn unsupported(offset: u64, what: impl Into<String>) -> Self {
+        Error::Unsupported {
+            location: Location::at(offset),
+            what: what.into(),
+        }
+    }
+
+    /// An I/O error on a named source.
+    pub fn io(name: impl Into<String>, source: std::io::Error) -> Self {
+        Error::Io {
+            name: name.into(),
+            source,
+        }
+    }
+
+    /// Names the source of a located error, unless it already has a name.
+    pub fn with_source(mut self, name: &str) -> Self {
+        if let Some(location) = self.location_mut() {
+            if location.source.is_none() {
+                location.source = Some(name.to_string());
+            }
+        }
+        self
+    }
+
+    /// Moves a located error by `base` bytes (for errors found inside an embedded block).
+    pub fn offset_by(mut self, base: u64) -> Self {
+        if let Some(location) = self.location_mut() {
+            location.offset += base;
+        }
+        self
+    }
+
+    /// The location, for errors that come from input bytes.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            Error::Format(e) => Some(&e.location),
+            Error::Unsupported { location, .. } => Some(location),
+            _ => None,
+        }
+    }
+
+    fn location_mut(&mut self) -> Option<&mut Location> {
+        match self {
+            Error::Format(e) => Some(&mut e.location),
+            Error::Unsupported { location, .. } => Some(location),
+            _ => None,
+        }
+    }
+
+    /// True when the error is about the input's content (exit code 1 in the CLI), as
+    /// opposed to a usage problem.
+    pub fn is_input_error(&self) -> bool {
+        !matches!(self, Error::Invalid(_))
+    }
+}
+
+/// How serious a diagnostic is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// Worth knowing; the file is fine.
+    Info,
+    /// The file can be read, but something is off (a known writer bug, a misplaced block).
+    Warning,
+    /// The file violates its format.
+    Error,
+}
+
+impl fmt::Display for Severity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Severity::Info => "info",
+            Severity::Warning => "warning",
+            Severity::Error => "error",
+        })
+    }
+}
+
+/// A located finding of a checker or a lenient reader.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Diagnostic {
+    pub severity: Severity,
+    /// Short machine-readable kind, such as `size-past-parent` or `unknown-command`.
+    pub code: &'static str,
+    pub location: Location,
+    pub message: String,
+}
+
+impl Diagnostic {
+    pub fn new(
+        severity: Severity,
+        code: &'static str,
+        location: Location,
+        message: impl Into<String>,
+    ) -> Self {
+        Diagnostic {
+            severity,
+            code,
+            location,
+            message: message.into(),
+        }
+    }
+
+    pub fn error(code: &'static str, offset: u64, message: impl Into<String>) -> Self {
+        Self::new(Severity::Error, code, Location::at(offset), message)
+    }
+
+    pub fn warning(code: &'static str, offset: u64, message: impl Into<String>) -> Self {
+        Self::new(Severity::Warning, code, Location::at(offset), message)
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: {} [{}]: {}",
+            self.location, self.severity, self.code, self.message
+        )
+    }
+}
+
+/// Describes up to 16 bytes for "found ..." parts of messages: printable tags as text,
+/// anything else as hex.
+pub fn describe_bytes(bytes: &[u8]) -> String {
+    let shown = &bytes[..bytes.len().min(16)];
+    let printable = !shown.is_empty() && shown.iter().all(|b| (0x20..0x7f).contains(b));
+    let mut text = if printable {
+        format!("\"{}\"", String::from_utf8_lossy(shown))
+    } else {
+        let hex: Vec<String> = shown.iter().map(|b| format!("{b:02x}")).collect();
+        format!("bytes {}", hex.join(" "))
+    };
+    if bytes.len() > shown.len() {
+        text.push_str(" ...");
+    }
+    if bytes.is_empty() {
+        text = "end of input".to_string();
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_names_source_offset_and_line() {
+        let e =
+            Error::format_at(Location::text(10, 2, 5), "';'", "end of file").with_source("a.ma");
+        assert_eq!(
+            e.to_string(),
+            "a.ma:2:5 (byte 10): expected ';', found end of file"
+        );
+        let e = Error::format(7, "a tag", describe_bytes(&[0, 1])).with_source("x.iff");
+        assert_eq!(
+            e.to_string(),
+            "x.iff: byte 7: expected a tag, found bytes 00 01"
+        );
+    }
+
+    #[test]
+    fn with_source_keeps_an_existing_name() {
+        let e = Error::format(0, "a", "b")
+            .with_source("inner")
+            .with_source("outer");
+        assert_eq!(e.location().unwrap().source.as_deref(), Some("inner"));
+    }
+}

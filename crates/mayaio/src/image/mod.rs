@@ -1,0 +1,1 @@
+//! Maya IFF images (`FOR4 CIMG`) on top of [`crate::iff`].

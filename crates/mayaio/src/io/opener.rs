@@ -1,0 +1,382 @@
+//! Opening logical names for reading, and the switches that allow running commands.
+
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, Read};
+use std::path::PathBuf;
+
+use super::compress::{Compression, GzipReader};
+use super::logical::LogicalName;
+use super::lzw::LzwReader;
+use super::output::Output;
+use super::process::{self, ChildReader};
+use super::search_path::SearchPath;
+
+/// A whole source in memory: either read into a buffer or memory-mapped.
+pub enum Data {
+    Owned(Vec<u8>),
+    Mapped(memmap2::Mmap),
+}
+
+impl std::ops::Deref for Data {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        match self {
+            Data::Owned(v) => v,
+            Data::Mapped(m) => m,
+        }
+    }
+}
+
+impl AsRef<[u8]> for Data {
+    fn as_ref(&self) -> &[u8] {
+        self
+    }
+}
+
+impl std::fmt::Debug for Data {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = match self {
+            Data::Owned(_) => "Owned",
+            Data::Mapped(_) => "Mapped",
+        };
+        write!(f, "Data::{kind}({} bytes)", self.len())
+    }
+}
+
+impl Data {
+    /// The bytes as an owned vector (copies a mapping).
+    pub fn into_vec(self) -> Vec<u8> {
+        match self {
+            Data::Owned(v) => v,
+            Data::Mapped(m) => m.to_vec(),
+        }
+    }
+}
+
+/// Opens logical names. Defaults are safe: no commands, no remote access.
+#[derive(Debug, Clone)]
+pub struct Opener {
+    allow_exec: bool,
+    allow_remote: bool,
+    search_path: SearchPath,
+    filter: Option<String>,
+    mmap_threshold: u64,
+}
+
+impl Default for Opener {
+    fn default() -> Self {
+        Opener {
+            allow_exec: false,
+            allow_remote: false,
+            search_path: SearchPath::new(),
+            filter: None,
+            mmap_threshold: 1 << 20,
+        }
+    }
+}
+
+impl Opener {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Allows `pipe:` names and external filters to run shell commands.
+    pub fn allow_exec(mut self, yes: bool) -> Self {
+        self.allow_exec = yes;
+        self
+    }
+
+    /// Allows `host:path` names to run `ssh`.
+    pub fn allow_remote(mut self, yes: bool) -> Self {
+        self.allow_remote = yes;
+        self
+    }
+
+    /// Sets the search path for relative names (`FLsetpath`).
+    pub fn search_path(mut self, path: SearchPath) -> Self {
+        self.search_path = path;
+        self
+    }
+
+    /// Passes every source through `cmd` (read from its stdin, result from its stdout)
+    /// before parsing — flib's `FLfilter`. Needs [`Opener::allow_exec`].
+    pub fn filter(mut self, cmd: impl Into<String>) -> Self {
+        self.filter = Some(cmd.into());
+        self
+    }
+
+    /// Files at least this large are memory-mapped by [`Opener::read`]; `u64::MAX` never
+    /// maps. Default 1 MiB.
+    pub fn mmap_threshold(mut self, bytes: u64) -> Self {
+        self.mmap_threshold = bytes;
+        self
+    }
+
+    pub fn exec_allowed(&self) -> bool {
+        self.allow_exec
+    }
+
+    pub fn remote_allowed(&self) -> bool {
+        self.allow_remote
+    }
+
+    pub fn get_search_path(&self) -> &SearchPath {
+        &self.search_path
+    }
+
+    /// Parses a name and resolves relative paths against the search path.
+    pub fn resolve(&self, name: &str) -> crate::Result<LogicalName> {
+        let logical = LogicalName::parse(name)?;
+        Ok(match logical {
+            LogicalName::Path(p) => LogicalName::Path(self.resolve_path(p)),
+            LogicalName::Mmap(p) => LogicalName::Mmap(self.resolve_path(p)),
+            other => other,
+        })
+    }
+
+    fn resolve_path(&self, p: PathBuf) -> PathBuf {
+        self.search_path.resolve(&p).unwrap_or(p)
+    }
+
+    fn check_exec(&self, name: &str) -> crate::Result<()> {
+        if self.allow_exec {
+            Ok(())
+        } else {
+            Err(crate::Error::NotPermitted(format!(
+                "{name}: running commands is disabled; enable it explicitly (--allow-exec) to use pipe: names and filters"
+            )))
+        }
+    }
+
+    fn check_remote(&self, name: &str) -> crate::Result<()> {
+        if self.allow_remote {
+            Ok(())
+        } else {
+            Err(crate::Error::NotPermitted(format!(
+                "{name}: remote access through ssh is disabled; enable it explicitly (--allow-remote)"
+            )))
+        }
+    }
+
+    /// Reads a whole source, decompressing `.gz` / `.Z` (by content), after the filter.
+    pub fn read(&self, name: &str) -> crate::Result<Data> {
+        let logical = self.resolve(name)?;
+        let display = logical.to_string();
+        let io_err = |e: io::Error| crate::Error::io(display.clone(), e);
+        let raw = match &logical {
+            LogicalName::Path(p) => {
+                let file = File::open(p).map_err(io_err)?;
+                let len = file.metadata().map_err(io_err)?.len();
+                if len >= self.mmap_threshold && self.filter.is_none() {
+                    Data::Mapped(super::mmap::map(&file).map_err(io_err)?)
+                } else {
+                    let mut v = Vec::with_capacity(len as usize);
+                    (&file).read_to_end(&mut v).map_err(io_err)?;
+                    Data::Owned(v)
+                }
+            }
+            LogicalName::Mmap(p) => {
+                let file = File::open(p).map_err(io_err)?;
+                Data::Mapped(super::mmap::map(&file).map_err(io_err)?)
+            }
+            _ => {
+                let mut v = Vec::new();
+                self.raw_reader(&logical, &display)?
+                    .read_to_end(&mut v)
+                    .map_err(io_err)?;
+                Data::Owned(v)
+            }
+        };
+        let filtered = match &self.filter {
+            Some(cmd) => {
+                self.check_exec(&display)?;
+                Data::Owned(process::filter(process::shell(cmd), &display, &raw)?)
+            }
+            None => raw,
+        };
+        self.expect_suffix(&logical, &display, &filtered)?;
+        match Compression::sniff(&filtered) {
+            Compression::None => Ok(filtered),
+            kind => Ok(Data::Owned(kind.decompress(&filtered, &display)?)),
+        }
+    }
+
+    fn expect_suffix(
+        &self,
+        logical: &LogicalName,
+        display: &str,
+        head: &[u8],
+    ) -> crate::Result<()> {
+        let by_name = logical
+            .file_name()
+            .map(|n| Compression::from_name(&n))
+            .unwrap_or(Compression::None);
+        if by_name != Compression::None && Compression::sniff(head) != by_name {
+            return Err(crate::Error::format(
+                0,
+                format!("{by_name:?} data, as the file name's suffix says"),
+                crate::error::describe_bytes(&head[..head.len().min(4)]),
+            )
+            .with_source(display));
+        }
+        Ok(())
+    }
+
+    /// A streaming reader of the decompressed source (constant memory).
+    pub fn reader(&self, name: &str) -> crate::Result<Box<dyn Read + Send>> {
+        let logical = self.resolve(name)?;
+        let display = logical.to_string();
+        let raw: Box<dyn Read + Send> = match &self.filter {
+            Some(_) => Box::new(io::Cursor::new(self.read(name)?.into_vec())),
+            None => self.raw_reader(&logical, &display)?,
+        };
+        let mut buffered = BufReader::with_capacity(1 << 16, raw);
+        let head = buffered
+            .fill_buf()
+            .map_err(|e| crate::Error::io(display.clone(), e))?
+            .to_vec();
+        if self.filter.is_none() {
+            self.expect_suffix(&logical, &display, &head)?;
+        }
+        Ok(match Compression::sniff(&head) {
+            Compression::None => Box::new(buffered),
+            Compression::Gzip => Box::new(BufReader::new(GzipReader::new(buffered))),
+            Compression::Lzw => Box::new(BufReader::new(LzwReader::new(buffered))),
+        })
+    }
+
+    fn raw_reader(
+        &self,
+        logical: &LogicalName,
+        display: &str,
+    ) -> crate::Result<Box<dyn Read + Send>> {
+        let io_err = |e: io::Error| crate::Error::io(display.to_string(), e);
+        Ok(match logical {
+            LogicalName::Path(p) | LogicalName::Mmap(p) => Box::new(File::open(p).map_err(io_err)?),
+            LogicalName::Dash | LogicalName::Stdin => Box::new(io::stdin()),
+            LogicalName::Fd(n) => Box::new(File::open(format!("/dev/fd/{n}")).map_err(io_err)?),
+            LogicalName::Stdout | LogicalName::Stderr => {
+                return Err(crate::Error::Invalid(format!("{display}: cannot be read")))
+            }
+            LogicalName::Pipe(cmd) => {
+                self.check_exec(display)?;
+                Box::new(ChildReader::start(process::shell(cmd), display)?)
+            }
+            LogicalName::Remote { user, host, path } => {
+                self.check_remote(display)?;
+                let remote = format!("cat -- {}", process::shell_quote(path));
+                Box::new(ChildReader::start(
+                    process::ssh(user.as_deref(), host, &remote),
+                    display,
+                )?)
+            }
+        })
+    }
+
+    /// Creates an output. Paths are written atomically; `.gz` / `.Z` names are compressed.
+    pub fn create(&self, name: &str) -> crate::Result<Output> {
+        let logical = LogicalName::parse(name)?;
+        let display = logical.to_string();
+        match &logical {
+            LogicalName::Pipe(_) => self.check_exec(&display)?,
+            LogicalName::Remote { .. } => self.check_remote(&display)?,
+            _ => {}
+        }
+        if self.filter.is_some() {
+            self.check_exec(&display)?;
+        }
+        Output::open(&logical, self.filter.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    #[test]
+    fn reads_plain_gz_and_z_by_content() {
+        let dir = tempfile::tempdir().unwrap();
+        let data = b"FOR4\0\0\0\x04TEST".repeat(50);
+        for (file, kind) in [
+            ("a.iff", Compression::None),
+            ("a.iff.gz", Compression::Gzip),
+            ("a.iff.Z", Compression::Lzw),
+        ] {
+            let p = dir.path().join(file);
+            let name = p.to_str().unwrap();
+            super::super::write(name, &data).unwrap();
+            let on_disk = std::fs::read(&p).unwrap();
+            assert_eq!(Compression::sniff(&on_disk), kind, "{file}");
+            assert_eq!(&*Opener::new().read(name).unwrap(), &data[..], "{file}");
+            let mut streamed = Vec::new();
+            Opener::new()
+                .reader(name)
+                .unwrap()
+                .read_to_end(&mut streamed)
+                .unwrap();
+            assert_eq!(streamed, data, "{file}");
+            let mapped = Opener::new().read(&format!("mmap:{name}")).unwrap();
+            assert_eq!(Compression::sniff(&mapped), Compression::None);
+        }
+    }
+
+    #[test]
+    fn suffix_without_matching_content_is_an_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.ma.gz");
+        std::fs::write(&p, b"//Maya ASCII").unwrap();
+        let e = Opener::new().read(p.to_str().unwrap()).unwrap_err();
+        assert!(e.to_string().contains("x.ma.gz"), "{e}");
+    }
+
+    #[test]
+    fn commands_are_refused_unless_enabled() {
+        let e = Opener::new().read("pipe:echo hi").unwrap_err();
+        assert!(matches!(e, crate::Error::NotPermitted(_)), "{e}");
+        let e = Opener::new().read("farmhost:/x.iff").unwrap_err();
+        assert!(matches!(e, crate::Error::NotPermitted(_)), "{e}");
+        let e = Opener::new().filter("cat").read("whatever").unwrap_err();
+        assert!(matches!(
+            e,
+            crate::Error::Io { .. } | crate::Error::NotPermitted(_)
+        ));
+        let out = Opener::new()
+            .allow_exec(true)
+            .read("pipe:printf hi")
+            .unwrap();
+        assert_eq!(&*out, b"hi");
+        let failed = Opener::new().allow_exec(true).read("pipe:exit 3");
+        assert!(failed.is_err());
+    }
+
+    #[test]
+    fn filter_and_pipe_output() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("f.txt");
+        std::fs::write(&p, b"abc").unwrap();
+        let got = Opener::new()
+            .allow_exec(true)
+            .filter("tr a-z A-Z")
+            .read(p.to_str().unwrap())
+            .unwrap();
+        assert_eq!(&*got, b"ABC");
+        let target = dir.path().join("piped.txt");
+        let mut out = Opener::new()
+            .allow_exec(true)
+            .create(&format!("pipe:cat > '{}'", target.display()))
+            .unwrap();
+        out.write_all(b"xyz").unwrap();
+        out.commit().unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"xyz");
+    }
+
+    #[test]
+    fn search_path_resolves_relative_names() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("inc.iff"), b"data").unwrap();
+        let opener = Opener::new().search_path(SearchPath::parse(dir.path().to_str().unwrap()));
+        assert_eq!(&*opener.read("inc.iff").unwrap(), b"data");
+        assert!(Opener::new().read("inc-does-not-exist.iff").is_err());
+    }
+}

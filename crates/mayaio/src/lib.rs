@@ -1,0 +1,21 @@
+//! mayaio: Maya's file formats without Maya.
+//!
+//! Layers, lowest first (nothing depends on a layer above it):
+//! - [`io`]: logical file names (flib's `FLopen`), search paths, compression, atomic writes.
+//! - [`iff`]: generic structured files (IFF / flib): reader, writer, walker, checker.
+//! - [`image`]: Maya IFF images on top of [`iff`].
+//! - [`units`]: time, linear and angular units shared by [`ascii`] and [`anim`].
+//! - [`ascii`]: Maya ASCII scenes, lossless.
+//! - [`anim`]: animation curves, their evaluation, `.anim` and `.mov` files.
+#![deny(unsafe_code)]
+
+pub mod anim;
+pub mod ascii;
+pub mod detect;
+pub mod error;
+pub mod iff;
+pub mod image;
+pub mod io;
+pub mod units;
+
+pub use error::{Error, Location, Result};

@@ -1,0 +1,15 @@
+"""mayaio: Maya's file formats without Maya.
+
+Per-format modules: :mod:`mayaio.iff` (generic flib/IFF structured files). Errors in
+input files raise :class:`FormatError` (a :class:`ValueError`) carrying ``source``,
+``offset``, ``line``, ``column``, ``expected`` and ``found``.
+"""
+
+from __future__ import annotations
+
+from . import _native
+from ._native import FormatError
+
+__version__: str = _native.__version__
+
+__all__ = ["FormatError", "__version__"]
