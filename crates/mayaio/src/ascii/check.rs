@@ -1,0 +1,502 @@
+//! The validator behind `mayaio check`: everything in a Maya ASCII file that Maya would
+//! reject, misread or execute, each problem located (line:column).
+//!
+//! - grammar: broken end of file, tokens that do not form a statement, missing signature;
+//! - commands outside the Maya ASCII grammar (Maya would run them as MEL);
+//! - flags a command does not have (warning: newer Maya versions add flags);
+//! - sections out of the order the format prescribes;
+//! - nodes used (setAttr, connectAttr, parent, select, relationship, `-p`) before any
+//!   createNode or file reference could provide them;
+//! - duplicate node names at one DAG level;
+//! - node statements (`setAttr ".a"`) with no current node.
+
+use std::collections::{HashMap, HashSet};
+
+use super::command::Command;
+use super::document::{Document, Statement};
+use super::header::encoding_for_codeset;
+use crate::error::{Diagnostic, Location, Severity};
+
+/// What a check found.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CheckReport {
+    pub statements: u64,
+    pub version: Option<String>,
+    pub codeset: Option<String>,
+    pub problems: Vec<Diagnostic>,
+}
+
+impl CheckReport {
+    /// True when no problem is an error (warnings allowed).
+    pub fn is_valid(&self) -> bool {
+        !self.problems.iter().any(|p| p.severity == Severity::Error)
+    }
+
+    pub fn errors(&self) -> usize {
+        self.problems
+            .iter()
+            .filter(|p| p.severity == Severity::Error)
+            .count()
+    }
+}
+
+/// The sections of a file in the order Maya writes and reads them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Section {
+    References,
+    Requirements,
+    Units,
+    FileInfo,
+    Nodes,
+    Disconnections,
+    Connections,
+    Metadata,
+}
+
+impl Section {
+    fn of(command: Command) -> Option<Section> {
+        Some(match command {
+            Command::File => Section::References,
+            Command::Requires => Section::Requirements,
+            Command::CurrentUnit => Section::Units,
+            Command::FileInfo => Section::FileInfo,
+            Command::CreateNode
+            | Command::Rename
+            | Command::SetAttr
+            | Command::AddAttr
+            | Command::Parent
+            | Command::Select
+            | Command::LockNode
+            | Command::Instanceable => Section::Nodes,
+            Command::DisconnectAttr => Section::Disconnections,
+            Command::ConnectAttr | Command::Relationship => Section::Connections,
+            Command::ApplyMetadata => Section::Metadata,
+            // Structures are declared wherever convenient before their metadata.
+            Command::DataStructure | Command::Other => return None,
+        })
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Section::References => "file references",
+            Section::Requirements => "requirements (requires)",
+            Section::Units => "units (currentUnit)",
+            Section::FileInfo => "file information (fileInfo)",
+            Section::Nodes => "nodes, attributes and parenting",
+            Section::Disconnections => "disconnections",
+            Section::Connections => "connections",
+            Section::Metadata => "metadata (applyMetadata)",
+        }
+    }
+}
+
+/// Nodes every Maya scene has; files name some of them without the root `:`.
+const DEFAULT_NODES: &[&str] = &[
+    "persp",
+    "perspShape",
+    "top",
+    "topShape",
+    "front",
+    "frontShape",
+    "side",
+    "sideShape",
+    "time1",
+    "sequenceManager1",
+    "hardwareRenderingGlobals",
+    "renderPartition",
+    "renderGlobalsList1",
+    "defaultLightList1",
+    "defaultShaderList1",
+    "postProcessList1",
+    "defaultRenderUtilityList1",
+    "defaultRenderingList1",
+    "lightList1",
+    "defaultTextureList1",
+    "initialShadingGroup",
+    "initialParticleSE",
+    "initialMaterialInfo",
+    "defaultLightSet",
+    "defaultObjectSet",
+    "defaultRenderGlobals",
+    "defaultRenderQuality",
+    "defaultResolution",
+    "defaultHardwareRenderGlobals",
+    "defaultColorMgtGlobals",
+    "hardwareRenderGlobals",
+    "lambert1",
+    "standardSurface1",
+    "particleCloud1",
+    "shaderGlow1",
+    "strokeGlobals",
+    "ikSystem",
+    "characterPartition",
+    "defaultViewColorManager",
+    "dof1",
+    "globalCacheControl",
+    "lightLinker1",
+    "defaultLayer",
+    "defaultRenderLayer",
+    "layerManager",
+    "renderLayerManager",
+    "displayLayerManager",
+    "poseInterpolatorManager",
+    "shapeEditorManager",
+    "defaultArnoldRenderOptions",
+    "defaultArnoldFilter",
+    "defaultArnoldDriver",
+    "defaultArnoldDisplayDriver",
+];
+
+struct Checker<'d> {
+    doc: &'d Document,
+    problems: Vec<Diagnostic>,
+    limit: usize,
+    /// Leaf names of nodes created so far.
+    created: HashSet<Vec<u8>>,
+    /// (parent as written, leaf) of every createNode, for duplicates.
+    dag: HashMap<(Vec<u8>, Vec<u8>), u32>,
+    /// Namespaces and prefixes of references.
+    namespaces: Vec<Vec<u8>>,
+    prefixes: Vec<Vec<u8>>,
+    /// A reference merges into the root namespace: any name may come from it.
+    open_reference: bool,
+    defaults: HashSet<&'static [u8]>,
+    highest: Option<(Section, u32)>,
+    has_context: bool,
+}
+
+/// Leaf of a DAG path (`|a|b` -> `b`).
+fn leaf(name: &[u8]) -> &[u8] {
+    name.rsplit(|&b| b == b'|').next().unwrap_or(name)
+}
+
+/// The node part of a plug (`a|b.t[0]` -> `a|b`).
+fn plug_node(plug: &[u8]) -> &[u8] {
+    match memchr::memchr(b'.', plug) {
+        Some(i) => &plug[..i],
+        None => plug,
+    }
+}
+
+impl<'d> Checker<'d> {
+    fn push(&mut self, d: Diagnostic) {
+        if self.problems.len() < self.limit {
+            self.problems.push(d);
+        } else if self.problems.len() == self.limit {
+            let location = d.location.clone();
+            self.problems.push(Diagnostic::new(
+                Severity::Warning,
+                "too-many-problems",
+                location,
+                format!("stopped reporting after {} problems", self.limit),
+            ));
+        }
+    }
+
+    fn at(&mut self, s: &Statement<'_>, severity: Severity, code: &'static str, message: String) {
+        self.push(Diagnostic::new(severity, code, s.location(), message));
+    }
+
+    fn exists(&self, name: &[u8]) -> bool {
+        if name.is_empty() || name.starts_with(b":") || name.starts_with(b"|:") {
+            return true;
+        }
+        let l = leaf(name);
+        if self.created.contains(l) || self.defaults.contains(l) {
+            return true;
+        }
+        if self.open_reference {
+            return true;
+        }
+        let l_stripped = l.strip_prefix(b":").unwrap_or(l);
+        if let Some(colon) = memchr::memrchr(b':', l_stripped) {
+            let ns = &l_stripped[..colon];
+            if self
+                .namespaces
+                .iter()
+                .any(|n| ns == n.as_slice() || ns.starts_with(&[n.as_slice(), b":"].concat()))
+            {
+                return true;
+            }
+        }
+        self.prefixes.iter().any(|p| l.starts_with(p))
+    }
+
+    fn require(&mut self, s: &Statement<'_>, name: &[u8], role: &str) {
+        if !self.exists(name) {
+            let msg = format!(
+                "{} uses {role} \"{}\" before any createNode or file reference provides it",
+                s.command(),
+                String::from_utf8_lossy(name)
+            );
+            self.at(s, Severity::Error, "used-before-created", msg);
+        }
+    }
+
+    fn statement(&mut self, s: Statement<'_>) {
+        let command = s.command();
+        if !s.is_complete() {
+            return; // already reported as a broken end of input
+        }
+        let parsed = match s.parse() {
+            Ok(p) => p,
+            Err(e) => {
+                let (location, message) = match &e {
+                    crate::Error::Format(f) => {
+                        (f.location.clone(), format!("expected {}, found {}", f.expected, f.found))
+                    }
+                    other => (s.location(), other.to_string()),
+                };
+                self.push(Diagnostic::new(Severity::Error, "syntax", location, message));
+                return;
+            }
+        };
+        if command == Command::Other {
+            let msg = format!(
+                "`{}` is not part of the Maya ASCII grammar: Maya would execute it as MEL when opening the file",
+                String::from_utf8_lossy(parsed.word)
+            );
+            self.at(&s, Severity::Error, "unknown-command", msg);
+            return;
+        }
+        for f in parsed.unknown_flags() {
+            let msg = format!(
+                "{command} has no flag -{} (kept as a flag without arguments)",
+                String::from_utf8_lossy(f.name)
+            );
+            let loc = s.location_of(f.span.start);
+            self.push(Diagnostic::new(Severity::Warning, "unknown-flag", loc, msg));
+        }
+        if let Some(section) = Section::of(command) {
+            match self.highest {
+                Some((high, line)) if section < high => {
+                    let msg = format!(
+                        "{command} belongs to the {} section, which comes before the {} section (already started at line {line})",
+                        section.name(),
+                        high.name()
+                    );
+                    self.at(&s, Severity::Warning, "section-order", msg);
+                }
+                Some((high, _)) if section == high => {}
+                _ => self.highest = Some((section, s.line().unwrap_or(0))),
+            }
+        }
+        let arg = |i: usize| parsed.args.get(i).map(|a| a.bytes().into_owned());
+        match command {
+            Command::File => {
+                if parsed.has_flag("r") || parsed.has_flag("rdi") {
+                    match parsed.flag_value("ns").map(|a| a.bytes().into_owned()) {
+                        Some(ns) if ns.as_slice() == b":" || ns.is_empty() => {
+                            self.open_reference = true
+                        }
+                        Some(ns) => self
+                            .namespaces
+                            .push(ns.strip_prefix(b":").unwrap_or(&ns).to_vec()),
+                        None => match parsed.flag_value("rpr").map(|a| a.bytes().into_owned()) {
+                            Some(p) => {
+                                let mut p = p;
+                                p.push(b'_');
+                                self.prefixes.push(p);
+                            }
+                            None => self.open_reference = true,
+                        },
+                    }
+                }
+            }
+            Command::CreateNode => {
+                self.has_context = true;
+                let parent = parsed.flag_value("p").map(|a| a.bytes().into_owned());
+                if let Some(p) = &parent {
+                    self.require(&s, p, "parent");
+                }
+                if let Some(name) = parsed.flag_value("n").map(|a| a.bytes().into_owned()) {
+                    let key = (parent.unwrap_or_default(), leaf(&name).to_vec());
+                    if let Some(line) = self.dag.get(&key) {
+                        let msg = format!(
+                            "a node named \"{}\" was already created at this DAG level (line {line})",
+                            String::from_utf8_lossy(&name)
+                        );
+                        self.at(&s, Severity::Error, "duplicate-name", msg);
+                    } else {
+                        self.dag.insert(key, s.line().unwrap_or(0));
+                    }
+                    self.created.insert(leaf(&name).to_vec());
+                }
+            }
+            Command::Select => {
+                self.has_context = true;
+                for a in &parsed.args {
+                    self.require(&s, &a.bytes(), "node");
+                }
+            }
+            Command::Rename if !parsed.has_flag("uid") => {
+                if parsed.args.len() >= 2 {
+                    if let (Some(old), Some(new)) = (arg(0), arg(1)) {
+                        self.require(&s, &old, "node");
+                        self.created.insert(leaf(&new).to_vec());
+                    }
+                } else if !self.has_context {
+                    self.no_context(&s);
+                }
+            }
+            Command::SetAttr | Command::AddAttr => {
+                let target = if command == Command::SetAttr {
+                    arg(0)
+                } else {
+                    parsed.args.last().map(|a| a.bytes().into_owned())
+                };
+                match target {
+                    Some(t) if command == Command::SetAttr && !t.starts_with(b".") => {
+                        self.require(&s, plug_node(&t), "node")
+                    }
+                    Some(t) if command == Command::AddAttr => self.require(&s, plug_node(&t), "node"),
+                    _ if !self.has_context => self.no_context(&s),
+                    _ => {}
+                }
+            }
+            Command::ConnectAttr | Command::DisconnectAttr => {
+                for a in parsed.args.iter().take(2) {
+                    self.require(&s, plug_node(&a.bytes()), "node");
+                }
+            }
+            Command::Relationship => {
+                for a in parsed.args.iter().skip(1) {
+                    self.require(&s, plug_node(&a.bytes()), "node");
+                }
+            }
+            Command::Parent => {
+                for a in &parsed.args {
+                    self.require(&s, &a.bytes(), "node");
+                }
+            }
+            Command::LockNode | Command::Instanceable => {
+                if parsed.args.is_empty() && !self.has_context {
+                    self.no_context(&s);
+                }
+                for a in &parsed.args {
+                    self.require(&s, &a.bytes(), "node");
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn no_context(&mut self, s: &Statement<'_>) {
+        let msg = format!(
+            "{} acts on the current node, but no createNode or select came before it",
+            s.command()
+        );
+        self.at(s, Severity::Error, "no-current-node", msg);
+    }
+}
+
+/// Checks a document; never fails, reports instead.
+pub fn check(doc: &Document) -> CheckReport {
+    let header = doc.header();
+    let mut checker = Checker {
+        doc,
+        problems: doc.problems().to_vec(),
+        limit: 1000,
+        created: HashSet::new(),
+        dag: HashMap::new(),
+        namespaces: Vec::new(),
+        prefixes: Vec::new(),
+        open_reference: false,
+        defaults: DEFAULT_NODES.iter().map(|n| n.as_bytes()).collect(),
+        highest: None,
+        has_context: false,
+    };
+    let mut location = Location::text(0, 1, 1);
+    location.source = doc.name().map(str::to_string);
+    if !header.has_signature {
+        checker.push(Diagnostic::new(
+            Severity::Error,
+            "missing-signature",
+            location.clone(),
+            "a Maya ASCII file must start with the six bytes \"//Maya\"".to_string(),
+        ));
+    }
+    if let Some(c) = &header.codeset {
+        if encoding_for_codeset(c).is_none() {
+            checker.push(Diagnostic::new(
+                Severity::Warning,
+                "unknown-codeset",
+                location,
+                format!("codeset \"{c}\" is not known; strings are decoded as UTF-8"),
+            ));
+        }
+    }
+    for s in checker.doc.statements() {
+        checker.statement(s);
+    }
+    CheckReport {
+        statements: doc.len() as u64,
+        version: header.version.clone(),
+        codeset: header.codeset.clone(),
+        problems: checker.problems,
+    }
+}
+
+/// Reads leniently and checks; a file that cannot be read at all gives one problem.
+pub fn check_bytes(data: crate::io::Data, name: &str) -> CheckReport {
+    match Document::parse_lenient(data) {
+        Ok(doc) => check(&doc.with_name(name)),
+        Err(e) => {
+            let mut location = e.location().cloned().unwrap_or_default();
+            location.source.get_or_insert_with(|| name.to_string());
+            CheckReport {
+                statements: 0,
+                version: None,
+                codeset: None,
+                problems: vec![Diagnostic::new(
+                    Severity::Error,
+                    "unreadable",
+                    location,
+                    e.to_string(),
+                )],
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn codes(text: &str) -> Vec<&'static str> {
+        let doc = Document::parse_lenient(text.as_bytes().to_vec()).unwrap();
+        check(&doc).problems.iter().map(|p| p.code).collect()
+    }
+
+    #[test]
+    fn a_clean_file_has_no_problems() {
+        let text = "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya \"2024\";\ncurrentUnit -l centimeter;\nfileInfo \"a\" \"b\";\ncreateNode transform -n \"a\";\n\tsetAttr \".t\" -type \"double3\" 1 2 3 ;\ncreateNode mesh -n \"s\" -p \"a\";\nselect -ne :time1;\n\tsetAttr \".o\" 1;\nconnectAttr \"a.t\" \"s.x\";\nconnectAttr \":time1.o\" \"persp.t\" -na;\n";
+        assert_eq!(codes(text), Vec::<&str>::new());
+    }
+
+    #[test]
+    fn finds_each_kind_of_problem() {
+        let text = "// no signature\ncreateNode transform -n \"a\";\ncreateNode transform -n \"a\";\nrequires maya \"2024\";\nconnectAttr \"b.t\" \"a.t\";\npython(\"import os\");\nsetAttr -zz \".v\" 1;\nsetAttr \".v\" (1 + 2);\nsetAttr \".v\" \"open";
+        let got = codes(text);
+        for want in [
+            "missing-signature",
+            "duplicate-name",
+            "section-order",
+            "used-before-created",
+            "unknown-command",
+            "unknown-flag",
+            "syntax",
+            "unexpected-end",
+        ] {
+            assert!(got.contains(&want), "{want} not in {got:?}");
+        }
+        assert_eq!(codes("//Maya\nsetAttr \".v\" 1;\n"), vec!["no-current-node"]);
+    }
+
+    #[test]
+    fn references_provide_namespaced_nodes() {
+        let text = "//Maya ASCII 2024 scene\nfile -r -ns \"rig\" -rfn \"rigRN\" \"rig.ma\";\nconnectAttr \"rig:a.t\" \"rig:sub:b.t\";\nconnectAttr \"other:a.t\" \"x.t\";\n";
+        let got = codes(text);
+        assert_eq!(got, vec!["used-before-created", "used-before-created"]);
+    }
+}

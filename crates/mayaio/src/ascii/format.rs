@@ -1,0 +1,474 @@
+//! Writing statements in Maya's own style: values spelled as Maya spells them (shortest
+//! round-trip doubles, `yes/no` for setAttr booleans, `on/off` for its flags, `true/false`
+//! elsewhere), long value lists wrapped onto `\t\t` continuation lines, long strings split
+//! into `( "..." + "..." )` pieces after a newline, ` ;` after typed numeric values, and big
+//! arrays chunked into several statements as Maya chunks them.
+
+use super::command::Command;
+use super::text;
+
+/// A value to write.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    /// A string (bytes in the file's code page), written quoted and escaped.
+    Str(Vec<u8>),
+    Int(i64),
+    /// A double, written with the shortest digits that round-trip.
+    Float(f64),
+    /// A boolean, spelled as the command's Maya style wants.
+    Bool(bool),
+    /// A bareword written as is (`centimeter`, `:time1`, polyFaces' `f`).
+    Word(String),
+    /// Token text written verbatim (an argument copied from another statement).
+    Raw(Vec<u8>),
+}
+
+impl From<&str> for Value {
+    fn from(s: &str) -> Self {
+        Value::Str(s.as_bytes().to_vec())
+    }
+}
+
+impl From<String> for Value {
+    fn from(s: String) -> Self {
+        Value::Str(s.into_bytes())
+    }
+}
+
+impl From<f64> for Value {
+    fn from(v: f64) -> Self {
+        Value::Float(v)
+    }
+}
+
+impl From<i64> for Value {
+    fn from(v: i64) -> Self {
+        Value::Int(v)
+    }
+}
+
+impl From<i32> for Value {
+    fn from(v: i32) -> Self {
+        Value::Int(v as i64)
+    }
+}
+
+impl From<bool> for Value {
+    fn from(v: bool) -> Self {
+        Value::Bool(v)
+    }
+}
+
+/// One part of a statement, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Part {
+    /// A flag (name without the dash) and its arguments.
+    Flag(String, Vec<Value>),
+    /// A positional argument.
+    Arg(Value),
+}
+
+/// A statement to write: command word, then flags and arguments in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stmt {
+    pub word: String,
+    pub parts: Vec<Part>,
+}
+
+/// Layout choices; the defaults are Maya's.
+#[derive(Debug, Clone)]
+pub struct Style {
+    /// Line break bytes (`\n`, or `\r\n` for a CRLF file).
+    pub newline: Vec<u8>,
+    /// Wrap a value list before a value that would pass this column.
+    pub wrap_column: usize,
+    /// Split strings longer than this into `+` pieces (after a newline when there is one).
+    pub string_piece: usize,
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        Style {
+            newline: b"\n".to_vec(),
+            wrap_column: 100,
+            string_piece: 1000,
+        }
+    }
+}
+
+/// Types whose values Maya ends with ` ;` (numeric compounds and arrays).
+fn spaced_terminator(type_name: &[u8]) -> bool {
+    matches!(
+        type_name,
+        b"double2"
+            | b"double3"
+            | b"double4"
+            | b"float2"
+            | b"float3"
+            | b"long2"
+            | b"long3"
+            | b"short2"
+            | b"short3"
+            | b"Int32Array"
+            | b"doubleArray"
+            | b"floatArray"
+            | b"pointArray"
+            | b"vectorArray"
+            | b"stringArray"
+            | b"attributeAlias"
+            | b"dataPolyComponent"
+            | b"newParticles"
+            | b"reflectanceRGB"
+            | b"spectrumRGB"
+    )
+}
+
+impl Stmt {
+    pub fn new(word: impl Into<String>) -> Stmt {
+        Stmt {
+            word: word.into(),
+            parts: Vec::new(),
+        }
+    }
+
+    /// Adds a flag with its arguments.
+    pub fn flag<V: Into<Value>>(mut self, name: &str, args: impl IntoIterator<Item = V>) -> Stmt {
+        let name = name.trim_start_matches('-').to_string();
+        self.parts
+            .push(Part::Flag(name, args.into_iter().map(Into::into).collect()));
+        self
+    }
+
+    /// Adds a flag without arguments.
+    pub fn switch(self, name: &str) -> Stmt {
+        self.flag::<Value>(name, [])
+    }
+
+    /// Adds a positional argument.
+    pub fn arg(mut self, v: impl Into<Value>) -> Stmt {
+        self.parts.push(Part::Arg(v.into()));
+        self
+    }
+
+    /// Adds positional arguments.
+    pub fn args<V: Into<Value>>(mut self, vs: impl IntoIterator<Item = V>) -> Stmt {
+        self.parts.extend(vs.into_iter().map(|v| Part::Arg(v.into())));
+        self
+    }
+
+    /// The `-type` of a setAttr, if any (unquoted).
+    fn type_name(&self) -> Option<Vec<u8>> {
+        self.parts.iter().find_map(|p| match p {
+            Part::Flag(n, v) if n == "type" || n == "typ" => match v.first() {
+                Some(Value::Str(s)) => Some(s.clone()),
+                Some(Value::Raw(r)) => Some(text::unescape(r).into_owned()),
+                Some(Value::Word(w)) => Some(w.as_bytes().to_vec()),
+                _ => None,
+            },
+            _ => None,
+        })
+    }
+
+    fn has_flag(&self, names: &[&str]) -> bool {
+        self.parts
+            .iter()
+            .any(|p| matches!(p, Part::Flag(n, _) if names.contains(&n.as_str())))
+    }
+
+    /// Maya puts two spaces between an untyped multi element and its values
+    /// (`setAttr -s 8 ".vt[0:7]"  -5 -5 10`), except on the continuation chunks of a
+    /// range, which carry no `-s`.
+    fn double_space_after_attr(&self, command: Command) -> bool {
+        if command != Command::SetAttr || self.type_name().is_some() {
+            return false;
+        }
+        let attr = self.parts.iter().find_map(|p| match p {
+            Part::Arg(Value::Str(s)) => Some(s.as_slice()),
+            _ => None,
+        });
+        let Some(attr) = attr else { return false };
+        if !attr.ends_with(b"]") {
+            return false;
+        }
+        let last_index = attr.rsplit(|&b| b == b'[').next().unwrap_or_default();
+        !last_index.contains(&b':') || self.has_flag(&["s", "size"])
+    }
+
+    /// The statement's text in Maya's style (no indentation before the command word).
+    pub fn to_bytes(&self, style: &Style) -> Vec<u8> {
+        let command = Command::from_word(self.word.as_bytes());
+        let mut w = LineWriter {
+            out: Vec::with_capacity(64),
+            line_start: 0,
+            style,
+            // The document indents node statements by one tab; count it for wrapping.
+            indent: if command.acts_on_current_node() { 8 } else { 0 },
+            doubled: false,
+        };
+        w.out.extend_from_slice(self.word.as_bytes());
+        let mut seen_positional = false;
+        let double_space = self.double_space_after_attr(command);
+        for part in &self.parts {
+            match part {
+                Part::Flag(name, values) => {
+                    let mut token = Vec::with_capacity(name.len() + 1);
+                    token.push(b'-');
+                    token.extend_from_slice(name.as_bytes());
+                    w.token(&token, false);
+                    for v in values {
+                        w.value(&render(v, command, true, style), false);
+                    }
+                }
+                Part::Arg(v) => {
+                    if seen_positional && double_space && !w.doubled {
+                        w.out.push(b' ');
+                        w.doubled = true;
+                    }
+                    w.value(&render(v, command, false, style), seen_positional);
+                    seen_positional = true;
+                }
+            }
+        }
+        let spaced = match command {
+            Command::SetAttr => self.type_name().is_some_and(|t| spaced_terminator(&t)),
+            Command::Parent | Command::LockNode => true,
+            _ => false,
+        };
+        if spaced {
+            w.out.push(b' ');
+        }
+        w.out.push(b';');
+        w.out
+    }
+}
+
+/// Tracks the current line while appending tokens, to wrap like Maya.
+struct LineWriter<'s> {
+    out: Vec<u8>,
+    line_start: usize,
+    style: &'s Style,
+    indent: usize,
+    doubled: bool,
+}
+
+impl LineWriter<'_> {
+    fn column(&self) -> usize {
+        self.out.len() - self.line_start + self.indent
+    }
+
+    fn break_line(&mut self) {
+        self.out.extend_from_slice(&self.style.newline);
+        self.out.extend_from_slice(b"\t\t");
+        self.line_start = self.out.len();
+        self.indent = 16;
+    }
+
+    fn token(&mut self, token: &[u8], wrappable: bool) {
+        if wrappable && self.column() + 1 + token.len() > self.style.wrap_column {
+            self.break_line();
+        }
+        self.out.push(b' ');
+        self.out.extend_from_slice(token);
+    }
+
+    /// Values may wrap after the first positional argument (the attribute), never before.
+    fn value(&mut self, token: &[u8], wrappable: bool) {
+        // A multi-line rendering (a split string) carries its own line breaks.
+        if let Some(last_nl) = memchr::memrchr(b'\n', token) {
+            self.out.push(b' ');
+            let base = self.out.len();
+            self.out.extend_from_slice(token);
+            self.line_start = base + last_nl + 1;
+            self.indent = 0;
+            return;
+        }
+        self.token(token, wrappable);
+    }
+}
+
+/// A value's token text.
+fn render(v: &Value, command: Command, in_flag: bool, style: &Style) -> Vec<u8> {
+    let mut out = Vec::new();
+    match v {
+        Value::Str(s) => quote_long(s, style, &mut out),
+        Value::Int(i) => out.extend_from_slice(i.to_string().as_bytes()),
+        Value::Float(f) => text::format_f64_into(*f, &mut out),
+        Value::Bool(b) => out.extend_from_slice(match (command, in_flag, *b) {
+            (Command::SetAttr, false, true) => b"yes",
+            (Command::SetAttr, false, false) => b"no",
+            (Command::SetAttr, true, true) => b"on",
+            (Command::SetAttr, true, false) => b"off",
+            (_, _, true) => b"true",
+            (_, _, false) => b"false",
+        }),
+        Value::Word(w) => out.extend_from_slice(w.as_bytes()),
+        Value::Raw(r) => out.extend_from_slice(r),
+    }
+    out
+}
+
+/// Quotes a string; one longer than the style's piece size becomes `(\n\t\t"a"\n\t\t+ "b")`
+/// with pieces ending after a newline where possible, as Maya writes script nodes.
+fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
+    if s.len() <= style.string_piece {
+        text::quote_into(s, out);
+        return;
+    }
+    out.push(b'(');
+    let mut rest = s;
+    let mut first = true;
+    while !rest.is_empty() {
+        let cut = piece_end(rest, style.string_piece);
+        out.extend_from_slice(&style.newline);
+        out.extend_from_slice(if first { b"\t\t" } else { b"\t\t+ " });
+        text::quote_into(&rest[..cut], out);
+        rest = &rest[cut..];
+        first = false;
+    }
+    out.push(b')');
+}
+
+/// Where the next piece of a long string ends: after the first newline at or past `size`
+/// bytes, else at `size` (moved off UTF-8 continuation bytes).
+fn piece_end(s: &[u8], size: usize) -> usize {
+    if s.len() <= size {
+        return s.len();
+    }
+    if let Some(i) = memchr::memchr(b'\n', &s[size..]) {
+        if i < size {
+            return size + i + 1;
+        }
+    }
+    let mut cut = size;
+    while cut > 1 && (s[cut] & 0xc0) == 0x80 {
+        cut -= 1;
+    }
+    cut
+}
+
+/// Maya's chunk size for a big array attribute: how many elements one setAttr carries.
+pub fn chunk_elements(type_name: &str) -> usize {
+    match type_name {
+        "float3" | "double3" | "vectorArray" | "pointArray" => 500,
+        "float2" | "double2" => 250,
+        _ => 500,
+    }
+}
+
+/// Writes a big multi attribute the way Maya does: one `setAttr -s N ".attr[i:j]"` per
+/// chunk of `per_element`-value elements, `-type` only on the first chunk (later chunks
+/// inherit it), values wrapped onto continuation lines.
+pub fn chunked_set_attr(
+    attr: &str,
+    type_name: Option<&str>,
+    per_element: usize,
+    values: &[Value],
+    chunk: usize,
+) -> Vec<Stmt> {
+    let per_element = per_element.max(1);
+    let chunk = chunk.max(1);
+    let elements = values.len() / per_element;
+    let mut out = Vec::new();
+    let mut first = 0;
+    while first < elements || (elements == 0 && out.is_empty()) {
+        let last = (first + chunk).min(elements);
+        let count = last - first;
+        let mut s = Stmt::new("setAttr");
+        if out.is_empty() {
+            s = s.flag("s", [Value::Int(elements as i64)]);
+        } else {
+            s = s.flag("s", [Value::Int(count as i64)]);
+        }
+        let range = if count == 1 {
+            format!("{attr}[{first}]")
+        } else {
+            format!("{attr}[{first}:{}]", last.saturating_sub(1))
+        };
+        s = s.arg(range.as_str());
+        if let (Some(t), true) = (type_name, out.is_empty()) {
+            s = s.flag("type", [t]);
+        }
+        s = s.args(
+            values[first * per_element..last * per_element]
+                .iter()
+                .cloned(),
+        );
+        out.push(s);
+        if elements == 0 {
+            break;
+        }
+        first = last;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn text_of(s: &Stmt) -> String {
+        String::from_utf8(s.to_bytes(&Style::default())).unwrap()
+    }
+
+    #[test]
+    fn writes_like_maya() {
+        let s = Stmt::new("setAttr")
+            .arg(".t")
+            .flag("type", ["double3"])
+            .args([0.0, 1000.1, -4.2066309562858749e-16]);
+        assert_eq!(
+            text_of(&s),
+            "setAttr \".t\" -type \"double3\" 0 1000.1 -4.206630956285875e-16 ;"
+        );
+        let s = Stmt::new("setAttr").flag("k", [false]).arg(".v").arg(false);
+        assert_eq!(text_of(&s), "setAttr -k off \".v\" no;");
+        let s = Stmt::new("setAttr")
+            .arg(".imn")
+            .flag("type", ["string"])
+            .arg("say \"hi\"\n");
+        assert_eq!(
+            text_of(&s),
+            "setAttr \".imn\" -type \"string\" \"say \\\"hi\\\"\\n\";"
+        );
+        let s = Stmt::new("addAttr").flag("ci", [true]).flag("sn", ["a"]);
+        assert_eq!(text_of(&s), "addAttr -ci true -sn \"a\";");
+        let s = Stmt::new("connectAttr").arg("a.o").arg("b.i").switch("na");
+        assert_eq!(text_of(&s), "connectAttr \"a.o\" \"b.i\" -na;");
+        let s = Stmt::new("parent").switch("s").arg("|a").arg("b");
+        assert_eq!(text_of(&s), "parent -s \"|a\" \"b\" ;");
+    }
+
+    #[test]
+    fn wraps_long_value_lists_and_splits_long_strings() {
+        let values: Vec<Value> = (0..60).map(|i| Value::Float(i as f64 * 0.125)).collect();
+        let s = Stmt::new("setAttr").arg(".vt[0:19]").args(values);
+        let t = text_of(&s);
+        assert!(t.contains("\n\t\t "), "{t}");
+        for line in t.split('\n') {
+            assert!(line.len() <= 100, "{line}");
+        }
+        let script: String = (0..300).map(|i| format!("print {i};\n")).collect();
+        let s = Stmt::new("setAttr").arg(".b").flag("type", ["string"]).arg(script.as_str());
+        let t = text_of(&s);
+        assert!(t.starts_with("setAttr \".b\" -type \"string\" (\n\t\t\"print 0;\\n"), "{t}");
+        assert!(t.contains("\\n\"\n\t\t+ \"print"));
+        assert!(t.ends_with("\");"));
+        // The pieces join back to the value.
+        let p = super::super::parse::parse(t.as_bytes()).unwrap();
+        assert_eq!(&*p.args[1].bytes(), script.as_bytes());
+    }
+
+    #[test]
+    fn chunks_big_arrays() {
+        let values: Vec<Value> = (0..(1200 * 3)).map(|i| Value::Int(i % 7)).collect();
+        let stmts = chunked_set_attr(".vt", None, 3, &values, 500);
+        assert_eq!(stmts.len(), 3);
+        let t: Vec<String> = stmts.iter().map(text_of).collect();
+        assert!(t[0].starts_with("setAttr -s 1200 \".vt[0:499]\"  0 1 2"), "{}", t[0]);
+        assert!(t[2].starts_with("setAttr -s 200 \".vt[1000:1199]\""));
+        let typed = chunked_set_attr(".uvst[0].uvsp", Some("float2"), 2, &values[..1000], 250);
+        let t: Vec<String> = typed.iter().map(text_of).collect();
+        assert!(t[0].contains("-type \"float2\""));
+        assert!(!t[1].contains("-type"));
+    }
+}

@@ -1,0 +1,382 @@
+//! The statement scanner: finds where each statement starts and ends, and nothing more.
+//!
+//! This is the hot loop of every read. It jumps with `memchr` from one byte that matters to
+//! the next (`;` ends a statement, `"` opens a string, `/` may open a comment), never
+//! allocates and never looks at a token. Statements holding `{` or `}` (rare: plug-in
+//! payloads and foreign MEL) are rescanned byte by byte so that a `;` inside braces does not
+//! end them. The lexer ([`super::lexer`]) follows exactly the same rules for strings and
+//! comments, so a statement the scanner delimits always lexes from its first byte to its `;`.
+
+use memchr::{memchr, memchr2, memchr3, memmem};
+
+use super::command::Command;
+
+/// What stopped a statement or gap from being complete.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Problem {
+    /// A `"` without its closing `"`.
+    UnterminatedString,
+    /// A `/*` without its `*/`.
+    UnterminatedComment,
+    /// A `{` without its `}`.
+    UnclosedBrace,
+    /// The input ended before the statement's `;`.
+    MissingSemicolon,
+}
+
+impl Problem {
+    /// What the reader expected, for error messages.
+    pub fn expected(self) -> &'static str {
+        match self {
+            Problem::UnterminatedString => "'\"' closing the string opened here",
+            Problem::UnterminatedComment => "'*/' closing the comment opened here",
+            Problem::UnclosedBrace => "'}' closing the brace opened here",
+            Problem::MissingSemicolon => "';' ending the statement that starts here",
+        }
+    }
+}
+
+/// One step of the scan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scan {
+    /// A complete statement: `start` is its first byte, `end` is one past its `;`.
+    Statement { start: usize, end: usize },
+    /// Only whitespace and comments remain.
+    End,
+    /// (Streaming only) the data ended inside a statement or comment that starts at `from`:
+    /// call again with more data.
+    NeedMore { from: usize },
+    /// (At end of input) a statement or comment that cannot end: everything from `start` on.
+    /// `at` is the offset of the construct that is open (the quote, the `/*`, the `{`).
+    Broken {
+        start: usize,
+        problem: Problem,
+        at: usize,
+        in_statement: bool,
+    },
+}
+
+#[inline]
+fn is_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\n' | b'\r' | 0x0b | 0x0c)
+}
+
+/// Scans the next statement at or after `pos`. With `eof == false` the data may continue
+/// past its end, and anything open at the end gives [`Scan::NeedMore`].
+pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
+    let start = match skip_gap(data, pos) {
+        Gap::At(p) => p,
+        Gap::End => return Scan::End,
+        Gap::Open(at) => {
+            return if eof {
+                Scan::Broken {
+                    start: at,
+                    problem: Problem::UnterminatedComment,
+                    at,
+                    in_statement: false,
+                }
+            } else {
+                Scan::NeedMore { from: at }
+            }
+        }
+        Gap::MaybeComment(at) => {
+            if eof {
+                // A lone '/' at the very end is a one-byte statement without ';'.
+                return Scan::Broken {
+                    start: at,
+                    problem: Problem::MissingSemicolon,
+                    at,
+                    in_statement: true,
+                };
+            }
+            return Scan::NeedMore { from: at };
+        }
+    };
+    match statement_end(data, start) {
+        Ok(end) => {
+            let body = data.get(start..end).unwrap_or_default();
+            if memchr2(b'{', b'}', body).is_none() {
+                return Scan::Statement { start, end };
+            }
+            match braced_statement_end(data, start) {
+                Ok(end) => Scan::Statement { start, end },
+                Err((problem, at)) => open_statement(start, problem, at, eof),
+            }
+        }
+        Err((problem, at)) => {
+            // The fast scan ran off the end; braces may still close it differently (a block
+            // statement of foreign MEL ends at its '}'), so let the careful scan decide.
+            if memchr2(b'{', b'}', data.get(start..).unwrap_or_default()).is_some() {
+                match braced_statement_end(data, start) {
+                    Ok(end) => return Scan::Statement { start, end },
+                    Err((problem, at)) => return open_statement(start, problem, at, eof),
+                }
+            }
+            open_statement(start, problem, at, eof)
+        }
+    }
+}
+
+fn open_statement(start: usize, problem: Problem, at: usize, eof: bool) -> Scan {
+    if eof {
+        Scan::Broken {
+            start,
+            problem,
+            at,
+            in_statement: true,
+        }
+    } else {
+        Scan::NeedMore { from: start }
+    }
+}
+
+/// Where a gap of whitespace and comments ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Gap {
+    /// The next statement starts here.
+    At(usize),
+    /// Only trivia until the end of the data.
+    End,
+    /// A `/*` comment at this offset is still open at the end of the data.
+    Open(usize),
+    /// The data ends with a `/` that may start a comment.
+    MaybeComment(usize),
+}
+
+/// Skips whitespace and comments.
+#[inline]
+pub fn skip_gap(data: &[u8], mut pos: usize) -> Gap {
+    loop {
+        while let Some(&b) = data.get(pos) {
+            if !is_space(b) {
+                break;
+            }
+            pos += 1;
+        }
+        match data.get(pos) {
+            None => return Gap::End,
+            Some(b'/') => match data.get(pos + 1) {
+                Some(b'/') => match memchr(b'\n', data.get(pos + 2..).unwrap_or_default()) {
+                    Some(i) => pos = pos + 2 + i + 1,
+                    None => return Gap::End,
+                },
+                Some(b'*') => match memmem::find(data.get(pos + 2..).unwrap_or_default(), b"*/") {
+                    Some(i) => pos = pos + 2 + i + 2,
+                    None => return Gap::Open(pos),
+                },
+                Some(_) => return Gap::At(pos),
+                None => return Gap::MaybeComment(pos),
+            },
+            Some(_) => return Gap::At(pos),
+        }
+    }
+}
+
+/// The end (one past `;`) of the statement starting at `start`, ignoring braces; on failure
+/// the open construct and its offset.
+#[inline]
+pub fn statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize)> {
+    let mut pos = start;
+    loop {
+        let rest = data.get(pos..).unwrap_or_default();
+        let Some(i) = memchr3(b';', b'"', b'/', rest) else {
+            return Err((Problem::MissingSemicolon, start));
+        };
+        let p = pos + i;
+        match data.get(p) {
+            Some(b';') => return Ok(p + 1),
+            Some(b'"') => pos = string_end(data, p)?,
+            _ => pos = comment_end(data, p)?,
+        }
+    }
+}
+
+/// One past the closing quote of the string whose opening quote is at `open`.
+#[inline]
+pub fn string_end(data: &[u8], open: usize) -> Result<usize, (Problem, usize)> {
+    let mut pos = open + 1;
+    loop {
+        let rest = data.get(pos..).unwrap_or_default();
+        let Some(i) = memchr2(b'"', b'\\', rest) else {
+            return Err((Problem::UnterminatedString, open));
+        };
+        let p = pos + i;
+        if data.get(p) == Some(&b'"') {
+            return Ok(p + 1);
+        }
+        // A backslash escapes the next byte, whatever it is.
+        pos = p + 2;
+        if pos > data.len() {
+            return Err((Problem::UnterminatedString, open));
+        }
+    }
+}
+
+/// Past a comment starting at the `/` at `p` (or just past the `/` when none starts there).
+#[inline]
+fn comment_end(data: &[u8], p: usize) -> Result<usize, (Problem, usize)> {
+    match data.get(p + 1) {
+        Some(b'/') => Ok(match memchr(b'\n', data.get(p + 2..).unwrap_or_default()) {
+            Some(i) => p + 2 + i + 1,
+            None => data.len(),
+        }),
+        Some(b'*') => match memmem::find(data.get(p + 2..).unwrap_or_default(), b"*/") {
+            Some(i) => Ok(p + 2 + i + 2),
+            None => Err((Problem::UnterminatedComment, p)),
+        },
+        _ => Ok(p + 1),
+    }
+}
+
+/// The careful scan for statements with braces: `;` ends the statement only outside braces;
+/// a statement of foreign MEL that is a block (`{ ... }`, `proc f() { ... }`) ends at the
+/// brace that closes it, as MEL's own grammar says.
+pub fn braced_statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize)> {
+    let grammar_command = Command::from_word(command_word(data, start)).is_grammar();
+    let mut depth: usize = 0;
+    let mut first_open = start;
+    let mut pos = start;
+    while let Some(&b) = data.get(pos) {
+        match b {
+            b'"' => {
+                pos = string_end(data, pos)?;
+                continue;
+            }
+            b'/' => {
+                pos = comment_end(data, pos)?;
+                continue;
+            }
+            b'{' => {
+                if depth == 0 {
+                    first_open = pos;
+                }
+                depth += 1;
+            }
+            b'}' if depth > 0 => {
+                depth -= 1;
+                if depth == 0 && !grammar_command {
+                    return Ok(pos + 1);
+                }
+            }
+            b';' if depth == 0 => return Ok(pos + 1),
+            _ => {}
+        }
+        pos += 1;
+    }
+    if depth > 0 {
+        Err((Problem::UnclosedBrace, first_open))
+    } else {
+        Err((Problem::MissingSemicolon, start))
+    }
+}
+
+/// The command word of the statement starting at `start`: the bytes up to the first
+/// whitespace, `;`, quote, parenthesis, brace or comment.
+#[inline]
+pub fn command_word(data: &[u8], start: usize) -> &[u8] {
+    let rest = data.get(start..).unwrap_or_default();
+    let len = rest
+        .iter()
+        .take(64)
+        .position(|&b| is_space(b) || matches!(b, b';' | b'"' | b'(' | b')' | b'{' | b'}' | b'/'))
+        .unwrap_or(rest.len().min(64));
+    rest.get(..len).unwrap_or_default()
+}
+
+/// Number of `\n` bytes.
+#[inline]
+pub fn count_newlines(bytes: &[u8]) -> usize {
+    if bytes.len() < 16 {
+        bytes.iter().filter(|&&b| b == b'\n').count()
+    } else {
+        memchr::memchr_iter(b'\n', bytes).count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn all(data: &[u8]) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let mut pos = 0;
+        while let Scan::Statement { start, end } = next(data, pos, true) {
+            out.push((start, end));
+            pos = end;
+        }
+        out
+    }
+
+    #[test]
+    fn splits_statements_outside_strings_and_comments() {
+        let data = b"//Maya ASCII\n/* a; \"b */ setAttr \".a;\" 1; // c;\n\tsetAttr \"x\" -type \"string\" \"a\\\";b\";";
+        let got = all(data);
+        assert_eq!(got.len(), 2);
+        assert_eq!(&data[got[0].0..got[0].1], b"setAttr \".a;\" 1;");
+        assert_eq!(&data[got[1].0..got[1].1], b"setAttr \"x\" -type \"string\" \"a\\\";b\";");
+    }
+
+    #[test]
+    fn braces_hold_semicolons_and_blocks_end_foreign_statements() {
+        let data = b"setAttr \".p\" -type \"x\" { 1; 2 };\nproc f() { print 1; }\nsetAttr \".a\" 1;";
+        let got = all(data);
+        let texts: Vec<&[u8]> = got.iter().map(|&(s, e)| &data[s..e]).collect();
+        assert_eq!(
+            texts,
+            vec![
+                &b"setAttr \".p\" -type \"x\" { 1; 2 };"[..],
+                b"proc f() { print 1; }",
+                b"setAttr \".a\" 1;"
+            ]
+        );
+    }
+
+    #[test]
+    fn open_constructs_are_broken_at_eof_and_need_more_otherwise() {
+        assert_eq!(
+            next(b"a \"xx", 0, true),
+            Scan::Broken {
+                start: 0,
+                problem: Problem::UnterminatedString,
+                at: 2,
+                in_statement: true
+            }
+        );
+        assert_eq!(next(b"a \"xx", 0, false), Scan::NeedMore { from: 0 });
+        assert_eq!(
+            next(b" /* x", 0, true),
+            Scan::Broken {
+                start: 1,
+                problem: Problem::UnterminatedComment,
+                at: 1,
+                in_statement: false
+            }
+        );
+        assert_eq!(
+            next(b"select -ne x", 0, true),
+            Scan::Broken {
+                start: 0,
+                problem: Problem::MissingSemicolon,
+                at: 0,
+                in_statement: true
+            }
+        );
+        assert_eq!(next(b"x; /", 2, false), Scan::NeedMore { from: 3 });
+        assert_eq!(next(b"x;\n// end", 2, true), Scan::End);
+        assert!(matches!(
+            next(b"a { b", 0, true),
+            Scan::Broken {
+                problem: Problem::UnclosedBrace,
+                at: 2,
+                ..
+            }
+        ));
+        assert!(matches!(
+            next(b"a \"\\", 0, true),
+            Scan::Broken {
+                problem: Problem::UnterminatedString,
+                ..
+            }
+        ));
+    }
+}

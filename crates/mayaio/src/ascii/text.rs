@@ -1,0 +1,221 @@
+//! Conversions between Maya ASCII token text and values: string escapes, numbers in Maya's
+//! spelling, booleans.
+
+use std::borrow::Cow;
+
+/// The contents of a quoted string token (quotes included in `token`), escapes resolved:
+/// `\n`, `\t`, `\r`, `\"`, `\\`; any other escaped byte stands for itself. Borrowed when the
+/// string holds no backslash.
+pub fn unescape(token: &[u8]) -> Cow<'_, [u8]> {
+    let inner = match token {
+        [b'"', inner @ .., b'"'] => inner,
+        [b'"', inner @ ..] => inner,
+        other => other,
+    };
+    if memchr::memchr(b'\\', inner).is_none() {
+        return Cow::Borrowed(inner);
+    }
+    let mut out = Vec::with_capacity(inner.len());
+    unescape_into(inner, &mut out);
+    Cow::Owned(out)
+}
+
+/// Appends the unescaped form of a string's inner bytes to `out`.
+pub fn unescape_into(inner: &[u8], out: &mut Vec<u8>) {
+    let mut i = 0;
+    while i < inner.len() {
+        match memchr::memchr(b'\\', &inner[i..]) {
+            None => {
+                out.extend_from_slice(&inner[i..]);
+                break;
+            }
+            Some(k) => {
+                out.extend_from_slice(&inner[i..i + k]);
+                match inner.get(i + k + 1) {
+                    Some(b'n') => out.push(b'\n'),
+                    Some(b't') => out.push(b'\t'),
+                    Some(b'r') => out.push(b'\r'),
+                    Some(&c) => out.push(c),
+                    None => {}
+                }
+                i += k + 2;
+            }
+        }
+    }
+}
+
+/// Appends `value` as a quoted string in Maya's spelling (escaping `"`, `\`, newline, tab
+/// and carriage return; every other byte as is).
+pub fn quote_into(value: &[u8], out: &mut Vec<u8>) {
+    out.reserve(value.len() + 2);
+    out.push(b'"');
+    for &b in value {
+        match b {
+            b'"' => out.extend_from_slice(b"\\\""),
+            b'\\' => out.extend_from_slice(b"\\\\"),
+            b'\n' => out.extend_from_slice(b"\\n"),
+            b'\t' => out.extend_from_slice(b"\\t"),
+            b'\r' => out.extend_from_slice(b"\\r"),
+            _ => out.push(b),
+        }
+    }
+    out.push(b'"');
+}
+
+/// `value` quoted, as a new vector.
+pub fn quote(value: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    quote_into(value, &mut out);
+    out
+}
+
+/// Parses a number token (see [`super::lexer::is_number`]) as a double.
+pub fn parse_f64(token: &[u8]) -> Option<f64> {
+    let s = std::str::from_utf8(token).ok()?;
+    if let Ok(v) = s.parse::<f64>() {
+        return Some(v);
+    }
+    let (neg, rest) = match s.as_bytes().first() {
+        Some(b'-') => (true, &s[1..]),
+        Some(b'+') => (false, &s[1..]),
+        _ => (false, s),
+    };
+    let hash = rest.find(".#")?;
+    let what = rest.get(hash + 2..)?;
+    let v = if what.starts_with("INF") {
+        f64::INFINITY
+    } else {
+        f64::NAN
+    };
+    Some(if neg { -v } else { v })
+}
+
+/// Parses an integer token (decimal, optional sign).
+pub fn parse_i64(token: &[u8]) -> Option<i64> {
+    std::str::from_utf8(token).ok()?.parse().ok()
+}
+
+/// Parses the boolean spellings MEL accepts: `yes/no`, `on/off`, `true/false`, `1/0`.
+pub fn parse_bool(token: &[u8]) -> Option<bool> {
+    match token {
+        b"yes" | b"on" | b"true" | b"1" => Some(true),
+        b"no" | b"off" | b"false" | b"0" => Some(false),
+        _ => None,
+    }
+}
+
+/// Appends a double in Maya's spelling: the shortest digits that read back as the same
+/// double, laid out like C's `%g` at 17 digits of precision (`0`, `-0`, `1000.1`, `1e+20`,
+/// `-4.206630956285875e-16`, `3.4028234663852886e+38`). Non-finite values are written
+/// `inf`, `-inf` and `nan`.
+pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
+    if value.is_nan() {
+        out.extend_from_slice(b"nan");
+        return;
+    }
+    if value.is_infinite() {
+        out.extend_from_slice(if value < 0.0 { b"-inf" } else { b"inf" });
+        return;
+    }
+    if value == 0.0 {
+        out.extend_from_slice(if value.is_sign_negative() { b"-0" } else { b"0" });
+        return;
+    }
+    // `{:e}` gives the shortest round-trip digits: "d.ddddde-5".
+    let sci = format!("{value:e}");
+    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    let (neg, mantissa) = match mantissa.strip_prefix('-') {
+        Some(m) => (true, m),
+        None => (false, mantissa),
+    };
+    let digits: Vec<u8> = mantissa.bytes().filter(u8::is_ascii_digit).collect();
+    if neg {
+        out.push(b'-');
+    }
+    if !(-4..17).contains(&exp) {
+        out.push(digits[0]);
+        if digits.len() > 1 {
+            out.push(b'.');
+            out.extend_from_slice(&digits[1..]);
+        }
+        out.push(b'e');
+        out.push(if exp < 0 { b'-' } else { b'+' });
+        let e = exp.unsigned_abs();
+        if e < 10 {
+            out.push(b'0');
+        }
+        out.extend_from_slice(e.to_string().as_bytes());
+    } else if exp < 0 {
+        out.extend_from_slice(b"0.");
+        out.resize(out.len() + (-exp - 1) as usize, b'0');
+        out.extend_from_slice(&digits);
+    } else {
+        let int_len = exp as usize + 1;
+        if digits.len() <= int_len {
+            out.extend_from_slice(&digits);
+            out.resize(out.len() + int_len - digits.len(), b'0');
+        } else {
+            out.extend_from_slice(&digits[..int_len]);
+            out.push(b'.');
+            out.extend_from_slice(&digits[int_len..]);
+        }
+    }
+}
+
+/// [`format_f64_into`] as a string.
+pub fn format_f64(value: f64) -> String {
+    let mut out = Vec::new();
+    format_f64_into(value, &mut out);
+    String::from_utf8(out).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escapes_round_trip() {
+        let token = br#""a\"b\\c\nd\te""#;
+        let value = unescape(token);
+        assert_eq!(&*value, b"a\"b\\c\nd\te");
+        assert_eq!(quote(&value), token);
+        assert!(matches!(unescape(b"\"plain\""), Cow::Borrowed(b"plain")));
+        assert_eq!(&*unescape(b"\"\\q\\"), b"q");
+    }
+
+    #[test]
+    fn doubles_are_spelled_like_maya() {
+        for (v, s) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (1000.1, "1000.1"),
+            (2.0, "2"),
+            (-6.96, "-6.96"),
+            (1e20, "1e+20"),
+            (-1e30, "-1e+30"),
+            (3.4028234663852886e38, "3.4028234663852886e+38"),
+            (-4.2066309562858749e-16, "-4.206630956285875e-16"),
+            (34.999999999999993, "34.99999999999999"),
+            (0.0001, "0.0001"),
+            (0.00001, "1e-05"),
+            (1e16, "10000000000000000"),
+            (1e17, "1e+17"),
+            (f64::INFINITY, "inf"),
+        ] {
+            assert_eq!(format_f64(v), s, "{v:e}");
+            if v.is_finite() {
+                assert_eq!(parse_f64(s.as_bytes()), Some(v));
+            }
+        }
+        assert_eq!(parse_f64(b"-1.#INF"), Some(f64::NEG_INFINITY));
+        assert!(parse_f64(b"1.#QNAN").unwrap().is_nan());
+    }
+
+    #[test]
+    fn booleans() {
+        assert_eq!(parse_bool(b"yes"), Some(true));
+        assert_eq!(parse_bool(b"off"), Some(false));
+        assert_eq!(parse_bool(b"maybe"), None);
+    }
+}
