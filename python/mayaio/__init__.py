@@ -7,9 +7,9 @@ input files raise :class:`FormatError` (a :class:`ValueError`) carrying ``source
 
 from __future__ import annotations
 
-from . import _native
+from . import _native, ascii
 from ._native import FormatError
 
 __version__: str = _native.__version__
 
-__all__ = ["FormatError", "__version__"]
+__all__ = ["FormatError", "__version__", "ascii"]

@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 a problem in an input file (or a check that found problems),
 //! 2 a usage error (bad arguments, unknown file kind, disabled capability).
 
+mod ascii_cmd;
 mod common;
 mod iff_cmd;
 
@@ -36,6 +37,14 @@ enum Command {
     /// Generic IFF (flib) structured files: Maya images, .mb scenes, nCache.
     #[command(subcommand)]
     Iff(iff_cmd::IffCommand),
+    /// Re-emit a Maya ASCII file (identical bytes when unchanged; streams any size).
+    Cat(ascii_cmd::CatArgs),
+    /// Check files for every problem, located (dispatches on the kind of each file).
+    Check(ascii_cmd::CheckArgs),
+    /// Statements per command, sizes, version and codeset of a Maya ASCII file.
+    Stats(ascii_cmd::StatsArgs),
+    /// Print the statements of Maya ASCII files that match filters.
+    Grep(ascii_cmd::GrepArgs),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -64,6 +73,10 @@ where
     };
     let result = match cli.command {
         Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),
+        Command::Cat(args) => ascii_cmd::cat(&ctx, args),
+        Command::Check(args) => ascii_cmd::check(&ctx, args),
+        Command::Stats(args) => ascii_cmd::stats(&ctx, args),
+        Command::Grep(args) => ascii_cmd::grep(&ctx, args),
     };
     common::finish(result)
 }

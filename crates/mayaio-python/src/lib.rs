@@ -4,6 +4,7 @@
 
 use pyo3::prelude::*;
 
+mod ascii;
 mod cli;
 mod errors;
 
@@ -12,5 +13,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     cli::register(m)?;
+    ascii::register(m)?;
     Ok(())
 }

@@ -36,7 +36,10 @@ connectAttr \"a.t\" \"b.t\" -na;\n";
         .iter()
         .map(|x| x.parse().unwrap().args[1].to_bool())
         .collect();
-    assert_eq!(bools, vec![Some(true), Some(false), Some(true), Some(false)]);
+    assert_eq!(
+        bools,
+        vec![Some(true), Some(false), Some(true), Some(false)]
+    );
     assert_eq!(s[8].parse().unwrap().args[1].kind, ArgKind::Braces);
     let c = s[9].parse().unwrap();
     assert_eq!(c.flags[0].position, 2);
@@ -76,7 +79,8 @@ fn code_pages_decode_and_raw_bytes_stay() {
     assert_eq!(&*p.args[1].bytes(), sjis);
     assert_eq!(p.args[1].decode(d.encoding()), "テスト");
     // Cyrillic in 1251.
-    let text = b"//Maya ASCII 2016 scene\n//Codeset: 1251\nfileInfo \"a\" \"\xcf\xf0\xe8\xe2\xe5\xf2\";\n";
+    let text =
+        b"//Maya ASCII 2016 scene\n//Codeset: 1251\nfileInfo \"a\" \"\xcf\xf0\xe8\xe2\xe5\xf2\";\n";
     let d = doc(text);
     let p = d.get(0).unwrap().parse().unwrap();
     assert_eq!(p.args[1].decode(d.encoding()), "Привет");
@@ -163,7 +167,10 @@ fn huge_tokens_and_deep_nesting_are_bounded() {
     text.extend_from_slice(b"\";\n");
     let d = doc(&text);
     assert_eq!(d.len(), 1);
-    assert_eq!(d.get(0).unwrap().parse().unwrap().args[1].raw.len(), (100 << 20) + 2);
+    assert_eq!(
+        d.get(0).unwrap().parse().unwrap().args[1].raw.len(),
+        (100 << 20) + 2
+    );
     // The same token unterminated: located at its opening quote.
     text.truncate(text.len() - 3);
     let (l, c, _) = located_error(&text);
@@ -184,7 +191,13 @@ fn huge_tokens_and_deep_nesting_are_bounded() {
     text.extend_from_slice(b";\n");
     let d = doc(&text);
     assert_eq!(d.len(), 2);
-    assert_eq!(d.get(0).unwrap().parse().unwrap().args[1].kind, ArgKind::Braces);
-    assert_eq!(d.get(1).unwrap().parse().unwrap().args[0].kind, ArgKind::Group);
+    assert_eq!(
+        d.get(0).unwrap().parse().unwrap().args[1].kind,
+        ArgKind::Braces
+    );
+    assert_eq!(
+        d.get(1).unwrap().parse().unwrap().args[0].kind,
+        ArgKind::Group
+    );
     assert_eq!(d.to_bytes(), text);
 }

@@ -12,7 +12,11 @@ fn corpus() -> Vec<PathBuf> {
         return Vec::new();
     };
     let files = common::files_with_suffix(&shared.join("corpus/ma"), &[".ma"]);
-    assert_eq!(files.len(), 167, "the shared corpus should hold 167 .ma files");
+    assert_eq!(
+        files.len(),
+        167,
+        "the shared corpus should hold 167 .ma files"
+    );
     files
 }
 
@@ -50,7 +54,13 @@ fn every_statement_parses_and_every_value_decodes() {
         for s in doc.statements() {
             let p = s.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_ne!(p.command, Command::Other, "{}", s.location());
-            assert_eq!(p.unknown_flags().count(), 0, "{} {:?}", s.location(), String::from_utf8_lossy(s.text()));
+            assert_eq!(
+                p.unknown_flags().count(),
+                0,
+                "{} {:?}",
+                s.location(),
+                String::from_utf8_lossy(s.text())
+            );
             for a in p.args.iter().chain(p.flag_args.iter()) {
                 let _ = a.decode(encoding);
                 if a.kind == ascii::ArgKind::Number {
@@ -87,7 +97,10 @@ fn the_validator_finds_only_the_real_problems_of_maya_written_files() {
     // Three files of the corpus were trimmed by hand after Maya saved them: they connect to
     // nodes they never create (the node editor's bookmark node, USD layer nodes). Maya
     // reports each of these connectAttr as a failure on open; nothing else is wrong.
-    let lines: Vec<_> = found.iter().map(|f| (f.0.as_str(), f.1.unwrap_or(0))).collect();
+    let lines: Vec<_> = found
+        .iter()
+        .map(|f| (f.0.as_str(), f.1.unwrap_or(0)))
+        .collect();
     let mut want = vec![];
     want.extend([240, 241, 243, 244].map(|l| ("UsdExportPrefTest.ma", l)));
     want.extend([181, 181, 182, 182, 183, 183].map(|l| ("top_layer.ma", l)));
@@ -122,9 +135,17 @@ fn one_edit_changes_only_that_statement() {
         let (start, end) = (span.start as usize, span.end as usize);
         assert_eq!(&out[..start], &bytes[..start], "{}", path.display());
         let tail = bytes.len() - end;
-        assert_eq!(&out[out.len() - tail..], &bytes[end..], "{}", path.display());
+        assert_eq!(
+            &out[out.len() - tail..],
+            &bytes[end..],
+            "{}",
+            path.display()
+        );
         let new_text = &out[start..out.len() - tail];
-        let expected = format!("setAttr \"{attr}\" {};", ascii::text::format_f64(value + 0.5));
+        let expected = format!(
+            "setAttr \"{attr}\" {};",
+            ascii::text::format_f64(value + 0.5)
+        );
         assert_eq!(String::from_utf8_lossy(new_text), expected);
         let again = Document::parse(out).unwrap();
         assert_eq!(again.len(), doc.len());
@@ -148,7 +169,13 @@ fn gzip_crlf_streaming_and_parallel_reads_agree() {
         // CRLF copies keep their line breaks.
         let crlf: Vec<u8> = bytes
             .iter()
-            .flat_map(|&b| if b == b'\n' { vec![b'\r', b'\n'] } else { vec![b] })
+            .flat_map(|&b| {
+                if b == b'\n' {
+                    vec![b'\r', b'\n']
+                } else {
+                    vec![b]
+                }
+            })
             .collect();
         let crlf_doc = Document::parse(crlf.clone()).unwrap();
         assert_eq!(crlf_doc.len(), doc.len());
@@ -173,9 +200,23 @@ fn gzip_crlf_streaming_and_parallel_reads_agree() {
         return;
     }
     // The corpus concatenated, read sequentially and on several threads.
-    let seq = Document::parse_with(all.clone(), &ReadOptions { lenient: false, threads: 1 }).unwrap();
+    let seq = Document::parse_with(
+        all.clone(),
+        &ReadOptions {
+            lenient: false,
+            threads: 1,
+        },
+    )
+    .unwrap();
     for threads in [2, 4] {
-        let par = Document::parse_with(all.clone(), &ReadOptions { lenient: false, threads }).unwrap();
+        let par = Document::parse_with(
+            all.clone(),
+            &ReadOptions {
+                lenient: false,
+                threads,
+            },
+        )
+        .unwrap();
         assert_eq!(par.len(), seq.len());
         for (a, b) in par.statements().zip(seq.statements()) {
             assert_eq!(a.span(), b.span());

@@ -133,8 +133,8 @@ impl SceneBuilder {
             }
         };
         self.sections[section as usize].push(vec![trimmed.to_vec()]);
-        self.current = matches!(parsed.command, Command::CreateNode | Command::Select)
-            .then_some(section);
+        self.current =
+            matches!(parsed.command, Command::CreateNode | Command::Select).then_some(section);
         Ok(self)
     }
 
@@ -174,16 +174,33 @@ mod tests {
     #[test]
     fn writes_sections_in_order() {
         let mut b = SceneBuilder::new("2024", "x.ma");
-        b.add(&Stmt::new("connectAttr").arg("a.t").arg("b.t")).unwrap();
-        b.add(&Stmt::new("createNode").arg(Value::Word("transform".into())).flag("n", ["a"]))
+        b.add(&Stmt::new("connectAttr").arg("a.t").arg("b.t"))
             .unwrap();
+        b.add(
+            &Stmt::new("createNode")
+                .arg(Value::Word("transform".into()))
+                .flag("n", ["a"]),
+        )
+        .unwrap();
         b.add(&Stmt::new("setAttr").arg(".v").arg(false)).unwrap();
-        b.add(&Stmt::new("requires").arg(Value::Word("maya".into())).arg("2024"))
-            .unwrap();
-        b.add(&Stmt::new("createNode").arg(Value::Word("script".into())).flag("n", ["s"]))
-            .unwrap();
-        b.add(&Stmt::new("createNode").arg(Value::Word("transform".into())).flag("n", ["b"]))
-            .unwrap();
+        b.add(
+            &Stmt::new("requires")
+                .arg(Value::Word("maya".into()))
+                .arg("2024"),
+        )
+        .unwrap();
+        b.add(
+            &Stmt::new("createNode")
+                .arg(Value::Word("script".into()))
+                .flag("n", ["s"]),
+        )
+        .unwrap();
+        b.add(
+            &Stmt::new("createNode")
+                .arg(Value::Word("transform".into()))
+                .flag("n", ["b"]),
+        )
+        .unwrap();
         let text = String::from_utf8(b.to_bytes()).unwrap();
         assert_eq!(
             text,
@@ -194,6 +211,8 @@ mod tests {
         assert!(SceneBuilder::new("2024", "y.ma")
             .add_text(b"setAttr \".v\" 1;")
             .is_err());
-        assert!(SceneBuilder::new("2024", "y.ma").add_text(b"python(\"x\");").is_err());
+        assert!(SceneBuilder::new("2024", "y.ma")
+            .add_text(b"python(\"x\");")
+            .is_err());
     }
 }

@@ -242,12 +242,18 @@ impl<'d> Checker<'d> {
             Ok(p) => p,
             Err(e) => {
                 let (location, message) = match &e {
-                    crate::Error::Format(f) => {
-                        (f.location.clone(), format!("expected {}, found {}", f.expected, f.found))
-                    }
+                    crate::Error::Format(f) => (
+                        f.location.clone(),
+                        format!("expected {}, found {}", f.expected, f.found),
+                    ),
                     other => (s.location(), other.to_string()),
                 };
-                self.push(Diagnostic::new(Severity::Error, "syntax", location, message));
+                self.push(Diagnostic::new(
+                    Severity::Error,
+                    "syntax",
+                    location,
+                    message,
+                ));
                 return;
             }
         };
@@ -283,26 +289,23 @@ impl<'d> Checker<'d> {
         }
         let arg = |i: usize| parsed.args.get(i).map(|a| a.bytes().into_owned());
         match command {
-            Command::File => {
-                if parsed.has_flag("r") || parsed.has_flag("rdi") {
-                    match parsed.flag_value("ns").map(|a| a.bytes().into_owned()) {
-                        Some(ns) if ns.as_slice() == b":" || ns.is_empty() => {
-                            self.open_reference = true
-                        }
-                        Some(ns) => self
-                            .namespaces
-                            .push(ns.strip_prefix(b":").unwrap_or(&ns).to_vec()),
-                        None => match parsed.flag_value("rpr").map(|a| a.bytes().into_owned()) {
-                            Some(p) => {
-                                let mut p = p;
-                                p.push(b'_');
-                                self.prefixes.push(p);
-                            }
-                            None => self.open_reference = true,
-                        },
+            Command::File if parsed.has_flag("r") || parsed.has_flag("rdi") => match parsed
+                .flag_value("ns")
+                .map(|a| a.bytes().into_owned())
+            {
+                Some(ns) if ns.as_slice() == b":" || ns.is_empty() => self.open_reference = true,
+                Some(ns) => self
+                    .namespaces
+                    .push(ns.strip_prefix(b":").unwrap_or(&ns).to_vec()),
+                None => match parsed.flag_value("rpr").map(|a| a.bytes().into_owned()) {
+                    Some(p) => {
+                        let mut p = p;
+                        p.push(b'_');
+                        self.prefixes.push(p);
                     }
-                }
-            }
+                    None => self.open_reference = true,
+                },
+            },
             Command::CreateNode => {
                 self.has_context = true;
                 let parent = parsed.flag_value("p").map(|a| a.bytes().into_owned());
@@ -349,7 +352,9 @@ impl<'d> Checker<'d> {
                     Some(t) if command == Command::SetAttr && !t.starts_with(b".") => {
                         self.require(&s, plug_node(&t), "node")
                     }
-                    Some(t) if command == Command::AddAttr => self.require(&s, plug_node(&t), "node"),
+                    Some(t) if command == Command::AddAttr => {
+                        self.require(&s, plug_node(&t), "node")
+                    }
                     _ if !self.has_context => self.no_context(&s),
                     _ => {}
                 }
@@ -490,7 +495,10 @@ mod tests {
         ] {
             assert!(got.contains(&want), "{want} not in {got:?}");
         }
-        assert_eq!(codes("//Maya\nsetAttr \".v\" 1;\n"), vec!["no-current-node"]);
+        assert_eq!(
+            codes("//Maya\nsetAttr \".v\" 1;\n"),
+            vec!["no-current-node"]
+        );
     }
 
     #[test]

@@ -389,7 +389,10 @@ mod tests {
         }
         assert_eq!(Command::from_word(b"python"), Command::Other);
         assert_eq!(Command::SetAttr.flag(b"type").map(|f| f.arity), Some(1));
-        assert_eq!(Command::CreateNode.flag(b"name").map(|f| f.short), Some("n"));
+        assert_eq!(
+            Command::CreateNode.flag(b"name").map(|f| f.short),
+            Some("n")
+        );
         assert_eq!(Command::ConnectAttr.flag(b"na").map(|f| f.arity), Some(0));
         assert!(Command::SetAttr.flag(b"zz").is_none());
     }

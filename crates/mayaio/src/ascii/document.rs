@@ -47,7 +47,7 @@ impl Newline {
 }
 
 /// How to read.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct ReadOptions {
     /// Keep going past a broken end of file (unterminated string or comment, missing `;`):
     /// the broken tail is kept as an incomplete statement and reported in
@@ -56,15 +56,6 @@ pub struct ReadOptions {
     /// Threads for the statement scan: 1 is sequential, 0 chooses (all cores for inputs of
     /// 32 MiB and more).
     pub threads: usize,
-}
-
-impl Default for ReadOptions {
-    fn default() -> Self {
-        ReadOptions {
-            lenient: false,
-            threads: 0,
-        }
-    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -123,7 +114,10 @@ pub(crate) fn line_col(data: &[u8], offset: usize) -> (u32, u32) {
         Some(nl) => offset - nl,
         None => offset + 1,
     };
-    (line.min(u32::MAX as usize) as u32, col.min(u32::MAX as usize) as u32)
+    (
+        line.min(u32::MAX as usize) as u32,
+        col.min(u32::MAX as usize) as u32,
+    )
 }
 
 fn column_at(data: &[u8], offset: usize) -> u32 {
@@ -141,7 +135,11 @@ fn column_at(data: &[u8], offset: usize) -> u32 {
 fn split_gap(gap: &[u8]) -> (&[u8], &[u8]) {
     match memchr::memrchr(b'\n', gap) {
         Some(nl) => {
-            let cut = if nl > 0 && gap[nl - 1] == b'\r' { nl - 1 } else { nl };
+            let cut = if nl > 0 && gap[nl - 1] == b'\r' {
+                nl - 1
+            } else {
+                nl
+            };
             gap.split_at(cut)
         }
         None => (&[][..], gap),
@@ -364,7 +362,11 @@ impl Document {
                 return &self.arena[rep.start..rep.start + rep.len];
             }
         }
-        let bytes: &[u8] = if rec.has(ARENA) { &self.arena } else { &self.source };
+        let bytes: &[u8] = if rec.has(ARENA) {
+            &self.arena
+        } else {
+            &self.source
+        };
         bytes.get(rec.start()..rec.end()).unwrap_or_default()
     }
 
@@ -374,7 +376,11 @@ impl Document {
         if id >= self.original {
             return &[];
         }
-        let prev_end = if id == 0 { 0 } else { self.records[id - 1].end() };
+        let prev_end = if id == 0 {
+            0
+        } else {
+            self.records[id - 1].end()
+        };
         &self.source[prev_end..self.records[id].start()]
     }
 
@@ -412,7 +418,11 @@ impl Document {
                 )
                 .with_source("new statement"));
             }
-            _ => return Err(crate::Error::Invalid("the new statement text is empty".into())),
+            _ => {
+                return Err(crate::Error::Invalid(
+                    "the new statement text is empty".into(),
+                ))
+            }
         };
         if !text[..start].iter().all(u8::is_ascii_whitespace)
             || !text[end..].iter().all(u8::is_ascii_whitespace)
@@ -455,7 +465,14 @@ impl Document {
             *rec = Record::new(start, len, 0, command, ARENA).ok_or_else(too_big)?;
         } else {
             rec.set(REPLACED);
-            self.replaced.insert(id, Replacement { start, len, command });
+            self.replaced.insert(
+                id,
+                Replacement {
+                    start,
+                    len,
+                    command,
+                },
+            );
         }
         self.edits += 1;
         Ok(())
@@ -493,7 +510,9 @@ impl Document {
     fn order_mut(&mut self) -> &mut Order {
         let n = self.records.len() as u32;
         self.order.get_or_insert_with(|| Order {
-            next: (0..n).map(|i| if i + 1 == n { NONE } else { i + 1 }).collect(),
+            next: (0..n)
+                .map(|i| if i + 1 == n { NONE } else { i + 1 })
+                .collect(),
             prev: (0..n).map(|i| if i == 0 { NONE } else { i - 1 }).collect(),
             head: if n == 0 { NONE } else { 0 },
             tail: if n == 0 { NONE } else { n - 1 },
@@ -519,7 +538,11 @@ impl Document {
     }
 
     /// Inserts a statement after `anchor`; returns its id.
-    pub fn insert_after(&mut self, anchor: StatementId, text: impl AsRef<[u8]>) -> crate::Result<StatementId> {
+    pub fn insert_after(
+        &mut self,
+        anchor: StatementId,
+        text: impl AsRef<[u8]>,
+    ) -> crate::Result<StatementId> {
         self.live_record(anchor)?;
         let id = self.new_record(text.as_ref())?;
         let order = self.order.as_mut().expect("new_record creates the order");
@@ -536,7 +559,11 @@ impl Document {
     }
 
     /// Inserts a statement before `anchor`; returns its id.
-    pub fn insert_before(&mut self, anchor: StatementId, text: impl AsRef<[u8]>) -> crate::Result<StatementId> {
+    pub fn insert_before(
+        &mut self,
+        anchor: StatementId,
+        text: impl AsRef<[u8]>,
+    ) -> crate::Result<StatementId> {
         self.live_record(anchor)?;
         let id = self.new_record(text.as_ref())?;
         let order = self.order.as_mut().expect("new_record creates the order");
@@ -568,7 +595,11 @@ impl Document {
     }
 
     /// Inserts a statement written in Maya's style after `anchor`.
-    pub fn insert_stmt_after(&mut self, anchor: StatementId, stmt: &Stmt) -> crate::Result<StatementId> {
+    pub fn insert_stmt_after(
+        &mut self,
+        anchor: StatementId,
+        stmt: &Stmt,
+    ) -> crate::Result<StatementId> {
         let text = stmt.to_bytes(&self.style());
         self.insert_after(anchor, text)
     }
@@ -606,7 +637,11 @@ impl Document {
                     w.write_all(self.text_of(cur))?;
                 }
             } else {
-                let gap = if cur == 0 { first_attached } else { self.gap_before(cur) };
+                let gap = if cur == 0 {
+                    first_attached
+                } else {
+                    self.gap_before(cur)
+                };
                 if rec.has(DELETED) {
                     if cur != 0 {
                         w.write_all(split_gap(gap).0)?;
@@ -841,7 +876,9 @@ impl<'d> Statement<'d> {
     /// The createNode or select statement whose node this statement acts on (the nearest
     /// one before it; the statement itself for a createNode or select).
     pub fn node_context(&self) -> Option<Statement<'d>> {
-        self.doc.context_of(self.id).map(|id| Statement { doc: self.doc, id })
+        self.doc
+            .context_of(self.id)
+            .map(|id| Statement { doc: self.doc, id })
     }
 
     /// For a createNode, the `-n` name; for a select, its first object; for any other
@@ -881,7 +918,10 @@ mod tests {
         assert_eq!(s.column(), Some(2));
         assert_eq!(s.node_context().unwrap().id(), 1);
         assert_eq!(s.node_name().as_deref(), Some(&b"a"[..]));
-        assert_eq!(doc.get(5).unwrap().node_name().as_deref(), Some(&b"aShape"[..]));
+        assert_eq!(
+            doc.get(5).unwrap().node_name().as_deref(),
+            Some(&b"aShape"[..])
+        );
         assert_eq!(doc.get(0).unwrap().node_context().map(|s| s.id()), None);
     }
 
@@ -903,9 +943,18 @@ mod tests {
         let before = doc.insert_before(0, "fileInfo \"a\" \"b\";").unwrap();
         let out = String::from_utf8(doc.to_bytes()).unwrap();
         assert!(out.starts_with("//Maya ASCII 2024 scene\n//Name: t.ma\n//Codeset: UTF-8\nfileInfo \"a\" \"b\";\nrequires"), "{out}");
-        assert!(out.contains("\tsetAttr \".v\" no;\n\tsetAttr \".w\" yes;\ncreateNode mesh"), "{out}");
-        assert!(out.ends_with("\tsetAttr \".x\" 1;\n// End of t.ma\n"), "{out}");
-        assert_eq!(doc.get(new).unwrap().node_name().as_deref(), Some(&b"a"[..]));
+        assert!(
+            out.contains("\tsetAttr \".v\" no;\n\tsetAttr \".w\" yes;\ncreateNode mesh"),
+            "{out}"
+        );
+        assert!(
+            out.ends_with("\tsetAttr \".x\" 1;\n// End of t.ma\n"),
+            "{out}"
+        );
+        assert_eq!(
+            doc.get(new).unwrap().node_name().as_deref(),
+            Some(&b"a"[..])
+        );
         assert!(doc.get(6).is_none());
         assert_eq!(doc.ids()[0], before);
         // The result re-reads with the same statements.
@@ -920,19 +969,26 @@ mod tests {
         let mut doc = Document::parse(SCENE.to_vec()).unwrap();
         doc.delete(1).unwrap();
         let out = String::from_utf8(doc.to_bytes()).unwrap();
-        assert!(out.contains("requires maya \"2024\";\n// nodes\n\tsetAttr \".t\""), "{out}");
+        assert!(
+            out.contains("requires maya \"2024\";\n// nodes\n\tsetAttr \".t\""),
+            "{out}"
+        );
         assert!(doc.replace(0, "a; b;").is_err());
         assert!(doc.replace(0, "setAttr \"x").is_err());
         assert!(doc.replace(0, "").is_err());
         assert!(doc.replace(1, "setAttr \".a\" 1;").is_err());
         assert!(doc.insert_after(99, "setAttr \".a\" 1;").is_err());
         doc.replace(0, "  requires maya \"2025\";\n").unwrap();
-        assert!(String::from_utf8(doc.to_bytes()).unwrap().contains("\nrequires maya \"2025\";\n// nodes"));
+        assert!(String::from_utf8(doc.to_bytes())
+            .unwrap()
+            .contains("\nrequires maya \"2025\";\n// nodes"));
     }
 
     #[test]
     fn crlf_and_broken_tails() {
-        let crlf = String::from_utf8_lossy(SCENE).replace('\n', "\r\n").into_bytes();
+        let crlf = String::from_utf8_lossy(SCENE)
+            .replace('\n', "\r\n")
+            .into_bytes();
         let mut doc = Document::parse(crlf.clone()).unwrap();
         assert_eq!(doc.newline(), Newline::CrLf);
         assert_eq!(doc.to_bytes(), crlf);

@@ -152,7 +152,8 @@ impl Stmt {
 
     /// Adds positional arguments.
     pub fn args<V: Into<Value>>(mut self, vs: impl IntoIterator<Item = V>) -> Stmt {
-        self.parts.extend(vs.into_iter().map(|v| Part::Arg(v.into())));
+        self.parts
+            .extend(vs.into_iter().map(|v| Part::Arg(v.into())));
         self
     }
 
@@ -448,9 +449,15 @@ mod tests {
             assert!(line.len() <= 100, "{line}");
         }
         let script: String = (0..300).map(|i| format!("print {i};\n")).collect();
-        let s = Stmt::new("setAttr").arg(".b").flag("type", ["string"]).arg(script.as_str());
+        let s = Stmt::new("setAttr")
+            .arg(".b")
+            .flag("type", ["string"])
+            .arg(script.as_str());
         let t = text_of(&s);
-        assert!(t.starts_with("setAttr \".b\" -type \"string\" (\n\t\t\"print 0;\\n"), "{t}");
+        assert!(
+            t.starts_with("setAttr \".b\" -type \"string\" (\n\t\t\"print 0;\\n"),
+            "{t}"
+        );
         assert!(t.contains("\\n\"\n\t\t+ \"print"));
         assert!(t.ends_with("\");"));
         // The pieces join back to the value.
@@ -464,7 +471,11 @@ mod tests {
         let stmts = chunked_set_attr(".vt", None, 3, &values, 500);
         assert_eq!(stmts.len(), 3);
         let t: Vec<String> = stmts.iter().map(text_of).collect();
-        assert!(t[0].starts_with("setAttr -s 1200 \".vt[0:499]\"  0 1 2"), "{}", t[0]);
+        assert!(
+            t[0].starts_with("setAttr -s 1200 \".vt[0:499]\"  0 1 2"),
+            "{}",
+            t[0]
+        );
         assert!(t[2].starts_with("setAttr -s 200 \".vt[1000:1199]\""));
         let typed = chunked_set_attr(".uvst[0].uvsp", Some("float2"), 2, &values[..1000], 250);
         let t: Vec<String> = typed.iter().map(text_of).collect();

@@ -97,12 +97,22 @@ impl<'a> Lexer<'a> {
         self.pos
     }
 
-    fn token(&mut self, kind: TokenKind, start: usize, end: usize) -> Option<Result<Token, LexError>> {
+    fn token(
+        &mut self,
+        kind: TokenKind,
+        start: usize,
+        end: usize,
+    ) -> Option<Result<Token, LexError>> {
         self.pos = end;
         Some(Ok(Token { kind, start, end }))
     }
 
-    fn fail(&mut self, offset: usize, expected: &'static str, found: String) -> Option<Result<Token, LexError>> {
+    fn fail(
+        &mut self,
+        offset: usize,
+        expected: &'static str,
+        found: String,
+    ) -> Option<Result<Token, LexError>> {
         self.failed = true;
         Some(Err(LexError {
             offset,
@@ -155,12 +165,18 @@ impl<'a> Iterator for Lexer<'a> {
                         memchr(b'\n', text.get(start + 2..).unwrap_or_default())
                             .map_or(text.len(), |i| start + 2 + i),
                     ),
-                    Some(b'*') => match memmem::find(text.get(start + 2..).unwrap_or_default(), b"*/") {
-                        Some(i) => Some(start + 2 + i + 2),
-                        None => {
-                            return self.fail(start, "'*/' closing this comment", "end of input".into())
+                    Some(b'*') => {
+                        match memmem::find(text.get(start + 2..).unwrap_or_default(), b"*/") {
+                            Some(i) => Some(start + 2 + i + 2),
+                            None => {
+                                return self.fail(
+                                    start,
+                                    "'*/' closing this comment",
+                                    "end of input".into(),
+                                )
+                            }
                         }
-                    },
+                    }
                     _ => None,
                 };
                 if let Some(end) = end {
@@ -274,9 +290,7 @@ pub fn is_number(word: &[u8]) -> bool {
             // MSVC's 1.#INF, 1.#QNAN, -1.#IND, optionally followed by digits (1.#INF00).
             let rest = &unsigned[i + 1..];
             let letters = rest.iter().take_while(|b| b.is_ascii_uppercase()).count();
-            return int_digits > 0
-                && letters > 0
-                && rest[letters..].iter().all(u8::is_ascii_digit);
+            return int_digits > 0 && letters > 0 && rest[letters..].iter().all(u8::is_ascii_digit);
         }
         frac_digits = digits(&mut i);
     }
@@ -311,7 +325,8 @@ mod tests {
     #[test]
     fn lexes_the_surprises_of_real_files() {
         use TokenKind::*;
-        let got = kinds(b"setAttr \".t\" -type \"double3\" 1e+20 -1e+30 3.4028234663852886e+38 -.5 ;");
+        let got =
+            kinds(b"setAttr \".t\" -type \"double3\" 1e+20 -1e+30 3.4028234663852886e+38 -.5 ;");
         let want = [
             (Word, "setAttr"),
             (String, "\".t\""),
@@ -327,7 +342,8 @@ mod tests {
         for (g, w) in got.iter().zip(want) {
             assert_eq!((g.0, g.1.as_str()), w);
         }
-        let got = kinds(b"( \"a\\\"\" +\"b\" ) {1, 2} :defaultLightSet |a|b -inf 1.#INF a//c\n/* x */ -");
+        let got =
+            kinds(b"( \"a\\\"\" +\"b\" ) {1, 2} :defaultLightSet |a|b -inf 1.#INF a//c\n/* x */ -");
         let k: Vec<TokenKind> = got.iter().map(|g| g.0).collect();
         assert_eq!(
             k,
@@ -364,10 +380,14 @@ mod tests {
 
     #[test]
     fn numbers() {
-        for n in ["0", "-1", "1.", ".5", "1e5", "1E-5", "-1.#IND", "1.#INF00", "nan", "+3"] {
+        for n in [
+            "0", "-1", "1.", ".5", "1e5", "1E-5", "-1.#IND", "1.#INF00", "nan", "+3",
+        ] {
             assert!(is_number(n.as_bytes()), "{n}");
         }
-        for n in ["-", "e5", "1e", "1e+", "1.2.3", "--1", "1.#", "0x10", "1+2", "."] {
+        for n in [
+            "-", "e5", "1e", "1e+", "1.2.3", "--1", "1.#", "0x10", "1+2", ".",
+        ] {
             assert!(!is_number(n.as_bytes()), "{n}");
         }
     }

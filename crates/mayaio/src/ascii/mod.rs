@@ -35,6 +35,8 @@ pub use build::SceneBuilder;
 pub use check::{check, check_bytes, CheckReport};
 pub use command::{Command, FlagSpec};
 pub use document::{Document, Newline, ReadOptions, Statement, StatementId, Statements};
+/// The encoding type of [`Document::encoding`] (re-exported so callers need no `encoding_rs`).
+pub use encoding_rs::Encoding;
 pub use format::{chunked_set_attr, Part, Stmt, Style, Value};
 pub use header::{encoding_for_codeset, Header};
 pub use lexer::{Lexer, Token, TokenKind};

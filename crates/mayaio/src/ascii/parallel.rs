@@ -151,7 +151,10 @@ mod tests {
             let mut cuts: Vec<usize> = (0..data.len()).step_by(9973).collect();
             cuts.push(data.len());
             let ranges: Vec<(usize, usize)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
-            let outs = ranges.iter().map(|&(b, s)| scan_range(&data, b, s, 0)).collect();
+            let outs = ranges
+                .iter()
+                .map(|&(b, s)| scan_range(&data, b, s, 0))
+                .collect();
             same(&join(&data, &ranges, outs), &seq);
         }
     }
@@ -165,7 +168,10 @@ mod tests {
         let mut cuts: Vec<usize> = (0..data.len()).step_by(100_003).collect();
         cuts.push(data.len());
         let ranges: Vec<(usize, usize)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
-        let outs = ranges.iter().map(|&(b, s)| scan_range(&data, b, s, 0)).collect();
+        let outs = ranges
+            .iter()
+            .map(|&(b, s)| scan_range(&data, b, s, 0))
+            .collect();
         same(&join(&data, &ranges, outs), &seq);
     }
 }

@@ -368,7 +368,9 @@ fn value<'a>(
                 return Err(LexError {
                     offset: first.start,
                     expected: "a string concatenation ( \"a\" + \"b\" )",
-                    found: crate::error::describe_bytes(text.get(first.start..end).unwrap_or_default()),
+                    found: crate::error::describe_bytes(
+                        text.get(first.start..end).unwrap_or_default(),
+                    ),
                 });
             }
             Ok(Arg {

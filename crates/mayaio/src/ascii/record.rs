@@ -25,7 +25,13 @@ pub(crate) struct Record {
 }
 
 impl Record {
-    pub(crate) fn new(start: usize, len: usize, line: u64, command: Command, flags: u16) -> Option<Record> {
+    pub(crate) fn new(
+        start: usize,
+        len: usize,
+        line: u64,
+        command: Command,
+        flags: u16,
+    ) -> Option<Record> {
         let start = start as u64;
         if start > OFFSET_MASK || len > u32::MAX as usize {
             return None;

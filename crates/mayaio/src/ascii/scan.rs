@@ -313,12 +313,16 @@ mod tests {
         let got = all(data);
         assert_eq!(got.len(), 2);
         assert_eq!(&data[got[0].0..got[0].1], b"setAttr \".a;\" 1;");
-        assert_eq!(&data[got[1].0..got[1].1], b"setAttr \"x\" -type \"string\" \"a\\\";b\";");
+        assert_eq!(
+            &data[got[1].0..got[1].1],
+            b"setAttr \"x\" -type \"string\" \"a\\\";b\";"
+        );
     }
 
     #[test]
     fn braces_hold_semicolons_and_blocks_end_foreign_statements() {
-        let data = b"setAttr \".p\" -type \"x\" { 1; 2 };\nproc f() { print 1; }\nsetAttr \".a\" 1;";
+        let data =
+            b"setAttr \".p\" -type \"x\" { 1; 2 };\nproc f() { print 1; }\nsetAttr \".a\" 1;";
         let got = all(data);
         let texts: Vec<&[u8]> = got.iter().map(|&(s, e)| &data[s..e]).collect();
         assert_eq!(

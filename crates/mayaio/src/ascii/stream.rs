@@ -166,7 +166,11 @@ impl<R: Read> StatementReader<R> {
                     &format!("more than {} bytes without an end", self.max_statement),
                 ));
             }
-            let grown = self.buf.len().saturating_mul(2).min(self.max_statement.max(BUFFER));
+            let grown = self
+                .buf
+                .len()
+                .saturating_mul(2)
+                .min(self.max_statement.max(BUFFER));
             self.buf.resize(grown, 0);
         }
         while self.filled < self.buf.len() {
@@ -331,7 +335,10 @@ mod tests {
             assert_eq!(out, data);
             assert_eq!(all.len(), 80_001);
             assert_eq!(all[1].line, 3);
-            assert_eq!(all[1].context.as_deref(), Some(&b"createNode transform -n \"n0\";"[..]));
+            assert_eq!(
+                all[1].context.as_deref(),
+                Some(&b"createNode transform -n \"n0\";"[..])
+            );
             assert_eq!(all[80_000].command, Command::SetAttr);
         }
     }

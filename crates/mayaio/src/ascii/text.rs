@@ -118,7 +118,11 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
         return;
     }
     if value == 0.0 {
-        out.extend_from_slice(if value.is_sign_negative() { b"-0" } else { b"0" });
+        out.extend_from_slice(if value.is_sign_negative() {
+            b"-0"
+        } else {
+            b"0"
+        });
         return;
     }
     // `{:e}` gives the shortest round-trip digits: "d.ddddde-5".

@@ -1,0 +1,531 @@
+//! `mayaio cat`, `mayaio check`, `mayaio stats` and `mayaio grep` for Maya ASCII files.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use clap::Args;
+use mayaio::ascii::{self, Command, StatementReader, StreamStatement};
+use mayaio::detect::{self, FileKind};
+use mayaio::error::{Diagnostic, Severity};
+use rayon::prelude::*;
+
+use crate::common::{self, CmdResult, Ctx, Failure};
+
+/// `mayaio cat FILE`: re-emits a document (the identical bytes when nothing changes).
+#[derive(Args, Debug)]
+pub struct CatArgs {
+    /// The .ma file (any logical name; .gz read by content).
+    pub file: String,
+    /// Where to write (atomically for paths; `-` is stdout).
+    #[arg(short, long, default_value = "-")]
+    pub output: String,
+    /// Copy a broken end of file (unterminated string or comment, missing `;`) as it is
+    /// instead of failing.
+    #[arg(long)]
+    pub lenient: bool,
+}
+
+/// `mayaio check FILE...`: every problem in each file, located.
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    #[arg(required = true)]
+    pub files: Vec<String>,
+    /// Print a JSON report instead of one line per problem.
+    #[arg(long)]
+    pub json: bool,
+    /// Do not print warnings (they never change the exit status).
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// `mayaio stats FILE`: statements per command, sizes, version, codeset.
+#[derive(Args, Debug)]
+pub struct StatsArgs {
+    pub file: String,
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `mayaio grep FILE...`: statements that match every given filter, streamed.
+#[derive(Args, Debug)]
+pub struct GrepArgs {
+    #[arg(required = true)]
+    pub files: Vec<String>,
+    /// Command word (`setAttr`, `createNode`, ..., or `other` for statements outside the
+    /// grammar); repeatable: any of them.
+    #[arg(long = "command", short = 'C', value_name = "WORD")]
+    pub commands: Vec<String>,
+    /// Attribute as written in the file (`.ftn`, `fileTextureName`): setAttr's and
+    /// addAttr's attribute, either plug of connectAttr/disconnectAttr.
+    #[arg(long, value_name = "ATTR")]
+    pub attr: Option<String>,
+    /// Node name: the current node (createNode -n / select) or a plug's node.
+    #[arg(long, value_name = "NAME")]
+    pub node: Option<String>,
+    /// setAttr `-type`, or the node type of a createNode.
+    #[arg(long = "type", value_name = "TYPE")]
+    pub type_name: Option<String>,
+    /// Bytes the statement's text must contain.
+    #[arg(long, value_name = "TEXT")]
+    pub contains: Option<String>,
+    /// Print only the number of matches per file.
+    #[arg(short, long)]
+    pub count: bool,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn cat(ctx: &Ctx, args: CatArgs) -> CmdResult {
+    if args.lenient {
+        let data = ctx.opener.read(&args.file)?;
+        let doc = ascii::Document::parse_lenient(data)
+            .map_err(|e| e.with_source(&args.file))?
+            .with_name(&args.file);
+        for p in doc.problems() {
+            eprintln!("mayaio: {p}");
+        }
+        return common::write_output(ctx, &args.output, &doc.to_bytes());
+    }
+    let mut out = ctx.opener.create(&args.output)?;
+    {
+        // Streaming: constant memory for a file of any size, and the scan checks the
+        // statements' syntax on the way.
+        let mut reader = StatementReader::open_with(&ctx.opener, &args.file)?;
+        let io = |e| mayaio::Error::io(&args.output, e);
+        while let Some(s) = reader.next_statement()? {
+            out.write_all(s.leading).map_err(io)?;
+            out.write_all(s.text).map_err(io)?;
+        }
+        out.write_all(reader.trailing()).map_err(io)?;
+    }
+    out.commit()?;
+    Ok(())
+}
+
+#[derive(serde::Serialize)]
+struct FileReport {
+    file: String,
+    kind: &'static str,
+    valid: bool,
+    statements: u64,
+    version: Option<String>,
+    codeset: Option<String>,
+    problems: Vec<Diagnostic>,
+}
+
+/// Checks one file of whatever kind it is.
+fn check_file(ctx: &Ctx, name: &str) -> FileReport {
+    let failed = |problem: Diagnostic, kind: &'static str| FileReport {
+        file: name.to_string(),
+        kind,
+        valid: false,
+        statements: 0,
+        version: None,
+        codeset: None,
+        problems: vec![problem],
+    };
+    let data = match ctx.opener.read(name) {
+        Ok(d) => d,
+        Err(e) => {
+            let mut loc = e.location().cloned().unwrap_or_default();
+            loc.source.get_or_insert_with(|| name.to_string());
+            return failed(
+                Diagnostic::new(Severity::Error, "unreadable", loc, e.to_string()),
+                "unknown",
+            );
+        }
+    };
+    let kind = detect::detect(name, &data[..data.len().min(64 << 10)]);
+    match kind {
+        FileKind::MayaAscii => {
+            let r = ascii::check_bytes(data, name);
+            FileReport {
+                file: name.to_string(),
+                kind: kind.name(),
+                valid: r.is_valid(),
+                statements: r.statements,
+                version: r.version,
+                codeset: r.codeset,
+                problems: r.problems,
+            }
+        }
+        // Other kinds get their checkers here (IFF, images, .anim, .mov).
+        other => {
+            let mut loc = mayaio::Location::at(0);
+            loc.source = Some(name.to_string());
+            failed(
+                Diagnostic::new(
+                    Severity::Error,
+                    "unsupported-kind",
+                    loc,
+                    format!("no checker for {} files yet", other.name()),
+                ),
+                other.name(),
+            )
+        }
+    }
+}
+
+pub fn check(ctx: &Ctx, args: CheckArgs) -> CmdResult {
+    let bar = common::progress(args.files.len());
+    let reports: Vec<FileReport> = args
+        .files
+        .par_iter()
+        .map(|f| {
+            let r = check_file(ctx, f);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    let all_valid = reports.iter().all(|r| r.valid);
+    if args.json {
+        common::print_json(&reports)?;
+    } else {
+        let mut out = std::io::stdout().lock();
+        for r in &reports {
+            for p in &r.problems {
+                if args.quiet && p.severity != Severity::Error {
+                    continue;
+                }
+                writeln!(out, "{p}")?;
+            }
+        }
+    }
+    if all_valid {
+        Ok(())
+    } else {
+        Err(Failure::Reported)
+    }
+}
+
+#[derive(Default, serde::Serialize)]
+struct CommandStats {
+    statements: u64,
+    bytes: u64,
+}
+
+#[derive(serde::Serialize)]
+struct Stats {
+    file: String,
+    version: Option<String>,
+    name: Option<String>,
+    last_modified: Option<String>,
+    codeset: Option<String>,
+    bytes: u64,
+    lines: u64,
+    statements: u64,
+    commands: BTreeMap<String, CommandStats>,
+    /// Statements outside the Maya ASCII grammar, by command word.
+    foreign: BTreeMap<String, u64>,
+    node_types: BTreeMap<String, u64>,
+    references: u64,
+    largest_statement: Option<Largest>,
+}
+
+#[derive(serde::Serialize)]
+struct Largest {
+    bytes: u64,
+    line: u64,
+    command: String,
+}
+
+/// The first positional argument of a statement, unquoted.
+fn first_arg(text: &[u8]) -> Option<Vec<u8>> {
+    let p = ascii::parse::parse(text).ok()?;
+    p.args.first().map(|a| a.bytes().into_owned())
+}
+
+pub fn stats(ctx: &Ctx, args: StatsArgs) -> CmdResult {
+    let mut reader = StatementReader::open_with(&ctx.opener, &args.file)?;
+    let mut stats = Stats {
+        file: args.file.clone(),
+        version: None,
+        name: None,
+        last_modified: None,
+        codeset: None,
+        bytes: 0,
+        lines: 1,
+        statements: 0,
+        commands: BTreeMap::new(),
+        foreign: BTreeMap::new(),
+        node_types: BTreeMap::new(),
+        references: 0,
+        largest_statement: None,
+    };
+    let mut header_seen = false;
+    let mut end = 0u64;
+    let mut last_line = 1u64;
+    while let Some(s) = reader.next_statement()? {
+        if !header_seen {
+            let h = ascii::Header::parse(s.leading);
+            stats.version = h.version;
+            stats.name = h.name;
+            stats.last_modified = h.last_modified;
+            stats.codeset = h.codeset;
+            header_seen = true;
+        }
+        let len = s.text.len() as u64;
+        let word = match s.command {
+            Command::Other => {
+                String::from_utf8_lossy(ascii::scan::command_word(s.text, 0)).into_owned()
+            }
+            c => c.name().to_string(),
+        };
+        if s.command == Command::Other {
+            *stats.foreign.entry(word.clone()).or_default() += 1;
+        }
+        let entry = stats.commands.entry(word.clone()).or_default();
+        entry.statements += 1;
+        entry.bytes += len;
+        match s.command {
+            Command::CreateNode => {
+                if let Some(t) = first_arg(s.text) {
+                    *stats
+                        .node_types
+                        .entry(String::from_utf8_lossy(&t).into_owned())
+                        .or_default() += 1;
+                }
+            }
+            Command::File if contains(s.text, b" -r ") => stats.references += 1,
+            _ => {}
+        }
+        if stats
+            .largest_statement
+            .as_ref()
+            .is_none_or(|l| len > l.bytes)
+        {
+            stats.largest_statement = Some(Largest {
+                bytes: len,
+                line: s.line,
+                command: word,
+            });
+        }
+        stats.statements += 1;
+        end = s.offset + len;
+        last_line = s.line + ascii::scan::count_newlines(s.text) as u64;
+    }
+    let trailing = reader.trailing();
+    stats.bytes = end + trailing.len() as u64;
+    // Lines as `wc -l` counts them, plus an unterminated last line.
+    let newlines = last_line - 1 + ascii::scan::count_newlines(trailing) as u64;
+    let unterminated = stats.bytes > 0 && !trailing.ends_with(b"\n");
+    stats.lines = newlines + u64::from(unterminated);
+    if args.json {
+        return common::print_json(&stats);
+    }
+    let mut out = std::io::stdout().lock();
+    let opt = |v: &Option<String>| v.clone().unwrap_or_else(|| "-".into());
+    writeln!(out, "file:          {}", stats.file)?;
+    writeln!(out, "maya version:  {}", opt(&stats.version))?;
+    writeln!(out, "codeset:       {}", opt(&stats.codeset))?;
+    writeln!(out, "bytes:         {}", stats.bytes)?;
+    writeln!(out, "lines:         {}", stats.lines)?;
+    writeln!(out, "statements:    {}", stats.statements)?;
+    writeln!(out, "references:    {}", stats.references)?;
+    if let Some(l) = &stats.largest_statement {
+        writeln!(
+            out,
+            "largest:       {} bytes ({} at line {})",
+            l.bytes, l.command, l.line
+        )?;
+    }
+    writeln!(
+        out,
+        "\n{:<16} {:>12} {:>14}",
+        "command", "statements", "bytes"
+    )?;
+    let mut rows: Vec<_> = stats.commands.iter().collect();
+    rows.sort_by(|a, b| b.1.statements.cmp(&a.1.statements));
+    for (name, c) in rows {
+        writeln!(out, "{name:<16} {:>12} {:>14}", c.statements, c.bytes)?;
+    }
+    if !stats.foreign.is_empty() {
+        writeln!(
+            out,
+            "\nnot part of the Maya ASCII grammar (Maya would execute these):"
+        )?;
+        for (w, n) in &stats.foreign {
+            writeln!(out, "  {w}: {n}")?;
+        }
+    }
+    Ok(())
+}
+
+/// Filters of `mayaio grep`, prepared once.
+struct Filter {
+    commands: Vec<String>,
+    attr: Option<Vec<u8>>,
+    node: Option<Vec<u8>>,
+    type_name: Option<Vec<u8>>,
+    contains: Option<Vec<u8>>,
+}
+
+fn contains(hay: &[u8], needle: &[u8]) -> bool {
+    needle.is_empty() || hay.windows(needle.len()).any(|w| w == needle)
+}
+
+fn leaf(name: &[u8]) -> &[u8] {
+    name.rsplit(|&b| b == b'|').next().unwrap_or(name)
+}
+
+/// The node and attribute parts of a plug (`a|b.t` -> (`a|b`, `t`)).
+fn split_plug(plug: &[u8]) -> (&[u8], &[u8]) {
+    match plug.iter().position(|&b| b == b'.') {
+        Some(i) => (&plug[..i], &plug[i + 1..]),
+        None => (plug, &[]),
+    }
+}
+
+impl Filter {
+    fn matches(&self, s: &StreamStatement<'_>) -> bool {
+        if !self.commands.is_empty() {
+            let word = ascii::scan::command_word(s.text, 0);
+            let ok = self
+                .commands
+                .iter()
+                .any(|c| c.as_bytes() == word || (c == "other" && s.command == Command::Other));
+            if !ok {
+                return false;
+            }
+        }
+        if let Some(c) = &self.contains {
+            if !contains(s.text, c) {
+                return false;
+            }
+        }
+        if self.attr.is_none() && self.node.is_none() && self.type_name.is_none() {
+            return true;
+        }
+        let Ok(p) = ascii::parse::parse(s.text) else {
+            return false;
+        };
+        let plugs: Vec<Vec<u8>> = match s.command {
+            Command::SetAttr => p
+                .args
+                .first()
+                .map(|a| a.bytes().into_owned())
+                .into_iter()
+                .collect(),
+            Command::AddAttr => p
+                .args
+                .last()
+                .map(|a| a.bytes().into_owned())
+                .into_iter()
+                .collect(),
+            Command::ConnectAttr | Command::DisconnectAttr => p
+                .args
+                .iter()
+                .take(2)
+                .map(|a| a.bytes().into_owned())
+                .collect(),
+            _ => Vec::new(),
+        };
+        if let Some(want) = &self.type_name {
+            let got = match s.command {
+                Command::SetAttr => p.flag_value("type").map(|a| a.bytes().into_owned()),
+                Command::CreateNode => p.args.first().map(|a| a.bytes().into_owned()),
+                _ => None,
+            };
+            if got.as_deref() != Some(want.as_slice()) {
+                return false;
+            }
+        }
+        if let Some(want) = &self.attr {
+            let want = want.strip_prefix(b".").unwrap_or(want);
+            let hit = if s.command == Command::AddAttr {
+                p.flag_value("ln").is_some_and(|a| &*a.bytes() == want)
+                    || p.flag_value("sn").is_some_and(|a| &*a.bytes() == want)
+            } else {
+                plugs.iter().any(|plug| split_plug(plug).1 == want)
+            };
+            if !hit {
+                return false;
+            }
+        }
+        if let Some(want) = &self.node {
+            let context_node = s.context.and_then(|ctx| {
+                let cp = ascii::parse::parse(ctx).ok()?;
+                match cp.command {
+                    Command::CreateNode => cp.flag_value("n").map(|a| a.bytes().into_owned()),
+                    _ => cp.args.first().map(|a| a.bytes().into_owned()),
+                }
+            });
+            let want = leaf(want.strip_prefix(b":").unwrap_or(want));
+            let same = |n: &[u8]| leaf(n.strip_prefix(b":").unwrap_or(n)) == want;
+            let relative = plugs.is_empty() || plugs.iter().any(|p| p.starts_with(b"."));
+            let by_plug = plugs.iter().any(|plug| {
+                let node = split_plug(plug).0;
+                !node.is_empty() && same(node)
+            });
+            let by_context = relative
+                && s.command != Command::ConnectAttr
+                && context_node.as_deref().is_some_and(same);
+            if !by_plug && !by_context {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+#[derive(serde::Serialize)]
+struct Match {
+    file: String,
+    line: u64,
+    offset: u64,
+    command: String,
+    text: String,
+}
+
+pub fn grep(ctx: &Ctx, args: GrepArgs) -> CmdResult {
+    let filter = Filter {
+        commands: args.commands.clone(),
+        attr: args.attr.map(String::into_bytes),
+        node: args.node.map(String::into_bytes),
+        type_name: args.type_name.map(String::into_bytes),
+        contains: args.contains.map(String::into_bytes),
+    };
+    let mut json = Vec::new();
+    let mut out = std::io::stdout().lock();
+    let many = args.files.len() > 1;
+    for file in &args.files {
+        let mut reader = StatementReader::open_with(&ctx.opener, file)?;
+        let mut count = 0u64;
+        while let Some(s) = reader.next_statement()? {
+            if !filter.matches(&s) {
+                continue;
+            }
+            count += 1;
+            if args.count {
+                continue;
+            }
+            if args.json {
+                json.push(Match {
+                    file: file.clone(),
+                    line: s.line,
+                    offset: s.offset,
+                    command: String::from_utf8_lossy(ascii::scan::command_word(s.text, 0))
+                        .into_owned(),
+                    text: String::from_utf8_lossy(s.text).into_owned(),
+                });
+            } else {
+                write!(out, "{file}:{}: ", s.line)?;
+                out.write_all(s.text)?;
+                out.write_all(b"\n")?;
+            }
+        }
+        if args.count {
+            if many {
+                writeln!(out, "{file}:{count}")?;
+            } else {
+                writeln!(out, "{count}")?;
+            }
+        }
+    }
+    if args.json {
+        drop(out);
+        common::print_json(&json)?;
+    }
+    Ok(())
+}
