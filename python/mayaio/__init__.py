@@ -7,9 +7,30 @@ input files raise :class:`FormatError` (a :class:`ValueError`) carrying ``source
 
 from __future__ import annotations
 
-from . import _native
+import os
+from typing import Any, Union
+
+from . import _native, iff
 from ._native import FormatError
 
 __version__: str = _native.__version__
 
-__all__ = ["FormatError", "__version__"]
+__all__ = ["FormatError", "__version__", "iff", "read"]
+
+
+def read(path: Union[str, os.PathLike[str]]) -> Any:
+    """Reads a file and returns the document for its kind (detected from its content).
+
+    Structured IFF files (including images and ``.mb`` until their own readers apply)
+    come back as :class:`mayaio.iff.File`.
+    """
+    kind = _native.detect_kind(path)
+    readers = {
+        "iff": iff.read,
+        "iff-image": iff.read,
+        "maya-binary": iff.read,
+    }
+    reader = readers.get(kind)
+    if reader is None:
+        raise FormatError(f"{os.fspath(path)}: no reader for files of kind '{kind}'")
+    return reader(path)

@@ -39,6 +39,12 @@ pub(crate) fn finish(result: CmdResult) -> i32 {
             eprintln!("mayaio: {msg}");
             2
         }
+        // A reader that stopped reading (`mayaio ... | head`) is not an error.
+        Err(Failure::Error(mayaio::Error::Io { source, .. }))
+            if source.kind() == std::io::ErrorKind::BrokenPipe =>
+        {
+            0
+        }
         Err(Failure::Error(e)) => {
             eprintln!("mayaio: {e}");
             match e {

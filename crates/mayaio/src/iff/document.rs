@@ -3,6 +3,7 @@
 use std::ops::Range;
 
 use std::io::{Seek, Write};
+use std::sync::Arc;
 
 use super::header::{SizeField, Width};
 use super::tag::{GroupKind, Tag};
@@ -53,14 +54,22 @@ pub enum Body {
     },
 }
 
-/// A whole parsed file. Cheap to build: one node record per block, data is borrowed.
+/// The block structure of a file without its bytes: shareable (`Arc`) so that bindings
+/// can keep it beside the bytes they own and rebuild a [`Document`] view cheaply.
 #[derive(Debug, Clone)]
-pub struct Document<'a> {
-    data: &'a [u8],
+pub struct Structure {
     width: Width,
     nodes: Vec<Node>,
     roots: Vec<NodeId>,
     warnings: Vec<Diagnostic>,
+    source_len: usize,
+}
+
+/// A whole parsed file. Cheap to build: one node record per block, data is borrowed.
+#[derive(Debug, Clone)]
+pub struct Document<'a> {
+    data: &'a [u8],
+    s: Arc<Structure>,
 }
 
 /// Parses a structured file strictly: the first error-level problem is an error; warnings
@@ -89,10 +98,13 @@ pub fn parse_with<'a>(data: &'a [u8], options: &WalkOptions) -> crate::Result<Do
     debug_assert!(!walked.stopped);
     Ok(Document {
         data,
-        width: walked.width,
-        nodes: builder.nodes,
-        roots: builder.roots,
-        warnings: builder.warnings,
+        s: Arc::new(Structure {
+            width: walked.width,
+            nodes: builder.nodes,
+            roots: builder.roots,
+            warnings: builder.warnings,
+            source_len: data.len(),
+        }),
     })
 }
 
@@ -193,31 +205,49 @@ pub struct NodeRef<'d, 'a> {
 }
 
 impl<'a> Document<'a> {
+    /// The structure, to keep beside the bytes (see [`Document::with_structure`]).
+    pub fn structure(&self) -> Arc<Structure> {
+        self.s.clone()
+    }
+
+    /// Rebuilds a view from bytes and the structure parsed from those same bytes; refuses
+    /// bytes of another length.
+    pub fn with_structure(data: &'a [u8], s: Arc<Structure>) -> crate::Result<Self> {
+        if data.len() != s.source_len {
+            return Err(crate::Error::Invalid(format!(
+                "structure was parsed from {} bytes, not {}",
+                s.source_len,
+                data.len()
+            )));
+        }
+        Ok(Document { data, s })
+    }
+
     /// The bytes the document was parsed from.
     pub fn bytes(&self) -> &'a [u8] {
         self.data
     }
 
     pub fn width(&self) -> Width {
-        self.width
+        self.s.width
     }
 
     /// Warnings found while parsing.
     pub fn warnings(&self) -> &[Diagnostic] {
-        &self.warnings
+        &self.s.warnings
     }
 
     /// Every node, in file order (parents before children).
     pub fn nodes(&self) -> &[Node] {
-        &self.nodes
+        &self.s.nodes
     }
 
     pub fn len(&self) -> usize {
-        self.nodes.len()
+        self.s.nodes.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
+        self.s.nodes.is_empty()
     }
 
     pub fn node(&self, id: NodeId) -> NodeRef<'_, 'a> {
@@ -226,19 +256,19 @@ impl<'a> Document<'a> {
 
     /// The top-level blocks (usually one FORM; nCache files have several).
     pub fn roots(&self) -> impl Iterator<Item = NodeRef<'_, 'a>> + '_ {
-        self.roots.iter().map(move |&id| self.node(id))
+        self.s.roots.iter().map(move |&id| self.node(id))
     }
 
     /// Every node in file order.
     pub fn iter(&self) -> impl Iterator<Item = NodeRef<'_, 'a>> + '_ {
-        (0..self.nodes.len() as NodeId).map(move |id| self.node(id))
+        (0..self.s.nodes.len() as NodeId).map(move |id| self.node(id))
     }
 
     /// Finds a node by a path of `/`-separated steps. Each step names a chunk tag or a
     /// group's tag or type, optionally with a 0-based `[index]` among the siblings it
     /// matches: `CIMG/TBHD`, `CIMG/TBMP/RGBA[3]`, `Maya/HEAD/VERS`, `MYCH[2]/DBLA`.
     pub fn find_path(&self, path: &str) -> crate::Result<NodeRef<'_, 'a>> {
-        let mut candidates: Vec<NodeId> = self.roots.clone();
+        let mut candidates: Vec<NodeId> = self.s.roots.clone();
         let mut found: Option<NodeId> = None;
         for step in path.split('/').filter(|s| !s.is_empty()) {
             let (name, index) = parse_step(step)?;
@@ -281,7 +311,7 @@ impl<'d, 'a> NodeRef<'d, 'a> {
     }
 
     pub fn raw(&self) -> &'d Node {
-        &self.doc.nodes[self.id as usize]
+        &self.doc.s.nodes[self.id as usize]
     }
 
     pub fn document(&self) -> &'d Document<'a> {
@@ -434,21 +464,21 @@ impl std::fmt::Debug for NodeRef<'_, '_> {
 impl Document<'_> {
     /// True when some block has an unknown size (a fifo or unfinished file).
     pub fn has_unknown_sizes(&self) -> bool {
-        self.nodes.iter().any(|n| n.size_field.known().is_none())
+        self.s.nodes.iter().any(|n| n.size_field.known().is_none())
     }
 
     /// Writes every block through `w`. Group sizes of known-size groups are recomputed by
     /// the writer (back-patched on seekable outputs); header reserved bytes, padding and
     /// end markers are copied, so a well-formed file comes back byte for byte.
     pub fn write_to<W: Write + Seek>(&self, w: &mut Writer<W>) -> crate::Result<()> {
-        for &root in &self.roots {
+        for &root in &self.s.roots {
             self.write_node(root, w)?;
         }
         Ok(())
     }
 
     fn write_node<W: Write + Seek>(&self, id: NodeId, w: &mut Writer<W>) -> crate::Result<()> {
-        let n = &self.nodes[id as usize];
+        let n = &self.s.nodes[id as usize];
         w.set_reserved(n.reserved);
         let bytes = |r: &Range<u64>| &self.data[r.start as usize..r.end as usize];
         match &n.body {
@@ -492,11 +522,11 @@ impl Document<'_> {
     /// the file has blocks of unknown size.
     pub fn to_bytes(&self) -> crate::Result<Vec<u8>> {
         if self.has_unknown_sizes() {
-            let mut w = Writer::fifo(Vec::new(), self.width);
+            let mut w = Writer::fifo(Vec::new(), self.s.width);
             self.write_to(&mut w)?;
             Ok(w.finish()?.0)
         } else {
-            let mut w = Writer::memory(self.width);
+            let mut w = Writer::memory(self.s.width);
             self.write_to(&mut w)?;
             w.into_bytes()
         }

@@ -45,8 +45,7 @@ impl Width {
 }
 
 /// A size field as written.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SizeField {
     Known(u64),
     /// `szFile`: never back-patched.
@@ -108,6 +107,18 @@ impl SizeField {
             raw,
             0x8000_0000 | 0xffff_ffff_8000_0000 | 0x8000_0000_0000_0000
         )
+    }
+}
+
+impl serde::Serialize for SizeField {
+    /// Known sizes as numbers, special values by their flib names.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            SizeField::Known(n) => s.serialize_u64(*n),
+            SizeField::File => s.serialize_str("szFile"),
+            SizeField::Fifo => s.serialize_str("szFifo"),
+            SizeField::Unknown => s.serialize_str("szUnknown"),
+        }
     }
 }
 

@@ -25,7 +25,7 @@ pub mod walk;
 pub mod writer;
 
 pub use check::{check, check_with, CheckReport};
-pub use document::{parse, parse_with, Body, Document, Node, NodeId, NodeRef};
+pub use document::{parse, parse_with, Body, Document, Node, NodeId, NodeRef, Structure};
 pub use header::{detect_width, SizeField, Width, SZ_FIFO, SZ_FILE, SZ_UNKNOWN};
 pub use include::{resolve_includes, Include};
 pub use prop::Source as PropSource;
