@@ -494,7 +494,11 @@ impl Document<'_> {
                     (SizeField::Known(size), true) => {
                         w.begin_group_sized(n.tag, *type_tag, size)?
                     }
-                    _ => w.begin_group(n.tag, *type_tag)?,
+                    (SizeField::Known(_), false) => w.begin_group(n.tag, *type_tag)?,
+                    (special, _) => {
+                        w.set_unknown_size(special);
+                        w.begin_group(n.tag, *type_tag)?
+                    }
                 }
                 for &child in children {
                     self.write_node(child, w)?;
@@ -508,6 +512,7 @@ impl Document<'_> {
                 w.set_padding_verbatim(bytes(pad));
                 match &n.marker {
                     Some(m) => {
+                        w.set_unknown_size(n.size_field);
                         w.begin_chunk(n.tag)?;
                         w.write(bytes(data))?;
                         w.end_chunk_with_marker(bytes(m))

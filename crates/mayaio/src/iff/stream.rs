@@ -359,9 +359,8 @@ impl<S: Source> StreamReader<S> {
         // 32-bit groups pad to the parent's alignment; 64-bit groups are never padded.
         if width == Width::Bits32 {
             let used = self.pos - f.header_offset;
-            let align = self
-                .parent_align()
-                .max(if self.stack.is_empty() { f.align } else { 2 });
+            // Top-level blocks pad to 2, as in classic IFF; nested ones to their parent.
+            let align = self.parent_align();
             if let Some(p) = round_up(used, align) {
                 let pad = p - used;
                 let limit = self.stack.last().and_then(|g| g.end).unwrap_or(u64::MAX);

@@ -513,6 +513,12 @@ fn hostile_sizes_do_not_allocate_or_hang() {
     assert_eq!(codes(&b), [("no-gend", 0)]);
     assert!(parse(&[]).is_err());
     assert!(parse(b"FOR").is_err());
+    // 64-bit group sizes near u64::MAX (found by fuzzing): no overflow.
+    let mut b = b"PRO8\0Mn\xff".to_vec();
+    b.extend([0xff; 8]);
+    b.extend(b"TYPE");
+    assert!(!codes(&b).is_empty());
+    assert!(parse(&b).is_err());
 }
 
 #[test]
@@ -598,4 +604,25 @@ fn walker_callbacks_and_skip() {
     assert!(!w.stopped);
     // LIST, PROP, FORM, FORM, inner LIST (skipped: its PROP and FORM are not reported).
     assert_eq!((c.starts, c.ends, c.chunks), (5, 5, 5));
+}
+
+#[test]
+fn copies_keep_special_size_values() {
+    let data = [
+        0x43, 0x41, 0x54, 0x38, 0x09, 0x00, 0x1c, 0x06, 0x80, 0, 0, 0, 0, 0, 0, 0, 0x5c, 0x23,
+        0x5c, 0x74, 0x47, 0x45, 0x4e, 0x44, 0x09, 0x30, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x5c, 0x00,
+    ];
+    let doc = parse(&data).unwrap();
+    let end = doc.roots().last().unwrap().raw().next as usize;
+    assert_eq!(doc.to_bytes().unwrap(), &data[..end]);
+}
+
+/// Top-level blocks pad to 2 whatever their own alignment; extra bytes are trailing bytes.
+#[test]
+fn top_level_padding_is_two() {
+    let data = *b"CAT8\0\0\0\x04\\]I:Pt";
+    let report = check(&data);
+    assert_eq!(report.problems.len(), 1);
+    assert_eq!(report.problems[0].code, "trailing-bytes");
+    assert_eq!(report.problems[0].location.offset, 12);
 }

@@ -444,7 +444,7 @@ impl<'a> Walker<'a, '_> {
                 describe_bytes(&type_tag.0)
             );
         }
-        let parent_align = stack.last().map_or(align, |f| f.start.align);
+        let parent_align = stack.last().map_or(2, |f| f.start.align);
         if let Some(parent) = stack.last_mut() {
             if align < parent.start.align {
                 report!(
@@ -514,7 +514,7 @@ impl<'a> Walker<'a, '_> {
             }
             SizeField::Known(n) => {
                 let room = limit - at - self.h;
-                let mut end = at + self.h + n;
+                let mut end = at.saturating_add(self.h).saturating_add(n);
                 if n > room {
                     let (code, whose) = Self::overrun_names(stack, at, "its parent");
                     report!(

@@ -61,6 +61,8 @@ pub struct Writer<W: Write + Seek> {
     stack: Vec<Open>,
     next_reserved: [u8; 4],
     next_pad: Option<(Vec<u8>, bool)>,
+    /// The special size value for the next unknown-size header (copies keep theirs).
+    next_unknown: Option<SizeField>,
     scratch: Vec<u8>,
 }
 
@@ -83,6 +85,7 @@ impl<W: Write + Seek> Writer<W> {
             stack: Vec::new(),
             next_reserved: [0; 4],
             next_pad: None,
+            next_unknown: None,
             scratch: Vec::with_capacity(16),
         }
     }
@@ -109,6 +112,12 @@ impl<W: Write + Seek> Writer<W> {
     /// they have the right length (for byte-exact copies of files with garbage padding).
     pub fn set_padding(&mut self, pad: &[u8]) {
         self.next_pad = Some((pad.to_vec(), false));
+    }
+
+    /// Writes this special size (szFile, szFifo or szUnknown) in the next unknown-size
+    /// header instead of the mode's own (for byte-exact copies).
+    pub(crate) fn set_unknown_size(&mut self, size: SizeField) {
+        self.next_unknown = (size.known().is_none()).then_some(size);
     }
 
     /// Copies these padding bytes for the next closed block even when their length is
@@ -195,6 +204,18 @@ impl<W: Write + Seek> Writer<W> {
         Ok(())
     }
 
+    fn unknown_field(&mut self, size: Option<u64>) -> SizeField {
+        let special = self.next_unknown.take();
+        match size {
+            Some(n) => SizeField::Known(n),
+            None => special.unwrap_or(if self.fifo {
+                SizeField::Fifo
+            } else {
+                SizeField::File
+            }),
+        }
+    }
+
     /// Opens a group whose size is worked out when it closes.
     pub fn begin_group(&mut self, tag: Tag, type_tag: Tag) -> crate::Result<()> {
         self.open_group(tag, type_tag, None)
@@ -225,11 +246,7 @@ impl<W: Write + Seek> Writer<W> {
         self.check_placement(tag, Some(kind))?;
         let offset = self.pos;
         let unknown = size.is_none();
-        let field = match size {
-            Some(n) => SizeField::Known(n),
-            None if self.fifo => SizeField::Fifo,
-            None => SizeField::File,
-        };
+        let field = self.unknown_field(size);
         self.header(tag, field)?;
         let body_start = self.pos;
         self.put(&type_tag.0)?;
@@ -319,11 +336,7 @@ impl<W: Write + Seek> Writer<W> {
         }
         self.check_placement(tag, None)?;
         let offset = self.pos;
-        let field = match size {
-            Some(n) => SizeField::Known(n),
-            None if self.fifo => SizeField::Fifo,
-            None => SizeField::File,
-        };
+        let field = self.unknown_field(size);
         self.header(tag, field)?;
         let body_start = self.pos;
         let pad = self.next_pad.take();
