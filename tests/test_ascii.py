@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import run_mayaio, shared_path
 
 import mayaio
+from conftest import run_mayaio, shared_path
 from mayaio import ascii
 
 SCENE = (
@@ -110,7 +110,9 @@ def test_errors_are_located() -> None:
 
 
 def test_streaming_rebuilds_the_input() -> None:
-    path = shared_path("corpus", "ma", "maya-usd", "test", "testSamples", "rhino_rig", "anim_001.ma")
+    path = shared_path(
+        "corpus", "ma", "maya-usd", "test", "testSamples", "rhino_rig", "anim_001.ma"
+    )
     stream = ascii.iter_statements(path)
     rebuilt = b""
     count = 0

@@ -22,16 +22,15 @@ import os
 from typing import Iterator, Union
 
 from . import _native
-from ._native import (
-    Arg,
-    Document,
-    Flag,
-    Problem,
-    Statement,
-    StatementStream,
-    StreamStatement,
-    Word,
-)
+from ._native import AsciiArg as Arg
+from ._native import AsciiDocument as Document
+from ._native import AsciiFlag as Flag
+from ._native import AsciiProblem as Problem
+from ._native import AsciiStatement as Statement
+from ._native import AsciiStatements as Statements
+from ._native import AsciiStatementStream as StatementStream
+from ._native import AsciiStreamStatement as StreamStatement
+from ._native import AsciiWord as Word
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -42,6 +41,7 @@ __all__ = [
     "Problem",
     "Statement",
     "StatementStream",
+    "Statements",
     "StreamStatement",
     "Word",
     "check",

@@ -336,7 +336,7 @@ pub fn stats(ctx: &Ctx, args: StatsArgs) -> CmdResult {
         "command", "statements", "bytes"
     )?;
     let mut rows: Vec<_> = stats.commands.iter().collect();
-    rows.sort_by(|a, b| b.1.statements.cmp(&a.1.statements));
+    rows.sort_by_key(|r| std::cmp::Reverse(r.1.statements));
     for (name, c) in rows {
         writeln!(out, "{name:<16} {:>12} {:>14}", c.statements, c.bytes)?;
     }

@@ -13,7 +13,7 @@ use pyo3::types::{PyBytes, PyList};
 use crate::errors::IntoPyResult;
 
 /// A bareword value for edits (`Word("centimeter")`, `Word(":time1")`), written unquoted.
-#[pyclass(module = "mayaio._native", name = "Word", frozen)]
+#[pyclass(module = "mayaio.ascii", name = "Word", frozen)]
 #[derive(Clone)]
 pub struct PyWord {
     #[pyo3(get)]
@@ -33,7 +33,7 @@ impl PyWord {
 }
 
 /// A parsed Maya ASCII document.
-#[pyclass(module = "mayaio._native", name = "Document")]
+#[pyclass(module = "mayaio.ascii", name = "Document")]
 pub struct PyDocument {
     doc: Document,
     /// Statement ids in document order, cached between edits.
@@ -233,7 +233,7 @@ impl PyDocument {
 }
 
 /// The statements of a document, in order.
-#[pyclass(module = "mayaio._native", name = "Statements")]
+#[pyclass(module = "mayaio.ascii", name = "Statements")]
 pub struct PyStatements {
     doc: Py<PyDocument>,
 }
@@ -273,7 +273,7 @@ impl PyStatements {
     }
 }
 
-#[pyclass(module = "mayaio._native", name = "StatementIterator")]
+#[pyclass(module = "mayaio.ascii", name = "StatementIterator")]
 pub struct PyStatementIter {
     doc: Py<PyDocument>,
     ids: Vec<StatementId>,
@@ -301,7 +301,7 @@ impl PyStatementIter {
 }
 
 /// One statement of a document (a view: it reads the document when asked).
-#[pyclass(module = "mayaio._native", name = "Statement")]
+#[pyclass(module = "mayaio.ascii", name = "Statement")]
 pub struct PyStatement {
     doc: Py<PyDocument>,
     id: StatementId,
@@ -485,7 +485,7 @@ impl PyStatement {
 }
 
 /// One argument.
-#[pyclass(module = "mayaio._native", name = "Arg", frozen, get_all)]
+#[pyclass(module = "mayaio.ascii", name = "Arg", frozen, get_all)]
 #[derive(Clone)]
 pub struct PyArg {
     /// `string`, `concat`, `number`, `word`, `group` or `braces`.
@@ -526,7 +526,7 @@ impl PyArg {
 }
 
 /// One flag and its arguments.
-#[pyclass(module = "mayaio._native", name = "Flag", frozen, get_all)]
+#[pyclass(module = "mayaio.ascii", name = "Flag", frozen, get_all)]
 #[derive(Clone)]
 pub struct PyFlag {
     /// As written, without the dash.
@@ -548,7 +548,7 @@ impl PyFlag {
 }
 
 /// A located problem.
-#[pyclass(module = "mayaio._native", name = "Problem", frozen, get_all)]
+#[pyclass(module = "mayaio.ascii", name = "Problem", frozen, get_all)]
 #[derive(Clone)]
 pub struct PyProblem {
     severity: String,
@@ -589,7 +589,7 @@ impl PyProblem {
 }
 
 /// One statement from `iter_statements`.
-#[pyclass(module = "mayaio._native", name = "StreamStatement", frozen, get_all)]
+#[pyclass(module = "mayaio.ascii", name = "StreamStatement", frozen, get_all)]
 pub struct PyStreamStatement {
     command: String,
     is_grammar: bool,
@@ -612,7 +612,7 @@ impl PyStreamStatement {
 }
 
 /// Streams the statements of a file in constant memory.
-#[pyclass(module = "mayaio._native", name = "StatementStream")]
+#[pyclass(module = "mayaio.ascii", name = "StatementStream")]
 pub struct PyStatementStream {
     // A mutex makes the reader shareable between threads, as Python classes must be.
     reader: Mutex<ascii::StatementReader<Box<dyn std::io::Read + Send>>>,
@@ -710,16 +710,19 @@ fn check_ascii(py: Python<'_>, path: PathBuf) -> PyResult<Vec<PyProblem>> {
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyDocument>()?;
-    m.add_class::<PyStatements>()?;
-    m.add_class::<PyStatementIter>()?;
-    m.add_class::<PyStatement>()?;
-    m.add_class::<PyArg>()?;
-    m.add_class::<PyFlag>()?;
-    m.add_class::<PyProblem>()?;
-    m.add_class::<PyWord>()?;
-    m.add_class::<PyStreamStatement>()?;
-    m.add_class::<PyStatementStream>()?;
+    let py = m.py();
+    // The native module is flat and shared by every format: register under prefixed
+    // names; `mayaio.ascii` gives them their own names back.
+    m.add("AsciiDocument", py.get_type::<PyDocument>())?;
+    m.add("AsciiStatements", py.get_type::<PyStatements>())?;
+    m.add("AsciiStatementIterator", py.get_type::<PyStatementIter>())?;
+    m.add("AsciiStatement", py.get_type::<PyStatement>())?;
+    m.add("AsciiArg", py.get_type::<PyArg>())?;
+    m.add("AsciiFlag", py.get_type::<PyFlag>())?;
+    m.add("AsciiProblem", py.get_type::<PyProblem>())?;
+    m.add("AsciiWord", py.get_type::<PyWord>())?;
+    m.add("AsciiStreamStatement", py.get_type::<PyStreamStatement>())?;
+    m.add("AsciiStatementStream", py.get_type::<PyStatementStream>())?;
     m.add_function(wrap_pyfunction!(read_ascii, m)?)?;
     m.add_function(wrap_pyfunction!(parse_ascii, m)?)?;
     m.add_function(wrap_pyfunction!(iter_ascii_statements, m)?)?;

@@ -7,12 +7,15 @@ use pyo3::prelude::*;
 mod ascii;
 mod cli;
 mod errors;
+mod iff;
+mod source;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     cli::register(m)?;
+    iff::register(m)?;
     ascii::register(m)?;
     Ok(())
 }

@@ -32,7 +32,7 @@ fn every_file_round_trips_byte_for_byte() {
         let (bytes, doc) = read(&path);
         assert_eq!(doc.to_bytes(), bytes, "{}", path.display());
         assert!(doc.header().has_signature, "{}", path.display());
-        assert!(doc.len() > 0);
+        assert!(!doc.is_empty());
         // A forced edit that changes nothing semantically still reproduces the bytes:
         // replacing a statement by its own text.
         let mut doc = doc;

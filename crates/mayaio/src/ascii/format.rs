@@ -412,6 +412,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::excessive_precision)]
     fn writes_like_maya() {
         let s = Stmt::new("setAttr")
             .arg(".t")

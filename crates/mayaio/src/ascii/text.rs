@@ -189,6 +189,8 @@ mod tests {
     }
 
     #[test]
+    // The inputs are the 17-digit spellings Maya writes.
+    #[allow(clippy::excessive_precision)]
     fn doubles_are_spelled_like_maya() {
         for (v, s) in [
             (0.0, "0"),
