@@ -95,7 +95,7 @@ pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
     match statement_end(data, start) {
         Ok(end) => {
             let body = data.get(start..end).unwrap_or_default();
-            if memchr2(b'{', b'}', body).is_none() {
+            if !has_brace(body) {
                 return Scan::Statement { start, end };
             }
             match braced_statement_end(data, start) {
@@ -284,13 +284,42 @@ pub fn command_word(data: &[u8], start: usize) -> &[u8] {
 }
 
 /// Number of `\n` bytes.
+///
+/// Written as fixed-size blocks with byte-wide counters so that the compiler turns it into
+/// vector compares: statements are short, and this beats a library call's set-up cost.
 #[inline]
 pub fn count_newlines(bytes: &[u8]) -> usize {
-    if bytes.len() < 16 {
-        bytes.iter().filter(|&&b| b == b'\n').count()
-    } else {
-        memchr::memchr_iter(b'\n', bytes).count()
+    let mut total = 0usize;
+    let mut blocks = bytes.chunks_exact(64);
+    for block in &mut blocks {
+        let mut n = 0u8;
+        for &b in block {
+            n += u8::from(b == b'\n');
+        }
+        total += n as usize;
     }
+    total
+        + blocks
+            .remainder()
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+}
+
+/// True when `bytes` holds `{` or `}` (in the same vectorisable shape).
+#[inline]
+pub fn has_brace(bytes: &[u8]) -> bool {
+    let mut blocks = bytes.chunks_exact(64);
+    for block in &mut blocks {
+        let mut hit = 0u8;
+        for &b in block {
+            hit |= u8::from(b == b'{') | u8::from(b == b'}');
+        }
+        if hit != 0 {
+            return true;
+        }
+    }
+    blocks.remainder().iter().any(|&b| b == b'{' || b == b'}')
 }
 
 #[cfg(test)]
