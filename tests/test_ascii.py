@@ -175,3 +175,33 @@ def test_cli_check_on_the_corpus() -> None:
     assert r.returncode == 1
     assert len(lines) == 12
     assert all("used-before-created" in line for line in lines)
+
+
+def test_scene_builder_orders_sections() -> None:
+    b = ascii.SceneBuilder("2024", "new.ma", last_modified="today")
+    b.add('connectAttr "a.t" "b.t";').add('createNode transform -n "a";').add('setAttr ".v" no;')
+    b.add('requires maya "2024";').add('createNode transform -n "b";')
+    data = b.to_bytes()
+    assert data.startswith(b"//Maya ASCII 2024 scene\n//Name: new.ma\n//Last modified: today\n")
+    lines = data.decode().splitlines()
+    assert lines[4:9] == [
+        'requires maya "2024";',
+        'createNode transform -n "a";',
+        '\tsetAttr ".v" no;',
+        'createNode transform -n "b";',
+        'connectAttr "a.t" "b.t";',
+    ]
+    assert lines[-1] == "// End of new.ma"
+    doc = b.build()
+    assert doc.check() == [] and doc.to_bytes() == data
+    with pytest.raises(ValueError):
+        ascii.SceneBuilder("2024", "x.ma").add('python("x");')
+
+
+def test_bundled_example_scene() -> None:
+    examples = Path(__file__).resolve().parent.parent / "examples" / "ascii"
+    for name in ("scene.ma", "prop.ma"):
+        path = examples / name
+        doc = ascii.read(path)
+        assert doc.to_bytes() == path.read_bytes()
+        assert [p for p in ascii.check(path) if p.severity == "error"] == []

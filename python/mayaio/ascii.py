@@ -26,6 +26,7 @@ from ._native import AsciiArg as Arg
 from ._native import AsciiDocument as Document
 from ._native import AsciiFlag as Flag
 from ._native import AsciiProblem as Problem
+from ._native import AsciiSceneBuilder as SceneBuilder
 from ._native import AsciiStatement as Statement
 from ._native import AsciiStatements as Statements
 from ._native import AsciiStatementStream as StatementStream
@@ -39,6 +40,7 @@ __all__ = [
     "Document",
     "Flag",
     "Problem",
+    "SceneBuilder",
     "Statement",
     "StatementStream",
     "Statements",

@@ -60,7 +60,10 @@ fn main() {
             std::process::exit(2);
         }
     };
-    println!("{:.6} {bytes} {statements}", started.elapsed().as_secs_f64());
+    println!(
+        "{:.6} {bytes} {statements}",
+        started.elapsed().as_secs_f64()
+    );
 }
 
 fn fail(e: mayaio::Error) -> ! {

@@ -649,6 +649,56 @@ impl PyStatementStream {
     }
 }
 
+/// Writes a new scene in the order the format prescribes, whatever order statements are
+/// added in (node statements belong to the createNode/select added before them).
+#[pyclass(module = "mayaio.ascii", name = "SceneBuilder")]
+pub struct PySceneBuilder {
+    builder: ascii::SceneBuilder,
+}
+
+#[pymethods]
+impl PySceneBuilder {
+    #[new]
+    #[pyo3(signature = (version, name, *, codeset = "UTF-8", last_modified = None, crlf = false))]
+    fn new(
+        version: &str,
+        name: &str,
+        codeset: &str,
+        last_modified: Option<&str>,
+        crlf: bool,
+    ) -> Self {
+        let mut builder = ascii::SceneBuilder::new(version, name)
+            .codeset(codeset)
+            .crlf(crlf);
+        if let Some(when) = last_modified {
+            builder = builder.last_modified(when);
+        }
+        PySceneBuilder { builder }
+    }
+
+    /// Adds one statement (text, exactly one statement); returns the builder.
+    fn add<'py>(
+        mut slf: PyRefMut<'py, Self>,
+        text: &Bound<'py, PyAny>,
+    ) -> PyResult<PyRefMut<'py, Self>> {
+        let text = text_arg(text)?;
+        slf.builder.add_text(&text).py_err()?;
+        Ok(slf)
+    }
+
+    fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
+        PyBytes::new(py, &self.builder.to_bytes())
+    }
+
+    /// The scene as a Document.
+    fn build(&self) -> PyResult<PyDocument> {
+        Ok(PyDocument {
+            doc: self.builder.build().py_err()?,
+            order: None,
+        })
+    }
+}
+
 fn options(lenient: bool, threads: usize) -> ReadOptions {
     ReadOptions { lenient, threads }
 }
@@ -723,6 +773,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("AsciiWord", py.get_type::<PyWord>())?;
     m.add("AsciiStreamStatement", py.get_type::<PyStreamStatement>())?;
     m.add("AsciiStatementStream", py.get_type::<PyStatementStream>())?;
+    m.add("AsciiSceneBuilder", py.get_type::<PySceneBuilder>())?;
     m.add_function(wrap_pyfunction!(read_ascii, m)?)?;
     m.add_function(wrap_pyfunction!(parse_ascii, m)?)?;
     m.add_function(wrap_pyfunction!(iter_ascii_statements, m)?)?;

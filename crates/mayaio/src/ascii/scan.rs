@@ -298,12 +298,7 @@ pub fn count_newlines(bytes: &[u8]) -> usize {
         }
         total += n as usize;
     }
-    total
-        + blocks
-            .remainder()
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
+    total + blocks.remainder().iter().filter(|&&b| b == b'\n').count()
 }
 
 /// True when `bytes` holds `{` or `}` (in the same vectorisable shape).
