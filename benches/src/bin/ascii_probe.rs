@@ -6,7 +6,8 @@
 //! ascii_probe scan FILE [THREADS]   whole-document read (statement records), no writing
 //! ascii_probe parse FILE            whole-document read, then every statement parsed
 //! ascii_probe stream FILE           streaming read in constant memory
-//! ascii_probe write FILE OUT        whole-document read, unchanged write to OUT
+//! ascii_probe write FILE OUT        whole-document read, unchanged atomic write (fsync)
+//! ascii_probe write-plain FILE OUT  whole-document read, unchanged plain write (like cp)
 //! ```
 //! Prints `seconds bytes statements` on stdout.
 
@@ -23,7 +24,7 @@ fn main() {
     let opener = mayaio::io::Opener::new();
     let started = Instant::now();
     let (bytes, statements) = match mode.as_str() {
-        "scan" | "parse" | "write" => {
+        "scan" | "parse" | "write" | "write-plain" => {
             let threads = match (mode.as_str(), args.get(3)) {
                 ("scan", Some(t)) => t.parse().unwrap_or(1),
                 _ => 1,
@@ -40,9 +41,15 @@ fn main() {
                 }
                 std::hint::black_box(args);
             }
+            let out = args.get(3).map(String::as_str).unwrap_or("/dev/null");
             if mode == "write" {
-                let out = args.get(3).map(String::as_str).unwrap_or("/dev/null");
                 doc.write(out).unwrap_or_else(|e| fail(e));
+            }
+            if mode == "write-plain" {
+                let mut f =
+                    std::fs::File::create(out).unwrap_or_else(|e| fail(mayaio::Error::io(out, e)));
+                doc.write_to(&mut f)
+                    .unwrap_or_else(|e| fail(mayaio::Error::io(out, e)));
             }
             (doc.source().len(), doc.len())
         }
