@@ -109,25 +109,38 @@ fn maya_mel_light(bytes: &[u8]) -> usize {
         .len()
 }
 
-/// The benchmarks of one input. `mel` runs the maya-mel parses too.
-fn bench_input(c: &mut Criterion, group_name: &str, data: &[u8], samples: usize, mel: bool) {
+/// The benchmarks of one input: bytes in memory (copied into each document, as maya-mel
+/// copies its input too), or a file (memory-mapped by each read, as `mayaio` does).
+fn bench_input(
+    c: &mut Criterion,
+    group_name: &str,
+    data: &[u8],
+    file: Option<&Path>,
+    samples: usize,
+    mel: bool,
+) {
+    let read = |threads: usize| -> Document {
+        match file {
+            Some(path) => mayaio::ascii::read_with(
+                &mayaio::io::Opener::new(),
+                path.to_str().expect("utf-8 path"),
+                &options(threads),
+            ),
+            None => Document::parse_with(data.to_vec(), &options(threads)),
+        }
+        .expect("readable")
+    };
     let mut g = c.benchmark_group(group_name);
     g.sample_size(samples);
     g.measurement_time(Duration::from_secs(if samples <= 10 { 20 } else { 10 }));
     g.throughput(Throughput::Bytes(data.len() as u64));
-    g.bench_function("mayaio_scan", |b| {
-        b.iter(|| Document::parse_with(data.to_vec(), &options(1)).map(|d| d.len()))
+    g.bench_function("mayaio_scan", |b| b.iter(|| read(1).len()));
+    g.bench_with_input(BenchmarkId::new("mayaio_scan_threads", 2), &2, |b, &t| {
+        b.iter(|| read(t).len())
     });
-    for threads in [2usize] {
-        g.bench_with_input(
-            BenchmarkId::new("mayaio_scan_threads", threads),
-            &threads,
-            |b, &t| b.iter(|| Document::parse_with(data.to_vec(), &options(t)).map(|d| d.len())),
-        );
-    }
     g.bench_function("mayaio_parse_every_statement", |b| {
         b.iter(|| {
-            let doc = Document::parse_with(data.to_vec(), &options(1)).expect("readable");
+            let doc = read(1);
             doc.statements()
                 .map(|s| s.parse().map_or(0, |p| p.args.len() + p.flags.len()))
                 .sum::<usize>()
@@ -143,7 +156,7 @@ fn bench_input(c: &mut Criterion, group_name: &str, data: &[u8], samples: usize,
             n
         })
     });
-    let doc = Document::parse_with(data.to_vec(), &options(1)).expect("readable");
+    let doc = read(1);
     g.bench_function("mayaio_write_unchanged", |b| {
         let mut out = Vec::with_capacity(data.len());
         b.iter(|| {
@@ -162,7 +175,7 @@ fn bench_input(c: &mut Criterion, group_name: &str, data: &[u8], samples: usize,
 
 fn corpus_benches(c: &mut Criterion) {
     if let Some(data) = corpus() {
-        bench_input(c, "ascii_corpus", &data, 20, true);
+        bench_input(c, "ascii_corpus", &data, None, 20, true);
     }
 }
 
@@ -173,12 +186,12 @@ fn big_benches(c: &mut Criterion) {
     };
     // maya-mel's full parse of 1 GB needs tens of GB; its figures on this input come from
     // a 128 MiB prefix cut at a statement boundary (see BENCHMARKS.md).
-    bench_input(c, "ascii_big", &data, 10, false);
+    bench_input(c, "ascii_big", &data, Some(&path), 10, false);
     let mut cut = (128usize << 20).min(data.len());
     while cut < data.len() && !data[..cut].ends_with(b";\n") {
         cut += 1;
     }
-    bench_input(c, "ascii_big_prefix", &data[..cut], 10, true);
+    bench_input(c, "ascii_big_prefix", &data[..cut], None, 10, true);
 }
 
 criterion_group!(benches, corpus_benches, big_benches);

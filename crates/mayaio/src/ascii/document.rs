@@ -408,7 +408,7 @@ impl Document {
     /// dropped) and stores it in the arena.
     fn store(&mut self, text: &[u8]) -> crate::Result<(usize, usize, Command)> {
         let (start, end) = match scan::next(text, 0, true) {
-            Scan::Statement { start, end } => (start, end),
+            Scan::Statement { start, end, .. } => (start, end),
             Scan::Broken { problem, at, .. } => {
                 let (line, col) = line_col(text, at);
                 return Err(crate::Error::format_at(
@@ -442,7 +442,7 @@ impl Document {
             )
             .with_source("new statement"));
         }
-        let command = Command::from_word(scan::command_word(body, 0));
+        let command = scan::command_at(body, 0);
         let at = self.arena.len();
         self.arena.extend_from_slice(body);
         Ok((at, body.len(), command))

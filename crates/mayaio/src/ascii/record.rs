@@ -125,12 +125,17 @@ pub(crate) fn scan_range(data: &[u8], begin: usize, stop: usize, first_line: u64
         .reserve((stop.saturating_sub(begin) / 64).min(1 << 26));
     loop {
         match scan::next(data, pos, true) {
-            Scan::Statement { start, end } => {
+            Scan::Statement {
+                start,
+                end,
+                gap_lines,
+                lines,
+            } => {
                 if start >= stop {
                     break;
                 }
-                line += scan::count_newlines(&data[pos..start]) as u64;
-                let command = Command::from_word(scan::command_word(data, start));
+                line += gap_lines as u64;
+                let command = scan::command_at(data, start);
                 let Some(record) = Record::new(start, end - start, line, command, 0) else {
                     out.too_large = Some(start);
                     break;
@@ -139,7 +144,7 @@ pub(crate) fn scan_range(data: &[u8], begin: usize, stop: usize, first_line: u64
                     out.nodes.push(out.records.len() as u32);
                 }
                 out.records.push(record);
-                line += scan::count_newlines(&data[start..end]) as u64;
+                line += lines as u64;
                 pos = end;
                 out.end = end;
             }
@@ -156,7 +161,7 @@ pub(crate) fn scan_range(data: &[u8], begin: usize, stop: usize, first_line: u64
                 out.problem = Some(ScanProblem { problem, at });
                 if in_statement {
                     line += scan::count_newlines(&data[pos..start]) as u64;
-                    let command = Command::from_word(scan::command_word(data, start));
+                    let command = scan::command_at(data, start);
                     let Some(record) =
                         Record::new(start, data.len() - start, line, command, INCOMPLETE)
                     else {

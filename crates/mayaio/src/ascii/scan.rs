@@ -39,8 +39,14 @@ impl Problem {
 /// One step of the scan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scan {
-    /// A complete statement: `start` is its first byte, `end` is one past its `;`.
-    Statement { start: usize, end: usize },
+    /// A complete statement: `start` is its first byte, `end` is one past its `;`;
+    /// `gap_lines` line breaks lie between the scan position and `start`, `lines` inside.
+    Statement {
+        start: usize,
+        end: usize,
+        gap_lines: usize,
+        lines: usize,
+    },
     /// Only whitespace and comments remain.
     End,
     /// (Streaming only) the data ended inside a statement or comment that starts at `from`:
@@ -64,7 +70,8 @@ fn is_space(b: u8) -> bool {
 /// Scans the next statement at or after `pos`. With `eof == false` the data may continue
 /// past its end, and anything open at the end gives [`Scan::NeedMore`].
 pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
-    let start = match skip_gap(data, pos) {
+    let (gap, gap_lines) = skip_gap_counting(data, pos);
+    let start = match gap {
         Gap::At(p) => p,
         Gap::End => return Scan::End,
         Gap::Open(at) => {
@@ -92,25 +99,34 @@ pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
             return Scan::NeedMore { from: at };
         }
     };
+    let braced = |data: &[u8]| match braced_statement_end(data, start) {
+        Ok(end) => Scan::Statement {
+            start,
+            end,
+            gap_lines,
+            lines: count_newlines(&data[start..end]),
+        },
+        Err((problem, at)) => open_statement(start, problem, at, eof),
+    };
     match statement_end(data, start) {
         Ok(end) => {
             let body = data.get(start..end).unwrap_or_default();
-            if !has_brace(body) {
-                return Scan::Statement { start, end };
+            let (lines, brace) = profile(body);
+            if !brace {
+                return Scan::Statement {
+                    start,
+                    end,
+                    gap_lines,
+                    lines,
+                };
             }
-            match braced_statement_end(data, start) {
-                Ok(end) => Scan::Statement { start, end },
-                Err((problem, at)) => open_statement(start, problem, at, eof),
-            }
+            braced(data)
         }
         Err((problem, at)) => {
             // The fast scan ran off the end; braces may still close it differently (a block
             // statement of foreign MEL ends at its '}'), so let the careful scan decide.
-            if memchr2(b'{', b'}', data.get(start..).unwrap_or_default()).is_some() {
-                match braced_statement_end(data, start) {
-                    Ok(end) => return Scan::Statement { start, end },
-                    Err((problem, at)) => return open_statement(start, problem, at, eof),
-                }
+            if profile(data.get(start..).unwrap_or_default()).1 {
+                return braced(data);
             }
             open_statement(start, problem, at, eof)
         }
@@ -145,29 +161,43 @@ pub enum Gap {
 
 /// Skips whitespace and comments.
 #[inline]
-pub fn skip_gap(data: &[u8], mut pos: usize) -> Gap {
+pub fn skip_gap(data: &[u8], pos: usize) -> Gap {
+    skip_gap_counting(data, pos).0
+}
+
+/// [`skip_gap`], also counting the line breaks skipped.
+#[inline]
+pub fn skip_gap_counting(data: &[u8], mut pos: usize) -> (Gap, usize) {
+    let mut lines = 0;
     loop {
         while let Some(&b) = data.get(pos) {
             if !is_space(b) {
                 break;
             }
+            lines += usize::from(b == b'\n');
             pos += 1;
         }
         match data.get(pos) {
-            None => return Gap::End,
+            None => return (Gap::End, lines),
             Some(b'/') => match data.get(pos + 1) {
                 Some(b'/') => match memchr(b'\n', data.get(pos + 2..).unwrap_or_default()) {
-                    Some(i) => pos = pos + 2 + i + 1,
-                    None => return Gap::End,
+                    Some(i) => {
+                        pos = pos + 2 + i + 1;
+                        lines += 1;
+                    }
+                    None => return (Gap::End, lines),
                 },
                 Some(b'*') => match memmem::find(data.get(pos + 2..).unwrap_or_default(), b"*/") {
-                    Some(i) => pos = pos + 2 + i + 2,
-                    None => return Gap::Open(pos),
+                    Some(i) => {
+                        lines += count_newlines(&data[pos + 2..pos + 2 + i]);
+                        pos = pos + 2 + i + 2;
+                    }
+                    None => return (Gap::Open(pos), lines),
                 },
-                Some(_) => return Gap::At(pos),
-                None => return Gap::MaybeComment(pos),
+                Some(_) => return (Gap::At(pos), lines),
+                None => return (Gap::MaybeComment(pos), lines),
             },
-            Some(_) => return Gap::At(pos),
+            Some(_) => return (Gap::At(pos), lines),
         }
     }
 }
@@ -232,7 +262,7 @@ fn comment_end(data: &[u8], p: usize) -> Result<usize, (Problem, usize)> {
 /// a statement of foreign MEL that is a block (`{ ... }`, `proc f() { ... }`) ends at the
 /// brace that closes it, as MEL's own grammar says.
 pub fn braced_statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize)> {
-    let grammar_command = Command::from_word(command_word(data, start)).is_grammar();
+    let grammar_command = command_at(data, start).is_grammar();
     let mut depth: usize = 0;
     let mut first_open = start;
     let mut pos = start;
@@ -284,37 +314,68 @@ pub fn command_word(data: &[u8], start: usize) -> &[u8] {
 }
 
 /// Number of `\n` bytes.
-///
-/// Written as fixed-size blocks with byte-wide counters so that the compiler turns it into
-/// vector compares: statements are short, and this beats a library call's set-up cost.
 #[inline]
 pub fn count_newlines(bytes: &[u8]) -> usize {
-    let mut total = 0usize;
-    let mut blocks = bytes.chunks_exact(64);
-    for block in &mut blocks {
-        let mut n = 0u8;
-        for &b in block {
-            n += u8::from(b == b'\n');
-        }
-        total += n as usize;
+    if bytes.len() < 4096 {
+        profile(bytes).0
+    } else {
+        memchr::memchr_iter(b'\n', bytes).count()
     }
-    total + blocks.remainder().iter().filter(|&&b| b == b'\n').count()
 }
 
-/// True when `bytes` holds `{` or `}` (in the same vectorisable shape).
+/// Line breaks in `bytes`, and whether it holds `{` or `}`: one vectorisable pass.
+///
+/// Fixed 32-byte blocks with byte-wide counters compile to vector compares; the tail is
+/// copied into a zeroed block so that short statements (most of them) take the same path.
 #[inline]
-pub fn has_brace(bytes: &[u8]) -> bool {
-    let mut blocks = bytes.chunks_exact(64);
-    for block in &mut blocks {
-        let mut hit = 0u8;
-        for &b in block {
-            hit |= u8::from(b == b'{') | u8::from(b == b'}');
+pub fn profile(bytes: &[u8]) -> (usize, bool) {
+    #[inline(always)]
+    fn block(b: &[u8; 32]) -> (u8, u8) {
+        let mut n = 0u8;
+        let mut brace = 0u8;
+        for &c in b {
+            n += u8::from(c == b'\n');
+            brace |= u8::from(c == b'{') | u8::from(c == b'}');
         }
-        if hit != 0 {
-            return true;
-        }
+        (n, brace)
     }
-    blocks.remainder().iter().any(|&b| b == b'{' || b == b'}')
+    let mut lines = 0usize;
+    let mut brace = 0u8;
+    let mut blocks = bytes.chunks_exact(32);
+    for b in &mut blocks {
+        let (n, br) = block(b.try_into().unwrap_or(&[0; 32]));
+        lines += n as usize;
+        brace |= br;
+    }
+    let rest = blocks.remainder();
+    if !rest.is_empty() {
+        let mut tail = [0u8; 32];
+        tail[..rest.len()].copy_from_slice(rest);
+        let (n, br) = block(&tail);
+        lines += n as usize;
+        brace |= br;
+    }
+    (lines, brace != 0)
+}
+
+/// The grammar command of the statement starting at `start`, from its leading identifier
+/// (cheaper than [`command_word`]: only identifiers can be grammar commands).
+#[inline]
+pub fn command_at(data: &[u8], start: usize) -> Command {
+    let rest = data.get(start..).unwrap_or_default();
+    let head = &rest[..rest.len().min(16)];
+    let len = head
+        .iter()
+        .position(|b| !b.is_ascii_alphabetic())
+        .unwrap_or(head.len());
+    match rest.get(len) {
+        // The word must end where a bareword ends, or it is a longer foreign word.
+        None => Command::from_word(&rest[..len]),
+        Some(&b) if is_space(b) || matches!(b, b';' | b'"' | b'(' | b')' | b'{' | b'}' | b'/') => {
+            Command::from_word(&rest[..len])
+        }
+        Some(_) => Command::Other,
+    }
 }
 
 #[cfg(test)]
@@ -324,7 +385,7 @@ mod tests {
     fn all(data: &[u8]) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
         let mut pos = 0;
-        while let Scan::Statement { start, end } = next(data, pos, true) {
+        while let Scan::Statement { start, end, .. } = next(data, pos, true) {
             out.push((start, end));
             pos = end;
         }

@@ -197,17 +197,22 @@ impl<R: Read> StatementReader<R> {
         loop {
             let data = &self.buf[..self.filled];
             match scan::next(data, self.start, self.eof) {
-                Scan::Statement { start, end } => {
-                    let line = self.line + scan::count_newlines(&data[self.start..start]) as u64;
+                Scan::Statement {
+                    start,
+                    end,
+                    gap_lines,
+                    lines,
+                } => {
+                    let line = self.line + gap_lines as u64;
                     let text = &data[start..end];
-                    let command = Command::from_word(scan::command_word(text, 0));
+                    let command = scan::command_at(text, 0);
                     if command.sets_current_node() {
                         self.context.clear();
                         self.context.extend_from_slice(text);
                         self.has_context = true;
                     }
                     let leading_start = self.start;
-                    self.line = line + scan::count_newlines(text) as u64;
+                    self.line = line + lines as u64;
                     self.start = end;
                     let index = self.index;
                     self.index += 1;
