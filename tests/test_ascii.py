@@ -205,3 +205,18 @@ def test_bundled_example_scene() -> None:
         doc = ascii.read(path)
         assert doc.to_bytes() == path.read_bytes()
         assert [p for p in ascii.check(path) if p.severity == "error"] == []
+
+
+def test_cli_check_dispatches_on_file_kind(tmp_path: Path) -> None:
+    image = shared_path("corpus", "iff", "cortex", "image.iff")
+    scene = tmp_path / "t.ma.gz"
+    scene.write_bytes(gzip.compress(SCENE))
+    r = run_mayaio("check", "--json", image, scene)
+    assert r.returncode == 0, r.stdout
+    reports = json.loads(r.stdout)
+    assert [x["kind"] for x in reports] == ["iff-image", "maya-ascii"]
+    assert reports[1]["statements"] == 7
+    other = tmp_path / "notes.txt"
+    other.write_bytes(b"hello")
+    r = run_mayaio("check", other)
+    assert r.returncode == 1 and b"unsupported-kind" in r.stdout

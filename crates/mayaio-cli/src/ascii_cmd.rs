@@ -107,6 +107,7 @@ struct FileReport {
     file: String,
     kind: &'static str,
     valid: bool,
+    /// Statements (Maya ASCII) or blocks (IFF).
     statements: u64,
     version: Option<String>,
     codeset: Option<String>,
@@ -149,7 +150,25 @@ fn check_file(ctx: &Ctx, name: &str) -> FileReport {
                 problems: r.problems,
             }
         }
-        // Other kinds get their checkers here (IFF, images, .anim, .mov).
+        // Structured IFF files (images and .mb included) get the generic IFF check until
+        // their own checkers exist.
+        FileKind::Iff | FileKind::IffImage | FileKind::MayaBinary => {
+            let r = mayaio::iff::check(&data);
+            let mut problems = r.problems;
+            for p in &mut problems {
+                p.location.source.get_or_insert_with(|| name.to_string());
+            }
+            FileReport {
+                file: name.to_string(),
+                kind: kind.name(),
+                valid: !problems.iter().any(|p| p.severity == Severity::Error),
+                statements: r.groups + r.chunks,
+                version: None,
+                codeset: None,
+                problems,
+            }
+        }
+        // Other kinds get their checkers here (.anim, .mov).
         other => {
             let mut loc = mayaio::Location::at(0);
             loc.source = Some(name.to_string());
