@@ -230,3 +230,82 @@ fn gzip_crlf_streaming_and_parallel_reads_agree() {
         assert_eq!(par.to_bytes(), all);
     }
 }
+
+/// Rebuilding a statement from its parsed parts with the formatter gives Maya's own bytes
+/// for one-line statements: the layout rules (spacing, ` ;` after typed values, two spaces
+/// before untyped multi values) are Maya's.
+#[test]
+fn the_formatter_writes_one_line_statements_as_maya_does() {
+    use mayaio::ascii::{Part, Stmt, Style};
+    let (mut same, mut total) = (0usize, 0usize);
+    let mut differ = Vec::new();
+    for path in corpus() {
+        let (_, doc) = read(&path);
+        for s in doc.statements() {
+            if s.text().contains(&b'\n') {
+                continue;
+            }
+            let p = s.parse().unwrap();
+            // Parts in written order: flags sit before the positional argument they precede.
+            let mut parts = Vec::new();
+            let mut flags = p.flags.iter().peekable();
+            for (i, a) in p.args.iter().enumerate() {
+                while let Some(f) = flags.next_if(|f| f.position <= i) {
+                    let values = p
+                        .args_of(f)
+                        .iter()
+                        .map(|v| Value::Raw(v.raw.to_vec()))
+                        .collect();
+                    parts.push(Part::Flag(
+                        String::from_utf8_lossy(f.name).into_owned(),
+                        values,
+                    ));
+                }
+                let v = if a.kind == ascii::ArgKind::String {
+                    Value::Str(a.bytes().into_owned())
+                } else {
+                    Value::Raw(a.raw.to_vec())
+                };
+                parts.push(Part::Arg(v));
+            }
+            for f in flags {
+                let values = p
+                    .args_of(f)
+                    .iter()
+                    .map(|v| Value::Raw(v.raw.to_vec()))
+                    .collect();
+                parts.push(Part::Flag(
+                    String::from_utf8_lossy(f.name).into_owned(),
+                    values,
+                ));
+            }
+            let stmt = Stmt {
+                word: String::from_utf8_lossy(p.word).into_owned(),
+                parts,
+            };
+            let mut style = Style::default();
+            style.wrap_column = usize::MAX;
+            total += 1;
+            if stmt.to_bytes(&style) == s.text() {
+                same += 1;
+            } else if differ.len() < 10 {
+                let text = String::from_utf8_lossy(s.text()).into_owned();
+                let head: String = text.chars().take(40).collect();
+                if !differ.iter().any(|d: &String| d.starts_with(&head)) {
+                    differ.push(text);
+                }
+            }
+        }
+    }
+    if total == 0 {
+        return;
+    }
+    let rate = same as f64 / total as f64;
+    eprintln!(
+        "formatter: {same}/{total} one-line statements identical; first differences: {differ:#?}"
+    );
+    assert!(
+        rate > 0.99,
+        "{same}/{total} identical; for example {differ:#?}"
+    );
+}

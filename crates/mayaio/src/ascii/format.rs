@@ -237,6 +237,10 @@ impl Stmt {
         };
         if spaced {
             w.out.push(b' ');
+            // Maya ends string arrays with two spaces (each element carries its own).
+            if command == Command::SetAttr && self.type_name().as_deref() == Some(b"stringArray") {
+                w.out.push(b' ');
+            }
         }
         w.out.push(b';');
         w.out
