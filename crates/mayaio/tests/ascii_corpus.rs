@@ -283,8 +283,10 @@ fn the_formatter_writes_one_line_statements_as_maya_does() {
                 word: String::from_utf8_lossy(p.word).into_owned(),
                 parts,
             };
-            let mut style = Style::default();
-            style.wrap_column = usize::MAX;
+            let style = Style {
+                wrap_column: usize::MAX,
+                ..Style::default()
+            };
             total += 1;
             if stmt.to_bytes(&style) == s.text() {
                 same += 1;
