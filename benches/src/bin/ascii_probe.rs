@@ -9,7 +9,8 @@
 //! ascii_probe write FILE OUT        whole-document read, unchanged atomic write (fsync)
 //! ascii_probe write-plain FILE OUT  whole-document read, unchanged plain write (like cp)
 //! ```
-//! Prints `seconds bytes statements` on stdout.
+//! Prints `read_seconds operation_seconds bytes statements` on stdout: the read (or the
+//! whole stream), then what follows it (parse or write; 0 for `scan` and `stream`).
 
 use std::time::Instant;
 
@@ -23,6 +24,7 @@ fn main() {
     };
     let opener = mayaio::io::Opener::new();
     let started = Instant::now();
+    let mut read_done = None;
     let (bytes, statements) = match mode.as_str() {
         "scan" | "parse" | "write" | "write-plain" => {
             let threads = match (mode.as_str(), args.get(3)) {
@@ -34,6 +36,7 @@ fn main() {
                 threads,
             };
             let doc = ascii::read_with(&opener, file, &options).unwrap_or_else(|e| fail(e));
+            read_done = Some(Instant::now());
             if mode == "parse" {
                 let mut args = 0usize;
                 for s in doc.statements() {
@@ -67,10 +70,11 @@ fn main() {
             std::process::exit(2);
         }
     };
-    println!(
-        "{:.6} {bytes} {statements}",
-        started.elapsed().as_secs_f64()
-    );
+    let end = Instant::now();
+    let read_end = read_done.unwrap_or(end);
+    let read = (read_end - started).as_secs_f64();
+    let op = (end - read_end).as_secs_f64();
+    println!("{read:.6} {op:.6} {bytes} {statements}");
 }
 
 fn fail(e: mayaio::Error) -> ! {

@@ -32,9 +32,16 @@ fn guess_cut(data: &[u8], from: usize, window: usize) -> Option<usize> {
         .map(|i| from + i + 1)
 }
 
+/// One piece: the first numbers lines as the whole file does (from 1), the others from 0.
+fn scan_piece(data: &[u8], begin: usize, stop: usize) -> ScanOutput {
+    scan_range(data, begin, stop, u64::from(begin == 0))
+}
+
 /// Scans `data` with `threads` threads; the same result as one sequential scan.
 pub(crate) fn scan(data: &[u8], threads: usize) -> ScanOutput {
-    let pieces = (threads * 4).min(data.len() / MIN_PIECE).max(1);
+    // One piece per thread: Maya's files are uniform enough, and fewer pieces mean less to
+    // copy when joining (the first piece's records are kept in place).
+    let pieces = threads.min(data.len() / MIN_PIECE).max(1);
     if pieces < 2 || threads < 2 {
         return scan_range(data, 0, data.len(), 1);
     }
@@ -53,7 +60,8 @@ pub(crate) fn scan(data: &[u8], threads: usize) -> ScanOutput {
     let run = || -> Vec<ScanOutput> {
         ranges
             .par_iter()
-            .map(|&(begin, stop)| scan_range(data, begin, stop, 0))
+            // The first piece numbers lines as the whole file does; the others from 0.
+            .map(|&(begin, stop)| scan_piece(data, begin, stop))
             .collect()
     };
     let outs = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
@@ -66,20 +74,27 @@ pub(crate) fn scan(data: &[u8], threads: usize) -> ScanOutput {
 /// Joins the pieces in order, checking each against where the previous one ended.
 fn join(data: &[u8], ranges: &[(usize, usize)], outs: Vec<ScanOutput>) -> ScanOutput {
     let total: usize = outs.iter().map(|o| o.records.len()).sum();
+    let mut outs = outs.into_iter();
     let mut merged = ScanOutput::default();
-    merged.records.reserve_exact(total);
+    // The first piece starts the file: its records are final as they are.
+    if let Some(first) = outs.next() {
+        merged = first;
+        merged.records.reserve_exact(total - merged.records.len());
+        if merged.problem.is_some() || merged.too_large.is_some() {
+            return merged;
+        }
+    }
     // Line number at `merged.end` (1-based).
-    let mut line_at_end: u64 = 1;
-    for (out, &(begin, stop)) in outs.into_iter().zip(ranges) {
+    let mut line_at_end: u64 = 1 + merged.newlines;
+    for (out, &(begin, stop)) in outs.zip(ranges.iter().skip(1)) {
         let prev_end = merged.end;
         // Where the sequential scan's next statement starts, if it is decided yet.
-        let consistent = begin == 0
-            || match (scan::skip_gap(data, prev_end), out.records.first()) {
-                (Gap::At(next), Some(first)) => next == first.start(),
-                (Gap::At(next), None) => next >= stop && out.problem.is_none(),
-                (Gap::End, None) => out.problem.is_none(),
-                _ => false,
-            };
+        let consistent = match (scan::skip_gap(data, prev_end), out.records.first()) {
+            (Gap::At(next), Some(first)) => next == first.start(),
+            (Gap::At(next), None) => next >= stop && out.problem.is_none(),
+            (Gap::End, None) => out.problem.is_none(),
+            _ => false,
+        };
         let (out, base) = if consistent {
             // Lines in the piece count from 0 at `begin`.
             let base = if begin >= prev_end {
@@ -153,7 +168,7 @@ mod tests {
             let ranges: Vec<(usize, usize)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
             let outs = ranges
                 .iter()
-                .map(|&(b, s)| scan_range(&data, b, s, 0))
+                .map(|&(b, s)| scan_piece(&data, b, s))
                 .collect();
             same(&join(&data, &ranges, outs), &seq);
         }
@@ -170,7 +185,7 @@ mod tests {
         let ranges: Vec<(usize, usize)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
         let outs = ranges
             .iter()
-            .map(|&(b, s)| scan_range(&data, b, s, 0))
+            .map(|&(b, s)| scan_piece(&data, b, s))
             .collect();
         same(&join(&data, &ranges, outs), &seq);
     }
