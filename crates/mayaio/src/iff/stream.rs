@@ -4,7 +4,6 @@
 //!
 //! The stream reader is strict: the first problem is an error, located by byte offset.
 
-use std::collections::VecDeque;
 use std::io::{self, Read, Seek, SeekFrom};
 
 use super::header::{detect_width, round_up, RawHeader, SizeField, Width};
@@ -48,6 +47,63 @@ impl<R: Read + Seek> Source for Seekable<R> {
     fn skip(&mut self, n: u64) -> io::Result<()> {
         let n = i64::try_from(n).map_err(|_| io::Error::from(io::ErrorKind::InvalidInput))?;
         self.0.seek(SeekFrom::Current(n))?;
+        Ok(())
+    }
+}
+
+/// A look-ahead buffer: bytes read from the source but not consumed yet.
+#[derive(Default)]
+struct Ahead {
+    buf: Vec<u8>,
+    start: usize,
+}
+
+impl Ahead {
+    const READ: usize = 1 << 16;
+
+    fn len(&self) -> usize {
+        self.buf.len() - self.start
+    }
+
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn bytes(&self) -> &[u8] {
+        &self.buf[self.start..]
+    }
+
+    fn consume(&mut self, n: usize) {
+        self.start = (self.start + n).min(self.buf.len());
+    }
+
+    /// Reads until at least `n` bytes are buffered or the source ends; reads in large
+    /// pieces so that small blocks are parsed from memory.
+    fn fill<R: Read>(&mut self, src: &mut R, n: usize) -> io::Result<()> {
+        if self.len() >= n {
+            return Ok(());
+        }
+        if self.start > 0 {
+            self.buf.drain(..self.start);
+            self.start = 0;
+        }
+        while self.buf.len() < n {
+            let have = self.buf.len();
+            let want = (n - have).max(Self::READ);
+            self.buf.resize(have + want, 0);
+            match src.read(&mut self.buf[have..]) {
+                Ok(0) => {
+                    self.buf.truncate(have);
+                    break;
+                }
+                Ok(k) => self.buf.truncate(have + k),
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => self.buf.truncate(have),
+                Err(e) => {
+                    self.buf.truncate(have);
+                    return Err(e);
+                }
+            }
+        }
         Ok(())
     }
 }
@@ -101,7 +157,7 @@ pub struct StreamReader<S: Source> {
     src: S,
     width: Option<Width>,
     pos: u64,
-    ahead: VecDeque<u8>,
+    ahead: Ahead,
     stack: Vec<Frame>,
     pending: Option<Pending>,
     max_depth: u32,
@@ -131,7 +187,7 @@ impl<S: Source> StreamReader<S> {
             src,
             width: None,
             pos: 0,
-            ahead: VecDeque::new(),
+            ahead: Ahead::default(),
             stack: Vec::new(),
             pending: None,
             max_depth: 256,
@@ -160,17 +216,9 @@ impl<S: Source> StreamReader<S> {
 
     /// Fills the look-ahead to at least `n` bytes if the stream has them.
     fn fill(&mut self, n: usize) -> crate::Result<()> {
-        let mut buf = [0u8; 8192];
-        while self.ahead.len() < n {
-            let want = (n - self.ahead.len()).max(4096).min(buf.len());
-            match self.src.read(&mut buf[..want]) {
-                Ok(0) => break,
-                Ok(k) => self.ahead.extend(&buf[..k]),
-                Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
-                Err(e) => return Err(self.io_err(e)),
-            }
-        }
-        Ok(())
+        self.ahead
+            .fill(&mut self.src, n)
+            .map_err(|e| crate::Error::io("IFF stream", e))
     }
 
     fn take(&mut self, n: usize) -> crate::Result<Option<Vec<u8>>> {
@@ -178,14 +226,15 @@ impl<S: Source> StreamReader<S> {
         if self.ahead.len() < n {
             return Ok(None);
         }
-        let v: Vec<u8> = self.ahead.drain(..n).collect();
+        let v = self.ahead.bytes()[..n].to_vec();
+        self.ahead.consume(n);
         self.pos += n as u64;
         Ok(Some(v))
     }
 
     fn skip(&mut self, n: u64) -> crate::Result<()> {
         let from_ahead = (self.ahead.len() as u64).min(n);
-        self.ahead.drain(..from_ahead as usize);
+        self.ahead.consume(from_ahead as usize);
         let rest = n - from_ahead;
         if rest > 0 {
             self.src.skip(rest).map_err(|e| {
@@ -205,7 +254,7 @@ impl<S: Source> StreamReader<S> {
             return Ok(w);
         }
         self.fill(24)?;
-        let head: Vec<u8> = self.ahead.iter().copied().collect();
+        let head: Vec<u8> = self.ahead.bytes().to_vec();
         // Without the file size, judge a 64-bit size by the type tag that follows it.
         let w = detect_width(&head);
         self.width = Some(w);
@@ -233,13 +282,13 @@ impl<S: Source> StreamReader<S> {
         if self.ahead.is_empty() && self.stack.is_empty() {
             return Ok(None);
         }
-        let Some(raw) = self.take(h)? else {
+        // Headers are parsed in place from the look-ahead (no allocation per block).
+        let Some(raw) = RawHeader::read(self.ahead.bytes(), 0, width) else {
             let found = format!("{} bytes", self.ahead.len());
             return Err(err(at, format!("a {h}-byte block header"), found));
         };
-        let Some(raw) = RawHeader::read(&raw, 0, width) else {
-            return Err(err(at, "a block header", "end of input"));
-        };
+        self.ahead.consume(h);
+        self.pos += h as u64;
         if !raw.tag.is_valid() {
             return Err(err(at, "a block tag", describe_bytes(&raw.tag.0)));
         }
@@ -256,10 +305,8 @@ impl<S: Source> StreamReader<S> {
             let word = width.size_len();
             self.fill(word)?;
             if self.ahead.len() >= word {
-                let value = self
-                    .ahead
+                let value = self.ahead.bytes()[..word]
                     .iter()
-                    .take(word)
                     .fold(0u64, |a, &b| (a << 8) | u64::from(b));
                 if SizeField::is_unknown_marker(value) {
                     self.skip(word as u64)?;
@@ -277,10 +324,12 @@ impl<S: Source> StreamReader<S> {
                     "deeper nesting",
                 ));
             }
-            let Some(t) = self.take(4)? else {
+            self.fill(4)?;
+            let Some(type_tag) = Tag::from_slice(self.ahead.bytes()) else {
                 return Err(err(at + h as u64, "a group type", "end of input"));
             };
-            let type_tag = Tag([t[0], t[1], t[2], t[3]]);
+            self.ahead.consume(4);
+            self.pos += 4;
             let align = raw.tag.group_alignment().unwrap_or(2);
             if let Some(parent) = self.stack.last() {
                 if align < parent.align {
@@ -446,8 +495,7 @@ impl<S: Source> StreamReader<S> {
                     "end of input",
                 ));
             }
-            let (a, b) = self.ahead.as_slices();
-            let window: Vec<u8> = a.iter().chain(b.iter()).copied().collect();
+            let window: Vec<u8> = self.ahead.bytes().to_vec();
             let mut search_from = 0;
             let mut found = None;
             while let Some(i) = memchr::memmem::find(&window[search_from..], b"EOVC") {

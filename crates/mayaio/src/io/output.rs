@@ -38,11 +38,16 @@ impl Output {
                     Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
                     _ => PathBuf::from("."),
                 };
-                let temp = tempfile::Builder::new()
-                    .prefix(".mayaio-")
-                    .suffix(".tmp")
-                    .tempfile_in(&dir)
-                    .map_err(io_err)?;
+                let mut builder = tempfile::Builder::new();
+                builder.prefix(".mayaio-").suffix(".tmp");
+                // New files get the usual 0666 & ~umask, not the temp file's private 0600
+                // (files that already exist keep their own mode, see `commit`).
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::PermissionsExt;
+                    builder.permissions(std::fs::Permissions::from_mode(0o666));
+                }
+                let temp = builder.tempfile_in(&dir).map_err(io_err)?;
                 Sink::Atomic {
                     temp: BufWriter::with_capacity(1 << 16, temp),
                     target,
@@ -234,5 +239,13 @@ mod tests {
         assert_eq!(std::fs::read(&real).unwrap(), b"updated");
         let mode = std::fs::metadata(&real).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode, 0o640);
+        let fresh = dir.path().join("fresh.ma");
+        super::super::write(fresh.to_str().unwrap(), b"new").unwrap();
+        let mode = std::fs::metadata(&fresh).unwrap().permissions().mode() & 0o777;
+        assert_ne!(
+            mode & 0o044,
+            0,
+            "new files should be readable by others (mode {mode:o})"
+        );
     }
 }
