@@ -437,6 +437,39 @@ mod tests {
         assert_eq!(out.stdout, data);
     }
 
+    /// ncompress's own output (CI installs it) decodes, and ours decodes with its
+    /// `uncompress`, for inputs large enough to fill and reset the code table.
+    #[test]
+    fn ncompress_interoperates() {
+        let Ok(probe) = std::process::Command::new("compress").arg("-V").output() else {
+            eprintln!("skipping: ncompress (compress/uncompress) is not installed");
+            return;
+        };
+        let _ = probe;
+        let dir = tempfile::tempdir().unwrap();
+        for (i, len) in [1usize, 5000, 200_000, 3_000_000].into_iter().enumerate() {
+            let data = sample(len);
+            let plain = dir.path().join(format!("d{i}"));
+            std::fs::write(&plain, &data).unwrap();
+            let theirs = std::process::Command::new("compress")
+                .arg("-c")
+                .arg(&plain)
+                .output()
+                .unwrap();
+            assert!(!theirs.stdout.is_empty());
+            assert_eq!(decompress_lzw(&theirs.stdout).unwrap(), data, "len {len}");
+            let ours = dir.path().join(format!("o{i}.Z"));
+            std::fs::write(&ours, compress_lzw(&data)).unwrap();
+            let back = std::process::Command::new("uncompress")
+                .arg("-c")
+                .arg(&ours)
+                .output()
+                .unwrap();
+            assert!(back.status.success(), "{}", String::from_utf8_lossy(&back.stderr));
+            assert_eq!(back.stdout, data, "len {len}");
+        }
+    }
+
     #[test]
     fn corrupt_streams_fail_with_offsets() {
         assert!(decompress_lzw(b"\x1f\x9c\x90").is_err());
