@@ -465,7 +465,11 @@ mod tests {
                 .arg(&ours)
                 .output()
                 .unwrap();
-            assert!(back.status.success(), "{}", String::from_utf8_lossy(&back.stderr));
+            assert!(
+                back.status.success(),
+                "{}",
+                String::from_utf8_lossy(&back.stderr)
+            );
             assert_eq!(back.stdout, data, "len {len}");
         }
     }
