@@ -1,4 +1,5 @@
-"""Generates examples/ascii/*.ma with mayaio itself (run by `make examples`).
+"""Generates examples/scene.ma and examples/prop.ma with mayaio itself (run by
+``examples/generate.py``, that is by ``make examples``).
 
 ``scene.ma``: a small but complete Maya 2024 scene — default cameras, a cube with its mesh
 data, a lambert shader with a file texture, a reference to ``prop.ma`` under the ``prop``
@@ -13,7 +14,7 @@ from pathlib import Path
 
 from mayaio import ascii
 
-HERE = Path(__file__).resolve().parent / "ascii"
+HERE = Path(__file__).resolve().parent
 STAMP = "Sat, Dec 12, 2026 09:00:00 AM"
 
 
@@ -95,7 +96,6 @@ def prop() -> bytes:
 
 
 def main() -> None:
-    HERE.mkdir(exist_ok=True)
     for name, data in (("scene.ma", scene()), ("prop.ma", prop())):
         # The generated text must read back cleanly before it is kept.
         doc = ascii.parse(data)

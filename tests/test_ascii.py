@@ -199,7 +199,7 @@ def test_scene_builder_orders_sections() -> None:
 
 
 def test_bundled_example_scene() -> None:
-    examples = Path(__file__).resolve().parent.parent / "examples" / "ascii"
+    examples = Path(__file__).resolve().parent.parent / "examples"
     for name in ("scene.ma", "prop.ma"):
         path = examples / name
         doc = ascii.read(path)
