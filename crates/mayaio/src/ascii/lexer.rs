@@ -6,7 +6,7 @@
 //! number when it reads as one (`1e+20`, `-.5`, `inf`, `1.#INF`), a flag when it is a dash
 //! followed by a letter, `+` alone is the concatenation operator, anything else is a word.
 
-use memchr::{memchr, memchr2, memmem};
+use memchr::{memchr, memmem};
 
 /// What a token is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -205,33 +205,15 @@ impl<'a> Iterator for Lexer<'a> {
                 return self.token(kind, start, start + 1);
             }
             if b == b'"' {
-                let mut p = start + 1;
-                loop {
-                    let rest = text.get(p..).unwrap_or_default();
-                    match memchr2(b'"', b'\\', rest) {
-                        None => {
-                            return self.fail(
-                                start,
-                                "'\"' closing the string opened here",
-                                "end of input".into(),
-                            )
-                        }
-                        Some(i) => {
-                            let q = p + i;
-                            if text.get(q) == Some(&b'"') {
-                                return self.token(TokenKind::String, start, q + 1);
-                            }
-                            p = q + 2;
-                            if p > text.len() {
-                                return self.fail(
-                                    start,
-                                    "'\"' closing the string opened here",
-                                    "end of input".into(),
-                                );
-                            }
-                        }
-                    }
-                }
+                // The scanner's own rule, so that both always agree on where strings end.
+                return match super::scan::string_end(text, start) {
+                    Ok(end) => self.token(TokenKind::String, start, end),
+                    Err(_) => self.fail(
+                        start,
+                        "'\"' closing the string opened here",
+                        "end of input".into(),
+                    ),
+                };
             }
             let end = self.bareword_end(start);
             let word = text.get(start..end).unwrap_or_default();

@@ -7,7 +7,7 @@
 //! end them. The lexer ([`super::lexer`]) follows exactly the same rules for strings and
 //! comments, so a statement the scanner delimits always lexes from its first byte to its `;`.
 
-use memchr::{memchr, memchr2, memchr3, memmem};
+use memchr::{memchr, memchr3, memmem};
 
 use super::command::Command;
 
@@ -222,23 +222,29 @@ pub fn statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize
 }
 
 /// One past the closing quote of the string whose opening quote is at `open`.
+///
+/// A backslash escapes the byte after it, so a quote closes the string exactly when an even
+/// number of backslashes precedes it. Jumping from quote to quote (rather than stopping at
+/// every backslash) keeps script nodes, whose strings are full of `\n`, fast.
 #[inline]
 pub fn string_end(data: &[u8], open: usize) -> Result<usize, (Problem, usize)> {
-    let mut pos = open + 1;
+    let body = open + 1;
+    let mut pos = body;
     loop {
         let rest = data.get(pos..).unwrap_or_default();
-        let Some(i) = memchr2(b'"', b'\\', rest) else {
+        let Some(i) = memchr(b'"', rest) else {
             return Err((Problem::UnterminatedString, open));
         };
-        let p = pos + i;
-        if data.get(p) == Some(&b'"') {
-            return Ok(p + 1);
+        let q = pos + i;
+        let backslashes = data[body..q]
+            .iter()
+            .rev()
+            .take_while(|&&b| b == b'\\')
+            .count();
+        if backslashes % 2 == 0 {
+            return Ok(q + 1);
         }
-        // A backslash escapes the next byte, whatever it is.
-        pos = p + 2;
-        if pos > data.len() {
-            return Err((Problem::UnterminatedString, open));
-        }
+        pos = q + 1;
     }
 }
 
