@@ -131,19 +131,25 @@ fn column_at(data: &[u8], offset: usize) -> u32 {
 
 /// Splits a gap of trivia into the part that stays when the statement after it is deleted
 /// (comments, blank lines) and the part that belongs to the statement (its line break and
-/// indentation).
+/// indentation). The split is always in the whitespace after the last comment, so nothing
+/// inserted at it can land inside a comment.
 fn split_gap(gap: &[u8]) -> (&[u8], &[u8]) {
-    match memchr::memrchr(b'\n', gap) {
-        Some(nl) => {
-            let cut = if nl > 0 && gap[nl - 1] == b'\r' {
+    let ws_start = gap
+        .iter()
+        .rposition(|b| !b.is_ascii_whitespace())
+        .map_or(0, |i| i + 1);
+    let cut = match memchr::memrchr(b'\n', &gap[ws_start..]) {
+        Some(i) => {
+            let nl = ws_start + i;
+            if nl > ws_start && gap[nl - 1] == b'\r' {
                 nl - 1
             } else {
                 nl
-            };
-            gap.split_at(cut)
+            }
         }
-        None => (&[][..], gap),
-    }
+        None => ws_start,
+    };
+    gap.split_at(cut)
 }
 
 impl Document {
@@ -982,6 +988,35 @@ mod tests {
         assert!(String::from_utf8(doc.to_bytes())
             .unwrap()
             .contains("\nrequires maya \"2025\";\n// nodes"));
+    }
+
+    #[test]
+    fn inserts_never_land_inside_comments() {
+        let text = b"//Maya ASCII\n/* a\nb */ setAttr \".a\" 1;\n/* c\n*/\tsetAttr \".b\" 2;";
+        let mut doc = Document::parse(text.to_vec()).unwrap();
+        doc.insert_before(0, "requires maya \"2024\";").unwrap();
+        doc.insert_before(1, "setAttr \".c\" 3;").unwrap();
+        let out = doc.to_bytes();
+        let again = Document::parse(out.clone()).unwrap();
+        let texts: Vec<&[u8]> = again.statements().map(|s| s.text()).collect();
+        assert_eq!(texts.len(), 4, "{}", String::from_utf8_lossy(&out));
+        assert_eq!(
+            split_gap(b"\n/* a\nb */ "),
+            (&b"\n/* a\nb */"[..], &b" "[..])
+        );
+        assert_eq!(split_gap(b"// c\r\n\t"), (&b"// c"[..], &b"\r\n\t"[..]));
+        assert_eq!(split_gap(b"\n\n\t"), (&b"\n"[..], &b"\n\t"[..]));
+        doc.delete(1).unwrap();
+        let again = Document::parse(doc.to_bytes()).unwrap();
+        let texts: Vec<&[u8]> = again.statements().map(|s| s.text()).collect();
+        assert_eq!(
+            texts,
+            vec![
+                &b"requires maya \"2024\";"[..],
+                b"setAttr \".c\" 3;",
+                b"setAttr \".b\" 2;"
+            ]
+        );
     }
 
     #[test]
