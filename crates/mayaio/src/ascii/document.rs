@@ -1013,8 +1013,8 @@ mod tests {
             texts,
             vec![
                 &b"requires maya \"2024\";"[..],
-                b"setAttr \".c\" 3;",
-                b"setAttr \".b\" 2;"
+                b"setAttr \".a\" 1;",
+                b"setAttr \".c\" 3;"
             ]
         );
     }
