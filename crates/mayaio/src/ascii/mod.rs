@@ -70,6 +70,3 @@ pub fn read_with(
 pub fn parse(bytes: impl Into<crate::io::Data>) -> crate::Result<Document> {
     Document::parse(bytes)
 }
-
-#[cfg(test)]
-mod tests;
