@@ -1,1 +1,22 @@
-//! Animation curves: model, tangents, evaluation, `.anim` and `.mov` files.
+//! Animation curves: the curve model, tangents, Maya-exact evaluation, `.anim` files and
+//! `.mov` channel files.
+//!
+//! - [`Curve`]: sorted [`Key`]s with [`TangentType`]s and resolved tangent vectors,
+//!   weighted or not, [`Infinity`] modes, input and output kinds ([`InputKind`],
+//!   [`OutputKind`]). Times are seconds, values internal units (cm, radians, seconds).
+//! - [`tangents`]: the vectors of every computed tangent type (and how sure we are).
+//! - [`eval`]: evaluation as AnimX/Maya does it, batch evaluation, tick rounding.
+//! - [`node`]: building curves from the raw attribute arrays of an animCurve node.
+
+pub mod curve;
+pub mod eval;
+pub mod key;
+pub mod node;
+pub mod tangents;
+pub mod types;
+
+pub use curve::{Curve, CurveSettings};
+pub use eval::Evaluator;
+pub use key::{Key, Tangent};
+pub use tangents::TangentOptions;
+pub use types::{InputKind, Infinity, OutputKind, TangentType};
