@@ -10,6 +10,7 @@
 
 pub mod curve;
 pub mod eval;
+pub mod file;
 pub mod key;
 pub mod node;
 pub mod tangents;

@@ -1,5 +1,5 @@
 use super::infinity::round_to_tick;
-use super::*;
+
 use crate::anim::curve::{Curve, CurveSettings};
 use crate::anim::key::{Key, Tangent};
 use crate::anim::types::{Infinity, TangentType};

@@ -1,0 +1,328 @@
+//! `.anim` files (Maya's animImportExport plug-in, versions 1.0 and 1.1): the header, one
+//! [`Entry`] per clipboard item (a curve connected to an attribute, or a placeholder for
+//! an un-animated node in a hierarchy), reading ([`read`]: strict or lenient, errors and
+//! warnings at line:column) and writing ([`write`]: the layout Maya's importer expects).
+//!
+//! Curves are held in internal units (seconds, cm, radians); the units a file states are
+//! remembered so that writing it back uses them again.
+//!
+//! Fixed tangents carry an angle and a weight per tangent: the Bezier handle in polar
+//! form, in the file's units — the handle spans `w·cos a` input units (frames) and `w·sin a`
+//! output units, so the tangent vector is `x = 3·w·cos(a)·(seconds per frame)`,
+//! `y = 3·w·sin(a)·(internal units per file unit)`. This follows Maya's importer, which
+//! sets the scene's UI units to the file's before setting tangents by angle and weight
+//! (medium confidence in the factor 3, which makes Maya's weights handle lengths). Files
+//! from Maya 2.x (`mayaVersion 2.*`) measured the polar form in seconds and internal
+//! units; the reader and writer convert those as Maya 3+ does.
+
+mod lexer;
+pub mod read;
+pub mod write;
+
+pub use read::{read, read_bytes, ReadOptions, Strictness};
+pub use write::{to_bytes, write, WriteOptions};
+
+use super::curve::Curve;
+use super::types::{InputKind, OutputKind};
+use crate::units::{AngularUnit, LinearUnit, TimeUnit, Units};
+
+/// The latest format version, which adds `weighted` and the breakdown flag.
+pub const ANIM_VERSION: &str = "1.1";
+
+/// The header of an `.anim` file. Units that the file does not state are `None` (Maya
+/// then uses the scene's UI units; readers here use [`ReadOptions::default_units`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Header {
+    /// `animVersion`: "1.0" or "1.1".
+    pub anim_version: String,
+    /// `mayaVersion`: free text (everything up to the `;`).
+    pub maya_version: String,
+    #[serde(with = "unit_names::time")]
+    pub time_unit: Option<TimeUnit>,
+    #[serde(with = "unit_names::linear")]
+    pub linear_unit: Option<LinearUnit>,
+    #[serde(with = "unit_names::angular")]
+    pub angular_unit: Option<AngularUnit>,
+    /// Clipboard range of time-input curves, in frames of the file's time unit.
+    pub start_time: Option<f64>,
+    pub end_time: Option<f64>,
+    /// Clipboard range of unitless-input curves.
+    pub start_unitless: Option<f64>,
+    pub end_unitless: Option<f64>,
+}
+
+impl Default for Header {
+    fn default() -> Self {
+        Header {
+            anim_version: ANIM_VERSION.to_string(),
+            maya_version: "2024".to_string(),
+            time_unit: None,
+            linear_unit: None,
+            angular_unit: None,
+            start_time: None,
+            end_time: None,
+            start_unitless: None,
+            end_unitless: None,
+        }
+    }
+}
+
+impl Header {
+    /// The header's units, with `defaults` for those it does not state.
+    pub fn units(&self, defaults: &Units) -> Units {
+        Units {
+            time: self.time_unit.clone().unwrap_or_else(|| defaults.time.clone()),
+            linear: self.linear_unit.unwrap_or(defaults.linear),
+            angular: self.angular_unit.unwrap_or(defaults.angular),
+        }
+    }
+
+    /// True for files written by Maya 2.x, whose tangent angles use the old convention.
+    pub fn is_maya2(&self) -> bool {
+        self.maya_version.trim().starts_with("2.")
+    }
+}
+
+/// The unit a curve's values are written in.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OutputUnit {
+    Linear(LinearUnit),
+    Angular(AngularUnit),
+    Time(TimeUnit),
+    Unitless,
+}
+
+impl OutputUnit {
+    pub fn name(&self) -> String {
+        match self {
+            OutputUnit::Linear(u) => u.name().to_string(),
+            OutputUnit::Angular(u) => u.name().to_string(),
+            OutputUnit::Time(u) => u.name().to_string(),
+            OutputUnit::Unitless => "unitless".to_string(),
+        }
+    }
+
+    /// Parses a unit name for a curve of `output` kind.
+    pub fn parse(output: OutputKind, name: &str) -> Option<Self> {
+        match output {
+            OutputKind::Linear => LinearUnit::parse(name).map(OutputUnit::Linear),
+            OutputKind::Angular => AngularUnit::parse(name).map(OutputUnit::Angular),
+            OutputKind::Time => TimeUnit::parse(name).map(OutputUnit::Time),
+            OutputKind::Unitless => (name == "unitless").then_some(OutputUnit::Unitless),
+        }
+    }
+}
+
+impl serde::Serialize for OutputUnit {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.name())
+    }
+}
+
+/// A curve as an `.anim` file holds it: the curve (internal units) and the units the file
+/// stated for it, if any.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileCurve {
+    pub curve: Curve,
+    /// `inputUnit` (time-input curves).
+    pub input_unit: Option<TimeUnit>,
+    /// `outputUnit`.
+    pub output_unit: Option<OutputUnit>,
+    /// `tangentAngleUnit`.
+    pub tangent_angle_unit: Option<AngularUnit>,
+}
+
+impl FileCurve {
+    pub fn new(curve: Curve) -> Self {
+        FileCurve {
+            curve,
+            input_unit: None,
+            output_unit: None,
+            tangent_angle_unit: None,
+        }
+    }
+
+    /// The units the values are written in: the curve's own, else the header's.
+    pub fn file_units(&self, header: &Units) -> CurveUnits {
+        curve_units(
+            self.curve.input(),
+            self.curve.output(),
+            self.input_unit.as_ref(),
+            self.output_unit.as_ref(),
+            self.tangent_angle_unit,
+            header,
+        )
+    }
+}
+
+/// The units of a curve of `input` and `output` kind: those it states, else the header's.
+pub fn curve_units(
+    input: InputKind,
+    output: OutputKind,
+    input_unit: Option<&TimeUnit>,
+    output_unit: Option<&OutputUnit>,
+    tangent_angle_unit: Option<AngularUnit>,
+    header: &Units,
+) -> CurveUnits {
+    let input = match input {
+        InputKind::Time => Some(input_unit.cloned().unwrap_or_else(|| header.time.clone())),
+        InputKind::Unitless => None,
+    };
+    let output = output_unit.cloned().unwrap_or_else(|| match output {
+        OutputKind::Linear => OutputUnit::Linear(header.linear),
+        OutputKind::Angular => OutputUnit::Angular(header.angular),
+        OutputKind::Time => OutputUnit::Time(header.time.clone()),
+        OutputKind::Unitless => OutputUnit::Unitless,
+    });
+    CurveUnits {
+        input,
+        output,
+        tangent_angle: tangent_angle_unit.unwrap_or(header.angular),
+    }
+}
+
+/// The resolved units of one curve in a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveUnits {
+    /// `None` for unitless input.
+    pub input: Option<TimeUnit>,
+    pub output: OutputUnit,
+    pub tangent_angle: AngularUnit,
+}
+
+impl CurveUnits {
+    /// Internal input units (seconds) per file input unit.
+    pub fn input_factor(&self) -> f64 {
+        self.input.as_ref().map_or(1.0, |u| u.seconds())
+    }
+
+    /// Internal output units per file output unit.
+    pub fn output_factor(&self) -> f64 {
+        match &self.output {
+            OutputUnit::Linear(u) => u.to_cm(),
+            OutputUnit::Angular(u) => u.to_rad(),
+            OutputUnit::Time(u) => u.seconds(),
+            OutputUnit::Unitless => 1.0,
+        }
+    }
+}
+
+/// One clipboard item: `anim` line plus, unless it is a placeholder, its curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Entry {
+    /// The full attribute name (`rotate.rotateX`); `None` for an unconnected curve or a
+    /// placeholder.
+    pub attribute: Option<String>,
+    /// The leaf attribute name (`rotateX`), when the line names it.
+    pub leaf: Option<String>,
+    /// The node name, when the line names it (always, for placeholders).
+    pub node: Option<String>,
+    /// Clipboard addressing: row (object), child (hierarchy depth), attr (attribute index).
+    pub row: u32,
+    pub child: u32,
+    pub attr: u32,
+    /// `None` for a placeholder object.
+    pub curve: Option<FileCurve>,
+    /// Line of the `anim` statement in the file it came from (0 when built in memory).
+    pub line: u32,
+}
+
+impl Entry {
+    /// A curve connected to `node.attribute`.
+    pub fn new(node: &str, attribute: &str, curve: FileCurve) -> Self {
+        let leaf = attribute.rsplit('.').next().unwrap_or(attribute).to_string();
+        Entry {
+            attribute: Some(attribute.to_string()),
+            leaf: Some(leaf),
+            node: Some(node.to_string()),
+            row: 0,
+            child: 0,
+            attr: 0,
+            curve: Some(curve),
+            line: 0,
+        }
+    }
+
+    /// A placeholder for an un-animated node.
+    pub fn placeholder(node: &str, row: u32, child: u32) -> Self {
+        Entry {
+            attribute: None,
+            leaf: None,
+            node: Some(node.to_string()),
+            row,
+            child,
+            attr: 0,
+            curve: None,
+            line: 0,
+        }
+    }
+
+    pub fn is_placeholder(&self) -> bool {
+        self.curve.is_none()
+    }
+
+    /// The channel name: `node.leaf` when both are known, else the attribute name, else
+    /// the node name.
+    pub fn channel(&self) -> String {
+        match (&self.node, &self.leaf, &self.attribute) {
+            (Some(n), Some(l), _) if self.curve.is_some() => format!("{n}.{l}"),
+            (_, _, Some(a)) => a.clone(),
+            (Some(n), _, _) => n.clone(),
+            _ => String::new(),
+        }
+    }
+}
+
+/// A whole `.anim` file.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AnimFile {
+    pub header: Header,
+    pub entries: Vec<Entry>,
+}
+
+impl AnimFile {
+    /// The entries that hold curves.
+    pub fn curves(&self) -> impl Iterator<Item = (&Entry, &FileCurve)> {
+        self.entries
+            .iter()
+            .filter_map(|e| e.curve.as_ref().map(|c| (e, c)))
+    }
+
+    /// Finds a curve by channel name (`node.leaf`), attribute name, or index among the
+    /// curves (`#3` or `3`).
+    pub fn find(&self, name: &str) -> Option<(&Entry, &FileCurve)> {
+        let index = name.strip_prefix('#').unwrap_or(name).parse::<usize>().ok();
+        if let Some(i) = index {
+            return self.curves().nth(i);
+        }
+        self.curves()
+            .find(|(e, _)| e.channel() == name)
+            .or_else(|| self.curves().find(|(e, _)| e.attribute.as_deref() == Some(name)))
+            .or_else(|| self.curves().find(|(e, _)| e.leaf.as_deref() == Some(name)))
+    }
+}
+
+/// serde helpers: units as their Maya names.
+mod unit_names {
+    macro_rules! unit_module {
+        ($name:ident, $ty:ty) => {
+            pub mod $name {
+                use serde::{Deserialize, Deserializer, Serializer};
+                pub fn serialize<S: Serializer>(u: &Option<$ty>, s: S) -> Result<S::Ok, S::Error> {
+                    match u {
+                        Some(u) => s.serialize_some(u.name()),
+                        None => s.serialize_none(),
+                    }
+                }
+                pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<$ty>, D::Error> {
+                    let name: Option<String> = Option::deserialize(d)?;
+                    name.map(|n| <$ty>::parse(&n).ok_or_else(|| serde::de::Error::custom(format!("unknown unit {n:?}"))))
+                        .transpose()
+                }
+            }
+        };
+    }
+    unit_module!(time, crate::units::TimeUnit);
+    unit_module!(linear, crate::units::LinearUnit);
+    unit_module!(angular, crate::units::AngularUnit);
+}

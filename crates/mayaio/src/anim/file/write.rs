@@ -1,0 +1,204 @@
+//! Writing `.anim` files in the layout of Maya's exporter: the header with every unit
+//! stated, then per entry an `anim` line and (unless a placeholder) an `animData` block
+//! with two-space indentation and one key per line. Numbers are written with the fewest
+//! digits that read back to the same double, so read → write → read is exact up to the
+//! unit conversions.
+
+use std::fmt::Write as _;
+
+use super::read::angle_and_weight;
+use super::{AnimFile, Entry, FileCurve, ANIM_VERSION};
+use crate::anim::types::{InputKind, TangentType};
+use crate::units::Units;
+use crate::{Error, Result};
+
+/// Options of [`write`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct WriteOptions {
+    /// Write the three-name form of `anim` lines (attribute, leaf, node) when the names
+    /// are known, as Maya's exporter does with its node names option.
+    pub node_names: bool,
+    /// Units for a header that states none (Maya's defaults: film, cm, degrees).
+    pub default_units: Units,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        WriteOptions {
+            node_names: true,
+            default_units: Units::default(),
+        }
+    }
+}
+
+/// Writes `file` to `name` (atomically for paths; compressed by suffix).
+pub fn write(name: &str, file: &AnimFile, options: &WriteOptions) -> Result<()> {
+    let bytes = to_bytes(file, options)?;
+    crate::io::write(name, &bytes)
+}
+
+/// A number as the file shows it: the shortest text that reads back to the same double.
+pub(crate) fn number(x: f64) -> String {
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let plain = format!("{x}");
+    if plain.len() > 24 {
+        format!("{x:e}")
+    } else {
+        plain
+    }
+}
+
+/// A name, double-quoted when it would not survive as one word.
+fn name(text: &str) -> String {
+    let plain = !text.is_empty()
+        && !text.bytes().any(|b| b.is_ascii_whitespace() || matches!(b, b';' | b'{' | b'}' | b'"'))
+        && !text.starts_with("//")
+        && !text.starts_with('#')
+        && !text.as_bytes()[0].is_ascii_digit();
+    if plain {
+        text.to_string()
+    } else {
+        format!("\"{}\"", text.replace('"', "'"))
+    }
+}
+
+/// The file as bytes.
+pub fn to_bytes(file: &AnimFile, options: &WriteOptions) -> Result<Vec<u8>> {
+    let header = &file.header;
+    let version = match header.anim_version.as_str() {
+        "" => ANIM_VERSION,
+        v => v,
+    };
+    let v10 = match version {
+        "1.0" => true,
+        "1.1" => false,
+        other => {
+            return Err(Error::Invalid(format!(
+                "cannot write animVersion {other:?} (1.0 and 1.1 are defined)"
+            )))
+        }
+    };
+    if v10 {
+        if let Some((e, _)) = file.curves().find(|(_, c)| c.curve.is_weighted()) {
+            return Err(Error::Invalid(format!(
+                "{}: animVersion 1.0 cannot store weighted curves; write 1.1",
+                e.channel()
+            )));
+        }
+    }
+    let units = header.units(&options.default_units);
+    let mut out = String::new();
+    let _ = writeln!(out, "animVersion {version};");
+    let maya = if header.maya_version.trim().is_empty() {
+        "2024"
+    } else {
+        header.maya_version.trim()
+    };
+    let _ = writeln!(out, "mayaVersion {maya};");
+    let _ = writeln!(out, "timeUnit {};", units.time.name());
+    let _ = writeln!(out, "linearUnit {};", units.linear.name());
+    let _ = writeln!(out, "angularUnit {};", units.angular.name());
+    let range = |unitless: bool| {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for (_, c) in file.curves() {
+            if (c.curve.input() == InputKind::Unitless) != unitless {
+                continue;
+            }
+            if let Some((a, b)) = c.curve.time_range() {
+                let f = c.file_units(&units).input_factor();
+                lo = lo.min(a / f);
+                hi = hi.max(b / f);
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    };
+    let times = match (header.start_time, header.end_time) {
+        (Some(a), Some(b)) => Some((a, b)),
+        _ => range(false),
+    };
+    if let Some((a, b)) = times {
+        let _ = writeln!(out, "startTime {};", number(a));
+        let _ = writeln!(out, "endTime {};", number(b));
+    }
+    let unitless = match (header.start_unitless, header.end_unitless) {
+        (Some(a), Some(b)) => Some((a, b)),
+        _ => range(true),
+    };
+    if let Some((a, b)) = unitless {
+        let _ = writeln!(out, "startUnitless {};", number(a));
+        let _ = writeln!(out, "endUnitless {};", number(b));
+    }
+    for entry in &file.entries {
+        anim_line(&mut out, entry, options);
+        if let Some(curve) = &entry.curve {
+            anim_data(&mut out, curve, &units, v10, header.is_maya2());
+        }
+    }
+    Ok(out.into_bytes())
+}
+
+fn anim_line(out: &mut String, entry: &Entry, options: &WriteOptions) {
+    out.push_str("anim");
+    if entry.curve.is_none() {
+        if let Some(node) = &entry.node {
+            let _ = write!(out, " {}", name(node));
+        }
+    } else if let Some(attribute) = &entry.attribute {
+        let _ = write!(out, " {}", name(attribute));
+        if let (true, Some(leaf), Some(node)) = (options.node_names, &entry.leaf, &entry.node) {
+            let _ = write!(out, " {} {}", name(leaf), name(node));
+        }
+    }
+    let _ = writeln!(out, " {} {} {};", entry.row, entry.child, entry.attr);
+}
+
+fn anim_data(out: &mut String, file_curve: &FileCurve, header: &Units, v10: bool, maya2: bool) {
+    let curve = &file_curve.curve;
+    let units = file_curve.file_units(header);
+    out.push_str("animData {\n");
+    let _ = writeln!(out, "  input {};", curve.input().name());
+    let _ = writeln!(out, "  output {};", curve.output().name());
+    if !v10 {
+        let _ = writeln!(out, "  weighted {};", u8::from(curve.is_weighted()));
+    }
+    if let Some(u) = &file_curve.input_unit {
+        let _ = writeln!(out, "  inputUnit {};", u.name());
+    }
+    if let Some(u) = &file_curve.output_unit {
+        let _ = writeln!(out, "  outputUnit {};", u.name());
+    }
+    if let Some(u) = &file_curve.tangent_angle_unit {
+        let _ = writeln!(out, "  tangentAngleUnit {};", u.name());
+    }
+    let _ = writeln!(out, "  preInfinity {};", curve.pre_infinity().name());
+    let _ = writeln!(out, "  postInfinity {};", curve.post_infinity().name());
+    out.push_str("  keys {\n");
+    let (tx, vy) = (units.input_factor(), units.output_factor());
+    let angle_unit = units.tangent_angle.to_rad();
+    for k in curve.keys() {
+        let _ = write!(
+            out,
+            "    {} {} {} {} {} {}",
+            number(k.time / tx),
+            number(k.value / vy),
+            k.in_type.name(),
+            k.out_type.name(),
+            u8::from(k.tangents_locked),
+            u8::from(k.weights_locked),
+        );
+        if !v10 {
+            let _ = write!(out, " {}", u8::from(k.breakdown));
+        }
+        for (kind, t) in [(k.in_type, k.in_tangent), (k.out_type, k.out_tangent)] {
+            if kind == TangentType::Fixed {
+                let (angle, weight) = angle_and_weight(t, tx, vy, maya2);
+                let _ = write!(out, " {} {}", number(angle / angle_unit), number(weight));
+            }
+        }
+        out.push_str(";\n");
+    }
+    out.push_str("  }\n}\n");
+}
