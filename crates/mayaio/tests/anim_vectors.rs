@@ -32,8 +32,10 @@ fn build(case: &Value) -> Curve {
     let mut adjusted = keys.clone();
     let mut changed = false;
     for i in 1..keys.len().saturating_sub(1) {
-        let linear_before = keys[i - 1].out_type == TangentType::Linear && keys[i].in_type == TangentType::Linear;
-        let linear_after = keys[i].out_type == TangentType::Linear && keys[i + 1].in_type == TangentType::Linear;
+        let linear_before =
+            keys[i - 1].out_type == TangentType::Linear && keys[i].in_type == TangentType::Linear;
+        let linear_after =
+            keys[i].out_type == TangentType::Linear && keys[i + 1].in_type == TangentType::Linear;
         if linear_before && !linear_after {
             adjusted[i].out_type = TangentType::Linear;
             adjusted[i + 1].in_type = TangentType::Linear;
@@ -53,7 +55,8 @@ fn quirky_spans(curve: &Curve) -> usize {
         .filter(|&i| {
             k[i - 1].out_type == TangentType::Linear
                 && k[i].in_type == TangentType::Linear
-                && !(k[i].out_type == TangentType::Linear && k[i + 1].in_type == TangentType::Linear)
+                && !(k[i].out_type == TangentType::Linear
+                    && k[i + 1].in_type == TangentType::Linear)
         })
         .count()
 }
@@ -99,16 +102,21 @@ fn on_exact_span(curve: &Curve, t: f64) -> bool {
     if !curve.is_weighted() || keys.len() < 2 {
         return true;
     }
-    let next = keys.partition_point(|k| k.time < t).clamp(1, keys.len() - 1);
+    let next = keys
+        .partition_point(|k| k.time < t)
+        .clamp(1, keys.len() - 1);
     let (a, b) = (&keys[next - 1], &keys[next]);
     (a.out_type == TangentType::Linear && b.in_type == TangentType::Linear) || a.out_type.is_step()
 }
 
 #[test]
 fn animx_vectors_agree() {
-    let Some(shared) = common::shared() else { return };
+    let Some(shared) = common::shared() else {
+        return;
+    };
     let text = std::fs::read_to_string(shared.join("vectors/anim/animx-eval.jsonl")).unwrap();
-    let (mut samples, mut tangents, mut crashes, mut lone_key_deviations, mut quirks) = (0, 0, 0, 0, 0);
+    let (mut samples, mut tangents, mut crashes, mut lone_key_deviations, mut quirks) =
+        (0, 0, 0, 0, 0);
     let mut worst = (0.0f64, String::new());
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
         let case: Value = serde_json::from_str(line).unwrap();
@@ -117,11 +125,20 @@ fn animx_vectors_agree() {
         quirks += quirky_spans(&raw);
         let curve = build(&case);
         // Computed tangents equal AnimX's.
-        for (i, (ours, theirs)) in raw.keys().iter().zip(case["keys"].as_array().unwrap()).enumerate() {
-            for (side, t, v) in [("in", ours.in_tangent, &theirs["in_tangent"]), ("out", ours.out_tangent, &theirs["out_tangent"])] {
+        for (i, (ours, theirs)) in raw
+            .keys()
+            .iter()
+            .zip(case["keys"].as_array().unwrap())
+            .enumerate()
+        {
+            for (side, t, v) in [
+                ("in", ours.in_tangent, &theirs["in_tangent"]),
+                ("out", ours.out_tangent, &theirs["out_tangent"]),
+            ] {
                 let expect = pair(v);
                 assert!(
-                    (t.x - expect.x).abs() <= 1e-12 && (t.y - expect.y).abs() <= 1e-12 * expect.y.abs().max(1.0),
+                    (t.x - expect.x).abs() <= 1e-12
+                        && (t.y - expect.y).abs() <= 1e-12 * expect.y.abs().max(1.0),
                     "{name} key {i} {side}: ours {t:?}, AnimX {expect:?}"
                 );
                 tangents += 1;
@@ -129,19 +146,30 @@ fn animx_vectors_agree() {
         }
         let (first, last) = curve.time_range().unwrap();
         let lone = curve.len() == 1 || first == last;
-        let batch_times: Vec<f64> = case["samples"].as_array().unwrap().iter().map(|s| s[0].as_f64().unwrap()).collect();
+        let batch_times: Vec<f64> = case["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s[0].as_f64().unwrap())
+            .collect();
         let batch = curve.evaluate_many(&batch_times);
         for (s, batch_value) in case["samples"].as_array().unwrap().iter().zip(batch) {
             let (t, expect) = (s[0].as_f64().unwrap(), s[1].as_f64().unwrap());
             let got = curve.evaluate(t);
-            assert_eq!(got.to_bits(), batch_value.to_bits(), "{name} t={t}: batch differs");
+            assert_eq!(
+                got.to_bits(),
+                batch_value.to_bits(),
+                "{name} t={t}: batch differs"
+            );
             let outside = (t < first && curve.pre_infinity() != Infinity::Constant)
                 || (t > last && curve.post_infinity() != Infinity::Constant);
             if lone && outside {
                 // AnimX returns 0 when the key range is empty; Maya (and we) hold the key's
                 // value (or extrapolate, for linear infinity).
                 let key = &curve.keys()[0];
-                if curve.pre_infinity() != Infinity::Linear && curve.post_infinity() != Infinity::Linear {
+                if curve.pre_infinity() != Infinity::Linear
+                    && curve.post_infinity() != Infinity::Linear
+                {
                     assert_eq!(got, key.value, "{name} t={t}");
                 }
                 lone_key_deviations += 1;
@@ -152,15 +180,31 @@ fn animx_vectors_agree() {
             if err > worst.0 {
                 worst = (err, format!("{name} t={t}"));
             }
-            assert!(err <= tolerance, "{name} t={t}: ours {got}, AnimX {expect} (tolerance {tolerance})");
+            assert!(
+                err <= tolerance,
+                "{name} t={t}: ours {got}, AnimX {expect} (tolerance {tolerance})"
+            );
             samples += 1;
         }
         if let Some(crashed) = case.get("oracle_crashed_at") {
-            let mut sorted: Vec<(f64, f64)> = case["samples"].as_array().unwrap().iter().map(|s| (s[0].as_f64().unwrap(), s[1].as_f64().unwrap())).collect();
+            let mut sorted: Vec<(f64, f64)> = case["samples"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| (s[0].as_f64().unwrap(), s[1].as_f64().unwrap()))
+                .collect();
             sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
-            for t in crashed.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()) {
+            for t in crashed
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+            {
                 let got = curve.evaluate(t);
-                assert!(got.is_finite(), "{name}: not finite where AnimX crashed, t={t}");
+                assert!(
+                    got.is_finite(),
+                    "{name}: not finite where AnimX crashed, t={t}"
+                );
                 // Continuous with the AnimX sample on one side or the other (the two sides
                 // differ where a cycle restarts): within what a steep slope (1000 units/s)
                 // covers over the distance to that sample.
@@ -171,7 +215,10 @@ fn animx_vectors_agree() {
                     .flatten()
                     .filter_map(|&i| sorted.get(i))
                     .any(|s| (s.1 - got).abs() <= 1e-6 + 1e3 * (s.0 - t).abs());
-                assert!(close, "{name}: {got} at t={t} is not continuous with its neighbours");
+                assert!(
+                    close,
+                    "{name}: {got} at t={t} is not continuous with its neighbours"
+                );
                 crashes += 1;
             }
         }
@@ -182,13 +229,21 @@ fn animx_vectors_agree() {
 
 #[test]
 fn maya_2023_baseline_agrees() {
-    let Some(shared) = common::shared() else { return };
-    let case: Value = serde_json::from_str(&std::fs::read_to_string(shared.join("vectors/anim/maya2023-baseline.json")).unwrap()).unwrap();
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let case: Value = serde_json::from_str(
+        &std::fs::read_to_string(shared.join("vectors/anim/maya2023-baseline.json")).unwrap(),
+    )
+    .unwrap();
     let curve = build(&case);
     let tolerance = case["tolerance"].as_f64().unwrap();
     for s in case["samples"].as_array().unwrap() {
         let (t, expect) = (s[0].as_f64().unwrap(), s[1].as_f64().unwrap());
         let got = curve.evaluate(t);
-        assert!((got - expect).abs() <= tolerance, "t={t}: ours {got}, Maya {expect}");
+        assert!(
+            (got - expect).abs() <= tolerance,
+            "t={t}: ours {got}, Maya {expect}"
+        );
     }
 }

@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 use super::eval::Evaluator;
 use super::key::Key;
 use super::tangents::{self, TangentOptions};
-use super::types::{InputKind, Infinity, OutputKind, TangentType};
+use super::types::{Infinity, InputKind, OutputKind, TangentType};
 use crate::{Error, Result};
 
 /// Everything about a curve except its keys.
@@ -233,14 +233,23 @@ impl Curve {
 fn validate(keys: &[Key]) -> Result<()> {
     for (i, k) in keys.iter().enumerate() {
         if !k.time.is_finite() {
-            return Err(Error::Invalid(format!("key {i}: time {} is not finite", k.time)));
+            return Err(Error::Invalid(format!(
+                "key {i}: time {} is not finite",
+                k.time
+            )));
         }
         if !k.value.is_finite() {
-            return Err(Error::Invalid(format!("key {i}: value {} is not finite", k.value)));
+            return Err(Error::Invalid(format!(
+                "key {i}: value {} is not finite",
+                k.value
+            )));
         }
-        let fixed_ok = |kind: TangentType, t: super::key::Tangent| kind != TangentType::Fixed || t.is_finite();
+        let fixed_ok =
+            |kind: TangentType, t: super::key::Tangent| kind != TangentType::Fixed || t.is_finite();
         if !fixed_ok(k.in_type, k.in_tangent) || !fixed_ok(k.out_type, k.out_tangent) {
-            return Err(Error::Invalid(format!("key {i}: a fixed tangent is not finite")));
+            return Err(Error::Invalid(format!(
+                "key {i}: a fixed tangent is not finite"
+            )));
         }
     }
     Ok(())

@@ -11,7 +11,9 @@
 pub mod curve;
 pub mod eval;
 pub mod file;
+pub mod json;
 pub mod key;
+pub mod mov;
 pub mod node;
 pub mod tangents;
 pub mod types;
@@ -20,4 +22,4 @@ pub use curve::{Curve, CurveSettings};
 pub use eval::Evaluator;
 pub use key::{Key, Tangent};
 pub use tangents::TangentOptions;
-pub use types::{InputKind, Infinity, OutputKind, TangentType};
+pub use types::{Infinity, InputKind, OutputKind, TangentType};

@@ -20,7 +20,7 @@
 use super::curve::{Curve, CurveSettings};
 use super::key::{Key, Tangent};
 use super::tangents::TangentOptions;
-use super::types::{InputKind, Infinity, OutputKind, TangentType};
+use super::types::{Infinity, InputKind, OutputKind, TangentType};
 use crate::units::Units;
 use crate::{Error, Result};
 
@@ -176,6 +176,7 @@ impl NodeArrays {
 }
 
 #[cfg(test)]
+#[allow(clippy::excessive_precision)] // the digits Maya wrote
 mod tests {
     use super::*;
 
@@ -200,8 +201,14 @@ mod tests {
                 (48.0, -5.5260579504243736),
                 (72.0, 0.0),
             ],
-            kit: sparse(3, &[1.0, 18.0, 18.0]).into_iter().map(|x| x.map(|c| c as i32)).collect(),
-            kot: sparse(3, &[1.0, 18.0, 18.0]).into_iter().map(|x| x.map(|c| c as i32)).collect(),
+            kit: sparse(3, &[1.0, 18.0, 18.0])
+                .into_iter()
+                .map(|x| x.map(|c| c as i32))
+                .collect(),
+            kot: sparse(3, &[1.0, 18.0, 18.0])
+                .into_iter()
+                .map(|x| x.map(|c| c as i32))
+                .collect(),
             tan: Some(18),
             kix: sparse(3, &[1.0, 0.072070740344926665, 1.0]),
             kiy: sparse(3, &[0.0, 0.99739952295263012, 0.0]),
@@ -219,7 +226,11 @@ mod tests {
         let k = &curve.keys()[4];
         assert_eq!(k.in_type, TangentType::Auto);
         // Maya cached (0.0720707, 0.9973995) for this auto key; ours is computed afresh.
-        assert!((k.in_tangent.x - 0.072070740344926665).abs() < 1e-12, "{:?}", k.in_tangent);
+        assert!(
+            (k.in_tangent.x - 0.072070740344926665).abs() < 1e-12,
+            "{:?}",
+            k.in_tangent
+        );
         assert!((k.in_tangent.y - 0.99739952295263012).abs() < 1e-12);
         assert_eq!(curve.pre_infinity(), Infinity::CycleRelative);
         assert_eq!(curve.keys()[3].in_type, TangentType::Fixed);

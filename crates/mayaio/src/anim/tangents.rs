@@ -276,7 +276,8 @@ fn finite_or_zero(x: f64) -> f64 {
 
 /// Spline, but flat when either neighbour's value is within `tolerance` of the key's.
 fn clamped_slope(around: &Around, tolerance: f64) -> f64 {
-    let close = |side: Option<(f64, f64)>| side.is_some_and(|(_, sv)| (sv - around.v).abs() <= tolerance);
+    let close =
+        |side: Option<(f64, f64)>| side.is_some_and(|(_, sv)| (sv - around.v).abs() <= tolerance);
     if close(around.prev) || close(around.next) {
         0.0
     } else {
@@ -354,7 +355,11 @@ mod tests {
 
     #[test]
     fn spline_uses_the_neighbours_chord() {
-        let k = resolved(TangentType::Spline, &[(0.0, 0.0), (1.0, 5.0), (2.0, 2.0)], true);
+        let k = resolved(
+            TangentType::Spline,
+            &[(0.0, 0.0), (1.0, 5.0), (2.0, 2.0)],
+            true,
+        );
         assert_eq!(k[1].in_tangent, Tangent::new(1.0, 1.0));
         assert_eq!(k[0].out_tangent, Tangent::new(1.0, 5.0));
         assert_eq!(k[2].in_tangent, Tangent::new(1.0, -3.0));
@@ -363,14 +368,26 @@ mod tests {
     #[test]
     fn auto_is_flat_at_extrema_and_clamped_to_the_value_range() {
         // The middle key is a maximum.
-        let k = resolved(TangentType::Auto, &[(0.0, 0.0), (1.0, 5.0), (2.0, 2.0)], true);
+        let k = resolved(
+            TangentType::Auto,
+            &[(0.0, 0.0), (1.0, 5.0), (2.0, 2.0)],
+            true,
+        );
         assert_eq!(k[1].out_tangent, Tangent::new(1.0, 0.0));
         // Monotonic: the chord slope (1) is within 3x the one-sided slopes.
-        let k = resolved(TangentType::Auto, &[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)], false);
+        let k = resolved(
+            TangentType::Auto,
+            &[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)],
+            false,
+        );
         let t = k[1].out_tangent;
         assert!((t.slope() - 1.0).abs() < 1e-15 && (t.length() - 1.0).abs() < 1e-15);
         // Near the top of a ramp the clamp to 3x the gentle side wins.
-        let k = resolved(TangentType::Auto, &[(0.0, 0.0), (1.0, 9.9), (2.0, 10.0)], true);
+        let k = resolved(
+            TangentType::Auto,
+            &[(0.0, 0.0), (1.0, 9.9), (2.0, 10.0)],
+            true,
+        );
         assert!((k[1].out_tangent.slope() - 0.3).abs() < 1e-12);
         // A lone key has a zero vector, like AnimX.
         let k = resolved(TangentType::Auto, &[(0.0, 1.0)], true);
@@ -380,13 +397,21 @@ mod tests {
     #[test]
     fn auto_ease_leans_to_the_nearer_neighbour() {
         let tv = [(0.0, 0.0), (0.8, 1.0), (1.0, 1.5)];
-        let mix = resolved(TangentType::AutoMix, &tv, true)[1].out_tangent.slope();
-        let ease = resolved(TangentType::AutoEase, &tv, true)[1].out_tangent.slope();
+        let mix = resolved(TangentType::AutoMix, &tv, true)[1]
+            .out_tangent
+            .slope();
+        let ease = resolved(TangentType::AutoEase, &tv, true)[1]
+            .out_tangent
+            .slope();
         // One-sided slopes 1.25 and 2.5; f = 0.8: mix blends linearly, ease leans further.
         assert!((mix - (1.25 + 0.8 * 1.25)).abs() < 1e-12);
         assert!((ease - (1.25 + 0.896 * 1.25)).abs() < 1e-12);
         // Steep on one side: the blend is clamped to three times the gentle side.
-        let steep = resolved(TangentType::AutoMix, &[(0.0, 0.0), (0.8, 1.0), (1.0, 3.0)], true);
+        let steep = resolved(
+            TangentType::AutoMix,
+            &[(0.0, 0.0), (0.8, 1.0), (1.0, 3.0)],
+            true,
+        );
         assert!((steep[1].out_tangent.slope() - 3.75).abs() < 1e-12);
     }
 
@@ -396,12 +421,24 @@ mod tests {
         let k = resolved(TangentType::Clamped, &tv, false);
         assert_eq!(k[1].in_tangent.slope(), 0.0);
         assert_eq!(k[1].out_tangent.slope(), 0.0);
-        let k = resolved(TangentType::Clamped, &[(0.0, 0.0), (1.0, 1.0), (2.0, 5.0)], false);
+        let k = resolved(
+            TangentType::Clamped,
+            &[(0.0, 0.0), (1.0, 1.0), (2.0, 5.0)],
+            false,
+        );
         assert_eq!(k[1].out_tangent.slope(), 2.5);
-        let k = resolved(TangentType::Plateau, &[(0.0, 0.0), (1.0, 5.0), (2.0, 2.0)], false);
+        let k = resolved(
+            TangentType::Plateau,
+            &[(0.0, 0.0), (1.0, 5.0), (2.0, 2.0)],
+            false,
+        );
         assert_eq!(k[1].out_tangent.slope(), 0.0);
         assert_eq!(k[0].out_tangent.slope(), 0.0);
-        let k = resolved(TangentType::Plateau, &[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)], false);
+        let k = resolved(
+            TangentType::Plateau,
+            &[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)],
+            false,
+        );
         assert_eq!(k[1].out_tangent.slope(), 1.0);
     }
 
@@ -423,7 +460,10 @@ mod tests {
             let k = resolved(kind, &tv, kind == TangentType::Auto);
             for key in &k {
                 if kind != TangentType::Fixed {
-                    assert!(key.in_tangent.is_finite() && key.out_tangent.is_finite(), "{kind}");
+                    assert!(
+                        key.in_tangent.is_finite() && key.out_tangent.is_finite(),
+                        "{kind}"
+                    );
                 }
             }
         }

@@ -7,8 +7,7 @@ use std::fmt;
 ///
 /// Only [`TangentType::Fixed`] tangents are authored vectors; every other type is
 /// computed from the neighbouring keys (see [`crate::anim::tangents`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "camelCase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TangentType {
     Fixed,
     Linear,
@@ -122,6 +121,21 @@ impl TangentType {
     }
 }
 
+/// Serialised as the `.anim` word.
+impl serde::Serialize for TangentType {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for TangentType {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let word = String::deserialize(d)?;
+        TangentType::parse(&word)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown tangent type {word:?}")))
+    }
+}
+
 impl fmt::Display for TangentType {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -129,7 +143,9 @@ impl fmt::Display for TangentType {
 }
 
 /// What a curve does before its first key (pre-infinity) or after its last (post).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "camelCase")]
 pub enum Infinity {
     /// Holds the end key's value.
@@ -200,7 +216,9 @@ impl fmt::Display for Infinity {
 }
 
 /// What a curve's input (its x axis) is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "camelCase")]
 pub enum InputKind {
     /// Time, stored in seconds (animCurveT*).
@@ -228,7 +246,9 @@ impl InputKind {
 }
 
 /// What a curve's output (its values) measures; values are stored in internal units.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "camelCase")]
 pub enum OutputKind {
     /// A distance, in centimetres.
@@ -323,7 +343,10 @@ mod tests {
 
     #[test]
     fn node_types() {
-        assert_eq!(node_type(InputKind::Time, OutputKind::Angular), "animCurveTA");
+        assert_eq!(
+            node_type(InputKind::Time, OutputKind::Angular),
+            "animCurveTA"
+        );
         assert_eq!(
             kinds_of_node_type("animCurveUL"),
             Some((InputKind::Unitless, OutputKind::Linear))

@@ -20,7 +20,9 @@ const MAX_REFOLDS: u32 = 8;
 /// Rounds a time in seconds to the nearest tick, as Maya's time type stores it.
 pub fn round_to_tick(seconds: f64) -> f64 {
     let tps = TICKS_PER_SECOND as f64;
-    let ticks = (seconds * tps).round().clamp(i64::MIN as f64, i64::MAX as f64);
+    let ticks = (seconds * tps)
+        .round()
+        .clamp(i64::MIN as f64, i64::MAX as f64);
     ticks / tps
 }
 

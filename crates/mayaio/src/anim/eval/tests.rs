@@ -19,7 +19,12 @@ fn curve(keys: &[(f64, f64)], kind: TangentType, pre: Infinity, post: Infinity) 
 
 #[test]
 fn keys_and_linear_spans() {
-    let c = curve(&[(0.0, 0.0), (1.0, 2.0), (2.0, 0.0)], TangentType::Linear, Infinity::Constant, Infinity::Constant);
+    let c = curve(
+        &[(0.0, 0.0), (1.0, 2.0), (2.0, 0.0)],
+        TangentType::Linear,
+        Infinity::Constant,
+        Infinity::Constant,
+    );
     assert_eq!(c.evaluate(-5.0), 0.0);
     assert_eq!(c.evaluate(0.5), 1.0);
     assert_eq!(c.evaluate(1.0), 2.0);
@@ -33,10 +38,20 @@ fn keys_and_linear_spans() {
 
 #[test]
 fn step_spans_hold_or_jump() {
-    let c = curve(&[(0.0, 1.0), (1.0, 2.0)], TangentType::Step, Infinity::Constant, Infinity::Constant);
+    let c = curve(
+        &[(0.0, 1.0), (1.0, 2.0)],
+        TangentType::Step,
+        Infinity::Constant,
+        Infinity::Constant,
+    );
     assert_eq!(c.evaluate(0.999), 1.0);
     assert_eq!(c.evaluate(1.0), 2.0);
-    let c = curve(&[(0.0, 1.0), (1.0, 2.0)], TangentType::StepNext, Infinity::Constant, Infinity::Constant);
+    let c = curve(
+        &[(0.0, 1.0), (1.0, 2.0)],
+        TangentType::StepNext,
+        Infinity::Constant,
+        Infinity::Constant,
+    );
     assert_eq!(c.evaluate(0.001), 2.0);
     assert_eq!(c.evaluate(0.0), 1.0);
 }
@@ -47,18 +62,38 @@ fn cycles_repeat_and_cycle_relative_offsets() {
     let c = curve(&keys, TangentType::Linear, Infinity::Cycle, Infinity::Cycle);
     assert!((c.evaluate(2.25) - 0.25).abs() < 1e-8);
     assert!((c.evaluate(-0.75) - 0.25).abs() < 1e-8);
-    let c = curve(&keys, TangentType::Linear, Infinity::CycleRelative, Infinity::CycleRelative);
+    let c = curve(
+        &keys,
+        TangentType::Linear,
+        Infinity::CycleRelative,
+        Infinity::CycleRelative,
+    );
     assert!((c.evaluate(2.25) - 2.25).abs() < 1e-8);
     assert!((c.evaluate(-0.75) + 0.75).abs() < 1e-8);
-    let c = curve(&keys, TangentType::Linear, Infinity::Oscillate, Infinity::Oscillate);
+    let c = curve(
+        &keys,
+        TangentType::Linear,
+        Infinity::Oscillate,
+        Infinity::Oscillate,
+    );
     assert!((c.evaluate(1.25) - 0.75).abs() < 1e-8);
     assert!((c.evaluate(2.25) - 0.25).abs() < 1e-8);
     assert!((c.evaluate(-0.25) - 0.25).abs() < 1e-8);
     // Linear tangents are flat at the open ends, so linear infinity continues flat ...
-    let c = curve(&keys, TangentType::Linear, Infinity::Linear, Infinity::Linear);
+    let c = curve(
+        &keys,
+        TangentType::Linear,
+        Infinity::Linear,
+        Infinity::Linear,
+    );
     assert_eq!(c.evaluate(3.0), 1.0);
     // ... and spline end tangents (the one-sided chord) continue the slope.
-    let c = curve(&keys, TangentType::Spline, Infinity::Linear, Infinity::Linear);
+    let c = curve(
+        &keys,
+        TangentType::Spline,
+        Infinity::Linear,
+        Infinity::Linear,
+    );
     assert!((c.evaluate(3.0) - 3.0).abs() < 1e-12);
     assert!((c.evaluate(-2.0) + 2.0).abs() < 1e-12);
 }
@@ -82,7 +117,11 @@ fn single_keys_stay_constant_under_every_infinity() {
 #[test]
 fn hostile_times_never_give_nan() {
     // Key times that are not on ticks, so folded times keep landing just outside.
-    let keys = [(0.1234567891, 1.0), (0.1234567891 + 1.0 / 3.0, -2.0), (0.9876543219, 5.0)];
+    let keys = [
+        (0.1234567891, 1.0),
+        (0.1234567891 + 1.0 / 3.0, -2.0),
+        (0.9876543219, 5.0),
+    ];
     for pre in Infinity::ALL {
         for post in Infinity::ALL {
             let c = curve(&keys, TangentType::Auto, pre, post);
@@ -101,13 +140,22 @@ fn hostile_times_never_give_nan() {
 
 #[test]
 fn batch_matches_single_evaluation_sorted_or_not() {
-    let keys: Vec<(f64, f64)> = (0..50).map(|i| (i as f64 * 0.1, ((i * 7919) % 13) as f64)).collect();
-    for kind in [TangentType::Auto, TangentType::Spline, TangentType::Linear, TangentType::Step] {
+    let keys: Vec<(f64, f64)> = (0..50)
+        .map(|i| (i as f64 * 0.1, ((i * 7919) % 13) as f64))
+        .collect();
+    for kind in [
+        TangentType::Auto,
+        TangentType::Spline,
+        TangentType::Linear,
+        TangentType::Step,
+    ] {
         for weighted in [false, true] {
             let mut c = curve(&keys, kind, Infinity::Oscillate, Infinity::CycleRelative);
             c.set_weighted(weighted);
             let sorted: Vec<f64> = (0..20_000).map(|i| -3.0 + i as f64 * 0.0005).collect();
-            let shuffled: Vec<f64> = (0..20_000).map(|i| -3.0 + ((i * 7841) % 20_000) as f64 * 0.0005).collect();
+            let shuffled: Vec<f64> = (0..20_000)
+                .map(|i| -3.0 + ((i * 7841) % 20_000) as f64 * 0.0005)
+                .collect();
             for times in [&sorted, &shuffled] {
                 let batch = c.evaluate_many(times);
                 for (t, v) in times.iter().zip(&batch) {

@@ -36,7 +36,10 @@ impl Token<'_> {
     /// How an error message shows this token.
     pub fn describe(&self) -> String {
         match self.kind {
-            Kind::Word => format!("\"{}\"", crate::error::describe_bytes(self.text).trim_matches('"')),
+            Kind::Word => format!(
+                "\"{}\"",
+                crate::error::describe_bytes(self.text).trim_matches('"')
+            ),
             Kind::Semi => "';'".into(),
             Kind::Open => "'{'".into(),
             Kind::Close => "'}'".into(),
@@ -99,11 +102,20 @@ pub(crate) fn tokenize(bytes: &[u8]) -> Vec<Token<'_>> {
                     column: column(i, line_start),
                     lone_slash_before: std::mem::take(&mut lone_slash),
                 });
-                i = if bytes.get(end) == Some(&b'"') { end + 1 } else { end };
+                i = if bytes.get(end) == Some(&b'"') {
+                    end + 1
+                } else {
+                    end
+                };
             }
             _ => {
                 let start = i;
-                while i < bytes.len() && !matches!(bytes[i], b' ' | b'\t' | b'\r' | b'\n' | b';' | b'{' | b'}' | 0x0b | 0x0c) {
+                while i < bytes.len()
+                    && !matches!(
+                        bytes[i],
+                        b' ' | b'\t' | b'\r' | b'\n' | b';' | b'{' | b'}' | 0x0b | 0x0c
+                    )
+                {
                     i += 1;
                 }
                 tokens.push(Token {
@@ -128,7 +140,23 @@ mod tests {
     fn words_punctuation_comments_and_positions() {
         let t = tokenize(b"animVersion 1.1; // c\n# x\nanim \"a b\" 0 1 2;\nkeys {\r\n}");
         let words: Vec<String> = t.iter().map(|t| t.text_lossy()).collect();
-        assert_eq!(words, ["animVersion", "1.1", ";", "anim", "a b", "0", "1", "2", ";", "keys", "{", "}"]);
+        assert_eq!(
+            words,
+            [
+                "animVersion",
+                "1.1",
+                ";",
+                "anim",
+                "a b",
+                "0",
+                "1",
+                "2",
+                ";",
+                "keys",
+                "{",
+                "}"
+            ]
+        );
         assert_eq!((t[3].line, t[3].column), (3, 1));
         assert_eq!((t[4].line, t[4].column, t[4].offset), (3, 6, 31));
         assert_eq!(t[11].line, 5);

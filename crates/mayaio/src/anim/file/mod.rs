@@ -32,6 +32,7 @@ pub const ANIM_VERSION: &str = "1.1";
 /// The header of an `.anim` file. Units that the file does not state are `None` (Maya
 /// then uses the scene's UI units; readers here use [`ReadOptions::default_units`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct Header {
     /// `animVersion`: "1.0" or "1.1".
     pub anim_version: String,
@@ -71,7 +72,10 @@ impl Header {
     /// The header's units, with `defaults` for those it does not state.
     pub fn units(&self, defaults: &Units) -> Units {
         Units {
-            time: self.time_unit.clone().unwrap_or_else(|| defaults.time.clone()),
+            time: self
+                .time_unit
+                .clone()
+                .unwrap_or_else(|| defaults.time.clone()),
             linear: self.linear_unit.unwrap_or(defaults.linear),
             angular: self.angular_unit.unwrap_or(defaults.angular),
         }
@@ -208,7 +212,8 @@ impl CurveUnits {
 }
 
 /// One clipboard item: `anim` line plus, unless it is a placeholder, its curve.
-#[derive(Debug, Clone, PartialEq)]
+/// (Equality ignores [`Entry::line`], which only says where it was read.)
+#[derive(Debug, Clone)]
 pub struct Entry {
     /// The full attribute name (`rotate.rotateX`); `None` for an unconnected curve or a
     /// placeholder.
@@ -227,10 +232,36 @@ pub struct Entry {
     pub line: u32,
 }
 
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        (
+            &self.attribute,
+            &self.leaf,
+            &self.node,
+            self.row,
+            self.child,
+            self.attr,
+            &self.curve,
+        ) == (
+            &o.attribute,
+            &o.leaf,
+            &o.node,
+            o.row,
+            o.child,
+            o.attr,
+            &o.curve,
+        )
+    }
+}
+
 impl Entry {
     /// A curve connected to `node.attribute`.
     pub fn new(node: &str, attribute: &str, curve: FileCurve) -> Self {
-        let leaf = attribute.rsplit('.').next().unwrap_or(attribute).to_string();
+        let leaf = attribute
+            .rsplit('.')
+            .next()
+            .unwrap_or(attribute)
+            .to_string();
         Entry {
             attribute: Some(attribute.to_string()),
             leaf: Some(leaf),
@@ -297,7 +328,10 @@ impl AnimFile {
         }
         self.curves()
             .find(|(e, _)| e.channel() == name)
-            .or_else(|| self.curves().find(|(e, _)| e.attribute.as_deref() == Some(name)))
+            .or_else(|| {
+                self.curves()
+                    .find(|(e, _)| e.attribute.as_deref() == Some(name))
+            })
             .or_else(|| self.curves().find(|(e, _)| e.leaf.as_deref() == Some(name)))
     }
 }
@@ -314,10 +348,15 @@ mod unit_names {
                         None => s.serialize_none(),
                     }
                 }
-                pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<$ty>, D::Error> {
+                pub fn deserialize<'de, D: Deserializer<'de>>(
+                    d: D,
+                ) -> Result<Option<$ty>, D::Error> {
                     let name: Option<String> = Option::deserialize(d)?;
-                    name.map(|n| <$ty>::parse(&n).ok_or_else(|| serde::de::Error::custom(format!("unknown unit {n:?}"))))
-                        .transpose()
+                    name.map(|n| {
+                        <$ty>::parse(&n)
+                            .ok_or_else(|| serde::de::Error::custom(format!("unknown unit {n:?}")))
+                    })
+                    .transpose()
                 }
             }
         };

@@ -29,7 +29,7 @@ use super::{AnimFile, Entry, FileCurve, Header, OutputUnit};
 use crate::anim::curve::{Curve, CurveSettings};
 use crate::anim::key::{Key, Tangent};
 use crate::anim::tangents::TangentOptions;
-use crate::anim::types::{InputKind, Infinity, OutputKind, TangentType};
+use crate::anim::types::{Infinity, InputKind, OutputKind, TangentType};
 use crate::error::{Diagnostic, Location, Severity};
 use crate::units::{AngularUnit, LinearUnit, TimeUnit, Units};
 use crate::{Error, Result};
@@ -150,7 +150,11 @@ impl<'a> Parser<'a> {
             strict: options.strictness == Strictness::Strict,
             options,
             diags: Vec::new(),
-            eof: Location::text(bytes.len() as u64, line, (bytes.len() - line_start + 1) as u32),
+            eof: Location::text(
+                bytes.len() as u64,
+                line,
+                (bytes.len() - line_start + 1) as u32,
+            ),
             version: Version::V11,
         }
     }
@@ -179,11 +183,21 @@ impl<'a> Parser<'a> {
     }
 
     /// Something off the format: an error in strict mode, a warning in lenient mode.
-    fn off_spec(&mut self, code: &'static str, location: Location, expected: &str, found: &str) -> Result<()> {
+    fn off_spec(
+        &mut self,
+        code: &'static str,
+        location: Location,
+        expected: &str,
+        found: &str,
+    ) -> Result<()> {
         if self.strict {
             Err(Error::format_at(location, expected, found))
         } else {
-            self.warn(code, location, format!("expected {expected}, found {found}"));
+            self.warn(
+                code,
+                location,
+                format!("expected {expected}, found {found}"),
+            );
             Ok(())
         }
     }
@@ -195,17 +209,32 @@ impl<'a> Parser<'a> {
         let mut words: Vec<Token<'a>> = Vec::new();
         loop {
             let Some(token) = self.peek().cloned() else {
-                return Ok(Stmt { words, end: End::Eof });
+                return Ok(Stmt {
+                    words,
+                    end: End::Eof,
+                });
             };
             if token.lone_slash_before && self.strict {
-                return Err(Error::format_at(token.location(), "'//' before a comment", "a single '/'"));
+                return Err(Error::format_at(
+                    token.location(),
+                    "'//' before a comment",
+                    "a single '/'",
+                ));
             }
             match token.kind {
                 Kind::Semi => {
                     self.pos += 1;
-                    return Ok(Stmt { words, end: End::Semi });
+                    return Ok(Stmt {
+                        words,
+                        end: End::Semi,
+                    });
                 }
-                Kind::Open | Kind::Close => return Ok(Stmt { words, end: End::Brace }),
+                Kind::Open | Kind::Close => {
+                    return Ok(Stmt {
+                        words,
+                        end: End::Brace,
+                    })
+                }
                 Kind::Word => {
                     if let Some(last) = words.last() {
                         if token.line != last.line {
@@ -214,8 +243,16 @@ impl<'a> Parser<'a> {
                                 last.line,
                                 last.column + last.text.len() as u32,
                             );
-                            self.off_spec("missing-semicolon", at, "';' at the end of the line", "a line break")?;
-                            return Ok(Stmt { words, end: End::Line });
+                            self.off_spec(
+                                "missing-semicolon",
+                                at,
+                                "';' at the end of the line",
+                                "a line break",
+                            )?;
+                            return Ok(Stmt {
+                                words,
+                                end: End::Line,
+                            });
                         }
                     }
                     words.push(token);
@@ -235,7 +272,13 @@ impl<'a> Parser<'a> {
                 let found = Self::describe(next.as_ref());
                 let at = stmt.words.last().map_or_else(
                     || self.location_of(next.as_ref()),
-                    |t| Location::text((t.offset + t.text.len()) as u64, t.line, t.column + t.text.len() as u32),
+                    |t| {
+                        Location::text(
+                            (t.offset + t.text.len()) as u64,
+                            t.line,
+                            t.column + t.text.len() as u32,
+                        )
+                    },
                 );
                 self.off_spec("missing-semicolon", at, "';'", &found)
             }
@@ -262,7 +305,12 @@ impl<'a> Parser<'a> {
         match text.parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(Some(x)),
             _ => {
-                self.off_spec("bad-number", token.location(), &format!("{what} (a finite number)"), &token.describe())?;
+                self.off_spec(
+                    "bad-number",
+                    token.location(),
+                    &format!("{what} (a finite number)"),
+                    &token.describe(),
+                )?;
                 Ok(None)
             }
         }
@@ -273,7 +321,12 @@ impl<'a> Parser<'a> {
         if let Ok(x) = text.parse::<u32>() {
             return Ok(x);
         }
-        self.off_spec("bad-integer", token.location(), &format!("{what} (a whole number)"), &token.describe())?;
+        self.off_spec(
+            "bad-integer",
+            token.location(),
+            &format!("{what} (a whole number)"),
+            &token.describe(),
+        )?;
         Ok(text
             .parse::<f64>()
             .ok()
@@ -293,7 +346,12 @@ impl<'a> Parser<'a> {
                     keyword.line,
                     keyword.column + keyword.text.len() as u32,
                 );
-                self.off_spec("missing-value", at, &format!("a value after {}", keyword.describe()), "nothing")?;
+                self.off_spec(
+                    "missing-value",
+                    at,
+                    &format!("a value after {}", keyword.describe()),
+                    "nothing",
+                )?;
                 Ok(None)
             }
             _ => {
@@ -324,8 +382,16 @@ impl<'a> Parser<'a> {
         }
         if !has_version {
             let next = self.tokens.first().cloned();
-            let (loc, found) = (self.location_of(next.as_ref()), Self::describe(next.as_ref()));
-            self.off_spec("missing-version", loc, "animVersion (the first statement)", &found)?;
+            let (loc, found) = (
+                self.location_of(next.as_ref()),
+                Self::describe(next.as_ref()),
+            );
+            self.off_spec(
+                "missing-version",
+                loc,
+                "animVersion (the first statement)",
+                &found,
+            )?;
             header.anim_version = super::ANIM_VERSION.to_string();
             self.version = Version::V11;
         }
@@ -348,11 +414,21 @@ impl<'a> Parser<'a> {
             match token.kind {
                 Kind::Word if token.text == b"anim" => entries.push(self.entry(&header)?),
                 Kind::Word if HEADER_KEYWORDS.iter().any(|k| k.as_bytes() == token.text) => {
-                    self.off_spec("header-in-body", token.location(), "anim (header keywords come first)", &token.describe())?;
+                    self.off_spec(
+                        "header-in-body",
+                        token.location(),
+                        "anim (header keywords come first)",
+                        &token.describe(),
+                    )?;
                     self.header_statement(&mut header)?;
                 }
                 _ => {
-                    self.off_spec("unknown-keyword", token.location(), "anim", &token.describe())?;
+                    self.off_spec(
+                        "unknown-keyword",
+                        token.location(),
+                        "anim",
+                        &token.describe(),
+                    )?;
                     self.skip_statement();
                 }
             }
@@ -363,7 +439,10 @@ impl<'a> Parser<'a> {
     /// Skips to the end of the current statement (lenient recovery); a lone brace counts
     /// as a statement.
     fn skip_statement(&mut self) {
-        if matches!(self.peek().map(|t| t.kind), Some(Kind::Open | Kind::Close | Kind::Semi)) {
+        if matches!(
+            self.peek().map(|t| t.kind),
+            Some(Kind::Open | Kind::Close | Kind::Semi)
+        ) {
             self.pos += 1;
             return;
         }
@@ -390,7 +469,12 @@ impl<'a> Parser<'a> {
                     "1.0" => Version::V10,
                     "1.1" => Version::V11,
                     _ => {
-                        self.off_spec("version", value.location(), "animVersion 1.0 or 1.1", &value.describe())?;
+                        self.off_spec(
+                            "version",
+                            value.location(),
+                            "animVersion 1.0 or 1.1",
+                            &value.describe(),
+                        )?;
                         match text.parse::<f64>() {
                             Ok(v) if v < 1.1 => Version::V10,
                             _ => Version::V11,
@@ -398,9 +482,27 @@ impl<'a> Parser<'a> {
                     }
                 };
             }
-            "timeUnit" => header.time_unit = self.unit(&value, TimeUnit::parse, "a time unit (game film pal ntsc show palf ntscf hour min sec millisec ...)")?,
-            "linearUnit" => header.linear_unit = self.unit(&value, LinearUnit::parse, "a linear unit (mm cm m km in ft yd mi)")?,
-            "angularUnit" => header.angular_unit = self.unit(&value, AngularUnit::parse, "an angular unit (rad deg min sec)")?,
+            "timeUnit" => {
+                header.time_unit = self.unit(
+                    &value,
+                    TimeUnit::parse,
+                    "a time unit (game film pal ntsc show palf ntscf hour min sec millisec ...)",
+                )?
+            }
+            "linearUnit" => {
+                header.linear_unit = self.unit(
+                    &value,
+                    LinearUnit::parse,
+                    "a linear unit (mm cm m km in ft yd mi)",
+                )?
+            }
+            "angularUnit" => {
+                header.angular_unit = self.unit(
+                    &value,
+                    AngularUnit::parse,
+                    "an angular unit (rad deg min sec)",
+                )?
+            }
             "startTime" => header.start_time = self.number(&value, "startTime")?,
             "endTime" => header.end_time = self.number(&value, "endTime")?,
             "startUnitless" => header.start_unitless = self.number(&value, "startUnitless")?,
@@ -410,12 +512,22 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    fn unit<U>(&mut self, token: &Token<'a>, parse: impl Fn(&str) -> Option<U>, expected: &str) -> Result<Option<U>> {
+    fn unit<U>(
+        &mut self,
+        token: &Token<'a>,
+        parse: impl Fn(&str) -> Option<U>,
+        expected: &str,
+    ) -> Result<Option<U>> {
         let text = token.text_lossy();
         match parse(&text) {
             Some(u) => Ok(Some(u)),
             None => {
-                self.off_spec("unknown-unit", token.location(), expected, &token.describe())?;
+                self.off_spec(
+                    "unknown-unit",
+                    token.location(),
+                    expected,
+                    &token.describe(),
+                )?;
                 Ok(None)
             }
         }
@@ -439,18 +551,32 @@ impl<'a> Parser<'a> {
                 Some(t) => *slot = self.integer(t, ["row", "child", "attr"][i])?,
                 None => {
                     let after = numbers.last().or(names.last().copied()).unwrap_or(&anim);
-                    let loc = Location::text((after.offset + after.text.len()) as u64, after.line, after.column + after.text.len() as u32);
+                    let loc = Location::text(
+                        (after.offset + after.text.len()) as u64,
+                        after.line,
+                        after.column + after.text.len() as u32,
+                    );
                     self.off_spec("field-count", loc, "row, child and attr numbers", "fewer")?;
                     break;
                 }
             }
         }
         if let Some(extra) = numbers.get(3) {
-            self.off_spec("field-count", extra.location(), "';' after row, child and attr", &extra.describe())?;
+            self.off_spec(
+                "field-count",
+                extra.location(),
+                "';' after row, child and attr",
+                &extra.describe(),
+            )?;
         }
         if names.len() == 2 || names.len() > 3 {
             let t = names[names.len().min(3) - 1];
-            self.off_spec("field-count", t.location(), "one name (attribute or node) or three (attribute, leaf, node)", &format!("{} names", names.len()))?;
+            self.off_spec(
+                "field-count",
+                t.location(),
+                "one name (attribute or node) or three (attribute, leaf, node)",
+                &format!("{} names", names.len()),
+            )?;
         }
         let name = |i: usize| names.get(i).map(|t| t.text_lossy());
         let has_curve = self.peek_word() == Some(b"animData");
@@ -477,8 +603,16 @@ impl<'a> Parser<'a> {
             // A placeholder: the name is the node's.
             if names.len() != 1 {
                 let next = self.peek().cloned();
-                let (loc, found) = (self.location_of(next.as_ref()), Self::describe(next.as_ref()));
-                self.off_spec("missing-anim-data", loc, "animData (or a placeholder with one node name)", &found)?;
+                let (loc, found) = (
+                    self.location_of(next.as_ref()),
+                    Self::describe(next.as_ref()),
+                );
+                self.off_spec(
+                    "missing-anim-data",
+                    loc,
+                    "animData (or a placeholder with one node name)",
+                    &found,
+                )?;
             }
             entry.node = name(0);
         }
@@ -490,10 +624,20 @@ impl<'a> Parser<'a> {
     fn anim_data(&mut self, header: &Header) -> Result<FileCurve> {
         let stmt = self.statement()?; // "animData"
         if stmt.words.len() > 1 {
-            self.off_spec("extra-value", stmt.words[1].location(), "'{'", &stmt.words[1].describe())?;
+            self.off_spec(
+                "extra-value",
+                stmt.words[1].location(),
+                "'{'",
+                &stmt.words[1].describe(),
+            )?;
         }
         if stmt.end == End::Semi {
-            self.off_spec("stray-semicolon", stmt.words[0].location(), "'{' after animData", "';'")?;
+            self.off_spec(
+                "stray-semicolon",
+                stmt.words[0].location(),
+                "'{' after animData",
+                "';'",
+            )?;
         }
         self.expect_brace(Kind::Open)?;
         let mut raw = RawSettings::default();
@@ -506,14 +650,24 @@ impl<'a> Parser<'a> {
             };
             match token.kind {
                 Kind::Close => {
-                    self.off_spec("missing-keys", token.location(), "keys { ... } before the end of animData", "'}'")?;
+                    self.off_spec(
+                        "missing-keys",
+                        token.location(),
+                        "keys { ... } before the end of animData",
+                        "'}'",
+                    )?;
                     self.pos += 1;
                     break;
                 }
                 Kind::Word if token.text == b"keys" => {
                     let stmt = self.statement()?;
                     if stmt.words.len() > 1 || stmt.end == End::Semi {
-                        self.off_spec("extra-value", stmt.words[0].location(), "'{' after keys", "something else")?;
+                        self.off_spec(
+                            "extra-value",
+                            stmt.words[0].location(),
+                            "'{' after keys",
+                            "something else",
+                        )?;
                     }
                     self.expect_brace(Kind::Open)?;
                     keys_token = Some(token);
@@ -533,7 +687,12 @@ impl<'a> Parser<'a> {
                         "weighted" => {
                             if let Some(v) = self.one_value(&stmt)? {
                                 if self.version == Version::V10 {
-                                    self.off_spec("weighted-in-1.0", stmt.words[0].location(), "no weighted keyword in an animVersion 1.0 file", "weighted")?;
+                                    self.off_spec(
+                                        "weighted-in-1.0",
+                                        stmt.words[0].location(),
+                                        "no weighted keyword in an animVersion 1.0 file",
+                                        "weighted",
+                                    )?;
                                 }
                                 raw.weighted = Some(self.flag(&v, "weighted (0 or 1)")?);
                             }
@@ -550,7 +709,12 @@ impl<'a> Parser<'a> {
                     }
                 }
                 Kind::Open | Kind::Semi => {
-                    self.off_spec("stray-token", token.location(), "an animData keyword", &token.describe())?;
+                    self.off_spec(
+                        "stray-token",
+                        token.location(),
+                        "an animData keyword",
+                        &token.describe(),
+                    )?;
                     self.pos += 1;
                 }
             }
@@ -562,8 +726,14 @@ impl<'a> Parser<'a> {
         };
         let mut keys = keys;
         if keys.windows(2).any(|w| w[1].time < w[0].time) {
-            let at = keys_token.as_ref().map_or_else(|| self.eof.clone(), |t| t.location());
-            self.warn("keys-out-of-order", at, "keys are not in time order; they are sorted");
+            let at = keys_token
+                .as_ref()
+                .map_or_else(|| self.eof.clone(), |t| t.location());
+            self.warn(
+                "keys-out-of-order",
+                at,
+                "keys are not in time order; they are sorted",
+            );
         }
         if keys_token.is_some() {
             // The closing braces of keys and animData.
@@ -592,20 +762,43 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn word_of<T>(&mut self, token: &Option<Token<'a>>, parse: impl Fn(&str) -> Option<T>, default: T, expected: &str) -> Result<T> {
-        let Some(token) = token else { return Ok(default) };
+    fn word_of<T>(
+        &mut self,
+        token: &Option<Token<'a>>,
+        parse: impl Fn(&str) -> Option<T>,
+        default: T,
+        expected: &str,
+    ) -> Result<T> {
+        let Some(token) = token else {
+            return Ok(default);
+        };
         match parse(&token.text_lossy()) {
             Some(v) => Ok(v),
             None => {
-                self.off_spec("unknown-word", token.location(), expected, &token.describe())?;
+                self.off_spec(
+                    "unknown-word",
+                    token.location(),
+                    expected,
+                    &token.describe(),
+                )?;
                 Ok(default)
             }
         }
     }
 
     fn settings(&mut self, raw: &RawSettings<'a>, header: &Header) -> Result<Settings> {
-        let input = self.word_of(&raw.input, InputKind::parse, InputKind::Time, "input time or unitless")?;
-        let output = self.word_of(&raw.output, OutputKind::parse, OutputKind::Linear, "output linear, angular, time or unitless")?;
+        let input = self.word_of(
+            &raw.input,
+            InputKind::parse,
+            InputKind::Time,
+            "input time or unitless",
+        )?;
+        let output = self.word_of(
+            &raw.output,
+            OutputKind::parse,
+            OutputKind::Linear,
+            "output linear, angular, time or unitless",
+        )?;
         let inf = "constant, linear, cycle, cycleRelative or oscillate";
         let pre_infinity = self.word_of(&raw.pre, Infinity::parse, Infinity::Constant, inf)?;
         let post_infinity = self.word_of(&raw.post, Infinity::parse, Infinity::Constant, inf)?;
@@ -614,7 +807,12 @@ impl<'a> Parser<'a> {
             (Some(t), InputKind::Time) => self.unit(t, TimeUnit::parse, "a time unit")?,
             (Some(t), InputKind::Unitless) => {
                 if t.text != b"unitless" {
-                    self.off_spec("unknown-unit", t.location(), "inputUnit unitless (the input is unitless)", &t.describe())?;
+                    self.off_spec(
+                        "unknown-unit",
+                        t.location(),
+                        "inputUnit unitless (the input is unitless)",
+                        &t.describe(),
+                    )?;
                 }
                 None
             }
@@ -693,7 +891,11 @@ impl<'a> Parser<'a> {
             return Ok(t);
         }
         if text == "global" {
-            self.warn("global-tangent", token.location(), "tangent type global: read as auto, Maya's default");
+            self.warn(
+                "global-tangent",
+                token.location(),
+                "tangent type global: read as auto, Maya's default",
+            );
             return Ok(TangentType::Auto);
         }
         self.off_spec("unknown-tangent-type", token.location(), "a tangent type (fixed linear flat step stepnext slow fast spline clamped plateau auto automix autoease autocustom)", &token.describe())?;
@@ -707,25 +909,51 @@ impl<'a> Parser<'a> {
     fn key(&mut self, stmt: &Stmt<'a>, s: &Settings) -> Result<Option<Key>> {
         let w = &stmt.words;
         let end_of = |t: &Token<'a>| {
-            Location::text((t.offset + t.text.len()) as u64, t.line, t.column + t.text.len() as u32)
+            Location::text(
+                (t.offset + t.text.len()) as u64,
+                t.line,
+                t.column + t.text.len() as u32,
+            )
         };
         if w.len() < 4 {
             let last = &w[w.len() - 1];
             let found = format!("{} fields", w.len());
-            self.off_spec("field-count", end_of(last), "time, value, in and out tangent types, and the lock flags", &found)?;
+            self.off_spec(
+                "field-count",
+                end_of(last),
+                "time, value, in and out tangent types, and the lock flags",
+                &found,
+            )?;
             return Ok(None);
         }
         let in_type = self.tangent_type(&w[2])?;
         let out_type = self.tangent_type(&w[3])?;
-        let fixed = [in_type, out_type].iter().filter(|t| **t == TangentType::Fixed).count();
+        let fixed = [in_type, out_type]
+            .iter()
+            .filter(|t| **t == TangentType::Fixed)
+            .count();
         let base = |v: Version| if v == Version::V10 { 6 } else { 7 };
         let expected = base(self.version) + 2 * fixed;
-        let other = if self.version == Version::V10 { Version::V11 } else { Version::V10 };
+        let other = if self.version == Version::V10 {
+            Version::V11
+        } else {
+            Version::V10
+        };
         let mut has_breakdown = self.version == Version::V11;
         if w.len() != expected {
-            let version = if self.version == Version::V10 { "1.0" } else { "1.1" };
-            let what = format!("{expected} fields for this key (animVersion {version}, {fixed} fixed tangents)");
-            let at = if w.len() > expected { w[expected].location() } else { end_of(&w[w.len() - 1]) };
+            let version = if self.version == Version::V10 {
+                "1.0"
+            } else {
+                "1.1"
+            };
+            let what = format!(
+                "{expected} fields for this key (animVersion {version}, {fixed} fixed tangents)"
+            );
+            let at = if w.len() > expected {
+                w[expected].location()
+            } else {
+                end_of(&w[w.len() - 1])
+            };
             self.off_spec("field-count", at, &what, &w.len().to_string())?;
             if w.len() == base(other) + 2 * fixed {
                 has_breakdown = other == Version::V11;
@@ -786,7 +1014,12 @@ impl<'a> Parser<'a> {
         };
         if weight < 0.0 {
             let t = &w[i + 1];
-            self.off_spec("negative-weight", t.location(), "a tangent weight of 0 or more", &t.describe())?;
+            self.off_spec(
+                "negative-weight",
+                t.location(),
+                "a tangent weight of 0 or more",
+                &t.describe(),
+            )?;
             weight = -weight;
         }
         Ok(fixed_tangent(angle * s.angle_factor, weight, s))
@@ -809,7 +1042,11 @@ struct Settings {
 /// (radians) and a weight. On non-weighted curves the weight only scales the vector, whose
 /// direction is all that matters, so a zero weight still keeps the direction.
 fn fixed_tangent(angle: f64, weight: f64, s: &Settings) -> Tangent {
-    let weight = if !s.curve.weighted && weight == 0.0 { 1.0 } else { weight };
+    let weight = if !s.curve.weighted && weight == 0.0 {
+        1.0
+    } else {
+        weight
+    };
     let (sin, cos) = angle.sin_cos();
     if s.maya2 {
         // Maya 2.x: the polar form is already in seconds and internal units.
@@ -823,7 +1060,12 @@ fn fixed_tangent(angle: f64, weight: f64, s: &Settings) -> Tangent {
 
 /// The angle (in `angle_unit` radians factor) and weight of a fixed tangent, for writing:
 /// the inverse of [`fixed_tangent`].
-pub(super) fn angle_and_weight(t: Tangent, input_factor: f64, output_factor: f64, maya2: bool) -> (f64, f64) {
+pub(super) fn angle_and_weight(
+    t: Tangent,
+    input_factor: f64,
+    output_factor: f64,
+    maya2: bool,
+) -> (f64, f64) {
     let (dx, dy) = if maya2 {
         (t.x / 3.0, t.y / 3.0)
     } else {

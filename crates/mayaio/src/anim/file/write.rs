@@ -38,7 +38,7 @@ pub fn write(name: &str, file: &AnimFile, options: &WriteOptions) -> Result<()> 
 }
 
 /// A number as the file shows it: the shortest text that reads back to the same double.
-pub(crate) fn number(x: f64) -> String {
+pub fn number(x: f64) -> String {
     if x == 0.0 {
         return "0".to_string();
     }
@@ -53,7 +53,9 @@ pub(crate) fn number(x: f64) -> String {
 /// A name, double-quoted when it would not survive as one word.
 fn name(text: &str) -> String {
     let plain = !text.is_empty()
-        && !text.bytes().any(|b| b.is_ascii_whitespace() || matches!(b, b';' | b'{' | b'}' | b'"'))
+        && !text
+            .bytes()
+            .any(|b| b.is_ascii_whitespace() || matches!(b, b';' | b'{' | b'}' | b'"'))
         && !text.starts_with("//")
         && !text.starts_with('#')
         && !text.as_bytes()[0].is_ascii_digit();

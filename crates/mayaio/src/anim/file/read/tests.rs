@@ -46,21 +46,34 @@ anim joint4 3 0 0;\n"
     assert_eq!(file.header.start_time, Some(1.0));
     assert_eq!(file.entries.len(), 4);
     let e = &file.entries[0];
-    assert_eq!((e.attribute.as_deref(), e.leaf.as_deref(), e.node.as_deref()), (Some("rotate.rotateX"), Some("rotateX"), Some("joint1")));
+    assert_eq!(
+        (e.attribute.as_deref(), e.leaf.as_deref(), e.node.as_deref()),
+        (Some("rotate.rotateX"), Some("rotateX"), Some("joint1"))
+    );
     assert_eq!(e.channel(), "joint1.rotateX");
     let c = &e.curve.as_ref().unwrap().curve;
     assert_eq!(c.keys()[1].time, 30.0 / 24.0);
     assert!((c.keys()[1].value - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
     assert!((c.evaluate(15.5 / 24.0) - std::f64::consts::FRAC_PI_4).abs() < 1e-12);
     assert_eq!(file.entries[1].attribute.as_deref(), Some("rotate.rotateZ"));
-    assert_eq!((file.entries[1].row, file.entries[1].child, file.entries[1].attr), (1, 1, 1));
+    assert_eq!(
+        (
+            file.entries[1].row,
+            file.entries[1].child,
+            file.entries[1].attr
+        ),
+        (1, 1, 1)
+    );
     let unitless = file.entries[2].curve.as_ref().unwrap();
     assert_eq!(file.entries[2].attribute, None);
     assert_eq!(unitless.curve.input(), InputKind::Unitless);
     assert_eq!(unitless.curve.keys()[0].time, 0.0);
     let placeholder = &file.entries[3];
     assert!(placeholder.is_placeholder());
-    assert_eq!((placeholder.node.as_deref(), placeholder.row), (Some("joint4"), 3));
+    assert_eq!(
+        (placeholder.node.as_deref(), placeholder.row),
+        (Some("joint4"), 3)
+    );
     assert_eq!(file.find("joint1.rotateX").unwrap().0.line, 10);
     assert!(file.find("#2").is_some() && file.find("nope").is_none());
 }
@@ -68,8 +81,19 @@ anim joint4 3 0 0;\n"
 #[test]
 fn every_anim_data_keyword_and_tangent_type() {
     let mut keys = String::new();
-    for (i, t) in TangentType::ALL.iter().filter(|t| **t != TangentType::Fixed).enumerate() {
-        keys.push_str(&format!("    {} {} {} {} 0 1 {};\n", i * 2, i % 3, t.name(), t.name(), i % 2));
+    for (i, t) in TangentType::ALL
+        .iter()
+        .filter(|t| **t != TangentType::Fixed)
+        .enumerate()
+    {
+        keys.push_str(&format!(
+            "    {} {} {} {} 0 1 {};\n",
+            i * 2,
+            i % 3,
+            t.name(),
+            t.name(),
+            i % 2
+        ));
     }
     let text = one_curve(
         "  input time;\n  output linear;\n  weighted 1;\n  inputUnit ntsc;\n  outputUnit m;\n  tangentAngleUnit rad;\n  preInfinity cycleRelative;\n  postInfinity oscillate;\n",
@@ -78,11 +102,17 @@ fn every_anim_data_keyword_and_tangent_type() {
     let (file, _) = strict(&text).unwrap();
     let fc = file.entries[0].curve.as_ref().unwrap();
     assert_eq!(fc.input_unit.as_ref().map(|u| u.name()), Some("ntsc"));
-    assert_eq!(fc.output_unit.as_ref().map(|u| u.name()), Some("m".to_string()));
+    assert_eq!(
+        fc.output_unit.as_ref().map(|u| u.name()),
+        Some("m".to_string())
+    );
     assert_eq!(fc.tangent_angle_unit, Some(AngularUnit::Radian));
     let c = &fc.curve;
     assert!(c.is_weighted());
-    assert_eq!((c.pre_infinity(), c.post_infinity()), (Infinity::CycleRelative, Infinity::Oscillate));
+    assert_eq!(
+        (c.pre_infinity(), c.post_infinity()),
+        (Infinity::CycleRelative, Infinity::Oscillate)
+    );
     assert_eq!(c.keys()[1].time, 2.0 / 30.0);
     assert_eq!(c.keys()[1].value, 100.0);
     assert!(!c.keys()[0].tangents_locked && c.keys()[0].weights_locked && c.keys()[1].breakdown);
@@ -95,7 +125,12 @@ fn every_anim_data_keyword_and_tangent_type() {
 fn fixed_tangents_in_every_angular_unit_weighted_or_not() {
     // 45 degrees in frame/centimetre space, handle length 2 frames-ish (weight 2).
     let degrees = 45.0f64;
-    for (unit, angle) in [("deg", degrees), ("rad", degrees.to_radians()), ("min", degrees * 60.0), ("sec", degrees * 3600.0)] {
+    for (unit, angle) in [
+        ("deg", degrees),
+        ("rad", degrees.to_radians()),
+        ("min", degrees * 60.0),
+        ("sec", degrees * 3600.0),
+    ] {
         for weighted in [0, 1] {
             let text = one_curve(
                 &format!("  weighted {weighted};\n  tangentAngleUnit {unit};\n"),
@@ -141,18 +176,69 @@ fn strict_errors_are_located() {
     assert!(strict(&ok).is_ok());
     let cases: Vec<(String, (u32, u32), &str)> = vec![
         (ok.replace("animVersion 1.1;\n", ""), (1, 1), "animVersion"),
-        (ok.replace("animVersion 1.1", "animVersion 2.0"), (1, 13), "1.0 or 1.1"),
-        (ok.replace("timeUnit film", "timeUnit fast"), (3, 10), "time unit"),
-        (ok.replace("    1 0 linear linear 1 1 0;", "    1 0 linear linear 1 1 0"), (11, 28), "';'"),
-        (ok.replace("1 0 linear linear", "1 0 linear bouncy"), (11, 16), "tangent type"),
-        (ok.replace("1 0 linear linear 1 1 0", "1 nan linear linear 1 1 0"), (11, 7), "finite number"),
-        (ok.replace("1 0 linear linear 1 1 0", "1 0 linear linear 1 1 0 5"), (11, 29), "7 fields"),
-        (ok.replace("animData {\n", "animData {\n  wobble 3;\n"), (10, 3), "animData keyword"),
-        (ok.replace("anim translate", "anim2 translate"), (8, 1), "anim"),
-        (ok.trim_end().trim_end_matches('}').to_string(), (13, 1), "'}'"),
-        (ok.replace("  keys {\n", "  output sideways;\n  keys {\n"), (10, 10), "output"),
-        (ok.replace("anim translate", "/ note\nanim translate"), (9, 1), "'//'"),
-        (ok.replace("0 1 0;\nanimData", "0 1;\nanimData"), (8, 48), "row, child and attr"),
+        (
+            ok.replace("animVersion 1.1", "animVersion 2.0"),
+            (1, 13),
+            "1.0 or 1.1",
+        ),
+        (
+            ok.replace("timeUnit film", "timeUnit fast"),
+            (3, 10),
+            "time unit",
+        ),
+        (
+            ok.replace(
+                "    1 0 linear linear 1 1 0;",
+                "    1 0 linear linear 1 1 0",
+            ),
+            (11, 28),
+            "';'",
+        ),
+        (
+            ok.replace("1 0 linear linear", "1 0 linear bouncy"),
+            (11, 16),
+            "tangent type",
+        ),
+        (
+            ok.replace("1 0 linear linear 1 1 0", "1 nan linear linear 1 1 0"),
+            (11, 7),
+            "finite number",
+        ),
+        (
+            ok.replace("1 0 linear linear 1 1 0", "1 0 linear linear 1 1 0 5"),
+            (11, 29),
+            "7 fields",
+        ),
+        (
+            ok.replace("animData {\n", "animData {\n  wobble 3;\n"),
+            (10, 3),
+            "animData keyword",
+        ),
+        (
+            ok.replace("anim translate", "anim2 translate"),
+            (8, 1),
+            "anim",
+        ),
+        (
+            ok.trim_end().trim_end_matches('}').to_string(),
+            (13, 1),
+            "'}'",
+        ),
+        (
+            ok.replace("  keys {\n", "  output sideways;\n  keys {\n"),
+            (10, 10),
+            "output",
+        ),
+        (
+            ok.replace("anim translate", "/ note\nanim translate"),
+            (9, 1),
+            "'//'",
+        ),
+        (
+            ok.replace("0 1 0;\nanimData", "0 1;\nanimData"),
+            (8, 48),
+            "row, child and attr",
+        ),
     ];
     for (text, (line, column), needle) in cases {
         let e = strict(&text).expect_err(needle);
@@ -172,7 +258,18 @@ fn lenient_reads_what_exporters_write() {
     let text = "mayaVersion 2019\ntimeUnit ntsc\nanim pelvis.tx tx pelvis 0 0 0\nanimData {\n  weighted 1\n  smoothness 3;\n  keys {\n    5 1 smooth smooth 1 1;\n    2 0 fixed fixed 0 0 0 10 -1 10 1;\n    3 nan linear linear 1 1 0;\n    1 2 global global 1 1 0;\n";
     let (file, diags) = lenient(text);
     let codes = warnings(&diags);
-    for code in ["missing-version", "missing-semicolon", "unknown-keyword", "field-count", "unknown-tangent-type", "bad-number", "negative-weight", "global-tangent", "keys-out-of-order", "missing-brace"] {
+    for code in [
+        "missing-version",
+        "missing-semicolon",
+        "unknown-keyword",
+        "field-count",
+        "unknown-tangent-type",
+        "bad-number",
+        "negative-weight",
+        "global-tangent",
+        "keys-out-of-order",
+        "missing-brace",
+    ] {
         assert!(codes.contains(&code), "{code} not in {codes:?}");
     }
     let c = &file.entries[0].curve.as_ref().unwrap().curve;
@@ -196,34 +293,94 @@ fn crlf_quotes_and_braces_on_their_own_lines_are_fine_when_strict() {
 #[test]
 fn round_trip_is_exact() {
     let mut keys = String::new();
-    let types = ["fixed", "linear", "flat", "step", "stepnext", "slow", "fast", "spline", "clamped", "plateau", "auto", "automix", "autoease", "autocustom"];
+    let types = [
+        "fixed",
+        "linear",
+        "flat",
+        "step",
+        "stepnext",
+        "slow",
+        "fast",
+        "spline",
+        "clamped",
+        "plateau",
+        "auto",
+        "automix",
+        "autoease",
+        "autocustom",
+    ];
     for (i, a) in types.iter().enumerate() {
         let b = types[(i * 5 + 3) % types.len()];
-        let mut line = format!("    {} {} {a} {b} {} 1 {}", 1.0 + i as f64 * 1.37, (i as f64 * 0.77).sin() * 10.0, i % 2, (i / 2) % 2);
+        let mut line = format!(
+            "    {} {} {a} {b} {} 1 {}",
+            1.0 + i as f64 * 1.37,
+            (i as f64 * 0.77).sin() * 10.0,
+            i % 2,
+            (i / 2) % 2
+        );
         for t in [a, &b] {
             if *t == "fixed" {
-                line.push_str(&format!(" {} {}", -60.0 + i as f64 * 9.1, 0.5 + i as f64 * 0.3));
+                line.push_str(&format!(
+                    " {} {}",
+                    -60.0 + i as f64 * 9.1,
+                    0.5 + i as f64 * 0.3
+                ));
             }
         }
         keys.push_str(&line);
         keys.push_str(";\n");
     }
-    for units in ["", "  outputUnit in;\n  tangentAngleUnit sec;\n", "  inputUnit 23.976fps;\n"] {
+    for units in [
+        "",
+        "  outputUnit in;\n  tangentAngleUnit sec;\n",
+        "  inputUnit 23.976fps;\n",
+    ] {
         for weighted in [0, 1] {
-            let text = one_curve(&format!("  weighted {weighted};\n{units}  preInfinity cycle;\n"), &keys);
+            let text = one_curve(
+                &format!("  weighted {weighted};\n{units}  preInfinity cycle;\n"),
+                &keys,
+            );
             let (first, _) = strict(&text).unwrap();
             let bytes = to_bytes(&first, &WriteOptions::default()).unwrap();
             let (second, diags) = read_bytes(&bytes, &ReadOptions::default()).unwrap();
-            assert!(warnings(&diags).is_empty(), "{}", String::from_utf8_lossy(&bytes));
+            assert!(
+                warnings(&diags).is_empty(),
+                "{}",
+                String::from_utf8_lossy(&bytes)
+            );
             let (a, b) = (&first.entries[0], &second.entries[0]);
-            assert_eq!((&a.attribute, &a.leaf, &a.node), (&b.attribute, &b.leaf, &b.node));
-            let (ca, cb) = (&a.curve.as_ref().unwrap().curve, &b.curve.as_ref().unwrap().curve);
+            assert_eq!(
+                (&a.attribute, &a.leaf, &a.node),
+                (&b.attribute, &b.leaf, &b.node)
+            );
+            let (ca, cb) = (
+                &a.curve.as_ref().unwrap().curve,
+                &b.curve.as_ref().unwrap().curve,
+            );
             assert_eq!(ca.settings(), cb.settings());
             for (ka, kb) in ca.keys().iter().zip(cb.keys()) {
                 let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs().max(1.0);
                 assert!(close(ka.time, kb.time) && close(ka.value, kb.value));
-                assert_eq!((ka.in_type, ka.out_type, ka.tangents_locked, ka.weights_locked, ka.breakdown), (kb.in_type, kb.out_type, kb.tangents_locked, kb.weights_locked, kb.breakdown));
-                for (ta, tb) in [(ka.in_tangent, kb.in_tangent), (ka.out_tangent, kb.out_tangent)] {
+                assert_eq!(
+                    (
+                        ka.in_type,
+                        ka.out_type,
+                        ka.tangents_locked,
+                        ka.weights_locked,
+                        ka.breakdown
+                    ),
+                    (
+                        kb.in_type,
+                        kb.out_type,
+                        kb.tangents_locked,
+                        kb.weights_locked,
+                        kb.breakdown
+                    )
+                );
+                for (ta, tb) in [
+                    (ka.in_tangent, kb.in_tangent),
+                    (ka.out_tangent, kb.out_tangent),
+                ] {
                     assert!(close(ta.x, tb.x) && close(ta.y, tb.y), "{ta:?} {tb:?}");
                 }
             }
@@ -233,7 +390,17 @@ fn round_trip_is_exact() {
 
 #[test]
 fn garbage_never_panics() {
-    let samples: [&[u8]; 9] = [b"", b"{{{{", b"}}}", b"anim", b"animVersion", b"animData {", b"anim 1 2 3; animData { keys { 1", b"\xff\xfe\x00", b"anim a b c d e 1 2 3 4;"];
+    let samples: [&[u8]; 9] = [
+        b"",
+        b"{{{{",
+        b"}}}",
+        b"anim",
+        b"animVersion",
+        b"animData {",
+        b"anim 1 2 3; animData { keys { 1",
+        b"\xff\xfe\x00",
+        b"anim a b c d e 1 2 3 4;",
+    ];
     for s in samples {
         let _ = read_bytes(s, &ReadOptions::default());
         let _ = read_bytes(s, &ReadOptions::lenient());
