@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 a problem in an input file (or a check that found problems),
 //! 2 a usage error (bad arguments, unknown file kind, disabled capability).
 
+mod anim_cmd;
 mod common;
 mod iff_cmd;
 
@@ -36,6 +37,12 @@ enum Command {
     /// Generic IFF (flib) structured files: Maya images, .mb scenes, nCache.
     #[command(subcommand)]
     Iff(iff_cmd::IffCommand),
+    /// Animation curves in .anim files: info, evaluate, plot, convert (JSON).
+    #[command(subcommand)]
+    Anim(anim_cmd::AnimCommand),
+    /// .mov channel files: info, export curves frame by frame, import as keyed curves.
+    #[command(subcommand)]
+    Mov(anim_cmd::MovCommand),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -64,6 +71,8 @@ where
     };
     let result = match cli.command {
         Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),
+        Command::Anim(cmd) => anim_cmd::run(&ctx, cmd),
+        Command::Mov(cmd) => anim_cmd::mov_run(&ctx, cmd),
     };
     common::finish(result)
 }
