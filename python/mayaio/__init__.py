@@ -12,10 +12,11 @@ from typing import Any, Union
 
 from . import _native, iff
 from ._native import FormatError
+from . import anim, mov  # noqa: I001  (animation curves, .mov channel files)
 
 __version__: str = _native.__version__
 
-__all__ = ["FormatError", "__version__", "iff", "read"]
+__all__ = ["FormatError", "__version__", "anim", "iff", "mov", "read"]
 
 
 def read(path: Union[str, os.PathLike[str]]) -> Any:
@@ -29,6 +30,8 @@ def read(path: Union[str, os.PathLike[str]]) -> Any:
         "iff": iff.read,
         "iff-image": iff.read,
         "maya-binary": iff.read,
+        "anim": anim.read,
+        "mov": mov.read,
     }
     reader = readers.get(kind)
     if reader is None:

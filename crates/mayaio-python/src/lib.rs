@@ -4,6 +4,7 @@
 
 use pyo3::prelude::*;
 
+mod anim;
 mod cli;
 mod errors;
 mod iff;
@@ -15,5 +16,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     cli::register(m)?;
     iff::register(m)?;
+    anim::register(m)?;
     Ok(())
 }

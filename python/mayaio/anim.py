@@ -1,0 +1,129 @@
+"""Animation curves and ``.anim`` files, evaluated exactly as Maya does (AnimX's rules).
+
+>>> import mayaio.anim
+>>> f = mayaio.anim.read("walk.anim")               # strict; lenient=True for exporters
+>>> f.time_unit, list(f.curves)
+('film', ['hips.translateY', 'hips.rotateZ'])
+>>> ty = f.curves["hips.translateY"]
+>>> ty.evaluate(np.arange(1, 25) / 24.0)            # seconds in, internal units (cm) out
+>>> f.evaluate("hips.rotateZ", np.arange(1, 25))    # frames in, degrees out (file units)
+
+Curves are built from keys (times in seconds, values in internal units: cm, radians)::
+
+    c = mayaio.anim.Curve(
+        keys=[
+            {"time": 0.0, "value": 0.0, "in_type": "auto", "out_type": "auto"},
+            {"time": 1.0, "value": 5.0, "type": "fixed",
+             "in_tangent": (1.0, 0.0), "out_tangent": (1.0, 0.0)},
+        ],
+        weighted=False, pre_infinity="constant", post_infinity="cycle",
+    )
+    mayaio.anim.write("out.anim", {"ball.translateY": c}, time_unit="ntsc")
+
+Tangent vectors are ``(x, y)`` in seconds and internal units, three times the Bezier
+handle offsets; only fixed tangents are authored, every other type is computed from the
+neighbouring keys (``Curve.in_tangents`` / ``out_tangents`` show the result).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping
+from typing import Union
+
+from . import _native
+from ._native import AnimFile, Curve, Entry, Warning
+
+Source = Union[str, "os.PathLike[str]", bytes, bytearray, memoryview]
+Curves = Union[AnimFile, Mapping[str, Curve], Iterable[tuple[str, Curve]]]
+
+__all__ = ["AnimFile", "Curve", "Entry", "Warning", "from_json", "read", "to_bytes", "write"]
+
+TANGENT_TYPES = (
+    "fixed",
+    "linear",
+    "flat",
+    "step",
+    "stepnext",
+    "slow",
+    "fast",
+    "spline",
+    "clamped",
+    "plateau",
+    "auto",
+    "automix",
+    "autoease",
+    "autocustom",
+)
+INFINITY_TYPES = ("constant", "linear", "cycle", "cycleRelative", "oscillate")
+
+
+def read(source: Source, *, lenient: bool = False) -> AnimFile:
+    """Reads an ``.anim`` file (path, logical name such as ``name.gz``, or bytes).
+
+    Strict by default: anything off the format raises :class:`mayaio.FormatError` with
+    its line and column. ``lenient=True`` accepts what exporters write and lists each
+    deviation in :attr:`AnimFile.warnings`.
+    """
+    return _native.anim_read(source, lenient=lenient)
+
+
+def from_json(source: Union[str, Source]) -> AnimFile:
+    """Reads mayaio's JSON form (text, a path, or bytes) back into an :class:`AnimFile`."""
+    return _native.anim_from_json(source)
+
+
+def _as_file(
+    curves: Curves,
+    time_unit: str,
+    linear_unit: str,
+    angular_unit: str,
+    anim_version: str,
+    maya_version: str,
+) -> AnimFile:
+    if isinstance(curves, AnimFile):
+        return curves
+    return AnimFile(
+        curves,
+        time_unit=time_unit,
+        linear_unit=linear_unit,
+        angular_unit=angular_unit,
+        anim_version=anim_version,
+        maya_version=maya_version,
+    )
+
+
+def write(
+    target: Union[str, os.PathLike[str]],
+    curves: Curves,
+    *,
+    time_unit: str = "film",
+    linear_unit: str = "cm",
+    angular_unit: str = "deg",
+    anim_version: str = "1.1",
+    maya_version: str = "2024",
+) -> None:
+    """Writes curves as an ``.anim`` file Maya's importer reads (atomically).
+
+    ``curves`` is an :class:`AnimFile`, or ``{channel: Curve}`` / ``[(channel, Curve)]``
+    with channels named ``node.attribute``; the units say what the file is written in
+    (curves themselves are always seconds and internal units).
+    """
+    _as_file(curves, time_unit, linear_unit, angular_unit, anim_version, maya_version).write(
+        target
+    )
+
+
+def to_bytes(
+    curves: Curves,
+    *,
+    time_unit: str = "film",
+    linear_unit: str = "cm",
+    angular_unit: str = "deg",
+    anim_version: str = "1.1",
+    maya_version: str = "2024",
+) -> bytes:
+    """Like :func:`write`, into memory."""
+    return _as_file(
+        curves, time_unit, linear_unit, angular_unit, anim_version, maya_version
+    ).to_bytes()
