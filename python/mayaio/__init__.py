@@ -10,9 +10,8 @@ from __future__ import annotations
 import os
 from typing import Any, Union
 
-from . import _native, iff
+from . import _native, anim, iff, mov  # animation curves, .mov channel files
 from ._native import FormatError
-from . import anim, mov  # noqa: I001  (animation curves, .mov channel files)
 
 __version__: str = _native.__version__
 

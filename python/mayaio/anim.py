@@ -109,9 +109,7 @@ def write(
     with channels named ``node.attribute``; the units say what the file is written in
     (curves themselves are always seconds and internal units).
     """
-    _as_file(curves, time_unit, linear_unit, angular_unit, anim_version, maya_version).write(
-        target
-    )
+    _as_file(curves, time_unit, linear_unit, angular_unit, anim_version, maya_version).write(target)
 
 
 def to_bytes(

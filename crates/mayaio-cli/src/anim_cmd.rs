@@ -147,19 +147,29 @@ fn is_json(name: &str, bytes: &[u8], forced: Option<Format>) -> bool {
         None => {
             let lower = name.to_ascii_lowercase();
             lower.ends_with(".json")
-                || (!lower.ends_with(".anim") && bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{'))
+                || (!lower.ends_with(".anim")
+                    && bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{'))
         }
     }
 }
 
 /// Reads an .anim file or its JSON form; warnings go to stderr.
-pub(crate) fn load(ctx: &Ctx, name: &str, read: ReadOpts, forced: Option<Format>) -> Result<AnimFile, Failure> {
+pub(crate) fn load(
+    ctx: &Ctx,
+    name: &str,
+    read: ReadOpts,
+    forced: Option<Format>,
+) -> Result<AnimFile, Failure> {
     let data = ctx.opener.read(name)?;
     if is_json(name, &data, forced) {
         return Ok(json::from_slice(&data).map_err(|e| e.with_source(name))?);
     }
     let options = ReadOptions {
-        strictness: if read.lenient { Strictness::Lenient } else { Strictness::Strict },
+        strictness: if read.lenient {
+            Strictness::Lenient
+        } else {
+            Strictness::Strict
+        },
         ..ReadOptions::default()
     };
     let (file, diags) = file::read_bytes(&data, &options).map_err(|e| e.with_source(name))?;
@@ -189,7 +199,8 @@ pub(crate) fn select<'f>(
             .iter()
             .map(|n| {
                 file.find(n).ok_or_else(|| {
-                    let known: Vec<String> = file.curves().map(|(e, _)| e.channel()).take(20).collect();
+                    let known: Vec<String> =
+                        file.curves().map(|(e, _)| e.channel()).take(20).collect();
                     Failure::Usage(format!("no curve {n:?} (curves: {})", known.join(", ")))
                 })
             })
@@ -212,7 +223,11 @@ pub(crate) fn frame_range(text: &str) -> Result<Vec<f64>, Failure> {
     let (start, end, step) = match parts.as_slice() {
         [a, b] => (num(a)?, num(b)?, 1.0),
         [a, b, c] => (num(a)?, num(b)?, num(c)?),
-        _ => return Err(Failure::Usage(format!("--frames {text}: expected START:END or START:END:STEP"))),
+        _ => {
+            return Err(Failure::Usage(format!(
+                "--frames {text}: expected START:END or START:END:STEP"
+            )))
+        }
     };
     Ok(mayaio::anim::mov::convert::frames(start, end, step)?)
 }
@@ -232,13 +247,18 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
     let mut placeholders = Vec::new();
     for e in &file.entries {
         let Some(fc) = &e.curve else {
-            placeholders.push(json!({"node": e.node, "row": e.row, "child": e.child, "attr": e.attr}));
+            placeholders
+                .push(json!({"node": e.node, "row": e.row, "child": e.child, "attr": e.attr}));
             continue;
         };
         let c = &fc.curve;
         let units = fc.file_units(&header);
         let (tx, vy) = (units.input_factor(), units.output_factor());
-        let mut types: Vec<&str> = c.keys().iter().flat_map(|k| [k.in_type.name(), k.out_type.name()]).collect();
+        let mut types: Vec<&str> = c
+            .keys()
+            .iter()
+            .flat_map(|k| [k.in_type.name(), k.out_type.name()])
+            .collect();
         types.sort_unstable();
         types.dedup();
         curves.push(json!({
@@ -275,7 +295,11 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
         "{}: animVersion {}, Maya {}, {} / {} / {}, {} curves, {} placeholders",
         a.file,
         h.anim_version,
-        if h.maya_version.is_empty() { "?" } else { &h.maya_version },
+        if h.maya_version.is_empty() {
+            "?"
+        } else {
+            &h.maya_version
+        },
         header.time.name(),
         header.linear.name(),
         header.angular.name(),
@@ -291,7 +315,9 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
             ),
             _ => "-".into(),
         };
-        let types: Vec<&str> = c["tangent_types"].as_array().map_or(Vec::new(), |t| t.iter().filter_map(|v| v.as_str()).collect());
+        let types: Vec<&str> = c["tangent_types"].as_array().map_or(Vec::new(), |t| {
+            t.iter().filter_map(|v| v.as_str()).collect()
+        });
         writeln!(
             out,
             "  {:<32} {:>5} keys  {:<8} {:<3} {}  t {}  v {} {}  {}{}",
@@ -299,16 +325,34 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
             c["keys"],
             c["output"].as_str().unwrap_or(""),
             c["units"]["output"].as_str().unwrap_or(""),
-            if c["weighted"] == true { "weighted" } else { "" },
+            if c["weighted"] == true {
+                "weighted"
+            } else {
+                ""
+            },
             range(&c["time_range"]),
             range(&c["value_range"]),
-            format_args!("{}/{}", c["pre_infinity"].as_str().unwrap_or(""), c["post_infinity"].as_str().unwrap_or("")),
+            format_args!(
+                "{}/{}",
+                c["pre_infinity"].as_str().unwrap_or(""),
+                c["post_infinity"].as_str().unwrap_or("")
+            ),
             types.join(","),
-            if c["approximate_tangents"] == true { " (approximate tangents)" } else { "" },
+            if c["approximate_tangents"] == true {
+                " (approximate tangents)"
+            } else {
+                ""
+            },
         )?;
     }
     for p in &placeholders {
-        writeln!(out, "  {:<32} placeholder (row {}, child {})", p["node"].as_str().unwrap_or(""), p["row"], p["child"])?;
+        writeln!(
+            out,
+            "  {:<32} placeholder (row {}, child {})",
+            p["node"].as_str().unwrap_or(""),
+            p["row"],
+            p["child"]
+        )?;
     }
     Ok(())
 }
@@ -322,14 +366,26 @@ fn eval(ctx: &Ctx, a: EvalArgs) -> CmdResult {
     let times: Vec<f64> = match (&a.frames, a.at.is_empty()) {
         (Some(r), _) => frame_range(r)?,
         (None, false) => a.at.clone(),
-        (None, true) => return Err(Failure::Usage("give --at TIMES or --frames START:END".into())),
+        (None, true) => {
+            return Err(Failure::Usage(
+                "give --at TIMES or --frames START:END".into(),
+            ))
+        }
     };
     let columns: Vec<Vec<f64>> = selected
         .iter()
         .map(|(_, curve, units)| {
-            let (tx, vy) = if a.internal { (1.0, 1.0) } else { (units.input_factor(), units.output_factor()) };
+            let (tx, vy) = if a.internal {
+                (1.0, 1.0)
+            } else {
+                (units.input_factor(), units.output_factor())
+            };
             let seconds: Vec<f64> = times.iter().map(|t| t * tx).collect();
-            curve.evaluate_many(&seconds).into_iter().map(|v| v / vy).collect()
+            curve
+                .evaluate_many(&seconds)
+                .into_iter()
+                .map(|v| v / vy)
+                .collect()
         })
         .collect();
     if a.json {
@@ -348,7 +404,12 @@ fn eval(ctx: &Ctx, a: EvalArgs) -> CmdResult {
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let names: Vec<&str> = selected.iter().map(|(n, _, _)| n.as_str()).collect();
-    writeln!(out, "# {}\t{}", if a.internal { "seconds" } else { "time" }, names.join("\t"))?;
+    writeln!(
+        out,
+        "# {}\t{}",
+        if a.internal { "seconds" } else { "time" },
+        names.join("\t")
+    )?;
     for (i, t) in times.iter().enumerate() {
         write!(out, "{}", file::write::number(*t))?;
         for c in &columns {
@@ -362,7 +423,12 @@ fn eval(ctx: &Ctx, a: EvalArgs) -> CmdResult {
 
 fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
     let mut file = load(ctx, &a.input, a.read, a.from)?;
-    let to = a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") { Format::Json } else { Format::Anim });
+    let to =
+        a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") {
+            Format::Json
+        } else {
+            Format::Anim
+        });
     let bytes = match to {
         Format::Json => json::to_string(&file).into_bytes(),
         Format::Anim => {

@@ -1,9 +1,13 @@
 //! `mayaio.anim` and `mayaio.mov` for Python: curves (numpy evaluation), `.anim` files,
 //! `.mov` channel files.
 
-use mayaio::anim::file::{self, AnimFile, Entry, FileCurve, Header, ReadOptions, Strictness, WriteOptions};
+use mayaio::anim::file::{
+    self, AnimFile, Entry, FileCurve, Header, ReadOptions, Strictness, WriteOptions,
+};
 use mayaio::anim::mov::{self, convert, MovData, MovWriteOptions};
-use mayaio::anim::{json, Curve, CurveSettings, InputKind, Infinity, Key, OutputKind, Tangent, TangentType};
+use mayaio::anim::{
+    json, Curve, CurveSettings, Infinity, InputKind, Key, OutputKind, Tangent, TangentType,
+};
 use mayaio::error::Diagnostic;
 use mayaio::units::{AngularUnit, LinearUnit, TimeUnit, Units};
 use numpy::ndarray::{Array2, ArrayD, IxDyn};
@@ -25,23 +29,28 @@ fn tangent_type(word: &str) -> PyResult<TangentType> {
 
 fn infinity(word: &str) -> PyResult<Infinity> {
     Infinity::parse(word).ok_or_else(|| {
-        value_error(format!("unknown infinity {word:?} (constant, linear, cycle, cycleRelative, oscillate)"))
+        value_error(format!(
+            "unknown infinity {word:?} (constant, linear, cycle, cycleRelative, oscillate)"
+        ))
     })
 }
 
 fn pair(obj: &Bound<'_, PyAny>) -> PyResult<Tangent> {
-    let (x, y): (f64, f64) = obj
+    let xy: Vec<f64> = obj
         .extract()
         .map_err(|_| PyTypeError::new_err("a tangent is a pair (x, y)"))?;
-    Ok(Tangent::new(x, y))
+    match xy.as_slice() {
+        [x, y] => Ok(Tangent::new(*x, *y)),
+        _ => Err(PyTypeError::new_err("a tangent is a pair (x, y)")),
+    }
 }
 
 /// A key from a mapping with `time`, `value` and optional `in_type`, `out_type` (or
 /// `type` for both), `in_tangent`, `out_tangent`, locks, `breakdown`, weights.
 fn key_from(obj: &Bound<'_, PyAny>) -> PyResult<Key> {
-    let map = obj
-        .cast::<PyMapping>()
-        .map_err(|_| PyTypeError::new_err("a key is a mapping such as {'time': 0.0, 'value': 1.0}"))?;
+    let map = obj.cast::<PyMapping>().map_err(|_| {
+        PyTypeError::new_err("a key is a mapping such as {'time': 0.0, 'value': 1.0}")
+    })?;
     let get = |name: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
         if map.contains(name)? {
             let v = map.get_item(name)?;
@@ -70,14 +79,17 @@ fn key_from(obj: &Bound<'_, PyAny>) -> PyResult<Key> {
     let tangent = |name: &str, kind: TangentType| -> PyResult<Tangent> {
         match get(name)? {
             Some(t) => pair(&t),
-            None if kind == TangentType::Fixed => Err(value_error(format!("a fixed tangent needs {name:?}"))),
+            None if kind == TangentType::Fixed => {
+                Err(value_error(format!("a fixed tangent needs {name:?}")))
+            }
             None => Ok(Tangent::FLAT),
         }
     };
     let flag = |name: &str, default: bool| -> PyResult<bool> {
         get(name)?.map_or(Ok(default), |v| v.is_truthy())
     };
-    let weight = |name: &str| -> PyResult<Option<f64>> { get(name)?.map(|v| v.extract()).transpose() };
+    let weight =
+        |name: &str| -> PyResult<Option<f64>> { get(name)?.map(|v| v.extract()).transpose() };
     Ok(Key {
         time: number("time")?,
         value: number("value")?,
@@ -131,15 +143,23 @@ fn settings(
         weighted,
         pre_infinity: infinity(pre_infinity)?,
         post_infinity: infinity(post_infinity)?,
-        input: InputKind::parse(input).ok_or_else(|| value_error(format!("input {input:?}: time or unitless")))?,
-        output: OutputKind::parse(output)
-            .ok_or_else(|| value_error(format!("output {output:?}: linear, angular, time or unitless")))?,
+        input: InputKind::parse(input)
+            .ok_or_else(|| value_error(format!("input {input:?}: time or unitless")))?,
+        output: OutputKind::parse(output).ok_or_else(|| {
+            value_error(format!(
+                "output {output:?}: linear, angular, time or unitless"
+            ))
+        })?,
         ..CurveSettings::default()
     })
 }
 
 /// Evaluates any array-like of times (or one number) with the GIL released.
-fn evaluate_any<'py>(py: Python<'py>, curve: &Curve, times: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+fn evaluate_any<'py>(
+    py: Python<'py>,
+    curve: &Curve,
+    times: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
     evaluate_scaled(py, curve, times, 1.0, 1.0)
 }
 
@@ -176,7 +196,8 @@ fn evaluate_scaled<'py>(
             }
         }
     });
-    let result = ArrayD::from_shape_vec(IxDyn(&shape), values).map_err(|e| value_error(e.to_string()))?;
+    let result =
+        ArrayD::from_shape_vec(IxDyn(&shape), values).map_err(|e| value_error(e.to_string()))?;
     Ok(PyArrayDyn::from_owned_array(py, result).into_any())
 }
 
@@ -192,9 +213,14 @@ impl PyCurve {
         input: &str,
         output: &str,
     ) -> PyResult<Self> {
-        let keys: Vec<Key> = keys.try_iter()?.map(|k| key_from(&k?)).collect::<PyResult<_>>()?;
+        let keys: Vec<Key> = keys
+            .try_iter()?
+            .map(|k| key_from(&k?))
+            .collect::<PyResult<_>>()?;
         let s = settings(weighted, pre_infinity, post_infinity, input, output)?;
-        Ok(PyCurve { inner: Curve::new(keys, s).py_err()? })
+        Ok(PyCurve {
+            inner: Curve::new(keys, s).py_err()?,
+        })
     }
 
     /// A curve from arrays of times and values with one tangent type for every key.
@@ -213,30 +239,55 @@ impl PyCurve {
     ) -> PyResult<Self> {
         let kind = tangent_type(tangent)?;
         if kind == TangentType::Fixed {
-            return Err(value_error("from_arrays needs a computed tangent type; build fixed keys with Curve(keys=...)"));
+            return Err(value_error(
+                "from_arrays needs a computed tangent type; build fixed keys with Curve(keys=...)",
+            ));
         }
         let (t, v) = (times.as_array(), values.as_array());
         if t.len() != v.len() {
-            return Err(value_error(format!("{} times but {} values", t.len(), v.len())));
+            return Err(value_error(format!(
+                "{} times but {} values",
+                t.len(),
+                v.len()
+            )));
         }
-        let keys = t.iter().zip(v.iter()).map(|(&t, &v)| Key::new(t, v, kind)).collect();
+        let keys = t
+            .iter()
+            .zip(v.iter())
+            .map(|(&t, &v)| Key::new(t, v, kind))
+            .collect();
         let s = settings(weighted, pre_infinity, post_infinity, input, output)?;
-        Ok(PyCurve { inner: Curve::new(keys, s).py_err()? })
+        Ok(PyCurve {
+            inner: Curve::new(keys, s).py_err()?,
+        })
     }
 
     /// Values at `times` (a number, or any array-like: the result has its shape).
-    fn evaluate<'py>(&self, py: Python<'py>, times: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        times: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         evaluate_any(py, &self.inner, times)
     }
 
-    fn __call__<'py>(&self, py: Python<'py>, times: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn __call__<'py>(
+        &self,
+        py: Python<'py>,
+        times: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         evaluate_any(py, &self.inner, times)
     }
 
     /// The keys as dictionaries (tangent vectors resolved).
     #[getter]
     fn keys<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let items = self.inner.keys().iter().map(|k| key_dict(py, k)).collect::<PyResult<Vec<_>>>()?;
+        let items = self
+            .inner
+            .keys()
+            .iter()
+            .map(|k| key_dict(py, k))
+            .collect::<PyResult<Vec<_>>>()?;
         PyList::new(py, items)
     }
 
@@ -269,7 +320,11 @@ impl PyCurve {
 
     #[getter]
     fn out_types(&self) -> Vec<&'static str> {
-        self.inner.keys().iter().map(|k| k.out_type.name()).collect()
+        self.inner
+            .keys()
+            .iter()
+            .map(|k| k.out_type.name())
+            .collect()
     }
 
     #[getter]
@@ -349,7 +404,9 @@ impl PyCurve {
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other.extract::<PyRef<'_, PyCurve>>().is_ok_and(|o| o.inner == self.inner)
+        other
+            .extract::<PyRef<'_, PyCurve>>()
+            .is_ok_and(|o| o.inner == self.inner)
     }
 
     fn __repr__(&self) -> String {
@@ -361,7 +418,11 @@ impl PyCurve {
             "<mayaio.anim.Curve {} keys{range}, {}{}, {} / {}>",
             self.inner.len(),
             self.inner.output().name(),
-            if self.inner.is_weighted() { ", weighted" } else { "" },
+            if self.inner.is_weighted() {
+                ", weighted"
+            } else {
+                ""
+            },
             self.inner.pre_infinity().name(),
             self.inner.post_infinity().name()
         )
@@ -411,8 +472,14 @@ pub struct PyEntry {
 impl PyEntry {
     fn __repr__(&self) -> String {
         match &self.curve {
-            Some(_) => format!("<mayaio.anim.Entry {} (row {}, child {}, attr {})>", self.channel, self.row, self.child, self.attr),
-            None => format!("<mayaio.anim.Entry placeholder {} (row {}, child {})>", self.channel, self.row, self.child),
+            Some(_) => format!(
+                "<mayaio.anim.Entry {} (row {}, child {}, attr {})>",
+                self.channel, self.row, self.child, self.attr
+            ),
+            None => format!(
+                "<mayaio.anim.Entry placeholder {} (row {}, child {})>",
+                self.channel, self.row, self.child
+            ),
         }
     }
 }
@@ -472,9 +539,15 @@ pub struct PyAnimFile {
     warnings: Vec<Diagnostic>,
 }
 
-fn parse_unit<U>(what: &str, name: Option<&str>, parse: impl Fn(&str) -> Option<U>) -> PyResult<Option<U>> {
-    name.map(|n| parse(n).ok_or_else(|| value_error(format!("{what} {n:?} is not a unit Maya knows"))))
-        .transpose()
+fn parse_unit<U>(
+    what: &str,
+    name: Option<&str>,
+    parse: impl Fn(&str) -> Option<U>,
+) -> PyResult<Option<U>> {
+    name.map(|n| {
+        parse(n).ok_or_else(|| value_error(format!("{what} {n:?} is not a unit Maya knows")))
+    })
+    .transpose()
 }
 
 /// Builds an `AnimFile` from `(channel, Curve)` pairs.
@@ -493,9 +566,9 @@ fn build_file(
     };
     let mut entries = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
-        let tuple = item
-            .cast::<PyTuple>()
-            .map_err(|_| PyTypeError::new_err("curves: a mapping of channel to Curve, or (channel, Curve) pairs"))?;
+        let tuple = item.cast::<PyTuple>().map_err(|_| {
+            PyTypeError::new_err("curves: a mapping of channel to Curve, or (channel, Curve) pairs")
+        })?;
         let name: String = tuple.get_item(0)?.extract()?;
         let curve: PyRef<'_, PyCurve> = tuple.get_item(1)?.extract()?;
         let (node, attr) = name.rsplit_once('.').unwrap_or(("", &name));
@@ -540,8 +613,18 @@ impl PyAnimFile {
         anim_version: &str,
         maya_version: &str,
     ) -> PyResult<Self> {
-        let inner = build_file(curves, time_unit, linear_unit, angular_unit, anim_version, maya_version)?;
-        Ok(PyAnimFile { inner, warnings: Vec::new() })
+        let inner = build_file(
+            curves,
+            time_unit,
+            linear_unit,
+            angular_unit,
+            anim_version,
+            maya_version,
+        )?;
+        Ok(PyAnimFile {
+            inner,
+            warnings: Vec::new(),
+        })
     }
 
     #[getter]
@@ -557,7 +640,11 @@ impl PyAnimFile {
     /// The stated time unit (None when the file states none).
     #[getter]
     fn time_unit(&self) -> Option<String> {
-        self.inner.header.time_unit.as_ref().map(|u| u.name().to_string())
+        self.inner
+            .header
+            .time_unit
+            .as_ref()
+            .map(|u| u.name().to_string())
     }
 
     #[getter]
@@ -600,7 +687,14 @@ impl PyAnimFile {
                 let curve = e
                     .curve
                     .as_ref()
-                    .map(|fc| Py::new(py, PyCurve { inner: fc.curve.clone() }))
+                    .map(|fc| {
+                        Py::new(
+                            py,
+                            PyCurve {
+                                inner: fc.curve.clone(),
+                            },
+                        )
+                    })
                     .transpose()?;
                 let fc = e.curve.as_ref();
                 Ok(PyEntry {
@@ -613,9 +707,13 @@ impl PyAnimFile {
                     attr: e.attr,
                     line: e.line,
                     curve,
-                    input_unit: fc.and_then(|f| f.input_unit.as_ref()).map(|u| u.name().to_string()),
+                    input_unit: fc
+                        .and_then(|f| f.input_unit.as_ref())
+                        .map(|u| u.name().to_string()),
                     output_unit: fc.and_then(|f| f.output_unit.as_ref()).map(|u| u.name()),
-                    tangent_angle_unit: fc.and_then(|f| f.tangent_angle_unit).map(|u| u.name().to_string()),
+                    tangent_angle_unit: fc
+                        .and_then(|f| f.tangent_angle_unit)
+                        .map(|u| u.name().to_string()),
                 })
             })
             .collect()
@@ -626,7 +724,15 @@ impl PyAnimFile {
     fn curves<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for (e, fc) in self.inner.curves() {
-            d.set_item(e.channel(), Py::new(py, PyCurve { inner: fc.curve.clone() })?)?;
+            d.set_item(
+                e.channel(),
+                Py::new(
+                    py,
+                    PyCurve {
+                        inner: fc.curve.clone(),
+                    },
+                )?,
+            )?;
         }
         Ok(d)
     }
@@ -634,13 +740,19 @@ impl PyAnimFile {
     /// What the reader warned about (empty for a clean file).
     #[getter]
     fn warnings(&self) -> Vec<PyWarning> {
-        self.warnings.iter().filter(|d| d.severity >= mayaio::error::Severity::Warning).map(warning).collect()
+        self.warnings
+            .iter()
+            .filter(|d| d.severity >= mayaio::error::Severity::Warning)
+            .map(warning)
+            .collect()
     }
 
     fn __getitem__(&self, channel: &str) -> PyResult<PyCurve> {
         self.inner
             .find(channel)
-            .map(|(_, fc)| PyCurve { inner: fc.curve.clone() })
+            .map(|(_, fc)| PyCurve {
+                inner: fc.curve.clone(),
+            })
             .ok_or_else(|| PyKeyError::new_err(channel.to_string()))
     }
 
@@ -649,10 +761,24 @@ impl PyAnimFile {
     }
 
     /// Values of `channel` at `times` in the file's units (frames in, display units out).
-    fn evaluate<'py>(&self, py: Python<'py>, channel: &str, times: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let (_, fc) = self.inner.find(channel).ok_or_else(|| PyKeyError::new_err(channel.to_string()))?;
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        channel: &str,
+        times: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (_, fc) = self
+            .inner
+            .find(channel)
+            .ok_or_else(|| PyKeyError::new_err(channel.to_string()))?;
         let units = fc.file_units(&self.units());
-        evaluate_scaled(py, &fc.curve, times, units.input_factor(), units.output_factor())
+        evaluate_scaled(
+            py,
+            &fc.curve,
+            times,
+            units.input_factor(),
+            units.output_factor(),
+        )
     }
 
     /// The file as `.anim` text.
@@ -669,7 +795,8 @@ impl PyAnimFile {
     /// Writes the file (atomically).
     fn write(&self, py: Python<'_>, target: &Bound<'_, PyAny>) -> PyResult<()> {
         let name = as_name(target)?.ok_or_else(|| PyTypeError::new_err("target must be a path"))?;
-        py.detach(|| file::write(&name, &self.inner, &WriteOptions::default())).py_err()
+        py.detach(|| file::write(&name, &self.inner, &WriteOptions::default()))
+            .py_err()
     }
 
     fn __repr__(&self) -> String {
@@ -688,7 +815,11 @@ fn anim_read(py: Python<'_>, source: &Bound<'_, PyAny>, lenient: bool) -> PyResu
     let input = input(py, source)?;
     let bytes = input.bytes.as_bytes(py);
     let options = ReadOptions {
-        strictness: if lenient { Strictness::Lenient } else { Strictness::Strict },
+        strictness: if lenient {
+            Strictness::Lenient
+        } else {
+            Strictness::Strict
+        },
         ..ReadOptions::default()
     };
     let name = input.name.clone();
@@ -709,16 +840,25 @@ fn anim_from_json(py: Python<'_>, source: &Bound<'_, PyAny>) -> PyResult<PyAnimF
         _ => input(py, source)?.bytes.as_bytes(py).to_vec(),
     };
     let inner = json::from_slice(&text).py_err()?;
-    Ok(PyAnimFile { inner, warnings: Vec::new() })
+    Ok(PyAnimFile {
+        inner,
+        warnings: Vec::new(),
+    })
 }
 
 /// A `.mov` file as a (rows, channels) float64 array.
 #[pyfunction]
-fn mov_read<'py>(py: Python<'py>, source: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn mov_read<'py>(
+    py: Python<'py>,
+    source: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let input = input(py, source)?;
     let name = input.name.clone();
     let bytes = input.bytes.as_bytes(py);
-    let data = py.detach(|| mov::read_bytes(bytes)).map_err(|e| e.with_source(&name)).py_err()?;
+    let data = py
+        .detach(|| mov::read_bytes(bytes))
+        .map_err(|e| e.with_source(&name))
+        .py_err()?;
     mov_array(py, &data)
 }
 
@@ -742,7 +882,10 @@ fn mov_to_bytes<'py>(
     precision: Option<usize>,
 ) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
     let data = mov_data(data)?;
-    Ok(pyo3::types::PyBytes::new(py, &mov::to_bytes(&data, &MovWriteOptions { precision })))
+    Ok(pyo3::types::PyBytes::new(
+        py,
+        &mov::to_bytes(&data, &MovWriteOptions { precision }),
+    ))
 }
 
 #[pyfunction]
@@ -755,14 +898,18 @@ fn mov_write(
 ) -> PyResult<()> {
     let name = as_name(target)?.ok_or_else(|| PyTypeError::new_err("target must be a path"))?;
     let data = mov_data(data)?;
-    py.detach(|| mov::write(&name, &data, &MovWriteOptions { precision })).py_err()
+    py.detach(|| mov::write(&name, &data, &MovWriteOptions { precision }))
+        .py_err()
 }
 
 fn units_from(time_unit: &str, linear_unit: &str, angular_unit: &str) -> PyResult<Units> {
     Ok(Units {
-        time: parse_unit("time_unit", Some(time_unit), TimeUnit::parse)?.unwrap_or_else(TimeUnit::film),
-        linear: parse_unit("linear_unit", Some(linear_unit), LinearUnit::parse)?.unwrap_or(LinearUnit::Centimeter),
-        angular: parse_unit("angular_unit", Some(angular_unit), AngularUnit::parse)?.unwrap_or(AngularUnit::Degree),
+        time: parse_unit("time_unit", Some(time_unit), TimeUnit::parse)?
+            .unwrap_or_else(TimeUnit::film),
+        linear: parse_unit("linear_unit", Some(linear_unit), LinearUnit::parse)?
+            .unwrap_or(LinearUnit::Centimeter),
+        angular: parse_unit("angular_unit", Some(angular_unit), AngularUnit::parse)?
+            .unwrap_or(AngularUnit::Degree),
     })
 }
 
@@ -782,10 +929,15 @@ fn mov_to_curves(
     let data = mov_data(data)?;
     let outputs = outputs
         .iter()
-        .map(|o| OutputKind::parse(o).ok_or_else(|| value_error(format!("output {o:?}: linear, angular, time or unitless"))))
+        .map(|o| {
+            OutputKind::parse(o).ok_or_else(|| {
+                value_error(format!("output {o:?}: linear, angular, time or unitless"))
+            })
+        })
         .collect::<PyResult<Vec<_>>>()?;
     let units = units_from(time_unit, linear_unit, angular_unit)?;
-    let curves = convert::to_curves(&data, &outputs, start, &units, tangent_type(tangent)?).py_err()?;
+    let curves =
+        convert::to_curves(&data, &outputs, start, &units, tangent_type(tangent)?).py_err()?;
     Ok(curves.into_iter().map(|inner| PyCurve { inner }).collect())
 }
 

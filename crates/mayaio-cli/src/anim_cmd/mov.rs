@@ -108,16 +108,37 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
     let data = read_mov(ctx, &a.file)?;
     let columns: Vec<(f64, f64)> = (0..data.channels())
         .filter_map(|j| data.column(j))
-        .map(|c| c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v))))
+        .map(|c| {
+            c.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(*v), hi.max(*v))
+                })
+        })
         .collect();
     if a.json {
-        let cols: Vec<_> = columns.iter().map(|(lo, hi)| json!({"min": lo, "max": hi})).collect();
-        return print_json(&json!({"file": a.file, "rows": data.rows(), "channels": data.channels(), "columns": cols}));
+        let cols: Vec<_> = columns
+            .iter()
+            .map(|(lo, hi)| json!({"min": lo, "max": hi}))
+            .collect();
+        return print_json(
+            &json!({"file": a.file, "rows": data.rows(), "channels": data.channels(), "columns": cols}),
+        );
     }
     let mut out = std::io::stdout().lock();
-    writeln!(out, "{}: {} rows, {} channels", a.file, data.rows(), data.channels())?;
+    writeln!(
+        out,
+        "{}: {} rows, {} channels",
+        a.file,
+        data.rows(),
+        data.channels()
+    )?;
     for (j, (lo, hi)) in columns.iter().enumerate() {
-        writeln!(out, "  column {j}: {} .. {}", file::write::number(*lo), file::write::number(*hi))?;
+        writeln!(
+            out,
+            "  column {j}: {} .. {}",
+            file::write::number(*lo),
+            file::write::number(*hi)
+        )?;
     }
     Ok(())
 }
@@ -129,9 +150,15 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
         return Err(Failure::Usage(format!("{} has no curves", a.input)));
     }
     let units = anim.header.units(&Units::default());
-    if let Some((name, _, u)) = selected.iter().find(|(_, _, u)| u.input.as_ref().is_some_and(|t| *t != units.time)) {
+    if let Some((name, _, u)) = selected
+        .iter()
+        .find(|(_, _, u)| u.input.as_ref().is_some_and(|t| *t != units.time))
+    {
         let unit = u.input.as_ref().map_or("", |t| t.name());
-        return Err(Failure::Usage(format!("{name} is keyed in {unit}, not the file's {}; .mov rows share one frame rate", units.time.name())));
+        return Err(Failure::Usage(format!(
+            "{name} is keyed in {unit}, not the file's {}; .mov rows share one frame rate",
+            units.time.name()
+        )));
     }
     let frames = match &a.frames {
         Some(r) => frame_range(r)?,
@@ -139,9 +166,13 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
             let (lo, hi) = selected
                 .iter()
                 .filter_map(|(_, c, _)| c.time_range())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (s, e)| (lo.min(s), hi.max(e)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (s, e)| {
+                    (lo.min(s), hi.max(e))
+                });
             if lo > hi {
-                return Err(Failure::Usage("the curves have no keys; give --frames".into()));
+                return Err(Failure::Usage(
+                    "the curves have no keys; give --frames".into(),
+                ));
             }
             let spf = units.time.seconds();
             convert::frames((lo / spf).floor(), (hi / spf).ceil(), 1.0)?
@@ -158,11 +189,21 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
         let values: Vec<f64> = data
             .values()
             .chunks(factors.len())
-            .flat_map(|row| row.iter().zip(&factors).map(|(v, f)| v * f).collect::<Vec<_>>())
+            .flat_map(|row| {
+                row.iter()
+                    .zip(&factors)
+                    .map(|(v, f)| v * f)
+                    .collect::<Vec<_>>()
+            })
             .collect();
         data = mov::MovData::new(factors.len(), values)?;
     }
-    let bytes = mov::to_bytes(&data, &MovWriteOptions { precision: a.precision });
+    let bytes = mov::to_bytes(
+        &data,
+        &MovWriteOptions {
+            precision: a.precision,
+        },
+    );
     write_output(ctx, &a.output, &bytes)?;
     if let Some(list) = &a.channel_list {
         let names: Vec<&str> = selected.iter().map(|(n, _, _)| n.as_str()).collect();
@@ -197,7 +238,9 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
             .collect();
     }
     if channels.is_empty() {
-        channels = (0..data.channels()).map(|j| format!("channel{j}")).collect();
+        channels = (0..data.channels())
+            .map(|j| format!("channel{j}"))
+            .collect();
     }
     if channels.len() != data.channels() {
         return Err(Failure::Usage(format!(
@@ -210,20 +253,35 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
     let outputs: Vec<OutputKind> = if a.outputs.is_empty() {
         channels.iter().map(|c| guess_output(c)).collect()
     } else if a.outputs.len() != channels.len() {
-        return Err(Failure::Usage(format!("{} --outputs for {} channels", a.outputs.len(), channels.len())));
+        return Err(Failure::Usage(format!(
+            "{} --outputs for {} channels",
+            a.outputs.len(),
+            channels.len()
+        )));
     } else {
         a.outputs
             .iter()
-            .map(|o| OutputKind::parse(o).ok_or_else(|| Failure::Usage(format!("--outputs: {o:?} is not linear, angular, time or unitless"))))
+            .map(|o| {
+                OutputKind::parse(o).ok_or_else(|| {
+                    Failure::Usage(format!(
+                        "--outputs: {o:?} is not linear, angular, time or unitless"
+                    ))
+                })
+            })
             .collect::<Result<_, _>>()?
     };
-    let usage = |what: &str, v: &str| Failure::Usage(format!("--{what} {v:?} is not a unit Maya knows"));
+    let usage =
+        |what: &str, v: &str| Failure::Usage(format!("--{what} {v:?} is not a unit Maya knows"));
     let units = Units {
         time: TimeUnit::parse(&a.time_unit).ok_or_else(|| usage("time-unit", &a.time_unit))?,
-        linear: LinearUnit::parse(&a.linear_unit).ok_or_else(|| usage("linear-unit", &a.linear_unit))?,
-        angular: AngularUnit::parse(&a.angular_unit).ok_or_else(|| usage("angular-unit", &a.angular_unit))?,
+        linear: LinearUnit::parse(&a.linear_unit)
+            .ok_or_else(|| usage("linear-unit", &a.linear_unit))?,
+        angular: AngularUnit::parse(&a.angular_unit)
+            .ok_or_else(|| usage("angular-unit", &a.angular_unit))?,
     };
-    let tangent = TangentType::parse(&a.tangent).ok_or_else(|| Failure::Usage(format!("--tangent {:?} is not a tangent type", a.tangent)))?;
+    let tangent = TangentType::parse(&a.tangent).ok_or_else(|| {
+        Failure::Usage(format!("--tangent {:?} is not a tangent type", a.tangent))
+    })?;
     let curves = convert::to_curves(&data, &outputs, a.start, &units, tangent)?;
     let entries = channels
         .iter()
@@ -249,7 +307,12 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
         },
         entries,
     };
-    let to = a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") { Format::Json } else { Format::Anim });
+    let to =
+        a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") {
+            Format::Json
+        } else {
+            Format::Anim
+        });
     let bytes = match to {
         Format::Json => json::to_string(&anim).into_bytes(),
         Format::Anim => file::to_bytes(&anim, &WriteOptions::default())?,

@@ -47,7 +47,9 @@ fn fonts_available() -> bool {
             None => FONT_PATHS.iter().map(|s| s.to_string()).collect(),
         };
         for path in candidates {
-            let Ok(bytes) = std::fs::read(&path) else { continue };
+            let Ok(bytes) = std::fs::read(&path) else {
+                continue;
+            };
             // plotters keeps fonts for the life of the process.
             let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
             if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
@@ -82,7 +84,11 @@ pub fn run(ctx: &Ctx, a: PlotArgs) -> CmdResult {
             let f = frame_range(r)?;
             match (f.first(), f.last()) {
                 (Some(&s), Some(&e)) if e > s => Some((s, e)),
-                _ => return Err(Failure::Usage("--frames: the range must not be empty".into())),
+                _ => {
+                    return Err(Failure::Usage(
+                        "--frames: the range must not be empty".into(),
+                    ))
+                }
             }
         }
         None => None,
@@ -96,7 +102,15 @@ pub fn run(ctx: &Ctx, a: PlotArgs) -> CmdResult {
         root.fill(&WHITE).map_err(plot_error)?;
         let areas = root.split_evenly((selected.len(), 1));
         for (i, ((name, curve, units), area)) in selected.iter().zip(areas.iter()).enumerate() {
-            draw_panel(area, name, curve, units, frames, PALETTE[i % PALETTE.len()], !a.no_handles)?;
+            draw_panel(
+                area,
+                name,
+                curve,
+                units,
+                frames,
+                PALETTE[i % PALETTE.len()],
+                !a.no_handles,
+            )?;
         }
         root.present().map_err(plot_error)?;
     }
@@ -117,7 +131,11 @@ fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     }
     let raw = span / 8.0;
     let power = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * power).find(|s| *s >= raw).unwrap_or(10.0 * power);
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * power)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * power);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     (first..=last).take(100).map(|i| i as f64 * step).collect()
@@ -141,7 +159,11 @@ where
     DB::ErrorType: 'static,
 {
     let (tx, vy) = (units.input_factor(), units.output_factor());
-    let keys: Vec<(f64, f64)> = curve.keys().iter().map(|k| (k.time / tx, k.value / vy)).collect();
+    let keys: Vec<(f64, f64)> = curve
+        .keys()
+        .iter()
+        .map(|k| (k.time / tx, k.value / vy))
+        .collect();
     let (x0, x1) = frames.unwrap_or_else(|| match (keys.first(), keys.last()) {
         (Some(a), Some(b)) if b.0 > a.0 => {
             let pad = (b.0 - a.0) * 0.08;
@@ -152,9 +174,15 @@ where
     });
     let (w, _) = area.dim_in_pixel();
     let samples = (w as usize * 2).clamp(64, 20_000);
-    let xs: Vec<f64> = (0..samples).map(|i| x0 + (x1 - x0) * i as f64 / (samples - 1) as f64).collect();
+    let xs: Vec<f64> = (0..samples)
+        .map(|i| x0 + (x1 - x0) * i as f64 / (samples - 1) as f64)
+        .collect();
     let seconds: Vec<f64> = xs.iter().map(|x| x * tx).collect();
-    let ys: Vec<f64> = curve.evaluate_many(&seconds).iter().map(|v| v / vy).collect();
+    let ys: Vec<f64> = curve
+        .evaluate_many(&seconds)
+        .iter()
+        .map(|v| v / vy)
+        .collect();
     // Handle end points: real positions on weighted curves; on non-weighted ones only the
     // direction means something, so they are drawn at a fixed length on screen later.
     let weighted_ends: Vec<(f64, f64)> = if curve.is_weighted() && handles {
@@ -165,7 +193,10 @@ where
             .flat_map(|(k, &(kx, ky))| {
                 let (ix, iy) = display(k.in_tangent, units);
                 let (ox, oy) = display(k.out_tangent, units);
-                [(kx - ix / 3.0, ky - iy / 3.0), (kx + ox / 3.0, ky + oy / 3.0)]
+                [
+                    (kx - ix / 3.0, ky - iy / 3.0),
+                    (kx + ox / 3.0, ky + oy / 3.0),
+                ]
             })
             .collect()
     } else {
@@ -175,9 +206,16 @@ where
     let (mut lo, mut hi) = ys
         .iter()
         .chain(keys.iter().map(|k| &k.1))
-        .chain(weighted_ends.iter().filter(|p| p.0 >= x0 && p.0 <= x1).map(|p| &p.1))
+        .chain(
+            weighted_ends
+                .iter()
+                .filter(|p| p.0 >= x0 && p.0 <= x1)
+                .map(|p| &p.1),
+        )
         .filter(|v| finite(v))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
     if lo > hi {
         (lo, hi) = (-1.0, 1.0);
     }
@@ -194,8 +232,18 @@ where
         let caption = format!(
             "{name}  ({}, {}{}, {} / {})",
             units.output.name(),
-            if curve.is_weighted() { "weighted, " } else { "" },
-            units.input.as_ref().map_or("unitless input".to_string(), |u| format!("frames at {}", u.name())),
+            if curve.is_weighted() {
+                "weighted, "
+            } else {
+                ""
+            },
+            units
+                .input
+                .as_ref()
+                .map_or("unitless input".to_string(), |u| format!(
+                    "frames at {}",
+                    u.name()
+                )),
             curve.pre_infinity().name(),
             curve.post_infinity().name()
         );
@@ -220,15 +268,23 @@ where
         // Without tick labels plotters draws no grid: draw one, and a frame.
         let grid = RGBColor(225, 225, 225);
         for x in nice_ticks(x0, x1) {
-            chart.draw_series(LineSeries::new([(x, y0), (x, y1)], grid)).map_err(plot_error)?;
+            chart
+                .draw_series(LineSeries::new([(x, y0), (x, y1)], grid))
+                .map_err(plot_error)?;
         }
         for y in nice_ticks(y0, y1) {
-            chart.draw_series(LineSeries::new([(x0, y), (x1, y)], grid)).map_err(plot_error)?;
+            chart
+                .draw_series(LineSeries::new([(x0, y), (x1, y)], grid))
+                .map_err(plot_error)?;
         }
         let frame = [(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)];
-        chart.draw_series(LineSeries::new(frame, RGBColor(160, 160, 160))).map_err(plot_error)?;
+        chart
+            .draw_series(LineSeries::new(frame, RGBColor(160, 160, 160)))
+            .map_err(plot_error)?;
     }
-    let (first, last) = curve.time_range().map_or((x0, x1), |(a, b)| (a / tx, b / tx));
+    let (first, last) = curve
+        .time_range()
+        .map_or((x0, x1), |(a, b)| (a / tx, b / tx));
     let light = color.mix(0.35);
     // Infinity (outside the keys) lighter, the keyed range in full colour.
     let segment = |inside: bool| {
@@ -241,7 +297,9 @@ where
     let before: Vec<(f64, f64)> = segment(false).into_iter().filter(|p| p.0 < first).collect();
     let after: Vec<(f64, f64)> = segment(false).into_iter().filter(|p| p.0 > last).collect();
     for part in [before, after] {
-        chart.draw_series(LineSeries::new(part, light.stroke_width(2))).map_err(plot_error)?;
+        chart
+            .draw_series(LineSeries::new(part, light.stroke_width(2)))
+            .map_err(plot_error)?;
     }
     chart
         .draw_series(LineSeries::new(segment(true), color.stroke_width(2)))
@@ -270,7 +328,10 @@ where
                     continue;
                 }
                 chart
-                    .draw_series(std::iter::once(PathElement::new(vec![(kx, ky), end], grey.stroke_width(1))))
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(kx, ky), end],
+                        grey.stroke_width(1),
+                    )))
                     .map_err(plot_error)?;
                 chart
                     .draw_series(std::iter::once(Circle::new(end, 3, grey.filled())))
@@ -279,7 +340,11 @@ where
         }
     }
     chart
-        .draw_series(keys.iter().filter(|k| k.0 >= x0 && k.0 <= x1).map(|&k| Circle::new(k, 4, BLACK.filled())))
+        .draw_series(
+            keys.iter()
+                .filter(|k| k.0 >= x0 && k.0 <= x1)
+                .map(|&k| Circle::new(k, 4, BLACK.filled())),
+        )
         .map_err(plot_error)?;
     Ok(())
 }
