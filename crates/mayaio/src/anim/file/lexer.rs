@@ -47,89 +47,101 @@ impl Token<'_> {
     }
 }
 
-/// Splits `bytes` into tokens. Never fails: an unterminated quote runs to the end of the
-/// line, which the parser reports when the token does not fit.
-pub(crate) fn tokenize(bytes: &[u8]) -> Vec<Token<'_>> {
-    let mut tokens = Vec::new();
-    let mut i = 0;
-    let mut line = 1u32;
-    let mut line_start = 0usize;
-    let mut lone_slash = false;
-    let column = |at: usize, line_start: usize| (at - line_start + 1) as u32;
-    while i < bytes.len() {
-        let b = bytes[i];
-        match b {
-            b'\n' => {
-                i += 1;
-                line += 1;
-                line_start = i;
-            }
-            b' ' | b'\t' | b'\r' | 0x0b | 0x0c => i += 1,
-            b'/' | b'#' => {
-                if b == b'/' && bytes.get(i + 1) != Some(&b'/') {
-                    lone_slash = true;
+/// Splits `bytes` into tokens, one at a time (memory stays constant however large the
+/// file). Never fails: an unterminated quote runs to the end of the line, which the
+/// parser reports when the token does not fit.
+pub(crate) struct Lexer<'a> {
+    bytes: &'a [u8],
+    i: usize,
+    line: u32,
+    line_start: usize,
+    lone_slash: bool,
+}
+
+impl<'a> Lexer<'a> {
+    pub fn new(bytes: &'a [u8]) -> Self {
+        Lexer {
+            bytes,
+            i: 0,
+            line: 1,
+            line_start: 0,
+            lone_slash: false,
+        }
+    }
+
+    fn token(&mut self, kind: Kind, text: &'a [u8], offset: usize) -> Token<'a> {
+        Token {
+            kind,
+            text,
+            offset,
+            line: self.line,
+            column: (offset - self.line_start + 1) as u32,
+            lone_slash_before: std::mem::take(&mut self.lone_slash),
+        }
+    }
+}
+
+impl<'a> Iterator for Lexer<'a> {
+    type Item = Token<'a>;
+
+    fn next(&mut self) -> Option<Token<'a>> {
+        let bytes = self.bytes;
+        while self.i < bytes.len() {
+            let b = bytes[self.i];
+            match b {
+                b'\n' => {
+                    self.i += 1;
+                    self.line += 1;
+                    self.line_start = self.i;
                 }
-                while i < bytes.len() && bytes[i] != b'\n' {
-                    i += 1;
+                b' ' | b'\t' | b'\r' | 0x0b | 0x0c => self.i += 1,
+                b'/' | b'#' => {
+                    if b == b'/' && bytes.get(self.i + 1) != Some(&b'/') {
+                        self.lone_slash = true;
+                    }
+                    self.i =
+                        memchr::memchr(b'\n', &bytes[self.i..]).map_or(bytes.len(), |n| self.i + n);
                 }
-            }
-            b';' | b'{' | b'}' => {
-                tokens.push(Token {
-                    kind: match b {
+                b';' | b'{' | b'}' => {
+                    let kind = match b {
                         b';' => Kind::Semi,
                         b'{' => Kind::Open,
                         _ => Kind::Close,
-                    },
-                    text: &bytes[i..i + 1],
-                    offset: i,
-                    line,
-                    column: column(i, line_start),
-                    lone_slash_before: std::mem::take(&mut lone_slash),
-                });
-                i += 1;
-            }
-            b'"' => {
-                let start = i + 1;
-                let mut end = start;
-                while end < bytes.len() && bytes[end] != b'"' && bytes[end] != b'\n' {
-                    end += 1;
+                    };
+                    let at = self.i;
+                    self.i += 1;
+                    return Some(self.token(kind, &bytes[at..at + 1], at));
                 }
-                tokens.push(Token {
-                    kind: Kind::Word,
-                    text: &bytes[start..end],
-                    offset: i,
-                    line,
-                    column: column(i, line_start),
-                    lone_slash_before: std::mem::take(&mut lone_slash),
-                });
-                i = if bytes.get(end) == Some(&b'"') {
-                    end + 1
-                } else {
-                    end
-                };
-            }
-            _ => {
-                let start = i;
-                while i < bytes.len()
-                    && !matches!(
-                        bytes[i],
-                        b' ' | b'\t' | b'\r' | b'\n' | b';' | b'{' | b'}' | 0x0b | 0x0c
-                    )
-                {
-                    i += 1;
+                b'"' => {
+                    let at = self.i;
+                    let start = at + 1;
+                    let mut end = start;
+                    while end < bytes.len() && bytes[end] != b'"' && bytes[end] != b'\n' {
+                        end += 1;
+                    }
+                    self.i = if bytes.get(end) == Some(&b'"') {
+                        end + 1
+                    } else {
+                        end
+                    };
+                    return Some(self.token(Kind::Word, &bytes[start..end], at));
                 }
-                tokens.push(Token {
-                    kind: Kind::Word,
-                    text: &bytes[start..i],
-                    offset: start,
-                    line,
-                    column: column(start, line_start),
-                    lone_slash_before: std::mem::take(&mut lone_slash),
-                });
+                _ => {
+                    let start = self.i;
+                    while self.i < bytes.len()
+                        && !matches!(
+                            bytes[self.i],
+                            b' ' | b'\t' | b'\r' | b'\n' | b';' | b'{' | b'}' | 0x0b | 0x0c
+                        )
+                    {
+                        self.i += 1;
+                    }
+                    return Some(self.token(Kind::Word, &bytes[start..self.i], start));
+                }
             }
         }
+        None
     }
-    tokens
 }
 
 #[cfg(test)]
@@ -138,7 +150,8 @@ mod tests {
 
     #[test]
     fn words_punctuation_comments_and_positions() {
-        let t = tokenize(b"animVersion 1.1; // c\n# x\nanim \"a b\" 0 1 2;\nkeys {\r\n}");
+        let t: Vec<Token<'_>> =
+            Lexer::new(b"animVersion 1.1; // c\n# x\nanim \"a b\" 0 1 2;\nkeys {\r\n}").collect();
         let words: Vec<String> = t.iter().map(|t| t.text_lossy()).collect();
         assert_eq!(
             words,
@@ -161,6 +174,6 @@ mod tests {
         assert_eq!((t[4].line, t[4].column, t[4].offset), (3, 6, 31));
         assert_eq!(t[11].line, 5);
         assert!(!t[3].lone_slash_before);
-        assert!(tokenize(b"/ note\nx")[0].lone_slash_before);
+        assert!(Lexer::new(b"/ note\nx").next().unwrap().lone_slash_before);
     }
 }

@@ -24,7 +24,7 @@
 //! out of time order (sorted, as Maya's importer sorts them) and units the file leaves
 //! unstated (the defaults of [`ReadOptions::default_units`] apply).
 
-use super::lexer::{tokenize, Kind, Token};
+use super::lexer::{Kind, Lexer, Token};
 use super::{AnimFile, Entry, FileCurve, Header, OutputUnit};
 use crate::anim::curve::{Curve, CurveSettings};
 use crate::anim::key::{Key, Tangent};
@@ -105,6 +105,10 @@ struct Stmt<'a> {
     end: End,
 }
 
+/// No statement of the format comes near this; longer ones are refused in both modes so
+/// that a file without separators cannot make the reader hold more than a line's worth.
+const MAX_WORDS: usize = 256;
+
 const HEADER_KEYWORDS: [&str; 9] = [
     "animVersion",
     "mayaVersion",
@@ -118,8 +122,14 @@ const HEADER_KEYWORDS: [&str; 9] = [
 ];
 
 struct Parser<'a> {
-    tokens: Vec<Token<'a>>,
-    pos: usize,
+    lexer: Lexer<'a>,
+    /// The next token (one token of lookahead is all the grammar needs).
+    next: Option<Token<'a>>,
+    /// The file's first token, where a missing `animVersion` is reported.
+    first: Option<Token<'a>>,
+    /// A statement buffer handed back after use (key lines would otherwise allocate one
+    /// each).
+    spare: Vec<Token<'a>>,
     strict: bool,
     options: &'a ReadOptions,
     diags: Vec<Diagnostic>,
@@ -144,9 +154,13 @@ impl<'a> Parser<'a> {
     fn new(bytes: &'a [u8], options: &'a ReadOptions) -> Self {
         let line = 1 + memchr::memchr_iter(b'\n', bytes).count() as u32;
         let line_start = memchr::memrchr(b'\n', bytes).map_or(0, |i| i + 1);
+        let mut lexer = Lexer::new(bytes);
+        let next = lexer.next();
         Parser {
-            tokens: tokenize(bytes),
-            pos: 0,
+            lexer,
+            first: next.clone(),
+            next,
+            spare: Vec::new(),
             strict: options.strictness == Strictness::Strict,
             options,
             diags: Vec::new(),
@@ -162,7 +176,12 @@ impl<'a> Parser<'a> {
     // ---- plumbing -------------------------------------------------------------------
 
     fn peek(&self) -> Option<&Token<'a>> {
-        self.tokens.get(self.pos)
+        self.next.as_ref()
+    }
+
+    /// Moves past the next token.
+    fn advance(&mut self) {
+        self.next = self.lexer.next();
     }
 
     fn peek_word(&self) -> Option<&[u8]> {
@@ -206,7 +225,8 @@ impl<'a> Parser<'a> {
     /// A statement running past the end of its line is an error in strict mode and ends
     /// there in lenient mode.
     fn statement(&mut self) -> Result<Stmt<'a>> {
-        let mut words: Vec<Token<'a>> = Vec::new();
+        let mut words = std::mem::take(&mut self.spare);
+        words.clear();
         loop {
             let Some(token) = self.peek().cloned() else {
                 return Ok(Stmt {
@@ -223,7 +243,7 @@ impl<'a> Parser<'a> {
             }
             match token.kind {
                 Kind::Semi => {
-                    self.pos += 1;
+                    self.advance();
                     return Ok(Stmt {
                         words,
                         end: End::Semi,
@@ -236,6 +256,13 @@ impl<'a> Parser<'a> {
                     })
                 }
                 Kind::Word => {
+                    if words.len() >= MAX_WORDS {
+                        return Err(Error::format_at(
+                            token.location(),
+                            format!("';' (a statement has at most {MAX_WORDS} words)"),
+                            token.describe(),
+                        ));
+                    }
                     if let Some(last) = words.last() {
                         if token.line != last.line {
                             let at = Location::text(
@@ -256,7 +283,7 @@ impl<'a> Parser<'a> {
                         }
                     }
                     words.push(token);
-                    self.pos += 1;
+                    self.advance();
                 }
             }
         }
@@ -290,7 +317,7 @@ impl<'a> Parser<'a> {
         let want = if kind == Kind::Open { "'{'" } else { "'}'" };
         match self.peek() {
             Some(t) if t.kind == kind => {
-                self.pos += 1;
+                self.advance();
                 Ok(())
             }
             other => {
@@ -381,7 +408,7 @@ impl<'a> Parser<'a> {
             self.header_statement(&mut header)?;
         }
         if !has_version {
-            let next = self.tokens.first().cloned();
+            let next = self.first.clone();
             let (loc, found) = (
                 self.location_of(next.as_ref()),
                 Self::describe(next.as_ref()),
@@ -443,7 +470,7 @@ impl<'a> Parser<'a> {
             self.peek().map(|t| t.kind),
             Some(Kind::Open | Kind::Close | Kind::Semi)
         ) {
-            self.pos += 1;
+            self.advance();
             return;
         }
         let _ = self.statement();
@@ -656,7 +683,7 @@ impl<'a> Parser<'a> {
                         "keys { ... } before the end of animData",
                         "'}'",
                     )?;
-                    self.pos += 1;
+                    self.advance();
                     break;
                 }
                 Kind::Word if token.text == b"keys" => {
@@ -715,7 +742,7 @@ impl<'a> Parser<'a> {
                         "an animData keyword",
                         &token.describe(),
                     )?;
-                    self.pos += 1;
+                    self.advance();
                 }
             }
         }
@@ -872,7 +899,7 @@ impl<'a> Parser<'a> {
                     let t = self.peek().cloned();
                     let (loc, found) = (self.location_of(t.as_ref()), Self::describe(t.as_ref()));
                     self.off_spec("stray-token", loc, "a key", &found)?;
-                    self.pos += 1;
+                    self.advance();
                 }
                 Some(Kind::Word) => {
                     let stmt = self.statement()?;
@@ -880,12 +907,20 @@ impl<'a> Parser<'a> {
                     if let Some(key) = self.key(&stmt, settings)? {
                         keys.push(key);
                     }
+                    self.spare = stmt.words;
                 }
             }
         }
     }
 
     fn tangent_type(&mut self, token: &Token<'a>) -> Result<TangentType> {
+        // The common case without allocating: one of Maya's words exactly.
+        if let Some(t) = TangentType::ALL
+            .iter()
+            .find(|t| t.name().as_bytes() == token.text)
+        {
+            return Ok(*t);
+        }
         let text = token.text_lossy();
         if let Some(t) = TangentType::parse(&text) {
             return Ok(t);
