@@ -439,7 +439,7 @@ impl<'a> Parser<'a> {
         let mut entries = Vec::new();
         while let Some(token) = self.peek().cloned() {
             match token.kind {
-                Kind::Word if token.text == b"anim" => entries.push(self.entry(&header)?),
+                Kind::Word if token.text == b"anim" => entries.extend(self.entry_or_skip(&header)?),
                 Kind::Word if HEADER_KEYWORDS.iter().any(|k| k.as_bytes() == token.text) => {
                     self.off_spec(
                         "header-in-body",
@@ -644,6 +644,22 @@ impl<'a> Parser<'a> {
             entry.node = name(0);
         }
         Ok(entry)
+    }
+
+    /// An entry, or `None` for a nameless placeholder (lenient mode drops it: nothing
+    /// could refer to it).
+    fn entry_or_skip(&mut self, header: &Header) -> Result<Option<Entry>> {
+        let entry = self.entry(header)?;
+        if entry.curve.is_none() && entry.node.is_none() {
+            let at = Location::text(0, entry.line, 1);
+            self.warn(
+                "nameless-placeholder",
+                at,
+                "a placeholder without a node name is dropped",
+            );
+            return Ok(None);
+        }
+        Ok(Some(entry))
     }
 
     // ---- animData blocks ------------------------------------------------------------

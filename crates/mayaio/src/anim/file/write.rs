@@ -134,6 +134,12 @@ pub fn to_bytes(file: &AnimFile, options: &WriteOptions) -> Result<Vec<u8>> {
         let _ = writeln!(out, "endUnitless {};", number(b));
     }
     for entry in &file.entries {
+        if entry.curve.is_none() && entry.node.is_none() {
+            return Err(Error::Invalid(format!(
+                "a placeholder entry (row {}, child {}) needs a node name",
+                entry.row, entry.child
+            )));
+        }
         anim_line(&mut out, entry, options);
         if let Some(curve) = &entry.curve {
             anim_data(&mut out, curve, &units, v10, header.is_maya2());

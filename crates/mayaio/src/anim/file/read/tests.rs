@@ -406,3 +406,15 @@ fn garbage_never_panics() {
         let _ = read_bytes(s, &ReadOptions::lenient());
     }
 }
+
+#[test]
+fn nameless_placeholders_are_dropped_when_lenient_and_refused_when_writing() {
+    let text = "animVersion 1.1;\nanim 0 0 0;\nanim a 1 0 0;\n";
+    assert!(strict(text).is_err());
+    let (file, diags) = lenient(text);
+    assert_eq!(file.entries.len(), 1);
+    assert!(warnings(&diags).contains(&"nameless-placeholder"));
+    let mut bad = file.clone();
+    bad.entries[0].node = None;
+    assert!(to_bytes(&bad, &WriteOptions::default()).is_err());
+}
