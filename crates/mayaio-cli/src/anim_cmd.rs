@@ -253,7 +253,7 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
         };
         let c = &fc.curve;
         let units = fc.file_units(&header);
-        let (tx, vy) = (units.input_factor(), units.output_factor());
+        let vy = units.output_factor();
         let mut types: Vec<&str> = c
             .keys()
             .iter()
@@ -273,7 +273,7 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
             "pre_infinity": c.pre_infinity().name(),
             "post_infinity": c.post_infinity().name(),
             "keys": c.len(),
-            "time_range": c.time_range().map(|(a, b)| [a / tx, b / tx]),
+            "time_range": c.time_range().map(|(a, b)| [units.input_in_file(a), units.input_in_file(b)]),
             "value_range": c.value_range().map(|(a, b)| [a / vy, b / vy]),
             "units": unit_names(&units),
             "tangent_types": types,
@@ -324,7 +324,10 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
             c["channel"].as_str().unwrap_or(""),
             c["keys"],
             c["output"].as_str().unwrap_or(""),
-            c["units"]["output"].as_str().unwrap_or(""),
+            c["units"]["output"]
+                .as_str()
+                .filter(|u| *u != "unitless")
+                .unwrap_or(""),
             if c["weighted"] == true {
                 "weighted"
             } else {

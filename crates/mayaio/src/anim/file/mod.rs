@@ -200,6 +200,15 @@ impl CurveUnits {
         self.input.as_ref().map_or(1.0, |u| u.seconds())
     }
 
+    /// An internal input value (seconds) in file units (frames), snapped through whole
+    /// ticks when it lies on Maya's tick grid.
+    pub fn input_in_file(&self, seconds: f64) -> f64 {
+        match &self.input {
+            Some(unit) => write::seconds_to_units(seconds, unit),
+            None => seconds,
+        }
+    }
+
     /// Internal output units per file output unit.
     pub fn output_factor(&self) -> f64 {
         match &self.output {

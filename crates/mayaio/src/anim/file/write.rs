@@ -8,8 +8,9 @@ use std::fmt::Write as _;
 
 use super::read::angle_and_weight;
 use super::{AnimFile, Entry, FileCurve, ANIM_VERSION};
+use crate::anim::types::OutputKind;
 use crate::anim::types::{InputKind, TangentType};
-use crate::units::Units;
+use crate::units::{TimeUnit, Units};
 use crate::{Error, Result};
 
 /// Options of [`write`].
@@ -47,6 +48,19 @@ pub fn number(x: f64) -> String {
         format!("{x:e}")
     } else {
         plain
+    }
+}
+
+/// Seconds in `unit`s. Times on Maya's tick grid (all that Maya itself writes) go through
+/// whole ticks, so `7 / 24 s` is written as frame `7`, not `7.000000000000001`; other
+/// times are divided as they are, which keeps them exact.
+pub fn seconds_to_units(seconds: f64, unit: &TimeUnit) -> f64 {
+    let ticks = seconds * crate::units::TICKS_PER_SECOND as f64;
+    let whole = ticks.round();
+    if (ticks - whole).abs() <= 1e-6 && whole.abs() < 9e15 {
+        whole / unit.ticks()
+    } else {
+        seconds / unit.seconds()
     }
 }
 
@@ -110,9 +124,13 @@ pub fn to_bytes(file: &AnimFile, options: &WriteOptions) -> Result<Vec<u8>> {
                 continue;
             }
             if let Some((a, b)) = c.curve.time_range() {
-                let f = c.file_units(&units).input_factor();
-                lo = lo.min(a / f);
-                hi = hi.max(b / f);
+                let u = c.file_units(&units);
+                let to_file = |t: f64| match &u.input {
+                    Some(unit) => seconds_to_units(t, unit),
+                    None => t,
+                };
+                lo = lo.min(to_file(a));
+                hi = hi.max(to_file(b));
             }
         }
         (lo <= hi).then_some((lo, hi))
@@ -186,12 +204,20 @@ fn anim_data(out: &mut String, file_curve: &FileCurve, header: &Units, v10: bool
     out.push_str("  keys {\n");
     let (tx, vy) = (units.input_factor(), units.output_factor());
     let angle_unit = units.tangent_angle.to_rad();
+    let time = |t: f64| match &units.input {
+        Some(unit) => seconds_to_units(t, unit),
+        None => t / tx,
+    };
+    let value = |v: f64| match (&units.output, curve.output()) {
+        (super::OutputUnit::Time(unit), OutputKind::Time) => seconds_to_units(v, unit),
+        _ => v / vy,
+    };
     for k in curve.keys() {
         let _ = write!(
             out,
             "    {} {} {} {} {} {}",
-            number(k.time / tx),
-            number(k.value / vy),
+            number(time(k.time)),
+            number(value(k.value)),
             k.in_type.name(),
             k.out_type.name(),
             u8::from(k.tangents_locked),
