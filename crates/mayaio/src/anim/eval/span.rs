@@ -140,6 +140,8 @@ pub(crate) struct BezierSpan {
     x: [f64; 3],
     /// `y(u) = ((y[0] u + y[1]) u + y[2]) u + y[3]`.
     y: [f64; 4],
+    /// Samples of the inverse of `x` that bracket the solve (unused when `linear`).
+    inverse: [f64; cubic::STEPS + 1],
 }
 
 impl BezierSpan {
@@ -170,14 +172,19 @@ impl BezierSpan {
         }
         let px = bezier_to_power(0.0, nx1, nx2, 1.0);
         let py = bezier_to_power(v0, y1, y2, v1);
+        let x = [px[0], px[1], px[2]];
         let mut span = BezierSpan {
             t0,
             t1,
             range,
             linear,
-            x: [px[0], px[1], px[2]],
+            x,
             y: py,
+            inverse: [0.0; cubic::STEPS + 1],
         };
+        if !linear {
+            span.inverse = cubic::inverse_table(x);
+        }
         if !span.x.iter().chain(span.y.iter()).all(|c| c.is_finite()) {
             // Overflowing magnitudes: fall back to the chord.
             span.linear = true;
@@ -201,7 +208,7 @@ impl BezierSpan {
         let u = if self.linear {
             s
         } else {
-            cubic::solve_increasing(self.x, s)
+            cubic::solve_with_table(self.x, &self.inverse, s)
         };
         let y = &self.y;
         u * (u * (u * y[0] + y[1]) + y[2]) + y[3]
