@@ -212,8 +212,14 @@ pub(crate) fn select<'f>(
         .collect())
 }
 
-/// Parses `START:END[:STEP]`.
+/// Parses `START:END[:STEP]` and lists the frames.
 pub(crate) fn frame_range(text: &str) -> Result<Vec<f64>, Failure> {
+    let (start, end, step) = frame_spec(text)?;
+    Ok(mayaio::anim::mov::convert::frames(start, end, step)?)
+}
+
+/// Parses `START:END[:STEP]` (step 1 when absent).
+pub(crate) fn frame_spec(text: &str) -> Result<(f64, f64, f64), Failure> {
     let parts: Vec<&str> = text.split(':').collect();
     let num = |s: &str| {
         s.trim()
@@ -229,7 +235,7 @@ pub(crate) fn frame_range(text: &str) -> Result<Vec<f64>, Failure> {
             )))
         }
     };
-    Ok(mayaio::anim::mov::convert::frames(start, end, step)?)
+    Ok((start, end, step))
 }
 
 fn unit_names(units: &CurveUnits) -> Value {

@@ -13,7 +13,7 @@ use mayaio::anim::Curve;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use super::{frame_range, load, select, PlotArgs};
+use super::{frame_spec, load, select, PlotArgs};
 use crate::common::{write_output, CmdResult, Ctx, Failure};
 
 /// Where fonts usually are, most common first.
@@ -80,17 +80,10 @@ pub fn run(ctx: &Ctx, a: PlotArgs) -> CmdResult {
         return Err(Failure::Usage(format!("{} has no curves to plot", a.file)));
     }
     let frames = match &a.frames {
-        Some(r) => {
-            let f = frame_range(r)?;
-            match (f.first(), f.last()) {
-                (Some(&s), Some(&e)) if e > s => Some((s, e)),
-                _ => {
-                    return Err(Failure::Usage(
-                        "--frames: the range must not be empty".into(),
-                    ))
-                }
-            }
-        }
+        Some(r) => match frame_spec(r)? {
+            (s, e, _) if e > s && s.is_finite() && e.is_finite() => Some((s, e)),
+            _ => return Err(Failure::Usage(format!("--frames {r}: need START < END"))),
+        },
         None => None,
     };
     let width = a.width.clamp(200, 8000);

@@ -163,7 +163,7 @@ fn entry_to_json(e: &Entry) -> JsonEntry {
 
 /// Reads the JSON form back.
 pub fn from_slice(bytes: &[u8]) -> Result<AnimFile> {
-    let doc: JsonFile = serde_json::from_slice(bytes).map_err(json_error)?;
+    let doc: JsonFile = serde_json::from_slice(bytes).map_err(|e| json_error(bytes, e))?;
     if doc.format != FORMAT {
         return Err(Error::format(
             0,
@@ -246,11 +246,27 @@ fn curve_from_json(c: JsonCurve) -> Result<FileCurve> {
     })
 }
 
-fn json_error(e: serde_json::Error) -> Error {
-    Error::format(
-        0,
+/// A located error from serde_json's line and column (its message without them).
+fn json_error(bytes: &[u8], e: serde_json::Error) -> Error {
+    let (line, column) = (e.line().max(1), e.column().max(1));
+    let line_start = if line == 1 {
+        0
+    } else {
+        memchr::memchr_iter(b'\n', bytes)
+            .nth(line - 2)
+            .map_or(bytes.len(), |i| i + 1)
+    };
+    let offset = (line_start + column - 1).min(bytes.len());
+    let message = e.to_string();
+    let what = message
+        .split(" at line ")
+        .next()
+        .unwrap_or(&message)
+        .to_string();
+    Error::format_at(
+        crate::error::Location::text(offset as u64, line as u32, column as u32),
         "mayaio-anim JSON",
-        format!("{e} (line {}, column {})", e.line(), e.column()),
+        what,
     )
 }
 
@@ -274,6 +290,9 @@ mod tests {
             b"{\"format\": \"other\", \"version\": 1, \"header\": {}, \"entries\": []}"
         )
         .is_err());
+        let e = from_slice(b"{\n  \"format\": 3\n}").unwrap_err();
+        let loc = e.location().unwrap();
+        assert_eq!((loc.line, loc.column), (Some(2), Some(13)), "{e}");
         assert!(from_slice(b"[1, 2").is_err());
     }
 }
