@@ -719,7 +719,8 @@ impl PyAnimFile {
             .collect()
     }
 
-    /// The curves by channel name (`node.attr`), in file order.
+    /// The curves by channel name (`node.attr`), in file order. They are copies: editing
+    /// one does not change the file (build a new `AnimFile` to write edits).
     #[getter]
     fn curves<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);

@@ -20,8 +20,9 @@ pub(crate) struct Token<'a> {
     pub offset: usize,
     pub line: u32,
     pub column: u32,
-    /// A lone `/` comment (Maya's reader takes it for `//`; strict mode refuses it).
-    pub lone_slash_before: bool,
+    /// Where a lone `/` started a comment before this token (Maya's reader takes it for
+    /// `//`; strict mode refuses it).
+    pub lone_slash_before: Option<Location>,
 }
 
 impl Token<'_> {
@@ -55,7 +56,7 @@ pub(crate) struct Lexer<'a> {
     i: usize,
     line: u32,
     line_start: usize,
-    lone_slash: bool,
+    lone_slash: Option<Location>,
 }
 
 impl<'a> Lexer<'a> {
@@ -65,7 +66,7 @@ impl<'a> Lexer<'a> {
             i: 0,
             line: 1,
             line_start: 0,
-            lone_slash: false,
+            lone_slash: None,
         }
     }
 
@@ -76,7 +77,7 @@ impl<'a> Lexer<'a> {
             offset,
             line: self.line,
             column: (offset - self.line_start + 1) as u32,
-            lone_slash_before: std::mem::take(&mut self.lone_slash),
+            lone_slash_before: self.lone_slash.take(),
         }
     }
 }
@@ -96,8 +97,12 @@ impl<'a> Iterator for Lexer<'a> {
                 }
                 b' ' | b'\t' | b'\r' | 0x0b | 0x0c => self.i += 1,
                 b'/' | b'#' => {
-                    if b == b'/' && bytes.get(self.i + 1) != Some(&b'/') {
-                        self.lone_slash = true;
+                    if b == b'/'
+                        && bytes.get(self.i + 1) != Some(&b'/')
+                        && self.lone_slash.is_none()
+                    {
+                        let column = (self.i - self.line_start + 1) as u32;
+                        self.lone_slash = Some(Location::text(self.i as u64, self.line, column));
                     }
                     self.i =
                         memchr::memchr(b'\n', &bytes[self.i..]).map_or(bytes.len(), |n| self.i + n);
@@ -173,7 +178,9 @@ mod tests {
         assert_eq!((t[3].line, t[3].column), (3, 1));
         assert_eq!((t[4].line, t[4].column, t[4].offset), (3, 6, 31));
         assert_eq!(t[11].line, 5);
-        assert!(!t[3].lone_slash_before);
-        assert!(Lexer::new(b"/ note\nx").next().unwrap().lone_slash_before);
+        assert!(t[3].lone_slash_before.is_none());
+        let after = Lexer::new(b"a\n / note\nx").nth(1).unwrap();
+        let at = after.lone_slash_before.unwrap();
+        assert_eq!((at.line, at.column), (Some(2), Some(2)));
     }
 }

@@ -234,12 +234,12 @@ impl<'a> Parser<'a> {
                     end: End::Eof,
                 });
             };
-            if token.lone_slash_before && self.strict {
-                return Err(Error::format_at(
-                    token.location(),
-                    "'//' before a comment",
-                    "a single '/'",
-                ));
+            if let Some(at) = token.lone_slash_before.clone() {
+                // Reported once: clear it on the lookahead token.
+                if let Some(next) = self.next.as_mut() {
+                    next.lone_slash_before = None;
+                }
+                self.off_spec("lone-slash", at, "'//' to start a comment", "a single '/'")?;
             }
             match token.kind {
                 Kind::Semi => {

@@ -231,7 +231,7 @@ fn strict_errors_are_located() {
         ),
         (
             ok.replace("anim translate", "/ note\nanim translate"),
-            (9, 1),
+            (8, 1),
             "'//'",
         ),
         (
