@@ -1,4 +1,4 @@
-"""Writes examples/bouncing_ball.anim with mayaio's own writer (run by `make examples`).
+"""Writes examples/bouncing_ball.anim with mayaio's own writer (for `make examples`).
 
 A ball bouncing across the floor at 24 fps: translateY with weighted, fixed tangents that
 leave the floor steeply and float at the top; translateX moving at constant speed
@@ -20,7 +20,8 @@ def s(frame: float) -> float:
     return frame / FPS
 
 
-def main() -> None:
+def bouncing_ball(path: Path) -> None:
+    """The bouncing ball's four curves, written as an .anim file at ``path``."""
     # Up and down twice: floor at frames 1, 13, 25; apex at 7 and 19 (cm).
     floor_tangent = (s(2.0) * 3, 40.0)  # leaves the floor steeply: a 2-frame handle
     ty = mayaio.anim.Curve(
@@ -82,12 +83,16 @@ def main() -> None:
         output="unitless",
     )
     mayaio.anim.write(
-        HERE / "bouncing_ball.anim",
+        path,
         {"ball.translateY": ty, "ball.translateX": tx, "ball.rotateZ": rz, "ball.scaleY": sy},
         time_unit="film",
         linear_unit="cm",
         angular_unit="deg",
     )
+
+
+def main() -> None:
+    bouncing_ball(HERE / "bouncing_ball.anim")
 
 
 if __name__ == "__main__":
