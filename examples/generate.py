@@ -6,6 +6,7 @@ byte, so the examples always reflect what the current code writes.
 
 from __future__ import annotations
 
+import runpy
 import struct
 from pathlib import Path
 
@@ -38,6 +39,9 @@ def structured_file(path: Path) -> None:
 
 def main() -> None:
     structured_file(HERE / "particles.iff")
+    # Each format's examples have their own generator beside this one.
+    for generator in sorted(HERE.glob("generate_*.py")):
+        runpy.run_path(str(generator), run_name="__main__")
 
 
 if __name__ == "__main__":

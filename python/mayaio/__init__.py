@@ -10,12 +10,12 @@ from __future__ import annotations
 import os
 from typing import Any, Union
 
-from . import _native, iff
+from . import _native, anim, iff, mov  # animation curves, .mov channel files
 from ._native import FormatError
 
 __version__: str = _native.__version__
 
-__all__ = ["FormatError", "__version__", "iff", "read"]
+__all__ = ["FormatError", "__version__", "anim", "iff", "mov", "read"]
 
 
 def read(path: Union[str, os.PathLike[str]]) -> Any:
@@ -29,6 +29,8 @@ def read(path: Union[str, os.PathLike[str]]) -> Any:
         "iff": iff.read,
         "iff-image": iff.read,
         "maya-binary": iff.read,
+        "anim": anim.read,
+        "mov": mov.read,
     }
     reader = readers.get(kind)
     if reader is None:
