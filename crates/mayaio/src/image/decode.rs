@@ -1,0 +1,496 @@
+//! Decoding tiles into top-down pixel buffers: the whole image, a region, a band of rows
+//! or one tile, with optional zoom and lookup-table correction.
+//!
+//! Tiles are decoded in batches of about one tile row: the RLE streams of a batch are
+//! expanded in parallel into per-tile byte planes, then the output rows of the batch are
+//! filled in parallel from those planes (each output row belongs to one task, so no
+//! locking is needed). Memory in flight: the output plus one batch of planes.
+
+use rayon::prelude::*;
+
+use crate::error::Error;
+
+use super::header::{Bits, Channels, Format};
+use super::lut::Lut;
+use super::pixels::{Image, Samples};
+use super::rle;
+use super::structure::Structure;
+use super::tiles::{Encoding, TileChunk, TileKind};
+use super::zoom::Zoom;
+
+/// A rectangle of the picture in top-down coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Region {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Region {
+    pub fn new(x: u32, y: u32, width: u32, height: u32) -> Region {
+        Region {
+            x,
+            y,
+            width,
+            height,
+        }
+    }
+
+    /// Checks that the region is non-empty and inside a `w` x `h` image.
+    pub fn check(&self, w: u32, h: u32) -> crate::Result<()> {
+        let fits = self.width > 0
+            && self.height > 0
+            && u64::from(self.x) + u64::from(self.width) <= u64::from(w)
+            && u64::from(self.y) + u64::from(self.height) <= u64::from(h);
+        if fits {
+            Ok(())
+        } else {
+            Err(Error::Invalid(format!(
+                "region {}x{} at ({},{}) is not inside the {w}x{h} image",
+                self.width, self.height, self.x, self.y
+            )))
+        }
+    }
+}
+
+/// What to decode and how.
+#[derive(Debug, Clone)]
+pub struct ReadOptions {
+    /// Worker threads: `None` uses rayon's global pool (all cores), `Some(1)` decodes on
+    /// the calling thread only.
+    pub threads: Option<usize>,
+    /// Decode only this part (top-down coordinates).
+    pub region: Option<Region>,
+    /// Integer reduction or enlargement applied to what is decoded.
+    pub zoom: Zoom,
+    /// Lookup tables applied to colour samples while decoding.
+    pub lut: Option<Lut>,
+    /// Decode colour samples (when the file has them).
+    pub colour: bool,
+    /// Decode depth (when the file has it).
+    pub depth: bool,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        ReadOptions {
+            threads: None,
+            region: None,
+            zoom: Zoom::None,
+            lut: None,
+            colour: true,
+            depth: true,
+        }
+    }
+}
+
+/// Runs `f` on `threads` workers (a dedicated pool) or on rayon's global pool.
+pub(crate) fn with_threads<R: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> R + Send,
+) -> crate::Result<R> {
+    match threads {
+        None | Some(0) => Ok(f()),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(|pool| pool.install(f))
+            .map_err(|e| Error::Invalid(format!("cannot start {n} decoding threads: {e}"))),
+    }
+}
+
+/// A worker pool for code that must stay on the calling thread between parallel steps
+/// (the encoder writes in order between batches).
+pub(crate) struct Workers {
+    pool: Option<rayon::ThreadPool>,
+}
+
+impl Workers {
+    pub fn new(threads: Option<usize>) -> crate::Result<Workers> {
+        let pool = match threads {
+            None | Some(0) | Some(1) => None,
+            Some(n) => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(|e| Error::Invalid(format!("cannot start {n} threads: {e}")))?,
+            ),
+        };
+        Ok(Workers { pool })
+    }
+
+    /// Maps `f` over `items` in parallel (in order), or sequentially for one thread.
+    pub fn map<T: Sync, R: Send>(&self, threads: Option<usize>, items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+        if threads == Some(1) {
+            return items.iter().map(f).collect();
+        }
+        match &self.pool {
+            Some(pool) => pool.install(|| items.par_iter().map(&f).collect()),
+            None => items.par_iter().map(&f).collect(),
+        }
+    }
+}
+
+/// How one tile's samples reach the output.
+#[derive(Clone, Copy)]
+pub(crate) struct TileCodec {
+    pub channels: usize,
+    pub bits: Bits,
+    /// The last channel is alpha (lookup tables leave it alone when there is one table).
+    pub alpha: bool,
+    /// Swap the bytes of the alpha channel of RLE tiles (OpenImageIO's 16-bit bug).
+    pub swap_alpha_rle: bool,
+}
+
+/// Expands an RLE tile into its byte planes (file order), with located errors.
+pub(crate) fn expand_tile(data: &[u8], tile: &TileChunk, planes: usize) -> crate::Result<Vec<u8>> {
+    let src = &data[tile.data.clone()];
+    let plane_len = tile.rect.area();
+    let mut out = vec![0u8; planes * plane_len];
+    let used = rle::decode_planes(src, &mut out, plane_len).map_err(|e| {
+        let (expected, found) = e.describe();
+        Error::format(
+            tile.data_offset() + e.offset() as u64,
+            format!("{expected} of tile {}", tile.rect),
+            found,
+        )
+    })?;
+    if used != src.len() {
+        return Err(Error::format(
+            tile.data_offset() + used as u64,
+            format!(
+                "the end of the {} tile {} after its {planes} RLE planes",
+                tile.kind.tag(),
+                tile.rect
+            ),
+            format!("{} more bytes", src.len() - used),
+        ));
+    }
+    Ok(out)
+}
+
+/// Where a decoded tile's bytes are: expanded planes or the raw chunk data.
+enum TileBytes<'a> {
+    Planes(Vec<u8>),
+    Raw(&'a [u8]),
+}
+
+/// Output rows of one kind: colour samples or depth.
+enum Target<'o> {
+    U8(&'o mut [u8]),
+    U16(&'o mut [u16]),
+    F32(&'o mut [f32]),
+}
+
+struct Span {
+    /// Output columns [out_x, out_x + len) take tile columns [tile_x, tile_x + len).
+    out_x: usize,
+    tile_x: usize,
+    len: usize,
+    /// Tile row counted from the tile's bottom (plane order).
+    tile_row: usize,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn emit_colour8(
+    bytes: &TileBytes,
+    tw: usize,
+    th: usize,
+    nc: usize,
+    s: &Span,
+    out: &mut [u8],
+    lut: Option<&Lut>,
+    alpha: bool,
+) {
+    let out = &mut out[s.out_x * nc..(s.out_x + s.len) * nc];
+    let first = s.tile_row * tw + s.tile_x;
+    match bytes {
+        TileBytes::Planes(planes) => {
+            let area = tw * th;
+            for c in 0..nc {
+                let plane = &planes[(nc - 1 - c) * area + first..][..s.len];
+                for (o, &v) in out.iter_mut().skip(c).step_by(nc).zip(plane) {
+                    *o = v;
+                }
+            }
+        }
+        TileBytes::Raw(raw) => {
+            let src = &raw[first * nc..(first + s.len) * nc];
+            for (o, px) in out.chunks_exact_mut(nc).zip(src.chunks_exact(nc)) {
+                for (c, v) in o.iter_mut().enumerate() {
+                    *v = px[nc - 1 - c];
+                }
+            }
+        }
+    }
+    if let Some(lut) = lut {
+        lut.apply_u8(out, nc, alpha);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn emit_colour16(
+    bytes: &TileBytes,
+    tw: usize,
+    th: usize,
+    nc: usize,
+    s: &Span,
+    out: &mut [u16],
+    lut: Option<&Lut>,
+    alpha: bool,
+    swap_alpha: Option<usize>,
+) {
+    let out = &mut out[s.out_x * nc..(s.out_x + s.len) * nc];
+    let first = s.tile_row * tw + s.tile_x;
+    match bytes {
+        TileBytes::Planes(planes) => {
+            let area = tw * th;
+            for c in 0..nc {
+                let hi = &planes[(nc - 1 - c) * area + first..][..s.len];
+                let lo = &planes[(2 * nc - 1 - c) * area + first..][..s.len];
+                let swap = swap_alpha == Some(c);
+                for ((o, &h), &l) in out.iter_mut().skip(c).step_by(nc).zip(hi).zip(lo) {
+                    *o = if swap {
+                        u16::from_be_bytes([l, h])
+                    } else {
+                        u16::from_be_bytes([h, l])
+                    };
+                }
+            }
+        }
+        TileBytes::Raw(raw) => {
+            let src = &raw[first * nc * 2..(first + s.len) * nc * 2];
+            for (o, px) in out.chunks_exact_mut(nc).zip(src.chunks_exact(nc * 2)) {
+                for (c, v) in o.iter_mut().enumerate() {
+                    let i = (nc - 1 - c) * 2;
+                    *v = u16::from_be_bytes([px[i], px[i + 1]]);
+                }
+            }
+        }
+    }
+    if let Some(lut) = lut {
+        lut.apply_u16(out, nc, alpha);
+    }
+}
+
+fn emit_depth(bytes: &TileBytes, tw: usize, th: usize, s: &Span, out: &mut [f32]) {
+    let out = &mut out[s.out_x..s.out_x + s.len];
+    let first = s.tile_row * tw + s.tile_x;
+    match bytes {
+        TileBytes::Planes(planes) => {
+            let area = tw * th;
+            let p = |k: usize| &planes[k * area + first..][..s.len];
+            let (p0, p1, p2, p3) = (p(0), p(1), p(2), p(3));
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = f32::from_be_bytes([p0[i], p1[i], p2[i], p3[i]]);
+            }
+        }
+        TileBytes::Raw(raw) => {
+            let src = &raw[first * 4..(first + s.len) * 4];
+            for (o, b) in out.iter_mut().zip(src.chunks_exact(4)) {
+                *o = f32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+            }
+        }
+    }
+}
+
+/// Decodes the tiles of `kind` that meet `region` into `target` (the region's rows, top
+/// down, `row_len` elements each).
+#[allow(clippy::too_many_arguments)]
+fn decode_kind(
+    data: &[u8],
+    structure: &Structure,
+    kind: TileKind,
+    region: Region,
+    codec: TileCodec,
+    lut: Option<&Lut>,
+    target: Target<'_>,
+    parallel: bool,
+) -> crate::Result<()> {
+    let f = &structure.format;
+    let h = f.height;
+    // File rows covered by the region (inclusive), bottom-up.
+    let region_top_file = h - 1 - region.y;
+    let region_bottom_file = h - region.y - region.height;
+    let rx0 = region.x;
+    let rx1 = region.x + region.width - 1;
+    let mut tiles: Vec<&TileChunk> = structure
+        .tiles(kind)
+        .iter()
+        .filter(|t| {
+            u32::from(t.rect.x1) <= rx1
+                && u32::from(t.rect.x2) >= rx0
+                && u32::from(t.rect.y1) <= region_top_file
+                && u32::from(t.rect.y2) >= region_bottom_file
+        })
+        .collect();
+    // Top of the picture first, so that batches follow the output rows.
+    tiles.sort_by_key(|t| (std::cmp::Reverse(t.rect.y2), t.rect.x1));
+    let planes = match kind {
+        TileKind::Colour => codec.channels * codec.bits.bytes(),
+        TileKind::Depth => 4,
+    };
+    let per_pixel = match kind {
+        TileKind::Colour => codec.channels,
+        TileKind::Depth => 1,
+    };
+    let row_len = region.width as usize * per_pixel;
+    let budget = (region.width as usize * 64).max(1);
+    let mut target = target;
+    let mut start = 0;
+    while start < tiles.len() {
+        let mut end = start;
+        let mut area = 0usize;
+        while end < tiles.len() && (end == start || area + tiles[end].rect.area() <= budget) {
+            area += tiles[end].rect.area();
+            end += 1;
+        }
+        let batch = &tiles[start..end];
+        start = end;
+        let expand = |t: &&TileChunk| -> crate::Result<TileBytes<'_>> {
+            Ok(match t.encoding {
+                Encoding::Raw => TileBytes::Raw(&data[t.data.clone()]),
+                Encoding::Rle => TileBytes::Planes(expand_tile(data, t, planes)?),
+            })
+        };
+        let decoded: Vec<TileBytes> = if parallel {
+            batch.par_iter().map(expand).collect::<crate::Result<_>>()?
+        } else {
+            batch.iter().map(expand).collect::<crate::Result<_>>()?
+        };
+        // Output rows (region-relative, top-down) this batch touches.
+        let top = batch
+            .iter()
+            .map(|t| h - 1 - u32::from(t.rect.y2).min(region_top_file))
+            .min()
+            .unwrap_or(region.y);
+        let bottom = batch
+            .iter()
+            .map(|t| h - 1 - u32::from(t.rect.y1).max(region_bottom_file))
+            .max()
+            .unwrap_or(region.y);
+        let (r0, r1) = ((top - region.y) as usize, (bottom - region.y) as usize + 1);
+        let fill = |(i, row): (usize, RowMut<'_>)| {
+            let image_row = region.y + (r0 + i) as u32;
+            let file_row = h - 1 - image_row;
+            let mut row = row;
+            for (t, bytes) in batch.iter().zip(&decoded) {
+                let r = t.rect;
+                if file_row < u32::from(r.y1) || file_row > u32::from(r.y2) {
+                    continue;
+                }
+                let x0 = u32::from(r.x1).max(rx0);
+                let x1 = u32::from(r.x2).min(rx1);
+                let span = Span {
+                    out_x: (x0 - rx0) as usize,
+                    tile_x: (x0 - u32::from(r.x1)) as usize,
+                    len: (x1 - x0 + 1) as usize,
+                    tile_row: (file_row - u32::from(r.y1)) as usize,
+                };
+                let (tw, th) = (r.width(), r.height());
+                match &mut row {
+                    RowMut::U8(o) => {
+                        emit_colour8(bytes, tw, th, codec.channels, &span, o, lut, codec.alpha)
+                    }
+                    RowMut::U16(o) => {
+                        let swap = (codec.swap_alpha_rle && matches!(bytes, TileBytes::Planes(_)))
+                            .then(|| codec.channels - 1);
+                        emit_colour16(
+                            bytes, tw, th, codec.channels, &span, o, lut, codec.alpha, swap,
+                        )
+                    }
+                    RowMut::F32(o) => emit_depth(bytes, tw, th, &span, o),
+                }
+            }
+        };
+        macro_rules! fill_rows {
+            ($out:expr, $variant:ident) => {{
+                let rows = &mut $out[r0 * row_len..r1 * row_len];
+                if parallel {
+                    rows.par_chunks_mut(row_len)
+                        .enumerate()
+                        .for_each(|(i, r)| fill((i, RowMut::$variant(r))));
+                } else {
+                    rows.chunks_mut(row_len)
+                        .enumerate()
+                        .for_each(|(i, r)| fill((i, RowMut::$variant(r))));
+                }
+            }};
+        }
+        match &mut target {
+            Target::U8(out) => fill_rows!(out, U8),
+            Target::U16(out) => fill_rows!(out, U16),
+            Target::F32(out) => fill_rows!(out, F32),
+        }
+    }
+    Ok(())
+}
+
+enum RowMut<'o> {
+    U8(&'o mut [u8]),
+    U16(&'o mut [u16]),
+    F32(&'o mut [f32]),
+}
+
+/// Decodes a region of an image whose structure is known.
+pub fn decode(data: &[u8], structure: &Structure, swap_alpha_rle: bool, options: &ReadOptions) -> crate::Result<Image> {
+    let f: &Format = &structure.format;
+    let region = options
+        .region
+        .unwrap_or(Region::new(0, 0, f.width, f.height));
+    region.check(f.width, f.height)?;
+    if let Some(lut) = &options.lut {
+        lut.check(f.bits, f.channels)?;
+    }
+    let parallel = options.threads != Some(1);
+    let n = region.width as usize * region.height as usize;
+    let codec = TileCodec {
+        channels: f.channels.count(),
+        bits: f.bits,
+        alpha: f.channels.has_alpha(),
+        swap_alpha_rle,
+    };
+    let want_colour = options.colour && f.channels != Channels::None;
+    let want_depth = options.depth && f.depth;
+    let image = with_threads(options.threads, || -> crate::Result<Image> {
+        let pixels = if want_colour {
+            let len = n * codec.channels;
+            let lut = options.lut.as_ref();
+            Some(match f.bits {
+                Bits::Eight => {
+                    let mut v = vec![0u8; len];
+                    decode_kind(data, structure, TileKind::Colour, region, codec, lut, Target::U8(&mut v), parallel)?;
+                    Samples::U8(v)
+                }
+                Bits::Sixteen => {
+                    let mut v = vec![0u16; len];
+                    decode_kind(data, structure, TileKind::Colour, region, codec, lut, Target::U16(&mut v), parallel)?;
+                    Samples::U16(v)
+                }
+            })
+        } else {
+            None
+        };
+        let depth = if want_depth {
+            let mut v = vec![0f32; n];
+            decode_kind(data, structure, TileKind::Depth, region, codec, None, Target::F32(&mut v), parallel)?;
+            Some(v)
+        } else {
+            None
+        };
+        Ok(Image {
+            width: region.width,
+            height: region.height,
+            channels: if pixels.is_some() { f.channels } else { Channels::None },
+            pixels,
+            depth,
+        })
+    })??;
+    if image.pixels.is_none() && image.depth.is_none() {
+        return Err(Error::Invalid(
+            "nothing to decode: the options exclude every channel the file has".into(),
+        ));
+    }
+    Ok(options.zoom.apply(image))
+}

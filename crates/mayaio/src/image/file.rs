@@ -1,0 +1,408 @@
+//! An opened image file: its structure is checked up front; pixels are decoded on demand
+//! (everything, a region, a band of rows, one line at a time, one tile, one pixel).
+
+use crate::error::{Diagnostic, Error, Severity};
+
+use super::decode::{self, expand_tile, ReadOptions, Region};
+use super::header::{Bits, Channels, Compression, Header};
+use super::metadata::Metadata;
+use super::pixels::{DepthStats, Image, Samples};
+use super::rle;
+use super::structure::{self, Quirk, Structure};
+use super::tiles::{self, Encoding, Rect, TileChunk, TileKind};
+
+/// A Maya IFF image over its bytes (a `Vec`, a slice or a memory map).
+pub struct ImageFile<D: AsRef<[u8]>> {
+    data: D,
+    structure: Structure,
+    /// Undo OpenImageIO's swapped alpha bytes in 16-bit RLE tiles.
+    swap_alpha: bool,
+}
+
+impl<D: AsRef<[u8]>> std::fmt::Debug for ImageFile<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let fm = &self.structure.format;
+        write!(
+            f,
+            "ImageFile({}x{} {} {}-bit{}, {} bytes)",
+            fm.width,
+            fm.height,
+            fm.channels.label(),
+            fm.bits.bits(),
+            if fm.depth { " +Z" } else { "" },
+            self.structure.file_len
+        )
+    }
+}
+
+/// Counts and sizes of the tiles.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TileSummary {
+    /// The count the header declares.
+    pub declared: u16,
+    pub colour: usize,
+    pub depth: usize,
+    pub raw: usize,
+    pub rle: usize,
+    /// The largest tile.
+    pub tile_width: usize,
+    pub tile_height: usize,
+    /// True for the layout every writer uses (64x64 from (0,0), bottom row first).
+    pub standard_layout: bool,
+}
+
+/// Everything about an image except its pixels.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Info {
+    pub width: u32,
+    pub height: u32,
+    /// Channel names in the order pixels are returned (`R G B A`, `Y`, `Y A`, `A`).
+    pub channels: Vec<&'static str>,
+    pub layout: Channels,
+    /// Bits per colour sample (`None` for depth-only images).
+    pub bits: Option<u32>,
+    /// True when the image has a depth (Z) buffer.
+    pub depth: bool,
+    /// What the header says; each tile is raw or RLE by its size.
+    pub compression: Compression,
+    pub pixel_aspect: f64,
+    pub header: Header,
+    pub tiles: TileSummary,
+    pub metadata: Metadata,
+    /// `FVER` as "major.minor".
+    pub file_version: Option<String>,
+    /// `DATE` as ISO 8601, when it parses.
+    pub date_iso: Option<String>,
+    pub quirks: Vec<Quirk>,
+    pub warnings: Vec<Diagnostic>,
+    /// Notes (unknown chunks kept, skipped blocks).
+    pub notes: Vec<Diagnostic>,
+    pub file_size: u64,
+    /// Rows are returned top-down; the file stores them bottom-up.
+    pub row_order: &'static str,
+}
+
+/// One tile, decoded.
+#[derive(Debug, Clone)]
+pub struct DecodedTile {
+    pub kind: TileKind,
+    pub rect: Rect,
+    /// The tile's place in top-down coordinates.
+    pub region: Region,
+    pub encoding: Encoding,
+    /// The tile's pixels (colour or depth), top-down.
+    pub image: Image,
+}
+
+/// The values of one pixel.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PixelValue {
+    pub x: u32,
+    /// Top-down row.
+    pub y: u32,
+    /// Row in the file (bottom-up).
+    pub file_row: u32,
+    pub channels: Vec<&'static str>,
+    pub values: Vec<u32>,
+    /// Values scaled to 0..=1.
+    pub normalised: Vec<f64>,
+    pub depth: Option<f32>,
+    /// Distance to the camera (`-1/Z`), when something was hit.
+    pub distance: Option<f64>,
+}
+
+fn is_oiio_alpha_swapped(data: &[u8], s: &Structure) -> bool {
+    let f = &s.format;
+    if f.bits != Bits::Sixteen || f.channels != Channels::Rgba || !s.looks_like_oiio() {
+        return false;
+    }
+    let planes = f.colour_pixel_bytes();
+    let mut checked = 0;
+    for t in s.colour_tiles.iter().filter(|t| t.encoding == Encoding::Rle).take(8) {
+        // OpenImageIO's packing must come back byte for byte (Photoshop packs otherwise).
+        let Ok(expanded) = expand_tile(data, t, planes) else {
+            return false;
+        };
+        let mut again = Vec::with_capacity(t.data.len());
+        rle::encode_planes(&expanded, t.rect.area(), &mut again);
+        if again != data[t.data.clone()] {
+            return false;
+        }
+        checked += 1;
+    }
+    checked > 0
+}
+
+impl<D: AsRef<[u8]>> ImageFile<D> {
+    /// Parses and checks the structure; fails on anything that is not a readable image.
+    pub fn new(data: D) -> crate::Result<ImageFile<D>> {
+        let mut structure = structure::parse(data.as_ref())?;
+        let swap_alpha = is_oiio_alpha_swapped(data.as_ref(), &structure);
+        if swap_alpha {
+            structure.quirks.push(Quirk::OiioAlphaByteOrder);
+            structure.diagnostics.push(Diagnostic::warning(
+                "oiio-alpha-byte-order",
+                structure.tbmp_offset,
+                "16-bit RGBA RLE tiles written by OpenImageIO, whose writer stores alpha low byte first; alpha read back in the right order",
+            ));
+        }
+        Ok(ImageFile {
+            data,
+            structure,
+            swap_alpha,
+        })
+    }
+
+    pub fn bytes(&self) -> &[u8] {
+        self.data.as_ref()
+    }
+
+    pub fn structure(&self) -> &Structure {
+        &self.structure
+    }
+
+    pub fn width(&self) -> u32 {
+        self.structure.format.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.structure.format.height
+    }
+
+    /// Turns the OpenImageIO alpha fix off (to see the bytes as stored) or back on.
+    pub fn set_oiio_alpha_fix(&mut self, on: bool) {
+        self.swap_alpha = on && self.structure.quirks.contains(&Quirk::OiioAlphaByteOrder);
+    }
+
+    /// Names a source in every diagnostic (call with the file name after opening).
+    pub fn set_source(&mut self, name: &str) {
+        for d in &mut self.structure.diagnostics {
+            d.location.source.get_or_insert_with(|| name.to_string());
+        }
+    }
+
+    pub fn info(&self) -> Info {
+        let s = &self.structure;
+        let f = &s.format;
+        let all: Vec<&TileChunk> = s.colour_tiles.iter().chain(&s.depth_tiles).collect();
+        let grid = tiles::grid(f.width, f.height, 64);
+        let standard = |t: &[TileChunk]| {
+            t.is_empty() || (t.len() == grid.len() && t.iter().zip(&grid).all(|(a, b)| a.rect == *b))
+        };
+        let (warnings, notes): (Vec<_>, Vec<_>) = s
+            .diagnostics
+            .iter()
+            .cloned()
+            .partition(|d| d.severity >= Severity::Warning);
+        Info {
+            width: f.width,
+            height: f.height,
+            channels: f.channels.names().to_vec(),
+            layout: f.channels,
+            bits: (f.channels != Channels::None).then(|| f.bits.bits()),
+            depth: f.depth,
+            compression: f.compression,
+            pixel_aspect: s.header.pixel_aspect(),
+            header: s.header.clone(),
+            tiles: TileSummary {
+                declared: s.header.tiles,
+                colour: s.colour_tiles.len(),
+                depth: s.depth_tiles.len(),
+                raw: all.iter().filter(|t| t.encoding == Encoding::Raw).count(),
+                rle: all.iter().filter(|t| t.encoding == Encoding::Rle).count(),
+                tile_width: all.iter().map(|t| t.rect.width()).max().unwrap_or(0),
+                tile_height: all.iter().map(|t| t.rect.height()).max().unwrap_or(0),
+                standard_layout: standard(&s.colour_tiles) && standard(&s.depth_tiles),
+            },
+            metadata: s.metadata.clone(),
+            file_version: s.metadata.version_text(),
+            date_iso: s.metadata.date_iso(),
+            quirks: s.quirks.clone(),
+            warnings,
+            notes,
+            file_size: s.file_len,
+            row_order: "top-down",
+        }
+    }
+
+    /// Decodes with options (region, zoom, lookup tables, threads).
+    pub fn read_with(&self, options: &ReadOptions) -> crate::Result<Image> {
+        decode::decode(self.bytes(), &self.structure, self.swap_alpha, options)
+    }
+
+    /// Decodes the whole image.
+    pub fn read(&self) -> crate::Result<Image> {
+        self.read_with(&ReadOptions::default())
+    }
+
+    /// Decodes a region given in top-down coordinates, touching only its tiles.
+    pub fn read_region(&self, region: Region) -> crate::Result<Image> {
+        self.read_with(&ReadOptions {
+            region: Some(region),
+            ..ReadOptions::default()
+        })
+    }
+
+    /// Decodes `count` full rows starting at top-down row `y`.
+    pub fn read_rows(&self, y: u32, count: u32) -> crate::Result<Image> {
+        self.read_region(Region::new(0, y, self.width(), count))
+    }
+
+    /// Top-down row bands that line up with tile rows: decoding band by band touches
+    /// every tile once. Each band is `(first row, row count)`.
+    pub fn bands(&self) -> Vec<(u32, u32)> {
+        let h = self.height();
+        let mut cuts: Vec<u32> = self
+            .structure
+            .colour_tiles
+            .iter()
+            .chain(&self.structure.depth_tiles)
+            .flat_map(|t| [t.rect.top_row(h), h - u32::from(t.rect.y1)])
+            .chain([0, h])
+            .collect();
+        cuts.sort_unstable();
+        cuts.dedup();
+        cuts.windows(2).map(|w| (w[0], w[1] - w[0])).collect()
+    }
+
+    /// Every line, top-down, decoding one band of tiles at a time (the IL library's line
+    /// mode, without tile management).
+    pub fn lines(&self) -> Lines<'_, D> {
+        Lines {
+            file: self,
+            bands: self.bands().into_iter(),
+            band: None,
+            row: 0,
+        }
+    }
+
+    /// The tiles of one kind, in file order.
+    pub fn tiles(&self, kind: TileKind) -> &[TileChunk] {
+        self.structure.tiles(kind)
+    }
+
+    /// Decodes tile `index` of `kind` (file order).
+    pub fn read_tile(&self, kind: TileKind, index: usize) -> crate::Result<DecodedTile> {
+        let tile = self.tiles(kind).get(index).ok_or_else(|| {
+            Error::Invalid(format!(
+                "tile {index} does not exist: the image has {} {} tiles",
+                self.tiles(kind).len(),
+                kind.tag()
+            ))
+        })?;
+        let (x, y, w, h) = tile.rect.top_down(self.height());
+        let region = Region::new(x, y, w, h);
+        let image = self.read_with(&ReadOptions {
+            region: Some(region),
+            colour: kind == TileKind::Colour,
+            depth: kind == TileKind::Depth,
+            threads: Some(1),
+            ..ReadOptions::default()
+        })?;
+        Ok(DecodedTile {
+            kind,
+            rect: tile.rect,
+            region,
+            encoding: tile.encoding,
+            image,
+        })
+    }
+
+    /// Every channel at pixel (x, y), y top-down; decodes only the tiles holding it.
+    pub fn pixel(&self, x: u32, y: u32) -> crate::Result<PixelValue> {
+        let (w, h) = (self.width(), self.height());
+        if x >= w || y >= h {
+            return Err(Error::Invalid(format!(
+                "pixel ({x},{y}) is outside the {w}x{h} image (x 0..{}, y 0..{} from the top)",
+                w - 1,
+                h - 1
+            )));
+        }
+        let img = self.read_with(&ReadOptions {
+            region: Some(Region::new(x, y, 1, 1)),
+            threads: Some(1),
+            ..ReadOptions::default()
+        })?;
+        let f = &self.structure.format;
+        let values = img.pixel(0, 0).unwrap_or_default();
+        let max = f64::from(f.bits.max_value());
+        let depth = img.depth_at(0, 0);
+        Ok(PixelValue {
+            x,
+            y,
+            file_row: h - 1 - y,
+            channels: f.channels.names().to_vec(),
+            normalised: values.iter().map(|&v| f64::from(v) / max).collect(),
+            values,
+            depth,
+            distance: depth.and_then(super::pixels::distance),
+        })
+    }
+
+    /// Statistics of the depth buffer (decodes only `ZBUF` tiles); `None` without one.
+    pub fn depth_stats(&self) -> crate::Result<Option<DepthStats>> {
+        if !self.structure.format.depth {
+            return Ok(None);
+        }
+        let img = self.read_with(&ReadOptions {
+            colour: false,
+            ..ReadOptions::default()
+        })?;
+        Ok(img.depth.as_deref().and_then(DepthStats::of))
+    }
+}
+
+/// One line of an image.
+#[derive(Debug, Clone)]
+pub struct Line {
+    /// Top-down row.
+    pub y: u32,
+    pub pixels: Option<Samples>,
+    pub depth: Option<Vec<f32>>,
+}
+
+/// Iterator over lines; see [`ImageFile::lines`].
+pub struct Lines<'f, D: AsRef<[u8]>> {
+    file: &'f ImageFile<D>,
+    bands: std::vec::IntoIter<(u32, u32)>,
+    band: Option<((u32, u32), Image)>,
+    row: u32,
+}
+
+impl<D: AsRef<[u8]>> Iterator for Lines<'_, D> {
+    type Item = crate::Result<Line>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let exhausted = match &self.band {
+            Some(((y, n), _)) => self.row >= y + n,
+            None => true,
+        };
+        if exhausted {
+            let (y, n) = self.bands.next()?;
+            match self.file.read_rows(y, n) {
+                Ok(img) => self.band = Some(((y, n), img)),
+                Err(e) => {
+                    self.bands = Vec::new().into_iter();
+                    return Some(Err(e));
+                }
+            }
+            self.row = y;
+        }
+        let ((y0, _), img) = self.band.as_ref()?;
+        let r = (self.row - y0) as usize;
+        let w = img.width as usize;
+        let nc = img.channels.count();
+        let pixels = img.pixels.as_ref().map(|p| match p {
+            Samples::U8(v) => Samples::U8(v[r * w * nc..(r + 1) * w * nc].to_vec()),
+            Samples::U16(v) => Samples::U16(v[r * w * nc..(r + 1) * w * nc].to_vec()),
+        });
+        let depth = img.depth.as_ref().map(|d| d[r * w..(r + 1) * w].to_vec());
+        let line = Line {
+            y: self.row,
+            pixels,
+            depth,
+        };
+        self.row += 1;
+        Some(Ok(line))
+    }
+}
