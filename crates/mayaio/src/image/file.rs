@@ -17,6 +17,8 @@ pub struct ImageFile<D: AsRef<[u8]>> {
     structure: Structure,
     /// Undo OpenImageIO's swapped alpha bytes in 16-bit RLE tiles.
     swap_alpha: bool,
+    /// Laid out like OpenImageIO's 16-bit RGBA RLE output (the fix may be forced).
+    oiio_like: bool,
 }
 
 impl<D: AsRef<[u8]>> std::fmt::Debug for ImageFile<D> {
@@ -111,45 +113,121 @@ pub struct PixelValue {
     pub distance: Option<f64>,
 }
 
-fn is_oiio_alpha_swapped(data: &[u8], s: &Structure) -> bool {
+/// Decides whether a 16-bit RGBA file carries OpenImageIO's swapped alpha bytes.
+///
+/// Structure and packing cannot tell: a correct writer with OpenImageIO's layout (this
+/// one) produces the same chunks and the same RLE packing. So the file must look written
+/// that way (chunk order, header, zero padding, tile layout, packing re-encoded byte for
+/// byte) and the alpha content must say which byte order is meant:
+/// 1. premultiplied colour never exceeds alpha: if only one byte order keeps every pixel
+///    consistent, that order is meant;
+/// 2. otherwise smooth alpha has a quiet high-byte plane and a busy low-byte plane (the
+///    low byte wraps as the value ramps): a "high" plane much busier than the "low" one
+///    is swapped, and the reverse is stored as meant.
+///
+/// When neither test decides (hard edges in straight alpha), the bytes are taken as
+/// stored and a note says so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AlphaVerdict {
+    NotOiio,
+    Stored,
+    Swapped,
+    Undecided,
+}
+
+fn oiio_alpha_verdict(data: &[u8], s: &Structure) -> AlphaVerdict {
     let f = &s.format;
     if f.bits != Bits::Sixteen || f.channels != Channels::Rgba || !s.looks_like_oiio() {
-        return false;
+        return AlphaVerdict::NotOiio;
     }
-    let planes = f.colour_pixel_bytes();
-    let mut checked = 0;
-    for t in s.colour_tiles.iter().filter(|t| t.encoding == Encoding::Rle).take(8) {
-        // OpenImageIO's packing must come back byte for byte (Photoshop packs otherwise).
-        let Ok(expanded) = expand_tile(data, t, planes) else {
-            return false;
+    let rle_tiles: Vec<&TileChunk> = s
+        .colour_tiles
+        .iter()
+        .filter(|t| t.encoding == Encoding::Rle)
+        .collect();
+    if rle_tiles.is_empty() {
+        return AlphaVerdict::NotOiio;
+    }
+    let (mut over_stored, mut over_swapped) = (0u64, 0u64);
+    let (mut busy_hi, mut busy_lo) = (0u64, 0u64);
+    let mut asymmetric = false;
+    for (i, t) in rle_tiles.iter().enumerate() {
+        let Ok(planes) = expand_tile(data, t, 8) else {
+            return AlphaVerdict::NotOiio;
         };
-        let mut again = Vec::with_capacity(t.data.len());
-        rle::encode_planes(&expanded, t.rect.area(), &mut again);
-        if again != data[t.data.clone()] {
-            return false;
+        if i < 8 {
+            let mut again = Vec::with_capacity(t.data.len());
+            rle::encode_planes(&planes, t.rect.area(), &mut again);
+            if again != data[t.data.clone()] {
+                return AlphaVerdict::NotOiio;
+            }
         }
-        checked += 1;
+        let a = t.rect.area();
+        let plane = |k: usize| &planes[k * a..(k + 1) * a];
+        // File order: A B G R high bytes, then A B G R low bytes.
+        let (a_hi, a_lo) = (plane(0), plane(4));
+        let busy = |p: &[u8]| {
+            p.windows(2)
+                .map(|w| u64::from(w[0].abs_diff(w[1])))
+                .sum::<u64>()
+        };
+        busy_hi += busy(a_hi);
+        busy_lo += busy(a_lo);
+        asymmetric |= a_hi != a_lo;
+        for px in 0..a {
+            let colour = (1..4)
+                .map(|k| u16::from_be_bytes([plane(k)[px], plane(k + 4)[px]]))
+                .max()
+                .unwrap_or(0);
+            if colour > u16::from_be_bytes([a_hi[px], a_lo[px]]) {
+                over_stored += 1;
+            }
+            if colour > u16::from_be_bytes([a_lo[px], a_hi[px]]) {
+                over_swapped += 1;
+            }
+        }
     }
-    checked > 0
+    if !asymmetric {
+        // Every alpha value reads the same either way.
+        return AlphaVerdict::Stored;
+    }
+    match (over_stored, over_swapped) {
+        (0, n) if n > 0 => AlphaVerdict::Stored,
+        (n, 0) if n > 0 => AlphaVerdict::Swapped,
+        _ if busy_hi > 2 * busy_lo + 256 => AlphaVerdict::Swapped,
+        _ if busy_lo > 2 * busy_hi + 256 => AlphaVerdict::Stored,
+        _ => AlphaVerdict::Undecided,
+    }
 }
 
 impl<D: AsRef<[u8]>> ImageFile<D> {
     /// Parses and checks the structure; fails on anything that is not a readable image.
     pub fn new(data: D) -> crate::Result<ImageFile<D>> {
         let mut structure = structure::parse(data.as_ref())?;
-        let swap_alpha = is_oiio_alpha_swapped(data.as_ref(), &structure);
-        if swap_alpha {
-            structure.quirks.push(Quirk::OiioAlphaByteOrder);
-            structure.diagnostics.push(Diagnostic::warning(
-                "oiio-alpha-byte-order",
-                structure.tbmp_offset,
-                "16-bit RGBA RLE tiles written by OpenImageIO, whose writer stores alpha low byte first; alpha read back in the right order",
-            ));
+        let verdict = oiio_alpha_verdict(data.as_ref(), &structure);
+        match verdict {
+            AlphaVerdict::Swapped => {
+                structure.quirks.push(Quirk::OiioAlphaByteOrder);
+                structure.diagnostics.push(Diagnostic::warning(
+                    "oiio-alpha-byte-order",
+                    structure.tbmp_offset,
+                    "16-bit RGBA RLE tiles from OpenImageIO's writer, which stores alpha low byte first; alpha read in the right order",
+                ));
+            }
+            AlphaVerdict::Undecided => structure.diagnostics.push(Diagnostic::new(
+                Severity::Info,
+                "oiio-alpha-undecided",
+                crate::Location::at(structure.tbmp_offset),
+                "laid out like OpenImageIO's 16-bit RGBA RLE writer, which swaps alpha bytes; the content does not tell whether this file does, so alpha is read as stored (force the fix with set_oiio_alpha_fix)",
+            )),
+            AlphaVerdict::NotOiio | AlphaVerdict::Stored => {}
         }
+        let oiio_like = verdict != AlphaVerdict::NotOiio;
         Ok(ImageFile {
             data,
             structure,
-            swap_alpha,
+            swap_alpha: verdict == AlphaVerdict::Swapped,
+            oiio_like,
         })
     }
 
@@ -169,9 +247,20 @@ impl<D: AsRef<[u8]>> ImageFile<D> {
         self.structure.format.height
     }
 
-    /// Turns the OpenImageIO alpha fix off (to see the bytes as stored) or back on.
-    pub fn set_oiio_alpha_fix(&mut self, on: bool) {
-        self.swap_alpha = on && self.structure.quirks.contains(&Quirk::OiioAlphaByteOrder);
+    /// Forces OpenImageIO's alpha byte-order fix on or off for 16-bit RGBA RLE files
+    /// laid out as its writer lays them out (it is decided from content by default).
+    /// Returns false when the file is not such a file (nothing changes).
+    pub fn set_oiio_alpha_fix(&mut self, on: bool) -> bool {
+        if !self.oiio_like {
+            return false;
+        }
+        self.swap_alpha = on;
+        true
+    }
+
+    /// True when OpenImageIO's alpha byte-order fix is applied.
+    pub fn oiio_alpha_fix(&self) -> bool {
+        self.swap_alpha
     }
 
     /// Names a source in every diagnostic (call with the file name after opening).
