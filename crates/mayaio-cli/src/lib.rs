@@ -5,6 +5,7 @@
 
 mod common;
 mod iff_cmd;
+mod image_cmd;
 
 use std::ffi::OsString;
 
@@ -36,6 +37,11 @@ enum Command {
     /// Generic IFF (flib) structured files: Maya images, .mb scenes, nCache.
     #[command(subcommand)]
     Iff(iff_cmd::IffCommand),
+    /// Maya IFF images: info, pixel values, previews (rows are always top-down).
+    #[command(subcommand)]
+    Image(image_cmd::ImageCommand),
+    /// Convert pictures: Maya IFF <-> PNG, TIFF, EXR, PPM/PGM, JPEG.
+    Convert(image_cmd::ConvertArgs),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -64,6 +70,8 @@ where
     };
     let result = match cli.command {
         Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),
+        Command::Image(cmd) => image_cmd::run(&ctx, cmd),
+        Command::Convert(args) => image_cmd::convert_cmd(&ctx, args),
     };
     common::finish(result)
 }

@@ -6,11 +6,13 @@ use pyo3::prelude::*;
 
 mod cli;
 mod errors;
+mod image;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     cli::register(m)?;
+    image::register(m)?;
     Ok(())
 }

@@ -97,9 +97,9 @@ fn other_iff_pictures_are_refused_clearly() {
     }
     assert!(refused > 30, "{refused}");
     let e = image::read(b"FORM\0\0\0\x04ILBM").unwrap_err().to_string();
-    assert!(e.contains("FORM ILBM, an Amiga interleaved bitmap"), "{e}");
+    assert!(e.contains("not a Maya IFF image: FORM ILBM, an Amiga interleaved bitmap"), "{e}");
     let e = image::read(b"\x89PNG\r\n\x1a\n....").unwrap_err().to_string();
-    assert!(e.contains("not an IFF file"), "{e}");
+    assert!(e.contains("not an IFF file at all"), "{e}");
 }
 
 #[test]

@@ -99,7 +99,7 @@ pub fn check_magic(data: &[u8]) -> crate::Result<()> {
             0,
             "a Maya IFF image (FOR4 ... CIMG)",
             format!(
-                "{t} {ty}, {}: not a Maya IFF image; it can still be read as a generic IFF file",
+                "not a Maya IFF image: {t} {ty}, {} (still readable as generic IFF)",
                 describe_form(ty)
             ),
         )),
@@ -107,7 +107,7 @@ pub fn check_magic(data: &[u8]) -> crate::Result<()> {
             0,
             "a Maya IFF image (FOR4 ... CIMG)",
             format!(
-                "{}: not an IFF file",
+                "not a Maya IFF image: {}, not an IFF file at all",
                 describe_bytes(&data[..data.len().min(12)])
             ),
         )),
