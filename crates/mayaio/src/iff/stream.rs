@@ -413,7 +413,7 @@ impl<S: Source> StreamReader<S> {
                 }
                 None => self.skip(n)?,
             },
-            None => self.scan_to_eovc(&p, out.as_deref_mut(), width)?,
+            None => self.scan_to_eovc(&p, out, width)?,
         }
         let used = self.pos - p.header_offset;
         let padded = round_up(used, p.align).unwrap_or(used);

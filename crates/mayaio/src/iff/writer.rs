@@ -175,13 +175,12 @@ impl<W: Write + Seek> Writer<W> {
             .last_mut()
             .and_then(|o| o.group.map(|g| (g, &mut o.seen_form)));
         match (kind, parent) {
-            (Some(GroupKind::Prop), Some(((GroupKind::List, _, _), seen))) => {
-                if *seen {
-                    return Err(invalid(
-                        "a PROP must come before the FORMs of its LIST".into(),
-                    ));
-                }
+            (Some(GroupKind::Prop), Some(((GroupKind::List, _, _), seen))) if *seen => {
+                return Err(invalid(
+                    "a PROP must come before the FORMs of its LIST".into(),
+                ))
             }
+            (Some(GroupKind::Prop), Some(((GroupKind::List, _, _), _))) => {}
             (Some(GroupKind::Prop), _) => {
                 return Err(invalid(
                     "a PROP may only appear directly inside a LIST".into(),

@@ -38,7 +38,7 @@ impl SearchPath {
     /// Appends every directory of a separated list.
     pub fn add_list(&mut self, list: &str) {
         let platform_sep = if cfg!(windows) { ';' } else { ':' };
-        for dir in list.split(|c| c == platform_sep || c == '\n' || c == '\0') {
+        for dir in list.split([platform_sep, '\n', '\0']) {
             let dir = dir.trim();
             if !dir.is_empty() {
                 self.add(dir);
