@@ -40,7 +40,9 @@ def mayaio_exe() -> list[str]:
     return [exe] if exe else [sys.executable, "-m", "mayaio._cli"]
 
 
-def run_mayaio(*args: str | os.PathLike[str], input: bytes | None = None) -> subprocess.CompletedProcess[bytes]:
+def run_mayaio(
+    *args: str | os.PathLike[str], input: bytes | None = None
+) -> subprocess.CompletedProcess[bytes]:
     """Runs ``mayaio`` with ``args``; returns the completed process (never raises on exit code)."""
     return subprocess.run(
         [*mayaio_exe(), *map(str, args)],
