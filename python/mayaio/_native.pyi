@@ -17,9 +17,9 @@ def run_cli(args: list[str]) -> int: ...
 # --- mayaio.image -------------------------------------------------------------------------
 # Arrays are top-down: pixels H x W x C (uint8/uint16), depth H x W float32.
 
-from typing import Any, Tuple, Union
+from typing import Any, Tuple, Union  # noqa: E402
 
-import numpy as np
+import numpy as np  # noqa: E402
 
 class ImageFile:
     @property

@@ -63,7 +63,7 @@ def _source(source: Source) -> Union[str, bytes]:
     return os.fspath(source)
 
 
-def _zoom(zoom: Union[None, int, str]) -> Optional[str]:
+def _zoom(zoom: Union[int, str, None]) -> Optional[str]:
     if zoom is None:
         return None
     if isinstance(zoom, int) and not isinstance(zoom, bool):
@@ -238,7 +238,7 @@ class ImageFile:
         self,
         *,
         region: Optional[Region] = None,
-        zoom: Union[None, int, str] = None,
+        zoom: Union[int, str, None] = None,
         lut: Any = None,
         gamma: Optional[float] = None,
         colour: bool = True,
@@ -339,7 +339,9 @@ def _prepare_pixels(pixels: Any, bits: Optional[int]) -> Optional[np.ndarray]:
     a = np.asarray(pixels)
     if a.dtype.kind == "f":
         top = 255 if bits == 8 else 65535
-        a = np.round(np.clip(np.nan_to_num(a), 0.0, 1.0) * top).astype(np.uint8 if top == 255 else np.uint16)
+        a = np.round(np.clip(np.nan_to_num(a), 0.0, 1.0) * top).astype(
+            np.uint8 if top == 255 else np.uint16
+        )
     elif a.dtype == np.bool_:
         a = a.astype(np.uint8) * 255
     elif a.dtype not in (np.uint8, np.uint16):

@@ -204,7 +204,11 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
     let s = |k: &str| v[k].as_str().unwrap_or("").to_string();
     let channels: Vec<String> = v["channels"]
         .as_array()
-        .map(|a| a.iter().filter_map(|c| c.as_str().map(String::from)).collect())
+        .map(|a| {
+            a.iter()
+                .filter_map(|c| c.as_str().map(String::from))
+                .collect()
+        })
         .unwrap_or_default();
     let colour = if channels.is_empty() {
         "depth only".to_string()
@@ -212,12 +216,17 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
         format!("{} {}-bit", channels.join(""), v["bits"])
     };
     let t = &v["tiles"];
-    wln!(o, 
+    wln!(
+        o,
         "{name}: {}x{} {colour}{}, {}, {} tiles ({}x{}; {} RLE, {} raw)",
         v["width"],
         v["height"],
         if v["depth"] == true { " + Z" } else { "" },
-        if s("compression") == "rle" { "RLE" } else { "uncompressed" },
+        if s("compression") == "rle" {
+            "RLE"
+        } else {
+            "uncompressed"
+        },
         t["declared"],
         t["tile_width"],
         t["tile_height"],
@@ -225,7 +234,8 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
         t["raw"],
     );
     let h = &v["header"];
-    wln!(o, 
+    wln!(
+        o,
         "  header    TBHD {} bytes, flags 0x{:08x}, pixel aspect {}/{}, origin {}",
         h["size"],
         h["flags"].as_u64().unwrap_or(0),
@@ -237,7 +247,10 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
         }
     );
     if t["standard_layout"] == false {
-        wln!(o, "  layout    not the usual 64x64 grid from the bottom-left corner");
+        wln!(
+            o,
+            "  layout    not the usual 64x64 grid from the bottom-left corner"
+        );
     }
     let m = &v["metadata"];
     let line = |o: &mut String, label: &str, value: &Value| {
@@ -256,9 +269,13 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
     }
     line(&mut o, "HIST", &m["history"]);
     line(&mut o, "VERS", &m["maya_version"]);
-    for (tag, key, what) in [("CLPZ", "clip_planes", "near/far"), ("ESXY", "eye_ratios", "x/y")] {
+    for (tag, key, what) in [
+        ("CLPZ", "clip_planes", "near/far"),
+        ("ESXY", "eye_ratios", "x/y"),
+    ] {
         if let Some(vals) = m[key]["values"].as_array() {
-            wln!(o, 
+            wln!(
+                o,
                 "  {tag}      {what} {} {} ({})",
                 vals[0],
                 vals[1],
@@ -268,26 +285,41 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
     }
     if let Some(fields) = m["fields"]["fields"].as_array() {
         for f in fields {
-            wln!(o, "  FLDS      {} {}", f["name"].as_str().unwrap_or("?"), f["numbers"]);
+            wln!(
+                o,
+                "  FLDS      {} {}",
+                f["name"].as_str().unwrap_or("?"),
+                f["numbers"]
+            );
         }
     }
     if let Some(extra) = m["extra"].as_array() {
         for e in extra {
-            wln!(o, "  chunk     {} ({} bytes, kept)", e["tag"].as_str().unwrap_or("?"), e["size"]);
+            wln!(
+                o,
+                "  chunk     {} ({} bytes, kept)",
+                e["tag"].as_str().unwrap_or("?"),
+                e["size"]
+            );
         }
     }
     if let Some(z) = z {
         match (z.nearest, z.farthest) {
-            (Some(n), Some(f)) => wln!(o, 
+            (Some(n), Some(f)) => wln!(
+                o,
                 "  Z         {} .. {} stored; {} hits at distance {n:.4} .. {f:.4}, {} empty",
-                z.min, z.max, z.hits, z.empty
+                z.min,
+                z.max,
+                z.hits,
+                z.empty
             ),
             _ => wln!(o, "  Z         no hits ({} empty pixels)", z.empty),
         }
     }
     if let Some(stats) = v["stats"]["channels"].as_object() {
         for (c, st) in stats {
-            wln!(o, 
+            wln!(
+                o,
                 "  {c:<9} min {} max {} mean {:.2}",
                 st["min"],
                 st["max"],
@@ -295,7 +327,8 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
             );
         }
         if let Some(p) = v["stats"]["premultiplied_consistent"].as_bool() {
-            wln!(o, 
+            wln!(
+                o,
                 "  alpha     {}",
                 if p {
                     "colour never exceeds alpha (consistent with premultiplied)"
@@ -306,12 +339,25 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
         }
     }
     for w in v["warnings"].as_array().into_iter().flatten() {
-        wln!(o, "  warning   {} (byte {})", w["message"].as_str().unwrap_or(""), w["location"]["offset"]);
+        wln!(
+            o,
+            "  warning   {} (byte {})",
+            w["message"].as_str().unwrap_or(""),
+            w["location"]["offset"]
+        );
     }
     for n in v["notes"].as_array().into_iter().flatten() {
-        wln!(o, "  note      {} (byte {})", n["message"].as_str().unwrap_or(""), n["location"]["offset"]);
+        wln!(
+            o,
+            "  note      {} (byte {})",
+            n["message"].as_str().unwrap_or(""),
+            n["location"]["offset"]
+        );
     }
-    wln!(o, "  rows      reported top-down (the file stores them bottom-up)");
+    wln!(
+        o,
+        "  rows      reported top-down (the file stores them bottom-up)"
+    );
     o
 }
 
@@ -335,7 +381,9 @@ fn info(ctx: &Ctx, files: &[String], as_json: bool, stats: bool) -> CmdResult {
             Err(e) => {
                 failed = true;
                 if as_json {
-                    out.push(json!({"file": name, "error": e.to_string(), "location": e.location()}));
+                    out.push(
+                        json!({"file": name, "error": e.to_string(), "location": e.location()}),
+                    );
                 } else {
                     bar.suspend(|| eprintln!("mayaio: {e}"));
                 }
@@ -372,7 +420,11 @@ fn pixel(ctx: &Ctx, name: &str, x: u32, y: u32, as_json: bool) -> CmdResult {
         return print_json(&v);
     }
     let mut o = String::new();
-    wln!(o, "{name} ({x},{y}) counted from the top-left; file row {}", p.file_row);
+    wln!(
+        o,
+        "{name} ({x},{y}) counted from the top-left; file row {}",
+        p.file_row
+    );
     for ((c, v), n) in p.channels.iter().zip(&p.values).zip(&p.normalised) {
         wln!(o, "  {c}  {v:>5}  {n:.5}");
     }
@@ -420,7 +472,10 @@ pub fn convert_cmd(ctx: &Ctx, args: ConvertArgs) -> CmdResult {
     };
     let options = ConvertOptions {
         format,
-        bits: args.bits.as_deref().map(|b| if b == "8" { Bits::Eight } else { Bits::Sixteen }),
+        bits: args
+            .bits
+            .as_deref()
+            .map(|b| if b == "8" { Bits::Eight } else { Bits::Sixteen }),
         depth: match args.depth {
             DepthChoice::Keep => DepthOutput::Keep,
             DepthChoice::Picture => DepthOutput::Picture,

@@ -7,25 +7,37 @@
 
 use std::sync::RwLock;
 
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArrayMethods, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use serde_json::Value;
 
 use mayaio::image::{
-    self, convert, metadata, Bits, ByteOrder, Channels, Compression, ConvertOptions,
-    DepthOutput, FileFormat, FloatPair, Image, ImageFile, Lut, Metadata, ReadOptions,
-    Region, Samples, TileKind, WriteOptions, Zoom,
+    self, convert, metadata, Bits, ByteOrder, Channels, Compression, ConvertOptions, DepthOutput,
+    FileFormat, FloatPair, Image, ImageFile, Lut, Metadata, ReadOptions, Region, Samples, TileKind,
+    WriteOptions, Zoom,
 };
 
 use crate::errors::IntoPyResult;
 
 type Arrays<'py> = (Option<Bound<'py, PyAny>>, Option<Bound<'py, PyAny>>);
+/// Pixels, depth and the info dict.
+type ReadResult<'py> = (
+    Option<Bound<'py, PyAny>>,
+    Option<Bound<'py, PyAny>>,
+    Bound<'py, PyAny>,
+);
 
 /// The decoded image as numpy arrays (pixels H x W x C, depth H x W), moving the buffers.
 fn to_arrays<'py>(py: Python<'py>, img: Image) -> PyResult<Arrays<'py>> {
-    let (w, h, c) = (img.width as usize, img.height as usize, img.channels.count());
+    let (w, h, c) = (
+        img.width as usize,
+        img.height as usize,
+        img.channels.count(),
+    );
     let pixels = match img.pixels {
         Some(Samples::U8(v)) => Some(PyArray1::from_vec(py, v).reshape([h, w, c])?.into_any()),
         Some(Samples::U16(v)) => Some(PyArray1::from_vec(py, v).reshape([h, w, c])?.into_any()),
@@ -46,11 +58,21 @@ fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound
 fn parse_lut(lut: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Lut>> {
     let Some(lut) = lut else { return Ok(None) };
     if let Ok(a) = lut.extract::<PyReadonlyArray2<'_, u8>>() {
-        let rows = a.as_array().rows().into_iter().map(|r| r.to_vec()).collect();
+        let rows = a
+            .as_array()
+            .rows()
+            .into_iter()
+            .map(|r| r.to_vec())
+            .collect();
         return Ok(Some(Lut::U8(rows)));
     }
     if let Ok(a) = lut.extract::<PyReadonlyArray2<'_, u16>>() {
-        let rows = a.as_array().rows().into_iter().map(|r| r.to_vec()).collect();
+        let rows = a
+            .as_array()
+            .rows()
+            .into_iter()
+            .map(|r| r.to_vec())
+            .collect();
         return Ok(Some(Lut::U16(rows)));
     }
     Err(PyTypeError::new_err(
@@ -99,7 +121,10 @@ fn poisoned() -> PyErr {
     PyValueError::new_err("the image file is unusable after a panic in another thread")
 }
 
-fn open_source(py: Python<'_>, source: &Bound<'_, PyAny>) -> PyResult<(ImageFile<mayaio::io::Data>, String)> {
+fn open_source(
+    py: Python<'_>,
+    source: &Bound<'_, PyAny>,
+) -> PyResult<(ImageFile<mayaio::io::Data>, String)> {
     if let Ok(bytes) = source.cast::<PyBytes>() {
         let data = mayaio::io::Data::Owned(bytes.as_bytes().to_vec());
         let file = py.detach(|| ImageFile::new(data)).py_err()?;
@@ -187,7 +212,11 @@ impl PyImageFile {
         py: Python<'py>,
         kind: &str,
         index: usize,
-    ) -> PyResult<(Option<Bound<'py, PyAny>>, Option<Bound<'py, PyAny>>, (u32, u32, u32, u32))> {
+    ) -> PyResult<(
+        Option<Bound<'py, PyAny>>,
+        Option<Bound<'py, PyAny>>,
+        (u32, u32, u32, u32),
+    )> {
         let kind = parse_kind(kind)?;
         let file = self.inner.read().map_err(|_| poisoned())?;
         let tile = py.detach(|| file.read_tile(kind, index)).py_err()?;
@@ -199,7 +228,12 @@ impl PyImageFile {
 
     /// Every channel at (x, y), y counted from the top (a dict).
     fn pixel<'py>(&self, py: Python<'py>, x: u32, y: u32) -> PyResult<Bound<'py, PyAny>> {
-        let p = self.inner.read().map_err(|_| poisoned())?.pixel(x, y).py_err()?;
+        let p = self
+            .inner
+            .read()
+            .map_err(|_| poisoned())?
+            .pixel(x, y)
+            .py_err()?;
         json_to_py(py, &p)
     }
 
@@ -254,7 +288,7 @@ fn image_read<'py>(
     lut: Option<&Bound<'py, PyAny>>,
     colour: bool,
     depth: bool,
-) -> PyResult<(Option<Bound<'py, PyAny>>, Option<Bound<'py, PyAny>>, Bound<'py, PyAny>)> {
+) -> PyResult<ReadResult<'py>> {
     let options = read_options(threads, region, zoom, lut, colour, depth)?;
     let (file, _) = open_source(py, source)?;
     let img = py.detach(|| file.read_with(&options)).py_err()?;
@@ -264,7 +298,11 @@ fn image_read<'py>(
 }
 
 fn float_pair(v: &Value, key: &str) -> PyResult<Option<FloatPair>> {
-    let bad = || PyValueError::new_err(format!("metadata '{key}' must be [a, b] or {{\"values\": [a, b], \"byte_order\": ...}}"));
+    let bad = || {
+        PyValueError::new_err(format!(
+            "metadata '{key}' must be [a, b] or {{\"values\": [a, b], \"byte_order\": ...}}"
+        ))
+    };
     if v.is_null() {
         return Ok(None);
     }
@@ -306,8 +344,15 @@ fn parse_metadata(text: Option<&str>) -> PyResult<Metadata> {
         return Err(PyTypeError::new_err("metadata must be a dict"));
     };
     let known = [
-        "version", "author", "date", "history", "maya_version", "clip_planes", "eye_ratios",
-        "fields", "extra",
+        "version",
+        "author",
+        "date",
+        "history",
+        "maya_version",
+        "clip_planes",
+        "eye_ratios",
+        "fields",
+        "extra",
     ];
     if let Some(k) = map.keys().find(|k| !known.contains(&k.as_str())) {
         return Err(PyValueError::new_err(format!(
@@ -319,7 +364,9 @@ fn parse_metadata(text: Option<&str>) -> PyResult<Metadata> {
         match map.get(key) {
             None | Some(Value::Null) => Ok(None),
             Some(Value::String(s)) => Ok(Some(s.clone())),
-            Some(_) => Err(PyTypeError::new_err(format!("metadata '{key}' must be a string"))),
+            Some(_) => Err(PyTypeError::new_err(format!(
+                "metadata '{key}' must be a string"
+            ))),
         }
     };
     let version = match map.get("version") {
@@ -329,7 +376,9 @@ fn parse_metadata(text: Option<&str>) -> PyResult<Metadata> {
         Some(v) => Some(
             v.as_u64()
                 .and_then(|n| u32::try_from(n).ok())
-                .ok_or_else(|| PyValueError::new_err("metadata 'version' must be a 32-bit number or True"))?,
+                .ok_or_else(|| {
+                    PyValueError::new_err("metadata 'version' must be a 32-bit number or True")
+                })?,
         ),
     };
     let date = text_of("date")?.map(|d| if d == "now" { metadata::ctime_now() } else { d });
@@ -339,7 +388,10 @@ fn parse_metadata(text: Option<&str>) -> PyResult<Metadata> {
         date,
         history: text_of("history")?,
         maya_version: text_of("maya_version")?,
-        clip_planes: float_pair(map.get("clip_planes").unwrap_or(&Value::Null), "clip_planes")?,
+        clip_planes: float_pair(
+            map.get("clip_planes").unwrap_or(&Value::Null),
+            "clip_planes",
+        )?,
         eye_ratios: float_pair(map.get("eye_ratios").unwrap_or(&Value::Null), "eye_ratios")?,
         // Raw FLDS and unknown chunks are not in the dict; convert() carries them over.
         fields: None,
@@ -349,12 +401,20 @@ fn parse_metadata(text: Option<&str>) -> PyResult<Metadata> {
 
 fn samples_from(array: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Samples)> {
     if let Ok(a) = array.extract::<PyReadonlyArrayDyn<'_, u8>>() {
-        return Ok((a.shape().to_vec(), Samples::U8(a.as_array().iter().copied().collect())));
+        return Ok((
+            a.shape().to_vec(),
+            Samples::U8(a.as_array().iter().copied().collect()),
+        ));
     }
     if let Ok(a) = array.extract::<PyReadonlyArrayDyn<'_, u16>>() {
-        return Ok((a.shape().to_vec(), Samples::U16(a.as_array().iter().copied().collect())));
+        return Ok((
+            a.shape().to_vec(),
+            Samples::U16(a.as_array().iter().copied().collect()),
+        ));
     }
-    Err(PyTypeError::new_err("pixels must be a uint8 or uint16 numpy array"))
+    Err(PyTypeError::new_err(
+        "pixels must be a uint8 or uint16 numpy array",
+    ))
 }
 
 /// Builds the image to write from numpy arrays.
@@ -376,14 +436,20 @@ fn image_from(
         let (h, w, c) = match shape[..] {
             [h, w] => (h, w, 1),
             [h, w, c] => (h, w, c),
-            _ => return Err(PyValueError::new_err(format!("pixels must be H x W or H x W x C, not shape {shape:?}"))),
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "pixels must be H x W or H x W x C, not shape {shape:?}"
+                )))
+            }
         };
         let layout = match channels {
             Some(name) => Channels::parse(name).ok_or_else(|| {
                 PyValueError::new_err(format!("channels '{name}' is not RGB, RGBA, Y, YA or A"))
             })?,
             None => Channels::for_count(c).ok_or_else(|| {
-                PyValueError::new_err(format!("{c} channels: Maya IFF holds 1 (Y), 2 (YA), 3 (RGB) or 4 (RGBA)"))
+                PyValueError::new_err(format!(
+                    "{c} channels: Maya IFF holds 1 (Y), 2 (YA), 3 (RGB) or 4 (RGBA)"
+                ))
             })?,
         };
         if layout.count() != c {
@@ -403,7 +469,9 @@ fn image_from(
             .map_err(|_| PyTypeError::new_err("depth must be a float32 numpy array"))?;
         let shape = a.shape().to_vec();
         let [h, w] = shape[..] else {
-            return Err(PyValueError::new_err(format!("depth must be H x W, not shape {shape:?}")));
+            return Err(PyValueError::new_err(format!(
+                "depth must be H x W, not shape {shape:?}"
+            )));
         };
         if let Some(s) = size {
             if s != (w, h) {
@@ -423,7 +491,8 @@ fn image_from(
 }
 
 fn parse_compression(c: &str) -> PyResult<Compression> {
-    Compression::parse(c).ok_or_else(|| PyValueError::new_err(format!("compression '{c}' is not 'rle' or 'none'")))
+    Compression::parse(c)
+        .ok_or_else(|| PyValueError::new_err(format!("compression '{c}' is not 'rle' or 'none'")))
 }
 
 /// Writes a Maya IFF image (atomically) from numpy arrays; or returns its bytes when
@@ -455,7 +524,8 @@ fn image_write<'py>(
     };
     match dest {
         Some(name) => {
-            py.detach(|| image::write_file(&name, &img, &options)).py_err()?;
+            py.detach(|| image::write_file(&name, &img, &options))
+                .py_err()?;
             Ok(None)
         }
         None => {
@@ -485,7 +555,10 @@ fn image_convert<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let format = match format {
         None => None,
-        Some(f) => Some(FileFormat::parse(f).ok_or_else(|| PyValueError::new_err(format!("unknown format '{f}'")))?),
+        Some(f) => Some(
+            FileFormat::parse(f)
+                .ok_or_else(|| PyValueError::new_err(format!("unknown format '{f}'")))?,
+        ),
     };
     let options = ConvertOptions {
         format,
@@ -493,13 +566,21 @@ fn image_convert<'py>(
             None => None,
             Some(8) => Some(Bits::Eight),
             Some(16) => Some(Bits::Sixteen),
-            Some(b) => return Err(PyValueError::new_err(format!("bits must be 8 or 16, not {b}"))),
+            Some(b) => {
+                return Err(PyValueError::new_err(format!(
+                    "bits must be 8 or 16, not {b}"
+                )))
+            }
         },
         depth: match depth {
             "keep" => DepthOutput::Keep,
             "picture" => DepthOutput::Picture,
             "drop" => DepthOutput::Drop,
-            other => return Err(PyValueError::new_err(format!("depth '{other}' is not keep, picture or drop"))),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "depth '{other}' is not keep, picture or drop"
+                )))
+            }
         },
         depth_to,
         depth_range,
@@ -510,19 +591,33 @@ fn image_convert<'py>(
         threads: None,
     };
     let opener = mayaio::io::Opener::new();
-    let report = py.detach(|| convert::convert(&opener, &src, &dst, &options)).py_err()?;
+    let report = py
+        .detach(|| convert::convert(&opener, &src, &dst, &options))
+        .py_err()?;
     json_to_py(py, &report)
 }
 
 /// Writes a PNG preview (colour, alpha, Z side by side) of an image to `dest`.
 #[pyfunction]
 #[pyo3(signature = (src, dest, depth_range=None))]
-fn image_preview(py: Python<'_>, src: String, dest: String, depth_range: Option<(f64, f64)>) -> PyResult<()> {
+fn image_preview(
+    py: Python<'_>,
+    src: String,
+    dest: String,
+    depth_range: Option<(f64, f64)>,
+) -> PyResult<()> {
     py.detach(|| -> mayaio::Result<()> {
         let opener = mayaio::io::Opener::new();
         let img = convert::load(&opener, &src)?.image;
         let preview = convert::preview(&img, depth_range)?;
-        convert::save(&opener, &dest, &preview, FileFormat::Png, None, &ConvertOptions::default())
+        convert::save(
+            &opener,
+            &dest,
+            &preview,
+            FileFormat::Png,
+            None,
+            &ConvertOptions::default(),
+        )
     })
     .py_err()
 }

@@ -20,21 +20,31 @@ fn maya_images(dir: &Path, at_least: usize) -> Vec<PathBuf> {
             b.len() >= 12 && &b[..4] == b"FOR4" && &b[8..12] == b"CIMG"
         })
         .collect();
-    assert!(files.len() >= at_least, "expected the corpus' Maya images, found {files:?}");
+    assert!(
+        files.len() >= at_least,
+        "expected the corpus' Maya images, found {files:?}"
+    );
     files
 }
 
-const HOSTILE: &[&str] = &["bad_rgba_chunk_size.iff", "bomb-46341.iff", "zbuffer_only.iff"];
+const HOSTILE: &[&str] = &[
+    "bad_rgba_chunk_size.iff",
+    "bomb-46341.iff",
+    "zbuffer_only.iff",
+];
 
 #[test]
 fn every_maya_image_reads_or_fails_located() {
     let Some(dir) = iff_dir() else { return };
     for path in maya_images(&dir, 11) {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
-        let result = image::open(path.to_str().unwrap()).and_then(|f| f.read().map(|i| (f.info(), i)));
+        let result =
+            image::open(path.to_str().unwrap()).and_then(|f| f.read().map(|i| (f.info(), i)));
         if HOSTILE.contains(&name.as_str()) {
             let e = result.expect_err(&name);
-            let loc = e.location().unwrap_or_else(|| panic!("{name}: {e} has no location"));
+            let loc = e
+                .location()
+                .unwrap_or_else(|| panic!("{name}: {e} has no location"));
             assert!(loc.source.as_deref().unwrap().ends_with(&name), "{e}");
             eprintln!("{name}: {e}");
             continue;
@@ -42,7 +52,13 @@ fn every_maya_image_reads_or_fails_located() {
         let (info, img) = result.unwrap_or_else(|e| panic!("{name}: {e}"));
         eprintln!(
             "{name}: {}x{} {:?} {:?}-bit z={} tiles {:?} warnings {:?}",
-            info.width, info.height, info.channels, info.bits, info.depth, info.tiles, info.warnings
+            info.width,
+            info.height,
+            info.channels,
+            info.bits,
+            info.depth,
+            info.tiles,
+            info.warnings
         );
         assert!(info.warnings.is_empty(), "{name}: {:?}", info.warnings);
         img.validate().unwrap();
@@ -63,7 +79,11 @@ fn kde_images_match_their_reference_pngs() {
         let reference = image::convert::load(&mayaio::io::Opener::new(), png.to_str().unwrap())
             .unwrap()
             .image;
-        assert_eq!((ours.width, ours.height), (reference.width, reference.height), "{name}");
+        assert_eq!(
+            (ours.width, ours.height),
+            (reference.width, reference.height),
+            "{name}"
+        );
         assert_eq!(ours.channels, reference.channels, "{name}");
         assert_eq!(ours.bits(), reference.bits(), "{name}");
         if ours.channels.has_alpha() {
@@ -73,7 +93,10 @@ fn kde_images_match_their_reference_pngs() {
                 "{name}: expected straight alpha in the Photoshop file"
             );
         }
-        assert!(ours.pixels == reference.pixels, "{name}: samples differ from the PNG");
+        assert!(
+            ours.pixels == reference.pixels,
+            "{name}: samples differ from the PNG"
+        );
         compared += 1;
     }
     assert_eq!(compared, 6);
@@ -89,7 +112,9 @@ fn other_iff_pictures_are_refused_clearly() {
             continue;
         }
         let name = path.to_string_lossy().to_string();
-        let e = image::open(&name).err().unwrap_or_else(|| panic!("{name} opened"));
+        let e = image::open(&name)
+            .err()
+            .unwrap_or_else(|| panic!("{name} opened"));
         let text = e.to_string();
         assert!(text.contains("not a Maya IFF image"), "{text}");
         assert!(text.contains(&name), "{text}");
@@ -97,8 +122,13 @@ fn other_iff_pictures_are_refused_clearly() {
     }
     assert!(refused > 30, "{refused}");
     let e = image::read(b"FORM\0\0\0\x04ILBM").unwrap_err().to_string();
-    assert!(e.contains("not a Maya IFF image: FORM ILBM, an Amiga interleaved bitmap"), "{e}");
-    let e = image::read(b"\x89PNG\r\n\x1a\n....").unwrap_err().to_string();
+    assert!(
+        e.contains("not a Maya IFF image: FORM ILBM, an Amiga interleaved bitmap"),
+        "{e}"
+    );
+    let e = image::read(b"\x89PNG\r\n\x1a\n....")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("not an IFF file at all"), "{e}");
 }
 
@@ -149,7 +179,9 @@ fn cortex_render_metadata() {
     let whole = img.pixels.as_ref().unwrap();
     for line in f.lines() {
         let line = line.unwrap();
-        let Some(Samples::U8(row)) = line.pixels else { panic!() };
+        let Some(Samples::U8(row)) = line.pixels else {
+            panic!()
+        };
         let Samples::U8(all) = whole else { panic!() };
         let y = line.y as usize;
         assert_eq!(row, all[y * 640 * 4..(y + 1) * 640 * 4]);

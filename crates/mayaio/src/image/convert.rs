@@ -284,11 +284,16 @@ mod exr_io {
         let find = |names: &[&str]| {
             layer.channel_data.list.iter().find(|c| {
                 let full = c.name.to_string();
-                let last = full.rsplit('.').next().unwrap_or(&full).to_ascii_uppercase();
+                let last = full
+                    .rsplit('.')
+                    .next()
+                    .unwrap_or(&full)
+                    .to_ascii_uppercase();
                 names.contains(&last.as_str())
             })
         };
-        let values = |c: &AnyChannel<FlatSamples>| c.sample_data.values_as_f32().collect::<Vec<f32>>();
+        let values =
+            |c: &AnyChannel<FlatSamples>| c.sample_data.values_as_f32().collect::<Vec<f32>>();
         let (r, g, b) = (find(&["R"]), find(&["G"]), find(&["B"]));
         let y = find(&["Y"]);
         let a = find(&["A"]);
@@ -330,7 +335,10 @@ mod exr_io {
         });
         let depth = z.map(values);
         if pixels.is_none() && depth.is_none() {
-            return Err(super::image_error(name, "no R/G/B, Y, A or Z channel in the first layer"));
+            return Err(super::image_error(
+                name,
+                "no R/G/B, Y, A or Z channel in the first layer",
+            ));
         }
         let image = super::Image {
             width: w as u32,
@@ -431,7 +439,9 @@ pub fn preview(img: &Image, depth_range: Option<(f64, f64)>) -> crate::Result<Im
         let v = samples.to_u8();
         let nc = img.channels.count();
         let colour: Vec<[u8; 3]> = match img.channels {
-            Channels::Rgb | Channels::Rgba => v.chunks_exact(nc).map(|p| [p[0], p[1], p[2]]).collect(),
+            Channels::Rgb | Channels::Rgba => {
+                v.chunks_exact(nc).map(|p| [p[0], p[1], p[2]]).collect()
+            }
             Channels::Gray | Channels::GrayAlpha => v.chunks_exact(nc).map(|p| [p[0]; 3]).collect(),
             Channels::Alpha | Channels::None => Vec::new(),
         };
@@ -443,7 +453,12 @@ pub fn preview(img: &Image, depth_range: Option<(f64, f64)>) -> crate::Result<Im
         }
     }
     if let Some(d) = &img.depth {
-        panels.push(depth_picture(d, depth_range).into_iter().map(|g| [g; 3]).collect());
+        panels.push(
+            depth_picture(d, depth_range)
+                .into_iter()
+                .map(|g| [g; 3])
+                .collect(),
+        );
     }
     let gap = 4usize;
     let total_w = panels.len() * w + (panels.len().saturating_sub(1)) * gap;
@@ -470,7 +485,11 @@ fn with_bits(img: &Image, bits: Bits) -> Image {
 }
 
 /// Encodes a picture in a format other than IFF.
-pub fn encode_other(img: &Image, format: FileFormat, options: &ConvertOptions) -> crate::Result<Vec<u8>> {
+pub fn encode_other(
+    img: &Image,
+    format: FileFormat,
+    options: &ConvertOptions,
+) -> crate::Result<Vec<u8>> {
     let mut img = img.clone();
     if let Some(bits) = options.bits {
         img = with_bits(&img, bits);
@@ -483,11 +502,16 @@ pub fn encode_other(img: &Image, format: FileFormat, options: &ConvertOptions) -
         img = depth_image(&img, options.depth_range)?;
     }
     let dynamic = to_dynamic(&img)?;
-    let fail = |e: image::ImageError| Error::Invalid(format!("{} encoding failed: {e}", format.name()));
+    let fail =
+        |e: image::ImageError| Error::Invalid(format!("{} encoding failed: {e}", format.name()));
     let mut out = Cursor::new(Vec::new());
     match format {
-        FileFormat::Png => dynamic.write_to(&mut out, image::ImageFormat::Png).map_err(fail)?,
-        FileFormat::Tiff => dynamic.write_to(&mut out, image::ImageFormat::Tiff).map_err(fail)?,
+        FileFormat::Png => dynamic
+            .write_to(&mut out, image::ImageFormat::Png)
+            .map_err(fail)?,
+        FileFormat::Tiff => dynamic
+            .write_to(&mut out, image::ImageFormat::Tiff)
+            .map_err(fail)?,
         FileFormat::Jpeg => {
             // JPEG holds 8-bit RGB or gray; alpha is dropped (premultiplied colour is the
             // picture over black).
@@ -498,8 +522,10 @@ pub fn encode_other(img: &Image, format: FileFormat, options: &ConvertOptions) -
                 _ => image::DynamicImage::ImageRgb8(dynamic.to_rgb8()),
             };
             let q = options.jpeg_quality.clamp(1, 100);
-            flat.write_with_encoder(image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, q))
-                .map_err(fail)?
+            flat.write_with_encoder(image::codecs::jpeg::JpegEncoder::new_with_quality(
+                &mut out, q,
+            ))
+            .map_err(fail)?
         }
         FileFormat::Ppm | FileFormat::Pgm => {
             use image::codecs::pnm::{PnmEncoder, PnmSubtype, SampleEncoding};
@@ -528,7 +554,9 @@ pub fn encode_other(img: &Image, format: FileFormat, options: &ConvertOptions) -
 }
 
 fn unreachable_format() -> crate::Result<()> {
-    Err(Error::Invalid("internal: IFF and EXR are encoded elsewhere".into()))
+    Err(Error::Invalid(
+        "internal: IFF and EXR are encoded elsewhere".into(),
+    ))
 }
 
 /// Writes `img` to `name` in `format` (atomic for paths).
@@ -573,9 +601,16 @@ pub struct ConvertReport {
 }
 
 /// Converts `src` to `dst` (formats by content and by extension).
-pub fn convert(opener: &Opener, src: &str, dst: &str, options: &ConvertOptions) -> crate::Result<ConvertReport> {
+pub fn convert(
+    opener: &Opener,
+    src: &str,
+    dst: &str,
+    options: &ConvertOptions,
+) -> crate::Result<ConvertReport> {
     if options.premultiply && options.unpremultiply {
-        return Err(Error::Invalid("choose premultiply or unpremultiply, not both".into()));
+        return Err(Error::Invalid(
+            "choose premultiply or unpremultiply, not both".into(),
+        ));
     }
     let format = match options.format.or_else(|| FileFormat::from_name(dst)) {
         Some(f) => f,
@@ -606,7 +641,10 @@ pub fn convert(opener: &Opener, src: &str, dst: &str, options: &ConvertOptions) 
         DepthOutput::Picture => depth_image(&img, options.depth_range)?,
         DepthOutput::Drop if img.pixels.is_some() => Image { depth: None, ..img },
         _ => {
-            if has_depth && img.pixels.is_some() && !matches!(format, FileFormat::Iff | FileFormat::Exr) {
+            if has_depth
+                && img.pixels.is_some()
+                && !matches!(format, FileFormat::Iff | FileFormat::Exr)
+            {
                 depth_dropped = true;
                 Image { depth: None, ..img }
             } else {

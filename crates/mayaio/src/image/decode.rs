@@ -121,7 +121,12 @@ impl Workers {
     }
 
     /// Maps `f` over `items` in parallel (in order), or sequentially for one thread.
-    pub fn map<T: Sync, R: Send>(&self, threads: Option<usize>, items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    pub fn map<T: Sync, R: Send>(
+        &self,
+        threads: Option<usize>,
+        items: &[T],
+        f: impl Fn(&T) -> R + Sync + Send,
+    ) -> Vec<R> {
         if threads == Some(1) {
             return items.iter().map(f).collect();
         }
@@ -397,7 +402,15 @@ fn decode_kind(
                         let swap = (codec.swap_alpha_rle && matches!(bytes, TileBytes::Planes(_)))
                             .then(|| codec.channels - 1);
                         emit_colour16(
-                            bytes, tw, th, codec.channels, &span, o, lut, codec.alpha, swap,
+                            bytes,
+                            tw,
+                            th,
+                            codec.channels,
+                            &span,
+                            o,
+                            lut,
+                            codec.alpha,
+                            swap,
                         )
                     }
                     RowMut::F32(o) => emit_depth(bytes, tw, th, &span, o),
@@ -434,7 +447,12 @@ enum RowMut<'o> {
 }
 
 /// Decodes a region of an image whose structure is known.
-pub fn decode(data: &[u8], structure: &Structure, swap_alpha_rle: bool, options: &ReadOptions) -> crate::Result<Image> {
+pub fn decode(
+    data: &[u8],
+    structure: &Structure,
+    swap_alpha_rle: bool,
+    options: &ReadOptions,
+) -> crate::Result<Image> {
     let f: &Format = &structure.format;
     let region = options
         .region
@@ -460,12 +478,30 @@ pub fn decode(data: &[u8], structure: &Structure, swap_alpha_rle: bool, options:
             Some(match f.bits {
                 Bits::Eight => {
                     let mut v = vec![0u8; len];
-                    decode_kind(data, structure, TileKind::Colour, region, codec, lut, Target::U8(&mut v), parallel)?;
+                    decode_kind(
+                        data,
+                        structure,
+                        TileKind::Colour,
+                        region,
+                        codec,
+                        lut,
+                        Target::U8(&mut v),
+                        parallel,
+                    )?;
                     Samples::U8(v)
                 }
                 Bits::Sixteen => {
                     let mut v = vec![0u16; len];
-                    decode_kind(data, structure, TileKind::Colour, region, codec, lut, Target::U16(&mut v), parallel)?;
+                    decode_kind(
+                        data,
+                        structure,
+                        TileKind::Colour,
+                        region,
+                        codec,
+                        lut,
+                        Target::U16(&mut v),
+                        parallel,
+                    )?;
                     Samples::U16(v)
                 }
             })
@@ -474,7 +510,16 @@ pub fn decode(data: &[u8], structure: &Structure, swap_alpha_rle: bool, options:
         };
         let depth = if want_depth {
             let mut v = vec![0f32; n];
-            decode_kind(data, structure, TileKind::Depth, region, codec, None, Target::F32(&mut v), parallel)?;
+            decode_kind(
+                data,
+                structure,
+                TileKind::Depth,
+                region,
+                codec,
+                None,
+                Target::F32(&mut v),
+                parallel,
+            )?;
             Some(v)
         } else {
             None
@@ -482,7 +527,11 @@ pub fn decode(data: &[u8], structure: &Structure, swap_alpha_rle: bool, options:
         Ok(Image {
             width: region.width,
             height: region.height,
-            channels: if pixels.is_some() { f.channels } else { Channels::None },
+            channels: if pixels.is_some() {
+                f.channels
+            } else {
+                Channels::None
+            },
             pixels,
             depth,
         })

@@ -90,7 +90,11 @@ fn colour_planes(image: &Image, samples: &Samples, r: Rect) -> Vec<u8> {
                     let (hi, lo) = planes.split_at_mut(nc * area);
                     let hi = &mut hi[(nc - 1 - c) * area + tr * tw..][..tw];
                     let lo = &mut lo[(nc - 1 - c) * area + tr * tw..][..tw];
-                    for ((dh, dl), s) in hi.iter_mut().zip(lo.iter_mut()).zip(src.iter().skip(c).step_by(nc)) {
+                    for ((dh, dl), s) in hi
+                        .iter_mut()
+                        .zip(lo.iter_mut())
+                        .zip(src.iter().skip(c).step_by(nc))
+                    {
                         let [a, b] = s.to_be_bytes();
                         *dh = a;
                         *dl = b;
@@ -163,7 +167,12 @@ fn depth_raw(image: &Image, depth: &[f32], r: Rect) -> Vec<u8> {
 }
 
 /// RLE when it is smaller, raw otherwise (Maya's and OpenImageIO's rule).
-fn choose(planes: Vec<u8>, plane_len: usize, raw: impl FnOnce() -> Vec<u8>, compression: Compression) -> Vec<u8> {
+fn choose(
+    planes: Vec<u8>,
+    plane_len: usize,
+    raw: impl FnOnce() -> Vec<u8>,
+    compression: Compression,
+) -> Vec<u8> {
     if compression == Compression::Rle {
         let mut packed = Vec::with_capacity(planes.len() / 2 + 16);
         rle::encode_planes(&planes, plane_len, &mut packed);
@@ -216,7 +225,9 @@ pub fn header_for(image: &Image, options: &WriteOptions) -> crate::Result<Header
     image.validate()?;
     let tile = options.tile_size;
     if tile == 0 || tile > 65536 {
-        return Err(Error::Invalid(format!("tile size {tile} is not in 1..=65536")));
+        return Err(Error::Invalid(format!(
+            "tile size {tile} is not in 1..=65536"
+        )));
     }
     if image.width > 65536 || image.height > 65536 {
         return Err(Error::Invalid(format!(
@@ -254,7 +265,11 @@ pub fn header_for(image: &Image, options: &WriteOptions) -> crate::Result<Header
 }
 
 /// Writes `image` through an IFF writer on any seekable output; returns the output.
-pub fn write_to<W: Write + Seek>(image: &Image, options: &WriteOptions, out: W) -> crate::Result<W> {
+pub fn write_to<W: Write + Seek>(
+    image: &Image,
+    options: &WriteOptions,
+    out: W,
+) -> crate::Result<W> {
     let header = header_for(image, options)?;
     if image.channels == Channels::None && image.pixels.is_some() {
         return Err(Error::Invalid("colour samples without channels".into()));
@@ -275,7 +290,9 @@ pub fn write_to<W: Write + Seek>(image: &Image, options: &WriteOptions, out: W) 
     let compression = options.compression;
     let workers = Workers::new(options.threads)?;
     for row in rects.chunks(per_row) {
-        let encoded = workers.map(options.threads, row, |&r| encode_tile(image, r, compression));
+        let encoded = workers.map(options.threads, row, |&r| {
+            encode_tile(image, r, compression)
+        });
         for t in encoded.into_iter().flatten() {
             w.begin_chunk_sized(t.tag, 8 + t.payload.len() as u64)?;
             w.write(&t.rect.encode())?;

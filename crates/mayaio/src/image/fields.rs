@@ -24,7 +24,13 @@ impl Field {
     pub fn name(&self) -> String {
         self.id[..3]
             .iter()
-            .map(|&b| if (0x20..0x7f).contains(&b) { b as char } else { '?' })
+            .map(|&b| {
+                if (0x20..0x7f).contains(&b) {
+                    b as char
+                } else {
+                    '?'
+                }
+            })
             .collect::<String>()
             .trim_end()
             .to_string()
@@ -90,7 +96,11 @@ impl serde::Serialize for Field {
         if self.element_size() == 4 {
             m.serialize_entry("words", &self.words())?;
         }
-        if self.element_size() == 1 && self.data.iter().all(|b| (0x20..0x7f).contains(b) || *b == 0)
+        if self.element_size() == 1
+            && self
+                .data
+                .iter()
+                .all(|b| (0x20..0x7f).contains(b) || *b == 0)
         {
             m.serialize_entry("text", &super::metadata::chunk_text(&self.data))?;
         }
@@ -180,7 +190,10 @@ mod tests {
     fn splits_fields_and_keeps_bytes() {
         let window = Field {
             id: *b"DWN\x14",
-            data: [0i32, 0, 639, 479].iter().flat_map(|v| v.to_be_bytes()).collect(),
+            data: [0i32, 0, 639, 479]
+                .iter()
+                .flat_map(|v| v.to_be_bytes())
+                .collect(),
             offset: 0,
         };
         let name = Field {

@@ -276,7 +276,8 @@ impl<D: AsRef<[u8]>> ImageFile<D> {
         let all: Vec<&TileChunk> = s.colour_tiles.iter().chain(&s.depth_tiles).collect();
         let grid = tiles::grid(f.width, f.height, 64);
         let standard = |t: &[TileChunk]| {
-            t.is_empty() || (t.len() == grid.len() && t.iter().zip(&grid).all(|(a, b)| a.rect == *b))
+            t.is_empty()
+                || (t.len() == grid.len() && t.iter().zip(&grid).all(|(a, b)| a.rect == *b))
         };
         let (warnings, notes): (Vec<_>, Vec<_>) = s
             .diagnostics

@@ -56,10 +56,7 @@ impl Channels {
     }
 
     pub fn has_alpha(self) -> bool {
-        matches!(
-            self,
-            Channels::Rgba | Channels::GrayAlpha | Channels::Alpha
-        )
+        matches!(self, Channels::Rgba | Channels::GrayAlpha | Channels::Alpha)
     }
 
     /// Index of the alpha channel in API order.
@@ -231,7 +228,8 @@ impl Header {
                 format!("{} bytes", data.len()),
             ));
         }
-        let u32_at = |i: usize| u32::from_be_bytes([data[i], data[i + 1], data[i + 2], data[i + 3]]);
+        let u32_at =
+            |i: usize| u32::from_be_bytes([data[i], data[i + 1], data[i + 2], data[i + 3]]);
         let u16_at = |i: usize| u16::from_be_bytes([data[i], data[i + 1]]);
         Ok(Header {
             width: u32_at(0),
@@ -396,7 +394,11 @@ mod tests {
 
     #[test]
     fn channel_flags() {
-        let f = |flags| Header::parse(&tbhd(2, 2, flags, 0, 1), 0).unwrap().format(0);
+        let f = |flags| {
+            Header::parse(&tbhd(2, 2, flags, 0, 1), 0)
+                .unwrap()
+                .format(0)
+        };
         assert_eq!(f(0x10).unwrap().channels, Channels::Gray);
         assert_eq!(f(0x12).unwrap().channels, Channels::GrayAlpha);
         assert_eq!(f(0x02).unwrap().channels, Channels::Alpha);

@@ -17,7 +17,9 @@ impl Lut {
     /// channel but alpha.
     pub fn gamma(gamma: f64, bits: Bits) -> crate::Result<Lut> {
         if !(gamma.is_finite() && gamma > 0.0) {
-            return Err(Error::Invalid(format!("gamma must be a positive number, not {gamma}")));
+            return Err(Error::Invalid(format!(
+                "gamma must be a positive number, not {gamma}"
+            )));
         }
         let max = f64::from(bits.max_value());
         let map = |i: u32| (max * (f64::from(i) / max).powf(1.0 / gamma)).round();
@@ -78,7 +80,9 @@ impl Lut {
     pub fn apply_u8(&self, samples: &mut [u8], nc: usize, alpha: bool) {
         let Lut::U8(tables) = self else { return };
         for c in 0..nc {
-            let Some(t) = self.table_index(c, nc, alpha) else { continue };
+            let Some(t) = self.table_index(c, nc, alpha) else {
+                continue;
+            };
             let t = &tables[t];
             for s in samples.iter_mut().skip(c).step_by(nc) {
                 *s = t[usize::from(*s)];
@@ -90,7 +94,9 @@ impl Lut {
     pub fn apply_u16(&self, samples: &mut [u16], nc: usize, alpha: bool) {
         let Lut::U16(tables) = self else { return };
         for c in 0..nc {
-            let Some(t) = self.table_index(c, nc, alpha) else { continue };
+            let Some(t) = self.table_index(c, nc, alpha) else {
+                continue;
+            };
             let t = &tables[t];
             for s in samples.iter_mut().skip(c).step_by(nc) {
                 *s = t[usize::from(*s)];
@@ -116,6 +122,8 @@ mod tests {
         g.apply_u16(&mut px, 3, false);
         assert_eq!(px[..2], [0, 65535]);
         assert!(px[2] > 32768);
-        assert!(Lut::U8(vec![vec![0; 256]; 2]).check(Bits::Eight, Channels::Rgb).is_err());
+        assert!(Lut::U8(vec![vec![0; 256]; 2])
+            .check(Bits::Eight, Channels::Rgb)
+            .is_err());
     }
 }

@@ -194,7 +194,10 @@ impl Metadata {
                     warnings.push(Diagnostic::warning(
                         "bad-metadata",
                         data_offset,
-                        format!("{tag} of {} bytes (expected two floats, 8 bytes); ignored", data.len()),
+                        format!(
+                            "{tag} of {} bytes (expected two floats, 8 bytes); ignored",
+                            data.len()
+                        ),
                     ));
                     return true;
                 };
@@ -203,7 +206,9 @@ impl Metadata {
                     warnings.push(Diagnostic::warning(
                         "implausible-metadata",
                         data_offset,
-                        format!("{tag} floats are implausible in both byte orders; read big-endian"),
+                        format!(
+                            "{tag} floats are implausible in both byte orders; read big-endian"
+                        ),
                     ));
                 }
                 let pair = FloatPair {
@@ -391,7 +396,10 @@ mod tests {
         assert_eq!(m.author.as_deref(), Some("café"));
         m.read_chunk(DATE, b"Tue Aug 18 16:07:35 2009", 0, &mut w);
         assert_eq!(m.date_iso().as_deref(), Some("2009-08-18T16:07:35"));
-        assert_eq!(parse_date("2024:03:01 12:00:00").as_deref(), Some("2024-03-01T12:00:00"));
+        assert_eq!(
+            parse_date("2024:03:01 12:00:00").as_deref(),
+            Some("2024-03-01T12:00:00")
+        );
         assert_eq!(ctime_utc(1_250_611_655), "Tue Aug 18 16:07:35 2009");
         assert_eq!(ctime_utc(0), "Thu Jan  1 00:00:00 1970");
         m.read_chunk(FVER, &[0, 1, 0, 1], 0, &mut w);

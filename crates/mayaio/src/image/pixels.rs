@@ -51,7 +51,10 @@ impl Samples {
     pub fn to_u8(&self) -> Vec<u8> {
         match self {
             Samples::U8(v) => v.clone(),
-            Samples::U16(v) => v.iter().map(|&s| ((u32::from(s) + 128) / 257) as u8).collect(),
+            Samples::U16(v) => v
+                .iter()
+                .map(|&s| ((u32::from(s) + 128) / 257) as u8)
+                .collect(),
         }
     }
 
@@ -87,7 +90,12 @@ pub struct Image {
 
 impl Image {
     /// A colour image; checks the buffer size.
-    pub fn new(width: u32, height: u32, channels: Channels, pixels: Samples) -> crate::Result<Image> {
+    pub fn new(
+        width: u32,
+        height: u32,
+        channels: Channels,
+        pixels: Samples,
+    ) -> crate::Result<Image> {
         let image = Image {
             width,
             height,
@@ -196,9 +204,10 @@ impl Image {
         if x >= self.width || y >= self.height {
             return None;
         }
-        self.depth
-            .as_ref()
-            .and_then(|d| d.get(y as usize * self.width as usize + x as usize).copied())
+        self.depth.as_ref().and_then(|d| {
+            d.get(y as usize * self.width as usize + x as usize)
+                .copied()
+        })
     }
 
     /// Multiplies colour by alpha (`round(c * a / max)`), for straight-alpha sources.
@@ -208,13 +217,7 @@ impl Image {
 
     /// Divides colour by alpha (`round(c * max / a)`, clamped; 0 where alpha is 0).
     pub fn unpremultiply(&mut self) {
-        self.map_alpha(|c, a, max| {
-            if a == 0 {
-                0
-            } else {
-                ((c * max + a / 2) / a).min(max)
-            }
-        });
+        self.map_alpha(|c, a, max| (c * max + a / 2).checked_div(a).map_or(0, |v| v.min(max)));
     }
 
     fn map_alpha(&mut self, f: impl Fn(u64, u64, u64) -> u64) {

@@ -131,7 +131,8 @@ pub fn encode_plane(src: &[u8], out: &mut Vec<u8>) {
             // A literal stops before three equal bytes so that they can start a run.
             let mut count = 1;
             while count < max {
-                if count >= 2 && src[p + count - 2] == src[p + count - 1]
+                if count >= 2
+                    && src[p + count - 2] == src[p + count - 1]
                     && src[p + count - 1] == src[p + count]
                 {
                     count -= 2;

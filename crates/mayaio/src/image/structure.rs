@@ -114,11 +114,11 @@ pub fn check_magic(data: &[u8]) -> crate::Result<()> {
     }
 }
 
-fn items_from_document(doc: &iff::Document<'_>, node: iff::NodeRef<'_, '_>) -> Item {
+fn items_from_document(node: iff::NodeRef<'_, '_>) -> Item {
     let raw = node.raw();
     let group = node
         .type_tag()
-        .map(|t| (t, node.children().map(|c| items_from_document(doc, c)).collect()));
+        .map(|t| (t, node.children().map(items_from_document).collect()));
     let data = match &raw.body {
         iff::Body::Chunk { data, .. } => data.start as usize..data.end as usize,
         iff::Body::Group { content, .. } => content.start as usize..content.end as usize,
@@ -154,7 +154,9 @@ fn be32(b: &[u8], i: usize) -> u32 {
 /// and the real one leads to the next tile or the end of the group.
 fn recover_oiio_raw_tiles(data: &[u8], warnings: &mut Vec<Diagnostic>) -> Option<Item> {
     let total = data.len();
-    let cimg_end = (be32(data.get(..8)?, 4) as usize).checked_add(8)?.min(total);
+    let cimg_end = (be32(data.get(..8)?, 4) as usize)
+        .checked_add(8)?
+        .min(total);
     let mut children = Vec::new();
     let mut pos = 12usize;
     let mut format: Option<Format> = None;
@@ -268,7 +270,10 @@ fn recover_oiio_raw_tiles(data: &[u8], warnings: &mut Vec<Diagnostic>) -> Option
 fn restate_container_error(e: Error) -> Error {
     match e {
         Error::Format(f) => {
-            let inner = f.found.strip_prefix("expected ").and_then(|t| t.split_once(", found "));
+            let inner = f
+                .found
+                .strip_prefix("expected ")
+                .and_then(|t| t.split_once(", found "));
             match inner {
                 Some((expected, found)) => Error::format_at(
                     f.location.clone(),
@@ -301,7 +306,7 @@ pub fn parse(data: &[u8]) -> crate::Result<Structure> {
                     format!("{} after the image form; ignored", extra.tag()),
                 ));
             }
-            (items_from_document(&doc, first), padding_is_zero(&doc))
+            (items_from_document(first), padding_is_zero(&doc))
         }
         Err(e) => match recover_oiio_raw_tiles(data, &mut diagnostics) {
             Some(item) => {
@@ -312,13 +317,20 @@ pub fn parse(data: &[u8]) -> crate::Result<Structure> {
         },
     };
     let Some((CIMG, children)) = root.group else {
-        return Err(Error::format(root.offset, "a FOR4 CIMG group", root.tag.to_string()));
+        return Err(Error::format(
+            root.offset,
+            "a FOR4 CIMG group",
+            root.tag.to_string(),
+        ));
     };
     if root.tag != Tag::FOR4 {
         diagnostics.push(Diagnostic::warning(
             "not-for4",
             0,
-            format!("the image form is {} (the IL library writes FOR4)", root.tag),
+            format!(
+                "the image form is {} (the IL library writes FOR4)",
+                root.tag
+            ),
         ));
     }
     build(data, children, diagnostics, quirks, zero_padding)
@@ -381,7 +393,11 @@ fn build(
                 layout.push(item.tag);
                 if item.tag == TBHD {
                     if header.is_some() {
-                        return Err(Error::format(item.offset, "one TBHD header", "a second TBHD"));
+                        return Err(Error::format(
+                            item.offset,
+                            "one TBHD header",
+                            "a second TBHD",
+                        ));
                     }
                     let offset = item.data.start as u64;
                     let h = Header::parse(bytes, offset)?;
@@ -396,7 +412,11 @@ fn build(
                     Severity::Info,
                     "unknown-chunk",
                     crate::Location::at(item.offset),
-                    format!("chunk {} ({} bytes) kept but not interpreted", item.tag, bytes.len()),
+                    format!(
+                        "chunk {} ({} bytes) kept but not interpreted",
+                        item.tag,
+                        bytes.len()
+                    ),
                 ));
                 metadata.extra.push(ExtraChunk {
                     tag: item.tag,
@@ -408,7 +428,11 @@ fn build(
         }
     }
     let Some((header, header_offset, format)) = header else {
-        return Err(Error::format(12, "a TBHD header chunk", "an image form without one"));
+        return Err(Error::format(
+            12,
+            "a TBHD header chunk",
+            "an image form without one",
+        ));
     };
     let Some(tbmp_offset) = tbmp_offset else {
         return Err(Error::format(
@@ -552,7 +576,11 @@ impl Structure {
             if counted > 0xffff && counted % 0x1_0000 == declared {
                 // More tiles than a u16 holds: the count wrapped. Nothing is ambiguous.
             } else {
-                let kind = if f.channels != Channels::None { "RGBA" } else { "ZBUF" };
+                let kind = if f.channels != Channels::None {
+                    "RGBA"
+                } else {
+                    "ZBUF"
+                };
                 return Err(Error::format(
                     self.header_offset + 18,
                     format!("the {declared} tiles the TBHD header declares"),

@@ -39,7 +39,13 @@ fn pattern(w: u32, h: u32, channels: Channels, bits: Bits, seed: u32) -> Samples
 
 fn depth_pattern(w: u32, h: u32) -> Vec<f32> {
     (0..w * h)
-        .map(|i| if i % 5 == 0 { 0.0 } else { -1.0 / (1.0 + (i % 97) as f32) })
+        .map(|i| {
+            if i % 5 == 0 {
+                0.0
+            } else {
+                -1.0 / (1.0 + (i % 97) as f32)
+            }
+        })
         .collect()
 }
 
@@ -78,8 +84,10 @@ fn every_kind_round_trips() {
                             ..WriteOptions::default()
                         };
                         let bytes = encode(&img, &options).unwrap();
-                        let what = format!("{w}x{h} {channels:?} {bits:?} z={depth} {compression:?}");
-                        let file = ImageFile::new(&bytes[..]).unwrap_or_else(|e| panic!("{what}: {e}"));
+                        let what =
+                            format!("{w}x{h} {channels:?} {bits:?} z={depth} {compression:?}");
+                        let file =
+                            ImageFile::new(&bytes[..]).unwrap_or_else(|e| panic!("{what}: {e}"));
                         assert!(file.info().warnings.is_empty(), "{what}");
                         assert!(file.info().quirks.is_empty(), "{what}");
                         let back = file.read().unwrap();
@@ -105,14 +113,26 @@ fn writes_the_layout_maya_and_oiio_write() {
     let bytes = encode(&img, &WriteOptions::default()).unwrap();
     let doc = iff::parse(&bytes).unwrap();
     let root = doc.roots().next().unwrap();
-    assert_eq!((root.tag(), root.type_tag()), (Tag::FOR4, Some(structure::CIMG)));
-    let kids: Vec<Tag> = root.children().map(|c| c.type_tag().unwrap_or(c.tag())).collect();
+    assert_eq!(
+        (root.tag(), root.type_tag()),
+        (Tag::FOR4, Some(structure::CIMG))
+    );
+    let kids: Vec<Tag> = root
+        .children()
+        .map(|c| c.type_tag().unwrap_or(c.tag()))
+        .collect();
     assert_eq!(kids, [structure::TBHD, structure::TBMP]);
     let tbhd = root.find(structure::TBHD).unwrap();
     let h = Header::parse(tbhd.data(), 0).unwrap();
-    assert_eq!((h.width, h.height, h.aspect_num, h.aspect_den), (130, 70, 1, 1));
+    assert_eq!(
+        (h.width, h.height, h.aspect_num, h.aspect_den),
+        (130, 70, 1, 1)
+    );
     assert_eq!(h.flags, 0x3 | FLAG_ZBUFFER);
-    assert_eq!((h.tiles, h.compression_code, h.origin), (6, 1, Some((0, 0))));
+    assert_eq!(
+        (h.tiles, h.compression_code, h.origin),
+        (6, 1, Some((0, 0)))
+    );
     let tbmp = root.find(structure::TBMP).unwrap();
     let order: Vec<(Tag, [u8; 8])> = tbmp
         .children()
@@ -126,7 +146,9 @@ fn writes_the_layout_maya_and_oiio_write() {
     assert_eq!(order, expected);
     // Pad bytes are zeros.
     assert!(doc.nodes().iter().all(|n| match &n.body {
-        iff::Body::Chunk { pad, .. } => bytes[pad.start as usize..pad.end as usize].iter().all(|&b| b == 0),
+        iff::Body::Chunk { pad, .. } => bytes[pad.start as usize..pad.end as usize]
+            .iter()
+            .all(|&b| b == 0),
         _ => true,
     }));
 }
@@ -148,7 +170,13 @@ fn rle_only_when_smaller() {
     .unwrap();
     let f = ImageFile::new(encode(&noise, &WriteOptions::default()).unwrap()).unwrap();
     assert_eq!(f.tiles(TileKind::Colour)[0].encoding, Encoding::Raw);
-    let flat = Image::new(w, w, Channels::Rgb, Samples::U8(vec![9; (w * w * 3) as usize])).unwrap();
+    let flat = Image::new(
+        w,
+        w,
+        Channels::Rgb,
+        Samples::U8(vec![9; (w * w * 3) as usize]),
+    )
+    .unwrap();
     let f = ImageFile::new(encode(&flat, &WriteOptions::default()).unwrap()).unwrap();
     assert_eq!(f.tiles(TileKind::Colour)[0].encoding, Encoding::Rle);
     // 3 planes of 4096 bytes: 32 run packets of 2 bytes each.
@@ -258,34 +286,50 @@ fn err(bytes: &[u8]) -> (u64, String) {
 fn hostile_tiles_fail_located() {
     let raw4 = vec![1u8; 4];
     // Outside the image.
-    let bytes = build(&gray_header(2, 2, 1), &[(RGBA, rect(0, 0, 2, 1), vec![0; 6])]);
+    let bytes = build(
+        &gray_header(2, 2, 1),
+        &[(RGBA, rect(0, 0, 2, 1), vec![0; 6])],
+    );
     let (off, msg) = err(&bytes);
     assert!(msg.contains("inside the 2x2 image"), "{msg}");
     assert_eq!(off, 72, "{msg}");
     // Corners the wrong way round.
-    let bytes = build(&gray_header(2, 2, 1), &[(RGBA, rect(1, 0, 0, 1), vec![0; 4])]);
+    let bytes = build(
+        &gray_header(2, 2, 1),
+        &[(RGBA, rect(1, 0, 0, 1), vec![0; 4])],
+    );
     assert!(err(&bytes).1.contains("x1 <= x2"));
     // Overlap (a duplicate tile) and a gap.
     let bytes = build(
         &gray_header(2, 2, 2),
-        &[(RGBA, rect(0, 0, 1, 1), raw4.clone()), (RGBA, rect(0, 0, 1, 1), raw4.clone())],
+        &[
+            (RGBA, rect(0, 0, 1, 1), raw4.clone()),
+            (RGBA, rect(0, 0, 1, 1), raw4.clone()),
+        ],
     );
     let (off, msg) = err(&bytes);
     assert!(msg.contains("overlapping"), "{msg}");
     assert_eq!(off, 84, "{msg}");
-    let bytes = build(&gray_header(4, 2, 1), &[(RGBA, rect(0, 0, 1, 1), raw4.clone())]);
+    let bytes = build(
+        &gray_header(4, 2, 1),
+        &[(RGBA, rect(0, 0, 1, 1), raw4.clone())],
+    );
     let (off, msg) = err(&bytes);
     assert!(msg.contains("pixel (2,1)"), "{msg}");
     assert_eq!(off, 52);
     // Declared count disagrees.
-    let bytes = build(&gray_header(2, 2, 3), &[(RGBA, rect(0, 0, 1, 1), raw4.clone())]);
+    let bytes = build(
+        &gray_header(2, 2, 3),
+        &[(RGBA, rect(0, 0, 1, 1), raw4.clone())],
+    );
     let (off, msg) = err(&bytes);
     assert!(msg.contains("3 tiles the TBHD header declares"), "{msg}");
     assert_eq!(off, 20 + 18);
     // A chunk too small for its coordinates.
     let mut w = iff::Writer::memory(Width::Bits32);
     w.begin_group(Tag::FOR4, structure::CIMG).unwrap();
-    w.chunk(structure::TBHD, &gray_header(2, 2, 1).encode()).unwrap();
+    w.chunk(structure::TBHD, &gray_header(2, 2, 1).encode())
+        .unwrap();
     w.begin_group(Tag::FOR4, structure::TBMP).unwrap();
     w.chunk(RGBA, &[0, 0, 0]).unwrap();
     w.end_group().unwrap();
@@ -323,7 +367,10 @@ fn huge_headers_fail_fast_without_allocating() {
     for (w, h) in [(65535, 65535), (65536, 65536), (46341, 46341)] {
         let mut header = gray_header(w, h, 1);
         header.flags = 0x3 | FLAG_ZBUFFER;
-        let bytes = build(&header, &[(RGBA, rect(0, 0, 63, 63), [0xffu8, 0].repeat(128))]);
+        let bytes = build(
+            &header,
+            &[(RGBA, rect(0, 0, 63, 63), [0xffu8, 0].repeat(128))],
+        );
         let start = std::time::Instant::now();
         let (_, msg) = err(&bytes);
         assert!(start.elapsed().as_millis() < 500, "{msg}");
@@ -354,7 +401,12 @@ fn any_tile_order_size_and_interleaving() {
     // mental ray order: every RGBA tile, then every ZBUF tile, shuffled within each.
     let s = f.structure();
     let mut tiles: Vec<(Tag, Rect, Vec<u8>)> = Vec::new();
-    for t in s.colour_tiles.iter().rev().chain(s.depth_tiles.iter().rev()) {
+    for t in s
+        .colour_tiles
+        .iter()
+        .rev()
+        .chain(s.depth_tiles.iter().rev())
+    {
         tiles.push((t.kind.tag(), t.rect, bytes[t.data.clone()].to_vec()));
     }
     tiles.swap(1, 5);
@@ -441,7 +493,10 @@ fn reads_oiio_raw_tile_size_bug_with_a_warning() {
     for (w, h) in [(3, 2), (65, 3), (130, 63)] {
         let img = test_image(w, h, Channels::Rgb, Bits::Eight, false);
         let bytes = oiio_raw_size_bug(&img);
-        assert!(iff::parse(&bytes).is_err(), "{w}x{h}: the bug breaks the container");
+        assert!(
+            iff::parse(&bytes).is_err(),
+            "{w}x{h}: the bug breaks the container"
+        );
         let f = ImageFile::new(&bytes[..]).unwrap();
         assert_eq!(f.info().quirks, [Quirk::OiioRawTileSize]);
         assert_eq!(f.info().warnings.len(), 1);
@@ -519,7 +574,12 @@ fn reads_oiio_alpha_byte_order_bug_with_a_warning() {
     assert!(f.info().quirks.is_empty() && f.info().notes.is_empty());
     let mut garbage = bytes.clone();
     let f = ImageFile::new(&bytes[..]).unwrap();
-    let t = f.structure().colour_tiles.iter().find(|t| t.data.len() % 4 != 0).unwrap();
+    let t = f
+        .structure()
+        .colour_tiles
+        .iter()
+        .find(|t| t.data.len() % 4 != 0)
+        .unwrap();
     garbage[t.data.end] = 0x7f;
     let mut g = ImageFile::new(&garbage[..]).unwrap();
     assert!(g.info().quirks.is_empty());
@@ -549,7 +609,10 @@ fn zoom_lut_lines_and_bands() {
         .unwrap();
     let px = c.pixel(0, 0).unwrap();
     let orig = img.pixel(60, 10).unwrap();
-    assert_eq!(px[..3], orig[..3].iter().map(|v| 255 - v).collect::<Vec<_>>()[..]);
+    assert_eq!(
+        px[..3],
+        orig[..3].iter().map(|v| 255 - v).collect::<Vec<_>>()[..]
+    );
     assert_eq!(px[3], orig[3]);
     assert!(f
         .read_with(&ReadOptions {
@@ -560,7 +623,10 @@ fn zoom_lut_lines_and_bands() {
     assert_eq!(f.bands(), [(0, 6), (6, 64)]);
     let lines: Vec<Line> = f.lines().map(|l| l.unwrap()).collect();
     assert_eq!(lines.len(), 70);
-    assert_eq!(lines[69].depth.as_deref(), Some(&img.depth.as_ref().unwrap()[69 * 130..]));
+    assert_eq!(
+        lines[69].depth.as_deref(),
+        Some(&img.depth.as_ref().unwrap()[69 * 130..])
+    );
     assert!(f.read_region(Region::new(120, 0, 11, 1)).is_err());
     assert!(f.pixel(130, 0).is_err());
 }
@@ -572,7 +638,11 @@ fn refuses_unwritable_images() {
         tile_size: 1,
         ..WriteOptions::default()
     };
-    assert!(encode(&test_image(300, 300, Channels::Rgb, Bits::Eight, false), &tiny).is_err());
+    assert!(encode(
+        &test_image(300, 300, Channels::Rgb, Bits::Eight, false),
+        &tiny
+    )
+    .is_err());
     let mut bad = img.clone();
     bad.depth = Some(vec![0.0; 3]);
     assert!(encode(&bad, &WriteOptions::default()).is_err());

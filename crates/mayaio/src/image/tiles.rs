@@ -201,10 +201,7 @@ pub fn check_coverage(
             .unwrap_or_default();
         return Err(Error::format(
             group_offset,
-            format!(
-                "{} tiles covering all {width}x{height} pixels",
-                kind.tag()
-            ),
+            format!("{} tiles covering all {width}x{height} pixels", kind.tag()),
             format!(
                 "{} tiles covering {covered} of {total} pixels{missing}",
                 tiles.len()
@@ -275,9 +272,33 @@ mod tests {
     fn grid_matches_maya_order() {
         let g = grid(131, 131, 64);
         assert_eq!(g.len(), 9);
-        assert_eq!(g[1], Rect { x1: 64, y1: 0, x2: 127, y2: 63 });
-        assert_eq!(g[2], Rect { x1: 128, y1: 0, x2: 130, y2: 63 });
-        assert_eq!(g[8], Rect { x1: 128, y1: 128, x2: 130, y2: 130 });
+        assert_eq!(
+            g[1],
+            Rect {
+                x1: 64,
+                y1: 0,
+                x2: 127,
+                y2: 63
+            }
+        );
+        assert_eq!(
+            g[2],
+            Rect {
+                x1: 128,
+                y1: 0,
+                x2: 130,
+                y2: 63
+            }
+        );
+        assert_eq!(
+            g[8],
+            Rect {
+                x1: 128,
+                y1: 128,
+                x2: 130,
+                y2: 130
+            }
+        );
         assert_eq!(grid_count(131, 131, 64), 9);
         assert_eq!(g[8].top_down(131), (128, 0, 3, 3));
         for (w, h) in [(1, 1), (63, 64), (65, 130), (640, 480)] {
