@@ -400,17 +400,18 @@ fn parse_metadata(text: Option<&str>) -> PyResult<Metadata> {
 }
 
 fn samples_from(array: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Samples)> {
+    // Contiguous arrays (what the Python layer passes) are copied with one memcpy.
     if let Ok(a) = array.extract::<PyReadonlyArrayDyn<'_, u8>>() {
-        return Ok((
-            a.shape().to_vec(),
-            Samples::U8(a.as_array().iter().copied().collect()),
-        ));
+        let v = a
+            .as_slice()
+            .map_or_else(|_| a.as_array().iter().copied().collect(), <[u8]>::to_vec);
+        return Ok((a.shape().to_vec(), Samples::U8(v)));
     }
     if let Ok(a) = array.extract::<PyReadonlyArrayDyn<'_, u16>>() {
-        return Ok((
-            a.shape().to_vec(),
-            Samples::U16(a.as_array().iter().copied().collect()),
-        ));
+        let v = a
+            .as_slice()
+            .map_or_else(|_| a.as_array().iter().copied().collect(), <[u16]>::to_vec);
+        return Ok((a.shape().to_vec(), Samples::U16(v)));
     }
     Err(PyTypeError::new_err(
         "pixels must be a uint8 or uint16 numpy array",
@@ -482,7 +483,10 @@ fn image_from(
             }
         }
         size = Some((w, h));
-        img.depth = Some(a.as_array().iter().copied().collect());
+        img.depth = Some(
+            a.as_slice()
+                .map_or_else(|_| a.as_array().iter().copied().collect(), <[f32]>::to_vec),
+        );
     }
     let (w, h) = size.ok_or_else(|| PyValueError::new_err("give pixels, depth, or both"))?;
     img.width = u32::try_from(w).map_err(|_| PyValueError::new_err("image too wide"))?;

@@ -213,10 +213,28 @@ fn emit_colour8(
     match bytes {
         TileBytes::Planes(planes) => {
             let area = tw * th;
-            for c in 0..nc {
-                let plane = &planes[(nc - 1 - c) * area + first..][..s.len];
-                for (o, &v) in out.iter_mut().skip(c).step_by(nc).zip(plane) {
-                    *o = v;
+            // Plane k holds channel nc - 1 - k (the file stores channels reversed).
+            let plane = |c: usize| &planes[(nc - 1 - c) * area + first..][..s.len];
+            match nc {
+                4 => {
+                    let (r, g, b, a) = (plane(0), plane(1), plane(2), plane(3));
+                    for (i, o) in out.chunks_exact_mut(4).enumerate() {
+                        o.copy_from_slice(&[r[i], g[i], b[i], a[i]]);
+                    }
+                }
+                3 => {
+                    let (r, g, b) = (plane(0), plane(1), plane(2));
+                    for (i, o) in out.chunks_exact_mut(3).enumerate() {
+                        o.copy_from_slice(&[r[i], g[i], b[i]]);
+                    }
+                }
+                1 => out.copy_from_slice(plane(0)),
+                _ => {
+                    for c in 0..nc {
+                        for (o, &v) in out.iter_mut().skip(c).step_by(nc).zip(plane(c)) {
+                            *o = v;
+                        }
+                    }
                 }
             }
         }
@@ -252,15 +270,13 @@ fn emit_colour16(
         TileBytes::Planes(planes) => {
             let area = tw * th;
             for c in 0..nc {
-                let hi = &planes[(nc - 1 - c) * area + first..][..s.len];
-                let lo = &planes[(2 * nc - 1 - c) * area + first..][..s.len];
-                let swap = swap_alpha == Some(c);
-                for ((o, &h), &l) in out.iter_mut().skip(c).step_by(nc).zip(hi).zip(lo) {
-                    *o = if swap {
-                        u16::from_be_bytes([l, h])
-                    } else {
-                        u16::from_be_bytes([h, l])
-                    };
+                let mut hi = &planes[(nc - 1 - c) * area + first..][..s.len];
+                let mut lo = &planes[(2 * nc - 1 - c) * area + first..][..s.len];
+                if swap_alpha == Some(c) {
+                    std::mem::swap(&mut hi, &mut lo);
+                }
+                for (i, o) in out.chunks_exact_mut(nc).enumerate() {
+                    o[c] = u16::from_be_bytes([hi[i], lo[i]]);
                 }
             }
         }

@@ -72,10 +72,14 @@ fn colour_planes(image: &Image, samples: &Samples, r: Rect) -> Vec<u8> {
             for tr in 0..th {
                 let row = h - 1 - (usize::from(r.y1) + tr);
                 let src = &v[(row * w + x1) * nc..(row * w + x1 + tw) * nc];
+                if nc == 1 {
+                    planes[tr * tw..][..tw].copy_from_slice(src);
+                    continue;
+                }
                 for c in 0..nc {
                     let dst = &mut planes[(nc - 1 - c) * area + tr * tw..][..tw];
-                    for (d, s) in dst.iter_mut().zip(src.iter().skip(c).step_by(nc)) {
-                        *d = *s;
+                    for (d, px) in dst.iter_mut().zip(src.chunks_exact(nc)) {
+                        *d = px[c];
                     }
                 }
             }
@@ -90,12 +94,9 @@ fn colour_planes(image: &Image, samples: &Samples, r: Rect) -> Vec<u8> {
                     let (hi, lo) = planes.split_at_mut(nc * area);
                     let hi = &mut hi[(nc - 1 - c) * area + tr * tw..][..tw];
                     let lo = &mut lo[(nc - 1 - c) * area + tr * tw..][..tw];
-                    for ((dh, dl), s) in hi
-                        .iter_mut()
-                        .zip(lo.iter_mut())
-                        .zip(src.iter().skip(c).step_by(nc))
+                    for ((dh, dl), px) in hi.iter_mut().zip(lo.iter_mut()).zip(src.chunks_exact(nc))
                     {
-                        let [a, b] = s.to_be_bytes();
+                        let [a, b] = px[c].to_be_bytes();
                         *dh = a;
                         *dl = b;
                     }

@@ -140,14 +140,18 @@ fn oiio_alpha_verdict(data: &[u8], s: &Structure) -> AlphaVerdict {
     if f.bits != Bits::Sixteen || f.channels != Channels::Rgba || !s.looks_like_oiio() {
         return AlphaVerdict::NotOiio;
     }
-    let rle_tiles: Vec<&TileChunk> = s
+    let all_rle: Vec<&TileChunk> = s
         .colour_tiles
         .iter()
         .filter(|t| t.encoding == Encoding::Rle)
         .collect();
-    if rle_tiles.is_empty() {
+    if all_rle.is_empty() {
         return AlphaVerdict::NotOiio;
     }
+    // Up to 32 tiles spread over the picture decide; a full second decode of a large
+    // file would be a waste.
+    let step = all_rle.len().div_ceil(32);
+    let rle_tiles: Vec<&TileChunk> = all_rle.into_iter().step_by(step).collect();
     let (mut over_stored, mut over_swapped) = (0u64, 0u64);
     let (mut busy_hi, mut busy_lo) = (0u64, 0u64);
     let mut asymmetric = false;

@@ -114,34 +114,24 @@ pub fn min_encoded_len(planes: usize, plane_len: usize) -> u64 {
 
 /// Appends the packets of one plane to `out`.
 pub fn encode_plane(src: &[u8], out: &mut Vec<u8>) {
-    let end = src.len();
     let mut p = 0usize;
-    while p < end {
-        let max = (end - p).min(128);
-        if max > 1 && src[p] == src[p + 1] {
-            let v = src[p];
-            let mut count = 2;
-            while count < max && src[p + count] == v {
-                count += 1;
-            }
+    while p < src.len() {
+        let rest = &src[p..(p + 128).min(src.len())];
+        if rest.len() > 1 && rest[0] == rest[1] {
+            let v = rest[0];
+            let count = 2 + rest[2..].iter().take_while(|&&b| b == v).count();
             out.push(0x80 | (count - 1) as u8);
             out.push(v);
             p += count;
         } else {
-            // A literal stops before three equal bytes so that they can start a run.
-            let mut count = 1;
-            while count < max {
-                if count >= 2
-                    && src[p + count - 2] == src[p + count - 1]
-                    && src[p + count - 1] == src[p + count]
-                {
-                    count -= 2;
-                    break;
-                }
-                count += 1;
-            }
+            // A literal stops before three equal bytes so that they can start a run (a
+            // triple only counts when it ends inside this packet's 128-byte window).
+            let count = rest
+                .windows(3)
+                .position(|w| w[0] == w[1] && w[1] == w[2])
+                .unwrap_or(rest.len());
             out.push((count - 1) as u8);
-            out.extend_from_slice(&src[p..p + count]);
+            out.extend_from_slice(&rest[..count]);
             p += count;
         }
     }
