@@ -189,10 +189,15 @@ fn channel_stats(file: &ImageFile<mayaio::io::Data>) -> mayaio::Result<Value> {
 
 fn info_value(file: &ImageFile<mayaio::io::Data>, stats: bool) -> mayaio::Result<Value> {
     let info = file.info();
-    let mut v = serde_json::to_value(&info)
+    // Through text, so that f32 metadata prints as written (0.1, not 0.10000000149).
+    let mut v: Value = serde_json::to_string(&info)
+        .and_then(|t| serde_json::from_str(&t))
         .map_err(|e| mayaio::Error::Invalid(format!("cannot describe the image: {e}")))?;
     let z = file.depth_stats()?;
-    v["z_range"] = serde_json::to_value(z).unwrap_or(Value::Null);
+    v["z_range"] = serde_json::to_string(&z)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or(Value::Null);
     if stats {
         v["stats"] = channel_stats(file)?;
     }
@@ -218,7 +223,7 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
     let t = &v["tiles"];
     wln!(
         o,
-        "{name}: {}x{} {colour}{}, {}, {} tiles ({}x{}; {} RLE, {} raw)",
+        "{name}: {}x{} {colour}{}, {}, {} tiles of up to {}x{} ({} RGBA, {} ZBUF; {} RLE, {} raw)",
         v["width"],
         v["height"],
         if v["depth"] == true { " + Z" } else { "" },
@@ -230,6 +235,8 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
         t["declared"],
         t["tile_width"],
         t["tile_height"],
+        t["colour"],
+        t["depth"],
         t["rle"],
         t["raw"],
     );
@@ -499,7 +506,7 @@ pub fn convert_cmd(ctx: &Ctx, args: ConvertArgs) -> CmdResult {
     for w in &report.warnings {
         eprintln!("mayaio: warning: {w}");
     }
-    if report.depth_dropped {
+    if report.depth_dropped && report.depth_picture.is_none() {
         eprintln!(
             "mayaio: note: {} cannot hold the Z buffer; it was left out (use --depth picture, --depth-to FILE, or an .exr/.iff output)",
             report.output_format.name()

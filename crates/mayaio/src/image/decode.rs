@@ -150,10 +150,22 @@ pub(crate) struct TileCodec {
 
 /// Expands an RLE tile into its byte planes (file order), with located errors.
 pub(crate) fn expand_tile(data: &[u8], tile: &TileChunk, planes: usize) -> crate::Result<Vec<u8>> {
+    let mut out = Vec::new();
+    expand_tile_into(data, tile, planes, &mut out)?;
+    Ok(out)
+}
+
+/// [`expand_tile`] into a reused buffer (resized; every byte is overwritten).
+fn expand_tile_into(
+    data: &[u8],
+    tile: &TileChunk,
+    planes: usize,
+    out: &mut Vec<u8>,
+) -> crate::Result<()> {
     let src = &data[tile.data.clone()];
     let plane_len = tile.rect.area();
-    let mut out = vec![0u8; planes * plane_len];
-    let used = rle::decode_planes(src, &mut out, plane_len).map_err(|e| {
+    out.resize(planes * plane_len, 0);
+    let used = rle::decode_planes(src, out, plane_len).map_err(|e| {
         let (expected, found) = e.describe();
         Error::format(
             tile.data_offset() + e.offset() as u64,
@@ -172,12 +184,12 @@ pub(crate) fn expand_tile(data: &[u8], tile: &TileChunk, planes: usize) -> crate
             format!("{} more bytes", src.len() - used),
         ));
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Where a decoded tile's bytes are: expanded planes or the raw chunk data.
 enum TileBytes<'a> {
-    Planes(Vec<u8>),
+    Planes(&'a [u8]),
     Raw(&'a [u8]),
 }
 
@@ -217,15 +229,15 @@ fn emit_colour8(
             let plane = |c: usize| &planes[(nc - 1 - c) * area + first..][..s.len];
             match nc {
                 4 => {
-                    let (r, g, b, a) = (plane(0), plane(1), plane(2), plane(3));
-                    for (i, o) in out.chunks_exact_mut(4).enumerate() {
-                        o.copy_from_slice(&[r[i], g[i], b[i], a[i]]);
+                    let rgba = plane(0).iter().zip(plane(1)).zip(plane(2)).zip(plane(3));
+                    for (o, (((&r, &g), &b), &a)) in out.chunks_exact_mut(4).zip(rgba) {
+                        o.copy_from_slice(&[r, g, b, a]);
                     }
                 }
                 3 => {
-                    let (r, g, b) = (plane(0), plane(1), plane(2));
-                    for (i, o) in out.chunks_exact_mut(3).enumerate() {
-                        o.copy_from_slice(&[r[i], g[i], b[i]]);
+                    let rgb = plane(0).iter().zip(plane(1)).zip(plane(2));
+                    for (o, ((&r, &g), &b)) in out.chunks_exact_mut(3).zip(rgb) {
+                        o.copy_from_slice(&[r, g, b]);
                     }
                 }
                 1 => out.copy_from_slice(plane(0)),
@@ -239,10 +251,26 @@ fn emit_colour8(
             }
         }
         TileBytes::Raw(raw) => {
+            // Pixel-interleaved with the channels reversed (A B G R).
             let src = &raw[first * nc..(first + s.len) * nc];
-            for (o, px) in out.chunks_exact_mut(nc).zip(src.chunks_exact(nc)) {
-                for (c, v) in o.iter_mut().enumerate() {
-                    *v = px[nc - 1 - c];
+            match nc {
+                4 => {
+                    for (o, px) in out.chunks_exact_mut(4).zip(src.chunks_exact(4)) {
+                        o.copy_from_slice(&[px[3], px[2], px[1], px[0]]);
+                    }
+                }
+                3 => {
+                    for (o, px) in out.chunks_exact_mut(3).zip(src.chunks_exact(3)) {
+                        o.copy_from_slice(&[px[2], px[1], px[0]]);
+                    }
+                }
+                1 => out.copy_from_slice(src),
+                _ => {
+                    for (o, px) in out.chunks_exact_mut(nc).zip(src.chunks_exact(nc)) {
+                        for (c, v) in o.iter_mut().enumerate() {
+                            *v = px[nc - 1 - c];
+                        }
+                    }
                 }
             }
         }
@@ -275,8 +303,8 @@ fn emit_colour16(
                 if swap_alpha == Some(c) {
                     std::mem::swap(&mut hi, &mut lo);
                 }
-                for (i, o) in out.chunks_exact_mut(nc).enumerate() {
-                    o[c] = u16::from_be_bytes([hi[i], lo[i]]);
+                for (o, (&h, &l)) in out.chunks_exact_mut(nc).zip(hi.iter().zip(lo)) {
+                    o[c] = u16::from_be_bytes([h, l]);
                 }
             }
         }
@@ -302,9 +330,9 @@ fn emit_depth(bytes: &TileBytes, tw: usize, th: usize, s: &Span, out: &mut [f32]
         TileBytes::Planes(planes) => {
             let area = tw * th;
             let p = |k: usize| &planes[k * area + first..][..s.len];
-            let (p0, p1, p2, p3) = (p(0), p(1), p(2), p(3));
-            for (i, o) in out.iter_mut().enumerate() {
-                *o = f32::from_be_bytes([p0[i], p1[i], p2[i], p3[i]]);
+            let bytes = p(0).iter().zip(p(1)).zip(p(2)).zip(p(3));
+            for (o, (((&a, &b), &c), &d)) in out.iter_mut().zip(bytes) {
+                *o = f32::from_be_bytes([a, b, c, d]);
             }
         }
         TileBytes::Raw(raw) => {
@@ -359,6 +387,7 @@ fn decode_kind(
     let row_len = region.width as usize * per_pixel;
     let budget = (region.width as usize * 64).max(1);
     let mut target = target;
+    let mut scratch: Vec<Vec<u8>> = Vec::new();
     let mut start = 0;
     while start < tiles.len() {
         let mut end = start;
@@ -369,17 +398,33 @@ fn decode_kind(
         }
         let batch = &tiles[start..end];
         start = end;
-        let expand = |t: &&TileChunk| -> crate::Result<TileBytes<'_>> {
-            Ok(match t.encoding {
-                Encoding::Raw => TileBytes::Raw(&data[t.data.clone()]),
-                Encoding::Rle => TileBytes::Planes(expand_tile(data, t, planes)?),
-            })
+        // Scratch planes are reused from batch to batch (no zeroing, no reallocation).
+        if scratch.len() < batch.len() {
+            scratch.resize_with(batch.len(), Vec::new);
+        }
+        let expand = |(t, buf): (&&TileChunk, &mut Vec<u8>)| -> crate::Result<()> {
+            match t.encoding {
+                Encoding::Raw => Ok(()),
+                Encoding::Rle => expand_tile_into(data, t, planes, buf),
+            }
         };
-        let decoded: Vec<TileBytes> = if parallel {
-            batch.par_iter().map(expand).collect::<crate::Result<_>>()?
+        let bufs = &mut scratch[..batch.len()];
+        if parallel {
+            batch
+                .par_iter()
+                .zip(bufs.par_iter_mut())
+                .try_for_each(expand)?;
         } else {
-            batch.iter().map(expand).collect::<crate::Result<_>>()?
-        };
+            batch.iter().zip(bufs.iter_mut()).try_for_each(expand)?;
+        }
+        let decoded: Vec<TileBytes> = batch
+            .iter()
+            .zip(scratch.iter())
+            .map(|(t, buf)| match t.encoding {
+                Encoding::Raw => TileBytes::Raw(&data[t.data.clone()]),
+                Encoding::Rle => TileBytes::Planes(&buf[..]),
+            })
+            .collect();
         // Output rows (region-relative, top-down) this batch touches.
         let top = batch
             .iter()

@@ -72,14 +72,30 @@ fn colour_planes(image: &Image, samples: &Samples, r: Rect) -> Vec<u8> {
             for tr in 0..th {
                 let row = h - 1 - (usize::from(r.y1) + tr);
                 let src = &v[(row * w + x1) * nc..(row * w + x1 + tw) * nc];
-                if nc == 1 {
-                    planes[tr * tw..][..tw].copy_from_slice(src);
-                    continue;
-                }
-                for c in 0..nc {
-                    let dst = &mut planes[(nc - 1 - c) * area + tr * tw..][..tw];
-                    for (d, px) in dst.iter_mut().zip(src.chunks_exact(nc)) {
-                        *d = px[c];
+                let at = tr * tw;
+                match nc {
+                    1 => planes[at..at + tw].copy_from_slice(src),
+                    4 => {
+                        // One pass: planes in file order are A, B, G, R.
+                        let (a, rest) = planes.split_at_mut(area);
+                        let (b, rest) = rest.split_at_mut(area);
+                        let (g, r) = rest.split_at_mut(area);
+                        let dst = a[at..at + tw]
+                            .iter_mut()
+                            .zip(&mut b[at..at + tw])
+                            .zip(&mut g[at..at + tw])
+                            .zip(&mut r[at..at + tw]);
+                        for ((((a, b), g), r), px) in dst.zip(src.chunks_exact(4)) {
+                            (*r, *g, *b, *a) = (px[0], px[1], px[2], px[3]);
+                        }
+                    }
+                    _ => {
+                        for c in 0..nc {
+                            let dst = &mut planes[(nc - 1 - c) * area + at..][..tw];
+                            for (d, px) in dst.iter_mut().zip(src.chunks_exact(nc)) {
+                                *d = px[c];
+                            }
+                        }
                     }
                 }
             }
@@ -119,8 +135,28 @@ fn colour_raw(image: &Image, samples: &Samples, r: Rect) -> Vec<u8> {
         let row = h - 1 - (usize::from(r.y1) + tr);
         match samples {
             Samples::U8(v) => {
-                for px in v[(row * w + x1) * nc..(row * w + x1 + tw) * nc].chunks_exact(nc) {
-                    out.extend(px.iter().rev());
+                let src = &v[(row * w + x1) * nc..(row * w + x1 + tw) * nc];
+                let start = out.len();
+                out.resize(start + src.len(), 0);
+                let dst = &mut out[start..];
+                match nc {
+                    4 => {
+                        for (o, px) in dst.chunks_exact_mut(4).zip(src.chunks_exact(4)) {
+                            o.copy_from_slice(&[px[3], px[2], px[1], px[0]]);
+                        }
+                    }
+                    3 => {
+                        for (o, px) in dst.chunks_exact_mut(3).zip(src.chunks_exact(3)) {
+                            o.copy_from_slice(&[px[2], px[1], px[0]]);
+                        }
+                    }
+                    _ => {
+                        for (o, px) in dst.chunks_exact_mut(nc).zip(src.chunks_exact(nc)) {
+                            for (d, s) in o.iter_mut().zip(px.iter().rev()) {
+                                *d = *s;
+                            }
+                        }
+                    }
                 }
             }
             Samples::U16(v) => {
@@ -311,7 +347,15 @@ pub fn write_to<W: Write + Seek>(
 
 /// The bytes of `image` as a Maya IFF file.
 pub fn encode(image: &Image, options: &WriteOptions) -> crate::Result<Vec<u8>> {
-    Ok(write_to(image, options, std::io::Cursor::new(Vec::new()))?.into_inner())
+    // Room for the raw size up front: pages are only committed as they are written, and
+    // the buffer is never copied while it grows.
+    let raw = image
+        .pixels
+        .as_ref()
+        .map_or(0, |p| p.len() * p.bits().bytes())
+        + image.depth.as_ref().map_or(0, |d| d.len() * 4);
+    let out = std::io::Cursor::new(Vec::with_capacity(raw + raw / 64 + 4096));
+    Ok(write_to(image, options, out)?.into_inner())
 }
 
 /// Writes `image` to a logical file name, atomically for paths.

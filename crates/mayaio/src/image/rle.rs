@@ -112,24 +112,66 @@ pub fn min_encoded_len(planes: usize, plane_len: usize) -> u64 {
     planes as u64 * 2 * (plane_len as u64).div_ceil(128)
 }
 
+const LO: u64 = 0x0101_0101_0101_0101;
+const HI: u64 = 0x8080_8080_8080_8080;
+
+/// Eight bytes from `s[i..]`, little-endian.
+fn word(s: &[u8], i: usize) -> u64 {
+    let mut b = [0u8; 8];
+    b.copy_from_slice(&s[i..i + 8]);
+    u64::from_le_bytes(b)
+}
+
+/// Index of the first zero byte of `v` (exact for the first one), if any.
+fn first_zero_byte(v: u64) -> Option<usize> {
+    let found = v.wrapping_sub(LO) & !v & HI;
+    (found != 0).then(|| found.trailing_zeros() as usize / 8)
+}
+
+/// How many bytes from the start of `s` equal `v`.
+fn run_length(s: &[u8], v: u8) -> usize {
+    let pattern = LO * u64::from(v);
+    let mut i = 0;
+    while i + 8 <= s.len() {
+        let diff = word(s, i) ^ pattern;
+        if diff != 0 {
+            return i + diff.trailing_zeros() as usize / 8;
+        }
+        i += 8;
+    }
+    i + s[i..].iter().take_while(|&&b| b == v).count()
+}
+
+/// Where the first three equal bytes start in `s`, eight positions at a time.
+fn first_triple(s: &[u8]) -> Option<usize> {
+    let mut i = 0;
+    while i + 10 <= s.len() {
+        let (a, b, c) = (word(s, i), word(s, i + 1), word(s, i + 2));
+        if let Some(k) = first_zero_byte((a ^ b) | (b ^ c)) {
+            return Some(i + k);
+        }
+        i += 8;
+    }
+    s[i..]
+        .windows(3)
+        .position(|w| w[0] == w[1] && w[1] == w[2])
+        .map(|k| i + k)
+}
+
 /// Appends the packets of one plane to `out`.
 pub fn encode_plane(src: &[u8], out: &mut Vec<u8>) {
     let mut p = 0usize;
     while p < src.len() {
         let rest = &src[p..(p + 128).min(src.len())];
         if rest.len() > 1 && rest[0] == rest[1] {
-            let v = rest[0];
-            let count = 2 + rest[2..].iter().take_while(|&&b| b == v).count();
+            let count = run_length(rest, rest[0]);
             out.push(0x80 | (count - 1) as u8);
-            out.push(v);
+            out.push(rest[0]);
             p += count;
         } else {
             // A literal stops before three equal bytes so that they can start a run (a
             // triple only counts when it ends inside this packet's 128-byte window).
-            let count = rest
-                .windows(3)
-                .position(|w| w[0] == w[1] && w[1] == w[2])
-                .unwrap_or(rest.len());
+            let count = first_triple(rest).unwrap_or(rest.len());
             out.push((count - 1) as u8);
             out.extend_from_slice(&rest[..count]);
             p += count;
@@ -196,6 +238,62 @@ mod tests {
                 })
                 .collect();
             assert_eq!(dec(&enc(&data), len), data);
+        }
+    }
+
+    /// The packing rule written out byte by byte, as a reference for the fast scanner.
+    fn reference(src: &[u8]) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut p = 0;
+        while p < src.len() {
+            let max = (src.len() - p).min(128);
+            if max > 1 && src[p] == src[p + 1] {
+                let mut n = 2;
+                while n < max && src[p + n] == src[p] {
+                    n += 1;
+                }
+                out.extend([0x80 | (n - 1) as u8, src[p]]);
+                p += n;
+            } else {
+                let mut n = 1;
+                while n < max {
+                    if n >= 2 && src[p + n - 2] == src[p + n - 1] && src[p + n - 1] == src[p + n] {
+                        n -= 2;
+                        break;
+                    }
+                    n += 1;
+                }
+                out.push((n - 1) as u8);
+                out.extend_from_slice(&src[p..p + n]);
+                p += n;
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn fast_scanner_packs_like_the_reference() {
+        let mut x = 0x9e37_79b9u32;
+        for len in 0..600usize {
+            for alphabet in [2u32, 3, 7, 256] {
+                let data: Vec<u8> = (0..len)
+                    .map(|i| {
+                        x ^= x << 13;
+                        x ^= x >> 17;
+                        x ^= x << 5;
+                        if i % 50 < 20 {
+                            9
+                        } else {
+                            (x % alphabet) as u8
+                        }
+                    })
+                    .collect();
+                assert_eq!(
+                    enc(&data),
+                    reference(&data),
+                    "len {len} alphabet {alphabet}"
+                );
+            }
         }
     }
 
