@@ -133,12 +133,22 @@ def measure(
 
 
 def peak_rss_mb(code: str) -> float:
-    """Peak resident memory (MB) of a fresh interpreter running `code`, minus its baseline."""
+    """Peak resident memory growth (MB) of a fresh interpreter running `code`.
+
+    The high-water mark is reset after the imports (``/proc/self/clear_refs``), so the
+    figure is what the read itself adds: the decoded buffers, scratch, and the mapped or
+    read file.
+    """
     script = (
-        "import resource, mayaio.image as mi, numpy, OpenImageIO as oiio\n"
-        "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "import mayaio.image as mi, numpy, OpenImageIO as oiio\n"
+        "def kb(key):\n"
+        "    for line in open('/proc/self/status'):\n"
+        "        if line.startswith(key):\n"
+        "            return int(line.split()[1])\n"
+        "open('/proc/self/clear_refs', 'w').write('5')\n"
+        "base = kb('VmRSS:')\n"
         f"{code}\n"
-        "print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) / 1024)\n"
+        "print((kb('VmHWM:') - base) / 1024)\n"
     )
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     return float(out.stdout.strip().splitlines()[-1])

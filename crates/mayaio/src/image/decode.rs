@@ -254,11 +254,7 @@ fn emit_colour8(
             // Pixel-interleaved with the channels reversed (A B G R).
             let src = &raw[first * nc..(first + s.len) * nc];
             match nc {
-                4 => {
-                    for (o, px) in out.chunks_exact_mut(4).zip(src.chunks_exact(4)) {
-                        o.copy_from_slice(&[px[3], px[2], px[1], px[0]]);
-                    }
-                }
+                4 => super::pixels::reverse_quads(src, out),
                 3 => {
                     for (o, px) in out.chunks_exact_mut(3).zip(src.chunks_exact(3)) {
                         o.copy_from_slice(&[px[2], px[1], px[0]]);

@@ -140,11 +140,7 @@ fn colour_raw(image: &Image, samples: &Samples, r: Rect) -> Vec<u8> {
                 out.resize(start + src.len(), 0);
                 let dst = &mut out[start..];
                 match nc {
-                    4 => {
-                        for (o, px) in dst.chunks_exact_mut(4).zip(src.chunks_exact(4)) {
-                            o.copy_from_slice(&[px[3], px[2], px[1], px[0]]);
-                        }
-                    }
+                    4 => super::pixels::reverse_quads(src, dst),
                     3 => {
                         for (o, px) in dst.chunks_exact_mut(3).zip(src.chunks_exact(3)) {
                             o.copy_from_slice(&[px[2], px[1], px[0]]);

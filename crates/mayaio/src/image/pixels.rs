@@ -263,6 +263,26 @@ impl Image {
     }
 }
 
+/// Copies 4-byte pixels from `src` to `dst` with each pixel's bytes reversed (ABGR <->
+/// RGBA), 16 bytes at a time so that the compiler can use vector shuffles.
+pub(crate) fn reverse_quads(src: &[u8], dst: &mut [u8]) {
+    let mut d = dst.chunks_exact_mut(16);
+    let mut s = src.chunks_exact(16);
+    for (o, v) in (&mut d).zip(&mut s) {
+        o.copy_from_slice(&[
+            v[3], v[2], v[1], v[0], v[7], v[6], v[5], v[4], v[11], v[10], v[9], v[8], v[15], v[14],
+            v[13], v[12],
+        ]);
+    }
+    for (o, v) in d
+        .into_remainder()
+        .chunks_exact_mut(4)
+        .zip(s.remainder().chunks_exact(4))
+    {
+        o.copy_from_slice(&[v[3], v[2], v[1], v[0]]);
+    }
+}
+
 /// Statistics of a depth buffer.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct DepthStats {
