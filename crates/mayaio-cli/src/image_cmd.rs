@@ -215,8 +215,9 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
                 .collect()
         })
         .unwrap_or_default();
-    let colour = if channels.is_empty() {
-        "depth only".to_string()
+    let depth_only = channels.is_empty();
+    let colour = if depth_only {
+        "Z only (a depth or shadow map)".to_string()
     } else {
         format!("{} {}-bit", channels.join(""), v["bits"])
     };
@@ -226,7 +227,11 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
         "{name}: {}x{} {colour}{}, {}, {} tiles of up to {}x{} ({} RGBA, {} ZBUF; {} RLE, {} raw)",
         v["width"],
         v["height"],
-        if v["depth"] == true { " + Z" } else { "" },
+        if v["depth"] == true && !depth_only {
+            " + Z"
+        } else {
+            ""
+        },
         if s("compression") == "rle" {
             "RLE"
         } else {

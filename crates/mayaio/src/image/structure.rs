@@ -316,6 +316,15 @@ pub fn parse(data: &[u8]) -> crate::Result<Structure> {
             None => return Err(restate_container_error(e)),
         },
     };
+    if root.tag.group_kind() != Some(iff::GroupKind::Form) {
+        return Err(Error::unsupported(
+            0,
+            format!(
+                "a {} of several images (read its FOR4 CIMG forms one by one)",
+                root.tag
+            ),
+        ));
+    }
     let Some((CIMG, children)) = root.group else {
         return Err(Error::format(
             root.offset,

@@ -647,3 +647,17 @@ fn refuses_unwritable_images() {
     bad.depth = Some(vec![0.0; 3]);
     assert!(encode(&bad, &WriteOptions::default()).is_err());
 }
+
+#[test]
+fn collections_of_images_are_refused_clearly() {
+    let img = test_image(3, 2, Channels::Rgb, Bits::Eight, false);
+    let one = encode(&img, &WriteOptions::default()).unwrap();
+    let mut w = iff::Writer::memory(Width::Bits32);
+    w.begin_group(Tag::CAT4, structure::CIMG).unwrap();
+    for _ in 0..2 {
+        iff::parse(&one).unwrap().write_to(&mut w).unwrap();
+    }
+    w.end_group().unwrap();
+    let e = read(&w.into_bytes().unwrap()).unwrap_err();
+    assert!(e.to_string().contains("CAT4 of several images"), "{e}");
+}
