@@ -122,7 +122,8 @@ def test_bytes_pathlike_and_logical_names(tmp_path: Path) -> None:
     gz = tmp_path / "image.iff.gz"
     gz.write_bytes(gzip.compress(data))
     assert mayaio.iff.read(gz).to_bytes() == data
-    assert mayaio.read(img).roots[0].type == "CIMG"
+    mb = shared_path("corpus/mb/maya-usd/test/testSamples/switchVariants/rig.anim.mb")
+    assert mayaio.read(mb).roots[0].type == "Maya"
 
 
 def test_writer_round_trip_and_rules(tmp_path: Path) -> None:

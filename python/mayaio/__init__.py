@@ -1,6 +1,8 @@
 """mayaio: Maya's file formats without Maya.
 
-Per-format modules: :mod:`mayaio.iff` (generic flib/IFF structured files). Errors in
+Per-format modules: :mod:`mayaio.iff` (generic flib/IFF structured files),
+:mod:`mayaio.image` (Maya IFF images: numpy arrays, top row first), :mod:`mayaio.anim`
+(animation curves and .anim files), :mod:`mayaio.mov` (.mov channel files). Errors in
 input files raise :class:`FormatError` (a :class:`ValueError`) carrying ``source``,
 ``offset``, ``line``, ``column``, ``expected`` and ``found``.
 """
@@ -10,24 +12,25 @@ from __future__ import annotations
 import os
 from typing import Any, Union
 
-from . import _native, anim, iff, mov  # animation curves, .mov channel files
+from . import _native, anim, iff, image, mov
 from ._native import FormatError
 
 __version__: str = _native.__version__
 
-__all__ = ["FormatError", "__version__", "anim", "iff", "mov", "read"]
+__all__ = ["FormatError", "__version__", "anim", "iff", "image", "mov", "read"]
 
 
 def read(path: Union[str, os.PathLike[str]]) -> Any:
     """Reads a file and returns the document for its kind (detected from its content).
 
-    Structured IFF files (including images and ``.mb`` until their own readers apply)
-    come back as :class:`mayaio.iff.File`.
+    Maya IFF images come back as :class:`mayaio.image.Image`, ``.anim`` files as
+    :class:`mayaio.anim.AnimFile`, ``.mov`` files as channel arrays, and other structured
+    IFF files (``.mb`` and nCache included) as :class:`mayaio.iff.File`.
     """
     kind = _native.detect_kind(path)
     readers = {
         "iff": iff.read,
-        "iff-image": iff.read,
+        "iff-image": image.read,
         "maya-binary": iff.read,
         "anim": anim.read,
         "mov": mov.read,

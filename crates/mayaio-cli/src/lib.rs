@@ -6,6 +6,7 @@
 mod anim_cmd;
 mod common;
 mod iff_cmd;
+mod image_cmd;
 
 use std::ffi::OsString;
 
@@ -43,6 +44,12 @@ enum Command {
     /// .mov channel files: info, export curves frame by frame, import as keyed curves.
     #[command(subcommand)]
     Mov(anim_cmd::MovCommand),
+
+    /// Maya IFF images: info, pixel values, previews (rows are always top-down).
+    #[command(subcommand)]
+    Image(image_cmd::ImageCommand),
+    /// Convert pictures: Maya IFF <-> PNG, TIFF, EXR, PPM/PGM, JPEG.
+    Convert(image_cmd::ConvertArgs),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -73,6 +80,9 @@ where
         Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),
         Command::Anim(cmd) => anim_cmd::run(&ctx, cmd),
         Command::Mov(cmd) => anim_cmd::mov_run(&ctx, cmd),
+
+        Command::Image(cmd) => image_cmd::run(&ctx, cmd),
+        Command::Convert(args) => image_cmd::convert_cmd(&ctx, args),
     };
     common::finish(result)
 }

@@ -10,6 +10,8 @@ mod errors;
 mod iff;
 mod source;
 
+mod image;
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -17,5 +19,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     cli::register(m)?;
     iff::register(m)?;
     anim::register(m)?;
+
+    image::register(m)?;
     Ok(())
 }
