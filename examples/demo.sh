@@ -13,6 +13,48 @@ mayaio iff check -v particles.iff
 say "The PROP-shared channel name, dumped with iff cat"
 mayaio iff cat particles.iff --chunk DEMO/FRAM/FRAM/CHNM; echo
 
+# --- anim: curves evaluated as Maya does, plotted; .mov channels -----------------------
+say "Animation curves: bouncing_ball.anim (written by examples/generate_anim.py)"
+mayaio anim info bouncing_ball.anim
+say "Evaluated every 4 frames, in the file's units (frames in, cm and degrees out)"
+mayaio anim eval bouncing_ball.anim ball.translateY ball.rotateZ --frames 1:49:4
+mayaio anim plot bouncing_ball.anim -o "$out/bouncing_ball.png" --frames -5:60
+echo "plot of the curves, keys and tangent handles: $out/bouncing_ball.png"
+mayaio anim convert bouncing_ball.anim "$out/bouncing_ball.json"
+mayaio mov export bouncing_ball.anim -o "$out/bouncing_ball.mov" --frames 1:48 \
+  --channel-list "$out/bouncing_ball.channels"
+mayaio mov info "$out/bouncing_ball.mov"
+mayaio mov import "$out/bouncing_ball.mov" -o "$out/from_mov.anim" \
+  --channels-file "$out/bouncing_ball.channels" --outputs linear,linear,angular,unitless
+echo "keyed back from the .mov rows: $out/from_mov.anim"
+
+say "Maya IFF images: a render mayaio wrote (examples/render.iff), inspected like iffInfo"
+mayaio image info render.iff
+say "One pixel, counted from the top-left (the file stores rows bottom-up), like iffPixel"
+mayaio image pixel render.iff 84 75
+say "A preview of colour, alpha and Z side by side (like fcheck)"
+mayaio image view render.iff -o "$out/render.preview.png"
+say "Converting like imgcvt: PNG (+ a depth picture), EXR with a Z channel, and back"
+mayaio convert render.iff "$out/render.png" --depth-to "$out/render-depth.png"
+mayaio convert render.iff "$out/render.exr"
+mayaio convert "$out/render.exr" "$out/render-from-exr.iff" --bits 8
+python - "$out" <<'PY'
+import sys
+
+import numpy as np
+
+import mayaio.image as mi
+
+out = sys.argv[1]
+a, b = mi.read("render.iff"), mi.read(f"{out}/render-from-exr.iff")
+print(f"numpy: pixels {a.pixels.shape} {a.pixels.dtype}, depth {a.depth.shape} {a.depth.dtype}")
+same = np.array_equal(a.pixels, b.pixels) and np.array_equal(a.depth, b.depth)
+print(f"IFF -> EXR -> IFF keeps every sample and Z value: {same}")
+d = a.distance()
+print(f"nearest surface {np.nanmin(d):.2f}, farthest {np.nanmax(d):.2f} (distance = -1/Z)")
+PY
+ls -l "$out"/render*
+
 # --- Maya ASCII (mayaio cat / check / stats / grep, mayaio.ascii) ---------------------------
 say "Maya ASCII: round trip, check, stats, grep and an edit of examples/scene.ma"
 mayaio cat scene.ma -o "$out/scene.ma"

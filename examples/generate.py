@@ -39,8 +39,9 @@ def structured_file(path: Path) -> None:
 
 def main() -> None:
     structured_file(HERE / "particles.iff")
-    # Maya ASCII scenes: scene.ma and the prop.ma it references.
-    runpy.run_path(str(HERE / "generate_ascii.py"), run_name="__main__")
+    # Each format's examples have their own generator beside this one.
+    for generator in sorted(HERE.glob("generate_*.py")):
+        runpy.run_path(str(generator), run_name="__main__")
 
 
 if __name__ == "__main__":

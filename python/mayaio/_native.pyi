@@ -105,6 +105,230 @@ def iff_read(source: _Source, *, width: Optional[int] = None) -> File: ...
 def iff_check(source: _Source, *, width: Optional[int] = None) -> list[Problem]: ...
 def detect_kind(path: Union[str, os.PathLike[str]]) -> str: ...
 
+# --- anim / mov ------------------------------------------------------------------------
+_Times = Union[float, npt.ArrayLike]
+
+class Curve:
+    def __init__(
+        self,
+        keys: Sequence[dict[str, Any]],
+        *,
+        weighted: bool = False,
+        pre_infinity: str = "constant",
+        post_infinity: str = "constant",
+        input: str = "time",
+        output: str = "linear",
+    ) -> None: ...
+    @staticmethod
+    def from_arrays(
+        times: npt.ArrayLike,
+        values: npt.ArrayLike,
+        *,
+        tangent: str = "auto",
+        weighted: bool = False,
+        pre_infinity: str = "constant",
+        post_infinity: str = "constant",
+        input: str = "time",
+        output: str = "linear",
+    ) -> Curve: ...
+    def evaluate(self, times: _Times) -> Any: ...
+    def __call__(self, times: _Times) -> Any: ...
+    @property
+    def keys(self) -> list[dict[str, Any]]: ...
+    @property
+    def times(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def values(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def in_tangents(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def out_tangents(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def in_types(self) -> list[str]: ...
+    @property
+    def out_types(self) -> list[str]: ...
+    weighted: bool
+    pre_infinity: str
+    post_infinity: str
+    @property
+    def input(self) -> str: ...
+    @property
+    def output(self) -> str: ...
+    @property
+    def time_range(self) -> Optional[tuple[float, float]]: ...
+    @property
+    def value_range(self) -> Optional[tuple[float, float]]: ...
+    @property
+    def approximate_tangents(self) -> bool: ...
+    def insert_key(self, key: dict[str, Any]) -> int: ...
+    def remove_key(self, index: int) -> dict[str, Any]: ...
+    def __len__(self) -> int: ...
+
+class Entry:
+    channel: str
+    attribute: Optional[str]
+    leaf: Optional[str]
+    node: Optional[str]
+    row: int
+    child: int
+    attr: int
+    line: int
+    curve: Optional[Curve]
+    input_unit: Optional[str]
+    output_unit: Optional[str]
+    tangent_angle_unit: Optional[str]
+
+class Warning:
+    code: str
+    severity: str
+    message: str
+    source: Optional[str]
+    offset: int
+    line: Optional[int]
+    column: Optional[int]
+
+class AnimFile:
+    def __init__(
+        self,
+        curves: Any,
+        *,
+        time_unit: Optional[str] = "film",
+        linear_unit: Optional[str] = "cm",
+        angular_unit: Optional[str] = "deg",
+        anim_version: str = "1.1",
+        maya_version: str = "2024",
+    ) -> None: ...
+    @property
+    def anim_version(self) -> str: ...
+    @property
+    def maya_version(self) -> str: ...
+    @property
+    def time_unit(self) -> Optional[str]: ...
+    @property
+    def linear_unit(self) -> Optional[str]: ...
+    @property
+    def angular_unit(self) -> Optional[str]: ...
+    @property
+    def start_time(self) -> Optional[float]: ...
+    @property
+    def end_time(self) -> Optional[float]: ...
+    @property
+    def start_unitless(self) -> Optional[float]: ...
+    @property
+    def end_unitless(self) -> Optional[float]: ...
+    @property
+    def entries(self) -> list[Entry]: ...
+    @property
+    def curves(self) -> dict[str, Curve]: ...
+    @property
+    def warnings(self) -> list[Warning]: ...
+    def __getitem__(self, channel: str) -> Curve: ...
+    def __len__(self) -> int: ...
+    def evaluate(self, channel: str, times: _Times) -> Any: ...
+    def to_bytes(self) -> bytes: ...
+    def to_json(self) -> str: ...
+    def write(self, target: Union[str, os.PathLike[str]]) -> None: ...
+
+def anim_read(source: _Source, *, lenient: bool = False) -> AnimFile: ...
+def anim_from_json(source: Union[str, _Source]) -> AnimFile: ...
+def mov_read(source: _Source) -> npt.NDArray[np.float64]: ...
+def mov_write(
+    target: Union[str, os.PathLike[str]], data: npt.ArrayLike, *, precision: Optional[int] = None
+) -> None: ...
+def mov_to_bytes(data: npt.ArrayLike, *, precision: Optional[int] = None) -> bytes: ...
+def mov_to_curves(
+    data: npt.ArrayLike,
+    outputs: list[str],
+    *,
+    start: float = 1.0,
+    time_unit: str = "film",
+    linear_unit: str = "cm",
+    angular_unit: str = "deg",
+    tangent: str = "linear",
+) -> list[Curve]: ...
+def mov_sample(
+    curves: list[Curve],
+    frames: npt.ArrayLike,
+    *,
+    time_unit: str = "film",
+    linear_unit: str = "cm",
+    angular_unit: str = "deg",
+) -> npt.NDArray[np.float64]: ...
+
+# --- mayaio.image -------------------------------------------------------------------------
+# Arrays are top-down: pixels H x W x C (uint8/uint16), depth H x W float32.
+
+from typing import Tuple  # noqa: E402
+
+class ImageFile:
+    @property
+    def name(self) -> str: ...
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    def info(self) -> dict[str, Any]: ...
+    def read(
+        self,
+        *,
+        threads: Optional[int] = ...,
+        region: Optional[Tuple[int, int, int, int]] = ...,
+        zoom: Optional[str] = ...,
+        lut: Optional[np.ndarray] = ...,
+        colour: bool = ...,
+        depth: bool = ...,
+    ) -> Tuple[Optional[np.ndarray], Optional[np.ndarray]]: ...
+    def bands(self) -> list[Tuple[int, int]]: ...
+    def tiles(self, kind: str) -> list[dict[str, Any]]: ...
+    def read_tile(
+        self, kind: str, index: int
+    ) -> Tuple[Optional[np.ndarray], Optional[np.ndarray], Tuple[int, int, int, int]]: ...
+    def pixel(self, x: int, y: int) -> dict[str, Any]: ...
+    def depth_stats(self) -> Optional[dict[str, Any]]: ...
+    def set_oiio_alpha_fix(self, on: bool) -> bool: ...
+
+def image_open(source: Union[str, bytes]) -> ImageFile: ...
+def image_read(
+    source: Union[str, bytes],
+    *,
+    threads: Optional[int] = ...,
+    region: Optional[Tuple[int, int, int, int]] = ...,
+    zoom: Optional[str] = ...,
+    lut: Optional[np.ndarray] = ...,
+    colour: bool = ...,
+    depth: bool = ...,
+) -> Tuple[Optional[np.ndarray], Optional[np.ndarray], dict[str, Any]]: ...
+def image_write(
+    dest: Optional[str],
+    pixels: Optional[np.ndarray] = ...,
+    depth: Optional[np.ndarray] = ...,
+    *,
+    channels: Optional[str] = ...,
+    compression: str = ...,
+    metadata: Optional[str] = ...,
+    tile_size: int = ...,
+    aspect: Tuple[int, int] = ...,
+    origin: Tuple[int, int] = ...,
+    threads: Optional[int] = ...,
+) -> Optional[bytes]: ...
+def image_convert(
+    src: str,
+    dst: str,
+    *,
+    format: Optional[str] = ...,
+    bits: Optional[int] = ...,
+    depth: str = ...,
+    depth_to: Optional[str] = ...,
+    depth_range: Optional[Tuple[float, float]] = ...,
+    compression: str = ...,
+    premultiply: bool = ...,
+    unpremultiply: bool = ...,
+    quality: int = ...,
+) -> dict[str, Any]: ...
+def image_preview(
+    src: str, dest: str, depth_range: Optional[Tuple[float, float]] = ...
+) -> None: ...
+
 # --- mayaio.ascii ---------------------------------------------------------------------
 
 class AsciiWord:

@@ -3,9 +3,11 @@
 //! Exit codes: 0 success, 1 a problem in an input file (or a check that found problems),
 //! 2 a usage error (bad arguments, unknown file kind, disabled capability).
 
+mod anim_cmd;
 mod ascii_cmd;
 mod common;
 mod iff_cmd;
+mod image_cmd;
 
 use std::ffi::OsString;
 
@@ -45,6 +47,18 @@ enum Command {
     Stats(ascii_cmd::StatsArgs),
     /// Print the statements of Maya ASCII files that match filters.
     Grep(ascii_cmd::GrepArgs),
+    /// Animation curves in .anim files: info, evaluate, plot, convert (JSON).
+    #[command(subcommand)]
+    Anim(anim_cmd::AnimCommand),
+    /// .mov channel files: info, export curves frame by frame, import as keyed curves.
+    #[command(subcommand)]
+    Mov(anim_cmd::MovCommand),
+
+    /// Maya IFF images: info, pixel values, previews (rows are always top-down).
+    #[command(subcommand)]
+    Image(image_cmd::ImageCommand),
+    /// Convert pictures: Maya IFF <-> PNG, TIFF, EXR, PPM/PGM, JPEG.
+    Convert(image_cmd::ConvertArgs),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -77,6 +91,11 @@ where
         Command::Check(args) => ascii_cmd::check(&ctx, args),
         Command::Stats(args) => ascii_cmd::stats(&ctx, args),
         Command::Grep(args) => ascii_cmd::grep(&ctx, args),
+        Command::Anim(cmd) => anim_cmd::run(&ctx, cmd),
+        Command::Mov(cmd) => anim_cmd::mov_run(&ctx, cmd),
+
+        Command::Image(cmd) => image_cmd::run(&ctx, cmd),
+        Command::Convert(args) => image_cmd::convert_cmd(&ctx, args),
     };
     common::finish(result)
 }

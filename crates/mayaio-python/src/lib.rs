@@ -4,11 +4,14 @@
 
 use pyo3::prelude::*;
 
+mod anim;
 mod ascii;
 mod cli;
 mod errors;
 mod iff;
 mod source;
+
+mod image;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -17,5 +20,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     cli::register(m)?;
     iff::register(m)?;
     ascii::register(m)?;
+    anim::register(m)?;
+
+    image::register(m)?;
     Ok(())
 }
