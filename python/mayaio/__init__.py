@@ -12,12 +12,12 @@ from __future__ import annotations
 import os
 from typing import Any, Union
 
-from . import _native, anim, iff, image, mov
+from . import _native, anim, ascii, iff, image, mov
 from ._native import FormatError
 
 __version__: str = _native.__version__
 
-__all__ = ["FormatError", "__version__", "anim", "iff", "image", "mov", "read"]
+__all__ = ["FormatError", "__version__", "anim", "ascii", "iff", "image", "mov", "read"]
 
 
 def read(path: Union[str, os.PathLike[str]]) -> Any:
@@ -29,6 +29,7 @@ def read(path: Union[str, os.PathLike[str]]) -> Any:
     """
     kind = _native.detect_kind(path)
     readers = {
+        "maya-ascii": ascii.read,
         "iff": iff.read,
         "iff-image": image.read,
         "maya-binary": iff.read,

@@ -4,6 +4,7 @@
 //! 2 a usage error (bad arguments, unknown file kind, disabled capability).
 
 mod anim_cmd;
+mod ascii_cmd;
 mod common;
 mod iff_cmd;
 mod image_cmd;
@@ -38,6 +39,14 @@ enum Command {
     /// Generic IFF (flib) structured files: Maya images, .mb scenes, nCache.
     #[command(subcommand)]
     Iff(iff_cmd::IffCommand),
+    /// Re-emit a Maya ASCII file (identical bytes when unchanged; streams any size).
+    Cat(ascii_cmd::CatArgs),
+    /// Check files for every problem, located (dispatches on the kind of each file).
+    Check(ascii_cmd::CheckArgs),
+    /// Statements per command, sizes, version and codeset of a Maya ASCII file.
+    Stats(ascii_cmd::StatsArgs),
+    /// Print the statements of Maya ASCII files that match filters.
+    Grep(ascii_cmd::GrepArgs),
     /// Animation curves in .anim files: info, evaluate, plot, convert (JSON).
     #[command(subcommand)]
     Anim(anim_cmd::AnimCommand),
@@ -78,6 +87,10 @@ where
     };
     let result = match cli.command {
         Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),
+        Command::Cat(args) => ascii_cmd::cat(&ctx, args),
+        Command::Check(args) => ascii_cmd::check(&ctx, args),
+        Command::Stats(args) => ascii_cmd::stats(&ctx, args),
+        Command::Grep(args) => ascii_cmd::grep(&ctx, args),
         Command::Anim(cmd) => anim_cmd::run(&ctx, cmd),
         Command::Mov(cmd) => anim_cmd::mov_run(&ctx, cmd),
 

@@ -5,6 +5,7 @@
 use pyo3::prelude::*;
 
 mod anim;
+mod ascii;
 mod cli;
 mod errors;
 mod iff;
@@ -18,6 +19,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     cli::register(m)?;
     iff::register(m)?;
+    ascii::register(m)?;
     anim::register(m)?;
 
     image::register(m)?;
