@@ -219,4 +219,13 @@ def test_cli_check_dispatches_on_file_kind(tmp_path: Path) -> None:
     other = tmp_path / "notes.txt"
     other.write_bytes(b"hello")
     r = run_mayaio("check", other)
-    assert r.returncode == 1 and b"unsupported-kind" in r.stdout
+    assert r.returncode == 1 and b"unknown-kind" in r.stdout
+    anim = tmp_path / "bad.anim"
+    anim.write_bytes(b"animVersion 1.1;\nmayaVersion 2024;\nanim t.tx tx a 0 0 0;\nanimData {\n")
+    r = run_mayaio(
+        "check", "--json", anim, Path(__file__).parent.parent / "examples" / "render.iff"
+    )
+    reports = json.loads(r.stdout)
+    assert r.returncode == 1
+    assert [(x["kind"], x["valid"]) for x in reports] == [("anim", False), ("iff-image", True)]
+    assert reports[0]["problems"][0]["location"]["line"] == 5  # end of file

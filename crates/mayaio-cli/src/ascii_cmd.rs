@@ -150,11 +150,15 @@ fn check_file(ctx: &Ctx, name: &str) -> FileReport {
                 problems: r.problems,
             }
         }
-        // Structured IFF files (images and .mb included) get the generic IFF check until
-        // their own checkers exist.
+        // Structured IFF files: the generic structure check; images are also decoded
+        // completely, so broken tiles and RLE streams are found too.
         FileKind::Iff | FileKind::IffImage | FileKind::MayaBinary => {
             let r = mayaio::iff::check(&data);
             let mut problems = r.problems;
+            let structure_ok = !problems.iter().any(|p| p.severity == Severity::Error);
+            if kind == FileKind::IffImage && structure_ok {
+                problems.extend(image_problems(data));
+            }
             for p in &mut problems {
                 p.location.source.get_or_insert_with(|| name.to_string());
             }
@@ -168,19 +172,89 @@ fn check_file(ctx: &Ctx, name: &str) -> FileReport {
                 problems,
             }
         }
-        // Other kinds get their checkers here (.anim, .mov).
+        // .anim files: the strict reader (every keyword, key line and unit checked).
+        FileKind::Anim => {
+            let (statements, problems) = match mayaio::anim::file::read_bytes(
+                &data,
+                &mayaio::anim::file::ReadOptions::default(),
+            ) {
+                Ok((file, warnings)) => (file.entries.len() as u64, warnings),
+                Err(e) => (0, vec![error_diagnostic(&e, name)]),
+            };
+            FileReport {
+                file: name.to_string(),
+                kind: kind.name(),
+                valid: !problems.iter().any(|p| p.severity == Severity::Error),
+                statements,
+                version: None,
+                codeset: None,
+                problems: named(problems, name),
+            }
+        }
+        FileKind::Mov => {
+            let (statements, problems) = match mayaio::anim::mov::read_bytes(&data) {
+                Ok(m) => (m.rows() as u64, Vec::new()),
+                Err(e) => (0, vec![error_diagnostic(&e, name)]),
+            };
+            FileReport {
+                file: name.to_string(),
+                kind: kind.name(),
+                valid: problems.is_empty(),
+                statements,
+                version: None,
+                codeset: None,
+                problems,
+            }
+        }
         other => {
             let mut loc = mayaio::Location::at(0);
             loc.source = Some(name.to_string());
             failed(
                 Diagnostic::new(
                     Severity::Error,
-                    "unsupported-kind",
+                    "unknown-kind",
                     loc,
-                    format!("no checker for {} files yet", other.name()),
+                    format!(
+                        "not a file mayaio checks ({}): expected Maya ASCII, IFF (images, .mb, nCache), .anim or .mov",
+                        other.name()
+                    ),
                 ),
                 other.name(),
             )
+        }
+    }
+}
+
+fn named(mut problems: Vec<Diagnostic>, name: &str) -> Vec<Diagnostic> {
+    for p in &mut problems {
+        p.location.source.get_or_insert_with(|| name.to_string());
+    }
+    problems
+}
+
+/// A library error as a located diagnostic.
+fn error_diagnostic(e: &mayaio::Error, name: &str) -> Diagnostic {
+    let mut loc = e.location().cloned().unwrap_or_default();
+    if !name.is_empty() {
+        loc.source.get_or_insert_with(|| name.to_string());
+    }
+    let message = match e {
+        mayaio::Error::Format(f) => format!("expected {}, found {}", f.expected, f.found),
+        other => other.to_string(),
+    };
+    Diagnostic::new(Severity::Error, "invalid", loc, message)
+}
+
+/// Decodes a Maya IFF image completely; its warnings and any decode error.
+fn image_problems(data: mayaio::io::Data) -> Vec<Diagnostic> {
+    match mayaio::image::ImageFile::new(data) {
+        Err(e) => vec![error_diagnostic(&e, "")],
+        Ok(file) => {
+            let mut out = file.info().warnings;
+            if let Err(e) = file.read() {
+                out.push(error_diagnostic(&e, ""));
+            }
+            out
         }
     }
 }
