@@ -22,8 +22,10 @@ pub struct Node {
     pub offset: u64,
     /// Bytes 4..8 of a 64-bit header.
     pub reserved: [u8; 4],
-    /// The size field as written.
+    /// The size field as interpreted.
     pub size_field: SizeField,
+    /// The size field's raw value.
+    pub raw_size: u64,
     pub depth: u32,
     pub parent: Option<NodeId>,
     /// Offset of the block after this one (past padding).
@@ -139,6 +141,7 @@ impl<'a> Visitor<'a> for Builder {
             offset: g.header.offset,
             reserved: g.header.reserved,
             size_field: g.header.size,
+            raw_size: g.header.raw_size,
             depth: g.depth,
             parent: self.open.last().copied(),
             next: 0,
@@ -173,6 +176,7 @@ impl<'a> Visitor<'a> for Builder {
             offset: c.header.offset,
             reserved: c.header.reserved,
             size_field: c.header.size,
+            raw_size: c.header.raw_size,
             depth: c.depth,
             parent: self.open.last().copied(),
             next: c.next,
@@ -496,7 +500,7 @@ impl Document<'_> {
                     }
                     (SizeField::Known(_), false) => w.begin_group(n.tag, *type_tag)?,
                     (special, _) => {
-                        w.set_unknown_size(special);
+                        w.set_unknown_size(special, n.raw_size);
                         w.begin_group(n.tag, *type_tag)?
                     }
                 }
@@ -512,7 +516,7 @@ impl Document<'_> {
                 w.set_padding_verbatim(bytes(pad));
                 match &n.marker {
                     Some(m) => {
-                        w.set_unknown_size(n.size_field);
+                        w.set_unknown_size(n.size_field, n.raw_size);
                         w.begin_chunk(n.tag)?;
                         w.write(bytes(data))?;
                         w.end_chunk_with_marker(bytes(m))

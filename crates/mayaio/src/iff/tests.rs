@@ -626,3 +626,14 @@ fn top_level_padding_is_two() {
     assert_eq!(report.problems[0].code, "trailing-bytes");
     assert_eq!(report.problems[0].location.offset, 12);
 }
+
+/// A 64-bit group whose unknown size is spelt as the 32-bit value keeps that spelling.
+#[test]
+fn copies_keep_the_spelling_of_special_sizes() {
+    let data = [
+        67, 65, 84, 56, 9, 1, 0, 0, 0, 0, 0, 0, 128, 0, 0, 0, 92, 35, 92, 116, 71, 69, 78, 68, 13,
+        47, 255, 255, 128, 0, 0, 0, 0, 0, 0, 0,
+    ];
+    let doc = parse(&data).unwrap();
+    assert_eq!(doc.to_bytes().unwrap(), data);
+}

@@ -49,6 +49,8 @@ pub struct Header {
     pub offset: u64,
     pub reserved: [u8; 4],
     pub size: SizeField,
+    /// The size field's raw value (special values have several spellings).
+    pub raw_size: u64,
 }
 
 /// The start of a group.
@@ -322,6 +324,7 @@ impl<'a> Walker<'a, '_> {
             offset: at,
             reserved: raw.reserved,
             size,
+            raw_size: raw.raw_size,
         };
         if raw.tag == Tag::GEND {
             return self.gend(stack, pos, limit, raw.raw_size, v);

@@ -62,7 +62,7 @@ pub struct Writer<W: Write + Seek> {
     next_reserved: [u8; 4],
     next_pad: Option<(Vec<u8>, bool)>,
     /// The special size value for the next unknown-size header (copies keep theirs).
-    next_unknown: Option<SizeField>,
+    next_unknown: Option<(SizeField, u64)>,
     scratch: Vec<u8>,
 }
 
@@ -116,8 +116,8 @@ impl<W: Write + Seek> Writer<W> {
 
     /// Writes this special size (szFile, szFifo or szUnknown) in the next unknown-size
     /// header instead of the mode's own (for byte-exact copies).
-    pub(crate) fn set_unknown_size(&mut self, size: SizeField) {
-        self.next_unknown = (size.known().is_none()).then_some(size);
+    pub(crate) fn set_unknown_size(&mut self, size: SizeField, raw: u64) {
+        self.next_unknown = (size.known().is_none()).then_some((size, raw));
     }
 
     /// Copies these padding bytes for the next closed block even when their length is
@@ -139,7 +139,15 @@ impl<W: Write + Seek> Writer<W> {
     }
 
     fn header(&mut self, tag: Tag, size: SizeField) -> crate::Result<()> {
-        let raw = size.raw(self.width);
+        self.header_raw(tag, size, None)
+    }
+
+    /// A header; `raw` overrides the encoding of a special size (for exact copies).
+    fn header_raw(&mut self, tag: Tag, size: SizeField, raw: Option<u64>) -> crate::Result<()> {
+        let raw = match (size, raw) {
+            (SizeField::Known(_), _) | (_, None) => size.raw(self.width),
+            (_, Some(r)) => r,
+        };
         if self.width == Width::Bits32 && matches!(size, SizeField::Known(n) if n >= 0x8000_0000) {
             return Err(invalid(format!(
                 "block {tag} of {raw} bytes does not fit a 32-bit IFF size; use the 64-bit width"
@@ -204,14 +212,14 @@ impl<W: Write + Seek> Writer<W> {
         Ok(())
     }
 
-    fn unknown_field(&mut self, size: Option<u64>) -> SizeField {
+    fn unknown_field(&mut self, size: Option<u64>) -> (SizeField, Option<u64>) {
         let special = self.next_unknown.take();
         match size {
-            Some(n) => SizeField::Known(n),
-            None => special.unwrap_or(if self.fifo {
-                SizeField::Fifo
+            Some(n) => (SizeField::Known(n), None),
+            None => special.map(|(s, r)| (s, Some(r))).unwrap_or(if self.fifo {
+                (SizeField::Fifo, None)
             } else {
-                SizeField::File
+                (SizeField::File, None)
             }),
         }
     }
@@ -246,8 +254,8 @@ impl<W: Write + Seek> Writer<W> {
         self.check_placement(tag, Some(kind))?;
         let offset = self.pos;
         let unknown = size.is_none();
-        let field = self.unknown_field(size);
-        self.header(tag, field)?;
+        let (field, raw) = self.unknown_field(size);
+        self.header_raw(tag, field, raw)?;
         let body_start = self.pos;
         self.put(&type_tag.0)?;
         let pad = self.next_pad.take();
@@ -336,8 +344,8 @@ impl<W: Write + Seek> Writer<W> {
         }
         self.check_placement(tag, None)?;
         let offset = self.pos;
-        let field = self.unknown_field(size);
-        self.header(tag, field)?;
+        let (field, raw) = self.unknown_field(size);
+        self.header_raw(tag, field, raw)?;
         let body_start = self.pos;
         let pad = self.next_pad.take();
         self.stack.push(Open {
