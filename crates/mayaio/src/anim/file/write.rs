@@ -112,6 +112,19 @@ pub fn to_bytes(file: &AnimFile, options: &WriteOptions) -> Result<Vec<u8>> {
     } else {
         header.maya_version.trim()
     };
+    if let Some(bad) = maya
+        .chars()
+        .find(|&c| matches!(c, ';' | '{' | '}' | '"' | '#') || (c.is_control() && c != ' '))
+    {
+        return Err(Error::Invalid(format!(
+            "mayaVersion {maya:?} contains {bad:?}, which an .anim header cannot hold"
+        )));
+    }
+    if maya.contains("//") {
+        return Err(Error::Invalid(format!(
+            "mayaVersion {maya:?} contains '//', which would start a comment"
+        )));
+    }
     let _ = writeln!(out, "mayaVersion {maya};");
     let _ = writeln!(out, "timeUnit {};", units.time.name());
     let _ = writeln!(out, "linearUnit {};", units.linear.name());

@@ -418,3 +418,16 @@ fn nameless_placeholders_are_dropped_when_lenient_and_refused_when_writing() {
     bad.entries[0].node = None;
     assert!(to_bytes(&bad, &WriteOptions::default()).is_err());
 }
+
+#[test]
+fn a_maya_version_the_header_cannot_hold_is_refused_when_writing() {
+    // Found by fuzzing: an unterminated quoted word made mayaVersion hold a '}', and the
+    // written header no longer read back.
+    let (file, _) = lenient("animVersion 1.1;\nmayaVersion 2024 \"w}x\n");
+    assert!(file.header.maya_version.contains('}'));
+    let err = to_bytes(&file, &WriteOptions::default()).expect_err("refused");
+    assert!(err.to_string().contains("mayaVersion"), "{err}");
+    let (plain, _) = lenient("animVersion 1.1;\nmayaVersion 2024 ff09;\n");
+    let bytes = to_bytes(&plain, &WriteOptions::default()).expect("plain version writes");
+    assert!(String::from_utf8_lossy(&bytes).contains("mayaVersion 2024 ff09;"));
+}
