@@ -24,12 +24,15 @@ pub mod document;
 pub mod format;
 pub mod header;
 pub mod lexer;
+pub mod mesh;
 pub(crate) mod parallel;
 pub mod parse;
 pub(crate) mod record;
 pub mod scan;
+pub mod schema;
 pub mod stream;
 pub mod text;
+pub mod value;
 
 pub use build::SceneBuilder;
 pub use check::{check, check_bytes, CheckReport};

@@ -1,0 +1,644 @@
+//! Values back to setAttr statements, in Maya's style: flags in Maya's order (`-s -ch -av
+//! -l -k -cb`), `-type` where Maya writes it, numbers with the shortest digits that read
+//! back the same, geometry laid out one record per `\t\t` line, and big element ranges
+//! split into chunks of about 500 numbers (166 float3 elements, 250 float2 ...) with `-s`
+//! and `-type` on the first chunk only, as Maya writes them.
+
+use super::data::{NurbsCurve, PolyFaces};
+use super::refedits::{EditArg, RefEdit};
+use super::{ColumnKind, Elements, Numbers, PlugPath, SetAttr, Value};
+use crate::ascii::format::{Stmt, Style, Value as Arg};
+use crate::ascii::text;
+
+/// Flags and layout for [`set_attr_stmts`].
+#[derive(Debug, Clone, Default)]
+pub struct WriteOptions {
+    /// `-s`: written on the first statement.
+    pub size: Option<u64>,
+    pub keyable: Option<bool>,
+    pub lock: Option<bool>,
+    pub channel_box: Option<bool>,
+    pub altered: bool,
+    /// `-ch` for polyFaces (computed from the faces when `None`).
+    pub capacity_hint: Option<u64>,
+    /// Numbers per chunk of an element range (0: Maya's 500).
+    pub chunk_values: usize,
+    /// Faces per polyFaces chunk (0: Maya's 500).
+    pub chunk_faces: usize,
+    /// Write `-type` on numeric element ranges even when the value was read untyped.
+    pub force_type: bool,
+}
+
+impl WriteOptions {
+    /// The flags of a decoded statement (to write its value back changed).
+    pub fn from_set_attr(s: &SetAttr) -> WriteOptions {
+        WriteOptions {
+            size: s.size,
+            keyable: s.keyable,
+            lock: s.lock,
+            channel_box: s.channel_box,
+            altered: s.altered,
+            capacity_hint: None,
+            ..WriteOptions::default()
+        }
+    }
+}
+
+impl SetAttr {
+    /// This statement again (flags, plug, value) in Maya's style.
+    pub fn to_stmts(&self, style: &Style) -> Vec<Stmt> {
+        let opts = WriteOptions::from_set_attr(self);
+        match &self.value {
+            Some(v) => set_attr_stmts(&self.plug, v, &opts, style),
+            None => vec![head(&self.plug.to_string(), &opts, true, None)],
+        }
+    }
+}
+
+impl Value {
+    /// The setAttr statement(s) that set `plug` to this value.
+    pub fn to_stmt(&self, plug: &PlugPath, style: &Style) -> Vec<Stmt> {
+        set_attr_stmts(plug, self, &WriteOptions::default(), style)
+    }
+}
+
+fn head(plug: &str, opts: &WriteOptions, first: bool, capacity: Option<u64>) -> Stmt {
+    let mut s = Stmt::new("setAttr");
+    if first {
+        if let Some(n) = opts.size {
+            s = s.flag("s", [Arg::Int(n as i64)]);
+        }
+    }
+    if let Some(ch) = capacity {
+        s = s.flag("ch", [Arg::Int(ch as i64)]);
+    }
+    if opts.altered {
+        s = s.switch("av");
+    }
+    if let Some(l) = opts.lock {
+        s = s.flag("l", [Arg::Bool(l)]);
+    }
+    if let Some(k) = opts.keyable {
+        s = s.flag("k", [Arg::Bool(k)]);
+    }
+    if let Some(cb) = opts.channel_box {
+        s = s.flag("cb", [Arg::Bool(cb)]);
+    }
+    s.arg(plug)
+}
+
+fn typed(s: Stmt, t: &str) -> Stmt {
+    s.flag("type", [t])
+}
+
+fn num(v: f64) -> Arg {
+    Arg::Float(v)
+}
+
+fn push_f64(out: &mut Vec<u8>, v: f64) {
+    text::format_f64_into(v, out);
+}
+
+/// Appends numbers separated by spaces, wrapping onto `\t\t` lines past ~100 columns.
+fn push_numbers(out: &mut Vec<u8>, values: impl IntoIterator<Item = f64>, style: &Style) {
+    let mut line_len = 16;
+    for v in values {
+        let before = out.len();
+        out.push(b' ');
+        push_f64(out, v);
+        line_len += out.len() - before;
+        if line_len > style.wrap_column {
+            // Move the number just written onto a new continuation line.
+            let token: Vec<u8> = out[before + 1..].to_vec();
+            out.truncate(before);
+            out.extend_from_slice(&style.newline);
+            out.extend_from_slice(b"\t\t ");
+            out.extend_from_slice(&token);
+            line_len = 17 + token.len();
+        }
+    }
+}
+
+fn nl(out: &mut Vec<u8>, style: &Style) {
+    out.extend_from_slice(&style.newline);
+    out.extend_from_slice(b"\t\t");
+}
+
+fn yes_no(b: bool) -> &'static [u8] {
+    if b {
+        b"yes"
+    } else {
+        b"no"
+    }
+}
+
+fn curve_text(out: &mut Vec<u8>, c: &NurbsCurve, style: &Style) {
+    nl(out, style);
+    out.extend_from_slice(format!("{} {} {} ", c.degree, c.spans, c.form).as_bytes());
+    out.extend_from_slice(yes_no(c.rational));
+    out.extend_from_slice(format!(" {}", c.dimension).as_bytes());
+    nl(out, style);
+    out.extend_from_slice(c.knots.len().to_string().as_bytes());
+    push_numbers(out, c.knots.iter().copied(), style);
+    nl(out, style);
+    out.extend_from_slice(c.cv_count().to_string().as_bytes());
+    for cv in c.cvs.chunks(c.stride().max(1)) {
+        nl(out, style);
+        for (i, &v) in cv.iter().enumerate() {
+            if i > 0 {
+                out.push(b' ');
+            }
+            push_f64(out, v);
+        }
+    }
+    nl(out, style);
+}
+
+fn poly_faces_text(p: &PolyFaces, faces: std::ops::Range<usize>, style: &Style) -> (Vec<u8>, u64) {
+    let mut out = Vec::new();
+    let mut capacity = 0u64;
+    let ids = |out: &mut Vec<u8>, v: &[i32]| {
+        for x in v {
+            out.push(b' ');
+            out.extend_from_slice(x.to_string().as_bytes());
+        }
+    };
+    for f in faces {
+        for (k, l) in p.face_loops(f).enumerate() {
+            let edges = p.loop_edges(l);
+            capacity += edges.len() as u64;
+            nl(&mut out, style);
+            out.extend_from_slice(if k == 0 { b"f " } else { b"h " });
+            out.extend_from_slice(edges.len().to_string().as_bytes());
+            ids(&mut out, edges);
+            let (a, b) = (p.loop_starts[l] as usize, p.loop_starts[l + 1] as usize);
+            for (set, uv) in &p.uv_sets {
+                if let Some(slice) = uv.get(a..b) {
+                    if slice.iter().all(|&x| x >= 0) && !slice.is_empty() {
+                        nl(&mut out, style);
+                        out.extend_from_slice(format!("mu {set} {}", slice.len()).as_bytes());
+                        ids(&mut out, slice);
+                    }
+                }
+            }
+            for (set, col) in &p.color_sets {
+                if let Some(slice) = col.get(a..b) {
+                    if slice.iter().all(|&x| x >= 0) && !slice.is_empty() {
+                        nl(&mut out, style);
+                        out.extend_from_slice(format!("mc {set} {}", slice.len()).as_bytes());
+                        ids(&mut out, slice);
+                    }
+                }
+            }
+            if let Some(fc) = &p.face_colors {
+                if let Some(slice) = fc.get(a..b) {
+                    if slice.iter().all(|&x| x >= 0) && !slice.is_empty() {
+                        nl(&mut out, style);
+                        out.extend_from_slice(format!("fc {}", slice.len()).as_bytes());
+                        ids(&mut out, slice);
+                    }
+                }
+            }
+        }
+    }
+    (out, capacity)
+}
+
+fn quoted(out: &mut Vec<u8>, bytes: &[u8]) {
+    text::quote_into(bytes, out);
+}
+
+fn edit_text(out: &mut Vec<u8>, e: &RefEdit, style: &Style) {
+    nl(out, style);
+    out.extend_from_slice(e.kind.code().to_string().as_bytes());
+    for a in &e.args {
+        out.push(b' ');
+        match a {
+            EditArg::Text { text: t, .. } => quoted(out, &t.bytes),
+            EditArg::Int { value, .. } => out.extend_from_slice(value.to_string().as_bytes()),
+        }
+    }
+}
+
+fn element_args(e: &Elements, range: std::ops::Range<usize>) -> Vec<Arg> {
+    let mut out = Vec::with_capacity(range.len() * e.width);
+    for i in range {
+        for k in 0..e.width {
+            let idx = i * e.width + k;
+            let kind = e.columns.get(k).map_or(ColumnKind::Float, |c| c.kind);
+            let v = match &e.data {
+                Numbers::Int(d) => d.get(idx).map(|&x| x as f64).unwrap_or(0.0),
+                Numbers::Float(d) => d.get(idx).copied().unwrap_or(0.0),
+            };
+            out.push(match kind {
+                ColumnKind::Bool => Arg::Bool(v != 0.0),
+                ColumnKind::Int | ColumnKind::Enum => Arg::Int(v as i64),
+                ColumnKind::Float => num(v),
+            });
+        }
+    }
+    out
+}
+
+/// The statement(s) setting `plug` to `value`.
+pub fn set_attr_stmts(
+    plug: &PlugPath,
+    value: &Value,
+    opts: &WriteOptions,
+    style: &Style,
+) -> Vec<Stmt> {
+    let p = plug.to_string();
+    let one = |s: Stmt| vec![s];
+    let raw =
+        |t: &str, body: Vec<u8>| one(typed(head(&p, opts, true, None), t).arg(Arg::Raw(body)));
+    match value {
+        Value::Bool(b) => one(head(&p, opts, true, None).arg(Arg::Bool(*b))),
+        Value::Int(i) => one(head(&p, opts, true, None).arg(Arg::Int(*i))),
+        Value::Float { value, .. } => one(head(&p, opts, true, None).arg(num(*value))),
+        Value::Enum(e) => one(head(&p, opts, true, None).arg(Arg::Int(e.index))),
+        Value::Untyped(v) => one(head(&p, opts, true, None).args(v.iter().map(|&x| num(x)))),
+        Value::String(t) => {
+            one(typed(head(&p, opts, true, None), "string").arg(Arg::Str(t.bytes.clone())))
+        }
+        Value::Numeric(n) => {
+            let args: Vec<Arg> = n
+                .as_slice()
+                .iter()
+                .map(|&x| {
+                    if n.kind.is_int() {
+                        Arg::Int(x as i64)
+                    } else {
+                        num(x)
+                    }
+                })
+                .collect();
+            one(typed(head(&p, opts, true, None), n.kind.name()).args(args))
+        }
+        Value::Matrix(m) => {
+            one(typed(head(&p, opts, true, None), "matrix").args(m.iter().map(|&x| num(x))))
+        }
+        Value::Xform(x) => {
+            let v = x.to_values();
+            let mut args: Vec<Arg> = vec![Arg::Str(b"xform".to_vec())];
+            for (i, &n) in v.iter().enumerate() {
+                args.push(match i {
+                    6 => Arg::Int(n as i64),
+                    36 => Arg::Bool(n != 0.0),
+                    _ => num(n),
+                });
+            }
+            one(typed(head(&p, opts, true, None), "matrix").args(args))
+        }
+        Value::Int32Array(v) => one(typed(head(&p, opts, true, None), "Int32Array")
+            .arg(Arg::Int(v.len() as i64))
+            .args(v.iter().map(|&x| Arg::Int(x as i64)))),
+        Value::Int64Array(v) => one(typed(head(&p, opts, true, None), "Int64Array")
+            .arg(Arg::Int(v.len() as i64))
+            .args(v.iter().map(|&x| Arg::Int(x)))),
+        Value::DoubleArray(v) => one(typed(head(&p, opts, true, None), "doubleArray")
+            .arg(Arg::Int(v.len() as i64))
+            .args(v.iter().map(|&x| num(x)))),
+        Value::FloatArray(v) => one(typed(head(&p, opts, true, None), "floatArray")
+            .arg(Arg::Int(v.len() as i64))
+            .args(v.iter().map(|&x| num(x as f64)))),
+        Value::PointArray(v) | Value::VectorArray(v) | Value::MatrixArray(v) => {
+            let per = match value {
+                Value::PointArray(_) => 4,
+                Value::VectorArray(_) => 3,
+                _ => 16,
+            };
+            one(typed(head(&p, opts, true, None), value.type_name())
+                .arg(Arg::Int((v.len() / per) as i64))
+                .args(v.iter().map(|&x| num(x))))
+        }
+        Value::StringArray(v) => one(typed(head(&p, opts, true, None), "stringArray")
+            .arg(Arg::Int(v.len() as i64))
+            .args(v.iter().map(|t| Arg::Str(t.bytes.clone())))),
+        Value::ComponentList(c) => one(typed(head(&p, opts, true, None), "componentList")
+            .arg(Arg::Int(c.components.len() as i64))
+            .args(
+                c.components
+                    .iter()
+                    .map(|x| Arg::Str(x.text.clone().into_bytes())),
+            )),
+        Value::AttributeAlias(a) => {
+            let mut body = vec![b'{'];
+            for (i, (alias, attr)) in a.pairs.iter().enumerate() {
+                if i > 0 {
+                    body.push(b',');
+                }
+                quoted(&mut body, &alias.bytes);
+                body.push(b',');
+                quoted(&mut body, &attr.bytes);
+            }
+            body.push(b'}');
+            raw("attributeAlias", body)
+        }
+        Value::NurbsCurve(c) => {
+            let mut body = Vec::new();
+            curve_text(&mut body, c, style);
+            raw("nurbsCurve", body)
+        }
+        Value::NurbsSurface(s) => {
+            let mut b = Vec::new();
+            nl(&mut b, style);
+            b.extend_from_slice(
+                format!("{} {} {} {} ", s.u_degree, s.v_degree, s.u_form, s.v_form).as_bytes(),
+            );
+            b.extend_from_slice(yes_no(s.rational));
+            b.push(b' ');
+            for knots in [&s.u_knots, &s.v_knots] {
+                nl(&mut b, style);
+                b.extend_from_slice(knots.len().to_string().as_bytes());
+                push_numbers(&mut b, knots.iter().copied(), style);
+            }
+            nl(&mut b, style);
+            match s.trim {
+                Some(true) => b.extend_from_slice(b"\"TRIM\""),
+                Some(false) => b.extend_from_slice(b"\"NOTRIM\""),
+                None => {}
+            }
+            nl(&mut b, style);
+            b.extend_from_slice(s.cv_count().to_string().as_bytes());
+            for cv in s.cvs.chunks(s.stride()) {
+                nl(&mut b, style);
+                for (i, &v) in cv.iter().enumerate() {
+                    if i > 0 {
+                        b.push(b' ');
+                    }
+                    push_f64(&mut b, v);
+                }
+            }
+            nl(&mut b, style);
+            nl(&mut b, style);
+            raw("nurbsSurface", b)
+        }
+        Value::NurbsTrimface(t) => {
+            let mut b = Vec::new();
+            b.extend_from_slice(yes_no(t.flip_normal));
+            b.extend_from_slice(format!(" {}", t.boundaries.len()).as_bytes());
+            for bd in &t.boundaries {
+                nl(&mut b, style);
+                b.extend_from_slice(format!("{} {}", bd.kind, bd.edges.len()).as_bytes());
+                nl(&mut b, style);
+                for f in &bd.edge_flags {
+                    b.extend_from_slice(format!("{f} ").as_bytes());
+                }
+                for e in &bd.edges {
+                    nl(&mut b, style);
+                    b.extend_from_slice(e.curves.len().to_string().as_bytes());
+                    for c in &e.curves {
+                        curve_text(&mut b, c, style);
+                    }
+                    nl(&mut b, style);
+                    push_f64(&mut b, e.tolerance);
+                    b.extend_from_slice(format!(" {} {}", e.reversed, e.continuity).as_bytes());
+                    nl(&mut b, style);
+                    b.extend_from_slice(e.param_curves.len().to_string().as_bytes());
+                    for c in &e.param_curves {
+                        curve_text(&mut b, c, style);
+                    }
+                    nl(&mut b, style);
+                    push_f64(&mut b, e.tail[0]);
+                    b.push(b' ');
+                    push_f64(&mut b, e.tail[1]);
+                }
+            }
+            nl(&mut b, style);
+            raw("nurbsTrimface", b)
+        }
+        Value::Mesh(m) => {
+            let mut b = Vec::new();
+            let section = |b: &mut Vec<u8>, name: &str, per: usize, v: &[f64]| {
+                nl(b, style);
+                b.extend_from_slice(format!("\"{name}\" {}", v.len() / per).as_bytes());
+                push_numbers(b, v.iter().copied(), style);
+            };
+            section(&mut b, "v", 3, &m.vertices);
+            section(&mut b, "vn", 3, &m.normals);
+            if !m.uvs.is_empty() {
+                section(&mut b, "vt", 2, &m.uvs);
+            }
+            nl(&mut b, style);
+            b.extend_from_slice(format!("\"e\" {}", m.edge_smooth.len()).as_bytes());
+            for (i, pair) in m.edges.chunks(2).enumerate() {
+                nl(&mut b, style);
+                let smooth = m.edge_smooth.get(i).copied().unwrap_or(false);
+                b.extend_from_slice(
+                    format!(
+                        "{} {} \"{}\"",
+                        pair.first().unwrap_or(&0),
+                        pair.get(1).unwrap_or(&0),
+                        if smooth { "smooth" } else { "hard" }
+                    )
+                    .as_bytes(),
+                );
+            }
+            if let Some(f) = &m.faces {
+                b.extend(poly_faces_text(f, 0..f.face_count(), style).0);
+            }
+            raw("mesh", b)
+        }
+        Value::Lattice(l) => one(typed(head(&p, opts, true, None), "lattice")
+            .args(l.divisions.iter().map(|&d| Arg::Int(d as i64)))
+            .arg(Arg::Int((l.points.len() / 3) as i64))
+            .args(l.points.iter().map(|&x| num(x)))),
+        Value::DataPolyComponent(d) => {
+            let mut s = typed(head(&p, opts, true, None), "dataPolyComponent")
+                .arg(Arg::Word(d.format.clone()))
+                .arg(Arg::Word(d.component.clone()))
+                .arg(Arg::Int(d.indices.len() as i64));
+            for (i, v) in d.indices.iter().zip(&d.values) {
+                s = s.arg(Arg::Int(*i)).arg(num(*v));
+            }
+            one(s)
+        }
+        Value::ReferenceEdits(r) => {
+            let mut b = Vec::new();
+            nl(&mut b, style);
+            quoted(&mut b, &r.owner.bytes);
+            for sec in &r.sections {
+                nl(&mut b, style);
+                quoted(&mut b, &sec.reference_node.bytes);
+                b.extend_from_slice(format!(" {}", sec.edits.len()).as_bytes());
+                for e in &sec.edits {
+                    edit_text(&mut b, e, style);
+                }
+            }
+            raw("dataReferenceEdits", b)
+        }
+        Value::SceneEdits(s) => {
+            let mut b = Vec::new();
+            nl(&mut b, style);
+            quoted(&mut b, &s.manager.bytes);
+            nl(&mut b, style);
+            b.extend_from_slice(s.assemblies.len().to_string().as_bytes());
+            for a in &s.assemblies {
+                nl(&mut b, style);
+                quoted(&mut b, &a.bytes);
+            }
+            nl(&mut b, style);
+            b.extend_from_slice(s.edits.len().to_string().as_bytes());
+            for e in &s.edits {
+                let mut one_edit = Vec::new();
+                edit_text(&mut one_edit, &e.edit, style);
+                nl(&mut b, style);
+                b.extend_from_slice(format!("{} {} ", e.flags, e.assembly).as_bytes());
+                // Drop the record's own line break.
+                let skip = style.newline.len() + 2;
+                b.extend_from_slice(one_edit.get(skip..).unwrap_or_default());
+            }
+            raw("sceneEdits", b)
+        }
+        Value::Sphere(r) => one(typed(head(&p, opts, true, None), "sphere").arg(num(*r))),
+        Value::Cone { angle, cap } => {
+            one(typed(head(&p, opts, true, None), "cone").args([num(*angle), num(*cap)]))
+        }
+        Value::ReflectanceRgb(c) | Value::SpectrumRgb(c) => {
+            one(typed(head(&p, opts, true, None), value.type_name())
+                .args(c.iter().map(|&x| num(x))))
+        }
+        Value::Opaque(o) => {
+            let mut s = head(&p, opts, true, None);
+            if !o.type_name.is_empty() {
+                s = typed(s, &o.type_name);
+            }
+            if !o.raw.is_empty() {
+                s = s.arg(Arg::Raw(o.raw.clone()));
+            }
+            one(s)
+        }
+        Value::List(items) => {
+            let mut s = head(&p, opts, true, None);
+            if let Some(first) = items.first() {
+                let t = first.type_name().to_string();
+                s = typed(s, &t);
+            }
+            for it in items {
+                let sub = set_attr_stmts(plug, it, &WriteOptions::default(), style);
+                for st in sub {
+                    // Every part after the plug (the first positional argument) but -type.
+                    let mut seen_plug = false;
+                    for part in st.parts {
+                        match part {
+                            crate::ascii::format::Part::Arg(a) if seen_plug => s = s.arg(a),
+                            crate::ascii::format::Part::Arg(_) => seen_plug = true,
+                            crate::ascii::format::Part::Flag(..) => {}
+                        }
+                    }
+                }
+            }
+            one(s)
+        }
+        Value::Sparse(sp) => {
+            let mut s = head(&p, opts, true, None);
+            let mut k = 0usize;
+            for &n in &sp.counts {
+                s = s.arg(Arg::Int(n as i64));
+                for _ in 0..n {
+                    s = s.arg(Arg::Int(sp.indices.get(k).copied().unwrap_or(0) as i64));
+                    for w in 0..sp.width {
+                        s = s.arg(num(sp.values.get(k * sp.width + w).copied().unwrap_or(0.0)));
+                    }
+                    k += 1;
+                }
+            }
+            one(s)
+        }
+        Value::PolyFaces(f) => poly_faces_stmts(plug, f, opts, style),
+        Value::Elements(e) => element_stmts(plug, e, opts),
+    }
+}
+
+fn chunk_plug(plug: &PlugPath, first: u64, last: u64) -> String {
+    plug.with_last_index(
+        if first == last && !plug.last_index().is_some_and(|i| i.is_range()) {
+            super::Index::Single(first)
+        } else {
+            super::Index::Range(first, last)
+        },
+    )
+    .to_string()
+}
+
+fn poly_faces_stmts(
+    plug: &PlugPath,
+    f: &PolyFaces,
+    opts: &WriteOptions,
+    style: &Style,
+) -> Vec<Stmt> {
+    let per = if opts.chunk_faces == 0 {
+        500
+    } else {
+        opts.chunk_faces
+    };
+    let n = f.face_count();
+    let base = plug
+        .last_index()
+        .and_then(|i| i.bounds())
+        .map_or(0, |b| b.0);
+    let mut out = Vec::new();
+    let mut start = 0;
+    loop {
+        let end = (start + per).min(n);
+        let (body, capacity) = poly_faces_text(f, start..end, style);
+        let p = if n <= per && plug.last_index().is_some() {
+            plug.to_string()
+        } else {
+            chunk_plug(
+                plug,
+                base + start as u64,
+                base + end.max(start + 1) as u64 - 1,
+            )
+        };
+        let ch = opts.capacity_hint.filter(|_| n <= per).unwrap_or(capacity);
+        let s = head(&p, opts, out.is_empty(), Some(ch));
+        out.push(typed(s, "polyFaces").arg(Arg::Raw(body)));
+        start = end;
+        if start >= n {
+            break;
+        }
+    }
+    out
+}
+
+fn element_stmts(plug: &PlugPath, e: &Elements, opts: &WriteOptions) -> Vec<Stmt> {
+    let width = e.width.max(1);
+    let per = (if opts.chunk_values == 0 {
+        500
+    } else {
+        opts.chunk_values
+    } / width)
+        .max(1);
+    let mut out = Vec::new();
+    // Indices to write: the element ranges (or 0.. when unknown).
+    let ranges: Vec<(u64, u64)> = if e.ranges.is_empty() {
+        vec![(0, e.count.saturating_sub(1) as u64)]
+    } else {
+        e.ranges.clone()
+    };
+    let mut element = 0usize;
+    for (a, b) in ranges {
+        let mut first = a;
+        while first <= b && element < e.count {
+            let len = ((b - first + 1) as usize).min(per).min(e.count - element);
+            let last = first + len as u64 - 1;
+            let p = chunk_plug(plug, first, last);
+            let mut s = head(&p, opts, out.is_empty(), None);
+            if out.is_empty() && (e.typed || opts.force_type) {
+                s = typed(s, &e.type_name);
+            }
+            s = s.args(element_args(e, element..element + len));
+            out.push(s);
+            element += len;
+            if last == u64::MAX {
+                break;
+            }
+            first = last + 1;
+        }
+    }
+    if out.is_empty() {
+        out.push(head(&plug.to_string(), opts, true, None));
+    }
+    out
+}
