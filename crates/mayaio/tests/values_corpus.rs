@@ -315,11 +315,11 @@ fn reference_edits_decode_into_records() {
         }
     });
     let e = edits.expect("the rhino rig's reference edits");
-    assert_eq!(e.owner.text, "rhino_rig_029RN");
+    assert_eq!(e.owner.text(), "rhino_rig_029RN");
     let counts: Vec<(String, usize)> = e
         .sections
         .iter()
-        .map(|s| (s.reference_node.text.clone(), s.edits.len()))
+        .map(|s| (s.reference_node.text().into_owned(), s.edits.len()))
         .collect();
     assert_eq!(
         counts,

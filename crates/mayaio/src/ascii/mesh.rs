@@ -199,7 +199,7 @@ impl Mesh {
                         .map_err(|_| Error::Invalid(format!("{plug}: UV set index too large")))?;
                     if leaf.starts_with("uvsn") || leaf == "uvSetName" {
                         if let Some(name) = value.as_str() {
-                            parts.uv_names.push((set, name.to_string()));
+                            parts.uv_names.push((set, name.into_owned()));
                         }
                     } else {
                         let slot = match parts.uv_points.iter().position(|(s, _)| *s == set) {

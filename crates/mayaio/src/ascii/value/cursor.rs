@@ -29,14 +29,30 @@ pub(crate) fn err<T>(
     })
 }
 
-#[inline]
-fn is_space(b: u8) -> bool {
-    matches!(b, b' ' | b'\t' | b'\n' | b'\r' | 0x0b | 0x0c)
-}
+/// Byte classes: 1 whitespace, 2 other bareword terminators, 4 `/` (may start a comment).
+static CLASS: [u8; 256] = {
+    let mut t = [0u8; 256];
+    t[b' ' as usize] = 1;
+    t[b'\t' as usize] = 1;
+    t[b'\n' as usize] = 1;
+    t[b'\r' as usize] = 1;
+    t[0x0b] = 1;
+    t[0x0c] = 1;
+    t[b';' as usize] = 2;
+    t[b'"' as usize] = 2;
+    t[b'(' as usize] = 2;
+    t[b')' as usize] = 2;
+    t[b'{' as usize] = 2;
+    t[b'}' as usize] = 2;
+    t[b',' as usize] = 2;
+    t[0] = 2;
+    t[b'/' as usize] = 4;
+    t
+};
 
 #[inline]
-fn ends_bareword(b: u8) -> bool {
-    is_space(b) || matches!(b, b';' | b'"' | b'(' | b')' | b'{' | b'}' | b',' | 0)
+fn is_space(b: u8) -> bool {
+    CLASS[b as usize] == 1
 }
 
 /// What the next token is.
@@ -160,6 +176,11 @@ pub(crate) fn parse_number(s: &[u8]) -> Option<f64> {
     if let Some(v) = fast_f64(s) {
         return Some(v);
     }
+    // std's parser is exact and fast; it also takes inf/nan spellings, like the lexer.
+    let st = std::str::from_utf8(s).ok()?;
+    if let Ok(v) = st.parse::<f64>() {
+        return Some(v);
+    }
     if !lexer::is_number(s) {
         return None;
     }
@@ -256,11 +277,8 @@ impl<'a> Cursor<'a> {
         let start = self.pos;
         let mut p = start;
         while p < self.end {
-            let b = t[p];
-            if ends_bareword(b) {
-                break;
-            }
-            if b == b'/' && matches!(t.get(p + 1), Some(b'/') | Some(b'*')) {
+            let class = CLASS[t[p] as usize];
+            if class != 0 && (class != 4 || matches!(t.get(p + 1), Some(b'/') | Some(b'*'))) {
                 break;
             }
             p += 1;

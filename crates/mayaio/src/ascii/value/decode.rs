@@ -132,11 +132,15 @@ impl<'a> DecodeContext<'a> {
     pub fn resolve(&self, plug: &PlugPath) -> Option<Cow<'a, AttrDef>> {
         let leaf = plug.leaf();
         if let Some(d) = self.dynamic.attribute(leaf) {
-            return Some(Cow::Owned(d.into_owned()));
+            return Some(d);
         }
         let node_type = self.node_type.unwrap_or("node");
-        let names = plug.names();
-        self.schema.attribute(node_type, &names).map(Cow::Borrowed)
+        if plug.segments.len() <= 1 {
+            return self.schema.attribute(node_type, leaf).map(Cow::Borrowed);
+        }
+        self.schema
+            .attribute(node_type, &plug.names())
+            .map(Cow::Borrowed)
     }
 }
 
@@ -333,8 +337,8 @@ fn decode_text(text: &[u8], ctx: &DecodeContext<'_>) -> std::result::Result<SetA
     }
     c.finish()?;
     // What the type is and where it came from.
-    let (type_name, source) = match (&explicit_type, ctx.inherited_type, &def) {
-        (Some(t), _, _) => (Some(t.clone()), TypeSource::Explicit),
+    let (type_name, source) = match (explicit_type, ctx.inherited_type, &def) {
+        (Some(t), _, _) => (Some(t), TypeSource::Explicit),
         (None, Some(t), _) if has_values => (Some(t.to_string()), TypeSource::Inherited),
         (None, _, Some(d)) => (
             Some(d.type_name.clone()),
@@ -351,6 +355,24 @@ fn decode_text(text: &[u8], ctx: &DecodeContext<'_>) -> std::result::Result<SetA
     out.unknown_attribute = def.is_none();
     out.value = value;
     Ok(out)
+}
+
+/// The bytes of a setAttr statement's plug token (quotes included), without parsing it.
+pub fn peek_plug_token(text: &[u8]) -> Option<&[u8]> {
+    let mut c = Cursor::new(text, 0);
+    c.word("setAttr").ok()?;
+    loop {
+        if let Some(name) = c.peek_flag() {
+            c.bareword();
+            let arity = Command::SetAttr.flag(name).map_or(0, |s| s.arity);
+            for _ in 0..arity {
+                c.skip_token().ok()?;
+            }
+            continue;
+        }
+        let (_, raw, _) = c.string("the attribute", true).ok()?;
+        return Some(raw);
+    }
 }
 
 /// The plug of a setAttr statement, read without decoding its value (`None` when the
@@ -445,6 +467,11 @@ fn decode_value(
     let Some(def) = def else {
         return untyped(c);
     };
+    if count.is_none() {
+        if let Some(v) = scalar(c, def)? {
+            return Ok(v);
+        }
+    }
     match def.kind {
         k if k.is_numeric() || k == AttrKind::Compound => match columns(def, ctx) {
             // `.wl[0:421].w`: a range of elements whose leaf is itself a multi, written
@@ -475,6 +502,35 @@ fn decode_value(
             encoding,
         ),
     }
+}
+
+/// One untyped scalar (the common `setAttr ".tx" 5;`), without building columns.
+fn scalar(c: &mut Cursor<'_>, def: &AttrDef) -> DResult<Option<Value>> {
+    let v = match def.kind {
+        AttrKind::Bool => Value::Bool(c.bool("a boolean (yes/no)")?),
+        AttrKind::Int => Value::Int(c.i64("an integer")?),
+        AttrKind::Enum => {
+            let index = c.i64("an enum index")?;
+            Value::Enum(EnumValue {
+                index,
+                name: def.enum_name(index).map(str::to_string),
+            })
+        }
+        AttrKind::Float => Value::Float {
+            value: c.f64("a number")?,
+            unit: def.unit,
+        },
+        _ => return Ok(None),
+    };
+    if !c.at_values_end() {
+        let found = c.describe_next();
+        return err(
+            c.pos,
+            format!("the end of the value (one {})", def.type_name),
+            found,
+        );
+    }
+    Ok(Some(v))
 }
 
 /// The numbers of one element of `def`, leaf by leaf (None when a leaf is not numeric).

@@ -43,35 +43,54 @@ pub use write::{set_attr_stmts, WriteOptions};
 
 use crate::units::Units;
 
-/// A string value: its bytes (escapes resolved, in the file's code page) and the text
-/// decoded with the document's codeset (malformed bytes become U+FFFD).
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+/// A string value: its bytes (escapes resolved, in the file's code page) and the
+/// document's codeset, which [`Text::text`] decodes with (malformed bytes become U+FFFD;
+/// ASCII and valid UTF-8 in a UTF-8 file are borrowed, not copied).
+#[derive(Clone, PartialEq, Eq)]
 pub struct Text {
-    #[serde(skip)]
     pub bytes: Vec<u8>,
-    pub text: String,
+    pub encoding: &'static encoding_rs::Encoding,
+}
+
+impl std::fmt::Debug for Text {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:?}", self.text())
+    }
+}
+
+impl serde::Serialize for Text {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.text())
+    }
 }
 
 impl Text {
     pub fn new(bytes: Vec<u8>, encoding: &'static encoding_rs::Encoding) -> Text {
-        let text = match std::str::from_utf8(&bytes) {
-            // ASCII and valid UTF-8 in a UTF-8 file need no decoder.
-            Ok(s) if encoding == encoding_rs::UTF_8 || s.is_ascii() => s.to_string(),
-            _ => encoding.decode(&bytes).0.into_owned(),
-        };
-        Text { bytes, text }
+        Text { bytes, encoding }
     }
 
-    /// A string from Rust text (encoded as UTF-8).
+    /// A string from Rust text (UTF-8).
     pub fn from_str(s: &str) -> Text {
         Text {
             bytes: s.as_bytes().to_vec(),
-            text: s.to_string(),
+            encoding: encoding_rs::UTF_8,
         }
     }
 
-    pub fn as_str(&self) -> &str {
-        &self.text
+    /// The decoded text.
+    pub fn text(&self) -> std::borrow::Cow<'_, str> {
+        if self.encoding == encoding_rs::UTF_8 || self.bytes.is_ascii() {
+            if let Ok(s) = std::str::from_utf8(&self.bytes) {
+                return std::borrow::Cow::Borrowed(s);
+            }
+        }
+        self.encoding.decode(&self.bytes).0
+    }
+}
+
+impl PartialEq<str> for Text {
+    fn eq(&self, other: &str) -> bool {
+        self.text() == other
     }
 }
 
@@ -623,9 +642,9 @@ impl Value {
     }
 
     /// The text of a string value.
-    pub fn as_str(&self) -> Option<&str> {
+    pub fn as_str(&self) -> Option<std::borrow::Cow<'_, str>> {
         match self {
-            Value::String(t) => Some(&t.text),
+            Value::String(t) => Some(t.text()),
             _ => None,
         }
     }

@@ -112,7 +112,15 @@ pub enum EditArg {
 impl EditArg {
     pub fn as_str(&self) -> Option<&str> {
         match self {
-            EditArg::Text { text, .. } => Some(&text.text),
+            EditArg::Text { text, .. } => std::str::from_utf8(&text.bytes).ok(),
+            EditArg::Int { .. } => None,
+        }
+    }
+
+    /// The decoded text of a string argument.
+    pub fn text(&self) -> Option<std::borrow::Cow<'_, str>> {
+        match self {
+            EditArg::Text { text, .. } => Some(text.text()),
             EditArg::Int { .. } => None,
         }
     }

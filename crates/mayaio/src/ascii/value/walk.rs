@@ -6,7 +6,6 @@
 
 use super::add_attr::{link_children, parse_add_attr};
 use super::decode::{decode_set_attr, DecodeContext, SetAttr, TypeSource};
-use super::plug::PlugPath;
 use crate::ascii::command::Command;
 use crate::ascii::schema::{AttrDef, Schema};
 use crate::ascii::{Document, Statement};
@@ -46,7 +45,22 @@ pub struct Walker<'d> {
     units: Units,
     node_type: Option<String>,
     dynamic: Vec<AttrDef>,
-    previous: Option<(PlugPath, String)>,
+    /// The plug token of the previous typed statement without its last index, and its
+    /// type (buffers reused from statement to statement).
+    previous_base: Vec<u8>,
+    previous_type: Option<String>,
+}
+
+/// A plug token without its last index (`".vt[0:165]"` -> `".vt`), for comparing chunks.
+fn token_base(raw: &[u8]) -> &[u8] {
+    let inner = raw.strip_suffix(b"\"").unwrap_or(raw);
+    match inner.strip_suffix(b"]") {
+        Some(body) => match memchr::memrchr(b'[', body) {
+            Some(i) => &body[..i],
+            None => inner,
+        },
+        None => inner,
+    }
 }
 
 impl<'d> Walker<'d> {
@@ -57,7 +71,8 @@ impl<'d> Walker<'d> {
             units: Units::default(),
             node_type: None,
             dynamic: Vec::new(),
-            previous: None,
+            previous_base: Vec::new(),
+            previous_type: None,
         }
     }
 
@@ -70,7 +85,7 @@ impl<'d> Walker<'d> {
             match stmt.command() {
                 Command::CreateNode => {
                     self.dynamic.clear();
-                    self.previous = None;
+                    self.previous_type = None;
                     self.node_type = stmt.parse().ok().and_then(|p| {
                         p.args
                             .first()
@@ -79,7 +94,7 @@ impl<'d> Walker<'d> {
                 }
                 Command::Select => {
                     self.dynamic.clear();
-                    self.previous = None;
+                    self.previous_type = None;
                     self.node_type = None;
                 }
                 Command::CurrentUnit => {
@@ -105,25 +120,28 @@ impl<'d> Walker<'d> {
 
     fn decode(&mut self, stmt: &Statement<'d>) -> Result<SetAttr> {
         // A continuation chunk: same attribute as the previous statement, next indices.
-        let base =
-            crate::ascii::value::decode::peek_plug(stmt.text()).map(|p| p.without_last_index());
-        let inherited = match (&self.previous, &base) {
-            (Some((prev, t)), Some(b)) if prev == b => Some(t.clone()),
+        let base = crate::ascii::value::decode::peek_plug_token(stmt.text()).map(token_base);
+        let inherited = match (&self.previous_type, base) {
+            (Some(t), Some(b)) if b == self.previous_base.as_slice() => Some(t.as_str()),
             _ => None,
         };
         let ctx = DecodeContext::new(self.schema, &self.units)
             .with_node_type(self.node_type.as_deref())
             .with_dynamic(&self.dynamic)
-            .with_inherited_type(inherited.as_deref());
+            .with_inherited_type(inherited);
         let r = decode_set_attr(stmt, &ctx);
-        self.previous = match (&r, base) {
+        match (&r, base) {
             (Ok(s), Some(b))
                 if matches!(s.type_source, TypeSource::Explicit | TypeSource::Inherited) =>
             {
-                s.type_name.clone().map(|t| (b, t))
+                self.previous_base.clear();
+                self.previous_base.extend_from_slice(b);
+                if self.previous_type.as_deref() != s.type_name.as_deref() {
+                    self.previous_type = s.type_name.clone();
+                }
             }
-            _ => None,
-        };
+            _ => self.previous_type = None,
+        }
         r
     }
 }
