@@ -28,6 +28,7 @@ pub(crate) mod parallel;
 pub mod parse;
 pub(crate) mod record;
 pub mod scan;
+pub mod scene;
 pub mod stream;
 pub mod text;
 
@@ -41,6 +42,7 @@ pub use format::{chunked_set_attr, Part, Stmt, Style, Value};
 pub use header::{encoding_for_codeset, Header};
 pub use lexer::{Lexer, Token, TokenKind};
 pub use parse::{Arg, ArgKind, Flag, Parsed};
+pub use scene::{LoadOptions, Node, NodeId, Scene};
 pub use stream::{OwnedStatement, StatementReader, StreamStatement};
 
 impl From<Vec<u8>> for crate::io::Data {

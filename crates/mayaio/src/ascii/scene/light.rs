@@ -1,0 +1,127 @@
+//! Cheap looks at statements the scene loader meets by the million: the plug of a setAttr
+//! (without touching its value) and the two plugs and flags of a connectAttr, read with the
+//! allocation-free lexer instead of the full parser.
+
+use std::borrow::Cow;
+
+use crate::ascii::command::Command;
+use crate::ascii::lexer::{Lexer, TokenKind};
+use crate::ascii::text;
+
+fn token_text<'a>(text: &'a [u8], kind: TokenKind, raw: &'a [u8]) -> Option<Cow<'a, [u8]>> {
+    let _ = text;
+    match kind {
+        TokenKind::String => Some(text::unescape(raw)),
+        TokenKind::Word => Some(Cow::Borrowed(raw)),
+        _ => None,
+    }
+}
+
+/// The first positional argument of a statement of `command` (a setAttr's plug, an
+/// addAttr-free select's node), skipping flags by the command's arity table. Stops at the
+/// argument: the value after it is never read.
+pub(crate) fn first_arg(command: Command, text: &[u8]) -> Option<Cow<'_, [u8]>> {
+    let mut lexer = Lexer::new(text);
+    lexer.next()?.ok()?;
+    loop {
+        let t = lexer.next()?.ok()?;
+        match t.kind {
+            TokenKind::Flag => {
+                let name = text.get(t.start + 1..t.end).unwrap_or_default();
+                let arity = command.flag(name).map_or(0, |s| s.arity);
+                for _ in 0..arity {
+                    let a = lexer.next()?.ok()?;
+                    if a.kind == TokenKind::Semicolon {
+                        return None;
+                    }
+                }
+            }
+            TokenKind::String | TokenKind::Word => {
+                return token_text(text, t.kind, t.bytes(text));
+            }
+            _ => return None,
+        }
+    }
+}
+
+/// What a connectAttr or disconnectAttr says.
+pub(crate) struct Link<'a> {
+    pub src: Cow<'a, [u8]>,
+    pub dst: Cow<'a, [u8]>,
+    pub next_available: bool,
+    pub force: bool,
+    pub lock: Option<bool>,
+}
+
+/// The plugs and flags of a connectAttr / disconnectAttr (flags may come after the plugs).
+pub(crate) fn link(command: Command, text: &[u8]) -> Option<Link<'_>> {
+    let mut lexer = Lexer::new(text);
+    lexer.next()?.ok()?;
+    let mut plugs: [Option<Cow<'_, [u8]>>; 2] = [None, None];
+    let mut count = 0;
+    let mut out_flags = (false, false, None);
+    while let Some(t) = lexer.next() {
+        let t = t.ok()?;
+        match t.kind {
+            TokenKind::Semicolon => break,
+            TokenKind::Flag => {
+                let name = text.get(t.start + 1..t.end).unwrap_or_default();
+                let spec = command.flag(name);
+                let mut value = None;
+                for _ in 0..spec.map_or(0, |s| s.arity) {
+                    let a = lexer.next()?.ok()?;
+                    value = Some(a.bytes(text));
+                }
+                match spec.map(|s| s.short) {
+                    Some("na") => out_flags.0 = true,
+                    Some("f") => out_flags.1 = true,
+                    Some("l") => out_flags.2 = value.and_then(text::parse_bool),
+                    _ => {}
+                }
+            }
+            TokenKind::String | TokenKind::Word => {
+                if count < 2 {
+                    plugs[count] = token_text(text, t.kind, t.bytes(text));
+                }
+                count += 1;
+            }
+            _ => return None,
+        }
+    }
+    let [Some(src), Some(dst)] = plugs else {
+        return None;
+    };
+    Some(Link {
+        src,
+        dst,
+        next_available: out_flags.0,
+        force: out_flags.1,
+        lock: out_flags.2,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plugs_without_values() {
+        let p = first_arg(Command::SetAttr, b"setAttr -k off -s 3 \".v\" no;").unwrap();
+        assert_eq!(&*p, b".v");
+        let p = first_arg(
+            Command::SetAttr,
+            b"setAttr \".vt[0:2]\" -type \"float3\" 1 2 3 4 5 6 7 8 9;",
+        )
+        .unwrap();
+        assert_eq!(&*p, b".vt[0:2]");
+        assert!(first_arg(Command::SetAttr, b"setAttr -s;").is_none());
+        let l = link(
+            Command::ConnectAttr,
+            b"connectAttr \"a.o\" \"b.i\" -na -l on;",
+        )
+        .unwrap();
+        assert_eq!((&*l.src, &*l.dst), (&b"a.o"[..], &b"b.i"[..]));
+        assert!(l.next_available && !l.force && l.lock == Some(true));
+        assert!(link(Command::ConnectAttr, b"connectAttr \"a.o\";").is_none());
+    }
+}

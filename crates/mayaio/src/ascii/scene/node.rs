@@ -1,0 +1,528 @@
+//! The [`Node`] view: a node's identity, place in the DAG, member statements and
+//! attributes (found through the plugs of its setAttr statements; values stay in the
+//! statements until asked for).
+
+use super::model::{self, NodeId, Origin, NONE};
+use super::names;
+use super::Scene;
+use crate::ascii::command::Command;
+use crate::ascii::parse::Arg;
+use crate::ascii::{Statement, StatementId};
+
+/// A node of a [`Scene`]. Cheap to copy.
+#[derive(Clone, Copy)]
+pub struct Node<'s> {
+    pub(crate) scene: &'s Scene,
+    pub(crate) id: NodeId,
+}
+
+impl std::fmt::Debug for Node<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Node")
+            .field("id", &self.id)
+            .field("name", &self.name())
+            .field("type", &self.type_name())
+            .field("origin", &self.origin())
+            .finish()
+    }
+}
+
+impl PartialEq for Node<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.scene, other.scene) && self.id == other.id
+    }
+}
+
+/// Long and short names of the attributes mayaio itself reads (transforms, joints, script
+/// nodes), so that `translate` finds `.t` whatever the file wrote.
+pub(crate) const KNOWN_ATTRS: &[(&str, &str)] = &[
+    ("translate", "t"),
+    ("translateX", "tx"),
+    ("translateY", "ty"),
+    ("translateZ", "tz"),
+    ("rotate", "r"),
+    ("rotateX", "rx"),
+    ("rotateY", "ry"),
+    ("rotateZ", "rz"),
+    ("scale", "s"),
+    ("scaleX", "sx"),
+    ("scaleY", "sy"),
+    ("scaleZ", "sz"),
+    ("shear", "sh"),
+    ("shearXY", "shxy"),
+    ("shearXZ", "shxz"),
+    ("shearYZ", "shyz"),
+    ("rotateOrder", "ro"),
+    ("rotatePivot", "rp"),
+    ("rotatePivotX", "rpx"),
+    ("rotatePivotY", "rpy"),
+    ("rotatePivotZ", "rpz"),
+    ("rotatePivotTranslate", "rpt"),
+    ("rotatePivotTranslateX", "rptx"),
+    ("rotatePivotTranslateY", "rpty"),
+    ("rotatePivotTranslateZ", "rptz"),
+    ("scalePivot", "sp"),
+    ("scalePivotX", "spx"),
+    ("scalePivotY", "spy"),
+    ("scalePivotZ", "spz"),
+    ("scalePivotTranslate", "spt"),
+    ("scalePivotTranslateX", "sptx"),
+    ("scalePivotTranslateY", "spty"),
+    ("scalePivotTranslateZ", "sptz"),
+    ("rotateAxis", "ra"),
+    ("rotateAxisX", "rax"),
+    ("rotateAxisY", "ray"),
+    ("rotateAxisZ", "raz"),
+    ("inheritsTransform", "it"),
+    ("jointOrient", "jo"),
+    ("jointOrientX", "jox"),
+    ("jointOrientY", "joy"),
+    ("jointOrientZ", "joz"),
+    ("inverseScale", "is"),
+    ("inverseScaleX", "isx"),
+    ("inverseScaleY", "isy"),
+    ("inverseScaleZ", "isz"),
+    ("segmentScaleCompensate", "ssc"),
+    ("visibility", "v"),
+    ("before", "b"),
+    ("after", "a"),
+    ("scriptType", "st"),
+    ("sourceType", "stp"),
+    ("expression", "exp"),
+    ("fileTextureName", "ftn"),
+    ("fileNames", "fn"),
+    ("message", "msg"),
+    ("worldMatrix", "wm"),
+    ("matrix", "m"),
+];
+
+/// Both spellings of a known attribute name (`t` <-> `translate`).
+pub(crate) fn other_spelling(name: &[u8]) -> Option<&'static str> {
+    KNOWN_ATTRS.iter().find_map(|&(l, s)| {
+        if l.as_bytes() == name {
+            Some(s)
+        } else if s.as_bytes() == name {
+            Some(l)
+        } else {
+            None
+        }
+    })
+}
+
+/// Does a plug as written (`t`, `t.tx`, `vt[0:7]`) set attribute `want` or part of it?
+/// `exact` demands the whole attribute (no element or child).
+pub(crate) fn plug_matches(plug: &[u8], want: &[u8], exact: bool) -> bool {
+    let (head, rest) = split_first_component(plug);
+    let (want_head, want_rest) = split_first_component(want);
+    let same_head =
+        head == want_head || other_spelling(head).is_some_and(|o| o.as_bytes() == want_head);
+    if !same_head {
+        return false;
+    }
+    if want_rest.is_empty() {
+        return !exact || rest.is_empty();
+    }
+    rest == want_rest
+}
+
+/// `vt[0:7].x` -> (`vt`, `[0:7].x`).
+fn split_first_component(plug: &[u8]) -> (&[u8], &[u8]) {
+    let end = plug
+        .iter()
+        .position(|&b| b == b'[' || b == b'.')
+        .unwrap_or(plug.len());
+    (&plug[..end], &plug[end..])
+}
+
+/// The flags setAttr statements gave an attribute (the last statement that sets each wins).
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
+pub struct AttrFlags {
+    pub keyable: Option<bool>,
+    pub locked: Option<bool>,
+    pub channel_box: Option<bool>,
+    pub altered_value: bool,
+    /// `-s`: the multi's size.
+    pub size: Option<i64>,
+    /// `-type` (continuation chunks inherit it from the first).
+    pub type_name: Option<String>,
+}
+
+/// An attribute of a node as the file sets it: the setAttr statements (in file order)
+/// whose plug is this attribute or an element or child of it.
+#[derive(Clone)]
+pub struct Attr<'s> {
+    pub node: Node<'s>,
+    /// The attribute as asked for.
+    pub name: String,
+    pub statements: Vec<Statement<'s>>,
+}
+
+impl std::fmt::Debug for Attr<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Attr")
+            .field("node", &self.node.name())
+            .field("name", &self.name)
+            .field("statements", &self.statements.len())
+            .finish()
+    }
+}
+
+impl<'s> Attr<'s> {
+    /// Flags (`-k -l -cb -av -s -type`) as the statements set them.
+    pub fn flags(&self) -> AttrFlags {
+        let mut f = AttrFlags::default();
+        for s in &self.statements {
+            let Ok(p) = s.parse() else { continue };
+            let bool_flag = |name: &str| p.flag_value(name).and_then(Arg::to_bool);
+            if let Some(v) = bool_flag("keyable") {
+                f.keyable = Some(v);
+            }
+            if let Some(v) = bool_flag("lock") {
+                f.locked = Some(v);
+            }
+            if let Some(v) = bool_flag("channelBox") {
+                f.channel_box = Some(v);
+            }
+            f.altered_value |= p.has_flag("alteredValue");
+            if let Some(v) = p.flag_value("size").and_then(Arg::to_i64) {
+                f.size.get_or_insert(v);
+            }
+            if let Some(t) = p.flag_value("type") {
+                f.type_name
+                    .get_or_insert_with(|| String::from_utf8_lossy(&t.bytes()).into_owned());
+            }
+        }
+        f
+    }
+
+    /// The plug each statement writes, as written (without the leading dot).
+    pub fn plugs(&self) -> Vec<String> {
+        self.statements
+            .iter()
+            .filter_map(|s| plug_of(s))
+            .map(|p| String::from_utf8_lossy(&p).into_owned())
+            .collect()
+    }
+
+    /// The value arguments of every statement, in order (the plug left out).
+    pub fn raw_values(&self) -> Vec<Vec<u8>> {
+        let mut out = Vec::new();
+        for s in &self.statements {
+            if let Ok(p) = s.parse() {
+                out.extend(p.args.iter().skip(1).map(|a| a.raw.to_vec()));
+            }
+        }
+        out
+    }
+
+    /// The numbers of the last statement that sets exactly this attribute (untyped and
+    /// numeric-compound values), as written (file units).
+    pub fn numbers(&self) -> Option<Vec<f64>> {
+        let s = self.statements.iter().rev().find(|s| {
+            plug_of(s).is_some_and(|p| plug_matches(&p, self.name.as_bytes(), true))
+                && s.parse().is_ok_and(|p| p.args.len() > 1)
+        })?;
+        let p = s.parse().ok()?;
+        p.args
+            .iter()
+            .skip(1)
+            .map(|a| a.to_f64().or_else(|| a.to_bool().map(f64::from)))
+            .collect()
+    }
+
+    /// The string value of the last statement that sets exactly this attribute (decoded
+    /// with the file's code page).
+    pub fn string(&self) -> Option<String> {
+        let s =
+            self.statements.iter().rev().find(|s| {
+                plug_of(s).is_some_and(|p| plug_matches(&p, self.name.as_bytes(), true))
+            })?;
+        let p = s.parse().ok()?;
+        let a = p.args.get(1).filter(|a| a.is_string())?;
+        Some(a.decode(s.document().encoding()))
+    }
+}
+
+/// The plug of a setAttr without the leading dot, node part dropped.
+pub(crate) fn plug_of(s: &Statement<'_>) -> Option<Vec<u8>> {
+    let p = super::light::first_arg(Command::SetAttr, s.text())?;
+    let (node, attr) = names::split_plug(&p);
+    let _ = node;
+    Some(attr.to_vec())
+}
+
+impl<'s> Node<'s> {
+    pub fn id(&self) -> NodeId {
+        self.id
+    }
+
+    pub fn scene(&self) -> &'s Scene {
+        self.scene
+    }
+
+    fn data(&self) -> &'s model::NodeData {
+        &self.scene.model.nodes[self.id as usize]
+    }
+
+    /// The leaf name with its namespace, as bytes in the file's code page.
+    pub fn name_bytes(&self) -> &'s [u8] {
+        &self.data().name
+    }
+
+    /// The leaf name with its namespace (`ns:pCube1`).
+    pub fn name(&self) -> String {
+        self.scene.decode(self.name_bytes())
+    }
+
+    /// The namespace (`ns`; empty for the root namespace).
+    pub fn namespace(&self) -> String {
+        self.scene.decode(names::namespace(self.name_bytes()))
+    }
+
+    /// The node type (`transform`), None when the file never says (nodes of unloaded
+    /// references).
+    pub fn type_name(&self) -> Option<&'s str> {
+        let t = self.scene.model.type_name(self.id)?;
+        std::str::from_utf8(t).ok()
+    }
+
+    pub fn origin(&self) -> Origin {
+        self.data().origin
+    }
+
+    /// The reference this node comes from (loaded or not).
+    pub fn reference(&self) -> Option<&'s super::Reference> {
+        let r = self.data().reference;
+        (r != NONE).then(|| self.scene.references.get(r as usize))?
+    }
+
+    /// Index of [`Node::reference`] in [`Scene::references`].
+    pub fn reference_index(&self) -> Option<usize> {
+        let r = self.data().reference;
+        (r != NONE).then_some(r as usize)
+    }
+
+    /// For a referenced node: the same node in the referenced scene.
+    pub fn source(&self) -> Option<Node<'s>> {
+        let d = self.data();
+        if d.origin != Origin::Referenced || d.source == NONE {
+            return None;
+        }
+        let child = self
+            .scene
+            .references
+            .get(d.reference as usize)?
+            .scene
+            .as_deref()?;
+        child.node(d.source)
+    }
+
+    /// The createNode statement.
+    pub fn create_statement(&self) -> Option<Statement<'s>> {
+        let c = self.data().create;
+        (c != NONE).then(|| self.scene.document().get(c))?
+    }
+
+    /// `-s`: Maya does not create it again when a node of that name and parent exists.
+    pub fn is_shared(&self) -> bool {
+        self.data().has(model::SHARED)
+    }
+
+    /// `lockNode -l 1`.
+    pub fn is_locked(&self) -> bool {
+        self.data().has(model::LOCKED)
+    }
+
+    /// True for DAG nodes (transforms, shapes).
+    pub fn is_dag(&self) -> bool {
+        self.data().has(model::DAG)
+    }
+
+    /// The UUID from `rename -uid` (in this file, else in the referenced file).
+    pub fn uuid(&self) -> Option<String> {
+        let u = self.data().uuid;
+        if u == NONE {
+            return self.source().and_then(|s| s.uuid());
+        }
+        let s = self.scene.document().get(u)?;
+        let p = s.parse().ok()?;
+        p.args
+            .first()
+            .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
+    }
+
+    /// The first DAG parent (None under the world or for DG nodes).
+    pub fn parent(&self) -> Option<Node<'s>> {
+        self.parents().into_iter().next()
+    }
+
+    /// Every DAG parent (several for instanced nodes).
+    pub fn parents(&self) -> Vec<Node<'s>> {
+        self.scene
+            .model
+            .parents(self.id)
+            .into_iter()
+            .map(|id| Node {
+                scene: self.scene,
+                id,
+            })
+            .collect()
+    }
+
+    /// DAG children in creation order.
+    pub fn children(&self) -> Vec<Node<'s>> {
+        let d = self.scene.derived();
+        let i = self.id as usize;
+        let (a, b) = (d.child_start[i] as usize, d.child_start[i + 1] as usize);
+        d.child_ids[a..b]
+            .iter()
+            .map(|&id| Node {
+                scene: self.scene,
+                id,
+            })
+            .collect()
+    }
+
+    /// This node's member statements in this file, in order: the statements of its block
+    /// (setAttr, addAttr, rename -uid, lockNode ...), the select statements that open
+    /// other blocks for it, setAttrs that name it, parent statements that move it.
+    pub fn statements(&self) -> Vec<Statement<'s>> {
+        let doc = self.scene.document();
+        let mut ids: Vec<StatementId> = self.scene.model.members(self.id).collect();
+        if self.scene.document().is_modified()
+            && self.scene.model.extra_members.contains_key(&self.id)
+        {
+            // Edits may have added statements out of id order: sort by document order.
+            let order = super::edit::positions(doc, &ids);
+            let mut with: Vec<(usize, StatementId)> = order.into_iter().zip(ids).collect();
+            with.sort_unstable();
+            ids = with.into_iter().map(|(_, id)| id).collect();
+        }
+        ids.into_iter().filter_map(|id| doc.get(id)).collect()
+    }
+
+    /// The setAttr statements that apply to this node, in the order Maya runs them: a
+    /// referenced node's own (from its file) first, then this file's.
+    pub fn set_attr_statements(&self) -> Vec<Statement<'s>> {
+        let mut out = self
+            .source()
+            .map(|s| s.set_attr_statements())
+            .unwrap_or_default();
+        out.extend(
+            self.statements()
+                .into_iter()
+                .filter(|s| s.command() == Command::SetAttr),
+        );
+        out
+    }
+
+    /// The addAttr statements that define this node's dynamic attributes.
+    pub fn add_attr_statements(&self) -> Vec<Statement<'s>> {
+        let mut out = self
+            .source()
+            .map(|s| s.add_attr_statements())
+            .unwrap_or_default();
+        out.extend(
+            self.statements()
+                .into_iter()
+                .filter(|s| s.command() == Command::AddAttr),
+        );
+        out
+    }
+
+    /// The long and short names of the dynamic attributes (`addAttr -ln -sn`).
+    pub fn dynamic_attribute_names(&self) -> Vec<(String, Option<String>)> {
+        self.add_attr_statements()
+            .iter()
+            .filter_map(|s| {
+                let p = s.parse().ok()?;
+                let s_ = |f: &str| {
+                    p.flag_value(f)
+                        .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
+                };
+                let long = s_("longName").or_else(|| s_("shortName"))?;
+                Some((long, s_("shortName")))
+            })
+            .collect()
+    }
+
+    /// The attribute `name` (long or short, `t` / `translate`, elements `vt[3]`, children
+    /// `uvst[0].uvsp`) as the file sets it; None when no statement sets it.
+    pub fn attr(&self, name: &str) -> Option<Attr<'s>> {
+        let want = name.strip_prefix('.').unwrap_or(name);
+        let dynamic = self.dynamic_attribute_names();
+        // A dynamic attribute's other name, when `want` is one of its names.
+        let alias: Option<String> = dynamic.iter().find_map(|(l, s)| {
+            if l == want {
+                s.clone()
+            } else if s.as_deref() == Some(want) {
+                Some(l.clone())
+            } else {
+                None
+            }
+        });
+        let statements: Vec<Statement<'s>> = self
+            .set_attr_statements()
+            .into_iter()
+            .filter(|s| {
+                plug_of(s).is_some_and(|p| {
+                    plug_matches(&p, want.as_bytes(), false)
+                        || alias
+                            .as_deref()
+                            .is_some_and(|a| plug_matches(&p, a.as_bytes(), false))
+                })
+            })
+            .collect();
+        (!statements.is_empty()).then(|| Attr {
+            node: *self,
+            name: want.to_string(),
+            statements,
+        })
+    }
+
+    /// Every attribute the file sets on this node, by first component of the plug (`t`,
+    /// `vt`, `uvst`), in order of first appearance.
+    pub fn attributes(&self) -> Vec<Attr<'s>> {
+        let mut order: Vec<Vec<u8>> = Vec::new();
+        let mut groups: Vec<Vec<Statement<'s>>> = Vec::new();
+        for s in self.set_attr_statements() {
+            let Some(p) = plug_of(&s) else { continue };
+            let head = split_first_component(&p).0.to_vec();
+            match order.iter().position(|h| *h == head) {
+                Some(i) => groups[i].push(s),
+                None => {
+                    order.push(head);
+                    groups.push(vec![s]);
+                }
+            }
+        }
+        order
+            .into_iter()
+            .zip(groups)
+            .map(|(name, statements)| Attr {
+                node: *self,
+                name: String::from_utf8_lossy(&name).into_owned(),
+                statements,
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plugs_match_by_either_name() {
+        assert!(plug_matches(b"t", b"translate", true));
+        assert!(plug_matches(b"translate", b"t", true));
+        assert!(plug_matches(b"vt[0:7]", b"vt", false));
+        assert!(!plug_matches(b"vt[0:7]", b"vt", true));
+        assert!(plug_matches(
+            b"uvst[0].uvsp[0:3]",
+            b"uvst[0].uvsp[0:3]",
+            true
+        ));
+        assert!(!plug_matches(b"tx", b"t", false));
+    }
+}
