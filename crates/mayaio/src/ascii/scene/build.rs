@@ -55,6 +55,15 @@ pub(crate) fn build(scene: &mut Scene, opener: &crate::io::Opener) {
         opener,
     };
     let mut units = Units::default();
+    let creates = b
+        .doc
+        .statements()
+        .filter(|s| s.command() == Command::CreateNode)
+        .count();
+    b.model.reserve(creates + 64);
+    b.model
+        .member_pairs
+        .reserve(b.doc.len().saturating_sub(creates));
     for s in b.doc.statements() {
         let id = s.id();
         match s.command() {
@@ -306,23 +315,22 @@ impl Builder<'_> {
     }
 
     fn create_node(&mut self, s: &Statement<'_>) {
-        let Some(p) = self.parsed(s) else {
+        let Some(c) = light::create_node(s.text()) else {
+            // Let the full parser say what is wrong.
+            if self.parsed(s).is_some() {
+                self.problem(
+                    s,
+                    Severity::Error,
+                    "missing-type",
+                    "createNode without a node type",
+                );
+            }
             self.current = NONE;
             return;
         };
-        let Some(type_arg) = p.args.first() else {
-            self.problem(
-                s,
-                Severity::Error,
-                "missing-type",
-                "createNode without a node type",
-            );
-            self.current = NONE;
-            return;
-        };
-        let type_name = type_arg.bytes().into_owned();
-        let name = match p.flag_value("name") {
-            Some(a) => a.bytes().into_owned(),
+        let type_name = c.type_name.into_owned();
+        let name = match c.name {
+            Some(a) => a.into_owned(),
             None => {
                 // Maya names an unnamed node after its type: transform1, transform2 ...
                 let mut k = 1;
@@ -336,14 +344,11 @@ impl Builder<'_> {
             }
         };
         let name = names::strip_root_namespace(&name).to_vec();
-        let parent = match p.flag_value("parent") {
-            Some(a) => {
-                let pn = a.bytes().into_owned();
-                self.node_for(&pn, s)
-            }
+        let parent = match c.parent {
+            Some(pn) => self.node_for(&pn, s),
             None => NONE,
         };
-        let shared = p.has_flag("shared");
+        let shared = c.shared;
         let type_id = self.model.intern_type(&type_name);
         if shared {
             let existing = self
@@ -364,13 +369,7 @@ impl Builder<'_> {
             }
         }
         let is_dag = parent != NONE || defaults::is_dag_type(&type_name);
-        if !is_dag
-            && self
-                .model
-                .named(&name)
-                .iter()
-                .any(|&id| self.model.nodes[id as usize].origin == Origin::Created)
-        {
+        if !is_dag && self.model.any_named(&name, |n| n.origin == Origin::Created) {
             self.problem(
                 s,
                 Severity::Warning,
@@ -398,8 +397,10 @@ impl Builder<'_> {
     }
 
     fn rename(&mut self, s: &Statement<'_>) {
-        let Some(p) = self.parsed(s) else { return };
-        if p.has_flag("uuid") {
+        // `rename -uid "..."` is one per node: keep the statement, read the UUID on demand.
+        let is_uid = memchr::memmem::find(s.text(), b"-uid").is_some();
+        let p = if is_uid { None } else { self.parsed(s) };
+        if is_uid {
             if self.current == NONE {
                 self.problem(
                     s,
@@ -413,6 +414,7 @@ impl Builder<'_> {
             self.model.add_member(self.current, s.id());
             return;
         }
+        let Some(p) = p else { return };
         let (target, new) = match p.args.as_slice() {
             [old, new, ..] => (self.node_for(&old.bytes(), s), new.bytes().into_owned()),
             [new] => (self.current, new.bytes().into_owned()),
@@ -573,8 +575,8 @@ impl Builder<'_> {
             }
             return;
         };
-        let src_node = names::split_plug(&l.src).0.to_vec();
-        let dst_node = names::split_plug(&l.dst).0.to_vec();
+        let src_node = names::split_plug(&l.src).0;
+        let dst_node = names::split_plug(&l.dst).0;
         if src_node.is_empty() || dst_node.is_empty() {
             self.problem(
                 s,
@@ -584,8 +586,8 @@ impl Builder<'_> {
             );
             return;
         }
-        let src = self.node_for(&src_node, s);
-        let dst = self.node_for(&dst_node, s);
+        let src = self.node_for(src_node, s);
+        let dst = self.node_for(dst_node, s);
         if src == NONE || dst == NONE {
             return;
         }

@@ -44,6 +44,54 @@ pub(crate) fn first_arg(command: Command, text: &[u8]) -> Option<Cow<'_, [u8]>> 
     }
 }
 
+/// What a createNode says (type, `-n`, `-p`, `-s`), read without allocating.
+pub(crate) struct Create<'a> {
+    pub type_name: Cow<'a, [u8]>,
+    pub name: Option<Cow<'a, [u8]>>,
+    pub parent: Option<Cow<'a, [u8]>>,
+    pub shared: bool,
+}
+
+pub(crate) fn create_node(text: &[u8]) -> Option<Create<'_>> {
+    let mut lexer = Lexer::new(text);
+    lexer.next()?.ok()?;
+    let mut out = Create {
+        type_name: Cow::Borrowed(&[]),
+        name: None,
+        parent: None,
+        shared: false,
+    };
+    let mut have_type = false;
+    while let Some(t) = lexer.next() {
+        let t = t.ok()?;
+        match t.kind {
+            TokenKind::Semicolon => break,
+            TokenKind::Flag => {
+                let name = text.get(t.start + 1..t.end).unwrap_or_default();
+                let spec = Command::CreateNode.flag(name);
+                let mut value = None;
+                for _ in 0..spec.map_or(0, |s| s.arity) {
+                    let a = lexer.next()?.ok()?;
+                    value = token_text(text, a.kind, a.bytes(text));
+                    value.as_ref()?;
+                }
+                match spec.map(|s| s.short) {
+                    Some("n") => out.name = value,
+                    Some("p") => out.parent = value,
+                    Some("s") => out.shared = true,
+                    _ => {}
+                }
+            }
+            TokenKind::String | TokenKind::Word if !have_type => {
+                out.type_name = token_text(text, t.kind, t.bytes(text))?;
+                have_type = true;
+            }
+            _ => return None,
+        }
+    }
+    have_type.then_some(out)
+}
+
 /// What a connectAttr or disconnectAttr says.
 pub(crate) struct Link<'a> {
     pub src: Cow<'a, [u8]>,

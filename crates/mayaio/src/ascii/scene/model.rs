@@ -355,9 +355,47 @@ impl Model {
         })
     }
 
+    /// Room for `nodes` nodes without rehashing.
+    pub fn reserve(&mut self, nodes: usize) {
+        self.nodes.reserve(nodes);
+        let ns = &self.nodes;
+        self.names
+            .reserve(nodes, |&n| hash_name(&ns[n as usize].name));
+    }
+
+    /// True when some live node other than those `skip` accepts has this leaf name.
+    pub fn any_named(&self, leaf: &[u8], mut pred: impl FnMut(&NodeData) -> bool) -> bool {
+        let nodes = &self.nodes;
+        let mut cur = self
+            .names
+            .find(hash_name(leaf), |&n| &*nodes[n as usize].name == leaf)
+            .copied()
+            .unwrap_or(NONE);
+        while cur != NONE {
+            let n = &self.nodes[cur as usize];
+            if !n.has(DELETED) && pred(n) {
+                return true;
+            }
+            cur = n.same_name;
+        }
+        false
+    }
+
     /// Maya's name resolution: `|a|b` from the world, `a|b` any path ending so, `b` the node
     /// of that leaf name, `ns:b` in namespace `ns`, `:b` in the root namespace.
     pub fn resolve(&self, name: &[u8]) -> Result<NodeId, ResolveError> {
+        if !name.is_empty() && memchr::memchr(b'|', name).is_none() {
+            // The common case, a plain leaf name: no path to split.
+            let leaf = names::strip_root_namespace(name);
+            if leaf.is_empty() {
+                return Err(ResolveError::Invalid);
+            }
+            return match self.first_named(leaf) {
+                (NONE, _) => Err(ResolveError::NotFound),
+                (id, false) => Ok(id),
+                (_, true) => Err(ResolveError::Ambiguous(self.named(leaf))),
+            };
+        }
         let path = NamePath::parse(name).ok_or(ResolveError::Invalid)?;
         let leaf = path.leaf();
         if path.components.len() == 1 && !path.absolute {

@@ -154,6 +154,8 @@ pub struct Attr<'s> {
     pub node: Node<'s>,
     /// The attribute as asked for.
     pub name: String,
+    /// The attribute's other name (a dynamic attribute's short or long name).
+    pub alias: Option<String>,
     pub statements: Vec<Statement<'s>>,
 }
 
@@ -168,6 +170,17 @@ impl std::fmt::Debug for Attr<'_> {
 }
 
 impl<'s> Attr<'s> {
+    /// True when a statement's plug is exactly this attribute (by either name).
+    fn sets_exactly(&self, s: &Statement<'_>) -> bool {
+        plug_of(s).is_some_and(|p| {
+            plug_matches(&p, self.name.as_bytes(), true)
+                || self
+                    .alias
+                    .as_deref()
+                    .is_some_and(|a| plug_matches(&p, a.as_bytes(), true))
+        })
+    }
+
     /// Flags (`-k -l -cb -av -s -type`) as the statements set them.
     pub fn flags(&self) -> AttrFlags {
         let mut f = AttrFlags::default();
@@ -218,10 +231,11 @@ impl<'s> Attr<'s> {
     /// The numbers of the last statement that sets exactly this attribute (untyped and
     /// numeric-compound values), as written (file units).
     pub fn numbers(&self) -> Option<Vec<f64>> {
-        let s = self.statements.iter().rev().find(|s| {
-            plug_of(s).is_some_and(|p| plug_matches(&p, self.name.as_bytes(), true))
-                && s.parse().is_ok_and(|p| p.args.len() > 1)
-        })?;
+        let s = self
+            .statements
+            .iter()
+            .rev()
+            .find(|s| self.sets_exactly(s) && s.parse().is_ok_and(|p| p.args.len() > 1))?;
         let p = s.parse().ok()?;
         p.args
             .iter()
@@ -476,6 +490,7 @@ impl<'s> Node<'s> {
         (!statements.is_empty()).then(|| Attr {
             node: *self,
             name: want.to_string(),
+            alias,
             statements,
         })
     }
@@ -502,6 +517,7 @@ impl<'s> Node<'s> {
             .map(|(name, statements)| Attr {
                 node: *self,
                 name: String::from_utf8_lossy(&name).into_owned(),
+                alias: None,
                 statements,
             })
             .collect()
