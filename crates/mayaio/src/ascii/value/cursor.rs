@@ -17,6 +17,9 @@ pub struct DecodeError {
 
 pub type DResult<T> = Result<T, DecodeError>;
 
+/// A string value: its start offset, its raw bytes as written, and its unescaped bytes.
+pub type StringToken<'a> = (usize, &'a [u8], Cow<'a, [u8]>);
+
 pub(crate) fn err<T>(
     offset: usize,
     expected: impl Into<String>,
@@ -409,11 +412,7 @@ impl<'a> Cursor<'a> {
     /// The next string (`"..."` or `( "a" + "b" )`), escapes resolved; also a bareword
     /// when `allow_word` (reference edits write some node names unquoted). Returns the
     /// token's start offset, its raw bytes and the value.
-    pub fn string(
-        &mut self,
-        what: &str,
-        allow_word: bool,
-    ) -> DResult<(usize, &'a [u8], Cow<'a, [u8]>)> {
+    pub fn string(&mut self, what: &str, allow_word: bool) -> DResult<StringToken<'a>> {
         match self.peek() {
             Next::String => {
                 let start = self.pos;

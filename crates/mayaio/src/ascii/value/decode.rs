@@ -720,7 +720,7 @@ fn color_set_columns(c: &Cursor<'_>, cols: Vec<Column>, n: u64) -> Vec<Column> {
     while !probe.at_values_end() && probe.bareword().is_some() {
         values += 1;
     }
-    match (values % n == 0).then(|| values / n) {
+    match values.is_multiple_of(n).then(|| values / n) {
         Some(1) => cols.into_iter().skip(3).collect(),
         Some(3) => cols.into_iter().take(3).collect(),
         _ => cols,

@@ -70,7 +70,7 @@ impl Text {
     }
 
     /// A string from Rust text (UTF-8).
-    pub fn from_str(s: &str) -> Text {
+    pub fn from_utf8_str(s: &str) -> Text {
         Text {
             bytes: s.as_bytes().to_vec(),
             encoding: encoding_rs::UTF_8,
@@ -139,6 +139,7 @@ impl NumericKind {
     }
 
     /// How many numbers.
+    #[allow(clippy::len_without_is_empty)] // a numeric kind always has 2 to 4 numbers
     pub fn len(self) -> usize {
         match self {
             NumericKind::Short2

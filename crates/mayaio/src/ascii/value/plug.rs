@@ -18,6 +18,7 @@ pub enum Index {
 
 impl Index {
     /// How many elements the index covers (`None` for `[*]`).
+    #[allow(clippy::len_without_is_empty)] // an index always covers at least one element
     pub fn len(&self) -> Option<u64> {
         match *self {
             Index::Single(_) => Some(1),
