@@ -26,6 +26,7 @@ pub mod names;
 mod node;
 pub mod references;
 mod scripts;
+mod values;
 pub mod xform;
 
 use std::path::{Path, PathBuf};
@@ -55,6 +56,8 @@ pub struct LoadOptions {
     pub search: ReferenceSearch,
     /// Most levels of nested references to load (0 means the default, 32).
     pub max_depth: usize,
+    /// The attribute definitions values are typed with (`None`: the built-in schema).
+    pub schema: Option<std::sync::Arc<crate::ascii::schema::Schema>>,
 }
 
 /// A `requires` statement.
