@@ -1,7 +1,7 @@
 //! The scene model: loading every statement, node, DAG link and connection (values lazy)
 //! of the shared corpus concatenated and of the 1 GB generated scene, against the crates.io
 //! `maya-mel` parser's full parse of the same bytes in the same run; and decoding every
-//! setAttr statement's arguments eagerly.
+//! node's values eagerly to their typed form.
 //!
 //! maya-mel's full parse of the whole 1 GB file needs tens of GB of memory, so as in the
 //! `ascii` benchmark its figure on that input comes from the first 128 MiB (cut at a
@@ -92,13 +92,14 @@ fn load(bytes: &[u8], options: &LoadOptions) -> Scene {
     Scene::from_document_with(doc, options, None)
 }
 
-/// Every setAttr's arguments parsed (what eager value decoding has to read at least).
-fn decode_all(scene: &Scene) -> usize {
+/// Every value of every node decoded to its typed form (chunk runs concatenated, units
+/// and addAttr definitions applied) on `threads` threads: the eager decode.
+fn decode_all(scene: &Scene, threads: usize) -> usize {
     scene
-        .document()
-        .statements()
-        .filter(|s| s.command() == mayaio::ascii::Command::SetAttr)
-        .map(|s| s.parse().map_or(0, |p| p.args.len()))
+        .decode_all(threads, |_, values| {
+            values.iter().filter(|(_, r)| r.is_ok()).count()
+        })
+        .iter()
         .sum()
 }
 
@@ -115,7 +116,10 @@ fn bench_bytes(c: &mut Criterion, name: &str, data: &[u8], samples: usize) {
         b.iter(|| load(data, &LoadOptions::default()).node_count())
     });
     g.bench_function("mayaio_scene_load_decode_all", |b| {
-        b.iter(|| decode_all(&load(data, &single)))
+        b.iter(|| decode_all(&load(data, &single), 1))
+    });
+    g.bench_function("mayaio_scene_load_decode_all_threads", |b| {
+        b.iter(|| decode_all(&load(data, &LoadOptions::default()), 0))
     });
     g.bench_function("maya_mel_full_parse", |b| b.iter(|| maya_mel_full(data)));
     g.finish();

@@ -40,6 +40,7 @@ pub use references::{
     Reference, ReferenceMode, ReferenceStatus, RootMapping, SearchOptions as ReferenceSearch,
 };
 pub use scripts::{ScriptNode, ScriptTiming};
+pub use values::DecodedValues;
 
 use crate::ascii::{Document, ReadOptions, StatementId};
 use crate::error::Diagnostic;

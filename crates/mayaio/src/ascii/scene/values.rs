@@ -7,13 +7,14 @@
 
 use std::sync::Arc;
 
-use super::node::{plug_matches, plug_of, Attr, Node};
+use super::node::{plug_matches, Attr, Node};
 use super::Scene;
 use crate::ascii::mesh::{nurbs_curve_from_values, Mesh};
 use crate::ascii::schema::{AttrDef, Schema};
+use crate::ascii::value::decode::peek_plug_token;
 use crate::ascii::value::{
-    decode_chunks, decode_set_attr, link_children, parse_add_attr, DecodeContext, Index,
-    NurbsCurve, PlugPath, SetAttr, Value,
+    decode_chunks, decode_set_attr, link_children, parse_add_attr, DecodeContext, NurbsCurve,
+    SetAttr, Value,
 };
 use crate::ascii::Statement;
 use crate::units::Units;
@@ -34,7 +35,31 @@ impl Scene {
     pub fn set_schema(&mut self, schema: Schema) {
         self.options.schema = Some(Arc::new(schema));
     }
+
+    /// Decodes every node's values at once and hands each node's ([`Node::decoded`]) to
+    /// `f`, keeping only what `f` returns (in [`Scene::nodes`] order); the nodes are shared
+    /// out over `threads` threads (0: one per core, 1: this thread only).
+    pub fn decode_all<T, F>(&self, threads: usize, f: F) -> Vec<T>
+    where
+        T: Send,
+        F: Fn(Node<'_>, DecodedValues<'_>) -> T + Sync,
+    {
+        use rayon::prelude::*;
+        let nodes: Vec<Node<'_>> = self.nodes().collect();
+        if threads == 1 {
+            return nodes.into_iter().map(|n| f(n, n.decoded())).collect();
+        }
+        let run = || nodes.par_iter().map(|n| f(*n, n.decoded())).collect();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+        match pool {
+            Ok(pool) => pool.install(run),
+            Err(_) => run(),
+        }
+    }
 }
+
+/// A node's setAttr statements with their decoded values ([`Node::decoded`]).
+pub type DecodedValues<'s> = Vec<(Statement<'s>, Result<SetAttr>)>;
 
 impl<'s> Node<'s> {
     /// The node's dynamic attribute definitions (`addAttr`), compound children linked to
@@ -51,7 +76,7 @@ impl<'s> Node<'s> {
 
     /// Every setAttr that applies to this node, decoded, in the order Maya runs them; a
     /// run of chunks of one array is one entry (keyed by its first statement).
-    pub fn decoded(&self) -> Vec<(Statement<'s>, Result<SetAttr>)> {
+    pub fn decoded(&self) -> DecodedValues<'s> {
         decode_statements(self, &self.set_attr_statements())
     }
 
@@ -145,12 +170,16 @@ fn decode_statements<'s>(
     let dynamic = node.dynamic_attributes();
     let node_type = node.type_name();
     let chain = source_chain(node);
+    let chunks: Vec<_> = stmts.iter().map(chunk_of).collect();
     let mut out = Vec::with_capacity(stmts.len());
     let mut i = 0;
     while i < stmts.len() {
         let first = stmts[i];
         let mut end = i + 1;
-        while end < stmts.len() && continues(&stmts[end - 1], &stmts[end]) {
+        while end < stmts.len()
+            && std::ptr::eq(stmts[end - 1].document(), stmts[end].document())
+            && continues(chunks[end - 1], chunks[end])
+        {
             end += 1;
         }
         let scene = chain
@@ -189,26 +218,28 @@ fn source_chain<'s>(node: &Node<'s>) -> Vec<&'s Scene> {
     chain
 }
 
+/// The chunk a setAttr writes, read from its plug token without parsing the plug: the
+/// plug without its last index, and that index's range (`".vt[0:165]"` gives `.vt`, 0,
+/// 165). `None` unless the last index is a range.
+fn chunk_of<'t>(s: &Statement<'t>) -> Option<(&'t [u8], u64, u64)> {
+    let raw = peek_plug_token(s.text())?;
+    let inner = raw.strip_suffix(b"\"").unwrap_or(raw);
+    let body = inner.strip_suffix(b"]")?;
+    let open = memchr::memrchr(b'[', body)?;
+    let range = std::str::from_utf8(&body[open + 1..]).ok()?;
+    let (a, b) = range.split_once(':')?;
+    let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+    let base = &body[..open];
+    Some((base.strip_prefix(b"\"").unwrap_or(base), a, b))
+}
+
 /// True when `next` is the chunk after `prev` of one array: same document, same plug but
 /// for its last index, both ranges, `next` starting right after `prev` ends.
-fn continues(prev: &Statement<'_>, next: &Statement<'_>) -> bool {
-    if !std::ptr::eq(prev.document(), next.document()) {
-        return false;
-    }
-    let (Some(a), Some(b)) = (plug_path(prev), plug_path(next)) else {
-        return false;
-    };
-    match (a.last_index(), b.last_index()) {
-        (Some(Index::Range(_, a_end)), Some(Index::Range(b_start, _))) => {
-            a_end.checked_add(1) == Some(b_start)
-                && a.without_last_index() == b.without_last_index()
+fn continues(prev: Option<(&[u8], u64, u64)>, next: Option<(&[u8], u64, u64)>) -> bool {
+    match (prev, next) {
+        (Some((a, _, a_end)), Some((b, b_start, _))) => {
+            a_end.checked_add(1) == Some(b_start) && a == b
         }
         _ => false,
     }
-}
-
-/// The plug a setAttr names (node part dropped).
-fn plug_path(s: &Statement<'_>) -> Option<PlugPath> {
-    let plug = plug_of(s)?;
-    PlugPath::parse(&format!(".{}", String::from_utf8_lossy(&plug))).ok()
 }
