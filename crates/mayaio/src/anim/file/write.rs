@@ -114,15 +114,10 @@ pub fn to_bytes(file: &AnimFile, options: &WriteOptions) -> Result<Vec<u8>> {
     };
     if let Some(bad) = maya
         .chars()
-        .find(|&c| matches!(c, ';' | '{' | '}' | '"' | '#') || (c.is_control() && c != ' '))
+        .find(|&c| matches!(c, ';' | '{' | '}' | '"' | '#' | '/') || (c.is_control() && c != ' '))
     {
         return Err(Error::Invalid(format!(
             "mayaVersion {maya:?} contains {bad:?}, which an .anim header cannot hold"
-        )));
-    }
-    if maya.contains("//") {
-        return Err(Error::Invalid(format!(
-            "mayaVersion {maya:?} contains '//', which would start a comment"
         )));
     }
     let _ = writeln!(out, "mayaVersion {maya};");

@@ -427,6 +427,9 @@ fn a_maya_version_the_header_cannot_hold_is_refused_when_writing() {
     assert!(file.header.maya_version.contains('}'));
     let err = to_bytes(&file, &WriteOptions::default()).expect_err("refused");
     assert!(err.to_string().contains("mayaVersion"), "{err}");
+    // A lone '/' is a lexing error outside a quoted word (found by fuzzing too).
+    let (slash, _) = lenient("animVersion 1.1;\nmayaVersion \"b/\";\n");
+    assert!(to_bytes(&slash, &WriteOptions::default()).is_err());
     let (plain, _) = lenient("animVersion 1.1;\nmayaVersion 2024 ff09;\n");
     let bytes = to_bytes(&plain, &WriteOptions::default()).expect("plain version writes");
     assert!(String::from_utf8_lossy(&bytes).contains("mayaVersion 2024 ff09;"));
