@@ -38,8 +38,11 @@ impl EditReport {
             v.dedup();
         }
         let deleted: HashSet<_> = self.deleted.iter().copied().collect();
-        self.changed.retain(|c| !deleted.contains(c));
+        let inserted: HashSet<_> = self.inserted.iter().copied().collect();
+        // Inserted then deleted: as if never there; inserted then changed: inserted.
+        self.changed.retain(|c| !deleted.contains(c) && !inserted.contains(c));
         self.inserted.retain(|c| !deleted.contains(c));
+        self.deleted.retain(|c| !inserted.contains(c));
         self
     }
 }
@@ -286,7 +289,7 @@ impl Scene {
     fn fix_refs(&mut self, refs: Vec<NameRef>, report: &mut EditReport) -> Result<()> {
         let mut by_stmt: HashMap<StatementId, Vec<(Range<usize>, Vec<u8>)>> = HashMap::new();
         for r in refs {
-            if !self.model.live(r.node) {
+            if !self.model.live(r.node) || self.document().get(r.stmt).is_none() {
                 continue;
             }
             let node_part = &r.value[..r.node_len];
@@ -698,48 +701,55 @@ impl Scene {
                 doomed.insert(r.stmt);
             }
         }
-        // Surviving children created under a victim lose their `-p`.
-        let mut minus_p: Vec<StatementId> = Vec::new();
+        // Survivors created under a victim (instanced elsewhere too) move under their
+        // first surviving parent; the `parent -add` that made that instance goes.
+        let mut moves: Vec<(NodeId, NodeId)> = Vec::new();
         for &d in &descendants {
             if victims.contains(&d) {
                 continue;
             }
             let create = self.model.nodes[d as usize].create;
-            if create == NONE || doomed.contains(&create) {
-                continue;
-            }
             let Some(s) = doc.get(create) else { continue };
             let Ok(p) = s.parse() else { continue };
-            if let Some(a) = p.flag_value("parent") {
-                if self
-                    .model
-                    .resolve(&a.bytes())
-                    .is_ok_and(|pid| victims.contains(&pid))
-                {
-                    minus_p.push(create);
-                }
+            let Some(a) = p.flag_value("parent") else { continue };
+            if !self.model.resolve(&a.bytes()).is_ok_and(|pid| victims.contains(&pid)) {
+                continue;
+            }
+            let mut set = vec![self.model.nodes[d as usize].parent];
+            set.extend(self.model.extra_parents.get(&d).cloned().unwrap_or_default());
+            let heir = set.into_iter().find(|p| !victims.contains(p)).unwrap_or(NONE);
+            moves.push((d, heir));
+        }
+        let parent_stmts = self.statements_of(&[Command::Parent]);
+        for &pid in &parent_stmts {
+            let Some(s) = doc.get(pid) else { continue };
+            let Ok(p) = s.parse() else { continue };
+            if !p.has_flag("addObject") || p.args.is_empty() {
+                continue;
+            }
+            let world = p.has_flag("world");
+            let resolve = |a: &crate::ascii::parse::Arg<'_>| self.model.resolve(&a.bytes()).unwrap_or(NONE);
+            let (children, parent) = if world {
+                (&p.args[..], NONE)
+            } else {
+                (&p.args[..p.args.len() - 1], p.args.last().map(resolve).unwrap_or(NONE))
+            };
+            if children.len() == 1 && moves.iter().any(|&(c, h)| c == resolve(&children[0]) && h == parent) {
+                doomed.insert(pid);
             }
         }
-        let mut report = EditReport::default();
-        for sid in minus_p {
-            let (flag_span, arg_span) = {
-                let s = self
-                    .document()
-                    .get(sid)
-                    .ok_or_else(|| invalid("statement gone"))?;
-                let p = s.parse()?;
-                let f = p.flag("parent").ok_or_else(|| invalid("no -p"))?;
-                let a = p.args_of(f).first().ok_or_else(|| invalid("no -p value"))?;
-                (f.span.clone(), a.span.clone())
-            };
-            splice(
-                self.doc_mut(),
-                sid,
-                vec![(flag_span.start..arg_span.end, Vec::new())],
-            )?;
-            // The splice leaves the space before `-p`; the statement still parses.
-            report.changed.push(sid);
+        let mut survivors: HashSet<NodeId> = HashSet::new();
+        for &(d, _) in &moves {
+            survivors.insert(d);
+            survivors.extend(Node { scene: self, id: d }.descendants().iter().map(|n| n.id));
         }
+        let fix = if survivors.is_empty() {
+            Vec::new()
+        } else {
+            let m = self.mention_statements(&survivors);
+            self.collect_refs(&m)
+        };
+        let mut report = EditReport::default();
         let mut doomed: Vec<StatementId> = doomed.into_iter().collect();
         doomed.sort_unstable();
         for sid in doomed {
@@ -770,7 +780,110 @@ impl Scene {
             self.model.remove(v);
         }
         self.invalidate();
+        for (d, heir) in moves {
+            self.rehome(d, heir, &mut report)?;
+        }
+        self.invalidate();
+        self.fix_refs(fix, &mut report)?;
+        self.invalidate();
         Ok(report.finish())
+    }
+
+    /// Gives a node whose createNode names a deleted parent a valid `-p`: its surviving
+    /// parent `heir` (NONE: the world). When the heir is created later in the file, the
+    /// node's blocks, and those of its descendants, move to after the heir's block.
+    fn rehome(&mut self, d: NodeId, heir: NodeId, report: &mut EditReport) -> Result<()> {
+        let create = self.model.nodes[d as usize].create;
+        let (flag_span, arg_span, arg_kind) = {
+            let s = self.document().get(create).ok_or_else(|| invalid("statement gone"))?;
+            let p = s.parse()?;
+            let f = p.flag("parent").ok_or_else(|| invalid("no -p"))?;
+            let a = p.args_of(f).first().ok_or_else(|| invalid("no -p value"))?;
+            (f.span.clone(), a.span.clone(), a.kind)
+        };
+        if heir == NONE {
+            // Under the world: the flag goes (the space before it stays; it still parses).
+            splice(self.doc_mut(), create, vec![(flag_span.start..arg_span.end, Vec::new())])?;
+            report.changed.push(create);
+            return Ok(());
+        }
+        let heir_create = self.model.nodes[heir as usize].create;
+        let pos = positions(self.document(), &[heir_create, create]);
+        let heir_name = self.encode(&Node { scene: self, id: heir }.short_name());
+        if heir_create == NONE || pos[0] < pos[1] {
+            splice(self.doc_mut(), create, vec![(arg_span, arg_text(arg_kind, &heir_name))])?;
+            report.changed.push(create);
+            return Ok(());
+        }
+        let Some(mut anchor) = self.block_end(heir) else {
+            return Err(invalid("the new parent has no block"));
+        };
+        let mut group: Vec<NodeId> = vec![d];
+        group.extend(Node { scene: self, id: d }.descendants().iter().map(|n| n.id));
+        let creates: Vec<StatementId> = group.iter().map(|&n| self.model.nodes[n as usize].create).collect();
+        let order = positions(self.document(), &creates);
+        let mut group: Vec<(usize, NodeId)> = order
+            .into_iter()
+            .zip(group)
+            .filter(|&(p, n)| p != usize::MAX && p < pos[0] && self.model.nodes[n as usize].origin == Origin::Created)
+            .collect();
+        group.sort_unstable();
+        for (_, n) in group {
+            let create = self.model.nodes[n as usize].create;
+            let doc = self.document();
+            let block: Vec<StatementId> = std::iter::once(create)
+                .chain(self.model.members(n).filter(|&m| {
+                    doc.get(m).is_some_and(|s| s.node_context().is_some_and(|c| c.id() == create) && m != create)
+                }))
+                .collect();
+            let mut texts: Vec<Vec<u8>> = block
+                .iter()
+                .filter_map(|&b| doc.get(b).map(|s| s.text().to_vec()))
+                .collect();
+            if n == d {
+                let start = arg_span.start;
+                let end = arg_span.end;
+                if let Some(t) = texts.first_mut() {
+                    t.splice(start..end, arg_text(arg_kind, &heir_name));
+                }
+            } else if let Some(t) = texts.first_mut() {
+                // A descendant's `-p` may name a path through the deleted node: name its
+                // parent afresh.
+                let parent = self.model.nodes[n as usize].parent;
+                let span = crate::ascii::parse::parse(t)
+                    .ok()
+                    .and_then(|p| p.flag_value("parent").map(|a| (a.span.clone(), a.kind)));
+                if let (Some((span, kind)), true) = (span, self.model.live(parent)) {
+                    let name = self.encode(&Node { scene: self, id: parent }.short_name());
+                    t.splice(span, arg_text(kind, &name));
+                }
+            }
+            let mut mapping: HashMap<StatementId, StatementId> = HashMap::new();
+            for (&old, text) in block.iter().zip(texts) {
+                let new = self.doc_mut().insert_after(anchor, text)?;
+                self.doc_mut().delete(old)?;
+                report.deleted.push(old);
+                report.inserted.push(new);
+                mapping.insert(old, new);
+                anchor = new;
+            }
+            let data = &mut self.model.nodes[n as usize];
+            data.create = mapping.get(&data.create).copied().unwrap_or(data.create);
+            data.uuid = mapping.get(&data.uuid).copied().unwrap_or(data.uuid);
+            let i = n as usize;
+            if i + 1 < self.model.member_start.len() {
+                let (a, b) = (self.model.member_start[i] as usize, self.model.member_start[i + 1] as usize);
+                for m in &mut self.model.member_ids[a..b] {
+                    *m = mapping.get(m).copied().unwrap_or(*m);
+                }
+            }
+            if let Some(extra) = self.model.extra_members.get_mut(&n) {
+                for m in extra {
+                    *m = mapping.get(m).copied().unwrap_or(*m);
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Renames a node this file creates; every statement naming it (or a path through it)
