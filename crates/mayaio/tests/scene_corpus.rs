@@ -33,10 +33,8 @@ fn line_counts(text: &str) -> LineCounts {
             Some("disconnectAttr") if !line.starts_with(char::is_whitespace) => {
                 c.disconnect_attr += 1
             }
-            Some("file") if !line.starts_with(char::is_whitespace) => {
-                if words.any(|w| w == "-r") {
-                    c.file_reference += 1;
-                }
+            Some("file") if !line.starts_with(char::is_whitespace) && words.any(|w| w == "-r") => {
+                c.file_reference += 1
             }
             _ => {}
         }

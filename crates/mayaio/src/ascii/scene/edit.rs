@@ -22,6 +22,9 @@ use crate::ascii::parse::{ArgKind, Parsed};
 use crate::ascii::{text, Document, StatementId};
 use crate::{Error, Result};
 
+/// Byte-range replacements to make in one statement's text.
+type Splices = Vec<(Range<usize>, Vec<u8>)>;
+
 /// What an edit did to the document.
 #[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
 pub struct EditReport {
@@ -287,7 +290,7 @@ impl Scene {
     /// After a change of the tables: rewrites references that no longer resolve to the
     /// node they meant. `skip` names nodes whose references were already handled.
     fn fix_refs(&mut self, refs: Vec<NameRef>, report: &mut EditReport) -> Result<()> {
-        let mut by_stmt: HashMap<StatementId, Vec<(Range<usize>, Vec<u8>)>> = HashMap::new();
+        let mut by_stmt: HashMap<StatementId, Splices> = HashMap::new();
         for r in refs {
             if !self.model.live(r.node) || self.document().get(r.stmt).is_none() {
                 continue;
@@ -534,7 +537,7 @@ impl Scene {
 
     /// Creates a node after the last createNode block; returns its id and the report.
     pub fn create_node(&mut self, new: &NewNode) -> Result<(NodeId, EditReport)> {
-        if new.type_name.is_empty() || !new.type_name.bytes().all(|b| names::is_name_byte(b)) {
+        if new.type_name.is_empty() || !new.type_name.bytes().all(names::is_name_byte) {
             return Err(invalid(format!(
                 "'{}' is not a node type name",
                 new.type_name

@@ -4,7 +4,7 @@
 //! Deleting marks entries dead instead of moving anything, so node and connection ids stay
 //! valid for the life of a scene.
 
-use std::hash::{BuildHasher, Hash, Hasher};
+use std::hash::{BuildHasher, Hash};
 
 use hashbrown::HashTable;
 use rustc_hash::FxBuildHasher;
@@ -111,9 +111,7 @@ pub enum ResolveError {
 }
 
 fn hash_name(name: &[u8]) -> u64 {
-    let mut h = FxBuildHasher.build_hasher();
-    name.hash(&mut h);
-    h.finish()
+    FxBuildHasher.hash_one(name)
 }
 
 /// The tables.
