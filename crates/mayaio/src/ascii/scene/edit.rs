@@ -35,6 +35,16 @@ pub struct EditReport {
 }
 
 impl EditReport {
+    /// The report of this edit followed by `later` (on the same scene): a statement
+    /// inserted and later deleted is not mentioned, one inserted and later changed is
+    /// inserted, one changed and later deleted is deleted.
+    pub fn merge(mut self, later: EditReport) -> EditReport {
+        self.changed.extend(later.changed);
+        self.inserted.extend(later.inserted);
+        self.deleted.extend(later.deleted);
+        self.finish()
+    }
+
     fn finish(mut self) -> Self {
         for v in [&mut self.changed, &mut self.inserted, &mut self.deleted] {
             v.sort_unstable();
@@ -43,7 +53,8 @@ impl EditReport {
         let deleted: HashSet<_> = self.deleted.iter().copied().collect();
         let inserted: HashSet<_> = self.inserted.iter().copied().collect();
         // Inserted then deleted: as if never there; inserted then changed: inserted.
-        self.changed.retain(|c| !deleted.contains(c) && !inserted.contains(c));
+        self.changed
+            .retain(|c| !deleted.contains(c) && !inserted.contains(c));
         self.inserted.retain(|c| !deleted.contains(c));
         self.deleted.retain(|c| !inserted.contains(c));
         self
@@ -714,13 +725,28 @@ impl Scene {
             let create = self.model.nodes[d as usize].create;
             let Some(s) = doc.get(create) else { continue };
             let Ok(p) = s.parse() else { continue };
-            let Some(a) = p.flag_value("parent") else { continue };
-            if !self.model.resolve(&a.bytes()).is_ok_and(|pid| victims.contains(&pid)) {
+            let Some(a) = p.flag_value("parent") else {
+                continue;
+            };
+            if !self
+                .model
+                .resolve(&a.bytes())
+                .is_ok_and(|pid| victims.contains(&pid))
+            {
                 continue;
             }
             let mut set = vec![self.model.nodes[d as usize].parent];
-            set.extend(self.model.extra_parents.get(&d).cloned().unwrap_or_default());
-            let heir = set.into_iter().find(|p| !victims.contains(p)).unwrap_or(NONE);
+            set.extend(
+                self.model
+                    .extra_parents
+                    .get(&d)
+                    .cloned()
+                    .unwrap_or_default(),
+            );
+            let heir = set
+                .into_iter()
+                .find(|p| !victims.contains(p))
+                .unwrap_or(NONE);
             moves.push((d, heir));
         }
         let parent_stmts = self.statements_of(&[Command::Parent]);
@@ -731,20 +757,33 @@ impl Scene {
                 continue;
             }
             let world = p.has_flag("world");
-            let resolve = |a: &crate::ascii::parse::Arg<'_>| self.model.resolve(&a.bytes()).unwrap_or(NONE);
+            let resolve =
+                |a: &crate::ascii::parse::Arg<'_>| self.model.resolve(&a.bytes()).unwrap_or(NONE);
             let (children, parent) = if world {
                 (&p.args[..], NONE)
             } else {
-                (&p.args[..p.args.len() - 1], p.args.last().map(resolve).unwrap_or(NONE))
+                (
+                    &p.args[..p.args.len() - 1],
+                    p.args.last().map(resolve).unwrap_or(NONE),
+                )
             };
-            if children.len() == 1 && moves.iter().any(|&(c, h)| c == resolve(&children[0]) && h == parent) {
+            if children.len() == 1
+                && moves
+                    .iter()
+                    .any(|&(c, h)| c == resolve(&children[0]) && h == parent)
+            {
                 doomed.insert(pid);
             }
         }
         let mut survivors: HashSet<NodeId> = HashSet::new();
         for &(d, _) in &moves {
             survivors.insert(d);
-            survivors.extend(Node { scene: self, id: d }.descendants().iter().map(|n| n.id));
+            survivors.extend(
+                Node { scene: self, id: d }
+                    .descendants()
+                    .iter()
+                    .map(|n| n.id),
+            );
         }
         let fix = if survivors.is_empty() {
             Vec::new()
@@ -798,7 +837,10 @@ impl Scene {
     fn rehome(&mut self, d: NodeId, heir: NodeId, report: &mut EditReport) -> Result<()> {
         let create = self.model.nodes[d as usize].create;
         let (flag_span, arg_span, arg_kind) = {
-            let s = self.document().get(create).ok_or_else(|| invalid("statement gone"))?;
+            let s = self
+                .document()
+                .get(create)
+                .ok_or_else(|| invalid("statement gone"))?;
             let p = s.parse()?;
             let f = p.flag("parent").ok_or_else(|| invalid("no -p"))?;
             let a = p.args_of(f).first().ok_or_else(|| invalid("no -p value"))?;
@@ -806,15 +848,29 @@ impl Scene {
         };
         if heir == NONE {
             // Under the world: the flag goes (the space before it stays; it still parses).
-            splice(self.doc_mut(), create, vec![(flag_span.start..arg_span.end, Vec::new())])?;
+            splice(
+                self.doc_mut(),
+                create,
+                vec![(flag_span.start..arg_span.end, Vec::new())],
+            )?;
             report.changed.push(create);
             return Ok(());
         }
         let heir_create = self.model.nodes[heir as usize].create;
         let pos = positions(self.document(), &[heir_create, create]);
-        let heir_name = self.encode(&Node { scene: self, id: heir }.short_name());
+        let heir_name = self.encode(
+            &Node {
+                scene: self,
+                id: heir,
+            }
+            .short_name(),
+        );
         if heir_create == NONE || pos[0] < pos[1] {
-            splice(self.doc_mut(), create, vec![(arg_span, arg_text(arg_kind, &heir_name))])?;
+            splice(
+                self.doc_mut(),
+                create,
+                vec![(arg_span, arg_text(arg_kind, &heir_name))],
+            )?;
             report.changed.push(create);
             return Ok(());
         }
@@ -822,13 +878,25 @@ impl Scene {
             return Err(invalid("the new parent has no block"));
         };
         let mut group: Vec<NodeId> = vec![d];
-        group.extend(Node { scene: self, id: d }.descendants().iter().map(|n| n.id));
-        let creates: Vec<StatementId> = group.iter().map(|&n| self.model.nodes[n as usize].create).collect();
+        group.extend(
+            Node { scene: self, id: d }
+                .descendants()
+                .iter()
+                .map(|n| n.id),
+        );
+        let creates: Vec<StatementId> = group
+            .iter()
+            .map(|&n| self.model.nodes[n as usize].create)
+            .collect();
         let order = positions(self.document(), &creates);
         let mut group: Vec<(usize, NodeId)> = order
             .into_iter()
             .zip(group)
-            .filter(|&(p, n)| p != usize::MAX && p < pos[0] && self.model.nodes[n as usize].origin == Origin::Created)
+            .filter(|&(p, n)| {
+                p != usize::MAX
+                    && p < pos[0]
+                    && self.model.nodes[n as usize].origin == Origin::Created
+            })
             .collect();
         group.sort_unstable();
         for (_, n) in group {
@@ -836,7 +904,9 @@ impl Scene {
             let doc = self.document();
             let block: Vec<StatementId> = std::iter::once(create)
                 .chain(self.model.members(n).filter(|&m| {
-                    doc.get(m).is_some_and(|s| s.node_context().is_some_and(|c| c.id() == create) && m != create)
+                    doc.get(m).is_some_and(|s| {
+                        s.node_context().is_some_and(|c| c.id() == create) && m != create
+                    })
                 }))
                 .collect();
             let mut texts: Vec<Vec<u8>> = block
@@ -857,7 +927,13 @@ impl Scene {
                     .ok()
                     .and_then(|p| p.flag_value("parent").map(|a| (a.span.clone(), a.kind)));
                 if let (Some((span, kind)), true) = (span, self.model.live(parent)) {
-                    let name = self.encode(&Node { scene: self, id: parent }.short_name());
+                    let name = self.encode(
+                        &Node {
+                            scene: self,
+                            id: parent,
+                        }
+                        .short_name(),
+                    );
                     t.splice(span, arg_text(kind, &name));
                 }
             }
@@ -875,7 +951,10 @@ impl Scene {
             data.uuid = mapping.get(&data.uuid).copied().unwrap_or(data.uuid);
             let i = n as usize;
             if i + 1 < self.model.member_start.len() {
-                let (a, b) = (self.model.member_start[i] as usize, self.model.member_start[i + 1] as usize);
+                let (a, b) = (
+                    self.model.member_start[i] as usize,
+                    self.model.member_start[i + 1] as usize,
+                );
                 for m in &mut self.model.member_ids[a..b] {
                     *m = mapping.get(m).copied().unwrap_or(*m);
                 }
