@@ -413,10 +413,31 @@ fn create_delete_and_rename_nodes() {
     assert_eq!(again.get("pCube2").unwrap().paths(), vec!["|pCube4|pCube2"]);
     assert_eq!(again.get("pCube3").unwrap().paths(), vec!["|pCube4|pCube3"]);
     assert_eq!(again.get("pCubeShape2").unwrap().paths().len(), 2);
+    // The instances under pCube1 are gone, and with them the connections of their
+    // per-instance plugs (`|pCube1|pCubeShape1.iog`); the shapes keep the others.
+    let through = |t: &String| {
+        let plug = t.split('"').nth(1).unwrap_or("");
+        plug.starts_with("|pCube1|") && plug.ends_with(".iog")
+    };
+    let instance_plugs = naming(&bytes, "pCube1")
+        .iter()
+        .filter(|t| t.starts_with("connectAttr") && through(t))
+        .count();
+    assert_eq!(instance_plugs, 3);
+    assert_eq!(again.own_connection_count(), connections - instance_plugs);
+    let dsm = ".iog\" \":initialShadingGroup.dsm\"";
     assert_eq!(
-        again.own_connection_count(),
-        connections,
-        "the instanced shapes keep theirs"
+        count(&s.to_bytes(), dsm),
+        count(&bytes, dsm) - instance_plugs
+    );
+    assert_eq!(
+        again
+            .get("pCubeShape1")
+            .unwrap()
+            .input("i")
+            .unwrap()
+            .source_plug(),
+        "polyCube1.out"
     );
     assert!(s.delete_node(":time1").is_err());
 
@@ -716,6 +737,19 @@ fn reparent_moves_adds_instances_and_unparents() {
             .unwrap()
             .source_plug(),
         "polyCube2.out"
+    );
+    // A per-instance plug through the moved instance names its new path.
+    let text = String::from_utf8_lossy(&s.to_bytes()).into_owned();
+    assert!(
+        text.contains(
+            "connectAttr \"|ns:group2|pCube2|pCubeShape2.iog\" \":initialShadingGroup.dsm\" -na;"
+        ),
+        "instance path follows"
+    );
+    // (Statements before the new `parent` ran when the old path was right; they stay.)
+    assert!(!text.contains("connectAttr \"|pCube1|pCube2|"));
+    assert!(
+        text.contains("parent -s -nc -r -add \"|pCube1|pCube2|pCubeShape2\" \"|pCube1|pCube3\" ;")
     );
     assert!(
         s.reparent("ns:group2", Some("pCube2"), ReparentOptions::default())

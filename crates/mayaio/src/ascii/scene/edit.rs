@@ -25,6 +25,68 @@ use crate::{Error, Result};
 /// Byte-range replacements to make in one statement's text.
 type Splices = Vec<(Range<usize>, Vec<u8>)>;
 
+/// Maps a DAG path written before an edit to the same instance's path after it.
+type PathMap<'a> = &'a dyn Fn(&[u8]) -> Option<Vec<u8>>;
+
+/// Attributes of DAG nodes that have one element per instance: a plug on such an
+/// attribute written through a DAG path means that instance's element.
+fn per_instance_attr(attr: &[u8]) -> bool {
+    let end = attr
+        .iter()
+        .position(|&b| b == b'[' || b == b'.')
+        .unwrap_or(attr.len());
+    // With an explicit index the element is named by number, not by the path.
+    if attr.get(end) == Some(&b'[') {
+        return false;
+    }
+    matches!(
+        &attr[..end],
+        b"iog"
+            | b"instObjGroups"
+            | b"wm"
+            | b"worldMatrix"
+            | b"wim"
+            | b"worldInverseMatrix"
+            | b"pm"
+            | b"parentMatrix"
+            | b"pim"
+            | b"parentInverseMatrix"
+            | b"w"
+            | b"worldMesh"
+            | b"ws"
+            | b"worldSpace"
+    )
+}
+
+/// `path` with every component equal to `old` replaced by `new`.
+fn replace_component(path: &[u8], old: &[u8], new: &[u8]) -> Option<Vec<u8>> {
+    let mut out = Vec::with_capacity(path.len() + new.len());
+    let mut changed = false;
+    for (i, c) in path.split(|&b| b == b'|').enumerate() {
+        if i > 0 {
+            out.push(b'|');
+        }
+        if c == old {
+            out.extend_from_slice(new);
+            changed = true;
+        } else {
+            out.extend_from_slice(c);
+        }
+    }
+    changed.then_some(out)
+}
+
+/// `path` with a leading `from` (a whole path prefix) replaced by `to`.
+fn replace_prefix(path: &[u8], from: &[u8], to: &[u8]) -> Option<Vec<u8>> {
+    let rest = path.strip_prefix(from)?;
+    if !(rest.is_empty() || rest[0] == b'|') {
+        return None;
+    }
+    let mut out = to.to_vec();
+    out.extend_from_slice(rest);
+    Some(out)
+}
+
 /// What an edit did to the document.
 #[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
 pub struct EditReport {
@@ -299,8 +361,16 @@ impl Scene {
     }
 
     /// After a change of the tables: rewrites references that no longer resolve to the
-    /// node they meant. `skip` names nodes whose references were already handled.
-    fn fix_refs(&mut self, refs: Vec<NameRef>, report: &mut EditReport) -> Result<()> {
+    /// node they meant. A DAG path names one instance of an instanced node: `map` turns
+    /// such a path into that instance's new path (a renamed or moved component) and is
+    /// used when the result names the same node; otherwise the node's shortest unique
+    /// name is written.
+    fn fix_refs(
+        &mut self,
+        refs: Vec<NameRef>,
+        map: Option<PathMap<'_>>,
+        report: &mut EditReport,
+    ) -> Result<()> {
         let mut by_stmt: HashMap<StatementId, Splices> = HashMap::new();
         for r in refs {
             if !self.model.live(r.node) || self.document().get(r.stmt).is_none() {
@@ -310,12 +380,21 @@ impl Scene {
             if self.model.resolve(node_part) == Ok(r.node) {
                 continue;
             }
-            let short = Node {
-                scene: self,
-                id: r.node,
-            }
-            .short_name();
-            let mut value = self.encode(&short);
+            let mapped = map
+                .filter(|_| node_part.contains(&b'|'))
+                .and_then(|m| m(node_part))
+                .filter(|p| self.model.resolve(p) == Ok(r.node));
+            let mut value = match mapped {
+                Some(p) => p,
+                None => {
+                    let short = Node {
+                        scene: self,
+                        id: r.node,
+                    }
+                    .short_name();
+                    self.encode(&short)
+                }
+            };
             value.extend_from_slice(&r.value[r.node_len..]);
             by_stmt
                 .entry(r.stmt)
@@ -327,6 +406,18 @@ impl Scene {
             report.changed.push(id);
         }
         Ok(())
+    }
+
+    /// The encoded DAG paths of a node (the world: none).
+    fn encoded_paths(&self, id: NodeId) -> Vec<Vec<u8>> {
+        if id == NONE || !self.model.live(id) {
+            return Vec::new();
+        }
+        Node { scene: self, id }
+            .paths()
+            .iter()
+            .map(|p| self.encode(p))
+            .collect()
     }
 
     /// The last statement of the node section (createNode and select blocks, parent
@@ -630,7 +721,7 @@ impl Scene {
             report.inserted.push(rid);
         }
         self.invalidate();
-        self.fix_refs(refs, &mut report)?;
+        self.fix_refs(refs, None, &mut report)?;
         self.invalidate();
         Ok((id, report.finish()))
     }
@@ -826,7 +917,37 @@ impl Scene {
             self.rehome(d, heir, &mut report)?;
         }
         self.invalidate();
-        self.fix_refs(fix, &mut report)?;
+        // A per-instance plug through a deleted node (`|pCube1|pCubeShape1.iog`) was the
+        // connection of an instance that is gone: it goes with it.
+        let mut dead_instance: Vec<StatementId> = Vec::new();
+        for r in &fix {
+            let node_part = &r.value[..r.node_len];
+            let attr = r.value.get(r.node_len + 1..).unwrap_or_default();
+            let is_connection = self.document().get(r.stmt).is_some_and(|s| {
+                matches!(s.command(), Command::ConnectAttr | Command::DisconnectAttr)
+            });
+            if is_connection
+                && self.model.live(r.node)
+                && node_part.contains(&b'|')
+                && per_instance_attr(attr)
+                && self.model.resolve(node_part) != Ok(r.node)
+            {
+                dead_instance.push(r.stmt);
+            }
+        }
+        dead_instance.sort_unstable();
+        dead_instance.dedup();
+        for sid in dead_instance {
+            self.doc_mut().delete(sid)?;
+            report.deleted.push(sid);
+            for c in &mut self.model.connections {
+                if c.stmt == sid && c.reference == NONE {
+                    c.flags |= model::CONN_DELETED;
+                }
+            }
+        }
+        self.invalidate();
+        self.fix_refs(fix, None, &mut report)?;
         self.invalidate();
         Ok(report.finish())
     }
@@ -1018,7 +1139,8 @@ impl Scene {
                 report.changed.push(create);
             }
         }
-        self.fix_refs(refs, &mut report)?;
+        let rename_in_path = |path: &[u8]| replace_component(path, &old_name, &new);
+        self.fix_refs(refs, Some(&rename_in_path), &mut report)?;
         // Reference edits hold names inside MEL text: rewrite whole-name matches.
         for sid in reference_edits {
             if self.rewrite_strings(sid, |t| replace_name(t, &old_name, &new))? {
@@ -1274,6 +1396,18 @@ impl Scene {
             .collect();
         let refs = self.collect_refs(&later);
         let old_parent = self.model.nodes[c as usize].parent;
+        let leaf = self.model.nodes[c as usize].name.to_vec();
+        let under = |paths: Vec<Vec<u8>>| -> Vec<Vec<u8>> {
+            if paths.is_empty() {
+                return vec![[b"|".as_slice(), &leaf].concat()];
+            }
+            paths
+                .into_iter()
+                .map(|p| [p.as_slice(), b"|", &leaf].concat())
+                .collect()
+        };
+        // The moved instance's paths before the move.
+        let old_paths = under(self.encoded_paths(old_parent));
         if options.add {
             build::add_parent(&mut self.model, c, p.unwrap_or(NONE));
         } else {
@@ -1285,7 +1419,17 @@ impl Scene {
         }
         self.model.add_member(c, new);
         self.invalidate();
-        self.fix_refs(refs, &mut report)?;
+        let new_path = under(self.encoded_paths(p.unwrap_or(NONE)))
+            .into_iter()
+            .next()
+            .unwrap_or_default();
+        let moved = |path: &[u8]| {
+            old_paths
+                .iter()
+                .find_map(|from| replace_prefix(path, from, &new_path))
+        };
+        let map: Option<PathMap<'_>> = (!options.add).then_some(&moved);
+        self.fix_refs(refs, map, &mut report)?;
         self.invalidate();
         Ok(report.finish())
     }
