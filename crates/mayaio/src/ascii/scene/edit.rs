@@ -2046,4 +2046,28 @@ mod tests {
         );
         assert!(replace_name(b"pCube10", b"pCube1", b"x").is_none());
     }
+
+    #[test]
+    fn instance_paths() {
+        assert_eq!(
+            replace_component(b"|pCube1|pCube2|pCube1", b"pCube1", b"box").unwrap(),
+            b"|box|pCube2|box".to_vec()
+        );
+        assert!(replace_component(b"|pCube10|a", b"pCube1", b"box").is_none());
+        assert_eq!(
+            replace_prefix(b"|a|b|c", b"|a|b", b"|x|b").unwrap(),
+            b"|x|b|c".to_vec()
+        );
+        assert_eq!(
+            replace_prefix(b"|a|b", b"|a|b", b"|b").unwrap(),
+            b"|b".to_vec()
+        );
+        assert!(replace_prefix(b"|a|bc", b"|a|b", b"|x").is_none());
+        assert!(per_instance_attr(b"iog"));
+        assert!(per_instance_attr(b"iog.og[0].gco"));
+        assert!(per_instance_attr(b"worldMatrix"));
+        assert!(!per_instance_attr(b"wm[1]"), "an explicit element");
+        assert!(!per_instance_attr(b"i"));
+        assert!(!per_instance_attr(b"iogx"));
+    }
 }
