@@ -1,0 +1,245 @@
+//! Typed attribute values of a scene's nodes: the value decoder fed with what the scene
+//! knows about each setAttr statement — the node's type, its `addAttr` definitions, the
+//! `currentUnit` in force where the statement stands, the file's code page — with runs of
+//! chunks (`.fc[0:499]`, `.fc[500:999]` ...) decoded as one value.
+//!
+//! Nothing here is computed at load time: a value is decoded when asked for.
+
+use std::sync::Arc;
+
+use super::node::{plug_matches, Attr, Node};
+use super::Scene;
+use crate::ascii::mesh::{nurbs_curve_from_values, Mesh};
+use crate::ascii::schema::{AttrDef, Schema};
+use crate::ascii::value::decode::peek_plug_token;
+use crate::ascii::value::{
+    decode_chunks, decode_set_attr, link_children, parse_add_attr, DecodeContext, NurbsCurve,
+    SetAttr, Value,
+};
+use crate::ascii::Statement;
+use crate::units::Units;
+use crate::Result;
+
+impl Scene {
+    /// The attribute definitions values are typed with: the one given in
+    /// [`super::LoadOptions::schema`], else the built-in schema.
+    pub fn schema(&self) -> &Schema {
+        self.options
+            .schema
+            .as_deref()
+            .unwrap_or_else(|| Schema::builtin())
+    }
+
+    /// Types later decodes with `schema` (e.g. the built-in one extended by studio files,
+    /// [`Schema::with_user_files`]).
+    pub fn set_schema(&mut self, schema: Schema) {
+        self.options.schema = Some(Arc::new(schema));
+    }
+
+    /// Decodes every node's values at once and hands each node's ([`Node::decoded`]) to
+    /// `f`, keeping only what `f` returns (in [`Scene::nodes`] order); the nodes are shared
+    /// out over `threads` threads (0: one per core, 1: this thread only).
+    pub fn decode_all<T, F>(&self, threads: usize, f: F) -> Vec<T>
+    where
+        T: Send,
+        F: Fn(Node<'_>, DecodedValues<'_>) -> T + Sync,
+    {
+        use rayon::prelude::*;
+        let nodes: Vec<Node<'_>> = self.nodes().collect();
+        if threads == 1 {
+            return nodes.into_iter().map(|n| f(n, n.decoded())).collect();
+        }
+        let run = || nodes.par_iter().map(|n| f(*n, n.decoded())).collect();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+        match pool {
+            Ok(pool) => pool.install(run),
+            Err(_) => run(),
+        }
+    }
+}
+
+/// A node's setAttr statements with their decoded values ([`Node::decoded`]).
+pub type DecodedValues<'s> = Vec<(Statement<'s>, Result<SetAttr>)>;
+
+impl<'s> Node<'s> {
+    /// The node's dynamic attribute definitions (`addAttr`), compound children linked to
+    /// their parents. Statements that do not decode are left out (`check` reports them).
+    pub fn dynamic_attributes(&self) -> Vec<AttrDef> {
+        let mut defs: Vec<AttrDef> = self
+            .add_attr_statements()
+            .iter()
+            .filter_map(|s| parse_add_attr(s).ok().map(|a| a.def))
+            .collect();
+        link_children(&mut defs);
+        defs
+    }
+
+    /// Every setAttr that applies to this node, decoded, in the order Maya runs them; a
+    /// run of chunks of one array is one entry (keyed by its first statement).
+    pub fn decoded(&self) -> DecodedValues<'s> {
+        decode_statements(self, &self.set_attr_statements())
+    }
+
+    /// The value the file gives attribute `name` (long or short name), decoded; `None`
+    /// when no statement sets it. See [`Attr::value`].
+    pub fn value(&self, name: &str) -> Result<Option<Value>> {
+        match self.attr(name) {
+            Some(a) => a.value(),
+            None => Ok(None),
+        }
+    }
+
+    /// The polygon mesh a mesh node carries in the file (`.vt`, `.pt`, `.ed`, `.fc`, UV
+    /// sets, normals); `None` for other node types and for meshes whose geometry comes
+    /// only from their inputs (construction history).
+    pub fn mesh(&self) -> Result<Option<Mesh>> {
+        if self.type_name() != Some("mesh") {
+            return Ok(None);
+        }
+        let decoded = self.ok_values()?;
+        let carries = decoded.iter().any(|s| {
+            s.plug.segments.len() == 1 && matches!(s.plug.leaf(), "vt" | "vrts" | "fc" | "face")
+        });
+        if !carries {
+            return Ok(None);
+        }
+        Mesh::from_set_attrs(decoded.iter()).map(Some)
+    }
+
+    /// The curve a nurbsCurve node stores (`.cc` or `.cr`), if any.
+    pub fn nurbs_curve(&self) -> Result<Option<NurbsCurve>> {
+        if self.type_name() != Some("nurbsCurve") {
+            return Ok(None);
+        }
+        let decoded = self.ok_values()?;
+        Ok(nurbs_curve_from_values(
+            decoded
+                .iter()
+                .filter_map(|s| s.value.as_ref().map(|v| (&s.plug, v))),
+        ))
+    }
+
+    /// Every decoded setAttr, the first decoding error returned instead.
+    fn ok_values(&self) -> Result<Vec<SetAttr>> {
+        self.decoded().into_iter().map(|(_, r)| r).collect()
+    }
+}
+
+impl<'s> Attr<'s> {
+    /// The attribute's setAttr statements decoded, in order, each run of chunks as one
+    /// value (element ranges, polyFaces and lists concatenated, `-type` inherited from the
+    /// first chunk). Values are in the file's units ([`SetAttr::internal_value`] converts).
+    pub fn decode(&self) -> Result<Vec<SetAttr>> {
+        decode_statements(&self.node, &self.statements)
+            .into_iter()
+            .map(|(_, r)| r)
+            .collect()
+    }
+
+    /// The attribute's value: that of the only group of statements setting it, else that
+    /// of the last statement setting exactly this attribute (the last setAttr wins, as in
+    /// Maya). `None` when only elements or children are set separately (e.g. `.pt[3]`,
+    /// `.pt[7]`): [`Attr::decode`] gives those.
+    pub fn value(&self) -> Result<Option<Value>> {
+        let mut groups = self.decode()?;
+        if groups.len() == 1 {
+            return Ok(groups.pop().and_then(|g| g.value));
+        }
+        let names: Vec<&str> = std::iter::once(self.name.as_str())
+            .chain(self.alias.as_deref())
+            .collect();
+        Ok(groups
+            .into_iter()
+            .rev()
+            .find(|g| {
+                let plug = g.plug.attribute_path();
+                names
+                    .iter()
+                    .any(|n| plug_matches(plug.as_bytes(), n.as_bytes(), true))
+            })
+            .and_then(|g| g.value))
+    }
+}
+
+/// Decodes `stmts` (setAttrs of `node`, from this scene's document or from the files its
+/// references were loaded from) with the context of each.
+fn decode_statements<'s>(
+    node: &Node<'s>,
+    stmts: &[Statement<'s>],
+) -> Vec<(Statement<'s>, Result<SetAttr>)> {
+    let dynamic = node.dynamic_attributes();
+    let node_type = node.type_name();
+    let chain = source_chain(node);
+    let chunks: Vec<_> = stmts.iter().map(chunk_of).collect();
+    let mut out = Vec::with_capacity(stmts.len());
+    let mut i = 0;
+    while i < stmts.len() {
+        let first = stmts[i];
+        let mut end = i + 1;
+        while end < stmts.len()
+            && std::ptr::eq(stmts[end - 1].document(), stmts[end].document())
+            && continues(chunks[end - 1], chunks[end])
+        {
+            end += 1;
+        }
+        let scene = chain
+            .iter()
+            .find(|s| std::ptr::eq(s.document(), first.document()))
+            .copied()
+            .unwrap_or(node.scene());
+        let units: Units = scene.units_at(first.id());
+        let ctx = DecodeContext::new(scene.schema(), &units)
+            .with_node_type(node_type)
+            .with_dynamic(&dynamic)
+            .with_encoding(first.document().encoding());
+        let decoded = if end - i == 1 {
+            decode_set_attr(&first, &ctx)
+        } else {
+            decode_chunks(stmts[i..end].iter().copied(), &ctx)
+        };
+        out.push((first, decoded));
+        i = end;
+    }
+    out
+}
+
+/// The scenes a node's statements can come from: its own, then those of the referenced
+/// files it is defined in.
+fn source_chain<'s>(node: &Node<'s>) -> Vec<&'s Scene> {
+    let mut chain = vec![node.scene()];
+    let mut at = node.source();
+    while let Some(n) = at {
+        if chain.len() > 64 {
+            break;
+        }
+        chain.push(n.scene());
+        at = n.source();
+    }
+    chain
+}
+
+/// The chunk a setAttr writes, read from its plug token without parsing the plug: the
+/// plug without its last index, and that index's range (`".vt[0:165]"` gives `.vt`, 0,
+/// 165). `None` unless the last index is a range.
+fn chunk_of<'t>(s: &Statement<'t>) -> Option<(&'t [u8], u64, u64)> {
+    let raw = peek_plug_token(s.text())?;
+    let inner = raw.strip_suffix(b"\"").unwrap_or(raw);
+    let body = inner.strip_suffix(b"]")?;
+    let open = memchr::memrchr(b'[', body)?;
+    let range = std::str::from_utf8(&body[open + 1..]).ok()?;
+    let (a, b) = range.split_once(':')?;
+    let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+    let base = &body[..open];
+    Some((base.strip_prefix(b"\"").unwrap_or(base), a, b))
+}
+
+/// True when `next` is the chunk after `prev` of one array: same document, same plug but
+/// for its last index, both ranges, `next` starting right after `prev` ends.
+fn continues(prev: Option<(&[u8], u64, u64)>, next: Option<(&[u8], u64, u64)>) -> bool {
+    match (prev, next) {
+        (Some((a, _, a_end)), Some((b, b_start, _))) => {
+            a_end.checked_add(1) == Some(b_start) && a == b
+        }
+        _ => false,
+    }
+}
