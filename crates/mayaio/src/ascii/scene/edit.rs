@@ -25,6 +25,68 @@ use crate::{Error, Result};
 /// Byte-range replacements to make in one statement's text.
 type Splices = Vec<(Range<usize>, Vec<u8>)>;
 
+/// Maps a DAG path written before an edit to the same instance's path after it.
+type PathMap<'a> = &'a dyn Fn(&[u8]) -> Option<Vec<u8>>;
+
+/// Attributes of DAG nodes that have one element per instance: a plug on such an
+/// attribute written through a DAG path means that instance's element.
+fn per_instance_attr(attr: &[u8]) -> bool {
+    let end = attr
+        .iter()
+        .position(|&b| b == b'[' || b == b'.')
+        .unwrap_or(attr.len());
+    // With an explicit index the element is named by number, not by the path.
+    if attr.get(end) == Some(&b'[') {
+        return false;
+    }
+    matches!(
+        &attr[..end],
+        b"iog"
+            | b"instObjGroups"
+            | b"wm"
+            | b"worldMatrix"
+            | b"wim"
+            | b"worldInverseMatrix"
+            | b"pm"
+            | b"parentMatrix"
+            | b"pim"
+            | b"parentInverseMatrix"
+            | b"w"
+            | b"worldMesh"
+            | b"ws"
+            | b"worldSpace"
+    )
+}
+
+/// `path` with every component equal to `old` replaced by `new`.
+fn replace_component(path: &[u8], old: &[u8], new: &[u8]) -> Option<Vec<u8>> {
+    let mut out = Vec::with_capacity(path.len() + new.len());
+    let mut changed = false;
+    for (i, c) in path.split(|&b| b == b'|').enumerate() {
+        if i > 0 {
+            out.push(b'|');
+        }
+        if c == old {
+            out.extend_from_slice(new);
+            changed = true;
+        } else {
+            out.extend_from_slice(c);
+        }
+    }
+    changed.then_some(out)
+}
+
+/// `path` with a leading `from` (a whole path prefix) replaced by `to`.
+fn replace_prefix(path: &[u8], from: &[u8], to: &[u8]) -> Option<Vec<u8>> {
+    let rest = path.strip_prefix(from)?;
+    if !(rest.is_empty() || rest[0] == b'|') {
+        return None;
+    }
+    let mut out = to.to_vec();
+    out.extend_from_slice(rest);
+    Some(out)
+}
+
 /// What an edit did to the document.
 #[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
 pub struct EditReport {
@@ -35,14 +97,28 @@ pub struct EditReport {
 }
 
 impl EditReport {
+    /// The report of this edit followed by `later` (on the same scene): a statement
+    /// inserted and later deleted is not mentioned, one inserted and later changed is
+    /// inserted, one changed and later deleted is deleted.
+    pub fn merge(mut self, later: EditReport) -> EditReport {
+        self.changed.extend(later.changed);
+        self.inserted.extend(later.inserted);
+        self.deleted.extend(later.deleted);
+        self.finish()
+    }
+
     fn finish(mut self) -> Self {
         for v in [&mut self.changed, &mut self.inserted, &mut self.deleted] {
             v.sort_unstable();
             v.dedup();
         }
         let deleted: HashSet<_> = self.deleted.iter().copied().collect();
-        self.changed.retain(|c| !deleted.contains(c));
+        let inserted: HashSet<_> = self.inserted.iter().copied().collect();
+        // Inserted then deleted: as if never there; inserted then changed: inserted.
+        self.changed
+            .retain(|c| !deleted.contains(c) && !inserted.contains(c));
         self.inserted.retain(|c| !deleted.contains(c));
+        self.deleted.retain(|c| !inserted.contains(c));
         self
     }
 }
@@ -285,23 +361,40 @@ impl Scene {
     }
 
     /// After a change of the tables: rewrites references that no longer resolve to the
-    /// node they meant. `skip` names nodes whose references were already handled.
-    fn fix_refs(&mut self, refs: Vec<NameRef>, report: &mut EditReport) -> Result<()> {
+    /// node they meant. A DAG path names one instance of an instanced node: `map` turns
+    /// such a path into that instance's new path (a renamed or moved component) and is
+    /// used when the result names the same node; otherwise the node's shortest unique
+    /// name is written.
+    fn fix_refs(
+        &mut self,
+        refs: Vec<NameRef>,
+        map: Option<PathMap<'_>>,
+        report: &mut EditReport,
+    ) -> Result<()> {
         let mut by_stmt: HashMap<StatementId, Splices> = HashMap::new();
         for r in refs {
-            if !self.model.live(r.node) {
+            if !self.model.live(r.node) || self.document().get(r.stmt).is_none() {
                 continue;
             }
             let node_part = &r.value[..r.node_len];
             if self.model.resolve(node_part) == Ok(r.node) {
                 continue;
             }
-            let short = Node {
-                scene: self,
-                id: r.node,
-            }
-            .short_name();
-            let mut value = self.encode(&short);
+            let mapped = map
+                .filter(|_| node_part.contains(&b'|'))
+                .and_then(|m| m(node_part))
+                .filter(|p| self.model.resolve(p) == Ok(r.node));
+            let mut value = match mapped {
+                Some(p) => p,
+                None => {
+                    let short = Node {
+                        scene: self,
+                        id: r.node,
+                    }
+                    .short_name();
+                    self.encode(&short)
+                }
+            };
             value.extend_from_slice(&r.value[r.node_len..]);
             by_stmt
                 .entry(r.stmt)
@@ -313,6 +406,18 @@ impl Scene {
             report.changed.push(id);
         }
         Ok(())
+    }
+
+    /// The encoded DAG paths of a node (the world: none).
+    fn encoded_paths(&self, id: NodeId) -> Vec<Vec<u8>> {
+        if id == NONE || !self.model.live(id) {
+            return Vec::new();
+        }
+        Node { scene: self, id }
+            .paths()
+            .iter()
+            .map(|p| self.encode(p))
+            .collect()
     }
 
     /// The last statement of the node section (createNode and select blocks, parent
@@ -616,7 +721,7 @@ impl Scene {
             report.inserted.push(rid);
         }
         self.invalidate();
-        self.fix_refs(refs, &mut report)?;
+        self.fix_refs(refs, None, &mut report)?;
         self.invalidate();
         Ok((id, report.finish()))
     }
@@ -701,48 +806,83 @@ impl Scene {
                 doomed.insert(r.stmt);
             }
         }
-        // Surviving children created under a victim lose their `-p`.
-        let mut minus_p: Vec<StatementId> = Vec::new();
+        // Survivors created under a victim (instanced elsewhere too) move under their
+        // first surviving parent; the `parent -add` that made that instance goes.
+        let mut moves: Vec<(NodeId, NodeId)> = Vec::new();
         for &d in &descendants {
             if victims.contains(&d) {
                 continue;
             }
             let create = self.model.nodes[d as usize].create;
-            if create == NONE || doomed.contains(&create) {
-                continue;
-            }
             let Some(s) = doc.get(create) else { continue };
             let Ok(p) = s.parse() else { continue };
-            if let Some(a) = p.flag_value("parent") {
-                if self
-                    .model
-                    .resolve(&a.bytes())
-                    .is_ok_and(|pid| victims.contains(&pid))
-                {
-                    minus_p.push(create);
-                }
+            let Some(a) = p.flag_value("parent") else {
+                continue;
+            };
+            if !self
+                .model
+                .resolve(&a.bytes())
+                .is_ok_and(|pid| victims.contains(&pid))
+            {
+                continue;
+            }
+            let mut set = vec![self.model.nodes[d as usize].parent];
+            set.extend(
+                self.model
+                    .extra_parents
+                    .get(&d)
+                    .cloned()
+                    .unwrap_or_default(),
+            );
+            let heir = set
+                .into_iter()
+                .find(|p| !victims.contains(p))
+                .unwrap_or(NONE);
+            moves.push((d, heir));
+        }
+        let parent_stmts = self.statements_of(&[Command::Parent]);
+        for &pid in &parent_stmts {
+            let Some(s) = doc.get(pid) else { continue };
+            let Ok(p) = s.parse() else { continue };
+            if !p.has_flag("addObject") || p.args.is_empty() {
+                continue;
+            }
+            let world = p.has_flag("world");
+            let resolve =
+                |a: &crate::ascii::parse::Arg<'_>| self.model.resolve(&a.bytes()).unwrap_or(NONE);
+            let (children, parent) = if world {
+                (&p.args[..], NONE)
+            } else {
+                (
+                    &p.args[..p.args.len() - 1],
+                    p.args.last().map(resolve).unwrap_or(NONE),
+                )
+            };
+            if children.len() == 1
+                && moves
+                    .iter()
+                    .any(|&(c, h)| c == resolve(&children[0]) && h == parent)
+            {
+                doomed.insert(pid);
             }
         }
-        let mut report = EditReport::default();
-        for sid in minus_p {
-            let (flag_span, arg_span) = {
-                let s = self
-                    .document()
-                    .get(sid)
-                    .ok_or_else(|| invalid("statement gone"))?;
-                let p = s.parse()?;
-                let f = p.flag("parent").ok_or_else(|| invalid("no -p"))?;
-                let a = p.args_of(f).first().ok_or_else(|| invalid("no -p value"))?;
-                (f.span.clone(), a.span.clone())
-            };
-            splice(
-                self.doc_mut(),
-                sid,
-                vec![(flag_span.start..arg_span.end, Vec::new())],
-            )?;
-            // The splice leaves the space before `-p`; the statement still parses.
-            report.changed.push(sid);
+        let mut survivors: HashSet<NodeId> = HashSet::new();
+        for &(d, _) in &moves {
+            survivors.insert(d);
+            survivors.extend(
+                Node { scene: self, id: d }
+                    .descendants()
+                    .iter()
+                    .map(|n| n.id),
+            );
         }
+        let fix = if survivors.is_empty() {
+            Vec::new()
+        } else {
+            let m = self.mention_statements(&survivors);
+            self.collect_refs(&m)
+        };
+        let mut report = EditReport::default();
         let mut doomed: Vec<StatementId> = doomed.into_iter().collect();
         doomed.sort_unstable();
         for sid in doomed {
@@ -773,7 +913,180 @@ impl Scene {
             self.model.remove(v);
         }
         self.invalidate();
+        for (d, heir) in moves {
+            self.rehome(d, heir, &mut report)?;
+        }
+        self.invalidate();
+        // A per-instance plug through a deleted node (`|pCube1|pCubeShape1.iog`) was the
+        // connection of an instance that is gone: it goes with it.
+        let mut dead_instance: Vec<StatementId> = Vec::new();
+        for r in &fix {
+            let node_part = &r.value[..r.node_len];
+            let attr = r.value.get(r.node_len + 1..).unwrap_or_default();
+            let is_connection = self.document().get(r.stmt).is_some_and(|s| {
+                matches!(s.command(), Command::ConnectAttr | Command::DisconnectAttr)
+            });
+            if is_connection
+                && self.model.live(r.node)
+                && node_part.contains(&b'|')
+                && per_instance_attr(attr)
+                && self.model.resolve(node_part) != Ok(r.node)
+            {
+                dead_instance.push(r.stmt);
+            }
+        }
+        dead_instance.sort_unstable();
+        dead_instance.dedup();
+        for sid in dead_instance {
+            self.doc_mut().delete(sid)?;
+            report.deleted.push(sid);
+            for c in &mut self.model.connections {
+                if c.stmt == sid && c.reference == NONE {
+                    c.flags |= model::CONN_DELETED;
+                }
+            }
+        }
+        self.invalidate();
+        self.fix_refs(fix, None, &mut report)?;
+        self.invalidate();
         Ok(report.finish())
+    }
+
+    /// Gives a node whose createNode names a deleted parent a valid `-p`: its surviving
+    /// parent `heir` (NONE: the world). When the heir is created later in the file, the
+    /// node's blocks, and those of its descendants, move to after the heir's block.
+    fn rehome(&mut self, d: NodeId, heir: NodeId, report: &mut EditReport) -> Result<()> {
+        let create = self.model.nodes[d as usize].create;
+        let (flag_span, arg_span, arg_kind) = {
+            let s = self
+                .document()
+                .get(create)
+                .ok_or_else(|| invalid("statement gone"))?;
+            let p = s.parse()?;
+            let f = p.flag("parent").ok_or_else(|| invalid("no -p"))?;
+            let a = p.args_of(f).first().ok_or_else(|| invalid("no -p value"))?;
+            (f.span.clone(), a.span.clone(), a.kind)
+        };
+        if heir == NONE {
+            // Under the world: the flag goes (the space before it stays; it still parses).
+            splice(
+                self.doc_mut(),
+                create,
+                vec![(flag_span.start..arg_span.end, Vec::new())],
+            )?;
+            report.changed.push(create);
+            return Ok(());
+        }
+        let heir_create = self.model.nodes[heir as usize].create;
+        let pos = positions(self.document(), &[heir_create, create]);
+        let heir_name = self.encode(
+            &Node {
+                scene: self,
+                id: heir,
+            }
+            .short_name(),
+        );
+        if heir_create == NONE || pos[0] < pos[1] {
+            splice(
+                self.doc_mut(),
+                create,
+                vec![(arg_span, arg_text(arg_kind, &heir_name))],
+            )?;
+            report.changed.push(create);
+            return Ok(());
+        }
+        let Some(mut anchor) = self.block_end(heir) else {
+            return Err(invalid("the new parent has no block"));
+        };
+        let mut group: Vec<NodeId> = vec![d];
+        group.extend(
+            Node { scene: self, id: d }
+                .descendants()
+                .iter()
+                .map(|n| n.id),
+        );
+        let creates: Vec<StatementId> = group
+            .iter()
+            .map(|&n| self.model.nodes[n as usize].create)
+            .collect();
+        let order = positions(self.document(), &creates);
+        let mut group: Vec<(usize, NodeId)> = order
+            .into_iter()
+            .zip(group)
+            .filter(|&(p, n)| {
+                p != usize::MAX
+                    && p < pos[0]
+                    && self.model.nodes[n as usize].origin == Origin::Created
+            })
+            .collect();
+        group.sort_unstable();
+        for (_, n) in group {
+            let create = self.model.nodes[n as usize].create;
+            let doc = self.document();
+            let block: Vec<StatementId> = std::iter::once(create)
+                .chain(self.model.members(n).filter(|&m| {
+                    doc.get(m).is_some_and(|s| {
+                        s.node_context().is_some_and(|c| c.id() == create) && m != create
+                    })
+                }))
+                .collect();
+            let mut texts: Vec<Vec<u8>> = block
+                .iter()
+                .filter_map(|&b| doc.get(b).map(|s| s.text().to_vec()))
+                .collect();
+            if n == d {
+                let start = arg_span.start;
+                let end = arg_span.end;
+                if let Some(t) = texts.first_mut() {
+                    t.splice(start..end, arg_text(arg_kind, &heir_name));
+                }
+            } else if let Some(t) = texts.first_mut() {
+                // A descendant's `-p` may name a path through the deleted node: name its
+                // parent afresh.
+                let parent = self.model.nodes[n as usize].parent;
+                let span = crate::ascii::parse::parse(t)
+                    .ok()
+                    .and_then(|p| p.flag_value("parent").map(|a| (a.span.clone(), a.kind)));
+                if let (Some((span, kind)), true) = (span, self.model.live(parent)) {
+                    let name = self.encode(
+                        &Node {
+                            scene: self,
+                            id: parent,
+                        }
+                        .short_name(),
+                    );
+                    t.splice(span, arg_text(kind, &name));
+                }
+            }
+            let mut mapping: HashMap<StatementId, StatementId> = HashMap::new();
+            for (&old, text) in block.iter().zip(texts) {
+                let new = self.doc_mut().insert_after(anchor, text)?;
+                self.doc_mut().delete(old)?;
+                report.deleted.push(old);
+                report.inserted.push(new);
+                mapping.insert(old, new);
+                anchor = new;
+            }
+            let data = &mut self.model.nodes[n as usize];
+            data.create = mapping.get(&data.create).copied().unwrap_or(data.create);
+            data.uuid = mapping.get(&data.uuid).copied().unwrap_or(data.uuid);
+            let i = n as usize;
+            if i + 1 < self.model.member_start.len() {
+                let (a, b) = (
+                    self.model.member_start[i] as usize,
+                    self.model.member_start[i + 1] as usize,
+                );
+                for m in &mut self.model.member_ids[a..b] {
+                    *m = mapping.get(m).copied().unwrap_or(*m);
+                }
+            }
+            if let Some(extra) = self.model.extra_members.get_mut(&n) {
+                for m in extra {
+                    *m = mapping.get(m).copied().unwrap_or(*m);
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Renames a node this file creates; every statement naming it (or a path through it)
@@ -826,7 +1139,8 @@ impl Scene {
                 report.changed.push(create);
             }
         }
-        self.fix_refs(refs, &mut report)?;
+        let rename_in_path = |path: &[u8]| replace_component(path, &old_name, &new);
+        self.fix_refs(refs, Some(&rename_in_path), &mut report)?;
         // Reference edits hold names inside MEL text: rewrite whole-name matches.
         for sid in reference_edits {
             if self.rewrite_strings(sid, |t| replace_name(t, &old_name, &new))? {
@@ -1082,6 +1396,18 @@ impl Scene {
             .collect();
         let refs = self.collect_refs(&later);
         let old_parent = self.model.nodes[c as usize].parent;
+        let leaf = self.model.nodes[c as usize].name.to_vec();
+        let under = |paths: Vec<Vec<u8>>| -> Vec<Vec<u8>> {
+            if paths.is_empty() {
+                return vec![[b"|".as_slice(), &leaf].concat()];
+            }
+            paths
+                .into_iter()
+                .map(|p| [p.as_slice(), b"|", &leaf].concat())
+                .collect()
+        };
+        // The moved instance's paths before the move.
+        let old_paths = under(self.encoded_paths(old_parent));
         if options.add {
             build::add_parent(&mut self.model, c, p.unwrap_or(NONE));
         } else {
@@ -1093,7 +1419,17 @@ impl Scene {
         }
         self.model.add_member(c, new);
         self.invalidate();
-        self.fix_refs(refs, &mut report)?;
+        let new_path = under(self.encoded_paths(p.unwrap_or(NONE)))
+            .into_iter()
+            .next()
+            .unwrap_or_default();
+        let moved = |path: &[u8]| {
+            old_paths
+                .iter()
+                .find_map(|from| replace_prefix(path, from, &new_path))
+        };
+        let map: Option<PathMap<'_>> = (!options.add).then_some(&moved);
+        self.fix_refs(refs, map, &mut report)?;
         self.invalidate();
         Ok(report.finish())
     }
@@ -1709,5 +2045,29 @@ mod tests {
             b"|a|box.t pCube10 ns:pCube1 box".to_vec()
         );
         assert!(replace_name(b"pCube10", b"pCube1", b"x").is_none());
+    }
+
+    #[test]
+    fn instance_paths() {
+        assert_eq!(
+            replace_component(b"|pCube1|pCube2|pCube1", b"pCube1", b"box").unwrap(),
+            b"|box|pCube2|box".to_vec()
+        );
+        assert!(replace_component(b"|pCube10|a", b"pCube1", b"box").is_none());
+        assert_eq!(
+            replace_prefix(b"|a|b|c", b"|a|b", b"|x|b").unwrap(),
+            b"|x|b|c".to_vec()
+        );
+        assert_eq!(
+            replace_prefix(b"|a|b", b"|a|b", b"|b").unwrap(),
+            b"|b".to_vec()
+        );
+        assert!(replace_prefix(b"|a|bc", b"|a|b", b"|x").is_none());
+        assert!(per_instance_attr(b"iog"));
+        assert!(per_instance_attr(b"iog.og[0].gco"));
+        assert!(per_instance_attr(b"worldMatrix"));
+        assert!(!per_instance_attr(b"wm[1]"), "an explicit element");
+        assert!(!per_instance_attr(b"i"));
+        assert!(!per_instance_attr(b"iogx"));
     }
 }
