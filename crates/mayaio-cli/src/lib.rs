@@ -8,6 +8,7 @@ mod ascii_cmd;
 mod common;
 mod iff_cmd;
 mod image_cmd;
+mod scene_cmd;
 
 use std::ffi::OsString;
 
@@ -59,6 +60,24 @@ enum Command {
     Image(image_cmd::ImageCommand),
     /// Convert pictures: Maya IFF <-> PNG, TIFF, EXR, PPM/PGM, JPEG.
     Convert(image_cmd::ConvertArgs),
+
+    /// Summarise a file: a scene's version, units, requires, references, nodes by type,
+    /// connections and script nodes (other kinds: their own summary).
+    Info(scene_cmd::InfoArgs),
+    /// List a scene's nodes by type and name.
+    Ls(scene_cmd::LsArgs),
+    /// Print a scene's DAG (instances under each of their parents).
+    Tree(scene_cmd::TreeArgs),
+    /// Print an attribute's decoded, typed value.
+    Get(scene_cmd::GetArgs),
+    /// Set an attribute's value (typed, Maya style); every other byte stays the same.
+    Set(scene_cmd::SetArgs),
+    /// Connections into and out of a node or plug, followed to a depth.
+    Connections(scene_cmd::ConnectionsArgs),
+    /// File references: where each file is, missing files and cycles (exit 1).
+    Refs(scene_cmd::RefsArgs),
+    /// The whole scene as JSON: nodes, decoded attribute values, connections.
+    ToJson(scene_cmd::ToJsonArgs),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -96,6 +115,15 @@ where
 
         Command::Image(cmd) => image_cmd::run(&ctx, cmd),
         Command::Convert(args) => image_cmd::convert_cmd(&ctx, args),
+
+        Command::Info(args) => scene_cmd::info(&ctx, args),
+        Command::Ls(args) => scene_cmd::ls(&ctx, args),
+        Command::Tree(args) => scene_cmd::tree(&ctx, args),
+        Command::Get(args) => scene_cmd::get(&ctx, args),
+        Command::Set(args) => scene_cmd::set(&ctx, args),
+        Command::Connections(args) => scene_cmd::connections(&ctx, args),
+        Command::Refs(args) => scene_cmd::refs(&ctx, args),
+        Command::ToJson(args) => scene_cmd::to_json(&ctx, args),
     };
     common::finish(result)
 }

@@ -1,0 +1,136 @@
+//! Scene commands for Maya ASCII files: `mayaio info`, `ls`, `tree`, `get`, `set`,
+//! `connections`, `refs` and `to-json`. They read the scene model (nodes, DAG,
+//! connections, references); values are decoded only for the attributes asked about.
+//! Nothing a scene holds (script nodes, expressions, MEL outside the grammar) is ever run.
+//!
+//! Modules: `info` (summary, and dispatch to the image / anim / iff summaries), `listing`
+//! (ls, tree), `get` (typed values out), `set` (typed values in), `conn` (connections),
+//! `refs` (references), `json` (the whole scene as JSON, streamed node by node).
+
+mod conn;
+mod get;
+mod info;
+mod json;
+mod listing;
+mod refs;
+mod set;
+mod shim;
+
+use clap::{Args, ValueEnum};
+use mayaio::ascii::scene::{LoadOptions, ReferenceMode, RootMapping, Scene};
+use mayaio::detect::{self, FileKind};
+
+use crate::common::{Ctx, Failure};
+
+pub use conn::ConnectionsArgs;
+pub use get::GetArgs;
+pub use info::InfoArgs;
+pub use json::ToJsonArgs;
+pub use listing::{LsArgs, TreeArgs};
+pub use refs::RefsArgs;
+pub use set::SetArgs;
+
+/// Which references to read (`--references`).
+#[derive(ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RefChoice {
+    /// List references, read none (referenced nodes are known by name only).
+    #[default]
+    None,
+    /// Read the references Maya loads on open (not deferred ones), recursively.
+    Loaded,
+    /// Read every reference, deferred ones too.
+    All,
+}
+
+/// How a scene is loaded: shared by the scene commands.
+#[derive(Args, Debug, Clone, Default)]
+pub struct LoadArgs {
+    /// Read referenced .ma files so that their nodes are addressable through their
+    /// namespace (directories of the global `--search-path` are searched too).
+    #[arg(long, value_enum, default_value_t = RefChoice::None, value_name = "WHICH")]
+    pub references: RefChoice,
+    /// Rewrite the start of reference paths, `FROM=TO` (`C:/proj=/mnt/proj`); repeatable.
+    #[arg(long = "map-root", value_name = "FROM=TO")]
+    pub map_root: Vec<String>,
+    /// Accept a broken end of file (unterminated string or comment, missing `;`).
+    #[arg(long)]
+    pub lenient: bool,
+}
+
+impl LoadArgs {
+    pub(crate) fn options(&self, ctx: &Ctx) -> Result<LoadOptions, Failure> {
+        let mut options = LoadOptions {
+            references: match self.references {
+                RefChoice::None => ReferenceMode::None,
+                RefChoice::Loaded => ReferenceMode::Loaded,
+                RefChoice::All => ReferenceMode::All,
+            },
+            ..LoadOptions::default()
+        };
+        options.read.lenient = self.lenient;
+        options.search.dirs = ctx.opener.get_search_path().dirs().to_vec();
+        for rule in &self.map_root {
+            let mapping = RootMapping::parse(rule)
+                .ok_or_else(|| Failure::Usage(format!("--map-root wants FROM=TO, not '{rule}'")))?;
+            options.search.mappings.push(mapping);
+        }
+        Ok(options)
+    }
+}
+
+/// The kind of a file by its first bytes (and its name when they say nothing).
+pub(crate) fn kind_of(ctx: &Ctx, file: &str) -> Result<FileKind, Failure> {
+    let data = ctx.opener.read(file)?;
+    let head = &data[..data.len().min(64)];
+    Ok(detect::detect(file, head))
+}
+
+/// Reads a Maya ASCII scene; other kinds of file are a usage error (exit 2).
+pub(crate) fn load(ctx: &Ctx, file: &str, load: &LoadArgs) -> Result<Scene, Failure> {
+    let options = load.options(ctx)?;
+    match Scene::read_with(&ctx.opener, file, &options) {
+        Ok(scene) => Ok(scene),
+        Err(e) => {
+            // A file that is not Maya ASCII at all deserves "wrong kind", not a parse error
+            // at byte 0.
+            match kind_of(ctx, file) {
+                Ok(kind) if kind != FileKind::MayaAscii && kind != FileKind::Unknown => {
+                    Err(Failure::Usage(format!(
+                        "{file}: a {} file, not a Maya ASCII scene",
+                        kind.name()
+                    )))
+                }
+                _ => Err(e.into()),
+            }
+        }
+    }
+}
+
+/// `NODE.ATTR` -> (`NODE`, `ATTR`); the attribute may have elements and children
+/// (`pCubeShape1.uvst[0].uvsp`). Node names never hold a dot.
+pub(crate) fn split_plug(plug: &str) -> Result<(&str, &str), Failure> {
+    match plug.split_once('.') {
+        Some((node, attr)) if !node.is_empty() && !attr.is_empty() => Ok((node, attr)),
+        _ => Err(Failure::Usage(format!(
+            "'{plug}' is not NODE.ATTR (for example pCube1.translate)"
+        ))),
+    }
+}
+
+/// Node type test for `--type`: the type itself or, by the schema, a type derived from it
+/// (`--type transform` lists joints too, as Maya's `ls -type` does).
+pub(crate) fn type_matches(actual: Option<&str>, wanted: &str, exact: bool) -> bool {
+    let Some(actual) = actual else { return false };
+    if actual == wanted {
+        return true;
+    }
+    !exact && mayaio::ascii::schema::Schema::builtin().is_a(actual, wanted)
+}
+
+pub use conn::connections;
+pub use get::get;
+pub use info::info;
+pub use json::to_json;
+pub use listing::{ls, tree};
+pub use refs::refs;
+pub use set::set;

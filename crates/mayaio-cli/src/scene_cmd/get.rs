@@ -1,0 +1,327 @@
+//! `mayaio get FILE NODE.ATTR`: an attribute's decoded, typed value (file units, or cm /
+//! radians / seconds with `--internal`), found by long or short name.
+
+use std::borrow::Cow;
+use std::io::Write;
+
+use clap::Args;
+use mayaio::ascii::scene::{Attr, Node};
+use mayaio::ascii::schema::Schema;
+use mayaio::ascii::value::{link_children, parse_add_attr, AttrDef, PlugPath, SetAttr, Value};
+use serde::Serialize;
+
+#[allow(unused_imports)]
+use super::shim::AttrValues;
+use super::LoadArgs;
+use crate::common::{print_json, CmdResult, Ctx, Failure};
+
+#[derive(Args, Debug)]
+pub struct GetArgs {
+    pub file: String,
+    /// `node.attribute`: long or short name (`pCube1.translate`, `pCube1.t`), with
+    /// elements and children (`pCubeShape1.vt[3]`, `pCubeShape1.uvst[0].uvsn`).
+    pub plug: String,
+    /// Internal units (centimetres, radians, seconds) instead of the file's `currentUnit`.
+    #[arg(long)]
+    pub internal: bool,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+/// The dynamic attributes of a node (its `addAttr` statements), children linked.
+pub(super) fn dynamic_defs(node: &Node<'_>) -> Vec<AttrDef> {
+    let mut defs: Vec<AttrDef> = node
+        .add_attr_statements()
+        .iter()
+        .filter_map(|s| parse_add_attr(s).ok().map(|a| a.def))
+        .collect();
+    link_children(&mut defs);
+    defs
+}
+
+/// The definition of an attribute path (`t`, `uvst[0].uvsp`): the file's own first, then
+/// the schema's for the node's type.
+pub(super) fn definition<'a>(
+    node: &Node<'_>,
+    dynamic: &'a [AttrDef],
+    attr: &str,
+) -> Option<Cow<'a, AttrDef>> {
+    let path = PlugPath::parse(attr).ok()?;
+    if let Some(d) = dynamic.iter().find(|d| d.is_named(path.leaf())) {
+        return Some(Cow::Borrowed(d));
+    }
+    let schema = Schema::builtin();
+    let node_type = node.type_name().unwrap_or("node");
+    let names = path.names();
+    schema
+        .attribute(node_type, &names)
+        .or_else(|| schema.attribute(node_type, path.leaf()))
+        .cloned()
+        .map(Cow::Owned)
+}
+
+/// The attribute as the file sets it, by the name given or, through its definition, by
+/// its other name (`translate` for `t`, `outColor` for `oc`).
+pub(super) fn find_attr<'s>(node: &Node<'s>, dynamic: &[AttrDef], attr: &str) -> Option<Attr<'s>> {
+    if let Some(a) = node.attr(attr) {
+        return Some(a);
+    }
+    let split = attr.find(['.', '[']).unwrap_or(attr.len());
+    let (head, rest) = attr.split_at(split);
+    let def = definition(node, dynamic, head)?;
+    let found = [def.long.as_str(), def.short.as_str()]
+        .into_iter()
+        .filter(|n| !n.is_empty() && *n != head)
+        .find_map(|n| node.attr(&format!("{n}{rest}")));
+    found
+}
+
+#[derive(Serialize)]
+struct GetJson<'a> {
+    node: String,
+    #[serde(rename = "type")]
+    node_type: Option<&'a str>,
+    attribute: &'a str,
+    /// The attribute's long name, when known.
+    long_name: Option<String>,
+    value_type: Option<String>,
+    /// `file` (currentUnit) or `internal` (cm, rad, s).
+    units: &'static str,
+    /// The value, when one statement group sets exactly this attribute.
+    value: Option<Value>,
+    /// The same value as plain JSON where it has a plain form: a number, bool, string,
+    /// or list of numbers or strings.
+    plain: Option<serde_json::Value>,
+    /// Otherwise every group (chunks merged) that sets part of it.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    groups: Vec<SetAttr>,
+    /// True when the file does not set the attribute: `value` is the schema's default
+    /// (internal units), if it has one.
+    default: bool,
+    flags: mayaio::ascii::scene::AttrFlags,
+}
+
+pub fn get(ctx: &Ctx, args: GetArgs) -> CmdResult {
+    let scene = super::load(ctx, &args.file, &args.load)?;
+    let (node_name, attr_name) = super::split_plug(&args.plug)?;
+    let node = scene.get(node_name)?;
+    let dynamic = dynamic_defs(&node);
+    let def = definition(&node, &dynamic, attr_name);
+    let Some(attr) = find_attr(&node, &dynamic, attr_name) else {
+        return not_set(&node, attr_name, def.as_deref(), &args);
+    };
+    let units = attr
+        .statements
+        .last()
+        .map(|s| scene.units_at(s.id()))
+        .unwrap_or_else(|| scene.units());
+    let convert = |v: Value| {
+        if args.internal {
+            v.to_internal(&units)
+        } else {
+            v
+        }
+    };
+    let value = attr.value()?.map(convert);
+    let mut groups = Vec::new();
+    if value.is_none() {
+        groups = attr.decode()?;
+        for g in &mut groups {
+            g.value = g.value.take().map(convert);
+        }
+    }
+    if args.json {
+        return print_json(&GetJson {
+            node: node.short_name(),
+            node_type: node.type_name(),
+            attribute: attr_name,
+            long_name: def.as_ref().map(|d| d.long.clone()),
+            value_type: value
+                .as_ref()
+                .map(|v| v.type_name().to_string())
+                .or_else(|| groups.first().and_then(|g| g.type_name.clone())),
+            units: if args.internal { "internal" } else { "file" },
+            plain: value.as_ref().and_then(plain),
+            value,
+            groups,
+            default: false,
+            flags: attr.flags(),
+        });
+    }
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    match value {
+        Some(v) => write_value(&mut out, &v)?,
+        None => {
+            for g in &groups {
+                write!(out, "{}: ", g.plug.attribute_path())?;
+                match &g.value {
+                    Some(v) if is_one_line(v) => write_value(&mut out, v)?,
+                    Some(v) => {
+                        writeln!(out)?;
+                        write_value(&mut out, v)?;
+                    }
+                    None => writeln!(out, "(no value)")?,
+                }
+            }
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// An attribute the file does not set: its schema default when there is one (exit 0),
+/// else a problem (exit 1).
+fn not_set(node: &Node<'_>, attr: &str, def: Option<&AttrDef>, args: &GetArgs) -> CmdResult {
+    let who = format!(
+        "{}.{attr} ({})",
+        node.short_name(),
+        node.type_name().unwrap_or("unknown type")
+    );
+    let Some(def) = def else {
+        eprintln!("mayaio: {who}: the file does not set it and the schema does not know it");
+        return Err(Failure::Reported);
+    };
+    let Some(default) = &def.default else {
+        eprintln!(
+            "mayaio: {who}: not set in the file, and the schema has no default for this {}",
+            def.type_name
+        );
+        return Err(Failure::Reported);
+    };
+    use mayaio::ascii::schema::DefaultValue;
+    // Schema defaults are in internal units; shown in file units unless --internal.
+    let factor = if args.internal || def.unit == mayaio::ascii::value::UnitKind::None {
+        1.0
+    } else {
+        def.unit.factor(&node.scene().units())
+    };
+    let value = match default {
+        DefaultValue::Bool(b) => Value::Bool(*b),
+        DefaultValue::Int(i) => Value::Int(*i),
+        DefaultValue::Float(f) => Value::Float {
+            value: f / factor,
+            unit: def.unit,
+        },
+        DefaultValue::String(s) => {
+            Value::String(mayaio::ascii::value::Text::from_utf8_str(s.as_str()))
+        }
+    };
+    if args.json {
+        return print_json(&GetJson {
+            node: node.short_name(),
+            node_type: node.type_name(),
+            attribute: attr,
+            long_name: Some(def.long.clone()),
+            value_type: Some(def.type_name.clone()),
+            units: if args.internal { "internal" } else { "file" },
+            plain: plain(&value),
+            value: Some(value),
+            groups: Vec::new(),
+            default: true,
+            flags: Default::default(),
+        });
+    }
+    let mut out = std::io::stdout().lock();
+    write_value(&mut out, &value)?;
+    Ok(())
+}
+
+/// A plain JSON form of simple values (what scripts want from `get --json`).
+pub(super) fn plain(v: &Value) -> Option<serde_json::Value> {
+    use serde_json::json;
+    Some(match v {
+        Value::Bool(b) => json!(b),
+        Value::Int(i) => json!(i),
+        Value::Enum(e) => json!(e.index),
+        Value::String(t) => json!(t.text()),
+        Value::StringArray(a) => json!(a.iter().map(|t| t.text()).collect::<Vec<_>>()),
+        Value::Int32Array(a) => json!(a),
+        Value::Int64Array(a) => json!(a),
+        Value::FloatArray(a) => json!(a),
+        Value::Float { .. } | Value::Sphere(_) => json!(v.as_f64()?),
+        Value::Numeric(_)
+        | Value::Untyped(_)
+        | Value::Matrix(_)
+        | Value::ReflectanceRgb(_)
+        | Value::SpectrumRgb(_)
+        | Value::DoubleArray(_)
+        | Value::PointArray(_)
+        | Value::VectorArray(_)
+        | Value::MatrixArray(_)
+        | Value::Elements(_) => match v {
+            Value::PointArray(a) | Value::VectorArray(a) | Value::MatrixArray(a) => json!(a),
+            _ => json!(v.numbers()?),
+        },
+        _ => return None,
+    })
+}
+
+fn is_one_line(v: &Value) -> bool {
+    matches!(
+        v,
+        Value::Bool(_)
+            | Value::Int(_)
+            | Value::Float { .. }
+            | Value::Enum(_)
+            | Value::String(_)
+            | Value::Numeric(_)
+            | Value::Untyped(_)
+            | Value::Sphere(_)
+            | Value::ReflectanceRgb(_)
+            | Value::SpectrumRgb(_)
+    )
+}
+
+fn join<T: std::fmt::Display>(v: &[T]) -> String {
+    v.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A value as text: scalars and compounds on one line (numbers with the shortest digits
+/// that read back the same), arrays one element per line, geometry as JSON.
+pub(super) fn write_value(out: &mut dyn Write, v: &Value) -> std::io::Result<()> {
+    match v {
+        Value::Bool(b) => writeln!(out, "{b}"),
+        Value::Int(i) => writeln!(out, "{i}"),
+        Value::Float { value, .. } => writeln!(out, "{value}"),
+        Value::Sphere(r) => writeln!(out, "{r}"),
+        Value::Enum(e) => match &e.name {
+            Some(n) => writeln!(out, "{} {n}", e.index),
+            None => writeln!(out, "{}", e.index),
+        },
+        Value::String(t) => writeln!(out, "{}", t.text()),
+        Value::Numeric(n) => writeln!(out, "{}", join(n.as_slice())),
+        Value::Untyped(v) => writeln!(out, "{}", join(v)),
+        Value::ReflectanceRgb(c) | Value::SpectrumRgb(c) => writeln!(out, "{}", join(c)),
+        Value::Matrix(m) => {
+            for row in m.chunks(4) {
+                writeln!(out, "{}", join(row))?;
+            }
+            Ok(())
+        }
+        Value::Int32Array(a) => a.iter().try_for_each(|x| writeln!(out, "{x}")),
+        Value::Int64Array(a) => a.iter().try_for_each(|x| writeln!(out, "{x}")),
+        Value::DoubleArray(a) => a.iter().try_for_each(|x| writeln!(out, "{x}")),
+        Value::FloatArray(a) => a.iter().try_for_each(|x| writeln!(out, "{x}")),
+        Value::PointArray(a) => a.chunks(4).try_for_each(|p| writeln!(out, "{}", join(p))),
+        Value::VectorArray(a) => a.chunks(3).try_for_each(|p| writeln!(out, "{}", join(p))),
+        Value::MatrixArray(a) => a.chunks(16).try_for_each(|p| writeln!(out, "{}", join(p))),
+        Value::StringArray(a) => a.iter().try_for_each(|t| writeln!(out, "{}", t.text())),
+        Value::Elements(e) => {
+            for (i, index) in e.indices().enumerate() {
+                let numbers = e.element(i).unwrap_or_default();
+                writeln!(out, "[{index}] {}", join(&numbers))?;
+            }
+            Ok(())
+        }
+        Value::List(items) => items.iter().try_for_each(|x| write_value(out, x)),
+        other => {
+            serde_json::to_writer_pretty(&mut *out, other).map_err(std::io::Error::other)?;
+            writeln!(out)
+        }
+    }
+}

@@ -1,0 +1,259 @@
+//! `mayaio info FILE`: what a scene holds (version, units, requires, references, nodes by
+//! type, connections, script nodes), or, for other kinds of file, their own summary
+//! (`image info`, `anim info`, `mov info`, `iff tree`).
+
+use std::collections::BTreeMap;
+
+use clap::{Args, Parser};
+use mayaio::ascii::scene::Scene;
+use mayaio::ascii::Command;
+use mayaio::detect::FileKind;
+use serde::Serialize;
+
+use super::LoadArgs;
+use crate::common::{print_json, CmdResult, Ctx, Failure};
+
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// A Maya ASCII scene (or an IFF image, .anim, .mov, .mb / IFF file: each gets its own
+    /// summary).
+    pub file: String,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+#[derive(Serialize)]
+struct UnitsJson {
+    linear: String,
+    angular: String,
+    time: String,
+}
+
+#[derive(Serialize)]
+struct RequireJson {
+    plugin: String,
+    version: String,
+    node_types: Vec<String>,
+    data_types: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct ReferenceJson {
+    path: String,
+    namespace: Option<String>,
+    reference_node: Option<String>,
+    file_type: Option<String>,
+    deferred: bool,
+    resolved: Option<String>,
+    status: mayaio::ascii::scene::ReferenceStatus,
+}
+
+#[derive(Serialize)]
+struct InfoJson<'a> {
+    file: &'a str,
+    kind: &'static str,
+    version: Option<String>,
+    codeset: Option<String>,
+    units: UnitsJson,
+    requires: Vec<RequireJson>,
+    references: Vec<ReferenceJson>,
+    /// Nodes this file creates (live createNode statements).
+    nodes: usize,
+    /// Created nodes by type.
+    node_types: BTreeMap<String, usize>,
+    /// connectAttr statements in this file.
+    connections: usize,
+    /// Connections in effect after disconnectAttr (this file's and loaded references').
+    connections_in_effect: usize,
+    /// Every live node, created or not (default, referenced, named only).
+    nodes_known: usize,
+    statements: usize,
+    script_nodes: Vec<mayaio::ascii::scene::ScriptNode>,
+    /// Statements outside the Maya ASCII grammar (Maya would run them as MEL).
+    foreign_statements: usize,
+    file_info: BTreeMap<String, String>,
+    problems: Vec<String>,
+}
+
+pub fn info(ctx: &Ctx, args: InfoArgs) -> CmdResult {
+    let kind = super::kind_of(ctx, &args.file)?;
+    match kind {
+        FileKind::MayaAscii | FileKind::Unknown => {}
+        other => return dispatch(ctx, other, &args),
+    }
+    let scene = super::load(ctx, &args.file, &args.load)?;
+    let summary = summarise(&scene, &args.file);
+    if args.json {
+        return print_json(&summary);
+    }
+    print_text(&summary);
+    Ok(())
+}
+
+fn summarise<'a>(scene: &Scene, file: &'a str) -> InfoJson<'a> {
+    let units = scene.units();
+    let doc = scene.document();
+    let connect_statements = doc
+        .statements()
+        .filter(|s| s.command() == Command::ConnectAttr)
+        .count();
+    InfoJson {
+        file,
+        kind: FileKind::MayaAscii.name(),
+        version: scene.version().map(str::to_string),
+        codeset: doc.header().codeset.clone(),
+        units: UnitsJson {
+            linear: units.linear.name().to_string(),
+            angular: units.angular.name().to_string(),
+            time: units.time.name().to_string(),
+        },
+        requires: scene
+            .requires()
+            .iter()
+            .map(|r| RequireJson {
+                plugin: r.plugin.clone(),
+                version: r.version.clone(),
+                node_types: r.node_types.clone(),
+                data_types: r.data_types.clone(),
+            })
+            .collect(),
+        references: scene
+            .references()
+            .iter()
+            .map(|r| ReferenceJson {
+                path: r.path.clone(),
+                namespace: r.namespace.clone(),
+                reference_node: r.reference_node.clone(),
+                file_type: r.file_type.clone(),
+                deferred: r.deferred,
+                resolved: r.resolved.as_ref().map(|p| p.display().to_string()),
+                status: r.status.clone(),
+            })
+            .collect(),
+        nodes: scene.created_count(),
+        node_types: scene.created_type_counts(),
+        connections: connect_statements,
+        connections_in_effect: scene.connections().count(),
+        nodes_known: scene.node_count(),
+        statements: doc.statements().count(),
+        script_nodes: scene.script_nodes(),
+        foreign_statements: scene.foreign_statements().len(),
+        file_info: scene
+            .file_info()
+            .iter()
+            .map(|f| (f.key.clone(), f.value.clone()))
+            .collect(),
+        problems: scene.problems().iter().map(|p| p.to_string()).collect(),
+    }
+}
+
+fn print_text(s: &InfoJson<'_>) {
+    println!(
+        "{}: Maya ASCII {}{}",
+        s.file,
+        s.version.as_deref().unwrap_or("(no version)"),
+        s.codeset
+            .as_deref()
+            .map(|c| format!(", codeset {c}"))
+            .unwrap_or_default()
+    );
+    println!(
+        "units: linear {}, angular {}, time {}",
+        s.units.linear, s.units.angular, s.units.time
+    );
+    if !s.requires.is_empty() {
+        let list: Vec<String> = s
+            .requires
+            .iter()
+            .map(|r| format!("{} {}", r.plugin, r.version))
+            .collect();
+        println!("requires: {}", list.join(", "));
+    }
+    println!("references: {}", s.references.len());
+    for r in &s.references {
+        println!(
+            "  {} {}{}",
+            r.namespace.as_deref().unwrap_or("-"),
+            r.path,
+            if r.deferred { " (deferred)" } else { "" }
+        );
+    }
+    println!(
+        "nodes: {} created ({} known in all), {} statements",
+        s.nodes, s.nodes_known, s.statements
+    );
+    let mut by_count: Vec<(&String, &usize)> = s.node_types.iter().collect();
+    by_count.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
+    for (t, n) in by_count {
+        println!("  {n:>7} {t}");
+    }
+    println!(
+        "connections: {} connectAttr ({} in effect)",
+        s.connections, s.connections_in_effect
+    );
+    println!("script nodes: {}", s.script_nodes.len());
+    for sn in &s.script_nodes {
+        println!(
+            "  {} ({}, {:?}{})",
+            sn.name,
+            sn.language,
+            sn.timing,
+            if sn.runs_on_open {
+                ", runs on open in Maya"
+            } else {
+                ""
+            }
+        );
+    }
+    if s.foreign_statements > 0 {
+        println!(
+            "statements outside the Maya ASCII grammar (kept, never run): {}",
+            s.foreign_statements
+        );
+    }
+    for p in &s.problems {
+        eprintln!("{p}");
+    }
+}
+
+/// The summaries of other kinds of file, through their own commands.
+#[derive(Parser)]
+#[command(no_binary_name = true)]
+enum Other {
+    #[command(subcommand)]
+    Image(crate::image_cmd::ImageCommand),
+    #[command(subcommand)]
+    Anim(crate::anim_cmd::AnimCommand),
+    #[command(subcommand)]
+    Mov(crate::anim_cmd::MovCommand),
+    #[command(subcommand)]
+    Iff(crate::iff_cmd::IffCommand),
+}
+
+fn dispatch(ctx: &Ctx, kind: FileKind, args: &InfoArgs) -> CmdResult {
+    let mut argv: Vec<&str> = match kind {
+        FileKind::IffImage => vec!["image", "info"],
+        FileKind::Anim => vec!["anim", "info"],
+        FileKind::Mov => vec!["mov", "info"],
+        FileKind::MayaBinary | FileKind::Iff => vec!["iff", "tree"],
+        FileKind::MayaAscii | FileKind::Unknown => {
+            return Err(Failure::Usage(format!(
+                "{}: not a kind of file mayaio can summarise",
+                args.file
+            )))
+        }
+    };
+    if args.json {
+        argv.push("--json");
+    }
+    argv.extend(["--", args.file.as_str()]);
+    let other = Other::try_parse_from(argv).map_err(|e| Failure::Usage(e.to_string()))?;
+    match other {
+        Other::Image(cmd) => crate::image_cmd::run(ctx, cmd),
+        Other::Anim(cmd) => crate::anim_cmd::run(ctx, cmd),
+        Other::Mov(cmd) => crate::anim_cmd::mov_run(ctx, cmd),
+        Other::Iff(cmd) => crate::iff_cmd::run(ctx, cmd),
+    }
+}
