@@ -134,3 +134,52 @@ pub use json::to_json;
 pub use listing::{ls, tree};
 pub use refs::refs;
 pub use set::set;
+
+/// Where a command's output goes: atomically replaced files and stdout through the
+/// opener, but devices and FIFOs (`/dev/null`, a named pipe) written in place, since
+/// renaming a temporary file over them would replace the device itself.
+pub(crate) enum Sink {
+    Atomic(mayaio::io::Output),
+    Direct(std::fs::File),
+}
+
+impl Sink {
+    pub(crate) fn create(ctx: &Ctx, name: &str) -> Result<Sink, Failure> {
+        let special =
+            name != "-" && std::fs::metadata(name).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        if special {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(name)
+                .map_err(|e| mayaio::Error::io(name, e))?;
+            return Ok(Sink::Direct(file));
+        }
+        Ok(Sink::Atomic(ctx.opener.create(name)?))
+    }
+
+    pub(crate) fn commit(self) -> Result<(), Failure> {
+        match self {
+            Sink::Atomic(out) => Ok(out.commit()?),
+            Sink::Direct(mut file) => {
+                std::io::Write::flush(&mut file)?;
+                Ok(())
+            }
+        }
+    }
+}
+
+impl std::io::Write for Sink {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Sink::Atomic(out) => out.write(buf),
+            Sink::Direct(file) => file.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Sink::Atomic(out) => out.flush(),
+            Sink::Direct(file) => file.flush(),
+        }
+    }
+}

@@ -295,7 +295,7 @@ fn write_scene<W: Write>(
 
 pub fn to_json(ctx: &Ctx, args: ToJsonArgs) -> CmdResult {
     let scene = super::load(ctx, &args.file, &args.load)?;
-    let out = ctx.opener.create(&args.output)?;
+    let out = super::Sink::create(ctx, &args.output)?;
     let mut w = Writer {
         out: std::io::BufWriter::with_capacity(1 << 16, out),
         pretty: args.pretty,

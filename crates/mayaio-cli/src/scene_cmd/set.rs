@@ -395,7 +395,7 @@ pub fn set(ctx: &Ctx, args: SetArgs) -> CmdResult {
         changed_lines: lines(&report.changed),
         inserted_lines: lines(&report.inserted),
     };
-    let mut out = ctx.opener.create(&output)?;
+    let mut out = super::Sink::create(ctx, &output)?;
     scene
         .document()
         .write_to(&mut out)
