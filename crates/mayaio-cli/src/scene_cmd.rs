@@ -14,7 +14,6 @@ mod json;
 mod listing;
 mod refs;
 mod set;
-mod shim;
 
 use clap::{Args, ValueEnum};
 use mayaio::ascii::scene::{LoadOptions, ReferenceMode, RootMapping, Scene};

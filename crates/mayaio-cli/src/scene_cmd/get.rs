@@ -6,12 +6,9 @@ use std::io::Write;
 
 use clap::Args;
 use mayaio::ascii::scene::{Attr, Node};
-use mayaio::ascii::schema::Schema;
-use mayaio::ascii::value::{link_children, parse_add_attr, AttrDef, PlugPath, SetAttr, Value};
+use mayaio::ascii::value::{AttrDef, PlugPath, SetAttr, Value};
 use serde::Serialize;
 
-#[allow(unused_imports)]
-use super::shim::AttrValues;
 use super::LoadArgs;
 use crate::common::{print_json, CmdResult, Ctx, Failure};
 
@@ -30,17 +27,6 @@ pub struct GetArgs {
     pub load: LoadArgs,
 }
 
-/// The dynamic attributes of a node (its `addAttr` statements), children linked.
-pub(super) fn dynamic_defs(node: &Node<'_>) -> Vec<AttrDef> {
-    let mut defs: Vec<AttrDef> = node
-        .add_attr_statements()
-        .iter()
-        .filter_map(|s| parse_add_attr(s).ok().map(|a| a.def))
-        .collect();
-    link_children(&mut defs);
-    defs
-}
-
 /// The definition of an attribute path (`t`, `uvst[0].uvsp`): the file's own first, then
 /// the schema's for the node's type.
 pub(super) fn definition<'a>(
@@ -52,7 +38,7 @@ pub(super) fn definition<'a>(
     if let Some(d) = dynamic.iter().find(|d| d.is_named(path.leaf())) {
         return Some(Cow::Borrowed(d));
     }
-    let schema = Schema::builtin();
+    let schema = node.scene().schema();
     let node_type = node.type_name().unwrap_or("node");
     let names = path.names();
     schema
@@ -107,7 +93,7 @@ pub fn get(ctx: &Ctx, args: GetArgs) -> CmdResult {
     let scene = super::load(ctx, &args.file, &args.load)?;
     let (node_name, attr_name) = super::split_plug(&args.plug)?;
     let node = scene.get(node_name)?;
-    let dynamic = dynamic_defs(&node);
+    let dynamic = node.dynamic_attributes();
     let def = definition(&node, &dynamic, attr_name);
     let Some(attr) = find_attr(&node, &dynamic, attr_name) else {
         return not_set(&node, attr_name, def.as_deref(), &args);

@@ -10,8 +10,6 @@ use mayaio::ascii::scene::{Node, Origin, Scene};
 use mayaio::ascii::value::SetAttr;
 use serde::Serialize;
 
-#[allow(unused_imports)]
-use super::shim::NodeValues;
 use super::LoadArgs;
 use crate::common::{CmdResult, Ctx, Failure};
 

@@ -13,8 +13,6 @@ use mayaio::ascii::value::{decode_set_attr, AttrDef, DecodeContext, UnitKind, Va
 use mayaio::ascii::Command;
 use serde::Serialize;
 
-#[allow(unused_imports)]
-use super::shim::AttrValues;
 use super::LoadArgs;
 use crate::common::{print_json, CmdResult, Ctx, Failure};
 
@@ -68,7 +66,7 @@ fn usage(msg: impl Into<String>) -> Failure {
 
 /// Decides the type: `--type`, else the value the file has, else the definition.
 fn target(args: &SetArgs, node: &Node<'_>, attr_name: &str) -> Result<Target, Failure> {
-    let dynamic = super::get::dynamic_defs(node);
+    let dynamic = node.dynamic_attributes();
     let def: Option<AttrDef> =
         super::get::definition(node, &dynamic, attr_name).map(|d| d.into_owned());
     let existing = super::get::find_attr(node, &dynamic, attr_name);
@@ -411,8 +409,8 @@ pub fn set(ctx: &Ctx, args: SetArgs) -> CmdResult {
 /// before anything is written.
 fn verify(scene: &Scene, node: &str, report: &mayaio::ascii::scene::EditReport) -> CmdResult {
     let node = scene.get(node)?;
-    let dynamic = super::get::dynamic_defs(&node);
-    let schema = mayaio::ascii::schema::Schema::builtin();
+    let dynamic = node.dynamic_attributes();
+    let schema = scene.schema();
     for &id in report.changed.iter().chain(&report.inserted) {
         let Some(s) = scene.document().get(id) else {
             continue;
