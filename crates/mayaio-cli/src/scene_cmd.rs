@@ -95,7 +95,7 @@ pub(crate) fn load(ctx: &Ctx, file: &str, load: &LoadArgs) -> Result<Scene, Fail
             match kind_of(ctx, file) {
                 Ok(kind) if kind != FileKind::MayaAscii && kind != FileKind::Unknown => {
                     Err(Failure::Usage(format!(
-                        "{file}: a {} file, not a Maya ASCII scene",
+                        "{file}: not a Maya ASCII scene (detected: {})",
                         kind.name()
                     )))
                 }

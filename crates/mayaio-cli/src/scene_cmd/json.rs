@@ -207,6 +207,10 @@ fn node_json(n: &Node<'_>, args: &ToJsonArgs, errors: &mut usize) -> NodeJson {
                     }
                     Err(e) => {
                         *errors += 1;
+                        // The first few go to stderr too, located.
+                        if *errors <= 10 {
+                            eprintln!("mayaio: {e}");
+                        }
                         AttrJson {
                             line,
                             error: Some(e.to_string()),
