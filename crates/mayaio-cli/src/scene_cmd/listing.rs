@@ -263,21 +263,24 @@ pub fn tree(ctx: &Ctx, args: TreeArgs) -> CmdResult {
         None => scene.roots(),
     };
     let max_depth = args.max_depth.unwrap_or(usize::MAX).max(1);
+    if args.json {
+        let walk = Walk {
+            max_depth,
+            transforms: args.transforms,
+            out: &mut std::io::sink(),
+        };
+        let trees: Vec<TreeJson> = starts
+            .into_iter()
+            .filter_map(|n| walk.json(n, None, 0))
+            .collect();
+        return print_json(&trees);
+    }
     let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
     let mut walk = Walk {
         max_depth,
         transforms: args.transforms,
         out: &mut stdout,
     };
-    if args.json {
-        let trees: Vec<TreeJson> = starts
-            .into_iter()
-            .filter_map(|n| walk.json(n, None, 0))
-            .collect();
-        drop(walk);
-        drop(stdout);
-        return print_json(&trees);
-    }
     for n in starts {
         walk.text(n, None, 0)?;
     }

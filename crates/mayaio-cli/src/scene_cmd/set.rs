@@ -136,12 +136,12 @@ fn boolean(s: &str) -> Result<bool, Failure> {
 fn with_count<'v>(values: &'v [String], per: usize, what: &str) -> Result<&'v [String], Failure> {
     if let Some((first, rest)) = values.split_first() {
         if first.parse::<usize>().ok() == Some(rest.len() / per.max(1))
-            && rest.len() % per.max(1) == 0
+            && rest.len().is_multiple_of(per.max(1))
         {
             return Ok(rest);
         }
     }
-    if values.len() % per.max(1) != 0 {
+    if !values.len().is_multiple_of(per.max(1)) {
         return Err(usage(format!(
             "a {what} wants {per} numbers per element, got {}",
             values.len()
