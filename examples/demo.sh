@@ -74,3 +74,21 @@ changed = sum(1 for a, b in zip(before.splitlines(), after.splitlines()) if a !=
 print(f"edited the texture path: {changed} line changed, written to {sys.argv[1]}")
 PY
 mayaio check "$out/scene_retextured.ma" && echo "mayaio check: the edited scene is clean"
+
+# --- Scenes (mayaio info / tree / get / set / connections / refs / to-json) ------------------
+say "Scene summary of examples/scene.ma (script nodes listed, never run)"
+mayaio info scene.ma
+say "The DAG, and the referenced prop.ma read: its nodes under their namespace"
+mayaio tree scene.ma
+mayaio ls scene.ma --references all --name "prop:*" --long --show-type
+say "Typed values: box.translate (file units) and the texture path"
+mayaio get scene.ma box.translate
+mayaio get scene.ma wood.fileTextureName
+say "What feeds the shading group, followed all the way up"
+mayaio connections scene.ma woodSG --upstream --depth 0
+mayaio refs scene.ma --recursive --all
+say "An edit: move the box up; one line changes, every other byte stays"
+mayaio set scene.ma box.translate 0 2 0 -o "$out/scene_moved.ma"
+diff scene.ma "$out/scene_moved.ma" || true
+mayaio to-json scene.ma -o "$out/scene.json"
+echo "the whole scene as JSON: $out/scene.json ($(wc -c < "$out/scene.json") bytes)"
