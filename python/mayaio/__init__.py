@@ -13,23 +13,27 @@ import os
 from typing import Any, Union
 
 from . import _native, anim, ascii, iff, image, mov
+from . import scene as scene
 from ._native import FormatError
 
 __version__: str = _native.__version__
 
 __all__ = ["FormatError", "__version__", "anim", "ascii", "iff", "image", "mov", "read"]
+__all__ += ["scene"]
 
 
 def read(path: Union[str, os.PathLike[str]]) -> Any:
     """Reads a file and returns the document for its kind (detected from its content).
 
+    Maya ASCII scenes come back as :class:`mayaio.scene.Scene` (their statement document
+    is ``scene.document`` or ``mayaio.ascii.read(path)``).
     Maya IFF images come back as :class:`mayaio.image.Image`, ``.anim`` files as
     :class:`mayaio.anim.AnimFile`, ``.mov`` files as channel arrays, and other structured
     IFF files (``.mb`` and nCache included) as :class:`mayaio.iff.File`.
     """
     kind = _native.detect_kind(path)
     readers = {
-        "maya-ascii": ascii.read,
+        "maya-ascii": scene.read,
         "iff": iff.read,
         "iff-image": image.read,
         "maya-binary": iff.read,

@@ -12,6 +12,7 @@ mod iff;
 mod source;
 
 mod image;
+mod scene;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -23,5 +24,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     anim::register(m)?;
 
     image::register(m)?;
+    scene::register(m)?;
     Ok(())
 }
