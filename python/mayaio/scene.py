@@ -68,6 +68,7 @@ def read(
     search_paths: Sequence[PathLike] = (),
     root_mappings: Sequence[str] = (),
     variables: Optional[Mapping[str, str]] = None,
+    schema_files: Sequence[PathLike] = (),
     lenient: bool = False,
     threads: int = 0,
 ) -> Scene:
@@ -78,7 +79,9 @@ def read(
     referenced .ma files are read recursively and their nodes are addressable through
     their namespace. Paths resolve relative to the referencing file, then in
     ``search_paths``; ``root_mappings`` (``"C:/proj=/mnt/proj"``) rewrite path roots and
-    ``variables`` give ``$VAR`` / ``%VAR%`` values before the environment. ``lenient``
+    ``variables`` give ``$VAR`` / ``%VAR%`` values before the environment.
+    ``schema_files`` add attribute definitions (studio node types) to the built-in schema
+    that types values. ``lenient``
     keeps a broken file end (see :func:`mayaio.ascii.read`).
     """
     return _native.read_scene(
@@ -87,6 +90,7 @@ def read(
         search_paths=[os.fspath(p) for p in search_paths],
         root_mappings=list(root_mappings),
         variables=dict(variables) if variables is not None else None,
+        schema_files=[os.fspath(p) for p in schema_files],
         lenient=lenient,
         threads=threads,
     )

@@ -47,9 +47,18 @@ fn load_options(
     search_paths: Vec<PathBuf>,
     root_mappings: Vec<String>,
     variables: Option<std::collections::HashMap<String, String>>,
+    schema_files: Vec<PathBuf>,
     lenient: bool,
     threads: usize,
 ) -> PyResult<LoadOptions> {
+    // Studio attribute definitions extend the built-in schema.
+    let schema = if schema_files.is_empty() {
+        None
+    } else {
+        Some(std::sync::Arc::new(
+            mayaio::ascii::schema::Schema::with_user_files(&schema_files).py_err()?,
+        ))
+    };
     let references = match references {
         "none" => ReferenceMode::None,
         "loaded" => ReferenceMode::Loaded,
@@ -78,6 +87,7 @@ fn load_options(
             ..Default::default()
         },
         max_depth: 0,
+        schema,
     })
 }
 
@@ -93,7 +103,15 @@ impl PyScene {
     #[staticmethod]
     #[pyo3(signature = (data, *, lenient = false, threads = 0))]
     fn parse(py: Python<'_>, data: Vec<u8>, lenient: bool, threads: usize) -> PyResult<PyScene> {
-        let options = load_options("none", Vec::new(), Vec::new(), None, lenient, threads)?;
+        let options = load_options(
+            "none",
+            Vec::new(),
+            Vec::new(),
+            None,
+            Vec::new(),
+            lenient,
+            threads,
+        )?;
         let scene = py
             .detach(|| {
                 let doc = mayaio::ascii::Document::parse_with(data, &options.read)?;
@@ -605,7 +623,7 @@ impl PyScene {
 
 /// Reads a scene; references are loaded as `references` asks (`none`, `loaded`, `all`).
 #[pyfunction]
-#[pyo3(signature = (path, *, references = "none", search_paths = Vec::new(), root_mappings = Vec::new(), variables = None, lenient = false, threads = 0))]
+#[pyo3(signature = (path, *, references = "none", search_paths = Vec::new(), root_mappings = Vec::new(), variables = None, schema_files = Vec::new(), lenient = false, threads = 0))]
 #[allow(clippy::too_many_arguments)] // mirrors the keyword arguments of mayaio.scene.read
 fn read_scene(
     py: Python<'_>,
@@ -614,6 +632,7 @@ fn read_scene(
     search_paths: Vec<PathBuf>,
     root_mappings: Vec<String>,
     variables: Option<std::collections::HashMap<String, String>>,
+    schema_files: Vec<PathBuf>,
     lenient: bool,
     threads: usize,
 ) -> PyResult<PyScene> {
@@ -622,6 +641,7 @@ fn read_scene(
         search_paths,
         root_mappings,
         variables,
+        schema_files,
         lenient,
         threads,
     )?;
