@@ -427,18 +427,19 @@ impl PyScene {
     /// (`double3` is implied for 3 numbers on the known compounds like `t`).
     #[pyo3(signature = (node, attr, value, *, r#type = None))]
     fn set_attr(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         node: &Bound<'_, PyAny>,
         attr: &str,
         value: &Bound<'_, PyAny>,
         r#type: Option<&str>,
     ) -> PyResult<PyEditReport> {
-        let name = node_name(py, node)?;
+        let name = node_name(slf.py(), node)?;
+        let encoding = slf.borrow().scene.document().encoding();
         let mut args = Vec::new();
-        values::args_from_py(value, self.scene.document().encoding(), &mut args)?;
-        let r = self.scene.set_attr(&name, attr, r#type, &args).py_err()?;
-        Ok(self.edited(r))
+        values::args_from_py(value, encoding, &mut args)?;
+        let mut me = slf.borrow_mut();
+        let r = me.scene.set_attr(&name, attr, r#type, &args).py_err()?;
+        Ok(me.edited(r))
     }
 
     /// Creates a node (`createNode type -n name [-p parent] [-s]`, `rename -uid`); the
@@ -476,22 +477,23 @@ impl PyScene {
 
     /// Deletes a node and every statement that refers to it (attributes, connections,
     /// relationship members, selects, children not reparented elsewhere).
-    fn delete_node(&mut self, py: Python<'_>, node: &Bound<'_, PyAny>) -> PyResult<PyEditReport> {
-        let name = node_name(py, node)?;
-        let r = self.scene.delete_node(&name).py_err()?;
-        Ok(self.edited(r))
+    fn delete_node(slf: &Bound<'_, Self>, node: &Bound<'_, PyAny>) -> PyResult<PyEditReport> {
+        let name = node_name(slf.py(), node)?;
+        let mut me = slf.borrow_mut();
+        let r = me.scene.delete_node(&name).py_err()?;
+        Ok(me.edited(r))
     }
 
     /// Renames a node; every statement that names it is updated.
     fn rename_node(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         node: &Bound<'_, PyAny>,
         new_name: &str,
     ) -> PyResult<PyEditReport> {
-        let name = node_name(py, node)?;
-        let r = self.scene.rename_node(&name, new_name).py_err()?;
-        Ok(self.edited(r))
+        let name = node_name(slf.py(), node)?;
+        let mut me = slf.borrow_mut();
+        let r = me.scene.rename_node(&name, new_name).py_err()?;
+        Ok(me.edited(r))
     }
 
     /// Renames a namespace (nodes, plugs, references, reference edits).
@@ -504,20 +506,21 @@ impl PyScene {
     /// `relative` keeps the local transform (`parent -r`).
     #[pyo3(signature = (node, parent, *, add = false, relative = false))]
     fn reparent(
-        &mut self,
-        py: Python<'_>,
+        slf: &Bound<'_, Self>,
         node: &Bound<'_, PyAny>,
         parent: Option<&Bound<'_, PyAny>>,
         add: bool,
         relative: bool,
     ) -> PyResult<PyEditReport> {
+        let py = slf.py();
         let name = node_name(py, node)?;
         let parent = parent.map(|p| node_name(py, p)).transpose()?;
-        let r = self
+        let mut me = slf.borrow_mut();
+        let r = me
             .scene
             .reparent(&name, parent.as_deref(), ReparentOptions { add, relative })
             .py_err()?;
-        Ok(self.edited(r))
+        Ok(me.edited(r))
     }
 
     /// `connectAttr src dst` (plugs `node.attr`); `force` replaces an existing input.
