@@ -27,6 +27,11 @@ use info::{
 };
 use node::{connection_obj, node_obj, nodes_obj, parse_direction, PyAttribute, PyNode};
 
+/// A traversal step: the node reached, its depth, the connection that led there.
+type Hop = (Py<PyNode>, usize, Py<PyConnection>);
+/// A relationship: kind, owner, members.
+type RelationshipTuple = (String, Option<Py<PyNode>>, Vec<Py<PyNode>>);
+
 /// A Maya ASCII scene.
 #[pyclass(module = "mayaio.scene", name = "Scene")]
 pub struct PyScene {
@@ -249,7 +254,7 @@ impl PyScene {
         depth: usize,
         types: Option<Vec<String>>,
         attr: Option<String>,
-    ) -> PyResult<Vec<(Py<PyNode>, usize, Py<PyConnection>)>> {
+    ) -> PyResult<Vec<Hop>> {
         let py = slf.py();
         let d = parse_direction(direction)?;
         let name = node_name(py, node)?;
@@ -278,9 +283,7 @@ impl PyScene {
     }
 
     /// `relationship` statements: (kind, owner, members).
-    fn relationships(
-        slf: &Bound<'_, Self>,
-    ) -> PyResult<Vec<(String, Option<Py<PyNode>>, Vec<Py<PyNode>>)>> {
+    fn relationships(slf: &Bound<'_, Self>) -> PyResult<Vec<RelationshipTuple>> {
         let py = slf.py();
         let handle = slf.clone().unbind();
         let me = slf.borrow();

@@ -51,6 +51,9 @@ impl PyConnection {
     }
 }
 
+/// A `-rdi` preload record: (depth, namespace, reference node, path, deferred).
+type PreloadTuple = (u32, Option<String>, Option<String>, String, bool);
+
 /// A file reference (`file -r`) and what became of it.
 #[pyclass(module = "mayaio.scene", name = "Reference", frozen)]
 pub struct PyReference {
@@ -90,7 +93,7 @@ pub struct PyReference {
     /// Nested references from the `-rdi` preload records: (depth, namespace, reference
     /// node, path, deferred).
     #[pyo3(get)]
-    nested: Vec<(u32, Option<String>, Option<String>, String, bool)>,
+    nested: Vec<PreloadTuple>,
     /// The `file -r` statement's id.
     #[pyo3(get)]
     statement: StatementId,
