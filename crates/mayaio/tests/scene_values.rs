@@ -158,3 +158,19 @@ fn every_corpus_node_value_decodes_and_meshes_are_consistent() {
     assert!(curves > 0, "{curves}");
     eprintln!("{values} values ({opaque} opaque plug-in payloads), {meshes} meshes, {curves} nurbs curves");
 }
+
+#[test]
+fn compounds_serialize_only_their_numbers_and_decode_all_matches_decoded() {
+    let s = scene("createNode transform -n \"a\";\n\tsetAttr \".t\" -type \"double3\" 1 2 3 ;\n\tsetAttr \".s\" -type \"double3\" 2 2 2 ;\n");
+    let a = s.get("a").unwrap();
+    let json = serde_json::to_value(a.value("t").unwrap().unwrap()).unwrap();
+    assert_eq!(
+        json.to_string().matches("\"values\":[1.0,2.0,3.0]").count(),
+        1,
+        "{json}"
+    );
+    let one: Vec<usize> = s.decode_all(1, |_, v| v.len());
+    let many: Vec<usize> = s.decode_all(0, |_, v| v.len());
+    assert_eq!(one, many);
+    assert_eq!(one.iter().sum::<usize>(), 2);
+}

@@ -32,6 +32,19 @@ impl Output {
         let name = logical.to_string();
         let io_err = |e: io::Error| crate::Error::io(name.clone(), e);
         let sink = match logical {
+            LogicalName::Path(p) | LogicalName::Mmap(p)
+                if std::fs::metadata(p).is_ok_and(|m| !m.is_file() && !m.is_dir()) =>
+            {
+                // A device, FIFO or socket (`/dev/null`, a named pipe): renaming a temp
+                // file over it would replace the device with a plain file, so the bytes
+                // go to it directly, as a stream.
+                Sink::Stream(Box::new(
+                    std::fs::OpenOptions::new()
+                        .write(true)
+                        .open(p)
+                        .map_err(io_err)?,
+                ))
+            }
             LogicalName::Path(p) | LogicalName::Mmap(p) => {
                 let target = real_target(p);
                 let dir = match target.parent() {
@@ -219,6 +232,18 @@ mod tests {
         out.write_all(b"NEW").unwrap();
         out.commit().unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"NEW bytes");
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn devices_are_written_in_place_never_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let mut out = Opener::new().create("/dev/null").unwrap();
+        assert!(!out.is_seekable());
+        out.write_all(b"discarded").unwrap();
+        out.commit().unwrap();
+        let meta = std::fs::metadata("/dev/null").unwrap();
+        assert!(meta.file_type().is_char_device(), "/dev/null was replaced");
     }
 
     #[cfg(unix)]

@@ -161,12 +161,24 @@ impl NumericKind {
 }
 
 /// A numeric compound value (`double3`, `float2`, `long3` ...), in the file's units.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Numeric {
     pub kind: NumericKind,
-    /// The first [`NumericKind::len`] entries are the values.
+    /// The first [`NumericKind::len`] entries are the values (only those are serialized).
     pub values: [f64; 4],
     pub unit: UnitKind,
+}
+
+/// Serialized as `{kind, values, unit}` with only the numbers the compound holds.
+impl serde::Serialize for Numeric {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("Numeric", 3)?;
+        st.serialize_field("kind", &self.kind)?;
+        st.serialize_field("values", self.as_slice())?;
+        st.serialize_field("unit", &self.unit)?;
+        st.end()
+    }
 }
 
 impl Numeric {
