@@ -174,3 +174,13 @@ fn compounds_serialize_only_their_numbers_and_decode_all_matches_decoded() {
     assert_eq!(one, many);
     assert_eq!(one.iter().sum::<usize>(), 2);
 }
+
+#[test]
+fn rename_with_the_long_uuid_flag_sets_the_uuid_not_the_name() {
+    let s = scene("createNode animCurveTL -n \"c\";\n\trename -uuid \"0F1E2D3C-0000-1111-2222-333344445555\";\n");
+    let c = s.get("c").expect("still named c");
+    assert_eq!(
+        c.uuid().as_deref(),
+        Some("0F1E2D3C-0000-1111-2222-333344445555")
+    );
+}

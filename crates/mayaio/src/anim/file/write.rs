@@ -70,7 +70,8 @@ fn name(text: &str) -> String {
         && !text
             .bytes()
             .any(|b| b.is_ascii_whitespace() || matches!(b, b';' | b'{' | b'}' | b'"'))
-        && !text.starts_with("//")
+        // A word may not start a comment, nor be a lone '/' (a lexing error).
+        && !text.starts_with('/')
         && !text.starts_with('#')
         && !text.as_bytes()[0].is_ascii_digit();
     if plain {

@@ -398,7 +398,9 @@ impl Builder<'_> {
 
     fn rename(&mut self, s: &Statement<'_>) {
         // `rename -uid "..."` is one per node: keep the statement, read the UUID on demand.
-        let is_uid = memchr::memmem::find(s.text(), b"-uid").is_some();
+        // Maya writes `-uid`; `-uuid` is the same flag's long name.
+        let is_uid = memchr::memmem::find(s.text(), b"-uid").is_some()
+            || memchr::memmem::find(s.text(), b"-uuid").is_some();
         let p = if is_uid { None } else { self.parsed(s) };
         if is_uid {
             if self.current == NONE {
