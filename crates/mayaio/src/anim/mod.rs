@@ -7,6 +7,8 @@
 //! - [`tangents`]: the vectors of every computed tangent type (and how sure we are).
 //! - [`eval`]: evaluation as AnimX/Maya does it, batch evaluation, tick rounding.
 //! - [`node`]: building curves from the raw attribute arrays of an animCurve node.
+//! - [`scene`]: animCurve nodes of Maya ASCII scenes to curves and back, `.anim`
+//!   export and import (paste) against a scene.
 
 pub mod curve;
 pub mod eval;
@@ -15,6 +17,7 @@ pub mod json;
 pub mod key;
 pub mod mov;
 pub mod node;
+pub mod scene;
 pub mod tangents;
 pub mod types;
 
