@@ -1,5 +1,11 @@
-//! `mayaio anim info|eval|plot|convert` and `mayaio mov info|export|import`: animation
-//! curves from `.anim` files (or their JSON form), and `.mov` channel files.
+//! `mayaio anim info|eval|plot|convert|export|import` and `mayaio mov info|export|import`:
+//! animation curves from `.anim` files (or their JSON form) or from the animCurve nodes of
+//! Maya ASCII scenes (told apart by content), and `.mov` channel files.
+//!
+//! A scene given where an `.anim` file is expected reads as the clipboard `anim export`
+//! would write (every curve with the `node.attr` it drives), plus the curves that drive
+//! nothing, named by their node. Channels may be named as Maya writes them (`pCube1.tx`),
+//! by long name (`pCube1.translateX`), by DAG path, or by the curve node's name.
 //!
 //! Times on the command line and in the output are in the file's units (frames of its
 //! time unit; input values for unitless-input curves) and values in the file's display
@@ -13,7 +19,10 @@ use std::io::Write;
 
 use clap::{Args, Subcommand, ValueEnum};
 use mayaio::anim::file::{self, AnimFile, CurveUnits, ReadOptions, Strictness, WriteOptions};
+use mayaio::anim::scene::{self as anim_scene, ExportOptions, ImportOptions, PasteMode};
 use mayaio::anim::{json, Curve};
+use mayaio::ascii::scene::{LoadOptions, Scene};
+use mayaio::ascii::Document;
 use mayaio::error::{Diagnostic, Severity};
 use mayaio::units::Units;
 use serde_json::{json, Value};
@@ -33,6 +42,75 @@ pub enum AnimCommand {
     /// Convert between .anim and its JSON form (by the names' extensions), or rewrite an
     /// .anim file in Maya's layout.
     Convert(ConvertArgs),
+    /// Write the animation of a Maya ASCII scene as an .anim file (like File > Export
+    /// Selection with the animImportExport plug-in).
+    Export(ExportArgs),
+    /// Paste the curves of an .anim file (or JSON, or another scene) onto a scene's
+    /// attributes as animCurve nodes, and write the scene (every other byte kept).
+    Import(ImportArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// The scene (.ma or .ma.gz).
+    scene: String,
+    /// Output .anim (or .json for mayaio's JSON form); `-` for stdout.
+    #[arg(short, long)]
+    output: String,
+    /// Objects to export, in clipboard row order (default: every animated node).
+    #[arg(long, value_delimiter = ',')]
+    nodes: Vec<String>,
+    /// Also the DAG descendants of --nodes, with placeholders for un-animated ones.
+    #[arg(long, requires = "nodes")]
+    hierarchy: bool,
+    /// Also curves that drive nothing (written as `anim 0 0 0`).
+    #[arg(long)]
+    unconnected: bool,
+    /// animVersion to write (1.0 cannot hold weighted curves).
+    #[arg(long, value_parser = ["1.0", "1.1"])]
+    anim_version: Option<String>,
+    /// Print what was exported as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PasteArg {
+    Replace,
+    Merge,
+    Insert,
+}
+
+#[derive(Args, Debug)]
+pub struct ImportArgs {
+    /// The scene to paste into (.ma or .ma.gz).
+    scene: String,
+    /// The curves: .anim, mayaio's JSON form, or another scene.
+    curves: String,
+    /// The scene to write (`-` for stdout; may be the input scene).
+    #[arg(short, long)]
+    output: String,
+    /// Target objects: with --by-order, clipboard row i goes onto the i-th; otherwise
+    /// only the curves of these nodes are pasted.
+    #[arg(long, value_delimiter = ',')]
+    nodes: Vec<String>,
+    /// Connect clipboard rows to --nodes in order instead of by node name.
+    #[arg(long, requires = "nodes")]
+    by_order: bool,
+    /// How pasted keys combine with a curve already on the attribute.
+    #[arg(long, value_enum, default_value = "replace")]
+    mode: PasteArg,
+    /// Frames (of the scene's time unit) added to every pasted key.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    time_offset: f64,
+    /// Skip curves whose node is not in the scene instead of failing.
+    #[arg(long)]
+    skip_missing: bool,
+    /// Print what was pasted as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    read: ReadOpts,
 }
 
 /// How a curve file is read.
@@ -137,6 +215,8 @@ pub fn run(ctx: &Ctx, cmd: AnimCommand) -> CmdResult {
         AnimCommand::Eval(a) => eval(ctx, a),
         AnimCommand::Plot(a) => plot::run(ctx, a),
         AnimCommand::Convert(a) => convert(ctx, a),
+        AnimCommand::Export(a) => export(ctx, a),
+        AnimCommand::Import(a) => import(ctx, a),
     }
 }
 
@@ -161,6 +241,14 @@ pub(crate) fn load(
     forced: Option<Format>,
 ) -> Result<AnimFile, Failure> {
     let data = ctx.opener.read(name)?;
+    if forced.is_none() && is_scene(name, &data) {
+        let scene = scene_of(name, data)?;
+        let options = ExportOptions {
+            include_unconnected: true,
+            ..ExportOptions::default()
+        };
+        return Ok(anim_scene::to_anim_file(&scene, &options).map_err(|e| e.with_source(name))?);
+    }
     if is_json(name, &data, forced) {
         return Ok(json::from_slice(&data).map_err(|e| e.with_source(name))?);
     }
@@ -175,6 +263,53 @@ pub(crate) fn load(
     let (file, diags) = file::read_bytes(&data, &options).map_err(|e| e.with_source(name))?;
     report(name, &diags);
     Ok(file)
+}
+
+/// Is this a Maya ASCII scene? By content (`//Maya ASCII ...`), or by a `.ma` name.
+pub(crate) fn is_scene(name: &str, bytes: &[u8]) -> bool {
+    let lower = name.to_ascii_lowercase();
+    anim_scene::looks_like_scene(bytes) || lower.ends_with(".ma") || lower.ends_with(".ma.gz")
+}
+
+/// Parses a scene read through the opener (references resolve next to `name`).
+pub(crate) fn scene_of(name: &str, data: mayaio::io::Data) -> Result<Scene, Failure> {
+    let doc = Document::parse(data).map_err(|e| e.with_source(name))?;
+    let path = (name != "-").then(|| std::path::Path::new(name));
+    Ok(Scene::from_document_with(
+        doc,
+        &LoadOptions::default(),
+        path,
+    ))
+}
+
+/// Like [`load`], and the curve names as the loaded file knows them: for a scene,
+/// `pCube1.tx`, DAG paths and curve node names become the channels' `node.leaf`.
+pub(crate) fn load_named(
+    ctx: &Ctx,
+    name: &str,
+    read: ReadOpts,
+    names: &[String],
+) -> Result<(AnimFile, Vec<String>), Failure> {
+    let data = ctx.opener.read(name)?;
+    if !is_scene(name, &data) {
+        return Ok((load(ctx, name, read, None)?, names.to_vec()));
+    }
+    let scene = scene_of(name, data)?;
+    let options = ExportOptions {
+        include_unconnected: true,
+        ..ExportOptions::default()
+    };
+    let file = anim_scene::to_anim_file(&scene, &options).map_err(|e| e.with_source(name))?;
+    let names = names
+        .iter()
+        .map(|n| {
+            if file.find(n).is_some() {
+                return n.clone();
+            }
+            anim_scene::canonical_channel(&scene, n).unwrap_or_else(|| n.clone())
+        })
+        .collect();
+    Ok((file, names))
 }
 
 fn report(name: &str, diags: &[Diagnostic]) {
@@ -367,8 +502,8 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
 }
 
 fn eval(ctx: &Ctx, a: EvalArgs) -> CmdResult {
-    let file = load(ctx, &a.file, a.read, None)?;
-    let selected = select(&file, &a.curves, usize::MAX)?;
+    let (file, names) = load_named(ctx, &a.file, a.read, &a.curves)?;
+    let selected = select(&file, &names, usize::MAX)?;
     if selected.is_empty() {
         return Err(Failure::Usage(format!("{} has no curves", a.file)));
     }
@@ -448,4 +583,94 @@ fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
         }
     };
     write_output(ctx, &a.output, &bytes)
+}
+
+fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
+    let data = ctx.opener.read(&a.scene)?;
+    let scene = scene_of(&a.scene, data)?;
+    let options = ExportOptions {
+        nodes: a.nodes.clone(),
+        hierarchy: a.hierarchy,
+        include_unconnected: a.unconnected,
+    };
+    let mut file =
+        anim_scene::to_anim_file(&scene, &options).map_err(|e| e.with_source(&a.scene))?;
+    if let Some(v) = a.anim_version {
+        file.header.anim_version = v;
+    }
+    let bytes = if a.output.to_ascii_lowercase().ends_with(".json") {
+        json::to_string(&file).into_bytes()
+    } else {
+        file::to_bytes(&file, &WriteOptions::default())?
+    };
+    write_output(ctx, &a.output, &bytes)?;
+    if a.json {
+        let entries: Vec<Value> = file
+            .entries
+            .iter()
+            .map(|e| {
+                json!({
+                    "channel": e.channel(),
+                    "node": e.node,
+                    "attribute": e.attribute,
+                    "row": e.row, "child": e.child, "attr": e.attr,
+                    "keys": e.curve.as_ref().map(|c| c.curve.len()),
+                    "placeholder": e.is_placeholder(),
+                })
+            })
+            .collect();
+        return print_json(&json!({"scene": a.scene, "output": a.output, "entries": entries}));
+    }
+    Ok(())
+}
+
+fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
+    let data = ctx.opener.read(&a.scene)?;
+    let mut scene = scene_of(&a.scene, data)?;
+    let file = load(ctx, &a.curves, a.read, None)?;
+    let options = ImportOptions {
+        mode: match a.mode {
+            PasteArg::Replace => PasteMode::Replace,
+            PasteArg::Merge => PasteMode::Merge,
+            PasteArg::Insert => PasteMode::Insert,
+        },
+        time_offset: a.time_offset * scene.units().time.seconds(),
+        nodes: a.nodes.clone(),
+        by_order: a.by_order,
+        skip_missing: a.skip_missing,
+    };
+    let report = anim_scene::import(&mut scene, &file, &options)?;
+    for (channel, why) in &report.skipped {
+        eprintln!("mayaio: {}: skipped {channel}: {why}", a.curves);
+    }
+    write_output(ctx, &a.output, &scene.to_bytes())?;
+    if a.json {
+        let created: Vec<Value> = report
+            .created
+            .iter()
+            .map(|(plug, node)| json!({"plug": plug, "curve": node}))
+            .collect();
+        let skipped: Vec<Value> = report
+            .skipped
+            .iter()
+            .map(|(c, why)| json!({"channel": c, "reason": why}))
+            .collect();
+        return print_json(&json!({
+            "scene": a.scene,
+            "output": a.output,
+            "mode": report_mode(options.mode),
+            "created": created,
+            "replaced": report.replaced,
+            "skipped": skipped,
+        }));
+    }
+    Ok(())
+}
+
+fn report_mode(mode: PasteMode) -> &'static str {
+    match mode {
+        PasteMode::Replace => "replace",
+        PasteMode::Merge => "merge",
+        PasteMode::Insert => "insert",
+    }
 }

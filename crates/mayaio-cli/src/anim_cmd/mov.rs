@@ -9,14 +9,15 @@ use mayaio::anim::{json, Curve, OutputKind, TangentType};
 use mayaio::units::{AngularUnit, LinearUnit, TimeUnit, Units};
 use serde_json::json;
 
-use super::{frame_range, load, select, Format, ReadOpts};
+use super::{frame_range, load_named, scene_of, select, Format, ReadOpts};
 use crate::common::{print_json, write_output, CmdResult, Ctx, Failure};
 
 #[derive(Subcommand, Debug)]
 pub enum MovCommand {
     /// Rows, channels and the range of each column.
     Info(InfoArgs),
-    /// Evaluate curves of an .anim (or JSON) file frame by frame into a .mov file.
+    /// Evaluate curves of an .anim (or JSON) file or a Maya ASCII scene frame by frame
+    /// into a .mov file.
     Export(ExportArgs),
     /// Key curves from a .mov file's rows (one key per row and channel).
     Import(ImportArgs),
@@ -31,8 +32,11 @@ pub struct InfoArgs {
 
 #[derive(Args, Debug)]
 pub struct ExportArgs {
-    /// The curves: an .anim file or mayaio's JSON form.
+    /// The curves: an .anim file, mayaio's JSON form, or a Maya ASCII scene.
     input: String,
+    /// Channels, in column order (`node.attr`: with a scene also `pCube1.tx`, DAG paths
+    /// or curve node names); added after --channels.
+    channel_names: Vec<String>,
     /// The .mov file to write (`-` for stdout).
     #[arg(short, long)]
     output: String,
@@ -58,9 +62,14 @@ pub struct ExportArgs {
 pub struct ImportArgs {
     /// The .mov file.
     input: String,
-    /// Output: .anim or .json (by extension, or --to).
+    /// Output: .anim or .json (by extension, or --to); with --scene, the scene to write.
     #[arg(short, long)]
     output: String,
+    /// Key the channels onto this Maya ASCII scene's attributes (animCurve nodes named
+    /// `node_attr`, replacing curves already there) and write the scene to --output.
+    /// Units default to the scene's.
+    #[arg(long)]
+    scene: Option<String>,
     /// Channel names in column order (`node.attr`), comma-separated.
     #[arg(long, value_delimiter = ',', conflicts_with = "channels_file")]
     channels: Vec<String>,
@@ -75,15 +84,15 @@ pub struct ImportArgs {
     /// Frame of the first row.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     start: f64,
-    /// Time unit of the frames (film, ntsc, 30fps ...).
-    #[arg(long, default_value = "film")]
-    time_unit: String,
-    /// Unit of linear channels' values.
-    #[arg(long, default_value = "cm")]
-    linear_unit: String,
-    /// Unit of angular channels' values.
-    #[arg(long, default_value = "deg")]
-    angular_unit: String,
+    /// Time unit of the frames (film, ntsc, 30fps ...; default film, or the scene's).
+    #[arg(long)]
+    time_unit: Option<String>,
+    /// Unit of linear channels' values (default cm, or the scene's).
+    #[arg(long)]
+    linear_unit: Option<String>,
+    /// Unit of angular channels' values (default deg, or the scene's).
+    #[arg(long)]
+    angular_unit: Option<String>,
     /// Tangent type of the keys.
     #[arg(long, default_value = "linear")]
     tangent: String,
@@ -144,8 +153,10 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
 }
 
 fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
-    let anim = load(ctx, &a.input, a.read, None)?;
-    let selected = select(&anim, &a.channels, usize::MAX)?;
+    let mut wanted = a.channels.clone();
+    wanted.extend(a.channel_names.iter().cloned());
+    let (anim, names) = load_named(ctx, &a.input, a.read, &wanted)?;
+    let selected = select(&anim, &names, usize::MAX)?;
     if selected.is_empty() {
         return Err(Failure::Usage(format!("{} has no curves", a.input)));
     }
@@ -272,12 +283,24 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
     };
     let usage =
         |what: &str, v: &str| Failure::Usage(format!("--{what} {v:?} is not a unit Maya knows"));
+    let scene = match &a.scene {
+        Some(name) => Some(scene_of(name, ctx.opener.read(name)?)?),
+        None => None,
+    };
+    let defaults = scene.as_ref().map(|s| s.units()).unwrap_or_default();
     let units = Units {
-        time: TimeUnit::parse(&a.time_unit).ok_or_else(|| usage("time-unit", &a.time_unit))?,
-        linear: LinearUnit::parse(&a.linear_unit)
-            .ok_or_else(|| usage("linear-unit", &a.linear_unit))?,
-        angular: AngularUnit::parse(&a.angular_unit)
-            .ok_or_else(|| usage("angular-unit", &a.angular_unit))?,
+        time: match &a.time_unit {
+            Some(t) => TimeUnit::parse(t).ok_or_else(|| usage("time-unit", t))?,
+            None => defaults.time.clone(),
+        },
+        linear: match &a.linear_unit {
+            Some(t) => LinearUnit::parse(t).ok_or_else(|| usage("linear-unit", t))?,
+            None => defaults.linear,
+        },
+        angular: match &a.angular_unit {
+            Some(t) => AngularUnit::parse(t).ok_or_else(|| usage("angular-unit", t))?,
+            None => defaults.angular,
+        },
     };
     let tangent = TangentType::parse(&a.tangent).ok_or_else(|| {
         Failure::Usage(format!("--tangent {:?} is not a tangent type", a.tangent))
@@ -307,6 +330,19 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
         },
         entries,
     };
+    if let Some(mut scene) = scene {
+        let report = mayaio::anim::scene::import(
+            &mut scene,
+            &anim,
+            &mayaio::anim::scene::ImportOptions::default(),
+        )?;
+        if report.created.is_empty() {
+            return Err(Failure::Usage(
+                "no channel was keyed: name them node.attr with --channels".into(),
+            ));
+        }
+        return write_output(ctx, &a.output, &scene.to_bytes());
+    }
     let to =
         a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") {
             Format::Json

@@ -73,6 +73,9 @@ pub struct DrivenPlug {
     pub attribute: String,
     /// The leaf long name (`translateX`).
     pub leaf: String,
+    /// The destination plug the file's connectAttr names: this plug, or for a node of a
+    /// reference the reference node's placeholder (`rigRN.placeHolderList[32]`).
+    pub connected: String,
 }
 
 impl DrivenPlug {
@@ -349,8 +352,107 @@ fn short_attr(node_type: Option<&str>, attr: &str) -> String {
     }
 }
 
+/// Placeholder plugs of reference nodes (`RN.placeHolderList[32]`) and the referenced
+/// plugs they stand for, from the reference edits (`.ed`): when a scene animates a
+/// referenced node, Maya connects the curve to the placeholder and records the real
+/// destination in the edits.
+#[derive(Default)]
+pub struct Placeholders {
+    by_reference: HashMap<crate::ascii::scene::NodeId, HashMap<u64, String>>,
+}
+
+impl Placeholders {
+    fn targets(&mut self, reference: &Node<'_>) -> &HashMap<u64, String> {
+        self.by_reference
+            .entry(reference.id())
+            .or_insert_with(|| placeholder_targets(reference))
+    }
+}
+
+/// The index of a placeholder plug (`RN.placeHolderList[32]`, `phl[32]`).
+fn placeholder_index(plug: &str) -> Option<u64> {
+    let attr = plug.rsplit('.').next().unwrap_or(plug);
+    let rest = attr
+        .strip_prefix("placeHolderList[")
+        .or_else(|| attr.strip_prefix("phl["))?;
+    rest.strip_suffix(']')?.parse().ok()
+}
+
+fn placeholder_targets(reference: &Node<'_>) -> HashMap<u64, String> {
+    let mut out = HashMap::new();
+    let Some(attr) = reference.attr("ed") else {
+        return out;
+    };
+    let schema = Schema::builtin();
+    for stmt in &attr.statements {
+        let units = units_of(reference, stmt);
+        let ctx = DecodeContext::new(schema, &units).with_node_type(Some("reference"));
+        let Ok(set) = decode_set_attr(stmt, &ctx) else {
+            continue;
+        };
+        let Some(crate::ascii::value::Value::ReferenceEdits(edits)) = &set.value else {
+            continue;
+        };
+        for e in edits.edits() {
+            if e.kind != crate::ascii::value::RefEditKind::Placeholder {
+                continue;
+            }
+            let strings = e.strings();
+            // `5 MODE "RN" "referenced.plug" "RN.placeHolderList[i]" ""`.
+            if let [_, target, holder, ..] = strings.as_slice() {
+                if let Some(i) = placeholder_index(holder) {
+                    out.insert(i, target.to_string());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A driven plug named by text only (a node of an unloaded reference): names through the
+/// scene when it knows the node, else through the schema's transform attributes.
+fn plug_by_text(scene: &Scene, plug: &str, connected: String) -> Option<DrivenPlug> {
+    let (path, attr) = plug.rsplit_once('.')?;
+    if let Some(node) = scene.find(path) {
+        let (attribute, leaf) = long_names(&node, attr);
+        return Some(DrivenPlug {
+            node: node.short_name(),
+            node_type: node.type_name().map(str::to_string),
+            attr: attr.to_string(),
+            attribute,
+            leaf,
+            connected,
+        });
+    }
+    let leaf_node = path.rsplit('|').next().unwrap_or(path);
+    let schema = Schema::builtin();
+    let (attribute, leaf) = match schema.attribute("transform", attr) {
+        Some(def) if !attr.contains(['.', '[']) => (
+            def.parent
+                .as_ref()
+                .map_or(def.long.clone(), |p| format!("{p}.{}", def.long)),
+            def.long.clone(),
+        ),
+        _ => (
+            attr.to_string(),
+            attr.rsplit('.').next().unwrap_or(attr).to_string(),
+        ),
+    };
+    Some(DrivenPlug {
+        node: leaf_node.to_string(),
+        node_type: None,
+        attr: attr.to_string(),
+        attribute,
+        leaf,
+        connected,
+    })
+}
+
 /// What an animCurve node drives and what feeds its input.
-fn connections_of(node: &Node<'_>) -> (Vec<DrivenPlug>, Option<String>) {
+fn connections_of(
+    node: &Node<'_>,
+    placeholders: &mut Placeholders,
+) -> (Vec<DrivenPlug>, Option<String>) {
     let mut driven = Vec::new();
     for c in node.connections(Direction::Downstream, None) {
         let src = c.source_attr();
@@ -359,6 +461,18 @@ fn connections_of(node: &Node<'_>) -> (Vec<DrivenPlug>, Option<String>) {
         }
         let dst = c.destination();
         let attr = c.destination_attr();
+        let connected = c.destination_plug();
+        if dst.type_name() == Some("reference") {
+            if let Some(i) = placeholder_index(&attr) {
+                let target = placeholders.targets(&dst).get(&i).cloned();
+                if let Some(p) =
+                    target.and_then(|t| plug_by_text(node.scene(), &t, connected.clone()))
+                {
+                    driven.push(p);
+                    continue;
+                }
+            }
+        }
         let (attribute, leaf) = long_names(&dst, &attr);
         driven.push(DrivenPlug {
             node: dst.short_name(),
@@ -366,6 +480,7 @@ fn connections_of(node: &Node<'_>) -> (Vec<DrivenPlug>, Option<String>) {
             attr,
             attribute,
             leaf,
+            connected,
         });
     }
     let input = node
@@ -378,10 +493,15 @@ fn connections_of(node: &Node<'_>) -> (Vec<DrivenPlug>, Option<String>) {
 
 /// One animCurve node as a [`SceneCurve`].
 pub fn scene_curve(node: &Node<'_>) -> Result<SceneCurve> {
+    scene_curve_with(node, &mut Placeholders::default())
+}
+
+/// [`scene_curve`], sharing the placeholder tables of reference nodes between calls.
+pub fn scene_curve_with(node: &Node<'_>, placeholders: &mut Placeholders) -> Result<SceneCurve> {
     let arrays = node_arrays(node)?;
     let units = arrays.units.clone();
     let curve = node_curve(node)?;
-    let (driven, input) = connections_of(node);
+    let (driven, input) = connections_of(node, placeholders);
     Ok(SceneCurve {
         name: node.short_name(),
         node_type: node.type_name().unwrap_or("").to_string(),
@@ -403,33 +523,43 @@ pub fn curve_nodes(scene: &Scene) -> Vec<Node<'_>> {
 
 /// Every animCurve of a scene, in load order.
 pub fn curves(scene: &Scene) -> Result<Vec<SceneCurve>> {
-    curve_nodes(scene).iter().map(scene_curve).collect()
+    let mut placeholders = Placeholders::default();
+    curve_nodes(scene)
+        .iter()
+        .map(|n| scene_curve_with(n, &mut placeholders))
+        .collect()
 }
 
-/// The animCurve that drives `plug` (`pCube1.tx`, `pCube1.translateX`, `|grp|pCube1.rx`),
-/// or the curve named `plug` when it names an animCurve node.
+/// The animCurve that drives `plug` (`pCube1.tx`, `pCube1.translateX`, `|grp|pCube1.rx`,
+/// a referenced node's plug), or the curve named `plug` when it names an animCurve node.
 pub fn curve_for(scene: &Scene, plug: &str) -> Result<SceneCurve> {
-    if !plug.contains('.') {
-        let node = scene.get(plug)?;
+    if let Some(node) = scene
+        .find(plug)
+        .filter(|n| n.type_name().is_some_and(is_curve_type))
+    {
         return scene_curve(&node);
     }
-    let (node_name, attr) = plug
-        .rsplit_once('.')
-        .ok_or_else(|| Error::Invalid(format!("'{plug}' is not node.attr")))?;
-    let node = scene.get(node_name)?;
-    let (_, want) = long_names(&node, attr);
-    for c in node.connections(Direction::Upstream, None) {
-        let (_, leaf) = long_names(&node, &c.destination_attr());
-        if leaf == want {
-            let src = c.source();
-            if src.type_name().is_some_and(is_curve_type) {
-                return scene_curve(&src);
+    let want = canonical_channel(scene, plug).unwrap_or_else(|| plug.to_string());
+    let all = curves(scene)?;
+    if let Some(found) = all
+        .into_iter()
+        .find(|c| c.driven.iter().any(|d| d.channel() == want))
+    {
+        return Ok(found);
+    }
+    // Say why: something else drives it, or nothing does.
+    if let Some((node_name, attr)) = plug.rsplit_once('.') {
+        if let Some(node) = scene.find(node_name) {
+            let (_, leaf) = long_names(&node, attr);
+            for c in node.connections(Direction::Upstream, None) {
+                if long_names(&node, &c.destination_attr()).1 == leaf {
+                    return Err(Error::Invalid(format!(
+                        "{plug} is driven by {} ({}), not by an animCurve",
+                        c.source_plug(),
+                        c.source().type_name().unwrap_or("?")
+                    )));
+                }
             }
-            return Err(Error::Invalid(format!(
-                "{plug} is driven by {} ({}), not by an animCurve",
-                c.source_plug(),
-                src.type_name().unwrap_or("?")
-            )));
         }
     }
     Err(Error::Invalid(format!("{plug} is not animated")))
@@ -440,7 +570,36 @@ pub fn curve_for(scene: &Scene, plug: &str) -> Result<SceneCurve> {
 pub fn canonical_channel(scene: &Scene, name: &str) -> Option<String> {
     match name.rsplit_once('.') {
         Some((node_name, attr)) => {
-            let node = scene.find(node_name)?;
+            let candidates: Vec<Node<'_>> = match scene.resolve(node_name) {
+                Ok(id) => scene.node(id).into_iter().collect(),
+                // `cam.fl` where a transform and its shape share the name: the one whose
+                // attribute is animated.
+                Err(crate::ascii::scene::ResolveError::Ambiguous(ids)) => {
+                    ids.iter().filter_map(|&id| scene.node(id)).collect()
+                }
+                Err(_) => Vec::new(),
+            };
+            if candidates.is_empty() {
+                // A node of an unloaded reference: named the way the curves name it.
+                return plug_by_text(scene, name, String::new()).map(|p| p.channel());
+            }
+            let animated = |n: &Node<'_>| {
+                let (_, want) = long_names(n, attr);
+                n.connections(Direction::Upstream, None).iter().any(|c| {
+                    long_names(n, &c.destination_attr()).1 == want
+                        && c.source().type_name().is_some_and(is_curve_type)
+                })
+            };
+            let node = match candidates.as_slice() {
+                [one] => *one,
+                many => {
+                    let mut hits = many.iter().filter(|n| animated(n));
+                    match (hits.next(), hits.next()) {
+                        (Some(n), None) => *n,
+                        _ => return None,
+                    }
+                }
+            };
             let (_, leaf) = long_names(&node, attr);
             Some(format!("{}.{leaf}", node.short_name()))
         }
@@ -449,7 +608,7 @@ pub fn canonical_channel(scene: &Scene, name: &str) -> Option<String> {
             if !node.type_name().is_some_and(is_curve_type) {
                 return None;
             }
-            let (driven, _) = connections_of(&node);
+            let (driven, _) = connections_of(&node, &mut Placeholders::default());
             Some(
                 driven
                     .first()
@@ -791,14 +950,14 @@ pub struct ImportReport {
     pub edits: EditReport,
 }
 
-/// The scene node and attribute an entry is pasted onto.
+/// The channel (`node.leaf`) an entry is pasted onto.
 fn target_of(
     scene: &Scene,
     entry: &Entry,
     options: &ImportOptions,
     rows: &[u32],
 ) -> Result<(String, String)> {
-    let attr = entry
+    let leaf = entry
         .leaf
         .clone()
         .or_else(|| {
@@ -827,8 +986,9 @@ fn target_of(
             .clone()
             .ok_or_else(|| Error::Invalid(format!("{}: names no node", entry.channel())))?
     };
-    let node = scene.get(&node_name)?;
-    Ok((node.short_name(), short_attr(node.type_name(), &attr)))
+    let channel = format!("{node_name}.{leaf}");
+    let canonical = canonical_channel(scene, &channel).unwrap_or(channel);
+    Ok((canonical, leaf))
 }
 
 /// Keys of `existing` and `pasted` combined as `mode` says (both internal units).
@@ -874,129 +1034,170 @@ fn combine(
     Curve::new(keys, settings)
 }
 
-/// Pastes the curves of an `.anim` file onto a scene's attributes: for each entry a new
-/// animCurve node (named `node_leaf` like Maya's) connected to the target attribute; an
-/// animCurve this file already connects there is replaced (its key data combined first
-/// for merge and insert). Nothing is written; the scene's document is edited.
+/// A curve this file connects to a channel: what replacing it needs.
+#[derive(Debug, Clone)]
+struct Existing {
+    name: String,
+    uuid: Option<String>,
+    /// The destination as the connectAttr writes it (a placeholder for referenced nodes).
+    connected: String,
+    origin: Origin,
+    drives: usize,
+}
+
+/// The curves of the scene by the channel they drive.
+fn existing_curves(scene: &Scene) -> Result<HashMap<String, Existing>> {
+    let mut out = HashMap::new();
+    let mut placeholders = Placeholders::default();
+    for node in curve_nodes(scene) {
+        let (driven, _) = connections_of(&node, &mut placeholders);
+        for d in &driven {
+            out.insert(
+                d.channel(),
+                Existing {
+                    name: node.short_name(),
+                    uuid: node.uuid(),
+                    connected: d.connected.clone(),
+                    origin: node.origin(),
+                    drives: driven.len(),
+                },
+            );
+        }
+    }
+    Ok(out)
+}
+
+/// Pastes the curves of an `.anim` file onto a scene's attributes. Each entry's channel
+/// (`node.leaf`, or `--nodes` by order) gets a new animCurve node (named `node_leaf` like
+/// Maya's) connected to it; a curve this file already connects there (directly, or to a
+/// referenced node through the reference's placeholder) is replaced, keeping its name,
+/// UUID and connection, its keys combined with the pasted ones for merge and insert.
+/// Nothing is written; the scene's document is edited.
 pub fn import(scene: &mut Scene, file: &AnimFile, options: &ImportOptions) -> Result<ImportReport> {
     let mut report = ImportReport::default();
     let file_units = file.header.units(&scene.units());
-    // Distinct rows in order, for pasting by order.
     let mut rows: Vec<u32> = Vec::new();
     for e in file.entries.iter() {
         if !rows.contains(&e.row) {
             rows.push(e.row);
         }
     }
-    let wanted: Option<HashSet<String>> = (!options.by_order && !options.nodes.is_empty())
-        .then(|| {
+    let wanted: Option<HashSet<String>> = if !options.by_order && !options.nodes.is_empty() {
+        Some(
             options
                 .nodes
                 .iter()
-                .map(|n| scene.get(n).map(|n| n.short_name()))
-                .collect::<Result<HashSet<_>>>()
-        })
-        .transpose()?;
+                .map(|n| match scene.find(n) {
+                    Some(node) => node.short_name(),
+                    None => n.rsplit('|').next().unwrap_or(n).to_string(),
+                })
+                .collect(),
+        )
+    } else {
+        None
+    };
     let clip = match (file.header.start_time, file.header.end_time) {
         (Some(a), Some(b)) => Some((a * file_units.time.seconds(), b * file_units.time.seconds())),
         _ => None,
     };
+    let mut existing = existing_curves(scene)?;
     for entry in file.entries.iter() {
         let Some(fc) = &entry.curve else { continue };
-        let (node, attr) = match target_of(scene, entry, options, &rows) {
-            Ok(t) => t,
-            Err(e) if options.skip_missing => {
-                report.skipped.push((entry.channel(), e.to_string()));
-                continue;
-            }
-            Err(e) => return Err(e),
-        };
-        if wanted.as_ref().is_some_and(|w| !w.contains(&node)) {
+        if entry.attribute.is_none() && entry.leaf.is_none() {
+            continue; // an unconnected curve: nothing to paste it onto
+        }
+        let (channel, leaf) = target_of(scene, entry, options, &rows)?;
+        let (node_part, _) = channel.rsplit_once('.').unwrap_or((&channel, ""));
+        let node_part = node_part.to_string();
+        if wanted.as_ref().is_some_and(|w| !w.contains(&node_part)) {
             continue;
         }
-        let plug = format!("{node}.{attr}");
         let mut pasted = fc.curve.clone();
         if options.time_offset != 0.0 {
             pasted.offset(options.time_offset, 0.0)?;
         }
-        // The curve this file already connects to the attribute, if any.
-        let existing = existing_curve(scene, &node, &attr)?;
-        let (curve, uuid) = match &existing {
-            Some((name, uuid)) => {
-                let node_ref = scene.get(name)?;
-                let old = node_curve(&node_ref)?;
-                let combined = combine(&old, &pasted, options.mode, clip)?;
-                let r = scene.delete_node(name)?;
+        let (curve, name, uuid, destination) = match existing.get(&channel).cloned() {
+            Some(old) => {
+                if old.origin != Origin::Created {
+                    return Err(Error::Invalid(format!(
+                        "{channel} is driven by {}, which a reference creates: it cannot be replaced here",
+                        old.name
+                    )));
+                }
+                if old.drives > 1 {
+                    return Err(Error::Invalid(format!(
+                        "{channel} is driven by {}, which drives {} attributes: not replaced",
+                        old.name, old.drives
+                    )));
+                }
+                let previous = node_curve(&scene.get(&old.name)?)?;
+                let combined = combine(&previous, &pasted, options.mode, clip)?;
+                let r = scene.delete_node(&old.name)?;
                 merge_report(&mut report.edits, r);
-                report.replaced.push(name.clone());
-                (combined, uuid.clone())
+                report.replaced.push(old.name.clone());
+                (combined, old.name, old.uuid, old.connected)
             }
-            None => (pasted, None),
-        };
-        let base = match &existing {
-            Some((name, _)) => name.clone(),
             None => {
-                let leaf = entry.leaf.clone().unwrap_or_else(|| attr.clone());
-                let short = node.rsplit('|').next().unwrap_or(&node).replace(':', "_");
-                format!("{short}_{leaf}")
+                let node = match scene.find(&node_part) {
+                    Some(n) => n,
+                    None if options.skip_missing => {
+                        report.skipped.push((
+                            entry.channel(),
+                            format!("no node named '{node_part}' in the scene"),
+                        ));
+                        continue;
+                    }
+                    None => {
+                        scene.get(&node_part)?;
+                        return Err(Error::Invalid(format!("no node '{node_part}'")));
+                    }
+                };
+                let attr = short_attr(node.type_name(), &leaf);
+                // Something other than an animCurve may drive it.
+                let (_, want) = long_names(&node, &attr);
+                if let Some(c) = node
+                    .connections(Direction::Upstream, None)
+                    .into_iter()
+                    .find(|c| long_names(&node, &c.destination_attr()).1 == want)
+                {
+                    let why = format!(
+                        "{channel} is driven by {} ({}): disconnect it first",
+                        c.source_plug(),
+                        c.source().type_name().unwrap_or("?")
+                    );
+                    if options.skip_missing {
+                        report.skipped.push((entry.channel(), why));
+                        continue;
+                    }
+                    return Err(Error::Invalid(why));
+                }
+                let short = node.name().replace(':', "_");
+                let base = format!("{short}_{leaf}");
+                let dest = format!("{}.{attr}", node.short_name());
+                (pasted, base, None, dest)
             }
         };
-        let (name, r) = create_curve(
+        let (created, r) = create_curve(
             scene,
-            &base,
+            &name,
             &curve,
-            std::slice::from_ref(&plug),
+            std::slice::from_ref(&destination),
             uuid.as_deref(),
         )?;
         merge_report(&mut report.edits, r);
-        report.created.push((plug, name));
+        existing.insert(
+            channel.clone(),
+            Existing {
+                name: created.clone(),
+                uuid,
+                connected: destination,
+                origin: Origin::Created,
+                drives: 1,
+            },
+        );
+        report.created.push((channel, created));
     }
     Ok(report)
-}
-
-/// The animCurve created by this file and connected into `node.attr`: (name, uuid).
-/// Errors when something else drives the attribute.
-fn existing_curve(
-    scene: &Scene,
-    node: &str,
-    attr: &str,
-) -> Result<Option<(String, Option<String>)>> {
-    let n = scene.get(node)?;
-    let (_, want) = long_names(&n, attr);
-    for c in n.connections(Direction::Upstream, None) {
-        let (_, leaf) = long_names(&n, &c.destination_attr());
-        if leaf != want {
-            continue;
-        }
-        let src = c.source();
-        let is_curve = src.type_name().is_some_and(is_curve_type);
-        if !is_curve {
-            return Err(Error::Invalid(format!(
-                "{node}.{attr} is driven by {} ({}): disconnect it first",
-                c.source_plug(),
-                src.type_name().unwrap_or("?")
-            )));
-        }
-        if src.origin() != Origin::Created {
-            return Err(Error::Invalid(format!(
-                "{node}.{attr} is driven by {}, which a reference creates: it cannot be replaced here",
-                src.short_name()
-            )));
-        }
-        let others = src
-            .connections(Direction::Downstream, None)
-            .iter()
-            .filter(|c| matches!(c.source_attr().as_str(), "o" | "output"))
-            .count();
-        if others > 1 {
-            return Err(Error::Invalid(format!(
-                "{node}.{attr} is driven by {}, which drives {others} attributes: not replaced",
-                src.short_name()
-            )));
-        }
-        return Ok(Some((src.short_name(), src.uuid())));
-    }
-    Ok(None)
 }
 
 /// Reads a scene's animCurves from Maya ASCII bytes (a convenience for callers that hold
