@@ -26,6 +26,7 @@ pub mod names;
 mod node;
 pub mod references;
 mod scripts;
+mod values;
 pub mod xform;
 
 use std::path::{Path, PathBuf};
@@ -39,6 +40,7 @@ pub use references::{
     Reference, ReferenceMode, ReferenceStatus, RootMapping, SearchOptions as ReferenceSearch,
 };
 pub use scripts::{ScriptNode, ScriptTiming};
+pub use values::DecodedValues;
 
 use crate::ascii::{Document, ReadOptions, StatementId};
 use crate::error::Diagnostic;
@@ -55,6 +57,8 @@ pub struct LoadOptions {
     pub search: ReferenceSearch,
     /// Most levels of nested references to load (0 means the default, 32).
     pub max_depth: usize,
+    /// The attribute definitions values are typed with (`None`: the built-in schema).
+    pub schema: Option<std::sync::Arc<crate::ascii::schema::Schema>>,
 }
 
 /// A `requires` statement.
