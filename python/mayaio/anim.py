@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable, Mapping
-from typing import Union
+from typing import Any, NamedTuple, Optional, Union
 
 from . import _native
 from ._native import AnimFile, Curve, Entry, Warning
@@ -37,7 +37,18 @@ from ._native import AnimFile, Curve, Entry, Warning
 Source = Union[str, "os.PathLike[str]", bytes, bytearray, memoryview]
 Curves = Union[AnimFile, Mapping[str, Curve], Iterable[tuple[str, Curve]]]
 
-__all__ = ["AnimFile", "Curve", "Entry", "Warning", "from_json", "read", "to_bytes", "write"]
+__all__ = [
+    "AnimFile",
+    "Curve",
+    "Entry",
+    "SceneCurve",
+    "Warning",
+    "from_json",
+    "from_scene",
+    "read",
+    "to_bytes",
+    "write",
+]
 
 TANGENT_TYPES = (
     "fixed",
@@ -125,3 +136,58 @@ def to_bytes(
     return _as_file(
         curves, time_unit, linear_unit, angular_unit, anim_version, maya_version
     ).to_bytes()
+
+
+class DrivenPlug(NamedTuple):
+    """An attribute an animCurve drives."""
+
+    plug: str
+    """``node.attr`` as the scene's connectAttr writes it (``pCube1.tx``)."""
+    channel: str
+    """``node.leaf`` with the attribute's long name (``pCube1.translateX``)."""
+    node: str
+    attribute: str
+    """Full long attribute name (``translate.translateX``)."""
+    leaf: str
+    connected: str
+    """The plug the connectAttr names (a reference's placeholder for referenced nodes)."""
+
+
+class SceneCurve(NamedTuple):
+    """An animCurve node of a scene: its curve (seconds, internal units) and what it drives."""
+
+    name: str
+    node_type: str
+    curve: Curve
+    driven: list[DrivenPlug]
+    input: Optional[str]
+    """The plug feeding ``.input`` (set-driven keys), or ``None``."""
+    units: dict[str, str]
+    """The scene units ``.ktv`` is written in (``time``, ``linear``, ``angular``)."""
+
+
+def from_scene(source: Union[Source, Any]) -> list[SceneCurve]:
+    """The animCurve nodes of a Maya ASCII scene, with the plugs each one drives.
+
+    ``source`` is a path (``.ma`` or ``.ma.gz``), bytes, or an object with ``to_bytes()``
+    such as :class:`mayaio.ascii.Document`. Curves driving nodes of references are
+    followed through the reference's placeholder edits to the referenced plug.
+    """
+    if not isinstance(source, (str, bytes, bytearray, memoryview, os.PathLike)) and hasattr(
+        source, "to_bytes"
+    ):
+        source = bytes(source.to_bytes())
+    out = []
+    for d in _native.anim_scene_curves(source):
+        driven = [DrivenPlug(**p) for p in d["driven"]]
+        out.append(
+            SceneCurve(
+                name=d["name"],
+                node_type=d["node_type"],
+                curve=d["curve"],
+                driven=driven,
+                input=d["input"],
+                units=d["units"],
+            )
+        )
+    return out

@@ -960,7 +960,62 @@ fn mov_sample<'py>(
     mov_array(py, &data)
 }
 
+/// The animCurve nodes of a Maya ASCII scene (path or bytes), each as a dict: `name`,
+/// `node_type`, `curve` (a `Curve`, internal units), `driven` (dicts with `plug`,
+/// `channel`, `node`, `attribute`, `leaf`, `connected`), `input` (the plug feeding
+/// `.input`, or None) and `units` (what `.ktv` is written in).
+#[pyfunction]
+fn anim_scene_curves<'py>(
+    py: Python<'py>,
+    source: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyList>> {
+    let input = input(py, source)?;
+    let name = input.name.clone();
+    let bytes = input.bytes.as_bytes(py).to_vec();
+    let path = as_name(source)?;
+    let curves = py
+        .detach(|| -> mayaio::Result<Vec<mayaio::anim::scene::SceneCurve>> {
+            let doc = mayaio::ascii::Document::parse(bytes)?;
+            let scene = mayaio::ascii::Scene::from_document_with(
+                doc,
+                &mayaio::ascii::LoadOptions::default(),
+                path.as_deref().map(std::path::Path::new),
+            );
+            mayaio::anim::scene::curves(&scene)
+        })
+        .map_err(|e| e.with_source(&name))
+        .py_err()?;
+    let out = PyList::empty(py);
+    for c in curves {
+        let d = PyDict::new(py);
+        d.set_item("name", &c.name)?;
+        d.set_item("node_type", &c.node_type)?;
+        let driven = PyList::empty(py);
+        for p in &c.driven {
+            let pd = PyDict::new(py);
+            pd.set_item("plug", p.plug())?;
+            pd.set_item("channel", p.channel())?;
+            pd.set_item("node", &p.node)?;
+            pd.set_item("attribute", &p.attribute)?;
+            pd.set_item("leaf", &p.leaf)?;
+            pd.set_item("connected", &p.connected)?;
+            driven.append(pd)?;
+        }
+        d.set_item("driven", driven)?;
+        d.set_item("input", &c.input)?;
+        let units = PyDict::new(py);
+        units.set_item("time", c.units.time.name())?;
+        units.set_item("linear", c.units.linear.name())?;
+        units.set_item("angular", c.units.angular.name())?;
+        d.set_item("units", units)?;
+        d.set_item("curve", Py::new(py, PyCurve { inner: c.curve })?)?;
+        out.append(d)?;
+    }
+    Ok(out)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(anim_scene_curves, m)?)?;
     m.add_class::<PyCurve>()?;
     m.add_class::<PyEntry>()?;
     m.add_class::<PyWarning>()?;
