@@ -753,6 +753,11 @@ fn span(n: usize, pred: impl Fn(usize) -> bool) -> Option<(usize, usize)> {
     Some((first, last))
 }
 
+/// A stored-tangent attribute: name, which keys store it, the values.
+type VectorAttr<'a> = (&'static str, &'a dyn Fn(usize) -> bool, &'a [Option<f64>]);
+/// A per-key flag attribute: name, the key's flag, its default, whether to write it.
+type FlagAttr = (&'static str, fn(&Key) -> bool, bool, bool);
+
 /// The setAttrs (attribute with index range, values) that describe `curve` as an animCurve
 /// node in `units`, in the order Maya writes them.
 pub fn curve_attributes(curve: &Curve, units: &Units) -> Vec<(String, Vec<Arg>)> {
@@ -797,7 +802,7 @@ pub fn curve_attributes(curve: &Curve, units: &Units) -> Vec<(String, Vec<Arg>)>
     let weighted = curve.is_weighted();
     let stored_in = |i: usize| weighted || keys[i].in_type == TangentType::Fixed;
     let stored_out = |i: usize| weighted || keys[i].out_type == TangentType::Fixed;
-    let vectors: [(&str, &dyn Fn(usize) -> bool, &[Option<f64>]); 4] = [
+    let vectors: [VectorAttr<'_>; 4] = [
         ("kix", &stored_in, &arrays.kix),
         ("kiy", &stored_in, &arrays.kiy),
         ("kox", &stored_out, &arrays.kox),
@@ -811,7 +816,7 @@ pub fn curve_attributes(curve: &Curve, units: &Units) -> Vec<(String, Vec<Arg>)>
             out.push((range(name, r), nums));
         }
     }
-    let flag_attrs: [(&str, fn(&Key) -> bool, bool, bool); 3] = [
+    let flag_attrs: [FlagAttr; 3] = [
         ("ktl", |k| k.tangents_locked, true, true),
         ("kwl", |k| k.weights_locked, true, weighted),
         ("kbd", |k| k.breakdown, false, true),
@@ -1220,4 +1225,82 @@ pub fn looks_like_scene(bytes: &[u8]) -> bool {
         || b.starts_with(b"requires maya")
         || b.starts_with(b"createNode ")
         || b.starts_with(b"//Maya 20")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::anim::key::Tangent;
+    use crate::anim::types::OutputKind;
+    use crate::anim::CurveSettings;
+
+    const SCENE: &str = "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya \"2024\";\n\
+        currentUnit -l meter -a degree -t ntsc;\ncreateNode transform -n \"ball\";\n\
+        createNode animCurveTA -n \"ball_rotateY\";\n\tsetAttr \".tan\" 1;\n\
+        \tsetAttr -s 2 \".ktv[0:1]\"  0 0 30 90;\n\tsetAttr -s 2 \".kox[0]\"  0.5;\n\
+        \tsetAttr -s 2 \".koy[0]\"  1.5707963267948966;\n\tsetAttr -s 2 \".kix[1]\"  1;\n\
+        \tsetAttr -s 2 \".kiy[1]\"  0;\nconnectAttr \"ball_rotateY.o\" \"ball.ry\";\n";
+
+    #[test]
+    fn units_of_ktv_and_stored_tangents() {
+        let scene = Scene::parse(SCENE.as_bytes().to_vec()).unwrap();
+        let sc = curve_for(&scene, "ball.rotateY").unwrap();
+        let k = &sc.curve.keys()[1];
+        // ntsc frames and degrees in .ktv; seconds and radians in .kox/.koy.
+        assert!(
+            (k.time - 1.0).abs() < 1e-15 && (k.value - std::f64::consts::FRAC_PI_2).abs() < 1e-15
+        );
+        let out = sc.curve.keys()[0].out_tangent;
+        assert_eq!((out.x, out.y), (0.5, std::f64::consts::FRAC_PI_2));
+        assert_eq!(sc.driven[0].attribute, "rotate.rotateY");
+        assert_eq!(
+            canonical_channel(&scene, "ball.ry").as_deref(),
+            Some("ball.rotateY")
+        );
+        assert!(curve_for(&scene, "ball.tx").is_err());
+    }
+
+    #[test]
+    fn weighted_breakdown_and_unitless_curves_survive_a_scene() {
+        let mut scene = Scene::parse(SCENE.as_bytes().to_vec()).unwrap();
+        let keys = vec![
+            Key::new(0.0, 0.0, TangentType::Spline),
+            Key {
+                breakdown: true,
+                tangents_locked: false,
+                ..Key::fixed(0.5, 2.0, Tangent::new(0.2, 0.7), Tangent::new(0.1, -0.3))
+            },
+            Key::new(2.0, 1.0, TangentType::Clamped),
+        ];
+        let settings = CurveSettings {
+            weighted: true,
+            pre_infinity: Infinity::Oscillate,
+            input: InputKind::Unitless,
+            output: OutputKind::Linear,
+            ..CurveSettings::default()
+        };
+        let curve = Curve::new(keys, settings).unwrap();
+        let (name, _) =
+            create_curve(&mut scene, "ball_tx", &curve, &["ball.tx".into()], None).unwrap();
+        let text = String::from_utf8(scene.to_bytes()).unwrap();
+        assert!(
+            text.contains("createNode animCurveUL -n \"ball_tx\";"),
+            "{text}"
+        );
+        assert!(text.contains("setAttr \".kbd[1]\"  yes;"), "{text}");
+        let again = Scene::parse(scene.to_bytes()).unwrap();
+        let back = scene_curve(&again.get(&name).unwrap()).unwrap();
+        assert_eq!(back.driven[0].channel(), "ball.translateX");
+        let b = back.curve.keys();
+        assert!(back.curve.is_weighted() && b[1].breakdown && !b[1].tangents_locked);
+        assert_eq!(back.curve.pre_infinity(), Infinity::Oscillate);
+        for (x, y) in curve.keys().iter().zip(b) {
+            assert!((x.time - y.time).abs() < 1e-15 && (x.value - y.value).abs() < 1e-12);
+            assert_eq!((x.in_type, x.out_type), (y.in_type, y.out_type));
+            assert!((x.out_tangent.x - y.out_tangent.x).abs() < 1e-12);
+            assert!((x.out_tangent.y - y.out_tangent.y).abs() < 1e-12);
+        }
+        // A name already taken gets a number.
+        assert_eq!(unique_name(&again, "ball_tx"), "ball_tx1");
+    }
 }
