@@ -1,0 +1,22 @@
+//! Value access on the scene model: one place that maps the bindings onto the library's
+//! attribute decoding (`Attr::decode` / `Attr::value`, `Node::mesh`), so that the classes
+//! never decode statements themselves.
+
+use mayaio::ascii::mesh::Mesh;
+use mayaio::ascii::scene::{Attr, Node};
+use mayaio::ascii::value::{SetAttr, Value};
+
+/// The attribute's setAttr groups (chunks of one plug concatenated), in file order.
+pub fn decode(attr: &Attr<'_>) -> mayaio::Result<Vec<SetAttr>> {
+    attr.decode()
+}
+
+/// The attribute's value (the last setAttr of exactly this attribute wins, as in Maya).
+pub fn value(attr: &Attr<'_>) -> mayaio::Result<Option<Value>> {
+    attr.value()
+}
+
+/// The polygon mesh of a mesh node, None for other nodes and meshes without own data.
+pub fn mesh(node: &Node<'_>) -> mayaio::Result<Option<Mesh>> {
+    node.mesh()
+}
