@@ -810,3 +810,7 @@ def read_scene(
     lenient: bool = ...,
     threads: int = ...,
 ) -> SceneScene: ...
+
+# --- anim: scene bridge (animCurve nodes of Maya ASCII scenes) ---
+
+def anim_scene_curves(source: _Source) -> list[dict[str, Any]]: ...
