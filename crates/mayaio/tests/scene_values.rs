@@ -184,3 +184,51 @@ fn rename_with_the_long_uuid_flag_sets_the_uuid_not_the_name() {
         Some("0F1E2D3C-0000-1111-2222-333344445555")
     );
 }
+
+#[test]
+fn referenced_nodes_keep_their_dag_place_and_values_come_from_the_referenced_file() {
+    use mayaio::ascii::scene::{LoadOptions, ReferenceMode};
+    let dir = tempfile::tempdir().unwrap();
+    let head = "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya \"2024\";\n";
+    std::fs::write(
+        dir.path().join("prop.ma"),
+        format!("{head}currentUnit -l m;\ncreateNode transform -n \"crate\";\n\tsetAttr \".t\" -type \"double3\" 0 2 0 ;\ncreateNode mesh -n \"crateShape\" -p \"crate\";\n"),
+    )
+    .unwrap();
+    let shot = dir.path().join("shot.ma");
+    std::fs::write(
+        &shot,
+        format!("//Maya ASCII 2024 scene\n//Codeset: UTF-8\nfile -r -ns \"prop\" -dr 1 -rfn \"propRN\" -typ \"mayaAscii\" \"prop.ma\";\nrequires maya \"2024\";\ncreateNode shadingEngine -n \"sg\";\nconnectAttr \"prop:crateShape.iog\" \"sg.dsm\" -na;\n"),
+    )
+    .unwrap();
+    let options = LoadOptions {
+        references: ReferenceMode::All,
+        ..LoadOptions::default()
+    };
+    let s = Scene::read_with(
+        &mayaio::io::Opener::new(),
+        &shot.to_string_lossy(),
+        &options,
+    )
+    .unwrap();
+    let roots: Vec<String> = s.roots().iter().map(|n| n.name()).collect();
+    assert_eq!(
+        roots,
+        vec!["prop:crate".to_string()],
+        "the shape sits under its transform only"
+    );
+    let shape = s.get("prop:crateShape").unwrap();
+    assert_eq!(shape.path(), "|prop:crate|prop:crateShape");
+    // The referenced file's own setAttr, in its own units (metres).
+    let crate_ = s.get("prop:crate").unwrap();
+    let t = crate_.attr("t").unwrap().decode().unwrap();
+    assert_eq!(
+        t[0].value.as_ref().unwrap().numbers().unwrap(),
+        vec![0.0, 2.0, 0.0]
+    );
+    let internal = t[0].internal_value(&mayaio::units::Units {
+        linear: mayaio::units::LinearUnit::Meter,
+        ..Default::default()
+    });
+    assert_eq!(internal.unwrap().numbers().unwrap(), vec![0.0, 200.0, 0.0]);
+}

@@ -579,9 +579,16 @@ fn attach(b: &mut Builder<'_>, index: usize, child: &Scene) {
         if me == NONE || n.has(model::DELETED) || b.model.nodes[me as usize].source != cid as u32 {
             continue;
         }
-        for p in cm.parents(cid as NodeId) {
+        for (k, p) in cm.parents(cid as NodeId).into_iter().enumerate() {
             let outer = map.get(p as usize).copied().unwrap_or(NONE);
-            if outer != NONE {
+            if outer == NONE {
+                continue;
+            }
+            if k == 0 && b.model.nodes[me as usize].parent == NONE {
+                // A proxy starts with no parent at all, not an instance under the world
+                // (which `add_parent` would keep beside the new one).
+                b.model.nodes[me as usize].parent = outer;
+            } else {
                 super::build::add_parent(b.model, me, outer);
             }
         }
