@@ -69,7 +69,8 @@ fn name(text: &str) -> String {
     let plain = !text.is_empty()
         && !text
             .bytes()
-            .any(|b| b.is_ascii_whitespace() || matches!(b, b';' | b'{' | b'}' | b'"'))
+            // The lexer also splits at vertical tab, which `is_ascii_whitespace` omits.
+            .any(|b| b.is_ascii_whitespace() || b.is_ascii_control() || matches!(b, b';' | b'{' | b'}' | b'"'))
         // A word may not start a comment, nor be a lone '/' (a lexing error).
         && !text.starts_with('/')
         && !text.starts_with('#')

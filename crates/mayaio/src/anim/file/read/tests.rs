@@ -437,9 +437,15 @@ fn a_maya_version_the_header_cannot_hold_is_refused_when_writing() {
 
 #[test]
 fn names_that_start_like_comments_are_quoted() {
-    // Found by fuzzing: `anim "/" 0 0 0;` was written back unquoted.
-    let (file, _) = lenient("animVersion 1.1;\nanim \"/\" 0 0 0;\n");
-    let bytes = to_bytes(&file, &WriteOptions::default()).unwrap();
-    let (again, _) = strict(std::str::from_utf8(&bytes).unwrap()).expect("reads back");
-    assert_eq!(again.entries.len(), file.entries.len());
+    // Found by fuzzing: `anim "/" 0 0 0;` and a name holding a vertical tab were written
+    // back unquoted.
+    for text in [
+        "animVersion 1.1;\nanim \"/\" 0 0 0;\n",
+        "animVersion 1.1;\nanim \"a\x0bb\" 0 0 0;\n",
+    ] {
+        let (file, _) = lenient(text);
+        let bytes = to_bytes(&file, &WriteOptions::default()).unwrap();
+        let (again, _) = strict(std::str::from_utf8(&bytes).unwrap()).expect("reads back");
+        assert_eq!(again.entries.len(), file.entries.len());
+    }
 }
