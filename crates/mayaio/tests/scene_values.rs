@@ -198,7 +198,7 @@ fn referenced_nodes_keep_their_dag_place_and_values_come_from_the_referenced_fil
     let shot = dir.path().join("shot.ma");
     std::fs::write(
         &shot,
-        format!("//Maya ASCII 2024 scene\n//Codeset: UTF-8\nfile -r -ns \"prop\" -dr 1 -rfn \"propRN\" -typ \"mayaAscii\" \"prop.ma\";\nrequires maya \"2024\";\ncreateNode shadingEngine -n \"sg\";\nconnectAttr \"prop:crateShape.iog\" \"sg.dsm\" -na;\n"),
+        "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nfile -r -ns \"prop\" -dr 1 -rfn \"propRN\" -typ \"mayaAscii\" \"prop.ma\";\nrequires maya \"2024\";\ncreateNode shadingEngine -n \"sg\";\nconnectAttr \"prop:crateShape.iog\" \"sg.dsm\" -na;\n",
     )
     .unwrap();
     let options = LoadOptions {
