@@ -14,44 +14,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mayaio::ascii::{Document, ReadOptions, StatementReader};
-
-fn shared() -> PathBuf {
-    std::env::var_os("MAYAIO_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"))
-}
-
-fn ma_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for e in entries.flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            ma_files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "ma") {
-            out.push(p);
-        }
-    }
-}
-
-fn corpus() -> Option<Vec<u8>> {
-    let mut files = Vec::new();
-    ma_files(&shared().join("corpus/ma"), &mut files);
-    files.sort();
-    if files.is_empty() {
-        eprintln!(
-            "skipping the corpus benchmarks: no shared corpus at {}",
-            shared().display()
-        );
-        return None;
-    }
-    let mut all = Vec::new();
-    for f in files {
-        all.extend(std::fs::read(f).ok()?);
-    }
-    Some(all)
-}
+use mayaio_benches::{ma_corpus, shared_dir};
 
 /// The 1 GB scene, generated when missing.
 pub fn big_file() -> Option<PathBuf> {
@@ -61,7 +24,7 @@ pub fn big_file() -> Option<PathBuf> {
     let path = dir.join("big1000.ma");
     if !path.exists() {
         std::fs::create_dir_all(&dir).ok()?;
-        let tool = shared().join("tools/gen_bigma.py");
+        let tool = shared_dir().join("tools/gen_bigma.py");
         eprintln!("generating {} with {}", path.display(), tool.display());
         let ok = std::process::Command::new("python3")
             .arg(&tool)
@@ -174,7 +137,7 @@ fn bench_input(
 }
 
 fn corpus_benches(c: &mut Criterion) {
-    if let Some(data) = corpus() {
+    if let Some(data) = ma_corpus() {
         bench_input(c, "ascii_corpus", &data, None, 20, true);
     }
 }

@@ -7,47 +7,13 @@
 //! `ascii` benchmark its figure on that input comes from the first 128 MiB (cut at a
 //! statement end), and mayaio is measured on the same prefix too.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mayaio::ascii::scene::{LoadOptions, Scene};
 use mayaio::ascii::{Document, ReadOptions};
-
-fn shared() -> PathBuf {
-    std::env::var_os("MAYAIO_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"))
-}
-
-fn ma_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for e in entries.flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            ma_files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "ma") {
-            out.push(p);
-        }
-    }
-}
-
-fn corpus() -> Option<Vec<u8>> {
-    let mut files = Vec::new();
-    ma_files(&shared().join("corpus/ma"), &mut files);
-    files.sort();
-    if files.is_empty() {
-        eprintln!("skipping the corpus benchmarks: no shared corpus");
-        return None;
-    }
-    let mut all = Vec::new();
-    for f in files {
-        all.extend(std::fs::read(f).ok()?);
-    }
-    Some(all)
-}
+use mayaio_benches::ma_corpus;
 
 fn big_file() -> Option<PathBuf> {
     let dir = std::env::var_os("MAYAIO_BENCH_DATA")
@@ -126,7 +92,7 @@ fn bench_bytes(c: &mut Criterion, name: &str, data: &[u8], samples: usize) {
 }
 
 fn corpus_benches(c: &mut Criterion) {
-    if let Some(data) = corpus() {
+    if let Some(data) = ma_corpus() {
         bench_bytes(c, "scene_corpus", &data, 20);
     }
 }

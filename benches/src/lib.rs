@@ -1,13 +1,54 @@
 //! Shared helpers for the benchmarks in `benches/benches/`: deterministic inputs, cached in
 //! `<repo>/bench-data/` (gitignored) so that they are made once per machine.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `<repo>/bench-data`, created if needed.
 pub fn data_dir() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../bench-data");
     std::fs::create_dir_all(&dir).expect("create bench-data");
     dir
+}
+
+/// The shared test data folder: `$MAYAIO_SHARED`, else `<repo>/../shared`.
+pub fn shared_dir() -> PathBuf {
+    std::env::var_os("MAYAIO_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"))
+}
+
+fn ma_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            ma_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "ma") {
+            out.push(p);
+        }
+    }
+}
+
+/// Every .ma file of the shared corpus, in path order, concatenated; `None` (said on
+/// stderr) when the corpus is absent.
+pub fn ma_corpus() -> Option<Vec<u8>> {
+    let mut files = Vec::new();
+    ma_files(&shared_dir().join("corpus/ma"), &mut files);
+    files.sort();
+    if files.is_empty() {
+        eprintln!(
+            "skipping the corpus benchmarks: no shared corpus at {}",
+            shared_dir().display()
+        );
+        return None;
+    }
+    let mut all = Vec::new();
+    for f in files {
+        all.extend(std::fs::read(f).ok()?);
+    }
+    Some(all)
 }
 
 /// A small deterministic generator (64-bit LCG), so inputs are the same everywhere.
