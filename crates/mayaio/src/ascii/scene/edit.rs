@@ -1656,13 +1656,7 @@ impl Scene {
         if ids.is_empty() {
             return Err(invalid(format!("the scene does not require '{plugin}'")));
         }
-        let mut report = EditReport::default();
-        for id in ids {
-            self.doc_mut().delete(id)?;
-            report.deleted.push(id);
-        }
-        self.rescan_header();
-        Ok(report.finish())
+        self.delete_header_statements(ids)
     }
 
     /// Sets a `fileInfo` key (replacing its statement, or adding one after the others).
@@ -1709,6 +1703,11 @@ impl Scene {
         if ids.is_empty() {
             return Err(invalid(format!("no fileInfo '{key}'")));
         }
+        self.delete_header_statements(ids)
+    }
+
+    /// Deletes header statements (requires, fileInfo) and re-reads the header tables.
+    fn delete_header_statements(&mut self, ids: Vec<StatementId>) -> Result<EditReport> {
         let mut report = EditReport::default();
         for id in ids {
             self.doc_mut().delete(id)?;
