@@ -14,7 +14,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use mayaio::ascii::{Document, ReadOptions, StatementReader};
-use mayaio_benches::{ma_corpus, shared_dir};
+use mayaio_benches::{ma_corpus, maya_mel_full, shared_dir};
 
 /// The 1 GB scene, generated when missing.
 pub fn big_file() -> Option<PathBuf> {
@@ -48,16 +48,6 @@ fn options(threads: usize) -> ReadOptions {
         lenient: false,
         threads,
     }
-}
-
-fn maya_mel_full(bytes: &[u8]) -> usize {
-    let text = String::from_utf8_lossy(bytes);
-    let options = maya_mel::ParseOptions {
-        budgets: maya_mel::ParseBudgets::unlimited(),
-        ..maya_mel::ParseOptions::default()
-    };
-    let parsed = maya_mel::parse_source_with_options(&text, options);
-    parsed.syntax.items.len()
 }
 
 fn maya_mel_light(bytes: &[u8]) -> usize {

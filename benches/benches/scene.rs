@@ -13,7 +13,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mayaio::ascii::scene::{LoadOptions, Scene};
 use mayaio::ascii::{Document, ReadOptions};
-use mayaio_benches::ma_corpus;
+use mayaio_benches::{ma_corpus, maya_mel_full};
 
 fn big_file() -> Option<PathBuf> {
     let dir = std::env::var_os("MAYAIO_BENCH_DATA")
@@ -29,18 +29,6 @@ fn big_file() -> Option<PathBuf> {
         );
         None
     }
-}
-
-fn maya_mel_full(bytes: &[u8]) -> usize {
-    let text = String::from_utf8_lossy(bytes);
-    let options = maya_mel::ParseOptions {
-        budgets: maya_mel::ParseBudgets::unlimited(),
-        ..maya_mel::ParseOptions::default()
-    };
-    maya_mel::parse_source_with_options(&text, options)
-        .syntax
-        .items
-        .len()
 }
 
 fn one_thread() -> LoadOptions {

@@ -17,7 +17,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mayaio::ascii::schema::Schema;
 use mayaio::ascii::value::Walker;
 use mayaio::ascii::{Document, ReadOptions};
-use mayaio_benches::ma_corpus;
+use mayaio_benches::{ma_corpus, maya_mel_full};
 
 fn big_file() -> Option<PathBuf> {
     let dir = std::env::var_os("MAYAIO_BENCH_DATA")
@@ -43,18 +43,6 @@ fn decode_all(doc: &Document) -> (usize, usize) {
         Err(_) => bad += 1,
     });
     (ok, bad)
-}
-
-fn maya_mel_full(bytes: &[u8]) -> usize {
-    let text = String::from_utf8_lossy(bytes);
-    let options = maya_mel::ParseOptions {
-        budgets: maya_mel::ParseBudgets::unlimited(),
-        ..maya_mel::ParseOptions::default()
-    };
-    maya_mel::parse_source_with_options(&text, options)
-        .syntax
-        .items
-        .len()
 }
 
 fn options() -> ReadOptions {

@@ -51,6 +51,20 @@ pub fn ma_corpus() -> Option<Vec<u8>> {
     Some(all)
 }
 
+/// The peer's yardstick: maya-mel's full parse of `bytes` (unlimited budgets), returning
+/// the number of top-level items so that the work cannot be optimised away.
+pub fn maya_mel_full(bytes: &[u8]) -> usize {
+    let text = String::from_utf8_lossy(bytes);
+    let options = maya_mel::ParseOptions {
+        budgets: maya_mel::ParseBudgets::unlimited(),
+        ..maya_mel::ParseOptions::default()
+    };
+    maya_mel::parse_source_with_options(&text, options)
+        .syntax
+        .items
+        .len()
+}
+
 /// A small deterministic generator (64-bit LCG), so inputs are the same everywhere.
 pub struct Lcg(pub u64);
 
