@@ -1632,10 +1632,7 @@ impl Scene {
         if let Some((&first, rest)) = existing.split_first() {
             self.doc_mut().replace(first, text)?;
             report.changed.push(first);
-            for &r in rest {
-                self.doc_mut().delete(r)?;
-                report.deleted.push(r);
-            }
+            self.delete_into(rest, &mut report)?;
         } else {
             let anchor = self.header_end(&[Command::File, Command::Requires]);
             let id = self.insert_after_or_start(anchor, text)?;
@@ -1672,10 +1669,7 @@ impl Scene {
         if let Some((&last, rest)) = existing.split_last() {
             self.doc_mut().set_args(last, &args)?;
             report.changed.push(last);
-            for &r in rest {
-                self.doc_mut().delete(r)?;
-                report.deleted.push(r);
-            }
+            self.delete_into(rest, &mut report)?;
         } else {
             let stmt = Stmt::new("fileInfo").args(args);
             let text = self.stmt_text(&stmt);
@@ -1709,12 +1703,18 @@ impl Scene {
     /// Deletes header statements (requires, fileInfo) and re-reads the header tables.
     fn delete_header_statements(&mut self, ids: Vec<StatementId>) -> Result<EditReport> {
         let mut report = EditReport::default();
-        for id in ids {
+        self.delete_into(&ids, &mut report)?;
+        self.rescan_header();
+        Ok(report.finish())
+    }
+
+    /// Deletes statements, recording them in `report`.
+    fn delete_into(&mut self, ids: &[StatementId], report: &mut EditReport) -> Result<()> {
+        for &id in ids {
             self.doc_mut().delete(id)?;
             report.deleted.push(id);
         }
-        self.rescan_header();
-        Ok(report.finish())
+        Ok(())
     }
 
     /// Re-reads requires and fileInfo statements (few, at the top).
