@@ -16,6 +16,7 @@ pub mod error;
 pub mod iff;
 pub mod image;
 pub mod io;
+pub mod scene;
 pub mod units;
 
 pub use error::{Error, Location, Result};

@@ -35,10 +35,10 @@ use super::key::Key;
 use super::node::{input_factor, output_factor, NodeArrays};
 use super::types::{kinds_of_node_type, node_type, Infinity, InputKind, TangentType};
 use crate::ascii::format::Value as Arg;
-use crate::ascii::scene::{ConnectOptions, Direction, EditReport, NewNode, Node, Origin, Scene};
-use crate::ascii::schema::Schema;
 use crate::ascii::value::{decode_set_attr, DecodeContext, Index};
 use crate::ascii::Statement;
+use crate::scene::schema::Schema;
+use crate::scene::{ConnectOptions, Direction, EditReport, NewNode, Node, Origin, Scene};
 use crate::units::Units;
 use crate::{Error, Result};
 
@@ -358,7 +358,7 @@ fn short_attr(node_type: Option<&str>, attr: &str) -> String {
 /// destination in the edits.
 #[derive(Default)]
 pub struct Placeholders {
-    by_reference: HashMap<crate::ascii::scene::NodeId, HashMap<u64, String>>,
+    by_reference: HashMap<crate::scene::NodeId, HashMap<u64, String>>,
 }
 
 impl Placeholders {
@@ -574,7 +574,7 @@ pub fn canonical_channel(scene: &Scene, name: &str) -> Option<String> {
                 Ok(id) => scene.node(id).into_iter().collect(),
                 // `cam.fl` where a transform and its shape share the name: the one whose
                 // attribute is animated.
-                Err(crate::ascii::scene::ResolveError::Ambiguous(ids)) => {
+                Err(crate::scene::ResolveError::Ambiguous(ids)) => {
                     ids.iter().filter_map(|&id| scene.node(id)).collect()
                 }
                 Err(_) => Vec::new(),

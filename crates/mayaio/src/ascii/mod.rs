@@ -24,13 +24,10 @@ pub mod document;
 pub mod format;
 pub mod header;
 pub mod lexer;
-pub mod mesh;
 pub(crate) mod parallel;
 pub mod parse;
 pub(crate) mod record;
 pub mod scan;
-pub mod scene;
-pub mod schema;
 pub mod stream;
 pub mod text;
 pub mod value;
@@ -45,7 +42,9 @@ pub use format::{chunked_set_attr, Part, Stmt, Style, Value};
 pub use header::{encoding_for_codeset, Header};
 pub use lexer::{Lexer, Token, TokenKind};
 pub use parse::{Arg, ArgKind, Flag, Parsed};
-pub use scene::{LoadOptions, Node, NodeId, Scene};
+// The scene model moved above this layer (`crate::scene`); its old paths keep working.
+pub use crate::scene::{self, mesh, schema};
+pub use crate::scene::{LoadOptions, Node, NodeId, Scene};
 pub use stream::{OwnedStatement, StatementReader, StreamStatement};
 
 impl From<Vec<u8>> for crate::io::Data {

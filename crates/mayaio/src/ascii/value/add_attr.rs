@@ -8,8 +8,8 @@
 
 use super::cursor::{err, Cursor, DResult, Next};
 use crate::ascii::command::Command;
-use crate::ascii::schema::{AttrDef, AttrKind, DefaultValue, UnitKind};
 use crate::ascii::Statement;
+use crate::scene::schema::{AttrDef, AttrKind, DefaultValue, UnitKind};
 use crate::Result;
 
 /// A decoded addAttr statement.
@@ -51,34 +51,6 @@ pub fn parse_add_attr_bytes(text: &[u8]) -> Result<AddAttr> {
             e.found,
         )
     })
-}
-
-/// Fills every compound's `children` from its children's `parent` (addAttr names the
-/// parent on each child only), in definition order.
-pub fn link_children(defs: &mut [AttrDef]) {
-    let links: Vec<(String, String)> = defs
-        .iter()
-        .filter_map(|d| d.parent.clone().map(|p| (p, d.long.clone())))
-        .collect();
-    for (parent, child) in links {
-        if let Some(p) = defs.iter_mut().find(|d| d.is_named(&parent)) {
-            if !p.children.contains(&child) {
-                p.children.push(child);
-            }
-        }
-    }
-    // Children name their parent by long or short name; keep the long one.
-    let names: Vec<(String, String)> = defs
-        .iter()
-        .map(|d| (d.short.clone(), d.long.clone()))
-        .collect();
-    for d in defs.iter_mut() {
-        if let Some(p) = &d.parent {
-            if let Some((_, long)) = names.iter().find(|(s, _)| s == p) {
-                d.parent = Some(long.clone());
-            }
-        }
-    }
 }
 
 fn is_bool_word(w: &[u8]) -> bool {
@@ -231,6 +203,7 @@ fn decode(text: &[u8]) -> DResult<AddAttr> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::value::link_children;
 
     #[test]
     fn definitions_from_real_forms() {

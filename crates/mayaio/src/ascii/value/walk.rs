@@ -4,11 +4,13 @@
 //! of the same attribute. What the scene model does lazily, done eagerly (for tests,
 //! benchmarks, `to-json`-style dumps).
 
-use super::add_attr::{link_children, parse_add_attr};
-use super::decode::{decode_set_attr, DecodeContext, SetAttr, TypeSource};
+use super::add_attr::parse_add_attr;
+use super::decode::decode_set_attr;
 use crate::ascii::command::Command;
-use crate::ascii::schema::{AttrDef, Schema};
 use crate::ascii::{Document, Statement};
+use crate::scene::schema::{AttrDef, Schema};
+use crate::scene::value::link_children;
+use crate::scene::value::{DecodeContext, SetAttr, TypeSource};
 use crate::units::{AngularUnit, LinearUnit, TimeUnit, Units};
 use crate::Result;
 

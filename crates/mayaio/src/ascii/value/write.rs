@@ -4,11 +4,11 @@
 //! split into chunks of about 500 numbers (166 float3 elements, 250 float2 ...) with `-s`
 //! and `-type` on the first chunk only, as Maya writes them.
 
-use super::data::{NurbsCurve, PolyFaces};
-use super::refedits::{EditArg, RefEdit};
 use super::{ColumnKind, Elements, Numbers, PlugPath, SetAttr, Value};
 use crate::ascii::format::{Stmt, Style, Value as Arg};
 use crate::ascii::text;
+use crate::scene::value::data::{NurbsCurve, PolyFaces};
+use crate::scene::value::refedits::{EditArg, RefEdit};
 
 /// Flags and layout for [`set_attr_stmts`].
 #[derive(Debug, Clone, Default)]

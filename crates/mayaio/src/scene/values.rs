@@ -9,14 +9,14 @@ use std::sync::Arc;
 
 use super::node::{plug_matches, Attr, Node};
 use super::Scene;
-use crate::ascii::mesh::{nurbs_curve_from_values, Mesh};
-use crate::ascii::schema::{AttrDef, Schema};
 use crate::ascii::value::decode::peek_plug_token;
 use crate::ascii::value::{
     decode_chunks, decode_set_attr, link_children, parse_add_attr, DecodeContext, NurbsCurve,
     SetAttr, Value,
 };
 use crate::ascii::Statement;
+use crate::scene::mesh::{nurbs_curve_from_values, Mesh};
+use crate::scene::schema::{AttrDef, Schema};
 use crate::units::Units;
 use crate::Result;
 

@@ -21,11 +21,14 @@ mod dag;
 pub mod defaults;
 mod edit;
 mod light;
+pub mod mesh;
 mod model;
 pub mod names;
 mod node;
 pub mod references;
+pub mod schema;
 mod scripts;
+pub mod value;
 mod values;
 pub mod xform;
 
@@ -58,7 +61,7 @@ pub struct LoadOptions {
     /// Most levels of nested references to load (0 means the default, 32).
     pub max_depth: usize,
     /// The attribute definitions values are typed with (`None`: the built-in schema).
-    pub schema: Option<std::sync::Arc<crate::ascii::schema::Schema>>,
+    pub schema: Option<std::sync::Arc<crate::scene::schema::Schema>>,
 }
 
 /// A `requires` statement.
