@@ -71,6 +71,10 @@ def read(
     schema_files: Sequence[PathLike] = (),
     lenient: bool = False,
     threads: int = 0,
+    no_env: bool = False,
+    allow_env: Sequence[str] = (),
+    confine: Sequence[PathLike] = (),
+    untrusted: bool = False,
 ) -> Scene:
     """Reads a .ma (or .ma.gz) file into a :class:`Scene` (the GIL is released meanwhile).
 
@@ -80,9 +84,17 @@ def read(
     their namespace. Paths resolve relative to the referencing file, then in
     ``search_paths``; ``root_mappings`` (``"C:/proj=/mnt/proj"``) rewrite path roots and
     ``variables`` give ``$VAR`` / ``%VAR%`` values before the environment.
-    ``schema_files`` add attribute definitions (studio node types) to the built-in schema
-    that types values. ``lenient``
-    keeps a broken file end (see :func:`mayaio.ascii.read`).
+    ``no_env`` keeps the environment out of reference paths (only ``variables``), and
+    ``allow_env`` names the only variables read from it; ``confine`` lists the folders
+    references may resolve into (others are refused, reported in
+    :attr:`Reference.status`, never opened); ``untrusted`` is the preset for files from
+    strangers: ``no_env`` and references confined to the scene's folder, the search
+    paths and ``confine``. ``schema_files`` add attribute definitions (studio node
+    types) to the built-in schema that types values. ``lenient`` keeps a broken file end
+    (see :func:`mayaio.ascii.read`).
+
+    A :class:`Scene` may be shared by threads: calls are serialised (reads share the
+    scene, an edit has it alone; a busy scene is waited for with the GIL released).
     """
     return _native.read_scene(
         os.fspath(path),
@@ -93,6 +105,10 @@ def read(
         schema_files=[os.fspath(p) for p in schema_files],
         lenient=lenient,
         threads=threads,
+        no_env=no_env,
+        allow_env=list(allow_env),
+        confine=[os.fspath(p) for p in confine],
+        untrusted=untrusted,
     )
 
 

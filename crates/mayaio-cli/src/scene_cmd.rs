@@ -16,8 +16,8 @@ mod refs;
 mod set;
 
 use clap::{Args, ValueEnum};
-use mayaio::ascii::scene::{LoadOptions, ReferenceMode, RootMapping, Scene};
 use mayaio::detect::{self, FileKind};
+use mayaio::scene::{LoadOptions, ReferenceMode, ReferenceSearch, RootMapping, Scene};
 
 use crate::common::{Ctx, Failure};
 
@@ -41,6 +41,63 @@ pub enum RefChoice {
     All,
 }
 
+/// How paths written in scenes (references) are resolved: shared by the scene commands.
+#[derive(Args, Debug, Clone, Default)]
+pub struct PathArgs {
+    /// Rewrite the start of reference paths, `FROM=TO` (`C:/proj=/mnt/proj`); repeatable.
+    #[arg(long = "map-root", value_name = "FROM=TO")]
+    pub map_root: Vec<String>,
+    /// A value for `$VAR` / `%VAR%` in reference paths, `NAME=VALUE` (looked up before the
+    /// environment); repeatable.
+    #[arg(long = "var", value_name = "NAME=VALUE")]
+    pub vars: Vec<String>,
+    /// Do not expand variables from the environment in reference paths (only `--var`
+    /// ones): no environment value can show up in the output.
+    #[arg(long)]
+    pub no_env: bool,
+    /// Read only this variable from the environment for reference paths; repeatable.
+    #[arg(long = "allow-env", value_name = "NAME")]
+    pub allow_env: Vec<String>,
+    /// Resolve references only to files inside DIR (after `..` and links); others are
+    /// refused and reported, never opened or probed; repeatable.
+    #[arg(long, value_name = "DIR")]
+    pub confine: Vec<std::path::PathBuf>,
+    /// For files from strangers: `--no-env`, and references confined to the scene's
+    /// folder, the search paths and any `--confine` folders.
+    #[arg(long)]
+    pub untrusted: bool,
+}
+
+impl PathArgs {
+    /// The resolver's rules (the global `--search-path` directories included).
+    pub(crate) fn search(&self, ctx: &Ctx) -> Result<ReferenceSearch, Failure> {
+        let mut search = ReferenceSearch {
+            dirs: ctx.opener.get_search_path().dirs().to_vec(),
+            no_environment: self.no_env,
+            allowed_variables: self.allow_env.clone(),
+            confine: self.confine.clone(),
+            ..ReferenceSearch::default()
+        };
+        for rule in &self.map_root {
+            let mapping = RootMapping::parse(rule)
+                .ok_or_else(|| Failure::Usage(format!("--map-root wants FROM=TO, not '{rule}'")))?;
+            search.mappings.push(mapping);
+        }
+        for v in &self.vars {
+            let (name, value) = v
+                .split_once('=')
+                .filter(|(n, _)| !n.is_empty())
+                .ok_or_else(|| Failure::Usage(format!("--var wants NAME=VALUE, not '{v}'")))?;
+            search.vars.push((name.to_string(), value.to_string()));
+        }
+        Ok(if self.untrusted {
+            search.untrusted()
+        } else {
+            search
+        })
+    }
+}
+
 /// How a scene is loaded: shared by the scene commands.
 #[derive(Args, Debug, Clone, Default)]
 pub struct LoadArgs {
@@ -48,9 +105,8 @@ pub struct LoadArgs {
     /// namespace (directories of the global `--search-path` are searched too).
     #[arg(long, value_enum, default_value_t = RefChoice::None, value_name = "WHICH")]
     pub references: RefChoice,
-    /// Rewrite the start of reference paths, `FROM=TO` (`C:/proj=/mnt/proj`); repeatable.
-    #[arg(long = "map-root", value_name = "FROM=TO")]
-    pub map_root: Vec<String>,
+    #[command(flatten)]
+    pub paths: PathArgs,
     /// Accept a broken end of file (unterminated string or comment, missing `;`).
     #[arg(long)]
     pub lenient: bool,
@@ -64,15 +120,10 @@ impl LoadArgs {
                 RefChoice::Loaded => ReferenceMode::Loaded,
                 RefChoice::All => ReferenceMode::All,
             },
+            search: self.paths.search(ctx)?,
             ..LoadOptions::default()
         };
         options.read.lenient = self.lenient;
-        options.search.dirs = ctx.opener.get_search_path().dirs().to_vec();
-        for rule in &self.map_root {
-            let mapping = RootMapping::parse(rule)
-                .ok_or_else(|| Failure::Usage(format!("--map-root wants FROM=TO, not '{rule}'")))?;
-            options.search.mappings.push(mapping);
-        }
         Ok(options)
     }
 }
@@ -123,7 +174,7 @@ pub(crate) fn type_matches(actual: Option<&str>, wanted: &str, exact: bool) -> b
     if actual == wanted {
         return true;
     }
-    !exact && mayaio::ascii::schema::Schema::builtin().is_a(actual, wanted)
+    !exact && mayaio::scene::schema::Schema::builtin().is_a(actual, wanted)
 }
 
 pub use conn::connections;

@@ -128,7 +128,8 @@ impl PyDocument {
         })
     }
 
-    /// `{"version", "name", "last_modified", "codeset"}` from the header comments.
+    /// `{"version", "name", "last_modified", "codeset"}` from the header comments, read
+    /// only (assigning raises TypeError: `set_header_version` changes the version line).
     #[getter]
     fn header(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let h = self.doc.header();
@@ -137,7 +138,17 @@ impl PyDocument {
         d.set_item("name", h.name.clone())?;
         d.set_item("last_modified", h.last_modified.clone())?;
         d.set_item("codeset", h.codeset.clone())?;
-        Ok(d.into_any().unbind())
+        Ok(py
+            .import("types")?
+            .getattr("MappingProxyType")?
+            .call1((d,))?
+            .unbind())
+    }
+
+    /// Sets the version of the `//Maya ASCII <version> scene` line; False when the file
+    /// has no such line (or already says so).
+    fn set_header_version(&mut self, version: &str) -> bool {
+        self.doc.set_header_version(version)
     }
 
     /// The encoding strings are decoded with (from the codeset), e.g. `windows-1252`.

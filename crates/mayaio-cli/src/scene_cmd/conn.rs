@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use clap::Args;
-use mayaio::ascii::scene::{Connection, Direction, Node, TraverseOptions};
+use mayaio::scene::{Connection, Direction, Node, TraverseOptions};
 use serde::Serialize;
 
 use super::LoadArgs;

@@ -1,12 +1,11 @@
 //! `mayaio get FILE NODE.ATTR`: an attribute's decoded, typed value (file units, or cm /
 //! radians / seconds with `--internal`), found by long or short name.
 
-use std::borrow::Cow;
 use std::io::Write;
 
 use clap::Args;
-use mayaio::ascii::scene::{Attr, Node};
-use mayaio::ascii::value::{AttrDef, PlugPath, SetAttr, Value};
+use mayaio::scene::value::{AttrDef, SetAttr, Value};
+use mayaio::scene::Node;
 use serde::Serialize;
 
 use super::LoadArgs;
@@ -25,43 +24,6 @@ pub struct GetArgs {
     pub json: bool,
     #[command(flatten)]
     pub load: LoadArgs,
-}
-
-/// The definition of an attribute path (`t`, `uvst[0].uvsp`): the file's own first, then
-/// the schema's for the node's type.
-pub(super) fn definition<'a>(
-    node: &Node<'_>,
-    dynamic: &'a [AttrDef],
-    attr: &str,
-) -> Option<Cow<'a, AttrDef>> {
-    let path = PlugPath::parse(attr).ok()?;
-    if let Some(d) = dynamic.iter().find(|d| d.is_named(path.leaf())) {
-        return Some(Cow::Borrowed(d));
-    }
-    let schema = node.scene().schema();
-    let node_type = node.type_name().unwrap_or("node");
-    let names = path.names();
-    schema
-        .attribute(node_type, &names)
-        .or_else(|| schema.attribute(node_type, path.leaf()))
-        .cloned()
-        .map(Cow::Owned)
-}
-
-/// The attribute as the file sets it, by the name given or, through its definition, by
-/// its other name (`translate` for `t`, `outColor` for `oc`).
-pub(super) fn find_attr<'s>(node: &Node<'s>, dynamic: &[AttrDef], attr: &str) -> Option<Attr<'s>> {
-    if let Some(a) = node.attr(attr) {
-        return Some(a);
-    }
-    let split = attr.find(['.', '[']).unwrap_or(attr.len());
-    let (head, rest) = attr.split_at(split);
-    let def = definition(node, dynamic, head)?;
-    let found = [def.long.as_str(), def.short.as_str()]
-        .into_iter()
-        .filter(|n| !n.is_empty() && *n != head)
-        .find_map(|n| node.attr(&format!("{n}{rest}")));
-    found
 }
 
 #[derive(Serialize)]
@@ -86,17 +48,16 @@ struct GetJson<'a> {
     /// True when the file does not set the attribute: `value` is the schema's default
     /// (internal units), if it has one.
     default: bool,
-    flags: mayaio::ascii::scene::AttrFlags,
+    flags: mayaio::scene::AttrFlags,
 }
 
 pub fn get(ctx: &Ctx, args: GetArgs) -> CmdResult {
     let scene = super::load(ctx, &args.file, &args.load)?;
     let (node_name, attr_name) = super::split_plug(&args.plug)?;
     let node = scene.get(node_name)?;
-    let dynamic = node.dynamic_attributes();
-    let def = definition(&node, &dynamic, attr_name);
-    let Some(attr) = find_attr(&node, &dynamic, attr_name) else {
-        return not_set(&node, attr_name, def.as_deref(), &args);
+    let def = node.definition(attr_name);
+    let Some(attr) = node.attr(attr_name) else {
+        return not_set(&node, attr_name, def.as_ref(), &args);
     };
     let units = attr
         .statements
@@ -176,9 +137,9 @@ fn not_set(node: &Node<'_>, attr: &str, def: Option<&AttrDef>, args: &GetArgs) -
         );
         return Err(Failure::Reported);
     };
-    use mayaio::ascii::schema::DefaultValue;
+    use mayaio::scene::schema::DefaultValue;
     // Schema defaults are in internal units; shown in file units unless --internal.
-    let factor = if args.internal || def.unit == mayaio::ascii::value::UnitKind::None {
+    let factor = if args.internal || def.unit == mayaio::scene::value::UnitKind::None {
         1.0
     } else {
         def.unit.factor(&node.scene().units())
@@ -191,7 +152,7 @@ fn not_set(node: &Node<'_>, attr: &str, def: Option<&AttrDef>, args: &GetArgs) -
             unit: def.unit,
         },
         DefaultValue::String(s) => {
-            Value::String(mayaio::ascii::value::Text::from_utf8_str(s.as_str()))
+            Value::String(mayaio::scene::value::Text::from_utf8_str(s.as_str()))
         }
     };
     if args.json {

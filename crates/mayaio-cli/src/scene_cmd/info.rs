@@ -2,13 +2,9 @@
 //! type, connections, script nodes), or, for other kinds of file, their own summary
 //! (`image info`, `anim info`, `mov info`, `iff tree`).
 
-use std::collections::BTreeMap;
-
 use clap::{Args, Parser};
-use mayaio::ascii::scene::Scene;
-use mayaio::ascii::Command;
 use mayaio::detect::FileKind;
-use serde::Serialize;
+use mayaio::scene::report::InfoReport;
 
 use super::LoadArgs;
 use crate::common::{print_json, CmdResult, Ctx, Failure};
@@ -24,59 +20,6 @@ pub struct InfoArgs {
     pub load: LoadArgs,
 }
 
-#[derive(Serialize)]
-struct UnitsJson {
-    linear: String,
-    angular: String,
-    time: String,
-}
-
-#[derive(Serialize)]
-struct RequireJson {
-    plugin: String,
-    version: String,
-    node_types: Vec<String>,
-    data_types: Vec<String>,
-}
-
-#[derive(Serialize)]
-struct ReferenceJson {
-    path: String,
-    namespace: Option<String>,
-    reference_node: Option<String>,
-    file_type: Option<String>,
-    deferred: bool,
-    resolved: Option<String>,
-    status: mayaio::ascii::scene::ReferenceStatus,
-}
-
-#[derive(Serialize)]
-struct InfoJson<'a> {
-    file: &'a str,
-    kind: &'static str,
-    version: Option<String>,
-    codeset: Option<String>,
-    units: UnitsJson,
-    requires: Vec<RequireJson>,
-    references: Vec<ReferenceJson>,
-    /// Nodes this file creates (live createNode statements).
-    nodes: usize,
-    /// Created nodes by type.
-    node_types: BTreeMap<String, usize>,
-    /// connectAttr statements in this file.
-    connections: usize,
-    /// Connections in effect after disconnectAttr (this file's and loaded references').
-    connections_in_effect: usize,
-    /// Every live node, created or not (default, referenced, named only).
-    nodes_known: usize,
-    statements: usize,
-    script_nodes: Vec<mayaio::ascii::scene::ScriptNode>,
-    /// Statements outside the Maya ASCII grammar (Maya would run them as MEL).
-    foreign_statements: usize,
-    file_info: BTreeMap<String, String>,
-    problems: Vec<String>,
-}
-
 pub fn info(ctx: &Ctx, args: InfoArgs) -> CmdResult {
     let kind = super::kind_of(ctx, &args.file)?;
     match kind {
@@ -84,7 +27,7 @@ pub fn info(ctx: &Ctx, args: InfoArgs) -> CmdResult {
         other => return dispatch(ctx, other, &args),
     }
     let scene = super::load(ctx, &args.file, &args.load)?;
-    let summary = summarise(&scene, &args.file);
+    let summary = scene.info_report(&args.file);
     if args.json {
         return print_json(&summary);
     }
@@ -92,64 +35,7 @@ pub fn info(ctx: &Ctx, args: InfoArgs) -> CmdResult {
     Ok(())
 }
 
-fn summarise<'a>(scene: &Scene, file: &'a str) -> InfoJson<'a> {
-    let units = scene.units();
-    let doc = scene.document();
-    let connect_statements = doc
-        .statements()
-        .filter(|s| s.command() == Command::ConnectAttr)
-        .count();
-    InfoJson {
-        file,
-        kind: FileKind::MayaAscii.name(),
-        version: scene.version().map(str::to_string),
-        codeset: doc.header().codeset.clone(),
-        units: UnitsJson {
-            linear: units.linear.name().to_string(),
-            angular: units.angular.name().to_string(),
-            time: units.time.name().to_string(),
-        },
-        requires: scene
-            .requires()
-            .iter()
-            .map(|r| RequireJson {
-                plugin: r.plugin.clone(),
-                version: r.version.clone(),
-                node_types: r.node_types.clone(),
-                data_types: r.data_types.clone(),
-            })
-            .collect(),
-        references: scene
-            .references()
-            .iter()
-            .map(|r| ReferenceJson {
-                path: r.path.clone(),
-                namespace: r.namespace.clone(),
-                reference_node: r.reference_node.clone(),
-                file_type: r.file_type.clone(),
-                deferred: r.deferred,
-                resolved: r.resolved.as_ref().map(|p| p.display().to_string()),
-                status: r.status.clone(),
-            })
-            .collect(),
-        nodes: scene.created_count(),
-        node_types: scene.created_type_counts(),
-        connections: connect_statements,
-        connections_in_effect: scene.connections().count(),
-        nodes_known: scene.node_count(),
-        statements: doc.statements().count(),
-        script_nodes: scene.script_nodes(),
-        foreign_statements: scene.foreign_statements().len(),
-        file_info: scene
-            .file_info()
-            .iter()
-            .map(|f| (f.key.clone(), f.value.clone()))
-            .collect(),
-        problems: scene.problems().iter().map(|p| p.to_string()).collect(),
-    }
-}
-
-fn print_text(s: &InfoJson<'_>) {
+fn print_text(s: &InfoReport) {
     println!(
         "{}: Maya ASCII {}{}",
         s.file,
@@ -189,10 +75,7 @@ fn print_text(s: &InfoJson<'_>) {
     for (t, n) in by_count {
         println!("  {n:>7} {t}");
     }
-    println!(
-        "connections: {} connectAttr ({} in effect)",
-        s.connections, s.connections_in_effect
-    );
+    println!("connections: {} connectAttr in effect", s.connections);
     println!("script nodes: {}", s.script_nodes.len());
     for sn in &s.script_nodes {
         println!(

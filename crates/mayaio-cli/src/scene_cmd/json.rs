@@ -6,8 +6,8 @@
 use std::io::Write;
 
 use clap::Args;
-use mayaio::ascii::scene::{Node, Origin, Scene};
-use mayaio::ascii::value::SetAttr;
+use mayaio::scene::value::SetAttr;
+use mayaio::scene::{Node, Origin, Scene};
 use serde::Serialize;
 
 use super::LoadArgs;
@@ -40,9 +40,9 @@ struct Header<'a> {
     units: Units,
     /// `file` (currentUnit) or `internal` (cm, rad, s).
     value_units: &'static str,
-    requires: &'a [mayaio::ascii::scene::Requirement],
+    requires: &'a [mayaio::scene::Requirement],
     file_info: Vec<(&'a str, &'a str)>,
-    references: &'a [mayaio::ascii::scene::Reference],
+    references: &'a [mayaio::scene::Reference],
 }
 
 #[derive(Serialize)]
@@ -81,9 +81,9 @@ struct AttrJson {
     #[serde(rename = "type", skip_serializing_if = "Option::is_none")]
     type_name: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    type_source: Option<mayaio::ascii::value::TypeSource>,
+    type_source: Option<mayaio::scene::value::TypeSource>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    value: Option<mayaio::ascii::value::Value>,
+    value: Option<mayaio::scene::value::Value>,
     #[serde(skip_serializing_if = "Option::is_none")]
     size: Option<u64>,
     #[serde(skip_serializing_if = "Option::is_none")]

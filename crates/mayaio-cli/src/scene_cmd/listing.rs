@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use clap::{Args, ValueEnum};
-use mayaio::ascii::scene::{Node, Origin, Scene};
+use mayaio::scene::{Node, Origin, Scene};
 use serde::Serialize;
 
 use super::LoadArgs;
@@ -183,7 +183,7 @@ impl Walk<'_> {
     fn shown(&self, n: &Node<'_>) -> bool {
         !self.transforms
             || n.type_name()
-                .is_some_and(mayaio::ascii::scene::xform::is_transform_type)
+                .is_some_and(mayaio::scene::xform::is_transform_type)
             || n.type_name()
                 .is_some_and(|t| super::type_matches(Some(t), "transform", false))
     }

@@ -2,9 +2,9 @@
 //! attribute decoding (`Attr::decode` / `Attr::value`, `Node::mesh`), so that the classes
 //! never decode statements themselves.
 
-use mayaio::ascii::mesh::Mesh;
-use mayaio::ascii::scene::{Attr, Node};
-use mayaio::ascii::value::{SetAttr, Value};
+use mayaio::scene::mesh::Mesh;
+use mayaio::scene::value::{SetAttr, Value};
+use mayaio::scene::{Attr, Node};
 
 /// The attribute's setAttr groups (chunks of one plug concatenated), in file order.
 pub fn decode(attr: &Attr<'_>) -> mayaio::Result<Vec<SetAttr>> {

@@ -2,9 +2,9 @@
 //! units, script nodes, edit reports and meshes. They copy what they show (small data)
 //! or own numpy arrays (mesh data), so they stay valid after edits.
 
-use mayaio::ascii::mesh::Mesh;
-use mayaio::ascii::scene::{EditReport, Reference, ReferenceStatus, Requirement, ScriptNode};
 use mayaio::ascii::StatementId;
+use mayaio::scene::mesh::Mesh;
+use mayaio::scene::{EditReport, Reference, ReferenceStatus, Requirement, ScriptNode};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 
@@ -111,6 +111,7 @@ impl From<&Reference> for PyReference {
             ReferenceStatus::Unsupported(s) => ("unsupported", Some(s.clone())),
             ReferenceStatus::TooDeep => ("too-deep", None),
             ReferenceStatus::Failed(s) => ("failed", Some(s.clone())),
+            ReferenceStatus::Refused(s) => ("refused", Some(s.clone())),
         };
         PyReference {
             path: r.path.clone(),

@@ -1,7 +1,7 @@
 //! `Node` and `Attribute`: views of one node of a `Scene` (a scene handle and the node's
 //! id), looked up again on every access so that they follow edits.
 
-use mayaio::ascii::scene::{Attr, Direction, Node, NodeId, Origin};
+use mayaio::scene::{Attr, Direction, Node, NodeId, Origin};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyKeyError, PyLookupError, PyValueError};
 use pyo3::prelude::*;
@@ -41,7 +41,7 @@ pub fn nodes_obj(
 pub fn connection_obj(
     py: Python<'_>,
     scene: &Py<PyScene>,
-    c: &mayaio::ascii::scene::Connection<'_>,
+    c: &mayaio::scene::Connection<'_>,
 ) -> PyResult<Py<PyConnection>> {
     let statement = c
         .statement()
@@ -96,15 +96,14 @@ fn origin_name(o: Origin) -> &'static str {
 impl PyNode {
     /// Runs `f` on the node, failing when edits deleted it or rebuilt the scene.
     pub fn with<R>(&self, py: Python<'_>, f: impl FnOnce(&Node<'_>) -> PyResult<R>) -> PyResult<R> {
-        let s = self.scene.borrow(py);
-        if s.scene.generation() != self.generation {
+        let s = self.scene.get().reading(py)?;
+        if s.generation() != self.generation {
             return Err(PyLookupError::new_err(
                 "the scene's tables were rebuilt by a reference edit since this node was \
                  looked up; look it up again by name",
             ));
         }
         let node = s
-            .scene
             .node(self.id)
             .ok_or_else(|| PyLookupError::new_err("the node was deleted from the scene"))?;
         f(&node)
@@ -259,6 +258,27 @@ impl PyNode {
                 )))
             }
         }
+    }
+
+    /// `node["translate"] = (1, 2, 3)`: `Scene.set_attr` on this node.
+    fn __setitem__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let mut items = Vec::new();
+        values::items_from_py(value, &mut items)?;
+        let mut s = self.scene.get().editing(py)?;
+        if s.generation() != self.generation {
+            return Err(PyLookupError::new_err(
+                "the scene's tables were rebuilt since this node was looked up; look it up \
+                 again by name",
+            ));
+        }
+        s.set_node_value(
+            self.id,
+            name,
+            &mayaio::scene::ValueInput::Items(items),
+            &mayaio::scene::SetOptions::default(),
+        )
+        .py_err()?;
+        Ok(())
     }
 
     fn __contains__(&self, py: Python<'_>, name: &str) -> PyResult<bool> {

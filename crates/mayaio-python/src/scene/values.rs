@@ -5,10 +5,10 @@
 //! become `bool` / `int` / `float` / `str`, numeric compounds tuples, and the structured
 //! data types (polyFaces, nurbsCurve ...) dicts whose bulk fields are numpy arrays too.
 
-use mayaio::ascii::format::Value as ArgValue;
-use mayaio::ascii::value::{Numbers, Value};
-use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::PyTypeError;
+use mayaio::scene::value::{Numbers, Value};
+use mayaio::scene::InputItem;
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArrayDyn};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
 use pyo3::IntoPyObjectExt;
@@ -77,7 +77,7 @@ fn dict<'py>(py: Python<'py>, type_name: &str) -> PyResult<Bound<'py, PyDict>> {
     Ok(d)
 }
 
-fn poly_faces(py: Python<'_>, f: mayaio::ascii::value::PolyFaces) -> PyResult<Py<PyAny>> {
+fn poly_faces(py: Python<'_>, f: mayaio::scene::value::PolyFaces) -> PyResult<Py<PyAny>> {
     let d = dict(py, "polyFaces")?;
     d.set_item("edges", f.edges.into_pyarray(py))?;
     d.set_item("loop_starts", f.loop_starts.into_pyarray(py))?;
@@ -96,7 +96,7 @@ fn poly_faces(py: Python<'_>, f: mayaio::ascii::value::PolyFaces) -> PyResult<Py
     Ok(d.into_any().unbind())
 }
 
-fn nurbs_curve(py: Python<'_>, c: mayaio::ascii::value::NurbsCurve) -> PyResult<Py<PyAny>> {
+fn nurbs_curve(py: Python<'_>, c: mayaio::scene::value::NurbsCurve) -> PyResult<Py<PyAny>> {
     let d = dict(py, "nurbsCurve")?;
     d.set_item("degree", c.degree)?;
     d.set_item("spans", c.spans)?;
@@ -245,7 +245,7 @@ pub fn value_to_py(py: Python<'_>, v: Value) -> PyResult<Py<PyAny>> {
     })
 }
 
-/// A Maya bareword for edits (`Word("centimeter")`): written unquoted.
+/// A `mayaio.ascii.Word` (a bareword such as polyFaces' `f`): its text.
 fn word_text(obj: &Bound<'_, PyAny>) -> Option<String> {
     let ty = obj.get_type();
     let name = ty.name().ok()?;
@@ -255,75 +255,81 @@ fn word_text(obj: &Bound<'_, PyAny>) -> Option<String> {
     obj.getattr("text").ok()?.extract::<String>().ok()
 }
 
-/// Python values for `set_attr` to statement arguments: bool, int, float, str (encoded
-/// with the file's codeset), `mayaio.ascii.Word`, and sequences or numpy arrays of those
-/// (flattened in order).
-pub fn args_from_py(
-    obj: &Bound<'_, PyAny>,
-    encoding: &'static mayaio::ascii::Encoding,
-    out: &mut Vec<ArgValue>,
-) -> PyResult<()> {
+/// Most items one value may hold (a guard against runaway iterators).
+const MAX_ITEMS: usize = 1 << 28;
+
+/// A Python value for `set_attr` as input items, typed by the attribute in the library
+/// ([`mayaio::scene::Scene::set_value`]): bool, int, float, str (text: numbers, enum
+/// labels, strings), bytes (a string's bytes in the file's code page),
+/// `mayaio.ascii.Word`, and sequences or numpy arrays of those (flattened in order).
+pub fn items_from_py(obj: &Bound<'_, PyAny>, out: &mut Vec<InputItem>) -> PyResult<()> {
+    if out.len() >= MAX_ITEMS {
+        return Err(PyValueError::new_err("too many values"));
+    }
     if let Some(w) = word_text(obj) {
-        out.push(ArgValue::Word(w));
+        out.push(InputItem::Text(w));
         return Ok(());
     }
     if let Ok(s) = obj.cast::<PyString>() {
-        let s = s.extract::<String>()?;
-        out.push(ArgValue::Str(encoding.encode(&s).0.into_owned()));
+        out.push(InputItem::Text(s.extract::<String>()?));
         return Ok(());
     }
     if let Ok(b) = obj.cast::<PyBytes>() {
-        out.push(ArgValue::Str(b.as_bytes().to_vec()));
+        out.push(InputItem::Bytes(b.as_bytes().to_vec()));
         return Ok(());
     }
-    if let Ok(b) = obj.extract::<bool>() {
-        if obj.is_instance_of::<pyo3::types::PyBool>() {
-            out.push(ArgValue::Bool(b));
-            return Ok(());
-        }
+    if obj.is_instance_of::<pyo3::types::PyBool>() {
+        out.push(InputItem::Bool(obj.extract::<bool>()?));
+        return Ok(());
     }
     if obj.is_instance_of::<pyo3::types::PyInt>() {
-        out.push(ArgValue::Int(obj.extract::<i64>()?));
+        let i = obj
+            .extract::<i64>()
+            .map_err(|_| PyValueError::new_err("an integer past 64 bits"))?;
+        out.push(InputItem::Int(i));
         return Ok(());
     }
     if obj.is_instance_of::<pyo3::types::PyFloat>() {
-        out.push(ArgValue::Float(obj.extract::<f64>()?));
+        out.push(InputItem::Float(obj.extract::<f64>()?));
         return Ok(());
     }
-    // numpy arrays: integers stay integers, everything else goes through float64.
+    // numpy arrays: integers stay integers, booleans booleans, the rest goes through
+    // float64.
     if let Ok(a) = obj.extract::<PyReadonlyArrayDyn<'_, i64>>() {
-        out.extend(a.as_array().iter().map(|&v| ArgValue::Int(v)));
+        out.extend(a.as_array().iter().map(|&v| InputItem::Int(v)));
         return Ok(());
     }
     if let Ok(a) = obj.extract::<PyReadonlyArrayDyn<'_, i32>>() {
-        out.extend(a.as_array().iter().map(|&v| ArgValue::Int(v.into())));
+        out.extend(a.as_array().iter().map(|&v| InputItem::Int(v.into())));
+        return Ok(());
+    }
+    if let Ok(a) = obj.extract::<PyReadonlyArrayDyn<'_, bool>>() {
+        out.extend(a.as_array().iter().map(|&v| InputItem::Bool(v)));
         return Ok(());
     }
     if let Ok(a) = obj.extract::<PyReadonlyArrayDyn<'_, f64>>() {
-        out.extend(a.as_array().iter().map(|&v| ArgValue::Float(v)));
+        out.extend(a.as_array().iter().map(|&v| InputItem::Float(v)));
         return Ok(());
     }
     if obj.hasattr("dtype")? && obj.hasattr("shape")? {
-        // Other numpy dtypes (float32, bool ...): convert once to float64.
+        // Other numpy dtypes (float32, uint8 ...): convert once to float64.
         let f = obj.call_method1("astype", ("float64",))?;
         let a = f.extract::<PyReadonlyArrayDyn<'_, f64>>()?;
-        if a.len() > 0 || a.ndim() > 0 {
-            out.extend(a.as_array().iter().map(|&v| ArgValue::Float(v)));
-        }
+        out.extend(a.as_array().iter().map(|&v| InputItem::Float(v)));
         return Ok(());
     }
     if let Ok(f) = obj.extract::<f64>() {
-        out.push(ArgValue::Float(f));
+        out.push(InputItem::Float(f));
         return Ok(());
     }
     if let Ok(iter) = obj.try_iter() {
         for item in iter {
-            args_from_py(&item?, encoding, out)?;
+            items_from_py(&item?, out)?;
         }
         return Ok(());
     }
     Err(PyTypeError::new_err(format!(
-        "cannot write a {} as an attribute value (use bool, int, float, str, \
+        "cannot write a {} as an attribute value (use bool, int, float, str, bytes, \
          mayaio.ascii.Word, or sequences / numpy arrays of them)",
         obj.get_type().name()?
     )))

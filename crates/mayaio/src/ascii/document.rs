@@ -90,6 +90,8 @@ pub struct Document {
     edits: u64,
     live: usize,
     header: Header,
+    /// The header comments as edited (the version line), replacing the preamble.
+    preamble_edit: Option<Vec<u8>>,
     newline: Newline,
     problems: Vec<Diagnostic>,
 }
@@ -227,6 +229,7 @@ impl Document {
             edits: 0,
             live: original,
             header,
+            preamble_edit: None,
             newline,
             problems,
             source,
@@ -321,10 +324,46 @@ impl Document {
         self.statements().map(|s| s.id).collect()
     }
 
-    /// The header comments and anything else before the first statement.
+    /// The header comments and anything else before the first statement (as edited).
     pub fn preamble(&self) -> &[u8] {
+        if let Some(p) = &self.preamble_edit {
+            return p;
+        }
         let first = self.records.first().map_or(self.tail, Record::start);
         split_gap(&self.source[..first.min(self.tail)]).0
+    }
+
+    /// Sets the version of the `//Maya ASCII <version> scene` header line; false (and
+    /// nothing changed) when the file has no such line or already says so.
+    pub fn set_header_version(&mut self, version: &str) -> bool {
+        if self.header.version.as_deref() == Some(version) {
+            return false;
+        }
+        let preamble = self.preamble().to_vec();
+        let mut out = Vec::with_capacity(preamble.len() + version.len());
+        let mut done = false;
+        for (i, line) in preamble.split(|&b| b == b'\n').enumerate() {
+            if i > 0 {
+                out.push(b'\n');
+            }
+            let body = line.strip_suffix(b"\r").unwrap_or(line);
+            if !done && body.starts_with(b"//Maya ASCII ") {
+                out.extend_from_slice(format!("//Maya ASCII {version} scene").as_bytes());
+                if body.len() < line.len() {
+                    out.push(b'\r');
+                }
+                done = true;
+            } else {
+                out.extend_from_slice(line);
+            }
+        }
+        if !done {
+            return false;
+        }
+        self.preamble_edit = Some(out);
+        self.header.version = Some(version.to_string());
+        self.edits += 1;
+        true
     }
 
     /// Everything after the last original statement (the `// End of` footer, if any).
@@ -625,7 +664,7 @@ impl Document {
             self.tail
         };
         let (preamble, first_attached) = split_gap(&src[..first.min(self.tail)]);
-        w.write_all(preamble)?;
+        w.write_all(self.preamble_edit.as_deref().unwrap_or(preamble))?;
         let newline = self.newline.bytes();
         let mut cur = match &self.order {
             Some(o) => o.head,

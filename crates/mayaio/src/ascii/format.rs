@@ -1,8 +1,10 @@
 //! Writing statements in Maya's own style: values spelled as Maya spells them (shortest
 //! round-trip doubles, `yes/no` for setAttr booleans, `on/off` for its flags, `true/false`
-//! elsewhere), long value lists wrapped onto `\t\t` continuation lines, long strings split
-//! into `( "..." + "..." )` pieces after a newline, ` ;` after typed numeric values, and big
-//! arrays chunked into several statements as Maya chunks them.
+//! elsewhere), long lists of numbers wrapped onto `\t\t` continuation lines (strings never
+//! are: Maya keeps a string on its line whatever its length), strings over 1000 bytes split
+//! into `( "..." + "..." )` pieces after a newline, ` ;` after typed numeric values. Big
+//! arrays are chunked into several statements by the value writer
+//! ([`super::value::write`]).
 
 use super::command::Command;
 use super::text;
@@ -225,7 +227,9 @@ impl Stmt {
                         w.out.push(b' ');
                         w.doubled = true;
                     }
-                    w.value(&render(v, command, false, style), seen_positional);
+                    // Maya never moves a string onto a continuation line.
+                    let wrappable = seen_positional && !matches!(v, Value::Str(_));
+                    w.value(&render(v, command, false, style), wrappable);
                     seen_positional = true;
                 }
             }
@@ -334,77 +338,16 @@ fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
 }
 
 /// Where the next piece of a long string ends: after the first newline at or past `size`
-/// bytes, else at `size` (moved off UTF-8 continuation bytes).
+/// bytes, else at the end (Maya cuts only after newlines: in the corpus every piece of
+/// every split string ends with one, however far past 1000 bytes it comes).
 fn piece_end(s: &[u8], size: usize) -> usize {
     if s.len() <= size {
         return s.len();
     }
-    if let Some(i) = memchr::memchr(b'\n', &s[size..]) {
-        if i < size {
-            return size + i + 1;
-        }
+    match memchr::memchr(b'\n', &s[size..]) {
+        Some(i) => size + i + 1,
+        None => s.len(),
     }
-    let mut cut = size;
-    while cut > 1 && (s[cut] & 0xc0) == 0x80 {
-        cut -= 1;
-    }
-    cut
-}
-
-/// Maya's chunk size for a big array attribute: how many elements one setAttr carries.
-pub fn chunk_elements(type_name: &str) -> usize {
-    match type_name {
-        "float3" | "double3" | "vectorArray" | "pointArray" => 500,
-        "float2" | "double2" => 250,
-        _ => 500,
-    }
-}
-
-/// Writes a big multi attribute the way Maya does: one `setAttr -s N ".attr[i:j]"` per
-/// chunk of `per_element`-value elements, `-type` only on the first chunk (later chunks
-/// inherit it), values wrapped onto continuation lines.
-pub fn chunked_set_attr(
-    attr: &str,
-    type_name: Option<&str>,
-    per_element: usize,
-    values: &[Value],
-    chunk: usize,
-) -> Vec<Stmt> {
-    let per_element = per_element.max(1);
-    let chunk = chunk.max(1);
-    let elements = values.len() / per_element;
-    let mut out = Vec::new();
-    let mut first = 0;
-    while first < elements || (elements == 0 && out.is_empty()) {
-        let last = (first + chunk).min(elements);
-        let count = last - first;
-        let mut s = Stmt::new("setAttr");
-        if out.is_empty() {
-            s = s.flag("s", [Value::Int(elements as i64)]);
-        } else {
-            s = s.flag("s", [Value::Int(count as i64)]);
-        }
-        let range = if count == 1 {
-            format!("{attr}[{first}]")
-        } else {
-            format!("{attr}[{first}:{}]", last.saturating_sub(1))
-        };
-        s = s.arg(range.as_str());
-        if let (Some(t), true) = (type_name, out.is_empty()) {
-            s = s.flag("type", [t]);
-        }
-        s = s.args(
-            values[first * per_element..last * per_element]
-                .iter()
-                .cloned(),
-        );
-        out.push(s);
-        if elements == 0 {
-            break;
-        }
-        first = last;
-    }
-    out
 }
 
 #[cfg(test)]
@@ -471,20 +414,38 @@ mod tests {
     }
 
     #[test]
-    fn chunks_big_arrays() {
-        let values: Vec<Value> = (0..(1200 * 3)).map(|i| Value::Int(i % 7)).collect();
-        let stmts = chunked_set_attr(".vt", None, 3, &values, 500);
-        assert_eq!(stmts.len(), 3);
-        let t: Vec<String> = stmts.iter().map(text_of).collect();
-        assert!(
-            t[0].starts_with("setAttr -s 1200 \".vt[0:499]\"  0 1 2"),
-            "{}",
-            t[0]
+    fn strings_stay_on_their_line() {
+        // A path past the wrap column: Maya writes it on the setAttr's own line.
+        let path = format!(
+            "/studio/projects/{}/sourceimages/plate.exr",
+            "shot".repeat(30)
         );
-        assert!(t[2].starts_with("setAttr -s 200 \".vt[1000:1199]\""));
-        let typed = chunked_set_attr(".uvst[0].uvsp", Some("float2"), 2, &values[..1000], 250);
-        let t: Vec<String> = typed.iter().map(text_of).collect();
-        assert!(t[0].contains("-type \"float2\""));
-        assert!(!t[1].contains("-type"));
+        let s = Stmt::new("setAttr")
+            .arg(".ftn")
+            .flag("type", ["string"])
+            .arg(path.as_str());
+        let t = text_of(&s);
+        assert_eq!(t, format!("setAttr \".ftn\" -type \"string\" \"{path}\";"));
+        // A long string without a newline is one piece, not cut inside its text.
+        let long = "x".repeat(2500);
+        let s = Stmt::new("setAttr")
+            .arg(".nts")
+            .flag("type", ["string"])
+            .arg(long.as_str());
+        let t = text_of(&s);
+        assert_eq!(
+            t,
+            format!("setAttr \".nts\" -type \"string\" (\n\t\t\"{long}\");")
+        );
+        // String arrays do not wrap either.
+        let names: Vec<Value> = (0..30)
+            .map(|i| Value::Str(format!("name{i}").into_bytes()))
+            .collect();
+        let s = Stmt::new("setAttr")
+            .arg(".otfna")
+            .flag("type", ["stringArray"])
+            .arg(Value::Int(30))
+            .args(names);
+        assert!(!text_of(&s).contains('\n'));
     }
 }

@@ -1,258 +1,113 @@
-//! The loader: one pass over the document's statements in order, keeping Maya's "current
-//! node" (set by createNode and select) and resolving names against the nodes made so far,
-//! as Maya does while it reads a file.
+//! The builder: the one API through which a file layer feeds the scene model, used by
+//! loading (the .ma layer's [`crate::ascii::load`]; the .mb layer's next) and by edits that
+//! add records. It keeps Maya's "current node" (set by createNode and select) and
+//! resolves names against the nodes made so far, as Maya does while it reads a file;
+//! names of nodes nobody created yet become placeholders (nodes of unloaded references,
+//! Maya's default nodes).
+//!
+//! A layer calls, per record, in file order: [`ModelBuilder::create_node`] (or
+//! [`ModelBuilder::select`]) to open a node's block, [`ModelBuilder::attribute`] /
+//! [`ModelBuilder::member_of_current`] / [`ModelBuilder::uuid`] /
+//! [`ModelBuilder::rename`] / [`ModelBuilder::lock`] for what belongs to it,
+//! [`ModelBuilder::parent`], [`ModelBuilder::connect`] / [`ModelBuilder::disconnect`],
+//! [`ModelBuilder::relationship`], [`ModelBuilder::preload`] /
+//! [`ModelBuilder::reference`] (referenced files are loaded here, recursively, when the
+//! load options ask), [`ModelBuilder::requires`], [`ModelBuilder::file_info`],
+//! [`ModelBuilder::units`], [`ModelBuilder::foreign`]; then [`ModelBuilder::finish`].
+//! Values are not read: an attribute record is kept by id and decoded by its layer when
+//! asked for.
 
 use super::defaults;
-use super::light;
-use super::model::{self, ConnData, Model, NodeId, Origin, RelData, ResolveError, NONE};
+use super::layer::{RecordId, Records};
+use super::model::{ConnData, Model, NodeId, NodeSpec, Origin, RelData, ResolveError, NONE};
+use super::model::{DAG, LOCKED, SHARED};
 use super::names::{self, NamePath};
-use super::references;
-use super::{FileInfo, Requirement, Scene};
-use crate::ascii::command::Command;
-use crate::ascii::parse::Parsed;
-use crate::ascii::{Document, Statement, StatementId};
+use super::references::{self, LoadContext, PreloadRecord, Reference};
+use super::{FileInfo, Requirement};
 use crate::error::{Diagnostic, Severity};
-use crate::units::{AngularUnit, LinearUnit, TimeUnit, Units};
+use crate::units::Units;
 
-/// Everything the loader writes, borrowed from the scene apart from its document.
-pub(crate) struct Builder<'s> {
-    pub doc: &'s Document,
+/// Most problems kept per scene: a broken file can hold millions of bad statements; a
+/// bounded list says enough.
+const MAX_PROBLEMS: usize = 10_000;
+
+/// How a `parent` record moves its children.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ParentMode {
+    /// Move the named instance (`parent`, `parent -w`).
+    Move,
+    /// Add an instance (`parent -add`).
+    Add,
+    /// Remove the named instance (`parent -rm`).
+    Remove,
+}
+
+pub(crate) use super::model::NEXT_AVAILABLE as CONNECT_NEXT_AVAILABLE;
+/// Connection flags ([`ConnData::flags`]).
+pub(crate) use super::model::{FORCE as CONNECT_FORCE, LOCK as CONNECT_LOCK};
+
+/// What the builder writes: the scene's tables, borrowed apart from its layer.
+pub(crate) struct ModelBuilder<'s> {
+    /// The layer's records (locations, connection plugs).
+    pub records: &'s dyn Records,
     pub model: &'s mut Model,
-    pub references: &'s mut Vec<super::Reference>,
+    pub references: &'s mut Vec<Reference>,
+    pub requires: &'s mut Vec<Requirement>,
+    pub file_info: &'s mut Vec<FileInfo>,
+    /// `currentUnit` records in file order with the units they set.
+    pub unit_changes: &'s mut Vec<(RecordId, Units)>,
     pub problems: &'s mut Vec<Diagnostic>,
+    /// Records outside the format's grammar (kept, never run).
+    pub foreign: &'s mut Vec<RecordId>,
+    /// How referenced files are found and loaded.
+    pub cx: LoadContext<'s>,
+    /// Maya's current node (NONE: none).
     pub current: NodeId,
-    /// `file -rdi` preload records waiting for their `file -r` statement.
-    pub pending: Vec<references::PreloadRecord>,
+    /// `file -rdi` preload records waiting for their `file -r`.
+    pub pending: Vec<PreloadRecord>,
 }
 
-pub(crate) fn build(scene: &mut Scene, opener: &crate::io::Opener) {
-    let Scene {
-        doc,
-        model,
-        references,
-        requires,
-        file_info,
-        unit_changes,
-        problems,
-        foreign,
-        options,
-        path,
-        ancestry,
-        ..
-    } = scene;
-    let mut b = Builder {
-        doc,
-        model,
-        references,
-        problems,
-        current: NONE,
-        pending: Vec::new(),
-    };
-    let context = references::LoadContext {
-        options,
-        path: path.as_deref(),
-        ancestry,
-        opener,
-    };
-    let mut units = Units::default();
-    let creates = b
-        .doc
-        .statements()
-        .filter(|s| s.command() == Command::CreateNode)
-        .count();
-    b.model.reserve(creates + 64);
-    b.model
-        .member_pairs
-        .reserve(b.doc.len().saturating_sub(creates));
-    for s in b.doc.statements() {
-        let id = s.id();
-        match s.command() {
-            Command::SetAttr => b.set_attr(&s),
-            Command::ConnectAttr | Command::DisconnectAttr => b.link(&s),
-            Command::CreateNode => b.create_node(&s),
-            Command::Rename => b.rename(&s),
-            Command::Select => b.select(&s),
-            Command::AddAttr | Command::Instanceable => b.member_of_current(&s),
-            Command::LockNode => b.lock_node(&s),
-            Command::Parent => b.parent(&s),
-            Command::Relationship => b.relationship(&s),
-            Command::File => references::on_file_statement(&mut b, &s, &context),
-            Command::Requires => {
-                if let Some(r) = b.parsed(&s).map(|p| requirement(id, &p)) {
-                    requires.push(r);
-                }
-            }
-            Command::CurrentUnit => {
-                if let Some(p) = b.parsed(&s) {
-                    units = current_unit(&p, units, &mut b, &s);
-                    unit_changes.push((id, units.clone()));
-                }
-            }
-            Command::FileInfo => {
-                if let Some(p) = b.parsed(&s) {
-                    file_info_statement(id, &p, file_info);
-                }
-            }
-            Command::DataStructure | Command::ApplyMetadata => {}
-            Command::Other => foreign.push(id),
-        }
-    }
-    b.model.finish();
-}
+impl ModelBuilder<'_> {
+    // ----- problems -----
 
-fn string_arg(p: &Parsed<'_>, i: usize) -> Option<String> {
-    p.args
-        .get(i)
-        .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
-}
-
-fn requirement(id: StatementId, p: &Parsed<'_>) -> Requirement {
-    let list = |flag: &str| -> Vec<String> {
-        p.flag_values(flag)
-            .flat_map(|args| args.iter())
-            .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
-            .collect()
-    };
-    Requirement {
-        statement: id,
-        plugin: string_arg(p, 0).unwrap_or_default(),
-        version: string_arg(p, 1).unwrap_or_default(),
-        node_types: list("nodeType"),
-        data_types: list("dataType"),
-    }
-}
-
-fn file_info_statement(id: StatementId, p: &Parsed<'_>, out: &mut Vec<FileInfo>) {
-    if let Some(key) = p
-        .flag_value("remove")
-        .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
-    {
-        out.retain(|f| f.key != key);
-        return;
-    }
-    if let (Some(key), Some(value)) = (string_arg(p, 0), string_arg(p, 1)) {
-        out.push(FileInfo {
-            statement: id,
-            key,
-            value,
-        });
-    }
-}
-
-fn current_unit(p: &Parsed<'_>, mut units: Units, b: &mut Builder<'_>, s: &Statement<'_>) -> Units {
-    let word = |flag: &str| {
-        p.flag_value(flag)
-            .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
-    };
-    if let Some(l) = word("linear") {
-        match LinearUnit::parse(&l) {
-            Some(u) => units.linear = u,
-            None => b.problem(
-                s,
-                Severity::Warning,
-                "unknown-unit",
-                format!("unknown linear unit '{l}'"),
-            ),
-        }
-    }
-    if let Some(a) = word("angle") {
-        match AngularUnit::parse(&a) {
-            Some(u) => units.angular = u,
-            None => b.problem(
-                s,
-                Severity::Warning,
-                "unknown-unit",
-                format!("unknown angular unit '{a}'"),
-            ),
-        }
-    }
-    if let Some(t) = word("time") {
-        match TimeUnit::parse(&t) {
-            Some(u) => units.time = u,
-            None => b.problem(
-                s,
-                Severity::Warning,
-                "unknown-unit",
-                format!("unknown time unit '{t}'"),
-            ),
-        }
-    }
-    units
-}
-
-impl Builder<'_> {
-    pub(crate) fn problem(
+    /// A problem located at a record.
+    pub fn problem(
         &mut self,
-        s: &Statement<'_>,
+        at: RecordId,
         severity: Severity,
         code: &'static str,
         message: impl Into<String>,
     ) {
-        // A broken file can hold millions of bad statements; a bounded list says enough.
-        if self.problems.len() < 10_000 {
+        if self.problems.len() < MAX_PROBLEMS {
+            let location = self.records.location(at);
             self.problems
-                .push(Diagnostic::new(severity, code, s.location(), message));
+                .push(Diagnostic::new(severity, code, location, message));
         }
     }
 
-    pub(crate) fn parsed<'d>(&mut self, s: &Statement<'d>) -> Option<Parsed<'d>> {
-        match s.parse() {
-            Ok(p) => Some(p),
-            Err(e) => {
-                if self.problems.len() < 10_000 {
-                    let mut d = Diagnostic::new(
-                        Severity::Error,
-                        "unparsable-statement",
-                        s.location(),
-                        e.to_string(),
-                    );
-                    if let Some(loc) = e.location() {
-                        d.location = loc.clone();
-                    }
-                    self.problems.push(d);
-                }
-                None
-            }
+    /// A problem the layer located itself (a record that does not parse).
+    pub fn diagnostic(&mut self, d: Diagnostic) {
+        if self.problems.len() < MAX_PROBLEMS {
+            self.problems.push(d);
         }
     }
 
-    fn member_of_current(&mut self, s: &Statement<'_>) {
-        if self.current == NONE {
-            self.problem(
-                s,
-                Severity::Warning,
-                "no-current-node",
-                format!("{} before any createNode or select", s.command()),
-            );
-            return;
-        }
-        self.model.add_member(self.current, s.id());
+    /// Room for `nodes` nodes and `members` member records without growing.
+    pub fn reserve(&mut self, nodes: usize, members: usize) {
+        self.model.reserve(nodes);
+        self.model.member_pairs.reserve(members);
     }
 
-    fn set_attr(&mut self, s: &Statement<'_>) {
-        let plug = light::first_arg(Command::SetAttr, s.text());
-        match plug.as_deref() {
-            Some(p) if !p.starts_with(b".") && !p.is_empty() => {
-                // An absolute plug (`setAttr "pCube1.tx" 1;`) names its node itself.
-                let (node, _) = names::split_plug(p);
-                let node = node.to_vec();
-                let id = self.node_for(&node, s);
-                if id != NONE {
-                    self.model.add_member(id, s.id());
-                }
-            }
-            _ => self.member_of_current(s),
-        }
-    }
+    // ----- nodes -----
 
-    /// The node a name resolves to; a placeholder when no node has the name yet (nodes
-    /// of unloaded references, Maya's default nodes).
-    pub(crate) fn node_for(&mut self, name: &[u8], s: &Statement<'_>) -> NodeId {
+    /// The node a name resolves to; a placeholder when no node has the name yet (nodes of
+    /// unloaded references, Maya's default nodes); NONE for a name that is not one.
+    pub fn node_for(&mut self, name: &[u8], at: RecordId) -> NodeId {
         match self.model.resolve(name) {
             Ok(id) => id,
             Err(ResolveError::Ambiguous(ids)) => {
                 self.problem(
-                    s,
+                    at,
                     Severity::Warning,
                     "ambiguous-name",
                     format!(
@@ -265,7 +120,7 @@ impl Builder<'_> {
             }
             Err(ResolveError::Invalid) => {
                 self.problem(
-                    s,
+                    at,
                     Severity::Error,
                     "invalid-name",
                     format!("'{}' is not a node name", String::from_utf8_lossy(name)),
@@ -299,43 +154,40 @@ impl Builder<'_> {
                 }
                 (o, _) => (o, NONE),
             };
-            let id = self.model.add_node(comp, type_id, origin);
-            let n = &mut self.model.nodes[id as usize];
-            n.reference = reference;
+            let mut spec = NodeSpec::new(comp, type_id, origin);
+            spec.reference = reference;
+            spec.parent = parent;
             if path.components.len() > 1 {
-                n.flags |= model::DAG;
+                spec.flags |= DAG;
             }
-            if parent != NONE {
-                n.parent = parent;
-                self.model.nodes[parent as usize].flags |= model::DAG;
-            }
-            parent = id;
+            parent = self.model.insert_node(spec);
         }
         parent
     }
 
-    fn create_node(&mut self, s: &Statement<'_>) {
-        let Some(c) = light::create_node(s.text()) else {
-            // Let the full parser say what is wrong.
-            if self.parsed(s).is_some() {
-                self.problem(
-                    s,
-                    Severity::Error,
-                    "missing-type",
-                    "createNode without a node type",
-                );
-            }
-            self.current = NONE;
-            return;
-        };
-        let type_name = c.type_name.into_owned();
-        let name = match c.name {
-            Some(a) => a.into_owned(),
+    /// Makes `node` current (NONE: none), as the start of a block does.
+    pub fn set_current(&mut self, node: NodeId) {
+        self.current = node;
+    }
+
+    /// A node creation record (`createNode T -n name -p parent -s`): the node becomes
+    /// current. An unnamed node is named after its type (`transform1` ...); a shared one
+    /// (`-s`) that exists under the same parent is that node.
+    pub fn create_node(
+        &mut self,
+        record: RecordId,
+        type_name: &[u8],
+        name: Option<&[u8]>,
+        parent: Option<&[u8]>,
+        shared: bool,
+    ) -> NodeId {
+        let name = match name {
+            Some(n) => names::strip_root_namespace(n).to_vec(),
             None => {
                 // Maya names an unnamed node after its type: transform1, transform2 ...
                 let mut k = 1;
                 loop {
-                    let candidate = format!("{}{k}", String::from_utf8_lossy(&type_name));
+                    let candidate = format!("{}{k}", String::from_utf8_lossy(type_name));
                     if self.model.named(candidate.as_bytes()).is_empty() {
                         break candidate.into_bytes();
                     }
@@ -343,13 +195,11 @@ impl Builder<'_> {
                 }
             }
         };
-        let name = names::strip_root_namespace(&name).to_vec();
-        let parent = match c.parent {
-            Some(pn) => self.node_for(&pn, s),
+        let parent = match parent {
+            Some(p) => self.node_for(p, record),
             None => NONE,
         };
-        let shared = c.shared;
-        let type_id = self.model.intern_type(&type_name);
+        let type_id = self.model.intern_type(type_name);
         if shared {
             let existing = self
                 .model
@@ -357,21 +207,19 @@ impl Builder<'_> {
                 .into_iter()
                 .find(|&id| self.model.nodes[id as usize].parent == parent);
             if let Some(id) = existing {
-                let n = &mut self.model.nodes[id as usize];
-                n.flags |= model::SHARED;
-                if n.origin != Origin::Created && n.origin != Origin::Referenced {
-                    n.origin = Origin::Created;
-                    n.create = s.id();
-                    n.type_id = type_id;
+                self.model.set_flags(id, SHARED, true);
+                let origin = self.model.nodes[id as usize].origin;
+                if origin != Origin::Created && origin != Origin::Referenced {
+                    self.model.adopt_creation(id, record, type_id);
                 }
                 self.current = id;
-                return;
+                return id;
             }
         }
-        let is_dag = parent != NONE || defaults::is_dag_type(&type_name);
+        let is_dag = parent != NONE || defaults::is_dag_type(type_name);
         if !is_dag && self.model.any_named(&name, |n| n.origin == Origin::Created) {
             self.problem(
-                s,
+                record,
                 Severity::Warning,
                 "duplicate-name",
                 format!(
@@ -380,94 +228,125 @@ impl Builder<'_> {
                 ),
             );
         }
-        let id = self.model.add_node(&name, type_id, Origin::Created);
-        let n = &mut self.model.nodes[id as usize];
-        n.create = s.id();
-        n.parent = parent;
-        if shared {
-            n.flags |= model::SHARED;
-        }
-        if is_dag {
-            n.flags |= model::DAG;
-        }
-        if parent != NONE {
-            self.model.nodes[parent as usize].flags |= model::DAG;
-        }
+        let id = self.new_node(record, type_name, &name, parent, shared);
         self.current = id;
+        id
     }
 
-    fn rename(&mut self, s: &Statement<'_>) {
-        // `rename -uid "..."` is one per node: keep the statement, read the UUID on demand.
-        // Maya writes `-uid`; `-uuid` is the same flag's long name.
-        let is_uid = memchr::memmem::find(s.text(), b"-uid").is_some()
-            || memchr::memmem::find(s.text(), b"-uuid").is_some();
-        let p = if is_uid { None } else { self.parsed(s) };
-        if is_uid {
-            if self.current == NONE {
-                self.problem(
-                    s,
-                    Severity::Warning,
-                    "no-current-node",
-                    "rename -uid before any createNode or select",
-                );
-                return;
-            }
-            self.model.nodes[self.current as usize].uuid = s.id();
-            self.model.add_member(self.current, s.id());
+    /// A node created by `record` with this name (root namespace stripped), under
+    /// `parent` (NONE: the world, or a DG node); the current node stays.
+    pub fn new_node(
+        &mut self,
+        record: RecordId,
+        type_name: &[u8],
+        name: &[u8],
+        parent: NodeId,
+        shared: bool,
+    ) -> NodeId {
+        let type_id = self.model.intern_type(type_name);
+        let mut spec = NodeSpec::new(names::strip_root_namespace(name), type_id, Origin::Created);
+        spec.create = record;
+        spec.parent = parent;
+        if shared {
+            spec.flags |= SHARED;
+        }
+        if parent != NONE || defaults::is_dag_type(type_name) {
+            spec.flags |= DAG;
+        }
+        self.model.insert_node(spec)
+    }
+
+    /// A record that opens a block for an existing node (`select -ne name`): the node
+    /// becomes current (NONE when the name is not one).
+    pub fn select(&mut self, record: RecordId, name: &[u8]) -> NodeId {
+        let id = self.node_for(name, record);
+        if id != NONE {
+            self.model.add_member(id, record);
+        }
+        self.current = id;
+        id
+    }
+
+    /// The current node's UUID record (`rename -uid`).
+    pub fn uuid(&mut self, record: RecordId) {
+        if self.current == NONE {
+            self.problem(
+                record,
+                Severity::Warning,
+                "no-current-node",
+                "rename -uid before any createNode or select",
+            );
             return;
         }
-        let Some(p) = p else { return };
-        let (target, new) = match p.args.as_slice() {
-            [old, new, ..] => (self.node_for(&old.bytes(), s), new.bytes().into_owned()),
-            [new] => (self.current, new.bytes().into_owned()),
-            [] => return,
+        self.uuid_of(self.current, record);
+    }
+
+    /// `node`'s UUID record.
+    pub fn uuid_of(&mut self, node: NodeId, record: RecordId) {
+        self.model.set_uuid(node, record);
+        self.model.add_member(node, record);
+    }
+
+    /// A rename record: `target` (None: the current node) is called `new` from here on.
+    pub fn rename(&mut self, record: RecordId, target: Option<&[u8]>, new: &[u8]) {
+        let target = match target {
+            Some(t) => self.node_for(t, record),
+            None => self.current,
         };
         if target == NONE {
             return;
         }
-        self.model.rename(target, names::strip_root_namespace(&new));
-        self.model.add_member(target, s.id());
+        self.model.rename(target, names::strip_root_namespace(new));
+        self.model.add_member(target, record);
     }
 
-    fn select(&mut self, s: &Statement<'_>) {
-        let Some(p) = self.parsed(s) else {
-            self.current = NONE;
+    /// A record of the current node's block (`addAttr`, `instanceable` ...); `what` names
+    /// it in the warning when there is no current node.
+    pub fn member_of_current(&mut self, record: RecordId, what: &str) {
+        if self.current == NONE {
+            self.problem(
+                record,
+                Severity::Warning,
+                "no-current-node",
+                format!("{what} before any createNode or select"),
+            );
             return;
-        };
-        let Some(first) = p.args.first() else {
-            self.current = NONE;
-            return;
-        };
-        let name = first.bytes().into_owned();
-        let id = self.node_for(&name, s);
-        if id != NONE {
-            self.model.add_member(id, s.id());
         }
-        self.current = id;
+        self.model.add_member(self.current, record);
     }
 
-    fn lock_node(&mut self, s: &Statement<'_>) {
-        let Some(p) = self.parsed(s) else { return };
-        let lock = p
-            .flag_value("lock")
-            .is_none_or(|a| a.to_bool() != Some(false));
-        let targets: Vec<NodeId> = if p.args.is_empty() {
+    /// A record that belongs to `node`.
+    pub fn member(&mut self, node: NodeId, record: RecordId) {
+        if node != NONE {
+            self.model.add_member(node, record);
+        }
+    }
+
+    /// An attribute value record: of the node an absolute plug names (`pCube1.tx`), else
+    /// of the current node (`.tx`). The value is not read.
+    pub fn attribute(&mut self, record: RecordId, node: Option<&[u8]>) {
+        match node {
+            Some(n) if !n.is_empty() => {
+                let id = self.node_for(n, record);
+                self.member(id, record);
+            }
+            _ => self.member_of_current(record, "setAttr"),
+        }
+    }
+
+    /// A lock record: `targets` (none: the current node) are locked or unlocked.
+    pub fn lock(&mut self, record: RecordId, targets: &[Vec<u8>], lock: bool) {
+        let ids: Vec<NodeId> = if targets.is_empty() {
             vec![self.current]
         } else {
-            let names: Vec<Vec<u8>> = p.args.iter().map(|a| a.bytes().into_owned()).collect();
-            names.iter().map(|n| self.node_for(n, s)).collect()
+            targets.iter().map(|n| self.node_for(n, record)).collect()
         };
-        for t in targets {
+        for t in ids {
             if t == NONE {
                 continue;
             }
-            let n = &mut self.model.nodes[t as usize];
-            if lock {
-                n.flags |= model::LOCKED;
-            } else {
-                n.flags &= !model::LOCKED;
-            }
-            self.model.add_member(t, s.id());
+            self.model.set_flags(t, LOCKED, lock);
+            self.model.add_member(t, record);
         }
     }
 
@@ -487,31 +366,18 @@ impl Builder<'_> {
         false
     }
 
-    fn parent(&mut self, s: &Statement<'_>) {
-        let Some(p) = self.parsed(s) else { return };
-        let world = p.has_flag("world");
-        let add = p.has_flag("addObject");
-        let remove = p.has_flag("removeObject");
-        let names_: Vec<Vec<u8>> = p.args.iter().map(|a| a.bytes().into_owned()).collect();
-        let (children, parent_name) = if world || remove {
-            (&names_[..], None)
-        } else {
-            match names_.split_last() {
-                Some((last, rest)) if !rest.is_empty() => (rest, Some(last)),
-                _ => {
-                    self.problem(
-                        s,
-                        Severity::Error,
-                        "parent-arguments",
-                        "parent needs a child and a parent (or -w)",
-                    );
-                    return;
-                }
-            }
-        };
-        let new_parent = match parent_name {
+    /// A parent record: each of `children` (names; a path names one instance) moves under
+    /// `parent` (None: the world), gets an instance there, or loses the named instance.
+    pub fn parent(
+        &mut self,
+        record: RecordId,
+        children: &[Vec<u8>],
+        parent: Option<&[u8]>,
+        mode: ParentMode,
+    ) {
+        let new_parent = match parent {
             Some(n) => {
-                let id = self.node_for(n, s);
+                let id = self.node_for(n, record);
                 if id == NONE {
                     return;
                 }
@@ -520,7 +386,7 @@ impl Builder<'_> {
             None => NONE,
         };
         for child_name in children {
-            let child = self.node_for(child_name, s);
+            let child = self.node_for(child_name, record);
             if child == NONE {
                 continue;
             }
@@ -536,188 +402,167 @@ impl Builder<'_> {
                 });
             if new_parent != NONE && self.is_ancestor(child, new_parent) {
                 self.problem(
-                    s,
+                    record,
                     Severity::Error,
                     "parent-cycle",
                     "parenting a node under its own descendant",
                 );
                 continue;
             }
-            self.model.nodes[child as usize].flags |= model::DAG;
+            self.model.mark_dag(child);
             if new_parent != NONE {
-                self.model.nodes[new_parent as usize].flags |= model::DAG;
+                self.model.mark_dag(new_parent);
             }
-            if remove {
-                remove_parent(
-                    self.model,
-                    child,
-                    via.unwrap_or(self.model.nodes[child as usize].parent),
-                );
-            } else if add {
-                add_parent(self.model, child, new_parent);
-            } else {
-                let old = via.unwrap_or(self.model.nodes[child as usize].parent);
-                reparent(self.model, child, old, new_parent);
+            let named = via.unwrap_or(self.model.nodes[child as usize].parent);
+            match mode {
+                ParentMode::Remove => self.model.remove_parent(child, named),
+                ParentMode::Add => self.model.add_parent(child, new_parent),
+                ParentMode::Move => self.model.reparent(child, named, new_parent),
             }
-            self.model.add_member(child, s.id());
+            self.model.add_member(child, record);
         }
     }
 
-    fn link(&mut self, s: &Statement<'_>) {
-        let command = s.command();
-        let Some(l) = light::link(command, s.text()) else {
-            // Let the full parser say what is wrong.
-            if self.parsed(s).is_some() {
-                self.problem(
-                    s,
-                    Severity::Error,
-                    "link-arguments",
-                    format!("{command} needs two plugs"),
-                );
-            }
-            return;
-        };
-        let src_node = names::split_plug(&l.src).0;
-        let dst_node = names::split_plug(&l.dst).0;
+    /// The two node parts of a connection's plugs, resolved (None, with a problem, when a
+    /// plug does not name its node).
+    fn link_nodes(&mut self, record: RecordId, src: &[u8], dst: &[u8]) -> Option<(NodeId, NodeId)> {
+        let src_node = names::split_plug(src).0;
+        let dst_node = names::split_plug(dst).0;
         if src_node.is_empty() || dst_node.is_empty() {
             self.problem(
-                s,
+                record,
                 Severity::Error,
                 "relative-plug",
-                format!("{command} plugs must name their nodes"),
+                "connection plugs must name their nodes",
             );
+            return None;
+        }
+        let s = self.node_for(src_node, record);
+        let d = self.node_for(dst_node, record);
+        (s != NONE && d != NONE).then_some((s, d))
+    }
+
+    /// A connection record `src -> dst` (plugs `node.attr`) with flags
+    /// ([`CONNECT_NEXT_AVAILABLE`], [`CONNECT_FORCE`], [`CONNECT_LOCK`]).
+    pub fn connect(&mut self, record: RecordId, src: &[u8], dst: &[u8], flags: u8) {
+        let Some((s, d)) = self.link_nodes(record, src, dst) else {
             return;
-        }
-        let src = self.node_for(src_node, s);
-        let dst = self.node_for(dst_node, s);
-        if src == NONE || dst == NONE {
-            return;
-        }
-        if command == Command::DisconnectAttr {
-            let src_attr = names::split_plug(&l.src).1.to_vec();
-            let dst_attr = names::split_plug(&l.dst).1.to_vec();
-            let doc = self.doc;
-            let refs = &*self.references;
-            let hit = self.model.connections.iter_mut().rev().find(|c| {
-                c.flags & model::CONN_DELETED == 0
-                    && c.src == src
-                    && c.dst == dst
-                    && super::connections::plug_attrs(doc, refs, c)
-                        .is_some_and(|(a, b)| a == src_attr && b == dst_attr)
-            });
-            if let Some(c) = hit {
-                c.flags |= model::CONN_DELETED;
-            }
-            return;
-        }
-        let mut flags = 0;
-        if l.next_available {
-            flags |= model::NEXT_AVAILABLE;
-        }
-        if l.force {
-            flags |= model::FORCE;
-        }
-        if l.lock == Some(true) {
-            flags |= model::LOCK;
-        }
-        self.model.connections.push(ConnData {
-            stmt: s.id(),
-            src,
-            dst,
+        };
+        self.model.add_connection(ConnData {
+            stmt: record,
+            src: s,
+            dst: d,
             flags,
             reference: NONE,
             source: NONE,
         });
     }
 
-    fn relationship(&mut self, s: &Statement<'_>) {
-        let Some(p) = self.parsed(s) else { return };
-        let names_: Vec<Vec<u8>> = p
-            .args
-            .iter()
-            .skip(1)
-            .map(|a| a.bytes().into_owned())
-            .collect();
-        let Some((owner, members)) = names_.split_first() else {
-            self.problem(
-                s,
-                Severity::Error,
-                "relationship-arguments",
-                "relationship needs a type and an owner",
-            );
+    /// A disconnection record: the last live connection `src -> dst` (same attributes as
+    /// written) is broken.
+    pub fn disconnect(&mut self, record: RecordId, src: &[u8], dst: &[u8]) {
+        let Some((s, d)) = self.link_nodes(record, src, dst) else {
             return;
         };
-        let owner = self.node_for(names::split_plug(owner).0, s);
+        let src_attr = names::split_plug(src).1;
+        let dst_attr = names::split_plug(dst).1;
+        let hit = (0..self.model.connections.len()).rev().find(|&i| {
+            let c = &self.model.connections[i];
+            c.flags & super::model::CONN_DELETED == 0
+                && c.src == s
+                && c.dst == d
+                && super::connections::plug_attrs(self.records, self.references, c)
+                    .is_some_and(|(a, b)| a == src_attr && b == dst_attr)
+        });
+        if let Some(i) = hit {
+            self.model.kill_connection(i);
+        }
+    }
+
+    /// A relationship record (light linking and its kin): its owner and members by name
+    /// (plugs allowed: their node parts count).
+    pub fn relationship(&mut self, record: RecordId, owner: &[u8], members: &[Vec<u8>]) {
+        let owner = self.node_for(names::split_plug(owner).0, record);
         let members = members
             .iter()
-            .map(|m| self.node_for(names::split_plug(m).0, s))
+            .map(|m| self.node_for(names::split_plug(m).0, record))
             .filter(|&m| m != NONE)
             .collect();
-        self.model.relationships.push(RelData {
-            stmt: s.id(),
+        self.model.add_relationship(RelData {
+            stmt: record,
             owner,
             members,
             deleted: false,
         });
     }
-}
 
-/// A node's parents as a set (NONE stands for the world): the first parent, then the
-/// extra ones of instancing.
-fn parent_set(model: &Model, child: NodeId) -> Vec<NodeId> {
-    let mut set = vec![model.nodes[child as usize].parent];
-    if let Some(e) = model.extra_parents.get(&child) {
-        set.extend(e.iter().copied());
-    }
-    set
-}
+    // ----- references and the header -----
 
-fn store_parent_set(model: &mut Model, child: NodeId, mut set: Vec<NodeId>) {
-    set.dedup();
-    // A real parent goes first when there is one, so that `parent` names a node.
-    if let Some(i) = set.iter().position(|&p| p != NONE) {
-        set.swap(0, i);
+    /// A preload record of a reference (`file -rdi N`): depth-1 records belong to the
+    /// reference of the same reference node that follows; deeper ones nest under it.
+    pub fn preload(&mut self, record: PreloadRecord) {
+        self.pending.push(record);
     }
-    let mut it = set.into_iter();
-    model.nodes[child as usize].parent = it.next().unwrap_or(NONE);
-    let rest: Vec<NodeId> = it.collect();
-    if rest.is_empty() {
-        model.extra_parents.remove(&child);
-    } else {
-        model.extra_parents.insert(child, rest);
-    }
-}
 
-/// Adds an instance of `child` under `parent` (NONE: the world), as `parent -add` does.
-pub(crate) fn add_parent(model: &mut Model, child: NodeId, parent: NodeId) {
-    let mut set = parent_set(model, child);
-    if !set.contains(&parent) {
-        set.push(parent);
-    }
-    store_parent_set(model, child, set);
-}
-
-/// Moves the instance of `child` under `old` to `new` (NONE: the world), as `parent` does.
-pub(crate) fn reparent(model: &mut Model, child: NodeId, old: NodeId, new: NodeId) {
-    let mut set = parent_set(model, child);
-    match set.iter().position(|&p| p == old) {
-        Some(i) => set[i] = new,
-        None => set[0] = new,
-    }
-    let mut seen = Vec::with_capacity(set.len());
-    for p in set {
-        if !seen.contains(&p) {
-            seen.push(p);
+    /// A reference record (`file -r`): paired with its preload records, resolved, loaded
+    /// (recursively) when the load options ask, and its nodes added. Returns its index.
+    pub fn reference(&mut self, mut reference: Reference) -> usize {
+        let rfn = reference.reference_node.clone();
+        let pending = &mut self.pending;
+        let mut i = 0;
+        let mut mine = false;
+        while i < pending.len() {
+            let r = &pending[i];
+            if r.depth <= 1 {
+                mine = r.reference_node == rfn && rfn.is_some();
+                if mine {
+                    reference.preload = Some(r.statement);
+                    pending.remove(i);
+                    continue;
+                }
+            } else if mine {
+                reference.nested.push(pending.remove(i));
+                continue;
+            }
+            i += 1;
         }
+        let index = self.references.len();
+        self.references.push(reference);
+        references::load(self, index);
+        index
     }
-    store_parent_set(model, child, seen);
-}
 
-/// Removes the instance of `child` under `parent`, as `parent -rm` does.
-pub(crate) fn remove_parent(model: &mut Model, child: NodeId, parent: NodeId) {
-    let mut set = parent_set(model, child);
-    if let Some(i) = set.iter().position(|&p| p == parent) {
-        set.remove(i);
+    /// A requirement record (`requires`).
+    pub fn requires(&mut self, r: Requirement) {
+        self.requires.push(r);
     }
-    store_parent_set(model, child, set);
+
+    /// A fileInfo record: `key` is `value` from here on.
+    pub fn file_info(&mut self, record: RecordId, key: String, value: String) {
+        self.file_info.push(FileInfo {
+            statement: record,
+            key,
+            value,
+        });
+    }
+
+    /// A fileInfo removal (`fileInfo -rm key`).
+    pub fn remove_file_info(&mut self, key: &str) {
+        self.file_info.retain(|f| f.key != key);
+    }
+
+    /// A units record (`currentUnit`): the units of every later record.
+    pub fn units(&mut self, record: RecordId, units: Units) {
+        self.unit_changes.push((record, units));
+    }
+
+    /// A record outside the format (Maya would run it as MEL): kept, never run.
+    pub fn foreign(&mut self, record: RecordId) {
+        self.foreign.push(record);
+    }
+
+    /// Ends loading: groups member records by node.
+    pub fn finish(self) {
+        self.model.finish();
+    }
 }

@@ -3,12 +3,12 @@
 
 use std::collections::VecDeque;
 
-use super::light;
+use super::layer::Records;
 use super::model::{self, ConnData, NONE};
 use super::names;
-use super::node::{plug_matches, Node};
+use super::node::Node;
+use super::plug::plug_matches;
 use super::{Reference, Scene};
-use crate::ascii::command::Command;
 use crate::ascii::{Document, Statement};
 
 /// The statement of a connection, following references down to the file that holds it.
@@ -25,17 +25,22 @@ fn statement_of<'s>(
     statement_of(child.document(), &child.references, inner)
 }
 
-/// The attribute parts (after the node) of a connection's two plugs.
+/// The attribute parts (after the node) of a connection's two plugs, asked of the layer
+/// that holds the connection (this scene's, or a loaded reference's).
 pub(crate) fn plug_attrs(
-    doc: &Document,
+    records: &dyn Records,
     refs: &[Reference],
     c: &ConnData,
 ) -> Option<(Vec<u8>, Vec<u8>)> {
-    let s = statement_of(doc, refs, c)?;
-    let l = light::link(Command::ConnectAttr, s.text())?;
+    if c.reference != NONE {
+        let child = refs.get(c.reference as usize)?.scene.as_deref()?;
+        let inner = child.model.connections.get(c.source as usize)?;
+        return plug_attrs(&child.layer, &child.references, inner);
+    }
+    let (src, dst) = records.link_plugs(c.stmt)?;
     Some((
-        names::split_plug(&l.src).1.to_vec(),
-        names::split_plug(&l.dst).1.to_vec(),
+        names::split_plug(&src).1.to_vec(),
+        names::split_plug(&dst).1.to_vec(),
     ))
 }
 
@@ -99,7 +104,7 @@ impl<'s> Connection<'s> {
     }
 
     fn attrs(&self) -> (String, String) {
-        match plug_attrs(self.scene.document(), &self.scene.references, self.data()) {
+        match plug_attrs(&self.scene.layer, &self.scene.references, self.data()) {
             Some((a, b)) => (self.scene.decode(&a), self.scene.decode(&b)),
             None => (String::new(), String::new()),
         }

@@ -1,9 +1,9 @@
 //! DAG paths: children lists, full paths (one per instance), the shortest name that still
 //! resolves to a node, and the world's children.
 
-use super::model::{self, NodeId, NONE};
+use super::model::{self, Derived, Model, NodeId, NONE};
 use super::node::Node;
-use super::{Derived, Scene};
+use super::Scene;
 
 /// Most paths listed for one node (instancing multiplies them).
 const MAX_PATHS: usize = 10_000;
@@ -28,8 +28,7 @@ fn csr(keys: usize, pairs: impl Iterator<Item = (usize, u32)> + Clone) -> (Vec<u
     (start, ids)
 }
 
-pub(crate) fn derive(scene: &Scene) -> Derived {
-    let m = &scene.model;
+pub(crate) fn derive(m: &Model) -> Derived {
     let n = m.nodes.len();
     let world = n;
     let child_pairs = (0..n as NodeId).filter(|&c| m.live(c)).flat_map(move |c| {

@@ -1,31 +1,97 @@
-//! The scene model over a lossless [`Document`]: nodes (type, name, UUID, shared and lock
-//! state, member statements), the DAG (parents, instancing, full and shortest-unique
-//! paths, Maya's name resolution), connections and relationships, references (optionally
-//! loaded recursively), script nodes (listed, never run), world matrices, and semantic
-//! edits that go through the document so that every untouched byte stays as it was.
+//! The scene model, above the file layers as OpenUSD's Usd sits over Sdf: nodes (type,
+//! name, UUID, shared and lock state, member records), the DAG (parents, instancing, full
+//! and shortest-unique paths, Maya's name resolution), connections and relationships,
+//! references (optionally loaded recursively), value typing (the layer-independent
+//! [`value`] types, the [`schema`]), script nodes (listed, never run), world matrices,
+//! meshes, reports, and semantic edits that go through the layer so that every untouched
+//! byte stays as it was.
 //!
-//! Loading reads every statement's command from the document's records and parses only
-//! the structural statements (createNode, rename, select, parent, connectAttr,
-//! relationship, file, requires, currentUnit, fileInfo); a setAttr contributes only its
-//! plug, found without reading its value. Values are decoded when asked for.
+//! # A scene backed by a layer
 //!
-//! Modules: [`names`] (name syntax), `model` (the tables), `build` (the loader),
-//! `light` (cheap statement looks), [`defaults`] (default nodes and DAG types), `node`
-//! (the [`Node`] view), `dag` (paths), `connections` (queries and traversal),
-//! [`references`] (references, path resolution and recursive loading), `scripts`,
-//! [`xform`] (world matrices), `edit` (semantic edits).
+//! A [`Scene`] is the model over one [`Layer`]: today the lossless Maya ASCII document
+//! ([`crate::ascii`], `Layer::Ascii`), next the chunk tree of a Maya binary file
+//! (`Layer::Binary`, `crate::binary`). The model holds no bytes of the layer; it holds
+//! [`RecordId`]s, the layer's ids of its records (statement ids for .ma; indices into a
+//! table of chunk offsets for .mb). Four things cross the boundary, and nothing else:
+//!
+//! 1. **Loading: the layer feeds the model through one builder.** The layer's loader
+//!    walks its records in file order and calls `build::ModelBuilder` (crate-internal):
+//!    - `create_node(record, type_name, name, parent_name, shared) -> NodeId` (a .ma
+//!      `createNode`; a .mb node group's `CREA` chunk: flags, name, parent) — the node
+//!      becomes the current one; `select(record, name)` opens a block for an existing
+//!      node (`select -ne`; a .mb `SLCT` group); `set_current(id)`;
+//!    - `attribute(record, node_name: Option<&[u8]>)`: an attribute value record of the
+//!      named node or of the current one (a `setAttr`; a .mb attribute chunk `DBLE`,
+//!      `DBL3`, `STR `, `CMPD` ...). Only the record id is kept: the value is decoded by
+//!      the layer when asked for (point 2);
+//!    - `member_of_current(record, what)`, `member(node, record)`: other records of a
+//!      node (`addAttr`, dynamic attribute definitions);
+//!    - `uuid(record)` / `uuid_of(node, record)`, `rename(record, target, new)`,
+//!      `lock(record, targets, on)`;
+//!    - `parent(record, children, parent, ParentMode::{Move, Add, Remove})`;
+//!    - `connect(record, src_plug, dst_plug, flags)` and `disconnect(record, src, dst)`
+//!      (`connectAttr`/`disconnectAttr`; .mb `CWFL` chunks of the `CONS` list: mode byte,
+//!      source and destination plugs), `relationship(record, owner, members)` (`RELA`);
+//!    - `preload(PreloadRecord)` and `reference(Reference) -> index` (`file -rdi` /
+//!      `file -r`; .mb `FREF`): the builder resolves the path ([`resolve`]) and loads the
+//!      referenced file, recursively, when the load options ask, whatever its layer;
+//!    - `requires(Requirement)` (.mb `PLUG` in `HEAD`), `file_info(record, key, value)` /
+//!      `remove_file_info(key)` (`FINF`), `units(record, Units)` (`LUNI`/`AUNI`/`TUNI`),
+//!      `foreign(record)` (records outside the format: kept, never run),
+//!      `problem(record, severity, code, message)` / `diagnostic(d)`;
+//!    - `finish()` once at the end.
+//!
+//!    The builder asks the layer, through the `layer::Records` trait, only where a
+//!    record is (`location`, for located problems) and the two plugs of a connection
+//!    record (`link_plugs`, to match a disconnection). The .ma loader is
+//!    [`crate::ascii`]'s `load` module; a .mb loader is the same shape.
+//! 2. **Values: decoded lazily by the layer**, into the layer-independent
+//!    [`value::SetAttr`] (plug, flags, typed [`value::Value`]) with a
+//!    [`value::DecodeContext`] (the schema, the node's `addAttr` definitions, the units in
+//!    force, the code page). Chunks of one attribute are joined by [`value::merge`].
+//! 3. **Edits: planned on the model, rendered by the layer.** Every edit (module `edit`)
+//!    checks and plans against the model, renders the change into the layer (for .ma,
+//!    statements spliced or written in Maya's style by [`crate::ascii::value::write`] and
+//!    the document's editor; for .mb, chunks rewritten with the sizes above them fixed),
+//!    then brings the model up to date through the same builder (new records) and the
+//!    model's mutation methods (removals, renames) — the only writers of the tables;
+//!    indexes derived from the tables are dropped by every change and made again on use.
+//!    The typed value edit is [`Scene::set_value`]: a [`ValueInput`] (a typed value, or
+//!    words and numbers from a user) typed by the attribute's definition
+//!    ([`value::input`]), rendered, re-decoded and checked before the layer changes.
+//! 4. **Bytes out:** [`Layer::to_bytes`] and [`Layer::write`]; an unedited layer writes
+//!    its input exactly.
+//!
+//! A few accessors are the .ma layer's own and say so: [`Scene::document`], the
+//! `Statement`s of [`Node::statements`] and [`Attr::statements`], statement lines in
+//! reports. With a second layer they return the .ma form only for .ma scenes.
+//!
+//! # Modules
+//!
+//! [`layer`] (the boundary), `build` (the builder), `model` (the tables and their
+//! mutation API), [`names`] (node name syntax), [`plug`] (attribute names in plugs: a leaf
+//! every other module uses), [`defaults`] (default nodes and DAG types), `node` (the
+//! [`Node`] view), `dag` (paths), `connections` (queries and traversal), [`references`]
+//! (references and recursive loading), [`resolve`] (the path resolver: variables, root
+//! mappings, search paths, confinement, untrusted mode), `scripts`, [`xform`] (world
+//! matrices), [`mesh`], `values` (decoding on the model), [`value`] and [`schema`]
+//! (value types and attribute definitions), [`report`] (`info` and `refs`), `edit` (the
+//! edits).
 
-mod build;
-mod connections;
+pub(crate) mod build;
+pub(crate) mod connections;
 mod dag;
 pub mod defaults;
 mod edit;
-mod light;
+pub mod layer;
 pub mod mesh;
-mod model;
+pub(crate) mod model;
 pub mod names;
-mod node;
+pub(crate) mod node;
+pub mod plug;
 pub mod references;
+pub mod report;
+pub mod resolve;
 pub mod schema;
 mod scripts;
 pub mod value;
@@ -33,10 +99,13 @@ mod values;
 pub mod xform;
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 pub use connections::{Connection, Direction, Hop, Relationship, TraverseOptions};
-pub use edit::{ConnectOptions, EditReport, NewNode, NewReference, ReparentOptions};
+pub use edit::{
+    ConnectOptions, EditReport, InputItem, NewNode, NewReference, ReparentOptions, SetOptions,
+    ValueInput,
+};
+pub use layer::{Layer, RecordId};
 pub use model::{NodeId, Origin, ResolveError};
 pub use node::{Attr, AttrFlags, Node};
 pub use references::{
@@ -83,22 +152,9 @@ pub struct FileInfo {
     pub value: String,
 }
 
-/// Indexes computed on first use and dropped by edits.
-#[derive(Default)]
-pub(crate) struct Derived {
-    /// DAG children per node (CSR), the world's children last.
-    pub child_start: Vec<u32>,
-    pub child_ids: Vec<NodeId>,
-    /// Connection indices by source node and by destination node (CSR).
-    pub out_start: Vec<u32>,
-    pub out_ids: Vec<u32>,
-    pub in_start: Vec<u32>,
-    pub in_ids: Vec<u32>,
-}
-
-/// A Maya ASCII scene.
+/// A Maya scene: the model (nodes, DAG, connections, references ...) over its file layer.
 pub struct Scene {
-    doc: Document,
+    layer: Layer,
     pub(crate) model: model::Model,
     pub(crate) references: Vec<Reference>,
     pub(crate) requires: Vec<Requirement>,
@@ -113,15 +169,15 @@ pub struct Scene {
     pub(crate) path: Option<PathBuf>,
     /// Files being loaded above this one (for reference cycles).
     pub(crate) ancestry: Vec<PathBuf>,
-    pub(crate) derived: OnceLock<Derived>,
-    /// Bumped by edits that rebuild the tables (node ids from before are stale).
+    /// Kept for compatibility (always 0): edits bring the tables up to date in place and
+    /// never renumber nodes.
     pub(crate) generation: u64,
 }
 
 impl std::fmt::Debug for Scene {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Scene")
-            .field("name", &self.doc.name())
+            .field("name", &self.layer.name())
             .field("nodes", &self.node_count())
             .field("connections", &self.model.connections.len())
             .field("references", &self.references.len())
@@ -149,7 +205,13 @@ impl Scene {
         let doc = crate::ascii::read_with(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        Ok(Scene::load(doc, options, Some(path), Vec::new(), opener))
+        Ok(Scene::load(
+            Layer::Ascii(doc),
+            options,
+            Some(path),
+            Vec::new(),
+            opener,
+        ))
     }
 
     /// The scene of a document (references listed, not loaded).
@@ -161,7 +223,7 @@ impl Scene {
     /// it; without one they resolve through the search options only).
     pub fn from_document_with(doc: Document, options: &LoadOptions, path: Option<&Path>) -> Scene {
         Scene::load(
-            doc,
+            Layer::Ascii(doc),
             options,
             path.map(Path::to_path_buf),
             Vec::new(),
@@ -174,15 +236,16 @@ impl Scene {
         Ok(Scene::from_document(Document::parse(bytes)?))
     }
 
-    fn load(
-        doc: Document,
+    /// The scene of a layer: the layer's loader feeds the model through the builder.
+    pub(crate) fn load(
+        layer: Layer,
         options: &LoadOptions,
         path: Option<PathBuf>,
         ancestry: Vec<PathBuf>,
         opener: &crate::io::Opener,
     ) -> Scene {
         let mut scene = Scene {
-            doc,
+            layer,
             model: model::Model::default(),
             references: Vec::new(),
             requires: Vec::new(),
@@ -193,39 +256,75 @@ impl Scene {
             options: options.clone(),
             path,
             ancestry,
-            derived: OnceLock::new(),
             generation: 0,
         };
-        build::build(&mut scene, opener);
+        scene.build(opener);
         scene
     }
 
-    /// Rebuilds every table from the document (after edits that change references).
-    pub(crate) fn rebuild(&mut self) {
-        self.model = model::Model::default();
-        self.references.clear();
-        self.requires.clear();
-        self.file_info.clear();
-        self.unit_changes.clear();
-        self.problems.clear();
-        self.foreign.clear();
-        self.derived = OnceLock::new();
-        self.generation += 1;
-        build::build(self, &crate::io::Opener::new());
+    /// Runs the layer's loader over every record.
+    fn build(&mut self, opener: &crate::io::Opener) {
+        let Scene {
+            layer,
+            model,
+            references,
+            requires,
+            file_info,
+            unit_changes,
+            problems,
+            foreign,
+            options,
+            path,
+            ancestry,
+            ..
+        } = self;
+        let mut b = build::ModelBuilder {
+            records: &*layer,
+            model,
+            references,
+            requires,
+            file_info,
+            unit_changes,
+            problems,
+            foreign,
+            cx: references::LoadContext {
+                options,
+                path: path.as_deref(),
+                ancestry,
+                opener,
+            },
+            current: model::NONE,
+            pending: Vec::new(),
+        };
+        match &*layer {
+            Layer::Ascii(doc) => crate::ascii::load::load(doc, &mut b),
+        }
+        b.finish();
     }
 
-    /// The document underneath (statements, bytes, header).
+    /// The file layer underneath.
+    pub fn layer(&self) -> &Layer {
+        &self.layer
+    }
+
+    /// The Maya ASCII document underneath (statements, bytes, header).
     pub fn document(&self) -> &Document {
-        &self.doc
+        match &self.layer {
+            Layer::Ascii(d) => d,
+        }
     }
 
     /// The document, giving up the scene.
     pub fn into_document(self) -> Document {
-        self.doc
+        match self.layer {
+            Layer::Ascii(d) => d,
+        }
     }
 
     pub(crate) fn doc_mut(&mut self) -> &mut Document {
-        &mut self.doc
+        match &mut self.layer {
+            Layer::Ascii(d) => d,
+        }
     }
 
     /// The file this scene was read from.
@@ -233,15 +332,16 @@ impl Scene {
         self.path.as_deref()
     }
 
-    /// Bumped whenever an edit rebuilt the tables (reference edits): node ids taken before
-    /// may then name other nodes.
+    /// Kept for compatibility: 0. Edits bring the model up to date in place, so node ids
+    /// taken before an edit keep naming the same nodes (deleted ones are gone:
+    /// [`Scene::node`] gives None).
     pub fn generation(&self) -> u64 {
         self.generation
     }
 
     /// The Maya version of the header (`//Maya ASCII 2024 scene`).
     pub fn version(&self) -> Option<&str> {
-        self.doc.header().version.as_deref()
+        self.document().header().version.as_deref()
     }
 
     /// The units in effect at the end of the file (Maya's defaults when there is no
@@ -255,17 +355,17 @@ impl Scene {
 
     /// The units that apply to statement `id`: those of the last `currentUnit` before it.
     pub fn units_at(&self, id: StatementId) -> Units {
-        if self.unit_changes.len() <= 1 || !self.doc.is_modified() {
+        if self.unit_changes.len() <= 1 || !self.layer.is_modified() {
             return match self.unit_changes.iter().rev().find(|(s, _)| *s < id) {
                 Some((_, u)) => u.clone(),
-                None if self.unit_changes.len() == 1 && self.doc.is_modified() => {
+                None if self.unit_changes.len() == 1 && self.layer.is_modified() => {
                     self.unit_changes[0].1.clone()
                 }
                 None => Units::default(),
             };
         }
         let mut units = Units::default();
-        for s in self.doc.statements() {
+        for s in self.document().statements() {
             if s.id() == id {
                 break;
             }
@@ -415,30 +515,26 @@ impl Scene {
     pub(crate) fn decode(&self, bytes: &[u8]) -> String {
         match std::str::from_utf8(bytes) {
             Ok(s) => s.to_string(),
-            Err(_) => self.doc.encoding().decode(bytes).0.into_owned(),
+            Err(_) => self.layer.encoding().decode(bytes).0.into_owned(),
         }
     }
 
     /// Encodes text for the file's code page.
     pub(crate) fn encode(&self, text: &str) -> Vec<u8> {
-        self.doc.encoding().encode(text).0.into_owned()
+        self.layer.encoding().encode(text).0.into_owned()
     }
 
-    pub(crate) fn derived(&self) -> &Derived {
-        self.derived.get_or_init(|| dag::derive(self))
-    }
-
-    pub(crate) fn invalidate(&mut self) {
-        self.derived = OnceLock::new();
+    pub(crate) fn derived(&self) -> &model::Derived {
+        self.model.derived()
     }
 
     /// The bytes of the (possibly edited) document.
     pub fn to_bytes(&self) -> Vec<u8> {
-        self.doc.to_bytes()
+        self.layer.to_bytes()
     }
 
     /// Writes the document atomically (`.gz` names compressed).
     pub fn write(&self, name: &str) -> crate::Result<()> {
-        self.doc.write(name)
+        self.layer.write(name)
     }
 }

@@ -1,16 +1,24 @@
 //! The scene's tables: nodes, the name index, DAG parents, connections, relationships.
-//! Everything refers to statements by id; values stay in the statements until asked for.
+//! Everything refers to the layer's records by id ([`RecordId`]); values stay in the
+//! records until asked for.
 //!
-//! Deleting marks entries dead instead of moving anything, so node and connection ids stay
-//! valid for the life of a scene.
+//! The tables change only through the methods of the "mutation API" section below (the
+//! loader's [`super::build::ModelBuilder`] and the edits both use them); nothing else
+//! writes a field. Deleting marks entries dead instead of moving anything, so node and
+//! connection ids stay valid for the life of a scene.
 
 use std::hash::{BuildHasher, Hash};
+
+use std::sync::OnceLock;
 
 use hashbrown::HashTable;
 use rustc_hash::FxBuildHasher;
 
+use super::layer::RecordId;
 use super::names::{self, NamePath};
-use crate::ascii::StatementId;
+
+/// The record id type of the tables (a statement id for the .ma layer).
+type StatementId = RecordId;
 
 /// A node's index in its scene. Stable: deleting a node never renumbers the others.
 pub type NodeId = u32;
@@ -134,9 +142,35 @@ pub(crate) struct Model {
     pub extra_members: rustc_hash::FxHashMap<NodeId, Vec<StatementId>>,
     pub connections: Vec<ConnData>,
     pub relationships: Vec<RelData>,
+    /// Indexes over the tables, made on first use; every change of the tables through
+    /// the mutation API drops them.
+    derived: OnceLock<Derived>,
+}
+
+/// Indexes computed on first use and dropped by changes of the tables.
+#[derive(Default)]
+pub(crate) struct Derived {
+    /// DAG children per node (CSR), the world's children last.
+    pub child_start: Vec<u32>,
+    pub child_ids: Vec<NodeId>,
+    /// Connection indices by source node and by destination node (CSR).
+    pub out_start: Vec<u32>,
+    pub out_ids: Vec<u32>,
+    pub in_start: Vec<u32>,
+    pub in_ids: Vec<u32>,
 }
 
 impl Model {
+    /// The indexes over the tables (DAG children, connections by node), made on first use.
+    pub fn derived(&self) -> &Derived {
+        self.derived.get_or_init(|| super::dag::derive(self))
+    }
+
+    /// The tables changed: the indexes over them are made again on next use.
+    fn changed(&mut self) {
+        self.derived.take();
+    }
+
     pub fn node(&self, id: NodeId) -> Option<&NodeData> {
         self.nodes.get(id as usize)
     }
@@ -173,6 +207,7 @@ impl Model {
 
     /// Adds a node (not yet parented); returns its id.
     pub fn add_node(&mut self, name: &[u8], type_id: u32, origin: Origin) -> NodeId {
+        self.changed();
         let id = self.nodes.len() as NodeId;
         let h = hash_name(name);
         let nodes = &self.nodes;
@@ -243,6 +278,7 @@ impl Model {
 
     /// Renames a node in the tables (the statements are the caller's business).
     pub fn rename(&mut self, id: NodeId, new: &[u8]) {
+        self.changed();
         self.unlink_name(id);
         let h = hash_name(new);
         let nodes = &self.nodes;
@@ -268,6 +304,7 @@ impl Model {
 
     /// Marks a node deleted and drops it from the name index.
     pub fn remove(&mut self, id: NodeId) {
+        self.changed();
         self.unlink_name(id);
         self.nodes[id as usize].flags |= DELETED;
     }
@@ -468,5 +505,277 @@ impl Model {
     pub fn leaf_is(&self, id: NodeId, leaf: &[u8]) -> bool {
         self.node(id)
             .is_some_and(|n| *n.name == *names::strip_root_namespace(leaf))
+    }
+
+    // ----- the mutation API: every change of the tables goes through these -----
+
+    /// Adds a node with its first parent (NONE: none) and flags; the parent becomes a DAG
+    /// node. Returns its id.
+    pub fn insert_node(&mut self, n: NodeSpec<'_>) -> NodeId {
+        let id = self.add_node(n.name, n.type_id, n.origin);
+        let d = &mut self.nodes[id as usize];
+        d.create = n.create;
+        d.parent = n.parent;
+        d.flags = n.flags;
+        d.reference = n.reference;
+        d.source = n.source;
+        if n.parent != NONE {
+            self.mark_dag(n.parent);
+        }
+        id
+    }
+
+    /// Sets (`on`) or clears flags of a node.
+    pub fn set_flags(&mut self, id: NodeId, flags: u8, on: bool) {
+        self.changed();
+        if let Some(n) = self.nodes.get_mut(id as usize) {
+            if on {
+                n.flags |= flags;
+            } else {
+                n.flags &= !flags;
+            }
+        }
+    }
+
+    /// Marks a node as a DAG node.
+    pub fn mark_dag(&mut self, id: NodeId) {
+        self.set_flags(id, DAG, true);
+    }
+
+    /// A node's `rename -uid` record.
+    pub fn set_uuid(&mut self, id: NodeId, record: StatementId) {
+        if let Some(n) = self.nodes.get_mut(id as usize) {
+            n.uuid = record;
+        }
+    }
+
+    /// A node that was named before it was created (a placeholder, a default node) is
+    /// created by `record` with this type after all (`createNode -s` of an existing name).
+    pub fn adopt_creation(&mut self, id: NodeId, record: StatementId, type_id: u32) {
+        if let Some(n) = self.nodes.get_mut(id as usize) {
+            n.origin = Origin::Created;
+            n.create = record;
+            n.type_id = type_id;
+        }
+    }
+
+    /// A placeholder of an unloaded reference (a node this file names) becomes the proxy of
+    /// node `source` of the loaded file, with its type and flags; its DAG parents are the
+    /// loaded file's from now on.
+    pub fn adopt_proxy(&mut self, id: NodeId, type_id: u32, flags: u8, source: NodeId) {
+        self.changed();
+        self.clear_parents(id);
+        if let Some(n) = self.nodes.get_mut(id as usize) {
+            n.origin = Origin::Referenced;
+            n.type_id = type_id;
+            n.flags = (n.flags & DELETED) | flags;
+            n.source = source;
+        }
+    }
+
+    /// A proxy of an unloaded reference's node becomes a placeholder again: known by name
+    /// only (no type, no parents, no source).
+    pub fn make_placeholder(&mut self, id: NodeId) {
+        self.changed();
+        self.clear_parents(id);
+        if let Some(n) = self.nodes.get_mut(id as usize) {
+            n.origin = Origin::Unloaded;
+            n.type_id = NONE;
+            n.flags &= DELETED;
+            n.source = NONE;
+        }
+    }
+
+    fn clear_parents(&mut self, id: NodeId) {
+        self.changed();
+        if let Some(n) = self.nodes.get_mut(id as usize) {
+            n.parent = NONE;
+        }
+        self.extra_parents.remove(&id);
+    }
+
+    /// Records moved to new ids (an edit rewrote a node's block elsewhere): the node's
+    /// creation, UUID and member records follow.
+    pub fn remap_records(
+        &mut self,
+        id: NodeId,
+        map: &rustc_hash::FxHashMap<StatementId, StatementId>,
+    ) {
+        let at = |r: &mut StatementId| {
+            if let Some(&n) = map.get(r) {
+                *r = n;
+            }
+        };
+        if let Some(d) = self.nodes.get_mut(id as usize) {
+            at(&mut d.create);
+            at(&mut d.uuid);
+        }
+        let i = id as usize;
+        if i + 1 < self.member_start.len() {
+            let (a, b) = (
+                self.member_start[i] as usize,
+                self.member_start[i + 1] as usize,
+            );
+            self.member_ids[a..b].iter_mut().for_each(at);
+        }
+        if let Some(extra) = self.extra_members.get_mut(&id) {
+            extra.iter_mut().for_each(at);
+        }
+    }
+
+    /// A node's parents as a set (NONE stands for the world): the first parent, then the
+    /// extra ones of instancing.
+    fn parent_set(&self, child: NodeId) -> Vec<NodeId> {
+        let mut set = vec![self.nodes[child as usize].parent];
+        if let Some(e) = self.extra_parents.get(&child) {
+            set.extend(e.iter().copied());
+        }
+        set
+    }
+
+    fn store_parent_set(&mut self, child: NodeId, set: Vec<NodeId>) {
+        self.changed();
+        let mut seen = Vec::with_capacity(set.len());
+        for p in set {
+            if !seen.contains(&p) {
+                seen.push(p);
+            }
+        }
+        // A real parent goes first when there is one, so that `parent` names a node.
+        if let Some(i) = seen.iter().position(|&p| p != NONE) {
+            seen.swap(0, i);
+        }
+        let mut it = seen.into_iter();
+        self.nodes[child as usize].parent = it.next().unwrap_or(NONE);
+        let rest: Vec<NodeId> = it.collect();
+        if rest.is_empty() {
+            self.extra_parents.remove(&child);
+        } else {
+            self.extra_parents.insert(child, rest);
+        }
+    }
+
+    /// Adds an instance of `child` under `parent` (NONE: the world), as `parent -add` does.
+    pub fn add_parent(&mut self, child: NodeId, parent: NodeId) {
+        let mut set = self.parent_set(child);
+        if !set.contains(&parent) {
+            set.push(parent);
+        }
+        self.store_parent_set(child, set);
+    }
+
+    /// Moves the instance of `child` under `old` to `new` (NONE: the world), as `parent`
+    /// does.
+    pub fn reparent(&mut self, child: NodeId, old: NodeId, new: NodeId) {
+        let mut set = self.parent_set(child);
+        match set.iter().position(|&p| p == old) {
+            Some(i) => set[i] = new,
+            None => set[0] = new,
+        }
+        self.store_parent_set(child, set);
+    }
+
+    /// Removes the instance of `child` under `parent`, as `parent -rm` does.
+    pub fn remove_parent(&mut self, child: NodeId, parent: NodeId) {
+        let mut set = self.parent_set(child);
+        if let Some(i) = set.iter().position(|&p| p == parent) {
+            set.remove(i);
+        }
+        self.store_parent_set(child, set);
+    }
+
+    /// A proxy's first parent (a node made with no parent at all, not an instance under
+    /// the world, which [`Model::add_parent`] would keep beside the new one).
+    pub fn set_first_parent(&mut self, child: NodeId, parent: NodeId) {
+        self.changed();
+        self.nodes[child as usize].parent = parent;
+        self.mark_dag(parent);
+    }
+
+    /// Adds a connection; returns its index.
+    pub fn add_connection(&mut self, c: ConnData) -> u32 {
+        self.changed();
+        self.connections.push(c);
+        (self.connections.len() - 1) as u32
+    }
+
+    /// Marks a connection broken (disconnected or deleted).
+    pub fn kill_connection(&mut self, index: usize) {
+        self.changed();
+        if let Some(c) = self.connections.get_mut(index) {
+            c.flags |= CONN_DELETED;
+        }
+    }
+
+    /// Breaks every live connection `pred` accepts.
+    pub fn kill_connections_where(&mut self, mut pred: impl FnMut(&ConnData) -> bool) {
+        self.changed();
+        for c in &mut self.connections {
+            if c.flags & CONN_DELETED == 0 && pred(c) {
+                c.flags |= CONN_DELETED;
+            }
+        }
+    }
+
+    /// Adds a relationship.
+    pub fn add_relationship(&mut self, r: RelData) {
+        self.relationships.push(r);
+    }
+
+    /// Marks every live relationship `pred` accepts deleted.
+    pub fn kill_relationships_where(&mut self, mut pred: impl FnMut(&RelData) -> bool) {
+        for r in &mut self.relationships {
+            if !r.deleted && pred(r) {
+                r.deleted = true;
+            }
+        }
+    }
+
+    /// After reference `index` left the scene's list: later references' indices move down
+    /// one, and what pointed at `index` points at none.
+    pub fn forget_reference(&mut self, index: u32) {
+        let fix = |r: &mut u32| {
+            if *r == index {
+                *r = NONE;
+            } else if *r != NONE && *r > index {
+                *r -= 1;
+            }
+        };
+        for n in &mut self.nodes {
+            fix(&mut n.reference);
+        }
+        for c in &mut self.connections {
+            fix(&mut c.reference);
+        }
+    }
+}
+
+/// What [`Model::insert_node`] makes.
+pub(crate) struct NodeSpec<'a> {
+    pub name: &'a [u8],
+    pub type_id: u32,
+    pub origin: Origin,
+    /// The record that creates it (NONE for nodes created nowhere here).
+    pub create: StatementId,
+    /// The first DAG parent (NONE: none).
+    pub parent: NodeId,
+    pub flags: u8,
+    pub reference: u32,
+    pub source: NodeId,
+}
+
+impl<'a> NodeSpec<'a> {
+    /// A node of `origin` named `name`, of type `type_id`, with nothing else yet.
+    pub fn new(name: &'a [u8], type_id: u32, origin: Origin) -> Self {
+        NodeSpec {
+            name,
+            type_id,
+            origin,
+            create: NONE,
+            parent: NONE,
+            flags: 0,
+            reference: NONE,
+            source: NONE,
+        }
     }
 }

@@ -4,6 +4,7 @@
 
 use super::model::{self, NodeId, Origin, NONE};
 use super::names;
+use super::plug::{plug_matches, split_first_component};
 use super::Scene;
 use crate::ascii::command::Command;
 use crate::ascii::parse::Arg;
@@ -31,107 +32,6 @@ impl PartialEq for Node<'_> {
     fn eq(&self, other: &Self) -> bool {
         std::ptr::eq(self.scene, other.scene) && self.id == other.id
     }
-}
-
-/// Long and short names of the attributes mayaio itself reads (transforms, joints, script
-/// nodes), so that `translate` finds `.t` whatever the file wrote.
-pub(crate) const KNOWN_ATTRS: &[(&str, &str)] = &[
-    ("translate", "t"),
-    ("translateX", "tx"),
-    ("translateY", "ty"),
-    ("translateZ", "tz"),
-    ("rotate", "r"),
-    ("rotateX", "rx"),
-    ("rotateY", "ry"),
-    ("rotateZ", "rz"),
-    ("scale", "s"),
-    ("scaleX", "sx"),
-    ("scaleY", "sy"),
-    ("scaleZ", "sz"),
-    ("shear", "sh"),
-    ("shearXY", "shxy"),
-    ("shearXZ", "shxz"),
-    ("shearYZ", "shyz"),
-    ("rotateOrder", "ro"),
-    ("rotatePivot", "rp"),
-    ("rotatePivotX", "rpx"),
-    ("rotatePivotY", "rpy"),
-    ("rotatePivotZ", "rpz"),
-    ("rotatePivotTranslate", "rpt"),
-    ("rotatePivotTranslateX", "rptx"),
-    ("rotatePivotTranslateY", "rpty"),
-    ("rotatePivotTranslateZ", "rptz"),
-    ("scalePivot", "sp"),
-    ("scalePivotX", "spx"),
-    ("scalePivotY", "spy"),
-    ("scalePivotZ", "spz"),
-    ("scalePivotTranslate", "spt"),
-    ("scalePivotTranslateX", "sptx"),
-    ("scalePivotTranslateY", "spty"),
-    ("scalePivotTranslateZ", "sptz"),
-    ("rotateAxis", "ra"),
-    ("rotateAxisX", "rax"),
-    ("rotateAxisY", "ray"),
-    ("rotateAxisZ", "raz"),
-    ("inheritsTransform", "it"),
-    ("jointOrient", "jo"),
-    ("jointOrientX", "jox"),
-    ("jointOrientY", "joy"),
-    ("jointOrientZ", "joz"),
-    ("inverseScale", "is"),
-    ("inverseScaleX", "isx"),
-    ("inverseScaleY", "isy"),
-    ("inverseScaleZ", "isz"),
-    ("segmentScaleCompensate", "ssc"),
-    ("visibility", "v"),
-    ("before", "b"),
-    ("after", "a"),
-    ("scriptType", "st"),
-    ("sourceType", "stp"),
-    ("expression", "exp"),
-    ("fileTextureName", "ftn"),
-    ("fileNames", "fn"),
-    ("message", "msg"),
-    ("worldMatrix", "wm"),
-    ("matrix", "m"),
-];
-
-/// Both spellings of a known attribute name (`t` <-> `translate`).
-pub(crate) fn other_spelling(name: &[u8]) -> Option<&'static str> {
-    KNOWN_ATTRS.iter().find_map(|&(l, s)| {
-        if l.as_bytes() == name {
-            Some(s)
-        } else if s.as_bytes() == name {
-            Some(l)
-        } else {
-            None
-        }
-    })
-}
-
-/// Does a plug as written (`t`, `t.tx`, `vt[0:7]`) set attribute `want` or part of it?
-/// `exact` demands the whole attribute (no element or child).
-pub(crate) fn plug_matches(plug: &[u8], want: &[u8], exact: bool) -> bool {
-    let (head, rest) = split_first_component(plug);
-    let (want_head, want_rest) = split_first_component(want);
-    let same_head =
-        head == want_head || other_spelling(head).is_some_and(|o| o.as_bytes() == want_head);
-    if !same_head {
-        return false;
-    }
-    if want_rest.is_empty() {
-        return !exact || rest.is_empty();
-    }
-    rest == want_rest
-}
-
-/// `vt[0:7].x` -> (`vt`, `[0:7].x`).
-fn split_first_component(plug: &[u8]) -> (&[u8], &[u8]) {
-    let end = plug
-        .iter()
-        .position(|&b| b == b'[' || b == b'.')
-        .unwrap_or(plug.len());
-    (&plug[..end], &plug[end..])
 }
 
 /// The flags setAttr statements gave an attribute (the last statement that sets each wins).
@@ -259,7 +159,7 @@ impl<'s> Attr<'s> {
 
 /// The plug of a setAttr without the leading dot, node part dropped.
 pub(crate) fn plug_of(s: &Statement<'_>) -> Option<Vec<u8>> {
-    let p = super::light::first_arg(Command::SetAttr, s.text())?;
+    let p = crate::ascii::light::first_arg(Command::SetAttr, s.text())?;
     let (node, attr) = names::split_plug(&p);
     let _ = node;
     Some(attr.to_vec())
@@ -407,7 +307,7 @@ impl<'s> Node<'s> {
             && self.scene.model.extra_members.contains_key(&self.id)
         {
             // Edits may have added statements out of id order: sort by document order.
-            let order = super::edit::positions(doc, &ids);
+            let order = crate::ascii::edit::positions(doc, &ids);
             let mut with: Vec<(usize, StatementId)> = order.into_iter().zip(ids).collect();
             with.sort_unstable();
             ids = with.into_iter().map(|(_, id)| id).collect();
@@ -460,37 +360,60 @@ impl<'s> Node<'s> {
             .collect()
     }
 
-    /// The attribute `name` (long or short, `t` / `translate`, elements `vt[3]`, children
-    /// `uvst[0].uvsp`) as the file sets it; None when no statement sets it.
-    pub fn attr(&self, name: &str) -> Option<Attr<'s>> {
+    /// Every spelling of an attribute path: as given, then with its first name's other
+    /// spelling (long or short) from the file's `addAttr` or the schema (`imageName` and
+    /// `imn`, `translate[0]`... and `t[0]`...).
+    pub fn spellings(&self, name: &str) -> Vec<String> {
         let want = name.strip_prefix('.').unwrap_or(name);
-        let dynamic = self.dynamic_attribute_names();
-        // A dynamic attribute's other name, when `want` is one of its names.
-        let alias: Option<String> = dynamic.iter().find_map(|(l, s)| {
-            if l == want {
-                s.clone()
-            } else if s.as_deref() == Some(want) {
-                Some(l.clone())
-            } else {
-                None
+        let split = want.find(['.', '[']).unwrap_or(want.len());
+        let (head, rest) = want.split_at(split);
+        let mut others: Vec<String> = Vec::new();
+        for (long, short) in self.dynamic_attribute_names() {
+            if long == head {
+                others.extend(short);
+            } else if short.as_deref() == Some(head) {
+                others.push(long);
             }
-        });
+        }
+        if others.is_empty() {
+            let schema = self.scene.schema();
+            if let Some(d) = schema.attribute(self.type_name().unwrap_or("node"), head) {
+                others.push(d.long.clone());
+                others.push(d.short.clone());
+            }
+        }
+        let mut out = vec![want.to_string()];
+        for other in others {
+            let s = format!("{other}{rest}");
+            if !other.is_empty() && other != head && !out.contains(&s) {
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// The attribute `name` (long or short, `t` / `translate`, `imn` / `imageName`,
+    /// elements `vt[3]`, children `uvst[0].uvsp`) as the file sets it; None when no
+    /// statement sets it.
+    pub fn attr(&self, name: &str) -> Option<Attr<'s>> {
+        let spellings = self.spellings(name);
         let statements: Vec<Statement<'s>> = self
             .set_attr_statements()
             .into_iter()
             .filter(|s| {
                 plug_of(s).is_some_and(|p| {
-                    plug_matches(&p, want.as_bytes(), false)
-                        || alias
-                            .as_deref()
-                            .is_some_and(|a| plug_matches(&p, a.as_bytes(), false))
+                    spellings
+                        .iter()
+                        .any(|w| plug_matches(&p, w.as_bytes(), false))
                 })
             })
             .collect();
+        let mut spellings = spellings.into_iter();
+        let name = spellings.next().unwrap_or_default();
         (!statements.is_empty()).then(|| Attr {
             node: *self,
-            name: want.to_string(),
-            alias,
+            name,
+            alias: spellings.next(),
             statements,
         })
     }
@@ -521,24 +444,5 @@ impl<'s> Node<'s> {
                 statements,
             })
             .collect()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn plugs_match_by_either_name() {
-        assert!(plug_matches(b"t", b"translate", true));
-        assert!(plug_matches(b"translate", b"t", true));
-        assert!(plug_matches(b"vt[0:7]", b"vt", false));
-        assert!(!plug_matches(b"vt[0:7]", b"vt", true));
-        assert!(plug_matches(
-            b"uvst[0].uvsp[0:3]",
-            b"uvst[0].uvsp[0:3]",
-            true
-        ));
-        assert!(!plug_matches(b"tx", b"t", false));
     }
 }

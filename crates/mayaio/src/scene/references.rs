@@ -8,13 +8,18 @@
 
 use std::path::{Path, PathBuf};
 
-use super::build::Builder;
-use super::model::{self, ConnData, NodeId, Origin, NONE};
+use super::build::ModelBuilder;
+use super::layer::{Layer, RecordId};
+use super::model::{self, ConnData, NodeId, NodeSpec, Origin, NONE};
 use super::names;
+use super::resolve;
 use super::{LoadOptions, Scene};
-use crate::ascii::parse::Parsed;
-use crate::ascii::{Statement, StatementId};
-use crate::error::{Diagnostic, Severity};
+use crate::error::Severity;
+
+pub use super::resolve::{expand_vars, map_root, resolve_path, RootMapping, SearchOptions};
+
+/// The record id of a reference's statements (a statement id for the .ma layer).
+type StatementId = RecordId;
 
 /// Which references to read when a scene loads.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -27,39 +32,6 @@ pub enum ReferenceMode {
     Loaded,
     /// Read every reference, deferred ones too.
     All,
-}
-
-/// A rule that rewrites the start of a reference path: `C:/proj` -> `/mnt/proj`. Matching
-/// ignores the case of a Windows drive letter and treats `\` as `/`.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct RootMapping {
-    pub from: String,
-    pub to: String,
-}
-
-impl RootMapping {
-    /// Parses `FROM=TO`.
-    pub fn parse(rule: &str) -> Option<RootMapping> {
-        let (from, to) = rule.split_once('=')?;
-        (!from.is_empty()).then(|| RootMapping {
-            from: from.to_string(),
-            to: to.to_string(),
-        })
-    }
-}
-
-/// Where referenced files are looked for.
-#[derive(Debug, Clone, Default)]
-pub struct SearchOptions {
-    /// Directories tried after the referencing file's own directory.
-    pub dirs: Vec<PathBuf>,
-    /// Root mappings, tried in order; the first that matches applies.
-    pub mappings: Vec<RootMapping>,
-    /// Variables for `$VAR`, `${VAR}` and `%VAR%`, looked up before the process
-    /// environment.
-    pub vars: Vec<(String, String)>,
-    /// Do not consult the process environment.
-    pub no_environment: bool,
 }
 
 /// What became of a reference.
@@ -84,6 +56,8 @@ pub enum ReferenceStatus {
     TooDeep,
     /// The file was found but could not be read.
     Failed(String),
+    /// Every candidate lay outside the folders the resolver is confined to.
+    Refused(String),
 }
 
 /// A `file -r` statement and what it led to.
@@ -135,6 +109,35 @@ pub struct PreloadRecord {
 }
 
 impl Reference {
+    /// A reference record as a layer reads it (not resolved, not loaded yet).
+    pub fn new(
+        statement: StatementId,
+        path: String,
+        namespace: Option<String>,
+        reference_node: Option<String>,
+        file_type: Option<String>,
+        options: Option<String>,
+        deferred: bool,
+    ) -> Reference {
+        Reference {
+            statement,
+            preload: None,
+            path,
+            namespace,
+            prefix: None,
+            reference_node,
+            file_type,
+            options,
+            deferred,
+            nested: Vec::new(),
+            resolved: None,
+            resolved_by: None,
+            tried: Vec::new(),
+            status: ReferenceStatus::NotLoaded,
+            scene: None,
+        }
+    }
+
     /// True for Maya binary references (by `-typ`, else by extension).
     pub fn is_binary(&self) -> bool {
         match self.file_type.as_deref() {
@@ -156,16 +159,12 @@ impl Reference {
 }
 
 /// What the loader needs to read references.
+#[derive(Clone, Copy)]
 pub(crate) struct LoadContext<'a> {
     pub options: &'a LoadOptions,
     pub path: Option<&'a Path>,
     pub ancestry: &'a [PathBuf],
     pub opener: &'a crate::io::Opener,
-}
-
-fn flag_string(p: &Parsed<'_>, name: &str) -> Option<String> {
-    p.flag_value(name)
-        .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
 }
 
 /// The reference (and its origin) a node name belongs to, by namespace or prefix: for
@@ -189,264 +188,40 @@ pub(crate) fn owner_of(refs: &[Reference], leaf: &[u8]) -> (Origin, u32) {
     (Origin::Unknown, NONE)
 }
 
-/// Handles one `file` statement during loading.
-pub(crate) fn on_file_statement(b: &mut Builder<'_>, s: &Statement<'_>, cx: &LoadContext<'_>) {
-    let Some(p) = b.parsed(s) else { return };
-    let path = p
-        .args
-        .last()
-        .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
-        .unwrap_or_default();
-    let deferred = p
-        .flag_value("deferReference")
-        .and_then(|a| a.to_bool())
-        .unwrap_or(false);
-    if let Some(depth) = p.flag_value("referenceDepthInfo") {
-        let depth = depth.to_i64().unwrap_or(1).clamp(0, u32::MAX as i64) as u32;
-        let record = PreloadRecord {
-            statement: s.id(),
-            depth,
-            namespace: flag_string(&p, "namespace"),
-            reference_node: flag_string(&p, "referenceNode"),
-            path,
-            deferred,
-        };
-        // Depth-1 records belong to the `file -r` of the same reference node that
-        // follows; deeper ones nest under the last depth-1 reference seen.
-        b.pending.push(record);
-        return;
-    }
-    if !p.has_flag("reference") {
-        return;
-    }
-    let rfn = flag_string(&p, "referenceNode");
-    let mut reference = Reference {
-        statement: s.id(),
-        preload: None,
-        path,
-        namespace: flag_string(&p, "namespace"),
-        prefix: flag_string(&p, "renamingPrefix"),
-        reference_node: rfn.clone(),
-        file_type: flag_string(&p, "type"),
-        options: flag_string(&p, "options"),
-        deferred,
-        nested: Vec::new(),
-        resolved: None,
-        resolved_by: None,
-        tried: Vec::new(),
-        status: ReferenceStatus::NotLoaded,
-        scene: None,
-    };
-    {
-        let pending = &mut b.pending;
-        let mut i = 0;
-        let mut mine = false;
-        while i < pending.len() {
-            let r = &pending[i];
-            if r.depth <= 1 {
-                mine = r.reference_node == rfn && rfn.is_some();
-                if mine {
-                    reference.preload = Some(r.statement);
-                    pending.remove(i);
-                    continue;
-                }
-            } else if mine {
-                reference.nested.push(pending.remove(i));
-                continue;
-            }
-            i += 1;
-        }
-    }
-    let index = b.references.len();
-    b.references.push(reference);
-    load(b, index, cx);
-}
-
-/// Expands `$VAR`, `${VAR}` and `%VAR%`; None names the first variable that is not set.
-pub fn expand_vars(path: &str, search: &SearchOptions) -> Result<String, String> {
-    let lookup = |name: &str| -> Option<String> {
-        search
-            .vars
-            .iter()
-            .rev()
-            .find(|(k, _)| k == name)
-            .map(|(_, v)| v.clone())
-            .or_else(|| {
-                (!search.no_environment)
-                    .then(|| std::env::var(name).ok())
-                    .flatten()
-            })
-    };
-    let bytes = path.as_bytes();
-    let mut out = String::with_capacity(path.len());
-    let mut i = 0;
-    let is_var = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
-    while i < bytes.len() {
-        let c = bytes[i];
-        if c == b'$' {
-            let (name, end) = if bytes.get(i + 1) == Some(&b'{') {
-                match path[i + 2..].find('}') {
-                    Some(k) => (&path[i + 2..i + 2 + k], i + 3 + k),
-                    None => return Err(format!("unclosed ${{ in {path}")),
-                }
-            } else {
-                let mut e = i + 1;
-                while e < bytes.len() && is_var(bytes[e]) {
-                    e += 1;
-                }
-                (&path[i + 1..e], e)
-            };
-            if name.is_empty() {
-                out.push('$');
-                i += 1;
-                continue;
-            }
-            out.push_str(&lookup(name).ok_or_else(|| name.to_string())?);
-            i = end;
-        } else if c == b'%' {
-            match path[i + 1..].find('%') {
-                Some(k) if k > 0 && bytes[i + 1..i + 1 + k].iter().all(|&b| is_var(b)) => {
-                    let name = &path[i + 1..i + 1 + k];
-                    out.push_str(&lookup(name).ok_or_else(|| name.to_string())?);
-                    i += k + 2;
-                }
-                _ => {
-                    out.push('%');
-                    i += 1;
-                }
-            }
-        } else {
-            let ch = path[i..].chars().next().unwrap_or('\u{fffd}');
-            out.push(ch);
-            i += ch.len_utf8().max(1);
-        }
-    }
-    Ok(out)
-}
-
-fn normalise_slashes(p: &str) -> String {
-    p.replace('\\', "/")
-}
-
-/// Applies the first root mapping whose `from` starts the path.
-pub fn map_root(path: &str, mappings: &[RootMapping]) -> Option<String> {
-    let p = normalise_slashes(path);
-    for m in mappings {
-        let from = normalise_slashes(&m.from);
-        let from = from.trim_end_matches('/');
-        let matches = p.len() >= from.len()
-            && p.is_char_boundary(from.len())
-            && p[..from.len()].eq_ignore_ascii_case(from)
-            && (p.len() == from.len() || p.as_bytes()[from.len()] == b'/');
-        if matches {
-            let to = normalise_slashes(&m.to);
-            return Some(format!("{}{}", to.trim_end_matches('/'), &p[from.len()..]));
-        }
-    }
-    None
-}
-
-/// True for `C:/...`, `C:\...`, `//server/...` and `/...`.
-fn is_absolute_anywhere(p: &str) -> bool {
-    let b = p.as_bytes();
-    p.starts_with('/') || (b.len() >= 2 && b[0].is_ascii_alphabetic() && b[1] == b':')
-}
-
-/// The path without a drive letter and leading slashes (`C:/a/b` -> `a/b`).
-fn strip_root(p: &str) -> &str {
-    let b = p.as_bytes();
-    let p = if b.len() >= 2 && b[0].is_ascii_alphabetic() && b[1] == b':' {
-        &p[2..]
-    } else {
-        p
-    };
-    p.trim_start_matches('/')
-}
-
-/// Finds a referenced file: returns the path, the rule that found it, and what was tried.
-pub fn resolve_path(
-    written: &str,
-    referencing: Option<&Path>,
-    search: &SearchOptions,
-) -> (Option<(PathBuf, &'static str)>, Vec<String>) {
-    let mut tried = Vec::new();
-    let expanded = match expand_vars(written, search) {
-        Ok(p) => p,
-        Err(var) => {
-            tried.push(format!("{written} (variable {var} is not set)"));
-            return (None, tried);
-        }
-    };
-    let mapped = map_root(&expanded, &search.mappings);
-    let path = normalise_slashes(mapped.as_deref().unwrap_or(&expanded));
-    let base = referencing.and_then(Path::parent);
-    let attempt = |candidate: PathBuf, rule: &'static str, tried: &mut Vec<String>| {
-        tried.push(candidate.display().to_string());
-        candidate.is_file().then_some((candidate, rule))
-    };
-    if is_absolute_anywhere(&path) {
-        let rule = if mapped.is_some() {
-            "root mapping"
-        } else {
-            "as written"
-        };
-        if let Some(hit) = attempt(PathBuf::from(&path), rule, &mut tried) {
-            return (Some(hit), tried);
-        }
-    } else if let Some(dir) = base {
-        if let Some(hit) = attempt(dir.join(&path), "relative to the scene", &mut tried) {
-            return (Some(hit), tried);
-        }
-    } else if let Some(hit) = attempt(
-        PathBuf::from(&path),
-        "relative to the working directory",
-        &mut tried,
-    ) {
-        return (Some(hit), tried);
-    }
-    let relative = strip_root(&path);
-    for dir in &search.dirs {
-        if let Some(hit) = attempt(dir.join(relative), "search path", &mut tried) {
-            return (Some(hit), tried);
-        }
-    }
-    // Maya's last resort: the file name alone, beside the referencing scene and in the
-    // search directories.
-    if let Some(name) = Path::new(relative).file_name() {
-        if let Some(dir) = base {
-            if let Some(hit) = attempt(
-                dir.join(name),
-                "file name in the scene's folder",
-                &mut tried,
-            ) {
-                return (Some(hit), tried);
-            }
-        }
-        for dir in &search.dirs {
-            if let Some(hit) = attempt(dir.join(name), "file name in a search path", &mut tried) {
-                return (Some(hit), tried);
-            }
-        }
-    }
-    (None, tried)
-}
-
-fn problem(b: &mut Builder<'_>, index: usize, severity: Severity, code: &'static str, msg: String) {
+fn problem(
+    b: &mut ModelBuilder<'_>,
+    index: usize,
+    severity: Severity,
+    code: &'static str,
+    msg: String,
+) {
     let stmt = b.references[index].statement;
-    if let Some(s) = b.doc.get(stmt) {
-        b.problems
-            .push(Diagnostic::new(severity, code, s.location(), msg));
-    }
+    b.problem(stmt, severity, code, msg);
 }
 
 /// Resolves and (when asked) loads reference `index`, then adds its nodes.
-fn load(b: &mut Builder<'_>, index: usize, cx: &LoadContext<'_>) {
+pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
+    let cx = b.cx;
     let r = &mut b.references[index];
-    let (found, tried) = resolve_path(&r.path, cx.path, &cx.options.search);
-    r.tried = tried;
+    let resolution = resolve::resolve(&r.path, cx.path, &cx.options.search);
+    let found = resolution.found;
+    r.tried = resolution.tried;
+    r.resolved = None;
+    r.resolved_by = None;
+    r.scene = None;
     if let Some((p, rule)) = &found {
         r.resolved = Some(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()));
         r.resolved_by = Some(rule);
+    }
+    if found.is_none() && !resolution.refused.is_empty() {
+        let why = format!(
+            "outside the allowed folders: {}",
+            resolution.refused.join(", ")
+        );
+        r.status = ReferenceStatus::Refused(why.clone());
+        let msg = format!("reference refused: {} ({why})", r.path);
+        problem(b, index, Severity::Warning, "refused-reference", msg);
+        return;
     }
     let wanted = match cx.options.references {
         ReferenceMode::None => false,
@@ -503,8 +278,8 @@ fn load(b: &mut Builder<'_>, index: usize, cx: &LoadContext<'_>) {
         return;
     }
     let name = resolved.to_string_lossy().into_owned();
-    let doc = match crate::ascii::read_with(cx.opener, &name, &cx.options.read) {
-        Ok(d) => d,
+    let layer = match crate::ascii::read_with(cx.opener, &name, &cx.options.read) {
+        Ok(d) => Layer::Ascii(d),
         Err(e) => {
             r.status = ReferenceStatus::Failed(e.to_string());
             let msg = format!("cannot read referenced file: {e}");
@@ -512,7 +287,7 @@ fn load(b: &mut Builder<'_>, index: usize, cx: &LoadContext<'_>) {
             return;
         }
     };
-    let child = Scene::load(doc, cx.options, Some(resolved), ancestry, cx.opener);
+    let child = Scene::load(layer, cx.options, Some(resolved), ancestry, cx.opener);
     r.status = ReferenceStatus::Loaded;
     attach(b, index, &child);
     b.references[index].scene = Some(Box::new(child));
@@ -535,7 +310,7 @@ fn outer_name(r: &Reference, leaf: &[u8]) -> Vec<u8> {
 /// Adds a loaded reference's nodes and connections to the referencing scene: proxies
 /// named through the namespace (or prefix), with the child's DAG; shared and default
 /// nodes of the child map to this scene's nodes of the same name.
-fn attach(b: &mut Builder<'_>, index: usize, child: &Scene) {
+fn attach(b: &mut ModelBuilder<'_>, index: usize, child: &Scene) {
     let r = &b.references[index];
     let cm = &child.model;
     let mut map = vec![NONE; cm.nodes.len()];
@@ -566,13 +341,26 @@ fn attach(b: &mut Builder<'_>, index: usize, child: &Scene) {
             Some(t) => b.model.intern_type(t),
             None => NONE,
         };
+        if mine {
+            // This file named the node before the reference was loaded (a reference
+            // loaded again after a retarget): the placeholder becomes the proxy.
+            let placeholder = b.model.named(&name).into_iter().find(|&id| {
+                let e = &b.model.nodes[id as usize];
+                e.origin == Origin::Unloaded && e.reference == index as u32
+            });
+            if let Some(id) = placeholder {
+                let flags = n.flags & (model::SHARED | model::LOCKED | model::DAG);
+                b.model.adopt_proxy(id, type_id, flags, cid as NodeId);
+                map[cid] = id;
+                continue;
+            }
+        }
         let origin = if mine { Origin::Referenced } else { n.origin };
-        let id = b.model.add_node(&name, type_id, origin);
-        let d = &mut b.model.nodes[id as usize];
-        d.flags = n.flags & (model::SHARED | model::LOCKED | model::DAG);
-        d.reference = if mine { index as u32 } else { NONE };
-        d.source = cid as NodeId;
-        map[cid] = id;
+        let mut spec = NodeSpec::new(&name, type_id, origin);
+        spec.flags = n.flags & (model::SHARED | model::LOCKED | model::DAG);
+        spec.reference = if mine { index as u32 } else { NONE };
+        spec.source = cid as NodeId;
+        map[cid] = b.model.insert_node(spec);
     }
     for (cid, n) in cm.nodes.iter().enumerate() {
         let me = map[cid];
@@ -585,11 +373,9 @@ fn attach(b: &mut Builder<'_>, index: usize, child: &Scene) {
                 continue;
             }
             if k == 0 && b.model.nodes[me as usize].parent == NONE {
-                // A proxy starts with no parent at all, not an instance under the world
-                // (which `add_parent` would keep beside the new one).
-                b.model.nodes[me as usize].parent = outer;
+                b.model.set_first_parent(me, outer);
             } else {
-                super::build::add_parent(b.model, me, outer);
+                b.model.add_parent(me, outer);
             }
         }
     }
@@ -601,7 +387,7 @@ fn attach(b: &mut Builder<'_>, index: usize, child: &Scene) {
         if src == NONE || dst == NONE {
             continue;
         }
-        b.model.connections.push(ConnData {
+        b.model.add_connection(ConnData {
             stmt: c.stmt,
             src,
             dst,
@@ -613,6 +399,40 @@ fn attach(b: &mut Builder<'_>, index: usize, child: &Scene) {
 }
 
 impl Scene {
+    /// Unloads reference `index`: its connections go; its nodes that this file names
+    /// (members, this file's connections) become placeholders of an unloaded reference
+    /// again, the others go.
+    pub(crate) fn unload_reference(&mut self, index: usize) {
+        let i = index as u32;
+        if self.references.get(index).is_none_or(|r| r.scene.is_none()) {
+            return;
+        }
+        let named: std::collections::HashSet<NodeId> = self
+            .model
+            .connections
+            .iter()
+            .filter(|c| c.reference == NONE && c.flags & model::CONN_DELETED == 0)
+            .flat_map(|c| [c.src, c.dst])
+            .collect();
+        self.model.kill_connections_where(|c| c.reference == i);
+        let proxies: Vec<NodeId> = (0..self.model.nodes.len() as NodeId)
+            .filter(|&n| {
+                let d = &self.model.nodes[n as usize];
+                self.model.live(n) && d.reference == i && d.origin == Origin::Referenced
+            })
+            .collect();
+        for n in proxies {
+            if named.contains(&n) || self.model.members(n).next().is_some() {
+                self.model.make_placeholder(n);
+            } else {
+                self.model.remove(n);
+            }
+        }
+        let r = &mut self.references[index];
+        r.scene = None;
+        r.status = ReferenceStatus::NotLoaded;
+    }
+
     /// The loaded scene of reference `index`.
     pub fn reference_scene(&self, index: usize) -> Option<&Scene> {
         self.references.get(index)?.scene.as_deref()

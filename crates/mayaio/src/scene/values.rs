@@ -7,7 +7,8 @@
 
 use std::sync::Arc;
 
-use super::node::{plug_matches, Attr, Node};
+use super::node::{Attr, Node};
+use super::plug::plug_matches;
 use super::Scene;
 use crate::ascii::value::decode::peek_plug_token;
 use crate::ascii::value::{
@@ -78,6 +79,23 @@ impl<'s> Node<'s> {
     /// run of chunks of one array is one entry (keyed by its first statement).
     pub fn decoded(&self) -> DecodedValues<'s> {
         decode_statements(self, &self.set_attr_statements())
+    }
+
+    /// The definition of an attribute path (`t`, `uvst[0].uvsp`, `imageName`): the file's
+    /// own (`addAttr`) first, then the schema's for the node's type.
+    pub fn definition(&self, attr: &str) -> Option<AttrDef> {
+        let attr = attr.strip_prefix('.').unwrap_or(attr);
+        let path = crate::scene::value::PlugPath::parse(attr).ok()?;
+        let dynamic = self.dynamic_attributes();
+        if let Some(d) = dynamic.iter().find(|d| d.is_named(path.leaf())) {
+            return Some(d.clone());
+        }
+        let schema = self.scene().schema();
+        let node_type = self.type_name().unwrap_or("node");
+        schema
+            .attribute(node_type, &path.names())
+            .or_else(|| schema.attribute(node_type, path.leaf()))
+            .cloned()
     }
 
     /// The value the file gives attribute `name` (long or short name), decoded; `None`

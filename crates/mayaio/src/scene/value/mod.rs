@@ -17,6 +17,7 @@
 
 pub mod attr;
 pub mod data;
+pub mod input;
 pub mod merge;
 pub mod plug;
 pub mod refedits;
@@ -27,6 +28,7 @@ pub use data::{
     AttributeAlias, Component, ComponentList, Lattice, MeshData, NurbsCurve, NurbsSurface,
     NurbsTrimface, PolyComponentData, PolyFaces, TrimBoundary, TrimEdge,
 };
+pub use input::{InputItem, ValueInput};
 pub use plug::{Index, PlugError, PlugPath, Segment};
 pub use refedits::{EditArg, RefEdit, RefEditKind, ReferenceEdits, SceneEdit, SceneEdits};
 

@@ -92,6 +92,16 @@ pub(crate) fn create_node(text: &[u8]) -> Option<Create<'_>> {
     have_type.then_some(out)
 }
 
+/// The two plugs of a connectAttr / disconnectAttr statement of `doc`.
+pub(crate) fn link_plugs(
+    doc: &crate::ascii::Document,
+    id: crate::ascii::StatementId,
+) -> Option<(Cow<'_, [u8]>, Cow<'_, [u8]>)> {
+    let s = doc.get(id)?;
+    let l = link(s.command(), s.text())?;
+    Some((l.src, l.dst))
+}
+
 /// What a connectAttr or disconnectAttr says.
 pub(crate) struct Link<'a> {
     pub src: Cow<'a, [u8]>,

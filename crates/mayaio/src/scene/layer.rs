@@ -1,0 +1,95 @@
+//! The file layer under a scene: what stores the scene's records (statements of a .ma
+//! file today; chunks of a .mb file next) and what the model asks of it.
+//!
+//! The model never holds a layer's bytes. It holds [`RecordId`]s: small ids the layer
+//! hands out for its records (for the .ma layer, the document's [`StatementId`]s; for the
+//! .mb layer, indices into its table of chunk offsets). Everything the model needs from
+//! the records afterwards — where one is (for located problems), the two plugs of a
+//! connection record, an attribute's value — it asks the layer for, by id, when needed.
+//! See [`crate::scene`] for the whole boundary.
+
+use std::borrow::Cow;
+
+use crate::ascii::{Document, StatementId};
+use crate::error::Location;
+
+/// A layer's id for one of its records: a statement (`.ma`) or a chunk (`.mb`). The model
+/// stores these instead of the records themselves; ids of records added by edits are new
+/// ids, never reused.
+pub type RecordId = u32;
+
+/// The scene's file layer.
+#[derive(Debug)]
+pub enum Layer {
+    /// A Maya ASCII document: every statement with its bytes, lossless.
+    Ascii(Document),
+}
+
+/// What loading (and edits that add records) asks of a layer about its records.
+pub(crate) trait Records {
+    /// Where a record is (file, byte offset, line:column for text).
+    fn location(&self, record: RecordId) -> Location;
+    /// The two plugs (`node.attr`) of a connection record, unescaped, as written.
+    fn link_plugs(&self, record: RecordId) -> Option<(Cow<'_, [u8]>, Cow<'_, [u8]>)>;
+}
+
+impl Layer {
+    /// The Maya ASCII document, when this is the .ma layer.
+    pub fn document(&self) -> Option<&Document> {
+        match self {
+            Layer::Ascii(d) => Some(d),
+        }
+    }
+
+    /// The name the layer was read from.
+    pub fn name(&self) -> Option<&str> {
+        match self {
+            Layer::Ascii(d) => d.name(),
+        }
+    }
+
+    /// The code page of the layer's strings and names.
+    pub fn encoding(&self) -> &'static encoding_rs::Encoding {
+        match self {
+            Layer::Ascii(d) => d.encoding(),
+        }
+    }
+
+    /// True once an edit changed the layer.
+    pub fn is_modified(&self) -> bool {
+        match self {
+            Layer::Ascii(d) => d.is_modified(),
+        }
+    }
+
+    /// The bytes of the (possibly edited) layer: untouched records exactly as read.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        match self {
+            Layer::Ascii(d) => d.to_bytes(),
+        }
+    }
+
+    /// Writes the layer atomically (`.gz` names compressed).
+    pub fn write(&self, name: &str) -> crate::Result<()> {
+        match self {
+            Layer::Ascii(d) => d.write(name),
+        }
+    }
+}
+
+impl Records for Layer {
+    fn location(&self, record: RecordId) -> Location {
+        match self {
+            Layer::Ascii(d) => d
+                .get(record as StatementId)
+                .map(|s| s.location())
+                .unwrap_or_default(),
+        }
+    }
+
+    fn link_plugs(&self, record: RecordId) -> Option<(Cow<'_, [u8]>, Cow<'_, [u8]>)> {
+        match self {
+            Layer::Ascii(d) => crate::ascii::light::link_plugs(d, record),
+        }
+    }
+}
