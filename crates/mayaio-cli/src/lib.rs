@@ -9,6 +9,7 @@ mod common;
 mod iff_cmd;
 mod image_cmd;
 mod scene_cmd;
+mod view_cmd;
 
 use std::ffi::OsString;
 
@@ -78,6 +79,9 @@ enum Command {
     Refs(scene_cmd::RefsArgs),
     /// The whole scene as JSON: nodes, decoded attribute values, connections.
     ToJson(scene_cmd::ToJsonArgs),
+
+    /// fcheck in the browser: pictures, depth maps, sequences, scenes and curves.
+    View(view_cmd::ViewArgs),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -124,6 +128,7 @@ where
         Command::Connections(args) => scene_cmd::connections(&ctx, args),
         Command::Refs(args) => scene_cmd::refs(&ctx, args),
         Command::ToJson(args) => scene_cmd::to_json(&ctx, args),
+        Command::View(args) => view_cmd::view(&ctx, args),
     };
     common::finish(result)
 }
