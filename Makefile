@@ -15,7 +15,8 @@ $(VENV)/.dev-ready: requirements-dev.txt
 	$(VPY) -m pip install -q -r requirements-dev.txt
 	touch $@
 
-## demo: set up .venv, install mayaio (release build), run it on examples/.
+## demo: set up .venv, install mayaio (release build), run it on examples/ (ends with
+## `mayaio view --static demo-out/view ...`: the viewer as files, so the demo never blocks).
 demo:
 	$(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip

@@ -92,3 +92,8 @@ mayaio set scene.ma box.translate 0 2 0 -o "$out/scene_moved.ma"
 diff scene.ma "$out/scene_moved.ma" || true
 mayaio to-json scene.ma -o "$out/scene.json"
 echo "the whole scene as JSON: $out/scene.json ($(wc -c < "$out/scene.json") bytes)"
+
+# --- view: fcheck in the browser --------------------------------------------------------------
+say "mayaio view: the viewer page written as static files (a live server would be: mayaio view render.iff)"
+mayaio view --static "$out/view" render.iff scene.ma bouncing_ball.anim
+echo "open $out/view/index.html in a browser: channels, probe, header; the outliner; the curves"

@@ -16,9 +16,10 @@ const ImageView = (() => {
   };
   const raw = new Map();       // "item:frame" -> parsed frame
   const rawOrder = [];         // least recent first
-  const RAW_BUDGET = 1536 << 20;
-  let rawBytes = 0;
-  const shown = new Map();     // frame index -> ImageBitmap for the current settings
+  const RAW_BUDGET = 768 << 20;
+  const BITMAP_BUDGET = 1024 << 20;
+  let rawBytes = 0, bitmapBytes = 0;
+  const shown = new Map();     // frame index -> {version, bitmap}, least recent first
   const inflight = new Map();  // "item:frame" -> promise
   const stats = { shown: 0, fps: 0, frame: 0, firstImageMs: null, drawn: 0 };
   window.mayaioStats = stats;
@@ -169,12 +170,23 @@ const ImageView = (() => {
       other = await loadFrame(S.compare, of);
     }
     const bitmap = await createImageBitmap(render(fr, other));
-    if (v === S.version) {
-      const old = shown.get(f);
-      if (old && old.bitmap !== bitmap) old.bitmap.close();
-      shown.set(f, { version: v, bitmap });
-    }
+    if (v === S.version) keepBitmap(f, bitmap);
     return bitmap;
+  }
+
+  // Rendered frames within a budget; the frame on screen is never dropped.
+  function keepBitmap(f, bitmap) {
+    const old = shown.get(f);
+    if (old) { shown.delete(f); bitmapBytes -= old.bitmap.width * old.bitmap.height * 4; if (old.bitmap !== bitmap) old.bitmap.close(); }
+    shown.set(f, { version: S.version, bitmap });
+    bitmapBytes += bitmap.width * bitmap.height * 4;
+    for (const [k, v] of shown) {
+      if (bitmapBytes <= BITMAP_BUDGET) break;
+      if (k === S.frame || k === f) continue;
+      shown.delete(k);
+      bitmapBytes -= v.bitmap.width * v.bitmap.height * 4;
+      if (v.bitmap !== current) v.bitmap.close();
+    }
   }
 
   let wipeBitmap = null;
@@ -190,8 +202,9 @@ const ImageView = (() => {
 
   function invalidate() {
     S.version++;
-    for (const v of shown.values()) v.bitmap.close();
+    for (const v of shown.values()) if (v.bitmap !== current) v.bitmap.close();
     shown.clear();
+    bitmapBytes = 0;
     draw();
   }
 
