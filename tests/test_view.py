@@ -139,11 +139,18 @@ def test_curve_values_are_the_librarys(viewer: Any) -> None:
     name = next(c for c in curves if c["name"] == "ball.translateY")
     got = v.json(f"/api/item/0/curve/{name['index']}/eval?from=1&to=49&n=13")
     r = run_mayaio(
-        "anim", "eval", EXAMPLES / "bouncing_ball.anim", "ball.translateY", "--frames", "1:49:4"
+        "anim",
+        "eval",
+        EXAMPLES / "bouncing_ball.anim",
+        "ball.translateY",
+        "--frames",
+        "1:49:4",
+        "--json",
     )
     assert r.returncode == 0, r.stderr
-    cli = [float(line.split()[-1]) for line in r.stdout.decode().splitlines() if line.strip()]
-    assert got["values"] == pytest.approx(cli[-13:], abs=1e-6)
+    cli = json.loads(r.stdout)
+    assert got["times"] == cli["times"]
+    assert got["values"] == cli["curves"][0]["values"]
 
 
 def test_static_site(tmp_path: Path) -> None:
@@ -233,10 +240,16 @@ def probe(driver: Any, x: int, y: int) -> dict[str, str]:
     return probe_rows(driver)
 
 
-def canvas_centre(driver: Any) -> list[int]:
-    return driver.execute_script(
-        "const c = document.getElementById('canvas');"
-        "return Array.from(c.getContext('2d').getImageData(c.width >> 1, c.height >> 1, 1, 1).data);"
+def canvas_signature(driver: Any) -> tuple[int, ...]:
+    """Sums of red, green and blue over a grid of the displayed canvas."""
+    return tuple(
+        driver.execute_script(
+            "const c = document.getElementById('canvas'), g = c.getContext('2d');"
+            "const d = g.getImageData(0, 0, c.width, c.height).data, s = [0, 0, 0];"
+            "for (let y = 0; y < c.height; y += 7) for (let x = 0; x < c.width; x += 7) {"
+            " const i = (y * c.width + x) * 4; s[0] += d[i]; s[1] += d[i + 1]; s[2] += d[i + 2]; }"
+            "return s;"
+        )
     )
 
 
@@ -255,12 +268,12 @@ def test_browser_image_channels_and_probe(
         before = browser.execute_script("return window.mayaioStats.drawn")
         browser.find_element("css selector", f'#channels button[data-ch="{ch}"]').click()
         wait_for(browser, f"window.mayaioStats.drawn > {before}")
-        seen[ch] = canvas_centre(browser)
+        seen[ch] = canvas_signature(browser)
         browser.save_screenshot(str(tmp_path / f"channel-{ch}.png"))
     assert browser.find_element("css selector", '#channels button[data-ch="z"]').get_attribute(
         "class"
     ) == "on"
-    assert len({tuple(c) for c in seen.values()}) >= 3, seen
+    assert len(set(seen.values())) >= 6, seen
     info = json.loads(run_mayaio("image", "info", "--json", path).stdout)[0]
     w, h = info["width"], info["height"]
     for x, y in [(0, 0), (w // 2, h // 3), (w - 1, h - 1)]:

@@ -77,17 +77,18 @@ const SceneView = (() => {
     document.body.dataset.expanded = "1";
   }
 
+  // A typed value ({"type": ..., "value": ...}) as text: numbers with their unit kind,
+  // enum labels, strings, arrays (cut ones end with "… N more").
   function valueText(v) {
     if (v == null) return "";
     if (typeof v !== "object") return String(v);
-    if (v.type !== undefined && "value" in v) {
-      const x = v.value;
-      if (x && typeof x === "object" && "value" in x && "unit" in x) return x.value + " " + x.unit;
-      if (v.type === "float" && x && typeof x === "object") return x.value + (x.unit && x.unit !== "none" ? " " + x.unit : "");
-      return valueText(x);
-    }
     if (Array.isArray(v)) return v.map((x) => (x && x.more ? "… " + x.more + " more" : valueText(x))).join(" ");
+    if (v.type !== undefined && "value" in v) return valueText(v.value);
+    const unit = v.unit && v.unit !== "none" && v.unit !== "unitless" ? " (" + v.unit + ")" : "";
+    if (Array.isArray(v.values)) return valueText(v.values) + unit;
+    if ("index" in v && "name" in v) return (v.name || "") + " [" + v.index + "]";
     if ("text" in v) return v.text;
+    if ("value" in v) return valueText(v.value) + unit;
     return JSON.stringify(v);
   }
 

@@ -142,6 +142,9 @@ pub async fn handle(
             Bytes::from_static(assets::page(false).as_bytes()),
         ));
     }
+    if path == "/favicon.ico" {
+        return Ok(respond(StatusCode::NO_CONTENT, "image/x-icon", Bytes::new()));
+    }
     if let Some(name) = path.strip_prefix("/assets/") {
         return Ok(match assets::get(name) {
             Some((mime, bytes)) => respond(StatusCode::OK, mime, Bytes::from_static(bytes)),
