@@ -1,16 +1,15 @@
 """The shipped Maya node schema (crates/mayaio/data/schema/maya-nodes.json).
 
-Two kinds of checks: the file is well formed (the loader relies on its shape), and it
-covers what real files set. The coverage check reads the shared corpus with its own small
-regex reader, independent of any mayaio code, so it cannot agree with a bug in the parser.
+Two kinds of checks: the file is well formed and consistent (the loader relies on its
+shape), and it covers what real files set (tools/schema/coverage.py, on the shared corpus).
 """
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import re
-from collections import Counter
-from collections.abc import Iterator
+import sys
 from functools import cache
 from pathlib import Path
 
@@ -57,9 +56,6 @@ TYPE_KEYS = {"parent", "abstract", "attributes", "plugin"}
 # Inherited names a type deliberately redefines. Maya allows it only for a handful of
 # plug-in nodes; the shipped schema needs none, and any future entry must say why.
 DOCUMENTED_OVERRIDES: dict[tuple[str, str], str] = {}
-
-# Coverage floor for (node type, attribute) pairs the corpus sets on types the schema knows.
-MIN_COVERAGE = 0.97
 
 
 @cache
@@ -208,6 +204,26 @@ def test_abstract_types_have_concrete_descendants() -> None:
             assert name in parents, f"abstract {name} has no subtype"
 
 
+def test_enums_and_flags_are_consistent() -> None:
+    for name, node in types().items():
+        for attr in node["attributes"]:
+            where = f"{name}.{attr['long']}"
+            if "enum" in attr:
+                labels = list(attr["enum"].values())
+                assert len(labels) == len(set(labels)), (where, "repeated enum label")
+            if attr.get("usedAsFilename"):
+                assert attr["type"] in {"string", "stringArray"}, where
+            if attr.get("usedAsColor"):
+                assert attr["type"] in VECTOR_TYPES | {"float", "compound"}, where
+
+
+def test_plugin_types_have_a_plugin_and_maya_types_have_none() -> None:
+    for name, node in types().items():
+        parent = node["parent"]
+        if parent is not None and "plugin" in types()[parent]:
+            assert "plugin" in node, f"{name} derives from a plug-in type"
+
+
 # ---- content the issue asks for ------------------------------------------------------
 
 REQUIRED_TYPES = [
@@ -259,6 +275,11 @@ def test_required_type_present(type_name: str) -> None:
         ("camera", "fl", None),
         ("camera", "coi", "linear"),
         ("spotLight", "ca", "angular"),
+        ("parentConstraint", "tot", "linear"),
+        ("parentConstraint", "rsrr", "angular"),
+        ("character", "av", "angular"),
+        ("clipScheduler", "st", "time"),
+        ("brush", "gsc", None),
     ],
 )
 def test_units(type_name: str, attribute: str, unit: str | None) -> None:
@@ -278,6 +299,8 @@ def test_units(type_name: str, attribute: str, unit: str | None) -> None:
         ("AlembicNode", "fn", "abc_File"),
         ("gpuCache", "cfn", "cacheFileName"),
         ("aiStandIn", "dso", "dso"),
+        ("cacheFile", "cp", "cachePath"),
+        ("colorManagementGlobals", "cfp", "configFilePath"),
     ],
 )
 def test_path_attributes_are_marked(type_name: str, attribute: str, long_name: str) -> None:
@@ -285,6 +308,34 @@ def test_path_attributes_are_marked(type_name: str, attribute: str, long_name: s
     assert attr["long"] == long_name
     assert attr["type"] == "string"
     assert attr.get("usedAsFilename") is True
+
+
+@pytest.mark.parametrize(
+    ("type_name", "attribute", "long_name", "type_"),
+    [
+        # Seen unknown on real files (issue 15).
+        ("cacheFile", "cn", "cacheName", "string"),
+        ("cacheFile", "cp", "cachePath", "string"),
+        ("cacheFile", "sf", "startFrame", "time"),
+        ("colorManagementGlobals", "cfp", "configFilePath", "string"),
+        ("colorManagementGlobals", "cme", "cmEnabled", "bool"),
+        ("colorManagementGlobals", "cfe", "configFileEnabled", "bool"),
+        # The shipped file paired motionBlur with vbo; vbo is the samples override.
+        ("mesh", "vbo", "maxVisibilitySamplesOverride", "bool"),
+        ("mesh", "mb", "motionBlur", "bool"),
+        ("brush", "dep", "depth", "bool"),
+        ("brush", "cl1", "color1", "float3"),
+        ("character", "av", "angularValues", "doubleAngle"),
+        ("character", "lv", "linearValues", "doubleLinear"),
+        ("parentConstraint", "tor", "targetOffsetRotate", "double3"),
+        ("animClip", "ss", "sourceStart", "time"),
+        ("stroke", "psc", "pressureScale", "compound"),
+        ("PxrRectLight", "fbda", "featureDisplacement", "bool"),
+    ],
+)
+def test_attribute_types(type_name: str, attribute: str, long_name: str, type_: str) -> None:
+    _, attr = names_in_chain(type_name)[attribute]
+    assert (attr["long"], attr["type"]) == (long_name, type_)
 
 
 def test_plugin_types_name_their_plugin() -> None:
@@ -304,67 +355,89 @@ def test_enums_resolve() -> None:
 
 
 # ---- corpus coverage -------------------------------------------------------------------
+# tools/schema/coverage.py reads the corpus with its own small regex reader, independent
+# of any mayaio code, so it cannot agree with a bug in the parser.
 
-CREATE_NODE = re.compile(r"^createNode\s+(\S+)")
-SET_ATTR = re.compile(r'^\s+setAttr\b[^"]*"\.([^"]+)"')
-ADD_ATTR = re.compile(r"^\s+addAttr\b(.*)")
-ADD_ATTR_NAMES = re.compile(r'-(?:ln|longName|sn|shortName)\s+"([^"]+)"')
+COVERAGE_TOOL = ROOT / "tools" / "schema" / "coverage.py"
+
+# Lower bounds (the corpus grows; the figures must not fall): of the (node type, attribute)
+# pairs and statements that setAttr uses under createNode in ma/, ma-anim/ and malware/.
+# Measured 1351/2338 pairs (57.8%), 39428/43477 statements (90.7%); on Maya's own node
+# types in the schema 98.1% of pairs.
+MIN_DISTINCT = 0.575
+MIN_STATEMENTS = 0.905
+MIN_MAYA_TYPES = 0.98
 
 
-def corpus_pairs(root: Path) -> Iterator[tuple[str, str, str]]:
-    """(node type, first attribute name, file) for every setAttr under a createNode,
-    skipping the node's own addAttr attributes (dynamic, so not the schema's business)."""
-    for path in sorted(root.rglob("*.ma")):
-        node_type: str | None = None
-        dynamic: set[str] = set()
-        for line in path.read_bytes().decode("latin-1").splitlines():
-            created = CREATE_NODE.match(line)
-            if created:
-                node_type, dynamic = created.group(1), set()
-                continue
-            if not line[:1].isspace():
-                # Any other top-level statement ends the node's block (comments do not).
-                if line.strip() and not line.startswith("//"):
-                    node_type = None
-                continue
-            if node_type is None:
-                continue
-            added = ADD_ATTR.match(line)
-            if added:
-                dynamic.update(ADD_ATTR_NAMES.findall(added.group(1)))
-                continue
-            setattr_ = SET_ATTR.match(line)
-            if setattr_:
-                first = re.split(r"[.\[]", setattr_.group(1), maxsplit=1)[0]
-                if first and first not in dynamic:
-                    yield node_type, first, path.name
+@cache
+def coverage_tool():
+    spec = importlib.util.spec_from_file_location("schema_coverage", COVERAGE_TOOL)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+@cache
+def corpus_coverage():
+    tool = coverage_tool()
+    roots = [shared_path("corpus", d) for d in ("ma", "ma-anim", "malware")]
+    return tool.measure(roots, types())
 
 
 def test_corpus_reader_sees_real_files() -> None:
-    root = shared_path("corpus", "ma")
-    pairs = Counter((t, a) for t, a, _ in corpus_pairs(root))
+    cov = corpus_coverage()
     # The reader itself must work before its numbers mean anything.
-    assert pairs[("transform", "t")] > 1000
-    assert pairs[("mesh", "vt")] > 100
-    assert ("script", "b") in pairs
+    assert cov.files >= 180
+    assert cov.occurrences[("transform", "t")] > 1000
+    assert cov.occurrences[("mesh", "vt")] > 100
+    assert ("script", "b") in cov.occurrences
+    # addAttr attributes are dynamic, not schema material.
+    assert not any(a == "lifespan" for t, a in cov.occurrences if t == "nParticle")
 
 
 def test_corpus_attributes_resolve() -> None:
-    root = shared_path("corpus", "ma")
-    occurrences: Counter[tuple[str, str]] = Counter()
-    for node_type, attribute, _ in corpus_pairs(root):
-        if node_type in types():
-            occurrences[(node_type, attribute)] += 1
-    assert occurrences, "no corpus node has a type the schema knows"
-    lookup = {name: names_in_chain(name) for name in {t for t, _ in occurrences}}
-    misses = sorted(pair for pair in occurrences if pair[1] not in lookup[pair[0]])
-    distinct = 1 - len(misses) / len(occurrences)
-    weighted = 1 - sum(occurrences[p] for p in misses) / sum(occurrences.values())
-    report = ", ".join(f"{t}.{a}" for t, a in misses)
+    cov = corpus_coverage()
+    tool = coverage_tool()
+    maya_own = {t for t, node in types().items() if "plugin" not in node}
+    distinct = tool.ratio(cov.distinct())
+    statements = tool.ratio(cov.statements())
+    maya = tool.ratio(cov.distinct(maya_own))
+    misses = [f"{t}.{a}" for t, a in cov.misses if t in maya_own]
     print(
-        f"\nschema coverage: {len(occurrences) - len(misses)}/{len(occurrences)} distinct "
-        f"(type, attribute) pairs = {distinct:.2%}; "
-        f"{weighted:.2%} of {sum(occurrences.values())} setAttr statements; misses: {report}"
+        f"\nschema coverage: {distinct:.2%} of {len(cov.occurrences)} distinct (type, "
+        f"attribute) pairs, {statements:.2%} of {sum(cov.occurrences.values())} setAttr "
+        f"statements; Maya's own types {maya:.2%}, misses: {' '.join(misses)}"
     )
-    assert distinct >= MIN_COVERAGE, f"distinct coverage {distinct:.2%}; misses: {report}"
-    assert weighted >= MIN_COVERAGE, f"weighted coverage {weighted:.2%}; misses: {report}"
+    assert distinct >= MIN_DISTINCT, distinct
+    assert statements >= MIN_STATEMENTS, statements
+    assert maya >= MIN_MAYA_TYPES, f"{maya:.2%}; misses: {misses}"
+
+
+def test_coverage_tool_reports(tmp_path: Path) -> None:
+    """The tool on a hand-written scene: typed, untyped and dynamic attributes."""
+    scene = tmp_path / "s.ma"
+    scene.write_text(
+        "//Maya ASCII 2024 scene\n"
+        'createNode cacheFile -n "c";\n'
+        '\tsetAttr ".cp" -type "string" "./nCache/";\n'
+        '\tsetAttr ".noSuchAttr" 1;\n'
+        'createNode studioThing -n "s";\n'
+        '\taddAttr -ci true -sn "mine" -ln "mine" -at "double";\n'
+        '\tsetAttr ".mine" 2;\n'
+        '\tsetAttr ".ihi" 0;\n'
+        '\tsetAttr ".tx" 1;\n'
+        "select -ne :defaultColorMgtGlobals;\n"
+        '\tsetAttr ".cfp" -type "string" "c.ocio";\n',
+        encoding="utf-8",
+    )
+    tool = coverage_tool()
+    cov = tool.measure([scene], types())
+    assert cov.files == 1
+    assert cov.misses == [("cacheFile", "noSuchAttr"), ("studioThing", "tx")]
+    assert cov.distinct() == (2, 4)
+    with_defaults = tool.measure([scene], types(), with_defaults=True)
+    assert ("colorManagementGlobals", "cfp") in with_defaults.typed
+    assert tool.main([str(scene), "--json"]) == 0
+    assert tool.main([str(tmp_path / "missing")]) == 2
