@@ -9,8 +9,10 @@ use crate::common::{CmdResult, Ctx, Failure};
 /// View pictures, depth maps, sequences, scenes and curves in a browser page served from
 /// this machine (127.0.0.1 unless --bind), or write the page as static files.
 #[derive(Args, Debug)]
-#[command(after_help = "The URL printed carries a random access token: requests without it \
-are refused (except the page itself). Stop the server with Ctrl-C.")]
+#[command(
+    after_help = "The URL printed carries a random access token: requests without it \
+are refused (except the page itself). Stop the server with Ctrl-C."
+)]
 pub struct ViewArgs {
     /// Pictures (IFF, PNG, TIFF, EXR ...), sequences (render.####.iff, render.1-100#.iff,
     /// or a directory), scenes (.ma) and curve files (.anim).
@@ -44,7 +46,8 @@ pub fn view(_ctx: &Ctx, args: ViewArgs) -> CmdResult {
         token: None,
     };
     if let Some(out) = &args.static_out {
-        let app = mayaio_view::App::new(&config.paths, config.cache_bytes).map_err(Failure::Usage)?;
+        let app =
+            mayaio_view::App::new(&config.paths, config.cache_bytes).map_err(Failure::Usage)?;
         let report = mayaio_view::static_site::write(&app, std::path::Path::new(out))
             .map_err(|e| mayaio::Error::io(out, e))?;
         for e in &report.errors {
@@ -75,9 +78,7 @@ pub fn view(_ctx: &Ctx, args: ViewArgs) -> CmdResult {
         writeln!(out, "{}", running.url)?;
         out.flush()?;
     }
-    eprintln!(
-        "mayaio view: {items} item(s) at the URL above (Ctrl-C to stop)"
-    );
+    eprintln!("mayaio view: {items} item(s) at the URL above (Ctrl-C to stop)");
     if !args.no_browser && !mayaio_view::open_browser(&running.url) {
         eprintln!("mayaio view: no desktop browser to open; open the URL yourself (ssh -L works)");
     }

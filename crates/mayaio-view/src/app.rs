@@ -178,7 +178,8 @@ impl App {
                     let mut v = self.item_json(id, item);
                     match item.kind {
                         Kind::Image | Kind::Sequence => {
-                            v["frame_numbers"] = json!(item.frames.iter().map(|f| f.0).collect::<Vec<_>>());
+                            v["frame_numbers"] =
+                                json!(item.frames.iter().map(|f| f.0).collect::<Vec<_>>());
                         }
                         Kind::Scene => {
                             let Loaded::Scene { scene: s, .. } = self.loaded(item)? else {
@@ -234,13 +235,18 @@ impl App {
                     let Loaded::Scene { scene: s, .. } = self.loaded(item)? else {
                         return Ok(not_found("not a scene"));
                     };
-                    match k.parse::<usize>().ok().and_then(|k| scene::nodes_of_type(s, k)) {
+                    match k
+                        .parse::<usize>()
+                        .ok()
+                        .and_then(|k| scene::nodes_of_type(s, k))
+                    {
                         Some(v) => Answer::Json(v),
                         None => not_found(format!("no type {k}")),
                     }
                 }
                 ["frame", n, tail @ ..] => {
-                    let Some(index) = n.parse::<usize>().ok().filter(|i| *i < item.frames.len()) else {
+                    let Some(index) = n.parse::<usize>().ok().filter(|i| *i < item.frames.len())
+                    else {
                         return Ok(not_found(format!("no frame {n}")));
                     };
                     if !matches!(item.kind, Kind::Image | Kind::Sequence) {
@@ -255,7 +261,9 @@ impl App {
                             self.schedule_ahead(id, item, index, ahead, step);
                             Answer::Blob(blob)
                         }
-                        ["info"] => Answer::Json(picture::info(&self.opener, &file).map_err(|e| e.to_string())?),
+                        ["info"] => Answer::Json(
+                            picture::info(&self.opener, &file).map_err(|e| e.to_string())?,
+                        ),
                         ["pixel", x, y] => {
                             let (Ok(x), Ok(y)) = (x.parse(), y.parse()) else {
                                 return Ok(Answer::Error(400, "pixel/X/Y wants numbers".into()));
@@ -290,8 +298,13 @@ impl App {
             return;
         }
         let frame_bytes = self.cache.stats().bytes / self.cache.stats().frames.max(1);
-        let ahead = ahead.min(count - 1).min(self.cache.capacity(frame_bytes).saturating_sub(1)).min(256);
-        let Ok(mut queue) = self.ahead.lock() else { return };
+        let ahead = ahead
+            .min(count - 1)
+            .min(self.cache.capacity(frame_bytes).saturating_sub(1))
+            .min(256);
+        let Ok(mut queue) = self.ahead.lock() else {
+            return;
+        };
         queue.clear();
         let direction = if step < 0 { -1 } else { 1 };
         for k in 1..=ahead as i64 {
@@ -332,7 +345,8 @@ impl App {
 
     /// Ends the read-ahead workers.
     pub fn stop(&self) {
-        self.stopping.store(true, std::sync::atomic::Ordering::SeqCst);
+        self.stopping
+            .store(true, std::sync::atomic::Ordering::SeqCst);
         self.ahead_ready.notify_all();
     }
 
@@ -343,12 +357,18 @@ impl App {
             Err(e @ PathRefused::Missing(..)) => return not_found(e.to_string()),
             Err(e) => return Answer::Error(403, e.to_string()),
         };
-        if let Some(i) = self.items().iter().position(|it| it.frames.len() == 1 && it.path() == canon) {
+        if let Some(i) = self
+            .items()
+            .iter()
+            .position(|it| it.frames.len() == 1 && it.path() == canon)
+        {
             return Answer::Json(json!({"id": i}));
         }
         let kind = match items::classify(&canon) {
             Ok(Some(k)) => k,
-            Ok(None) => return Answer::Error(415, format!("{requested}: not something the viewer shows")),
+            Ok(None) => {
+                return Answer::Error(415, format!("{requested}: not something the viewer shows"))
+            }
             Err(e) => return Answer::Error(422, format!("{requested}: {e}")),
         };
         let name = self.roots.display(&canon);

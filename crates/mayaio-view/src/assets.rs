@@ -4,12 +4,36 @@ const INDEX: &str = include_str!("../assets/index.html");
 
 /// Assets by the name the page uses: (name, content type, bytes).
 pub const ASSETS: &[(&str, &str, &[u8])] = &[
-    ("app.css", "text/css; charset=utf-8", include_bytes!("../assets/app.css")),
-    ("api.js", "text/javascript; charset=utf-8", include_bytes!("../assets/api.js")),
-    ("image.js", "text/javascript; charset=utf-8", include_bytes!("../assets/image.js")),
-    ("scene.js", "text/javascript; charset=utf-8", include_bytes!("../assets/scene.js")),
-    ("curves.js", "text/javascript; charset=utf-8", include_bytes!("../assets/curves.js")),
-    ("app.js", "text/javascript; charset=utf-8", include_bytes!("../assets/app.js")),
+    (
+        "app.css",
+        "text/css; charset=utf-8",
+        include_bytes!("../assets/app.css"),
+    ),
+    (
+        "api.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../assets/api.js"),
+    ),
+    (
+        "image.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../assets/image.js"),
+    ),
+    (
+        "scene.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../assets/scene.js"),
+    ),
+    (
+        "curves.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../assets/curves.js"),
+    ),
+    (
+        "app.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../assets/app.js"),
+    ),
 ];
 
 /// The page: the same HTML for the server and for `--static` (which marks itself).

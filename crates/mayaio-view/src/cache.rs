@@ -175,7 +175,8 @@ mod tests {
         assert!(s.bytes <= 250);
         assert!(c.has((0, 4)) && c.has((0, 3)) && !c.has((0, 0)));
         // A hit does not decode.
-        c.get_or_decode::<()>((0, 4), || panic!("decoded twice")).unwrap();
+        c.get_or_decode::<()>((0, 4), || panic!("decoded twice"))
+            .unwrap();
         // Errors are not cached.
         assert!(c.get_or_decode((1, 0), || Err("bad")).is_err());
         assert!(!c.has((1, 0)));

@@ -5,7 +5,7 @@
 use mayaio::anim::file::{self, curve_units, CurveUnits, ReadOptions, Strictness};
 use mayaio::anim::scene as anim_scene;
 use mayaio::anim::Curve;
-use mayaio::ascii::scene::Scene;
+use mayaio::scene::Scene;
 use serde_json::{json, Value};
 
 /// Most evaluation samples one request may ask for.
@@ -46,7 +46,14 @@ pub fn from_scene(scene: &Scene) -> mayaio::Result<Vec<Entry>> {
     Ok(anim_scene::curves(scene)?
         .into_iter()
         .map(|sc| {
-            let units = curve_units(sc.curve.input(), sc.curve.output(), None, None, None, &sc.units);
+            let units = curve_units(
+                sc.curve.input(),
+                sc.curve.output(),
+                None,
+                None,
+                None,
+                &sc.units,
+            );
             Entry {
                 name: sc
                     .driven

@@ -23,7 +23,7 @@ pub enum Kind {
 /// A scene or curve file, read on first use.
 pub enum Loaded {
     Scene {
-        scene: Box<mayaio::ascii::scene::Scene>,
+        scene: Box<mayaio::scene::Scene>,
         curves: OnceLock<Result<Vec<curves::Entry>, String>>,
     },
     Curves {
@@ -84,9 +84,12 @@ pub fn classify(path: &Path) -> std::io::Result<Option<Kind>> {
     })
 }
 
+/// Items found for one argument: (kind, display name, frames).
+pub type Found = Vec<(Kind, String, Vec<(i64, PathBuf)>)>;
+
 /// A path from the command line: a file, a sequence pattern, or a directory. Returns the
 /// items and the roots they add (canonical files or directories).
-pub fn expand(arg: &str) -> Result<(Vec<(Kind, String, Vec<(i64, PathBuf)>)>, Vec<PathBuf>), String> {
+pub fn expand(arg: &str) -> Result<(Found, Vec<PathBuf>), String> {
     let path = Path::new(arg);
     if !path.exists() && sequence::is_pattern(arg) {
         let seq = sequence::expand(arg).map_err(|e| format!("{arg}: {e}"))?;
@@ -151,5 +154,7 @@ fn canonical_frames(s: &Sequence) -> Result<Vec<(i64, PathBuf)>, String> {
 
 fn is_scene_or_curve_name(n: &str) -> bool {
     let l = n.to_ascii_lowercase();
-    [".ma", ".ma.gz", ".mb", ".anim"].iter().any(|e| l.ends_with(e))
+    [".ma", ".ma.gz", ".mb", ".anim"]
+        .iter()
+        .any(|e| l.ends_with(e))
 }

@@ -55,7 +55,7 @@ pub fn info(opener: &mayaio::io::Opener, name: &str) -> mayaio::Result<Value> {
 }
 
 fn pad8(v: &mut Vec<u8>) {
-    while v.len() % 8 != 0 {
+    while !v.len().is_multiple_of(8) {
         v.push(0);
     }
 }
@@ -146,10 +146,15 @@ mod tests {
 
     #[test]
     fn blob_layout() {
-        let img = Image::new(2, 1, Channels::Rgb, Samples::U16(vec![1, 2, 3, 4, 5, 65535]))
-            .unwrap()
-            .with_depth(vec![-0.5, 0.0])
-            .unwrap();
+        let img = Image::new(
+            2,
+            1,
+            Channels::Rgb,
+            Samples::U16(vec![1, 2, 3, 4, 5, 65535]),
+        )
+        .unwrap()
+        .with_depth(vec![-0.5, 0.0])
+        .unwrap();
         let b = blob(&img);
         assert_eq!(&b[..4], b"MIOF");
         let n = u32::from_le_bytes([b[4], b[5], b[6], b[7]]) as usize;
@@ -158,7 +163,10 @@ mod tests {
         let dof = h["depth_offset"].as_u64().unwrap() as usize;
         assert_eq!(co % 8, 0);
         assert_eq!(u16::from_le_bytes([b[co + 10], b[co + 11]]), 65535);
-        assert_eq!(f32::from_le_bytes(b[dof..dof + 4].try_into().unwrap()), -0.5);
+        assert_eq!(
+            f32::from_le_bytes(b[dof..dof + 4].try_into().unwrap()),
+            -0.5
+        );
         assert_eq!(b.len(), dof + 8);
         assert_eq!(h["depth_stats"]["hits"], 1);
     }

@@ -8,7 +8,7 @@
 
 use std::collections::BTreeMap;
 
-use mayaio::ascii::scene::{LoadOptions, Node, Scene};
+use mayaio::scene::{LoadOptions, Node, Scene};
 use serde_json::{json, Value};
 
 /// Array values longer than this are cut in the node tables (the size is reported).
@@ -40,8 +40,11 @@ fn brief(n: &Node<'_>, under: Option<Node<'_>>) -> Value {
 
 /// DAG node types shown as shapes in the outliner.
 fn is_shape_type(t: &str) -> bool {
-    mayaio::ascii::schema::Schema::builtin().is_a(t, "shape")
-        || matches!(t, "mesh" | "nurbsCurve" | "nurbsSurface" | "camera" | "locator")
+    mayaio::scene::schema::Schema::builtin().is_a(t, "shape")
+        || matches!(
+            t,
+            "mesh" | "nurbsCurve" | "nurbsSurface" | "camera" | "locator"
+        )
         || t.ends_with("Shape")
         || t.ends_with("Light")
 }
@@ -103,7 +106,7 @@ pub fn summary(scene: &Scene, display_path: &dyn Fn(&std::path::Path) -> Option<
                 "file_type": r.file_type,
                 "deferred": r.deferred,
                 "status": r.status,
-                "found": r.resolved.as_deref().and_then(|p| display_path(p)),
+                "found": r.resolved.as_deref().and_then(display_path),
             })
         })
         .collect();
@@ -145,7 +148,7 @@ fn clip(v: Value) -> Value {
     }
 }
 
-fn connection(c: &mayaio::ascii::scene::Connection<'_>, upstream: bool) -> Value {
+fn connection(c: &mayaio::scene::Connection<'_>, upstream: bool) -> Value {
     let other = if upstream {
         c.source()
     } else {
@@ -189,11 +192,7 @@ pub fn node(scene: &Scene, id: u32) -> Option<Value> {
         .map(|c| brief(c, Some(n)))
         .collect();
     let script = (n.type_name() == Some("script"))
-        .then(|| {
-            scripts(scene)
-                .into_iter()
-                .find(|s| s["id"] == json!(id))
-        })
+        .then(|| scripts(scene).into_iter().find(|s| s["id"] == json!(id)))
         .flatten();
     let curve = mayaio::anim::scene::is_curve_type(n.type_name().unwrap_or(""));
     Some(json!({

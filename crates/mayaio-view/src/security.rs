@@ -55,7 +55,7 @@ impl HostAllow {
         match host {
             Some(h) => {
                 let h = h.trim().to_ascii_lowercase();
-                self.allowed.iter().any(|a| *a == h)
+                self.allowed.contains(&h)
             }
             None => false,
         }
@@ -120,8 +120,12 @@ impl Roots {
         let p = Path::new(requested);
         let bad = requested.is_empty()
             || requested.contains('\0')
-            || requested.split(['/', '\\']).skip(1).any(|c| c.is_empty() || c == "." || c == "..")
-            || p.components().any(|c| matches!(c, Component::ParentDir | Component::CurDir));
+            || requested
+                .split(['/', '\\'])
+                .skip(1)
+                .any(|c| c.is_empty() || c == "." || c == "..")
+            || p.components()
+                .any(|c| matches!(c, Component::ParentDir | Component::CurDir));
         if bad {
             return Err(PathRefused::Traversal(requested.to_string()));
         }
@@ -229,8 +233,14 @@ mod tests {
         #[cfg(unix)]
         {
             std::os::unix::fs::symlink(dir.path().join("secret.txt"), inside.join("link")).unwrap();
-            assert!(matches!(roots.resolve("link"), Err(PathRefused::Outside(_))));
+            assert!(matches!(
+                roots.resolve("link"),
+                Err(PathRefused::Outside(_))
+            ));
         }
-        assert!(matches!(roots.resolve("nope"), Err(PathRefused::Missing(..))));
+        assert!(matches!(
+            roots.resolve("nope"),
+            Err(PathRefused::Missing(..))
+        ));
     }
 }

@@ -115,7 +115,8 @@ fn match_frame(p: &Pattern, file: &str) -> Option<i64> {
     }
     match p.padding {
         Some(0) => {}
-        Some(n) if digits.len() != n && !(digits.len() > n && !digits.starts_with('0')) => {
+        // Padded to n digits; longer only when the number needs it (no leading zero).
+        Some(n) if digits.len() < n || (digits.len() > n && digits.starts_with('0')) => {
             return None
         }
         _ => {}
@@ -189,7 +190,10 @@ fn split_number(name: &str) -> Option<(&str, &str, &str)> {
 
 /// Groups the numbered files of a directory whose names pass `keep` into sequences (two
 /// or more frames), longest first; the other files are returned as singles.
-pub fn scan_dir(dir: &Path, keep: impl Fn(&str) -> bool) -> std::io::Result<(Vec<Sequence>, Vec<PathBuf>)> {
+pub fn scan_dir(
+    dir: &Path,
+    keep: impl Fn(&str) -> bool,
+) -> std::io::Result<(Vec<Sequence>, Vec<PathBuf>)> {
     let mut names = list_dir(dir)?;
     names.retain(|n| keep(n));
     names.sort();
@@ -226,7 +230,7 @@ pub fn scan_dir(dir: &Path, keep: impl Fn(&str) -> bool) -> std::io::Result<(Vec
             frames: files.into_iter().map(|(f, n)| (f, dir.join(n))).collect(),
         });
     }
-    sequences.sort_by(|a, b| b.frames.len().cmp(&a.frames.len()));
+    sequences.sort_by_key(|s| std::cmp::Reverse(s.frames.len()));
     singles.sort();
     Ok((sequences, singles))
 }

@@ -81,7 +81,8 @@ fn token_of(req: &Request<Incoming>, query: &Query) -> Option<String> {
     }
     let auth = h.get(header::AUTHORIZATION)?.to_str().ok()?;
     let (scheme, value) = auth.trim().split_once(' ')?;
-    matches!(scheme.to_ascii_lowercase().as_str(), "token" | "bearer").then(|| value.trim().to_string())
+    matches!(scheme.to_ascii_lowercase().as_str(), "token" | "bearer")
+        .then(|| value.trim().to_string())
 }
 
 fn decode(s: &str) -> String {
@@ -101,13 +102,21 @@ fn parse_query(q: Option<&str>) -> Query {
 
 fn answer_response(a: Answer) -> Response<Body> {
     match a {
-        Answer::Json(v) => respond(StatusCode::OK, "application/json", Bytes::from(v.to_string())),
+        Answer::Json(v) => respond(
+            StatusCode::OK,
+            "application/json",
+            Bytes::from(v.to_string()),
+        ),
         Answer::Blob(b) => respond(
             StatusCode::OK,
             "application/octet-stream",
             Bytes::from_owner(Shared(b)),
         ),
-        Answer::File(bytes) => respond(StatusCode::OK, "application/octet-stream", Bytes::from(bytes)),
+        Answer::File(bytes) => respond(
+            StatusCode::OK,
+            "application/octet-stream",
+            Bytes::from(bytes),
+        ),
         Answer::Error(code, m) => error(code, &m),
     }
 }
@@ -143,7 +152,11 @@ pub async fn handle(
         ));
     }
     if path == "/favicon.ico" {
-        return Ok(respond(StatusCode::NO_CONTENT, "image/x-icon", Bytes::new()));
+        return Ok(respond(
+            StatusCode::NO_CONTENT,
+            "image/x-icon",
+            Bytes::new(),
+        ));
     }
     if let Some(name) = path.strip_prefix("/assets/") {
         return Ok(match assets::get(name) {
@@ -253,7 +266,8 @@ async fn first<A: Future, B: Future>(a: A, b: B) -> Either<A::Output, B::Output>
 /// The address the server listens on, and the name used in its URL.
 pub fn bind(bind: Option<&str>, port: u16) -> std::io::Result<(std::net::TcpListener, String)> {
     let name = bind.unwrap_or("127.0.0.1").to_string();
-    let addrs: Vec<SocketAddr> = std::net::ToSocketAddrs::to_socket_addrs(&(name.as_str(), port))?.collect();
+    let addrs: Vec<SocketAddr> =
+        std::net::ToSocketAddrs::to_socket_addrs(&(name.as_str(), port))?.collect();
     let mut last = None;
     for addr in addrs {
         match std::net::TcpListener::bind(addr) {
@@ -262,6 +276,9 @@ pub fn bind(bind: Option<&str>, port: u16) -> std::io::Result<(std::net::TcpList
         }
     }
     Err(last.unwrap_or_else(|| {
-        std::io::Error::new(std::io::ErrorKind::NotFound, format!("{name}: no address to listen on"))
+        std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("{name}: no address to listen on"),
+        )
     }))
 }

@@ -18,7 +18,9 @@ fn picture(frame: u8) -> Vec<u8> {
             px.extend_from_slice(&[frame, x as u8, y as u8, 255]);
         }
     }
-    let z: Vec<f32> = (0..w * h).map(|i| if i % 3 == 0 { 0.0 } else { -0.1 }).collect();
+    let z: Vec<f32> = (0..w * h)
+        .map(|i| if i % 3 == 0 { 0.0 } else { -0.1 })
+        .collect();
     let img = Image::new(w, h, Channels::Rgba, Samples::U8(px))
         .unwrap()
         .with_depth(z)
@@ -112,14 +114,22 @@ fn token_is_required_except_for_the_page() {
     assert_eq!(request(s, "/api/items", &[]).status, 403);
     assert_eq!(request(s, "/api/items?token=wrong", &[]).status, 403);
     let almost = format!("{}0", &s.token[..s.token.len() - 1]);
-    assert_eq!(request(s, &format!("/api/items?token={almost}"), &[]).status, 403);
+    assert_eq!(
+        request(s, &format!("/api/items?token={almost}"), &[]).status,
+        403
+    );
     assert_eq!(get(s, "/api/items").status, 200);
     assert_eq!(
         request(s, "/api/items", &[("X-Mayaio-Token", s.token.clone())]).status,
         200
     );
     assert_eq!(
-        request(s, "/api/items", &[("Authorization", format!("token {}", s.token))]).status,
+        request(
+            s,
+            "/api/items",
+            &[("Authorization", format!("token {}", s.token))]
+        )
+        .status,
         200
     );
     // The raw-file route needs it too.
@@ -144,16 +154,26 @@ fn foreign_host_headers_are_refused() {
     ] {
         let r = request(s, "/", &[("Host", host.clone())]);
         assert_eq!(r.status, 403, "Host {host} was accepted");
-        let r = request(s, &format!("/api/items?token={}", s.token), &[("Host", host)]);
+        let r = request(
+            s,
+            &format!("/api/items?token={}", s.token),
+            &[("Host", host)],
+        );
         assert_eq!(r.status, 403);
     }
-    assert_eq!(request(s, "/", &[("Host", format!("localhost:{port}"))]).status, 200);
+    assert_eq!(
+        request(s, "/", &[("Host", format!("localhost:{port}"))]).status,
+        200
+    );
     // HTTP/1.0 without a Host header.
     let mut c = TcpStream::connect(s.addr).unwrap();
     c.write_all(b"GET / HTTP/1.0\r\n\r\n").unwrap();
     let mut out = String::new();
     c.read_to_string(&mut out).unwrap();
-    assert!(out.starts_with("HTTP/1.0 403") || out.starts_with("HTTP/1.1 403"), "{out}");
+    assert!(
+        out.starts_with("HTTP/1.0 403") || out.starts_with("HTTP/1.1 403"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -188,7 +208,11 @@ fn nothing_outside_the_roots_is_served() {
     // A symlink inside a root pointing outside it.
     #[cfg(unix)]
     {
-        assert_eq!(get(s, "/files/link.txt").status, 404, "the root is beauty.iff, not its folder");
+        assert_eq!(
+            get(s, "/files/link.txt").status,
+            404,
+            "the root is beauty.iff, not its folder"
+        );
         let dir_server = start(&Config {
             paths: vec![f.root.to_string_lossy().to_string()],
             ..Config::default()
@@ -218,12 +242,18 @@ fn frames_are_decoded_by_the_library_and_read_ahead() {
     assert_eq!(&b[..4], b"MIOF");
     let n = u32::from_le_bytes([b[4], b[5], b[6], b[7]]) as usize;
     let h: serde_json::Value = serde_json::from_slice(&b[8..8 + n]).unwrap();
-    assert_eq!((h["width"].as_u64(), h["height"].as_u64()), (Some(48), Some(32)));
+    assert_eq!(
+        (h["width"].as_u64(), h["height"].as_u64()),
+        (Some(48), Some(32))
+    );
     let co = h["colour_offset"].as_u64().unwrap() as usize;
     // Top-left pixel of frame 1: R = frame, G = x, B = y (rows top-down).
     assert_eq!(&b[co..co + 4], &[1, 0, 0, 255]);
     let stride = 48 * 4;
-    assert_eq!(&b[co + stride * 31 + 4 * 47..co + stride * 31 + 4 * 48], &[1, 47, 31, 255]);
+    assert_eq!(
+        &b[co + stride * 31 + 4 * 47..co + stride * 31 + 4 * 48],
+        &[1, 47, 31, 255]
+    );
     // The next frames get decoded without being asked for.
     let deadline = Instant::now() + Duration::from_secs(20);
     while s.app.cache.stats().frames < 6 && Instant::now() < deadline {
@@ -233,7 +263,11 @@ fn frames_are_decoded_by_the_library_and_read_ahead() {
     let before = s.app.cache.stats().decodes;
     let r = get(s, "/api/item/1/frame/4?ahead=0");
     assert_eq!(r.status, 200);
-    assert_eq!(s.app.cache.stats().decodes, before, "a cached frame was decoded again");
+    assert_eq!(
+        s.app.cache.stats().decodes,
+        before,
+        "a cached frame was decoded again"
+    );
     // The probe's exact read agrees with the blob.
     let p: serde_json::Value =
         serde_json::from_slice(&get(s, "/api/item/0/frame/0/pixel/5/3").body).unwrap();
@@ -283,7 +317,11 @@ fn the_server_stops_cleanly() {
         .unwrap();
     let t = Instant::now();
     f.server.stop();
-    assert!(t.elapsed() < Duration::from_secs(5), "stop took {:?}", t.elapsed());
+    assert!(
+        t.elapsed() < Duration::from_secs(5),
+        "stop took {:?}",
+        t.elapsed()
+    );
     assert!(TcpStream::connect_timeout(&addr, Duration::from_secs(1)).is_err());
 }
 
