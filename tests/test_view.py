@@ -182,7 +182,8 @@ def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
     except ImportError:
         missing.append("selenium")
     if missing:
-        message = f"browser tests need {', '.join(missing)} (apt-get install chromium chromium-driver)"
+        need = ", ".join(missing)
+        message = f"browser tests need {need} (apt-get install chromium chromium-driver)"
         if REQUIRE_BROWSER:
             pytest.fail(message)
         pytest.skip(message)
@@ -270,9 +271,10 @@ def test_browser_image_channels_and_probe(
         wait_for(browser, f"window.mayaioStats.drawn > {before}")
         seen[ch] = canvas_signature(browser)
         browser.save_screenshot(str(tmp_path / f"channel-{ch}.png"))
-    assert browser.find_element("css selector", '#channels button[data-ch="z"]').get_attribute(
-        "class"
-    ) == "on"
+    assert (
+        browser.find_element("css selector", '#channels button[data-ch="z"]').get_attribute("class")
+        == "on"
+    )
     assert len(set(seen.values())) >= 6, seen
     info = json.loads(run_mayaio("image", "info", "--json", path).stdout)[0]
     w, h = info["width"], info["height"]

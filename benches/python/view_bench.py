@@ -72,15 +72,20 @@ const done = arguments[arguments.length - 1];
 """
 
 
-def first_image(mayaio: str, driver, path: Path) -> dict[str, float]:
-    t0 = time.perf_counter()
+def start_view(mayaio: str, path: Path) -> tuple[subprocess.Popen, str]:
+    """Starts ``mayaio view --no-browser PATH``; returns the process and the URL it printed."""
     proc = subprocess.Popen(
         [mayaio, "view", "--no-browser", str(path)],
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
     )
+    return proc, proc.stdout.readline().decode().strip()
+
+
+def first_image(mayaio: str, driver, path: Path) -> dict[str, float]:
+    t0 = time.perf_counter()
+    proc, url = start_view(mayaio, path)
     try:
-        url = proc.stdout.readline().decode().strip()
         t_url = time.perf_counter()
         driver.get(url)
         driver.execute_async_script(WAIT_FIRST_IMAGE)
@@ -92,13 +97,8 @@ def first_image(mayaio: str, driver, path: Path) -> dict[str, float]:
 
 
 def playback(mayaio: str, driver, pattern: Path, frames: int, fps: int) -> dict[str, float]:
-    proc = subprocess.Popen(
-        [mayaio, "view", "--no-browser", str(pattern)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.DEVNULL,
-    )
+    proc, url = start_view(mayaio, pattern)
     try:
-        url = proc.stdout.readline().decode().strip()
         driver.get(url)
         driver.execute_async_script(WAIT_FIRST_IMAGE)
         driver.execute_script(f"document.getElementById('fps').value = {fps};")
@@ -123,7 +123,8 @@ def playback(mayaio: str, driver, pattern: Path, frames: int, fps: int) -> dict[
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--mayaio", default=shutil.which("mayaio", path=str(Path(sys.executable).parent)))
+    venv_bin = str(Path(sys.executable).parent)
+    ap.add_argument("--mayaio", default=shutil.which("mayaio", path=venv_bin))
     ap.add_argument("--frames", type=int, default=48)
     ap.add_argument("--runs", type=int, default=5)
     a = ap.parse_args()
