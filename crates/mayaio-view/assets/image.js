@@ -113,6 +113,23 @@ const ImageView = (() => {
     const pick = { r: ir, g: ig, b: ib, a: ia }[S.channel];
     const needFloat = S.unpremult && ia >= 0 || !!os || S.channel === "l";
     const lut = needFloat ? transferLut(4096, 4095) : transferLut(max + 1, max);
+    if (!needFloat) {
+      // The common case in one tight loop: table lookups, one 32-bit store per pixel
+      // (ImageData is RGBA bytes; a little-endian word is A B G R from the top).
+      const o32 = new Uint32Array(o.buffer);
+      if (S.channel === "rgb") {
+        for (let i = 0, p = 0; i < n; i++, p += nc) {
+          const r = ir >= 0 ? lut[src[p + ir]] : 0, g = ig >= 0 ? lut[src[p + ig]] : 0, b = ib >= 0 ? lut[src[p + ib]] : 0;
+          o32[i] = 0xff000000 | (b << 16) | (g << 8) | r;
+        }
+      } else {
+        for (let i = 0, p = 0; i < n; i++, p += nc) {
+          const g = pick >= 0 ? lut[src[p + pick]] : 0;
+          o32[i] = 0xff000000 | (g << 16) | (g << 8) | g;
+        }
+      }
+      return out;
+    }
     const onc = other ? other.channels.length : 0;
     const ow = other ? other.width : 0;
     for (let y = 0, i = 0; y < h; y++) {
@@ -160,18 +177,32 @@ const ImageView = (() => {
     return out;
   }
 
-  async function bitmapFor(f) {
+  // The display of frame f for the current settings: cached, being made, or made now
+  // (one render per frame and settings, however many callers ask).
+  const rendering = new Map();
+  function bitmapFor(f) {
     const v = S.version;
-    if (shown.has(f) && shown.get(f).version === v) return shown.get(f).bitmap;
-    const fr = await loadFrame(S.item.id, f, S.playing ? 12 : undefined);
-    let other = null;
-    if (S.compare !== null && S.compareMode === "diff") {
-      const of = Math.min(f, S.compareFrames - 1);
-      other = await loadFrame(S.compare, of);
-    }
-    const bitmap = await createImageBitmap(render(fr, other));
-    if (v === S.version) keepBitmap(f, bitmap);
-    return bitmap;
+    if (shown.has(f) && shown.get(f).version === v) return Promise.resolve(shown.get(f).bitmap);
+    const k = f + ":" + v;
+    if (rendering.has(k)) return rendering.get(k);
+    const p = (async () => {
+      const t0 = performance.now();
+      const fr = await loadFrame(S.item.id, f, S.playing ? 12 : undefined);
+      const t1 = performance.now();
+      let other = null;
+      if (S.compare !== null && S.compareMode === "diff") {
+        other = await loadFrame(S.compare, Math.min(f, S.compareFrames - 1));
+      }
+      const img = render(fr, other);
+      const t2 = performance.now();
+      const bitmap = await createImageBitmap(img);
+      stats.last = { load: t1 - t0, render: t2 - t1, bitmap: performance.now() - t2 };
+      if (v === S.version) keepBitmap(f, bitmap);
+      return bitmap;
+    })();
+    rendering.set(k, p);
+    p.finally(() => rendering.delete(k)).catch(() => {});
+    return p;
   }
 
   // Rendered frames within a budget; the frame on screen is never dropped.
@@ -201,11 +232,16 @@ const ImageView = (() => {
   }
 
   function invalidate() {
+    reset();
+    draw();
+  }
+
+  // New settings: every rendered frame is stale.
+  function reset() {
     S.version++;
     for (const v of shown.values()) if (v.bitmap !== current) v.bitmap.close();
     shown.clear();
     bitmapBytes = 0;
-    draw();
   }
 
   // ---- drawing ------------------------------------------------------------------------
@@ -514,7 +550,8 @@ const ImageView = (() => {
     pause();
     S.item = item; S.frame = 0; S.fitted = false; S.probe = null;
     current = null; currentB = null;
-    invalidate();
+    S.compare = null; S.compareFrames = 1; wipeBitmap = null;
+    reset();
     resize();
     const seq = item.frames > 1;
     $("transport").hidden = !seq;
@@ -526,7 +563,6 @@ const ImageView = (() => {
         const o = document.createElement("option"); o.value = it.id; o.textContent = it.name; sel.appendChild(o);
       }
     }
-    setCompare("");
     await draw();
     showInfo();
   }
