@@ -267,7 +267,9 @@ const ImageView = (() => {
     ctx.fillStyle = "#1e1e1e";
     ctx.fillRect(0, 0, canvas.width, canvas.height);
     if (!current) return;
-    ctx.imageSmoothingEnabled = S.zoom < 1;
+    // Nearest-neighbour when enlarged (pixels stay square) and during playback (cheaper);
+    // smoothed when a still picture is reduced.
+    ctx.imageSmoothingEnabled = S.zoom < 1 && !S.playing;
     const w = current.width * S.zoom, h = current.height * S.zoom;
     ctx.drawImage(current, S.panX, S.panY, w, h);
     if (currentB) {
@@ -414,7 +416,8 @@ const ImageView = (() => {
     // Show the next frame only once it is ready: playback never shows a stale frame as new.
     const ready = shown.has(f) && shown.get(f).version === S.version;
     if (!ready) { bitmapFor(f).catch(() => {}); prefetch(f); return; }
-    lastTick = now;
+    // Keep the average rate at S.fps although frames land on display refreshes.
+    lastTick = now - lastTick > 2 * interval ? now : lastTick + interval;
     S.frame = f;
     current = shown.get(f).bitmap;
     paint();
@@ -449,7 +452,7 @@ const ImageView = (() => {
     prefetch(S.frame + 1);
     requestAnimationFrame(tick);
   }
-  function pause() { S.playing = false; $("play").textContent = "▶"; }
+  function pause() { S.playing = false; $("play").textContent = "▶"; paint(); }
 
   // ---- wiring -------------------------------------------------------------------------
   function bind() {
