@@ -22,7 +22,10 @@ fn main() {
         eprintln!("usage: ascii_probe scan|parse|stream|write FILE [THREADS|OUT]");
         std::process::exit(2);
     };
-    let opener = mayaio::io::Opener::new();
+    let mut opener = mayaio::io::Opener::new();
+    if std::env::var_os("PROBE_READ").is_some() {
+        opener = opener.mmap_threshold(u64::MAX);
+    }
     let started = Instant::now();
     let mut read_done = None;
     let (bytes, statements) = match mode.as_str() {

@@ -120,11 +120,25 @@ impl Error {
         }
     }
 
-    /// An I/O error on a named source.
+    /// An I/O error on a named source. An `io::Error` that carries a located error of
+    /// this crate (a corrupt compressed stream, a limit crossed inside a reader) gives that
+    /// error back, named.
     pub fn io(name: impl Into<String>, source: std::io::Error) -> Self {
-        Error::Io {
-            name: name.into(),
-            source,
+        let name = name.into();
+        if !source.get_ref().is_some_and(|inner| inner.is::<Error>()) {
+            return Error::Io { name, source };
+        }
+        let kind = source.kind();
+        match source.into_inner().map(|inner| inner.downcast::<Error>()) {
+            Some(Ok(e)) => e.with_source(&name),
+            Some(Err(other)) => Error::Io {
+                name,
+                source: std::io::Error::new(kind, other),
+            },
+            None => Error::Io {
+                name,
+                source: std::io::Error::from(kind),
+            },
         }
     }
 

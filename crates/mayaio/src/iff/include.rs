@@ -9,6 +9,14 @@
 //! Resolution is explicit: nothing is opened while parsing. Maya's own `.mb` files carry
 //! `INCL` chunks that are not file names, so includes are followed only when asked.
 //! Loops and missing files are reported, never followed.
+//!
+//! Names from inside a file are plain paths, never logical names: an `INCL` of
+//! `pipe:cmd` or `host:path` is looked up as a file of that name, whatever the opener
+//! allows (see [`crate::io::Opener::read_content_path`]). Only regular files are opened
+//! (`/dev/zero` or a FIFO is refused without blocking), within the opener's limits. The
+//! included file is someone else's: a problem in it is reported without any of its bytes
+//! (no "found ...", no sizes or offsets read from it), so that an include of a secret file
+//! cannot leak it through error messages.
 
 use std::path::{Path, PathBuf};
 
@@ -165,18 +173,35 @@ fn follow(
         ));
         return inc;
     }
-    let data = match opener.read(&found.to_string_lossy()) {
+    let data = match opener.read_content_path(&found) {
         Ok(d) => d,
         Err(e) => {
-            inc.problem = Some(e.to_string());
+            inc.problem = Some(content_free(&found, &e));
             return inc;
         }
     };
     stack.push(key);
-    match includes_of(opener, &found, &data, search.clone(), stack) {
+    let parsed = includes_of(opener, &found, &data, search.clone(), stack);
+    match parsed.and_then(|children| data.check().map(|()| children)) {
         Ok(children) => inc.includes = children,
-        Err(e) => inc.problem = Some(e.with_source(&found.to_string_lossy()).to_string()),
+        Err(e) => inc.problem = Some(content_free(&found, &e)),
     }
     stack.pop();
     inc
+}
+
+/// What went wrong with an included file, in words that carry none of its bytes: the
+/// kind of failure only (an OS error, or "not a valid IFF file").
+fn content_free(path: &Path, e: &crate::Error) -> String {
+    let what = match e {
+        crate::Error::Io { source, .. } => match source.kind() {
+            std::io::ErrorKind::InvalidData => "cannot be read within the limits".to_string(),
+            _ => source.to_string(),
+        },
+        crate::Error::Format(_) | crate::Error::Unsupported { .. } => {
+            "is not a valid structured IFF file".to_string()
+        }
+        crate::Error::NotPermitted(_) | crate::Error::Invalid(_) => "cannot be read".to_string(),
+    };
+    format!("included file {}: {what}", path.display())
 }

@@ -52,19 +52,16 @@ impl Compression {
         }
     }
 
-    /// Decompresses a whole buffer; the output grows only as data is actually decoded.
+    /// Decompresses a whole buffer within the default [`super::Limits`]; errors are located
+    /// (compressed byte offset).
     pub fn decompress(self, data: &[u8], name: &str) -> crate::Result<Vec<u8>> {
-        use std::io::Read;
         match self {
             Compression::None => Ok(data.to_vec()),
-            Compression::Gzip => {
-                let mut out = Vec::new();
-                GzipReader::new(data).read_to_end(&mut out).map_err(|e| {
-                    crate::Error::format(0, "a valid gzip stream", e.to_string()).with_source(name)
-                })?;
-                Ok(out)
-            }
-            Compression::Lzw => super::lzw::decompress_lzw(data).map_err(|e| e.with_source(name)),
+            kind => super::inflate::read_all(
+                super::inflate::inflate(data, kind, name, super::Limits::default()),
+                name,
+                data.len().saturating_mul(4),
+            ),
         }
     }
 }

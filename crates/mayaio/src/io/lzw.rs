@@ -24,25 +24,9 @@ pub fn compress_lzw(data: &[u8]) -> Vec<u8> {
     Encoder::new(16).run(data)
 }
 
-/// Decompresses a whole `.Z` stream.
+/// Decompresses a whole `.Z` stream, within the default [`super::Limits`].
 pub fn decompress_lzw(data: &[u8]) -> crate::Result<Vec<u8>> {
-    let mut out = Vec::with_capacity(data.len().saturating_mul(3));
-    LzwReader::new(data)
-        .read_to_end(&mut out)
-        .map_err(|e| lzw_error(&e))?;
-    Ok(out)
-}
-
-fn lzw_error(e: &io::Error) -> crate::Error {
-    match e
-        .get_ref()
-        .and_then(|inner| inner.downcast_ref::<LzwFault>())
-    {
-        Some(fault) => {
-            crate::Error::format(fault.offset, "a valid compress (.Z) stream", &fault.what)
-        }
-        None => crate::Error::io(".Z stream", io::Error::new(e.kind(), e.to_string())),
-    }
+    super::Compression::Lzw.decompress(data, ".Z stream")
 }
 
 /// A decoding fault with the compressed byte offset where it was found.

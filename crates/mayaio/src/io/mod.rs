@@ -5,7 +5,7 @@
 //!
 //! | name                 | meaning                                                        |
 //! |----------------------|----------------------------------------------------------------|
-//! | `path/to/file`       | an ordinary file (read through a memory map when large)        |
+//! | `path/to/file`       | an ordinary file (a guarded memory map when large, see [`mmap`]) |
 //! | `-`                  | standard input when reading, standard output when writing       |
 //! | `stdin` `stdout` `stderr` | the standard streams                                     |
 //! | `fd:N`               | open file descriptor N (through `/dev/fd/N`)                   |
@@ -24,20 +24,29 @@
 //! original untouched.
 
 mod compress;
+mod inflate;
 mod logical;
 mod lzw;
-mod mmap;
+pub mod mmap;
 mod opener;
 mod output;
 mod process;
 mod search_path;
+mod stamp;
+pub mod temp;
 
 pub use compress::{Compression, GzipReader};
+pub use inflate::{
+    set_default_limits, Limits, DEFAULT_MAX_INFLATE, DEFAULT_MAX_RATIO, RATIO_FLOOR,
+};
 pub use logical::LogicalName;
 pub use lzw::{compress_lzw, decompress_lzw, LzwReader};
+pub use mmap::{damaged_inputs, guarded_faults, Mapping};
 pub use opener::{Data, Opener};
 pub use output::Output;
 pub use search_path::SearchPath;
+pub use stamp::{ensure_in_place, ensure_not_input, same_file};
+pub use temp::{cleanup_on_signals, set_warning_handler, stale_temp_files};
 
 /// Reads a whole source with default (safe) options: paths, `-`, `fd:N`, `mmap:`, `.Z`/`.gz`.
 pub fn read(name: &str) -> crate::Result<Data> {

@@ -2,19 +2,21 @@
 
 use std::fs::File;
 use std::io::{self, BufRead, BufReader, Read};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use super::compress::{Compression, GzipReader};
+use super::compress::Compression;
+use super::inflate::{self, Limits};
 use super::logical::LogicalName;
-use super::lzw::LzwReader;
+use super::mmap::{self, Mapping};
 use super::output::Output;
 use super::process::{self, ChildReader};
 use super::search_path::SearchPath;
 
-/// A whole source in memory: either read into a buffer or memory-mapped.
+/// A whole source in memory: read into a buffer, or a guarded memory map (see
+/// [`super::mmap`]).
 pub enum Data {
     Owned(Vec<u8>),
-    Mapped(memmap2::Mmap),
+    Mapped(Mapping),
 }
 
 impl std::ops::Deref for Data {
@@ -22,7 +24,7 @@ impl std::ops::Deref for Data {
     fn deref(&self) -> &[u8] {
         match self {
             Data::Owned(v) => v,
-            Data::Mapped(m) => m,
+            Data::Mapped(m) => m.bytes(),
         }
     }
 }
@@ -48,7 +50,22 @@ impl Data {
     pub fn into_vec(self) -> Vec<u8> {
         match self {
             Data::Owned(v) => v,
-            Data::Mapped(m) => m.to_vec(),
+            Data::Mapped(m) => m.bytes().to_vec(),
+        }
+    }
+
+    /// Fails when the file shrank (or its device failed) while it was mapped: the bytes
+    /// read since are zeros, not the file's. Every reader that takes `Data` calls this
+    /// when it is done.
+    pub fn check(&self) -> crate::Result<()> {
+        match self {
+            Data::Mapped(m) if m.is_damaged() => Err(crate::Error::io(
+                m.name(),
+                io::Error::other(
+                    "the file changed (it shrank) while it was being read: what was read is not the file; read it again",
+                ),
+            )),
+            _ => Ok(()),
         }
     }
 }
@@ -61,6 +78,8 @@ pub struct Opener {
     search_path: SearchPath,
     filter: Option<String>,
     mmap_threshold: u64,
+    limits: Limits,
+    force: bool,
 }
 
 impl Default for Opener {
@@ -71,6 +90,8 @@ impl Default for Opener {
             search_path: SearchPath::new(),
             filter: None,
             mmap_threshold: 1 << 20,
+            limits: Limits::default(),
+            force: false,
         }
     }
 }
@@ -110,6 +131,23 @@ impl Opener {
     pub fn mmap_threshold(mut self, bytes: u64) -> Self {
         self.mmap_threshold = bytes;
         self
+    }
+
+    /// How much a decompressed stream or a source of unknown size may produce (default:
+    /// the process-wide [`super::set_default_limits`]).
+    pub fn limits(mut self, limits: Limits) -> Self {
+        self.limits = limits;
+        self
+    }
+
+    /// Lets outputs replace read-only files (keeping their mode), as `--force` does.
+    pub fn force(mut self, yes: bool) -> Self {
+        self.force = yes;
+        self
+    }
+
+    pub fn get_limits(&self) -> Limits {
+        self.limits
     }
 
     pub fn exec_allowed(&self) -> bool {
@@ -159,46 +197,148 @@ impl Opener {
     }
 
     /// Reads a whole source, decompressing `.gz` / `.Z` (by content), after the filter.
+    /// Regular files at least [`Opener::mmap_threshold`] large are mapped (guarded against
+    /// truncation); compressed files and streams are decompressed as they are read, within
+    /// the [`Limits`].
     pub fn read(&self, name: &str) -> crate::Result<Data> {
         let logical = self.resolve(name)?;
         let display = logical.to_string();
-        let io_err = |e: io::Error| crate::Error::io(display.clone(), e);
-        let raw = match &logical {
-            LogicalName::Path(p) => {
-                let file = File::open(p).map_err(io_err)?;
-                let len = file.metadata().map_err(io_err)?.len();
-                if len >= self.mmap_threshold && self.filter.is_none() {
-                    Data::Mapped(super::mmap::map(&file).map_err(io_err)?)
-                } else {
-                    let mut v = Vec::with_capacity(len as usize);
-                    (&file).read_to_end(&mut v).map_err(io_err)?;
-                    Data::Owned(v)
+        if self.filter.is_none() {
+            match &logical {
+                LogicalName::Path(p) => {
+                    return self.read_file(p, &logical, &display, self.mmap_threshold)
                 }
+                LogicalName::Mmap(p) => return self.read_file(p, &logical, &display, 0),
+                _ => {}
             }
-            LogicalName::Mmap(p) => {
-                let file = File::open(p).map_err(io_err)?;
-                Data::Mapped(super::mmap::map(&file).map_err(io_err)?)
-            }
-            _ => {
-                let mut v = Vec::new();
-                self.raw_reader(&logical, &display)?
-                    .read_to_end(&mut v)
-                    .map_err(io_err)?;
-                Data::Owned(v)
-            }
-        };
-        let filtered = match &self.filter {
+        }
+        let raw = match &self.filter {
             Some(cmd) => {
                 self.check_exec(&display)?;
-                Data::Owned(process::filter(process::shell(cmd), &display, &raw)?)
+                let input = match &logical {
+                    LogicalName::Path(p) | LogicalName::Mmap(p) => {
+                        let file = File::open(p).map_err(|e| crate::Error::io(&display, e))?;
+                        inflate::read_all(
+                            inflate::bounded_stream(file, &display, self.limits),
+                            &display,
+                            0,
+                        )?
+                    }
+                    _ => self.read_stream(&logical, &display)?,
+                };
+                process::filter(process::shell(cmd), &display, &input)?
             }
-            None => raw,
+            None => self.read_stream(&logical, &display)?,
         };
-        self.expect_suffix(&logical, &display, &filtered)?;
-        match Compression::sniff(&filtered) {
-            Compression::None => Ok(filtered),
-            kind => Ok(Data::Owned(kind.decompress(&filtered, &display)?)),
+        self.expect_suffix(&logical, &display, &raw)?;
+        match Compression::sniff(&raw) {
+            Compression::None => Ok(Data::Owned(raw)),
+            kind => Ok(Data::Owned(inflate::read_all(
+                inflate::inflate(&raw[..], kind, &display, self.limits),
+                &display,
+                raw.len().saturating_mul(4),
+            )?)),
         }
+    }
+
+    /// A stream source read whole, bounded by the limits.
+    fn read_stream(&self, logical: &LogicalName, display: &str) -> crate::Result<Vec<u8>> {
+        let raw = self.raw_reader(logical, display)?;
+        inflate::read_all(
+            inflate::bounded_stream(raw, display, self.limits),
+            display,
+            0,
+        )
+    }
+
+    /// A file: mapped when large (and not compressed), read when small, streamed through
+    /// the limits when it is compressed or not a regular file (a device, a FIFO).
+    fn read_file(
+        &self,
+        path: &Path,
+        logical: &LogicalName,
+        display: &str,
+        map_from: u64,
+    ) -> crate::Result<Data> {
+        let io_err = |e: io::Error| crate::Error::io(display, e);
+        let file = File::open(path).map_err(io_err)?;
+        self.read_open_file(file, path, logical, display, map_from)
+    }
+
+    fn read_open_file(
+        &self,
+        file: File,
+        path: &Path,
+        logical: &LogicalName,
+        display: &str,
+        map_from: u64,
+    ) -> crate::Result<Data> {
+        let io_err = |e: io::Error| crate::Error::io(display, e);
+        let meta = file.metadata().map_err(io_err)?;
+        if !meta.is_file() {
+            let raw = inflate::read_all(
+                inflate::bounded_stream(file, display, self.limits),
+                display,
+                0,
+            )?;
+            self.expect_suffix(logical, display, &raw)?;
+            return match Compression::sniff(&raw) {
+                Compression::None => Ok(Data::Owned(raw)),
+                kind => Ok(Data::Owned(inflate::read_all(
+                    inflate::inflate(&raw[..], kind, display, self.limits),
+                    display,
+                    0,
+                )?)),
+            };
+        }
+        super::stamp::remember(path, &meta);
+        let len = meta.len();
+        let mut head = [0u8; 2];
+        let got = read_head(&file, &mut head).map_err(io_err)?;
+        let head = &head[..got];
+        self.expect_suffix(logical, display, head)?;
+        let kind = Compression::sniff(head);
+        if kind != Compression::None {
+            let hint = usize::try_from(len).unwrap_or(0).saturating_mul(4);
+            let hint = hint.min(usize::try_from(self.limits.max_inflate).unwrap_or(usize::MAX));
+            let stream = inflate::inflate(
+                BufReader::with_capacity(1 << 16, file),
+                kind,
+                display,
+                self.limits,
+            );
+            return Ok(Data::Owned(inflate::read_all(stream, display, hint)?));
+        }
+        if len >= map_from {
+            let mapping = if map_from == 0 {
+                Some(mmap::map_named(&file, display).map_err(io_err)?)
+            } else {
+                mmap::map_guarded(&file, display).map_err(io_err)?
+            };
+            if let Some(m) = mapping {
+                return Ok(Data::Mapped(m));
+            }
+        }
+        // A regular file that keeps growing is still cut off at the limit.
+        let hint = usize::try_from(len).unwrap_or(0);
+        let v = inflate::read_all(
+            inflate::bounded_stream(file, display, self.limits.or_at_least(len)),
+            display,
+            hint,
+        )?;
+        Ok(Data::Owned(v))
+    }
+
+    /// Reads a file whose name came from inside a file (an IFF `INCL` or `PATH`, a scene's
+    /// reference, a texture path): always a plain path — never `pipe:`, `host:`, `fd:` or
+    /// any other logical name, whatever the opener allows — and only a regular file (a
+    /// device, FIFO or socket is refused without blocking). Size and decompression are
+    /// bounded by the limits as for any other read.
+    pub fn read_content_path(&self, path: &Path) -> crate::Result<Data> {
+        let display = path.display().to_string();
+        let file = open_regular(path).map_err(|e| crate::Error::io(&display, e))?;
+        let logical = LogicalName::Path(path.to_path_buf());
+        self.read_open_file(file, path, &logical, &display, self.mmap_threshold)
     }
 
     fn expect_suffix(
@@ -222,7 +362,7 @@ impl Opener {
         Ok(())
     }
 
-    /// A streaming reader of the decompressed source (constant memory).
+    /// A streaming reader of the decompressed source (constant memory, within the limits).
     pub fn reader(&self, name: &str) -> crate::Result<Box<dyn Read + Send>> {
         let logical = self.resolve(name)?;
         let display = logical.to_string();
@@ -238,10 +378,21 @@ impl Opener {
         if self.filter.is_none() {
             self.expect_suffix(&logical, &display, &head)?;
         }
+        let regular = match &logical {
+            LogicalName::Path(p) | LogicalName::Mmap(p) => {
+                std::fs::metadata(p).is_ok_and(|m| m.is_file())
+            }
+            _ => false,
+        };
         Ok(match Compression::sniff(&head) {
-            Compression::None => Box::new(buffered),
-            Compression::Gzip => Box::new(BufReader::new(GzipReader::new(buffered))),
-            Compression::Lzw => Box::new(BufReader::new(LzwReader::new(buffered))),
+            // A regular file's size is known; anything else is bounded.
+            Compression::None if regular => Box::new(buffered),
+            kind => Box::new(BufReader::new(inflate::inflate(
+                buffered,
+                kind,
+                &display,
+                self.limits,
+            ))),
         })
     }
 
@@ -252,7 +403,13 @@ impl Opener {
     ) -> crate::Result<Box<dyn Read + Send>> {
         let io_err = |e: io::Error| crate::Error::io(display.to_string(), e);
         Ok(match logical {
-            LogicalName::Path(p) | LogicalName::Mmap(p) => Box::new(File::open(p).map_err(io_err)?),
+            LogicalName::Path(p) | LogicalName::Mmap(p) => {
+                let file = File::open(p).map_err(io_err)?;
+                if let Ok(meta) = file.metadata() {
+                    super::stamp::remember(p, &meta);
+                }
+                Box::new(file)
+            }
             LogicalName::Dash | LogicalName::Stdin => Box::new(io::stdin()),
             LogicalName::Fd(n) => Box::new(File::open(format!("/dev/fd/{n}")).map_err(io_err)?),
             LogicalName::Stdout | LogicalName::Stderr => {
@@ -285,8 +442,53 @@ impl Opener {
         if self.filter.is_some() {
             self.check_exec(&display)?;
         }
-        Output::open(&logical, self.filter.clone())
+        Output::open(&logical, self.filter.clone(), self.force)
     }
+}
+
+/// Reads up to `buf.len()` bytes from the start of `file` without moving its position.
+fn read_head(file: &File, buf: &mut [u8]) -> io::Result<usize> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileExt;
+        let mut got = 0;
+        while got < buf.len() {
+            match file.read_at(&mut buf[got..], got as u64)? {
+                0 => break,
+                n => got += n,
+            }
+        }
+        Ok(got)
+    }
+    #[cfg(not(unix))]
+    {
+        use std::io::{Seek, SeekFrom};
+        let mut f: &File = file;
+        let got = Read::read(&mut f, buf)?;
+        Seek::seek(&mut f, SeekFrom::Start(0))?;
+        Ok(got)
+    }
+}
+
+/// Opens `path` for reading only if it is a regular file; a FIFO does not block the open
+/// (non-blocking open, then refused), nor does a device.
+pub(crate) fn open_regular(path: &Path) -> io::Result<File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK | libc::O_NOCTTY);
+    }
+    let file = options.open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "not a regular file (devices, FIFOs and sockets named inside files are not opened)",
+        ));
+    }
+    Ok(file)
 }
 
 #[cfg(test)]

@@ -1,4 +1,19 @@
 //! Outputs: atomic file replacement, streams, commands, and compression on commit.
+//!
+//! Replacing a file keeps what the user had:
+//! - a symlink is written through: the file it points to is replaced (created, when the
+//!   link dangles) and the link stays a link;
+//! - the mode, and the owner and group where the system allows it (root, or a group the
+//!   user is in), are those of the file replaced; new files get 0666 & ~umask;
+//! - a read-only target (no write permission bits, or not writable by this user) is
+//!   refused, as the shell's `>` would refuse it, unless [`super::Opener::force`] says
+//!   otherwise (the mode is kept then too);
+//! - a target with several hard links is replaced under this name only: the other names
+//!   keep the old content, and a warning says so;
+//! - a target that changed (size, modification time, inode) since this process read it,
+//!   or since the output was opened, is not replaced: the write fails and says so, so that
+//!   two jobs on shared storage cannot silently undo each other's work;
+//! - temporary files are named, registered and removed as [`super::temp`] describes.
 
 use std::io::{self, BufWriter, Cursor, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
@@ -6,15 +21,37 @@ use std::path::{Path, PathBuf};
 use super::compress::Compression;
 use super::logical::LogicalName;
 use super::process::{self, ChildWriter};
+use super::stamp::{self, Stamp};
+use super::temp::{self, TempFile};
 
 enum Sink {
     /// A temporary file beside `target`, renamed over it on commit.
-    Atomic {
-        temp: BufWriter<tempfile::NamedTempFile>,
-        target: PathBuf,
-    },
+    Atomic(Box<Atomic>),
     Stream(Box<dyn Write + Send>),
     Child(ChildWriter),
+}
+
+struct Atomic {
+    temp: BufWriter<TempFile>,
+    target: PathBuf,
+    /// How the target looked when it was read (or when the output was opened); None when
+    /// it did not exist.
+    before: Option<Stamp>,
+}
+
+impl Write for TempFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.file.write(buf)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl Seek for TempFile {
+    fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+        self.file.seek(pos)
+    }
 }
 
 /// Where a writer's bytes go. Nothing reaches a path until [`Output::commit`]; dropping an
@@ -27,43 +64,134 @@ pub struct Output {
     filter: Option<String>,
 }
 
+/// Follows a chain of symlinks to the path that is finally written (which may not exist:
+/// a dangling link is written through, creating its target).
+pub(crate) fn link_target(p: &Path) -> io::Result<PathBuf> {
+    let mut current = p.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&current) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let next = std::fs::read_link(&current)?;
+                current = if next.is_absolute() {
+                    next
+                } else {
+                    current
+                        .parent()
+                        .map(|d| d.join(&next))
+                        .unwrap_or(next)
+                };
+            }
+            _ => return Ok(current),
+        }
+    }
+    Err(io::Error::other(format!(
+        "{}: too many levels of symbolic links",
+        p.display()
+    )))
+}
+
+/// True when this user may not write `meta`'s file at `path` (no write bits at all, or the
+/// system says no).
+fn read_only(path: &Path, meta: &std::fs::Metadata) -> bool {
+    if meta.permissions().readonly() {
+        return true;
+    }
+    #[cfg(unix)]
+    {
+        !writable(path)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = path;
+        false
+    }
+}
+
+#[cfg(unix)]
+#[allow(unsafe_code)]
+fn writable(path: &Path) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    let Ok(c) = std::ffi::CString::new(path.as_os_str().as_bytes()) else {
+        return true;
+    };
+    // SAFETY: a valid NUL-terminated path; faccessat only reads it.
+    unsafe { libc::faccessat(libc::AT_FDCWD, c.as_ptr(), libc::W_OK, libc::AT_EACCESS) == 0 }
+}
+
+/// Gives the temporary file the target's mode, and its owner and group where allowed.
+fn keep_attributes(temp: &TempFile, target: &Path, meta: &std::fs::Metadata) -> io::Result<()> {
+    temp.file.set_permissions(meta.permissions())?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let (uid, gid) = (meta.uid(), meta.gid());
+        let mine = temp.file.metadata()?;
+        if (mine.uid(), mine.gid()) != (uid, gid)
+            && std::os::unix::fs::fchown(&temp.file, Some(uid), Some(gid)).is_err()
+            && std::os::unix::fs::fchown(&temp.file, None, Some(gid)).is_err()
+        {
+            temp::warn(&format!(
+                "{}: the new file belongs to this user, not to the owner of the file it replaced (uid {uid}, gid {gid})",
+                target.display()
+            ));
+        }
+        // chown may clear set-id bits: put the mode back.
+        temp.file.set_permissions(meta.permissions())?;
+    }
+    Ok(())
+}
+
 impl Output {
-    pub(crate) fn open(logical: &LogicalName, filter: Option<String>) -> crate::Result<Output> {
+    pub(crate) fn open(
+        logical: &LogicalName,
+        filter: Option<String>,
+        force: bool,
+    ) -> crate::Result<Output> {
         let name = logical.to_string();
         let io_err = |e: io::Error| crate::Error::io(name.clone(), e);
         let sink = match logical {
-            LogicalName::Path(p) | LogicalName::Mmap(p)
-                if std::fs::metadata(p).is_ok_and(|m| !m.is_file() && !m.is_dir()) =>
-            {
-                // A device, FIFO or socket (`/dev/null`, a named pipe): renaming a temp
-                // file over it would replace the device with a plain file, so the bytes
-                // go to it directly, as a stream.
-                Sink::Stream(Box::new(
-                    std::fs::OpenOptions::new()
-                        .write(true)
-                        .open(p)
-                        .map_err(io_err)?,
-                ))
-            }
             LogicalName::Path(p) | LogicalName::Mmap(p) => {
-                let target = real_target(p);
-                let dir = match target.parent() {
-                    Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-                    _ => PathBuf::from("."),
-                };
-                let mut builder = tempfile::Builder::new();
-                builder.prefix(".mayaio-").suffix(".tmp");
-                // New files get the usual 0666 & ~umask, not the temp file's private 0600
-                // (files that already exist keep their own mode, see `commit`).
-                #[cfg(unix)]
-                {
-                    use std::os::unix::fs::PermissionsExt;
-                    builder.permissions(std::fs::Permissions::from_mode(0o666));
-                }
-                let temp = builder.tempfile_in(&dir).map_err(io_err)?;
-                Sink::Atomic {
-                    temp: BufWriter::with_capacity(1 << 16, temp),
-                    target,
+                let target = link_target(p).map_err(io_err)?;
+                match std::fs::metadata(&target) {
+                    Ok(m) if m.is_dir() => {
+                        return Err(crate::Error::Invalid(format!(
+                            "{name}: is a directory"
+                        )))
+                    }
+                    // A device, FIFO or socket (`/dev/null`, a named pipe): renaming a
+                    // temp file over it would replace the device with a plain file, so
+                    // the bytes go to it directly, as a stream.
+                    Ok(m) if !m.is_file() => Sink::Stream(Box::new(
+                        std::fs::OpenOptions::new()
+                            .write(true)
+                            .open(&target)
+                            .map_err(io_err)?,
+                    )),
+                    existing => {
+                        let before = match &existing {
+                            Ok(meta) => {
+                                if !force && read_only(&target, meta) {
+                                    return Err(crate::Error::NotPermitted(format!(
+                                        "{name}: the file is read-only; not replaced (--force replaces it, keeping its mode)"
+                                    )));
+                                }
+                                Some(stamp::recall(&target).unwrap_or_else(|| Stamp::of(meta)))
+                            }
+                            Err(_) => None,
+                        };
+                        let dir = match target.parent() {
+                            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                            _ => PathBuf::from("."),
+                        };
+                        temp::report_stale(&dir);
+                        let file_name = target.file_name().unwrap_or_default().to_os_string();
+                        let temp = TempFile::create(&dir, &file_name).map_err(io_err)?;
+                        Sink::Atomic(Box::new(Atomic {
+                            temp: BufWriter::with_capacity(1 << 16, temp),
+                            target: temp::absolute(&target),
+                            before,
+                        }))
+                    }
                 }
             }
             LogicalName::Dash | LogicalName::Stdout => Sink::Stream(Box::new(io::stdout())),
@@ -111,7 +239,8 @@ impl Output {
     }
 
     /// Finishes the output: compresses, filters, flushes, and for paths replaces the
-    /// target atomically (keeping the permissions of the file it replaces).
+    /// target atomically (keeping its mode and owner; refusing when it changed since it
+    /// was read; see the module docs).
     pub fn commit(mut self) -> crate::Result<()> {
         let name = self.name.clone();
         let io_err = |e: io::Error| crate::Error::io(name.clone(), e);
@@ -127,13 +256,52 @@ impl Output {
             sink_writer(&mut sink).write_all(&bytes).map_err(io_err)?;
         }
         match sink {
-            Sink::Atomic { temp, target } => {
+            Sink::Atomic(atomic) => {
+                let Atomic {
+                    temp,
+                    target,
+                    before,
+                } = *atomic;
                 let temp = temp.into_inner().map_err(|e| io_err(e.into_error()))?;
-                temp.as_file().sync_all().map_err(io_err)?;
-                if let Ok(meta) = std::fs::metadata(&target) {
-                    std::fs::set_permissions(temp.path(), meta.permissions()).map_err(io_err)?;
+                temp.file.sync_all().map_err(io_err)?;
+                let now = std::fs::metadata(&target).ok();
+                let changed = match (&before, &now) {
+                    (Some(then), Some(meta)) => then.change(&Stamp::of(meta)),
+                    (Some(_), None) => Some("it was deleted".to_string()),
+                    (None, Some(_)) => Some("another process created it".to_string()),
+                    (None, None) => None,
+                };
+                if let Some(what) = changed {
+                    return Err(crate::Error::io(
+                        &name,
+                        io::Error::other(format!(
+                            "the file changed since it was read ({what}): not replaced, so that the other change is not lost"
+                        )),
+                    ));
                 }
-                temp.persist(&target).map_err(|e| io_err(e.error))?;
+                if let Some(meta) = &now {
+                    keep_attributes(&temp, &target, meta).map_err(io_err)?;
+                    #[cfg(unix)]
+                    {
+                        use std::os::unix::fs::MetadataExt;
+                        if meta.nlink() > 1 {
+                            temp::warn(&format!(
+                                "{name} had {} hard links: replaced under this name only; the other names keep the old content",
+                                meta.nlink()
+                            ));
+                        }
+                    }
+                }
+                temp.persist(&target).map_err(io_err)?;
+                #[cfg(unix)]
+                if let Some(dir) = target.parent() {
+                    if let Ok(d) = std::fs::File::open(dir) {
+                        let _ = d.sync_all();
+                    }
+                }
+                if let Ok(meta) = std::fs::metadata(&target) {
+                    stamp::remember(&target, &meta);
+                }
             }
             Sink::Stream(mut w) => w.flush().map_err(io_err)?,
             Sink::Child(c) => c.finish().map_err(io_err)?,
@@ -142,19 +310,9 @@ impl Output {
     }
 }
 
-/// Writing through a symlink replaces the file it points to, not the link.
-fn real_target(p: &Path) -> PathBuf {
-    match std::fs::symlink_metadata(p) {
-        Ok(m) if m.file_type().is_symlink() => {
-            std::fs::canonicalize(p).unwrap_or_else(|_| p.into())
-        }
-        _ => p.to_path_buf(),
-    }
-}
-
 fn sink_writer(sink: &mut Sink) -> &mut dyn Write {
     match sink {
-        Sink::Atomic { temp, .. } => temp,
+        Sink::Atomic(a) => &mut a.temp,
         Sink::Stream(w) => w,
         Sink::Child(c) => c,
     }
@@ -198,7 +356,7 @@ impl Seek for Output {
             return cursor.seek(pos);
         }
         match &mut self.sink {
-            Some(Sink::Atomic { temp, .. }) => temp.seek(pos),
+            Some(Sink::Atomic(a)) => a.temp.seek(pos),
             _ => Err(io::Error::new(
                 io::ErrorKind::Unsupported,
                 format!("{} is not seekable", self.name),

@@ -1,0 +1,148 @@
+//! Which file is which: the same file by device and inode (not by name), and what each
+//! file looked like when it was read, so that a write can refuse to replace a file that
+//! someone else changed in between (shared storage, two jobs on one scene).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::SystemTime;
+
+use super::logical::LogicalName;
+
+/// What identifies a file's version: device, inode, size and modification time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Stamp {
+    dev: u64,
+    ino: u64,
+    len: u64,
+    mtime: Option<SystemTime>,
+}
+
+impl Stamp {
+    pub(crate) fn of(meta: &std::fs::Metadata) -> Stamp {
+        #[cfg(unix)]
+        let (dev, ino) = {
+            use std::os::unix::fs::MetadataExt;
+            (meta.dev(), meta.ino())
+        };
+        #[cfg(not(unix))]
+        let (dev, ino) = (0, 0);
+        Stamp {
+            dev,
+            ino,
+            len: meta.len(),
+            mtime: meta.modified().ok(),
+        }
+    }
+
+    /// What changed between `self` (then) and `now`, in words; None when nothing did.
+    pub(crate) fn change(&self, now: &Stamp) -> Option<String> {
+        if (self.dev, self.ino) != (now.dev, now.ino) {
+            Some("it was replaced by another file".into())
+        } else if self.len != now.len {
+            Some(format!("its size went from {} to {} bytes", self.len, now.len))
+        } else if self.mtime != now.mtime {
+            Some("its modification time changed".into())
+        } else {
+            None
+        }
+    }
+}
+
+/// Files read by this process, by canonical path (bounded: the oldest are forgotten).
+static READ: Mutex<Option<HashMap<PathBuf, Stamp>>> = Mutex::new(None);
+const REMEMBERED: usize = 4096;
+
+/// Remembers how `path` looked when it was read.
+pub(crate) fn remember(path: &Path, meta: &std::fs::Metadata) {
+    if !meta.is_file() {
+        return;
+    }
+    let Ok(key) = std::fs::canonicalize(path) else {
+        return;
+    };
+    if let Ok(mut map) = READ.lock() {
+        let map = map.get_or_insert_with(HashMap::new);
+        if map.len() >= REMEMBERED && !map.contains_key(&key) {
+            map.clear();
+        }
+        map.insert(key, Stamp::of(meta));
+    }
+}
+
+/// How `path` looked when this process last read it (or wrote it).
+pub(crate) fn recall(path: &Path) -> Option<Stamp> {
+    let key = std::fs::canonicalize(path).ok()?;
+    READ.lock().ok()?.as_ref()?.get(&key).copied()
+}
+
+/// True when the logical names `a` and `b` are the same existing file (device and inode,
+/// so `./x.ma`, `x.ma`, a symlink to it and a hard link all match; `-` and commands never
+/// do).
+pub fn same_file(a: &str, b: &str) -> bool {
+    fn path_of(name: &str) -> Option<PathBuf> {
+        match LogicalName::parse(name).ok()? {
+            LogicalName::Path(p) | LogicalName::Mmap(p) => Some(p),
+            _ => None,
+        }
+    }
+    match (path_of(a), path_of(b)) {
+        (Some(x), Some(y)) => same_file::is_same_file(x, y).unwrap_or(false),
+        _ => false,
+    }
+}
+
+/// Refuses to write `output` when it is the file `input` (by device and inode): a command
+/// whose output is another kind of file must never replace its input. An error for the
+/// caller (CLI exit 2) that says what to do instead.
+pub fn ensure_not_input(input: &str, output: &str) -> crate::Result<()> {
+    if same_file(input, output) {
+        return Err(crate::Error::Invalid(format!(
+            "the output {output} is the input file {input}: write the result elsewhere"
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses to rewrite the input `input` as `output` unless `in_place` says so (as `set`
+/// does): `-o` naming the input by any path, link or hard link is refused.
+pub fn ensure_in_place(input: &str, output: &str, in_place: bool) -> crate::Result<()> {
+    if !in_place && same_file(input, output) {
+        return Err(crate::Error::Invalid(format!(
+            "-o {output} is the input file {input}: use --in-place to rewrite it"
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_file_by_inode_not_by_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.ma");
+        std::fs::write(&a, b"x").unwrap();
+        let a_str = a.to_str().unwrap();
+        let dotted = format!("{}/./a.ma", dir.path().display());
+        assert!(same_file(a_str, &dotted));
+        #[cfg(unix)]
+        {
+            let hard = dir.path().join("hard.ma");
+            std::fs::hard_link(&a, &hard).unwrap();
+            assert!(same_file(a_str, hard.to_str().unwrap()));
+            let soft = dir.path().join("soft.ma");
+            std::os::unix::fs::symlink(&a, &soft).unwrap();
+            assert!(same_file(a_str, soft.to_str().unwrap()));
+        }
+        let other = dir.path().join("b.ma");
+        std::fs::write(&other, b"x").unwrap();
+        assert!(!same_file(a_str, other.to_str().unwrap()));
+        assert!(!same_file(a_str, "-"));
+        assert!(!same_file(a_str, dir.path().join("new.ma").to_str().unwrap()));
+        assert!(ensure_not_input(a_str, &dotted).is_err());
+        assert!(ensure_in_place(a_str, &dotted, true).is_ok());
+        assert!(ensure_in_place(a_str, &dotted, false).is_err());
+    }
+}
