@@ -87,9 +87,12 @@ pub struct ImportArgs {
     scene: String,
     /// The curves: .anim, mayaio's JSON form, or another scene.
     curves: String,
-    /// The scene to write (`-` for stdout; may be the input scene).
+    /// The scene to write (`-` for stdout; the input scene itself only with --in-place).
     #[arg(short, long)]
     output: String,
+    /// Allow -o to be the input scene (rewritten atomically).
+    #[arg(long)]
+    in_place: bool,
     /// Target objects: with --by-order, clipboard row i goes onto the i-th; otherwise
     /// only the curves of these nodes are pasted.
     #[arg(long, value_delimiter = ',')]
@@ -566,6 +569,7 @@ fn eval(ctx: &Ctx, a: EvalArgs) -> CmdResult {
 }
 
 fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
+    mayaio::io::ensure_not_input(&a.input, &a.output)?;
     let mut file = load(ctx, &a.input, a.read, a.from)?;
     let to =
         a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") {
@@ -586,6 +590,7 @@ fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
 }
 
 fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
+    mayaio::io::ensure_not_input(&a.scene, &a.output)?;
     let data = ctx.opener.read(&a.scene)?;
     let scene = scene_of(&a.scene, data)?;
     let options = ExportOptions {
@@ -625,6 +630,7 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
 }
 
 fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
+    mayaio::io::ensure_in_place(&a.scene, &a.output, a.in_place)?;
     let data = ctx.opener.read(&a.scene)?;
     let mut scene = scene_of(&a.scene, data)?;
     let file = load(ctx, &a.curves, a.read, None)?;

@@ -33,6 +33,16 @@ impl From<std::io::Error> for Failure {
 pub type CmdResult = Result<(), Failure>;
 
 pub(crate) fn finish(result: CmdResult) -> i32 {
+    // An input that shrank under its memory map was read (in part) as zeros: whatever the
+    // command reported, it was not about the file.
+    let damaged = mayaio::io::damaged_inputs();
+    let result = match result {
+        Ok(()) if !damaged.is_empty() => Err(Failure::Error(mayaio::Error::io(
+            damaged.join(", "),
+            std::io::Error::other("the file changed (it shrank) while it was being read"),
+        ))),
+        other => other,
+    };
     match result {
         Ok(()) => 0,
         Err(Failure::Usage(msg)) => {

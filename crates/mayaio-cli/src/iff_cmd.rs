@@ -464,6 +464,7 @@ fn check(ctx: &Ctx, a: CheckArgs) -> CmdResult {
 }
 
 fn cat(ctx: &Ctx, a: CatArgs) -> CmdResult {
+    mayaio::io::ensure_not_input(&a.file, &a.output)?;
     let data = ctx.opener.read(&a.file)?;
     let doc = iff::parse_with(&data, &a.width.options()).map_err(|e| e.with_source(&a.file))?;
     let node = doc

@@ -31,6 +31,17 @@ struct Cli {
     /// Directories searched for relative input names (like flib's FLsetpath); repeatable.
     #[arg(long = "search-path", global = true, value_name = "DIR")]
     search_path: Vec<String>,
+    /// Most bytes a compressed input (.gz, .Z) may inflate to, or a stream of unknown size
+    /// (pipe, device, stdin) may hold: `4GiB` (default), `500M`, `0` for no limit.
+    #[arg(long, global = true, value_name = "SIZE", value_parser = parse_size)]
+    max_inflate: Option<u64>,
+    /// Most decompressed bytes per compressed byte, checked past the first 16 MiB
+    /// (default 100; 0 for no limit).
+    #[arg(long, global = true, value_name = "N")]
+    max_inflate_ratio: Option<u64>,
+    /// Replace read-only output files (their mode is kept); without it they are refused.
+    #[arg(long, global = true)]
+    force: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -80,6 +91,11 @@ enum Command {
     ToJson(scene_cmd::ToJsonArgs),
 }
 
+fn parse_size(text: &str) -> Result<u64, String> {
+    mayaio::io::Limits::parse_size(text)
+        .ok_or_else(|| format!("'{text}' is not a size (4GiB, 500M, 1000000, 0 for none)"))
+}
+
 /// Runs the command line `args` (including the program name) and returns the exit code.
 pub fn run<I, T>(args: I) -> i32
 where
@@ -94,6 +110,14 @@ where
             return code;
         }
     };
+    // Temporary files of unfinished writes go away on SIGINT/SIGTERM/SIGHUP.
+    mayaio::io::cleanup_on_signals();
+    let defaults = mayaio::io::Limits::default();
+    let limits = mayaio::io::Limits {
+        max_inflate: cli.max_inflate.unwrap_or(defaults.max_inflate),
+        max_ratio: cli.max_inflate_ratio.unwrap_or(defaults.max_ratio),
+    };
+    mayaio::io::set_default_limits(limits);
     let mut search = mayaio::io::SearchPath::new();
     for dir in &cli.search_path {
         search.add_list(dir);
@@ -102,7 +126,9 @@ where
         opener: mayaio::io::Opener::new()
             .allow_exec(cli.allow_exec)
             .allow_remote(cli.allow_remote)
-            .search_path(search),
+            .search_path(search)
+            .limits(limits)
+            .force(cli.force),
     };
     let result = match cli.command {
         Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),

@@ -70,6 +70,9 @@ pub struct ImportArgs {
     /// Units default to the scene's.
     #[arg(long)]
     scene: Option<String>,
+    /// Allow -o to be the --scene file itself (rewritten atomically).
+    #[arg(long, requires = "scene")]
+    in_place: bool,
     /// Channel names in column order (`node.attr`), comma-separated.
     #[arg(long, value_delimiter = ',', conflicts_with = "channels_file")]
     channels: Vec<String>,
@@ -153,6 +156,7 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
 }
 
 fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
+    mayaio::io::ensure_not_input(&a.input, &a.output)?;
     let mut wanted = a.channels.clone();
     wanted.extend(a.channel_names.iter().cloned());
     let (anim, names) = load_named(ctx, &a.input, a.read, &wanted)?;
@@ -237,6 +241,10 @@ fn guess_output(channel: &str) -> OutputKind {
 }
 
 fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
+    match &a.scene {
+        Some(scene) => mayaio::io::ensure_in_place(scene, &a.output, a.in_place)?,
+        None => mayaio::io::ensure_not_input(&a.input, &a.output)?,
+    }
     let data = read_mov(ctx, &a.input)?;
     let mut channels = a.channels.clone();
     if let Some(list) = &a.channels_file {

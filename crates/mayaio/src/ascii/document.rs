@@ -182,6 +182,8 @@ impl Document {
         } else {
             record::scan_range(&source, 0, source.len(), 1)
         };
+        // A file that shrank under its memory map was scanned on zeros: an error.
+        source.check()?;
         Document::from_scan(source, scanned, options.lenient)
     }
 

@@ -612,6 +612,7 @@ pub fn convert(
             "choose premultiply or unpremultiply, not both".into(),
         ));
     }
+    crate::io::ensure_not_input(src, dst)?;
     let format = match options.format.or_else(|| FileFormat::from_name(dst)) {
         Some(f) => f,
         None => {

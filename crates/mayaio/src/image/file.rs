@@ -19,6 +19,8 @@ pub struct ImageFile<D: AsRef<[u8]>> {
     swap_alpha: bool,
     /// Laid out like OpenImageIO's 16-bit RGBA RLE output (the fix may be forced).
     oiio_like: bool,
+    /// The file's name, for errors (see [`ImageFile::set_source`]).
+    source: Option<String>,
 }
 
 impl<D: AsRef<[u8]>> std::fmt::Debug for ImageFile<D> {
@@ -208,6 +210,7 @@ impl<D: AsRef<[u8]>> ImageFile<D> {
     /// Parses and checks the structure; fails on anything that is not a readable image.
     pub fn new(data: D) -> crate::Result<ImageFile<D>> {
         let mut structure = structure::parse(data.as_ref())?;
+        crate::io::check_bytes(data.as_ref(), "<input>")?;
         let verdict = oiio_alpha_verdict(data.as_ref(), &structure);
         match verdict {
             AlphaVerdict::Swapped => {
@@ -232,6 +235,7 @@ impl<D: AsRef<[u8]>> ImageFile<D> {
             structure,
             swap_alpha: verdict == AlphaVerdict::Swapped,
             oiio_like,
+            source: None,
         })
     }
 
@@ -269,6 +273,7 @@ impl<D: AsRef<[u8]>> ImageFile<D> {
 
     /// Names a source in every diagnostic (call with the file name after opening).
     pub fn set_source(&mut self, name: &str) {
+        self.source = Some(name.to_string());
         for d in &mut self.structure.diagnostics {
             d.location.source.get_or_insert_with(|| name.to_string());
         }
@@ -321,7 +326,10 @@ impl<D: AsRef<[u8]>> ImageFile<D> {
 
     /// Decodes with options (region, zoom, lookup tables, threads).
     pub fn read_with(&self, options: &ReadOptions) -> crate::Result<Image> {
-        decode::decode(self.bytes(), &self.structure, self.swap_alpha, options)
+        let image = decode::decode(self.bytes(), &self.structure, self.swap_alpha, options);
+        // A file that shrank under its memory map decoded zeros: an error, whatever came out.
+        crate::io::check_bytes(self.bytes(), self.source.as_deref().unwrap_or("<input>"))?;
+        image
     }
 
     /// Decodes the whole image.

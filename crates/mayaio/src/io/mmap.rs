@@ -123,6 +123,37 @@ pub fn damaged_inputs() -> Vec<String> {
     names
 }
 
+/// True when `bytes` lie in a mapping that a fault damaged (the file shrank under it).
+/// Readers generic over their byte source use this where [`super::Data::check`] is not
+/// at hand.
+pub fn is_damaged(bytes: &[u8]) -> bool {
+    if FAULTS.load(Ordering::Acquire) == 0 || bytes.is_empty() {
+        return false;
+    }
+    let (start, end) = (bytes.as_ptr() as usize, bytes.as_ptr() as usize + bytes.len());
+    SLOTS.iter().any(|s| {
+        let (a, b) = (s.start.load(Ordering::Acquire), s.end.load(Ordering::Acquire));
+        a != 0 && start < b && a < end && s.damaged.load(Ordering::Acquire)
+    })
+}
+
+/// [`is_damaged`] as an error naming `name`.
+pub fn check_bytes(bytes: &[u8], name: &str) -> crate::Result<()> {
+    if is_damaged(bytes) {
+        return Err(changed_error(name));
+    }
+    Ok(())
+}
+
+pub(crate) fn changed_error(name: &str) -> crate::Error {
+    crate::Error::io(
+        name,
+        std::io::Error::other(
+            "the file changed (it shrank) while it was being read: what was read is not the file; read it again",
+        ),
+    )
+}
+
 /// How many faults the guard turned into zero pages (0 on a quiet run).
 pub fn guarded_faults() -> usize {
     FAULTS.load(Ordering::Acquire)

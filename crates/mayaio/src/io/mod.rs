@@ -41,7 +41,7 @@ pub use inflate::{
 };
 pub use logical::LogicalName;
 pub use lzw::{compress_lzw, decompress_lzw, LzwReader};
-pub use mmap::{damaged_inputs, guarded_faults, Mapping};
+pub use mmap::{check_bytes, damaged_inputs, guarded_faults, Mapping};
 pub use opener::{Data, Opener};
 pub use output::Output;
 pub use search_path::SearchPath;

@@ -59,12 +59,7 @@ impl Data {
     /// when it is done.
     pub fn check(&self) -> crate::Result<()> {
         match self {
-            Data::Mapped(m) if m.is_damaged() => Err(crate::Error::io(
-                m.name(),
-                io::Error::other(
-                    "the file changed (it shrank) while it was being read: what was read is not the file; read it again",
-                ),
-            )),
+            Data::Mapped(m) if m.is_damaged() => Err(mmap::changed_error(m.name())),
             _ => Ok(()),
         }
     }

@@ -69,6 +69,7 @@ impl ReadOptions {
 pub fn read(name: &str, options: &ReadOptions) -> Result<(AnimFile, Vec<Diagnostic>)> {
     let data = crate::io::read(name)?;
     let (file, mut diags) = read_bytes(&data, options).map_err(|e| e.with_source(name))?;
+    data.check()?;
     for d in &mut diags {
         d.location.source.get_or_insert_with(|| name.to_string());
     }

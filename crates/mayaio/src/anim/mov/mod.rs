@@ -79,7 +79,9 @@ impl MovData {
 /// Reads a `.mov` file (any [`crate::io`] logical name).
 pub fn read(name: &str) -> Result<MovData> {
     let data = crate::io::read(name)?;
-    read_bytes(&data).map_err(|e| e.with_source(name))
+    let mov = read_bytes(&data).map_err(|e| e.with_source(name))?;
+    data.check()?;
+    Ok(mov)
 }
 
 /// Parses `.mov` text: blank lines are skipped; every other line must hold the same
