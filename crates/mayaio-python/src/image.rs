@@ -91,22 +91,59 @@ fn parse_zoom(zoom: Option<&str>) -> PyResult<Zoom> {
     }
 }
 
+/// A coordinate or size from Python: any int, checked here so that a negative or huge
+/// value is a ValueError naming it (not an OverflowError).
+fn coordinate(what: &str, v: i64) -> PyResult<u32> {
+    u32::try_from(v).map_err(|_| {
+        PyValueError::new_err(format!(
+            "{what}={v} is out of range: coordinates and sizes are 0..{}",
+            u32::MAX
+        ))
+    })
+}
+
+fn parse_region(region: Option<(i64, i64, i64, i64)>) -> PyResult<Option<Region>> {
+    let Some((x, y, w, h)) = region else {
+        return Ok(None);
+    };
+    Ok(Some(Region::new(
+        coordinate("x", x)?,
+        coordinate("y", y)?,
+        coordinate("width", w)?,
+        coordinate("height", h)?,
+    )))
+}
+
+/// A thread count from Python (None or 0: every core), checked by the library's rule.
+fn parse_threads(threads: Option<i64>) -> PyResult<Option<usize>> {
+    let Some(t) = threads else { return Ok(None) };
+    let n = usize::try_from(t).map_err(|_| {
+        PyValueError::new_err(format!(
+            "threads={t}: give a positive count (None or 0 uses every core)"
+        ))
+    })?;
+    image::check_threads(Some(n)).py_err()?;
+    Ok(Some(n))
+}
+
 #[allow(clippy::too_many_arguments)]
 fn read_options(
-    threads: Option<usize>,
-    region: Option<(u32, u32, u32, u32)>,
+    threads: Option<i64>,
+    region: Option<(i64, i64, i64, i64)>,
     zoom: Option<&str>,
     lut: Option<&Bound<'_, PyAny>>,
     colour: bool,
     depth: bool,
+    max_pixels: Option<u64>,
 ) -> PyResult<ReadOptions> {
     Ok(ReadOptions {
-        threads,
-        region: region.map(|(x, y, w, h)| Region::new(x, y, w, h)),
+        threads: parse_threads(threads)?,
+        region: parse_region(region)?,
         zoom: parse_zoom(zoom)?,
         lut: parse_lut(lut)?,
         colour,
         depth,
+        max_pixels: max_pixels.unwrap_or(image::DEFAULT_MAX_PIXELS),
     })
 }
 
@@ -162,19 +199,20 @@ impl PyImageFile {
     }
 
     /// Decodes (all or `region=(x, y, w, h)`, top-down) -> (pixels | None, depth | None).
-    #[pyo3(signature = (*, threads=None, region=None, zoom=None, lut=None, colour=true, depth=true))]
+    #[pyo3(signature = (*, threads=None, region=None, zoom=None, lut=None, colour=true, depth=true, max_pixels=None))]
     #[allow(clippy::too_many_arguments)]
     fn read<'py>(
         &self,
         py: Python<'py>,
-        threads: Option<usize>,
-        region: Option<(u32, u32, u32, u32)>,
+        threads: Option<i64>,
+        region: Option<(i64, i64, i64, i64)>,
         zoom: Option<&str>,
         lut: Option<&Bound<'py, PyAny>>,
         colour: bool,
         depth: bool,
+        max_pixels: Option<u64>,
     ) -> PyResult<Arrays<'py>> {
-        let options = read_options(threads, region, zoom, lut, colour, depth)?;
+        let options = read_options(threads, region, zoom, lut, colour, depth, max_pixels)?;
         let file = self.inner.read().map_err(|_| poisoned())?;
         let img = py.detach(|| file.read_with(&options)).py_err()?;
         drop(file);
@@ -227,7 +265,8 @@ impl PyImageFile {
     }
 
     /// Every channel at (x, y), y counted from the top (a dict).
-    fn pixel<'py>(&self, py: Python<'py>, x: u32, y: u32) -> PyResult<Bound<'py, PyAny>> {
+    fn pixel<'py>(&self, py: Python<'py>, x: i64, y: i64) -> PyResult<Bound<'py, PyAny>> {
+        let (x, y) = (coordinate("x", x)?, coordinate("y", y)?);
         let p = self
             .inner
             .read()
@@ -277,19 +316,20 @@ fn image_open(py: Python<'_>, source: &Bound<'_, PyAny>) -> PyResult<PyImageFile
 
 /// Reads a whole image -> (pixels | None, depth | None, info dict).
 #[pyfunction]
-#[pyo3(signature = (source, *, threads=None, region=None, zoom=None, lut=None, colour=true, depth=true))]
+#[pyo3(signature = (source, *, threads=None, region=None, zoom=None, lut=None, colour=true, depth=true, max_pixels=None))]
 #[allow(clippy::too_many_arguments)]
 fn image_read<'py>(
     py: Python<'py>,
     source: &Bound<'py, PyAny>,
-    threads: Option<usize>,
-    region: Option<(u32, u32, u32, u32)>,
+    threads: Option<i64>,
+    region: Option<(i64, i64, i64, i64)>,
     zoom: Option<&str>,
     lut: Option<&Bound<'py, PyAny>>,
     colour: bool,
     depth: bool,
+    max_pixels: Option<u64>,
 ) -> PyResult<ReadResult<'py>> {
-    let options = read_options(threads, region, zoom, lut, colour, depth)?;
+    let options = read_options(threads, region, zoom, lut, colour, depth, max_pixels)?;
     let (file, _) = open_source(py, source)?;
     let img = py.detach(|| file.read_with(&options)).py_err()?;
     let info = json_to_py(py, &file.info())?;
@@ -515,8 +555,9 @@ fn image_write<'py>(
     tile_size: u32,
     aspect: (u16, u16),
     origin: (i32, i32),
-    threads: Option<usize>,
+    threads: Option<i64>,
 ) -> PyResult<Option<Bound<'py, PyBytes>>> {
+    let threads = parse_threads(threads)?;
     let img = image_from(pixels, depth, channels)?;
     let options = WriteOptions {
         compression: parse_compression(compression)?,

@@ -8,7 +8,13 @@
 //! - nodes used (setAttr, connectAttr, parent, select, relationship, `-p`) before any
 //!   createNode or file reference could provide them;
 //! - duplicate node names at one DAG level;
-//! - node statements (`setAttr ".a"`) with no current node.
+//! - node statements (`setAttr ".a"`) with no current node;
+//! - setAttr of an index range (`.vt[0:999]`) whose value count is not the range's
+//!   element count times the attribute's arity (known attributes and `-type` compounds).
+//!
+//! Memory is bounded per statement: statements are parsed keeping at most
+//! [`KEPT_ARGUMENTS`] positional arguments, the rest only counted (every token is still
+//! lexed and checked), so a 500 MB setAttr costs no more than a small one.
 
 use std::collections::{HashMap, HashSet};
 
@@ -147,6 +153,40 @@ const DEFAULT_NODES: &[&str] = &[
     "defaultArnoldDisplayDriver",
 ];
 
+/// Positional arguments kept per statement while checking (the rest are counted).
+pub const KEPT_ARGUMENTS: usize = 4096;
+
+/// Values per element of a numeric type, for the array-size check.
+fn arity(type_name: &str) -> Option<u64> {
+    Some(match type_name {
+        "bool" | "byte" | "char" | "short" | "long" | "int" | "enum" | "float" | "double"
+        | "doubleLinear" | "doubleAngle" | "floatLinear" | "floatAngle" | "time" => 1,
+        "float2" | "double2" | "long2" | "short2" => 2,
+        "float3" | "double3" | "long3" | "short3" | "reflectance" | "spectrum" => 3,
+        "double4" => 4,
+        _ => return None,
+    })
+}
+
+/// `.a.b[3:10]` -> (`b`, 8 elements): the last attribute name and its index range.
+fn plug_range(plug: &[u8]) -> Option<(&[u8], u64)> {
+    let open = memchr::memrchr(b'[', plug)?;
+    if plug.last() != Some(&b']') {
+        return None;
+    }
+    let inside = std::str::from_utf8(&plug[open + 1..plug.len() - 1]).ok()?;
+    let (a, b) = inside.split_once(':')?;
+    let (a, b): (u64, u64) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+    if b < a {
+        return None;
+    }
+    let name_start = plug[..open]
+        .iter()
+        .rposition(|&c| c == b'.' || c == b']')
+        .map_or(0, |i| i + 1);
+    Some((&plug[name_start..open], b - a + 1))
+}
+
 struct Checker<'d> {
     doc: &'d Document,
     problems: Vec<Diagnostic>,
@@ -163,6 +203,8 @@ struct Checker<'d> {
     defaults: HashSet<&'static [u8]>,
     highest: Option<(Section, u32)>,
     has_context: bool,
+    /// Type of the current node (createNode's), when known.
+    node_type: Option<String>,
 }
 
 /// Leaf of a DAG path (`|a|b` -> `b`).
@@ -238,7 +280,7 @@ impl<'d> Checker<'d> {
         if !s.is_complete() {
             return; // already reported as a broken end of input
         }
-        let parsed = match s.parse() {
+        let (parsed, positional) = match s.parse_capped(KEPT_ARGUMENTS) {
             Ok(p) => p,
             Err(e) => {
                 let (location, message) = match &e {
@@ -308,6 +350,7 @@ impl<'d> Checker<'d> {
             },
             Command::CreateNode => {
                 self.has_context = true;
+                self.node_type = arg(0).map(|t| String::from_utf8_lossy(&t).into_owned());
                 let parent = parsed.flag_value("p").map(|a| a.bytes().into_owned());
                 if let Some(p) = &parent {
                     self.require(&s, p, "parent");
@@ -328,6 +371,7 @@ impl<'d> Checker<'d> {
             }
             Command::Select => {
                 self.has_context = true;
+                self.node_type = None;
                 for a in &parsed.args {
                     self.require(&s, &a.bytes(), "node");
                 }
@@ -348,6 +392,11 @@ impl<'d> Checker<'d> {
                 } else {
                     parsed.args.last().map(|a| a.bytes().into_owned())
                 };
+                if command == Command::SetAttr {
+                    if let Some(t) = &target {
+                        self.array_size(&s, &parsed, t, positional);
+                    }
+                }
                 match target {
                     Some(t) if command == Command::SetAttr && !t.starts_with(b".") => {
                         self.require(&s, plug_node(&t), "node")
@@ -386,6 +435,47 @@ impl<'d> Checker<'d> {
         }
     }
 
+    /// A setAttr of an index range holds exactly elements x arity values.
+    fn array_size(
+        &mut self,
+        s: &Statement<'_>,
+        parsed: &super::parse::Parsed<'_>,
+        plug: &[u8],
+        positional: usize,
+    ) {
+        let values = positional.saturating_sub(1) as u64;
+        let Some((attr, elements)) = plug_range(plug) else {
+            return;
+        };
+        if values == 0 {
+            return;
+        }
+        let type_name = match parsed.flag_value("type") {
+            Some(t) => Some(String::from_utf8_lossy(&t.bytes()).into_owned()),
+            None => {
+                let (Some(node_type), Ok(attr)) = (&self.node_type, std::str::from_utf8(attr))
+                else {
+                    return;
+                };
+                super::schema::Schema::builtin()
+                    .attribute(node_type, attr)
+                    .map(|d| d.type_name.clone())
+            }
+        };
+        let Some(per) = type_name.as_deref().and_then(arity) else {
+            return;
+        };
+        let expected = elements.saturating_mul(per);
+        if values != expected {
+            let msg = format!(
+                "setAttr \"{}\" holds {values} values; {elements} elements of {} need {expected}",
+                String::from_utf8_lossy(plug),
+                type_name.unwrap_or_default()
+            );
+            self.at(s, Severity::Error, "array-size", msg);
+        }
+    }
+
     fn no_context(&mut self, s: &Statement<'_>) {
         let msg = format!(
             "{} acts on the current node, but no createNode or select came before it",
@@ -410,6 +500,7 @@ pub fn check(doc: &Document) -> CheckReport {
         defaults: DEFAULT_NODES.iter().map(|n| n.as_bytes()).collect(),
         highest: None,
         has_context: false,
+        node_type: None,
     };
     let mut location = Location::text(0, 1, 1);
     location.source = doc.name().map(str::to_string);

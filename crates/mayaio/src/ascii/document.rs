@@ -863,6 +863,16 @@ impl<'d> Statement<'d> {
         })
     }
 
+    /// [`Statement::parse`] keeping only the first `keep` positional arguments, and their
+    /// total count (see [`parse::parse_capped`]).
+    pub fn parse_capped(&self, keep: usize) -> crate::Result<(Parsed<'d>, usize)> {
+        let text = self.text();
+        parse::parse_capped(text, keep).map_err(|e| {
+            let loc = self.location_of(e.offset);
+            crate::Error::format_at(loc, e.expected, e.found)
+        })
+    }
+
     /// The location of byte `offset` of the statement's text.
     pub fn location_of(&self, offset: usize) -> Location {
         let mut loc = self.location();

@@ -184,6 +184,14 @@ fn describe(text: &[u8], t: &Token) -> String {
 
 /// Parses one statement's text (from its command word to its `;`).
 pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
+    parse_capped(text, usize::MAX).map(|(p, _)| p)
+}
+
+/// [`parse`] that keeps only the first `keep` positional arguments (every token is still
+/// lexed and checked) and returns how many there were: bounded memory for a statement of
+/// any size (a 500 MB setAttr), at scan speed.
+pub fn parse_capped(text: &[u8], keep: usize) -> Result<(Parsed<'_>, usize), ParseError> {
+    let mut total = 0usize;
     let mut lexer = Lexer::new(text);
     let first = match lexer.next() {
         Some(t) => t?,
@@ -220,7 +228,10 @@ pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
             if lenient {
                 // A foreign block statement (`{ ... }`) may be followed by nothing at all,
                 // but a stray token after ';' is kept as an argument.
-                parsed.args.push(simple_arg(text, &token));
+                if parsed.args.len() < keep {
+                    parsed.args.push(simple_arg(text, &token));
+                }
+                total += 1;
                 continue;
             }
             return Err(LexError {
@@ -262,12 +273,15 @@ pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
                     spec,
                     span: token.start..token.end,
                     args: first_arg..parsed.flag_args.len(),
-                    position: parsed.args.len(),
+                    position: total,
                 });
             }
             _ => {
                 let arg = value(text, token, &mut lexer, lenient)?;
-                parsed.args.push(arg);
+                if parsed.args.len() < keep {
+                    parsed.args.push(arg);
+                }
+                total += 1;
             }
         }
     }
@@ -278,7 +292,7 @@ pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
             found: "end of statement".into(),
         });
     }
-    Ok(parsed)
+    Ok((parsed, total))
 }
 
 fn simple_arg<'a>(text: &'a [u8], t: &Token) -> Arg<'a> {

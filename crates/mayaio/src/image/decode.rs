@@ -70,6 +70,54 @@ pub struct ReadOptions {
     pub colour: bool,
     /// Decode depth (when the file has it).
     pub depth: bool,
+    /// Most pixels one read may produce or decode (the region, and the result after
+    /// zoom); 0 means no limit. Default [`DEFAULT_MAX_PIXELS`]. With it, a hostile header
+    /// cannot make a read allocate more than the budget's output plus one tile's planes.
+    pub max_pixels: u64,
+}
+
+/// Default [`ReadOptions::max_pixels`]: 2^28 pixels (16384 x 16384; 1 GiB of 8-bit RGBA).
+pub const DEFAULT_MAX_PIXELS: u64 = 1 << 28;
+/// Most worker threads a read or write may ask for.
+pub const MAX_THREADS: usize = 256;
+
+/// Checks a requested thread count (`None` / 0: all cores).
+pub fn check_threads(threads: Option<usize>) -> crate::Result<()> {
+    match threads {
+        Some(n) if n > MAX_THREADS => Err(Error::Invalid(format!(
+            "threads={n}: at most {MAX_THREADS} worker threads (None or 0 uses every core)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+impl ReadOptions {
+    /// Checks the options against a `width` x `height` image before anything is decoded:
+    /// the region is inside, the thread count is sane, and neither the decoded region nor
+    /// the zoomed result exceeds [`ReadOptions::max_pixels`].
+    pub fn validate(&self, width: u32, height: u32) -> crate::Result<()> {
+        check_threads(self.threads)?;
+        let region = self.region.unwrap_or(Region::new(0, 0, width, height));
+        region.check(width, height)?;
+        let budget = self.max_pixels;
+        let decoded = u64::from(region.width) * u64::from(region.height);
+        if budget > 0 && decoded > budget {
+            return Err(Error::Invalid(format!(
+                "decoding {}x{} = {decoded} pixels exceeds the pixel budget of {budget} (max_pixels)",
+                region.width, region.height
+            )));
+        }
+        let (zw, zh) = self.zoom.size(region.width, region.height);
+        let zoomed = u64::from(zw) * u64::from(zh);
+        let too_big = zw == u32::MAX || zh == u32::MAX || (budget > 0 && zoomed > budget);
+        if too_big {
+            return Err(Error::Invalid(format!(
+                "zoom {:?} of {}x{} gives {zw}x{zh} pixels, beyond the pixel budget of {budget} (max_pixels)",
+                self.zoom, region.width, region.height
+            )));
+        }
+        Ok(())
+    }
 }
 
 impl Default for ReadOptions {
@@ -81,6 +129,7 @@ impl Default for ReadOptions {
             lut: None,
             colour: true,
             depth: true,
+            max_pixels: DEFAULT_MAX_PIXELS,
         }
     }
 }
@@ -511,10 +560,10 @@ pub fn decode(
     options: &ReadOptions,
 ) -> crate::Result<Image> {
     let f: &Format = &structure.format;
+    options.validate(f.width, f.height)?;
     let region = options
         .region
         .unwrap_or(Region::new(0, 0, f.width, f.height));
-    region.check(f.width, f.height)?;
     if let Some(lut) = &options.lut {
         lut.check(f.bits, f.channels)?;
     }

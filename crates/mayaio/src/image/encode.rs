@@ -321,6 +321,7 @@ pub fn write_to<W: Write + Seek>(
     // One row of tiles at a time: encoded in parallel, written in order.
     let per_row = image.width.div_ceil(options.tile_size).max(1) as usize;
     let compression = options.compression;
+    super::decode::check_threads(options.threads)?;
     let workers = Workers::new(options.threads)?;
     for row in rects.chunks(per_row) {
         let encoded = workers.map(options.threads, row, |&r| {

@@ -158,6 +158,11 @@ fn oiio_alpha_verdict(data: &[u8], s: &Structure) -> AlphaVerdict {
     let (mut busy_hi, mut busy_lo) = (0u64, 0u64);
     let mut asymmetric = false;
     for (i, t) in rle_tiles.iter().enumerate() {
+        // OpenImageIO writes 64x64 tiles; a huge tile is not its layout (and expanding it
+        // here would allocate before any read asked for pixels).
+        if t.rect.area() > 1 << 16 {
+            return AlphaVerdict::NotOiio;
+        }
         let Ok(planes) = expand_tile(data, t, 8) else {
             return AlphaVerdict::NotOiio;
         };

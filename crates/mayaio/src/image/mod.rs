@@ -41,7 +41,7 @@ pub mod tiles;
 pub mod zoom;
 
 pub use convert::{ConvertOptions, DepthOutput, FileFormat};
-pub use decode::{ReadOptions, Region};
+pub use decode::{check_threads, ReadOptions, Region, DEFAULT_MAX_PIXELS, MAX_THREADS};
 pub use encode::{encode, write_file, WriteOptions};
 pub use file::{DecodedTile, ImageFile, Info, Line, PixelValue};
 pub use header::{Bits, Channels, Compression, Header};

@@ -431,4 +431,123 @@ mod tests {
             "new files should be readable by others (mode {mode:o})"
         );
     }
+
+    #[cfg(unix)]
+    #[test]
+    fn read_only_targets_are_refused_unless_forced_and_keep_their_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("locked.ma");
+        std::fs::write(&p, b"mine").unwrap();
+        std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let name = p.to_str().unwrap();
+        let e = Opener::new().create(name).err().expect("refused");
+        assert!(matches!(e, crate::Error::NotPermitted(_)), "{e}");
+        assert!(e.to_string().contains("read-only"), "{e}");
+        assert_eq!(std::fs::read(&p).unwrap(), b"mine");
+        let mut out = Opener::new().force(true).create(name).unwrap();
+        out.write_all(b"forced").unwrap();
+        out.commit().unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"forced");
+        let mode = std::fs::metadata(&p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o444);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn dangling_symlinks_are_written_through_and_stay_links() {
+        let dir = tempfile::tempdir().unwrap();
+        let link = dir.path().join("link.ma");
+        std::os::unix::fs::symlink("sub/../real.ma", &link).unwrap();
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        super::super::write(link.to_str().unwrap(), b"through").unwrap();
+        let meta = std::fs::symlink_metadata(&link).unwrap();
+        assert!(meta.file_type().is_symlink(), "the link was replaced");
+        assert_eq!(
+            std::fs::read(dir.path().join("real.ma")).unwrap(),
+            b"through"
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_split_hard_link_is_reported() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static SEEN: AtomicUsize = AtomicUsize::new(0);
+        fn count(m: &str) {
+            if m.contains("hard links") {
+                SEEN.fetch_add(1, Ordering::SeqCst);
+            }
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.ma");
+        let b = dir.path().join("b.ma");
+        std::fs::write(&a, b"old").unwrap();
+        std::fs::hard_link(&a, &b).unwrap();
+        super::super::temp::set_warning_handler(count);
+        super::super::write(a.to_str().unwrap(), b"new").unwrap();
+        super::super::temp::set_warning_handler(|m| eprintln!("mayaio: warning: {m}"));
+        assert!(SEEN.load(Ordering::SeqCst) >= 1);
+        assert_eq!(std::fs::read(&a).unwrap(), b"new");
+        assert_eq!(std::fs::read(&b).unwrap(), b"old");
+    }
+
+    #[test]
+    fn a_file_changed_since_it_was_read_is_not_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("shared.ma");
+        std::fs::write(&p, b"version 1").unwrap();
+        let name = p.to_str().unwrap();
+        let read = Opener::new().read(name).unwrap();
+        assert_eq!(&*read, b"version 1");
+        // Another job rewrites it meanwhile.
+        std::fs::write(&p, b"version 2 by someone else").unwrap();
+        let mut out = Opener::new().create(name).unwrap();
+        out.write_all(b"version 1, edited").unwrap();
+        let e = out.commit().unwrap_err();
+        assert!(e.to_string().contains("changed since it was read"), "{e}");
+        assert_eq!(std::fs::read(&p).unwrap(), b"version 2 by someone else");
+        // Read again: the write goes through.
+        let _ = Opener::new().read(name).unwrap();
+        super::super::write(name, b"version 3").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"version 3");
+        // Changed between open and commit (no read first).
+        let q = dir.path().join("raced.ma");
+        std::fs::write(&q, b"a").unwrap();
+        let mut out = Opener::new().create(q.to_str().unwrap()).unwrap();
+        std::fs::write(&q, b"bb").unwrap();
+        out.write_all(b"c").unwrap();
+        assert!(out.commit().is_err());
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        assert!(
+            names.iter().all(|n| !n.ends_with(".tmp")),
+            "temporary files left: {names:?}"
+        );
+    }
+
+    #[test]
+    fn temporary_files_are_named_for_their_target_and_stale_ones_found() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("scene.ma");
+        let out = Opener::new().create(p.to_str().unwrap()).unwrap();
+        let open = super::super::temp::open_temp_files();
+        let mine: Vec<_> = open
+            .iter()
+            .filter(|t| t.parent() == Some(dir.path()))
+            .collect();
+        assert_eq!(mine.len(), 1, "{open:?}");
+        let file_name = mine[0].file_name().unwrap().to_str().unwrap().to_string();
+        assert!(file_name.starts_with(&format!(".mayaio-{}-", std::process::id())));
+        assert!(file_name.ends_with("-scene.ma.tmp"), "{file_name}");
+        // Our own open temp file is not stale; one of a process that is gone is.
+        assert!(super::super::stale_temp_files(dir.path()).is_empty());
+        let dead = dir.path().join(".mayaio-4000000-0badf00d-scene.ma.tmp");
+        std::fs::write(&dead, b"partial").unwrap();
+        assert_eq!(super::super::stale_temp_files(dir.path()), vec![dead]);
+        drop(out);
+        assert!(!mine[0].exists(), "dropped output left its temporary file");
+    }
 }
