@@ -598,4 +598,33 @@ mod tests {
         let got = codes(text);
         assert_eq!(got, vec!["used-before-created", "used-before-created"]);
     }
+
+    #[test]
+    fn index_ranges_hold_elements_times_arity_values() {
+        let head = "//Maya ASCII 2024 scene\ncreateNode mesh -n \"m\";\n";
+        let ok = format!("{head}\tsetAttr -s 2 \".vt[0:1]\" 1 2 3 4 5 6;\n");
+        assert!(!codes(&ok).contains(&"array-size"), "{:?}", codes(&ok));
+        let bad = format!("{head}\tsetAttr -s 2 \".vt[0:1]\" 1 2 3 4 5 6 7 8 9;\n");
+        assert!(codes(&bad).contains(&"array-size"), "{:?}", codes(&bad));
+        let typed = "//Maya\ncreateNode transform -n \"t\";\n\tsetAttr \".x[0:1]\" -type \"double2\" 1 2 3;\n";
+        assert!(codes(typed).contains(&"array-size"));
+    }
+
+    #[test]
+    fn a_huge_statement_is_checked_in_bounded_memory() {
+        let n = 200_000;
+        let mut text = String::from("//Maya ASCII 2024 scene\ncreateNode mesh -n \"m\";\n\tsetAttr \".vt[0:99]\"");
+        for _ in 0..n {
+            text.push_str(" 0");
+        }
+        text.push_str(";\n");
+        let doc = Document::parse_lenient(text.clone().into_bytes()).unwrap();
+        let s = doc.statements().nth(1).unwrap();
+        let (parsed, total) = s.parse_capped(KEPT_ARGUMENTS).unwrap();
+        assert_eq!(total, n + 1);
+        assert_eq!(parsed.args.len(), KEPT_ARGUMENTS, "arguments past the cap are counted, not kept");
+        // 100 float3 elements need 300 values, not 200,000.
+        assert!(codes(&text).contains(&"array-size"));
+    }
 }
+

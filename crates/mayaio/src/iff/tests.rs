@@ -571,6 +571,53 @@ fn includes_resolve_and_loops_are_reported() {
 }
 
 #[test]
+fn included_names_are_plain_paths_regular_files_and_never_leak_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let top = dir.path().join("top.iff");
+    let marker = dir.path().join("ran");
+    let secret = dir.path().join("secret.txt");
+    std::fs::write(&secret, b"root:$6$SECRETHASH:19000:0:99999:7:::\n").unwrap();
+    let names = format!(
+        "pipe:touch {}\0/dev/zero\0{}\0",
+        marker.display(),
+        secret.display()
+    );
+    let mut w = Writer::memory(Width::Bits32);
+    w.begin_group(Tag::FORM, t("SCNE")).unwrap();
+    w.chunk(Tag::INCL, names.as_bytes()).unwrap();
+    w.end_group().unwrap();
+    std::fs::write(&top, w.into_bytes().unwrap()).unwrap();
+    let opener = crate::io::Opener::new().allow_exec(true);
+    let includes = resolve_includes(&opener, top.to_str().unwrap()).unwrap();
+    assert_eq!(includes.len(), 3);
+    assert!(!marker.exists(), "an INCL name ran a command");
+    assert!(includes[0].problem.as_deref().unwrap().contains("not found"));
+    let zero = includes[1].problem.as_deref().unwrap();
+    assert!(zero.contains("not a regular file"), "{zero}");
+    let leak = includes[2].problem.as_deref().unwrap();
+    assert!(leak.contains("not a valid structured IFF file"), "{leak}");
+    for forbidden in ["root", "SECRET", "6$", "declares", "found"] {
+        assert!(!leak.contains(forbidden), "{forbidden} leaked: {leak}");
+    }
+    #[cfg(unix)]
+    {
+        // A FIFO is refused without blocking (nobody ever writes to it).
+        let fifo = dir.path().join("fifo");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let mut w = Writer::memory(Width::Bits32);
+            w.begin_group(Tag::FORM, t("SCNE")).unwrap();
+            w.chunk(Tag::INCL, fifo.to_str().unwrap().as_bytes()).unwrap();
+            w.end_group().unwrap();
+            std::fs::write(&top, w.into_bytes().unwrap()).unwrap();
+            let includes = resolve_includes(&opener, top.to_str().unwrap()).unwrap();
+            let p = includes[0].problem.as_deref().unwrap();
+            assert!(p.contains("not a regular file"), "{p}");
+        }
+    }
+}
+
+#[test]
 fn walker_callbacks_and_skip() {
     struct Counter {
         starts: usize,
