@@ -9,6 +9,8 @@
 //! ascii_probe write FILE OUT        whole-document read, unchanged atomic write (fsync)
 //! ascii_probe write-plain FILE OUT  whole-document read, unchanged plain write (like cp)
 //! ```
+//! `PROBE_READ=1` reads files into memory with `read` instead of the default guarded
+//! memory map (the read-strategy comparison of `benches/python/hardening.py`).
 //! Prints `read_seconds operation_seconds bytes statements` on stdout: the read (or the
 //! whole stream), then what follows it (parse or write; 0 for `scan` and `stream`).
 

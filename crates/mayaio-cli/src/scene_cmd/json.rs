@@ -296,6 +296,7 @@ fn write_scene<W: Write>(
 }
 
 pub fn to_json(ctx: &Ctx, args: ToJsonArgs) -> CmdResult {
+    mayaio::io::ensure_not_input(&args.file, &args.output)?;
     let scene = super::load(ctx, &args.file, &args.load)?;
     let out = super::Sink::create(ctx, &args.output)?;
     let mut w = Writer {

@@ -338,14 +338,10 @@ struct SetJson {
     inserted_lines: Vec<u32>,
 }
 
+/// The same file by device and inode (links and other spellings included), or the same
+/// name (also when the file does not exist yet).
 fn same_file(a: &str, b: &str) -> bool {
-    if a == b {
-        return true;
-    }
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
-    }
+    a == b || mayaio::io::same_file(a, b)
 }
 
 pub fn set(ctx: &Ctx, args: SetArgs) -> CmdResult {

@@ -613,7 +613,9 @@ mod tests {
     #[test]
     fn a_huge_statement_is_checked_in_bounded_memory() {
         let n = 200_000;
-        let mut text = String::from("//Maya ASCII 2024 scene\ncreateNode mesh -n \"m\";\n\tsetAttr \".vt[0:99]\"");
+        let mut text = String::from(
+            "//Maya ASCII 2024 scene\ncreateNode mesh -n \"m\";\n\tsetAttr \".vt[0:99]\"",
+        );
         for _ in 0..n {
             text.push_str(" 0");
         }
@@ -622,9 +624,12 @@ mod tests {
         let s = doc.statements().nth(1).unwrap();
         let (parsed, total) = s.parse_capped(KEPT_ARGUMENTS).unwrap();
         assert_eq!(total, n + 1);
-        assert_eq!(parsed.args.len(), KEPT_ARGUMENTS, "arguments past the cap are counted, not kept");
+        assert_eq!(
+            parsed.args.len(),
+            KEPT_ARGUMENTS,
+            "arguments past the cap are counted, not kept"
+        );
         // 100 float3 elements need 300 values, not 200,000.
         assert!(codes(&text).contains(&"array-size"));
     }
 }
-

@@ -591,7 +591,11 @@ fn included_names_are_plain_paths_regular_files_and_never_leak_bytes() {
     let includes = resolve_includes(&opener, top.to_str().unwrap()).unwrap();
     assert_eq!(includes.len(), 3);
     assert!(!marker.exists(), "an INCL name ran a command");
-    assert!(includes[0].problem.as_deref().unwrap().contains("not found"));
+    assert!(includes[0]
+        .problem
+        .as_deref()
+        .unwrap()
+        .contains("not found"));
     let zero = includes[1].problem.as_deref().unwrap();
     assert!(zero.contains("not a regular file"), "{zero}");
     let leak = includes[2].problem.as_deref().unwrap();
@@ -607,7 +611,8 @@ fn included_names_are_plain_paths_regular_files_and_never_leak_bytes() {
         if made.is_ok_and(|s| s.success()) {
             let mut w = Writer::memory(Width::Bits32);
             w.begin_group(Tag::FORM, t("SCNE")).unwrap();
-            w.chunk(Tag::INCL, fifo.to_str().unwrap().as_bytes()).unwrap();
+            w.chunk(Tag::INCL, fifo.to_str().unwrap().as_bytes())
+                .unwrap();
             w.end_group().unwrap();
             std::fs::write(&top, w.into_bytes().unwrap()).unwrap();
             let includes = resolve_includes(&opener, top.to_str().unwrap()).unwrap();

@@ -193,8 +193,7 @@ impl<R: Read> Bounded<R> {
     }
 
     fn decoder_error(&self, e: io::Error) -> io::Error {
-        if e
-            .get_ref()
+        if e.get_ref()
             .is_some_and(|inner| inner.downcast_ref::<crate::Error>().is_some())
         {
             return e;
@@ -233,7 +232,10 @@ impl<R: Read> Read for Bounded<R> {
             let left = (self.limits.max_inflate + 1).saturating_sub(self.produced);
             room = room.min(usize::try_from(left).unwrap_or(usize::MAX).max(1));
         }
-        let n = self.inner.read(&mut buf[..room]).map_err(|e| self.decoder_error(e))?;
+        let n = self
+            .inner
+            .read(&mut buf[..room])
+            .map_err(|e| self.decoder_error(e))?;
         self.produced += n as u64;
         if let Some(e) = self.over() {
             return Err(located(e));

@@ -130,9 +130,15 @@ pub fn is_damaged(bytes: &[u8]) -> bool {
     if FAULTS.load(Ordering::Acquire) == 0 || bytes.is_empty() {
         return false;
     }
-    let (start, end) = (bytes.as_ptr() as usize, bytes.as_ptr() as usize + bytes.len());
+    let (start, end) = (
+        bytes.as_ptr() as usize,
+        bytes.as_ptr() as usize + bytes.len(),
+    );
     SLOTS.iter().any(|s| {
-        let (a, b) = (s.start.load(Ordering::Acquire), s.end.load(Ordering::Acquire));
+        let (a, b) = (
+            s.start.load(Ordering::Acquire),
+            s.end.load(Ordering::Acquire),
+        );
         a != 0 && start < b && a < end && s.damaged.load(Ordering::Acquire)
     })
 }
@@ -378,10 +384,17 @@ mod tests {
             .unwrap();
         // Every page past the new end faults once at most; the sum stays defined.
         let sum: u64 = m.bytes().iter().map(|&b| u64::from(b)).sum();
-        assert_eq!(sum, 7 * 1000, "the surviving prefix is the file's, the rest zeros");
+        assert_eq!(
+            sum,
+            7 * 1000,
+            "the surviving prefix is the file's, the rest zeros"
+        );
         assert!(m.is_damaged());
         assert!(guarded_faults() > before);
-        assert!(guarded_faults() - before <= 2, "one fault replaces the whole tail");
+        assert!(
+            guarded_faults() - before <= 2,
+            "one fault replaces the whole tail"
+        );
         drop(m);
         assert!(damaged_inputs().iter().any(|n| n == "shrinks.bin"));
     }

@@ -75,10 +75,7 @@ pub(crate) fn link_target(p: &Path) -> io::Result<PathBuf> {
                 current = if next.is_absolute() {
                     next
                 } else {
-                    current
-                        .parent()
-                        .map(|d| d.join(&next))
-                        .unwrap_or(next)
+                    current.parent().map(|d| d.join(&next)).unwrap_or(next)
                 };
             }
             _ => return Ok(current),
@@ -154,9 +151,7 @@ impl Output {
                 let target = link_target(p).map_err(io_err)?;
                 match std::fs::metadata(&target) {
                     Ok(m) if m.is_dir() => {
-                        return Err(crate::Error::Invalid(format!(
-                            "{name}: is a directory"
-                        )))
+                        return Err(crate::Error::Invalid(format!("{name}: is a directory")))
                     }
                     // A device, FIFO or socket (`/dev/null`, a named pipe): renaming a
                     // temp file over it would replace the device with a plain file, so

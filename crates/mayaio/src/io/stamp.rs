@@ -40,7 +40,10 @@ impl Stamp {
         if (self.dev, self.ino) != (now.dev, now.ino) {
             Some("it was replaced by another file".into())
         } else if self.len != now.len {
-            Some(format!("its size went from {} to {} bytes", self.len, now.len))
+            Some(format!(
+                "its size went from {} to {} bytes",
+                self.len, now.len
+            ))
         } else if self.mtime != now.mtime {
             Some("its modification time changed".into())
         } else {
@@ -140,7 +143,10 @@ mod tests {
         std::fs::write(&other, b"x").unwrap();
         assert!(!same_file(a_str, other.to_str().unwrap()));
         assert!(!same_file(a_str, "-"));
-        assert!(!same_file(a_str, dir.path().join("new.ma").to_str().unwrap()));
+        assert!(!same_file(
+            a_str,
+            dir.path().join("new.ma").to_str().unwrap()
+        ));
         assert!(ensure_not_input(a_str, &dotted).is_err());
         assert!(ensure_in_place(a_str, &dotted, true).is_ok());
         assert!(ensure_in_place(a_str, &dotted, false).is_err());

@@ -259,7 +259,11 @@ pub(crate) fn report_stale(dir: &Path) {
     if stale.is_empty() {
         return;
     }
-    let shown: Vec<String> = stale.iter().take(5).map(|p| p.display().to_string()).collect();
+    let shown: Vec<String> = stale
+        .iter()
+        .take(5)
+        .map(|p| p.display().to_string())
+        .collect();
     warn(&format!(
         "{} stale temporary file(s) of interrupted writes in {}: {}{} (safe to delete)",
         stale.len(),
