@@ -20,10 +20,14 @@ import pytest
 
 import mayaio.iff
 import mayaio.image as mi
-from mayaio import _native
 from conftest import mayaio_exe, run_mayaio
+from mayaio import _native
 
-SCENE = b'//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya "2024";\ncreateNode transform -n "a";\n\tsetAttr ".t" -type "double3" 1 2 3 ;\n'
+SCENE = (
+    b"//Maya ASCII 2024 scene\n//Codeset: UTF-8\n"
+    b'requires maya "2024";\ncreateNode transform -n "a";\n'
+    b'\tsetAttr ".t" -type "double3" 1 2 3 ;\n'
+)
 
 
 def scene(tmp_path: Path, name: str = "in.ma") -> Path:
@@ -67,7 +71,10 @@ def test_output_equal_to_input_is_refused(tmp_path: Path) -> None:
     img = tmp_path / "p.iff"
     mi.write(img, np.zeros((4, 4, 4), np.uint8))
     before = img.read_bytes()
-    for args in (["convert", img, f"{tmp_path}/./p.iff"], ["iff", "cat", img, "--chunk", "CIMG/TBHD", "-o", img]):
+    for args in (
+        ["convert", img, f"{tmp_path}/./p.iff"],
+        ["iff", "cat", img, "--chunk", "CIMG/TBHD", "-o", img],
+    ):
         r = run_mayaio(*args)
         assert r.returncode == 2, (args, r.stderr)
         assert img.read_bytes() == before
@@ -128,7 +135,9 @@ def test_interrupted_writes_leave_no_temporary_file(tmp_path: Path) -> None:
         f.write(b"".join(line % i for i in range(3_000_000)))
     for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
         out = tmp_path / f"out{sig}.ma"
-        p = subprocess.Popen([*mayaio_exe(), "cat", str(big), "-o", str(out)], stderr=subprocess.PIPE)
+        p = subprocess.Popen(
+            [*mayaio_exe(), "cat", str(big), "-o", str(out)], stderr=subprocess.PIPE
+        )
         deadline = time.time() + 30
         while not temp_files(tmp_path) and p.poll() is None and time.time() < deadline:
             time.sleep(0.005)
@@ -158,10 +167,14 @@ def test_gzip_bomb_is_refused_in_bounded_memory(tmp_path: Path) -> None:
     assert bomb.stat().st_size < 1 << 20
     for args in (["info", bomb], ["cat", bomb, "-o", tmp_path / "x.ma"], ["check", bomb]):
         r = subprocess.run(
-            [*mayaio_exe(), *map(str, args)], capture_output=True, timeout=120, preexec_fn=limited(400)
+            [*mayaio_exe(), *map(str, args)],
+            capture_output=True,
+            timeout=120,
+            preexec_fn=limited(400),
         )
         assert r.returncode == 1, (args, r.returncode, r.stderr)
-        assert b"bomb.ma.gz" in r.stderr and b"100:1" in r.stderr, r.stderr
+        said = r.stdout + r.stderr
+        assert b"bomb.ma.gz" in said and b"100:1" in said, said
     assert temp_files(tmp_path) == []
     r = run_mayaio("--max-inflate", "64M", "--max-inflate-ratio", "0", "info", bomb)
     assert r.returncode == 1 and b"64 MiB" in r.stderr, r.stderr
@@ -190,7 +203,8 @@ def test_dev_zero_is_cut_off() -> None:
         preexec_fn=limited(600),
     )
     assert r.returncode != 0
-    assert b"32 MiB" in r.stderr or b"max-inflate" in r.stderr, r.stderr
+    said = r.stdout + r.stderr
+    assert b"32 MiB" in said and b"max-inflate" in said, said
 
 
 # --- names inside files -----------------------------------------------------------------
@@ -199,9 +213,8 @@ def test_dev_zero_is_cut_off() -> None:
 def test_incl_names_never_run_commands(tmp_path: Path) -> None:
     marker = tmp_path / "ran"
     top = tmp_path / "top.iff"
-    with mayaio.iff.Writer(str(top)) as w:
-        with w.group("FORM", "SCNE"):
-            w.chunk("INCL", f"pipe:touch {marker}\0/dev/zero\0".encode())
+    with mayaio.iff.Writer(str(top)) as w, w.group("FORM", "SCNE"):
+        w.chunk("INCL", f"pipe:touch {marker}\0/dev/zero\0".encode())
     r = run_mayaio("--allow-exec", "iff", "check", "--includes", top)
     assert not marker.exists()
     assert r.returncode == 1
@@ -238,7 +251,9 @@ print("alive")
 def test_check_counts_array_elements(tmp_path: Path) -> None:
     p = tmp_path / "vt.ma"
     values = " ".join(["0"] * 87)
-    p.write_bytes(SCENE + f'createNode mesh -n "m";\n\tsetAttr -s 10 ".vt[0:9]" {values};\n'.encode())
+    p.write_bytes(
+        SCENE + f'createNode mesh -n "m";\n\tsetAttr -s 10 ".vt[0:9]" {values};\n'.encode()
+    )
     r = run_mayaio("check", p)
     assert r.returncode == 1
     assert b"array-size" in r.stdout + r.stderr

@@ -25,14 +25,19 @@ TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 
 def build() -> tuple[Path, Path]:
     for pkg, binary in (("mayaio-benches", "ascii_probe"), ("mayaio-cli", "mayaio")):
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", pkg, "--bin", binary], cwd=ROOT, check=True)
+        subprocess.run(
+            ["cargo", "build", "--release", "-q", "-p", pkg, "--bin", binary], cwd=ROOT, check=True
+        )
     return TARGET / "release" / "ascii_probe", TARGET / "release" / "mayaio"
 
 
 def timed(cmd: list[str], env: dict[str, str] | None = None) -> tuple[float, int, int, str]:
     """Wall seconds, peak RSS (KiB), exit code and stdout of one run."""
     r = subprocess.run(
-        ["/usr/bin/time", "-v", *cmd], capture_output=True, text=True, env={**os.environ, **(env or {})}
+        ["/usr/bin/time", "-v", *cmd],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **(env or {})},
     )
     wall = re.search(r"Elapsed \(wall clock\) time.*: (?:(\d+):)?(\d+):([\d.]+)", r.stderr)
     rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", r.stderr)
@@ -40,7 +45,12 @@ def timed(cmd: list[str], env: dict[str, str] | None = None) -> tuple[float, int
     if not wall or not rss:
         raise RuntimeError(r.stderr)
     h, m, s = wall.groups()
-    return int(h or 0) * 3600 + int(m) * 60 + float(s), int(rss.group(1)), int(code.group(1)) if code else -1, r.stdout
+    return (
+        int(h or 0) * 3600 + int(m) * 60 + float(s),
+        int(rss.group(1)),
+        int(code.group(1)) if code else -1,
+        r.stdout,
+    )
 
 
 def probe_best(cmd: list[str], runs: int, env: dict[str, str] | None = None) -> tuple[float, int]:
@@ -69,11 +79,15 @@ def main() -> None:
         if a.old_probe:
             rows.append(("old: unguarded mmap (before this change)", [a.old_probe], None))
         rows.append(("new: guarded mmap (default)", [str(probe)], None))
-        rows.append(("read() into memory (mmap_threshold = MAX)", [str(probe)], {"PROBE_READ": "1"}))
+        rows.append(
+            ("read() into memory (mmap_threshold = MAX)", [str(probe)], {"PROBE_READ": "1"})
+        )
         for label, exe, env in rows:
             for threads in ("1", "2"):
                 s, rss = probe_best([*exe, "scan", str(big), threads], a.runs, env)
-                print(f"| scan 1 GB, {threads} thread(s), {label} | {s:.2f} | {rss >> 10} MiB | 0 |")
+                print(
+                    f"| scan 1 GB, {threads} thread(s), {label} | {s:.2f} | {rss >> 10} MiB | 0 |"
+                )
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)
         head = b'//Maya ASCII 2024 scene\nrequires maya "2024";\ncreateNode mesh -n "m";\n'
@@ -90,17 +104,25 @@ def main() -> None:
                 f.write(block)
         cases = [
             ("check of one 50 MB setAttr", [str(cli), "check", str(one)]),
-            (f"info of a {bomb.stat().st_size >> 10} KiB .ma.gz of 2 GiB (ratio cap)", [str(cli), "info", str(bomb)]),
+            (
+                f"info of a {bomb.stat().st_size >> 10} KiB .ma.gz of 2 GiB (ratio cap)",
+                [str(cli), "info", str(bomb)],
+            ),
             ("cat of the same bomb -o x.ma", [str(cli), "cat", str(bomb), "-o", str(t / "x.ma")]),
             ("info /dev/zero (default 4 GiB cap)", [str(cli), "info", "/dev/zero"]),
-            ("check /dev/zero --max-inflate 256M", [str(cli), "--max-inflate", "256M", "check", "/dev/zero"]),
+            (
+                "check /dev/zero --max-inflate 256M",
+                [str(cli), "--max-inflate", "256M", "check", "/dev/zero"],
+            ),
         ]
         for label, cmd in cases:
             s, rss, code, _ = timed(cmd)
             print(f"| {label} | {s:.2f} | {rss >> 10} MiB | {code} |")
         assert not any(n.startswith(".mayaio-") for n in os.listdir(t))
     if shutil.which("nproc"):
-        print(f"\n(nproc {subprocess.run(['nproc'], capture_output=True, text=True).stdout.strip()})")
+        print(
+            f"\n(nproc {subprocess.run(['nproc'], capture_output=True, text=True).stdout.strip()})"
+        )
 
 
 if __name__ == "__main__":
