@@ -277,6 +277,7 @@ class ImageFile:
         lut: Optional[np.ndarray] = ...,
         colour: bool = ...,
         depth: bool = ...,
+        max_pixels: Optional[int] = ...,
     ) -> Tuple[Optional[np.ndarray], Optional[np.ndarray]]: ...
     def bands(self) -> list[Tuple[int, int]]: ...
     def tiles(self, kind: str) -> list[dict[str, Any]]: ...
@@ -297,6 +298,7 @@ def image_read(
     lut: Optional[np.ndarray] = ...,
     colour: bool = ...,
     depth: bool = ...,
+    max_pixels: Optional[int] = ...,
 ) -> Tuple[Optional[np.ndarray], Optional[np.ndarray], dict[str, Any]]: ...
 def image_write(
     dest: Optional[str],
