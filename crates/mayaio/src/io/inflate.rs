@@ -10,8 +10,8 @@
 //! Decompression is a stream everywhere: no compressed file is held whole in memory.
 //!
 //! Process-wide defaults ([`set_default_limits`]) are what [`super::Opener::new`] starts
-//! from; the CLI sets them from `--max-inflate` / `--max-inflate-ratio`, Python from
-//! `mayaio.set_limits`.
+//! from; the CLI sets them from `--max-inflate` / `--max-inflate-ratio`. (Python reads with
+//! the defaults; a setter there is still to come.)
 
 use std::io::{self, Read};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -96,8 +96,7 @@ impl Limits {
     }
 }
 
-/// Sets the limits every new [`super::Opener`] starts from (CLI options, Python's
-/// `mayaio.set_limits`).
+/// Sets the limits every new [`super::Opener`] starts from (the CLI's options).
 pub fn set_default_limits(limits: Limits) {
     MAX_INFLATE.store(limits.max_inflate, Ordering::Relaxed);
     MAX_RATIO.store(limits.max_ratio, Ordering::Relaxed);
