@@ -92,7 +92,7 @@ impl Limits {
             _ => return None,
         };
         let bytes = n * scale;
-        (bytes.is_finite() && bytes >= 0.0 && bytes < 1.8e19).then_some(bytes as u64)
+        (0.0..1.8e19).contains(&bytes).then_some(bytes as u64)
     }
 }
 
@@ -106,7 +106,7 @@ pub fn set_default_limits(limits: Limits) {
 pub(crate) fn show_size(n: u64) -> String {
     const UNITS: [(u64, &str); 3] = [(1 << 30, "GiB"), (1 << 20, "MiB"), (1 << 10, "KiB")];
     for (scale, unit) in UNITS {
-        if n >= scale && n % scale == 0 {
+        if n >= scale && n.is_multiple_of(scale) {
             return format!("{} {unit}", n / scale);
         }
     }
