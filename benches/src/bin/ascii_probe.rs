@@ -9,6 +9,8 @@
 //! ascii_probe write FILE OUT        whole-document read, unchanged atomic write (fsync)
 //! ascii_probe write-plain FILE OUT  whole-document read, unchanged plain write (like cp)
 //! ```
+//! `PROBE_READ=1` reads files into memory with `read` instead of the default guarded
+//! memory map (the read-strategy comparison of `benches/python/hardening.py`).
 //! Prints `read_seconds operation_seconds bytes statements` on stdout: the read (or the
 //! whole stream), then what follows it (parse or write; 0 for `scan` and `stream`).
 
@@ -22,7 +24,10 @@ fn main() {
         eprintln!("usage: ascii_probe scan|parse|stream|write FILE [THREADS|OUT]");
         std::process::exit(2);
     };
-    let opener = mayaio::io::Opener::new();
+    let mut opener = mayaio::io::Opener::new();
+    if std::env::var_os("PROBE_READ").is_some() {
+        opener = opener.mmap_threshold(u64::MAX);
+    }
     let started = Instant::now();
     let mut read_done = None;
     let (bytes, statements) = match mode.as_str() {

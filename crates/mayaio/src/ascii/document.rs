@@ -184,6 +184,8 @@ impl Document {
         } else {
             record::scan_range(&source, 0, source.len(), 1)
         };
+        // A file that shrank under its memory map was scanned on zeros: an error.
+        source.check()?;
         Document::from_scan(source, scanned, options.lenient)
     }
 
@@ -895,6 +897,16 @@ impl<'d> Statement<'d> {
     pub fn parse(&self) -> crate::Result<Parsed<'d>> {
         let text = self.text();
         parse::parse(text).map_err(|e| {
+            let loc = self.location_of(e.offset);
+            crate::Error::format_at(loc, e.expected, e.found)
+        })
+    }
+
+    /// [`Statement::parse`] keeping only the first `keep` positional arguments, and their
+    /// total count (see [`parse::parse_capped`]).
+    pub fn parse_capped(&self, keep: usize) -> crate::Result<(Parsed<'d>, usize)> {
+        let text = self.text();
+        parse::parse_capped(text, keep).map_err(|e| {
             let loc = self.location_of(e.offset);
             crate::Error::format_at(loc, e.expected, e.found)
         })
