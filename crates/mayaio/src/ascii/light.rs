@@ -96,7 +96,7 @@ pub(crate) fn create_node(text: &[u8]) -> Option<Create<'_>> {
 pub(crate) fn link_plugs(
     doc: &crate::ascii::Document,
     id: crate::ascii::StatementId,
-) -> Option<(Cow<'_, [u8]>, Cow<'_, [u8]>)> {
+) -> Option<crate::scene::layer::PlugPair<'_>> {
     let s = doc.get(id)?;
     let l = link(s.command(), s.text())?;
     Some((l.src, l.dst))

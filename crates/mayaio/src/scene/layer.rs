@@ -18,6 +18,9 @@ use crate::error::Location;
 /// ids, never reused.
 pub type RecordId = u32;
 
+/// The two plugs (`node.attr`) of a connection record: source, destination.
+pub type PlugPair<'a> = (Cow<'a, [u8]>, Cow<'a, [u8]>);
+
 /// The scene's file layer.
 #[derive(Debug)]
 pub enum Layer {
@@ -30,7 +33,7 @@ pub(crate) trait Records {
     /// Where a record is (file, byte offset, line:column for text).
     fn location(&self, record: RecordId) -> Location;
     /// The two plugs (`node.attr`) of a connection record, unescaped, as written.
-    fn link_plugs(&self, record: RecordId) -> Option<(Cow<'_, [u8]>, Cow<'_, [u8]>)>;
+    fn link_plugs(&self, record: RecordId) -> Option<PlugPair<'_>>;
 }
 
 impl Layer {
@@ -87,7 +90,7 @@ impl Records for Layer {
         }
     }
 
-    fn link_plugs(&self, record: RecordId) -> Option<(Cow<'_, [u8]>, Cow<'_, [u8]>)> {
+    fn link_plugs(&self, record: RecordId) -> Option<PlugPair<'_>> {
         match self {
             Layer::Ascii(d) => crate::ascii::light::link_plugs(d, record),
         }

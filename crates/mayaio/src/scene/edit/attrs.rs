@@ -49,7 +49,7 @@ pub struct SetOptions {
 /// Where new statements go.
 enum Place {
     /// Replace this statement (it sets exactly the plug and nothing later overrides it).
-    Replace(StatementId, SetAttr),
+    Replace(StatementId, Box<SetAttr>),
     /// After the end of the node's block.
     After(StatementId),
     /// In a new `select -ne` block at the end of the node section.
@@ -353,7 +353,7 @@ impl Scene {
         existing: Option<(StatementId, SetAttr)>,
     ) -> Place {
         if let Some((sid, s)) = existing {
-            return Place::Replace(sid, s);
+            return Place::Replace(sid, Box::new(s));
         }
         let _ = attr;
         match self.block_end(n.id) {
