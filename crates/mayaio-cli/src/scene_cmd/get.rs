@@ -4,8 +4,8 @@
 use std::io::Write;
 
 use clap::Args;
-use mayaio::scene::value::{AttrDef, SetAttr, Value};
-use mayaio::scene::Node;
+use mayaio::scene::value::{SetAttr, Value};
+use mayaio::scene::ValueUnits;
 use serde::Serialize;
 
 use super::LoadArgs;
@@ -55,53 +55,49 @@ pub fn get(ctx: &Ctx, args: GetArgs) -> CmdResult {
     let scene = super::load(ctx, &args.file, &args.load)?;
     let (node_name, attr_name) = super::split_plug(&args.plug)?;
     let node = scene.get(node_name)?;
-    let def = node.definition(attr_name);
-    let Some(attr) = node.attr(attr_name) else {
-        return not_set(&node, attr_name, def.as_ref(), &args);
+    let units = if args.internal {
+        ValueUnits::Internal
+    } else {
+        ValueUnits::File
     };
-    let units = attr
-        .statements
-        .last()
-        .map(|s| scene.units_at(s.id()))
-        .unwrap_or_else(|| scene.units());
-    let convert = |v: Value| {
-        if args.internal {
-            v.to_internal(&units)
-        } else {
-            v
+    let reading = node.read(attr_name, units)?;
+    if !reading.set && !reading.default {
+        let who = format!(
+            "{}.{attr_name} ({})",
+            node.short_name(),
+            node.type_name().unwrap_or("unknown type")
+        );
+        match &reading.definition {
+            None => {
+                eprintln!("mayaio: {who}: the file does not set it and the schema does not know it")
+            }
+            Some(d) => eprintln!(
+                "mayaio: {who}: not set in the file, and the schema has no default for this {}",
+                d.type_name
+            ),
         }
-    };
-    let value = attr.value()?.map(convert);
-    let mut groups = Vec::new();
-    if value.is_none() {
-        groups = attr.decode()?;
-        for g in &mut groups {
-            g.value = g.value.take().map(convert);
-        }
+        return Err(Failure::Reported);
     }
     if args.json {
         return print_json(&GetJson {
             node: node.short_name(),
             node_type: node.type_name(),
             attribute: attr_name,
-            long_name: def.as_ref().map(|d| d.long.clone()),
-            value_type: value
-                .as_ref()
-                .map(|v| v.type_name().to_string())
-                .or_else(|| groups.first().and_then(|g| g.type_name.clone())),
+            long_name: reading.definition.as_ref().map(|d| d.long.clone()),
+            value_type: reading.type_name(),
             units: if args.internal { "internal" } else { "file" },
-            plain: value.as_ref().and_then(plain),
-            value,
-            groups,
-            default: false,
-            flags: attr.flags(),
+            plain: reading.value.as_ref().and_then(plain),
+            value: reading.value,
+            groups: reading.groups,
+            default: reading.default,
+            flags: reading.flags,
         });
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    match value {
-        Some(v) => write_value(&mut out, &v)?,
+    match &reading.value {
+        Some(v) => write_value(&mut out, v)?,
         None => {
-            for g in &groups {
+            for g in &reading.groups {
                 write!(out, "{}: ", g.plug.attribute_path())?;
                 match &g.value {
                     Some(v) if is_one_line(v) => write_value(&mut out, v)?,
@@ -115,63 +111,6 @@ pub fn get(ctx: &Ctx, args: GetArgs) -> CmdResult {
         }
     }
     out.flush()?;
-    Ok(())
-}
-
-/// An attribute the file does not set: its schema default when there is one (exit 0),
-/// else a problem (exit 1).
-fn not_set(node: &Node<'_>, attr: &str, def: Option<&AttrDef>, args: &GetArgs) -> CmdResult {
-    let who = format!(
-        "{}.{attr} ({})",
-        node.short_name(),
-        node.type_name().unwrap_or("unknown type")
-    );
-    let Some(def) = def else {
-        eprintln!("mayaio: {who}: the file does not set it and the schema does not know it");
-        return Err(Failure::Reported);
-    };
-    let Some(default) = &def.default else {
-        eprintln!(
-            "mayaio: {who}: not set in the file, and the schema has no default for this {}",
-            def.type_name
-        );
-        return Err(Failure::Reported);
-    };
-    use mayaio::scene::schema::DefaultValue;
-    // Schema defaults are in internal units; shown in file units unless --internal.
-    let factor = if args.internal || def.unit == mayaio::scene::value::UnitKind::None {
-        1.0
-    } else {
-        def.unit.factor(&node.scene().units())
-    };
-    let value = match default {
-        DefaultValue::Bool(b) => Value::Bool(*b),
-        DefaultValue::Int(i) => Value::Int(*i),
-        DefaultValue::Float(f) => Value::Float {
-            value: f / factor,
-            unit: def.unit,
-        },
-        DefaultValue::String(s) => {
-            Value::String(mayaio::scene::value::Text::from_utf8_str(s.as_str()))
-        }
-    };
-    if args.json {
-        return print_json(&GetJson {
-            node: node.short_name(),
-            node_type: node.type_name(),
-            attribute: attr,
-            long_name: Some(def.long.clone()),
-            value_type: Some(def.type_name.clone()),
-            units: if args.internal { "internal" } else { "file" },
-            plain: plain(&value),
-            value: Some(value),
-            groups: Vec::new(),
-            default: true,
-            flags: Default::default(),
-        });
-    }
-    let mut out = std::io::stdout().lock();
-    write_value(&mut out, &value)?;
     Ok(())
 }
 

@@ -247,10 +247,16 @@ impl PyNode {
         Ok(self.attr_value(py, name)?.or(default))
     }
 
-    /// `node["translate"]`: like `attr`, but a KeyError when the file does not set it.
+    /// `node["translate"]`: what `mayaio get` shows — the file's value, else the schema's
+    /// default; a KeyError when the file does not set it and there is no default.
     fn __getitem__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
-        match self.attr_value(py, name)? {
-            Some(v) => Ok(v),
+        let v = self.with(py, |n| {
+            n.read(name, mayaio::scene::ValueUnits::File)
+                .map(|r| r.value)
+                .py_err()
+        })?;
+        match v {
+            Some(v) => values::value_to_py(py, v),
             None => {
                 let node = self.with(py, |n| Ok(n.name()))?;
                 Err(PyKeyError::new_err(format!(
@@ -445,15 +451,11 @@ impl PyAttribute {
     fn internal_value(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
         let v = self.with(py, |a| {
             let groups = access::decode(a).py_err()?;
-            let scene = a.node.scene();
-            Ok(groups.into_iter().rev().find_map(|g| {
-                let units = a
-                    .statements
-                    .first()
-                    .map(|s| scene.units_at(s.id()))
-                    .unwrap_or_else(|| scene.units());
-                g.internal_value(&units)
-            }))
+            let units = a.units();
+            Ok(groups
+                .into_iter()
+                .rev()
+                .find_map(|g| g.internal_value(&units)))
         })?;
         v.map(|v| values::value_to_py(py, v)).transpose()
     }

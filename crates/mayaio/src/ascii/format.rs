@@ -319,7 +319,8 @@ fn render(v: &Value, command: Command, in_flag: bool, style: &Style) -> Vec<u8> 
 /// Quotes a string; one longer than the style's piece size becomes `(\n\t\t"a"\n\t\t+ "b")`
 /// with pieces ending after a newline where possible, as Maya writes script nodes.
 fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
-    if s.len() <= style.string_piece {
+    // Maya cuts only after newlines: a long string without one stays on one line.
+    if s.len() <= style.string_piece || piece_end(s, style.string_piece) == s.len() {
         text::quote_into(s, out);
         return;
     }
@@ -426,17 +427,15 @@ mod tests {
             .arg(path.as_str());
         let t = text_of(&s);
         assert_eq!(t, format!("setAttr \".ftn\" -type \"string\" \"{path}\";"));
-        // A long string without a newline is one piece, not cut inside its text.
+        // A long string without a newline stays on the statement's line, as Maya writes
+        // it (every such line in the corpus; Maya cuts only after newlines).
         let long = "x".repeat(2500);
         let s = Stmt::new("setAttr")
             .arg(".nts")
             .flag("type", ["string"])
             .arg(long.as_str());
         let t = text_of(&s);
-        assert_eq!(
-            t,
-            format!("setAttr \".nts\" -type \"string\" (\n\t\t\"{long}\");")
-        );
+        assert_eq!(t, format!("setAttr \".nts\" -type \"string\" \"{long}\";"));
         // String arrays do not wrap either.
         let names: Vec<Value> = (0..30)
             .map(|i| Value::Str(format!("name{i}").into_bytes()))

@@ -112,7 +112,7 @@ pub use references::{
     Reference, ReferenceMode, ReferenceStatus, RootMapping, SearchOptions as ReferenceSearch,
 };
 pub use scripts::{ScriptNode, ScriptTiming};
-pub use values::DecodedValues;
+pub use values::{DecodedValues, Reading, ValueUnits};
 
 use crate::ascii::{Document, ReadOptions, StatementId};
 use crate::error::Diagnostic;
@@ -460,7 +460,16 @@ impl Scene {
 
     /// Resolves a name as Maya does: `|a|b`, `a|b`, `b`, `ns:b`, `:b`.
     pub fn resolve(&self, name: &str) -> Result<NodeId, ResolveError> {
-        self.model.resolve(name.as_bytes())
+        let encoding = self.layer.encoding();
+        if name.is_ascii() || encoding == encoding_rs::UTF_8 {
+            return self.model.resolve(name.as_bytes());
+        }
+        // Names are stored in the file's code page (`箱` is 0x94 0xA0 in cp932).
+        let (bytes, _, unmappable) = encoding.encode(name);
+        if unmappable {
+            return Err(ResolveError::NotFound);
+        }
+        self.model.resolve(&bytes)
     }
 
     /// The node a name resolves to, or a located-free error that says why not.

@@ -17,6 +17,8 @@ use rustc_hash::FxBuildHasher;
 use super::layer::RecordId;
 use super::names::{self, NamePath};
 
+mod derived;
+
 /// The record id type of the tables (a statement id for the .ma layer).
 type StatementId = RecordId;
 
@@ -163,7 +165,7 @@ pub(crate) struct Derived {
 impl Model {
     /// The indexes over the tables (DAG children, connections by node), made on first use.
     pub fn derived(&self) -> &Derived {
-        self.derived.get_or_init(|| super::dag::derive(self))
+        self.derived.get_or_init(|| derived::derive(self))
     }
 
     /// The tables changed: the indexes over them are made again on next use.

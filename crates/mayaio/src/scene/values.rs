@@ -144,6 +144,20 @@ impl<'s> Node<'s> {
 }
 
 impl<'s> Attr<'s> {
+    /// The `currentUnit` in force at the attribute's last statement (in the file that
+    /// holds it: this scene's or a referenced one's).
+    pub fn units(&self) -> Units {
+        let scene = self.node.scene();
+        let Some(last) = self.statements.last() else {
+            return scene.units();
+        };
+        source_chain(&self.node)
+            .into_iter()
+            .find(|s| std::ptr::eq(s.document(), last.document()))
+            .unwrap_or(scene)
+            .units_at(last.id())
+    }
+
     /// The attribute's setAttr statements decoded, in order, each run of chunks as one
     /// value (element ranges, polyFaces and lists concatenated, `-type` inherited from the
     /// first chunk). Values are in the file's units ([`SetAttr::internal_value`] converts).
@@ -260,4 +274,111 @@ fn continues(prev: Option<(&[u8], u64, u64)>, next: Option<(&[u8], u64, u64)>) -
         }
         _ => false,
     }
+}
+
+/// The units values are read in.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ValueUnits {
+    /// The file's `currentUnit` where the value stands.
+    #[default]
+    File,
+    /// Centimetres, radians, seconds.
+    Internal,
+}
+
+/// What one attribute of a node reads as ([`Node::read`]): what `mayaio get`, Python's
+/// `node[...]` and `Node.attr` show.
+#[derive(Debug, Clone, Default)]
+pub struct Reading {
+    /// The value, when one group of statements (or the last one setting exactly the
+    /// attribute) gives it; the schema's default when the file does not set it.
+    pub value: Option<Value>,
+    /// When the file sets only parts (elements or children) separately: every group.
+    pub groups: Vec<SetAttr>,
+    /// True when `value` is the schema's default (the file does not set the attribute).
+    pub default: bool,
+    /// True when the file sets the attribute (or part of it).
+    pub set: bool,
+    /// The attribute's definition (the file's `addAttr`, else the schema's).
+    pub definition: Option<AttrDef>,
+    /// The flags the file's setAttrs give it (`-l`, `-k`, `-cb` ...).
+    pub flags: super::node::AttrFlags,
+}
+
+impl Reading {
+    /// The value's Maya type (`double3`, `string` ...), when known.
+    pub fn type_name(&self) -> Option<String> {
+        self.value
+            .as_ref()
+            .map(|v| v.type_name().to_string())
+            .or_else(|| self.groups.first().and_then(|g| g.type_name.clone()))
+            .or_else(|| {
+                (self.default)
+                    .then(|| self.definition.as_ref().map(|d| d.type_name.clone()))
+                    .flatten()
+            })
+    }
+}
+
+impl<'s> Node<'s> {
+    /// Attribute `attr` (long or short name, elements, children) as the file sets it, in
+    /// `units`; when the file does not set it, the schema's default (see [`Reading`]).
+    /// Long and short names read the same on every face.
+    pub fn read(&self, attr: &str, units: ValueUnits) -> Result<Reading> {
+        let definition = self.definition(attr);
+        let Some(a) = self.attr(attr) else {
+            let value = definition
+                .as_ref()
+                .and_then(|d| default_value(d, &self.scene().units(), units));
+            return Ok(Reading {
+                default: value.is_some(),
+                value,
+                definition,
+                ..Reading::default()
+            });
+        };
+        let file_units = a.units();
+        let convert = |v: Value| match units {
+            ValueUnits::File => v,
+            ValueUnits::Internal => v.to_internal(&file_units),
+        };
+        let value = a.value()?.map(convert);
+        let mut groups = Vec::new();
+        if value.is_none() {
+            groups = a.decode()?;
+            for g in &mut groups {
+                g.value = g.value.take().map(convert);
+            }
+        }
+        Ok(Reading {
+            value,
+            groups,
+            default: false,
+            set: true,
+            definition,
+            flags: a.flags(),
+        })
+    }
+}
+
+/// A schema default as a value: defaults are in internal units, shown in the file's
+/// `units` unless internal ones are asked for.
+fn default_value(def: &AttrDef, file: &Units, units: ValueUnits) -> Option<Value> {
+    use crate::scene::schema::DefaultValue;
+    use crate::scene::value::{Text, UnitKind};
+    let factor = if units == ValueUnits::Internal || def.unit == UnitKind::None {
+        1.0
+    } else {
+        def.unit.factor(file)
+    };
+    Some(match def.default.as_ref()? {
+        DefaultValue::Bool(b) => Value::Bool(*b),
+        DefaultValue::Int(i) => Value::Int(*i),
+        DefaultValue::Float(f) => Value::Float {
+            value: f / factor,
+            unit: def.unit,
+        },
+        DefaultValue::String(s) => Value::String(Text::from_utf8_str(s.as_str())),
+    })
 }

@@ -214,7 +214,15 @@ impl Scene {
                     .is_some_and(|t| AttrKind::of_type(t) == AttrKind::NumericCompound),
             },
         };
-        let plug_text = format!(".{name}");
+        // The plug as the file writes it: a replaced statement keeps its own; a new one
+        // gets the short name, as Maya writes every plug (`.t`, not `.translate`).
+        let plug_text = match &place {
+            Place::Replace(_, s) => format!(".{}", s.plug.attribute_path()),
+            _ => {
+                let shortest = n.spellings(name).into_iter().min_by_key(String::len);
+                format!(".{}", shortest.as_deref().unwrap_or(name))
+            }
+        };
         let value = match input {
             ValueInput::Value(v) => {
                 let v = if options.internal {
