@@ -16,6 +16,8 @@ pub enum Failure {
     Error(mayaio::Error),
     /// Problems were already printed (a check found errors): exit 1.
     Reported,
+    /// Everything was already said; exit with this code (`batch`: the worst file's).
+    Exit(i32),
 }
 
 impl From<mayaio::Error> for Failure {
@@ -31,6 +33,16 @@ impl From<std::io::Error> for Failure {
 }
 
 pub type CmdResult = Result<(), Failure>;
+
+/// The exit code of a failure (see [`finish`]), without printing anything.
+pub(crate) fn failure_code(failure: &Failure) -> i32 {
+    match failure {
+        Failure::Usage(_) => 2,
+        Failure::Error(mayaio::Error::Invalid(_) | mayaio::Error::NotPermitted(_)) => 2,
+        Failure::Error(_) | Failure::Reported => 1,
+        Failure::Exit(code) => *code,
+    }
+}
 
 pub(crate) fn finish(result: CmdResult) -> i32 {
     match result {
@@ -53,11 +65,15 @@ pub(crate) fn finish(result: CmdResult) -> i32 {
             }
         }
         Err(Failure::Reported) => 1,
+        Err(Failure::Exit(code)) => code,
     }
 }
 
 /// Prints a JSON value on stdout, pretty, with a final newline.
 pub fn print_json(value: &impl serde::Serialize) -> CmdResult {
+    if crate::batch::capture::store(value) {
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut out, value)
         .map_err(|e| Failure::Error(mayaio::Error::io("stdout", e.into())))?;

@@ -5,6 +5,7 @@
 
 mod anim_cmd;
 mod ascii_cmd;
+pub mod batch;
 mod common;
 mod iff_cmd;
 mod image_cmd;
@@ -78,6 +79,11 @@ enum Command {
     Refs(scene_cmd::RefsArgs),
     /// The whole scene as JSON: nodes, decoded attribute values, connections.
     ToJson(scene_cmd::ToJsonArgs),
+
+    /// One per-file command over thousands of files: parallel, supervised, sharded for
+    /// farms (JSON-lines records, merge, resume, Open Job Description / Deadline / OpenCue).
+    #[command(subcommand)]
+    Batch(batch::BatchCommand),
 }
 
 /// Runs the command line `args` (including the program name) and returns the exit code.
@@ -86,7 +92,11 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let cli = match Cli::try_parse_from(args) {
+    let parsed = <Cli as clap::CommandFactory>::command()
+        .mut_subcommand("batch", |c| c.after_help(batch::help()))
+        .try_get_matches_from(args)
+        .and_then(|m| <Cli as clap::FromArgMatches>::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
@@ -104,26 +114,66 @@ where
             .allow_remote(cli.allow_remote)
             .search_path(search),
     };
+    let globals = cli.globals();
     let result = match cli.command {
-        Command::Iff(cmd) => iff_cmd::run(&ctx, cmd),
-        Command::Cat(args) => ascii_cmd::cat(&ctx, args),
-        Command::Check(args) => ascii_cmd::check(&ctx, args),
-        Command::Stats(args) => ascii_cmd::stats(&ctx, args),
-        Command::Grep(args) => ascii_cmd::grep(&ctx, args),
-        Command::Anim(cmd) => anim_cmd::run(&ctx, cmd),
-        Command::Mov(cmd) => anim_cmd::mov_run(&ctx, cmd),
-
-        Command::Image(cmd) => image_cmd::run(&ctx, cmd),
-        Command::Convert(args) => image_cmd::convert_cmd(&ctx, args),
-
-        Command::Info(args) => scene_cmd::info(&ctx, args),
-        Command::Ls(args) => scene_cmd::ls(&ctx, args),
-        Command::Tree(args) => scene_cmd::tree(&ctx, args),
-        Command::Get(args) => scene_cmd::get(&ctx, args),
-        Command::Set(args) => scene_cmd::set(&ctx, args),
-        Command::Connections(args) => scene_cmd::connections(&ctx, args),
-        Command::Refs(args) => scene_cmd::refs(&ctx, args),
-        Command::ToJson(args) => scene_cmd::to_json(&ctx, args),
+        Command::Batch(cmd) => batch::run(&ctx, cmd, &globals),
+        other => dispatch(&ctx, other),
     };
     common::finish(result)
+}
+
+impl Cli {
+    /// The global options as arguments again (handed on to batch workers).
+    fn globals(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.allow_exec {
+            out.push("--allow-exec".to_string());
+        }
+        if self.allow_remote {
+            out.push("--allow-remote".to_string());
+        }
+        for dir in &self.search_path {
+            out.push(format!("--search-path={dir}"));
+        }
+        out
+    }
+}
+
+/// Parses a command line (program name first) and runs its command with `ctx` (its global
+/// options are ignored: `ctx` has them). What batch workers call for each file.
+pub(crate) fn run_parsed<I, T>(ctx: &Ctx, args: I) -> Result<common::CmdResult, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args)?;
+    Ok(match cli.command {
+        Command::Batch(_) => Err(Failure::Usage("batch inside batch".into())),
+        other => dispatch(ctx, other),
+    })
+}
+
+fn dispatch(ctx: &Ctx, command: Command) -> common::CmdResult {
+    match command {
+        Command::Batch(_) => Err(Failure::Usage("batch is not a per-file command".into())),
+        Command::Iff(cmd) => iff_cmd::run(ctx, cmd),
+        Command::Cat(args) => ascii_cmd::cat(ctx, args),
+        Command::Check(args) => ascii_cmd::check(ctx, args),
+        Command::Stats(args) => ascii_cmd::stats(ctx, args),
+        Command::Grep(args) => ascii_cmd::grep(ctx, args),
+        Command::Anim(cmd) => anim_cmd::run(ctx, cmd),
+        Command::Mov(cmd) => anim_cmd::mov_run(ctx, cmd),
+
+        Command::Image(cmd) => image_cmd::run(ctx, cmd),
+        Command::Convert(args) => image_cmd::convert_cmd(ctx, args),
+
+        Command::Info(args) => scene_cmd::info(ctx, args),
+        Command::Ls(args) => scene_cmd::ls(ctx, args),
+        Command::Tree(args) => scene_cmd::tree(ctx, args),
+        Command::Get(args) => scene_cmd::get(ctx, args),
+        Command::Set(args) => scene_cmd::set(ctx, args),
+        Command::Connections(args) => scene_cmd::connections(ctx, args),
+        Command::Refs(args) => scene_cmd::refs(ctx, args),
+        Command::ToJson(args) => scene_cmd::to_json(ctx, args),
+    }
 }

@@ -7,10 +7,12 @@
 //! - [`units`]: time, linear and angular units shared by [`ascii`] and [`anim`].
 //! - [`ascii`]: Maya ASCII scenes, lossless.
 //! - [`anim`]: animation curves, their evaluation, `.anim` and `.mov` files.
+//! - [`batch`]: one command over thousands of files: discovery, shards, records, merge.
 #![deny(unsafe_code)]
 
 pub mod anim;
 pub mod ascii;
+pub mod batch;
 pub mod detect;
 pub mod error;
 pub mod iff;

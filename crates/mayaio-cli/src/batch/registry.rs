@@ -1,0 +1,215 @@
+//! The per-file commands `mayaio batch` runs, and running one of them on one file.
+//!
+//! A command plugs in with one [`PerFile`] entry in [`COMMANDS`]: its batch name, the
+//! words of its command line, and what its `--json` output looks like for one file. The
+//! batch runs the command's own code (the same `clap` parsing, the same function) with
+//! `--json`, captures what it prints through [`crate::common::print_json`], and turns its
+//! exit status into the record's status. Nothing about a command is written twice.
+
+use std::io::Read;
+use std::panic::AssertUnwindSafe;
+use std::time::Instant;
+
+use mayaio::batch::record::{diagnostic, Outcome, Status};
+use serde_json::Value;
+
+use crate::common::{failure_code, Ctx, Failure};
+
+/// How a command writes files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Writes {
+    /// It only reports.
+    Nothing,
+    /// It takes the output file as a second positional argument (`convert IN OUT`): the
+    /// batch needs `-o DIR` and writes `DIR/<key>` (with `--ext` replacing the extension).
+    Positional,
+    /// It takes `-o OUT` (the write convention): `-o DIR` writes `DIR/<key>`; without
+    /// `-o`, the command's own default (report only, or `--in-place` after `--`).
+    OutputFlag,
+}
+
+/// A command the batch can run on each file.
+#[derive(Debug)]
+pub struct PerFile {
+    /// The batch name (`mayaio batch NAME`): the command words joined by `-`.
+    pub name: &'static str,
+    /// The command line words before the options (`["image", "info"]`).
+    pub argv: &'static [&'static str],
+    /// One line for `mayaio batch --help`.
+    pub about: &'static str,
+    /// Its `--json` output is an array with one element per input (the record keeps the
+    /// element).
+    pub array: bool,
+    pub writes: Writes,
+}
+
+/// Every per-file command. A new command adds one line here (and, if it writes files,
+/// says how in [`Writes`]).
+pub const COMMANDS: &[PerFile] = &[
+    PerFile { name: "check", argv: &["check"], about: "every problem, located", array: true, writes: Writes::Nothing },
+    PerFile { name: "info", argv: &["info"], about: "what a file holds (any kind)", array: false, writes: Writes::Nothing },
+    PerFile { name: "stats", argv: &["stats"], about: "statements per command of a .ma", array: false, writes: Writes::Nothing },
+    PerFile { name: "image-info", argv: &["image", "info"], about: "Maya IFF image headers", array: true, writes: Writes::Nothing },
+    PerFile { name: "iff-check", argv: &["iff", "check"], about: "IFF structure check", array: true, writes: Writes::Nothing },
+    PerFile { name: "anim-info", argv: &["anim", "info"], about: "curves of a .anim file", array: false, writes: Writes::Nothing },
+    PerFile { name: "mov-info", argv: &["mov", "info"], about: "channels of a .mov file", array: false, writes: Writes::Nothing },
+    PerFile { name: "convert", argv: &["convert"], about: "pictures to/from Maya IFF (-o DIR --ext png)", array: false, writes: Writes::Positional },
+];
+
+/// The command of a batch name.
+pub fn find(name: &str) -> Option<&'static PerFile> {
+    COMMANDS.iter().find(|c| c.name == name)
+}
+
+/// What a batch runs on every file: a command and its extra arguments.
+#[derive(Debug, Clone)]
+pub struct Job {
+    pub command: &'static PerFile,
+    /// Arguments for every file (after `--` on the batch command line).
+    pub args: Vec<String>,
+    /// Hash each file (`--sha256`).
+    pub sha256: bool,
+}
+
+impl Job {
+    /// The command line for one file (program name first).
+    pub fn argv(&self, path: &str, out: Option<&str>) -> Vec<String> {
+        let mut v = vec!["mayaio".to_string()];
+        v.extend(self.command.argv.iter().map(|s| s.to_string()));
+        v.push("--json".into());
+        v.extend(self.args.iter().cloned());
+        if let (Writes::OutputFlag, Some(out)) = (self.command.writes, out) {
+            v.push("-o".into());
+            v.push(out.into());
+        }
+        v.push("--".into());
+        v.push(path.into());
+        if let (Writes::Positional, Some(out)) = (self.command.writes, out) {
+            v.push(out.into());
+        }
+        v
+    }
+}
+
+/// The kind of a file from its first 64 KiB (decompressed), `unknown` when unreadable.
+fn kind_of(ctx: &Ctx, path: &str) -> &'static str {
+    let mut head = Vec::new();
+    match ctx.opener.reader(path) {
+        Ok(r) => {
+            let _ = r.take(64 << 10).read_to_end(&mut head);
+            mayaio::detect::detect(path, &head).name()
+        }
+        Err(_) => "unknown",
+    }
+}
+
+fn failure_problem(failure: &Failure, path: &str) -> Option<Value> {
+    let (code, message, location) = match failure {
+        Failure::Reported | Failure::Exit(_) => return None,
+        Failure::Usage(msg) => ("usage", msg.clone(), None),
+        Failure::Error(e) => {
+            let code = match e {
+                mayaio::Error::Io { .. } => "unreadable",
+                mayaio::Error::Invalid(_) | mayaio::Error::NotPermitted(_) => "usage",
+                _ => "invalid",
+            };
+            (code, e.to_string(), e.location().cloned())
+        }
+    };
+    let mut d = diagnostic("error", code, path, message);
+    if let Some(mut loc) = location {
+        loc.source.get_or_insert_with(|| path.to_string());
+        d["location"] = serde_json::to_value(loc).unwrap_or(Value::Null);
+    }
+    Some(d)
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "panic".to_string()
+    }
+}
+
+/// Runs `job` on one file in this thread: what a worker process does for each file it is
+/// given, and what Python's `mayaio.batch.map` does on its threads. `path` is where the
+/// file is read (after path mapping); `out` the output file of a command that writes.
+pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
+    let start = Instant::now();
+    let kind = kind_of(ctx, path).to_string();
+    let mut problems = Vec::new();
+    let sha256 = if job.sha256 {
+        match mayaio::batch::sha256_file(std::path::Path::new(path)) {
+            Ok(h) => Some(h),
+            Err(e) => {
+                problems.push(diagnostic("warning", "unreadable", path, format!("sha256: {e}")));
+                None
+            }
+        }
+    } else {
+        None
+    };
+    if let Some(dir) = out.and_then(|o| std::path::Path::new(o).parent()) {
+        if !dir.as_os_str().is_empty() {
+            if let Err(e) = std::fs::create_dir_all(dir) {
+                problems.push(diagnostic(
+                    "error",
+                    "unwritable",
+                    path,
+                    format!("{}: {e}", dir.display()),
+                ));
+            }
+        }
+    }
+    let argv = job.argv(path, out);
+    let ran = std::panic::catch_unwind(AssertUnwindSafe(|| {
+        super::capture::capture(|| crate::run_parsed(ctx, &argv))
+    }));
+    let (status, exit, result) = match ran {
+        Err(payload) => {
+            problems.push(diagnostic(
+                "error",
+                "crashed",
+                path,
+                format!("the command panicked: {}", panic_message(payload.as_ref())),
+            ));
+            (Status::Crashed, None, Value::Null)
+        }
+        Ok((Err(clap_error), _)) => {
+            let msg = clap_error.to_string();
+            let first = msg.lines().next().unwrap_or("bad arguments").to_string();
+            problems.push(diagnostic("error", "usage", path, first));
+            (Status::Error, Some(2), Value::Null)
+        }
+        Ok((Ok(result), values)) => {
+            let code = match &result {
+                Ok(()) => 0,
+                Err(f) => failure_code(f),
+            };
+            if let Err(f) = &result {
+                problems.extend(failure_problem(f, path));
+            }
+            let mut value = values.into_iter().last().unwrap_or(Value::Null);
+            if job.command.array {
+                if let Value::Array(items) = &mut value {
+                    if items.len() == 1 {
+                        value = items.pop().unwrap_or(Value::Null);
+                    }
+                }
+            }
+            (Status::from_exit(code), Some(code), value)
+        }
+    };
+    Outcome {
+        status,
+        exit,
+        kind,
+        result,
+        problems,
+        sha256,
+        elapsed: start.elapsed().as_secs_f64(),
+    }
+}

@@ -1,0 +1,122 @@
+//! The hidden worker mode (`mayaio batch worker`): the supervisor starts `-j N` of these
+//! (the same binary) and feeds them one file at a time over stdin; each answers with one
+//! line on stdout. A file that crashes or hangs its worker costs that worker only.
+//!
+//! Protocol, one JSON object per line: requests `{"id": N, "path": P, "out": O|null}`;
+//! answers [`REPLY`] then `{"id": N, "outcome": Outcome}`. Other stdout lines (none are
+//! expected) are passed on to the user as text.
+//!
+//! For tests only, `MAYAIO_BATCH_FAULT` (read by workers alone) makes a worker fail on
+//! purpose on files whose path contains a text: `crash:TEXT` aborts the process,
+//! `hang:TEXT` sleeps forever, `panic:TEXT` panics in the command; several separated by
+//! commas.
+
+use std::io::{BufRead, Write};
+
+use clap::Args;
+use serde::{Deserialize, Serialize};
+
+use super::registry::{self, Job};
+use crate::common::{CmdResult, Ctx, Failure};
+
+/// The marker that starts every answer line.
+pub const REPLY: &str = "\u{1e}mayaio-reply ";
+
+/// The environment variable of the test-only fault hook.
+pub const FAULT_VAR: &str = "MAYAIO_BATCH_FAULT";
+
+#[derive(Args, Debug, Clone)]
+pub struct WorkerArgs {
+    /// The per-file command.
+    #[arg(long)]
+    pub command: String,
+    #[arg(long)]
+    pub sha256: bool,
+    /// Arguments for every file.
+    #[arg(last = true)]
+    pub args: Vec<String>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Request {
+    pub id: u64,
+    pub path: String,
+    pub out: Option<String>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Reply {
+    pub id: u64,
+    pub outcome: mayaio::batch::record::Outcome,
+}
+
+fn fault(path: &str) {
+    let Ok(spec) = std::env::var(FAULT_VAR) else {
+        return;
+    };
+    for item in spec.split(',') {
+        let Some((what, text)) = item.split_once(':') else {
+            continue;
+        };
+        if text.is_empty() || !path.contains(text) {
+            continue;
+        }
+        match what {
+            "crash" => std::process::abort(),
+            "hang" => loop {
+                std::thread::sleep(std::time::Duration::from_secs(3600));
+            },
+            "panic" => panic!("fault injected for {path}"),
+            _ => {}
+        }
+    }
+}
+
+pub fn run(ctx: &Ctx, args: WorkerArgs) -> CmdResult {
+    // Ctrl-C goes to the whole process group: the supervisor decides what stops.
+    let _ = ctrlc::set_handler(|| {});
+    let command = registry::find(&args.command)
+        .ok_or_else(|| Failure::Usage(format!("no per-file command '{}'", args.command)))?;
+    let job = Job {
+        command,
+        args: args.args,
+        sha256: args.sha256,
+    };
+    let stdin = std::io::stdin();
+    let stdout = std::io::stdout();
+    for line in stdin.lock().lines() {
+        let line = line?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let req: Request = serde_json::from_str(&line)
+            .map_err(|e| Failure::Usage(format!("worker request: {e}")))?;
+        let outcome = if std::env::var_os(FAULT_VAR).is_some() {
+            let path = req.path.clone();
+            let ran = std::panic::catch_unwind(|| fault(&path));
+            match ran {
+                Ok(()) => registry::run_one(ctx, &job, &req.path, req.out.as_deref()),
+                Err(_) => mayaio::batch::record::Outcome::batch(
+                    mayaio::batch::record::Status::Crashed,
+                    "crashed",
+                    "the command panicked: fault injected",
+                    &req.path,
+                ),
+            }
+        } else {
+            registry::run_one(ctx, &job, &req.path, req.out.as_deref())
+        };
+        let reply = Reply {
+            id: req.id,
+            outcome,
+        };
+        let text = serde_json::to_string(&reply)
+            .map_err(|e| Failure::Usage(format!("worker reply: {e}")))?;
+        let mut out = stdout.lock();
+        out.write_all(REPLY.as_bytes())?;
+        out.write_all(text.as_bytes())?;
+        out.write_all(b"\n")?;
+        out.flush()?;
+    }
+    Ok(())
+}
