@@ -7,7 +7,7 @@ export MAYAIO_SHARED ?= $(abspath ../shared)
 FUZZ_SECONDS ?= 30
 FUZZ_TARGETS = $(notdir $(basename $(wildcard crates/mayaio/fuzz/fuzz_targets/*.rs)))
 
-.PHONY: demo test lint rust-test py-test develop install bench fuzz examples clean
+.PHONY: demo test lint rust-test py-test develop install wheel bench fuzz examples clean
 
 $(VENV)/.dev-ready: requirements-dev.txt
 	$(PYTHON) -m venv $(VENV)
@@ -34,9 +34,13 @@ lint: $(VENV)/.dev-ready
 rust-test:
 	cargo test
 
-# The extension is built with the dev profile so that it reuses what `cargo test` built.
+# The extension is built with the dev profile so that it reuses what `cargo test` built;
+# the native `mayaio` binary (what a wheel installs) goes next to the venv's python.
+TARGET_DIR := $(or $(CARGO_TARGET_DIR),target)
 develop: $(VENV)/.dev-ready
 	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --quiet --profile dev
+	cargo build --quiet -p mayaio-cli --bin mayaio
+	install -m 755 $(TARGET_DIR)/debug/mayaio $(VENV)/bin/mayaio
 
 py-test: develop
 	PATH="$(abspath $(VENV))/bin:$$PATH" $(VENV)/bin/pytest -q tests
@@ -44,6 +48,12 @@ py-test: develop
 ## install: an optimised build into .venv (what demo uses).
 install:
 	$(VPY) -m pip install -q .
+
+## wheel: manylinux2014 wheels (glibc >= 2.17) in dist/, linked with zig from PyPI.
+wheel: $(VENV)/.dev-ready
+	$(VPY) -m pip install -q "ziglang>=0.11"
+	PATH="$(abspath $(VENV))/bin:$$PATH" MATURIN_PEP517_ARGS="--zig --compatibility manylinux2014" \
+	  $(VPY) -m pip wheel -q --no-deps --no-build-isolation -w dist .
 
 ## bench: criterion benchmarks and the Python peer comparisons (see BENCHMARKS.md).
 bench: $(VENV)/.dev-ready

@@ -13,13 +13,14 @@ import os
 from typing import Any, Union
 
 from . import _native, anim, ascii, iff, image, mov
+from . import batch as batch
 from . import scene as scene
 from ._native import FormatError
 
 __version__: str = _native.__version__
 
 __all__ = ["FormatError", "__version__", "anim", "ascii", "iff", "image", "mov", "read"]
-__all__ += ["scene"]
+__all__ += ["batch", "scene"]
 
 
 def read(path: Union[str, os.PathLike[str]]) -> Any:

@@ -814,3 +814,26 @@ def read_scene(
 # --- anim: scene bridge (animCurve nodes of Maya ASCII scenes) ---
 
 def anim_scene_curves(source: _Source) -> list[dict[str, Any]]: ...
+
+# --- batch -------------------------------------------------------------------------------
+def set_worker_program(program: list[str]) -> None: ...
+def batch_commands() -> list[str]: ...
+def batch_discover(
+    inputs: list[str],
+    file_lists: list[bytes] = ...,
+    glob: list[str] = ...,
+    exclude: list[str] = ...,
+    follow_symlinks: bool = ...,
+) -> tuple[list[tuple[str, str]], str, int, list[tuple[str, str]]]: ...
+def batch_shard_of(key: str, count: int) -> int: ...
+def batch_run(
+    command: str,
+    entries: list[tuple[str, str]],
+    args: list[str] = ...,
+    jobs: int = ...,
+    sha256: bool = ...,
+    max_file_size: Optional[int] = ...,
+    map_root: list[str] = ...,
+    output_dir: Optional[str] = ...,
+    ext: Optional[str] = ...,
+) -> list[str]: ...

@@ -5,6 +5,7 @@
 use pyo3::prelude::*;
 
 mod anim;
+mod batch;
 mod ascii;
 mod cli;
 mod errors;
@@ -19,6 +20,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     cli::register(m)?;
+    batch::register(m)?;
     iff::register(m)?;
     ascii::register(m)?;
     anim::register(m)?;

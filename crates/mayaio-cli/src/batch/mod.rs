@@ -76,8 +76,11 @@ pub struct RunOptions {
     /// Worker processes (default: the number of cores).
     #[arg(short = 'j', long, value_name = "N")]
     pub jobs: Option<usize>,
+    /// Threads each worker may use inside one file (default 1: `-j` workers use `-j` cores).
+    #[arg(long, value_name = "N")]
+    pub worker_threads: Option<usize>,
     /// Stop a file after this many seconds (its worker is killed; status `timeout`).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
     pub timeout: Option<f64>,
     /// Do not process files larger than this (`500M`, `2G`, bytes; status `too-large`).
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
@@ -107,6 +110,9 @@ impl RunOptions {
         if let Some(j) = self.jobs {
             v.push(format!("--jobs={j}"));
         }
+        if let Some(t) = self.worker_threads {
+            v.push(format!("--worker-threads={t}"));
+        }
         if let Some(t) = self.timeout {
             v.push(format!("--timeout={t}"));
         }
@@ -129,6 +135,14 @@ impl RunOptions {
             v.push(format!("--ext={e}"));
         }
         v
+    }
+}
+
+/// A positive number of seconds (at most a year).
+fn parse_seconds(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(s) if s > 0.0 && s <= 3.2e7 => Ok(s),
+        _ => Err(format!("a timeout is a positive number of seconds, not '{text}'")),
     }
 }
 

@@ -461,7 +461,20 @@ pub fn run(_ctx: &Ctx, words: &[String], globals: &[String]) -> CmdResult {
     // What an earlier output already reports.
     let resume = match &args.resume {
         Some(r) => match std::fs::read_to_string(r) {
-            Ok(text) => Resume::new(read_output(&text, r)),
+            Ok(text) => {
+                let old = read_output(&text, r);
+                if let Some(h) = &old.header {
+                    if h.command != name || h.args != args.args {
+                        return Err(Failure::Usage(format!(
+                            "{r} is the output of `batch {} {}`, not of `batch {name} {}`",
+                            h.command,
+                            h.args.join(" "),
+                            args.args.join(" ")
+                        )));
+                    }
+                }
+                Resume::new(old)
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Resume::default(),
             Err(e) => return Err(Failure::Error(mayaio::Error::io(r.clone(), e))),
         },
@@ -490,7 +503,7 @@ pub fn run(_ctx: &Ctx, words: &[String], globals: &[String]) -> CmdResult {
     }
     let out_name = args.jsonl.clone().or_else(|| args.resume.clone());
     let sink = open_sink(out_name.as_deref(), &prefix)?;
-    let text = out_name.as_deref() != Some("-");
+    let text = out_name.is_none();
     let bytes_todo: u64 = todo.iter().map(|&i| metas[i].size.unwrap_or(0)).sum();
     let mut runner = Runner {
         entries: &mine,
@@ -557,6 +570,7 @@ pub fn run(_ctx: &Ctx, words: &[String], globals: &[String]) -> CmdResult {
             command: command_line,
             jobs,
             timeout: args.options.timeout.map(Duration::from_secs_f64),
+            threads: args.options.worker_threads.unwrap_or(1),
         };
         completed = supervise::run(&pool, &tasks, &mut runner, &stop).map_err(Failure::Usage)?;
     }

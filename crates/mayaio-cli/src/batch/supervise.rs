@@ -42,6 +42,8 @@ pub struct PoolOptions {
     pub command: Vec<OsString>,
     pub jobs: usize,
     pub timeout: Option<Duration>,
+    /// Threads a worker uses inside one file (`RAYON_NUM_THREADS`).
+    pub threads: usize,
 }
 
 enum Event {
@@ -78,6 +80,7 @@ impl Pool<'_> {
             .ok_or_else(|| std::io::Error::other("no worker program"))?;
         let mut child = Command::new(program)
             .args(rest)
+            .env("RAYON_NUM_THREADS", self.options.threads.max(1).to_string())
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
