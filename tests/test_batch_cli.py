@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+
 from conftest import ROOT, mayaio_exe, run_mayaio, shared_path
 
 SCHEMA = json.loads((ROOT / "docs" / "batch-record.schema.json").read_text())
@@ -102,8 +103,12 @@ def test_check_records_equal_check_alone_over_the_whole_corpus(tmp_path: Path) -
 
 @pytest.mark.parametrize(
     "command,argv",
-    [("info", ["info"]), ("stats", ["stats"]), ("image-info", ["image", "info"]),
-     ("iff-check", ["iff", "check"])],
+    [
+        ("info", ["info"]),
+        ("stats", ["stats"]),
+        ("image-info", ["image", "info"]),
+        ("iff-check", ["iff", "check"]),
+    ],
 )
 def test_other_commands_records_equal_the_command_alone(
     tmp_path: Path, command: str, argv: list[str]
@@ -177,7 +182,7 @@ def test_resume_skips_exactly_the_done_files(tmp_path: Path) -> None:
     recs = files(full)
     # An interrupted run: the header and the first half of the records.
     done = recs[: len(recs) // 2]
-    out.write_text("\n".join(json.dumps(r) for r in [full[0], *done]) + "\n{\"record\": \"fi")
+    out.write_text("\n".join(json.dumps(r) for r in [full[0], *done]) + '\n{"record": "fi')
     changed = Path(done[0]["path"])
     os.utime(changed, ns=(time.time_ns(), time.time_ns() + 10**9))
     # A done file that were processed again would crash its worker.
@@ -210,15 +215,25 @@ def test_a_crash_a_panic_a_timeout_and_a_size_limit_are_reported_and_the_rest_co
     out = tmp_path / "out.jsonl"
     limit = max(f.stat().st_size for f in src) + 1
     p = batch(
-        "check", tree, "--jsonl", out, "-j", "2", "--timeout", "2",
-        "--max-file-size", str(limit), env={"MAYAIO_BATCH_FAULT": fault},
+        "check",
+        tree,
+        "--jsonl",
+        out,
+        "-j",
+        "2",
+        "--timeout",
+        "2",
+        "--max-file-size",
+        str(limit),
+        env={"MAYAIO_BATCH_FAULT": fault},
     )
     assert p.returncode == 2, p.stderr
     recs = {Path(r["path"]).name: r for r in files(read(out))}
     assert len(recs) == 9
-    assert recs["s1.ma"]["status"] == "crashed" and "signal 6" in recs["s1.ma"]["problems"][0][
-        "message"
-    ] or os.name != "posix"
+    assert (
+        recs["s1.ma"]["status"] == "crashed"
+        and "signal 6" in recs["s1.ma"]["problems"][0]["message"]
+    ) or os.name != "posix"
     assert recs["s2.ma"]["status"] == "timeout" and recs["s2.ma"]["elapsed"] >= 2
     assert recs["s3.ma"]["status"] == "crashed"
     assert "panicked" in recs["s3.ma"]["problems"][0]["message"]
@@ -272,7 +287,9 @@ def test_files_from_lists_and_text_output(tmp_path: Path) -> None:
     data = ("\0".join(paths) + "\0").encode()
     p = subprocess.run(
         [*mayaio_exe(), "batch", "check", "--files-from", "-", "--jsonl", "-", "-q"],
-        input=data, capture_output=True, timeout=600,
+        input=data,
+        capture_output=True,
+        timeout=600,
     )
     recs = files([json.loads(x) for x in p.stdout.splitlines()])
     assert sorted(r["path"] for r in recs) == paths
@@ -288,8 +305,17 @@ def test_commands_for_deadline_and_opencue_run_to_the_local_result(tmp_path: Pat
     tree = small_tree(tmp_path, per_dir=2)
     results = tmp_path / "results"
     p = batch(
-        "commands", "check", "--shards", "3", "--list-file", tmp_path / "list.jsonl",
-        "--results", results, "--mayaio", mayaio_exe()[0], tree,
+        "commands",
+        "check",
+        "--shards",
+        "3",
+        "--list-file",
+        tmp_path / "list.jsonl",
+        "--results",
+        results,
+        "--mayaio",
+        mayaio_exe()[0],
+        tree,
     )
     assert p.returncode == 0, p.stderr
     lines = p.stdout.decode().splitlines()
@@ -328,8 +354,16 @@ def test_openjd_template_checks_and_runs_with_path_mapping(tmp_path: Path, openj
     results = tmp_path / "results"
     job = tmp_path / "job.yaml"
     p = batch(
-        "openjd-template", "check", "--shards", "3", "--list", frozen,
-        "--results", results, "--mayaio", mayaio_exe()[0],
+        "openjd-template",
+        "check",
+        "--shards",
+        "3",
+        "--list",
+        frozen,
+        "--results",
+        results,
+        "--mayaio",
+        mayaio_exe()[0],
     )
     assert p.returncode == 0, p.stderr
     job.write_bytes(p.stdout)
@@ -338,13 +372,26 @@ def test_openjd_template_checks_and_runs_with_path_mapping(tmp_path: Path, openj
     rules = {
         "version": "pathmapping-1.0",
         "path_mapping_rules": [
-            {"source_path_format": "POSIX", "source_path": "/farm/src", "destination_path": str(tree)}
+            {
+                "source_path_format": "POSIX",
+                "source_path": "/farm/src",
+                "destination_path": str(tree),
+            }
         ],
     }
     r = subprocess.run(
-        [openjd, "run", str(job), "--step", "Merge", "--run-dependencies",
-         "--path-mapping-rules", json.dumps(rules)],
-        capture_output=True, timeout=600,
+        [
+            openjd,
+            "run",
+            str(job),
+            "--step",
+            "Merge",
+            "--run-dependencies",
+            "--path-mapping-rules",
+            json.dumps(rules),
+        ],
+        capture_output=True,
+        timeout=600,
     )
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     assert len(list((results / "shards").glob("*.jsonl"))) == 3
@@ -353,8 +400,9 @@ def test_openjd_template_checks_and_runs_with_path_mapping(tmp_path: Path, openj
     batch("check", "--list", frozen, "--map-root", f"/farm/src={tree}", "--jsonl", local, "-q")
     want = sorted((stable(x) for x in files(read(local))), key=lambda x: x["key"])
     assert farm == want
-    assert all(x["path"].startswith("/farm/src/") and x["mapped_path"].startswith(str(tree))
-               for x in farm)
+    assert all(
+        x["path"].startswith("/farm/src/") and x["mapped_path"].startswith(str(tree)) for x in farm
+    )
     assert {x["status"] for x in farm} != {"error"}
 
 

@@ -8,10 +8,10 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from conftest import mayaio_exe
 from test_batch_cli import files, read, small_tree, stable
 
 import mayaio.batch
+from conftest import mayaio_exe
 
 
 def cli_records(tree: Path, tmp_path: Path, *extra: str) -> list[dict]:
@@ -40,8 +40,17 @@ def test_shard_of_is_the_command_lines_split(tmp_path: Path) -> None:
     for i in (1, 2, 3):
         out = tmp_path / f"s{i}.jsonl"
         subprocess.run(
-            [*mayaio_exe(), "batch", "check", str(tree), "--shard", f"{i}/3", "--jsonl", str(out),
-             "-q"],
+            [
+                *mayaio_exe(),
+                "batch",
+                "check",
+                str(tree),
+                "--shard",
+                f"{i}/3",
+                "--jsonl",
+                str(out),
+                "-q",
+            ],
             check=False,
             timeout=600,
         )
@@ -56,9 +65,12 @@ def test_dask_local_cluster_gives_the_local_records(tmp_path: Path) -> None:
     pytest.importorskip("dask.bag")
     tree = small_tree(tmp_path, per_dir=2)
     local = mayaio.batch.map("check", [tree])
-    with distributed.LocalCluster(
-        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
-    ) as cluster, distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(
+            n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         bag = mayaio.batch.map("check", [tree], client=client)
         assert bag.npartitions == 2
         parts = client.compute(bag.map_partitions(lambda p: [[r["key"] for r in p]])).result()

@@ -54,8 +54,14 @@ def make_big(root: Path, total_mb: int, each_mb: int) -> Path:
     tree.mkdir(parents=True)
     first = tree / "big00.ma"
     subprocess.run(
-        [sys.executable, str(SHARED / "tools" / "gen_bigma.py"), "--target-mb", str(each_mb),
-         "--out", str(first)],
+        [
+            sys.executable,
+            str(SHARED / "tools" / "gen_bigma.py"),
+            "--target-mb",
+            str(each_mb),
+            "--out",
+            str(first),
+        ],
         check=True,
     )
     for i in range(1, want):
@@ -83,8 +89,9 @@ def tree_rss(pid: int) -> int:
 def timed(cmd: list[str], env: dict | None = None) -> tuple[float, int]:
     """Wall seconds and peak tree RSS of a command."""
     start = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            env={**os.environ, **(env or {})})
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env={**os.environ, **(env or {})}
+    )
     peak = 0
     done = threading.Event()
 
@@ -128,21 +135,34 @@ def main() -> None:
         mb = sum(os.path.getsize(p) for p in paths) / 1e6
         rows = {}
         for label, cmd, env in [
-            ("plain `mayaio check`, 1 thread", [a.mayaio, "check", "--json", *paths],
-             {"RAYON_NUM_THREADS": "1"}),
-            ("batch -j 1", [a.mayaio, "batch", "check", str(tree), "-j", "1", "--jsonl", str(out),
-                            "-q"], None),
-            ("batch -j 2", [a.mayaio, "batch", "check", str(tree), "-j", "2", "--jsonl", str(out),
-                            "-q"], None),
+            (
+                "plain `mayaio check`, 1 thread",
+                [a.mayaio, "check", "--json", *paths],
+                {"RAYON_NUM_THREADS": "1"},
+            ),
+            (
+                "batch -j 1",
+                [a.mayaio, "batch", "check", str(tree), "-j", "1", "--jsonl", str(out), "-q"],
+                None,
+            ),
+            (
+                "batch -j 2",
+                [a.mayaio, "batch", "check", str(tree), "-j", "2", "--jsonl", str(out), "-q"],
+                None,
+            ),
         ]:
             wall, peak = best(a.runs, cmd, env)
             rows[label] = wall
-            print(f"| {name} | {len(paths)} | {mb:.0f} | {label} | {wall:.2f} | "
-                  f"{len(paths) / wall:.0f} | {mb / wall:.0f} | {peak / 2**20:.0f} |")
+            print(
+                f"| {name} | {len(paths)} | {mb:.0f} | {label} | {wall:.2f} | "
+                f"{len(paths) / wall:.0f} | {mb / wall:.0f} | {peak / 2**20:.0f} |"
+            )
         speedup = rows["batch -j 1"] / rows["batch -j 2"]
         overhead = (rows["batch -j 1"] - rows["plain `mayaio check`, 1 thread"]) / len(paths)
-        print(f"| {name} | | | -j 2 speed-up {speedup:.2f}x; per-file overhead of batch "
-              f"{overhead * 1e3:.3f} ms | | | | |")
+        print(
+            f"| {name} | | | -j 2 speed-up {speedup:.2f}x; per-file overhead of batch "
+            f"{overhead * 1e3:.3f} ms | | | | |"
+        )
 
 
 if __name__ == "__main__":

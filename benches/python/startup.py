@@ -35,8 +35,9 @@ def main() -> None:
         # A console script as pip writes them for `mayaio = "mayaio._cli:main"`.
         script = os.path.join(d, "mayaio-console-script")
         with open(script, "w") as f:
-            f.write(f"#!{sys.executable}\nimport sys\nfrom mayaio._cli import main\n"
-                    "sys.exit(main())\n")
+            f.write(
+                f"#!{sys.executable}\nimport sys\nfrom mayaio._cli import main\nsys.exit(main())\n"
+            )
         os.chmod(script, 0o755)
         rows = [
             ("native binary (installed `mayaio`)", [native, "--version"]),

@@ -103,7 +103,7 @@ def _run_partition(parts: List[List[Tuple[str, str]]], command: str, options: Di
     return out
 
 
-def map(  # noqa: A001  (the name the issue asks for: mayaio.batch.map)
+def map(
     command: str,
     paths: Iterable[_Path],
     client: Any = None,

@@ -103,12 +103,12 @@ def _build_binary(tmp: str, config_settings) -> str:
     with zipfile.ZipFile(os.path.join(tmp, wheels[0])) as z:
         for info in z.infolist():
             parts = info.filename.split("/")
-            if len(parts) == 3 and parts[0].endswith(".data") and parts[1] == "scripts":
-                if parts[2] == _bin_name():
-                    out = os.path.join(tmp, _bin_name())
-                    with z.open(info) as src, open(out, "wb") as dst:
-                        shutil.copyfileobj(src, dst)
-                    return out
+            is_script = len(parts) == 3 and parts[0].endswith(".data") and parts[1] == "scripts"
+            if is_script and parts[2] == _bin_name():
+                out = os.path.join(tmp, _bin_name())
+                with z.open(info) as src, open(out, "wb") as dst:
+                    shutil.copyfileobj(src, dst)
+                return out
     raise RuntimeError(f"no {_bin_name()} in {wheels[0]}")
 
 

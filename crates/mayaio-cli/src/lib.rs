@@ -146,7 +146,17 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let cli = Cli::try_parse_from(args)?;
+    // The command tree is built once per thread: building it costs more than a small file.
+    thread_local! {
+        static TREE: std::cell::RefCell<Option<clap::Command>> =
+            const { std::cell::RefCell::new(None) };
+    }
+    let matches = TREE.with(|tree| {
+        let mut tree = tree.borrow_mut();
+        tree.get_or_insert_with(<Cli as clap::CommandFactory>::command)
+            .try_get_matches_from_mut(args)
+    })?;
+    let cli = <Cli as clap::FromArgMatches>::from_arg_matches(&matches)?;
     Ok(match cli.command {
         Command::Batch(_) => Err(Failure::Usage("batch inside batch".into())),
         other => dispatch(ctx, other),

@@ -5,8 +5,8 @@
 use pyo3::prelude::*;
 
 mod anim;
-mod batch;
 mod ascii;
+mod batch;
 mod cli;
 mod errors;
 mod iff;

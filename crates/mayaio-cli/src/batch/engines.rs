@@ -90,7 +90,13 @@ impl JobArgs {
     }
 
     /// The task's arguments after `mayaio`, with `list`, `shard`, `results` in place.
-    fn task_args(&self, list: &str, shard: &str, results: &str, rules: Option<&str>) -> Vec<String> {
+    fn task_args(
+        &self,
+        list: &str,
+        shard: &str,
+        results: &str,
+        rules: Option<&str>,
+    ) -> Vec<String> {
         let mut v = vec![
             "batch".to_string(),
             self.command.clone(),
@@ -99,9 +105,15 @@ impl JobArgs {
             "--shard".into(),
             shard.into(),
             "--jsonl".into(),
-            format!("{results}/shards/shard-{}.jsonl", shard.split('/').next().unwrap_or("1")),
+            format!(
+                "{results}/shards/shard-{}.jsonl",
+                shard.split('/').next().unwrap_or("1")
+            ),
             "--resume".into(),
-            format!("{results}/shards/shard-{}.jsonl", shard.split('/').next().unwrap_or("1")),
+            format!(
+                "{results}/shards/shard-{}.jsonl",
+                shard.split('/').next().unwrap_or("1")
+            ),
             "--no-fail".into(),
             "--quiet".into(),
         ];
@@ -159,17 +171,22 @@ pub fn openjd_template(ctx: &Ctx, args: TemplateArgs) -> CmdResult {
     let manifest = write_manifest(&entries);
     let results = job.results();
     let n = job.shards;
-    let name = args
-        .name
-        .clone()
-        .unwrap_or_else(|| format!("mayaio batch {} ({} files, {n} shards)", job.command, entries.len()));
+    let name = args.name.clone().unwrap_or_else(|| {
+        format!(
+            "mayaio batch {} ({} files, {n} shards)",
+            job.command,
+            entries.len()
+        )
+    });
     let mut y = String::new();
     y.push_str("specificationVersion: 'jobtemplate-2023-09'\n");
     y.push_str(&format!("name: {}\n", q(&name)));
     y.push_str(&format!(
         "description: {}\n",
-        q("Written by `mayaio batch openjd-template`: one task per shard of a frozen file list, \
-           then a merge that checks every file was done once. Records: <Results>/all.jsonl.")
+        q(
+            "Written by `mayaio batch openjd-template`: one task per shard of a frozen file list, \
+           then a merge that checks every file was done once. Records: <Results>/all.jsonl."
+        )
     ));
     y.push_str("parameterDefinitions:\n");
     y.push_str("- name: Results\n  type: PATH\n  objectType: DIRECTORY\n  dataFlow: OUT\n");
@@ -192,7 +209,9 @@ pub fn openjd_template(ctx: &Ctx, args: TemplateArgs) -> CmdResult {
         None => "{{Task.File.FileList}}".to_string(),
     };
     y.push_str("steps:\n- name: Shards\n  parameterSpace:\n    taskParameterDefinitions:\n");
-    y.push_str(&format!("    - name: Shard\n      type: INT\n      range: \"1-{n}\"\n"));
+    y.push_str(&format!(
+        "    - name: Shard\n      type: INT\n      range: \"1-{n}\"\n"
+    ));
     y.push_str("  script:\n");
     if args.list_file.is_none() {
         y.push_str("    embeddedFiles:\n    - name: FileList\n      type: TEXT\n      data: |\n");
@@ -202,13 +221,22 @@ pub fn openjd_template(ctx: &Ctx, args: TemplateArgs) -> CmdResult {
             y.push('\n');
         }
     }
-    y.push_str("    actions:\n      onRun:\n        command: \"{{Param.Mayaio}}\"\n        args:\n");
+    y.push_str(
+        "    actions:\n      onRun:\n        command: \"{{Param.Mayaio}}\"\n        args:\n",
+    );
     let shard = format!("{{{{Task.Param.Shard}}}}/{n}");
-    for a in job.task_args(&list_ref, &shard, "{{Param.Results}}", Some("{{Session.PathMappingRulesFile}}")) {
+    for a in job.task_args(
+        &list_ref,
+        &shard,
+        "{{Param.Results}}",
+        Some("{{Session.PathMappingRulesFile}}"),
+    ) {
         y.push_str(&format!("        - {}\n", q(&a)));
     }
     y.push_str("- name: Merge\n  dependencies:\n  - dependsOn: Shards\n  script:\n");
-    y.push_str("    actions:\n      onRun:\n        command: \"{{Param.Mayaio}}\"\n        args:\n");
+    y.push_str(
+        "    actions:\n      onRun:\n        command: \"{{Param.Mayaio}}\"\n        args:\n",
+    );
     for a in job.merge_args("{{Param.Results}}") {
         y.push_str(&format!("        - {}\n", q(&a)));
     }
@@ -267,7 +295,12 @@ pub fn commands(ctx: &Ctx, args: CommandsArgs) -> CmdResult {
     };
     let mut out = String::new();
     for i in 1..=job.shards {
-        out.push_str(&line(job.task_args(&list, &format!("{i}/{}", job.shards), &results, None)));
+        out.push_str(&line(job.task_args(
+            &list,
+            &format!("{i}/{}", job.shards),
+            &results,
+            None,
+        )));
         out.push('\n');
     }
     let mut stdout = std::io::stdout().lock();

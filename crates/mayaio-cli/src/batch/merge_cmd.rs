@@ -38,9 +38,9 @@ fn inputs(args: &MergeArgs) -> Result<Vec<String>, Failure> {
                 .map(|e| e.path())
                 .filter(|p| p.extension().is_some_and(|x| x == "jsonl"))
                 .filter(|p| {
-                    args.output
-                        .as_deref()
-                        .is_none_or(|o| std::fs::canonicalize(o).ok() != std::fs::canonicalize(p).ok())
+                    args.output.as_deref().is_none_or(|o| {
+                        std::fs::canonicalize(o).ok() != std::fs::canonicalize(p).ok()
+                    })
                 })
                 .map(|p| p.to_string_lossy().into_owned())
                 .collect();
@@ -110,7 +110,11 @@ pub fn run(ctx: &Ctx, args: MergeArgs) -> CmdResult {
         }
     }
     let code = if args.no_fail {
-        if merged.problems.is_empty() { 0 } else { 2 }
+        if merged.problems.is_empty() {
+            0
+        } else {
+            2
+        }
     } else {
         merged.exit_code()
     };

@@ -142,7 +142,9 @@ impl RunOptions {
 fn parse_seconds(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
         Ok(s) if s > 0.0 && s <= 3.2e7 => Ok(s),
-        _ => Err(format!("a timeout is a positive number of seconds, not '{text}'")),
+        _ => Err(format!(
+            "a timeout is a positive number of seconds, not '{text}'"
+        )),
     }
 }
 
@@ -170,7 +172,12 @@ fn parse_size(text: &str) -> Result<u64, String> {
 pub fn help() -> String {
     let mut s = String::from("Per-file commands (mayaio batch COMMAND --help):\n");
     for c in COMMANDS {
-        s.push_str(&format!("  {:<12} mayaio {}: {}\n", c.name, c.argv.join(" "), c.about));
+        s.push_str(&format!(
+            "  {:<12} mayaio {}: {}\n",
+            c.name,
+            c.argv.join(" "),
+            c.about
+        ));
     }
     s.push_str(
         "\nExit status of a run: the worst of its files (0 ok, 1 finding, 2 error / crashed / \
@@ -189,7 +196,9 @@ pub fn run(ctx: &Ctx, cmd: BatchCommand, globals: &[String]) -> CmdResult {
         BatchCommand::Worker(a) => worker::run(ctx, a),
         BatchCommand::Run(words) => {
             let Some(name) = words.first() else {
-                return Err(Failure::Usage("mayaio batch COMMAND: which command?".into()));
+                return Err(Failure::Usage(
+                    "mayaio batch COMMAND: which command?".into(),
+                ));
             };
             if registry::find(name).is_none() {
                 let names: Vec<&str> = COMMANDS.iter().map(|c| c.name).collect();
@@ -221,10 +230,19 @@ mod tests {
         // Each registered command accepts its batch command line (a typo in the table fails
         // here, not on a farm).
         for c in COMMANDS {
-            let job = Job { command: c, args: Vec::new(), sha256: false };
+            let job = Job {
+                command: c,
+                args: Vec::new(),
+                sha256: false,
+            };
             let argv = job.argv("x.ma", Some("out/x.png"));
             let parsed = <crate::Cli as clap::Parser>::try_parse_from(&argv);
-            assert!(parsed.is_ok(), "{}: {:?}", c.name, parsed.err().map(|e| e.to_string()));
+            assert!(
+                parsed.is_ok(),
+                "{}: {:?}",
+                c.name,
+                parsed.err().map(|e| e.to_string())
+            );
         }
     }
 }

@@ -46,14 +46,62 @@ pub struct PerFile {
 /// Every per-file command. A new command adds one line here (and, if it writes files,
 /// says how in [`Writes`]).
 pub const COMMANDS: &[PerFile] = &[
-    PerFile { name: "check", argv: &["check"], about: "every problem, located", array: true, writes: Writes::Nothing },
-    PerFile { name: "info", argv: &["info"], about: "what a file holds (any kind)", array: false, writes: Writes::Nothing },
-    PerFile { name: "stats", argv: &["stats"], about: "statements per command of a .ma", array: false, writes: Writes::Nothing },
-    PerFile { name: "image-info", argv: &["image", "info"], about: "Maya IFF image headers", array: true, writes: Writes::Nothing },
-    PerFile { name: "iff-check", argv: &["iff", "check"], about: "IFF structure check", array: true, writes: Writes::Nothing },
-    PerFile { name: "anim-info", argv: &["anim", "info"], about: "curves of a .anim file", array: false, writes: Writes::Nothing },
-    PerFile { name: "mov-info", argv: &["mov", "info"], about: "channels of a .mov file", array: false, writes: Writes::Nothing },
-    PerFile { name: "convert", argv: &["convert"], about: "pictures to/from Maya IFF (-o DIR --ext png)", array: false, writes: Writes::Positional },
+    PerFile {
+        name: "check",
+        argv: &["check"],
+        about: "every problem, located",
+        array: true,
+        writes: Writes::Nothing,
+    },
+    PerFile {
+        name: "info",
+        argv: &["info"],
+        about: "what a file holds (any kind)",
+        array: false,
+        writes: Writes::Nothing,
+    },
+    PerFile {
+        name: "stats",
+        argv: &["stats"],
+        about: "statements per command of a .ma",
+        array: false,
+        writes: Writes::Nothing,
+    },
+    PerFile {
+        name: "image-info",
+        argv: &["image", "info"],
+        about: "Maya IFF image headers",
+        array: true,
+        writes: Writes::Nothing,
+    },
+    PerFile {
+        name: "iff-check",
+        argv: &["iff", "check"],
+        about: "IFF structure check",
+        array: true,
+        writes: Writes::Nothing,
+    },
+    PerFile {
+        name: "anim-info",
+        argv: &["anim", "info"],
+        about: "curves of a .anim file",
+        array: false,
+        writes: Writes::Nothing,
+    },
+    PerFile {
+        name: "mov-info",
+        argv: &["mov", "info"],
+        about: "channels of a .mov file",
+        array: false,
+        writes: Writes::Nothing,
+    },
+    PerFile {
+        name: "convert",
+        argv: &["convert"],
+        about: "pictures to/from Maya IFF (-o DIR --ext png)",
+        array: false,
+        writes: Writes::Positional,
+    },
 ];
 
 /// The command of a batch name.
@@ -145,7 +193,12 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
         match mayaio::batch::sha256_file(std::path::Path::new(path)) {
             Ok(h) => Some(h),
             Err(e) => {
-                problems.push(diagnostic("warning", "unreadable", path, format!("sha256: {e}")));
+                problems.push(diagnostic(
+                    "warning",
+                    "unreadable",
+                    path,
+                    format!("sha256: {e}"),
+                ));
                 None
             }
         }

@@ -137,7 +137,12 @@ pub(crate) fn output_of(options: &RunOptions, key: &str) -> Option<String> {
         .components()
         .filter(|c| matches!(c, std::path::Component::Normal(_)))
         .collect();
-    Some(std::path::Path::new(dir).join(rel).to_string_lossy().into_owned())
+    Some(
+        std::path::Path::new(dir)
+            .join(rel)
+            .to_string_lossy()
+            .into_owned(),
+    )
 }
 
 /// What is decided before a file reaches a worker: too large to process.
@@ -166,8 +171,10 @@ pub fn local_records(
 ) -> Result<Vec<FileRecord>, Failure> {
     let mapping = mapping_of(options)?;
     let next = AtomicUsize::new(0);
-    let results: Vec<std::sync::Mutex<Option<FileRecord>>> =
-        entries.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let results: Vec<std::sync::Mutex<Option<FileRecord>>> = entries
+        .iter()
+        .map(|_| std::sync::Mutex::new(None))
+        .collect();
     std::thread::scope(|s| {
         for _ in 0..jobs.max(1).min(entries.len().max(1)) {
             s.spawn(|| loop {
@@ -241,12 +248,17 @@ fn open_sink(name: Option<&str>, prefix: &str) -> Result<Sink, Failure> {
     }
     let tmp = path.with_file_name(format!(
         ".{}.tmp{}",
-        path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default(),
+        path.file_name()
+            .map(|n| n.to_string_lossy())
+            .unwrap_or_default(),
         std::process::id()
     ));
     std::fs::write(&tmp, prefix).map_err(io)?;
     std::fs::rename(&tmp, path).map_err(io)?;
-    let file = std::fs::OpenOptions::new().append(true).open(path).map_err(io)?;
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(io)?;
     Ok(Sink::File(std::io::BufWriter::new(file), name.to_string()))
 }
 
@@ -443,7 +455,9 @@ pub fn run(_ctx: &Ctx, words: &[String], globals: &[String]) -> CmdResult {
         problems: list
             .problems
             .iter()
-            .map(|p| mayaio::batch::record::diagnostic("error", "unlisted", &p.path, p.message.clone()))
+            .map(|p| {
+                mayaio::batch::record::diagnostic("error", "unlisted", &p.path, p.message.clone())
+            })
             .collect(),
         merged_shards: None,
     };
@@ -587,23 +601,37 @@ pub fn run(_ctx: &Ctx, words: &[String], globals: &[String]) -> CmdResult {
         summary.exit = 130;
     }
     let exit = if args.no_fail && completed {
-        if list.problems.is_empty() { 0 } else { 2 }
+        if list.problems.is_empty() {
+            0
+        } else {
+            2
+        }
     } else {
         summary.exit
     };
-    runner.sink.line(&Record::Summary(summary.clone()).to_line())?;
+    runner
+        .sink
+        .line(&Record::Summary(summary.clone()).to_line())?;
     if !args.quiet {
         let rate = |n: f64| n / elapsed.max(1e-9);
         eprintln!(
             "mayaio batch {name}{}: {} files ({}) in {:.2} s ({:.0} files/s, {}/s): {}{}{}",
-            if shard.count > 1 { format!(" shard {shard}") } else { String::new() },
+            if shard.count > 1 {
+                format!(" shard {shard}")
+            } else {
+                String::new()
+            },
             summary.files,
             human_bytes(summary.bytes),
             elapsed,
             rate(runner.progress.files_done as f64),
             human_bytes(rate(bytes_todo as f64) as u64),
             counts_text(&summary.counts),
-            if resumed > 0 { format!(" ({resumed} from the resumed output)") } else { String::new() },
+            if resumed > 0 {
+                format!(" ({resumed} from the resumed output)")
+            } else {
+                String::new()
+            },
             if completed { "" } else { "; interrupted" },
         );
     }

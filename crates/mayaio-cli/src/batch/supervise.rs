@@ -140,7 +140,11 @@ impl Pool<'_> {
         let Some(stdin) = s.stdin.as_mut() else {
             return false;
         };
-        if stdin.write_all(line.as_bytes()).and_then(|()| stdin.flush()).is_err() {
+        if stdin
+            .write_all(line.as_bytes())
+            .and_then(|()| stdin.flush())
+            .is_err()
+        {
             return false;
         }
         s.task = Some((index, Instant::now()));

@@ -182,7 +182,6 @@ impl Matcher {
     }
 }
 
-
 struct Walker<'a> {
     options: &'a Options,
     globs: Matcher,
@@ -401,12 +400,17 @@ pub fn read_manifest(text: &str, name: &str) -> crate::Result<Vec<Entry>> {
     let bad = |line: usize, what: String| {
         crate::Error::Invalid(format!("{name}:{line}: not a mayaio file list: {what}"))
     };
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
     let (_, first) = lines.next().ok_or_else(|| bad(1, "empty".into()))?;
-    let header: ManifestHeader =
-        serde_json::from_str(first).map_err(|e| bad(1, e.to_string()))?;
+    let header: ManifestHeader = serde_json::from_str(first).map_err(|e| bad(1, e.to_string()))?;
     if header.record != "list" {
-        return Err(bad(1, format!("record '{}', expected 'list'", header.record)));
+        return Err(bad(
+            1,
+            format!("record '{}', expected 'list'", header.record),
+        ));
     }
     let mut entries = Vec::new();
     for (i, line) in lines {
@@ -446,7 +450,13 @@ mod tests {
     fn walk_globs_excludes_and_keys() {
         let dir = tempfile::tempdir().unwrap();
         let root = dir.path().join("proj");
-        for f in ["a.ma", "b.iff", "shots/s1/c.ma", "shots/tmp/d.ma", "cache/e.ma"] {
+        for f in [
+            "a.ma",
+            "b.iff",
+            "shots/s1/c.ma",
+            "shots/tmp/d.ma",
+            "cache/e.ma",
+        ] {
             touch(&root.join(f));
         }
         let root_s = root.to_str().unwrap().to_string();
@@ -497,8 +507,11 @@ mod tests {
         touch(&dir.path().join("tree/in.ma"));
         std::os::unix::fs::symlink(dir.path().join("outside"), dir.path().join("tree/out"))
             .unwrap();
-        std::os::unix::fs::symlink(dir.path().join("tree/in.ma"), dir.path().join("tree/alias.ma"))
-            .unwrap();
+        std::os::unix::fs::symlink(
+            dir.path().join("tree/in.ma"),
+            dir.path().join("tree/alias.ma"),
+        )
+        .unwrap();
         let tree = dir.path().join("tree").to_str().unwrap().to_string();
         let l = discover(&[Input::Path(tree.clone())], &Options::default()).unwrap();
         assert_eq!(keys(&l), ["in.ma"]);
@@ -518,8 +531,14 @@ mod tests {
     #[test]
     fn manifest_round_trip_and_tamper() {
         let entries = vec![
-            Entry { key: "a.ma".into(), path: "/p/a.ma".into() },
-            Entry { key: "b.ma".into(), path: "/p/b.ma".into() },
+            Entry {
+                key: "a.ma".into(),
+                path: "/p/a.ma".into(),
+            },
+            Entry {
+                key: "b.ma".into(),
+                path: "/p/b.ma".into(),
+            },
         ];
         let text = write_manifest(&entries);
         assert_eq!(read_manifest(&text, "l").unwrap(), entries);

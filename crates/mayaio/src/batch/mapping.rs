@@ -49,8 +49,9 @@ impl PathMapping {
         if json.trim().is_empty() || json.trim() == "{}" {
             return Ok(());
         }
-        let rules: OpenJdRules = serde_json::from_str(json)
-            .map_err(|e| crate::Error::Invalid(format!("{name}: not OpenJD path-mapping rules: {e}")))?;
+        let rules: OpenJdRules = serde_json::from_str(json).map_err(|e| {
+            crate::Error::Invalid(format!("{name}: not OpenJD path-mapping rules: {e}"))
+        })?;
         if rules.version != "pathmapping-1.0" {
             return Err(crate::Error::Invalid(format!(
                 "{name}: path-mapping version '{}', expected 'pathmapping-1.0'",

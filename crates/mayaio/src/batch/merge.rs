@@ -143,7 +143,10 @@ pub fn merge(outputs: Vec<Output>) -> Merged {
     let mut resumed = 0;
     for out in outputs {
         let Some(h) = out.header.clone() else {
-            problems.push(format!("{}: no header record (not a mayaio batch output)", out.name));
+            problems.push(format!(
+                "{}: no header record (not a mayaio batch output)",
+                out.name
+            ));
             continue;
         };
         if !out.bad_lines.is_empty() {
@@ -243,7 +246,10 @@ pub fn merge(outputs: Vec<Output>) -> Merged {
         problems.push(format!("{key} is reported {n} times"));
     }
     if dups.len() > 20 {
-        problems.push(format!("... {} more files reported more than once", dups.len() - 20));
+        problems.push(format!(
+            "... {} more files reported more than once",
+            dups.len() - 20
+        ));
     }
     let all_keys: Vec<&str> = files.iter().map(|f| f.key.as_str()).collect();
     let whole = all_keys.len() as u64 == first.list.files
@@ -327,10 +333,21 @@ mod tests {
                 let mut text = Record::Header(header).to_line() + "\n";
                 let mut tally = Tally::default();
                 for k in mine.iter().rev() {
-                    let e = Entry { key: k.to_string(), path: format!("/p/{k}") };
-                    let o = Outcome { status: Status::Ok, exit: Some(0), kind: "maya-ascii".into(),
-                        result: Value::Null, problems: vec![], sha256: None, elapsed: 0.5 };
-                    text += &Record::File(FileRecord::new(&e, None, FileMeta::default(), o)).to_line();
+                    let e = Entry {
+                        key: k.to_string(),
+                        path: format!("/p/{k}"),
+                    };
+                    let o = Outcome {
+                        status: Status::Ok,
+                        exit: Some(0),
+                        kind: "maya-ascii".into(),
+                        result: Value::Null,
+                        problems: vec![],
+                        sha256: None,
+                        elapsed: 0.5,
+                    };
+                    text +=
+                        &Record::File(FileRecord::new(&e, None, FileMeta::default(), o)).to_line();
                     text.push('\n');
                     tally.add(Status::Ok, None);
                 }
@@ -340,7 +357,9 @@ mod tests {
             .collect()
     }
 
-    const KEYS: [&str; 9] = ["a.ma", "b.ma", "c/d.ma", "e.iff", "f.anim", "g.ma", "h.ma", "i.mb", "j.ma"];
+    const KEYS: [&str; 9] = [
+        "a.ma", "b.ma", "c/d.ma", "e.iff", "f.anim", "g.ma", "h.ma", "i.mb", "j.ma",
+    ];
 
     #[test]
     fn whole_merges_are_sorted_and_equal() {
@@ -365,17 +384,29 @@ mod tests {
         let dup = outs[0].clone();
         outs.push(dup);
         let m = merge(outs);
-        assert!(m.problems.iter().any(|p| p.contains("given twice")), "{:?}", m.problems);
+        assert!(
+            m.problems.iter().any(|p| p.contains("given twice")),
+            "{:?}",
+            m.problems
+        );
         assert_eq!(m.files.len(), KEYS.len());
         let mut outs = run(&KEYS, 3);
         outs.remove(1);
         let m = merge(outs);
-        assert!(m.problems.iter().any(|p| p == "shard 2/3 is missing"), "{:?}", m.problems);
+        assert!(
+            m.problems.iter().any(|p| p == "shard 2/3 is missing"),
+            "{:?}",
+            m.problems
+        );
         assert_eq!(m.exit_code(), 2);
         // A record lost from a shard.
         let mut outs = run(&KEYS, 2);
         outs[0].files.pop();
         let m = merge(outs);
-        assert!(m.problems.iter().any(|p| p.contains("missing")), "{:?}", m.problems);
+        assert!(
+            m.problems.iter().any(|p| p.contains("missing")),
+            "{:?}",
+            m.problems
+        );
     }
 }

@@ -185,7 +185,9 @@ impl Record {
     /// One JSON line (without the newline).
     pub fn to_line(&self) -> String {
         serde_json::to_string(self).unwrap_or_else(|e| {
-            format!("{{\"record\":\"error\",\"schema_version\":{SCHEMA_VERSION},\"message\":\"{e}\"}}")
+            format!(
+                "{{\"record\":\"error\",\"schema_version\":{SCHEMA_VERSION},\"message\":\"{e}\"}}"
+            )
         })
     }
 }
@@ -344,7 +346,10 @@ mod tests {
         let outcome = Outcome::batch(Status::Timeout, "timeout", "took more than 1 s", "/p/a.ma");
         let rec = Record::File(FileRecord::new(&entry, None, FileMeta::default(), outcome));
         let line = rec.to_line();
-        assert!(line.starts_with("{\"record\":\"file\",\"path\":\"/p/a.ma\""), "{line}");
+        assert!(
+            line.starts_with("{\"record\":\"file\",\"path\":\"/p/a.ma\""),
+            "{line}"
+        );
         let back: Record = serde_json::from_str(&line).unwrap();
         assert_eq!(back, rec);
     }
