@@ -185,9 +185,12 @@ def test_resume_skips_exactly_the_done_files(tmp_path: Path) -> None:
     out.write_text("\n".join(json.dumps(r) for r in [full[0], *done]) + '\n{"record": "fi')
     changed = Path(done[0]["path"])
     os.utime(changed, ns=(time.time_ns(), time.time_ns() + 10**9))
-    # A done file that were processed again would crash its worker.
-    untouched = [r for r in done[1:]]
-    fault = ",".join(f"crash:{Path(r['path']).name}" for r in untouched[:3])
+    # A done file that were processed again would crash its worker (names found once).
+    untouched = done[1:]
+    names = [Path(r["path"]).name for r in recs]
+    unique = [r for r in untouched if names.count(Path(r["path"]).name) == 1]
+    assert unique
+    fault = ",".join(f"crash:/{Path(r['path']).name}" for r in unique[:3])
     p = batch("check", tree, "--resume", out, "-q", env={"MAYAIO_BATCH_FAULT": fault})
     assert p.returncode in (0, 1, 2), p.stderr
     again = read(out)
@@ -210,7 +213,7 @@ def test_a_crash_a_panic_a_timeout_and_a_size_limit_are_reported_and_the_rest_co
     src = sorted((corpus() / "ma").rglob("*.ma"))[:8]
     for i, f in enumerate(src):
         shutil.copyfile(f, tree / f"s{i}.ma")
-    (tree / "big.ma").write_bytes(src[0].read_bytes() * 4)
+    (tree / "big.ma").write_bytes(b"".join(f.read_bytes() for f in src))
     fault = "crash:s1.ma,hang:s2.ma,panic:s3.ma"
     out = tmp_path / "out.jsonl"
     limit = max(f.stat().st_size for f in src) + 1
@@ -230,10 +233,9 @@ def test_a_crash_a_panic_a_timeout_and_a_size_limit_are_reported_and_the_rest_co
     assert p.returncode == 2, p.stderr
     recs = {Path(r["path"]).name: r for r in files(read(out))}
     assert len(recs) == 9
-    assert (
-        recs["s1.ma"]["status"] == "crashed"
-        and "signal 6" in recs["s1.ma"]["problems"][0]["message"]
-    ) or os.name != "posix"
+    assert recs["s1.ma"]["status"] == "crashed"
+    if os.name == "posix":
+        assert "signal 6" in recs["s1.ma"]["problems"][0]["message"]
     assert recs["s2.ma"]["status"] == "timeout" and recs["s2.ma"]["elapsed"] >= 2
     assert recs["s3.ma"]["status"] == "crashed"
     assert "panicked" in recs["s3.ma"]["problems"][0]["message"]
@@ -257,7 +259,7 @@ def test_ctrl_c_stops_cleanly_with_what_was_done_flushed(tmp_path: Path) -> None
     # One file hangs: the run cannot finish by itself.
     proc = subprocess.Popen(
         [*mayaio_exe(), "batch", "check", str(tree), "--jsonl", str(out), "-j", "2"],
-        env={**os.environ, "MAYAIO_BATCH_FAULT": f"hang:{names[0]}"},
+        env={**os.environ, "MAYAIO_BATCH_FAULT": f"hang:/{names[0]}"},
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     )

@@ -162,7 +162,7 @@ fn parse_size(text: &str) -> Result<u64, String> {
         .trim()
         .parse()
         .map_err(|_| format!("a size is a number with an optional K, M, G or T, not '{text}'"))?;
-    if !(n >= 0.0) {
+    if n.is_nan() || n < 0.0 {
         return Err(format!("a size cannot be negative: '{text}'"));
     }
     Ok((n * mult as f64) as u64)

@@ -6,12 +6,12 @@
 //! `{"version": "pathmapping-1.0", "path_mapping_rules": [{"source_path_format":
 //! "WINDOWS"|"POSIX", "source_path", "destination_path"}]}`, given to a task as
 //! `{{Session.PathMappingRulesFile}}`) or from `FROM=TO` strings. Both go through the
-//! library's one root-mapping engine ([`crate::ascii::scene::references::map_root`]: the first rule
+//! library's one root-mapping engine ([`crate::scene::references::map_root`]: the first rule
 //! whose source starts the path, compared by whole components, `\` and `/` alike, ASCII
 //! case ignored); the longest source is tried first, as OpenJD prescribes.
 
-use crate::ascii::scene::references::map_root;
-use crate::ascii::scene::RootMapping;
+use crate::scene::references::map_root;
+use crate::scene::RootMapping;
 
 /// The rules of a run.
 #[derive(Debug, Clone, Default)]
