@@ -389,6 +389,8 @@ def test_openjd_template_checks_and_runs_with_path_mapping(tmp_path: Path, openj
             "--step",
             "Merge",
             "--run-dependencies",
+            "-p",
+            f"Results={results}",
             "--path-mapping-rules",
             json.dumps(rules),
         ],

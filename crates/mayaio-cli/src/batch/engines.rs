@@ -63,7 +63,9 @@ pub struct JobArgs {
     #[command(flatten)]
     pub options: RunOptions,
     /// The directory the tasks write their records to (`shards/shard-I.jsonl`) and the
-    /// merge writes `all.jsonl` to.
+    /// merge writes `all.jsonl` to (in a template: the default of its `Results` parameter
+    /// when relative, joined to the template's directory; an absolute one is given at
+    /// submission, `-p Results=DIR`, as OpenJD wants).
     #[arg(long, value_name = "DIR", default_value = "mayaio-batch")]
     pub results: String,
     /// The mayaio program on the farm's workers.
@@ -169,7 +171,6 @@ pub fn openjd_template(ctx: &Ctx, args: TemplateArgs) -> CmdResult {
     }
     let entries = frozen(&job.input, true)?;
     let manifest = write_manifest(&entries);
-    let results = job.results();
     let n = job.shards;
     let name = args.name.clone().unwrap_or_else(|| {
         format!(
@@ -190,7 +191,11 @@ pub fn openjd_template(ctx: &Ctx, args: TemplateArgs) -> CmdResult {
     ));
     y.push_str("parameterDefinitions:\n");
     y.push_str("- name: Results\n  type: PATH\n  objectType: DIRECTORY\n  dataFlow: OUT\n");
-    y.push_str(&format!("  default: {}\n", q(&results)));
+    // OpenJD takes only relative default paths (joined to the template's directory): an
+    // absolute --results is given at submission (`-p Results=...`).
+    if std::path::Path::new(&job.results).is_relative() {
+        y.push_str(&format!("  default: {}\n", q(&job.results)));
+    }
     y.push_str("  description: \"Where the shards' records and the merged all.jsonl go.\"\n");
     y.push_str("- name: Mayaio\n  type: STRING\n");
     y.push_str(&format!("  default: {}\n", q(&job.mayaio)));
@@ -198,11 +203,10 @@ pub fn openjd_template(ctx: &Ctx, args: TemplateArgs) -> CmdResult {
     let list_ref = match &args.list_file {
         Some(f) => {
             write_output(ctx, f, manifest.as_bytes())?;
-            let abs = std::path::absolute(f)
-                .map(|p| p.to_string_lossy().into_owned())
-                .unwrap_or_else(|_| f.clone());
             y.push_str("- name: FileList\n  type: PATH\n  objectType: FILE\n  dataFlow: IN\n");
-            y.push_str(&format!("  default: {}\n", q(&abs)));
+            if std::path::Path::new(f).is_relative() {
+                y.push_str(&format!("  default: {}\n", q(f)));
+            }
             y.push_str("  description: \"The frozen file list (mayaio batch list).\"\n");
             "{{Param.FileList}}".to_string()
         }
