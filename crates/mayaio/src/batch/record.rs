@@ -205,10 +205,10 @@ impl FileMeta {
         match std::fs::metadata(path) {
             Ok(m) => FileMeta {
                 size: Some(m.len()),
-                mtime_ns: m.modified().ok().and_then(|t| {
+                mtime_ns: m.modified().ok().map(|t| {
                     match t.duration_since(std::time::UNIX_EPOCH) {
-                        Ok(d) => Some(d.as_nanos() as i128),
-                        Err(e) => Some(-(e.duration().as_nanos() as i128)),
+                        Ok(d) => d.as_nanos() as i128,
+                        Err(e) => -(e.duration().as_nanos() as i128),
                     }
                 }),
             },
