@@ -12,7 +12,7 @@ const ImageView = (() => {
     item: null, frame: 0, channel: "rgb", exposure: 0, gamma: 1, display: "raw",
     unpremult: false, zNear: null, zFar: null, zoom: 1, panX: 0, panY: 0, fitted: false,
     compare: null, compareMode: "wipe", wipe: 0.5, playing: false, fps: 24, loop: true,
-    version: 0, probe: null,
+    version: 0, probe: null, preview: false,
   };
   const raw = new Map();       // "item:frame" -> parsed frame
   const rawOrder = [];         // least recent first
@@ -21,7 +21,9 @@ const ImageView = (() => {
   let rawBytes = 0, bitmapBytes = 0;
   const shown = new Map();     // frame index -> {version, bitmap}, least recent first
   const inflight = new Map();  // "item:frame" -> promise
-  const stats = { shown: 0, fps: 0, frame: 0, firstImageMs: null, drawn: 0 };
+  // first: the first picture drawn ({reduce, width, height, ms}); fullImageMs: when the
+  // full-resolution picture replaced it; scale: the reduction of the picture on screen.
+  const stats = { shown: 0, fps: 0, frame: 0, firstImageMs: null, fullImageMs: null, first: null, scale: 1, drawn: 0 };
   window.mayaioStats = stats;
 
   function key(item, f) { return item + ":" + f; }
@@ -53,6 +55,24 @@ const ImageView = (() => {
     return p;
   }
 
+  // The first picture of an item comes reduced to about the canvas size (`?fit=WxH`: the
+  // server reduces with the library's Zoom, a 4K frame 3x in a 1500-pixel canvas, 9x less
+  // to send and transform); the full frame follows for the probe and zoom-in. A picture no
+  // bigger than the canvas comes whole from that request and is kept as the full frame.
+  async function previewFor(f) {
+    const itemId = S.item.id;
+    const k = key(itemId, f);
+    if (raw.has(k)) return null;
+    const buf = await Api.binary("item/" + itemId + "/frame/" + f, { fit: canvas.width + "x" + canvas.height });
+    const fr = Api.parseFrame(buf);
+    if (!(fr.reduce > 1)) {
+      if (!raw.has(k)) remember(k, fr);
+      return null;
+    }
+    const bitmap = await createImageBitmap(render(fr, null));
+    return { fr, bitmap };
+  }
+
   // ---- display transforms ------------------------------------------------------------
   function transferLut(size, maxIn) {
     const lut = new Uint8ClampedArray(size);
@@ -65,6 +85,25 @@ const ImageView = (() => {
       lut[i] = Math.round(Math.min(Math.max(v, 0), 1) * 255);
     }
     return lut;
+  }
+
+  // Word order of the typed arrays (every browser in use is little-endian; the byte-wise
+  // loop below serves the others).
+  const LITTLE_ENDIAN = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+
+  // A transfer table per output byte: red in bits 0-7, green 8-15, blue 16-23 with the
+  // opaque alpha, so that a pixel is three lookups or'ed together.
+  function placedLuts(lut) {
+    const n = lut.length;
+    const tr = new Uint32Array(n), tg = new Uint32Array(n), tb = new Uint32Array(n);
+    for (let v = 0; v < n; v++) { tr[v] = lut[v]; tg[v] = lut[v] << 8; tb[v] = (lut[v] << 16) | 0xff000000; }
+    return [tr, tg, tb];
+  }
+
+  function isIdentity(lut) {
+    if (lut.length !== 256) return false;
+    for (let v = 0; v < 256; v++) if (lut[v] !== v) return false;
+    return true;
   }
 
   function channelIndex(fr, name) { return fr.channels.indexOf(name); }
@@ -113,10 +152,29 @@ const ImageView = (() => {
     const pick = { r: ir, g: ig, b: ib, a: ia }[S.channel];
     const needFloat = S.unpremult && ia >= 0 || !!os || S.channel === "l";
     const lut = needFloat ? transferLut(4096, 4095) : transferLut(max + 1, max);
-    if (!needFloat) {
-      // The common case in one tight loop: table lookups, one 32-bit store per pixel
-      // (ImageData is RGBA bytes; a little-endian word is A B G R from the top).
+    if (!needFloat && LITTLE_ENDIAN) {
+      // The common case in tight loops: one lookup per channel in tables that hold the
+      // byte already in its place of the output word (ImageData is RGBA bytes; a
+      // little-endian word is A B G R from the top), one 32-bit store per pixel.
       const o32 = new Uint32Array(o.buffer);
+      if (S.channel === "rgb" && ir >= 0 && ig >= 0 && ib >= 0) {
+        const [tr, tg, tb] = placedLuts(lut);
+        if (nc === 4 && max === 255 && ir === 0 && ig === 1 && ib === 2 && src.byteOffset % 4 === 0) {
+          // 8-bit RGBA: one 32-bit load per pixel.
+          const s32 = new Uint32Array(src.buffer, src.byteOffset, n);
+          if (isIdentity(lut)) {
+            for (let i = 0; i < n; i++) o32[i] = s32[i] | 0xff000000;
+          } else {
+            for (let i = 0; i < n; i++) {
+              const s = s32[i];
+              o32[i] = tr[s & 255] | tg[(s >>> 8) & 255] | tb[(s >>> 16) & 255];
+            }
+          }
+        } else {
+          for (let i = 0, p = 0; i < n; i++, p += nc) o32[i] = tr[src[p + ir]] | tg[src[p + ig]] | tb[src[p + ib]];
+        }
+        return out;
+      }
       if (S.channel === "rgb") {
         for (let i = 0, p = 0; i < n; i++, p += nc) {
           const r = ir >= 0 ? lut[src[p + ir]] : 0, g = ig >= 0 ? lut[src[p + ig]] : 0, b = ib >= 0 ? lut[src[p + ib]] : 0;
@@ -246,6 +304,7 @@ const ImageView = (() => {
 
   // ---- drawing ------------------------------------------------------------------------
   let current = null;   // bitmap on screen
+  let currentScale = 1; // its reduction: it covers current.width * currentScale pixels
   let currentB = null;
   function resize() {
     const r = canvas.getBoundingClientRect();
@@ -270,7 +329,7 @@ const ImageView = (() => {
     // Nearest-neighbour when enlarged (pixels stay square) and during playback (cheaper);
     // smoothed when a still picture is reduced.
     ctx.imageSmoothingEnabled = S.zoom < 1 && !S.playing;
-    const w = current.width * S.zoom, h = current.height * S.zoom;
+    const w = current.width * currentScale * S.zoom, h = current.height * currentScale * S.zoom;
     ctx.drawImage(current, S.panX, S.panY, w, h);
     if (currentB) {
       const cut = S.panX + S.wipe * w;
@@ -287,21 +346,47 @@ const ImageView = (() => {
   }
 
   let drawSeq = 0;
+  function firstDrawn(reduce, bm) {
+    if (stats.firstImageMs !== null) return;
+    stats.firstImageMs = performance.now();
+    stats.first = { reduce, width: bm.width, height: bm.height, ms: stats.firstImageMs };
+    document.body.dataset.firstImage = "1";
+  }
+
   async function draw() {
     if (!S.item) return;
     const seq = ++drawSeq;
     const f = S.frame;
     try {
+      if (S.preview) {
+        S.preview = false;
+        const pv = await previewFor(f);
+        if (pv && seq === drawSeq) {
+          current = pv.bitmap; currentScale = pv.fr.reduce; currentB = null;
+          if (!S.fitted) { fit({ width: pv.fr.full_width, height: pv.fr.full_height }); S.fitted = true; }
+          paint();
+          stats.scale = currentScale;
+          firstDrawn(currentScale, pv.bitmap);
+          App.status("full resolution loading …");
+          // Let the browser put it on screen before the full frame's work starts.
+          // (A hidden tab runs no animation frames: a timeout ends the wait there.)
+          await new Promise((r) => { requestAnimationFrame(() => setTimeout(r, 0)); setTimeout(r, 100); });
+        } else if (pv) {
+          pv.bitmap.close();
+        }
+      }
       const bm = await bitmapFor(f);
       const bmB = await wipeFor(f);
       if (seq !== drawSeq) return;
       const fr = raw.get(key(S.item.id, f));
-      current = bm; currentB = bmB;
+      if (current && currentScale !== 1) current.close(); // the reduced picture
+      current = bm; currentB = bmB; currentScale = 1; stats.scale = 1;
       if (!S.fitted && fr) { fit(fr); S.fitted = true; }
       paint();
-      if (stats.firstImageMs === null) {
-        stats.firstImageMs = performance.now();
-        document.body.dataset.firstImage = "1";
+      firstDrawn(1, bm);
+      if (stats.fullImageMs === null) {
+        stats.fullImageMs = performance.now();
+        document.body.dataset.fullImage = "1";
       }
       stats.frame = f;
       showFrameLabel();
@@ -317,7 +402,14 @@ const ImageView = (() => {
   function probe(x, y) {
     const fr = S.item && raw.get(key(S.item.id, S.frame));
     const t = $("probe");
-    if (!fr || x < 0 || y < 0 || x >= fr.width || y >= fr.height) { t.innerHTML = ""; return; }
+    if (!fr) {
+      // Only a reduced picture yet: its values are averages, never shown as the pixel's;
+      // the probe fills in when the full frame is drawn.
+      t.innerHTML = "";
+      if (S.item && x >= 0 && y >= 0) S.probe = [x, y];
+      return;
+    }
+    if (x < 0 || y < 0 || x >= fr.width || y >= fr.height) { t.innerHTML = ""; return; }
     S.probe = [x, y];
     const rows = [["x, y", x + ", " + y + " (from the top-left)"], ["file row", String(fr.height - 1 - y)]];
     const i = y * fr.width + x;
@@ -496,7 +588,7 @@ const ImageView = (() => {
     canvas.addEventListener("mousemove", (e) => {
       const [x, y, sx] = toImage(e);
       if (drag && drag.wipe && current) {
-        S.wipe = Math.min(1, Math.max(0, (sx - S.panX) / (current.width * S.zoom)));
+        S.wipe = Math.min(1, Math.max(0, (sx - S.panX) / (current.width * currentScale * S.zoom)));
         $("wipe").value = S.wipe; paint(); return;
       }
       if (drag) {
@@ -552,7 +644,8 @@ const ImageView = (() => {
   async function open(item) {
     pause();
     S.item = item; S.frame = 0; S.fitted = false; S.probe = null;
-    current = null; currentB = null;
+    S.preview = !Api.isStatic;
+    current = null; currentB = null; currentScale = 1;
     S.compare = null; S.compareFrames = 1; wipeBitmap = null;
     reset();
     resize();

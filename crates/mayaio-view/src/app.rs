@@ -32,7 +32,7 @@ pub struct App {
     items: RwLock<Vec<Arc<Item>>>,
     pub cache: FrameCache,
     opener: mayaio::io::Opener,
-    ahead: Mutex<VecDeque<(usize, usize)>>,
+    ahead: Mutex<VecDeque<crate::cache::Key>>,
     ahead_ready: Condvar,
     stopping: std::sync::atomic::AtomicBool,
     /// Frames decoded ahead of a request (default).
@@ -48,6 +48,36 @@ fn param<'q>(q: &'q Query, key: &str) -> Option<&'q str> {
 
 fn number<T: std::str::FromStr>(q: &Query, key: &str) -> Option<T> {
     param(q, key).and_then(|v| v.parse().ok())
+}
+
+/// A reduced frame asked for: `?reduce=N`, or `?fit=WxH` (the server picks N).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reduction {
+    By(u32),
+    Fit(u32, u32),
+}
+
+/// The `reduce` / `fit` parameters of a frame request (`None`: the full frame).
+fn reduction(q: &Query) -> Result<Option<Reduction>, String> {
+    let max = picture::MAX_REDUCE;
+    if let Some(r) = param(q, "reduce") {
+        return match r.parse::<u32>() {
+            Ok(1) => Ok(None),
+            Ok(n) if (2..=max).contains(&n) => Ok(Some(Reduction::By(n))),
+            _ => Err(format!("reduce={r}: a whole number from 1 to {max}")),
+        };
+    }
+    if let Some(f) = param(q, "fit") {
+        let size = f
+            .split_once(['x', 'X'])
+            .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
+            .filter(|(w, h)| *w > 0 && *h > 0);
+        return match size {
+            Some((w, h)) => Ok(Some(Reduction::Fit(w, h))),
+            None => Err(format!("fit={f}: WIDTHxHEIGHT in pixels, both above 0")),
+        };
+    }
+    Ok(None)
 }
 
 impl App {
@@ -255,7 +285,11 @@ impl App {
                     let file = Self::name_of(&item.frames[index].1);
                     match tail {
                         [] => {
-                            let blob = self.frame(id, item, index)?;
+                            let blob = match reduction(q) {
+                                Ok(None) => self.frame(id, item, index)?,
+                                Ok(Some(want)) => self.frame_reduced(id, item, index, want)?,
+                                Err(m) => return Ok(Answer::Error(400, m)),
+                            };
                             let ahead = number(q, "ahead").unwrap_or(self.read_ahead);
                             let step = number::<i64>(q, "step").unwrap_or(1);
                             self.schedule_ahead(id, item, index, ahead, step);
@@ -285,10 +319,39 @@ impl App {
     /// A frame's blob, from the cache or decoded now.
     pub fn frame(&self, id: usize, item: &Item, index: usize) -> Result<Blob, String> {
         let file = Self::name_of(&item.frames[index].1);
-        self.cache.get_or_decode((id, index), || {
+        self.cache.get_or_decode((id, index, 1), || {
             picture::decode(&self.opener, &file)
                 .map(|img| picture::blob(&img))
                 .map_err(|e| e.to_string())
+        })
+    }
+
+    /// A frame reduced by the library's `Zoom::Reduce`, made from the full frame's blob
+    /// (decoded once and cached for the full-resolution request that follows).
+    pub fn frame_reduced(
+        &self,
+        id: usize,
+        item: &Item,
+        index: usize,
+        want: Reduction,
+    ) -> Result<Blob, String> {
+        let full = self.frame(id, item, index)?;
+        let n = match want {
+            Reduction::By(n) => n,
+            Reduction::Fit(fw, fh) => {
+                let h = picture::blob_header(&full).unwrap_or(Value::Null);
+                let size = |k: &str| h[k].as_u64().and_then(|v| u32::try_from(v).ok());
+                match (size("width"), size("height")) {
+                    (Some(w), Some(hh)) => picture::reduction_to_fit(w, hh, fw, fh),
+                    _ => 1,
+                }
+            }
+        };
+        if n <= 1 {
+            return Ok(full);
+        }
+        self.cache.get_or_decode((id, index, n), || {
+            picture::reduce_blob(&full, n).ok_or_else(|| "frame blob unreadable".to_string())
         })
     }
 
@@ -309,7 +372,7 @@ impl App {
         let direction = if step < 0 { -1 } else { 1 };
         for k in 1..=ahead as i64 {
             let i = (index as i64 + k * direction).rem_euclid(count as i64);
-            queue.push_back((id, i as usize));
+            queue.push_back((id, i as usize, 1));
         }
         drop(queue);
         self.ahead_ready.notify_all();
@@ -338,6 +401,7 @@ impl App {
                 continue;
             }
             if let Some(item) = self.item(key.0) {
+                // Read-ahead decodes full frames only.
                 let _ = self.frame(key.0, &item, key.1);
             }
         }

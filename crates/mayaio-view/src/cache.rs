@@ -8,8 +8,9 @@
 use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, Condvar, Mutex};
 
-/// A cache key: (item, frame index).
-pub type Key = (usize, usize);
+/// A cache key: (item, frame index, reduction). Reduction 1 is the frame as decoded; N > 1
+/// the same frame reduced N times by the library's `Zoom::Reduce` (a quick first picture).
+pub type Key = (usize, usize, u32);
 
 /// A decoded frame, as sent to the page.
 pub type Blob = Arc<Vec<u8>>;
@@ -168,25 +169,25 @@ mod tests {
     fn budget_and_sharing() {
         let c = FrameCache::new(250);
         for i in 0..5 {
-            c.get_or_decode::<()>((0, i), || Ok(vec![0; 100])).unwrap();
+            c.get_or_decode::<()>((0, i, 1), || Ok(vec![0; 100])).unwrap();
         }
         let s = c.stats();
         assert_eq!((s.frames, s.decodes), (2, 5));
         assert!(s.bytes <= 250);
-        assert!(c.has((0, 4)) && c.has((0, 3)) && !c.has((0, 0)));
+        assert!(c.has((0, 4, 1)) && c.has((0, 3, 1)) && !c.has((0, 0, 1)));
         // A hit does not decode.
-        c.get_or_decode::<()>((0, 4), || panic!("decoded twice"))
+        c.get_or_decode::<()>((0, 4, 1), || panic!("decoded twice"))
             .unwrap();
         // Errors are not cached.
-        assert!(c.get_or_decode((1, 0), || Err("bad")).is_err());
-        assert!(!c.has((1, 0)));
+        assert!(c.get_or_decode((1, 0, 1), || Err("bad")).is_err());
+        assert!(!c.has((1, 0, 1)));
         // Concurrent requests for one frame decode it once.
         let c = Arc::new(FrameCache::new(1 << 20));
         let threads: Vec<_> = (0..8)
             .map(|_| {
                 let c = c.clone();
                 std::thread::spawn(move || {
-                    c.get_or_decode::<()>((2, 0), || {
+                    c.get_or_decode::<()>((2, 0, 1), || {
                         std::thread::sleep(std::time::Duration::from_millis(50));
                         Ok(vec![1; 10])
                     })

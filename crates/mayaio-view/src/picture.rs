@@ -8,13 +8,13 @@
 //! |---|---|
 //! | 0..4 | `MIOF` |
 //! | 4..8 | `u32` length N of the JSON header |
-//! | 8..8+N | JSON: `width`, `height`, `channels` (names, in sample order), `bits` (8, 16 or null), `colour_offset`, `colour_bytes`, `depth_offset`, `depth_bytes`, `depth_stats` |
+//! | 8..8+N | JSON: `width`, `height`, `channels` (names, in sample order), `bits` (8, 16 or null), `colour_offset`, `colour_bytes`, `depth_offset`, `depth_bytes`, `depth_stats`, `reduce` (1, or N for a picture reduced N times), `full_width`, `full_height` (the picture before reduction) |
 //! | colour_offset.. | interleaved samples, top row first: `u8`, or `u16` little-endian |
 //! | depth_offset.. | `f32` little-endian per pixel, top row first, as stored (Maya: -1/distance, 0 = no hit) |
 //!
 //! Offsets are multiples of 8.
 
-use mayaio::image::{self, convert, DepthStats, FileFormat, Image, ImageFile, Samples};
+use mayaio::image::{self, convert, Channels, DepthStats, FileFormat, Image, ImageFile, Samples, Zoom};
 use serde_json::{json, Value};
 
 /// Reads a picture of any kind `convert` reads, fully decoded by the library.
@@ -62,6 +62,86 @@ fn pad8(v: &mut Vec<u8>) {
 
 /// Encodes a decoded picture as a frame blob (see the module documentation).
 pub fn blob(img: &Image) -> Vec<u8> {
+    blob_of(img, 1, img.width, img.height)
+}
+
+/// Most a frame may be reduced (`?reduce=N`, `?fit=WxH`).
+pub const MAX_REDUCE: u32 = 64;
+
+/// The reduction that shows a `width` x `height` picture fitted into a `fit_w` x `fit_h`
+/// view without enlarging it: the largest N whose reduced picture is still at least the
+/// size it is shown at (1 when the picture is not bigger than the view).
+pub fn reduction_to_fit(width: u32, height: u32, fit_w: u32, fit_h: u32) -> u32 {
+    // Shown at scale min(fit_w / width, fit_h / height); N <= 1 / scale.
+    let by_w = width / fit_w.max(1);
+    let by_h = height / fit_h.max(1);
+    by_w.max(by_h).clamp(1, MAX_REDUCE)
+}
+
+/// The frame blob of `full` (a frame blob) reduced `n` times by the library's
+/// [`Zoom::Reduce`]: box-averaged samples, the nearest depth of each block.
+pub fn reduce_blob(full: &[u8], n: u32) -> Option<Vec<u8>> {
+    let img = unblob(full)?;
+    let (w, h) = (img.width, img.height);
+    Some(blob_of(&Zoom::Reduce(n).apply(img), n, w, h))
+}
+
+/// The header of a frame blob.
+pub fn blob_header(b: &[u8]) -> Option<Value> {
+    let n = u32::from_le_bytes(b.get(4..8)?.try_into().ok()?) as usize;
+    if b.get(..4)? != b"MIOF" {
+        return None;
+    }
+    serde_json::from_slice(b.get(8..8usize.checked_add(n)?)?).ok()
+}
+
+/// The picture a frame blob holds: the inverse of [`blob`].
+pub fn unblob(b: &[u8]) -> Option<Image> {
+    let h = blob_header(b)?;
+    let field = |k: &str| h[k].as_u64().and_then(|v| usize::try_from(v).ok());
+    let (width, height) = (h["width"].as_u64()? as u32, h["height"].as_u64()? as u32);
+    let names: Vec<&str> = h["channels"]
+        .as_array()?
+        .iter()
+        .map(|c| c.as_str())
+        .collect::<Option<_>>()?;
+    let channels = Channels::parse(&names.concat())?;
+    let (co, cb) = (field("colour_offset")?, field("colour_bytes")?);
+    let colour = b.get(co..co.checked_add(cb)?)?;
+    let pixels = match h["bits"].as_u64() {
+        _ if cb == 0 => None,
+        Some(16) => Some(Samples::U16(
+            colour
+                .chunks_exact(2)
+                .map(|s| u16::from_le_bytes([s[0], s[1]]))
+                .collect(),
+        )),
+        _ => Some(Samples::U8(colour.to_vec())),
+    };
+    let (dof, db) = (field("depth_offset")?, field("depth_bytes")?);
+    let depth = (db > 0)
+        .then(|| {
+            let d = b.get(dof..dof.checked_add(db)?)?;
+            Some(
+                d.chunks_exact(4)
+                    .map(|z| f32::from_le_bytes([z[0], z[1], z[2], z[3]]))
+                    .collect::<Vec<f32>>(),
+            )
+        })
+        .flatten();
+    let img = Image {
+        width,
+        height,
+        channels,
+        pixels,
+        depth,
+    };
+    img.validate().ok()?;
+    Some(img)
+}
+
+/// [`blob`] of a picture reduced `reduce` times from `full_width` x `full_height`.
+fn blob_of(img: &Image, reduce: u32, full_width: u32, full_height: u32) -> Vec<u8> {
     let n = img.pixel_count();
     let colour_bytes = match &img.pixels {
         Some(Samples::U8(v)) => v.len(),
@@ -84,6 +164,9 @@ pub fn blob(img: &Image) -> Vec<u8> {
             "depth_offset": depth_offset,
             "depth_bytes": depth_bytes,
             "depth_stats": stats,
+            "reduce": reduce,
+            "full_width": full_width,
+            "full_height": full_height,
         })
         .to_string()
     };

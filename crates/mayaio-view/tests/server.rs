@@ -351,3 +351,67 @@ fn static_site_has_every_answer() {
     let v: serde_json::Value = serde_json::from_str(json).unwrap();
     assert_eq!(v["items"].as_array().unwrap().len(), 2);
 }
+
+/// The header and the sections of a frame blob.
+fn parse_blob(b: &[u8]) -> (serde_json::Value, &[u8], &[u8]) {
+    assert_eq!(&b[..4], b"MIOF");
+    let n = u32::from_le_bytes([b[4], b[5], b[6], b[7]]) as usize;
+    let h: serde_json::Value = serde_json::from_slice(&b[8..8 + n]).unwrap();
+    let at = |k: &str| h[k].as_u64().unwrap() as usize;
+    let colour = &b[at("colour_offset")..at("colour_offset") + at("colour_bytes")];
+    let depth = &b[at("depth_offset")..at("depth_offset") + at("depth_bytes")];
+    (h, colour, depth)
+}
+
+#[test]
+fn reduced_frames_are_the_librarys_zoomed_decode() {
+    use mayaio::image::{ReadOptions, Zoom};
+    let f = fixture();
+    let s = &f.server;
+    let file = mayaio::image::open(&f.root.join("beauty.iff").to_string_lossy()).unwrap();
+    for n in [2u32, 3, 5, 64] {
+        let r = get(s, &format!("/api/item/0/frame/0?reduce={n}&ahead=0"));
+        assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+        let (h, colour, depth) = parse_blob(&r.body);
+        // The oracle: the library's own read with zoom (48x32 reduced 3x: 16x11, partial
+        // blocks at the bottom; 64x: one pixel).
+        let want = file
+            .read_with(&ReadOptions {
+                zoom: Zoom::Reduce(n),
+                ..ReadOptions::default()
+            })
+            .unwrap();
+        assert_eq!(
+            (h["width"].as_u64(), h["height"].as_u64()),
+            (Some(u64::from(want.width)), Some(u64::from(want.height))),
+            "reduce={n}"
+        );
+        assert_eq!(h["reduce"], n);
+        assert_eq!((h["full_width"].as_u64(), h["full_height"].as_u64()), (Some(48), Some(32)));
+        assert_eq!(Some(colour.to_vec()), want.pixels.as_ref().map(|p| p.to_u8()));
+        let z: Vec<f32> = depth
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+            .collect();
+        assert_eq!(Some(z), want.depth, "reduce={n}");
+    }
+    // One decode served all of them and the full frame after them.
+    let decodes = s.app.cache.stats().decodes;
+    let full = get(s, "/api/item/0/frame/0?ahead=0");
+    assert_eq!(s.app.cache.stats().decodes, decodes, "the full frame was decoded again");
+    let (h, colour, _) = parse_blob(&full.body);
+    assert_eq!((h["width"].as_u64(), h["reduce"].as_u64()), (Some(48), Some(1)));
+    assert_eq!(Some(colour.to_vec()), file.read().unwrap().pixels.map(|p| p.to_u8()));
+    assert_eq!(get(s, "/api/item/0/frame/0?reduce=1").body, full.body);
+    // fit=WxH: the largest reduction still at least the size the picture is shown at.
+    for (fit, n) in [("24x16", 2), ("20x30", 2), ("15x100", 3), ("48x32", 1), ("4000x4000", 1)] {
+        let r = get(s, &format!("/api/item/0/frame/0?fit={fit}"));
+        assert_eq!(r.status, 200);
+        assert_eq!(parse_blob(&r.body).0["reduce"], n, "fit={fit}");
+    }
+    assert_eq!(get(s, "/api/item/0/frame/0?fit=1x1").status, 200);
+    for bad in ["reduce=0", "reduce=65", "reduce=x", "fit=0x10", "fit=10", "fit=axb"] {
+        let r = get(s, &format!("/api/item/0/frame/0?{bad}"));
+        assert_eq!(r.status, 400, "{bad}: {}", String::from_utf8_lossy(&r.body));
+    }
+}
