@@ -289,6 +289,61 @@ def test_browser_image_channels_and_probe(
     browser.save_screenshot(str(tmp_path / "probe.png"))
 
 
+AT_FIRST_IMAGE = """
+const done = arguments[arguments.length - 1], at = [arguments[0], arguments[1]];
+(function poll() {
+  if (!document.body.dataset.firstImage) { setTimeout(poll, 2); return; }
+  const st = window.mayaioStats, c = document.getElementById('canvas');
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data, s = [0, 0, 0];
+  for (let y = 0; y < c.height; y += 7) for (let x = 0; x < c.width; x += 7) {
+    const i = (y * c.width + x) * 4; s[0] += d[i]; s[1] += d[i + 1]; s[2] += d[i + 2]; }
+  document.getElementById('probe-x').value = at[0];
+  document.getElementById('probe-y').value = at[1];
+  document.getElementById('probe-form').requestSubmit();
+  done({ first: st.first, scale: st.scale, full: !!document.body.dataset.fullImage,
+         signature: s, probeRows: document.querySelectorAll('#probe tr').length });
+})();
+"""
+
+
+def test_browser_first_image_reduced_then_full(browser: Any, viewer: Any, tmp_path: Path) -> None:
+    """A picture bigger than the canvas shows reduced first, then at full resolution in
+    the same place; the probe never shows the reduced picture's averages."""
+    h, w = 1500, 2400
+    y, x = np.mgrid[0:h, 0:w]
+    px = np.empty((h, w, 4), np.uint8)
+    px[..., 0] = x * 255 // (w - 1)
+    px[..., 1] = y * 255 // (h - 1)
+    px[..., 2] = ((x // 40 + y // 40) % 2) * 200 + (x * 7 + y * 3) % 16
+    px[..., 3] = 255
+    path = tmp_path / "big.iff"
+    mi.write(path, px)
+    v = viewer(path)
+    browser.get(v.url)
+    px_probe = (1234, 777)
+    early = browser.execute_async_script(AT_FIRST_IMAGE, *px_probe)
+    n = early["first"]["reduce"]
+    assert n >= 2, early
+    assert not early["full"] and early["scale"] == n, early
+    assert (early["first"]["width"], early["first"]["height"]) == (-(-w // n), -(-h // n))
+    assert early["probeRows"] == 0, "the probe showed values of the reduced picture"
+    browser.save_screenshot(str(tmp_path / "first-reduced.png"))
+    wait_for(browser, "document.body.dataset.fullImage")
+    assert browser.execute_script("return window.mayaioStats.scale") == 1
+    late = canvas_signature(browser)
+    browser.save_screenshot(str(tmp_path / "full.png"))
+    # Same picture in the same place: the grid sums agree within 2 %.
+    for a, b in zip(early["signature"], late):
+        assert abs(a - b) <= 0.02 * max(a, b), (early["signature"], late)
+    # The position probed during the reduced picture is filled in from the full frame.
+    wait_for(browser, "document.querySelectorAll('#probe tr').length")
+    for pos, rows in [(px_probe, probe_rows(browser)), ((0, 0), probe(browser, 0, 0))]:
+        want = json.loads(run_mayaio("image", "pixel", "--json", path, *pos).stdout)
+        got = [rows[c].split()[0] for c in want["channels"]]
+        assert got == [str(v) for v in want["values"]], (pos, rows)
+        assert want["values"][:3] == px[pos[1], pos[0], :3].tolist()
+
+
 def test_browser_depth_map(browser: Any, viewer: Any, tmp_path: Path) -> None:
     z = np.zeros((40, 60), np.float32)
     z[10:30, 10:50] = -1.0 / np.linspace(5, 50, 40, dtype=np.float32)

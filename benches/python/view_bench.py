@@ -5,12 +5,16 @@ playback rate of a 2K sequence from the cache.
 
 Needs Debian's ``chromium`` and ``chromium-driver`` and Selenium (requirements-dev.txt).
 The browser is started first (as a user's browser would be running); the clock starts
-when ``mayaio view`` is launched and stops when the page has drawn the picture.
+when ``mayaio view`` is launched and stops when the page has drawn the picture (the first
+picture may be reduced to the canvas size; the time to the full-resolution picture, which
+replaces it, is reported beside it). The load average is printed with the figures: the
+machine is shared.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import statistics
 import subprocess
@@ -72,6 +76,9 @@ const done = arguments[arguments.length - 1];
 """
 
 
+WAIT_FULL_IMAGE = WAIT_FIRST_IMAGE.replace("firstImage", "fullImage")
+
+
 def start_view(mayaio: str, path: Path) -> tuple[subprocess.Popen, str]:
     """Starts ``mayaio view --no-browser PATH``; returns the process and the URL it printed."""
     proc = subprocess.Popen(
@@ -90,10 +97,19 @@ def first_image(mayaio: str, driver, path: Path) -> dict[str, float]:
         driver.get(url)
         driver.execute_async_script(WAIT_FIRST_IMAGE)
         t1 = time.perf_counter()
+        driver.execute_async_script(WAIT_FULL_IMAGE)
+        t2 = time.perf_counter()
+        reduce = driver.execute_script("return (window.mayaioStats.first || {}).reduce || 1")
     finally:
         proc.terminate()
         proc.wait()
-    return {"total": t1 - t0, "server_start": t_url - t0, "page_to_image": t1 - t_url}
+    return {
+        "total": t1 - t0,
+        "server_start": t_url - t0,
+        "page_to_image": t1 - t_url,
+        "to_full": t2 - t0,
+        "reduce": reduce,
+    }
 
 
 def playback(mayaio: str, driver, pattern: Path, frames: int, fps: int) -> dict[str, float]:
@@ -147,15 +163,25 @@ def main() -> int:
             med = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
             print(
                 "first image, 4K IFF (median of {}): {:.3f} s total = {:.3f} s to the URL + "
-                "{:.3f} s page, decode, transfer, display".format(
-                    a.runs, med["total"], med["server_start"], med["page_to_image"]
+                "{:.3f} s page, decode, transfer, display (reduced {}x); full resolution "
+                "at {:.3f} s; all runs {}; load average {}".format(
+                    a.runs,
+                    med["total"],
+                    med["server_start"],
+                    med["page_to_image"],
+                    med["reduce"],
+                    med["to_full"],
+                    " ".join(f"{r['total']:.3f}/{r['to_full']:.3f}" for r in runs),
+                    " ".join(f"{x:.2f}" for x in os.getloadavg()),
                 )
             )
             for fps in (24, 120):
                 p = playback(a.mayaio, driver, seq / "render.####.iff", a.frames, fps)
+                load = " ".join(f"{x:.2f}" for x in os.getloadavg())
                 print(
                     f"2K sequence, {a.frames} frames 2048x1080, fps set to {fps}: first loop "
-                    f"{p['first_loop_s']:.2f} s, then {p['fps']:.1f} fps from the cache"
+                    f"{p['first_loop_s']:.2f} s, then {p['fps']:.1f} fps from the cache; "
+                    f"load average {load}"
                 )
         finally:
             driver.quit()

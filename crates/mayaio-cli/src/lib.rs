@@ -114,8 +114,12 @@ where
             return code;
         }
     };
-    // Temporary files of unfinished writes go away on SIGINT/SIGTERM/SIGHUP.
-    mayaio::io::cleanup_on_signals();
+    // Temporary files of unfinished writes go away on SIGINT/SIGTERM/SIGHUP. The viewer's
+    // server writes none and stops cleanly on those signals itself (exit 0): this handler
+    // would end it by the signal first.
+    if !matches!(&cli.command, Command::View(a) if a.static_out.is_none()) {
+        mayaio::io::cleanup_on_signals();
+    }
     let defaults = mayaio::io::Limits::default();
     let limits = mayaio::io::Limits {
         max_inflate: cli.max_inflate.unwrap_or(defaults.max_inflate),

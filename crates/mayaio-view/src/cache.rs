@@ -169,7 +169,8 @@ mod tests {
     fn budget_and_sharing() {
         let c = FrameCache::new(250);
         for i in 0..5 {
-            c.get_or_decode::<()>((0, i, 1), || Ok(vec![0; 100])).unwrap();
+            c.get_or_decode::<()>((0, i, 1), || Ok(vec![0; 100]))
+                .unwrap();
         }
         let s = c.stats();
         assert_eq!((s.frames, s.decodes), (2, 5));

@@ -14,7 +14,9 @@
 //!
 //! Offsets are multiples of 8.
 
-use mayaio::image::{self, convert, Channels, DepthStats, FileFormat, Image, ImageFile, Samples, Zoom};
+use mayaio::image::{
+    self, convert, Channels, DepthStats, FileFormat, Image, ImageFile, Samples, Zoom,
+};
 use serde_json::{json, Value};
 
 /// Reads a picture of any kind `convert` reads, fully decoded by the library.

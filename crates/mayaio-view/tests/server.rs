@@ -387,8 +387,14 @@ fn reduced_frames_are_the_librarys_zoomed_decode() {
             "reduce={n}"
         );
         assert_eq!(h["reduce"], n);
-        assert_eq!((h["full_width"].as_u64(), h["full_height"].as_u64()), (Some(48), Some(32)));
-        assert_eq!(Some(colour.to_vec()), want.pixels.as_ref().map(|p| p.to_u8()));
+        assert_eq!(
+            (h["full_width"].as_u64(), h["full_height"].as_u64()),
+            (Some(48), Some(32))
+        );
+        assert_eq!(
+            Some(colour.to_vec()),
+            want.pixels.as_ref().map(|p| p.to_u8())
+        );
         let z: Vec<f32> = depth
             .chunks_exact(4)
             .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
@@ -398,19 +404,42 @@ fn reduced_frames_are_the_librarys_zoomed_decode() {
     // One decode served all of them and the full frame after them.
     let decodes = s.app.cache.stats().decodes;
     let full = get(s, "/api/item/0/frame/0?ahead=0");
-    assert_eq!(s.app.cache.stats().decodes, decodes, "the full frame was decoded again");
+    assert_eq!(
+        s.app.cache.stats().decodes,
+        decodes,
+        "the full frame was decoded again"
+    );
     let (h, colour, _) = parse_blob(&full.body);
-    assert_eq!((h["width"].as_u64(), h["reduce"].as_u64()), (Some(48), Some(1)));
-    assert_eq!(Some(colour.to_vec()), file.read().unwrap().pixels.map(|p| p.to_u8()));
+    assert_eq!(
+        (h["width"].as_u64(), h["reduce"].as_u64()),
+        (Some(48), Some(1))
+    );
+    assert_eq!(
+        Some(colour.to_vec()),
+        file.read().unwrap().pixels.map(|p| p.to_u8())
+    );
     assert_eq!(get(s, "/api/item/0/frame/0?reduce=1").body, full.body);
     // fit=WxH: the largest reduction still at least the size the picture is shown at.
-    for (fit, n) in [("24x16", 2), ("20x30", 2), ("15x100", 3), ("48x32", 1), ("4000x4000", 1)] {
+    for (fit, n) in [
+        ("24x16", 2),
+        ("20x30", 2),
+        ("15x100", 3),
+        ("48x32", 1),
+        ("4000x4000", 1),
+    ] {
         let r = get(s, &format!("/api/item/0/frame/0?fit={fit}"));
         assert_eq!(r.status, 200);
         assert_eq!(parse_blob(&r.body).0["reduce"], n, "fit={fit}");
     }
     assert_eq!(get(s, "/api/item/0/frame/0?fit=1x1").status, 200);
-    for bad in ["reduce=0", "reduce=65", "reduce=x", "fit=0x10", "fit=10", "fit=axb"] {
+    for bad in [
+        "reduce=0",
+        "reduce=65",
+        "reduce=x",
+        "fit=0x10",
+        "fit=10",
+        "fit=axb",
+    ] {
         let r = get(s, &format!("/api/item/0/frame/0?{bad}"));
         assert_eq!(r.status, 400, "{bad}: {}", String::from_utf8_lossy(&r.body));
     }
