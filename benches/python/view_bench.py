@@ -76,7 +76,11 @@ const done = arguments[arguments.length - 1];
 """
 
 
-WAIT_FULL_IMAGE = WAIT_FIRST_IMAGE.replace("firstImage", "fullImage")
+# (A page without reduced first pictures has no fullImageMs: its first picture is full.)
+WAIT_FULL_IMAGE = WAIT_FIRST_IMAGE.replace(
+    "document.body.dataset.firstImage",
+    "(document.body.dataset.fullImage || !('fullImageMs' in window.mayaioStats))",
+)
 
 
 def start_view(mayaio: str, path: Path) -> tuple[subprocess.Popen, str]:
