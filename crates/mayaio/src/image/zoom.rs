@@ -57,63 +57,84 @@ impl Zoom {
 
 fn reduce(image: Image, n: usize) -> Image {
     let (w, h) = (image.width as usize, image.height as usize);
-    let (ow, oh) = (w.div_ceil(n), h.div_ceil(n));
     let nc = image.channels.count();
-    let average = |get: &dyn Fn(usize) -> u64, out: &mut dyn FnMut(usize, u64)| {
-        for oy in 0..oh {
-            for ox in 0..ow {
-                let (y0, y1) = (oy * n, ((oy + 1) * n).min(h));
-                let (x0, x1) = (ox * n, ((ox + 1) * n).min(w));
-                let count = ((y1 - y0) * (x1 - x0)) as u64;
-                for c in 0..nc {
-                    let mut sum = 0u64;
-                    for y in y0..y1 {
-                        for x in x0..x1 {
-                            sum += get((y * w + x) * nc + c);
-                        }
-                    }
-                    out((oy * ow + ox) * nc + c, (sum + count / 2) / count);
-                }
-            }
-        }
-    };
     let pixels = image.pixels.as_ref().map(|p| match p {
-        Samples::U8(v) => {
-            let mut o = vec![0u8; ow * oh * nc];
-            average(&|i| u64::from(v[i]), &mut |i, s| o[i] = s as u8);
-            Samples::U8(o)
-        }
-        Samples::U16(v) => {
-            let mut o = vec![0u16; ow * oh * nc];
-            average(&|i| u64::from(v[i]), &mut |i, s| o[i] = s as u16);
-            Samples::U16(o)
-        }
+        Samples::U8(v) => Samples::U8(average(v, w, h, nc, n)),
+        Samples::U16(v) => Samples::U16(average(v, w, h, nc, n)),
     });
-    let depth = image.depth.as_ref().map(|d| {
-        let mut o = vec![0f32; ow * oh];
-        for oy in 0..oh {
-            for ox in 0..ow {
-                let mut best = 0f32;
-                for y in oy * n..((oy + 1) * n).min(h) {
-                    for x in ox * n..((ox + 1) * n).min(w) {
-                        let z = d[y * w + x];
-                        if z.is_finite() && z.abs() > best.abs() {
-                            best = z;
-                        }
-                    }
-                }
-                o[oy * ow + ox] = best;
-            }
-        }
-        o
-    });
+    let depth = image.depth.as_ref().map(|d| nearest(d, w, h, n));
     Image {
-        width: ow as u32,
-        height: oh as u32,
+        width: w.div_ceil(n) as u32,
+        height: h.div_ceil(n) as u32,
         channels: image.channels,
         pixels,
         depth,
     }
+}
+
+/// The rounded mean of each `n` x `n` block of `nc`-sample pixels (partial blocks at the
+/// right and bottom: of what they hold). Row by row: each input row is added into the
+/// sums of its output row, so the input is read once, in order.
+fn average<T>(v: &[T], w: usize, h: usize, nc: usize, n: usize) -> Vec<T>
+where
+    T: Copy + Default + Into<u64> + TryFrom<u64>,
+{
+    let (ow, oh) = (w.div_ceil(n), h.div_ceil(n));
+    let mut out = vec![T::default(); ow * oh * nc];
+    if nc == 0 || ow == 0 {
+        return out;
+    }
+    let mut sums = vec![0u64; ow * nc];
+    for (oy, row) in out.chunks_exact_mut(ow * nc).enumerate() {
+        let (y0, y1) = (oy * n, ((oy + 1) * n).min(h));
+        sums.fill(0);
+        for y in y0..y1 {
+            let line = &v[y * w * nc..(y + 1) * w * nc];
+            for (block, sum) in line.chunks(n * nc).zip(sums.chunks_exact_mut(nc)) {
+                for px in block.chunks_exact(nc) {
+                    for (s, &x) in sum.iter_mut().zip(px) {
+                        *s += x.into();
+                    }
+                }
+            }
+        }
+        let rows = (y1 - y0) as u64;
+        for (ox, (o, sum)) in row
+            .chunks_exact_mut(nc)
+            .zip(sums.chunks_exact(nc))
+            .enumerate()
+        {
+            let count = rows * (((ox + 1) * n).min(w) - ox * n) as u64;
+            for (o, &s) in o.iter_mut().zip(sum) {
+                // A mean of samples fits the sample type.
+                *o = T::try_from((s + count / 2) / count).unwrap_or_default();
+            }
+        }
+    }
+    out
+}
+
+/// The nearest surface of each `n` x `n` block: the finite depth of largest magnitude
+/// (Maya stores 1/z), 0 when nothing in the block was hit.
+fn nearest(d: &[f32], w: usize, h: usize, n: usize) -> Vec<f32> {
+    let (ow, oh) = (w.div_ceil(n), h.div_ceil(n));
+    let mut out = vec![0f32; ow * oh];
+    if ow == 0 {
+        return out;
+    }
+    for (oy, row) in out.chunks_exact_mut(ow).enumerate() {
+        for y in oy * n..((oy + 1) * n).min(h) {
+            let line = &d[y * w..(y + 1) * w];
+            for (block, best) in line.chunks(n).zip(row.iter_mut()) {
+                for &z in block {
+                    if z.is_finite() && z.abs() > best.abs() {
+                        *best = z;
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 fn enlarge(image: Image, n: usize) -> Image {
@@ -174,5 +195,59 @@ mod tests {
         assert_eq!(Zoom::parse("1"), Some(Zoom::None));
         assert_eq!(Zoom::parse("zero"), None);
         assert_eq!(Zoom::Reduce(3).size(640, 480), (214, 160));
+    }
+
+    /// Against the definition, block by block, on sizes no block divides.
+    #[test]
+    fn reduce_is_the_block_mean() {
+        let (w, h) = (37usize, 23usize);
+        let v: Vec<u16> = (0..w * h * 4).map(|i| (i * 7919 % 65536) as u16).collect();
+        let z: Vec<f32> = (0..w * h)
+            .map(|i| match i % 5 {
+                0 => 0.0,
+                1 => f32::NAN,
+                k => -1.0 / (i as f32 + k as f32),
+            })
+            .collect();
+        let img = Image {
+            width: w as u32,
+            height: h as u32,
+            channels: Channels::Rgba,
+            pixels: Some(Samples::U16(v.clone())),
+            depth: Some(z.clone()),
+        };
+        for n in [2usize, 3, 5, 23, 40] {
+            let r = Zoom::Reduce(n as u32).apply(img.clone());
+            let (ow, oh) = (w.div_ceil(n), h.div_ceil(n));
+            assert_eq!((r.width as usize, r.height as usize), (ow, oh));
+            let Some(Samples::U16(got)) = &r.pixels else {
+                panic!("no samples")
+            };
+            let depth = r.depth.as_ref().unwrap();
+            for oy in 0..oh {
+                for ox in 0..ow {
+                    let (ys, xs) = (oy * n..((oy + 1) * n).min(h), ox * n..((ox + 1) * n).min(w));
+                    let count = (ys.len() * xs.len()) as u64;
+                    let mut sums = [0u64; 4];
+                    let mut near = 0f32;
+                    for y in ys.clone() {
+                        for x in xs.clone() {
+                            for (c, s) in sums.iter_mut().enumerate() {
+                                *s += u64::from(v[(y * w + x) * 4 + c]);
+                            }
+                            let d = z[y * w + x];
+                            if d.is_finite() && d.abs() > near.abs() {
+                                near = d;
+                            }
+                        }
+                    }
+                    for (c, s) in sums.iter().enumerate() {
+                        let want = (s + count / 2) / count;
+                        assert_eq!(u64::from(got[(oy * ow + ox) * 4 + c]), want);
+                    }
+                    assert_eq!(depth[oy * ow + ox], near, "n={n} at {ox},{oy}");
+                }
+            }
+        }
     }
 }
