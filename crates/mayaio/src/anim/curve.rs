@@ -5,7 +5,7 @@
 use std::sync::OnceLock;
 
 use super::eval::Evaluator;
-use super::key::Key;
+use super::key::{Key, Tangent};
 use super::tangents::{self, TangentOptions};
 use super::types::{Infinity, InputKind, OutputKind, TangentType};
 use crate::{Error, Result};
@@ -45,7 +45,24 @@ impl Default for CurveSettings {
 pub struct Curve {
     keys: Vec<Key>,
     settings: CurveSettings,
+    /// Tangent vectors a file stored beside computed tangent types (per key: in, out),
+    /// used instead of the computed ones until the keys change; empty when none.
+    stored: Vec<StoredTangents>,
     evaluator: OnceLock<Evaluator>,
+}
+
+/// The tangent vectors a file stored for one key (`None`: not stored on that side).
+pub type StoredTangents = (Option<Tangent>, Option<Tangent>);
+
+/// Where the vectors of a curve's computed tangent types come from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct TangentSources {
+    /// Computed tangents whose vector is the one the file stored.
+    pub stored: usize,
+    /// Computed tangents computed from the neighbouring keys.
+    pub computed: usize,
+    /// Fixed (authored) tangents.
+    pub fixed: usize,
 }
 
 impl PartialEq for Curve {
@@ -62,6 +79,7 @@ impl Curve {
         let mut curve = Curve {
             keys,
             settings,
+            stored: Vec::new(),
             evaluator: OnceLock::new(),
         };
         curve.keys.sort_by(|a, b| a.time.total_cmp(&b.time));
@@ -130,8 +148,70 @@ impl Curve {
             .any(|k| k.in_type.is_approximate() || k.out_type.is_approximate())
     }
 
-    /// Changes the settings (recomputing the tangents, which depend on weighting).
+    /// Uses tangent vectors a file stored beside computed tangent types (one entry per
+    /// key, in key order: in, out) instead of computing them, until the keys or the
+    /// weighting change. Maya writes such vectors into scenes (`.kix .kiy .kox .koy`):
+    /// they are what Maya itself computed, so they also cover the types whose rule here
+    /// is an approximation. Entries for fixed tangents are ignored (their vector is the
+    /// key's own); a list of the wrong length or with non-finite vectors is refused.
+    pub fn with_stored_tangents(mut self, stored: Vec<StoredTangents>) -> Result<Curve> {
+        if stored.len() != self.keys.len() {
+            return Err(Error::Invalid(format!(
+                "{} stored tangent entries for {} keys",
+                stored.len(),
+                self.keys.len()
+            )));
+        }
+        let finite = |t: &Option<Tangent>| t.is_none_or(|t| t.is_finite());
+        if let Some(i) = stored.iter().position(|(a, b)| !finite(a) || !finite(b)) {
+            return Err(Error::Invalid(format!(
+                "key {i}: a stored tangent is not finite"
+            )));
+        }
+        self.stored = stored;
+        self.refresh();
+        Ok(self)
+    }
+
+    /// The stored vectors in use (see [`Curve::with_stored_tangents`]); empty when the
+    /// curve computes every non-fixed tangent.
+    pub fn stored_tangents(&self) -> &[StoredTangents] {
+        &self.stored
+    }
+
+    /// How many tangents are fixed, stored (computed types using the file's vector) and
+    /// computed.
+    pub fn tangent_sources(&self) -> TangentSources {
+        let mut s = TangentSources::default();
+        for (i, k) in self.keys.iter().enumerate() {
+            let (sin, sout) = self.stored.get(i).copied().unwrap_or((None, None));
+            for (kind, stored) in [(k.in_type, sin), (k.out_type, sout)] {
+                if kind == TangentType::Fixed {
+                    s.fixed += 1;
+                } else if stored.is_some() {
+                    s.stored += 1;
+                } else {
+                    s.computed += 1;
+                }
+            }
+        }
+        s
+    }
+
+    /// The keys with every computed tangent computed from the neighbours, ignoring stored
+    /// vectors (what the curve would use once its keys are edited).
+    pub fn computed_keys(&self) -> Vec<Key> {
+        let mut keys = self.keys.clone();
+        tangents::resolve(&mut keys, self.settings.weighted, &self.settings.tangents);
+        keys
+    }
+
+    /// Changes the settings (recomputing the tangents, which depend on weighting; stored
+    /// vectors are dropped when the weighting changes).
     pub fn set_settings(&mut self, settings: CurveSettings) {
+        if settings.weighted != self.settings.weighted {
+            self.stored.clear();
+        }
         self.settings = settings;
         self.refresh();
     }
@@ -156,6 +236,7 @@ impl Curve {
         validate(&keys)?;
         self.keys = keys;
         self.keys.sort_by(|a, b| a.time.total_cmp(&b.time));
+        self.stored.clear();
         self.refresh();
         Ok(())
     }
@@ -165,6 +246,7 @@ impl Curve {
         validate(std::slice::from_ref(&key))?;
         let index = self.keys.partition_point(|k| k.time <= key.time);
         self.keys.insert(index, key);
+        self.stored.clear();
         self.refresh();
         Ok(index)
     }
@@ -178,6 +260,7 @@ impl Curve {
             )));
         }
         let key = self.keys.remove(index);
+        self.stored.clear();
         self.refresh();
         Ok(key)
     }
@@ -226,6 +309,14 @@ impl Curve {
             self.settings.weighted,
             &self.settings.tangents,
         );
+        for (k, (sin, sout)) in self.keys.iter_mut().zip(&self.stored) {
+            if let (Some(t), false) = (sin, k.in_type == TangentType::Fixed) {
+                k.in_tangent = *t;
+            }
+            if let (Some(t), false) = (sout, k.out_type == TangentType::Fixed) {
+                k.out_tangent = *t;
+            }
+        }
         self.evaluator = OnceLock::new();
     }
 }

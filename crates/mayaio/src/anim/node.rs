@@ -10,14 +10,29 @@
 //! | `.pre` / `.pst` | infinity codes (0 constant, 1 linear, 3 cycle, 4 cycleRelative, 5 oscillate) | [`NodeArrays::pre`], [`NodeArrays::pst`] |
 //! | `.ktl` / `.kwl` / `.kbd` | tangent locks, weight locks, breakdowns | the three flag vectors |
 //!
-//! Stored vectors are authoritative for fixed tangents. For the computed types Maya writes
-//! them as a cache (unit length on non-weighted curves); they are recomputed, except that
-//! on weighted curves their length is kept as the key's in/out weight. The y of stored
-//! vectors is taken in internal units (cm, radians) because `.kiy`/`.koy` are plain float
-//! attributes that Maya writes without unit conversion — confirmed for linear curves in
-//! centimetres (where the two coincide), unconfirmed for angular curves in degrees.
+//! Which tangent vectors are used:
+//!
+//! - **Fixed** tangents: the stored vector, always (it is the authored tangent).
+//! - **Computed types** (auto, spline, clamped ...) with a stored vector: the stored vector,
+//!   as long as the curve is not edited ([`Curve::with_stored_tangents`]). Maya writes these
+//!   vectors from its own computation (unit length on non-weighted curves, where only the
+//!   direction matters; on weighted curves the length is the weight and is also kept as the
+//!   key's in/out weight). Using them reproduces what Maya shows even where the rule here
+//!   is an approximation (clamped, plateau, slow, fast, autoCustom). On every corpus scene
+//!   the recomputed vectors agree with the stored ones (see `tests/anim_tangent_oracle.rs`).
+//! - **Computed types without a stored vector**: computed from the neighbouring keys
+//!   ([`super::tangents`]), as Maya does when it loads such a key.
+//! - **Codes no Maya version documents** (see [`describe_code`]): the stored vector is
+//!   used as a fixed tangent, or a flat one when none is stored, with a warning
+//!   ([`NodeArrays::warnings`]); never a silent substitute.
+//! - After an edit of the keys every computed tangent is recomputed.
+//!
+//! The y of stored vectors is taken in internal units (cm, radians) because
+//! `.kiy`/`.koy` are plain float attributes that Maya writes without unit conversion —
+//! confirmed for linear curves in centimetres (where the two coincide) and by Maya 2023
+//! files with angular curves in degrees (see [`super::scene`]).
 
-use super::curve::{Curve, CurveSettings};
+use super::curve::{Curve, CurveSettings, StoredTangents};
 use super::key::{Key, Tangent};
 use super::tangents::TangentOptions;
 use super::types::{Infinity, InputKind, OutputKind, TangentType};
@@ -79,6 +94,33 @@ pub fn input_factor(input: InputKind, units: &Units) -> f64 {
     }
 }
 
+/// What a `.kit`/`.kot`/`.tan` code means, for messages: the type's name for Maya's codes;
+/// for the others, the range of Maya's API enumeration it falls in.
+pub fn describe_code(code: i32) -> String {
+    if let Some(t) = TangentType::from_code(code) {
+        return format!("{code} ({t})");
+    }
+    let what = match code {
+        // MFnAnimCurve::kTangentShared1..8: slots plug-ins register tangent types in.
+        19..=26 => "a plug-in's shared tangent type (kTangentShared)",
+        // MFnAnimCurve::kTangentCustomStart..End.
+        64..=32767 => "a plug-in's custom tangent type",
+        _ => "not a tangent type code Maya documents",
+    };
+    format!("tangent type code {code} ({what})")
+}
+
+/// Reorders per-key entries given in file order into the curve's (stable) time order.
+fn sort_like_curve<T>(ktv: &[(f64, f64)], tx: f64, items: Vec<T>) -> Vec<T> {
+    let mut order: Vec<usize> = (0..ktv.len()).collect();
+    order.sort_by(|&a, &b| (ktv[a].0 * tx).total_cmp(&(ktv[b].0 * tx)));
+    let mut slots: Vec<Option<T>> = items.into_iter().map(Some).collect();
+    order
+        .into_iter()
+        .filter_map(|i| slots.get_mut(i).and_then(Option::take))
+        .collect()
+}
+
 impl NodeArrays {
     /// The curve these arrays describe (internal units), with default tangent options.
     pub fn to_curve(&self) -> Result<Curve> {
@@ -88,26 +130,22 @@ impl NodeArrays {
     /// Like [`NodeArrays::to_curve`], with explicit options for the computed tangent
     /// types Maya parameterises by preference.
     pub fn to_curve_with(&self, tangents: TangentOptions) -> Result<Curve> {
-        let code = |c: i32, i: usize| {
-            TangentType::from_code(c).ok_or_else(|| {
-                Error::Invalid(format!("key {i}: {c} is not a Maya tangent type code"))
-            })
-        };
         let infinity = |c: Option<i32>, which: &str| match c {
             None => Ok(Infinity::Constant),
             Some(c) => Infinity::from_code(c)
                 .ok_or_else(|| Error::Invalid(format!(".{which}: {c} is not an infinity code"))),
         };
-        let default_type = match self.tan {
-            Some(c) => code(c, 0)?,
-            None => TangentType::Auto,
-        };
+        // A code that names no tangent type Maya documents becomes a fixed tangent (its
+        // stored vector, or flat); `warnings()` says so.
+        let kind = |c: i32| TangentType::from_code(c).unwrap_or(TangentType::Fixed);
+        let default_code = self.tan.unwrap_or(TangentType::Auto.code());
         let tx = input_factor(self.input, &self.units);
         let vy = output_factor(self.output, &self.units);
         let mut keys = Vec::with_capacity(self.ktv.len());
+        let mut stored_computed: Vec<StoredTangents> = Vec::with_capacity(self.ktv.len());
         for (i, &(t, v)) in self.ktv.iter().enumerate() {
-            let in_type = at(&self.kit, i).map_or(Ok(default_type), |c| code(c, i))?;
-            let out_type = at(&self.kot, i).map_or(Ok(default_type), |c| code(c, i))?;
+            let in_type = kind(at(&self.kit, i).unwrap_or(default_code));
+            let out_type = kind(at(&self.kot, i).unwrap_or(default_code));
             let stored = |x: &[Option<f64>], y: &[Option<f64>]| match (at(x, i), at(y, i)) {
                 (None, None) => None,
                 (x, y) => Some(Tangent::new(x.unwrap_or(1.0), y.unwrap_or(0.0))),
@@ -118,6 +156,13 @@ impl NodeArrays {
                 s.filter(|_| self.weighted && kind != TangentType::Fixed)
                     .map(Tangent::length)
             };
+            let computed = |kind: TangentType, s: Option<Tangent>| {
+                s.filter(|t| kind != TangentType::Fixed && t.is_finite())
+            };
+            stored_computed.push((
+                computed(in_type, in_stored),
+                computed(out_type, out_stored),
+            ));
             keys.push(Key {
                 time: t * tx,
                 value: v * vy,
@@ -132,7 +177,10 @@ impl NodeArrays {
                 out_weight: weight(out_type, out_stored),
             });
         }
-        Curve::new(
+        let any_stored = stored_computed
+            .iter()
+            .any(|(a, b)| a.is_some() || b.is_some());
+        let curve = Curve::new(
             keys,
             CurveSettings {
                 weighted: self.weighted,
@@ -142,9 +190,42 @@ impl NodeArrays {
                 output: self.output,
                 tangents,
             },
-        )
+        )?;
+        // Curve::new sorts by time; keep the stored vectors with their keys.
+        if !any_stored {
+            return Ok(curve);
+        }
+        let sorted = sort_like_curve(&self.ktv, tx, stored_computed);
+        curve.with_stored_tangents(sorted)
     }
 
+    /// What a reader should be told about these arrays: tangent type codes that name no
+    /// type Maya documents (each key and side), and what was used for them.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let default_code = self.tan.unwrap_or(TangentType::Auto.code());
+        if TangentType::from_code(default_code).is_none() {
+            out.push(format!(
+                ".tan: {}; keys without their own type use the stored tangent (flat when none)",
+                describe_code(default_code)
+            ));
+        }
+        for i in 0..self.ktv.len() {
+            for (side, codes, x) in [("in", &self.kit, &self.kix), ("out", &self.kot, &self.kox)] {
+                let Some(c) = at(codes, i) else { continue };
+                if TangentType::from_code(c).is_some() {
+                    continue;
+                }
+                let used = if at(x, i).is_some() {
+                    "its stored vector is used as a fixed tangent"
+                } else {
+                    "no vector is stored: a flat tangent is used"
+                };
+                out.push(format!("key {i} {side}-tangent: {}; {used}", describe_code(c)));
+            }
+        }
+        out
+    }
     /// The arrays of a curve, as a writer of animCurve nodes needs them (in `units`):
     /// every key's types, and stored vectors for every key (Maya writes them for fixed
     /// tangents and caches them for the rest).
@@ -252,10 +333,61 @@ mod tests {
             assert!((a.out_tangent.slope() - b.out_tangent.slope()).abs() < 1e-12);
         }
         let mut bad = rhino();
-        bad.kit[0] = Some(4);
-        assert!(bad.to_curve().is_err());
-        bad.kit[0] = None;
         bad.pre = Some(2);
         assert!(bad.to_curve().is_err());
+    }
+
+    #[test]
+    fn unknown_codes_use_the_stored_vector_and_say_so() {
+        let mut odd = rhino();
+        assert!(odd.warnings().is_empty());
+        // Key 4 (auto, stored (0.072, 0.997)) gets a plug-in's shared tangent code; key 0
+        // (no stored vector) a code Maya never used.
+        odd.kit[4] = Some(19);
+        odd.kot[0] = Some(4);
+        let curve = odd.to_curve().unwrap();
+        let k = curve.keys();
+        assert_eq!(k[4].in_type, TangentType::Fixed);
+        assert_eq!(k[4].in_tangent, Tangent::new(0.072070740344926665, 0.99739952295263012));
+        assert_eq!(k[0].out_type, TangentType::Fixed);
+        assert_eq!(k[0].out_tangent, Tangent::FLAT);
+        let w = odd.warnings();
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(w[0].contains("key 0 out") && w[0].contains("flat"), "{w:?}");
+        assert!(w[1].contains("key 4 in") && w[1].contains("kTangentShared"), "{w:?}");
+        assert!(describe_code(29).contains("autocustom"));
+        assert!(describe_code(70).contains("custom"));
+    }
+
+    #[test]
+    fn stored_vectors_of_computed_types_are_used_until_an_edit() {
+        // A hold after a descent, all auto, as Maya stores it: the middle key flat.
+        let n = 3;
+        let arrays = NodeArrays {
+            ktv: vec![(0.0, 10.0), (10.0, 0.0), (20.0, 0.0)],
+            tan: Some(18),
+            kix: vec![Some(1.0); n],
+            kiy: vec![Some(0.0); n],
+            kox: vec![Some(1.0); n],
+            koy: vec![Some(0.0); n],
+            ..NodeArrays::default()
+        };
+        let curve = arrays.to_curve().unwrap();
+        let s = curve.tangent_sources();
+        assert_eq!((s.stored, s.computed, s.fixed), (6, 0, 0));
+        // Stored and recomputed agree: flat in the middle, so no dip below the hold.
+        for (a, b) in curve.keys().iter().zip(curve.computed_keys()) {
+            assert!((a.out_tangent.slope() - b.out_tangent.slope()).abs() < 1e-12);
+        }
+        assert!(curve.evaluate(14.0 / 24.0).abs() < 1e-12);
+        // A stored vector that disagrees wins until the keys change.
+        let mut tilted = arrays.clone();
+        tilted.koy[1] = Some(-0.5);
+        let mut curve = tilted.to_curve().unwrap();
+        assert_eq!(curve.keys()[1].out_tangent, Tangent::new(1.0, -0.5));
+        let keys = curve.keys().to_vec();
+        curve.set_keys(keys).unwrap();
+        assert!(curve.stored_tangents().is_empty());
+        assert_eq!(curve.keys()[1].out_tangent.slope(), 0.0);
     }
 }

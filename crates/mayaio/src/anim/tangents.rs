@@ -7,13 +7,18 @@
 //! |---|---|---|
 //! | `linear`, `step`, `stepnext` | the chord to the neighbour on that side; `(1, 0)` at an open end | exact (AnimX vectors) |
 //! | `flat` | `(d, 0)`, `d` the time to the neighbour on that side (the other side at an open end, 1 for a lone key) | exact (AnimX vectors) |
-//! | `auto` | AnimX's `autoTangent`: the neighbours' chord slope, clamped between 0 and three times each one-sided slope; flat at the ends | exact (AnimX vectors) |
+//! | `auto` | AnimX's `autoTangent`: the neighbours' chord slope, clamped between 0 and three times each one-sided slope; flat at the ends, and flat at a key equal to a neighbour (where AnimX overshoots and Maya does not) | exact (AnimX vectors; Maya's stored tangents in every corpus scene; issue 15's equal-neighbour keys) |
 //! | `autoMix` / `autoEase` | the one-sided slopes blended by `g(c, f) = ½ + u(1 − c + 4cu²)`, `u = f − ½`, `f` the key's relative position between its neighbours, `c = 0` (mix) / `c = −½` (ease); 0 unless both one-sided slopes have the same sign; clamped to three times each; flat at the ends | exact (AnimX vectors) |
 //! | `autoCustom` | the same family with `c` = [`TangentOptions::auto_custom_blend`] (default 0, = autoMix) — Maya takes `c` from a user preference the files do not record | medium |
 //! | `spline` | the slope of the chord between the two neighbours; the one-sided chord at an end | high |
 //! | `clamped` | spline, but both tangents flat when either neighbour's value is within [`TangentOptions::clamped_tolerance`] of the key's (Maya's docs: the span between two close keys goes flat) | medium |
 //! | `plateau` | flat at the ends and at extrema; otherwise spline, flattened on a side whose handle would overshoot the neighbour's value (the gentler side's slope decides the bound) | medium |
 //! | `slow` / `fast` | the spline slope times [`TangentOptions::slow_factor`] / [`TangentOptions::fast_factor`] (½ and 1½): slower / faster through the key | low — Maya's legacy types are undocumented |
+//!
+//! Every clamping type (the auto family, clamped, plateau) is flat at a key whose value
+//! equals a neighbour's, and so on every key of a plateau; spline is not clamped and keeps
+//! the neighbours' chord there, as Maya's spline does. `tests/anim_data/tangent_shapes.json`
+//! holds these shapes as vectors (and where each expected value comes from).
 //!
 //! On non-weighted curves the auto family is normalised to unit length, as AnimX does
 //! for Hermite spans (only the direction matters there). On weighted curves a computed
@@ -222,6 +227,13 @@ fn positive(x: f64) -> bool {
 
 /// Maya's `auto` tangent: the neighbours' chord slope, zero at extrema and clamped so the
 /// handle stays inside the value range of the neighbouring keys.
+///
+/// A key whose value equals a neighbour's (a one-sided slope of zero: the end of a hold,
+/// the start of one, any key of a plateau) is flat. AnimX's rule puts a zero slope with
+/// the negative ones, so a descent into a hold — keys (0, 10), (10, 0), (20, 0) — gets the
+/// steep three-times-the-descent slope at the middle key and the span after it dips below
+/// both of its keys (-4.32 at frame 14); Maya stores a flat tangent for every such key
+/// (and AnimX's vectors hold none), so flat is the rule here.
 fn auto_tangent(around: &Around, inward: bool) -> Tangent {
     let x = auto_length(around, inward);
     let (Some((pt, pv)), Some((nt, nv))) = (around.prev, around.next) else {
@@ -231,7 +243,11 @@ fn auto_tangent(around: &Around, inward: bool) -> Tangent {
     let target = (nv - pv) / (nt - pt);
     let prev3 = 3.0 * (v - pv) / (t - pt);
     let next3 = 3.0 * (nv - v) / (nt - t);
-    let slope = if positive(prev3) != positive(next3) || positive(target) != positive(next3) {
+    let hold = v == pv || v == nv;
+    let slope = if hold
+        || positive(prev3) != positive(next3)
+        || positive(target) != positive(next3)
+    {
         0.0
     } else if next3 >= 0.0 {
         target.min(next3).min(prev3)
@@ -392,6 +408,60 @@ mod tests {
         // A lone key has a zero vector, like AnimX.
         let k = resolved(TangentType::Auto, &[(0.0, 1.0)], true);
         assert_eq!(k[0].in_tangent, Tangent::new(0.0, 0.0));
+    }
+
+    /// The degenerate shapes real curves are full of: a key equal to a neighbour on either
+    /// side (the start or end of a hold), and plateaus of equal keys. Maya stores flat
+    /// tangents for every such auto key (issue 15); the clamping types agree; spline keeps
+    /// the neighbours' chord (Maya's spline may overshoot).
+    #[test]
+    fn keys_equal_to_a_neighbour_are_flat_for_every_clamping_type() {
+        let shapes: [&[(f64, f64)]; 5] = [
+            &[(0.0, 10.0), (10.0, 0.0), (20.0, 0.0)],  // descent into a hold
+            &[(0.0, -10.0), (10.0, 0.0), (20.0, 0.0)], // ascent into a hold
+            &[(0.0, 0.0), (10.0, 0.0), (20.0, 10.0)],  // hold, then ascent
+            &[(0.0, 0.0), (10.0, 0.0), (20.0, -10.0)], // hold, then descent
+            &[(0.0, 5.0), (10.0, 5.0), (20.0, 5.0)],   // plateau
+        ];
+        let clamping = [
+            TangentType::Auto,
+            TangentType::AutoMix,
+            TangentType::AutoEase,
+            TangentType::AutoCustom,
+            TangentType::Clamped,
+            TangentType::Plateau,
+        ];
+        for tv in shapes {
+            for kind in clamping {
+                for weighted in [false, true] {
+                    let k = resolved(kind, tv, weighted);
+                    assert_eq!(k[1].in_tangent.slope(), 0.0, "{kind} {tv:?}");
+                    assert_eq!(k[1].out_tangent.slope(), 0.0, "{kind} {tv:?}");
+                }
+            }
+            let k = resolved(TangentType::Spline, tv, false);
+            let chord = (tv[2].1 - tv[0].1) / 20.0;
+            assert!((k[1].out_tangent.slope() - chord).abs() < 1e-15, "{tv:?}");
+        }
+        // The regression of issue 15: the span after the middle key stays on the hold.
+        let keys: Vec<Key> = [(0.0, 10.0), (10.0, 0.0), (20.0, 0.0)]
+            .iter()
+            .map(|&(t, v)| Key::new(t, v, TangentType::Auto))
+            .collect();
+        let curve = crate::anim::Curve::from_keys(keys).unwrap();
+        for f in 10..=20 {
+            assert!(curve.evaluate(f64::from(f)).abs() < 1e-12, "frame {f}");
+        }
+        // Longer plateaus: every inner key flat, the ends of the hold too.
+        let k = resolved(
+            TangentType::Auto,
+            &[(0.0, 3.0), (1.0, 1.0), (2.0, 1.0), (3.0, 1.0), (4.0, 2.0)],
+            false,
+        );
+        for key in &k[1..4] {
+            assert_eq!(key.out_tangent.slope(), 0.0);
+            assert_eq!(key.in_tangent.slope(), 0.0);
+        }
     }
 
     #[test]
