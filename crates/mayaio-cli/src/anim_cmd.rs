@@ -1,6 +1,10 @@
 //! `mayaio anim info|eval|plot|convert|export|import` and `mayaio mov info|export|import`:
-//! animation curves from `.anim` files (or their JSON form) or from the animCurve nodes of
-//! Maya ASCII scenes (told apart by content), and `.mov` channel files.
+//! animation curves from `.anim` files (or their JSON form), ATOM files, or the animCurve
+//! nodes of Maya ASCII scenes (told apart by content), and `.mov` channel files.
+//!
+//! An ATOM file reads as the `.anim` clipboard it converts to (one row per node block);
+//! what has no `.anim` form (static and baked values, animation layers) is shown by
+//! `anim info` and reported on stderr by the commands that convert.
 //!
 //! A scene given where an `.anim` file is expected reads as the clipboard `anim export`
 //! would write (every curve with the `node.attr` it drives), plus the curves that drive
@@ -12,6 +16,7 @@
 //! units (degrees, centimetres ...) unless `--internal` asks for seconds and internal
 //! units.
 
+mod atom;
 mod mov;
 mod plot;
 
@@ -20,6 +25,7 @@ use std::io::Write;
 use clap::{Args, Subcommand, ValueEnum};
 use mayaio::anim::file::{self, AnimFile, CurveUnits, ReadOptions, Strictness, WriteOptions};
 use mayaio::anim::scene::{self as anim_scene, ExportOptions, ImportOptions, PasteMode};
+use mayaio::anim::atom::{AtomFile, Conversion};
 use mayaio::anim::{json, Curve};
 use mayaio::ascii::scene::{LoadOptions, Scene};
 use mayaio::ascii::Document;
@@ -39,10 +45,11 @@ pub enum AnimCommand {
     Eval(EvalArgs),
     /// Draw the curves with their keys and tangent handles into a PNG.
     Plot(PlotArgs),
-    /// Convert between .anim and its JSON form (by the names' extensions), or rewrite an
-    /// .anim file in Maya's layout.
+    /// Convert between .anim, ATOM (.atom) and the JSON form (by the names' extensions),
+    /// or rewrite a file in Maya's layout.
     Convert(ConvertArgs),
-    /// Write the animation of a Maya ASCII scene as an .anim file (like File > Export
+    /// Write the animation of a Maya ASCII scene as an .anim file, or ATOM by an .atom
+    /// name (like File > Export
     /// Selection with the animImportExport plug-in).
     Export(ExportArgs),
     /// Paste the curves of an .anim file (or JSON, or another scene) onto a scene's
@@ -54,7 +61,7 @@ pub enum AnimCommand {
 pub struct ExportArgs {
     /// The scene (.ma or .ma.gz).
     scene: String,
-    /// Output .anim (or .json for mayaio's JSON form); `-` for stdout.
+    /// Output .anim (.atom for ATOM, .json for mayaio's JSON form); `-` for stdout.
     #[arg(short, long)]
     output: String,
     /// Objects to export, in clipboard row order (default: every animated node).
@@ -85,7 +92,7 @@ pub enum PasteArg {
 pub struct ImportArgs {
     /// The scene to paste into (.ma or .ma.gz).
     scene: String,
-    /// The curves: .anim, mayaio's JSON form, or another scene.
+    /// The curves: .anim, ATOM, mayaio's JSON form, or another scene.
     curves: String,
     /// The scene to write (`-` for stdout; may be the input scene).
     #[arg(short, long)]
@@ -169,7 +176,11 @@ pub struct PlotArgs {
     /// Height of each curve's panel in pixels.
     #[arg(long, default_value_t = 280)]
     panel_height: u32,
-    /// Most curves to draw when none are named.
+    /// Only the curves whose channel (`node.attr`) matches one of these globs (`*` any
+    /// run of characters, `?` one; comma-separated or repeated).
+    #[arg(long = "curves", value_delimiter = ',', conflicts_with = "curves")]
+    globs: Vec<String>,
+    /// Most curves to draw when none are named (the rest are counted on stderr).
     #[arg(long, default_value_t = 12)]
     max: usize,
     /// Leave out the tangent handles.
@@ -183,11 +194,28 @@ pub struct PlotArgs {
 pub enum Format {
     Anim,
     Json,
+    /// ATOM (atomImportExport): curves with their nodes, static and baked values.
+    Atom,
+}
+
+impl Format {
+    /// The format an output name asks for (`.json`, `.atom`; `.anim` otherwise).
+    fn of_output(name: &str) -> Format {
+        let lower = name.to_ascii_lowercase();
+        let lower = lower.strip_suffix(".gz").unwrap_or(&lower);
+        if lower.ends_with(".json") {
+            Format::Json
+        } else if lower.ends_with(".atom") {
+            Format::Atom
+        } else {
+            Format::Anim
+        }
+    }
 }
 
 #[derive(Args, Debug)]
 pub struct ConvertArgs {
-    /// Input (.anim, or .json in mayaio's JSON form); `-` for stdin.
+    /// Input (.anim, .atom, .json in mayaio's JSON form, or a scene); `-` for stdin.
     input: String,
     /// Output; `-` for stdout.
     output: String,
@@ -240,16 +268,34 @@ pub(crate) fn load(
     read: ReadOpts,
     forced: Option<Format>,
 ) -> Result<AnimFile, Failure> {
+    Ok(load_with_atom(ctx, name, read, forced)?.0)
+}
+
+/// Like [`load`]; for an ATOM file also the file itself and what its `.anim` form lacks.
+pub(crate) fn load_with_atom(
+    ctx: &Ctx,
+    name: &str,
+    read: ReadOpts,
+    forced: Option<Format>,
+) -> Result<(AnimFile, Option<(AtomFile, Conversion)>), Failure> {
     let data = ctx.opener.read(name)?;
+    if forced == Some(Format::Atom) || (forced.is_none() && atom::is_atom(name, &data)) {
+        let file = atom::read(name, &data, read)?;
+        let (anim, conv) = file.to_anim_file();
+        return Ok((anim, Some((file, conv))));
+    }
     if forced.is_none() && is_scene(name, &data) {
         let scene = scene_of(name, data)?;
         let options = ExportOptions {
             include_unconnected: true,
             ..ExportOptions::default()
         };
-        return Ok(anim_scene::to_anim_file(&scene, &options).map_err(|e| e.with_source(name))?);
+        let file = anim_scene::to_anim_file(&scene, &options).map_err(|e| e.with_source(name))?;
+        return Ok((file, None));
     }
     if is_json(name, &data, forced) {
+        return Ok((json::from_slice(&data).map_err(|e| e.with_source(name))?, None));
+    }
         return Ok(json::from_slice(&data).map_err(|e| e.with_source(name))?);
     }
     let options = ReadOptions {
@@ -262,7 +308,7 @@ pub(crate) fn load(
     };
     let (file, diags) = file::read_bytes(&data, &options).map_err(|e| e.with_source(name))?;
     report(name, &diags);
-    Ok(file)
+    Ok((file, None))
 }
 
 /// Is this a Maya ASCII scene? By content (`//Maya ASCII ...`), or by a `.ma` name.
@@ -312,7 +358,7 @@ pub(crate) fn load_named(
     Ok((file, names))
 }
 
-fn report(name: &str, diags: &[Diagnostic]) {
+pub(crate) fn report(name: &str, diags: &[Diagnostic]) {
     for d in diags.iter().filter(|d| d.severity >= Severity::Warning) {
         let mut d = d.clone();
         d.location.source.get_or_insert_with(|| name.to_string());
@@ -381,8 +427,46 @@ fn unit_names(units: &CurveUnits) -> Value {
     })
 }
 
+/// The ATOM-only part of `anim info`: the header's scene and range, node blocks, and the
+/// entries that are not curves.
+fn atom_summary(file: &AtomFile) -> Value {
+    let h = &file.header;
+    let (curves, statics, cached) = file.counts();
+    let mut others = Vec::new();
+    for n in &file.nodes {
+        for attr in &n.attributes {
+            let values = match &attr.data {
+                mayaio::anim::atom::AttrData::Static(words) => json!(words),
+                mayaio::anim::atom::AttrData::Cached(v) => json!(v.len()),
+                mayaio::anim::atom::AttrData::Curve(_) => continue,
+            };
+            others.push(json!({
+                "channel": format!("{}.{}", n.name, attr.leaf),
+                "kind": attr.data.keyword(),
+                "layer": attr.layer,
+                "values": values,
+            }));
+        }
+    }
+    json!({
+        "atom_version": h.atom_version,
+        "maya_version": h.maya_version,
+        "scene_file": h.scene_file,
+        "start_time": h.start_time,
+        "end_time": h.end_time,
+        "layers": file.layers,
+        "nodes": file.nodes.iter().map(|n| json!({
+            "name": n.name, "kind": n.kind, "depth": n.depth, "children": n.child_count,
+            "attributes": n.attributes.len(),
+        })).collect::<Vec<_>>(),
+        "counts": {"curves": curves, "static": statics, "cached": cached},
+        "values": others,
+        "embedded_edits": file.offline_data.as_ref().map(Vec::len),
+    })
+}
+
 fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
-    let file = load(ctx, &a.file, a.read, None)?;
+    let (file, atom) = load_with_atom(ctx, &a.file, a.read, None)?;
     let header = file.header.units(&Units::default());
     let mut curves = Vec::new();
     let mut placeholders = Vec::new();
@@ -421,32 +505,53 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
             "approximate_tangents": c.has_approximate_tangents(),
         }));
     }
+    let atom_json = atom.as_ref().map(|(f, _)| atom_summary(f));
     if a.json {
-        return print_json(&json!({
+        let mut v = json!({
             "file": a.file,
+            "kind": if atom.is_some() { "atom" } else { "anim" },
             "header": file.header,
             "curves": curves,
             "placeholders": placeholders,
-        }));
+        });
+        if let Some(s) = atom_json {
+            v["atom"] = s;
+        }
+        return print_json(&v);
     }
     let mut out = std::io::stdout().lock();
     let h = &file.header;
-    writeln!(
-        out,
-        "{}: animVersion {}, Maya {}, {} / {} / {}, {} curves, {} placeholders",
-        a.file,
-        h.anim_version,
-        if h.maya_version.is_empty() {
-            "?"
-        } else {
-            &h.maya_version
-        },
-        header.time.name(),
-        header.linear.name(),
-        header.angular.name(),
-        curves.len(),
-        placeholders.len()
-    )?;
+    let maya = if h.maya_version.is_empty() {
+        "?"
+    } else {
+        &h.maya_version
+    };
+    match &atom_json {
+        Some(s) => writeln!(
+            out,
+            "{}: ATOM {}, Maya {maya}, {} / {} / {}, {} nodes, {} curves, {} static values, {} baked channels",
+            a.file,
+            s["atom_version"].as_str().unwrap_or("?"),
+            header.time.name(),
+            header.linear.name(),
+            header.angular.name(),
+            s["nodes"].as_array().map_or(0, Vec::len),
+            s["counts"]["curves"],
+            s["counts"]["static"],
+            s["counts"]["cached"],
+        )?,
+        None => writeln!(
+            out,
+            "{}: animVersion {}, Maya {maya}, {} / {} / {}, {} curves, {} placeholders",
+            a.file,
+            h.anim_version,
+            header.time.name(),
+            header.linear.name(),
+            header.angular.name(),
+            curves.len(),
+            placeholders.len()
+        )?,
+    }
     for c in &curves {
         let range = |v: &Value| match v.as_array() {
             Some(r) if r.len() == 2 => format!(
@@ -488,6 +593,26 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
                 ""
             },
         )?;
+    }
+    if let Some(s) = &atom_json {
+        for v in s["values"].as_array().into_iter().flatten() {
+            let layer = v["layer"]
+                .as_str()
+                .map(|l| format!(" (layer {l})"))
+                .unwrap_or_default();
+            let what = match v["kind"].as_str() {
+                Some("static") => format!(
+                    "static {}",
+                    v["values"]
+                        .as_array()
+                        .map(|w| w.iter().filter_map(|x| x.as_str()).collect::<Vec<_>>().join(" "))
+                        .unwrap_or_default()
+                ),
+                _ => format!("baked, {} frames", v["values"]),
+            };
+            writeln!(out, "  {:<32} {what}{layer}", v["channel"].as_str().unwrap_or(""))?;
+        }
+        return Ok(());
     }
     for p in &placeholders {
         writeln!(
@@ -566,20 +691,31 @@ fn eval(ctx: &Ctx, a: EvalArgs) -> CmdResult {
 }
 
 fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
-    let mut file = load(ctx, &a.input, a.read, a.from)?;
-    let to =
-        a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") {
-            Format::Json
-        } else {
-            Format::Anim
-        });
-    let bytes = match to {
-        Format::Json => json::to_string(&file).into_bytes(),
-        Format::Anim => {
-            if let Some(v) = a.anim_version {
-                file.header.anim_version = v;
+    let (mut file, atom) = load_with_atom(ctx, &a.input, a.read, a.from)?;
+    let to = a.to.unwrap_or_else(|| Format::of_output(&a.output));
+    let bytes = match (to, atom) {
+        // ATOM to ATOM keeps everything (statics, baked values, layers, embedded edits).
+        (Format::Atom, Some((atom, _))) => {
+            mayaio::anim::atom::to_bytes(&atom, &WriteOptions::default())?
+        }
+        (Format::Atom, None) => {
+            let (atom, conv) = AtomFile::from_anim_file(&file);
+            atom::report_conversion(&a.input, &conv);
+            mayaio::anim::atom::to_bytes(&atom, &WriteOptions::default())?
+        }
+        (to, atom) => {
+            if let Some((_, conv)) = &atom {
+                atom::report_conversion(&a.input, conv);
             }
-            file::to_bytes(&file, &WriteOptions::default())?
+            match to {
+                Format::Json => json::to_string(&file).into_bytes(),
+                _ => {
+                    if let Some(v) = a.anim_version {
+                        file.header.anim_version = v;
+                    }
+                    file::to_bytes(&file, &WriteOptions::default())?
+                }
+            }
         }
     };
     write_output(ctx, &a.output, &bytes)
@@ -587,6 +723,20 @@ fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
 
 fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
     let data = ctx.opener.read(&a.scene)?;
+    if !anim_scene::looks_like_scene(&data) {
+        let head = &data[..data.len().min(4096)];
+        let kind = mayaio::detect::detect(&a.scene, head);
+        if kind != mayaio::detect::FileKind::MayaAscii {
+            return Err(Failure::Usage(format!(
+                "{}: not a Maya ASCII scene (detected: {}); to change an animation file's \
+                 format use `mayaio anim convert {} {}`",
+                a.scene,
+                kind.name(),
+                a.scene,
+                a.output
+            )));
+        }
+    }
     let scene = scene_of(&a.scene, data)?;
     let options = ExportOptions {
         nodes: a.nodes.clone(),
@@ -598,10 +748,19 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
     if let Some(v) = a.anim_version {
         file.header.anim_version = v;
     }
-    let bytes = if a.output.to_ascii_lowercase().ends_with(".json") {
-        json::to_string(&file).into_bytes()
-    } else {
-        file::to_bytes(&file, &WriteOptions::default())?
+    if file.curves().next().is_none() {
+        eprintln!("mayaio: {}: no animation curves to export", a.scene);
+    }
+    let bytes = match Format::of_output(&a.output) {
+        Format::Json => json::to_string(&file).into_bytes(),
+        Format::Atom => {
+            let (mut atom, conv) =
+                AtomFile::from_anim_file_with(&file, &|n| atom::node_kind(&scene, n));
+            atom::report_conversion(&a.scene, &conv);
+            atom.header.scene_file = scene.path().map(|p| p.display().to_string());
+            mayaio::anim::atom::to_bytes(&atom, &WriteOptions::default())?
+        }
+        Format::Anim => file::to_bytes(&file, &WriteOptions::default())?,
     };
     write_output(ctx, &a.output, &bytes)?;
     if a.json {
@@ -627,7 +786,10 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
 fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
     let data = ctx.opener.read(&a.scene)?;
     let mut scene = scene_of(&a.scene, data)?;
-    let file = load(ctx, &a.curves, a.read, None)?;
+    let (file, atom) = load_with_atom(ctx, &a.curves, a.read, None)?;
+    if let Some((_, conv)) = &atom {
+        atom::report_conversion(&a.curves, conv);
+    }
     let options = ImportOptions {
         mode: match a.mode {
             PasteArg::Replace => PasteMode::Replace,

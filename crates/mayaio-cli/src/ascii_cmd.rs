@@ -172,13 +172,21 @@ fn check_file(ctx: &Ctx, name: &str) -> FileReport {
                 problems,
             }
         }
-        // .anim files: the strict reader (every keyword, key line and unit checked).
-        FileKind::Anim => {
-            let (statements, problems) = match mayaio::anim::file::read_bytes(
-                &data,
-                &mayaio::anim::file::ReadOptions::default(),
-            ) {
-                Ok((file, warnings)) => (file.entries.len() as u64, warnings),
+        // .anim and ATOM files: the strict readers (every keyword, key line and unit
+        // checked); entries are anim lines / attribute entries.
+        FileKind::Anim | FileKind::Atom => {
+            let options = mayaio::anim::file::ReadOptions::default();
+            let read = if kind == FileKind::Atom {
+                mayaio::anim::atom::read_bytes(&data, &options).map(|(f, w)| {
+                    let n = f.nodes.iter().map(|n| n.attributes.len()).sum::<usize>();
+                    (n as u64, w)
+                })
+            } else {
+                mayaio::anim::file::read_bytes(&data, &options)
+                    .map(|(f, w)| (f.entries.len() as u64, w))
+            };
+            let (statements, problems) = match read {
+                Ok(r) => r,
                 Err(e) => (0, vec![error_diagnostic(&e, name)]),
             };
             FileReport {

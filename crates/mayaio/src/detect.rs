@@ -16,6 +16,8 @@ pub enum FileKind {
     Iff,
     /// `.anim` animation file.
     Anim,
+    /// ATOM animation file (`atomVersion` first, or an `.atom` name).
+    Atom,
     /// `.mov` channel file (numbers only; recognised by name).
     Mov,
     Unknown,
@@ -29,6 +31,7 @@ impl FileKind {
             FileKind::IffImage => "iff-image",
             FileKind::Iff => "iff",
             FileKind::Anim => "anim",
+            FileKind::Atom => "atom",
             FileKind::Mov => "mov",
             FileKind::Unknown => "unknown",
         }
@@ -56,8 +59,16 @@ pub fn detect(name: &str, head: &[u8]) -> FileKind {
         .strip_suffix(".gz")
         .or_else(|| lower.strip_suffix(".z"))
         .unwrap_or(&lower);
-    if looks_like_anim(head) || lower.ends_with(".anim") {
+    match first_statement(head) {
+        Some("animVersion") => return FileKind::Anim,
+        Some("atomVersion") => return FileKind::Atom,
+        _ => {}
+    }
+    if lower.ends_with(".anim") {
         return FileKind::Anim;
+    }
+    if lower.ends_with(".atom") {
+        return FileKind::Atom;
     }
     if lower.ends_with(".ma") {
         return FileKind::MayaAscii;
@@ -68,13 +79,17 @@ pub fn detect(name: &str, head: &[u8]) -> FileKind {
     FileKind::Unknown
 }
 
-/// The first statement of a .anim file, after comments, is `animVersion`.
-fn looks_like_anim(head: &[u8]) -> bool {
+/// The keyword that starts the first line after comments, when it is `animVersion` (an
+/// `.anim` file) or `atomVersion` (an ATOM file).
+fn first_statement(head: &[u8]) -> Option<&'static str> {
     let text = String::from_utf8_lossy(&head[..head.len().min(4096)]);
-    text.lines()
+    let line = text
+        .lines()
         .map(str::trim)
-        .find(|l| !l.is_empty() && !l.starts_with("//") && !l.starts_with('#'))
-        .is_some_and(|l| l.starts_with("animVersion"))
+        .find(|l| !l.is_empty() && !l.starts_with("//") && !l.starts_with('#'))?;
+    ["animVersion", "atomVersion"]
+        .into_iter()
+        .find(|k| line.starts_with(k))
 }
 
 #[cfg(test)]
@@ -94,6 +109,9 @@ mod tests {
         );
         assert_eq!(detect("x", b"FORM\0\0\0\x10ILBMBMHD"), FileKind::Iff);
         assert_eq!(detect("a", b"// c\nanimVersion 1.1;\n"), FileKind::Anim);
+        assert_eq!(detect("jump.txt", b"atomVersion 1.0;\n"), FileKind::Atom);
+        assert_eq!(detect("jump.atom", b""), FileKind::Atom);
+        assert_eq!(detect("x.ma", b"atomVersion 1.0;\n"), FileKind::Atom);
         assert_eq!(detect("walk.mov", b"1 2 3\n"), FileKind::Mov);
         assert_eq!(detect("a.ma.gz", b""), FileKind::MayaAscii);
         assert_eq!(detect("a.txt", b"hello"), FileKind::Unknown);

@@ -10,6 +10,7 @@ use std::sync::OnceLock;
 
 use mayaio::anim::file::CurveUnits;
 use mayaio::anim::Curve;
+use mayaio::ascii::scene::names::glob_match;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -75,9 +76,52 @@ fn plot_error<E: std::fmt::Display>(e: E) -> Failure {
 
 pub fn run(ctx: &Ctx, a: PlotArgs) -> CmdResult {
     let file = load(ctx, &a.file, a.read, None)?;
-    let selected = select(&file, &a.curves, a.max.max(1))?;
+    let max = a.max.max(1);
+    let selected = if a.globs.is_empty() {
+        select(&file, &a.curves, max)?
+    } else {
+        // The channels the globs match, in file order, by index (names may repeat).
+        let picked: Vec<String> = file
+            .curves()
+            .enumerate()
+            .filter(|(_, (e, _))| {
+                let channel = e.channel();
+                a.globs
+                    .iter()
+                    .any(|g| glob_match(g.as_bytes(), channel.as_bytes()))
+            })
+            .map(|(i, _)| format!("#{i}"))
+            .collect();
+        if picked.is_empty() {
+            return Err(Failure::Usage(format!(
+                "{}: no curve matches --curves {}",
+                a.file,
+                a.globs.join(",")
+            )));
+        }
+        let shown: Vec<String> = picked.iter().take(max).cloned().collect();
+        if picked.len() > shown.len() {
+            eprintln!(
+                "mayaio: {}: drawing {} of the {} curves matching --curves {} (--max {max})",
+                a.file,
+                shown.len(),
+                picked.len(),
+                a.globs.join(",")
+            );
+        }
+        select(&file, &shown, max)?
+    };
     if selected.is_empty() {
         return Err(Failure::Usage(format!("{} has no curves to plot", a.file)));
+    }
+    let total = file.curves().count();
+    if a.curves.is_empty() && a.globs.is_empty() && total > selected.len() {
+        eprintln!(
+            "mayaio: {}: drawing the first {} of {total} curves; choose others with \
+             --curves GLOB or draw more with --max N",
+            a.file,
+            selected.len()
+        );
     }
     let frames = match &a.frames {
         Some(r) => match frame_spec(r)? {

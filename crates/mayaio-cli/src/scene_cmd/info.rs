@@ -235,7 +235,7 @@ enum Other {
 fn dispatch(ctx: &Ctx, kind: FileKind, args: &InfoArgs) -> CmdResult {
     let mut argv: Vec<&str> = match kind {
         FileKind::IffImage => vec!["image", "info"],
-        FileKind::Anim => vec!["anim", "info"],
+        FileKind::Anim | FileKind::Atom => vec!["anim", "info"],
         FileKind::Mov => vec!["mov", "info"],
         FileKind::MayaBinary | FileKind::Iff => vec!["iff", "tree"],
         FileKind::MayaAscii | FileKind::Unknown => {

@@ -7,9 +7,11 @@
 //! - [`tangents`]: the vectors of every computed tangent type (and how sure we are).
 //! - [`eval`]: evaluation as AnimX/Maya does it, batch evaluation, tick rounding.
 //! - [`node`]: building curves from the raw attribute arrays of an animCurve node.
+//! - [`atom`]: ATOM files (atomImportExport), and their conversion to and from `.anim`.
 //! - [`scene`]: animCurve nodes of Maya ASCII scenes to curves and back, `.anim`
 //!   export and import (paste) against a scene.
 
+pub mod atom;
 pub mod curve;
 pub mod eval;
 pub mod file;
@@ -21,7 +23,7 @@ pub mod scene;
 pub mod tangents;
 pub mod types;
 
-pub use curve::{Curve, CurveSettings};
+pub use curve::{Curve, CurveSettings, StoredTangents, TangentSources};
 pub use eval::Evaluator;
 pub use key::{Key, Tangent};
 pub use tangents::TangentOptions;

@@ -15,7 +15,7 @@
 //! from Maya 2.x (`mayaVersion 2.*`) measured the polar form in seconds and internal
 //! units; the reader and writer convert those as Maya 3+ does.
 
-mod lexer;
+pub(in crate::anim) mod lexer;
 pub mod read;
 pub mod write;
 

@@ -90,7 +90,7 @@ enum Version {
 
 /// How a statement ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum End {
+pub(in crate::anim) enum End {
     /// At its `;` (consumed).
     Semi,
     /// Before a `{` or `}` (not consumed).
@@ -100,9 +100,9 @@ enum End {
     Eof,
 }
 
-struct Stmt<'a> {
-    words: Vec<Token<'a>>,
-    end: End,
+pub(in crate::anim) struct Stmt<'a> {
+    pub words: Vec<Token<'a>>,
+    pub end: End,
 }
 
 /// No statement of the format comes near this; longer ones are refused in both modes so
@@ -121,7 +121,9 @@ const HEADER_KEYWORDS: [&str; 9] = [
     "endUnitless",
 ];
 
-struct Parser<'a> {
+/// The `.anim` grammar's reader, which ATOM files ([`crate::anim::atom`]) share: the same
+/// lexer, statements, located errors and `animData` blocks.
+pub(in crate::anim) struct Parser<'a> {
     lexer: Lexer<'a>,
     /// The next token (one token of lookahead is all the grammar needs).
     next: Option<Token<'a>>,
@@ -130,10 +132,10 @@ struct Parser<'a> {
     /// A statement buffer handed back after use (key lines would otherwise allocate one
     /// each).
     spare: Vec<Token<'a>>,
-    strict: bool,
+    pub strict: bool,
     options: &'a ReadOptions,
-    diags: Vec<Diagnostic>,
-    eof: Location,
+    pub diags: Vec<Diagnostic>,
+    pub eof: Location,
     version: Version,
 }
 
@@ -151,7 +153,7 @@ struct RawSettings<'a> {
 }
 
 impl<'a> Parser<'a> {
-    fn new(bytes: &'a [u8], options: &'a ReadOptions) -> Self {
+    pub(in crate::anim) fn new(bytes: &'a [u8], options: &'a ReadOptions) -> Self {
         let line = 1 + memchr::memchr_iter(b'\n', bytes).count() as u32;
         let line_start = memchr::memrchr(b'\n', bytes).map_or(0, |i| i + 1);
         let mut lexer = Lexer::new(bytes);
@@ -175,34 +177,34 @@ impl<'a> Parser<'a> {
 
     // ---- plumbing -------------------------------------------------------------------
 
-    fn peek(&self) -> Option<&Token<'a>> {
+    pub(in crate::anim) fn peek(&self) -> Option<&Token<'a>> {
         self.next.as_ref()
     }
 
     /// Moves past the next token.
-    fn advance(&mut self) {
+    pub(in crate::anim) fn advance(&mut self) {
         self.next = self.lexer.next();
     }
 
-    fn peek_word(&self) -> Option<&[u8]> {
+    pub(in crate::anim) fn peek_word(&self) -> Option<&[u8]> {
         self.peek().filter(|t| t.kind == Kind::Word).map(|t| t.text)
     }
 
-    fn location_of(&self, token: Option<&Token<'a>>) -> Location {
+    pub(in crate::anim) fn location_of(&self, token: Option<&Token<'a>>) -> Location {
         token.map_or_else(|| self.eof.clone(), |t| t.location())
     }
 
-    fn describe(token: Option<&Token<'a>>) -> String {
+    pub(in crate::anim) fn describe(token: Option<&Token<'a>>) -> String {
         token.map_or_else(|| "end of file".to_string(), |t| t.describe())
     }
 
-    fn warn(&mut self, code: &'static str, location: Location, message: impl Into<String>) {
+    pub(in crate::anim) fn warn(&mut self, code: &'static str, location: Location, message: impl Into<String>) {
         self.diags
             .push(Diagnostic::new(Severity::Warning, code, location, message));
     }
 
     /// Something off the format: an error in strict mode, a warning in lenient mode.
-    fn off_spec(
+    pub(in crate::anim) fn off_spec(
         &mut self,
         code: &'static str,
         location: Location,
@@ -224,7 +226,7 @@ impl<'a> Parser<'a> {
     /// Reads words up to the statement's `;` (consumed), or to a brace (not consumed).
     /// A statement running past the end of its line is an error in strict mode and ends
     /// there in lenient mode.
-    fn statement(&mut self) -> Result<Stmt<'a>> {
+    pub(in crate::anim) fn statement(&mut self) -> Result<Stmt<'a>> {
         let mut words = std::mem::take(&mut self.spare);
         words.clear();
         loop {
@@ -291,7 +293,7 @@ impl<'a> Parser<'a> {
 
     /// A statement that must end with `;` (lenient: a missing one was already reported
     /// by [`Parser::statement`], except before a brace or the end of the file).
-    fn require_semi(&mut self, stmt: &Stmt<'a>) -> Result<()> {
+    pub(in crate::anim) fn require_semi(&mut self, stmt: &Stmt<'a>) -> Result<()> {
         match stmt.end {
             End::Semi | End::Line => Ok(()),
             End::Brace | End::Eof => {
@@ -313,7 +315,7 @@ impl<'a> Parser<'a> {
     }
 
     /// Consumes a `{` or `}` of the expected kind.
-    fn expect_brace(&mut self, kind: Kind) -> Result<()> {
+    pub(in crate::anim) fn expect_brace(&mut self, kind: Kind) -> Result<()> {
         let want = if kind == Kind::Open { "'{'" } else { "'}'" };
         match self.peek() {
             Some(t) if t.kind == kind => {
@@ -327,7 +329,7 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn number(&mut self, token: &Token<'a>, what: &str) -> Result<Option<f64>> {
+    pub(in crate::anim) fn number(&mut self, token: &Token<'a>, what: &str) -> Result<Option<f64>> {
         let text = std::str::from_utf8(token.text).unwrap_or("");
         match text.parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(Some(x)),
@@ -343,7 +345,7 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn integer(&mut self, token: &Token<'a>, what: &str) -> Result<u32> {
+    pub(in crate::anim) fn integer(&mut self, token: &Token<'a>, what: &str) -> Result<u32> {
         let text = std::str::from_utf8(token.text).unwrap_or("");
         if let Ok(x) = text.parse::<u32>() {
             return Ok(x);
@@ -362,7 +364,7 @@ impl<'a> Parser<'a> {
     }
 
     /// The single value word of `keyword value;`.
-    fn one_value(&mut self, stmt: &Stmt<'a>) -> Result<Option<Token<'a>>> {
+    pub(in crate::anim) fn one_value(&mut self, stmt: &Stmt<'a>) -> Result<Option<Token<'a>>> {
         self.require_semi(stmt)?;
         let keyword = &stmt.words[0];
         match stmt.words.len() {
@@ -465,7 +467,7 @@ impl<'a> Parser<'a> {
 
     /// Skips to the end of the current statement (lenient recovery); a lone brace counts
     /// as a statement.
-    fn skip_statement(&mut self) {
+    pub(in crate::anim) fn skip_statement(&mut self) {
         if matches!(
             self.peek().map(|t| t.kind),
             Some(Kind::Open | Kind::Close | Kind::Semi)
@@ -539,7 +541,7 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    fn unit<U>(
+    pub(in crate::anim) fn unit<U>(
         &mut self,
         token: &Token<'a>,
         parse: impl Fn(&str) -> Option<U>,
@@ -664,7 +666,7 @@ impl<'a> Parser<'a> {
 
     // ---- animData blocks ------------------------------------------------------------
 
-    fn anim_data(&mut self, header: &Header) -> Result<FileCurve> {
+    pub(in crate::anim) fn anim_data(&mut self, header: &Header) -> Result<FileCurve> {
         let stmt = self.statement()?; // "animData"
         if stmt.words.len() > 1 {
             self.off_spec(
@@ -1093,19 +1095,39 @@ struct Settings {
 /// (radians) and a weight. On non-weighted curves the weight only scales the vector, whose
 /// direction is all that matters, so a zero weight still keeps the direction.
 fn fixed_tangent(angle: f64, weight: f64, s: &Settings) -> Tangent {
-    let weight = if !s.curve.weighted && weight == 0.0 {
+    polar_tangent(
+        angle,
+        weight,
+        s.input_factor,
+        s.output_factor,
+        s.curve.weighted,
+        s.maya2,
+    )
+}
+
+/// The tangent vector of a fixed tangent's angle (radians) and weight, with the curve's
+/// unit factors — what the reader computes, which the writer checks its digits against.
+pub(super) fn polar_tangent(
+    angle: f64,
+    weight: f64,
+    input_factor: f64,
+    output_factor: f64,
+    weighted: bool,
+    maya2: bool,
+) -> Tangent {
+    let weight = if !weighted && weight == 0.0 {
         1.0
     } else {
         weight
     };
     let (sin, cos) = angle.sin_cos();
-    if s.maya2 {
+    if maya2 {
         // Maya 2.x: the polar form is already in seconds and internal units.
         return Tangent::new(3.0 * weight * cos, 3.0 * weight * sin);
     }
     Tangent::new(
-        3.0 * weight * cos * s.input_factor,
-        3.0 * weight * sin * s.output_factor,
+        3.0 * weight * cos * input_factor,
+        3.0 * weight * sin * output_factor,
     )
 }
 

@@ -6,7 +6,8 @@
 
 use std::fmt::Write as _;
 
-use super::read::angle_and_weight;
+use super::read::{angle_and_weight, polar_tangent};
+use crate::anim::key::Tangent;
 use super::{AnimFile, Entry, FileCurve, ANIM_VERSION};
 use crate::anim::types::OutputKind;
 use crate::anim::types::{InputKind, TangentType};
@@ -51,6 +52,33 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// The fewest digits of a fixed tangent's angle and weight that read back to exactly the
+/// vector `t` (`back` is the reader's conversion), so that a file Maya wrote with `45`
+/// is written back as `45`, not `44.99999999999999`; the full digits when nothing
+/// shorter does.
+fn shortest_polar(
+    angle: f64,
+    weight: f64,
+    t: Tangent,
+    back: &dyn Fn(f64, f64) -> Tangent,
+) -> (String, String) {
+    let shortest = |x: f64, ok: &dyn Fn(f64) -> bool| -> String {
+        for digits in 1..17 {
+            let text = format!("{x:.digits$e}");
+            if let Ok(y) = text.parse::<f64>() {
+                if ok(y) {
+                    return number(y);
+                }
+            }
+        }
+        number(x)
+    };
+    let a_text = shortest(angle, &|a| back(a, weight) == t);
+    let a = a_text.parse::<f64>().unwrap_or(angle);
+    let w_text = shortest(weight, &|w| back(a, w) == t);
+    (a_text, w_text)
+}
+
 /// Seconds in `unit`s. Times on Maya's tick grid (all that Maya itself writes) go through
 /// whole ticks, so `7 / 24 s` is written as frame `7`, not `7.000000000000001`; other
 /// times are divided as they are, which keeps them exact.
@@ -65,7 +93,7 @@ pub fn seconds_to_units(seconds: f64, unit: &TimeUnit) -> f64 {
 }
 
 /// A name, double-quoted when it would not survive as one word.
-fn name(text: &str) -> String {
+pub(in crate::anim) fn name(text: &str) -> String {
     let plain = !text.is_empty()
         && !text
             .bytes()
@@ -170,7 +198,7 @@ pub fn to_bytes(file: &AnimFile, options: &WriteOptions) -> Result<Vec<u8>> {
         }
         anim_line(&mut out, entry, options);
         if let Some(curve) = &entry.curve {
-            anim_data(&mut out, curve, &units, v10, header.is_maya2());
+            anim_data(&mut out, curve, &units, v10, header.is_maya2(), "");
         }
     }
     Ok(out.into_bytes())
@@ -191,27 +219,35 @@ fn anim_line(out: &mut String, entry: &Entry, options: &WriteOptions) {
     let _ = writeln!(out, " {} {} {};", entry.row, entry.child, entry.attr);
 }
 
-fn anim_data(out: &mut String, file_curve: &FileCurve, header: &Units, v10: bool, maya2: bool) {
+/// An `animData { ... }` block (`indent` before every line: ATOM nests it in node blocks).
+pub(in crate::anim) fn anim_data(
+    out: &mut String,
+    file_curve: &FileCurve,
+    header: &Units,
+    v10: bool,
+    maya2: bool,
+    indent: &str,
+) {
     let curve = &file_curve.curve;
     let units = file_curve.file_units(header);
-    out.push_str("animData {\n");
-    let _ = writeln!(out, "  input {};", curve.input().name());
-    let _ = writeln!(out, "  output {};", curve.output().name());
+    let _ = writeln!(out, "{indent}animData {{");
+    let _ = writeln!(out, "{indent}  input {};", curve.input().name());
+    let _ = writeln!(out, "{indent}  output {};", curve.output().name());
     if !v10 {
-        let _ = writeln!(out, "  weighted {};", u8::from(curve.is_weighted()));
+        let _ = writeln!(out, "{indent}  weighted {};", u8::from(curve.is_weighted()));
     }
     if let Some(u) = &file_curve.input_unit {
-        let _ = writeln!(out, "  inputUnit {};", u.name());
+        let _ = writeln!(out, "{indent}  inputUnit {};", u.name());
     }
     if let Some(u) = &file_curve.output_unit {
-        let _ = writeln!(out, "  outputUnit {};", u.name());
+        let _ = writeln!(out, "{indent}  outputUnit {};", u.name());
     }
     if let Some(u) = &file_curve.tangent_angle_unit {
-        let _ = writeln!(out, "  tangentAngleUnit {};", u.name());
+        let _ = writeln!(out, "{indent}  tangentAngleUnit {};", u.name());
     }
-    let _ = writeln!(out, "  preInfinity {};", curve.pre_infinity().name());
-    let _ = writeln!(out, "  postInfinity {};", curve.post_infinity().name());
-    out.push_str("  keys {\n");
+    let _ = writeln!(out, "{indent}  preInfinity {};", curve.pre_infinity().name());
+    let _ = writeln!(out, "{indent}  postInfinity {};", curve.post_infinity().name());
+    let _ = writeln!(out, "{indent}  keys {{");
     let (tx, vy) = (units.input_factor(), units.output_factor());
     let angle_unit = units.tangent_angle.to_rad();
     let time = |t: f64| match &units.input {
@@ -225,7 +261,7 @@ fn anim_data(out: &mut String, file_curve: &FileCurve, header: &Units, v10: bool
     for k in curve.keys() {
         let _ = write!(
             out,
-            "    {} {} {} {} {} {}",
+            "{indent}    {} {} {} {} {} {}",
             number(time(k.time)),
             number(value(k.value)),
             k.in_type.name(),
@@ -239,10 +275,14 @@ fn anim_data(out: &mut String, file_curve: &FileCurve, header: &Units, v10: bool
         for (kind, t) in [(k.in_type, k.in_tangent), (k.out_type, k.out_tangent)] {
             if kind == TangentType::Fixed {
                 let (angle, weight) = angle_and_weight(t, tx, vy, maya2);
-                let _ = write!(out, " {} {}", number(angle / angle_unit), number(weight));
+                let back = |a: f64, w: f64| {
+                    polar_tangent(a * angle_unit, w, tx, vy, curve.is_weighted(), maya2)
+                };
+                let (a, w) = shortest_polar(angle / angle_unit, weight, t, &back);
+                let _ = write!(out, " {a} {w}");
             }
         }
         out.push_str(";\n");
     }
-    out.push_str("  }\n}\n");
+    let _ = writeln!(out, "{indent}  }}\n{indent}}}");
 }

@@ -1,0 +1,156 @@
+//! Writing ATOM files in the layout of Maya's atomImportExport exporter: the header with
+//! every unit stated, `animLayers` when there are layers, then one block per node with
+//! two-space indentation, each `static`/`cached` entry followed by its `{ values }` and
+//! each `anim` entry by its `animData` block (the `.anim` writer's, nested), and the
+//! embedded edits file last.
+
+use std::fmt::Write as _;
+
+use super::{AtomFile, AttrData, ATOM_VERSION};
+use crate::anim::file::write::{anim_data, name, number};
+use crate::anim::file::WriteOptions;
+use crate::{Error, Result};
+
+/// Writes `file` to `name` (atomically for paths; compressed by suffix).
+pub fn write(name: &str, file: &AtomFile, options: &WriteOptions) -> Result<()> {
+    let bytes = to_bytes(file, options)?;
+    crate::io::write(name, &bytes)
+}
+
+/// Free text for a header line (everything up to its `;`).
+fn header_text<'a>(what: &str, text: &'a str) -> Result<&'a str> {
+    if let Some(bad) = text
+        .chars()
+        .find(|&c| matches!(c, ';' | '{' | '}' | '"' | '#') || (c.is_control() && c != ' '))
+    {
+        return Err(Error::Invalid(format!(
+            "{what} {text:?} contains {bad:?}, which an ATOM header cannot hold"
+        )));
+    }
+    Ok(text.trim())
+}
+
+/// The file as bytes.
+pub fn to_bytes(file: &AtomFile, options: &WriteOptions) -> Result<Vec<u8>> {
+    let h = &file.header;
+    let units = h.units(&options.default_units);
+    let version = match h.atom_version.as_str() {
+        "" => ATOM_VERSION,
+        v => header_text("atomVersion", v)?,
+    };
+    let mut out = String::new();
+    let _ = writeln!(out, "atomVersion {version};");
+    let maya = match h.maya_version.trim() {
+        "" => "2024",
+        v => header_text("mayaVersion", v)?,
+    };
+    let _ = writeln!(out, "mayaVersion {maya};");
+    if let Some(scene) = &h.scene_file {
+        let _ = writeln!(out, "mayaSceneFile {};", header_text("mayaSceneFile", scene)?);
+    }
+    let _ = writeln!(out, "timeUnit {};", units.time.name());
+    let _ = writeln!(out, "linearUnit {};", units.linear.name());
+    let _ = writeln!(out, "angularUnit {};", units.angular.name());
+    let range = |unitless: bool| {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for c in file.curves() {
+            let curve = &c.curve.curve;
+            if (curve.input() == crate::anim::InputKind::Unitless) != unitless {
+                continue;
+            }
+            if let Some((a, b)) = curve.time_range() {
+                let u = c.curve.file_units(&units);
+                lo = lo.min(u.input_in_file(a));
+                hi = hi.max(u.input_in_file(b));
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    };
+    if let Some((a, b)) = match (h.start_time, h.end_time) {
+        (Some(a), Some(b)) => Some((a, b)),
+        _ => range(false),
+    } {
+        let _ = writeln!(out, "startTime {};", number(a));
+        let _ = writeln!(out, "endTime {};", number(b));
+    }
+    if let Some((a, b)) = match (h.start_unitless, h.end_unitless) {
+        (Some(a), Some(b)) => Some((a, b)),
+        _ => range(true),
+    } {
+        let _ = writeln!(out, "startUnitless {};", number(a));
+        let _ = writeln!(out, "endUnitless {};", number(b));
+    }
+    match (&h.offline_file, &file.offline_data) {
+        (Some(f), _) if !f.is_empty() => {
+            let _ = writeln!(out, "offlineFile {};", header_text("offlineFile", f)?);
+        }
+        (Some(_), _) | (None, Some(_)) => out.push_str("offlineFile ;\n"),
+        (None, None) => {}
+    }
+    if !file.layers.is_empty() {
+        let names: Vec<String> = file.layers.iter().map(|l| name(l)).collect();
+        let _ = writeln!(out, "animLayers {{ {} }}", names.join(" "));
+    }
+    for node in &file.nodes {
+        if node.name.is_empty() {
+            return Err(Error::Invalid(format!(
+                "a {} block needs a node name",
+                node.kind.keyword()
+            )));
+        }
+        let _ = writeln!(out, "{} {{", node.kind.keyword());
+        let _ = writeln!(
+            out,
+            "  {} {} {};",
+            name(&node.name),
+            node.depth,
+            node.child_count
+        );
+        for a in &node.attributes {
+            if a.attribute.is_empty() || a.leaf.is_empty() {
+                return Err(Error::Invalid(format!(
+                    "{}: an attribute entry needs its full and leaf names",
+                    node.name
+                )));
+            }
+            let layer = a
+                .layer
+                .as_ref()
+                .map(|l| format!(" {}", name(l)))
+                .unwrap_or_default();
+            let _ = writeln!(
+                out,
+                "  {} {} {} {}{layer};",
+                a.data.keyword(),
+                name(&a.attribute),
+                name(&a.leaf),
+                a.index
+            );
+            match &a.data {
+                AttrData::Static(words) => {
+                    let words: Vec<String> = words
+                        .iter()
+                        .map(|w| match w.parse::<f64>() {
+                            Ok(_) => w.clone(),
+                            Err(_) => name(w),
+                        })
+                        .collect();
+                    let _ = writeln!(out, "  {{ {} }}", words.join(" "));
+                }
+                AttrData::Cached(values) => {
+                    let values: Vec<String> = values.iter().map(|v| number(*v)).collect();
+                    let _ = writeln!(out, "  {{ {} }}", values.join(" "));
+                }
+                AttrData::Curve(curve) => anim_data(&mut out, curve, &units, false, false, "  "),
+            }
+        }
+        out.push_str("}\n");
+    }
+    let mut bytes = out.into_bytes();
+    if let Some(data) = &file.offline_data {
+        bytes.extend_from_slice(b"offlineFileData ");
+        bytes.extend_from_slice(data);
+    }
+    Ok(bytes)
+}
