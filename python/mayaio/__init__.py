@@ -38,6 +38,7 @@ def read(path: Union[str, os.PathLike[str]]) -> Any:
         "iff-image": image.read,
         "maya-binary": iff.read,
         "anim": anim.read,
+        "atom": anim.read_atom,
         "mov": mov.read,
     }
     reader = readers.get(kind)

@@ -1,4 +1,4 @@
-"""Animation curves and ``.anim`` files, evaluated exactly as Maya does (AnimX's rules).
+"""Animation curves, ``.anim`` and ATOM files, evaluated exactly as Maya does (AnimX's rules).
 
 >>> import mayaio.anim
 >>> f = mayaio.anim.read("walk.anim")               # strict; lenient=True for exporters
@@ -22,7 +22,16 @@ Curves are built from keys (times in seconds, values in internal units: cm, radi
 
 Tangent vectors are ``(x, y)`` in seconds and internal units, three times the Bezier
 handle offsets; only fixed tangents are authored, every other type is computed from the
-neighbouring keys (``Curve.in_tangents`` / ``out_tangents`` show the result).
+neighbouring keys (``Curve.in_tangents`` / ``out_tangents`` show the result). Curves read
+from scenes use the tangent vectors Maya stored beside computed types until they are
+edited (see :func:`from_scene`).
+
+ATOM files (atomImportExport) keep curves with their nodes, static and baked values::
+
+    a = mayaio.anim.read_atom("jump.atom")
+    a.curves                             # [("rig:IKLeg_R.translateY", Curve), ...]
+    anim, skipped = a.to_anim()          # an AnimFile; what has no .anim form, and why
+    atom, skipped = mayaio.anim.AtomFile.from_anim(anim)
 """
 
 from __future__ import annotations
@@ -32,13 +41,14 @@ from collections.abc import Iterable, Mapping
 from typing import Any, NamedTuple, Optional, Union
 
 from . import _native
-from ._native import AnimFile, Curve, Entry, Warning
+from ._native import AnimFile, AtomFile, Curve, Entry, Warning
 
 Source = Union[str, "os.PathLike[str]", bytes, bytearray, memoryview]
 Curves = Union[AnimFile, Mapping[str, Curve], Iterable[tuple[str, Curve]]]
 
 __all__ = [
     "AnimFile",
+    "AtomFile",
     "Curve",
     "Entry",
     "SceneCurve",
@@ -46,6 +56,7 @@ __all__ = [
     "from_json",
     "from_scene",
     "read",
+    "read_atom",
     "to_bytes",
     "write",
 ]
@@ -77,6 +88,16 @@ def read(source: Source, *, lenient: bool = False) -> AnimFile:
     deviation in :attr:`AnimFile.warnings`.
     """
     return _native.anim_read(source, lenient=lenient)
+
+
+def read_atom(source: Source, *, lenient: bool = False) -> AtomFile:
+    """Reads an ATOM file (``.atom``: path, logical name, or bytes).
+
+    Strict by default (anything off the format raises :class:`mayaio.FormatError` with its
+    line and column); ``lenient=True`` reads on and lists each deviation in
+    :attr:`AtomFile.warnings`. Every node block and entry is kept, in file order.
+    """
+    return _native.atom_read(source, lenient=lenient)
 
 
 def from_json(source: Union[str, Source]) -> AnimFile:

@@ -200,7 +200,7 @@ pub enum Format {
 
 impl Format {
     /// The format an output name asks for (`.json`, `.atom`; `.anim` otherwise).
-    fn of_output(name: &str) -> Format {
+    pub(crate) fn of_output(name: &str) -> Format {
         let lower = name.to_ascii_lowercase();
         let lower = lower.strip_suffix(".gz").unwrap_or(&lower);
         if lower.ends_with(".json") {
@@ -295,8 +295,6 @@ pub(crate) fn load_with_atom(
     }
     if is_json(name, &data, forced) {
         return Ok((json::from_slice(&data).map_err(|e| e.with_source(name))?, None));
-    }
-        return Ok(json::from_slice(&data).map_err(|e| e.with_source(name))?);
     }
     let options = ReadOptions {
         strictness: if read.lenient {

@@ -19,6 +19,8 @@ use pyo3::types::{PyDict, PyFloat, PyInt, PyList, PyMapping, PyTuple};
 use crate::errors::IntoPyResult;
 use crate::source::{as_name, input};
 
+mod atom;
+
 fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
@@ -1027,5 +1029,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mov_to_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(mov_to_curves, m)?)?;
     m.add_function(wrap_pyfunction!(mov_sample, m)?)?;
+    atom::register(m)?;
     Ok(())
 }

@@ -343,15 +343,15 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
         }
         return write_output(ctx, &a.output, &scene.to_bytes());
     }
-    let to =
-        a.to.unwrap_or(if a.output.to_ascii_lowercase().ends_with(".json") {
-            Format::Json
-        } else {
-            Format::Anim
-        });
+    let to = a.to.unwrap_or_else(|| Format::of_output(&a.output));
     let bytes = match to {
         Format::Json => json::to_string(&anim).into_bytes(),
         Format::Anim => file::to_bytes(&anim, &WriteOptions::default())?,
+        Format::Atom => {
+            let (atom, conv) = mayaio::anim::atom::AtomFile::from_anim_file(&anim);
+            super::atom::report_conversion(&a.output, &conv);
+            mayaio::anim::atom::to_bytes(&atom, &WriteOptions::default())?
+        }
     };
     write_output(ctx, &a.output, &bytes)
 }
