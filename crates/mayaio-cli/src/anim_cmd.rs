@@ -23,9 +23,9 @@ mod plot;
 use std::io::Write;
 
 use clap::{Args, Subcommand, ValueEnum};
+use mayaio::anim::atom::{AtomFile, Conversion};
 use mayaio::anim::file::{self, AnimFile, CurveUnits, ReadOptions, Strictness, WriteOptions};
 use mayaio::anim::scene::{self as anim_scene, ExportOptions, ImportOptions, PasteMode};
-use mayaio::anim::atom::{AtomFile, Conversion};
 use mayaio::anim::{json, Curve};
 use mayaio::ascii::scene::{LoadOptions, Scene};
 use mayaio::ascii::Document;
@@ -294,7 +294,10 @@ pub(crate) fn load_with_atom(
         return Ok((file, None));
     }
     if is_json(name, &data, forced) {
-        return Ok((json::from_slice(&data).map_err(|e| e.with_source(name))?, None));
+        return Ok((
+            json::from_slice(&data).map_err(|e| e.with_source(name))?,
+            None,
+        ));
     }
     let options = ReadOptions {
         strictness: if read.lenient {
@@ -315,15 +318,21 @@ pub(crate) fn is_scene(name: &str, bytes: &[u8]) -> bool {
     anim_scene::looks_like_scene(bytes) || lower.ends_with(".ma") || lower.ends_with(".ma.gz")
 }
 
-/// Parses a scene read through the opener (references resolve next to `name`).
+/// Parses a scene read through the opener (references resolve next to `name`); what its
+/// animCurves hold that is not evaluated as Maya wrote it (tangent type codes no Maya
+/// version documents) is reported on stderr.
 pub(crate) fn scene_of(name: &str, data: mayaio::io::Data) -> Result<Scene, Failure> {
     let doc = Document::parse(data).map_err(|e| e.with_source(name))?;
     let path = (name != "-").then(|| std::path::Path::new(name));
-    Ok(Scene::from_document_with(
-        doc,
-        &LoadOptions::default(),
-        path,
-    ))
+    let scene = Scene::from_document_with(doc, &LoadOptions::default(), path);
+    for node in anim_scene::curve_nodes(&scene) {
+        if let Ok(arrays) = anim_scene::node_arrays(&node) {
+            for w in arrays.warnings() {
+                eprintln!("mayaio: {name}: warning: {}: {w}", node.name());
+            }
+        }
+    }
+    Ok(scene)
 }
 
 /// Like [`load`], and the curve names as the loaded file knows them: for a scene,
@@ -501,6 +510,7 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
             "units": unit_names(&units),
             "tangent_types": types,
             "approximate_tangents": c.has_approximate_tangents(),
+            "tangent_sources": c.tangent_sources(),
         }));
     }
     let atom_json = atom.as_ref().map(|(f, _)| atom_summary(f));
@@ -603,12 +613,20 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
                     "static {}",
                     v["values"]
                         .as_array()
-                        .map(|w| w.iter().filter_map(|x| x.as_str()).collect::<Vec<_>>().join(" "))
+                        .map(|w| w
+                            .iter()
+                            .filter_map(|x| x.as_str())
+                            .collect::<Vec<_>>()
+                            .join(" "))
                         .unwrap_or_default()
                 ),
                 _ => format!("baked, {} frames", v["values"]),
             };
-            writeln!(out, "  {:<32} {what}{layer}", v["channel"].as_str().unwrap_or(""))?;
+            writeln!(
+                out,
+                "  {:<32} {what}{layer}",
+                v["channel"].as_str().unwrap_or("")
+            )?;
         }
         return Ok(());
     }

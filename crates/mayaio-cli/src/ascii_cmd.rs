@@ -453,13 +453,15 @@ pub fn stats(ctx: &Ctx, args: StatsArgs) -> CmdResult {
     Ok(())
 }
 
-/// Filters of `mayaio grep`, prepared once.
+/// Filters of `mayaio grep`, prepared once per file: the names and text to look for in
+/// the file's own code page, strings read per character of it.
 struct Filter {
     commands: Vec<String>,
     attr: Option<Vec<u8>>,
     node: Option<Vec<u8>>,
     type_name: Option<Vec<u8>>,
     contains: Option<Vec<u8>>,
+    code_page: ascii::CodePage,
 }
 
 fn contains(hay: &[u8], needle: &[u8]) -> bool {
@@ -498,7 +500,7 @@ impl Filter {
         if self.attr.is_none() && self.node.is_none() && self.type_name.is_none() {
             return true;
         }
-        let Ok(p) = ascii::parse::parse(s.text) else {
+        let Ok(p) = ascii::parse::parse_in(s.text, self.code_page) else {
             return false;
         };
         let plugs: Vec<Vec<u8>> = match s.command {
@@ -546,7 +548,7 @@ impl Filter {
         }
         if let Some(want) = &self.node {
             let context_node = s.context.and_then(|ctx| {
-                let cp = ascii::parse::parse(ctx).ok()?;
+                let cp = ascii::parse::parse_in(ctx, self.code_page).ok()?;
                 match cp.command {
                     Command::CreateNode => cp.flag_value("n").map(|a| a.bytes().into_owned()),
                     _ => cp.args.first().map(|a| a.bytes().into_owned()),
@@ -580,18 +582,23 @@ struct Match {
 }
 
 pub fn grep(ctx: &Ctx, args: GrepArgs) -> CmdResult {
-    let filter = Filter {
-        commands: args.commands.clone(),
-        attr: args.attr.map(String::into_bytes),
-        node: args.node.map(String::into_bytes),
-        type_name: args.type_name.map(String::into_bytes),
-        contains: args.contains.map(String::into_bytes),
-    };
     let mut json = Vec::new();
     let mut out = std::io::stdout().lock();
     let many = args.files.len() > 1;
     for file in &args.files {
         let mut reader = StatementReader::open_with(&ctx.opener, file)?;
+        // The header names the code page: look for the filters' text in it.
+        reader.read_header()?;
+        let encoding = reader.encoding();
+        let encode = |t: &Option<String>| t.as_ref().map(|t| encoding.encode(t).0.into_owned());
+        let filter = Filter {
+            commands: args.commands.clone(),
+            attr: encode(&args.attr),
+            node: encode(&args.node),
+            type_name: encode(&args.type_name),
+            contains: encode(&args.contains),
+            code_page: reader.code_page(),
+        };
         let mut count = 0u64;
         while let Some(s) = reader.next_statement()? {
             if !filter.matches(&s) {
@@ -601,6 +608,8 @@ pub fn grep(ctx: &Ctx, args: GrepArgs) -> CmdResult {
             if args.count {
                 continue;
             }
+            // One decoding everywhere: the file's code page, as `get` and `to-json` use.
+            let text = encoding.decode(s.text).0;
             if args.json {
                 json.push(Match {
                     file: file.clone(),
@@ -608,12 +617,10 @@ pub fn grep(ctx: &Ctx, args: GrepArgs) -> CmdResult {
                     offset: s.offset,
                     command: String::from_utf8_lossy(ascii::scan::command_word(s.text, 0))
                         .into_owned(),
-                    text: String::from_utf8_lossy(s.text).into_owned(),
+                    text: text.into_owned(),
                 });
             } else {
-                write!(out, "{file}:{}: ", s.line)?;
-                out.write_all(s.text)?;
-                out.write_all(b"\n")?;
+                writeln!(out, "{file}:{}: {text}", s.line)?;
             }
         }
         if args.count {

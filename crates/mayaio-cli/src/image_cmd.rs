@@ -297,11 +297,18 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
     }
     if let Some(fields) = m["fields"]["fields"].as_array() {
         for f in fields {
+            // Each field by its layout: integers, floats, text (see image::fields).
+            let value = &f["value"];
+            let shown = match value["values"].as_array() {
+                Some(v) => v.iter().map(Value::to_string).collect::<Vec<_>>().join(" "),
+                None => value["values"].as_str().unwrap_or("").to_string(),
+            };
             wln!(
                 o,
-                "  FLDS      {} {}",
+                "  FLDS      {} {} {}",
                 f["name"].as_str().unwrap_or("?"),
-                f["numbers"]
+                value["type"].as_str().unwrap_or("?"),
+                shown
             );
         }
     }

@@ -75,7 +75,11 @@ fn maya_stored_tangents_equal_the_computed_ones_in_every_corpus_scene() {
                     }
                     let label = format!(
                         "{kind}{}",
-                        if curve.is_weighted() { " (weighted)" } else { "" }
+                        if curve.is_weighted() {
+                            " (weighted)"
+                        } else {
+                            ""
+                        }
                     );
                     let t = tallies.entry(label).or_default();
                     t.compared += 1;
@@ -123,7 +127,10 @@ fn pair(v: &Value) -> Tangent {
 
 #[test]
 fn tangent_shape_vectors() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/anim_data/tangent_shapes.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/anim_data/tangent_shapes.json"
+    );
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let cases = doc["cases"].as_array().unwrap();
     assert!(cases.len() >= 40);
@@ -177,7 +184,10 @@ fn tangent_shape_vectors() {
             samples += 1;
         }
     }
-    assert!(slopes >= 200 && samples >= 500 && from_maya >= 6, "{slopes} {samples} {from_maya}");
+    assert!(
+        slopes >= 200 && samples >= 500 && from_maya >= 6,
+        "{slopes} {samples} {from_maya}"
+    );
 }
 
 /// Issue 15's shape as Maya writes it: all auto, the middle key's stored tangent flat; a
@@ -203,7 +213,10 @@ fn a_descent_into_a_hold_stays_on_the_hold() {
         let c = scene::curve_for(&scene, plug).unwrap().curve;
         for frame in 10..=20 {
             let v = c.evaluate(f64::from(frame) / 24.0);
-            assert!(v.abs() < 1e-12, "{plug} at frame {frame}: {v} (was -4.32 at 14)");
+            assert!(
+                v.abs() < 1e-12,
+                "{plug} at frame {frame}: {v} (was -4.32 at 14)"
+            );
         }
         let k = &c.computed_keys()[1];
         assert_eq!((k.in_tangent.slope(), k.out_tangent.slope()), (0.0, 0.0));

@@ -29,7 +29,10 @@ impl PyAtomFile {
     /// An ATOM file from an `AnimFile` clipboard (one node block per clipboard row, every
     /// node a `dagNode`), and what could not be carried over as `(what, why)` pairs.
     #[staticmethod]
-    fn from_anim(py: Python<'_>, anim: PyRef<'_, PyAnimFile>) -> PyResult<(Py<PyAtomFile>, Vec<(String, String)>)> {
+    fn from_anim(
+        py: Python<'_>,
+        anim: PyRef<'_, PyAnimFile>,
+    ) -> PyResult<(Py<PyAtomFile>, Vec<(String, String)>)> {
         let (inner, conv) = AtomFile::from_anim_file(&anim.inner);
         let file = Py::new(
             py,

@@ -140,12 +140,15 @@ impl Curve {
         Some(it.fold((first, first), |(lo, hi), v| (lo.min(v), hi.max(v))))
     }
 
-    /// True when a tangent type this curve uses is computed by a documented approximation
-    /// (slow, fast, clamped, plateau, autoCustom) rather than a reproduction of Maya.
+    /// True when a tangent this curve uses is computed by a documented approximation
+    /// (slow, fast, clamped, plateau, autoCustom) rather than a reproduction of Maya (a
+    /// vector the file stored for it is Maya's own, not an approximation).
     pub fn has_approximate_tangents(&self) -> bool {
-        self.keys
-            .iter()
-            .any(|k| k.in_type.is_approximate() || k.out_type.is_approximate())
+        self.keys.iter().enumerate().any(|(i, k)| {
+            let (sin, sout) = self.stored.get(i).copied().unwrap_or((None, None));
+            (k.in_type.is_approximate() && sin.is_none())
+                || (k.out_type.is_approximate() && sout.is_none())
+        })
     }
 
     /// Uses tangent vectors a file stored beside computed tangent types (one entry per

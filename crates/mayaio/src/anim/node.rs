@@ -159,10 +159,7 @@ impl NodeArrays {
             let computed = |kind: TangentType, s: Option<Tangent>| {
                 s.filter(|t| kind != TangentType::Fixed && t.is_finite())
             };
-            stored_computed.push((
-                computed(in_type, in_stored),
-                computed(out_type, out_stored),
-            ));
+            stored_computed.push((computed(in_type, in_stored), computed(out_type, out_stored)));
             keys.push(Key {
                 time: t * tx,
                 value: v * vy,
@@ -221,7 +218,10 @@ impl NodeArrays {
                 } else {
                     "no vector is stored: a flat tangent is used"
                 };
-                out.push(format!("key {i} {side}-tangent: {}; {used}", describe_code(c)));
+                out.push(format!(
+                    "key {i} {side}-tangent: {}; {used}",
+                    describe_code(c)
+                ));
             }
         }
         out
@@ -348,13 +348,19 @@ mod tests {
         let curve = odd.to_curve().unwrap();
         let k = curve.keys();
         assert_eq!(k[4].in_type, TangentType::Fixed);
-        assert_eq!(k[4].in_tangent, Tangent::new(0.072070740344926665, 0.99739952295263012));
+        assert_eq!(
+            k[4].in_tangent,
+            Tangent::new(0.072070740344926665, 0.99739952295263012)
+        );
         assert_eq!(k[0].out_type, TangentType::Fixed);
         assert_eq!(k[0].out_tangent, Tangent::FLAT);
         let w = odd.warnings();
         assert_eq!(w.len(), 2, "{w:?}");
         assert!(w[0].contains("key 0 out") && w[0].contains("flat"), "{w:?}");
-        assert!(w[1].contains("key 4 in") && w[1].contains("kTangentShared"), "{w:?}");
+        assert!(
+            w[1].contains("key 4 in") && w[1].contains("kTangentShared"),
+            "{w:?}"
+        );
         assert!(describe_code(29).contains("autocustom"));
         assert!(describe_code(70).contains("custom"));
     }

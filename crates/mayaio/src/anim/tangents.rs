@@ -244,9 +244,7 @@ fn auto_tangent(around: &Around, inward: bool) -> Tangent {
     let prev3 = 3.0 * (v - pv) / (t - pt);
     let next3 = 3.0 * (nv - v) / (nt - t);
     let hold = v == pv || v == nv;
-    let slope = if hold
-        || positive(prev3) != positive(next3)
-        || positive(target) != positive(next3)
+    let slope = if hold || positive(prev3) != positive(next3) || positive(target) != positive(next3)
     {
         0.0
     } else if next3 >= 0.0 {
@@ -417,11 +415,11 @@ mod tests {
     #[test]
     fn keys_equal_to_a_neighbour_are_flat_for_every_clamping_type() {
         let shapes: [&[(f64, f64)]; 5] = [
-            &[(0.0, 10.0), (10.0, 0.0), (20.0, 0.0)],  // descent into a hold
+            &[(0.0, 10.0), (10.0, 0.0), (20.0, 0.0)], // descent into a hold
             &[(0.0, -10.0), (10.0, 0.0), (20.0, 0.0)], // ascent into a hold
-            &[(0.0, 0.0), (10.0, 0.0), (20.0, 10.0)],  // hold, then ascent
+            &[(0.0, 0.0), (10.0, 0.0), (20.0, 10.0)], // hold, then ascent
             &[(0.0, 0.0), (10.0, 0.0), (20.0, -10.0)], // hold, then descent
-            &[(0.0, 5.0), (10.0, 5.0), (20.0, 5.0)],   // plateau
+            &[(0.0, 5.0), (10.0, 5.0), (20.0, 5.0)],  // plateau
         ];
         let clamping = [
             TangentType::Auto,

@@ -3,6 +3,7 @@
 //! attribute statements), script nodes, disconnections, connections, metadata, footer. The
 //! file starts with `//Maya`, as Maya requires.
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::document::{Document, Newline};
 use super::format::{Stmt, Style};
@@ -75,6 +76,7 @@ impl SceneBuilder {
     fn style(&self) -> Style {
         Style {
             newline: self.newline.bytes().to_vec(),
+            code_page: CodePage::of_encoding(self.header.encoding()),
             ..Style::default()
         }
     }
@@ -88,7 +90,7 @@ impl SceneBuilder {
     /// Adds a statement given as text (exactly one statement).
     pub fn add_text(&mut self, text: &[u8]) -> crate::Result<&mut Self> {
         let trimmed = text.trim_ascii();
-        let parsed = parse::parse(trimmed).map_err(|e| {
+        let parsed = parse::parse_in(trimmed, self.style().code_page).map_err(|e| {
             crate::Error::format(e.offset as u64, e.expected, e.found).with_source("new statement")
         })?;
         let section = match parsed.command {

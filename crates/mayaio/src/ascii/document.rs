@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use std::io::Write;
 use std::ops::Range;
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::format::{Stmt, Style, Value};
 use super::header::Header;
@@ -177,10 +178,13 @@ impl Document {
             0 => 1,
             n => n,
         };
+        // The header comments come first: their code page decides how strings are read.
+        let cp =
+            CodePage::of_encoding(Header::parse(&source[..source.len().min(1 << 16)]).encoding());
         let scanned = if threads > 1 {
-            super::parallel::scan(&source, threads)
+            super::parallel::scan(&source, threads, cp)
         } else {
-            record::scan_range(&source, 0, source.len(), 1)
+            record::scan_range(&source, 0, source.len(), 1, cp)
         };
         Document::from_scan(source, scanned, options.lenient)
     }
@@ -264,6 +268,12 @@ impl Document {
         self.header.encoding()
     }
 
+    /// How the code page groups bytes into characters (strings of the double-byte code
+    /// pages are read per character; see [`super::codepage`]).
+    pub fn code_page(&self) -> CodePage {
+        CodePage::of_encoding(self.encoding())
+    }
+
     pub fn newline(&self) -> Newline {
         self.newline
     }
@@ -272,6 +282,7 @@ impl Document {
     pub fn style(&self) -> Style {
         Style {
             newline: self.newline.bytes().to_vec(),
+            code_page: self.code_page(),
             ..Style::default()
         }
     }
@@ -413,7 +424,8 @@ impl Document {
     /// Checks that `text` is exactly one complete statement (surrounding whitespace is
     /// dropped) and stores it in the arena.
     fn store(&mut self, text: &[u8]) -> crate::Result<(usize, usize, Command)> {
-        let (start, end) = match scan::next(text, 0, true) {
+        let cp = self.code_page();
+        let (start, end) = match scan::next_in(text, 0, true, cp) {
             Scan::Statement { start, end, .. } => (start, end),
             Scan::Broken { problem, at, .. } => {
                 let (line, col) = line_col(text, at);
@@ -439,7 +451,7 @@ impl Document {
             ));
         }
         let body = &text[start..end];
-        if let Err(e) = parse::parse(body) {
+        if let Err(e) = parse::parse_in(body, cp) {
             let (line, col) = line_col(body, e.offset);
             return Err(crate::Error::format_at(
                 Location::text(e.offset as u64, line, col),
@@ -847,15 +859,17 @@ impl<'d> Statement<'d> {
         self.doc.gap_before(self.id).to_vec()
     }
 
-    /// The tokens of the statement (significant ones only).
+    /// The tokens of the statement (significant ones only), strings read in the file's
+    /// code page.
     pub fn tokens(&self) -> super::lexer::Lexer<'d> {
-        super::lexer::Lexer::new(self.text())
+        super::lexer::Lexer::new(self.text()).with_code_page(self.doc.code_page())
     }
 
-    /// Parses command, flags and arguments; errors are located in the source.
+    /// Parses command, flags and arguments (strings in the file's code page); errors are
+    /// located in the source.
     pub fn parse(&self) -> crate::Result<Parsed<'d>> {
         let text = self.text();
-        parse::parse(text).map_err(|e| {
+        parse::parse_in(text, self.doc.code_page()).map_err(|e| {
             let loc = self.location_of(e.offset);
             crate::Error::format_at(loc, e.expected, e.found)
         })

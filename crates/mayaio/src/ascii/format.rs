@@ -4,6 +4,7 @@
 //! into `( "..." + "..." )` pieces after a newline, ` ;` after typed numeric values, and big
 //! arrays chunked into several statements as Maya chunks them.
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::text;
 
@@ -84,6 +85,9 @@ pub struct Style {
     pub wrap_column: usize,
     /// Split strings longer than this into `+` pieces (after a newline when there is one).
     pub string_piece: usize,
+    /// The file's code page: strings are escaped per character of it (a double-byte
+    /// character's trail byte 0x5C is written as it is, as Maya writes it).
+    pub code_page: CodePage,
 }
 
 impl Default for Style {
@@ -92,6 +96,7 @@ impl Default for Style {
             newline: b"\n".to_vec(),
             wrap_column: 100,
             string_piece: 1000,
+            code_page: CodePage::SingleByte,
         }
     }
 }
@@ -316,17 +321,17 @@ fn render(v: &Value, command: Command, in_flag: bool, style: &Style) -> Vec<u8> 
 /// with pieces ending after a newline where possible, as Maya writes script nodes.
 fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
     if s.len() <= style.string_piece {
-        text::quote_into(s, out);
+        text::quote_into_in(s, out, style.code_page);
         return;
     }
     out.push(b'(');
     let mut rest = s;
     let mut first = true;
     while !rest.is_empty() {
-        let cut = piece_end(rest, style.string_piece);
+        let cut = piece_end(rest, style.string_piece, style.code_page);
         out.extend_from_slice(&style.newline);
         out.extend_from_slice(if first { b"\t\t" } else { b"\t\t+ " });
-        text::quote_into(&rest[..cut], out);
+        text::quote_into_in(&rest[..cut], out, style.code_page);
         rest = &rest[cut..];
         first = false;
     }
@@ -334,8 +339,9 @@ fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
 }
 
 /// Where the next piece of a long string ends: after the first newline at or past `size`
-/// bytes, else at `size` (moved off UTF-8 continuation bytes).
-fn piece_end(s: &[u8], size: usize) -> usize {
+/// bytes, else at `size` (moved off UTF-8 continuation bytes, or to the start of a
+/// double-byte character of the code page).
+fn piece_end(s: &[u8], size: usize, cp: CodePage) -> usize {
     if s.len() <= size {
         return s.len();
     }
@@ -343,6 +349,17 @@ fn piece_end(s: &[u8], size: usize) -> usize {
         if i < size {
             return size + i + 1;
         }
+    }
+    if cp.is_double_byte() {
+        let mut i = 0;
+        while i < size {
+            let n = cp.char_len(s, i);
+            if i + n > size {
+                break;
+            }
+            i += n;
+        }
+        return i.max(1);
     }
     let mut cut = size;
     while cut > 1 && (s[cut] & 0xc0) == 0x80 {

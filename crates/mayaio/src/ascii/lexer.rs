@@ -8,6 +8,8 @@
 
 use memchr::{memchr, memmem};
 
+use super::codepage::CodePage;
+
 /// What a token is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TokenKind {
@@ -61,6 +63,7 @@ pub struct Lexer<'a> {
     pos: usize,
     trivia: bool,
     failed: bool,
+    code_page: CodePage,
 }
 
 #[inline]
@@ -81,7 +84,15 @@ impl<'a> Lexer<'a> {
             pos: 0,
             trivia: false,
             failed: false,
+            code_page: CodePage::SingleByte,
         }
+    }
+
+    /// Reads strings per character of `cp` (the file's code page; see
+    /// [`super::codepage`]), as the scanner does for the same file.
+    pub fn with_code_page(mut self, cp: CodePage) -> Self {
+        self.code_page = cp;
+        self
     }
 
     /// Every token, whitespace and comments included: the spans tile the text.
@@ -90,6 +101,11 @@ impl<'a> Lexer<'a> {
             trivia: true,
             ..Lexer::new(text)
         }
+    }
+
+    /// The code page strings are read in.
+    pub fn code_page(&self) -> CodePage {
+        self.code_page
     }
 
     /// The offset the next token will start at (or after skipped trivia).
@@ -206,7 +222,7 @@ impl<'a> Iterator for Lexer<'a> {
             }
             if b == b'"' {
                 // The scanner's own rule, so that both always agree on where strings end.
-                return match super::scan::string_end(text, start) {
+                return match super::scan::string_end_in(text, start, self.code_page) {
                     Ok(end) => self.token(TokenKind::String, start, end),
                     Err(_) => self.fail(
                         start,
@@ -347,6 +363,22 @@ mod tests {
             end = t.end;
         }
         assert_eq!(end, text.len());
+    }
+
+    #[test]
+    fn strings_are_read_per_character_of_the_code_page() {
+        // "A表" in Shift_JIS, then another string: 表's trail byte is no escape.
+        let text = b"\"A\x95\x5c\" \"c\"";
+        let tokens: Vec<Token> = Lexer::new(text)
+            .with_code_page(CodePage::ShiftJis)
+            .map(Result::unwrap)
+            .collect();
+        assert_eq!(tokens.len(), 2);
+        assert_eq!(tokens[0].bytes(text), b"\"A\x95\x5c\"");
+        // Per byte, the trail byte escapes the quote: the first string ends at the second's
+        // opening quote.
+        let per_byte = Lexer::new(text).next().unwrap().unwrap();
+        assert_eq!(per_byte.bytes(text), b"\"A\x95\x5c\" \"");
     }
 
     #[test]

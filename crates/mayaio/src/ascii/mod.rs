@@ -7,7 +7,9 @@
 //! - [`lexer`] and [`parse`]: tokens with spans, then flags (by each command's arity table,
 //!   [`command`]) and positional arguments, parsed lazily per statement;
 //! - [`text`]: string escapes, Maya's number spelling, booleans; [`header`]: the header
-//!   comments and the codeset (decoded with `encoding_rs`);
+//!   comments and the codeset (decoded with `encoding_rs`); [`codepage`]: where characters
+//!   end in the double-byte code pages (932, 936, 949, 950), so that escapes are read per
+//!   character;
 //! - [`document`]: the whole file with trivia, stable statement ids, edits, the writer that
 //!   copies untouched bytes; [`format`]: new statements in Maya's style; [`build`]: a new
 //!   file in the prescribed section order;
@@ -19,6 +21,7 @@
 
 pub mod build;
 pub mod check;
+pub mod codepage;
 pub mod command;
 pub mod document;
 pub mod format;
@@ -37,6 +40,7 @@ pub mod value;
 
 pub use build::SceneBuilder;
 pub use check::{check, check_bytes, CheckReport};
+pub use codepage::CodePage;
 pub use command::{Command, FlagSpec};
 pub use document::{Document, Newline, ReadOptions, Statement, StatementId, Statements};
 /// The encoding type of [`Document::encoding`] (re-exported so callers need no `encoding_rs`).

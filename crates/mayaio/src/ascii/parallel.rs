@@ -11,6 +11,7 @@
 use memchr::memmem;
 use rayon::prelude::*;
 
+use super::codepage::CodePage;
 use super::record::{scan_range, ScanOutput};
 use super::scan::{self, Gap};
 
@@ -33,17 +34,17 @@ fn guess_cut(data: &[u8], from: usize, window: usize) -> Option<usize> {
 }
 
 /// One piece: the first numbers lines as the whole file does (from 1), the others from 0.
-fn scan_piece(data: &[u8], begin: usize, stop: usize) -> ScanOutput {
-    scan_range(data, begin, stop, u64::from(begin == 0))
+fn scan_piece(data: &[u8], begin: usize, stop: usize, cp: CodePage) -> ScanOutput {
+    scan_range(data, begin, stop, u64::from(begin == 0), cp)
 }
 
 /// Scans `data` with `threads` threads; the same result as one sequential scan.
-pub(crate) fn scan(data: &[u8], threads: usize) -> ScanOutput {
+pub(crate) fn scan(data: &[u8], threads: usize, cp: CodePage) -> ScanOutput {
     // One piece per thread: Maya's files are uniform enough, and fewer pieces mean less to
     // copy when joining (the first piece's records are kept in place).
     let pieces = threads.min(data.len() / MIN_PIECE).max(1);
     if pieces < 2 || threads < 2 {
-        return scan_range(data, 0, data.len(), 1);
+        return scan_range(data, 0, data.len(), 1, cp);
     }
     let step = data.len() / pieces;
     let mut cuts = vec![0usize];
@@ -61,18 +62,18 @@ pub(crate) fn scan(data: &[u8], threads: usize) -> ScanOutput {
         ranges
             .par_iter()
             // The first piece numbers lines as the whole file does; the others from 0.
-            .map(|&(begin, stop)| scan_piece(data, begin, stop))
+            .map(|&(begin, stop)| scan_piece(data, begin, stop, cp))
             .collect()
     };
     let outs = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(run),
         Err(_) => run(),
     };
-    join(data, &ranges, outs)
+    join(data, &ranges, outs, cp)
 }
 
 /// Joins the pieces in order, checking each against where the previous one ended.
-fn join(data: &[u8], ranges: &[(usize, usize)], outs: Vec<ScanOutput>) -> ScanOutput {
+fn join(data: &[u8], ranges: &[(usize, usize)], outs: Vec<ScanOutput>, cp: CodePage) -> ScanOutput {
     let total: usize = outs.iter().map(|o| o.records.len()).sum();
     let mut outs = outs.into_iter();
     let mut merged = ScanOutput::default();
@@ -105,7 +106,7 @@ fn join(data: &[u8], ranges: &[(usize, usize)], outs: Vec<ScanOutput>) -> ScanOu
             (out, base)
         } else {
             // A wrong guess: scan this piece again from where the previous one really ended.
-            (scan_range(data, prev_end, stop, 0), line_at_end)
+            (scan_range(data, prev_end, stop, 0, cp), line_at_end)
         };
         let offset = merged.records.len() as u32;
         merged.nodes.extend(out.nodes.iter().map(|&n| n + offset));
@@ -156,10 +157,10 @@ mod tests {
     fn equals_the_sequential_scan() {
         for trap in [0, 1, 7] {
             let data = scene(60_000, trap);
-            let seq = scan_range(&data, 0, data.len(), 1);
+            let seq = scan_range(&data, 0, data.len(), 1, CodePage::SingleByte);
             for threads in [2, 3, 8] {
                 // Force small pieces through the public path's arithmetic.
-                let par = scan(&data, threads);
+                let par = scan(&data, threads, CodePage::SingleByte);
                 same(&par, &seq);
             }
             // Explicit cuts at bad places (inside strings, comments, mid-statement).
@@ -168,9 +169,9 @@ mod tests {
             let ranges: Vec<(usize, usize)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
             let outs = ranges
                 .iter()
-                .map(|&(b, s)| scan_piece(&data, b, s))
+                .map(|&(b, s)| scan_piece(&data, b, s, CodePage::SingleByte))
                 .collect();
-            same(&join(&data, &ranges, outs), &seq);
+            same(&join(&data, &ranges, outs, CodePage::SingleByte), &seq);
         }
     }
 
@@ -179,14 +180,14 @@ mod tests {
         let mut data = scene(30_000, 5);
         data.extend_from_slice(b"setAttr \".a\" \"never closed\n");
         data.extend_from_slice(&scene(30_000, 0));
-        let seq = scan_range(&data, 0, data.len(), 1);
+        let seq = scan_range(&data, 0, data.len(), 1, CodePage::SingleByte);
         let mut cuts: Vec<usize> = (0..data.len()).step_by(100_003).collect();
         cuts.push(data.len());
         let ranges: Vec<(usize, usize)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
         let outs = ranges
             .iter()
-            .map(|&(b, s)| scan_piece(&data, b, s))
+            .map(|&(b, s)| scan_piece(&data, b, s, CodePage::SingleByte))
             .collect();
-        same(&join(&data, &ranges, outs), &seq);
+        same(&join(&data, &ranges, outs, CodePage::SingleByte), &seq);
     }
 }

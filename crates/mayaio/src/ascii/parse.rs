@@ -5,6 +5,7 @@
 use std::borrow::Cow;
 use std::ops::Range;
 
+use super::codepage::CodePage;
 use super::command::{Command, FlagSpec};
 use super::lexer::{LexError, Lexer, Token, TokenKind};
 use super::text;
@@ -34,6 +35,8 @@ pub struct Arg<'a> {
     pub raw: &'a [u8],
     /// Span in the statement's text.
     pub span: Range<usize>,
+    /// The code page the statement was lexed in; escapes are resolved per character of it.
+    pub code_page: CodePage,
 }
 
 impl<'a> Arg<'a> {
@@ -41,14 +44,17 @@ impl<'a> Arg<'a> {
     /// the raw bytes for every other kind. Borrowed when nothing needed resolving.
     pub fn bytes(&self) -> Cow<'a, [u8]> {
         match self.kind {
-            ArgKind::String => text::unescape(self.raw),
+            ArgKind::String => text::unescape_in(self.raw, self.code_page),
             ArgKind::Concat => {
                 let mut out = Vec::new();
-                for t in Lexer::new(self.raw).flatten() {
+                for t in Lexer::new(self.raw)
+                    .with_code_page(self.code_page)
+                    .flatten()
+                {
                     if t.kind == TokenKind::String {
                         let raw = t.bytes(self.raw);
                         let inner = raw.get(1..raw.len().saturating_sub(1)).unwrap_or_default();
-                        text::unescape_into(inner, &mut out);
+                        text::unescape_into_in(inner, &mut out, self.code_page);
                     }
                 }
                 Cow::Owned(out)
@@ -182,9 +188,15 @@ fn describe(text: &[u8], t: &Token) -> String {
     crate::error::describe_bytes(t.bytes(text))
 }
 
-/// Parses one statement's text (from its command word to its `;`).
+/// Parses one statement's text (from its command word to its `;`), strings read byte by
+/// byte (UTF-8 and single-byte code pages).
 pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
-    let mut lexer = Lexer::new(text);
+    parse_in(text, CodePage::SingleByte)
+}
+
+/// [`parse`] for a statement of a file in code page `cp` (see [`super::codepage`]).
+pub fn parse_in(text: &[u8], cp: CodePage) -> Result<Parsed<'_>, ParseError> {
+    let mut lexer = Lexer::new(text).with_code_page(cp);
     let first = match lexer.next() {
         Some(t) => t?,
         None => {
@@ -220,7 +232,7 @@ pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
             if lenient {
                 // A foreign block statement (`{ ... }`) may be followed by nothing at all,
                 // but a stray token after ';' is kept as an argument.
-                parsed.args.push(simple_arg(text, &token));
+                parsed.args.push(simple_arg(text, &token, cp));
                 continue;
             }
             return Err(LexError {
@@ -281,7 +293,7 @@ pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
     Ok(parsed)
 }
 
-fn simple_arg<'a>(text: &'a [u8], t: &Token) -> Arg<'a> {
+fn simple_arg<'a>(text: &'a [u8], t: &Token, code_page: CodePage) -> Arg<'a> {
     let kind = match t.kind {
         TokenKind::String => ArgKind::String,
         TokenKind::Number => ArgKind::Number,
@@ -291,6 +303,7 @@ fn simple_arg<'a>(text: &'a [u8], t: &Token) -> Arg<'a> {
         kind,
         raw: t.bytes(text),
         span: t.start..t.end,
+        code_page,
     }
 }
 
@@ -303,7 +316,7 @@ fn value<'a>(
 ) -> Result<Arg<'a>, ParseError> {
     match first.kind {
         TokenKind::String | TokenKind::Number | TokenKind::Word | TokenKind::Flag => {
-            Ok(simple_arg(text, &first))
+            Ok(simple_arg(text, &first, lexer.code_page()))
         }
         TokenKind::LParen | TokenKind::LBrace => {
             let (open, close) = if first.kind == TokenKind::LParen {
@@ -377,9 +390,10 @@ fn value<'a>(
                 kind,
                 raw: text.get(first.start..end).unwrap_or_default(),
                 span: first.start..end,
+                code_page: lexer.code_page(),
             })
         }
-        _ if lenient => Ok(simple_arg(text, &first)),
+        _ if lenient => Ok(simple_arg(text, &first, lexer.code_page())),
         _ => Err(LexError {
             offset: first.start,
             expected: "an argument or flag",

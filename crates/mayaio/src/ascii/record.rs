@@ -1,5 +1,6 @@
 //! Compact statement records (16 bytes each) and the sequential pass that makes them.
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::scan::{self, Problem, Scan};
 
@@ -113,7 +114,13 @@ pub(crate) struct ScanOutput {
 /// Scans statements in `data[begin..]` whose start is before `stop`, numbering lines from
 /// `first_line`. The last statement may run past `stop`. With `stop == data.len()` this is
 /// the whole-input scan.
-pub(crate) fn scan_range(data: &[u8], begin: usize, stop: usize, first_line: u64) -> ScanOutput {
+pub(crate) fn scan_range(
+    data: &[u8],
+    begin: usize,
+    stop: usize,
+    first_line: u64,
+    cp: CodePage,
+) -> ScanOutput {
     let mut out = ScanOutput {
         end: begin,
         ..ScanOutput::default()
@@ -124,7 +131,7 @@ pub(crate) fn scan_range(data: &[u8], begin: usize, stop: usize, first_line: u64
     out.records
         .reserve((stop.saturating_sub(begin) / 64).min(1 << 26));
     loop {
-        match scan::next(data, pos, true) {
+        match scan::next_in(data, pos, true, cp) {
             Scan::Statement {
                 start,
                 end,
@@ -205,7 +212,7 @@ mod tests {
     #[test]
     fn scans_lines_and_nodes() {
         let data = b"//Maya ASCII\ncreateNode a -n \"x\";\n\tsetAttr \".a\"\n\t\t1;\nselect -ne :t;\nbroken \"";
-        let out = scan_range(data, 0, data.len(), 1);
+        let out = scan_range(data, 0, data.len(), 1, CodePage::SingleByte);
         let lines: Vec<u32> = out.records.iter().map(Record::line).collect();
         assert_eq!(lines, vec![2, 3, 5, 6]);
         assert_eq!(out.nodes, vec![0, 2]);

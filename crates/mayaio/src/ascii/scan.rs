@@ -9,6 +9,7 @@
 
 use memchr::{memchr, memchr3, memmem};
 
+use super::codepage::CodePage;
 use super::command::Command;
 
 /// What stopped a statement or gap from being complete.
@@ -68,8 +69,15 @@ fn is_space(b: u8) -> bool {
 }
 
 /// Scans the next statement at or after `pos`. With `eof == false` the data may continue
-/// past its end, and anything open at the end gives [`Scan::NeedMore`].
+/// past its end, and anything open at the end gives [`Scan::NeedMore`]. Strings are read
+/// byte by byte (UTF-8 and single-byte code pages); see [`next_in`].
 pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
+    next_in(data, pos, eof, CodePage::SingleByte)
+}
+
+/// [`next`] for a file in code page `cp`: in the double-byte code pages a string's
+/// backslashes are found per character ([`super::codepage`]).
+pub fn next_in(data: &[u8], pos: usize, eof: bool, cp: CodePage) -> Scan {
     let (gap, gap_lines) = skip_gap_counting(data, pos);
     let start = match gap {
         Gap::At(p) => p,
@@ -99,7 +107,7 @@ pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
             return Scan::NeedMore { from: at };
         }
     };
-    let braced = |data: &[u8]| match braced_statement_end(data, start) {
+    let braced = |data: &[u8]| match braced_statement_end_in(data, start, cp) {
         Ok(end) => Scan::Statement {
             start,
             end,
@@ -108,7 +116,7 @@ pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
         },
         Err((problem, at)) => open_statement(start, problem, at, eof),
     };
-    match statement_end(data, start) {
+    match statement_end_in(data, start, cp) {
         Ok(end) => {
             let body = data.get(start..end).unwrap_or_default();
             let (lines, brace) = profile(body);
@@ -206,6 +214,16 @@ pub fn skip_gap_counting(data: &[u8], mut pos: usize) -> (Gap, usize) {
 /// the open construct and its offset.
 #[inline]
 pub fn statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize)> {
+    statement_end_in(data, start, CodePage::SingleByte)
+}
+
+/// [`statement_end`] in code page `cp`.
+#[inline]
+pub fn statement_end_in(
+    data: &[u8],
+    start: usize,
+    cp: CodePage,
+) -> Result<usize, (Problem, usize)> {
     let mut pos = start;
     loop {
         let rest = data.get(pos..).unwrap_or_default();
@@ -215,7 +233,7 @@ pub fn statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize
         let p = pos + i;
         match data.get(p) {
             Some(b';') => return Ok(p + 1),
-            Some(b'"') => pos = string_end(data, p)?,
+            Some(b'"') => pos = string_end_in(data, p, cp)?,
             _ => pos = comment_end(data, p)?,
         }
     }
@@ -248,6 +266,30 @@ pub fn string_end(data: &[u8], open: usize) -> Result<usize, (Problem, usize)> {
     }
 }
 
+/// [`string_end`] in code page `cp`: in a double-byte code page the string is walked one
+/// character at a time, so that a trail byte 0x5C neither escapes the byte after it nor
+/// hides the closing quote, and a backslash escapes the whole character after it.
+#[inline]
+pub fn string_end_in(data: &[u8], open: usize, cp: CodePage) -> Result<usize, (Problem, usize)> {
+    if !cp.is_double_byte() {
+        return string_end(data, open);
+    }
+    let mut i = open + 1;
+    while let Some(&b) = data.get(i) {
+        match b {
+            b'"' => return Ok(i + 1),
+            b'\\' => {
+                if i + 1 >= data.len() {
+                    break;
+                }
+                i += 1 + cp.char_len(data, i + 1);
+            }
+            _ => i += cp.char_len(data, i),
+        }
+    }
+    Err((Problem::UnterminatedString, open))
+}
+
 /// Past a comment starting at the `/` at `p` (or just past the `/` when none starts there).
 #[inline]
 fn comment_end(data: &[u8], p: usize) -> Result<usize, (Problem, usize)> {
@@ -268,6 +310,15 @@ fn comment_end(data: &[u8], p: usize) -> Result<usize, (Problem, usize)> {
 /// a statement of foreign MEL that is a block (`{ ... }`, `proc f() { ... }`) ends at the
 /// brace that closes it, as MEL's own grammar says.
 pub fn braced_statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize)> {
+    braced_statement_end_in(data, start, CodePage::SingleByte)
+}
+
+/// [`braced_statement_end`] in code page `cp`.
+pub fn braced_statement_end_in(
+    data: &[u8],
+    start: usize,
+    cp: CodePage,
+) -> Result<usize, (Problem, usize)> {
     let grammar_command = command_at(data, start).is_grammar();
     let mut depth: usize = 0;
     let mut first_open = start;
@@ -275,7 +326,7 @@ pub fn braced_statement_end(data: &[u8], start: usize) -> Result<usize, (Problem
     while let Some(&b) = data.get(pos) {
         match b {
             b'"' => {
-                pos = string_end(data, pos)?;
+                pos = string_end_in(data, pos, cp)?;
                 continue;
             }
             b'/' => {
@@ -407,6 +458,46 @@ mod tests {
         assert_eq!(
             &data[got[1].0..got[1].1],
             b"setAttr \"x\" -type \"string\" \"a\\\";b\";"
+        );
+    }
+
+    /// Issue 15: in Shift_JIS, GBK and Big5 the second byte of a character can be `\`.
+    #[test]
+    fn trail_bytes_0x5c_do_not_escape_in_double_byte_code_pages() {
+        // setAttr ".s" -type "string" "表"; setAttr ".t" 1;  (表 = 95 5C in Shift_JIS)
+        let data = b"setAttr \".s\" -type \"string\" \"\x95\x5c\"; setAttr \".t\" 1;";
+        let stmts = |cp| {
+            let mut out = Vec::new();
+            let mut pos = 0;
+            while let Scan::Statement { start, end, .. } = next_in(data, pos, true, cp) {
+                out.push((start, end));
+                pos = end;
+            }
+            out
+        };
+        // Read per byte, the trail byte escapes the closing quote and the string runs on to
+        // the end of the file: no statement ends.
+        assert_eq!(stmts(CodePage::SingleByte).len(), 0);
+        let sjis = stmts(CodePage::ShiftJis);
+        assert_eq!(sjis.len(), 2);
+        assert!(data[sjis[0].0..sjis[0].1].ends_with(b"\x95\x5c\";"));
+        assert_eq!(&data[sjis[1].0..sjis[1].1], b"setAttr \".t\" 1;");
+        // The same bytes in GBK (81 5C is a character there too) and Big5 (B3 5C).
+        for (cp, ch) in [(CodePage::Gbk, b"\x81\x5c"), (CodePage::Big5, b"\xb3\x5c")] {
+            let mut s = b"\"".to_vec();
+            s.extend_from_slice(ch);
+            s.extend_from_slice(b"\";");
+            assert_eq!(string_end_in(&s, 0, cp), Ok(4), "{cp:?}");
+        }
+        // A real escape after a double-byte character: "表\"" is 表 and a quote.
+        let s = b"\"\x95\x5c\\\"\"";
+        assert_eq!(string_end_in(s, 0, CodePage::ShiftJis), Ok(s.len()));
+        // A backslash escapes a whole character: "\表" then the quote.
+        let s = b"\"\\\x95\x5c\"";
+        assert_eq!(string_end_in(s, 0, CodePage::ShiftJis), Ok(s.len()));
+        assert_eq!(
+            string_end_in(b"\"\x95\x5c", 0, CodePage::ShiftJis),
+            Err((Problem::UnterminatedString, 0))
         );
     }
 

@@ -5,6 +5,7 @@
 
 use std::io::Read;
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::scan::{self, Scan};
 use crate::error::Location;
@@ -76,6 +77,10 @@ pub struct StatementReader<R> {
     has_context: bool,
     index: u64,
     finished: bool,
+    /// The code page the header names, once the first bytes are in (see
+    /// [`StatementReader::code_page`]).
+    code_page: Option<CodePage>,
+    encoding: &'static encoding_rs::Encoding,
 }
 
 impl StatementReader<Box<dyn Read + Send>> {
@@ -107,7 +112,40 @@ impl<R: Read> StatementReader<R> {
             has_context: false,
             index: 0,
             finished: false,
+            code_page: None,
+            encoding: encoding_rs::UTF_8,
         }
+    }
+
+    /// Reads the first bytes if none are read yet, so that [`StatementReader::encoding`]
+    /// and [`StatementReader::code_page`] know the header before the first statement.
+    pub fn read_header(&mut self) -> crate::Result<()> {
+        if self.code_page.is_none() {
+            if self.filled == 0 && !self.eof {
+                self.refill()?;
+            }
+            self.note_header();
+        }
+        Ok(())
+    }
+
+    fn note_header(&mut self) {
+        // The header comments are at the very start and well inside one buffer.
+        let header = super::header::Header::parse(&self.buf[..self.filled]);
+        self.encoding = header.encoding();
+        self.code_page = Some(CodePage::of_encoding(self.encoding));
+    }
+
+    /// The encoding the header's `//Codeset:` names (UTF-8 until the first bytes are read,
+    /// and when it names none): decode statement text with it, as [`super::Document`] does.
+    pub fn encoding(&self) -> &'static encoding_rs::Encoding {
+        self.encoding
+    }
+
+    /// How the file's code page groups bytes into characters (from its `//Codeset:`
+    /// header; single-byte until the first bytes are read). Strings are scanned in it.
+    pub fn code_page(&self) -> CodePage {
+        self.code_page.unwrap_or_default()
     }
 
     /// Names the source for error locations.
@@ -195,8 +233,12 @@ impl<R: Read> StatementReader<R> {
             return Ok(None);
         }
         loop {
+            if self.code_page.is_none() && (self.filled > 0 || self.eof) {
+                self.note_header();
+            }
+            let cp = self.code_page();
             let data = &self.buf[..self.filled];
-            match scan::next(data, self.start, self.eof) {
+            match scan::next_in(data, self.start, self.eof, cp) {
                 Scan::Statement {
                     start,
                     end,

@@ -3,6 +3,8 @@
 
 use std::borrow::Cow;
 
+use super::codepage::CodePage;
+
 /// The contents of a quoted string token (quotes included in `token`), escapes resolved:
 /// `\n`, `\t`, `\r`, `\"`, `\\`; any other escaped byte stands for itself. Borrowed when the
 /// string holds no backslash.
@@ -44,20 +46,98 @@ pub fn unescape_into(inner: &[u8], out: &mut Vec<u8>) {
     }
 }
 
+/// [`unescape`] for a file in code page `cp`: escapes are read per character, so the
+/// trail byte 0x5C of a double-byte character (`表` in Shift_JIS) is part of it, and a
+/// backslash escapes the whole character after it (see [`super::codepage`]).
+pub fn unescape_in(token: &[u8], cp: CodePage) -> Cow<'_, [u8]> {
+    if !cp.is_double_byte() {
+        return unescape(token);
+    }
+    let inner = match token {
+        [b'"', inner @ .., b'"'] => inner,
+        [b'"', inner @ ..] => inner,
+        other => other,
+    };
+    if memchr::memchr(b'\\', inner).is_none() {
+        return Cow::Borrowed(inner);
+    }
+    let mut out = Vec::with_capacity(inner.len());
+    unescape_into_in(inner, &mut out, cp);
+    Cow::Owned(out)
+}
+
+/// [`unescape_into`] in code page `cp`.
+pub fn unescape_into_in(inner: &[u8], out: &mut Vec<u8>, cp: CodePage) {
+    if !cp.is_double_byte() {
+        return unescape_into(inner, out);
+    }
+    let mut i = 0;
+    while i < inner.len() {
+        let n = cp.char_len(inner, i);
+        if inner[i] != b'\\' {
+            out.extend_from_slice(&inner[i..i + n]);
+            i += n;
+            continue;
+        }
+        let m = cp.char_len(inner, i + 1);
+        match inner.get(i + 1) {
+            Some(b'n') => out.push(b'\n'),
+            Some(b't') => out.push(b'\t'),
+            Some(b'r') => out.push(b'\r'),
+            Some(_) => out.extend_from_slice(&inner[i + 1..i + 1 + m]),
+            None => {}
+        }
+        i += 1 + m.max(1);
+    }
+}
+
+/// [`quote_into`] for a file in code page `cp`: a double-byte character is written as it
+/// is, its trail byte 0x5C included, as Maya writes it (see [`super::codepage`]).
+pub fn quote_into_in(value: &[u8], out: &mut Vec<u8>, cp: CodePage) {
+    if !cp.is_double_byte() {
+        return quote_into(value, out);
+    }
+    out.reserve(value.len() + 2);
+    out.push(b'"');
+    let mut i = 0;
+    while i < value.len() {
+        let n = cp.char_len(value, i);
+        if n == 2 {
+            out.extend_from_slice(&value[i..i + 2]);
+        } else {
+            escape_byte(value[i], out);
+        }
+        i += n;
+    }
+    out.push(b'"');
+}
+
+/// [`quote_in`] as a new vector.
+pub fn quote_in(value: &[u8], cp: CodePage) -> Vec<u8> {
+    let mut out = Vec::new();
+    quote_into_in(value, &mut out, cp);
+    out
+}
+
+#[inline]
+fn escape_byte(b: u8, out: &mut Vec<u8>) {
+    match b {
+        b'"' => out.extend_from_slice(b"\\\""),
+        b'\\' => out.extend_from_slice(b"\\\\"),
+        b'\n' => out.extend_from_slice(b"\\n"),
+        b'\t' => out.extend_from_slice(b"\\t"),
+        b'\r' => out.extend_from_slice(b"\\r"),
+        _ => out.push(b),
+    }
+}
+
 /// Appends `value` as a quoted string in Maya's spelling (escaping `"`, `\`, newline, tab
 /// and carriage return; every other byte as is).
 pub fn quote_into(value: &[u8], out: &mut Vec<u8>) {
     out.reserve(value.len() + 2);
     out.push(b'"');
     for &b in value {
-        match b {
-            b'"' => out.extend_from_slice(b"\\\""),
-            b'\\' => out.extend_from_slice(b"\\\\"),
-            b'\n' => out.extend_from_slice(b"\\n"),
-            b'\t' => out.extend_from_slice(b"\\t"),
-            b'\r' => out.extend_from_slice(b"\\r"),
-            _ => out.push(b),
-        }
+        escape_byte(b, out);
     }
     out.push(b'"');
 }
@@ -186,6 +266,51 @@ mod tests {
         assert_eq!(quote(&value), token);
         assert!(matches!(unescape(b"\"plain\""), Cow::Borrowed(b"plain")));
         assert_eq!(&*unescape(b"\"\\q\\"), b"q");
+    }
+
+    /// Issue 15: `"A表B"` in Shift_JIS read back as `A稗` (the trail byte 0x5C of 表 taken
+    /// for an escape). Read per character it is itself; a real escape next to it is too,
+    /// and both spellings round-trip.
+    #[test]
+    fn escapes_are_per_character_in_double_byte_code_pages() {
+        let cases: [(CodePage, &'static encoding_rs::Encoding, &str); 3] = [
+            (
+                CodePage::ShiftJis,
+                encoding_rs::SHIFT_JIS,
+                "A表B ソ能\\十\"申\n",
+            ),
+            (CodePage::Gbk, encoding_rs::GBK, "乗俓\\僜\""),
+            (CodePage::Big5, encoding_rs::BIG5, "許功\\吒\t"),
+        ];
+        for (cp, enc, text) in cases {
+            let (bytes, _, bad) = enc.encode(text);
+            assert!(!bad);
+            let quoted = quote_in(&bytes, cp);
+            // Maya's spelling: trail bytes as they are, real backslashes doubled.
+            let trail_5c = bytes
+                .windows(2)
+                .filter(|w| w[1] == b'\\' && w[0] >= 0x81)
+                .count();
+            assert!(trail_5c >= 2, "{cp:?}");
+            let back = unescape_in(&quoted, cp);
+            assert_eq!(&*back, &*bytes, "{cp:?}");
+            assert_eq!(enc.decode(&back).0, text);
+            // The scanner finds the same end.
+            assert_eq!(
+                super::super::scan::string_end_in(&quoted, 0, cp),
+                Ok(quoted.len())
+            );
+        }
+        let (sjis, _, _) = encoding_rs::SHIFT_JIS.encode("A表B");
+        let token = [b"\"".as_slice(), &sjis, b"\""].concat();
+        assert_eq!(&*unescape_in(&token, CodePage::ShiftJis), &*sjis);
+        // Byte by byte (the old reading) it was A稗.
+        let per_byte = unescape(&token);
+        let (wrong, _, _) = encoding_rs::SHIFT_JIS.decode(&per_byte);
+        assert_eq!(wrong, "A稗");
+        // A backslash escapes the whole next character: "\表" is 表.
+        let token = [b"\"\\".as_slice(), &sjis[1..3], b"\""].concat();
+        assert_eq!(&*unescape_in(&token, CodePage::ShiftJis), &sjis[1..3]);
     }
 
     #[test]

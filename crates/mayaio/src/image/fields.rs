@@ -6,6 +6,32 @@
 //! 8 double) and 0x10 marks a permanent field. Fields are read with 4-byte padding (the
 //! image form's alignment) or, failing that, without padding; anything else is kept as
 //! raw bytes with a warning. The chunk is always written back byte for byte.
+//!
+//! The type code does not tell 4-byte integers from floats, so each field's values are
+//! decoded by their layout ([`Field::value`]): words that are all integers a renderer would
+//! write (zero, or a magnitude below 2^24, whose bits read as a float would be zero or a
+//! denormal such as 1.34e-42) are integers — mental ray's data window `0 0 959 539` is such
+//! a field — and anything else is floats. 1-byte fields of printable text are text.
+
+/// A field's values, decoded by their layout.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "type", content = "values", rename_all = "lowercase")]
+pub enum FieldValue {
+    /// 1-, 2- or 4-byte integers (4-byte ones signed).
+    Integer(Vec<i64>),
+    /// 4-byte floats or 8-byte doubles.
+    Float(Vec<f64>),
+    /// 1-byte printable text (trailing NULs dropped).
+    Text(String),
+    /// Bytes that fit no element size.
+    Bytes(Vec<u8>),
+}
+
+/// True when a word is an integer a renderer would write rather than a float's bits: zero,
+/// or a magnitude below 2^24 (as a float, those bits are zero or denormal).
+fn integer_word(w: i32) -> bool {
+    w.unsigned_abs() < 1 << 24
+}
 
 use crate::error::Diagnostic;
 
@@ -52,22 +78,62 @@ impl Field {
         self.id[3] & 0x10 != 0
     }
 
-    /// The elements as numbers, big-endian: integers for 1 and 2 bytes, floats for 4 and
-    /// 8 (4-byte words may also be integers: see [`Field::words`]).
+    /// The elements as numbers, big-endian, decoded by [`Field::value`] (integers as
+    /// whole numbers; empty for text and raw bytes).
     pub fn numbers(&self) -> Vec<f64> {
+        match self.value() {
+            FieldValue::Integer(v) => v.into_iter().map(|x| x as f64).collect(),
+            FieldValue::Float(v) => v,
+            FieldValue::Text(_) | FieldValue::Bytes(_) => Vec::new(),
+        }
+    }
+
+    /// The values by their layout (see the module documentation).
+    pub fn value(&self) -> FieldValue {
         let n = self.element_size();
         if n == 0 || !self.data.len().is_multiple_of(n) {
-            return Vec::new();
+            return FieldValue::Bytes(self.data.clone());
         }
-        self.data
-            .chunks_exact(n)
-            .map(|c| match n {
-                1 => f64::from(c[0]),
-                2 => f64::from(u16::from_be_bytes([c[0], c[1]])),
-                4 => f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])),
-                _ => f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]),
-            })
-            .collect()
+        match n {
+            1 => {
+                let text = !self.data.is_empty()
+                    && self
+                        .data
+                        .iter()
+                        .all(|b| (0x20..0x7f).contains(b) || *b == 0)
+                    && self.data[0] != 0;
+                if text {
+                    FieldValue::Text(super::metadata::chunk_text(&self.data))
+                } else {
+                    FieldValue::Integer(self.data.iter().map(|&b| i64::from(b)).collect())
+                }
+            }
+            2 => FieldValue::Integer(
+                self.data
+                    .chunks_exact(2)
+                    .map(|c| i64::from(u16::from_be_bytes([c[0], c[1]])))
+                    .collect(),
+            ),
+            4 => {
+                let words = self.words();
+                if words.iter().all(|&w| integer_word(w)) {
+                    FieldValue::Integer(words.into_iter().map(i64::from).collect())
+                } else {
+                    FieldValue::Float(
+                        words
+                            .into_iter()
+                            .map(|w| f64::from(f32::from_bits(w as u32)))
+                            .collect(),
+                    )
+                }
+            }
+            _ => FieldValue::Float(
+                self.data
+                    .chunks_exact(8)
+                    .map(|c| f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+                    .collect(),
+            ),
+        }
     }
 
     /// 4-byte elements as signed integers.
@@ -92,17 +158,14 @@ impl serde::Serialize for Field {
         m.serialize_entry("permanent", &self.permanent())?;
         m.serialize_entry("offset", &self.offset)?;
         m.serialize_entry("size", &self.data.len())?;
+        let value = self.value();
         m.serialize_entry("numbers", &self.numbers())?;
+        m.serialize_entry("value", &value)?;
         if self.element_size() == 4 {
             m.serialize_entry("words", &self.words())?;
         }
-        if self.element_size() == 1
-            && self
-                .data
-                .iter()
-                .all(|b| (0x20..0x7f).contains(b) || *b == 0)
-        {
-            m.serialize_entry("text", &super::metadata::chunk_text(&self.data))?;
+        if let FieldValue::Text(t) = &value {
+            m.serialize_entry("text", t)?;
         }
         m.end()
     }
@@ -210,6 +273,38 @@ mod tests {
         assert_eq!(parsed.fields[1].name(), "NAM");
         assert_eq!(parsed.fields[1].offset, 1000 + 24);
         assert_eq!(parsed.encode(), built.raw);
+        // mental ray's data window of a 960x540 render: integers, not the floats their bits
+        // would make (1.34e-42 for 959).
+        assert_eq!(
+            parsed.fields[0].value(),
+            FieldValue::Integer(vec![0, 0, 639, 479])
+        );
+        assert_eq!(parsed.fields[0].numbers(), [0.0, 0.0, 639.0, 479.0]);
+        assert_eq!(parsed.fields[1].value(), FieldValue::Text("beauty".into()));
+        let floats = Field {
+            id: *b"PAR\x14",
+            data: [1.0f32, -0.5, 2.2]
+                .iter()
+                .flat_map(|v| v.to_be_bytes())
+                .collect(),
+            offset: 0,
+        };
+        assert_eq!(
+            floats.value(),
+            FieldValue::Float(vec![1.0, -0.5, 2.200000047683716])
+        );
+        let negative = Field {
+            id: *b"ORG\x04",
+            data: [-8i32, 16].iter().flat_map(|v| v.to_be_bytes()).collect(),
+            offset: 0,
+        };
+        assert_eq!(negative.value(), FieldValue::Integer(vec![-8, 16]));
+        let odd = Field {
+            id: *b"ODD\x04",
+            data: vec![1, 2, 3],
+            offset: 0,
+        };
+        assert_eq!(odd.value(), FieldValue::Bytes(vec![1, 2, 3]));
         let junk = Fields::parse(&[1, 2, 3], 0, &mut w);
         assert!(!junk.parsed && w.len() == 1);
         assert_eq!(junk.encode(), [1, 2, 3]);

@@ -135,10 +135,14 @@ pub struct Metadata {
 }
 
 /// Text from a chunk: UTF-8 when valid, else Windows-1252 (what Maya on Windows writes);
-/// trailing NULs and padding dropped.
+/// trailing NULs, padding and line ends dropped (mental ray's `DATE` is C's `ctime`,
+/// which ends with a newline).
 pub fn chunk_text(data: &[u8]) -> String {
     let end = data.iter().position(|&b| b == 0).unwrap_or(data.len());
-    let bytes = &data[..end];
+    let mut bytes = &data[..end];
+    while let [rest @ .., b'\n' | b'\r'] = bytes {
+        bytes = rest;
+    }
     match std::str::from_utf8(bytes) {
         Ok(s) => s.to_string(),
         Err(_) => encoding_rs::WINDOWS_1252.decode(bytes).0.into_owned(),
@@ -396,6 +400,10 @@ mod tests {
         assert_eq!(m.author.as_deref(), Some("café"));
         m.read_chunk(DATE, b"Tue Aug 18 16:07:35 2009", 0, &mut w);
         assert_eq!(m.date_iso().as_deref(), Some("2009-08-18T16:07:35"));
+        // mental ray writes ctime's newline (and pads the chunk).
+        m.read_chunk(DATE, b"Mon Mar  2 10:11:12 2015\n\0\0\0", 0, &mut w);
+        assert_eq!(m.date.as_deref(), Some("Mon Mar  2 10:11:12 2015"));
+        assert_eq!(m.date_iso().as_deref(), Some("2015-03-02T10:11:12"));
         assert_eq!(
             parse_date("2024:03:01 12:00:00").as_deref(),
             Some("2024-03-01T12:00:00")

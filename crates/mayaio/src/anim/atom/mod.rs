@@ -289,10 +289,12 @@ impl AtomFile {
     /// Every curve, in file order.
     pub fn curves(&self) -> impl Iterator<Item = AtomCurve<'_>> {
         self.nodes.iter().flat_map(|node| {
-            node.attributes.iter().filter_map(move |attr| match &attr.data {
-                AttrData::Curve(curve) => Some(AtomCurve { node, attr, curve }),
-                _ => None,
-            })
+            node.attributes
+                .iter()
+                .filter_map(move |attr| match &attr.data {
+                    AttrData::Curve(curve) => Some(AtomCurve { node, attr, curve }),
+                    _ => None,
+                })
         })
     }
 

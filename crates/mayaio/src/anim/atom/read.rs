@@ -149,6 +149,24 @@ fn file(p: &mut Parser<'_>, bytes: &[u8]) -> Result<AtomFile> {
 }
 
 fn header_statement(p: &mut Parser<'_>, header: &mut AtomHeader) -> Result<()> {
+    // Free text is read as it is, up to the `;`: paths may start with `/`, and Maya's
+    // version strings hold `#` (`2013 IB#2 x64`).
+    if let Some(keyword) = p.peek().cloned() {
+        if matches!(
+            keyword.text,
+            b"mayaSceneFile" | b"offlineFile" | b"mayaVersion"
+        ) {
+            if let Some(raw) = p.raw_value(&keyword) {
+                let text = String::from_utf8_lossy(raw.trim_ascii()).into_owned();
+                match keyword.text {
+                    b"mayaSceneFile" => header.scene_file = Some(text),
+                    b"offlineFile" => header.offline_file = Some(text),
+                    _ => header.maya_version = text,
+                }
+                return Ok(());
+            }
+        }
+    }
     let stmt = p.statement()?;
     p.require_semi(&stmt)?;
     let keyword = stmt.words[0].text_lossy();
@@ -255,7 +273,11 @@ fn braced_words<'a>(p: &mut Parser<'a>) -> Result<Vec<Token<'a>>> {
     }
 }
 
-fn node(p: &mut Parser<'_>, kind: NodeKind, header: &crate::anim::file::Header) -> Result<AtomNode> {
+fn node(
+    p: &mut Parser<'_>,
+    kind: NodeKind,
+    header: &crate::anim::file::Header,
+) -> Result<AtomNode> {
     let keyword = p.peek().cloned();
     p.advance();
     p.expect_brace(Kind::Open)?;
@@ -272,7 +294,12 @@ fn node(p: &mut Parser<'_>, kind: NodeKind, header: &crate::anim::file::Header) 
         Some(name) => out.name = name.text_lossy(),
         None => {
             let at = keyword.as_ref().map_or_else(|| p.eof.clone(), end_of);
-            p.off_spec("missing-name", at, "the node's name, depth and child count", "nothing")?;
+            p.off_spec(
+                "missing-name",
+                at,
+                "the node's name, depth and child count",
+                "nothing",
+            )?;
         }
     }
     for (i, what) in ["depth", "child count"].iter().enumerate() {
@@ -286,10 +313,7 @@ fn node(p: &mut Parser<'_>, kind: NodeKind, header: &crate::anim::file::Header) 
                 }
             }
             None => {
-                let at = stmt
-                    .words
-                    .last()
-                    .map_or_else(|| p.eof.clone(), end_of);
+                let at = stmt.words.last().map_or_else(|| p.eof.clone(), end_of);
                 p.off_spec("field-count", at, &format!("the node's {what}"), "';'")?;
                 break;
             }
@@ -332,7 +356,12 @@ fn node(p: &mut Parser<'_>, kind: NodeKind, header: &crate::anim::file::Header) 
                 p.skip_statement();
             }
             Kind::Open | Kind::Semi => {
-                p.off_spec("stray-token", t.location(), "an attribute entry", &t.describe())?;
+                p.off_spec(
+                    "stray-token",
+                    t.location(),
+                    "an attribute entry",
+                    &t.describe(),
+                )?;
                 p.advance();
             }
         }
@@ -398,7 +427,10 @@ fn attribute(p: &mut Parser<'_>, header: &crate::anim::file::Header) -> Result<A
         b"anim" => {
             if p.peek_word() != Some(b"animData") {
                 let next = p.peek().cloned();
-                let (loc, found) = (p.location_of(next.as_ref()), Parser::describe(next.as_ref()));
+                let (loc, found) = (
+                    p.location_of(next.as_ref()),
+                    Parser::describe(next.as_ref()),
+                );
                 p.off_spec("missing-anim-data", loc, "animData", &found)?;
                 return Ok(AtomAttr {
                     attribute,

@@ -13,7 +13,12 @@ fn parse(bytes: &[u8]) -> AtomFile {
 #[test]
 fn reads_every_node_curve_static_and_cached_value() {
     let (file, diags) = read_bytes(JUMP, &ReadOptions::default()).unwrap();
-    assert!(diags.iter().all(|d| d.severity < crate::error::Severity::Warning), "{diags:?}");
+    assert!(
+        diags
+            .iter()
+            .all(|d| d.severity < crate::error::Severity::Warning),
+        "{diags:?}"
+    );
     let h = &file.header;
     assert_eq!(h.atom_version, "1.0");
     assert_eq!(h.maya_version, "2026");
@@ -21,7 +26,10 @@ fn reads_every_node_curve_static_and_cached_value() {
     assert_eq!(h.time_unit.as_ref().map(|u| u.name()), Some("ntsc"));
     assert_eq!((h.start_time, h.end_time), (Some(1.0), Some(24.0)));
     let names: Vec<&str> = file.nodes.iter().map(|n| n.name.as_str()).collect();
-    assert_eq!(names, ["rig:Main", "rig:IKLeg_R", "rig2:IKLeg_R", "rig:blendShape1"]);
+    assert_eq!(
+        names,
+        ["rig:Main", "rig:IKLeg_R", "rig2:IKLeg_R", "rig:blendShape1"]
+    );
     assert_eq!(file.nodes[3].kind, NodeKind::Depend);
     assert_eq!((file.nodes[0].depth, file.nodes[0].child_count), (0, 2));
     assert_eq!(file.counts(), (5, 2, 1));
@@ -48,7 +56,10 @@ fn reads_every_node_curve_static_and_cached_value() {
     assert!(k.breakdown);
     let cached = &file.nodes[2].attributes[1];
     assert_eq!(cached.data, AttrData::Cached(vec![0.0, 0.5, 1.0, 1.5]));
-    assert_eq!(file.nodes[0].attributes[0].data, AttrData::Static(vec!["1".into()]));
+    assert_eq!(
+        file.nodes[0].attributes[0].data,
+        AttrData::Static(vec!["1".into()])
+    );
     assert_eq!(file.nodes[0].attributes[0].line, 11);
 }
 
@@ -56,7 +67,10 @@ fn reads_every_node_curve_static_and_cached_value() {
 fn writes_maya_layout_and_reads_back_the_same() {
     let file = parse(JUMP);
     let bytes = to_bytes(&file, &WriteOptions::default()).unwrap();
-    assert_eq!(String::from_utf8_lossy(&bytes), String::from_utf8_lossy(JUMP));
+    assert_eq!(
+        String::from_utf8_lossy(&bytes),
+        String::from_utf8_lossy(JUMP)
+    );
     assert_eq!(parse(&bytes), file);
 }
 
@@ -76,7 +90,11 @@ fn converts_to_anim_and_back_listing_what_does_not_fit() {
     let skipped: Vec<&str> = conv.skipped.iter().map(|(w, _)| w.as_str()).collect();
     assert_eq!(
         skipped,
-        ["rig:Main.visibility", "rig:IKLeg_R.scaleX", "rig2:IKLeg_R.translateX"]
+        [
+            "rig:Main.visibility",
+            "rig:IKLeg_R.scaleX",
+            "rig2:IKLeg_R.translateX"
+        ]
     );
     assert_eq!(conv.summary().len(), 2);
     // Through the .anim text and back: the same curves on the same nodes.
@@ -84,8 +102,14 @@ fn converts_to_anim_and_back_listing_what_does_not_fit() {
     let (again, _) = crate::anim::file::read_bytes(&text, &ReadOptions::default()).unwrap();
     let (back, conv) = AtomFile::from_anim_file(&again);
     assert!(conv.is_empty());
-    let a: Vec<_> = atom.curves().map(|c| (c.channel(), c.curve.clone())).collect();
-    let b: Vec<_> = back.curves().map(|c| (c.channel(), c.curve.clone())).collect();
+    let a: Vec<_> = atom
+        .curves()
+        .map(|c| (c.channel(), c.curve.clone()))
+        .collect();
+    let b: Vec<_> = back
+        .curves()
+        .map(|c| (c.channel(), c.curve.clone()))
+        .collect();
     assert_eq!(a, b);
     assert_eq!(back.nodes[0].child_count, 2);
     // A clipboard curve without a node cannot be an ATOM entry: said, not dropped.
@@ -133,11 +157,17 @@ connectAttr "a.b" "c.d";
     assert_eq!(file.layers, ["BaseAnimation", "AnimLayer1"]);
     assert_eq!(file.header.offline_file.as_deref(), Some(""));
     assert_eq!(file.nodes[0].kind, NodeKind::AnimLayer);
-    assert_eq!(file.nodes[1].attributes[0].layer.as_deref(), Some("AnimLayer1"));
+    assert_eq!(
+        file.nodes[1].attributes[0].layer.as_deref(),
+        Some("AnimLayer1")
+    );
     let data = file.offline_data.as_deref().unwrap();
     assert!(data.starts_with(b"//Maya ASCII 2014 scene\nconnectAttr"));
     let bytes = to_bytes(&file, &WriteOptions::default()).unwrap();
-    assert_eq!(String::from_utf8_lossy(&bytes), String::from_utf8_lossy(text));
+    assert_eq!(
+        String::from_utf8_lossy(&bytes),
+        String::from_utf8_lossy(text)
+    );
     // The layer's curve and the layer's own attribute have no .anim form.
     let (anim, conv) = file.to_anim_file();
     assert_eq!(anim.curves().count(), 0);
@@ -149,10 +179,26 @@ connectAttr "a.b" "c.d";
 fn strict_errors_are_located_and_lenient_reads_on() {
     let cases: [(&[u8], u32, &str); 5] = [
         (b"mayaVersion 2026;\n", 1, "atomVersion"),
-        (b"atomVersion 1.0;\ndagNode {\n  a 0 0;\n  bogus x;\n}\n", 4, "static, cached, anim"),
-        (b"atomVersion 1.0;\ndagNode {\n  a 0 0;\n  static v v 0;\n  { 1 }\n", 6, "'}'"),
-        (b"atomVersion 1.0;\ndagNode {\n  a 0;\n}\n", 3, "child count"),
-        (b"atomVersion 1.0;\ndagNode {\n  a 0 0;\n  anim t t 0;\n}\n", 5, "animData"),
+        (
+            b"atomVersion 1.0;\ndagNode {\n  a 0 0;\n  bogus x;\n}\n",
+            4,
+            "static, cached, anim",
+        ),
+        (
+            b"atomVersion 1.0;\ndagNode {\n  a 0 0;\n  static v v 0;\n  { 1 }\n",
+            6,
+            "'}'",
+        ),
+        (
+            b"atomVersion 1.0;\ndagNode {\n  a 0;\n}\n",
+            3,
+            "child count",
+        ),
+        (
+            b"atomVersion 1.0;\ndagNode {\n  a 0 0;\n  anim t t 0;\n}\n",
+            5,
+            "animData",
+        ),
     ];
     for (text, line, expected) in cases {
         let err = read_bytes(text, &ReadOptions::default()).unwrap_err();
@@ -194,10 +240,30 @@ node {
     let file = parse(text);
     let c = file.curves().next().unwrap();
     assert_eq!(c.curve.curve.input(), InputKind::Unitless);
-    assert_eq!(to_bytes(&file, &WriteOptions::default()).unwrap(), text.to_vec());
+    assert_eq!(
+        to_bytes(&file, &WriteOptions::default()).unwrap(),
+        text.to_vec()
+    );
     let mut bad = file.clone();
     bad.header.maya_version = "20;26".into();
     assert!(to_bytes(&bad, &WriteOptions::default()).is_err());
+    bad.header.maya_version = "2026".into();
+    bad.nodes[0].name = String::new();
+    assert!(to_bytes(&bad, &WriteOptions::default()).is_err());
+    // Paths as Maya writes them on Linux and macOS (a leading `/`), and with `#`.
+    let text = b"atomVersion 1.0;\nmayaVersion 2013 IB#2 x64;\nmayaSceneFile /home/td/shot #3/s.ma;\nofflineFile ;\ntimeUnit film;\n";
+    let (f, d) = read_bytes(text, &ReadOptions::default()).unwrap();
+    assert_eq!(
+        f.header.scene_file.as_deref(),
+        Some("/home/td/shot #3/s.ma")
+    );
+    assert_eq!(f.header.offline_file.as_deref(), Some(""));
+    assert_eq!(f.header.maya_version, "2013 IB#2 x64");
+    assert!(d
+        .iter()
+        .all(|d| d.severity < crate::error::Severity::Warning));
+    let out = to_bytes(&f, &WriteOptions::default()).unwrap();
+    assert_eq!(parse(&out).header.scene_file, f.header.scene_file);
     assert!(looks_like_atom(b"// x\natomVersion 1.0;"));
     assert!(!looks_like_atom(b"animVersion 1.1;"));
 }

@@ -17,12 +17,15 @@ pub fn write(name: &str, file: &AtomFile, options: &WriteOptions) -> Result<()> 
     crate::io::write(name, &bytes)
 }
 
-/// Free text for a header line (everything up to its `;`).
-fn header_text<'a>(what: &str, text: &'a str) -> Result<&'a str> {
-    if let Some(bad) = text
-        .chars()
-        .find(|&c| matches!(c, ';' | '{' | '}' | '"' | '#') || (c.is_control() && c != ' '))
-    {
+/// Free text for a header line (everything up to its `;`). Paths (`raw`, read as they
+/// are) may hold anything but `;` and line breaks; other values must also lex as words.
+fn header_text<'a>(what: &str, text: &'a str, raw: bool) -> Result<&'a str> {
+    let bad_char = |c: char| {
+        c == ';'
+            || (c.is_control() && c != ' ')
+            || (!raw && matches!(c, '{' | '}' | '"' | '#' | '/'))
+    };
+    if let Some(bad) = text.chars().find(|&c| bad_char(c)) {
         return Err(Error::Invalid(format!(
             "{what} {text:?} contains {bad:?}, which an ATOM header cannot hold"
         )));
@@ -36,17 +39,21 @@ pub fn to_bytes(file: &AtomFile, options: &WriteOptions) -> Result<Vec<u8>> {
     let units = h.units(&options.default_units);
     let version = match h.atom_version.as_str() {
         "" => ATOM_VERSION,
-        v => header_text("atomVersion", v)?,
+        v => header_text("atomVersion", v, false)?,
     };
     let mut out = String::new();
     let _ = writeln!(out, "atomVersion {version};");
     let maya = match h.maya_version.trim() {
         "" => "2024",
-        v => header_text("mayaVersion", v)?,
+        v => header_text("mayaVersion", v, true)?,
     };
     let _ = writeln!(out, "mayaVersion {maya};");
     if let Some(scene) = &h.scene_file {
-        let _ = writeln!(out, "mayaSceneFile {};", header_text("mayaSceneFile", scene)?);
+        let _ = writeln!(
+            out,
+            "mayaSceneFile {};",
+            header_text("mayaSceneFile", scene, true)?
+        );
     }
     let _ = writeln!(out, "timeUnit {};", units.time.name());
     let _ = writeln!(out, "linearUnit {};", units.linear.name());
@@ -83,7 +90,7 @@ pub fn to_bytes(file: &AtomFile, options: &WriteOptions) -> Result<Vec<u8>> {
     }
     match (&h.offline_file, &file.offline_data) {
         (Some(f), _) if !f.is_empty() => {
-            let _ = writeln!(out, "offlineFile {};", header_text("offlineFile", f)?);
+            let _ = writeln!(out, "offlineFile {};", header_text("offlineFile", f, true)?);
         }
         (Some(_), _) | (None, Some(_)) => out.push_str("offlineFile ;\n"),
         (None, None) => {}

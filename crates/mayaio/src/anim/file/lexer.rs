@@ -70,6 +70,27 @@ impl<'a> Lexer<'a> {
         }
     }
 
+    /// The bytes from `from` to the next `;` on the same line (without it), moving past
+    /// that `;`: a value read as it is, such as a path starting with `/`. `line` and
+    /// `line_start` are those of `from`. `None` (and nothing moved) when the line has no `;`.
+    pub fn raw_to_semicolon(
+        &mut self,
+        from: usize,
+        line: u32,
+        line_start: usize,
+    ) -> Option<&'a [u8]> {
+        let rest = self.bytes.get(from..)?;
+        let end = rest.iter().position(|&b| b == b';' || b == b'\n')?;
+        if rest[end] != b';' {
+            return None;
+        }
+        self.i = from + end + 1;
+        self.line = line;
+        self.line_start = line_start;
+        self.lone_slash = None;
+        Some(&rest[..end])
+    }
+
     fn token(&mut self, kind: Kind, text: &'a [u8], offset: usize) -> Token<'a> {
         Token {
             kind,

@@ -186,6 +186,19 @@ impl<'a> Parser<'a> {
         self.next = self.lexer.next();
     }
 
+    /// For a keyword that is the next token: its value read as raw bytes up to the `;` on
+    /// its line (comment characters included, for paths), consuming both. `None`, with
+    /// nothing consumed, when the line has no `;`.
+    pub(in crate::anim) fn raw_value(&mut self, keyword: &Token<'a>) -> Option<&'a [u8]> {
+        let from = keyword.offset + keyword.text.len();
+        let line_start = keyword.offset + 1 - keyword.column as usize;
+        let raw = self
+            .lexer
+            .raw_to_semicolon(from, keyword.line, line_start)?;
+        self.advance();
+        Some(raw)
+    }
+
     pub(in crate::anim) fn peek_word(&self) -> Option<&[u8]> {
         self.peek().filter(|t| t.kind == Kind::Word).map(|t| t.text)
     }
@@ -198,7 +211,12 @@ impl<'a> Parser<'a> {
         token.map_or_else(|| "end of file".to_string(), |t| t.describe())
     }
 
-    pub(in crate::anim) fn warn(&mut self, code: &'static str, location: Location, message: impl Into<String>) {
+    pub(in crate::anim) fn warn(
+        &mut self,
+        code: &'static str,
+        location: Location,
+        message: impl Into<String>,
+    ) {
         self.diags
             .push(Diagnostic::new(Severity::Warning, code, location, message));
     }

@@ -7,8 +7,8 @@
 use std::fmt::Write as _;
 
 use super::read::{angle_and_weight, polar_tangent};
-use crate::anim::key::Tangent;
 use super::{AnimFile, Entry, FileCurve, ANIM_VERSION};
+use crate::anim::key::Tangent;
 use crate::anim::types::OutputKind;
 use crate::anim::types::{InputKind, TangentType};
 use crate::units::{TimeUnit, Units};
@@ -245,8 +245,16 @@ pub(in crate::anim) fn anim_data(
     if let Some(u) = &file_curve.tangent_angle_unit {
         let _ = writeln!(out, "{indent}  tangentAngleUnit {};", u.name());
     }
-    let _ = writeln!(out, "{indent}  preInfinity {};", curve.pre_infinity().name());
-    let _ = writeln!(out, "{indent}  postInfinity {};", curve.post_infinity().name());
+    let _ = writeln!(
+        out,
+        "{indent}  preInfinity {};",
+        curve.pre_infinity().name()
+    );
+    let _ = writeln!(
+        out,
+        "{indent}  postInfinity {};",
+        curve.post_infinity().name()
+    );
     let _ = writeln!(out, "{indent}  keys {{");
     let (tx, vy) = (units.input_factor(), units.output_factor());
     let angle_unit = units.tangent_angle.to_rad();

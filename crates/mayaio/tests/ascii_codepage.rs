@@ -1,0 +1,203 @@
+//! Strings in double-byte code pages (issue 15): the second byte of a character can be
+//! 0x5C (`\`) in 932, 936 and 950, and must not be read as an escape.
+//!
+//! - Hand-made files with such characters, in each code page Maya writes (932, 936, 949,
+//!   950): they scan into the right statements, decode to the right text, and write back
+//!   byte for byte; a new statement written for such a file spells them as Maya does.
+//! - The corpus as the oracle: every string Maya wrote in every corpus scene re-spells to
+//!   exactly its bytes (escapes read per character, written per character); and each
+//!   corpus scene, given strings full of 0x5C trail bytes in each code page, reads them
+//!   back as written.
+
+mod common;
+
+use mayaio::ascii::{self, text, CodePage, Document, Stmt};
+
+const PAGES: [(&str, &[u8]); 4] = [
+    ("932", b"932"),
+    ("936", b"936"),
+    ("949", b"949"),
+    ("950", b"950"),
+];
+
+/// Text full of characters whose trail byte is 0x5C in that code page, next to real
+/// escapes (949 has none: its text is Hangul, the escapes the same).
+fn tricky(codeset: &str) -> &'static str {
+    match codeset {
+        "932" => "A表B ソ\"能\\十\n申 ﾊﾝｶｸ 表",
+        "936" => "A乗B 俓\"僜\\刓\n匼 中文 乗",
+        "949" => "A한B 글\"자\\요\n 한",
+        _ => "A許B 功\"吒\\吭\n沔 中文 許",
+    }
+}
+
+fn encoding(codeset: &str) -> &'static ascii::Encoding {
+    ascii::encoding_for_codeset(codeset).unwrap()
+}
+
+fn scene(codeset: &str, body: &[u8]) -> Vec<u8> {
+    let mut s = format!(
+        "//Maya ASCII 2024 scene\n//Name: cp.ma\n//Codeset: {codeset}\nrequires maya \"2024\";\n"
+    )
+    .into_bytes();
+    s.extend_from_slice(body);
+    s
+}
+
+#[test]
+fn hand_made_files_with_0x5c_trail_bytes_in_each_code_page() {
+    for (codeset, _) in PAGES {
+        let enc = encoding(codeset);
+        let want = tricky(codeset);
+        let (bytes, _, bad) = enc.encode(want);
+        assert!(!bad, "{codeset}");
+        let cp = CodePage::of_encoding(enc);
+        let quoted = text::quote_in(&bytes, cp);
+        let mut body =
+            b"createNode transform -n \"a\";\n\tsetAttr \".nts\" -type \"string\" ".to_vec();
+        body.extend_from_slice(&quoted);
+        body.extend_from_slice(b";\nfileInfo \"note\" ");
+        body.extend_from_slice(&text::quote_in(&enc.encode("表").0, cp));
+        body.extend_from_slice(b";\ncreateNode transform -n \"b\";\n");
+        let file = scene(codeset, &body);
+        let doc = Document::parse(file.clone()).unwrap();
+        assert_eq!(doc.code_page(), cp);
+        let words: Vec<String> = doc
+            .statements()
+            .map(|s| String::from_utf8_lossy(s.word()).into_owned())
+            .collect();
+        assert_eq!(
+            words,
+            [
+                "requires",
+                "createNode",
+                "setAttr",
+                "fileInfo",
+                "createNode"
+            ],
+            "{codeset}"
+        );
+        let set = doc.statements().nth(2).unwrap().parse().unwrap();
+        assert_eq!(set.args[1].decode(enc), want, "{codeset}");
+        assert_eq!(doc.to_bytes(), file, "{codeset}: byte-identical");
+        // A statement written for this file spells the characters as Maya does.
+        let mut doc = doc;
+        let stmt = Stmt::new("fileInfo")
+            .arg("more")
+            .arg(ascii::Value::Str(bytes.to_vec()));
+        let id = doc.push(stmt.to_bytes(&doc.style())).unwrap();
+        let again = Document::parse(doc.to_bytes()).unwrap();
+        let last = again.statements().last().unwrap();
+        assert_eq!(last.parse().unwrap().args[1].decode(enc), want, "{codeset}");
+        assert!(doc.get(id).is_some());
+    }
+}
+
+#[test]
+fn every_corpus_string_respells_to_its_bytes() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let corpus = shared.join("corpus");
+    let mut files = Vec::new();
+    for dir in ["ma", "ma-anim", "mb-pairs", "malware"] {
+        files.extend(common::files_with_suffix(&corpus.join(dir), &[".ma"]));
+    }
+    let (mut strings, mut non_ascii, mut double_byte_files) = (0usize, 0usize, 0usize);
+    for path in &files {
+        let doc = ascii::read(path.to_str().unwrap()).unwrap();
+        let cp = doc.code_page();
+        double_byte_files += usize::from(cp.is_double_byte());
+        for s in doc.statements() {
+            let Ok(p) = s.parse() else { continue };
+            for a in p.args.iter().chain(p.flag_args.iter()) {
+                if a.kind != ascii::ArgKind::String {
+                    continue;
+                }
+                let value = a.bytes();
+                assert_eq!(
+                    text::quote_in(&value, cp),
+                    a.raw,
+                    "{}:{:?}",
+                    path.display(),
+                    s.line()
+                );
+                strings += 1;
+                non_ascii += usize::from(!a.raw.is_ascii());
+            }
+        }
+    }
+    eprintln!(
+        "{strings} strings ({non_ascii} not ASCII) in {} scenes ({double_byte_files} in a double-byte code page) re-spell exactly",
+        files.len()
+    );
+    assert!(files.len() >= 150 && strings >= 50_000 && double_byte_files >= 1);
+}
+
+#[test]
+fn corpus_scenes_read_back_0x5c_trail_bytes_in_every_code_page() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    // ASCII-only scenes can take any code page's header; the corpus's 936 scenes keep theirs.
+    let mut scenes: Vec<(Vec<u8>, Option<String>)> = Vec::new();
+    for path in common::files_with_suffix(&shared.join("corpus/ma"), &[".ma"]) {
+        let bytes = std::fs::read(&path).unwrap();
+        if bytes.is_ascii() && bytes.len() < 200_000 && scenes.len() < 12 {
+            scenes.push((bytes, None));
+        }
+    }
+    for path in common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".ma"]) {
+        let bytes = std::fs::read(&path).unwrap();
+        if bytes.windows(13).any(|w| w == b"//Codeset: 93") {
+            scenes.push((bytes, Some("936".into())));
+        }
+    }
+    let mut checked = 0;
+    for (original, own) in &scenes {
+        let pages: Vec<&str> = match own {
+            Some(c) => vec![c.as_str()],
+            None => PAGES.iter().map(|(c, _)| *c).collect(),
+        };
+        for codeset in pages {
+            let enc = encoding(codeset);
+            let cp = CodePage::of_encoding(enc);
+            let text_in = tricky(codeset);
+            let mut file = relabel(original, codeset);
+            let before = Document::parse(file.clone()).unwrap().len();
+            let (bytes, _, _) = enc.encode(text_in);
+            // Appended where Maya puts fileInfo: anywhere works for the scanner.
+            file.extend_from_slice(b"fileInfo \"mayaio\" ");
+            file.extend_from_slice(&text::quote_in(&bytes, cp));
+            file.extend_from_slice(b";\n");
+            let doc = Document::parse(file.clone()).unwrap();
+            assert_eq!(doc.len(), before + 1, "{codeset}");
+            let last = doc.statements().last().unwrap().parse().unwrap();
+            assert_eq!(last.args[1].decode(enc), text_in, "{codeset}");
+            assert_eq!(doc.to_bytes(), file);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40, "{checked}");
+}
+
+/// The scene with its `//Codeset:` line saying `codeset` (added after the first line when
+/// it has none).
+fn relabel(bytes: &[u8], codeset: &str) -> Vec<u8> {
+    let text = String::from_utf8_lossy(bytes);
+    let mut out = Vec::new();
+    let mut done = false;
+    for (i, line) in bytes.split_inclusive(|&b| b == b'\n').enumerate() {
+        if line.starts_with(b"//Codeset:") {
+            out.extend_from_slice(format!("//Codeset: {codeset}\n").as_bytes());
+            done = true;
+        } else {
+            out.extend_from_slice(line);
+        }
+        if i == 0 && !text.contains("//Codeset:") && !done {
+            out.extend_from_slice(format!("//Codeset: {codeset}\n").as_bytes());
+            done = true;
+        }
+    }
+    out
+}
