@@ -178,7 +178,10 @@ def test_errors_are_clear(small: Path, tmp_path: Path) -> None:
     r = run_mayaio("anim", "import", small, anim, "-o", tmp_path / "x.ma")
     assert r.returncode != 0 and b"nosuch" in r.stderr
     assert not (tmp_path / "x.ma").exists()
-    ok(run_mayaio("anim", "import", small, anim, "-o", tmp_path / "x.ma", "--skip-missing"))
+    # Every curve skipped: nothing pasted is a failure, and nothing is written.
+    r = run_mayaio("anim", "import", small, anim, "-o", tmp_path / "x.ma", "--skip-missing")
+    assert r.returncode == 1 and b"nothing pasted" in r.stderr
+    assert not (tmp_path / "x.ma").exists()
 
 
 def test_mov_export_and_import_with_scenes(small: Path, tmp_path: Path) -> None:

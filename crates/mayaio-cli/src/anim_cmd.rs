@@ -356,7 +356,8 @@ pub(crate) fn load_named(
     let names = names
         .iter()
         .map(|n| {
-            if file.find(n).is_some() {
+            // Globs are matched against the exported channel names (see `select`).
+            if file.find(n).is_some() || n.contains(['*', '?']) {
                 return n.clone();
             }
             anim_scene::canonical_channel(&scene, n).unwrap_or_else(|| n.clone())
@@ -383,16 +384,12 @@ pub(crate) fn select<'f>(
     let picked: Vec<_> = if names.is_empty() {
         file.curves().take(max).collect()
     } else {
-        names
-            .iter()
-            .map(|n| {
-                file.find(n).ok_or_else(|| {
-                    let known: Vec<String> =
-                        file.curves().map(|(e, _)| e.channel()).take(20).collect();
-                    Failure::Usage(format!("no curve {n:?} (curves: {})", known.join(", ")))
-                })
-            })
-            .collect::<Result<_, _>>()?
+        // Globs, namespace wildcards and unambiguous short names, as `ls` takes them.
+        let mut picked = Vec::new();
+        for n in names {
+            picked.extend(file.select(n).map_err(|e| Failure::Usage(e.to_string()))?);
+        }
+        picked
     };
     Ok(picked
         .into_iter()
@@ -757,10 +754,25 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
     let options = ExportOptions {
         nodes: a.nodes.clone(),
         hierarchy: a.hierarchy,
-        include_unconnected: a.unconnected,
+        include_unconnected: a.unconnected || a.nodes.is_empty(),
     };
     let mut file =
         anim_scene::to_anim_file(&scene, &options).map_err(|e| e.with_source(&a.scene))?;
+    // Curves that drive nothing are listed, not dropped silently (unless asked for).
+    let mut skipped = Vec::new();
+    if !a.unconnected {
+        file.entries.retain(|e| {
+            let unconnected = e.curve.is_some() && e.attribute.is_none() && e.leaf.is_none();
+            if unconnected {
+                skipped.push(e.channel());
+            }
+            !unconnected
+        });
+    }
+    const UNCONNECTED: &str = "drives no attribute (unconnected); --unconnected exports it";
+    for curve in &skipped {
+        eprintln!("mayaio: {}: skipped {curve}: {UNCONNECTED}", a.scene);
+    }
     if let Some(v) = a.anim_version {
         file.header.anim_version = v;
     }
@@ -794,7 +806,16 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
                 })
             })
             .collect();
-        return print_json(&json!({"scene": a.scene, "output": a.output, "entries": entries}));
+        let skipped: Vec<Value> = skipped
+            .iter()
+            .map(|c| json!({"curve": c, "reason": UNCONNECTED}))
+            .collect();
+        return print_json(&json!({
+            "scene": a.scene,
+            "output": a.output,
+            "entries": entries,
+            "skipped": skipped,
+        }));
     }
     Ok(())
 }
@@ -821,13 +842,28 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
     for (channel, why) in &report.skipped {
         eprintln!("mayaio: {}: skipped {channel}: {why}", a.curves);
     }
+    if report.created.is_empty() {
+        // Nothing pasted (every curve skipped, or none in the file): nothing is written,
+        // and it is a finding, not success.
+        eprintln!(
+            "mayaio: {}: nothing pasted into {} ({} curves skipped); {} not written",
+            a.curves,
+            a.scene,
+            report.skipped.len(),
+            a.output
+        );
+        return Err(Failure::Reported);
+    }
     write_output(ctx, &a.output, &scene.to_bytes())?;
     if a.json {
-        let created: Vec<Value> = report
+        // A replaced curve is recreated under its old name: list it only as replaced.
+        let entry = |(plug, node): &(String, String)| json!({"plug": plug, "curve": node});
+        let (replaced, created): (Vec<_>, Vec<_>) = report
             .created
             .iter()
-            .map(|(plug, node)| json!({"plug": plug, "curve": node}))
-            .collect();
+            .partition(|(_, node)| report.replaced.contains(node));
+        let created: Vec<Value> = created.into_iter().map(entry).collect();
+        let replaced: Vec<Value> = replaced.into_iter().map(entry).collect();
         let skipped: Vec<Value> = report
             .skipped
             .iter()
@@ -838,7 +874,7 @@ fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
             "output": a.output,
             "mode": report_mode(options.mode),
             "created": created,
-            "replaced": report.replaced,
+            "replaced": replaced,
             "skipped": skipped,
         }));
     }

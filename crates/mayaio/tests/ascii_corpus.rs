@@ -81,9 +81,28 @@ fn every_statement_parses_and_every_value_decodes() {
 #[test]
 fn the_validator_finds_only_the_real_problems_of_maya_written_files() {
     let mut found = Vec::new();
+    let mut script_nodes = 0;
     for path in corpus() {
         let (_, doc) = read(&path);
         let report = ascii::check(&doc);
+        // Every script node is reported (info), none invented (issue 15).
+        let scripts = doc
+            .statements()
+            .filter(|s| {
+                s.command() == Command::CreateNode
+                    && s.parse()
+                        .is_ok_and(|p| p.args.first().is_some_and(|a| &*a.bytes() == b"script"))
+            })
+            .count();
+        let reported = report
+            .problems
+            .iter()
+            .filter(|p| p.code == "script-node")
+            .count();
+        if report.problems.len() < 1000 {
+            assert_eq!(reported, scripts, "{}", path.display());
+        }
+        script_nodes += scripts;
         for p in &report.problems {
             if p.severity == mayaio::error::Severity::Error {
                 let file = path.file_name().unwrap().to_string_lossy().into_owned();
@@ -94,6 +113,7 @@ fn the_validator_finds_only_the_real_problems_of_maya_written_files() {
     if found.is_empty() && corpus().is_empty() {
         return;
     }
+    assert!(script_nodes >= 20, "{script_nodes} script nodes");
     // Three files of the corpus were trimmed by hand after Maya saved them: they connect to
     // nodes they never create (the node editor's bookmark node, USD layer nodes). Maya
     // reports each of these connectAttr as a failure on open; nothing else is wrong.

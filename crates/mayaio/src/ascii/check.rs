@@ -8,7 +8,9 @@
 //! - nodes used (setAttr, connectAttr, parent, select, relationship, `-p`) before any
 //!   createNode or file reference could provide them;
 //! - duplicate node names at one DAG level;
-//! - node statements (`setAttr ".a"`) with no current node.
+//! - node statements (`setAttr ".a"`) with no current node;
+//! - script nodes (info): their language and when Maya would run their code — scene
+//!   code is data here, never run, but a reviewer should know it is there.
 
 use std::collections::{HashMap, HashSet};
 
@@ -163,6 +165,51 @@ struct Checker<'d> {
     defaults: HashSet<&'static [u8]>,
     highest: Option<(Section, u32)>,
     has_context: bool,
+    /// Script nodes so far, and the one `setAttr ".a"` statements now act on.
+    scripts: Vec<Script>,
+    current_script: Option<usize>,
+}
+
+/// A script node as its statements describe it.
+struct Script {
+    name: String,
+    location: Location,
+    /// `.st` (scriptType) and `.stp` (sourceType: 0 MEL, 1 Python).
+    timing: i64,
+    language: i64,
+    /// Whether `.b` / `.a` hold code.
+    before: bool,
+    after: bool,
+}
+
+impl Script {
+    fn diagnostic(&self) -> Diagnostic {
+        use crate::ascii::scene::ScriptTiming as T;
+        let timing = T::from_code(self.timing);
+        let when = match timing {
+            T::Demand => "only when run explicitly (scriptType 0, demand)",
+            T::OpenClose => "on open and close, batch mode included (scriptType 1)",
+            T::GuiOpenClose => "on open and close in the GUI (scriptType 2)",
+            T::UiConfiguration => "on open, as UI configuration (scriptType 3)",
+            T::ElfUiConfiguration => "on open, as ELF UI configuration (scriptType 4)",
+            T::SoftwareRender => "on open and close, and for software renders (scriptType 5)",
+            T::SceneConfiguration => "on open, as scene configuration (scriptType 6)",
+            T::TimeChanged => "whenever the time changes (scriptType 7)",
+            T::Other(_) => "at a time no Maya version documents",
+        };
+        let language = if self.language == 1 { "Python" } else { "MEL" };
+        let code = match (self.before, self.after) {
+            (true, true) => "before and after code",
+            (true, false) => "before code",
+            (false, true) => "after code",
+            (false, false) => "no code",
+        };
+        let message = format!(
+            "script node \"{}\": {language}, {code}; Maya would run it {when} (mayaio never runs it)",
+            self.name
+        );
+        Diagnostic::new(Severity::Info, "script-node", self.location.clone(), message)
+    }
 }
 
 /// Leaf of a DAG path (`|a|b` -> `b`).
@@ -308,6 +355,24 @@ impl<'d> Checker<'d> {
             },
             Command::CreateNode => {
                 self.has_context = true;
+                self.current_script = None;
+                if arg(0).as_deref() == Some(b"script".as_slice()) {
+                    let name = parsed.flag_value("n").map(|a| a.bytes().into_owned());
+                    self.scripts.push(Script {
+                        name: self
+                            .doc
+                            .encoding()
+                            .decode(&name.unwrap_or_default())
+                            .0
+                            .into_owned(),
+                        location: s.location(),
+                        timing: 0,
+                        language: 0,
+                        before: false,
+                        after: false,
+                    });
+                    self.current_script = Some(self.scripts.len() - 1);
+                }
                 let parent = parsed.flag_value("p").map(|a| a.bytes().into_owned());
                 if let Some(p) = &parent {
                     self.require(&s, p, "parent");
@@ -328,6 +393,7 @@ impl<'d> Checker<'d> {
             }
             Command::Select => {
                 self.has_context = true;
+                self.current_script = None;
                 for a in &parsed.args {
                     self.require(&s, &a.bytes(), "node");
                 }
@@ -343,6 +409,9 @@ impl<'d> Checker<'d> {
                 }
             }
             Command::SetAttr | Command::AddAttr => {
+                if command == Command::SetAttr {
+                    self.script_attr(&parsed);
+                }
                 let target = if command == Command::SetAttr {
                     arg(0)
                 } else {
@@ -386,6 +455,30 @@ impl<'d> Checker<'d> {
         }
     }
 
+    /// A `setAttr ".st" 1;` (`.stp`, `.b`, `.a`) on the current script node.
+    fn script_attr(&mut self, parsed: &super::parse::Parsed<'_>) {
+        let Some(script) = self.current_script.and_then(|i| self.scripts.get_mut(i)) else {
+            return;
+        };
+        let (Some(attr), Some(value)) = (parsed.args.first(), parsed.args.get(1)) else {
+            return;
+        };
+        let number = || {
+            String::from_utf8_lossy(&value.bytes())
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .map(|v| v as i64)
+        };
+        match attr.bytes().as_ref() {
+            b".st" | b".scriptType" => script.timing = number().unwrap_or(script.timing),
+            b".stp" | b".sourceType" => script.language = number().unwrap_or(script.language),
+            b".b" | b".before" => script.before = !value.bytes().trim_ascii().is_empty(),
+            b".a" | b".after" => script.after = !value.bytes().trim_ascii().is_empty(),
+            _ => {}
+        }
+    }
+
     fn no_context(&mut self, s: &Statement<'_>) {
         let msg = format!(
             "{} acts on the current node, but no createNode or select came before it",
@@ -410,6 +503,8 @@ pub fn check(doc: &Document) -> CheckReport {
         defaults: DEFAULT_NODES.iter().map(|n| n.as_bytes()).collect(),
         highest: None,
         has_context: false,
+        scripts: Vec::new(),
+        current_script: None,
     };
     let mut location = Location::text(0, 1, 1);
     location.source = doc.name().map(str::to_string);
@@ -433,6 +528,12 @@ pub fn check(doc: &Document) -> CheckReport {
     }
     for s in checker.doc.statements() {
         checker.statement(s);
+    }
+    for d in std::mem::take(&mut checker.scripts)
+        .iter()
+        .map(Script::diagnostic)
+    {
+        checker.push(d);
     }
     CheckReport {
         statements: doc.len() as u64,
@@ -471,6 +572,31 @@ mod tests {
     fn codes(text: &str) -> Vec<&'static str> {
         let doc = Document::parse_lenient(text.as_bytes().to_vec()).unwrap();
         check(&doc).problems.iter().map(|p| p.code).collect()
+    }
+
+    /// Issue 15: `check` says which script nodes a scene holds, with when they run and
+    /// their language (info: the file is fine).
+    #[test]
+    fn script_nodes_are_reported_with_trigger_and_language() {
+        let text = "//Maya ASCII 2024 scene\nrequires maya \"2024\";\ncreateNode script -n \"uiConfigurationScriptNode\";\n\trename -uid \"X\";\n\tsetAttr \".b\" -type \"string\" (\"// ui\\n\" + \"x;\");\n\tsetAttr \".st\" 3;\ncreateNode script -n \"vaccine_gene\";\n\tsetAttr \".b\" -type \"string\" \"import os\";\n\tsetAttr \".st\" 1;\n\tsetAttr \".stp\" 1;\ncreateNode script -n \"empty\";\ncreateNode transform -n \"a\";\n\tsetAttr \".st\" 7;\n";
+        let doc = Document::parse_lenient(text.as_bytes().to_vec()).unwrap();
+        let report = check(&doc);
+        assert!(report.is_valid());
+        let scripts: Vec<&Diagnostic> = report
+            .problems
+            .iter()
+            .filter(|p| p.code == "script-node")
+            .collect();
+        assert_eq!(scripts.len(), 3, "{:?}", report.problems);
+        assert!(scripts.iter().all(|p| p.severity == Severity::Info));
+        let m: Vec<&str> = scripts.iter().map(|p| p.message.as_str()).collect();
+        assert!(m[0].contains("uiConfigurationScriptNode") && m[0].contains("MEL"), "{}", m[0]);
+        assert!(m[0].contains("scriptType 3") && m[0].contains("before code"), "{}", m[0]);
+        assert!(m[1].contains("Python") && m[1].contains("batch mode"), "{}", m[1]);
+        assert!(m[2].contains("no code") && m[2].contains("demand"), "{}", m[2]);
+        assert_eq!(scripts[1].location.line, Some(7));
+        // The transform's `.st` is not a script's.
+        assert!(!m.iter().any(|m| m.contains("scriptType 7")));
     }
 
     #[test]

@@ -343,6 +343,74 @@ impl AnimFile {
             })
             .or_else(|| self.curves().find(|(e, _)| e.leaf.as_deref() == Some(name)))
     }
+
+    /// Every curve `name` selects, in file order, the way `ls` selects nodes:
+    /// - what [`AnimFile::find`] finds (a channel, attribute, leaf or index): that curve;
+    /// - a glob (`*`, `?`) over channel names, namespaces and DAG paths included, also
+    ///   tried on the name without its DAG path: `*:IKLeg_R.translateY` is that channel in
+    ///   every namespace, `rig:*.rotate?` every rotation of the `rig` namespace;
+    /// - a short name, the node without its namespaces and DAG path
+    ///   (`IKLeg_R.translateY` for `rig:IKLeg_R.translateY`), when exactly one curve has it.
+    ///
+    /// Errors name what was looked for: nothing matched (with some channel names), or a
+    /// short name that several curves share (with them).
+    pub fn select(&self, name: &str) -> crate::Result<Vec<(&Entry, &FileCurve)>> {
+        use crate::ascii::scene::names::glob_match;
+        if let Some(hit) = self.find(name) {
+            return Ok(vec![hit]);
+        }
+        let hits: Vec<(&Entry, &FileCurve)> = if name.contains(['*', '?']) {
+            self.curves()
+                .filter(|(e, _)| {
+                    let channel = e.channel();
+                    glob_match(name.as_bytes(), channel.as_bytes())
+                        || glob_match(name.as_bytes(), without_path(&channel).as_bytes())
+                })
+                .collect()
+        } else {
+            let hits: Vec<_> = self
+                .curves()
+                .filter(|(e, _)| short_channel(&e.channel()) == name)
+                .collect();
+            if hits.len() > 1 {
+                let names: Vec<String> = hits.iter().map(|(e, _)| e.channel()).collect();
+                return Err(crate::Error::Invalid(format!(
+                    "{name:?} names {} curves: {} (give the namespace or a glob)",
+                    hits.len(),
+                    names.join(", ")
+                )));
+            }
+            hits
+        };
+        if hits.is_empty() {
+            let known: Vec<String> = self.curves().map(|(e, _)| e.channel()).take(20).collect();
+            return Err(crate::Error::Invalid(format!(
+                "no curve {name:?} (curves: {})",
+                known.join(", ")
+            )));
+        }
+        Ok(hits)
+    }
+}
+
+/// A channel name without the DAG path of its node (`|grp|rig:a.tx` -> `rig:a.tx`).
+fn without_path(channel: &str) -> &str {
+    let (node, _) = channel.split_once('.').unwrap_or((channel, ""));
+    match node.rfind('|') {
+        Some(i) => &channel[i + 1..],
+        None => channel,
+    }
+}
+
+/// A channel name with its node's short name: no DAG path, no namespaces
+/// (`|grp|rig:a.tx` -> `a.tx`).
+fn short_channel(channel: &str) -> &str {
+    let channel = without_path(channel);
+    let (node, _) = channel.split_once('.').unwrap_or((channel, ""));
+    match node.rfind(':') {
+        Some(i) => &channel[i + 1..],
+        None => channel,
+    }
 }
 
 /// serde helpers: units as their Maya names.
@@ -373,4 +441,52 @@ mod unit_names {
     unit_module!(time, crate::units::TimeUnit);
     unit_module!(linear, crate::units::LinearUnit);
     unit_module!(angular, crate::units::AngularUnit);
+}
+
+#[cfg(test)]
+mod select_tests {
+    use super::*;
+
+    /// Issue 15: channel names with namespace wildcards and unambiguous short names.
+    #[test]
+    fn channels_by_glob_namespace_wildcard_and_short_name() {
+        let mut text = String::from(
+            "animVersion 1.1;\nmayaVersion 2024;\ntimeUnit film;\nlinearUnit cm;\nangularUnit deg;\n",
+        );
+        let channels = [
+            ("rig:IKLeg_R", "translateY", 0),
+            ("rig2:IKLeg_R", "translateY", 1),
+            ("rig:IKLeg_L", "translateY", 2),
+            ("rig:Main", "rotateX", 3),
+        ];
+        for (node, leaf, row) in channels {
+            text.push_str(&format!(
+                "anim translate.{leaf} {leaf} {node} {row} 0 0;\nanimData {{\n  input time;\n  output linear;\n  weighted 0;\n  preInfinity constant;\n  postInfinity constant;\n  keys {{\n    1 0 linear linear 1 1 0;\n    10 {row} linear linear 1 1 0;\n  }}\n}}\n"
+            ));
+        }
+        let (file, _) = read_bytes(text.as_bytes(), &ReadOptions::default()).unwrap();
+        let names = |pattern: &str| -> Vec<String> {
+            file.select(pattern)
+                .unwrap()
+                .into_iter()
+                .map(|(e, _)| e.channel())
+                .collect()
+        };
+        assert_eq!(
+            names("*:IKLeg_R.translateY"),
+            ["rig:IKLeg_R.translateY", "rig2:IKLeg_R.translateY"]
+        );
+        assert_eq!(names("rig:IKLeg_?.translateY").len(), 2);
+        assert_eq!(names("rig:IKLeg_R.translateY"), ["rig:IKLeg_R.translateY"]);
+        // Short names: unique ones resolve, shared ones are refused with the candidates.
+        assert_eq!(names("IKLeg_L.translateY"), ["rig:IKLeg_L.translateY"]);
+        assert_eq!(names("Main.rotateX"), ["rig:Main.rotateX"]);
+        let err = file.select("IKLeg_R.translateY").unwrap_err().to_string();
+        assert!(err.contains("2 curves") && err.contains("rig2:IKLeg_R"), "{err}");
+        let err = file.select("*:Nope.tx").unwrap_err().to_string();
+        assert!(err.contains("no curve") && err.contains("rig:Main.rotateX"), "{err}");
+        assert_eq!(short_channel("|grp|rig:a.tx"), "a.tx");
+        assert_eq!(without_path("|grp|rig:a.tx"), "rig:a.tx");
+        assert_eq!(short_channel("a:b:c.t.x"), "c.t.x");
+    }
 }
