@@ -130,8 +130,10 @@ def test_check_finds_foreign_commands(tmp_path: Path) -> None:
     bad = tmp_path / "bad.ma"
     bad.write_bytes(b'//Maya ASCII 2024 scene\ncreateNode script -n "s";\npython("import os");\n')
     problems = ascii.check(bad)
-    assert [p.code for p in problems] == ["unknown-command"]
+    # The script node is reported too (info: scene code is data, never run).
+    assert [p.code for p in problems] == ["unknown-command", "script-node"]
     assert problems[0].line == 3
+    assert problems[1].line == 2 and problems[1].severity == "info"
 
 
 def test_cli_cat_check_stats_grep(tmp_path: Path) -> None:
