@@ -94,9 +94,12 @@ pub struct ImportArgs {
     scene: String,
     /// The curves: .anim, ATOM, mayaio's JSON form, or another scene.
     curves: String,
-    /// The scene to write (`-` for stdout; may be the input scene).
+    /// The scene to write (`-` for stdout; the input scene itself only with --in-place).
     #[arg(short, long)]
     output: String,
+    /// Allow -o to be the input scene (rewritten atomically).
+    #[arg(long)]
+    in_place: bool,
     /// Target objects: with --by-order, clipboard row i goes onto the i-th; otherwise
     /// only the curves of these nodes are pasted.
     #[arg(long, value_delimiter = ',')]
@@ -704,6 +707,7 @@ fn eval(ctx: &Ctx, a: EvalArgs) -> CmdResult {
 }
 
 fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
+    mayaio::io::ensure_not_input(&a.input, &a.output)?;
     let (mut file, atom) = load_with_atom(ctx, &a.input, a.read, a.from)?;
     let to = a.to.unwrap_or_else(|| Format::of_output(&a.output));
     let bytes = match (to, atom) {
@@ -735,6 +739,7 @@ fn convert(ctx: &Ctx, a: ConvertArgs) -> CmdResult {
 }
 
 fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
+    mayaio::io::ensure_not_input(&a.scene, &a.output)?;
     let data = ctx.opener.read(&a.scene)?;
     if !anim_scene::looks_like_scene(&data) {
         let head = &data[..data.len().min(4096)];
@@ -821,6 +826,7 @@ fn export(ctx: &Ctx, a: ExportArgs) -> CmdResult {
 }
 
 fn import(ctx: &Ctx, a: ImportArgs) -> CmdResult {
+    mayaio::io::ensure_in_place(&a.scene, &a.output, a.in_place)?;
     let data = ctx.opener.read(&a.scene)?;
     let mut scene = scene_of(&a.scene, data)?;
     let (file, atom) = load_with_atom(ctx, &a.curves, a.read, None)?;

@@ -186,6 +186,8 @@ impl Document {
         } else {
             record::scan_range(&source, 0, source.len(), 1, cp)
         };
+        // A file that shrank under its memory map was scanned on zeros: an error.
+        source.check()?;
         Document::from_scan(source, scanned, options.lenient)
     }
 
@@ -870,6 +872,16 @@ impl<'d> Statement<'d> {
     pub fn parse(&self) -> crate::Result<Parsed<'d>> {
         let text = self.text();
         parse::parse_in(text, self.doc.code_page()).map_err(|e| {
+            let loc = self.location_of(e.offset);
+            crate::Error::format_at(loc, e.expected, e.found)
+        })
+    }
+
+    /// [`Statement::parse`] keeping only the first `keep` positional arguments, and their
+    /// total count (see [`parse::parse_capped`]).
+    pub fn parse_capped(&self, keep: usize) -> crate::Result<(Parsed<'d>, usize)> {
+        let text = self.text();
+        parse::parse_capped(text, keep).map_err(|e| {
             let loc = self.location_of(e.offset);
             crate::Error::format_at(loc, e.expected, e.found)
         })

@@ -191,11 +191,28 @@ fn describe(text: &[u8], t: &Token) -> String {
 /// Parses one statement's text (from its command word to its `;`), strings read byte by
 /// byte (UTF-8 and single-byte code pages).
 pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
-    parse_in(text, CodePage::SingleByte)
+    parse_capped_in(text, usize::MAX, CodePage::SingleByte).map(|(p, _)| p)
 }
 
 /// [`parse`] for a statement of a file in code page `cp` (see [`super::codepage`]).
 pub fn parse_in(text: &[u8], cp: CodePage) -> Result<Parsed<'_>, ParseError> {
+    parse_capped_in(text, usize::MAX, cp).map(|(p, _)| p)
+}
+
+/// [`parse`] that keeps only the first `keep` positional arguments (every token is still
+/// lexed and checked) and returns how many there were: bounded memory for a statement of
+/// any size (a 500 MB setAttr), at scan speed.
+pub fn parse_capped(text: &[u8], keep: usize) -> Result<(Parsed<'_>, usize), ParseError> {
+    parse_capped_in(text, keep, CodePage::SingleByte)
+}
+
+/// [`parse_capped`] in code page `cp`.
+pub fn parse_capped_in(
+    text: &[u8],
+    keep: usize,
+    cp: CodePage,
+) -> Result<(Parsed<'_>, usize), ParseError> {
+    let mut total = 0usize;
     let mut lexer = Lexer::new(text).with_code_page(cp);
     let first = match lexer.next() {
         Some(t) => t?,
@@ -232,7 +249,10 @@ pub fn parse_in(text: &[u8], cp: CodePage) -> Result<Parsed<'_>, ParseError> {
             if lenient {
                 // A foreign block statement (`{ ... }`) may be followed by nothing at all,
                 // but a stray token after ';' is kept as an argument.
-                parsed.args.push(simple_arg(text, &token, cp));
+                if parsed.args.len() < keep {
+                    parsed.args.push(simple_arg(text, &token, cp));
+                }
+                total += 1;
                 continue;
             }
             return Err(LexError {
@@ -274,12 +294,15 @@ pub fn parse_in(text: &[u8], cp: CodePage) -> Result<Parsed<'_>, ParseError> {
                     spec,
                     span: token.start..token.end,
                     args: first_arg..parsed.flag_args.len(),
-                    position: parsed.args.len(),
+                    position: total,
                 });
             }
             _ => {
                 let arg = value(text, token, &mut lexer, lenient)?;
-                parsed.args.push(arg);
+                if parsed.args.len() < keep {
+                    parsed.args.push(arg);
+                }
+                total += 1;
             }
         }
     }
@@ -290,7 +313,7 @@ pub fn parse_in(text: &[u8], cp: CodePage) -> Result<Parsed<'_>, ParseError> {
             found: "end of statement".into(),
         });
     }
-    Ok(parsed)
+    Ok((parsed, total))
 }
 
 fn simple_arg<'a>(text: &'a [u8], t: &Token, code_page: CodePage) -> Arg<'a> {
