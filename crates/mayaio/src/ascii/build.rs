@@ -209,7 +209,12 @@ mod tests {
             "//Maya ASCII 2024 scene\n//Name: x.ma\n//Codeset: UTF-8\nrequires maya \"2024\";\ncreateNode transform -n \"a\";\n\tsetAttr \".v\" no;\ncreateNode transform -n \"b\";\ncreateNode script -n \"s\";\nconnectAttr \"a.t\" \"b.t\";\n// End of x.ma\n"
         );
         let doc = b.build().unwrap();
-        assert!(crate::ascii::check(&doc).problems.is_empty());
+        // Only the script node is reported (info: the file is fine).
+        let problems = crate::ascii::check(&doc).problems;
+        assert_eq!(
+            problems.iter().map(|p| p.code).collect::<Vec<_>>(),
+            ["script-node"]
+        );
         assert!(SceneBuilder::new("2024", "y.ma")
             .add_text(b"setAttr \".v\" 1;")
             .is_err());
