@@ -85,7 +85,9 @@ def test_export_lists_the_curves_it_skips(legs: Path, tmp_path: Path) -> None:
     assert "loose" not in out.read_text()
     assert len(report["entries"]) == 3
     # Asked for, it is exported and nothing is skipped.
-    report = json.loads(ok(run_mayaio("anim", "export", legs, "-o", out, "--unconnected", "--json")))
+    report = json.loads(
+        ok(run_mayaio("anim", "export", legs, "-o", out, "--unconnected", "--json"))
+    )
     assert report["skipped"] == [] and len(report["entries"]) == 4
 
 

@@ -250,7 +250,12 @@ impl Script {
             "script node \"{}\": {language}, {code}; Maya would run it {when} (mayaio never runs it)",
             self.name
         );
-        Diagnostic::new(Severity::Info, "script-node", self.location.clone(), message)
+        Diagnostic::new(
+            Severity::Info,
+            "script-node",
+            self.location.clone(),
+            message,
+        )
     }
 }
 
@@ -681,10 +686,26 @@ mod tests {
         assert_eq!(scripts.len(), 3, "{:?}", report.problems);
         assert!(scripts.iter().all(|p| p.severity == Severity::Info));
         let m: Vec<&str> = scripts.iter().map(|p| p.message.as_str()).collect();
-        assert!(m[0].contains("uiConfigurationScriptNode") && m[0].contains("MEL"), "{}", m[0]);
-        assert!(m[0].contains("scriptType 3") && m[0].contains("before code"), "{}", m[0]);
-        assert!(m[1].contains("Python") && m[1].contains("batch mode"), "{}", m[1]);
-        assert!(m[2].contains("no code") && m[2].contains("demand"), "{}", m[2]);
+        assert!(
+            m[0].contains("uiConfigurationScriptNode") && m[0].contains("MEL"),
+            "{}",
+            m[0]
+        );
+        assert!(
+            m[0].contains("scriptType 3") && m[0].contains("before code"),
+            "{}",
+            m[0]
+        );
+        assert!(
+            m[1].contains("Python") && m[1].contains("batch mode"),
+            "{}",
+            m[1]
+        );
+        assert!(
+            m[2].contains("no code") && m[2].contains("demand"),
+            "{}",
+            m[2]
+        );
         assert_eq!(scripts[1].location.line, Some(7));
         // The transform's `.st` is not a script's.
         assert!(!m.iter().any(|m| m.contains("scriptType 7")));

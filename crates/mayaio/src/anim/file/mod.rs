@@ -482,9 +482,15 @@ mod select_tests {
         assert_eq!(names("IKLeg_L.translateY"), ["rig:IKLeg_L.translateY"]);
         assert_eq!(names("Main.rotateX"), ["rig:Main.rotateX"]);
         let err = file.select("IKLeg_R.translateY").unwrap_err().to_string();
-        assert!(err.contains("2 curves") && err.contains("rig2:IKLeg_R"), "{err}");
+        assert!(
+            err.contains("2 curves") && err.contains("rig2:IKLeg_R"),
+            "{err}"
+        );
         let err = file.select("*:Nope.tx").unwrap_err().to_string();
-        assert!(err.contains("no curve") && err.contains("rig:Main.rotateX"), "{err}");
+        assert!(
+            err.contains("no curve") && err.contains("rig:Main.rotateX"),
+            "{err}"
+        );
         assert_eq!(short_channel("|grp|rig:a.tx"), "a.tx");
         assert_eq!(without_path("|grp|rig:a.tx"), "rig:a.tx");
         assert_eq!(short_channel("a:b:c.t.x"), "c.t.x");
