@@ -80,6 +80,19 @@ impl Tag {
         self.0[0] != b' ' && self.0.iter().all(|b| (0x20..=0x7e).contains(b))
     }
 
+    /// True for the top-level group types of files Maya writes itself (`Maya` scenes,
+    /// `CACH` / `MYCH` nCache). Inside such a file a node's group type is the node type's
+    /// 4-byte type id and a plug-in data value's chunk tag the data type's id: any four
+    /// bytes, often not printable (`58 00 03 00`).
+    pub fn is_maya_file_type(&self) -> bool {
+        matches!(&self.0, b"Maya" | b"CACH" | b"MYCH")
+    }
+
+    /// The tag as eight hex digits (`58000300`), how tools show type ids.
+    pub fn hex(&self) -> String {
+        format!("{:08x}", u32::from_be_bytes(self.0))
+    }
+
     /// The group kind for group tags (`FORM`, `CAT4`, `LIS8`, ...).
     pub fn group_kind(&self) -> Option<GroupKind> {
         Some(match &self.0 {
@@ -173,5 +186,7 @@ mod tests {
         assert!(Tag::parse(" AB").is_none());
         assert!(!Tag([0, 1, 2, 3]).is_valid());
         assert_eq!(Tag([b'A', 0, b'\\', b'Z']).text(), "A\\x00\\x5cZ");
+        assert_eq!(Tag([0x58, 0, 3, 0]).hex(), "58000300");
+        assert!(Tag(*b"Maya").is_maya_file_type() && !Tag(*b"CIMG").is_maya_file_type());
     }
 }

@@ -637,3 +637,45 @@ fn copies_keep_the_spelling_of_special_sizes() {
     let doc = parse(&data).unwrap();
     assert_eq!(doc.to_bytes().unwrap(), data);
 }
+
+/// A 64-bit Maya file whose node group type is a plug-in type id and one of whose chunk
+/// tags is a plug-in data type id (both non-printable), as Maya writes them.
+fn maya_file_with_type_ids(top_type: &[u8; 4]) -> Vec<u8> {
+    fn hdr(out: &mut Vec<u8>, tag: &[u8; 4], size: u64) {
+        out.extend_from_slice(tag);
+        out.extend_from_slice(&[0; 4]);
+        out.extend_from_slice(&size.to_be_bytes());
+    }
+    // FOR8 <node type 58000300> { CREA "n" ; <data type 00115a85> 3 bytes }
+    let mut node = Vec::new();
+    node.extend_from_slice(&[0x58, 0, 3, 0]);
+    hdr(&mut node, b"CREA", 3);
+    node.extend_from_slice(b"\x80n\0\0\0\0\0\0");
+    hdr(&mut node, &[0, 0x11, 0x5a, 0x85], 3);
+    node.extend_from_slice(b"abc\0\0\0\0\0");
+    let mut out = Vec::new();
+    hdr(&mut out, b"FOR8", 4 + 16 + node.len() as u64);
+    out.extend_from_slice(top_type);
+    hdr(&mut out, b"FOR8", node.len() as u64);
+    out.extend_from_slice(&node);
+    out
+}
+
+#[test]
+fn maya_files_take_any_four_bytes_as_type_and_chunk_tag() {
+    let bytes = maya_file_with_type_ids(b"Maya");
+    let report = check(&bytes);
+    assert!(report.problems.is_empty(), "{:?}", report.problems);
+    assert_eq!((report.groups, report.chunks), (2, 2));
+    let doc = parse(&bytes).unwrap();
+    let node = doc.roots().next().unwrap().children().next().unwrap();
+    assert_eq!(node.type_tag(), Some(Tag([0x58, 0, 3, 0])));
+    let tags: Vec<Tag> = node.children().map(|c| c.tag()).collect();
+    assert_eq!(tags, [Tag(*b"CREA"), Tag([0, 0x11, 0x5a, 0x85])]);
+    // The same bytes under a type that is not Maya's are reported as before.
+    let other = maya_file_with_type_ids(b"TEST");
+    let report = check(&other);
+    let codes: Vec<&str> = report.problems.iter().map(|p| p.code).collect();
+    assert!(codes.contains(&"bad-group-type"), "{codes:?}");
+    assert!(!report.is_valid());
+}

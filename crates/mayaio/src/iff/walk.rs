@@ -123,6 +123,21 @@ pub struct Walked {
     pub end: u64,
     /// True when a visitor stopped it.
     pub stopped: bool,
+    /// True for a file Maya wrote itself (see [`is_maya_file`]).
+    pub maya: bool,
+}
+
+/// True when the first block is a group of a type Maya's own files use at the top (`Maya`
+/// scenes, nCache: [`Tag::is_maya_file_type`]). In those files any four bytes are a valid
+/// group type (a node type id) and, inside groups, a valid chunk tag (a plug-in data type
+/// id).
+pub fn is_maya_file(data: &[u8], width: Width) -> bool {
+    let h = width.header_len();
+    RawHeader::read(data, 0, width).is_some_and(|r| r.tag.group_kind().is_some())
+        && data
+            .get(h..h + 4)
+            .and_then(Tag::from_slice)
+            .is_some_and(|t| t.is_maya_file_type())
 }
 
 struct Frame {
@@ -145,6 +160,7 @@ pub fn walk<'a, V: Visitor<'a>>(data: &'a [u8], options: &WalkOptions, visitor: 
         width,
         h: width.header_len() as u64,
         options,
+        maya: is_maya_file(data, width),
     }
     .run(visitor)
 }
@@ -154,6 +170,8 @@ struct Walker<'a, 'o> {
     width: Width,
     h: u64,
     options: &'o WalkOptions,
+    /// A file Maya wrote: type ids as group types and data type ids as chunk tags.
+    maya: bool,
 }
 
 macro_rules! report {
@@ -198,6 +216,7 @@ impl<'a> Walker<'a, '_> {
             width: self.width,
             end,
             stopped,
+            maya: self.maya,
         }
     }
 
@@ -300,7 +319,8 @@ impl<'a> Walker<'a, '_> {
             *pos = limit;
             return false;
         };
-        if !raw.tag.is_valid() {
+        // Inside a Maya file's groups a chunk tag may be a plug-in data type's id.
+        if !raw.tag.is_valid() && !(self.maya && !stack.is_empty()) {
             let code = if stack.is_empty() && at > 0 {
                 "trailing-bytes"
             } else {
@@ -437,7 +457,8 @@ impl<'a> Walker<'a, '_> {
             self.data[type_off + 2],
             self.data[type_off + 3],
         ]);
-        if !type_tag.is_valid() {
+        // In a Maya file a node's group type is its type id: any four bytes.
+        if !type_tag.is_valid() && !self.maya {
             report!(
                 v,
                 Severity::Error,
