@@ -256,3 +256,18 @@ def test_cli_refuses_commands_unless_enabled() -> None:
     img = shared_path("corpus/iff/cortex/image.iff")
     r = run_mayaio("--allow-exec", "iff", "check", f"pipe:cat {img}")
     assert r.returncode == 0, r.stderr
+
+
+def test_cli_maya_files_with_type_id_groups() -> None:
+    """Node groups typed by binary type ids (plug-in nodes) pass `iff check` in every
+    corpus .mb, and `iff tree` shows them as hex with the type name when known."""
+    corpus = shared_path("corpus")
+    files = [p for d in ("mb", "mb-more", "mb-pairs", "malware") for p in sorted(corpus.glob(f"{d}/**/*.mb"))]
+    assert len(files) >= 30
+    r = run_mayaio("iff", "check", *files)
+    assert (r.returncode, r.stderr) == (0, b"")
+    test_mb = shared_path("corpus/mb-pairs/kombiHQ+kombi/src/data/tests/test.mb")
+    r = run_mayaio("iff", "tree", test_mb)
+    assert r.returncode == 0
+    assert b"FOR8 00115c00 aiOptions" in r.stdout
+    assert b"FOR8 XFRM" in r.stdout

@@ -180,9 +180,16 @@ impl<'a, W: Write> Visitor<'a> for TextTree<'_, W> {
                 .unwrap_or_default()
                 .replace('"', ""),
         };
+        // Maya files use node type ids as group types: non-printable ones as hex, with
+        // the type name when the table knows it (`58000300 decomposeMatrix`).
+        let type_text = if g.type_tag.is_valid() {
+            g.type_tag.text()
+        } else {
+            mayaio::binary::describe_type_id(g.type_tag, mayaio::binary::TypeIds::builtin())
+        };
         self.line(format!(
-            "{:>10}  {indent}{} {}  {size}  align {}",
-            g.header.offset, g.header.tag, g.type_tag, g.align
+            "{:>10}  {indent}{} {type_text}  {size}  align {}",
+            g.header.offset, g.header.tag, g.align
         ))
     }
 
@@ -192,7 +199,12 @@ impl<'a, W: Write> Visitor<'a> for TextTree<'_, W> {
         }
         let indent = "  ".repeat(c.depth as usize);
         let size = size_text(c.header.size, c.data.len() as u64);
-        let mut text = format!("{:>10}  {indent}{}  {size}", c.header.offset, c.header.tag);
+        let tag = if c.header.tag.is_valid() {
+            c.header.tag.text()
+        } else {
+            c.header.tag.hex()
+        };
+        let mut text = format!("{:>10}  {indent}{tag}  {size}", c.header.offset);
         if self.preview {
             text.push_str("  ");
             text.push_str(&preview(c.data));

@@ -4,6 +4,7 @@
 //! - [`io`]: logical file names (flib's `FLopen`), search paths, compression, atomic writes.
 //! - [`iff`]: generic structured files (IFF / flib): reader, writer, walker, checker.
 //! - [`image`]: Maya IFF images on top of [`iff`].
+//! - [`binary`]: Maya binary scenes (`.mb`) on top of [`iff`]: structure, values, chunk edits.
 //! - [`units`]: time, linear and angular units shared by [`ascii`] and [`anim`].
 //! - [`ascii`]: Maya ASCII scenes, lossless.
 //! - [`anim`]: animation curves, their evaluation, `.anim` and `.mov` files.
@@ -11,6 +12,7 @@
 
 pub mod anim;
 pub mod ascii;
+pub mod binary;
 pub mod detect;
 pub mod error;
 pub mod iff;

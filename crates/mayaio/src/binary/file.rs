@@ -1,0 +1,676 @@
+//! The structure of a Maya binary scene: header, nodes, selections, connections,
+//! relationships, each with the byte offsets of its chunks. Built in one pass of the
+//! generic walker ([`crate::iff::walk()`]); no value is decoded here.
+
+use std::ops::Range;
+
+use crate::error::{Diagnostic, Error, Location, Result, Severity};
+use crate::iff::header::RawHeader;
+use crate::iff::walk::{self, Chunk, Flow, GroupEnd, GroupStart, Visitor, WalkOptions};
+use crate::iff::{Tag, Width};
+
+use super::type_ids::TypeIds;
+use super::value::ChunkKind;
+
+/// What a node group is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NodeKind {
+    /// `createNode`: a `CREA` chunk.
+    Created,
+    /// `select -ne`: a `SLCT` chunk naming an existing (default) node.
+    Selected,
+}
+
+/// One node group (`createNode` or `select -ne`) and its attribute chunks.
+#[derive(Debug, Clone)]
+pub struct MbNode<'a> {
+    pub kind: NodeKind,
+    /// Offset of the group header.
+    pub offset: u64,
+    /// One past the group's last byte (before any padding).
+    pub end: u64,
+    /// The group type: the node type id (`SLCT` for selections).
+    pub type_id: Tag,
+    /// The `CREA` flags byte (0 for selections): bit 0 = `-s` (shared), see
+    /// [`MbNode::shared`].
+    pub flags: u8,
+    pub name: &'a [u8],
+    pub parent: Option<&'a [u8]>,
+    /// The UUID as Maya prints it (`rename -uid`), Maya 2016 and later.
+    pub uuid: Option<String>,
+    /// Offset of the `CREA` / `SLCT` chunk.
+    pub head_chunk: u64,
+    /// Indices into [`MbFile::chunk_offsets`] of this node's attribute chunks.
+    pub chunks: Range<u32>,
+}
+
+impl MbNode<'_> {
+    /// `createNode -s`: a shared node, created once across references.
+    pub fn shared(&self) -> bool {
+        self.kind == NodeKind::Created && self.flags & 0x01 != 0
+    }
+
+    /// The name as text (names are ASCII in practice; other bytes decode as Latin-1).
+    pub fn name_text(&self) -> String {
+        latin1(self.name)
+    }
+
+    pub fn parent_text(&self) -> Option<String> {
+        self.parent.map(latin1)
+    }
+}
+
+fn latin1(b: &[u8]) -> String {
+    match std::str::from_utf8(b) {
+        Ok(s) => s.to_string(),
+        Err(_) => b.iter().map(|&c| c as char).collect(),
+    }
+}
+
+/// One attribute chunk of a node: `plug NUL, flags, payload`.
+#[derive(Debug, Clone, Copy)]
+pub struct AttrChunk<'a> {
+    /// Offset of the chunk header.
+    pub offset: u64,
+    pub tag: Tag,
+    /// The plug as written (`t`, `uvst[0].uvsp[0:32]`); for `ATTR` chunks the
+    /// definition's type code.
+    pub plug: &'a [u8],
+    /// Bit 0x01 locked, 0x04 keyable, 0x08 the multi's size is written, 0x10 in the
+    /// channel box, 0x20 a value is written (see the module docs).
+    pub flags: u8,
+    pub payload: &'a [u8],
+    /// File offset of the payload.
+    pub payload_offset: u64,
+}
+
+impl<'a> AttrChunk<'a> {
+    pub fn kind(&self) -> ChunkKind {
+        ChunkKind::of(self.tag)
+    }
+
+    pub fn plug_text(&self) -> String {
+        latin1(self.plug)
+    }
+
+    pub fn locked(&self) -> bool {
+        self.flags & 0x01 != 0
+    }
+
+    pub fn keyable(&self) -> bool {
+        self.flags & 0x04 != 0
+    }
+
+    pub fn channel_box(&self) -> bool {
+        self.flags & 0x10 != 0
+    }
+}
+
+/// `connectAttr src dst [-na]` (a `CWFL` chunk).
+#[derive(Debug, Clone)]
+pub struct Connection<'a> {
+    pub offset: u64,
+    /// Bit 0: `-na` (next available).
+    pub flags: u8,
+    pub source: &'a [u8],
+    pub destination: &'a [u8],
+}
+
+impl Connection<'_> {
+    pub fn next_available(&self) -> bool {
+        self.flags & 0x01 != 0
+    }
+}
+
+/// `relationship "name" node plugs...` (a `RELA` chunk).
+#[derive(Debug, Clone)]
+pub struct Relationship<'a> {
+    pub offset: u64,
+    pub name: &'a [u8],
+    pub node: &'a [u8],
+    pub plugs: Vec<&'a [u8]>,
+}
+
+/// An extra DAG parent (`parent -add`): a `PRNT` chunk in a `PING` group.
+#[derive(Debug, Clone)]
+pub struct Instance<'a> {
+    pub offset: u64,
+    /// The `PRNT` flags byte as written.
+    pub flags: u8,
+    /// The instanced node, by DAG path (`|pCube1|pCubeShape1`).
+    pub child: &'a [u8],
+    /// The additional parent.
+    pub parent: &'a [u8],
+}
+
+/// The header group (`HEAD`) and the closing one.
+#[derive(Debug, Clone, Default)]
+pub struct Header<'a> {
+    /// Every header chunk in file order: tag, payload, offset of the chunk.
+    pub chunks: Vec<(Tag, &'a [u8], u64)>,
+}
+
+impl<'a> Header<'a> {
+    /// The text of the first chunk `tag` (without its NUL).
+    pub fn text(&self, tag: &[u8; 4]) -> Option<&'a [u8]> {
+        self.chunks
+            .iter()
+            .find(|c| &c.0 .0 == tag)
+            .map(|c| trim_nul(c.1))
+    }
+
+    /// `VERS`: the Maya version that saved the file (`2018`, `2016 Extension 2`).
+    pub fn version(&self) -> Option<String> {
+        self.text(b"VERS").map(latin1)
+    }
+
+    /// `fileInfo` pairs (`FINF`: key NUL value NUL).
+    pub fn file_info(&self) -> Vec<(&'a [u8], &'a [u8])> {
+        self.chunks
+            .iter()
+            .filter(|c| &c.0 .0 == b"FINF")
+            .map(|c| split_pair(c.1))
+            .collect()
+    }
+
+    /// `requires` records (`PLUG`: plug-in NUL version NUL [flags as MEL text NUL]).
+    pub fn requires(&self) -> Vec<Requires<'a>> {
+        self.chunks
+            .iter()
+            .filter(|c| &c.0 .0 == b"PLUG")
+            .map(|c| {
+                let mut parts = c.1.split(|&b| b == 0);
+                let plugin = parts.next().unwrap_or_default();
+                let version = parts.next().unwrap_or_default();
+                let flags = parts.next().unwrap_or_default();
+                Requires {
+                    plugin,
+                    version,
+                    flags,
+                }
+            })
+            .collect()
+    }
+
+    /// The linear, angular and time units (`LUNI`, `AUNI`, `TUNI`) as written.
+    pub fn units(&self) -> (Option<&'a [u8]>, Option<&'a [u8]>, Option<&'a [u8]>) {
+        (self.text(b"LUNI"), self.text(b"AUNI"), self.text(b"TUNI"))
+    }
+}
+
+/// One `requires` statement of the header.
+#[derive(Debug, Clone, Copy)]
+pub struct Requires<'a> {
+    pub plugin: &'a [u8],
+    pub version: &'a [u8],
+    /// `-nodeType "a" -dataType "b"` as MEL text (empty before Maya 2014).
+    pub flags: &'a [u8],
+}
+
+impl Requires<'_> {
+    /// The `-nodeType` names.
+    pub fn node_types(&self) -> Vec<String> {
+        quoted_after(self.flags, b"-nodeType")
+    }
+
+    /// The `-dataType` names.
+    pub fn data_types(&self) -> Vec<String> {
+        quoted_after(self.flags, b"-dataType")
+    }
+}
+
+fn quoted_after(text: &[u8], flag: &[u8]) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(i) = memchr::memmem::find(rest, flag) {
+        rest = &rest[i + flag.len()..];
+        let Some(q) = rest.iter().position(|&b| b == b'"') else {
+            break;
+        };
+        let after = &rest[q + 1..];
+        let Some(e) = after.iter().position(|&b| b == b'"') else {
+            break;
+        };
+        out.push(latin1(&after[..e]));
+        rest = &after[e..];
+    }
+    out
+}
+
+fn trim_nul(b: &[u8]) -> &[u8] {
+    match b.iter().position(|&c| c == 0) {
+        Some(i) => &b[..i],
+        None => b,
+    }
+}
+
+fn split_pair(b: &[u8]) -> (&[u8], &[u8]) {
+    match b.iter().position(|&c| c == 0) {
+        Some(i) => (&b[..i], trim_nul(&b[i + 1..])),
+        None => (b, &[]),
+    }
+}
+
+/// A parsed Maya binary scene: structure and offsets over borrowed bytes.
+#[derive(Debug, Clone)]
+pub struct MbFile<'a> {
+    data: &'a [u8],
+    width: Width,
+    pub header: Header<'a>,
+    /// The closing `HEAD` group's chunks (`OBJN`, `INCL`, `BCSZ`).
+    pub trailer: Header<'a>,
+    pub nodes: Vec<MbNode<'a>>,
+    /// Offsets of the attribute chunks of every node, node after node.
+    pub chunk_offsets: Vec<u64>,
+    pub connections: Vec<Connection<'a>>,
+    pub relationships: Vec<Relationship<'a>>,
+    /// `parent -add` instances (`FOR* PING` groups with a `PRNT` chunk).
+    pub instances: Vec<Instance<'a>>,
+    /// Top-level groups and chunks the reader does not interpret, kept by offset:
+    /// (offset, tag, group type).
+    pub other: Vec<(u64, Tag, Option<Tag>)>,
+    /// Things the reader met and could not interpret (unknown node type ids, chunks it
+    /// does not know), located; never errors.
+    pub problems: Vec<Diagnostic>,
+}
+
+impl<'a> MbFile<'a> {
+    /// Parses a Maya binary scene (already decompressed). Structural problems (a size
+    /// past its parent, a truncated header, a chunk outside a node) are located errors.
+    pub fn parse(data: &'a [u8]) -> Result<MbFile<'a>> {
+        MbFile::parse_with(data, TypeIds::builtin())
+    }
+
+    /// [`MbFile::parse`] with a node type table (to report unknown ids).
+    pub fn parse_with(data: &'a [u8], types: &TypeIds) -> Result<MbFile<'a>> {
+        if !super::is_mb(data) {
+            return Err(Error::format(
+                0,
+                "a Maya binary scene (FOR4/FOR8 group of type Maya)",
+                crate::error::describe_bytes(data.get(..20).unwrap_or(data)),
+            ));
+        }
+        let mut b = Builder {
+            file: MbFile {
+                data,
+                width: Width::Bits32,
+                header: Header::default(),
+                trailer: Header::default(),
+                nodes: Vec::new(),
+                chunk_offsets: Vec::new(),
+                connections: Vec::new(),
+                relationships: Vec::new(),
+                instances: Vec::new(),
+                other: Vec::new(),
+                problems: Vec::new(),
+            },
+            stack: Vec::new(),
+            seen_head: false,
+            error: None,
+            types,
+        };
+        let walked = walk::walk(data, &WalkOptions::default(), &mut b);
+        if let Some(e) = b.error {
+            return Err(e);
+        }
+        let mut file = b.file;
+        file.width = walked.width;
+        if let Some(open) = file.nodes.last() {
+            if open.chunks.end < file.chunk_offsets.len() as u32 {
+                // Cannot happen: every chunk is assigned to the open node.
+                return Err(Error::format(open.offset, "a node group", "stray chunks"));
+            }
+        }
+        Ok(file)
+    }
+
+    pub fn bytes(&self) -> &'a [u8] {
+        self.data
+    }
+
+    pub fn width(&self) -> Width {
+        self.width
+    }
+
+    /// True for 64-bit (`FOR8`, Maya 2014 and later) files.
+    pub fn is_64_bit(&self) -> bool {
+        self.width == Width::Bits64
+    }
+
+    /// The attribute chunks of a node.
+    pub fn chunks<'s>(&'s self, node: &'s MbNode<'a>) -> impl Iterator<Item = AttrChunk<'a>> + 's {
+        self.chunk_offsets[node.chunks.start as usize..node.chunks.end as usize]
+            .iter()
+            .filter_map(move |&off| self.chunk_at(off))
+    }
+
+    /// The attribute chunk whose header is at `offset`.
+    pub fn chunk_at(&self, offset: u64) -> Option<AttrChunk<'a>> {
+        let raw = RawHeader::read(self.data, offset as usize, self.width)?;
+        let start = offset as usize + self.width.header_len();
+        let end = start.checked_add(usize::try_from(raw.raw_size).ok()?)?;
+        let data = self.data.get(start..end)?;
+        Some(split_attr(raw.tag, offset, start as u64, data))
+    }
+
+    /// Node by name (first match).
+    pub fn node(&self, name: &str) -> Option<&MbNode<'a>> {
+        self.nodes.iter().find(|n| n.name == name.as_bytes())
+    }
+
+    /// The node type name of a node (`None` for unknown ids and selections).
+    pub fn type_name<'t>(&self, node: &MbNode<'_>, types: &'t TypeIds) -> Option<&'t str> {
+        match node.kind {
+            NodeKind::Created => types.name(node.type_id),
+            NodeKind::Selected => None,
+        }
+    }
+}
+
+/// Splits an attribute chunk's data into plug, flags and payload.
+fn split_attr(tag: Tag, offset: u64, data_offset: u64, data: &[u8]) -> AttrChunk<'_> {
+    let nul = data.iter().position(|&b| b == 0);
+    let (plug, flags, payload, poff) = match nul {
+        Some(i) if i + 1 < data.len() => (&data[..i], data[i + 1], &data[i + 2..], i + 2),
+        Some(i) => (&data[..i], 0, &data[i + 1..], i + 1),
+        None => (data, 0, &data[data.len()..], data.len()),
+    };
+    AttrChunk {
+        offset,
+        tag,
+        plug,
+        flags,
+        payload,
+        payload_offset: data_offset + poff as u64,
+    }
+}
+
+struct Frame {
+    type_tag: Tag,
+    node: Option<usize>,
+}
+
+struct Builder<'a, 't> {
+    file: MbFile<'a>,
+    stack: Vec<Frame>,
+    seen_head: bool,
+    error: Option<Error>,
+    types: &'t TypeIds,
+}
+
+impl<'a> Builder<'a, '_> {
+    fn warn(&mut self, code: &'static str, offset: u64, msg: String) {
+        if self.file.problems.len() < 1000 {
+            self.file
+                .problems
+                .push(Diagnostic::new(Severity::Warning, code, Location::at(offset), msg));
+        }
+    }
+
+    fn fail(&mut self, offset: u64, expected: &str, found: String) -> Flow {
+        self.error = Some(Error::format(offset, expected.to_string(), found));
+        Flow::Stop
+    }
+
+    /// `CREA`: flags, name NUL, [parent NUL], [16-byte UUID].
+    fn crea(&mut self, c: &Chunk<'a>, node: usize) -> Flow {
+        let d = c.data;
+        let Some((&flags, rest)) = d.split_first() else {
+            return self.fail(c.data_offset, "CREA flags and a node name", "an empty CREA chunk".into());
+        };
+        let Some(n) = rest.iter().position(|&b| b == 0) else {
+            return self.fail(c.data_offset + 1, "a NUL-terminated node name", "no NUL".into());
+        };
+        let name = &rest[..n];
+        let mut tail = &rest[n + 1..];
+        let mut uuid = None;
+        // Since Maya 2016 the last 16 bytes are the UUID (four little-endian words): after
+        // the parent's NUL, or alone when flag 0x80 says the node has no parent.
+        let has_uuid = match tail.len() {
+            16 => flags & 0x80 != 0,
+            n if n > 16 => tail[n - 17] == 0,
+            _ => false,
+        };
+        if has_uuid {
+            let u = &tail[tail.len() - 16..];
+            uuid = Some(uuid_text(u));
+            tail = &tail[..tail.len() - 16];
+        }
+        let parent = if tail.is_empty() {
+            None
+        } else {
+            Some(trim_nul(tail))
+        };
+        let n = &mut self.file.nodes[node];
+        n.flags = flags;
+        n.name = name;
+        n.parent = parent;
+        n.uuid = uuid;
+        n.head_chunk = c.header.offset;
+        Flow::Continue
+    }
+
+    fn connection(&mut self, c: &Chunk<'a>) {
+        let d = c.data;
+        match &c.header.tag.0 {
+            b"CWFL" => {
+                let Some((&flags, rest)) = d.split_first() else {
+                    self.warn("mb-bad-connection", c.header.offset, "empty CWFL chunk".into());
+                    return;
+                };
+                let mut parts = rest.split(|&b| b == 0);
+                let src = parts.next().unwrap_or_default();
+                let dst = parts.next().unwrap_or_default();
+                if src.is_empty() || dst.is_empty() {
+                    self.warn("mb-bad-connection", c.header.offset, "CWFL without source and destination".into());
+                    return;
+                }
+                self.file.connections.push(Connection {
+                    offset: c.header.offset,
+                    flags,
+                    source: src,
+                    destination: dst,
+                });
+            }
+            b"RELA" => match parse_rela(d) {
+                Some((name, node, plugs)) => self.file.relationships.push(Relationship {
+                    offset: c.header.offset,
+                    name,
+                    node,
+                    plugs,
+                }),
+                None => self.warn("mb-bad-relationship", c.header.offset, "RELA chunk that does not parse".into()),
+            },
+            _ => {
+                let t = c.header.tag;
+                self.warn("mb-unknown-chunk", c.header.offset, format!("chunk {t} in a connection group"));
+            }
+        }
+    }
+}
+
+/// `name NUL node NUL count u32 plug NUL ...`: the relationship name, the node, a
+/// big-endian count and that many plugs.
+fn parse_rela(d: &[u8]) -> Option<(&[u8], &[u8], Vec<&[u8]>)> {
+    let n = d.iter().position(|&b| b == 0)?;
+    let name = &d[..n];
+    let rest = d.get(n + 1..)?;
+    let m = rest.iter().position(|&b| b == 0)?;
+    let node = &rest[..m];
+    let rest = rest.get(m + 1..)?;
+    let count = u32::from_be_bytes(rest.get(..4)?.try_into().ok()?) as usize;
+    let mut plugs = Vec::with_capacity(count.min(rest.len()));
+    let mut r = &rest[4..];
+    for _ in 0..count {
+        let e = r.iter().position(|&b| b == 0).unwrap_or(r.len());
+        if e == 0 && r.is_empty() {
+            return None;
+        }
+        plugs.push(&r[..e]);
+        r = r.get(e + 1..).unwrap_or_default();
+    }
+    Some((name, node, plugs))
+}
+
+/// Maya's UUID text from its 16 stored bytes (four little-endian 32-bit words).
+pub fn uuid_text(u: &[u8]) -> String {
+    let w = |i: usize| u32::from_le_bytes([u[i], u[i + 1], u[i + 2], u[i + 3]]);
+    let (a, b, c, d) = (w(0), w(4), w(8), w(12));
+    format!(
+        "{:08X}-{:04X}-{:04X}-{:04X}-{:04X}{:08X}",
+        a,
+        b >> 16,
+        b & 0xffff,
+        c >> 16,
+        c & 0xffff,
+        d
+    )
+}
+
+impl<'a> Visitor<'a> for Builder<'a, '_> {
+    fn group_start(&mut self, g: &GroupStart) -> Flow {
+        let depth = self.stack.len();
+        let mut node = None;
+        if depth == 1 {
+            let t = g.type_tag;
+            if &t.0 == b"HEAD" {
+                // First HEAD is the header, a later one the trailer.
+            } else if &t.0 != b"CONS" && g.kind == crate::iff::GroupKind::Form {
+                let kind = if &t.0 == b"SLCT" {
+                    NodeKind::Selected
+                } else {
+                    NodeKind::Created
+                };
+                if kind == NodeKind::Created && self.types.get(t).is_none() {
+                    let shown = super::type_ids::describe(t, self.types);
+                    self.warn("mb-unknown-type-id", g.header.offset, format!("node type id {shown} is not in the type table; the node is kept as unknown"));
+                }
+                let start = self.file.chunk_offsets.len() as u32;
+                self.file.nodes.push(MbNode {
+                    kind,
+                    offset: g.header.offset,
+                    end: g.declared_end.unwrap_or(g.content_offset),
+                    type_id: t,
+                    flags: 0,
+                    name: &[],
+                    parent: None,
+                    uuid: None,
+                    head_chunk: 0,
+                    chunks: start..start,
+                });
+                node = Some(self.file.nodes.len() - 1);
+            } else if &t.0 != b"CONS" {
+                self.file.other.push((g.header.offset, g.header.tag, Some(t)));
+            }
+        } else if depth == 0 && &g.type_tag.0 != b"Maya" {
+            return self.fail(g.header.offset, "a Maya group", g.type_tag.text());
+        }
+        self.stack.push(Frame {
+            type_tag: g.type_tag,
+            node,
+        });
+        Flow::Continue
+    }
+
+    fn group_end(&mut self, g: &GroupEnd) -> Flow {
+        if let Some(f) = self.stack.pop() {
+            if &f.type_tag.0 == b"HEAD" && self.stack.len() == 1 {
+                self.seen_head = true;
+            }
+            if let Some(n) = f.node {
+                if self.file.nodes[n].head_chunk == 0 {
+                    let what = if self.file.nodes[n].kind == NodeKind::Selected { "SLCT" } else { "CREA" };
+                    return self.fail(g.start.header.offset, &format!("a node group starting with {what}"), "a group without it".into());
+                }
+            }
+        }
+        Flow::Continue
+    }
+
+    fn chunk(&mut self, c: &Chunk<'a>) -> Flow {
+        let depth = self.stack.len();
+        let frame = self.stack.last().map(|f| (f.type_tag, f.node));
+        match (depth, frame) {
+            (2, Some((t, None))) if &t.0 == b"HEAD" => {
+                let target = if self.seen_head {
+                    &mut self.file.trailer
+                } else {
+                    &mut self.file.header
+                };
+                target.chunks.push((c.header.tag, c.data, c.header.offset));
+            }
+            (2, Some((_, Some(n)))) => {
+                let node = &self.file.nodes[n];
+                if node.head_chunk == 0 {
+                    let tag = c.header.tag;
+                    match (node.kind, &tag.0) {
+                        (NodeKind::Created, b"CREA") => return self.crea(c, n),
+                        (NodeKind::Selected, b"SLCT") => {
+                            let nm = trim_nul(c.data);
+                            let node = &mut self.file.nodes[n];
+                            node.name = nm;
+                            node.head_chunk = c.header.offset;
+                            return Flow::Continue;
+                        }
+                        _ => {
+                            // Not a node: a `parent -add` group (PING/PRNT) or one the
+                            // reader does not know; kept by offset.
+                            let group = self.file.nodes.pop().map_or(0, |g| g.offset);
+                            let gtype = self.stack.last().map(|f| f.type_tag);
+                            if let Some(f) = self.stack.last_mut() {
+                                f.node = None;
+                            }
+                            if &tag.0 == b"PRNT" {
+                                let mut parts = c.data.get(1..).unwrap_or_default().split(|&b| b == 0);
+                                let child = parts.next().unwrap_or_default();
+                                let parent = parts.next().unwrap_or_default();
+                                self.file.instances.push(Instance {
+                                    offset: c.header.offset,
+                                    flags: c.data.first().copied().unwrap_or(0),
+                                    child,
+                                    parent,
+                                });
+                            } else {
+                                self.warn("mb-unknown-group", group, format!("group {} starting with chunk {tag}: kept, not interpreted", gtype.map(|t| t.text()).unwrap_or_default()));
+                            }
+                            self.file.other.push((group, Tag::new(b"FOR4"), gtype));
+                            return Flow::Continue;
+                        }
+                    }
+                }
+                self.file.chunk_offsets.push(c.header.offset);
+                self.file.nodes[n].chunks.end = self.file.chunk_offsets.len() as u32;
+            }
+            (3, Some((t, None))) if &t.0 == b"CONN" => self.connection(c),
+            (2, Some((t, None))) if &t.0 == b"PING" => {}
+            (1, _) => self.file.other.push((c.header.offset, c.header.tag, None)),
+            _ => {
+                let t = c.header.tag;
+                self.warn("mb-unknown-chunk", c.header.offset, format!("chunk {t} where the reader expects none"));
+            }
+        }
+        Flow::Continue
+    }
+
+    fn problem(&mut self, d: Diagnostic) -> Flow {
+        if d.severity == Severity::Error {
+            self.error = Some(Error::format(d.location.offset, "a well-formed Maya binary structure", d.message));
+            Flow::Stop
+        } else {
+            self.file.problems.push(d);
+            Flow::Continue
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uuid_words_are_little_endian() {
+        let b = [0x00, 0x79, 0xfa, 0xba, 0xb9, 0x9a, 0, 0, 0x2d, 0x4e, 0xa9, 0x5a, 0x29, 0x02, 0, 0];
+        assert_eq!(uuid_text(&b), "BAFA7900-0000-9AB9-5AA9-4E2D00000229");
+    }
+}

@@ -1,0 +1,342 @@
+//! Attribute values of a Maya binary scene: the chunk tag says how the payload is laid
+//! out, the attribute's definition (the schema, or the file's own `addAttr`) what the
+//! numbers mean, exactly as for an untyped `setAttr` in a `.ma` file. Values come back in
+//! the file's units (what `currentUnit` / `LUNI AUNI TUNI` say), like the ASCII reader's,
+//! so that a `.mb` and its `.ma` twin give equal [`Value`]s.
+//!
+//! Payload layouts (all big-endian), verified on the corpus pairs:
+//!
+//! | tag | payload |
+//! | --- | --- |
+//! | `DBLE` | f64 per value (bool, int, enum, float, time and doubles are all stored so) |
+//! | `DBL2` `DBL3` `DBL4` | 2, 3, 4 f64 per element |
+//! | `FLT2` `FLT3` | 2, 3 f32 per element |
+//! | `FLGS` | u32: the multi's size (`setAttr -s N` without a value) |
+//! | `STR ` | NUL-terminated string |
+//! | `STR#` | u32 count, NUL-terminated strings (`stringArray`) |
+//! | `I32#` | u32 count, i32 per value (`Int32Array`) |
+//! | `DBL#` | u32 count, f64 per value (`doubleArray`) |
+//! | `VEC#` | u32 count, 3 f64 per vector (`vectorArray`) |
+//! | `PNT#` | u32 count, 4 f64 per point (`pointArray`) |
+//! | `MATR` | 16 f64, row by row (`matrix`) |
+//! | `CMPD` | the numeric leaves of a compound element, f64 each |
+//! | `ATAL` | u32 count, then alias NUL plug NUL pairs (`attributeAlias`) |
+//! | `ATTR` | a dynamic attribute definition (`addAttr`): kept, decoded by [`crate::binary`] later |
+//! | `MESH` `NRBC` `NRBS` `CMP#` `SECR` `PRNT`, plug-in data ids | kept as opaque bytes |
+
+use crate::ascii::schema::{AttrDef, AttrKind, Schema, UnitKind};
+use crate::ascii::value::{AttributeAlias, EnumValue, Numeric, NumericKind, Opaque, PlugPath, Text, Value};
+use crate::error::{Error, Result};
+use crate::iff::Tag;
+use crate::units::Units;
+
+use super::file::AttrChunk;
+
+/// The payload layout a chunk tag names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub enum ChunkKind {
+    Doubles,
+    Double2,
+    Double3,
+    Double4,
+    Float2,
+    Float3,
+    Size,
+    String,
+    StringArray,
+    Int32Array,
+    DoubleArray,
+    VectorArray,
+    PointArray,
+    Matrix,
+    Compound,
+    AttributeAlias,
+    /// An `addAttr` definition.
+    Definition,
+    /// A layout kept as bytes (geometry, component lists, plug-in data ...).
+    Opaque,
+}
+
+impl ChunkKind {
+    pub fn of(tag: Tag) -> ChunkKind {
+        match &tag.0 {
+            b"DBLE" => ChunkKind::Doubles,
+            b"DBL2" => ChunkKind::Double2,
+            b"DBL3" => ChunkKind::Double3,
+            b"DBL4" => ChunkKind::Double4,
+            b"FLT2" => ChunkKind::Float2,
+            b"FLT3" => ChunkKind::Float3,
+            b"FLGS" => ChunkKind::Size,
+            b"STR " => ChunkKind::String,
+            b"STR#" => ChunkKind::StringArray,
+            b"I32#" => ChunkKind::Int32Array,
+            b"DBL#" => ChunkKind::DoubleArray,
+            b"VEC#" => ChunkKind::VectorArray,
+            b"PNT#" => ChunkKind::PointArray,
+            b"MATR" => ChunkKind::Matrix,
+            b"CMPD" => ChunkKind::Compound,
+            b"ATAL" => ChunkKind::AttributeAlias,
+            b"ATTR" => ChunkKind::Definition,
+            _ => ChunkKind::Opaque,
+        }
+    }
+
+    /// Every tag whose layout the reader decodes.
+    pub const DECODED: &'static [&'static [u8; 4]] = &[
+        b"DBLE", b"DBL2", b"DBL3", b"DBL4", b"FLT2", b"FLT3", b"FLGS", b"STR ", b"STR#", b"I32#",
+        b"DBL#", b"VEC#", b"PNT#", b"MATR", b"CMPD", b"ATAL",
+    ];
+}
+
+/// What decoding needs: the schema, the node's type, the file's units and code page.
+#[derive(Clone, Copy)]
+pub struct ValueContext<'a> {
+    pub schema: &'a Schema,
+    pub node_type: Option<&'a str>,
+    pub units: &'a Units,
+    pub encoding: &'static encoding_rs::Encoding,
+}
+
+/// A bounded big-endian reader over a payload; every failure names the payload offset.
+struct Reader<'a> {
+    data: &'a [u8],
+    pos: usize,
+    base: u64,
+}
+
+impl<'a> Reader<'a> {
+    fn err(&self, expected: &str) -> Error {
+        Error::format(
+            self.base + self.pos as u64,
+            expected.to_string(),
+            format!("{} bytes left in the chunk", self.data.len() - self.pos),
+        )
+    }
+
+    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8]> {
+        let end = self.pos.checked_add(n).filter(|&e| e <= self.data.len()).ok_or_else(|| self.err(what))?;
+        let s = &self.data[self.pos..end];
+        self.pos = end;
+        Ok(s)
+    }
+
+    fn u32(&mut self) -> Result<u32> {
+        let b = self.take(4, "a 32-bit count")?;
+        Ok(u32::from_be_bytes([b[0], b[1], b[2], b[3]]))
+    }
+
+    /// A count of items of `item` bytes each, checked against the bytes present so that
+    /// nothing is allocated for elements that are not there.
+    fn count(&mut self, item: usize, what: &str) -> Result<usize> {
+        let at = self.pos;
+        let n = self.u32()? as usize;
+        let left = self.data.len() - self.pos;
+        if item > 0 && n > left / item {
+            self.pos = at;
+            return Err(Error::format(
+                self.base + at as u64,
+                format!("a count of {what} that fits the chunk"),
+                format!("{n} declared, room for {} in {left} bytes", left / item),
+            ));
+        }
+        Ok(n)
+    }
+
+    fn cstr(&mut self) -> Result<&'a [u8]> {
+        let rest = &self.data[self.pos..];
+        let n = rest.iter().position(|&b| b == 0).ok_or_else(|| self.err("a NUL-terminated string"))?;
+        self.pos += n + 1;
+        Ok(&rest[..n])
+    }
+
+    fn rest(&self) -> &'a [u8] {
+        &self.data[self.pos..]
+    }
+}
+
+fn f64s(b: &[u8]) -> Vec<f64> {
+    b.chunks_exact(8)
+        .map(|c| f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+        .collect()
+}
+
+fn f32s(b: &[u8]) -> Vec<f64> {
+    b.chunks_exact(4)
+        .map(|c| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])))
+        .collect()
+}
+
+/// The attribute definition of a chunk's plug (schema or `dynamic`).
+pub fn definition<'a>(chunk: &AttrChunk<'_>, ctx: &ValueContext<'a>) -> Option<std::borrow::Cow<'a, AttrDef>> {
+    let plug = PlugPath::parse(&format!(".{}", chunk.plug_text())).ok()?;
+    let node_type = ctx.node_type?;
+    ctx.schema.attribute(node_type, &plug.names()).map(std::borrow::Cow::Borrowed)
+}
+
+/// Internal units (cm, radians, seconds) to the file's, for one unit kind.
+fn to_file(u: UnitKind, units: &Units) -> f64 {
+    1.0 / u.factor(units)
+}
+
+/// Decodes a chunk's value. `Ok(None)` for chunks that carry no value (`FLGS`: only the
+/// multi's size, which [`size`] gives). Errors are located at the payload byte.
+pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Value>> {
+    let mut r = Reader {
+        data: chunk.payload,
+        pos: 0,
+        base: chunk.payload_offset,
+    };
+    // Flag 0x08 with a bare 32-bit payload: only the multi's size (`setAttr -s N`).
+    if chunk.flags & 0x08 != 0 && chunk.payload.len() == 4 {
+        return Ok(None);
+    }
+    let def = definition(chunk, ctx);
+    let unit = def.as_ref().map_or(UnitKind::None, |d| d.unit);
+    let k = to_file(unit, ctx.units);
+    let text = |b: &[u8]| Text::new(b.to_vec(), ctx.encoding);
+    Ok(Some(match chunk.kind() {
+        ChunkKind::Size => return Ok(None),
+        ChunkKind::Doubles => {
+            let v = f64s(chunk.payload);
+            if chunk.payload.len() % 8 != 0 {
+                return Err(r.err("a whole number of doubles"));
+            }
+            match (v.as_slice(), def.as_deref()) {
+                ([x], Some(d)) => scalar(*x, d, k),
+                ([x], None) => Value::Untyped(vec![*x]),
+                (_, Some(d)) if d.unit != UnitKind::None => Value::Untyped(v.iter().map(|x| x * k).collect()),
+                _ => Value::Untyped(v),
+            }
+        }
+        kind @ (ChunkKind::Double2 | ChunkKind::Double3 | ChunkKind::Double4 | ChunkKind::Float2 | ChunkKind::Float3) => {
+            let (n, nk, floats) = match kind {
+                ChunkKind::Double2 => (2, NumericKind::Double2, false),
+                ChunkKind::Double3 => (3, NumericKind::Double3, false),
+                ChunkKind::Double4 => (4, NumericKind::Double4, false),
+                ChunkKind::Float2 => (2, NumericKind::Float2, true),
+                _ => (3, NumericKind::Float3, true),
+            };
+            let width = if floats { 4 } else { 8 };
+            if chunk.payload.len() % (n * width) != 0 {
+                return Err(r.err(&format!("a whole number of {}", nk.name())));
+            }
+            let mut v = if floats { f32s(chunk.payload) } else { f64s(chunk.payload) };
+            if unit != UnitKind::None {
+                for x in v.iter_mut() {
+                    *x *= k;
+                }
+            }
+            // The schema may name the exact compound type (long3 stored as doubles ...).
+            let nk = def
+                .as_deref()
+                .and_then(|d| NumericKind::parse(&d.type_name))
+                .filter(|d| d.len() == n)
+                .unwrap_or(nk);
+            if v.len() == n {
+                let mut values = [0.0; 4];
+                values[..n].copy_from_slice(&v);
+                Value::Numeric(Numeric { kind: nk, values, unit })
+            } else {
+                Value::Untyped(v)
+            }
+        }
+        ChunkKind::String => Value::String(text(r.cstr()?)),
+        ChunkKind::StringArray => {
+            let n = r.count(1, "strings")?;
+            let mut out = Vec::with_capacity(n);
+            for _ in 0..n {
+                out.push(text(r.cstr()?));
+            }
+            Value::StringArray(out)
+        }
+        ChunkKind::Int32Array => {
+            let n = r.count(4, "Int32Array values")?;
+            let b = r.take(n * 4, "Int32Array values")?;
+            Value::Int32Array(b.chunks_exact(4).map(|c| i32::from_be_bytes([c[0], c[1], c[2], c[3]])).collect())
+        }
+        ChunkKind::DoubleArray => {
+            let n = r.count(8, "doubleArray values")?;
+            Value::DoubleArray(f64s(r.take(n * 8, "doubleArray values")?))
+        }
+        ChunkKind::VectorArray => {
+            let n = r.count(24, "vectorArray vectors")?;
+            Value::VectorArray(f64s(r.take(n * 24, "vectorArray vectors")?))
+        }
+        ChunkKind::PointArray => {
+            let n = r.count(32, "pointArray points")?;
+            Value::PointArray(f64s(r.take(n * 32, "pointArray points")?))
+        }
+        ChunkKind::Matrix => {
+            let v = f64s(r.take(128, "16 matrix doubles")?);
+            let mut m = [0.0; 16];
+            m.copy_from_slice(&v);
+            Value::Matrix(Box::new(m))
+        }
+        ChunkKind::Compound => {
+            if chunk.payload.len() % 8 != 0 {
+                return Err(r.err("a whole number of doubles"));
+            }
+            Value::Untyped(f64s(chunk.payload))
+        }
+        ChunkKind::AttributeAlias => {
+            let n = r.count(4, "alias pairs")?;
+            let mut pairs = Vec::with_capacity(n / 2);
+            for _ in 0..n / 2 {
+                let a = r.cstr()?;
+                let p = r.cstr()?;
+                pairs.push((text(a), text(p)));
+            }
+            Value::AttributeAlias(alias(pairs))
+        }
+        ChunkKind::Definition | ChunkKind::Opaque => Value::Opaque(Box::new(Opaque {
+            type_name: data_type_name(chunk.tag),
+            raw: r.rest().to_vec(),
+        })),
+    }))
+}
+
+fn alias(pairs: Vec<(Text, Text)>) -> AttributeAlias {
+    AttributeAlias { pairs }
+}
+
+/// The Maya data type a chunk tag holds, for opaque values.
+pub fn data_type_name(tag: Tag) -> String {
+    match &tag.0 {
+        b"MESH" => "mesh".into(),
+        b"NRBC" => "nurbsCurve".into(),
+        b"NRBS" => "nurbsSurface".into(),
+        b"CMP#" => "componentList".into(),
+        b"ATTR" => "addAttr".into(),
+        _ if tag.is_valid() => tag.text().trim_end().to_string(),
+        _ => tag.hex(),
+    }
+}
+
+fn scalar(x: f64, d: &AttrDef, k: f64) -> Value {
+    match d.kind {
+        AttrKind::Bool => Value::Bool(x != 0.0),
+        AttrKind::Int => Value::Int(x as i64),
+        AttrKind::Enum => {
+            let index = x as i64;
+            Value::Enum(EnumValue {
+                index,
+                name: d.enum_name(index).map(str::to_string),
+            })
+        }
+        AttrKind::Float => Value::Float {
+            value: if d.unit == UnitKind::None { x } else { x * k },
+            unit: d.unit,
+        },
+        _ => Value::Untyped(vec![x]),
+    }
+}
+
+/// The multi's size of a `FLGS` chunk (`setAttr -s N`).
+pub fn size(chunk: &AttrChunk<'_>) -> Option<u32> {
+    let p = chunk.payload;
+    (chunk.kind() == ChunkKind::Size || chunk.flags & 0x08 != 0)
+        .then(|| p.get(..4))
+        .flatten()
+        .map(|b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]))
+}

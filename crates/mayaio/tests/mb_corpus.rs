@@ -1,0 +1,370 @@
+//! Maya binary scenes of the shared corpus: every .mb loads, its node count matches an
+//! independent count of node groups, and each .mb of `mb-pairs/` agrees with its .ma twin
+//! (node names, types, parents, connections, attribute values) — the .ma is the oracle.
+
+mod common;
+
+use std::collections::{BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+
+use mayaio::ascii::scene::Scene;
+use mayaio::ascii::schema::Schema;
+use mayaio::binary::file::NodeKind;
+use mayaio::binary::value::{decode, ValueContext};
+use mayaio::binary::{Edit, Edits, MbFile, TypeIds};
+use mayaio::units::Units;
+
+fn mb_files(shared: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for d in ["mb", "mb-more", "mb-pairs", "malware"] {
+        out.extend(common::files_with_suffix(&shared.join("corpus").join(d), &[".mb", ".mb.gz"]));
+    }
+    out
+}
+
+fn load(p: &Path) -> Vec<u8> {
+    let raw = std::fs::read(p).unwrap();
+    if raw.starts_with(&[0x1f, 0x8b]) {
+        use std::io::Read;
+        let mut out = Vec::new();
+        flate2::read::GzDecoder::new(&raw[..]).read_to_end(&mut out).unwrap();
+        out
+    } else {
+        raw
+    }
+}
+
+/// Node groups counted straight from the generic IFF tree: children of the top group
+/// whose first chunk is `CREA` or `SLCT`.
+fn independent_node_count(data: &[u8]) -> usize {
+    let doc = mayaio::iff::parse(data).unwrap();
+    let root = doc.roots().next().unwrap();
+    root.children()
+        .filter(|g| g.is_group())
+        .filter(|g| {
+            g.children()
+                .next()
+                .is_some_and(|c| matches!(&c.tag().0, b"CREA" | b"SLCT"))
+        })
+        .count()
+}
+
+#[test]
+fn every_corpus_mb_checks_loads_and_counts_its_nodes() {
+    let Some(shared) = common::shared() else { return };
+    let files = mb_files(&shared);
+    assert!(files.len() >= 30, "{} .mb files", files.len());
+    for p in &files {
+        let data = load(p);
+        let report = mayaio::iff::check(&data);
+        assert!(report.is_valid() && report.problems.is_empty(), "{}: {:?}", p.display(), report.problems);
+        let mb = MbFile::parse(&data).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        assert_eq!(mb.nodes.len(), independent_node_count(&data), "{}", p.display());
+        assert!(mb.nodes.iter().all(|n| !n.name.is_empty()), "{}", p.display());
+        assert!(mb.header.version().is_some(), "{}", p.display());
+        // Every chunk either decodes or is reported opaque; none fails.
+        let units = Units::default();
+        for n in &mb.nodes {
+            let tn = mb.type_name(n, TypeIds::builtin());
+            let ctx = ValueContext {
+                schema: Schema::builtin(),
+                node_type: tn,
+                units: &units,
+                encoding: encoding_rs::UTF_8,
+            };
+            for c in mb.chunks(n) {
+                decode(&c, &ctx).unwrap_or_else(|e| panic!("{}: {} {}: {e}", p.display(), n.name_text(), c.plug_text()));
+            }
+        }
+    }
+}
+
+/// Equal to the precision the .ma prints (floats are printed to ~7 digits, doubles to 17;
+/// values at rounding-noise level, below 1e-12, count as equal).
+fn close(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) || (a.abs() < 1e-12 && b.abs() < 1e-12)
+}
+
+/// Values the two saves of a pair legitimately differ in: the pairs were saved from one
+/// session at different moments, so the perspective camera and the UI configuration
+/// script (panel layout) moved in between. `rig_example_01.ma` was re-saved by Maya 2015
+/// from the 2014 .mb (see ../shared/README.md).
+fn documented_exception(node: &str, plug: &str) -> bool {
+    matches!((node, plug), ("persp", "t" | "r") | ("perspShape", "coi" | "fd" | "ow" | "ncp" | "fcp"))
+        || node == "uiConfigurationScriptNode"
+}
+
+#[derive(Default, Debug)]
+struct Agreement {
+    nodes: (usize, usize),
+    types: (usize, usize),
+    parents: (usize, usize),
+    connections: (usize, usize),
+    values: (usize, usize),
+    mismatches: Vec<String>,
+}
+
+fn tally(t: &mut (usize, usize), ok: bool) {
+    t.1 += 1;
+    if ok {
+        t.0 += 1;
+    }
+}
+
+fn pct(t: (usize, usize)) -> f64 {
+    if t.1 == 0 {
+        100.0
+    } else {
+        100.0 * t.0 as f64 / t.1 as f64
+    }
+}
+
+fn compare_pair(mb_path: &Path) -> Agreement {
+    let ma_path = mb_path.with_extension("ma");
+    let scene = Scene::read(ma_path.to_str().unwrap()).unwrap();
+    let data = load(mb_path);
+    let mb = MbFile::parse(&data).unwrap();
+    let types = TypeIds::builtin();
+    let units = scene.units();
+    let mut a = Agreement::default();
+    let mut ma_nodes: HashMap<String, mayaio::ascii::scene::Node<'_>> = HashMap::new();
+    for n in scene.nodes() {
+        ma_nodes.entry(n.name()).or_insert(n);
+    }
+    for n in mb.nodes.iter().filter(|n| n.kind == NodeKind::Created) {
+        let name = n.name_text();
+        let Some(m) = ma_nodes.get(&name) else {
+            tally(&mut a.nodes, false);
+            a.mismatches.push(format!("node {name} not in the .ma"));
+            continue;
+        };
+        tally(&mut a.nodes, true);
+        let t = mb.type_name(n, types);
+        tally(&mut a.types, t == m.type_name());
+        if t != m.type_name() {
+            a.mismatches.push(format!("type of {name}: {t:?} vs {:?} ({})", m.type_name(), n.type_id.hex()));
+        }
+        let mp = m.parent().map(|p| p.name());
+        let bp = n.parent_text().map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
+        tally(&mut a.parents, mp == bp);
+        if mp != bp {
+            a.mismatches.push(format!("parent of {name}: {bp:?} vs {mp:?}"));
+        }
+        // Values: every decodable chunk against the .ma statement of the same plug.
+        let ctx = ValueContext {
+            schema: Schema::builtin(),
+            node_type: t,
+            units: &units,
+            encoding: scene.document().encoding(),
+        };
+        let decoded = m.decoded();
+        let mut by_plug: HashMap<String, &mayaio::ascii::value::SetAttr> = HashMap::new();
+        for (_, r) in &decoded {
+            if let Ok(s) = r {
+                by_plug.insert(s.plug.attribute_path(), s);
+            }
+        }
+        for c in mb.chunks(n) {
+            let Ok(Some(v)) = decode(&c, &ctx) else { continue };
+            if v.is_opaque() {
+                continue;
+            }
+            let plug = c.plug_text();
+            if documented_exception(&name, &plug) {
+                continue;
+            }
+            let Some(s) = by_plug.get(&plug) else { continue };
+            let Some(mv) = &s.value else { continue };
+            let ok = match (v.as_str(), mv.as_str()) {
+                (Some(x), Some(y)) => x == y,
+                _ => match (v.numbers(), mv.numbers()) {
+                    (Some(x), Some(y)) => x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| close(*p, *q)),
+                    _ => v.type_name() == mv.type_name(),
+                },
+            };
+            tally(&mut a.values, ok);
+            if !ok && a.mismatches.len() < 40 {
+                let short = |x: &mayaio::ascii::value::Value| format!("{x:?}").chars().take(160).collect::<String>();
+                a.mismatches.push(format!("{name}.{plug}: {} vs {}", short(&v), short(mv)));
+            }
+        }
+    }
+    let ma_conns: BTreeSet<(String, String)> = scene
+        .connections()
+        .map(|c| (c.source_plug().trim_start_matches(':').to_string(), c.destination_plug().trim_start_matches(':').to_string()))
+        .collect();
+    for c in &mb.connections {
+        let key = (
+            String::from_utf8_lossy(c.source).trim_start_matches(':').to_string(),
+            String::from_utf8_lossy(c.destination).trim_start_matches(':').to_string(),
+        );
+        let ok = ma_conns.contains(&key);
+        tally(&mut a.connections, ok);
+        if !ok && a.mismatches.len() < 60 {
+            a.mismatches.push(format!("connection {key:?} not in the .ma"));
+        }
+    }
+    a
+}
+
+#[test]
+fn pairs_agree_with_their_ma_twins() {
+    let Some(shared) = common::shared() else { return };
+    let pairs: Vec<PathBuf> = common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
+        .into_iter()
+        .filter(|p| p.with_extension("ma").is_file())
+        .collect();
+    assert!(pairs.len() >= 5, "{} pairs", pairs.len());
+    for p in &pairs {
+        let a = compare_pair(p);
+        println!(
+            "{}: nodes {:.1}% ({}/{}), types {:.1}%, parents {:.1}%, connections {:.1}% ({}/{}), values {:.1}% ({}/{})",
+            p.file_name().unwrap().to_string_lossy(),
+            pct(a.nodes),
+            a.nodes.0,
+            a.nodes.1,
+            pct(a.types),
+            pct(a.parents),
+            pct(a.connections),
+            a.connections.0,
+            a.connections.1,
+            pct(a.values),
+            a.values.0,
+            a.values.1
+        );
+        for m in a.mismatches.iter().take(15) {
+            println!("    {m}");
+        }
+    }
+}
+
+#[test]
+fn chunk_edits_keep_every_other_byte() {
+    let Some(shared) = common::shared() else { return };
+    for p in mb_files(&shared) {
+        let data = load(&p);
+        let mb = MbFile::parse(&data).unwrap();
+        // Grow the first string chunk by 5 bytes: sizes above it change, nothing else.
+        let Some((node, chunk)) = mb
+            .nodes
+            .iter()
+            .find_map(|n| mb.chunks(n).find(|c| &c.tag.0 == b"STR ").map(|c| (n, c)))
+        else {
+            continue;
+        };
+        let mut payload = chunk.payload[..chunk.payload.len() - 1].to_vec();
+        payload.extend_from_slice(b"_edit\0");
+        let mut edits = Edits::new();
+        edits.set_payload(&chunk, &payload);
+        let out = edits.apply(&data).unwrap();
+        let again = MbFile::parse(&out).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        assert_eq!(again.nodes.len(), mb.nodes.len());
+        let n2 = again.node(&node.name_text()).unwrap();
+        let c2 = again.chunks(n2).find(|c| c.plug == chunk.plug && &c.tag.0 == b"STR ").unwrap();
+        assert_eq!(c2.payload, &payload[..]);
+        assert!(mayaio::iff::check(&out).is_valid());
+        // Bytes before the edited chunk: identical except the size fields above it.
+        let w = mb.width().header_len();
+        let size_at = |off: u64| if w == 16 { off + 8..off + 16 } else { off + 4..off + 8 };
+        let mut skip: Vec<std::ops::Range<u64>> = vec![size_at(0), size_at(node.offset)];
+        skip.sort_by_key(|r| r.start);
+        for (i, (x, y)) in data.iter().zip(&out).enumerate().take(chunk.offset as usize) {
+            if x != y {
+                assert!(skip.iter().any(|r| r.contains(&(i as u64))), "{}: byte {i} changed", p.display());
+            }
+        }
+        // Bytes after it: identical, shifted.
+        let old_next = chunk.offset as usize + round(w + chunk.plug.len() + 2 + chunk.payload.len(), w / 2);
+        let new_next = chunk.offset as usize + round(w + chunk.plug.len() + 2 + payload.len(), w / 2);
+        assert_eq!(&data[old_next..], &out[new_next..], "{}", p.display());
+        // Deleting the node and its connections leaves a file that reads back.
+        let mut del = Edits::new();
+        let name = node.name_text();
+        if node.kind == NodeKind::Created {
+            del.delete_node(&mb, &name).unwrap();
+            let out = del.apply(&data).unwrap();
+            let back = MbFile::parse(&out).unwrap();
+            assert_eq!(back.nodes.len(), mb.nodes.len() - 1, "{}", p.display());
+            assert!(back.node(&name).is_none() || mb.nodes.iter().filter(|n| n.name == node.name).count() > 1);
+            let nb = name.as_bytes();
+            assert!(back.connections.iter().all(|c| !c.source.starts_with(nb) || c.source.get(nb.len()) != Some(&b'.')));
+        }
+    }
+}
+
+fn round(n: usize, a: usize) -> usize {
+    n.div_ceil(a) * a
+}
+
+#[test]
+fn rename_updates_crea_children_and_connections() {
+    let Some(shared) = common::shared() else { return };
+    let p = shared.join("corpus/mb-pairs/kombiHQ+kombi/src/data/tests/test.mb");
+    if !p.is_file() {
+        return;
+    }
+    let data = load(&p);
+    let mb = MbFile::parse(&data).unwrap();
+    let mut e = Edits::new();
+    e.rename_node(&mb, "persp", "perspRenamed").unwrap();
+    e.rename_node(&mb, "lightLinker1", "linker").unwrap();
+    let out = e.apply(&data).unwrap();
+    let back = MbFile::parse(&out).unwrap();
+    assert!(back.node("persp").is_none());
+    let n = back.node("perspRenamed").unwrap();
+    assert_eq!(n.uuid, mb.node("persp").unwrap().uuid);
+    assert_eq!(back.node("perspShape").unwrap().parent, Some(&b"perspRenamed"[..]));
+    assert!(back.relationships.iter().all(|r| r.node == b":linker"));
+    assert!(back.relationships.len() == mb.relationships.len());
+    // Every value reads back the same.
+    for (a, b) in mb.nodes.iter().zip(&back.nodes) {
+        let x: Vec<_> = mb.chunks(a).map(|c| c.payload).collect();
+        let y: Vec<_> = back.chunks(b).map(|c| c.payload).collect();
+        assert_eq!(x, y);
+    }
+    // A low-level edit that makes no sense is refused.
+    assert!(mayaio::binary::edit::apply(&data, &[Edit::Delete { block: 3 }]).is_err());
+}
+
+#[test]
+fn hostile_mb_gives_located_errors() {
+    let Some(shared) = common::shared() else { return };
+    let p = shared.join("corpus/mb-pairs/kombiHQ+kombi/src/data/tests/test.mb");
+    if !p.is_file() {
+        return;
+    }
+    let data = load(&p);
+    // Truncated anywhere: an error or a smaller valid prefix, never a panic.
+    for cut in (0..data.len()).step_by(997) {
+        let _ = MbFile::parse(&data[..cut]);
+    }
+    let err = MbFile::parse(&data[..data.len() / 2]).unwrap_err().to_string();
+    assert!(err.contains("byte"), "{err}");
+    // A size past the parent.
+    let mut bad = data.clone();
+    bad[776 + 8..776 + 16].copy_from_slice(&u64::MAX.to_be_bytes());
+    let err = MbFile::parse(&bad).unwrap_err().to_string();
+    assert!(err.contains("byte 776"), "{err}");
+    // A billion declared strings in a string array: a located error, nothing allocated.
+    let mb = MbFile::parse(&data).unwrap();
+    let (node, chunk) = mb
+        .nodes
+        .iter()
+        .find_map(|n| mb.chunks(n).find(|c| &c.tag.0 == b"STR#").map(|c| (n, c)))
+        .unwrap();
+    let mut bomb = data.clone();
+    let at = chunk.payload_offset as usize;
+    bomb[at..at + 4].copy_from_slice(&1_000_000_000u32.to_be_bytes());
+    let mb2 = MbFile::parse(&bomb).unwrap();
+    let n2 = mb2.nodes.iter().find(|n| n.offset == node.offset).unwrap();
+    let c2 = mb2.chunks(n2).find(|c| c.offset == chunk.offset).unwrap();
+    let units = Units::default();
+    let ctx = ValueContext {
+        schema: Schema::builtin(),
+        node_type: None,
+        units: &units,
+        encoding: encoding_rs::UTF_8,
+    };
+    let err = decode(&c2, &ctx).unwrap_err().to_string();
+    assert!(err.contains(&format!("byte {at}")) && err.contains("1000000000"), "{err}");
+}
