@@ -262,7 +262,8 @@ def test_cli_maya_files_with_type_id_groups() -> None:
     """Node groups typed by binary type ids (plug-in nodes) pass `iff check` in every
     corpus .mb, and `iff tree` shows them as hex with the type name when known."""
     corpus = shared_path("corpus")
-    files = [p for d in ("mb", "mb-more", "mb-pairs", "malware") for p in sorted(corpus.glob(f"{d}/**/*.mb"))]
+    dirs = ("mb", "mb-more", "mb-pairs", "malware")
+    files = [p for d in dirs for p in sorted(corpus.glob(f"{d}/**/*.mb"))]
     assert len(files) >= 30
     r = run_mayaio("iff", "check", *files)
     assert (r.returncode, r.stderr) == (0, b"")

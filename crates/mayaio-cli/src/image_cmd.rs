@@ -71,7 +71,8 @@ pub enum CompressionChoice {
 }
 
 /// Convert between Maya IFF and PNG, TIFF, OpenEXR, PPM/PGM and JPEG (formats by
-/// content and by extension). Z becomes an EXR float channel named Z; rows stay top-down.
+/// content and by extension), or a Maya binary scene to Maya ASCII (`scene.mb scene.ma`).
+/// Z becomes an EXR float channel named Z; rows stay top-down.
 #[derive(Args, Debug)]
 pub struct ConvertArgs {
     /// Input picture (IFF, PNG, TIFF, EXR, PPM/PGM, JPEG).
@@ -466,6 +467,10 @@ fn view(ctx: &Ctx, name: &str, output: Option<String>, range: Option<(f64, f64)>
 }
 
 pub fn convert_cmd(ctx: &Ctx, args: ConvertArgs) -> CmdResult {
+    // Scenes: .mb -> .ma (dispatch by the output's kind).
+    if crate::mb_cmd::wants_scene(&args.output, args.format.as_deref()) {
+        return crate::mb_cmd::mb_to_ma(ctx, &args.input, &args.output, args.json);
+    }
     let format = match &args.format {
         Some(f) => Some(FileFormat::parse(f).ok_or_else(|| {
             Failure::Usage(format!(

@@ -8,6 +8,7 @@ mod ascii_cmd;
 mod common;
 mod iff_cmd;
 mod image_cmd;
+mod mb_cmd;
 mod scene_cmd;
 
 use std::ffi::OsString;

@@ -17,7 +17,10 @@ use mayaio::units::Units;
 fn mb_files(shared: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     for d in ["mb", "mb-more", "mb-pairs", "malware"] {
-        out.extend(common::files_with_suffix(&shared.join("corpus").join(d), &[".mb", ".mb.gz"]));
+        out.extend(common::files_with_suffix(
+            &shared.join("corpus").join(d),
+            &[".mb", ".mb.gz"],
+        ));
     }
     out
 }
@@ -27,7 +30,9 @@ fn load(p: &Path) -> Vec<u8> {
     if raw.starts_with(&[0x1f, 0x8b]) {
         use std::io::Read;
         let mut out = Vec::new();
-        flate2::read::GzDecoder::new(&raw[..]).read_to_end(&mut out).unwrap();
+        flate2::read::GzDecoder::new(&raw[..])
+            .read_to_end(&mut out)
+            .unwrap();
         out
     } else {
         raw
@@ -51,16 +56,32 @@ fn independent_node_count(data: &[u8]) -> usize {
 
 #[test]
 fn every_corpus_mb_checks_loads_and_counts_its_nodes() {
-    let Some(shared) = common::shared() else { return };
+    let Some(shared) = common::shared() else {
+        return;
+    };
     let files = mb_files(&shared);
     assert!(files.len() >= 30, "{} .mb files", files.len());
     for p in &files {
         let data = load(p);
         let report = mayaio::iff::check(&data);
-        assert!(report.is_valid() && report.problems.is_empty(), "{}: {:?}", p.display(), report.problems);
+        assert!(
+            report.is_valid() && report.problems.is_empty(),
+            "{}: {:?}",
+            p.display(),
+            report.problems
+        );
         let mb = MbFile::parse(&data).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        assert_eq!(mb.nodes.len(), independent_node_count(&data), "{}", p.display());
-        assert!(mb.nodes.iter().all(|n| !n.name.is_empty()), "{}", p.display());
+        assert_eq!(
+            mb.nodes.len(),
+            independent_node_count(&data),
+            "{}",
+            p.display()
+        );
+        assert!(
+            mb.nodes.iter().all(|n| !n.name.is_empty()),
+            "{}",
+            p.display()
+        );
         assert!(mb.header.version().is_some(), "{}", p.display());
         // Every chunk either decodes or is reported opaque; none fails.
         let units = Units::default();
@@ -73,7 +94,9 @@ fn every_corpus_mb_checks_loads_and_counts_its_nodes() {
                 encoding: encoding_rs::UTF_8,
             };
             for c in mb.chunks(n) {
-                decode(&c, &ctx).unwrap_or_else(|e| panic!("{}: {} {}: {e}", p.display(), n.name_text(), c.plug_text()));
+                decode(&c, &ctx).unwrap_or_else(|e| {
+                    panic!("{}: {} {}: {e}", p.display(), n.name_text(), c.plug_text())
+                });
             }
         }
     }
@@ -90,8 +113,10 @@ fn close(a: f64, b: f64) -> bool {
 /// script (panel layout) moved in between. `rig_example_01.ma` was re-saved by Maya 2015
 /// from the 2014 .mb (see ../shared/README.md).
 fn documented_exception(node: &str, plug: &str) -> bool {
-    matches!((node, plug), ("persp", "t" | "r") | ("perspShape", "coi" | "fd" | "ow" | "ncp" | "fcp"))
-        || node == "uiConfigurationScriptNode"
+    matches!(
+        (node, plug),
+        ("persp", "t" | "r") | ("perspShape", "coi" | "fd" | "ow" | "ncp" | "fcp")
+    ) || node == "uiConfigurationScriptNode"
 }
 
 #[derive(Default, Debug)]
@@ -142,13 +167,20 @@ fn compare_pair(mb_path: &Path) -> Agreement {
         let t = mb.type_name(n, types);
         tally(&mut a.types, t == m.type_name());
         if t != m.type_name() {
-            a.mismatches.push(format!("type of {name}: {t:?} vs {:?} ({})", m.type_name(), n.type_id.hex()));
+            a.mismatches.push(format!(
+                "type of {name}: {t:?} vs {:?} ({})",
+                m.type_name(),
+                n.type_id.hex()
+            ));
         }
         let mp = m.parent().map(|p| p.name());
-        let bp = n.parent_text().map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
+        let bp = n
+            .parent_text()
+            .map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
         tally(&mut a.parents, mp == bp);
         if mp != bp {
-            a.mismatches.push(format!("parent of {name}: {bp:?} vs {mp:?}"));
+            a.mismatches
+                .push(format!("parent of {name}: {bp:?} vs {mp:?}"));
         }
         // Values: every decodable chunk against the .ma statement of the same plug.
         let ctx = ValueContext {
@@ -165,7 +197,9 @@ fn compare_pair(mb_path: &Path) -> Agreement {
             }
         }
         for c in mb.chunks(n) {
-            let Ok(Some(v)) = decode(&c, &ctx) else { continue };
+            let Ok(Some(v)) = decode(&c, &ctx) else {
+                continue;
+            };
             if v.is_opaque() {
                 continue;
             }
@@ -173,35 +207,52 @@ fn compare_pair(mb_path: &Path) -> Agreement {
             if documented_exception(&name, &plug) {
                 continue;
             }
-            let Some(s) = by_plug.get(&plug) else { continue };
+            let Some(s) = by_plug.get(&plug) else {
+                continue;
+            };
             let Some(mv) = &s.value else { continue };
             let ok = match (v.as_str(), mv.as_str()) {
                 (Some(x), Some(y)) => x == y,
                 _ => match (v.numbers(), mv.numbers()) {
-                    (Some(x), Some(y)) => x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| close(*p, *q)),
+                    (Some(x), Some(y)) => {
+                        x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| close(*p, *q))
+                    }
                     _ => v.type_name() == mv.type_name(),
                 },
             };
             tally(&mut a.values, ok);
             if !ok && a.mismatches.len() < 40 {
-                let short = |x: &mayaio::ascii::value::Value| format!("{x:?}").chars().take(160).collect::<String>();
-                a.mismatches.push(format!("{name}.{plug}: {} vs {}", short(&v), short(mv)));
+                let short = |x: &mayaio::ascii::value::Value| {
+                    format!("{x:?}").chars().take(160).collect::<String>()
+                };
+                a.mismatches
+                    .push(format!("{name}.{plug}: {} vs {}", short(&v), short(mv)));
             }
         }
     }
     let ma_conns: BTreeSet<(String, String)> = scene
         .connections()
-        .map(|c| (c.source_plug().trim_start_matches(':').to_string(), c.destination_plug().trim_start_matches(':').to_string()))
+        .map(|c| {
+            (
+                c.source_plug().trim_start_matches(':').to_string(),
+                c.destination_plug().trim_start_matches(':').to_string(),
+            )
+        })
         .collect();
     for c in &mb.connections {
         let key = (
-            String::from_utf8_lossy(c.source).trim_start_matches(':').to_string(),
-            String::from_utf8_lossy(c.destination).trim_start_matches(':').to_string(),
+            String::from_utf8_lossy(c.source)
+                .trim_start_matches(':')
+                .to_string(),
+            String::from_utf8_lossy(c.destination)
+                .trim_start_matches(':')
+                .to_string(),
         );
         let ok = ma_conns.contains(&key);
         tally(&mut a.connections, ok);
         if !ok && a.mismatches.len() < 60 {
-            a.mismatches.push(format!("connection {key:?} not in the .ma"));
+            a.mismatches
+                .push(format!("connection {key:?} not in the .ma"));
         }
     }
     a
@@ -209,7 +260,9 @@ fn compare_pair(mb_path: &Path) -> Agreement {
 
 #[test]
 fn pairs_agree_with_their_ma_twins() {
-    let Some(shared) = common::shared() else { return };
+    let Some(shared) = common::shared() else {
+        return;
+    };
     let pairs: Vec<PathBuf> = common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
         .into_iter()
         .filter(|p| p.with_extension("ma").is_file())
@@ -240,7 +293,9 @@ fn pairs_agree_with_their_ma_twins() {
 
 #[test]
 fn chunk_edits_keep_every_other_byte() {
-    let Some(shared) = common::shared() else { return };
+    let Some(shared) = common::shared() else {
+        return;
+    };
     for p in mb_files(&shared) {
         let data = load(&p);
         let mb = MbFile::parse(&data).unwrap();
@@ -260,22 +315,42 @@ fn chunk_edits_keep_every_other_byte() {
         let again = MbFile::parse(&out).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         assert_eq!(again.nodes.len(), mb.nodes.len());
         let n2 = again.node(&node.name_text()).unwrap();
-        let c2 = again.chunks(n2).find(|c| c.plug == chunk.plug && &c.tag.0 == b"STR ").unwrap();
+        let c2 = again
+            .chunks(n2)
+            .find(|c| c.plug == chunk.plug && &c.tag.0 == b"STR ")
+            .unwrap();
         assert_eq!(c2.payload, &payload[..]);
         assert!(mayaio::iff::check(&out).is_valid());
         // Bytes before the edited chunk: identical except the size fields above it.
         let w = mb.width().header_len();
-        let size_at = |off: u64| if w == 16 { off + 8..off + 16 } else { off + 4..off + 8 };
+        let size_at = |off: u64| {
+            if w == 16 {
+                off + 8..off + 16
+            } else {
+                off + 4..off + 8
+            }
+        };
         let mut skip: Vec<std::ops::Range<u64>> = vec![size_at(0), size_at(node.offset)];
         skip.sort_by_key(|r| r.start);
-        for (i, (x, y)) in data.iter().zip(&out).enumerate().take(chunk.offset as usize) {
+        for (i, (x, y)) in data
+            .iter()
+            .zip(&out)
+            .enumerate()
+            .take(chunk.offset as usize)
+        {
             if x != y {
-                assert!(skip.iter().any(|r| r.contains(&(i as u64))), "{}: byte {i} changed", p.display());
+                assert!(
+                    skip.iter().any(|r| r.contains(&(i as u64))),
+                    "{}: byte {i} changed",
+                    p.display()
+                );
             }
         }
         // Bytes after it: identical, shifted.
-        let old_next = chunk.offset as usize + round(w + chunk.plug.len() + 2 + chunk.payload.len(), w / 2);
-        let new_next = chunk.offset as usize + round(w + chunk.plug.len() + 2 + payload.len(), w / 2);
+        let old_next =
+            chunk.offset as usize + round(w + chunk.plug.len() + 2 + chunk.payload.len(), w / 2);
+        let new_next =
+            chunk.offset as usize + round(w + chunk.plug.len() + 2 + payload.len(), w / 2);
         assert_eq!(&data[old_next..], &out[new_next..], "{}", p.display());
         // Deleting the node and its connections leaves a file that reads back.
         let mut del = Edits::new();
@@ -285,9 +360,15 @@ fn chunk_edits_keep_every_other_byte() {
             let out = del.apply(&data).unwrap();
             let back = MbFile::parse(&out).unwrap();
             assert_eq!(back.nodes.len(), mb.nodes.len() - 1, "{}", p.display());
-            assert!(back.node(&name).is_none() || mb.nodes.iter().filter(|n| n.name == node.name).count() > 1);
+            assert!(
+                back.node(&name).is_none()
+                    || mb.nodes.iter().filter(|n| n.name == node.name).count() > 1
+            );
             let nb = name.as_bytes();
-            assert!(back.connections.iter().all(|c| !c.source.starts_with(nb) || c.source.get(nb.len()) != Some(&b'.')));
+            assert!(back
+                .connections
+                .iter()
+                .all(|c| !c.source.starts_with(nb) || c.source.get(nb.len()) != Some(&b'.')));
         }
     }
 }
@@ -298,7 +379,9 @@ fn round(n: usize, a: usize) -> usize {
 
 #[test]
 fn rename_updates_crea_children_and_connections() {
-    let Some(shared) = common::shared() else { return };
+    let Some(shared) = common::shared() else {
+        return;
+    };
     let p = shared.join("corpus/mb-pairs/kombiHQ+kombi/src/data/tests/test.mb");
     if !p.is_file() {
         return;
@@ -313,7 +396,10 @@ fn rename_updates_crea_children_and_connections() {
     assert!(back.node("persp").is_none());
     let n = back.node("perspRenamed").unwrap();
     assert_eq!(n.uuid, mb.node("persp").unwrap().uuid);
-    assert_eq!(back.node("perspShape").unwrap().parent, Some(&b"perspRenamed"[..]));
+    assert_eq!(
+        back.node("perspShape").unwrap().parent,
+        Some(&b"perspRenamed"[..])
+    );
     assert!(back.relationships.iter().all(|r| r.node == b":linker"));
     assert!(back.relationships.len() == mb.relationships.len());
     // Every value reads back the same.
@@ -328,7 +414,9 @@ fn rename_updates_crea_children_and_connections() {
 
 #[test]
 fn hostile_mb_gives_located_errors() {
-    let Some(shared) = common::shared() else { return };
+    let Some(shared) = common::shared() else {
+        return;
+    };
     let p = shared.join("corpus/mb-pairs/kombiHQ+kombi/src/data/tests/test.mb");
     if !p.is_file() {
         return;
@@ -338,7 +426,9 @@ fn hostile_mb_gives_located_errors() {
     for cut in (0..data.len()).step_by(997) {
         let _ = MbFile::parse(&data[..cut]);
     }
-    let err = MbFile::parse(&data[..data.len() / 2]).unwrap_err().to_string();
+    let err = MbFile::parse(&data[..data.len() / 2])
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("byte"), "{err}");
     // A size past the parent.
     let mut bad = data.clone();
@@ -366,5 +456,54 @@ fn hostile_mb_gives_located_errors() {
         encoding: encoding_rs::UTF_8,
     };
     let err = decode(&c2, &ctx).unwrap_err().to_string();
-    assert!(err.contains(&format!("byte {at}")) && err.contains("1000000000"), "{err}");
+    assert!(
+        err.contains(&format!("byte {at}")) && err.contains("1000000000"),
+        "{err}"
+    );
+}
+
+/// mb -> ma -> the .ma reader gives the scene the .mb reader gives: nodes (names, types,
+/// parents), connections, and every value written.
+#[test]
+fn mb_to_ma_reads_back_as_the_same_scene() {
+    let Some(shared) = common::shared() else { return };
+    let types = TypeIds::builtin();
+    for p in mb_files(&shared) {
+        let data = load(&p);
+        let mb = MbFile::parse(&data).unwrap();
+        let (ma, report) = mayaio::binary::to_ma(&mb, "x.ma", Schema::builtin(), types)
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        let scene = Scene::parse(ma.clone()).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        let created: Vec<_> = mb.nodes.iter().filter(|n| n.kind == NodeKind::Created).collect();
+        assert_eq!(scene.created_count(), created.len(), "{}", p.display());
+        // Names repeat under different DAG parents: match by name and parent.
+        // Names repeat under different DAG parents: match by UUID, else name and parent.
+        let mut by_name: HashMap<(String, Option<String>), mayaio::ascii::scene::Node<'_>> = HashMap::new();
+        let mut by_uuid: HashMap<String, mayaio::ascii::scene::Node<'_>> = HashMap::new();
+        for n in scene.nodes() {
+            if let Some(u) = n.uuid() {
+                by_uuid.entry(u).or_insert(n);
+            }
+            by_name.entry((n.name(), n.parent().map(|p| p.name()))).or_insert(n);
+        }
+        for n in &created {
+            let parent = n.parent_text().map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
+            let key = (n.name_text(), parent);
+            let m = n
+                .uuid
+                .as_ref()
+                .and_then(|u| by_uuid.get(u))
+                .or_else(|| by_name.get(&key))
+                .unwrap_or_else(|| panic!("{}: {key:?}", p.display()));
+            assert_eq!(m.name(), n.name_text(), "{}", p.display());
+            let t = mb.type_name(n, types).unwrap_or("unknown");
+            assert_eq!(m.type_name(), Some(t), "{} {}", p.display(), n.name_text());
+            assert_eq!(m.uuid(), n.uuid, "{} {}", p.display(), n.name_text());
+        }
+        assert_eq!(scene.connections().count(), mb.connections.len(), "{}", p.display());
+        assert_eq!(scene.relationships().len(), mb.relationships.len(), "{}", p.display());
+        let skipped: usize = report.skipped.values().sum();
+        assert!(report.values + skipped >= mb.chunk_offsets.len(), "{}", p.display());
+        println!("{}: {} nodes, {} values, skipped {:?}", p.file_name().unwrap().to_string_lossy(), report.nodes, report.values, report.skipped);
+    }
 }

@@ -77,7 +77,9 @@ impl Edits {
     /// chunks changed.
     pub fn replace_string(&mut self, file: &MbFile<'_>, from: &[u8], to: &[u8]) -> Result<usize> {
         if to.contains(&0) {
-            return Err(Error::Invalid("a string value cannot hold a NUL byte".into()));
+            return Err(Error::Invalid(
+                "a string value cannot hold a NUL byte".into(),
+            ));
         }
         let mut n = 0;
         for node in &file.nodes {
@@ -100,12 +102,20 @@ impl Edits {
     /// connection and relationship that names it.
     pub fn rename_node(&mut self, file: &MbFile<'_>, old: &str, new: &str) -> Result<()> {
         let (old_b, new_b) = (old.as_bytes(), new.as_bytes());
-        if new_b.is_empty() || new_b.iter().any(|&b| b == 0 || b == b'.' || b == b'|' || b.is_ascii_whitespace()) {
+        if new_b.is_empty()
+            || new_b
+                .iter()
+                .any(|&b| b == 0 || b == b'.' || b == b'|' || b.is_ascii_whitespace())
+        {
             return Err(Error::Invalid(format!("{new:?} is not a valid node name")));
         }
-        let node = file.node(old).ok_or_else(|| Error::Invalid(format!("no node named {old:?}")))?;
+        let node = file
+            .node(old)
+            .ok_or_else(|| Error::Invalid(format!("no node named {old:?}")))?;
         if node.kind != super::file::NodeKind::Created {
-            return Err(Error::Invalid(format!("{old:?} is a default node (select -ne): it cannot be renamed")));
+            return Err(Error::Invalid(format!(
+                "{old:?} is a default node (select -ne): it cannot be renamed"
+            )));
         }
         for n in &file.nodes {
             let renames_self = std::ptr::eq(n, node);
@@ -113,9 +123,17 @@ impl Edits {
             if !(renames_self || child) || n.kind != super::file::NodeKind::Created {
                 continue;
             }
-            let Some(c) = file_chunk(file, n.head_chunk) else { continue };
+            let Some(c) = file_chunk(file, n.head_chunk) else {
+                continue;
+            };
             let name = if renames_self { new_b } else { n.name };
-            let parent_new = n.parent.map(|p| if child { rename_path(p, old_b, new_b) } else { p.to_vec() });
+            let parent_new = n.parent.map(|p| {
+                if child {
+                    rename_path(p, old_b, new_b)
+                } else {
+                    p.to_vec()
+                }
+            });
             let mut d = vec![n.flags];
             d.extend_from_slice(name);
             d.push(0);
@@ -126,22 +144,34 @@ impl Edits {
             if let Some(u) = uuid_bytes(c.1) {
                 d.extend_from_slice(u);
             }
-            self.push(Edit::ReplaceData { chunk: c.0, data: d });
+            self.push(Edit::ReplaceData {
+                chunk: c.0,
+                data: d,
+            });
         }
         for con in &file.connections {
-            let (s, d) = (rename_plug(con.source, old_b, new_b), rename_plug(con.destination, old_b, new_b));
+            let (s, d) = (
+                rename_plug(con.source, old_b, new_b),
+                rename_plug(con.destination, old_b, new_b),
+            );
             if s.is_some() || d.is_some() {
                 let mut data = vec![con.flags];
                 data.extend_from_slice(s.as_deref().unwrap_or(con.source));
                 data.push(0);
                 data.extend_from_slice(d.as_deref().unwrap_or(con.destination));
                 data.push(0);
-                self.push(Edit::ReplaceData { chunk: con.offset, data });
+                self.push(Edit::ReplaceData {
+                    chunk: con.offset,
+                    data,
+                });
             }
         }
         for rel in &file.relationships {
             if let Some(new_data) = rename_in_rela(rel, old_b, new_b) {
-                self.push(Edit::ReplaceData { chunk: rel.offset, data: new_data });
+                self.push(Edit::ReplaceData {
+                    chunk: rel.offset,
+                    data: new_data,
+                });
             }
         }
         Ok(())
@@ -150,7 +180,9 @@ impl Edits {
     /// Deletes a node group and every connection and relationship plug that names it.
     /// Returns how many connection chunks went with it.
     pub fn delete_node(&mut self, file: &MbFile<'_>, name: &str) -> Result<usize> {
-        let node = file.node(name).ok_or_else(|| Error::Invalid(format!("no node named {name:?}")))?;
+        let node = file
+            .node(name)
+            .ok_or_else(|| Error::Invalid(format!("no node named {name:?}")))?;
         self.push(Edit::Delete { block: node.offset });
         let nb = name.as_bytes();
         let mut n = 0;
@@ -165,8 +197,16 @@ impl Edits {
                 self.push(Edit::Delete { block: rel.offset });
                 n += 1;
             } else if rel.plugs.iter().any(|p| plug_node_is(p, nb)) {
-                let plugs: Vec<&[u8]> = rel.plugs.iter().copied().filter(|p| !plug_node_is(p, nb)).collect();
-                self.push(Edit::ReplaceData { chunk: rel.offset, data: rela_data(rel, &plugs) });
+                let plugs: Vec<&[u8]> = rel
+                    .plugs
+                    .iter()
+                    .copied()
+                    .filter(|p| !plug_node_is(p, nb))
+                    .collect();
+                self.push(Edit::ReplaceData {
+                    chunk: rel.offset,
+                    data: rela_data(rel, &plugs),
+                });
                 n += 1;
             }
         }
@@ -294,7 +334,12 @@ fn rename_in_rela(rel: &super::file::Relationship<'_>, from: &[u8], to: &[u8]) -
     if node.is_none() && plugs.iter().all(Option::is_none) {
         return None;
     }
-    let owned: Vec<Vec<u8>> = rel.plugs.iter().zip(&plugs).map(|(p, n)| n.clone().unwrap_or_else(|| p.to_vec())).collect();
+    let owned: Vec<Vec<u8>> = rel
+        .plugs
+        .iter()
+        .zip(&plugs)
+        .map(|(p, n)| n.clone().unwrap_or_else(|| p.to_vec()))
+        .collect();
     let refs: Vec<&[u8]> = owned.iter().map(Vec::as_slice).collect();
     let mut r = rel.clone();
     let nn = node.unwrap_or_else(|| rel.node.to_vec());
@@ -324,7 +369,9 @@ pub fn apply(data: &[u8], edits: &[Edit]) -> Result<Vec<u8>> {
                 let id = find(*chunk)?;
                 let n = doc.node(id);
                 let Body::Chunk { align, .. } = &n.raw().body else {
-                    return Err(Error::Invalid(format!("the block at byte {chunk} is a group, not a chunk")));
+                    return Err(Error::Invalid(format!(
+                        "the block at byte {chunk} is a group, not a chunk"
+                    )));
                 };
                 let new = encode_keeping_word(n.tag(), n.raw().reserved, d, width, *align);
                 (id, *chunk, n.raw().next, new)
@@ -340,8 +387,12 @@ pub fn apply(data: &[u8], edits: &[Edit]) -> Result<Vec<u8>> {
                 (id, *before, *before, block.clone())
             }
         };
-        if end > start && spans.range(start..end).next().is_some() || spans.get(&start).is_some_and(|s| s.0 > start) {
-            return Err(Error::Invalid(format!("two edits touch the block at byte {start}")));
+        if end > start && spans.range(start..end).next().is_some()
+            || spans.get(&start).is_some_and(|s| s.0 > start)
+        {
+            return Err(Error::Invalid(format!(
+                "two edits touch the block at byte {start}"
+            )));
         }
         let delta = new.len() as i128 - (end - start) as i128;
         let merged = match spans.remove(&start) {
@@ -367,7 +418,9 @@ pub fn apply(data: &[u8], edits: &[Edit]) -> Result<Vec<u8>> {
     }
     for (s, e) in &deleted {
         if spans.range(s + 1..*e).next().is_some() {
-            return Err(Error::Invalid(format!("an edit inside the block deleted at byte {s}")));
+            return Err(Error::Invalid(format!(
+                "an edit inside the block deleted at byte {s}"
+            )));
         }
     }
     // Size fields of the groups above the changes.
@@ -387,11 +440,15 @@ pub fn apply(data: &[u8], edits: &[Edit]) -> Result<Vec<u8>> {
         let new_size = i128::from(g.raw().raw_size) + delta;
         let bytes = match width {
             Width::Bits32 => u32::try_from(new_size)
-                .map_err(|_| Error::Invalid(format!("group at byte {off} would outgrow a 32-bit size")))?
+                .map_err(|_| {
+                    Error::Invalid(format!("group at byte {off} would outgrow a 32-bit size"))
+                })?
                 .to_be_bytes()
                 .to_vec(),
             Width::Bits64 => u64::try_from(new_size)
-                .map_err(|_| Error::Invalid(format!("group at byte {off} would get a negative size")))?
+                .map_err(|_| {
+                    Error::Invalid(format!("group at byte {off} would get a negative size"))
+                })?
                 .to_be_bytes()
                 .to_vec(),
         };
@@ -412,7 +469,13 @@ pub fn apply(data: &[u8], edits: &[Edit]) -> Result<Vec<u8>> {
     Ok(out)
 }
 
-fn encode_keeping_word(tag: Tag, reserved: [u8; 4], data: &[u8], width: Width, align: u8) -> Vec<u8> {
+fn encode_keeping_word(
+    tag: Tag,
+    reserved: [u8; 4],
+    data: &[u8],
+    width: Width,
+    align: u8,
+) -> Vec<u8> {
     let mut out = Vec::with_capacity(data.len() + 24);
     RawHeader::encode(tag, reserved, data.len() as u64, width, &mut out);
     out.extend_from_slice(data);

@@ -333,6 +333,20 @@ impl<'a> MbFile<'a> {
         self.width
     }
 
+    /// The units the file's values are in (`LUNI`, `AUNI`, `TUNI`; Maya's defaults for
+    /// any that is missing or unknown).
+    pub fn units(&self) -> crate::units::Units {
+        use crate::units::{AngularUnit, LinearUnit, TimeUnit, Units};
+        let (l, a, t) = self.header.units();
+        let d = Units::default();
+        let s = |b: Option<&[u8]>| b.map(latin1).unwrap_or_default();
+        Units {
+            linear: LinearUnit::parse(&s(l)).unwrap_or(d.linear),
+            angular: AngularUnit::parse(&s(a)).unwrap_or(d.angular),
+            time: TimeUnit::parse(&s(t)).unwrap_or(d.time),
+        }
+    }
+
     /// True for 64-bit (`FOR8`, Maya 2014 and later) files.
     pub fn is_64_bit(&self) -> bool {
         self.width == Width::Bits64
@@ -402,9 +416,12 @@ struct Builder<'a, 't> {
 impl<'a> Builder<'a, '_> {
     fn warn(&mut self, code: &'static str, offset: u64, msg: String) {
         if self.file.problems.len() < 1000 {
-            self.file
-                .problems
-                .push(Diagnostic::new(Severity::Warning, code, Location::at(offset), msg));
+            self.file.problems.push(Diagnostic::new(
+                Severity::Warning,
+                code,
+                Location::at(offset),
+                msg,
+            ));
         }
     }
 
@@ -417,10 +434,18 @@ impl<'a> Builder<'a, '_> {
     fn crea(&mut self, c: &Chunk<'a>, node: usize) -> Flow {
         let d = c.data;
         let Some((&flags, rest)) = d.split_first() else {
-            return self.fail(c.data_offset, "CREA flags and a node name", "an empty CREA chunk".into());
+            return self.fail(
+                c.data_offset,
+                "CREA flags and a node name",
+                "an empty CREA chunk".into(),
+            );
         };
         let Some(n) = rest.iter().position(|&b| b == 0) else {
-            return self.fail(c.data_offset + 1, "a NUL-terminated node name", "no NUL".into());
+            return self.fail(
+                c.data_offset + 1,
+                "a NUL-terminated node name",
+                "no NUL".into(),
+            );
         };
         let name = &rest[..n];
         let mut tail = &rest[n + 1..];
@@ -456,14 +481,22 @@ impl<'a> Builder<'a, '_> {
         match &c.header.tag.0 {
             b"CWFL" => {
                 let Some((&flags, rest)) = d.split_first() else {
-                    self.warn("mb-bad-connection", c.header.offset, "empty CWFL chunk".into());
+                    self.warn(
+                        "mb-bad-connection",
+                        c.header.offset,
+                        "empty CWFL chunk".into(),
+                    );
                     return;
                 };
                 let mut parts = rest.split(|&b| b == 0);
                 let src = parts.next().unwrap_or_default();
                 let dst = parts.next().unwrap_or_default();
                 if src.is_empty() || dst.is_empty() {
-                    self.warn("mb-bad-connection", c.header.offset, "CWFL without source and destination".into());
+                    self.warn(
+                        "mb-bad-connection",
+                        c.header.offset,
+                        "CWFL without source and destination".into(),
+                    );
                     return;
                 }
                 self.file.connections.push(Connection {
@@ -480,11 +513,19 @@ impl<'a> Builder<'a, '_> {
                     node,
                     plugs,
                 }),
-                None => self.warn("mb-bad-relationship", c.header.offset, "RELA chunk that does not parse".into()),
+                None => self.warn(
+                    "mb-bad-relationship",
+                    c.header.offset,
+                    "RELA chunk that does not parse".into(),
+                ),
             },
             _ => {
                 let t = c.header.tag;
-                self.warn("mb-unknown-chunk", c.header.offset, format!("chunk {t} in a connection group"));
+                self.warn(
+                    "mb-unknown-chunk",
+                    c.header.offset,
+                    format!("chunk {t} in a connection group"),
+                );
             }
         }
     }
@@ -561,7 +602,9 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
                 });
                 node = Some(self.file.nodes.len() - 1);
             } else if &t.0 != b"CONS" {
-                self.file.other.push((g.header.offset, g.header.tag, Some(t)));
+                self.file
+                    .other
+                    .push((g.header.offset, g.header.tag, Some(t)));
             }
         } else if depth == 0 && &g.type_tag.0 != b"Maya" {
             return self.fail(g.header.offset, "a Maya group", g.type_tag.text());
@@ -580,8 +623,16 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
             }
             if let Some(n) = f.node {
                 if self.file.nodes[n].head_chunk == 0 {
-                    let what = if self.file.nodes[n].kind == NodeKind::Selected { "SLCT" } else { "CREA" };
-                    return self.fail(g.start.header.offset, &format!("a node group starting with {what}"), "a group without it".into());
+                    let what = if self.file.nodes[n].kind == NodeKind::Selected {
+                        "SLCT"
+                    } else {
+                        "CREA"
+                    };
+                    return self.fail(
+                        g.start.header.offset,
+                        &format!("a node group starting with {what}"),
+                        "a group without it".into(),
+                    );
                 }
             }
         }
@@ -622,7 +673,8 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
                                 f.node = None;
                             }
                             if &tag.0 == b"PRNT" {
-                                let mut parts = c.data.get(1..).unwrap_or_default().split(|&b| b == 0);
+                                let mut parts =
+                                    c.data.get(1..).unwrap_or_default().split(|&b| b == 0);
                                 let child = parts.next().unwrap_or_default();
                                 let parent = parts.next().unwrap_or_default();
                                 self.file.instances.push(Instance {
@@ -632,7 +684,14 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
                                     parent,
                                 });
                             } else {
-                                self.warn("mb-unknown-group", group, format!("group {} starting with chunk {tag}: kept, not interpreted", gtype.map(|t| t.text()).unwrap_or_default()));
+                                self.warn(
+                                    "mb-unknown-group",
+                                    group,
+                                    format!(
+                                        "group {} starting with chunk {tag}: kept, not interpreted",
+                                        gtype.map(|t| t.text()).unwrap_or_default()
+                                    ),
+                                );
                             }
                             self.file.other.push((group, Tag::new(b"FOR4"), gtype));
                             return Flow::Continue;
@@ -647,7 +706,11 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
             (1, _) => self.file.other.push((c.header.offset, c.header.tag, None)),
             _ => {
                 let t = c.header.tag;
-                self.warn("mb-unknown-chunk", c.header.offset, format!("chunk {t} where the reader expects none"));
+                self.warn(
+                    "mb-unknown-chunk",
+                    c.header.offset,
+                    format!("chunk {t} where the reader expects none"),
+                );
             }
         }
         Flow::Continue
@@ -655,7 +718,11 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
 
     fn problem(&mut self, d: Diagnostic) -> Flow {
         if d.severity == Severity::Error {
-            self.error = Some(Error::format(d.location.offset, "a well-formed Maya binary structure", d.message));
+            self.error = Some(Error::format(
+                d.location.offset,
+                "a well-formed Maya binary structure",
+                d.message,
+            ));
             Flow::Stop
         } else {
             self.file.problems.push(d);
@@ -670,7 +737,9 @@ mod tests {
 
     #[test]
     fn uuid_words_are_little_endian() {
-        let b = [0x00, 0x79, 0xfa, 0xba, 0xb9, 0x9a, 0, 0, 0x2d, 0x4e, 0xa9, 0x5a, 0x29, 0x02, 0, 0];
+        let b = [
+            0x00, 0x79, 0xfa, 0xba, 0xb9, 0x9a, 0, 0, 0x2d, 0x4e, 0xa9, 0x5a, 0x29, 0x02, 0, 0,
+        ];
         assert_eq!(uuid_text(&b), "BAFA7900-0000-9AB9-5AA9-4E2D00000229");
     }
 }

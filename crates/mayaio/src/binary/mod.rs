@@ -24,11 +24,13 @@
 //! [`crate::io`] decompression), [`edit`] (byte-exact chunk edits with every enclosing
 //! size fixed).
 
+pub mod convert;
 pub mod edit;
 pub mod file;
 pub mod type_ids;
 pub mod value;
 
+pub use convert::{to_ma, ConvertReport};
 pub use edit::{Edit, Edits};
 pub use file::{AttrChunk, Connection, Header, MbFile, MbNode, NodeKind, Relationship};
 pub use type_ids::{describe as describe_type_id, TypeEntry, TypeIds};

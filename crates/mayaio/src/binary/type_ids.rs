@@ -70,7 +70,8 @@ impl TypeIds {
     pub fn with_user_files(paths: &[PathBuf]) -> Result<TypeIds> {
         let mut t = TypeIds::builtin().clone();
         for p in paths {
-            let text = std::fs::read_to_string(p).map_err(|e| Error::io(p.display().to_string(), e))?;
+            let text =
+                std::fs::read_to_string(p).map_err(|e| Error::io(p.display().to_string(), e))?;
             t.merge(&p.display().to_string(), &text)?;
         }
         Ok(t)
@@ -150,7 +151,10 @@ mod tests {
         assert_eq!(b.name(Tag([0x58, 0, 3, 0])), Some("decomposeMatrix"));
         assert_eq!(b.name(Tag([0, 0x11, 0x5c, 0])), Some("aiOptions"));
         assert_eq!(b.id("joint"), Some(Tag(*b"JOIN")));
-        assert_eq!(describe(Tag([0x58, 0, 3, 0]), b), "58000300 decomposeMatrix");
+        assert_eq!(
+            describe(Tag([0x58, 0, 3, 0]), b),
+            "58000300 decomposeMatrix"
+        );
         assert_eq!(describe(Tag([1, 2, 3, 4]), b), "01020304");
     }
 
@@ -164,8 +168,14 @@ mod tests {
         )
         .unwrap();
         assert_eq!(t.name(Tag([1, 2, 3, 4])), Some("studioNode"));
-        assert_eq!(t.get(Tag(*b"XFRM")).unwrap().evidence.as_deref(), Some("user"));
-        let err = t.merge("bad.json", r#"{"format": 1, "types": {"xyz": {"name": "a"}}}"#);
+        assert_eq!(
+            t.get(Tag(*b"XFRM")).unwrap().evidence.as_deref(),
+            Some("user")
+        );
+        let err = t.merge(
+            "bad.json",
+            r#"{"format": 1, "types": {"xyz": {"name": "a"}}}"#,
+        );
         assert!(err.unwrap_err().to_string().contains("bad.json"));
     }
 }

@@ -25,7 +25,9 @@
 //! | `MESH` `NRBC` `NRBS` `CMP#` `SECR` `PRNT`, plug-in data ids | kept as opaque bytes |
 
 use crate::ascii::schema::{AttrDef, AttrKind, Schema, UnitKind};
-use crate::ascii::value::{AttributeAlias, EnumValue, Numeric, NumericKind, Opaque, PlugPath, Text, Value};
+use crate::ascii::value::{
+    AttributeAlias, EnumValue, Numeric, NumericKind, Opaque, PlugPath, Text, Value,
+};
 use crate::error::{Error, Result};
 use crate::iff::Tag;
 use crate::units::Units;
@@ -115,10 +117,22 @@ impl<'a> Reader<'a> {
     }
 
     fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8]> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.data.len()).ok_or_else(|| self.err(what))?;
+        let end = self
+            .pos
+            .checked_add(n)
+            .filter(|&e| e <= self.data.len())
+            .ok_or_else(|| self.err(what))?;
         let s = &self.data[self.pos..end];
         self.pos = end;
         Ok(s)
+    }
+
+    /// An array count; Maya <= 2010 writes empty arrays with no count at all.
+    fn u32_or_empty(&mut self) -> Result<u32> {
+        if self.data.is_empty() {
+            return Ok(0);
+        }
+        self.u32()
     }
 
     fn u32(&mut self) -> Result<u32> {
@@ -130,7 +144,7 @@ impl<'a> Reader<'a> {
     /// nothing is allocated for elements that are not there.
     fn count(&mut self, item: usize, what: &str) -> Result<usize> {
         let at = self.pos;
-        let n = self.u32()? as usize;
+        let n = self.u32_or_empty()? as usize;
         let left = self.data.len() - self.pos;
         if item > 0 && n > left / item {
             self.pos = at;
@@ -145,7 +159,10 @@ impl<'a> Reader<'a> {
 
     fn cstr(&mut self) -> Result<&'a [u8]> {
         let rest = &self.data[self.pos..];
-        let n = rest.iter().position(|&b| b == 0).ok_or_else(|| self.err("a NUL-terminated string"))?;
+        let n = rest
+            .iter()
+            .position(|&b| b == 0)
+            .ok_or_else(|| self.err("a NUL-terminated string"))?;
         self.pos += n + 1;
         Ok(&rest[..n])
     }
@@ -168,10 +185,15 @@ fn f32s(b: &[u8]) -> Vec<f64> {
 }
 
 /// The attribute definition of a chunk's plug (schema or `dynamic`).
-pub fn definition<'a>(chunk: &AttrChunk<'_>, ctx: &ValueContext<'a>) -> Option<std::borrow::Cow<'a, AttrDef>> {
+pub fn definition<'a>(
+    chunk: &AttrChunk<'_>,
+    ctx: &ValueContext<'a>,
+) -> Option<std::borrow::Cow<'a, AttrDef>> {
     let plug = PlugPath::parse(&format!(".{}", chunk.plug_text())).ok()?;
     let node_type = ctx.node_type?;
-    ctx.schema.attribute(node_type, &plug.names()).map(std::borrow::Cow::Borrowed)
+    ctx.schema
+        .attribute(node_type, &plug.names())
+        .map(std::borrow::Cow::Borrowed)
 }
 
 /// Internal units (cm, radians, seconds) to the file's, for one unit kind.
@@ -198,18 +220,29 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
     Ok(Some(match chunk.kind() {
         ChunkKind::Size => return Ok(None),
         ChunkKind::Doubles => {
-            let v = f64s(chunk.payload);
             if chunk.payload.len() % 8 != 0 {
-                return Err(r.err("a whole number of doubles"));
+                // A sparse multi (`wl[0:n].w`: per element a count, then index/value
+                // pairs): kept as bytes.
+                return Ok(Some(Value::Opaque(Box::new(Opaque {
+                    type_name: "sparse".into(),
+                    raw: chunk.payload.to_vec(),
+                }))));
             }
+            let v = f64s(chunk.payload);
             match (v.as_slice(), def.as_deref()) {
                 ([x], Some(d)) => scalar(*x, d, k),
                 ([x], None) => Value::Untyped(vec![*x]),
-                (_, Some(d)) if d.unit != UnitKind::None => Value::Untyped(v.iter().map(|x| x * k).collect()),
+                (_, Some(d)) if d.unit != UnitKind::None => {
+                    Value::Untyped(v.iter().map(|x| x * k).collect())
+                }
                 _ => Value::Untyped(v),
             }
         }
-        kind @ (ChunkKind::Double2 | ChunkKind::Double3 | ChunkKind::Double4 | ChunkKind::Float2 | ChunkKind::Float3) => {
+        kind @ (ChunkKind::Double2
+        | ChunkKind::Double3
+        | ChunkKind::Double4
+        | ChunkKind::Float2
+        | ChunkKind::Float3) => {
             let (n, nk, floats) = match kind {
                 ChunkKind::Double2 => (2, NumericKind::Double2, false),
                 ChunkKind::Double3 => (3, NumericKind::Double3, false),
@@ -221,7 +254,11 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
             if chunk.payload.len() % (n * width) != 0 {
                 return Err(r.err(&format!("a whole number of {}", nk.name())));
             }
-            let mut v = if floats { f32s(chunk.payload) } else { f64s(chunk.payload) };
+            let mut v = if floats {
+                f32s(chunk.payload)
+            } else {
+                f64s(chunk.payload)
+            };
             if unit != UnitKind::None {
                 for x in v.iter_mut() {
                     *x *= k;
@@ -236,7 +273,11 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
             if v.len() == n {
                 let mut values = [0.0; 4];
                 values[..n].copy_from_slice(&v);
-                Value::Numeric(Numeric { kind: nk, values, unit })
+                Value::Numeric(Numeric {
+                    kind: nk,
+                    values,
+                    unit,
+                })
             } else {
                 Value::Untyped(v)
             }
@@ -253,7 +294,11 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
         ChunkKind::Int32Array => {
             let n = r.count(4, "Int32Array values")?;
             let b = r.take(n * 4, "Int32Array values")?;
-            Value::Int32Array(b.chunks_exact(4).map(|c| i32::from_be_bytes([c[0], c[1], c[2], c[3]])).collect())
+            Value::Int32Array(
+                b.chunks_exact(4)
+                    .map(|c| i32::from_be_bytes([c[0], c[1], c[2], c[3]]))
+                    .collect(),
+            )
         }
         ChunkKind::DoubleArray => {
             let n = r.count(8, "doubleArray values")?;
@@ -273,12 +318,13 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
             m.copy_from_slice(&v);
             Value::Matrix(Box::new(m))
         }
-        ChunkKind::Compound => {
-            if chunk.payload.len() % 8 != 0 {
-                return Err(r.err("a whole number of doubles"));
-            }
-            Value::Untyped(f64s(chunk.payload))
-        }
+        // Numeric leaves as doubles; other layouts (sparse multis such as skin weights
+        // `wl[0:n].w`: a count and index/value pairs per element) are kept opaque.
+        ChunkKind::Compound if chunk.payload.len() % 8 == 0 => Value::Untyped(f64s(chunk.payload)),
+        ChunkKind::Compound => Value::Opaque(Box::new(Opaque {
+            type_name: "compound".into(),
+            raw: chunk.payload.to_vec(),
+        })),
         ChunkKind::AttributeAlias => {
             let n = r.count(4, "alias pairs")?;
             let mut pairs = Vec::with_capacity(n / 2);

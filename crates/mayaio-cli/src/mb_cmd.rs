@@ -1,0 +1,42 @@
+//! `mayaio convert scene.mb scene.ma`: Maya binary to Maya ASCII through the library.
+
+use crate::common::{print_json, write_output, CmdResult, Ctx, Failure};
+
+/// True when `convert` is asked for a scene conversion (a `.ma` output).
+pub fn wants_scene(output: &str, format: Option<&str>) -> bool {
+    format == Some("ma") || output.ends_with(".ma")
+}
+
+/// Converts an `.mb` (or `.mb.gz`) to `.ma`; what could not be written is listed on
+/// standard error (or in the JSON report) and makes the exit status 1.
+pub fn mb_to_ma(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
+    let data = ctx.opener.read(input)?;
+    if !mayaio::binary::is_mb(&data) {
+        return Err(Failure::Usage(format!(
+            "{input} is not a Maya binary scene: convert writes .ma from .mb"
+        )));
+    }
+    let mb = mayaio::binary::MbFile::parse(&data).map_err(|e| e.with_source(input))?;
+    let name = std::path::Path::new(output)
+        .file_name()
+        .map_or_else(|| output.to_string(), |n| n.to_string_lossy().into_owned());
+    let (bytes, report) = mayaio::binary::to_ma(
+        &mb,
+        &name,
+        mayaio::ascii::schema::Schema::builtin(),
+        mayaio::binary::TypeIds::builtin(),
+    )?;
+    write_output(ctx, output, &bytes)?;
+    if json {
+        print_json(&report)?;
+    } else {
+        for (what, n) in &report.skipped {
+            eprintln!("mayaio: warning: {input}: {n} x {what} not written to {output}");
+        }
+    }
+    if report.is_complete() {
+        Ok(())
+    } else {
+        Err(Failure::Reported)
+    }
+}
