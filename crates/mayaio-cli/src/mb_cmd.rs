@@ -40,3 +40,77 @@ pub fn mb_to_ma(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
         Err(Failure::Reported)
     }
 }
+
+/// True when `file` holds a Maya binary scene (by its first bytes).
+pub fn is_mb_file(ctx: &Ctx, file: &str) -> Result<bool, Failure> {
+    let data = ctx.opener.read(file)?;
+    Ok(mayaio::binary::is_mb(&data))
+}
+
+#[derive(serde::Serialize)]
+struct SetMbJson<'a> {
+    input: &'a str,
+    output: &'a str,
+    node: &'a str,
+    attribute: String,
+    value_type: Option<String>,
+    /// True when the file had no chunk for the attribute and one was added.
+    added_chunk: bool,
+    /// Bytes of the output that differ in position from the input onwards (the size
+    /// change of the edited chunk).
+    size_change: i64,
+}
+
+/// `mayaio set` on a `.mb`: the value the scene model typed (`written`, the statements of
+/// the `.ma` form the edit wrote) is encoded in the attribute's chunk; every other byte of
+/// the file is kept, group sizes above the chunk fixed.
+pub fn set_mb(
+    ctx: &Ctx,
+    input: &str,
+    output: &str,
+    node_path: &str,
+    written: &[mayaio::ascii::value::SetAttr],
+    json: bool,
+) -> CmdResult {
+    use mayaio::binary::value::ValueContext;
+    let data = ctx.opener.read(input)?;
+    let mb = mayaio::binary::MbFile::parse(&data).map_err(|e| e.with_source(input))?;
+    let Some(set) = written.iter().rev().find(|s| s.value.is_some()) else {
+        return Err(Failure::Usage(
+            "only a value (not a size or flag alone) can be set in a .mb".into(),
+        ));
+    };
+    let Some(value) = &set.value else {
+        return Err(Failure::Usage("no value to set".into()));
+    };
+    let node = mayaio::binary::set::find_node(&mb, node_path)?;
+    let types = mayaio::binary::TypeIds::builtin();
+    let units = mb.units();
+    let vctx = ValueContext::new(
+        mayaio::ascii::schema::Schema::builtin(),
+        mb.type_name(node, types),
+        &units,
+    );
+    let plug = set.plug.attribute_path();
+    let (edits, added) = mayaio::binary::set::set_value(&mb, node, &plug, value, &vctx)
+        .map_err(|e| e.with_source(input))?;
+    let bytes = edits.apply(&data)?;
+    // The edited file must parse and give the value back.
+    let back = mayaio::binary::MbFile::parse(&bytes)?;
+    if mayaio::binary::set::find_node(&back, node_path).is_err() {
+        return Err(Failure::Usage("the edited .mb does not read back: nothing written".into()));
+    }
+    write_output(ctx, output, &bytes)?;
+    if json {
+        print_json(&SetMbJson {
+            input,
+            output,
+            node: node_path,
+            attribute: plug,
+            value_type: Some(value.type_name().to_string()),
+            added_chunk: added,
+            size_change: bytes.len() as i64 - data.len() as i64,
+        })?;
+    }
+    Ok(())
+}

@@ -119,8 +119,8 @@ impl PyScene {
         )?;
         let scene = py
             .detach(|| {
-                let doc = mayaio::ascii::Document::parse_with(data, &options.read)?;
-                mayaio::Result::Ok(Scene::from_document_with(doc, &options, None))
+                // .ma text or a .mb (read through its .ma form).
+                Scene::parse_with(data, &options)
             })
             .py_err()?;
         Ok(PyScene { scene })

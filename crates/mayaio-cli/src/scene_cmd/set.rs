@@ -374,7 +374,11 @@ pub fn set(ctx: &Ctx, args: SetArgs) -> CmdResult {
             .then(|| "string".to_string())
     });
     let report = scene.set_attr(&node_path, attr_name, type_flag.as_deref(), &values)?;
-    verify(&scene, &node_path, &report)?;
+    let written = verify(&scene, &node_path, &report)?;
+    if crate::mb_cmd::is_mb_file(ctx, &args.file)? {
+        // A .mb scene is edited in its own chunks, byte-exact; the scene typed the value.
+        return crate::mb_cmd::set_mb(ctx, &args.file, &output, &node_path, &written, args.json);
+    }
     let lines = |ids: &[mayaio::ascii::StatementId]| -> Vec<u32> {
         ids.iter()
             .filter_map(|&id| scene.document().get(id).and_then(|s| s.line()))
@@ -403,7 +407,12 @@ pub fn set(ctx: &Ctx, args: SetArgs) -> CmdResult {
 
 /// Decodes the statements the edit wrote: a value that does not read back is refused
 /// before anything is written.
-fn verify(scene: &Scene, node: &str, report: &mayaio::ascii::scene::EditReport) -> CmdResult {
+fn verify(
+    scene: &Scene,
+    node: &str,
+    report: &mayaio::ascii::scene::EditReport,
+) -> Result<Vec<mayaio::ascii::value::SetAttr>, Failure> {
+    let mut written = Vec::new();
     let node = scene.get(node)?;
     let dynamic = node.dynamic_attributes();
     let schema = scene.schema();
@@ -418,12 +427,15 @@ fn verify(scene: &Scene, node: &str, report: &mayaio::ascii::scene::EditReport) 
         let ctx = DecodeContext::new(schema, &units)
             .with_node_type(node.type_name())
             .with_dynamic(&dynamic);
-        if let Err(e) = decode_set_attr(&s, &ctx) {
-            return Err(usage(format!(
-                "the new value does not read back ({e}); nothing written: \
-                 check the values, or give --type"
-            )));
+        match decode_set_attr(&s, &ctx) {
+            Ok(v) => written.push(v),
+            Err(e) => {
+                return Err(usage(format!(
+                    "the new value does not read back ({e}); nothing written: \
+                     check the values, or give --type"
+                )))
+            }
         }
     }
-    Ok(())
+    Ok(written)
 }

@@ -129,6 +129,24 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
                 report.skip(c.tag.text(), c.offset, format!("{}: plug {plug_text:?} does not parse", node.name_text()));
                 continue;
             };
+            if c.kind() == value::ChunkKind::Definition {
+                let data = super::edit::attr_data(c.plug, c.flags, c.payload);
+                match super::attr_def::parse(&data) {
+                    Some(a) => {
+                        b.add(&a.to_stmt())?;
+                        report.values += 1;
+                    }
+                    None => report.skip(
+                        "addAttr".into(),
+                        c.offset,
+                        format!(
+                            "{}: an addAttr definition of class {plug_text:?} that the reader does not know: not written",
+                            node.name_text()
+                        ),
+                    ),
+                }
+                continue;
+            }
             let def = definition(&c, &ctx);
             let mut opts = WriteOptions::default();
             if c.locked() {

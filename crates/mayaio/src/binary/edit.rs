@@ -26,6 +26,8 @@ pub enum Edit {
     Delete { block: u64 },
     /// Insert an encoded block (see [`encode_chunk`]) before the block at `before`.
     Insert { before: u64, block: Vec<u8> },
+    /// Append an encoded block at the end of the group at `group` (after its last child).
+    Append { group: u64, block: Vec<u8> },
 }
 
 /// A set of edits on one file, applied together.
@@ -385,6 +387,36 @@ pub fn apply(data: &[u8], edits: &[Edit]) -> Result<Vec<u8>> {
             Edit::Insert { before, block } => {
                 let id = find(*before)?;
                 (id, *before, *before, block.clone())
+            }
+            Edit::Append { group, block } => {
+                let id = find(*group)?;
+                let g = doc.node(id);
+                if !g.is_group() {
+                    return Err(Error::Invalid(format!(
+                        "the block at byte {group} is a chunk, not a group"
+                    )));
+                }
+                // The end of the group's content: its header, the type and the size.
+                let end = group + width.header_len() as u64 + g.raw().raw_size;
+                if end > g.raw().next || end > data.len() as u64 {
+                    return Err(Error::Invalid(format!(
+                        "the group at byte {group} ends past its parent"
+                    )));
+                }
+                // The size delta goes to the group itself and every group above it.
+                *deltas.entry(id).or_default() += block.len() as i128;
+                let mut p = g.parent();
+                while let Some(q) = p {
+                    *deltas.entry(q.id()).or_default() += block.len() as i128;
+                    p = q.parent();
+                }
+                if spans.contains_key(&end) {
+                    return Err(Error::Invalid(format!(
+                        "two edits touch byte {end}"
+                    )));
+                }
+                spans.insert(end, (end, block.clone()));
+                continue;
             }
         };
         if end > start && spans.range(start..end).next().is_some()

@@ -365,7 +365,7 @@ impl<'a> MbFile<'a> {
         let start = offset as usize + self.width.header_len();
         let end = start.checked_add(usize::try_from(raw.raw_size).ok()?)?;
         let data = self.data.get(start..end)?;
-        Some(split_attr(raw.tag, offset, start as u64, data))
+        Some(split_attr_data(raw.tag, offset, start as u64, data))
     }
 
     /// Node by name (first match).
@@ -382,8 +382,9 @@ impl<'a> MbFile<'a> {
     }
 }
 
-/// Splits an attribute chunk's data into plug, flags and payload.
-fn split_attr(tag: Tag, offset: u64, data_offset: u64, data: &[u8]) -> AttrChunk<'_> {
+/// Splits an attribute chunk's data into plug, flags and payload (`offset`: the chunk
+/// header's, `data_offset`: the data's).
+pub fn split_attr_data(tag: Tag, offset: u64, data_offset: u64, data: &[u8]) -> AttrChunk<'_> {
     let nul = data.iter().position(|&b| b == 0);
     let (plug, flags, payload, poff) = match nul {
         Some(i) if i + 1 < data.len() => (&data[..i], data[i + 1], &data[i + 2..], i + 2),

@@ -24,9 +24,12 @@
 //! [`crate::io`] decompression), [`edit`] (byte-exact chunk edits with every enclosing
 //! size fixed).
 
+pub mod attr_def;
 pub mod convert;
 pub mod edit;
 pub mod file;
+pub mod scene;
+pub mod set;
 pub mod type_ids;
 pub mod value;
 

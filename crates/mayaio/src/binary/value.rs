@@ -100,6 +100,19 @@ pub struct ValueContext<'a> {
     pub encoding: &'static encoding_rs::Encoding,
 }
 
+impl<'a> ValueContext<'a> {
+    /// A context for a node of `node_type` in a file with `units`; strings as UTF-8 bytes
+    /// (they are kept as written either way).
+    pub fn new(schema: &'a Schema, node_type: Option<&'a str>, units: &'a Units) -> Self {
+        ValueContext {
+            schema,
+            node_type,
+            units,
+            encoding: encoding_rs::UTF_8,
+        }
+    }
+}
+
 /// A bounded big-endian reader over a payload; every failure names the payload offset.
 struct Reader<'a> {
     data: &'a [u8],

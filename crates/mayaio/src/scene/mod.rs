@@ -146,10 +146,13 @@ impl Scene {
         name: &str,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        let doc = crate::ascii::read_with(opener, name, &options.read)?;
+        // A .mb is read through its .ma form (`crate::binary::scene`).
+        let src = crate::binary::scene::read_source(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        Ok(Scene::load(doc, options, Some(path), Vec::new(), opener))
+        let mut scene = Scene::load(src.document, options, Some(path), Vec::new(), opener);
+        scene.problems.extend(src.problems);
+        Ok(scene)
     }
 
     /// The scene of a document (references listed, not loaded).
@@ -171,7 +174,18 @@ impl Scene {
 
     /// Parses bytes into a scene.
     pub fn parse(bytes: impl Into<crate::io::Data>) -> crate::Result<Scene> {
-        Ok(Scene::from_document(Document::parse(bytes)?))
+        Scene::parse_with(bytes, &LoadOptions::default())
+    }
+
+    /// Parses bytes (`.ma` text, or a `.mb`) into a scene with `options`.
+    pub fn parse_with(
+        bytes: impl Into<crate::io::Data>,
+        options: &LoadOptions,
+    ) -> crate::Result<Scene> {
+        let src = crate::binary::scene::document_of(bytes.into(), None, &options.read)?;
+        let mut scene = Scene::from_document_with(src.document, options, None);
+        scene.problems.extend(src.problems);
+        Ok(scene)
     }
 
     fn load(
@@ -439,6 +453,7 @@ impl Scene {
 
     /// Writes the document atomically (`.gz` names compressed).
     pub fn write(&self, name: &str) -> crate::Result<()> {
+        crate::binary::scene::check_output_name(name)?;
         self.doc.write(name)
     }
 }

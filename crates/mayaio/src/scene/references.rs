@@ -461,11 +461,7 @@ fn load(b: &mut Builder<'_>, index: usize, cx: &LoadContext<'_>) {
         };
         return;
     }
-    if r.is_binary() {
-        r.status = ReferenceStatus::Binary;
-        return;
-    }
-    if !r.is_ascii() {
+    if !r.is_ascii() && !r.is_binary() {
         r.status = ReferenceStatus::Unsupported(r.file_type.clone().unwrap_or_default());
         return;
     }
@@ -503,7 +499,7 @@ fn load(b: &mut Builder<'_>, index: usize, cx: &LoadContext<'_>) {
         return;
     }
     let name = resolved.to_string_lossy().into_owned();
-    let doc = match crate::ascii::read_with(cx.opener, &name, &cx.options.read) {
+    let src = match crate::binary::scene::read_source(cx.opener, &name, &cx.options.read) {
         Ok(d) => d,
         Err(e) => {
             r.status = ReferenceStatus::Failed(e.to_string());
@@ -512,7 +508,8 @@ fn load(b: &mut Builder<'_>, index: usize, cx: &LoadContext<'_>) {
             return;
         }
     };
-    let child = Scene::load(doc, cx.options, Some(resolved), ancestry, cx.opener);
+    let mut child = Scene::load(src.document, cx.options, Some(resolved), ancestry, cx.opener);
+    child.problems.extend(src.problems);
     r.status = ReferenceStatus::Loaded;
     attach(b, index, &child);
     b.references[index].scene = Some(Box::new(child));

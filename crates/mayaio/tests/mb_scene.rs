@@ -1,0 +1,273 @@
+//! The scene model over Maya binary files: `Scene::read("x.mb")` against `Scene::read`
+//! of the `.ma` Maya saved of the same scene (`corpus/mb-pairs/`), and byte-exact value
+//! edits (`binary::set`) on every corpus `.mb`.
+
+mod common;
+
+use std::collections::{BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+
+use mayaio::ascii::scene::Scene;
+use mayaio::ascii::schema::Schema;
+use mayaio::ascii::value::{Numeric, Value};
+use mayaio::binary::file::NodeKind;
+use mayaio::binary::value::{decode, ValueContext};
+use mayaio::binary::{MbFile, TypeIds};
+
+fn pairs(shared: &Path) -> Vec<PathBuf> {
+    common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
+        .into_iter()
+        .filter(|p| p.with_extension("ma").is_file())
+        .collect()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) || (a.abs() < 1e-12 && b.abs() < 1e-12)
+}
+
+fn same_value(a: &Value, b: &Value) -> bool {
+    match (a.as_str(), b.as_str()) {
+        (Some(x), Some(y)) => x == y,
+        _ => match (a.numbers(), b.numbers()) {
+            (Some(x), Some(y)) => x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| close(*p, *q)),
+            _ => a.type_name() == b.type_name(),
+        },
+    }
+}
+
+/// Differences the two saves of a pair really have (see mb_corpus.rs): the camera and the
+/// panel layout moved between the saves.
+fn documented_exception(node: &str, plug: &str) -> bool {
+    matches!(
+        (node, plug),
+        ("persp", "t" | "r") | ("perspShape", "coi" | "fd" | "ow" | "ncp" | "fcp")
+    ) || node == "uiConfigurationScriptNode"
+}
+
+struct Figures {
+    nodes: (usize, usize),
+    connections: (usize, usize),
+    values: (usize, usize),
+    mismatches: Vec<String>,
+}
+
+fn pct(t: (usize, usize)) -> f64 {
+    if t.1 == 0 {
+        100.0
+    } else {
+        100.0 * t.0 as f64 / t.1 as f64
+    }
+}
+
+fn compare(mb_path: &Path) -> Figures {
+    let mb = Scene::read(mb_path.to_str().unwrap()).unwrap();
+    let ma = Scene::read(mb_path.with_extension("ma").to_str().unwrap()).unwrap();
+    let key = |n: &mayaio::ascii::scene::Node<'_>| {
+        (
+            n.name(),
+            n.type_name().map(str::to_string),
+            n.parent().map(|p| p.name()),
+        )
+    };
+    let ma_nodes: HashMap<_, _> = ma.nodes().map(|n| (key(&n), n)).collect();
+    let mut f = Figures {
+        nodes: (0, 0),
+        connections: (0, 0),
+        values: (0, 0),
+        mismatches: Vec::new(),
+    };
+    for n in mb.nodes() {
+        f.nodes.1 += 1;
+        let Some(m) = ma_nodes.get(&key(&n)) else {
+            continue;
+        };
+        f.nodes.0 += 1;
+        let theirs: HashMap<String, Value> = m
+            .decoded()
+            .into_iter()
+            .filter_map(|(_, r)| r.ok())
+            .filter_map(|s| Some((s.plug.attribute_path(), s.value?)))
+            .collect();
+        for (_, r) in n.decoded() {
+            let Ok(s) = r else { continue };
+            let Some(v) = s.value else { continue };
+            let plug = s.plug.attribute_path();
+            if documented_exception(&n.name(), &plug) {
+                continue;
+            }
+            let Some(w) = theirs.get(&plug) else { continue };
+            f.values.1 += 1;
+            if same_value(&v, w) {
+                f.values.0 += 1;
+            } else if f.mismatches.len() < 8 {
+                let short = |x: &Value| format!("{x:?}").chars().take(120).collect::<String>();
+                f.mismatches
+                    .push(format!("{}.{plug}: {} vs {}", n.name(), short(&v), short(w)));
+            }
+        }
+    }
+    let conns = |s: &Scene| -> BTreeSet<(String, String)> {
+        s.connections()
+            .map(|c| {
+                (
+                    c.source_plug().trim_start_matches(':').to_string(),
+                    c.destination_plug().trim_start_matches(':').to_string(),
+                )
+            })
+            .collect()
+    };
+    let (a, b) = (conns(&mb), conns(&ma));
+    f.connections = (a.intersection(&b).count(), a.len());
+    // Header: the same requires (plug-ins and versions; rig_example_01's .ma says the
+    // Maya that re-saved it).
+    let resaved = mb_path.to_string_lossy().contains("rig_example_01");
+    let req = |s: &Scene| -> BTreeSet<(String, String)> {
+        s.requires()
+            .iter()
+            .filter(|r| !(resaved && r.plugin == "maya"))
+            .map(|r| (r.plugin.clone(), r.version.clone()))
+            .collect()
+    };
+    let missing: Vec<_> = req(&ma).difference(&req(&mb)).cloned().collect();
+    assert!(missing.is_empty(), "{}: requires {missing:?}", mb_path.display());
+    assert_eq!(mb.units(), ma.units(), "{}", mb_path.display());
+    f
+}
+
+#[test]
+fn scene_over_mb_agrees_with_the_ma_twin() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let files = pairs(&shared);
+    assert!(files.len() >= 5, "{} pairs", files.len());
+    for p in &files {
+        let f = compare(p);
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        println!(
+            "{name}: nodes {:.1}% ({}/{}), connections {:.1}% ({}/{}), values {:.1}% ({}/{})",
+            pct(f.nodes),
+            f.nodes.0,
+            f.nodes.1,
+            pct(f.connections),
+            f.connections.0,
+            f.connections.1,
+            pct(f.values),
+            f.values.0,
+            f.values.1
+        );
+        for m in &f.mismatches {
+            println!("    {m}");
+        }
+        // rig_example_01.ma was re-saved by another Maya version: not a true twin.
+        let twin = !name.starts_with("rig_example_01");
+        assert!(pct(f.nodes) >= if twin { 99.0 } else { 95.0 }, "{name}");
+        assert!(pct(f.connections) >= if twin { 95.0 } else { 80.0 }, "{name}");
+        assert!(pct(f.values) >= if twin { 95.0 } else { 90.0 }, "{name}");
+        assert!(f.values.1 > 0, "{name}");
+    }
+}
+
+#[test]
+fn mb_scene_refuses_to_be_written_as_mb() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let p = &pairs(&shared)[0];
+    let scene = Scene::read(p.to_str().unwrap()).unwrap();
+    let dir = std::env::temp_dir().join(format!("mayaio-mb-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out.mb");
+    assert!(scene.write(out.to_str().unwrap()).is_err());
+    assert!(!out.exists());
+    // As .ma it is the conversion, and reads back with the same nodes.
+    let ma = dir.join("out.ma");
+    scene.write(ma.to_str().unwrap()).unwrap();
+    let back = Scene::read(ma.to_str().unwrap()).unwrap();
+    assert_eq!(back.node_count(), scene.node_count());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn load(p: &Path) -> Vec<u8> {
+    mayaio::io::Opener::new()
+        .read(p.to_str().unwrap())
+        .unwrap()
+        .into_vec()
+}
+
+#[test]
+fn set_value_rewrites_only_its_chunk() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let mut files = Vec::new();
+    for d in ["mb", "mb-more", "mb-pairs"] {
+        files.extend(common::files_with_suffix(
+            &shared.join("corpus").join(d),
+            &[".mb", ".mb.gz"],
+        ));
+    }
+    assert!(files.len() >= 20);
+    let types = TypeIds::builtin();
+    let mut edited = 0;
+    let mut appended = 0;
+    for p in &files {
+        let data = load(p);
+        let mb = MbFile::parse(&data).unwrap();
+        let units = mb.units();
+        // A double3 value chunk of a typed node: same size, only its 24 bytes change.
+        let found = mb.nodes.iter().filter(|n| n.kind == NodeKind::Created).find_map(|n| {
+            let t = mb.type_name(n, types)?;
+            let c = mb.chunks(n).find(|c| &c.tag.0 == b"DBL3" && c.payload.len() == 24)?;
+            Some((n, t, c))
+        });
+        if let Some((n, t, c)) = found {
+            let ctx = ValueContext::new(Schema::builtin(), Some(t), &units);
+            let Ok(Some(Value::Numeric(old))) = decode(&c, &ctx) else {
+                continue;
+            };
+            let new = Value::Numeric(Numeric {
+                values: [1.5, -2.25, 1e-3, 0.0],
+                ..old
+            });
+            let (edits, added) =
+                mayaio::binary::set::set_value(&mb, n, &c.plug_text(), &new, &ctx).unwrap();
+            assert!(!added);
+            let out = edits.apply(&data).unwrap();
+            assert_eq!(out.len(), data.len(), "{}", p.display());
+            let start = c.payload_offset as usize;
+            assert_eq!(&out[..start], &data[..start], "{}", p.display());
+            assert_eq!(&out[start + 24..], &data[start + 24..], "{}", p.display());
+            let back = MbFile::parse(&out).unwrap();
+            let bc = back.chunk_at(c.offset).unwrap();
+            let v = decode(&bc, &ctx).unwrap().unwrap();
+            assert!(same_value(&v, &new), "{}: {v:?}", p.display());
+            edited += 1;
+        }
+        // A transform without a visibility chunk gets one appended to its group.
+        let target = mb.nodes.iter().find(|n| {
+            n.kind == NodeKind::Created
+                && mb.type_name(n, types) == Some("transform")
+                && mb.chunks(n).all(|c| c.plug != b"v")
+        });
+        if let Some(n) = target {
+            let ctx = ValueContext::new(Schema::builtin(), Some("transform"), &units);
+            let (edits, added) =
+                mayaio::binary::set::set_value(&mb, n, "v", &Value::Bool(false), &ctx).unwrap();
+            assert!(added);
+            let out = edits.apply(&data).unwrap();
+            assert!(mayaio::iff::check(&out).is_valid(), "{}", p.display());
+            let back = MbFile::parse(&out).unwrap();
+            assert_eq!(back.nodes.len(), mb.nodes.len());
+            let bn = back.nodes.iter().find(|b| b.offset == n.offset).unwrap();
+            let vc = back.chunks(bn).find(|c| c.plug == b"v").unwrap();
+            assert_eq!(decode(&vc, &ctx).unwrap(), Some(Value::Bool(false)));
+            // Everything before the node's end is unchanged but the size fields above it.
+            let end = (n.end as usize).min(data.len());
+            let grown = out.len() - data.len();
+            assert_eq!(&out[end + grown..], &data[end..], "{}", p.display());
+            appended += 1;
+        }
+    }
+    assert!(edited >= 10 && appended >= 10, "{edited} edited, {appended} appended");
+}
