@@ -9,6 +9,7 @@ pub mod batch;
 mod common;
 mod iff_cmd;
 mod image_cmd;
+mod mb_cmd;
 mod scene_cmd;
 mod view_cmd;
 

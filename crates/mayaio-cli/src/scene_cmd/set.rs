@@ -98,6 +98,15 @@ pub fn set(ctx: &Ctx, args: SetArgs) -> CmdResult {
         .attr(attr_name)
         .and_then(|a| a.decode().ok())
         .and_then(|groups| groups.last().and_then(|g| g.type_name.clone()));
+    if crate::mb_cmd::is_mb_file(ctx, &args.file)? {
+        // A .mb is edited in its own chunks, byte-exact; the scene typed the value.
+        let written = scene
+            .get(&node_path)?
+            .attr(attr_name)
+            .and_then(|a| a.decode().ok())
+            .unwrap_or_default();
+        return crate::mb_cmd::set_mb(ctx, &args.file, &output, &node_path, &written, args.json);
+    }
     let lines = |ids: &[mayaio::ascii::StatementId]| -> Vec<u32> {
         ids.iter()
             .filter_map(|&id| scene.document().get(id).and_then(|s| s.line()))

@@ -236,11 +236,7 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
         };
         return;
     }
-    if r.is_binary() {
-        r.status = ReferenceStatus::Binary;
-        return;
-    }
-    if !r.is_ascii() {
+    if !r.is_ascii() && !r.is_binary() {
         r.status = ReferenceStatus::Unsupported(r.file_type.clone().unwrap_or_default());
         return;
     }
@@ -278,8 +274,8 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
         return;
     }
     let name = resolved.to_string_lossy().into_owned();
-    let layer = match crate::ascii::read_with(cx.opener, &name, &cx.options.read) {
-        Ok(d) => Layer::Ascii(d),
+    let src = match crate::binary::scene::read_source(cx.opener, &name, &cx.options.read) {
+        Ok(d) => d,
         Err(e) => {
             r.status = ReferenceStatus::Failed(e.to_string());
             let msg = format!("cannot read referenced file: {e}");
@@ -287,7 +283,8 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
             return;
         }
     };
-    let child = Scene::load(layer, cx.options, Some(resolved), ancestry, cx.opener);
+    let mut child = Scene::load(Layer::Ascii(src.document), cx.options, Some(resolved), ancestry, cx.opener);
+    child.problems.extend(src.problems);
     r.status = ReferenceStatus::Loaded;
     attach(b, index, &child);
     b.references[index].scene = Some(Box::new(child));
