@@ -71,7 +71,8 @@ pub enum CompressionChoice {
 }
 
 /// Convert between Maya IFF and PNG, TIFF, OpenEXR, PPM/PGM and JPEG (formats by
-/// content and by extension). Z becomes an EXR float channel named Z; rows stay top-down.
+/// content and by extension), or a Maya binary scene to Maya ASCII (`scene.mb scene.ma`).
+/// Z becomes an EXR float channel named Z; rows stay top-down.
 #[derive(Args, Debug)]
 pub struct ConvertArgs {
     /// Input picture (IFF, PNG, TIFF, EXR, PPM/PGM, JPEG).
@@ -297,11 +298,18 @@ fn info_text(name: &str, v: &Value, z: Option<DepthStats>) -> String {
     }
     if let Some(fields) = m["fields"]["fields"].as_array() {
         for f in fields {
+            // Each field by its layout: integers, floats, text (see image::fields).
+            let value = &f["value"];
+            let shown = match value["values"].as_array() {
+                Some(v) => v.iter().map(Value::to_string).collect::<Vec<_>>().join(" "),
+                None => value["values"].as_str().unwrap_or("").to_string(),
+            };
             wln!(
                 o,
-                "  FLDS      {} {}",
+                "  FLDS      {} {} {}",
                 f["name"].as_str().unwrap_or("?"),
-                f["numbers"]
+                value["type"].as_str().unwrap_or("?"),
+                shown
             );
         }
     }
@@ -466,6 +474,10 @@ fn view(ctx: &Ctx, name: &str, output: Option<String>, range: Option<(f64, f64)>
 }
 
 pub fn convert_cmd(ctx: &Ctx, args: ConvertArgs) -> CmdResult {
+    // Scenes: .mb -> .ma (dispatch by the output's kind).
+    if crate::mb_cmd::wants_scene(&args.output, args.format.as_deref()) {
+        return crate::mb_cmd::mb_to_ma(ctx, &args.input, &args.output, args.json);
+    }
     let format = match &args.format {
         Some(f) => Some(FileFormat::parse(f).ok_or_else(|| {
             Failure::Usage(format!(

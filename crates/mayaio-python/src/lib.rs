@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 
 mod anim;
 mod ascii;
+mod batch;
 mod cli;
 mod errors;
 mod iff;
@@ -19,6 +20,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     cli::register(m)?;
+    batch::register(m)?;
     iff::register(m)?;
     ascii::register(m)?;
     anim::register(m)?;

@@ -193,8 +193,8 @@ impl PyScene {
         let options = load_options("none", PathRules::default(), Vec::new(), lenient, threads)?;
         let scene = py
             .detach(|| {
-                let doc = mayaio::ascii::Document::parse_with(data, &options.read)?;
-                mayaio::Result::Ok(Scene::from_document_with(doc, &options, None))
+                // .ma text or a .mb (read through its .ma form).
+                Scene::parse_with(data, &options)
             })
             .py_err()?;
         Ok(PyScene::new(scene))

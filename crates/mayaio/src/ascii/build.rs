@@ -3,6 +3,7 @@
 //! attribute statements), script nodes, disconnections, connections, metadata, footer. The
 //! file starts with `//Maya`, as Maya requires.
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::document::{Document, Newline};
 use super::format::{Stmt, Style};
@@ -75,6 +76,7 @@ impl SceneBuilder {
     fn style(&self) -> Style {
         Style {
             newline: self.newline.bytes().to_vec(),
+            code_page: CodePage::of_encoding(self.header.encoding()),
             ..Style::default()
         }
     }
@@ -88,7 +90,7 @@ impl SceneBuilder {
     /// Adds a statement given as text (exactly one statement).
     pub fn add_text(&mut self, text: &[u8]) -> crate::Result<&mut Self> {
         let trimmed = text.trim_ascii();
-        let parsed = parse::parse(trimmed).map_err(|e| {
+        let parsed = parse::parse_in(trimmed, self.style().code_page).map_err(|e| {
             crate::Error::format(e.offset as u64, e.expected, e.found).with_source("new statement")
         })?;
         let section = match parsed.command {
@@ -207,7 +209,12 @@ mod tests {
             "//Maya ASCII 2024 scene\n//Name: x.ma\n//Codeset: UTF-8\nrequires maya \"2024\";\ncreateNode transform -n \"a\";\n\tsetAttr \".v\" no;\ncreateNode transform -n \"b\";\ncreateNode script -n \"s\";\nconnectAttr \"a.t\" \"b.t\";\n// End of x.ma\n"
         );
         let doc = b.build().unwrap();
-        assert!(crate::ascii::check(&doc).problems.is_empty());
+        // Only the script node is reported (info: the file is fine).
+        let problems = crate::ascii::check(&doc).problems;
+        assert_eq!(
+            problems.iter().map(|p| p.code).collect::<Vec<_>>(),
+            ["script-node"]
+        );
         assert!(SceneBuilder::new("2024", "y.ma")
             .add_text(b"setAttr \".v\" 1;")
             .is_err());

@@ -6,6 +6,7 @@
 //! arrays are chunked into several statements by the value writer
 //! ([`super::value::write`]).
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::text;
 
@@ -86,6 +87,9 @@ pub struct Style {
     pub wrap_column: usize,
     /// Split strings longer than this into `+` pieces (after a newline when there is one).
     pub string_piece: usize,
+    /// The file's code page: strings are escaped per character of it (a double-byte
+    /// character's trail byte 0x5C is written as it is, as Maya writes it).
+    pub code_page: CodePage,
 }
 
 impl Default for Style {
@@ -94,6 +98,7 @@ impl Default for Style {
             newline: b"\n".to_vec(),
             wrap_column: 100,
             string_piece: 1000,
+            code_page: CodePage::SingleByte,
         }
     }
 }
@@ -319,8 +324,9 @@ fn render(v: &Value, command: Command, in_flag: bool, style: &Style) -> Vec<u8> 
 /// Quotes a string; one longer than the style's piece size becomes `(\n\t\t"a"\n\t\t+ "b")`
 /// with pieces ending after a newline where possible, as Maya writes script nodes.
 fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
-    if s.len() <= style.string_piece {
-        text::quote_into(s, out);
+    // Maya cuts only after newlines: a long string without one stays on one line.
+    if s.len() <= style.string_piece || piece_end(s, style.string_piece) == s.len() {
+        text::quote_into_in(s, out, style.code_page);
         return;
     }
     out.push(b'(');
@@ -330,7 +336,7 @@ fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
         let cut = piece_end(rest, style.string_piece);
         out.extend_from_slice(&style.newline);
         out.extend_from_slice(if first { b"\t\t" } else { b"\t\t+ " });
-        text::quote_into(&rest[..cut], out);
+        text::quote_into_in(&rest[..cut], out, style.code_page);
         rest = &rest[cut..];
         first = false;
     }
@@ -339,7 +345,8 @@ fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
 
 /// Where the next piece of a long string ends: after the first newline at or past `size`
 /// bytes, else at the end (Maya cuts only after newlines: in the corpus every piece of
-/// every split string ends with one, however far past 1000 bytes it comes).
+/// every split string ends with one, however far past 1000 bytes it comes). A newline is
+/// never the trail byte of a double-byte character, so no code page is split either.
 fn piece_end(s: &[u8], size: usize) -> usize {
     if s.len() <= size {
         return s.len();
@@ -426,17 +433,15 @@ mod tests {
             .arg(path.as_str());
         let t = text_of(&s);
         assert_eq!(t, format!("setAttr \".ftn\" -type \"string\" \"{path}\";"));
-        // A long string without a newline is one piece, not cut inside its text.
+        // A long string without a newline stays on the statement's line, as Maya writes
+        // it (every such line in the corpus; Maya cuts only after newlines).
         let long = "x".repeat(2500);
         let s = Stmt::new("setAttr")
             .arg(".nts")
             .flag("type", ["string"])
             .arg(long.as_str());
         let t = text_of(&s);
-        assert_eq!(
-            t,
-            format!("setAttr \".nts\" -type \"string\" (\n\t\t\"{long}\");")
-        );
+        assert_eq!(t, format!("setAttr \".nts\" -type \"string\" \"{long}\";"));
         // String arrays do not wrap either.
         let names: Vec<Value> = (0..30)
             .map(|i| Value::Str(format!("name{i}").into_bytes()))

@@ -112,7 +112,7 @@ pub use references::{
     Reference, ReferenceMode, ReferenceStatus, RootMapping, SearchOptions as ReferenceSearch,
 };
 pub use scripts::{ScriptNode, ScriptTiming};
-pub use values::DecodedValues;
+pub use values::{DecodedValues, Reading, ValueUnits};
 
 use crate::ascii::{Document, ReadOptions, StatementId};
 use crate::error::Diagnostic;
@@ -202,16 +202,13 @@ impl Scene {
         name: &str,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        let doc = crate::ascii::read_with(opener, name, &options.read)?;
+        // A .mb is read through its .ma form (`crate::binary::scene`).
+        let src = crate::binary::scene::read_source(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        Ok(Scene::load(
-            Layer::Ascii(doc),
-            options,
-            Some(path),
-            Vec::new(),
-            opener,
-        ))
+        let mut scene = Scene::load(Layer::Ascii(src.document), options, Some(path), Vec::new(), opener);
+        scene.problems.extend(src.problems);
+        Ok(scene)
     }
 
     /// The scene of a document (references listed, not loaded).
@@ -233,7 +230,18 @@ impl Scene {
 
     /// Parses bytes into a scene.
     pub fn parse(bytes: impl Into<crate::io::Data>) -> crate::Result<Scene> {
-        Ok(Scene::from_document(Document::parse(bytes)?))
+        Scene::parse_with(bytes, &LoadOptions::default())
+    }
+
+    /// Parses bytes (`.ma` text, or a `.mb`) into a scene with `options`.
+    pub fn parse_with(
+        bytes: impl Into<crate::io::Data>,
+        options: &LoadOptions,
+    ) -> crate::Result<Scene> {
+        let src = crate::binary::scene::document_of(bytes.into(), None, &options.read)?;
+        let mut scene = Scene::from_document_with(src.document, options, None);
+        scene.problems.extend(src.problems);
+        Ok(scene)
     }
 
     /// The scene of a layer: the layer's loader feeds the model through the builder.
@@ -460,7 +468,16 @@ impl Scene {
 
     /// Resolves a name as Maya does: `|a|b`, `a|b`, `b`, `ns:b`, `:b`.
     pub fn resolve(&self, name: &str) -> Result<NodeId, ResolveError> {
-        self.model.resolve(name.as_bytes())
+        let encoding = self.layer.encoding();
+        if name.is_ascii() || encoding == encoding_rs::UTF_8 {
+            return self.model.resolve(name.as_bytes());
+        }
+        // Names are stored in the file's code page (`箱` is 0x94 0xA0 in cp932).
+        let (bytes, _, unmappable) = encoding.encode(name);
+        if unmappable {
+            return Err(ResolveError::NotFound);
+        }
+        self.model.resolve(&bytes)
     }
 
     /// The node a name resolves to, or a located-free error that says why not.
@@ -535,6 +552,7 @@ impl Scene {
 
     /// Writes the document atomically (`.gz` names compressed).
     pub fn write(&self, name: &str) -> crate::Result<()> {
+        crate::binary::scene::check_output_name(name)?;
         self.layer.write(name)
     }
 }
