@@ -2,8 +2,12 @@
 and peak memory of the hostile big cases, each in a fresh process under /usr/bin/time.
 
 Usage: python benches/python/hardening.py [--runs 3] [--old-probe PATH] [FILE]
+       python benches/python/hardening.py --scene-cases [--cli PATH] [--timeout 120]
 FILE defaults to $MAYAIO_BENCH_DATA/big1000.ma (gen_bigma.py --target-mb 1000).
 --old-probe: an ascii_probe built before the guarded maps, for the old figure.
+--scene-cases: only the scene model's hostile shapes (deep `-p` paths, 16,000 `ctrl`
+nodes under different groups, a 30,000-deep chain), with output bytes; --cli measures
+another mayaio binary (one built before the change, for the old figures).
 Prints Markdown rows for BENCHMARKS.md.
 """
 
@@ -16,6 +20,7 @@ import re
 import shutil
 import subprocess
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -63,12 +68,122 @@ def probe_best(cmd: list[str], runs: int, env: dict[str, str] | None = None) -> 
     return min(times), max(peaks)
 
 
+HEAD = b'//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya "2024";\n'
+
+
+def deep_path(k: int) -> bytes:
+    """One createNode whose `-p` is an absolute path of `k` components, all named `a`."""
+    return HEAD + b'createNode transform -n "x" -p "' + b"|a" * k + b'";\n'
+
+
+def ctrl_rig(n: int) -> bytes:
+    """`n` groups, each with a `ctrl` transform and its shape, connected by path: the
+    ordinary rig pattern of many nodes sharing one leaf name."""
+    out = [HEAD]
+    for i in range(n):
+        out.append(
+            f'createNode transform -n "grp{i}";\n'
+            f'\tsetAttr ".t" -type "double3" {i} 0 0 ;\n'
+            f'createNode transform -n "ctrl" -p "grp{i}";\n'
+            f'\tsetAttr ".t" -type "double3" 0 1 0 ;\n'
+            f'createNode nurbsCurve -n "ctrlShape" -p "grp{i}|ctrl";\n'
+            f'\tsetAttr -k off ".v";\n'.encode()
+        )
+    for i in range(n):
+        out.append(f'connectAttr "grp{i}|ctrl.tx" "grp{i}.ry";\n'.encode())
+    return b"".join(out)
+
+
+def chain(n: int) -> bytes:
+    """A DAG chain `n` levels deep, each level translated by 1 in x."""
+    out = [HEAD, b'createNode transform -n "n0";\n\tsetAttr ".tx" 1;\n']
+    for i in range(1, n):
+        out.append(f'createNode transform -n "n{i}" -p "n{i - 1}";\n\tsetAttr ".tx" 1;\n'.encode())
+    return b"".join(out)
+
+
+def counted(cmd: list[str], timeout: float) -> tuple[str, int, str, int]:
+    """Wall time (or "> timeout"), peak RSS (KiB, 0 when killed), exit code and the bytes
+    written to stdout (counted, not kept)."""
+    p = subprocess.Popen(
+        ["/usr/bin/time", "-f", "%e %M %x", *cmd],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert p.stdout is not None and p.stderr is not None
+    total = 0
+    start = time.monotonic()
+    os.set_blocking(p.stdout.fileno(), False)
+    while True:
+        chunk = p.stdout.read(1 << 20)
+        if chunk:
+            total += len(chunk)
+        elif p.poll() is not None:
+            break
+        else:
+            time.sleep(0.01)
+        if time.monotonic() - start > timeout:
+            p.kill()
+            p.wait()
+            return f"> {timeout:.0f}", 0, "killed", total
+    last = p.stderr.read().decode(errors="replace").strip().splitlines()[-1].split()
+    return last[0], int(last[1]), last[2], total
+
+
+def scene_cases(cli: str, timeout: float) -> None:
+    print("| case | input | command | seconds | peak RSS | exit | stdout bytes |")
+    print("|---|---:|---|---:|---:|---:|---:|")
+    with tempfile.TemporaryDirectory() as tmp:
+        t = Path(tmp)
+        inputs = [
+            ("800-component `-p` path", "deep800.ma", deep_path(800)),
+            ("3,000-component `-p` path", "deep3000.ma", deep_path(3000)),
+            ("16,000 `ctrl` under different groups", "ctrl16k.ma", ctrl_rig(16_000)),
+            ("30,000-deep chain", "chain30k.ma", chain(30_000)),
+            ("150,000-deep chain", "chain150k.ma", chain(150_000)),
+        ]
+        commands = [
+            ["info"],
+            ["to-json"],
+            ["ls", "--long"],
+            ["ls"],
+            ["tree"],
+        ]
+        for label, name, data in inputs:
+            f = t / name
+            f.write_bytes(data)
+            cmds = commands
+            if name == "chain150k.ma":
+                cmds = [["get", "n149999.tx"], ["get", "n149999.worldMatrix"]]
+            for c in cmds:
+                s, rss, code, out = counted([cli, *c, str(f)] if c[0] != "get" else [cli, "get", str(f), c[1]], timeout)
+                print(
+                    f"| {label} | {len(data) / 1e6:.2f} MB | `{' '.join(c)}` | {s} | "
+                    f"{rss >> 10} MiB | {code} | {out:,} |"
+                )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("file", nargs="?", default=str(DATA / "big1000.ma"))
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--old-probe")
+    ap.add_argument("--scene-cases", action="store_true")
+    ap.add_argument("--cli")
+    ap.add_argument("--timeout", type=float, default=120)
     a = ap.parse_args()
+    if a.scene_cases:
+        if a.cli:
+            cli = a.cli
+        else:
+            subprocess.run(
+                ["cargo", "build", "--release", "-q", "-p", "mayaio-cli", "--bin", "mayaio"],
+                cwd=ROOT,
+                check=True,
+            )
+            cli = str(TARGET / "release" / "mayaio")
+        scene_cases(cli, a.timeout)
+        return
     probe, cli = build()
     big = Path(a.file)
     print("| case | seconds | peak RSS | exit |")

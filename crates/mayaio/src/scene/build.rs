@@ -23,6 +23,8 @@ pub(crate) struct Builder<'s> {
     pub current: NodeId,
     /// `file -rdi` preload records waiting for their `file -r` statement.
     pub pending: Vec<references::PreloadRecord>,
+    /// The next number to try for an unnamed node, by type (`transform` -> 3).
+    pub unnamed: rustc_hash::FxHashMap<Vec<u8>, u64>,
 }
 
 pub(crate) fn build(scene: &mut Scene, opener: &crate::io::Opener) {
@@ -47,6 +49,7 @@ pub(crate) fn build(scene: &mut Scene, opener: &crate::io::Opener) {
         problems,
         current: NONE,
         pending: Vec::new(),
+        unnamed: Default::default(),
     };
     let context = references::LoadContext {
         options,
@@ -276,22 +279,33 @@ impl Builder<'_> {
         }
     }
 
-    /// Makes the nodes a name needs (one per missing path component).
+    /// Makes the nodes a name needs: the longest leading part of the path that names
+    /// exactly one node is kept, the components after it are made below it. Component by
+    /// component from the top: once a prefix names one node, the next prefix names
+    /// exactly that node's children of the next name.
     fn placeholder(&mut self, name: &[u8]) -> NodeId {
         let Some(path) = NamePath::parse(name) else {
             return NONE;
         };
         let mut parent = NONE;
-        let mut prefix: Vec<u8> = Vec::with_capacity(name.len());
+        let mut found = Vec::new();
+        let mut existing = 0;
         for (i, comp) in path.components.iter().enumerate() {
-            if i > 0 || path.absolute {
-                prefix.push(b'|');
+            found.clear();
+            if i == 0 {
+                found = self.model.matches(path.absolute, &path.components[..1], 1);
+            } else {
+                self.model.children_named(parent, comp, &mut found);
+                found.sort_unstable();
+                found.dedup();
             }
-            prefix.extend_from_slice(comp);
-            if let Ok(id) = self.model.resolve(&prefix) {
-                parent = id;
-                continue;
+            if found.len() != 1 {
+                break;
             }
+            parent = found[0];
+            existing = i + 1;
+        }
+        for comp in &path.components[existing..] {
             let (origin, reference) = references::owner_of(self.references, comp);
             let (origin, type_id) = match (origin, defaults::default_node_type(comp)) {
                 (Origin::Unknown, Some(t)) if path.components.len() == 1 => {
@@ -309,6 +323,7 @@ impl Builder<'_> {
                 n.parent = parent;
                 self.model.nodes[parent as usize].flags |= model::DAG;
             }
+            self.model.index_parents(id);
             parent = id;
         }
         parent
@@ -333,13 +348,15 @@ impl Builder<'_> {
             Some(a) => a.into_owned(),
             None => {
                 // Maya names an unnamed node after its type: transform1, transform2 ...
-                let mut k = 1;
+                // Counting on from the last number given to the type keeps a file of
+                // many unnamed nodes linear.
+                let next = self.unnamed.entry(type_name.clone()).or_insert(1);
                 loop {
-                    let candidate = format!("{}{k}", String::from_utf8_lossy(&type_name));
-                    if self.model.named(candidate.as_bytes()).is_empty() {
+                    let candidate = format!("{}{}", String::from_utf8_lossy(&type_name), *next);
+                    *next += 1;
+                    if self.model.name_count(candidate.as_bytes()) == 0 {
                         break candidate.into_bytes();
                     }
-                    k += 1;
                 }
             }
         };
@@ -351,11 +368,12 @@ impl Builder<'_> {
         let shared = c.shared;
         let type_id = self.model.intern_type(&type_name);
         if shared {
-            let existing = self
-                .model
-                .named(&name)
+            let mut same = Vec::new();
+            self.model.children_named(parent, &name, &mut same);
+            let existing = same
                 .into_iter()
-                .find(|&id| self.model.nodes[id as usize].parent == parent);
+                .filter(|&id| self.model.nodes[id as usize].parent == parent)
+                .min();
             if let Some(id) = existing {
                 let n = &mut self.model.nodes[id as usize];
                 n.flags |= model::SHARED;
@@ -393,6 +411,7 @@ impl Builder<'_> {
         if parent != NONE {
             self.model.nodes[parent as usize].flags |= model::DAG;
         }
+        self.model.index_parents(id);
         self.current = id;
     }
 
@@ -471,18 +490,18 @@ impl Builder<'_> {
         }
     }
 
+    /// Is `maybe` `of` or one of its ancestors? Each ancestor is visited once (instancing
+    /// shares them), so the work is bounded by the number of ancestors, at any depth.
     fn is_ancestor(&self, maybe: NodeId, of: NodeId) -> bool {
         let mut stack = vec![of];
-        let mut steps = 0;
+        let mut seen = rustc_hash::FxHashSet::default();
         while let Some(n) = stack.pop() {
             if n == maybe {
                 return true;
             }
-            steps += 1;
-            if steps > 100_000 {
-                return true;
+            if seen.insert(n) {
+                stack.extend(self.model.parents(n));
             }
-            stack.extend(self.model.parents(n));
         }
         false
     }
@@ -686,6 +705,7 @@ fn store_parent_set(model: &mut Model, child: NodeId, mut set: Vec<NodeId>) {
     } else {
         model.extra_parents.insert(child, rest);
     }
+    model.index_parents(child);
 }
 
 /// Adds an instance of `child` under `parent` (NONE: the world), as `parent -add` does.

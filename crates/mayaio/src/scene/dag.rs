@@ -5,8 +5,13 @@ use super::model::{self, NodeId, NONE};
 use super::node::Node;
 use super::{Derived, Scene};
 
-/// Most paths listed for one node (instancing multiplies them).
-const MAX_PATHS: usize = 10_000;
+/// Most paths [`Node::paths`] lists for one node (instancing multiplies them);
+/// [`Node::path_count`] gives the number.
+pub const MAX_PATHS: usize = 10_000;
+
+/// Longest relative name [`Node::short_name`] tries (in DAG levels) before it settles for
+/// the full path. Real scenes need a few; only same-named nodes nested deep need more.
+pub const SHORT_NAME_MAX_LEVELS: usize = 64;
 
 /// Counting sort of (key, value) pairs into CSR form over `keys` keys.
 fn csr(keys: usize, pairs: impl Iterator<Item = (usize, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
@@ -81,81 +86,179 @@ impl Scene {
 
 impl<'s> Node<'s> {
     /// The full DAG path through first parents (`|group1|pCube1`); the name alone for DG
-    /// nodes.
+    /// nodes. Any depth (work and size grow with it: listing every node's path of a deep
+    /// DAG is quadratic, which is why outputs refer to parents instead).
     pub fn path(&self) -> String {
         if !self.is_dag() {
             return self.name();
         }
         let m = &self.scene.model;
-        let mut parts: Vec<&[u8]> = Vec::new();
-        let mut cur = self.id;
-        let mut guard = 0;
-        while cur != NONE && guard < 100_000 {
-            parts.push(&m.nodes[cur as usize].name);
-            let p = m.nodes[cur as usize].parent;
-            cur = if m.live(p) { p } else { NONE };
-            guard += 1;
-        }
-        let mut out = Vec::new();
-        for p in parts.iter().rev() {
+        let chain = self.first_chain();
+        let len: usize = chain.iter().map(|&id| m.nodes[id as usize].name.len() + 1).sum();
+        let mut out = Vec::with_capacity(len);
+        for &id in chain.iter().rev() {
             out.push(b'|');
-            out.extend_from_slice(p);
+            out.extend_from_slice(&m.nodes[id as usize].name);
         }
         self.scene.decode(&out)
     }
 
-    /// Every full DAG path of the node (one per instance), first-parent path first.
+    /// How many levels the node's first path has (1: directly under the world); 1 for DG
+    /// nodes.
+    pub fn depth(&self) -> usize {
+        if self.is_dag() {
+            self.first_chain().len()
+        } else {
+            1
+        }
+    }
+
+    /// The node and its first parents up to the world, this node first. The loader and
+    /// the edits never make a parent cycle; should the tables hold one, the walk stops
+    /// after as many steps as there are nodes.
+    pub(crate) fn first_chain(&self) -> Vec<NodeId> {
+        let m = &self.scene.model;
+        let mut out = Vec::new();
+        let mut cur = self.id;
+        while cur != NONE && out.len() <= m.nodes.len() {
+            out.push(cur);
+            let p = m.nodes[cur as usize].parent;
+            cur = if m.live(p) { p } else { NONE };
+        }
+        out
+    }
+
+    /// Every full DAG path of the node (one per instance), first-parent path first. At
+    /// most [`MAX_PATHS`]: instancing multiplies paths (a ladder of instanced groups has
+    /// 2^levels); [`Node::path_count`] says how many there are, so a caller can tell a
+    /// shortened list.
     pub fn paths(&self) -> Vec<String> {
         if !self.is_dag() {
             return vec![self.name()];
         }
         let m = &self.scene.model;
-        let mut done: Vec<Vec<u8>> = Vec::new();
-        // (node, suffix below it)
-        let mut stack: Vec<(NodeId, Vec<u8>, usize)> = vec![(self.id, Vec::new(), 0)];
-        while let Some((node, suffix, depth)) = stack.pop() {
-            if done.len() >= MAX_PATHS || depth > 10_000 {
+        self.instance_chains(MAX_PATHS)
+            .iter()
+            .map(|chain| {
+                let mut out = Vec::new();
+                for &id in chain {
+                    out.push(b'|');
+                    out.extend_from_slice(&m.nodes[id as usize].name);
+                }
+                self.scene.decode(&out)
+            })
+            .collect()
+    }
+
+    /// The number of full DAG paths the node has (one per instance; saturating), without
+    /// listing them.
+    pub fn path_count(&self) -> u64 {
+        if !self.is_dag() {
+            return 1;
+        }
+        let m = &self.scene.model;
+        // Paths to the world from each ancestor, memoised (instancing shares ancestors).
+        let mut memo: rustc_hash::FxHashMap<NodeId, u64> = Default::default();
+        let mut stack = vec![(self.id, false)];
+        let mut on_stack = rustc_hash::FxHashSet::default();
+        while let Some((n, expanded)) = stack.pop() {
+            if memo.contains_key(&n) {
+                continue;
+            }
+            let parents = m.parents(n);
+            if expanded {
+                on_stack.remove(&n);
+                let mut c = u64::from(m.under_world(n));
+                for p in parents {
+                    c = c.saturating_add(memo.get(&p).copied().unwrap_or(0));
+                }
+                memo.insert(n, c);
+                continue;
+            }
+            on_stack.insert(n);
+            stack.push((n, true));
+            for p in parents {
+                if !memo.contains_key(&p) && !on_stack.contains(&p) {
+                    stack.push((p, false));
+                }
+            }
+        }
+        memo.get(&self.id).copied().unwrap_or(1)
+    }
+
+    /// The node's instance paths as node ids from the world down, first-parent path first,
+    /// at most `max`. Depth first with one shared trail, so the work is the size of what is
+    /// listed.
+    pub(crate) fn instance_chains(&self, max: usize) -> Vec<Vec<NodeId>> {
+        let m = &self.scene.model;
+        let mut out: Vec<Vec<NodeId>> = Vec::new();
+        // The trail from this node up, and for each entry the parents left to explore.
+        let mut trail: Vec<NodeId> = vec![self.id];
+        let mut todo: Vec<Vec<NodeId>> = Vec::new();
+        let mut on_trail = rustc_hash::FxHashSet::default();
+        on_trail.insert(self.id);
+        let expand = |trail: &Vec<NodeId>, out: &mut Vec<Vec<NodeId>>| {
+            let top = *trail.last().unwrap_or(&self.id);
+            if m.under_world(top) && out.len() < max {
+                out.push(trail.iter().rev().copied().collect());
+            }
+            let mut ps = m.parents(top);
+            ps.reverse();
+            ps
+        };
+        // `todo[i]` holds the parents of `trail[i]` not explored yet.
+        todo.push(expand(&trail, &mut out));
+        while let Some(top) = todo.last_mut() {
+            let Some(next) = top.pop() else {
+                todo.pop();
+                if let Some(n) = trail.pop() {
+                    on_trail.remove(&n);
+                }
+                continue;
+            };
+            if out.len() >= max {
                 break;
             }
-            let mut here = Vec::with_capacity(suffix.len() + 32);
-            here.push(b'|');
-            here.extend_from_slice(&m.nodes[node as usize].name);
-            here.extend_from_slice(&suffix);
-            let parents = m.parents(node);
-            if m.under_world(node) {
-                done.push(here.clone());
+            if !on_trail.insert(next) {
+                continue;
             }
-            // Reverse so the first parent is explored first.
-            for p in parents.into_iter().rev() {
-                stack.push((p, here.clone(), depth + 1));
-            }
+            trail.push(next);
+            todo.push(expand(&trail, &mut out));
         }
-        // First-parent path first, the rest in discovery order.
-        let first = self.path();
-        let mut out: Vec<String> = done.iter().map(|p| self.scene.decode(p)).collect();
-        if let Some(i) = out.iter().position(|p| *p == first) {
-            out.remove(i);
+        // First-parent path first, the others in discovery order.
+        let mut first = self.first_chain();
+        first.reverse();
+        if let Some(i) = out.iter().position(|c| *c == first) {
+            let f = out.remove(i);
+            out.insert(0, f);
         }
-        out.insert(0, first);
         out
     }
 
     /// The shortest name that resolves to this node (`pCube1`, `group2|pCube1`,
-    /// `|group1|pCube1`): what Maya writes in plugs.
+    /// `|group1|pCube1`): what Maya writes in plugs. Suffixes of the first path are tried
+    /// up to [`SHORT_NAME_MAX_LEVELS`] components, each with a uniqueness check that stops
+    /// at the second match; past that, the full path (which also resolves to the node).
     pub fn short_name(&self) -> String {
-        let leaf = self.name();
-        if !self.is_dag() || self.scene.model.resolve(self.name_bytes()) == Ok(self.id) {
-            return leaf;
+        let m = &self.scene.model;
+        let leaf = self.name_bytes();
+        if !self.is_dag() || m.name_count(leaf) <= 1 {
+            return self.name();
         }
-        let full = self.path();
-        let parts: Vec<&str> = full.trim_start_matches('|').split('|').collect();
-        for k in 2..=parts.len() {
-            let candidate = parts[parts.len() - k..].join("|");
-            if self.scene.model.resolve(candidate.as_bytes()) == Ok(self.id) {
-                return candidate;
+        let chain = self.first_chain();
+        let comps: Vec<&[u8]> = chain
+            .iter()
+            .rev()
+            .map(|&id| &*m.nodes[id as usize].name)
+            .collect();
+        let d = comps.len();
+        for k in 2..=d.min(SHORT_NAME_MAX_LEVELS) {
+            let suffix = &comps[d - k..];
+            if m.matches(false, suffix, 1) == [self.id] {
+                return self.scene.decode(&suffix.join(&b'|'));
             }
         }
-        full
+        self.path()
     }
 
     /// Descendants (children first, depth first), each once.

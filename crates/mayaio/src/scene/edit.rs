@@ -712,6 +712,7 @@ impl Scene {
         if let Some(p) = parent {
             self.model.nodes[p as usize].flags |= model::DAG;
         }
+        self.model.index_parents(id);
         if let Some(uuid) = &new.uuid {
             let r = Stmt::new("rename").switch("uid").arg(uuid.as_str());
             let t = self.stmt_text(&r);

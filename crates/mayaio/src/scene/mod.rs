@@ -20,12 +20,15 @@ mod connections;
 mod dag;
 pub mod defaults;
 mod edit;
+mod index;
 mod light;
 pub mod mesh;
 mod model;
 pub mod names;
 mod node;
 pub mod references;
+#[cfg(test)]
+mod scaling_tests;
 pub mod schema;
 mod scripts;
 pub mod value;
@@ -35,6 +38,7 @@ pub mod xform;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+pub use dag::{MAX_PATHS, SHORT_NAME_MAX_LEVELS};
 pub use connections::{Connection, Direction, Hop, Relationship, TraverseOptions};
 pub use edit::{ConnectOptions, EditReport, NewNode, NewReference, ReparentOptions};
 pub use model::{NodeId, Origin, ResolveError};

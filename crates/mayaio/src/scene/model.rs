@@ -4,11 +4,11 @@
 //! Deleting marks entries dead instead of moving anything, so node and connection ids stay
 //! valid for the life of a scene.
 
-use std::hash::{BuildHasher, Hash};
+use std::hash::BuildHasher;
 
 use hashbrown::HashTable;
-use rustc_hash::FxBuildHasher;
 
+use super::index::ChildIndex;
 use super::names::{self, NamePath};
 use crate::ascii::StatementId;
 
@@ -17,6 +17,21 @@ pub type NodeId = u32;
 
 /// "None" for the `u32` links below.
 pub(crate) const NONE: u32 = u32::MAX;
+
+#[cfg(test)]
+thread_local! {
+    /// Counts steps of name resolution, so that tests can bound its work by an operation
+    /// count instead of a time. Nothing outside tests.
+    pub(crate) static OPS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+#[inline]
+pub(crate) fn count_op(n: u64) {
+    #[cfg(test)]
+    OPS.with(|c| c.set(c.get() + n));
+    #[cfg(not(test))]
+    let _ = n;
+}
 
 /// Where a node comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -41,6 +56,11 @@ pub(crate) const LOCKED: u8 = 2;
 pub(crate) const DELETED: u8 = 4;
 /// Known to be a DAG node (by type, by `-p`, by having children).
 pub(crate) const DAG: u8 = 8;
+/// Has entries in the child index (a new entry then checks for an old one first).
+pub(crate) const INDEXED: u8 = 16;
+
+/// The world, as a parent in the child index.
+pub(crate) const WORLD: NodeId = NONE;
 
 #[derive(Debug, Clone)]
 pub(crate) struct NodeData {
@@ -110,8 +130,21 @@ pub enum ResolveError {
     Invalid,
 }
 
-fn hash_name(name: &[u8]) -> u64 {
-    FxBuildHasher.hash_one(name)
+/// Names come from files: a hasher seeded per process, so that no file can make its
+/// names collide on purpose (an unseeded hash turns the name index quadratic).
+pub(crate) fn hash_name(name: &[u8]) -> u64 {
+    static HASHER: std::sync::OnceLock<hashbrown::DefaultHashBuilder> =
+        std::sync::OnceLock::new();
+    HASHER.get_or_init(Default::default).hash_one(name)
+}
+
+/// One leaf name in the name index: its chain of nodes (in the order they got the name)
+/// and how many there are.
+#[derive(Debug, Clone, Copy)]
+struct NameEntry {
+    head: NodeId,
+    tail: NodeId,
+    count: u32,
 }
 
 /// The tables.
@@ -120,8 +153,10 @@ pub(crate) struct Model {
     pub nodes: Vec<NodeData>,
     /// Parents beyond the first (instancing), by node.
     pub extra_parents: rustc_hash::FxHashMap<NodeId, Vec<NodeId>>,
-    /// Leaf name -> first node of that name (then [`NodeData::same_name`]).
-    names: HashTable<NodeId>,
+    /// Leaf name -> first and last node of that name (linked by [`NodeData::same_name`]).
+    names: HashTable<NameEntry>,
+    /// Children by (parent, leaf name), for resolving paths from the top.
+    children: ChildIndex,
     pub types: Vec<Box<[u8]>>,
     type_index: HashTable<u32>,
     /// Member statements of each node in document order (its block after createNode or
@@ -171,15 +206,10 @@ impl Model {
         self.types.get(t as usize).map(|b| &**b)
     }
 
-    /// Adds a node (not yet parented); returns its id.
+    /// Adds a node (not yet parented: whoever gives it its parents, or none, then calls
+    /// [`Model::index_parents`]); returns its id.
     pub fn add_node(&mut self, name: &[u8], type_id: u32, origin: Origin) -> NodeId {
         let id = self.nodes.len() as NodeId;
-        let h = hash_name(name);
-        let nodes = &self.nodes;
-        let head = self
-            .names
-            .find(h, |&n| &*nodes[n as usize].name == name)
-            .copied();
         self.nodes.push(NodeData {
             name: name.into(),
             type_id,
@@ -192,21 +222,36 @@ impl Model {
             source: NONE,
             same_name: NONE,
         });
-        match head {
-            // Append at the chain's end so that lookups list nodes in creation order.
-            Some(mut cur) => {
-                while self.nodes[cur as usize].same_name != NONE {
-                    cur = self.nodes[cur as usize].same_name;
-                }
-                self.nodes[cur as usize].same_name = id;
+        self.link_name(id);
+        id
+    }
+
+    /// Appends a node to the chain of its current name (so lookups list nodes in the order
+    /// they got the name), in constant time.
+    fn link_name(&mut self, id: NodeId) {
+        let nodes = &self.nodes;
+        let name = &nodes[id as usize].name;
+        let h = hash_name(name);
+        match self.names.find_mut(h, |e| nodes[e.head as usize].name == *name) {
+            Some(e) => {
+                let tail = e.tail;
+                e.tail = id;
+                e.count += 1;
+                self.nodes[tail as usize].same_name = id;
             }
             None => {
-                let nodes = &self.nodes;
-                self.names
-                    .insert_unique(h, id, |&n| hash_name(&nodes[n as usize].name));
+                self.names.insert_unique(
+                    h,
+                    NameEntry {
+                        head: id,
+                        tail: id,
+                        count: 1,
+                    },
+                    |e| hash_name(&nodes[e.head as usize].name),
+                );
             }
         }
-        id
+        self.nodes[id as usize].same_name = NONE;
     }
 
     fn unlink_name(&mut self, id: NodeId) {
@@ -216,26 +261,43 @@ impl Model {
         let nodes = &self.nodes;
         let Ok(entry) = self
             .names
-            .find_entry(h, |&n| *nodes[n as usize].name == *name)
+            .find_entry(h, |e| *nodes[e.head as usize].name == *name)
         else {
             return;
         };
-        let head = *entry.get();
-        if head == id {
+        let e = *entry.get();
+        if e.head == id {
             if next == NONE {
                 entry.remove();
             } else {
-                *entry.into_mut() = next;
+                let e = entry.into_mut();
+                e.head = next;
+                e.count -= 1;
             }
         } else {
-            let mut cur = head;
+            // Not the first: find the one before it (renames and deletions only).
+            let mut cur = e.head;
+            let mut found = false;
             while cur != NONE {
                 let n = self.nodes[cur as usize].same_name;
                 if n == id {
                     self.nodes[cur as usize].same_name = next;
+                    found = true;
                     break;
                 }
                 cur = n;
+            }
+            if found {
+                let nodes = &self.nodes;
+                if let Some(e) = self
+                    .names
+                    .find_mut(h, |e| *nodes[e.head as usize].name == *name)
+                {
+                    e.count -= 1;
+                    if e.tail == id {
+                        e.tail = cur;
+                    }
+                }
             }
         }
         self.nodes[id as usize].same_name = NONE;
@@ -244,26 +306,9 @@ impl Model {
     /// Renames a node in the tables (the statements are the caller's business).
     pub fn rename(&mut self, id: NodeId, new: &[u8]) {
         self.unlink_name(id);
-        let h = hash_name(new);
-        let nodes = &self.nodes;
-        let head = self
-            .names
-            .find(h, |&n| &*nodes[n as usize].name == new)
-            .copied();
         self.nodes[id as usize].name = new.into();
-        match head {
-            Some(mut cur) => {
-                while self.nodes[cur as usize].same_name != NONE {
-                    cur = self.nodes[cur as usize].same_name;
-                }
-                self.nodes[cur as usize].same_name = id;
-            }
-            None => {
-                let nodes = &self.nodes;
-                self.names
-                    .insert_unique(h, id, |&n| hash_name(&nodes[n as usize].name));
-            }
-        }
+        self.link_name(id);
+        self.index_parents(id);
     }
 
     /// Marks a node deleted and drops it from the name index.
@@ -272,15 +317,22 @@ impl Model {
         self.nodes[id as usize].flags |= DELETED;
     }
 
-    /// Live nodes whose leaf name is exactly `leaf`, in creation order.
-    pub fn named(&self, leaf: &[u8]) -> Vec<NodeId> {
+    fn name_entry(&self, leaf: &[u8]) -> Option<NameEntry> {
         let nodes = &self.nodes;
-        let mut out = Vec::new();
-        let mut cur = self
-            .names
-            .find(hash_name(leaf), |&n| &*nodes[n as usize].name == leaf)
+        self.names
+            .find(hash_name(leaf), |e| &*nodes[e.head as usize].name == leaf)
             .copied()
-            .unwrap_or(NONE);
+    }
+
+    /// How many live nodes have this leaf name.
+    pub fn name_count(&self, leaf: &[u8]) -> usize {
+        self.name_entry(leaf).map_or(0, |e| e.count as usize)
+    }
+
+    /// Live nodes whose leaf name is exactly `leaf`, in the order they got it.
+    pub fn named(&self, leaf: &[u8]) -> Vec<NodeId> {
+        let mut out = Vec::new();
+        let mut cur = self.name_entry(leaf).map_or(NONE, |e| e.head);
         while cur != NONE {
             if !self.nodes[cur as usize].has(DELETED) {
                 out.push(cur);
@@ -290,25 +342,16 @@ impl Model {
         out
     }
 
-    /// The first live node with this leaf name (fast path for unique names).
+    /// The first live node with this leaf name, and whether there are others.
     fn first_named(&self, leaf: &[u8]) -> (NodeId, bool) {
-        let nodes = &self.nodes;
-        let mut cur = self
-            .names
-            .find(hash_name(leaf), |&n| &*nodes[n as usize].name == leaf)
-            .copied()
-            .unwrap_or(NONE);
-        while cur != NONE && self.nodes[cur as usize].has(DELETED) {
-            cur = self.nodes[cur as usize].same_name;
+        match self.name_entry(leaf) {
+            Some(e) if !self.nodes[e.head as usize].has(DELETED) => (e.head, e.count > 1),
+            Some(_) => {
+                let v = self.named(leaf);
+                (v.first().copied().unwrap_or(NONE), v.len() > 1)
+            }
+            None => (NONE, false),
         }
-        if cur == NONE {
-            return (NONE, false);
-        }
-        let mut next = self.nodes[cur as usize].same_name;
-        while next != NONE && self.nodes[next as usize].has(DELETED) {
-            next = self.nodes[next as usize].same_name;
-        }
-        (cur, next != NONE)
     }
 
     pub fn parents(&self, id: NodeId) -> Vec<NodeId> {
@@ -326,6 +369,21 @@ impl Model {
         out
     }
 
+    /// Calls `f` with each live parent of `id` (no allocation).
+    fn each_parent(&self, id: NodeId, mut f: impl FnMut(NodeId)) {
+        let Some(n) = self.node(id) else { return };
+        if n.parent != NONE && self.live(n.parent) {
+            f(n.parent);
+        }
+        if let Some(extra) = self.extra_parents.get(&id) {
+            for &p in extra {
+                if p != NONE && self.live(p) {
+                    f(p);
+                }
+            }
+        }
+    }
+
     /// True when `id` sits directly under the world on at least one of its paths.
     pub fn under_world(&self, id: NodeId) -> bool {
         let Some(n) = self.node(id) else { return false };
@@ -337,20 +395,47 @@ impl Model {
                 .is_some_and(|e| e.contains(&NONE))
     }
 
-    /// Does some path of `id` end with `components` (the last component being `id`'s own
-    /// name, already matched)? With `absolute`, the path must start at the world.
-    fn path_matches(&self, id: NodeId, components: &[&[u8]], absolute: bool, depth: usize) -> bool {
-        // `components` excludes the node itself; check its parents against the rest.
-        if depth > 4096 {
-            return false;
+    /// True when `parent` (WORLD: the world) is one of `id`'s parents.
+    fn has_parent(&self, id: NodeId, parent: NodeId) -> bool {
+        if parent == WORLD {
+            return self.under_world(id);
         }
-        let Some((last, rest)) = components.split_last() else {
-            return !absolute || self.under_world(id);
+        self.node(id).is_some_and(|n| n.parent == parent)
+            || self
+                .extra_parents
+                .get(&id)
+                .is_some_and(|e| e.contains(&parent))
+    }
+
+    /// Records a node's current parents and name in the child index. Everything that gives
+    /// a node a parent (or none: the world) or a new name calls this.
+    pub(crate) fn index_parents(&mut self, child: NodeId) {
+        let Some(n) = self.nodes.get_mut(child as usize) else {
+            return;
         };
-        self.parents(id).into_iter().any(|p| {
-            *self.nodes[p as usize].name == **last
-                && self.path_matches(p, rest, absolute, depth + 1)
-        })
+        let dedupe = n.flags & INDEXED != 0;
+        n.flags |= INDEXED;
+        let h = hash_name(&n.name);
+        let first = n.parent;
+        let key = |p: NodeId| if p == NONE || !self.live(p) { WORLD } else { p };
+        let mut ks = vec![key(first)];
+        if let Some(extra) = self.extra_parents.get(&child) {
+            ks.extend(extra.iter().map(|&p| key(p)));
+        }
+        for k in ks {
+            self.children.insert(k, h, child, dedupe);
+        }
+    }
+
+    /// Live nodes named `name` that have `parent` (WORLD: the world) among their parents,
+    /// appended to `out` (possibly more than once).
+    pub(crate) fn children_named(&self, parent: NodeId, name: &[u8], out: &mut Vec<NodeId>) {
+        for c in self.children.candidates(parent, hash_name(name)) {
+            if self.live(c) && *self.nodes[c as usize].name == *name && self.has_parent(c, parent)
+            {
+                out.push(c);
+            }
+        }
     }
 
     /// Room for `nodes` nodes without rehashing.
@@ -358,17 +443,13 @@ impl Model {
         self.nodes.reserve(nodes);
         let ns = &self.nodes;
         self.names
-            .reserve(nodes, |&n| hash_name(&ns[n as usize].name));
+            .reserve(nodes, |e| hash_name(&ns[e.head as usize].name));
+        self.children.reserve(nodes);
     }
 
-    /// True when some live node other than those `skip` accepts has this leaf name.
+    /// True when some live node that `pred` accepts has this leaf name.
     pub fn any_named(&self, leaf: &[u8], mut pred: impl FnMut(&NodeData) -> bool) -> bool {
-        let nodes = &self.nodes;
-        let mut cur = self
-            .names
-            .find(hash_name(leaf), |&n| &*nodes[n as usize].name == leaf)
-            .copied()
-            .unwrap_or(NONE);
+        let mut cur = self.name_entry(leaf).map_or(NONE, |e| e.head);
         while cur != NONE {
             let n = &self.nodes[cur as usize];
             if !n.has(DELETED) && pred(n) {
@@ -388,32 +469,167 @@ impl Model {
             if leaf.is_empty() {
                 return Err(ResolveError::Invalid);
             }
-            return match self.first_named(leaf) {
-                (NONE, _) => Err(ResolveError::NotFound),
-                (id, false) => Ok(id),
-                (_, true) => Err(ResolveError::Ambiguous(self.named(leaf))),
-            };
+            return self.by_leaf(leaf);
         }
         let path = NamePath::parse(name).ok_or(ResolveError::Invalid)?;
-        let leaf = path.leaf();
         if path.components.len() == 1 && !path.absolute {
-            return match self.first_named(leaf) {
-                (NONE, _) => Err(ResolveError::NotFound),
-                (id, false) => Ok(id),
-                (_, true) => Err(ResolveError::Ambiguous(self.named(leaf))),
-            };
+            return self.by_leaf(path.leaf());
         }
-        let rest = &path.components[..path.components.len() - 1];
-        let hits: Vec<NodeId> = self
-            .named(leaf)
-            .into_iter()
-            .filter(|&id| self.path_matches(id, rest, path.absolute, 0))
-            .collect();
+        let hits = self.matches(path.absolute, &path.components, usize::MAX);
+        #[cfg(debug_assertions)]
+        self.check_against_scan(&path, &hits);
         match hits.len() {
             0 => Err(ResolveError::NotFound),
             1 => Ok(hits[0]),
             _ => Err(ResolveError::Ambiguous(hits)),
         }
+    }
+
+    fn by_leaf(&self, leaf: &[u8]) -> Result<NodeId, ResolveError> {
+        match self.first_named(leaf) {
+            (NONE, _) => Err(ResolveError::NotFound),
+            (id, false) => Ok(id),
+            (_, true) => Err(ResolveError::Ambiguous(self.named(leaf))),
+        }
+    }
+
+    /// The nodes a path names (components top down, without root-namespace colons), in id
+    /// order; the search stops once more than `max` are known (`max` 1: "is it unique?").
+    ///
+    /// Near-linear: an absolute path is walked from the world child by child through the
+    /// child index; a relative one starts at the component the fewest nodes have, checks
+    /// each such node's ancestors against the components above, then walks down. The work
+    /// is the start's node count times the path's length, not the product of every
+    /// component's count.
+    pub(crate) fn matches(&self, absolute: bool, comps: &[&[u8]], max: usize) -> Vec<NodeId> {
+        let k = comps.len();
+        if k == 0 {
+            return Vec::new();
+        }
+        count_op(1);
+        let (anchor, starts) = if absolute {
+            let mut s = Vec::new();
+            self.children_named(WORLD, comps[0], &mut s);
+            s.sort_unstable();
+            s.dedup();
+            (0, s)
+        } else {
+            let m = (0..k)
+                .min_by_key(|&i| self.name_count(comps[i]))
+                .unwrap_or(0);
+            (m, Vec::new())
+        };
+        let mut hits: Vec<NodeId> = Vec::new();
+        let mut level: Vec<NodeId> = Vec::new();
+        let mut next: Vec<NodeId> = Vec::new();
+        let mut visit = |x: NodeId, hits: &mut Vec<NodeId>| -> bool {
+            count_op(1);
+            if !absolute && anchor > 0 && !self.ancestors_match(x, &comps[..anchor]) {
+                return true;
+            }
+            level.clear();
+            level.push(x);
+            for c in &comps[anchor + 1..] {
+                next.clear();
+                for &p in &level {
+                    count_op(1);
+                    self.children_named(p, c, &mut next);
+                }
+                next.sort_unstable();
+                next.dedup();
+                std::mem::swap(&mut level, &mut next);
+                if level.is_empty() {
+                    return true;
+                }
+            }
+            hits.extend_from_slice(&level);
+            if hits.len() > max {
+                hits.sort_unstable();
+                hits.dedup();
+                if hits.len() > max {
+                    return false;
+                }
+            }
+            true
+        };
+        if absolute {
+            for x in starts {
+                if !visit(x, &mut hits) {
+                    break;
+                }
+            }
+        } else {
+            let mut cur = self.name_entry(comps[anchor]).map_or(NONE, |e| e.head);
+            while cur != NONE {
+                if !self.nodes[cur as usize].has(DELETED) && !visit(cur, &mut hits) {
+                    break;
+                }
+                cur = self.nodes[cur as usize].same_name;
+            }
+        }
+        hits.sort_unstable();
+        hits.dedup();
+        hits
+    }
+
+    /// Does some chain of `x`'s ancestors carry the names `above` (bottom up: the last one
+    /// is `x`'s parent)? Level by level over sets, so instancing cannot make it exponential.
+    fn ancestors_match(&self, x: NodeId, above: &[&[u8]]) -> bool {
+        let mut level = vec![x];
+        let mut next = Vec::new();
+        for c in above.iter().rev() {
+            next.clear();
+            for &n in &level {
+                count_op(1);
+                self.each_parent(n, |p| {
+                    if *self.nodes[p as usize].name == **c {
+                        next.push(p);
+                    }
+                });
+            }
+            next.sort_unstable();
+            next.dedup();
+            std::mem::swap(&mut level, &mut next);
+            if level.is_empty() {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Debug builds check the indexed resolution against a plain scan of every node of the
+    /// leaf's name (small scenes only): a table change that forgot to update the child
+    /// index shows up in any test that resolves a path afterwards.
+    #[cfg(debug_assertions)]
+    fn check_against_scan(&self, path: &NamePath<'_>, hits: &[NodeId]) {
+        if self.nodes.len() > 2000 || path.components.len() > 64 {
+            return;
+        }
+        let rest = &path.components[..path.components.len() - 1];
+        let mut want: Vec<NodeId> = self
+            .named(path.leaf())
+            .into_iter()
+            .filter(|&id| self.path_matches(id, rest, path.absolute))
+            .collect();
+        want.sort_unstable();
+        assert_eq!(
+            hits,
+            &want[..],
+            "child index out of step with the tables for {:?}",
+            path
+        );
+    }
+
+    /// Does some path of `id` end with `components` (the last component being `id`'s own
+    /// name, already matched)? With `absolute`, the path must start at the world.
+    #[cfg(debug_assertions)]
+    fn path_matches(&self, id: NodeId, components: &[&[u8]], absolute: bool) -> bool {
+        let Some((last, rest)) = components.split_last() else {
+            return !absolute || self.under_world(id);
+        };
+        self.parents(id).into_iter().any(|p| {
+            *self.nodes[p as usize].name == **last && self.path_matches(p, rest, absolute)
+        })
     }
 
     /// Groups the member pairs by node (a stable counting sort).

@@ -593,6 +593,11 @@ fn attach(b: &mut Builder<'_>, index: usize, child: &Scene) {
             }
         }
     }
+    for (cid, &me) in map.iter().enumerate() {
+        if me != NONE && b.model.nodes[me as usize].source == cid as u32 {
+            b.model.index_parents(me);
+        }
+    }
     for (k, c) in cm.connections.iter().enumerate() {
         if c.flags & model::CONN_DELETED != 0 {
             continue;

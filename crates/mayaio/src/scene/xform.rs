@@ -13,7 +13,7 @@
 //! of their own. Values are those stored in the file (no animation is evaluated); linear
 //! values are converted to centimetres and angles to radians with the scene's units.
 
-use super::model::NONE;
+use super::model::NodeId;
 use super::node::Node;
 use super::Scene;
 use crate::ascii::command::Command;
@@ -523,64 +523,57 @@ impl<'s> Node<'s> {
         Some(self.channels().map_or(IDENTITY, |c| c.matrix()))
     }
 
-    /// The world matrix along the node's first path.
+    /// The world matrix along the node's first path, at any depth (None for DG nodes,
+    /// and for a parent cycle, which the loader never makes).
     pub fn world_matrix(&self) -> Option<Matrix> {
         if !self.is_dag() {
             return None;
         }
+        let chain = self.first_chain();
+        if chain.len() > self.scene.model.nodes.len() {
+            return None;
+        }
+        Some(self.matrix_along(&chain))
+    }
+
+    /// The product of local matrices from `chain[0]` (this node) up, stopping after a
+    /// node that does not inherit its parent's transform.
+    fn matrix_along(&self, chain: &[NodeId]) -> Matrix {
         let mut m = IDENTITY;
-        let mut cur = *self;
-        for _ in 0..100_000 {
-            let c = cur.channels();
-            if let Some(c) = &c {
+        for &id in chain {
+            let node = Node {
+                scene: self.scene,
+                id,
+            };
+            if let Some(c) = node.channels() {
                 m = mul(&m, &c.matrix());
                 if !c.inherits_transform {
                     break;
                 }
             }
-            match cur.parent() {
-                Some(p) => cur = p,
-                None => break,
-            }
         }
-        Some(m)
+        m
     }
 
-    /// The world matrix of every path of an instanced node, with the path.
+    /// The world matrix of every path of an instanced node, with the path (the paths of
+    /// [`Node::paths`], at most [`super::MAX_PATHS`]).
     pub fn world_matrices(&self) -> Vec<(String, Matrix)> {
-        let mut out = Vec::new();
-        for path in self.paths() {
-            let Ok(id) = self.scene.model.resolve(path.as_bytes()) else {
-                continue;
-            };
-            if id != self.id {
-                continue;
-            }
-            // Walk the path's components from the leaf up.
-            let comps: Vec<&str> = path.trim_start_matches('|').split('|').collect();
-            let mut m = IDENTITY;
-            let mut prefix_end = comps.len();
-            while prefix_end > 0 {
-                let sub = format!("|{}", comps[..prefix_end].join("|"));
-                let Ok(nid) = self.scene.model.resolve(sub.as_bytes()) else {
-                    break;
-                };
-                let node = Node {
-                    scene: self.scene,
-                    id: nid,
-                };
-                if let Some(c) = node.channels() {
-                    m = mul(&m, &c.matrix());
-                    if !c.inherits_transform {
-                        break;
-                    }
-                }
-                prefix_end -= 1;
-            }
-            out.push((path, m));
+        if !self.is_dag() {
+            return Vec::new();
         }
-        let _ = NONE;
-        out
+        let m = &self.scene.model;
+        self.instance_chains(super::MAX_PATHS)
+            .into_iter()
+            .map(|mut chain| {
+                let mut path = Vec::new();
+                for &id in &chain {
+                    path.push(b'|');
+                    path.extend_from_slice(&m.nodes[id as usize].name);
+                }
+                chain.reverse();
+                (self.scene.decode(&path), self.matrix_along(&chain))
+            })
+            .collect()
     }
 }
 

@@ -1,0 +1,193 @@
+//! Name resolution and paths stay near-linear on hostile shapes (issue 17): long `-p`
+//! paths, many nodes sharing one leaf name, deep chains, instancing ladders. The work is
+//! bounded by counted resolution steps ([`super::model::OPS`]), never by wall time; the
+//! inputs are made here, small enough for a debug build.
+
+use super::model::OPS;
+use super::{Node, Scene};
+
+const HEAD: &str = "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya \"2024\";\n";
+
+fn ops() -> u64 {
+    OPS.with(|c| c.get())
+}
+
+fn scene(text: &str) -> Scene {
+    Scene::parse(text.as_bytes().to_vec()).expect("scene parses")
+}
+
+#[test]
+fn a_long_absolute_parent_path_is_linear() {
+    let mut counts = Vec::new();
+    for k in [400usize, 1600] {
+        let text = format!(
+            "{HEAD}createNode transform -n \"x\" -p \"{}\";\ncreateNode transform -n \"y\" -p \"{}|x\";\n",
+            "|a".repeat(k),
+            "|a".repeat(k)
+        );
+        let before = ops();
+        let s = scene(&text);
+        counts.push(ops() - before);
+        assert_eq!(s.node_count(), k + 2);
+        let y = s.find(&format!("{}|x|y", "|a".repeat(k))).expect("y resolves");
+        assert_eq!(y.depth(), k + 2);
+        assert_eq!(y.path(), format!("{}|x|y", "|a".repeat(k)));
+        assert!(s.problems().is_empty(), "{:?}", s.problems());
+    }
+    // Four times the path, about four times the work (cubic before: 64 times).
+    assert!(counts[1] <= 5 * counts[0] + 100, "{counts:?}");
+    assert!(counts[1] <= 10 * 1600, "{counts:?}");
+}
+
+fn rig(n: usize) -> String {
+    let mut t = String::from(HEAD);
+    for i in 0..n {
+        t += &format!(
+            "createNode transform -n \"grp{i}\";\ncreateNode transform -n \"ctrl\" -p \"grp{i}\";\n\
+             createNode nurbsCurve -n \"ctrlShape\" -p \"grp{i}|ctrl\";\n"
+        );
+    }
+    for i in 0..n {
+        t += &format!("connectAttr \"grp{i}|ctrl.tx\" \"grp{i}.ry\";\n");
+    }
+    t
+}
+
+#[test]
+fn many_nodes_of_one_leaf_name_resolve_in_constant_steps_each() {
+    let mut per_node = Vec::new();
+    for n in [500usize, 2000] {
+        let before = ops();
+        let s = scene(&rig(n));
+        let build = ops() - before;
+        let before = ops();
+        let short: Vec<String> = s.nodes().map(|x| x.short_name()).collect();
+        let names = ops() - before;
+        per_node.push((build + names) as f64 / n as f64);
+        assert_eq!(s.node_count(), 3 * n);
+        assert_eq!(s.connections().count(), n);
+        assert!(short.contains(&"grp7|ctrl".to_string()));
+        assert!(short.contains(&"grp7|ctrl|ctrlShape".to_string()));
+        let c = s.find("grp7|ctrl").expect("unique by its group");
+        assert_eq!(c.path(), "|grp7|ctrl");
+        match s.resolve("ctrl") {
+            Err(super::ResolveError::Ambiguous(ids)) => assert_eq!(ids.len(), n),
+            other => panic!("{other:?}"),
+        }
+        assert!(s.problems().is_empty(), "{:?}", &s.problems()[..1]);
+    }
+    // Steps per node do not grow with the number of same-named nodes (they did: linear).
+    assert!(per_node[1] <= per_node[0] * 1.2 + 2.0, "{per_node:?}");
+}
+
+#[test]
+fn relative_paths_through_same_named_chains() {
+    // |a|a|a|a|a: every relative suffix names several nodes; an absolute path names one.
+    let text = format!("{HEAD}createNode transform -n \"z\" -p \"{}\";\n", "|a".repeat(5));
+    let s = scene(&text);
+    let ids = |name: &str| match s.resolve(name) {
+        Ok(id) => vec![id],
+        Err(super::ResolveError::Ambiguous(ids)) => ids,
+        Err(_) => Vec::new(),
+    };
+    assert_eq!(ids("a").len(), 5);
+    assert_eq!(ids("a|a").len(), 4);
+    assert_eq!(ids("a|a|a|a|a").len(), 1);
+    assert_eq!(ids("a|a|a|a|a|a").len(), 0);
+    assert_eq!(ids("|a|a").len(), 1);
+    assert_eq!(ids("a|z").len(), 1);
+    // Only the deepest `a` has four `a` ancestors: the relative five-level name is its.
+    let deepest = s.find("|a|a|a|a|a").expect("absolute");
+    assert_eq!(deepest.short_name(), "a|a|a|a|a");
+    let second = s.find("|a|a").expect("absolute");
+    assert_eq!(second.short_name(), "|a|a");
+    let z = s.find("z").expect("z");
+    assert_eq!(z.short_name(), "z");
+}
+
+#[test]
+fn paths_and_world_matrices_past_a_hundred_thousand_levels() {
+    // The old walks stopped at 100,000 levels without a word (n149999.tx read 100000).
+    let n = 100_050;
+    let mut t = String::from(HEAD);
+    t += "createNode transform -n \"n0\";\n\tsetAttr \".tx\" 1;\n";
+    for i in 1..n {
+        t += &format!("createNode transform -n \"n{i}\" -p \"n{}\";\n\tsetAttr \".tx\" 1;\n", i - 1);
+    }
+    let s = scene(&t);
+    let last = s.find(&format!("n{}", n - 1)).expect("last");
+    assert_eq!(last.depth(), n);
+    assert_eq!(last.path().matches('|').count(), n);
+    let m = last.world_matrix().expect("a DAG node");
+    assert_eq!(m[3][0], n as f64);
+    assert_eq!(last.path_count(), 1);
+    assert_eq!(last.short_name(), format!("n{}", n - 1));
+}
+
+#[test]
+fn instance_ladders_count_their_paths_and_list_a_bounded_number() {
+    // Level i has two groups, each parented under both groups of level i-1: 2^levels
+    // paths to the bottom node.
+    let levels = 15;
+    let mut t = String::from(HEAD);
+    t += "createNode transform -n \"g0a\";\ncreateNode transform -n \"g0b\";\n";
+    for i in 1..=levels {
+        for s in ["a", "b"] {
+            t += &format!("createNode transform -n \"g{i}{s}\" -p \"g{}a\";\n", i - 1);
+            t += &format!("parent -add \"g{i}{s}\" \"g{}b\";\n", i - 1);
+        }
+    }
+    t += &format!("createNode transform -n \"leaf\" -p \"g{levels}a\";\n");
+    let s = scene(&t);
+    assert!(s.problems().is_empty(), "{:?}", s.problems());
+    let leaf = s.find("leaf").expect("leaf");
+    assert_eq!(leaf.path_count(), 1 << levels);
+    let paths = leaf.paths();
+    assert_eq!(paths.len(), super::MAX_PATHS);
+    assert_eq!(paths[0], leaf.path());
+    assert_eq!(leaf.world_matrices().len(), super::MAX_PATHS);
+    let unique: std::collections::HashSet<&String> = paths.iter().collect();
+    assert_eq!(unique.len(), paths.len());
+    // Every listed path resolves back to the node.
+    for p in paths.iter().step_by(997) {
+        assert_eq!(s.resolve(p), Ok(leaf.id()), "{p}");
+    }
+}
+
+#[test]
+fn unnamed_nodes_are_numbered_in_linear_time() {
+    let mut t = String::from(HEAD);
+    t += "createNode transform -n \"transform2\";\n";
+    for _ in 0..3000 {
+        t += "createNode transform;\n";
+    }
+    let s = scene(&t);
+    let names: Vec<String> = s.nodes().map(|n| n.name()).collect();
+    assert_eq!(names[1], "transform1");
+    assert_eq!(names[2], "transform3");
+    assert_eq!(names.last().map(String::as_str), Some("transform3001"));
+}
+
+#[test]
+fn paths_agree_with_a_scan_on_scenes_with_renames_instances_and_reparenting() {
+    // The debug cross-check inside `resolve` compares the child index with a scan of
+    // every node of the leaf name; this scene changes parents and names in every way the
+    // loader knows, then resolves every node's every path and short name.
+    let text = format!(
+        "{HEAD}createNode transform -n \"a\";\ncreateNode transform -n \"b\" -p \"a\";\n\
+         createNode transform -n \"c\" -p \"a|b\";\ncreateNode transform -n \"b\";\n\
+         createNode transform -n \"k\" -p \"|b\";\nparent -add \"a|b|c\" \"|b\";\n\
+         rename \"|b\" \"d\";\ncreateNode transform -n \"b\" -p \"d\";\nparent \"|d|b\" \"a|b\";\n\
+         parent -w \"a|b|c\";\nparent -add \"|c\" \"|a\";\ncreateNode mesh -n \"cs\" -p \"|c\";\n\
+         parent -rm \"|a|c\";\nrename \"a\" \"e\";\ncreateNode transform -s -n \"b\" -p \"e\";\n"
+    );
+    let s = scene(&text);
+    for n in s.nodes() {
+        for p in n.paths() {
+            assert_eq!(s.resolve(&p), Ok(n.id()), "{p}");
+        }
+        let short = n.short_name();
+        assert_eq!(s.resolve(&short), Ok(n.id()), "{short}");
+        let _: Vec<Node<'_>> = n.children();
+    }
+}
