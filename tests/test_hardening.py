@@ -7,6 +7,7 @@ Python parameters that used to abort the interpreter. Every input is made here.
 from __future__ import annotations
 
 import gzip
+import json
 import os
 import resource
 import signal
@@ -18,7 +19,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import mayaio
 import mayaio.iff
+import mayaio.scene
 import mayaio.image as mi
 from conftest import mayaio_exe, run_mayaio
 from mayaio import _native
@@ -281,3 +284,86 @@ def test_image_parameters_are_validated(tmp_path: Path) -> None:
         assert f.read(zoom=2).pixels.shape == (600, 600, 4)
     with pytest.raises(ValueError, match="pixel budget"):
         _native.image_read(str(p), max_pixels=1000)
+
+
+# --- deep DAGs and outputs ----------------------------------------------------------------
+
+
+def chain_scene(tmp_path: Path, n: int) -> Path:
+    """A DAG chain `n` levels deep, each level translated by 1 in x."""
+    head = SCENE.split(b"createNode")[0]
+    body = [b'createNode transform -n "n0";\n\tsetAttr ".tx" 1;\n']
+    body += [b'createNode transform -n "n%d" -p "n%d";\n\tsetAttr ".tx" 1;\n' % (i, i - 1) for i in range(1, n)]
+    p = tmp_path / "chain.ma"
+    p.write_bytes(head + b"".join(body))
+    return p
+
+
+def test_deep_chain_outputs_stay_proportional_to_the_file(tmp_path: Path) -> None:
+    n = 3000
+    p = chain_scene(tmp_path, n)
+    size = p.stat().st_size
+    for args in (["to-json", p], ["ls", "--long", p], ["ls", "--json", p], ["tree", p]):
+        r = run_mayaio(*args)
+        assert r.returncode == 0, (args, r.stderr)
+        # Whole paths would make this quadratic: 3,000 levels of about 6 bytes per node.
+        assert len(r.stdout) < 30 * size, (args, len(r.stdout), size)
+        if args[0] != "tree":
+            assert b"--full-paths" in r.stderr and b"%d node(s)" % (n - 64) in r.stderr, r.stderr
+    doc = json.loads(run_mayaio("to-json", p).stdout)
+    assert doc["path_levels"] == 64
+    last = doc["nodes"][-1]
+    assert last["path"] == "|".join(f"n{i}" for i in range(n - 64, n))
+    assert last["parents"] == ["|".join(f"n{i}" for i in range(n - 65, n - 1))]
+    full = json.loads(run_mayaio("to-json", "--full-paths", p).stdout)
+    assert full["path_levels"] is None
+    assert full["nodes"][-1]["path"] == "".join(f"|n{i}" for i in range(n))
+    # The text tree lists every node once, indentation capped, level numbers past it.
+    lines = run_mayaio("tree", p).stdout.decode().splitlines()
+    assert len(lines) == n
+    assert lines[-1].strip() == f"{n}> n{n - 1} (transform)"
+    assert lines[10] == " " * 20 + "n10 (transform)"
+
+
+def test_deep_tree_json_nests_a_bounded_number_of_levels(tmp_path: Path) -> None:
+    p = chain_scene(tmp_path, 1000)
+    r = run_mayaio("tree", "--json", p)
+    assert r.returncode == 0, r.stderr
+    assert b"800 node(s) deeper than 200 levels" in r.stderr, r.stderr
+    node, depth = json.loads(r.stdout)[0], 1
+    while node["children"]:
+        node, depth = node["children"][0], depth + 1
+    assert depth == 200 and node["hidden"] == 800
+
+
+def test_deep_chain_values_past_a_hundred_thousand_levels(tmp_path: Path) -> None:
+    # The walks used to stop at 100,000 levels without a word.
+    n = 100_050
+    p = chain_scene(tmp_path, n)
+    s = mayaio.scene.read(p)
+    node = s[f"n{n - 1}"]
+    assert node.depth == n and node.path_count == 1
+    r = run_mayaio("get", p, f"n{n - 1}.worldMatrix")
+    assert r.returncode == 0, r.stderr
+    assert str(n).encode() in r.stdout, r.stdout[-200:]
+
+
+def test_inflate_limits_can_be_set_from_python(tmp_path: Path) -> None:
+    bomb = tmp_path / "bomb.ma.gz"
+    with gzip.open(bomb, "wb", compresslevel=9) as f:
+        f.write(SCENE + b"\t" * (80 << 20))
+    before = mayaio.inflate_limits()
+    assert before == (4 << 30, 100)
+    try:
+        mayaio.set_inflate_limits("64M", 0)
+        assert mayaio.inflate_limits() == (64 << 20, 0)
+        with pytest.raises(Exception, match="64 MiB") as e:
+            mayaio.scene.read(bomb)
+        assert "bomb.ma.gz" in str(e.value)
+        mayaio.set_inflate_limits(max_ratio=100)
+        assert mayaio.inflate_limits() == (64 << 20, 100)
+        with pytest.raises(ValueError):
+            mayaio.set_inflate_limits("lots")
+    finally:
+        mayaio.set_inflate_limits(*before)
+    assert mayaio.inflate_limits() == before

@@ -20,6 +20,25 @@ __version__: str = _native.__version__
 
 __all__ = ["FormatError", "__version__", "anim", "ascii", "iff", "image", "mov", "read"]
 __all__ += ["scene"]
+__all__ += ["inflate_limits", "set_inflate_limits"]
+
+
+def set_inflate_limits(
+    max_inflate: Union[int, str, None] = None, max_ratio: Union[int, None] = None
+) -> None:
+    """Sets how much any later read may decompress (gzip, ``.Z``) or take from a source
+    of unknown size (pipe, device, standard input): ``max_inflate`` bytes at most (an int,
+    or a size such as ``"4GiB"``; 0 or ``"none"``: no limit; default 4 GiB) and
+    ``max_ratio`` decompressed bytes per compressed byte once past 16 MiB (0: no limit;
+    default 100). A limit left as None is kept. Process-wide, like the CLI's
+    ``--max-inflate`` and ``--max-inflate-ratio``; a read past a limit raises
+    :class:`FormatError` naming the file and the limit."""
+    _native.set_inflate_limits(max_inflate, max_ratio)
+
+
+def inflate_limits() -> tuple[int, int]:
+    """The current ``(max_inflate, max_ratio)`` (0: no limit); see :func:`set_inflate_limits`."""
+    return _native.inflate_limits()
 
 
 def read(path: Union[str, os.PathLike[str]]) -> Any:

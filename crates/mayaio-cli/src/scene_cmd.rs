@@ -12,6 +12,7 @@ mod get;
 mod info;
 mod json;
 mod listing;
+mod paths;
 mod refs;
 mod set;
 

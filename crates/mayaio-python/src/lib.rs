@@ -9,6 +9,7 @@ mod ascii;
 mod cli;
 mod errors;
 mod iff;
+mod limits;
 mod source;
 
 mod image;
@@ -22,6 +23,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     iff::register(m)?;
     ascii::register(m)?;
     anim::register(m)?;
+    limits::register(m)?;
 
     image::register(m)?;
     scene::register(m)?;

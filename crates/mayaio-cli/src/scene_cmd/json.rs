@@ -10,6 +10,7 @@ use mayaio::ascii::scene::{Node, Origin, Scene};
 use mayaio::ascii::value::SetAttr;
 use serde::Serialize;
 
+use super::paths::{PathArgs, Paths};
 use super::LoadArgs;
 use crate::common::{CmdResult, Ctx, Failure};
 
@@ -29,6 +30,8 @@ pub struct ToJsonArgs {
     #[arg(long)]
     pub no_values: bool,
     #[command(flatten)]
+    pub paths: PathArgs,
+    #[command(flatten)]
     pub load: LoadArgs,
 }
 
@@ -43,6 +46,9 @@ struct Header<'a> {
     requires: &'a [mayaio::ascii::scene::Requirement],
     file_info: Vec<(&'a str, &'a str)>,
     references: &'a [mayaio::ascii::scene::Reference],
+    /// Deepest DAG path written whole (deeper ones are their last this-many components,
+    /// without the leading `|`); null with `--full-paths`.
+    path_levels: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -188,7 +194,7 @@ impl<W: Write> Writer<W> {
     }
 }
 
-fn node_json(n: &Node<'_>, args: &ToJsonArgs, errors: &mut usize) -> NodeJson {
+fn node_json(n: &Node<'_>, args: &ToJsonArgs, paths: &Paths, errors: &mut usize) -> NodeJson {
     let scene = n.scene();
     let attributes = if args.no_values {
         Vec::new()
@@ -223,11 +229,11 @@ fn node_json(n: &Node<'_>, args: &ToJsonArgs, errors: &mut usize) -> NodeJson {
     };
     NodeJson {
         name: n.name(),
-        path: n.path(),
+        path: paths.path(n),
         type_name: n.type_name().map(str::to_string),
         origin: n.origin(),
         uuid: n.uuid(),
-        parents: n.parents().iter().map(|p| p.path()).collect(),
+        parents: n.parents().iter().map(|p| paths.path(p)).collect(),
         shared: n.is_shared(),
         locked: n.is_locked(),
         line: n.create_statement().and_then(|s| s.line()),
@@ -258,6 +264,7 @@ fn write_scene<W: Write>(
             .map(|f| (f.key.as_str(), f.value.as_str()))
             .collect(),
         references: scene.references(),
+        path_levels: (!args.paths.full_paths).then_some(mayaio::ascii::scene::OUTPUT_PATH_LEVELS),
     };
     // The header's fields, then the big lists streamed.
     let head = serde_json::to_value(&header).map_err(std::io::Error::other)?;
@@ -271,8 +278,10 @@ fn write_scene<W: Write>(
         }
     }
     let mut errors = 0usize;
+    let paths = Paths::new(args.paths);
     w.key(first, "nodes")?;
-    w.list(scene.nodes().map(|n| node_json(&n, args, &mut errors)))?;
+    w.list(scene.nodes().map(|n| node_json(&n, args, &paths, &mut errors)))?;
+    paths.report(&args.file);
     w.key(false, "connections")?;
     w.list(scene.connections().map(|c| ConnectionJson {
         source: c.source_plug(),

@@ -7,6 +7,7 @@ use clap::{Args, ValueEnum};
 use mayaio::ascii::scene::{Node, Origin, Scene};
 use serde::Serialize;
 
+use super::paths::{PathArgs, Paths};
 use super::LoadArgs;
 use crate::common::{print_json, CmdResult, Ctx};
 
@@ -64,6 +65,8 @@ pub struct LsArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
+    pub paths: PathArgs,
+    #[command(flatten)]
     pub load: LoadArgs,
 }
 
@@ -82,6 +85,8 @@ pub struct TreeArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
+    pub paths: PathArgs,
+    #[command(flatten)]
     pub load: LoadArgs,
 }
 
@@ -90,8 +95,11 @@ struct NodeJson {
     name: String,
     short_name: String,
     path: String,
-    /// Every full path (one per instance).
+    /// Every full path (one per instance), at most 10,000.
     paths: Vec<String>,
+    /// How many instance paths there are, when more than `paths` lists.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    path_count: Option<u64>,
     #[serde(rename = "type")]
     type_name: Option<String>,
     origin: Origin,
@@ -105,17 +113,19 @@ struct NodeJson {
     line: Option<u32>,
 }
 
-fn node_json(n: &Node<'_>) -> NodeJson {
+fn node_json(n: &Node<'_>, p: &Paths) -> NodeJson {
+    let (paths, path_count) = p.paths(n);
     NodeJson {
         name: n.name(),
         short_name: n.short_name(),
-        path: n.path(),
-        paths: n.paths(),
+        path: p.path(n),
+        paths,
+        path_count,
         type_name: n.type_name().map(str::to_string),
         origin: n.origin(),
         namespace: n.namespace(),
         uuid: n.uuid(),
-        parent: n.parent().map(|p| p.path()),
+        parent: n.parent().map(|q| p.path(&q)),
         dag: n.is_dag(),
         shared: n.is_shared(),
         locked: n.is_locked(),
@@ -140,13 +150,19 @@ fn select<'s>(scene: &'s Scene, args: &LsArgs) -> Vec<Node<'s>> {
 pub fn ls(ctx: &Ctx, args: LsArgs) -> CmdResult {
     let scene = super::load(ctx, &args.file, &args.load)?;
     let nodes = select(&scene, &args);
+    let paths = Paths::new(args.paths);
     if args.json {
-        let list: Vec<NodeJson> = nodes.iter().map(node_json).collect();
+        let list: Vec<NodeJson> = nodes.iter().map(|n| node_json(n, &paths)).collect();
+        paths.report(&args.file);
         return print_json(&list);
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     for n in &nodes {
-        let name = if args.long { n.path() } else { n.short_name() };
+        let name = if args.long {
+            paths.path(n)
+        } else {
+            n.short_name()
+        };
         if args.show_type {
             writeln!(out, "{name}\t{}", n.type_name().unwrap_or("?"))?;
         } else {
@@ -154,6 +170,7 @@ pub fn ls(ctx: &Ctx, args: LsArgs) -> CmdResult {
         }
     }
     out.flush()?;
+    paths.report(&args.file);
     Ok(())
 }
 
@@ -168,15 +185,28 @@ struct TreeJson {
     /// How many parents the node has (more than one: instanced).
     parents: usize,
     children: Vec<TreeJson>,
+    /// Nodes below this one left out because the JSON nesting reached its limit
+    /// (`--root` starts deeper).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    hidden: Option<usize>,
 }
 
-/// Guards against parent cycles in broken files: no branch deeper than this.
-const MAX_TREE_DEPTH: usize = 4096;
+/// Text lines deeper than this keep its indentation and start with their level
+/// (`65> name`), so that the output of a deep chain stays proportional to the file.
+const MAX_INDENT: usize = 64;
+
+/// Most levels `tree --json` nests (each is an object in a list; JSON readers limit
+/// nesting: Python's to about 500 levels of lists and objects). Deeper nodes are counted
+/// in `hidden` and reported.
+const MAX_JSON_DEPTH: usize = 200;
 
 struct Walk<'a> {
     max_depth: usize,
     transforms: bool,
     out: &'a mut dyn Write,
+    paths: Paths,
+    /// Nodes `tree --json` left out at its nesting limit.
+    hidden: std::cell::Cell<usize>,
 }
 
 impl Walk<'_> {
@@ -189,38 +219,49 @@ impl Walk<'_> {
     }
 
     /// Text lines: two spaces per level, the node's type, `(instance)` when it is not
-    /// under its first parent here.
-    fn text(&mut self, n: Node<'_>, parent: Option<Node<'_>>, depth: usize) -> CmdResult {
-        if !self.shown(&n) {
-            return Ok(());
-        }
-        let parents = n.parents();
-        let instance = parents.len() > 1 && parent.is_some_and(|p| parents.first() != Some(&p));
-        writeln!(
-            self.out,
-            "{:indent$}{} ({}){}",
-            "",
-            n.name(),
-            n.type_name().unwrap_or("?"),
-            if instance {
-                format!(
-                    " [instance {} of {}]",
-                    position(&parents, parent),
-                    parents.len()
-                )
-            } else if parents.len() > 1 {
-                format!(" [instanced: {} parents]", parents.len())
+    /// under its first parent here. Iterative (any depth); each node's children are
+    /// listed once, under its first parent, so a parent cycle in a broken file ends.
+    fn text(&mut self, root: Node<'_>) -> CmdResult {
+        let mut expanded = std::collections::HashSet::new();
+        let mut stack = vec![(root, None::<Node<'_>>, 0usize)];
+        while let Some((n, parent, depth)) = stack.pop() {
+            if !self.shown(&n) {
+                continue;
+            }
+            let parents = n.parents();
+            let instance =
+                parents.len() > 1 && parent.is_some_and(|p| parents.first() != Some(&p));
+            let level = if depth >= MAX_INDENT {
+                format!("{}> ", depth + 1)
             } else {
                 String::new()
-            },
-            indent = depth * 2
-        )?;
-        // An instance's children are shown under its first parent only.
-        if instance || depth + 1 >= self.max_depth.min(MAX_TREE_DEPTH) {
-            return Ok(());
-        }
-        for c in n.children() {
-            self.text(c, Some(n), depth + 1)?;
+            };
+            writeln!(
+                self.out,
+                "{:indent$}{level}{} ({}){}",
+                "",
+                n.name(),
+                n.type_name().unwrap_or("?"),
+                if instance {
+                    format!(
+                        " [instance {} of {}]",
+                        position(&parents, parent),
+                        parents.len()
+                    )
+                } else if parents.len() > 1 {
+                    format!(" [instanced: {} parents]", parents.len())
+                } else {
+                    String::new()
+                },
+                indent = depth.min(MAX_INDENT) * 2
+            )?;
+            // An instance's children are shown under its first parent only.
+            if instance || depth + 1 >= self.max_depth || !expanded.insert(n.id()) {
+                continue;
+            }
+            for c in n.children().into_iter().rev() {
+                stack.push((c, Some(n), depth + 1));
+            }
         }
         Ok(())
     }
@@ -231,7 +272,15 @@ impl Walk<'_> {
         }
         let parents = n.parents();
         let instance = parents.len() > 1 && parent.is_some_and(|p| parents.first() != Some(&p));
-        let children = if instance || depth + 1 >= self.max_depth.min(MAX_TREE_DEPTH) {
+        let mut hidden = None;
+        let children = if instance || depth + 1 >= self.max_depth {
+            Vec::new()
+        } else if depth + 1 >= MAX_JSON_DEPTH {
+            let below = n.descendants().iter().filter(|d| self.shown(d)).count();
+            if below > 0 {
+                self.hidden.set(self.hidden.get() + below);
+                hidden = Some(below);
+            }
             Vec::new()
         } else {
             n.children()
@@ -241,11 +290,12 @@ impl Walk<'_> {
         };
         Some(TreeJson {
             name: n.name(),
-            path: n.path(),
+            path: self.paths.path(&n),
             type_name: n.type_name().map(str::to_string),
             instance,
             parents: parents.len(),
             children,
+            hidden,
         })
     }
 }
@@ -268,11 +318,22 @@ pub fn tree(ctx: &Ctx, args: TreeArgs) -> CmdResult {
             max_depth,
             transforms: args.transforms,
             out: &mut std::io::sink(),
+            paths: Paths::new(args.paths),
+            hidden: Default::default(),
         };
         let trees: Vec<TreeJson> = starts
             .into_iter()
             .filter_map(|n| walk.json(n, None, 0))
             .collect();
+        walk.paths.report(&args.file);
+        let hidden = walk.hidden.get();
+        if hidden > 0 {
+            eprintln!(
+                "mayaio: {}: {hidden} node(s) deeper than {MAX_JSON_DEPTH} levels are not in \
+                 the JSON tree (counted in `hidden`; --root starts deeper)",
+                args.file
+            );
+        }
         return print_json(&trees);
     }
     let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
@@ -280,9 +341,11 @@ pub fn tree(ctx: &Ctx, args: TreeArgs) -> CmdResult {
         max_depth,
         transforms: args.transforms,
         out: &mut stdout,
+        paths: Paths::new(args.paths),
+        hidden: Default::default(),
     };
     for n in starts {
-        walk.text(n, None, 0)?;
+        walk.text(n)?;
     }
     stdout.flush()?;
     Ok(())

@@ -146,10 +146,23 @@ impl PyNode {
         self.with(py, |n| Ok(n.path()))
     }
 
-    /// Every full DAG path (several for instanced nodes).
+    /// Every full DAG path (several for instanced nodes), at most 10,000:
+    /// `path_count` says how many there are.
     #[getter]
     fn paths(&self, py: Python<'_>) -> PyResult<Vec<String>> {
         self.with(py, |n| Ok(n.paths()))
+    }
+
+    /// How many full DAG paths the node has (instancing multiplies them), listed or not.
+    #[getter]
+    fn path_count(&self, py: Python<'_>) -> PyResult<u64> {
+        self.with(py, |n| Ok(n.path_count()))
+    }
+
+    /// Levels of the first path (1: directly under the world; 1 for DG nodes).
+    #[getter]
+    fn depth(&self, py: Python<'_>) -> PyResult<usize> {
+        self.with(py, |n| Ok(n.depth()))
     }
 
     /// The shortest name that resolves to this node alone.

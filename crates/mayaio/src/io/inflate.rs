@@ -10,8 +10,8 @@
 //! Decompression is a stream everywhere: no compressed file is held whole in memory.
 //!
 //! Process-wide defaults ([`set_default_limits`]) are what [`super::Opener::new`] starts
-//! from; the CLI sets them from `--max-inflate` / `--max-inflate-ratio`. (Python reads with
-//! the defaults; a setter there is still to come.)
+//! from; the CLI sets them from `--max-inflate` / `--max-inflate-ratio`, Python with
+//! `mayaio.set_inflate_limits`.
 
 use std::io::{self, Read};
 use std::sync::atomic::{AtomicU64, Ordering};

@@ -25,7 +25,14 @@ pub(crate) struct Builder<'s> {
     pub pending: Vec<references::PreloadRecord>,
     /// The next number to try for an unnamed node, by type (`transform` -> 3).
     pub unnamed: rustc_hash::FxHashMap<Vec<u8>, u64>,
+    /// Problems past [`MAX_PROBLEMS`]: counted, with the first one's location and the
+    /// worst severity, for the closing problem that says how many were not listed.
+    pub dropped: (usize, Option<crate::error::Location>, Severity),
 }
+
+/// Most problems listed per scene: a broken file can hold millions of bad statements; a
+/// bounded list says enough, and one more problem says how many were left out.
+pub(crate) const MAX_PROBLEMS: usize = 10_000;
 
 pub(crate) fn build(scene: &mut Scene, opener: &crate::io::Opener) {
     let Scene {
@@ -50,6 +57,7 @@ pub(crate) fn build(scene: &mut Scene, opener: &crate::io::Opener) {
         current: NONE,
         pending: Vec::new(),
         unnamed: Default::default(),
+        dropped: (0, None, Severity::Info),
     };
     let context = references::LoadContext {
         options,
@@ -101,6 +109,7 @@ pub(crate) fn build(scene: &mut Scene, opener: &crate::io::Opener) {
         }
     }
     b.model.finish();
+    b.report_dropped();
 }
 
 fn string_arg(p: &Parsed<'_>, i: usize) -> Option<String> {
@@ -191,29 +200,47 @@ impl Builder<'_> {
         code: &'static str,
         message: impl Into<String>,
     ) {
-        // A broken file can hold millions of bad statements; a bounded list says enough.
-        if self.problems.len() < 10_000 {
-            self.problems
-                .push(Diagnostic::new(severity, code, s.location(), message));
+        self.push_problem(Diagnostic::new(severity, code, s.location(), message));
+    }
+
+    /// Lists a problem, or counts it past [`MAX_PROBLEMS`].
+    fn push_problem(&mut self, d: Diagnostic) {
+        if self.problems.len() < MAX_PROBLEMS {
+            self.problems.push(d);
+        } else {
+            self.dropped.0 += 1;
+            self.dropped.1.get_or_insert(d.location);
+            self.dropped.2 = self.dropped.2.max(d.severity);
         }
+    }
+
+    /// The closing problem that says how many were counted but not listed.
+    fn report_dropped(&mut self) {
+        let (n, Some(at), severity) = self.dropped.clone() else {
+            return;
+        };
+        self.problems.push(Diagnostic::new(
+            severity,
+            "too-many-problems",
+            at,
+            format!("{n} more problem(s) from here on are not listed (at most {MAX_PROBLEMS} are)"),
+        ));
     }
 
     pub(crate) fn parsed<'d>(&mut self, s: &Statement<'d>) -> Option<Parsed<'d>> {
         match s.parse() {
             Ok(p) => Some(p),
             Err(e) => {
-                if self.problems.len() < 10_000 {
-                    let mut d = Diagnostic::new(
-                        Severity::Error,
-                        "unparsable-statement",
-                        s.location(),
-                        e.to_string(),
-                    );
-                    if let Some(loc) = e.location() {
-                        d.location = loc.clone();
-                    }
-                    self.problems.push(d);
+                let mut d = Diagnostic::new(
+                    Severity::Error,
+                    "unparsable-statement",
+                    s.location(),
+                    e.to_string(),
+                );
+                if let Some(loc) = e.location() {
+                    d.location = loc.clone();
                 }
+                self.push_problem(d);
                 None
             }
         }

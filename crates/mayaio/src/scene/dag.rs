@@ -13,6 +13,11 @@ pub const MAX_PATHS: usize = 10_000;
 /// the full path. Real scenes need a few; only same-named nodes nested deep need more.
 pub const SHORT_NAME_MAX_LEVELS: usize = 64;
 
+/// Deepest path that outputs listing every node (`to-json`, `ls --long`, `tree --json`)
+/// write whole by default; deeper ones are written as their last this-many components
+/// ([`Node::path_within`]), counted and reported, unless the caller asks for full paths.
+pub const OUTPUT_PATH_LEVELS: usize = 64;
+
 /// Counting sort of (key, value) pairs into CSR form over `keys` keys.
 fn csr(keys: usize, pairs: impl Iterator<Item = (usize, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
     let mut start = vec![0u32; keys + 1];
@@ -87,17 +92,38 @@ impl Scene {
 impl<'s> Node<'s> {
     /// The full DAG path through first parents (`|group1|pCube1`); the name alone for DG
     /// nodes. Any depth (work and size grow with it: listing every node's path of a deep
-    /// DAG is quadratic, which is why outputs refer to parents instead).
+    /// DAG is quadratic, which is why outputs use [`Node::path_within`]).
     pub fn path(&self) -> String {
+        self.path_within(usize::MAX).0
+    }
+
+    /// The full path when it has at most `max_levels` levels (true), else its last
+    /// `max_levels` components as a relative name without the leading `|` (false): what
+    /// outputs that list every node write, so that their size stays proportional to the
+    /// input's on a deep DAG ([`OUTPUT_PATH_LEVELS`] by default). The name alone for DG
+    /// nodes.
+    pub fn path_within(&self, max_levels: usize) -> (String, bool) {
         if !self.is_dag() {
-            return self.name();
+            return (self.name(), true);
         }
+        let max = max_levels.max(1);
+        // One level more than kept tells whether the path is whole.
+        let mut chain = self.chain_upto(max.saturating_add(1));
+        let whole = chain.len() <= max;
+        chain.truncate(max);
+        chain.reverse();
+        (self.join(&chain, whole), whole)
+    }
+
+    /// The names of `chain` (top down) joined with `|`, with a leading `|` when `absolute`.
+    pub(crate) fn join(&self, chain: &[NodeId], absolute: bool) -> String {
         let m = &self.scene.model;
-        let chain = self.first_chain();
         let len: usize = chain.iter().map(|&id| m.nodes[id as usize].name.len() + 1).sum();
         let mut out = Vec::with_capacity(len);
-        for &id in chain.iter().rev() {
-            out.push(b'|');
+        for &id in chain {
+            if absolute || !out.is_empty() {
+                out.push(b'|');
+            }
             out.extend_from_slice(&m.nodes[id as usize].name);
         }
         self.scene.decode(&out)
@@ -117,10 +143,15 @@ impl<'s> Node<'s> {
     /// the edits never make a parent cycle; should the tables hold one, the walk stops
     /// after as many steps as there are nodes.
     pub(crate) fn first_chain(&self) -> Vec<NodeId> {
+        self.chain_upto(self.scene.model.nodes.len().saturating_add(1))
+    }
+
+    /// The first `limit` entries of [`Node::first_chain`], walking no further.
+    fn chain_upto(&self, limit: usize) -> Vec<NodeId> {
         let m = &self.scene.model;
         let mut out = Vec::new();
         let mut cur = self.id;
-        while cur != NONE && out.len() <= m.nodes.len() {
+        while cur != NONE && out.len() < limit {
             out.push(cur);
             let p = m.nodes[cur as usize].parent;
             cur = if m.live(p) { p } else { NONE };
@@ -133,21 +164,27 @@ impl<'s> Node<'s> {
     /// 2^levels); [`Node::path_count`] says how many there are, so a caller can tell a
     /// shortened list.
     pub fn paths(&self) -> Vec<String> {
+        self.paths_within(usize::MAX).0
+    }
+
+    /// [`Node::paths`] with each path as [`Node::path_within`] writes it; false when some
+    /// path was shortened.
+    pub fn paths_within(&self, max_levels: usize) -> (Vec<String>, bool) {
         if !self.is_dag() {
-            return vec![self.name()];
+            return (vec![self.name()], true);
         }
-        let m = &self.scene.model;
-        self.instance_chains(MAX_PATHS)
+        let max = max_levels.max(1);
+        let mut whole = true;
+        let paths = self
+            .instance_chains(MAX_PATHS)
             .iter()
             .map(|chain| {
-                let mut out = Vec::new();
-                for &id in chain {
-                    out.push(b'|');
-                    out.extend_from_slice(&m.nodes[id as usize].name);
-                }
-                self.scene.decode(&out)
+                let fits = chain.len() <= max;
+                whole &= fits;
+                self.join(&chain[chain.len() - chain.len().min(max)..], fits)
             })
-            .collect()
+            .collect();
+        (paths, whole)
     }
 
     /// The number of full DAG paths the node has (one per instance; saturating), without

@@ -38,7 +38,7 @@ pub mod xform;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-pub use dag::{MAX_PATHS, SHORT_NAME_MAX_LEVELS};
+pub use dag::{MAX_PATHS, OUTPUT_PATH_LEVELS, SHORT_NAME_MAX_LEVELS};
 pub use connections::{Connection, Direction, Hop, Relationship, TraverseOptions};
 pub use edit::{ConnectOptions, EditReport, NewNode, NewReference, ReparentOptions};
 pub use model::{NodeId, Origin, ResolveError};
@@ -153,7 +153,23 @@ impl Scene {
         let doc = crate::ascii::read_with(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        Ok(Scene::load(doc, options, Some(path), Vec::new(), opener))
+        let scene = Scene::load(doc, options, Some(path), Vec::new(), opener);
+        scene.check_unchanged(name)?;
+        Ok(scene)
+    }
+
+    /// The build reads the bytes again after the scan (names, plugs, references): a file
+    /// that shrank under its memory map meanwhile was read, in part, as zeros. An error
+    /// naming the file (or the loaded reference), not a scene built on zeros.
+    fn check_unchanged(&self, name: &str) -> crate::Result<()> {
+        crate::io::check_bytes(self.doc.source(), name)?;
+        for r in &self.references {
+            if let Some(child) = &r.scene {
+                let shown = r.resolved.as_deref().map(Path::display);
+                child.check_unchanged(&shown.map_or_else(|| r.path.clone(), |p| p.to_string()))?;
+            }
+        }
+        Ok(())
     }
 
     /// The scene of a document (references listed, not loaded).
@@ -175,7 +191,9 @@ impl Scene {
 
     /// Parses bytes into a scene.
     pub fn parse(bytes: impl Into<crate::io::Data>) -> crate::Result<Scene> {
-        Ok(Scene::from_document(Document::parse(bytes)?))
+        let scene = Scene::from_document(Document::parse(bytes)?);
+        scene.check_unchanged("<input>")?;
+        Ok(scene)
     }
 
     fn load(

@@ -191,3 +191,46 @@ fn paths_agree_with_a_scan_on_scenes_with_renames_instances_and_reparenting() {
         let _: Vec<Node<'_>> = n.children();
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn a_file_that_shrinks_between_scan_and_build_is_an_error() {
+    // Big enough to be memory-mapped (1 MiB and more); the scan sees the whole file, then
+    // it shrinks before the build reads the statements again.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = dir.path().join("shrinks.ma");
+    let mut t = String::from(HEAD);
+    let mut i = 0;
+    while t.len() < 3 << 20 {
+        t += &format!("createNode transform -n \"g{i}\";\n\tsetAttr \".tx\" {i};\n");
+        i += 1;
+    }
+    std::fs::write(&p, &t).expect("write");
+    let name = p.to_string_lossy().into_owned();
+    let data = crate::io::Opener::new().read(&name).expect("read");
+    let doc = crate::ascii::Document::parse(data).expect("the scan sees the whole file");
+    std::fs::OpenOptions::new()
+        .write(true)
+        .open(&p)
+        .and_then(|f| f.set_len(1000))
+        .expect("truncate");
+    let s = Scene::from_document(doc);
+    let e = s.check_unchanged(&name).expect_err("reported");
+    assert!(e.to_string().contains("shrinks.ma"), "{e}");
+    assert!(e.to_string().contains("changed"), "{e}");
+}
+
+#[test]
+fn problems_past_the_list_limit_are_counted() {
+    let n = super::build::MAX_PROBLEMS + 25;
+    let mut t = String::from(HEAD);
+    for _ in 0..n {
+        t += "setAttr \".tx\" 1;\n";
+    }
+    let s = scene(&t);
+    let p = s.problems();
+    assert_eq!(p.len(), super::build::MAX_PROBLEMS + 1);
+    let last = p.last().expect("closing problem");
+    assert_eq!(last.code, "too-many-problems");
+    assert!(last.message.starts_with("25 more"), "{}", last.message);
+}

@@ -561,17 +561,12 @@ impl<'s> Node<'s> {
         if !self.is_dag() {
             return Vec::new();
         }
-        let m = &self.scene.model;
         self.instance_chains(super::MAX_PATHS)
             .into_iter()
             .map(|mut chain| {
-                let mut path = Vec::new();
-                for &id in &chain {
-                    path.push(b'|');
-                    path.extend_from_slice(&m.nodes[id as usize].name);
-                }
+                let path = self.join(&chain, true);
                 chain.reverse();
-                (self.scene.decode(&path), self.matrix_along(&chain))
+                (path, self.matrix_along(&chain))
             })
             .collect()
     }

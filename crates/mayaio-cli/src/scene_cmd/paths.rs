@@ -1,0 +1,88 @@
+//! DAG paths in outputs that list every node (`to-json`, `ls --long`, `ls --json`,
+//! `tree --json`). Written whole up to [`OUTPUT_PATH_LEVELS`] levels; a deeper path is
+//! written as its last that-many components (a relative name, no leading `|`), so that the
+//! output of a 30,000-deep chain stays proportional to the file instead of quadratic.
+//! Shortened paths are counted and reported once at the end; `--full-paths` writes every
+//! path whole.
+
+use std::cell::Cell;
+
+use clap::Args;
+use mayaio::ascii::scene::{Node, MAX_PATHS, OUTPUT_PATH_LEVELS};
+
+/// `--full-paths`, shared by the listing commands.
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct PathArgs {
+    /// Write every DAG path whole. By default a path deeper than 64 levels is written
+    /// as its last 64 components (no leading `|`), and the number shortened is reported.
+    #[arg(long)]
+    pub full_paths: bool,
+}
+
+/// Writes paths within the budget and counts what it shortened.
+pub(crate) struct Paths {
+    levels: usize,
+    shortened: Cell<usize>,
+    /// Nodes whose instance paths were more than [`MAX_PATHS`].
+    capped: Cell<usize>,
+}
+
+impl Paths {
+    pub fn new(args: PathArgs) -> Paths {
+        Paths {
+            levels: if args.full_paths {
+                usize::MAX
+            } else {
+                OUTPUT_PATH_LEVELS
+            },
+            shortened: Cell::new(0),
+            capped: Cell::new(0),
+        }
+    }
+
+    /// The node's first path.
+    pub fn path(&self, n: &Node<'_>) -> String {
+        let (p, whole) = n.path_within(self.levels);
+        if !whole {
+            self.shortened.set(self.shortened.get() + 1);
+        }
+        p
+    }
+
+    /// Every instance path (at most [`MAX_PATHS`]), and how many there are when that is
+    /// more than listed.
+    pub fn paths(&self, n: &Node<'_>) -> (Vec<String>, Option<u64>) {
+        let (ps, whole) = n.paths_within(self.levels);
+        if !whole {
+            self.shortened.set(self.shortened.get() + 1);
+        }
+        let total = if ps.len() >= MAX_PATHS {
+            Some(n.path_count()).filter(|&c| c > ps.len() as u64)
+        } else {
+            None
+        };
+        if total.is_some() {
+            self.capped.set(self.capped.get() + 1);
+        }
+        (ps, total)
+    }
+
+    /// Says on stderr what was shortened (nothing when nothing was).
+    pub fn report(&self, file: &str) {
+        let n = self.shortened.get();
+        if n > 0 {
+            eprintln!(
+                "mayaio: {file}: {n} node(s) have DAG paths deeper than {} levels, written as \
+                 their last {} components (--full-paths writes them whole)",
+                self.levels, self.levels
+            );
+        }
+        let c = self.capped.get();
+        if c > 0 {
+            eprintln!(
+                "mayaio: {file}: {c} node(s) have more than {MAX_PATHS} instance paths; the \
+                 first {MAX_PATHS} are listed (path_count gives the number)"
+            );
+        }
+    }
+}
