@@ -5,7 +5,8 @@
 //! Shortened paths are counted and reported once at the end; `--full-paths` writes every
 //! path whole.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
+use std::collections::HashSet;
 
 use clap::Args;
 use mayaio::ascii::scene::{Node, MAX_PATHS, OUTPUT_PATH_LEVELS};
@@ -22,7 +23,8 @@ pub struct PathArgs {
 /// Writes paths within the budget and counts what it shortened.
 pub(crate) struct Paths {
     levels: usize,
-    shortened: Cell<usize>,
+    /// Nodes whose path (as a node or as a parent) was shortened.
+    shortened: RefCell<HashSet<u32>>,
     /// Nodes whose instance paths were more than [`MAX_PATHS`].
     capped: Cell<usize>,
 }
@@ -35,7 +37,7 @@ impl Paths {
             } else {
                 OUTPUT_PATH_LEVELS
             },
-            shortened: Cell::new(0),
+            shortened: RefCell::default(),
             capped: Cell::new(0),
         }
     }
@@ -44,7 +46,7 @@ impl Paths {
     pub fn path(&self, n: &Node<'_>) -> String {
         let (p, whole) = n.path_within(self.levels);
         if !whole {
-            self.shortened.set(self.shortened.get() + 1);
+            self.shortened.borrow_mut().insert(n.id());
         }
         p
     }
@@ -54,7 +56,7 @@ impl Paths {
     pub fn paths(&self, n: &Node<'_>) -> (Vec<String>, Option<u64>) {
         let (ps, whole) = n.paths_within(self.levels);
         if !whole {
-            self.shortened.set(self.shortened.get() + 1);
+            self.shortened.borrow_mut().insert(n.id());
         }
         let total = if ps.len() >= MAX_PATHS {
             Some(n.path_count()).filter(|&c| c > ps.len() as u64)
@@ -69,7 +71,7 @@ impl Paths {
 
     /// Says on stderr what was shortened (nothing when nothing was).
     pub fn report(&self, file: &str) {
-        let n = self.shortened.get();
+        let n = self.shortened.borrow().len();
         if n > 0 {
             eprintln!(
                 "mayaio: {file}: {n} node(s) have DAG paths deeper than {} levels, written as \
