@@ -9,6 +9,7 @@ mod common;
 mod iff_cmd;
 mod image_cmd;
 mod scene_cmd;
+mod view_cmd;
 
 use std::ffi::OsString;
 
@@ -89,6 +90,9 @@ enum Command {
     Refs(scene_cmd::RefsArgs),
     /// The whole scene as JSON: nodes, decoded attribute values, connections.
     ToJson(scene_cmd::ToJsonArgs),
+
+    /// fcheck in the browser: pictures, depth maps, sequences, scenes and curves.
+    View(view_cmd::ViewArgs),
 }
 
 fn parse_size(text: &str) -> Result<u64, String> {
@@ -150,6 +154,7 @@ where
         Command::Connections(args) => scene_cmd::connections(&ctx, args),
         Command::Refs(args) => scene_cmd::refs(&ctx, args),
         Command::ToJson(args) => scene_cmd::to_json(&ctx, args),
+        Command::View(args) => view_cmd::view(&ctx, args),
     };
     common::finish(result)
 }

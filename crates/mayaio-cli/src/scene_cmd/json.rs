@@ -6,8 +6,8 @@
 use std::io::Write;
 
 use clap::Args;
-use mayaio::ascii::scene::{Node, Origin, Scene};
-use mayaio::ascii::value::SetAttr;
+use mayaio::scene::value::SetAttr;
+use mayaio::scene::{Node, Origin, Scene};
 use serde::Serialize;
 
 use super::paths::{PathArgs, Paths};
@@ -43,9 +43,9 @@ struct Header<'a> {
     units: Units,
     /// `file` (currentUnit) or `internal` (cm, rad, s).
     value_units: &'static str,
-    requires: &'a [mayaio::ascii::scene::Requirement],
+    requires: &'a [mayaio::scene::Requirement],
     file_info: Vec<(&'a str, &'a str)>,
-    references: &'a [mayaio::ascii::scene::Reference],
+    references: &'a [mayaio::scene::Reference],
     /// Deepest DAG path written whole (deeper ones are their last this-many components,
     /// without the leading `|`); null with `--full-paths`.
     path_levels: Option<usize>,
@@ -87,9 +87,9 @@ struct AttrJson {
     #[serde(rename = "type", skip_serializing_if = "Option::is_none")]
     type_name: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    type_source: Option<mayaio::ascii::value::TypeSource>,
+    type_source: Option<mayaio::scene::value::TypeSource>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    value: Option<mayaio::ascii::value::Value>,
+    value: Option<mayaio::scene::value::Value>,
     #[serde(skip_serializing_if = "Option::is_none")]
     size: Option<u64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -264,7 +264,7 @@ fn write_scene<W: Write>(
             .map(|f| (f.key.as_str(), f.value.as_str()))
             .collect(),
         references: scene.references(),
-        path_levels: (!args.paths.full_paths).then_some(mayaio::ascii::scene::OUTPUT_PATH_LEVELS),
+        path_levels: (!args.paths.full_paths).then_some(mayaio::scene::OUTPUT_PATH_LEVELS),
     };
     // The header's fields, then the big lists streamed.
     let head = serde_json::to_value(&header).map_err(std::io::Error::other)?;

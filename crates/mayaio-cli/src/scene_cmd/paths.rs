@@ -9,7 +9,7 @@ use std::cell::{Cell, RefCell};
 use std::collections::HashSet;
 
 use clap::Args;
-use mayaio::ascii::scene::{Node, MAX_PATHS, OUTPUT_PATH_LEVELS};
+use mayaio::scene::{Node, MAX_PATHS, OUTPUT_PATH_LEVELS};
 
 /// `--full-paths`, shared by the listing commands.
 #[derive(Args, Debug, Clone, Copy, Default)]
