@@ -10,6 +10,7 @@ mod batch;
 mod cli;
 mod errors;
 mod iff;
+mod limits;
 mod source;
 
 mod image;
@@ -24,6 +25,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     iff::register(m)?;
     ascii::register(m)?;
     anim::register(m)?;
+    limits::register(m)?;
 
     image::register(m)?;
     scene::register(m)?;

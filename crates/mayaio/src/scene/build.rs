@@ -27,9 +27,22 @@ use super::{FileInfo, Requirement};
 use crate::error::{Diagnostic, Severity};
 use crate::units::Units;
 
-/// Most problems kept per scene: a broken file can hold millions of bad statements; a
-/// bounded list says enough.
-const MAX_PROBLEMS: usize = 10_000;
+/// Most problems listed per scene: a broken file can hold millions of bad statements; a
+/// bounded list says enough, and one more problem says how many were left out.
+pub(crate) const MAX_PROBLEMS: usize = 10_000;
+
+/// What the builder keeps for itself while loading.
+#[derive(Default)]
+pub(crate) struct Tally {
+    /// The next number to try for an unnamed node, by type (`transform` -> 3): counting on
+    /// from the last number given keeps a file of many unnamed nodes linear.
+    unnamed: rustc_hash::FxHashMap<Vec<u8>, u64>,
+    /// Problems past [`MAX_PROBLEMS`]: how many, the first one's location, the worst
+    /// severity, for the closing problem that says how many were not listed.
+    dropped: usize,
+    dropped_at: Option<crate::error::Location>,
+    dropped_severity: Option<Severity>,
+}
 
 /// How a `parent` record moves its children.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,6 +78,7 @@ pub(crate) struct ModelBuilder<'s> {
     pub current: NodeId,
     /// `file -rdi` preload records waiting for their `file -r`.
     pub pending: Vec<PreloadRecord>,
+    pub tally: Tally,
 }
 
 impl ModelBuilder<'_> {
@@ -78,18 +92,38 @@ impl ModelBuilder<'_> {
         code: &'static str,
         message: impl Into<String>,
     ) {
-        if self.problems.len() < MAX_PROBLEMS {
-            let location = self.records.location(at);
-            self.problems
-                .push(Diagnostic::new(severity, code, location, message));
-        }
+        let location = self.records.location(at);
+        self.diagnostic(Diagnostic::new(severity, code, location, message));
     }
 
-    /// A problem the layer located itself (a record that does not parse).
+    /// A problem the layer located itself (a record that does not parse). Past
+    /// [`MAX_PROBLEMS`] it is counted instead of listed.
     pub fn diagnostic(&mut self, d: Diagnostic) {
         if self.problems.len() < MAX_PROBLEMS {
             self.problems.push(d);
+            return;
         }
+        let t = &mut self.tally;
+        t.dropped += 1;
+        t.dropped_at.get_or_insert(d.location);
+        t.dropped_severity = t.dropped_severity.max(Some(d.severity));
+    }
+
+    /// The closing problem that says how many were counted but not listed.
+    fn report_dropped(&mut self) {
+        let t = &mut self.tally;
+        let (Some(at), Some(severity)) = (t.dropped_at.take(), t.dropped_severity) else {
+            return;
+        };
+        self.problems.push(Diagnostic::new(
+            severity,
+            "too-many-problems",
+            at,
+            format!(
+                "{} more problem(s) from here on are not listed (at most {MAX_PROBLEMS} are)",
+                t.dropped
+            ),
+        ));
     }
 
     /// Room for `nodes` nodes and `members` member records without growing.
@@ -131,22 +165,34 @@ impl ModelBuilder<'_> {
         }
     }
 
-    /// Makes the nodes a name needs (one per missing path component).
+    /// Makes the nodes a name needs: the longest leading part of the path that names
+    /// exactly one node is kept, the components after it are made below it. Component by
+    /// component from the top through the child index: once a prefix names one node, the
+    /// next prefix names exactly that node's children of the next name (linear in the
+    /// path's length; resolving every prefix from scratch was cubic).
     fn placeholder(&mut self, name: &[u8]) -> NodeId {
         let Some(path) = NamePath::parse(name) else {
             return NONE;
         };
         let mut parent = NONE;
-        let mut prefix: Vec<u8> = Vec::with_capacity(name.len());
+        let mut found = Vec::new();
+        let mut existing = 0;
         for (i, comp) in path.components.iter().enumerate() {
-            if i > 0 || path.absolute {
-                prefix.push(b'|');
+            found.clear();
+            if i == 0 {
+                found = self.model.matches(path.absolute, &path.components[..1], 1);
+            } else {
+                self.model.children_named(parent, comp, &mut found);
+                found.sort_unstable();
+                found.dedup();
             }
-            prefix.extend_from_slice(comp);
-            if let Ok(id) = self.model.resolve(&prefix) {
-                parent = id;
-                continue;
+            if found.len() != 1 {
+                break;
             }
+            parent = found[0];
+            existing = i + 1;
+        }
+        for comp in &path.components[existing..] {
             let (origin, reference) = references::owner_of(self.references, comp);
             let (origin, type_id) = match (origin, defaults::default_node_type(comp)) {
                 (Origin::Unknown, Some(t)) if path.components.len() == 1 => {
@@ -185,13 +231,13 @@ impl ModelBuilder<'_> {
             Some(n) => names::strip_root_namespace(n).to_vec(),
             None => {
                 // Maya names an unnamed node after its type: transform1, transform2 ...
-                let mut k = 1;
+                let next = self.tally.unnamed.entry(type_name.to_vec()).or_insert(1);
                 loop {
-                    let candidate = format!("{}{k}", String::from_utf8_lossy(type_name));
-                    if self.model.named(candidate.as_bytes()).is_empty() {
+                    let candidate = format!("{}{}", String::from_utf8_lossy(type_name), *next);
+                    *next += 1;
+                    if self.model.name_count(candidate.as_bytes()) == 0 {
                         break candidate.into_bytes();
                     }
-                    k += 1;
                 }
             }
         };
@@ -201,11 +247,12 @@ impl ModelBuilder<'_> {
         };
         let type_id = self.model.intern_type(type_name);
         if shared {
-            let existing = self
-                .model
-                .named(&name)
+            let mut same = Vec::new();
+            self.model.children_named(parent, &name, &mut same);
+            let existing = same
                 .into_iter()
-                .find(|&id| self.model.nodes[id as usize].parent == parent);
+                .filter(|&id| self.model.nodes[id as usize].parent == parent)
+                .min();
             if let Some(id) = existing {
                 self.model.set_flags(id, SHARED, true);
                 let origin = self.model.nodes[id as usize].origin;
@@ -350,18 +397,18 @@ impl ModelBuilder<'_> {
         }
     }
 
+    /// Is `maybe` `of` or one of its ancestors? Each ancestor is visited once (instancing
+    /// shares them), so the work is bounded by the number of ancestors, at any depth.
     fn is_ancestor(&self, maybe: NodeId, of: NodeId) -> bool {
         let mut stack = vec![of];
-        let mut steps = 0;
+        let mut seen = rustc_hash::FxHashSet::default();
         while let Some(n) = stack.pop() {
             if n == maybe {
                 return true;
             }
-            steps += 1;
-            if steps > 100_000 {
-                return true;
+            if seen.insert(n) {
+                stack.extend(self.model.parents(n));
             }
-            stack.extend(self.model.parents(n));
         }
         false
     }
@@ -562,7 +609,8 @@ impl ModelBuilder<'_> {
     }
 
     /// Ends loading: groups member records by node.
-    pub fn finish(self) {
+    pub fn finish(mut self) {
         self.model.finish();
+        self.report_dropped();
     }
 }

@@ -83,6 +83,7 @@ pub(crate) mod connections;
 mod dag;
 pub mod defaults;
 mod edit;
+mod index;
 pub mod layer;
 pub mod mesh;
 pub(crate) mod model;
@@ -92,6 +93,8 @@ pub mod plug;
 pub mod references;
 pub mod report;
 pub mod resolve;
+#[cfg(test)]
+mod scaling_tests;
 pub mod schema;
 mod scripts;
 pub mod value;
@@ -100,6 +103,7 @@ pub mod xform;
 
 use std::path::{Path, PathBuf};
 
+pub use dag::{MAX_PATHS, OUTPUT_PATH_LEVELS, SHORT_NAME_MAX_LEVELS};
 pub use connections::{Connection, Direction, Hop, Relationship, TraverseOptions};
 pub use edit::{
     ConnectOptions, EditReport, InputItem, NewNode, NewReference, ReparentOptions, SetOptions,
@@ -206,9 +210,30 @@ impl Scene {
         let src = crate::binary::scene::read_source(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        let mut scene = Scene::load(Layer::Ascii(src.document), options, Some(path), Vec::new(), opener);
+        let mut scene = Scene::load(
+            Layer::Ascii(src.document),
+            options,
+            Some(path),
+            Vec::new(),
+            opener,
+        );
         scene.problems.extend(src.problems);
+        scene.check_unchanged(name)?;
         Ok(scene)
+    }
+
+    /// The build reads the bytes again after the scan (names, plugs, references): a file
+    /// that shrank under its memory map meanwhile was read, in part, as zeros. An error
+    /// naming the file (or the loaded reference), not a scene built on zeros.
+    fn check_unchanged(&self, name: &str) -> crate::Result<()> {
+        crate::io::check_bytes(self.document().source(), name)?;
+        for r in &self.references {
+            if let Some(child) = &r.scene {
+                let shown = r.resolved.as_deref().map(Path::display);
+                child.check_unchanged(&shown.map_or_else(|| r.path.clone(), |p| p.to_string()))?;
+            }
+        }
+        Ok(())
     }
 
     /// The scene of a document (references listed, not loaded).
@@ -241,6 +266,7 @@ impl Scene {
         let src = crate::binary::scene::document_of(bytes.into(), None, &options.read)?;
         let mut scene = Scene::from_document_with(src.document, options, None);
         scene.problems.extend(src.problems);
+        scene.check_unchanged("<input>")?;
         Ok(scene)
     }
 
@@ -303,6 +329,7 @@ impl Scene {
             },
             current: model::NONE,
             pending: Vec::new(),
+            tally: Default::default(),
         };
         match &*layer {
             Layer::Ascii(doc) => crate::ascii::load::load(doc, &mut b),

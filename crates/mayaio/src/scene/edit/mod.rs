@@ -195,6 +195,7 @@ impl Scene {
             },
             current: NONE,
             pending: Vec::new(),
+            tally: Default::default(),
         }
     }
 
