@@ -98,7 +98,9 @@ pub fn set_mb(
     // The edited file must parse and give the value back.
     let back = mayaio::binary::MbFile::parse(&bytes)?;
     if mayaio::binary::set::find_node(&back, node_path).is_err() {
-        return Err(Failure::Usage("the edited .mb does not read back: nothing written".into()));
+        return Err(Failure::Usage(
+            "the edited .mb does not read back: nothing written".into(),
+        ));
     }
     write_output(ctx, output, &bytes)?;
     if json {

@@ -18,7 +18,8 @@ fn size(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<u64> {
     }
     Err(PyValueError::new_err(format!(
         "{what} wants a number of bytes >= 0 or a size such as '4GiB' or 'none', not {}",
-        obj.repr().map_or_else(|_| "?".to_string(), |r| r.to_string())
+        obj.repr()
+            .map_or_else(|_| "?".to_string(), |r| r.to_string())
     )))
 }
 
@@ -34,9 +35,9 @@ fn set_inflate_limits(
         limits.max_inflate = size(m, "max_inflate")?;
     }
     if let Some(r) = max_ratio {
-        limits.max_ratio = r.extract::<u64>().map_err(|_| {
-            PyValueError::new_err("max_ratio wants an integer >= 0 (0: no limit)")
-        })?;
+        limits.max_ratio = r
+            .extract::<u64>()
+            .map_err(|_| PyValueError::new_err("max_ratio wants an integer >= 0 (0: no limit)"))?;
     }
     mayaio::io::set_default_limits(limits);
     Ok(())

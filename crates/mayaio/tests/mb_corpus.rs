@@ -466,7 +466,9 @@ fn hostile_mb_gives_located_errors() {
 /// parents), connections, and every value written.
 #[test]
 fn mb_to_ma_reads_back_as_the_same_scene() {
-    let Some(shared) = common::shared() else { return };
+    let Some(shared) = common::shared() else {
+        return;
+    };
     let types = TypeIds::builtin();
     for p in mb_files(&shared) {
         let data = load(&p);
@@ -474,20 +476,29 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
         let (ma, report) = mayaio::binary::to_ma(&mb, "x.ma", Schema::builtin(), types)
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         let scene = Scene::parse(ma.clone()).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        let created: Vec<_> = mb.nodes.iter().filter(|n| n.kind == NodeKind::Created).collect();
+        let created: Vec<_> = mb
+            .nodes
+            .iter()
+            .filter(|n| n.kind == NodeKind::Created)
+            .collect();
         assert_eq!(scene.created_count(), created.len(), "{}", p.display());
         // Names repeat under different DAG parents: match by name and parent.
         // Names repeat under different DAG parents: match by UUID, else name and parent.
-        let mut by_name: HashMap<(String, Option<String>), mayaio::ascii::scene::Node<'_>> = HashMap::new();
+        let mut by_name: HashMap<(String, Option<String>), mayaio::ascii::scene::Node<'_>> =
+            HashMap::new();
         let mut by_uuid: HashMap<String, mayaio::ascii::scene::Node<'_>> = HashMap::new();
         for n in scene.nodes() {
             if let Some(u) = n.uuid() {
                 by_uuid.entry(u).or_insert(n);
             }
-            by_name.entry((n.name(), n.parent().map(|p| p.name()))).or_insert(n);
+            by_name
+                .entry((n.name(), n.parent().map(|p| p.name())))
+                .or_insert(n);
         }
         for n in &created {
-            let parent = n.parent_text().map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
+            let parent = n
+                .parent_text()
+                .map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
             let key = (n.name_text(), parent);
             let m = n
                 .uuid
@@ -500,10 +511,30 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
             assert_eq!(m.type_name(), Some(t), "{} {}", p.display(), n.name_text());
             assert_eq!(m.uuid(), n.uuid, "{} {}", p.display(), n.name_text());
         }
-        assert_eq!(scene.connections().count(), mb.connections.len(), "{}", p.display());
-        assert_eq!(scene.relationships().len(), mb.relationships.len(), "{}", p.display());
+        assert_eq!(
+            scene.connections().count(),
+            mb.connections.len(),
+            "{}",
+            p.display()
+        );
+        assert_eq!(
+            scene.relationships().len(),
+            mb.relationships.len(),
+            "{}",
+            p.display()
+        );
         let skipped: usize = report.skipped.values().sum();
-        assert!(report.values + skipped >= mb.chunk_offsets.len(), "{}", p.display());
-        println!("{}: {} nodes, {} values, skipped {:?}", p.file_name().unwrap().to_string_lossy(), report.nodes, report.values, report.skipped);
+        assert!(
+            report.values + skipped >= mb.chunk_offsets.len(),
+            "{}",
+            p.display()
+        );
+        println!(
+            "{}: {} nodes, {} values, skipped {:?}",
+            p.file_name().unwrap().to_string_lossy(),
+            report.nodes,
+            report.values,
+            report.skipped
+        );
     }
 }

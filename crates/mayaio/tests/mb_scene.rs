@@ -29,7 +29,9 @@ fn same_value(a: &Value, b: &Value) -> bool {
     match (a.as_str(), b.as_str()) {
         (Some(x), Some(y)) => x == y,
         _ => match (a.numbers(), b.numbers()) {
-            (Some(x), Some(y)) => x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| close(*p, *q)),
+            (Some(x), Some(y)) => {
+                x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| close(*p, *q))
+            }
             _ => a.type_name() == b.type_name(),
         },
     }
@@ -101,8 +103,12 @@ fn compare(mb_path: &Path) -> Figures {
                 f.values.0 += 1;
             } else if f.mismatches.len() < 8 {
                 let short = |x: &Value| format!("{x:?}").chars().take(120).collect::<String>();
-                f.mismatches
-                    .push(format!("{}.{plug}: {} vs {}", n.name(), short(&v), short(w)));
+                f.mismatches.push(format!(
+                    "{}.{plug}: {} vs {}",
+                    n.name(),
+                    short(&v),
+                    short(w)
+                ));
             }
         }
     }
@@ -129,7 +135,11 @@ fn compare(mb_path: &Path) -> Figures {
             .collect()
     };
     let missing: Vec<_> = req(&ma).difference(&req(&mb)).cloned().collect();
-    assert!(missing.is_empty(), "{}: requires {missing:?}", mb_path.display());
+    assert!(
+        missing.is_empty(),
+        "{}: requires {missing:?}",
+        mb_path.display()
+    );
     assert_eq!(mb.units(), ma.units(), "{}", mb_path.display());
     f
 }
@@ -162,7 +172,10 @@ fn scene_over_mb_agrees_with_the_ma_twin() {
         // rig_example_01.ma was re-saved by another Maya version: not a true twin.
         let twin = !name.starts_with("rig_example_01");
         assert!(pct(f.nodes) >= if twin { 99.0 } else { 95.0 }, "{name}");
-        assert!(pct(f.connections) >= if twin { 95.0 } else { 80.0 }, "{name}");
+        assert!(
+            pct(f.connections) >= if twin { 95.0 } else { 80.0 },
+            "{name}"
+        );
         assert!(pct(f.values) >= if twin { 95.0 } else { 90.0 }, "{name}");
         assert!(f.values.1 > 0, "{name}");
     }
@@ -216,11 +229,17 @@ fn set_value_rewrites_only_its_chunk() {
         let mb = MbFile::parse(&data).unwrap();
         let units = mb.units();
         // A double3 value chunk of a typed node: same size, only its 24 bytes change.
-        let found = mb.nodes.iter().filter(|n| n.kind == NodeKind::Created).find_map(|n| {
-            let t = mb.type_name(n, types)?;
-            let c = mb.chunks(n).find(|c| &c.tag.0 == b"DBL3" && c.payload.len() == 24)?;
-            Some((n, t, c))
-        });
+        let found = mb
+            .nodes
+            .iter()
+            .filter(|n| n.kind == NodeKind::Created)
+            .find_map(|n| {
+                let t = mb.type_name(n, types)?;
+                let c = mb
+                    .chunks(n)
+                    .find(|c| &c.tag.0 == b"DBL3" && c.payload.len() == 24)?;
+                Some((n, t, c))
+            });
         if let Some((n, t, c)) = found {
             let ctx = ValueContext::new(Schema::builtin(), Some(t), &units);
             let Ok(Some(Value::Numeric(old))) = decode(&c, &ctx) else {
@@ -269,5 +288,8 @@ fn set_value_rewrites_only_its_chunk() {
             appended += 1;
         }
     }
-    assert!(edited >= 10 && appended >= 10, "{edited} edited, {appended} appended");
+    assert!(
+        edited >= 10 && appended >= 10,
+        "{edited} edited, {appended} appended"
+    );
 }

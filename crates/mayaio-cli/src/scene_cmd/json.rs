@@ -280,7 +280,11 @@ fn write_scene<W: Write>(
     let mut errors = 0usize;
     let paths = Paths::new(args.paths);
     w.key(first, "nodes")?;
-    w.list(scene.nodes().map(|n| node_json(&n, args, &paths, &mut errors)))?;
+    w.list(
+        scene
+            .nodes()
+            .map(|n| node_json(&n, args, &paths, &mut errors)),
+    )?;
     paths.report(&args.file);
     w.key(false, "connections")?;
     w.list(scene.connections().map(|c| ConnectionJson {

@@ -229,8 +229,7 @@ impl Walk<'_> {
                 continue;
             }
             let parents = n.parents();
-            let instance =
-                parents.len() > 1 && parent.is_some_and(|p| parents.first() != Some(&p));
+            let instance = parents.len() > 1 && parent.is_some_and(|p| parents.first() != Some(&p));
             let level = if depth >= MAX_INDENT {
                 format!("{}> ", depth + 1)
             } else {

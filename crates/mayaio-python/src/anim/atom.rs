@@ -24,6 +24,9 @@ fn skipped(conv: &Conversion) -> Vec<(String, String)> {
     conv.skipped.clone()
 }
 
+/// What a conversion could not carry over, as `(what, why)` pairs.
+type Losses = Vec<(String, String)>;
+
 #[pymethods]
 impl PyAtomFile {
     /// An ATOM file from an `AnimFile` clipboard (one node block per clipboard row, every
@@ -32,7 +35,7 @@ impl PyAtomFile {
     fn from_anim(
         py: Python<'_>,
         anim: PyRef<'_, PyAnimFile>,
-    ) -> PyResult<(Py<PyAtomFile>, Vec<(String, String)>)> {
+    ) -> PyResult<(Py<PyAtomFile>, Losses)> {
         let (inner, conv) = AtomFile::from_anim_file(&anim.inner);
         let file = Py::new(
             py,
@@ -220,7 +223,7 @@ impl PyAtomFile {
 
     /// The curves as an `AnimFile` clipboard, and what has no `.anim` form (static and
     /// baked values, animation layers) as `(what, why)` pairs.
-    fn to_anim(&self, py: Python<'_>) -> PyResult<(Py<PyAnimFile>, Vec<(String, String)>)> {
+    fn to_anim(&self, py: Python<'_>) -> PyResult<(Py<PyAnimFile>, Losses)> {
         let (inner, conv) = self.inner.to_anim_file();
         let file = Py::new(
             py,

@@ -91,8 +91,16 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
     let parent = cstr(&mut d)?;
     let parent = (!parent.is_empty()).then(|| parent.to_vec());
     d = d.get(4..)?;
-    let min = if flags[2] & 0x02 != 0 { Some(f64_at(&mut d)?) } else { None };
-    let max = if flags[2] & 0x04 != 0 { Some(f64_at(&mut d)?) } else { None };
+    let min = if flags[2] & 0x02 != 0 {
+        Some(f64_at(&mut d)?)
+    } else {
+        None
+    };
+    let max = if flags[2] & 0x04 != 0 {
+        Some(f64_at(&mut d)?)
+    } else {
+        None
+    };
     let default = if flags[2] & 0x08 != 0 {
         if d.get(..4) != Some(b"DBLE") {
             return None;

@@ -53,7 +53,12 @@ fn text(b: &[u8]) -> String {
 }
 
 /// Converts a parsed `.mb` to `.ma` bytes named `name` (the `//Name:` line).
-pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) -> Result<(Vec<u8>, ConvertReport)> {
+pub fn to_ma(
+    file: &MbFile<'_>,
+    name: &str,
+    schema: &Schema,
+    types: &TypeIds,
+) -> Result<(Vec<u8>, ConvertReport)> {
     let mut report = ConvertReport::default();
     let version = file.header.version().unwrap_or_else(|| "2018".into());
     let mut b = SceneBuilder::new(&version, name);
@@ -82,7 +87,11 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
             .flag("t", [Arg::Word(units.time.name().to_string())]),
     )?;
     for (k, v) in file.header.file_info() {
-        b.add(&Stmt::new("fileInfo").arg(Arg::Str(k.to_vec())).arg(Arg::Str(v.to_vec())))?;
+        b.add(
+            &Stmt::new("fileInfo")
+                .arg(Arg::Str(k.to_vec()))
+                .arg(Arg::Str(v.to_vec())),
+        )?;
     }
     for node in &file.nodes {
         let type_name = file.type_name(node, types);
@@ -113,7 +122,11 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
                 }
             }
             NodeKind::Selected => {
-                b.add(&Stmt::new("select").switch("ne").arg(Arg::Word(text(node.name))))?;
+                b.add(
+                    &Stmt::new("select")
+                        .switch("ne")
+                        .arg(Arg::Word(text(node.name))),
+                )?;
             }
         }
         report.nodes += 1;
@@ -126,7 +139,11 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
         for c in file.chunks(node) {
             let plug_text = c.plug_text();
             let Ok(plug) = PlugPath::parse(&format!(".{plug_text}")) else {
-                report.skip(c.tag.text(), c.offset, format!("{}: plug {plug_text:?} does not parse", node.name_text()));
+                report.skip(
+                    c.tag.text(),
+                    c.offset,
+                    format!("{}: plug {plug_text:?} does not parse", node.name_text()),
+                );
                 continue;
             };
             if c.kind() == value::ChunkKind::Definition {
@@ -168,7 +185,14 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
                 }
                 Ok(Some(v)) if v.is_opaque() => {
                     let what = v.type_name().to_string();
-                    report.skip(what.clone(), c.offset, format!("{}.{plug_text}: {what} data is not decoded yet: not written", node.name_text()));
+                    report.skip(
+                        what.clone(),
+                        c.offset,
+                        format!(
+                            "{}.{plug_text}: {what} data is not decoded yet: not written",
+                            node.name_text()
+                        ),
+                    );
                 }
                 Ok(Some(v)) => {
                     for s in set_attr_stmts(&plug, &v, &opts, &style) {
@@ -176,7 +200,11 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
                     }
                     report.values += 1;
                 }
-                Err(e) => report.skip(c.tag.text(), c.offset, format!("{}.{plug_text}: {e}", node.name_text())),
+                Err(e) => report.skip(
+                    c.tag.text(),
+                    c.offset,
+                    format!("{}.{plug_text}: {e}", node.name_text()),
+                ),
             }
         }
     }
@@ -192,7 +220,9 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
         )?;
     }
     for c in &file.connections {
-        let mut s = Stmt::new("connectAttr").arg(Arg::Str(c.source.to_vec())).arg(Arg::Str(c.destination.to_vec()));
+        let mut s = Stmt::new("connectAttr")
+            .arg(Arg::Str(c.source.to_vec()))
+            .arg(Arg::Str(c.destination.to_vec()));
         if c.next_available() {
             s = s.switch("na");
         }
@@ -200,7 +230,9 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
         report.connections += 1;
     }
     for r in &file.relationships {
-        let mut s = Stmt::new("relationship").arg(Arg::Str(r.name.to_vec())).arg(Arg::Str(r.node.to_vec()));
+        let mut s = Stmt::new("relationship")
+            .arg(Arg::Str(r.name.to_vec()))
+            .arg(Arg::Str(r.node.to_vec()));
         for p in &r.plugs {
             s = s.arg(Arg::Str(p.to_vec()));
         }
@@ -210,7 +242,11 @@ pub fn to_ma(file: &MbFile<'_>, name: &str, schema: &Schema, types: &TypeIds) ->
         if gtype.is_some_and(|t| &t.0 == b"PING") {
             continue;
         }
-        report.skip(format!("group {}", gtype.map_or(tag.text(), |t| t.text())), offset, "a top-level block the reader does not interpret: not written".into());
+        report.skip(
+            format!("group {}", gtype.map_or(tag.text(), |t| t.text())),
+            offset,
+            "a top-level block the reader does not interpret: not written".into(),
+        );
     }
     Ok((b.to_bytes(), report))
 }

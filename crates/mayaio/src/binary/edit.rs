@@ -411,9 +411,7 @@ pub fn apply(data: &[u8], edits: &[Edit]) -> Result<Vec<u8>> {
                     p = q.parent();
                 }
                 if spans.contains_key(&end) {
-                    return Err(Error::Invalid(format!(
-                        "two edits touch byte {end}"
-                    )));
+                    return Err(Error::Invalid(format!("two edits touch byte {end}")));
                 }
                 spans.insert(end, (end, block.clone()));
                 continue;

@@ -194,7 +194,7 @@ impl<'a> Header<'a> {
     }
 
     /// The linear, angular and time units (`LUNI`, `AUNI`, `TUNI`) as written.
-    pub fn units(&self) -> (Option<&'a [u8]>, Option<&'a [u8]>, Option<&'a [u8]>) {
+    pub fn units(&self) -> Units<'a> {
         (self.text(b"LUNI"), self.text(b"AUNI"), self.text(b"TUNI"))
     }
 }
@@ -534,7 +534,7 @@ impl<'a> Builder<'a, '_> {
 
 /// `name NUL node NUL count u32 plug NUL ...`: the relationship name, the node, a
 /// big-endian count and that many plugs.
-fn parse_rela(d: &[u8]) -> Option<(&[u8], &[u8], Vec<&[u8]>)> {
+fn parse_rela(d: &[u8]) -> Option<Rela<'_>> {
     let n = d.iter().position(|&b| b == 0)?;
     let name = &d[..n];
     let rest = d.get(n + 1..)?;
@@ -731,6 +731,12 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
         }
     }
 }
+
+/// The linear, angular and time units (`LUNI`, `AUNI`, `TUNI`) as written.
+pub type Units<'a> = (Option<&'a [u8]>, Option<&'a [u8]>, Option<&'a [u8]>);
+
+/// A relationship record: its name, the node and the plugs.
+type Rela<'a> = (&'a [u8], &'a [u8], Vec<&'a [u8]>);
 
 #[cfg(test)]
 mod tests {

@@ -78,7 +78,11 @@ pub fn document_of(data: Data, name: Option<&str>, read: &ReadOptions) -> Result
 }
 
 /// Reads the document of a scene file (`.ma`, `.ma.gz`, `.mb`, `.mb.gz`).
-pub fn read_source(opener: &crate::io::Opener, name: &str, read: &ReadOptions) -> Result<SceneSource> {
+pub fn read_source(
+    opener: &crate::io::Opener,
+    name: &str,
+    read: &ReadOptions,
+) -> Result<SceneSource> {
     let data = opener.read(name)?;
     document_of(data, Some(name), read)
 }

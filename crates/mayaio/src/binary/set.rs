@@ -60,7 +60,15 @@ pub fn set_value(
     let added = match existing {
         Some(c) => {
             let payload = encode_for(&c, value, ctx)?;
-            check_round_trip(c.tag, c.plug, c.flags, &payload, c.payload_offset, value, ctx)?;
+            check_round_trip(
+                c.tag,
+                c.plug,
+                c.flags,
+                &payload,
+                c.payload_offset,
+                value,
+                ctx,
+            )?;
             edits.set_payload(&c, &payload);
             false
         }
@@ -81,7 +89,15 @@ pub fn set_value(
                 payload_offset: 0,
             };
             let payload = encode_for(&probe, value, ctx)?;
-            check_round_trip(tag, plug.as_bytes(), NEW_CHUNK_FLAGS, &payload, 0, value, ctx)?;
+            check_round_trip(
+                tag,
+                plug.as_bytes(),
+                NEW_CHUNK_FLAGS,
+                &payload,
+                0,
+                value,
+                ctx,
+            )?;
             let data = attr_data(plug.as_bytes(), NEW_CHUNK_FLAGS, &payload);
             let align = match file.width() {
                 Width::Bits32 => 4,
@@ -167,7 +183,13 @@ fn tag_for(value: &Value) -> Option<Tag> {
 pub fn encode_for(c: &AttrChunk<'_>, value: &Value, ctx: &ValueContext<'_>) -> Result<Vec<u8>> {
     let unit = definition(c, ctx).map_or(UnitKind::None, |d| d.unit);
     let factor = unit.factor(ctx.units);
-    let internal = |x: f64| if unit == UnitKind::None { x } else { x * factor };
+    let internal = |x: f64| {
+        if unit == UnitKind::None {
+            x
+        } else {
+            x * factor
+        }
+    };
     let mismatch = || {
         Error::Invalid(format!(
             "a {} value does not fit the {} chunk of .{}",
@@ -183,7 +205,8 @@ pub fn encode_for(c: &AttrChunk<'_>, value: &Value, ctx: &ValueContext<'_>) -> R
         }
     };
     let count = |n: usize, out: &mut Vec<u8>| -> Result<()> {
-        let n = u32::try_from(n).map_err(|_| Error::Invalid("an array past 2^32 elements".into()))?;
+        let n =
+            u32::try_from(n).map_err(|_| Error::Invalid("an array past 2^32 elements".into()))?;
         out.extend_from_slice(&n.to_be_bytes());
         Ok(())
     };

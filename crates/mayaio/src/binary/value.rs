@@ -233,7 +233,7 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
     Ok(Some(match chunk.kind() {
         ChunkKind::Size => return Ok(None),
         ChunkKind::Doubles => {
-            if chunk.payload.len() % 8 != 0 {
+            if !chunk.payload.len().is_multiple_of(8) {
                 // A sparse multi (`wl[0:n].w`: per element a count, then index/value
                 // pairs): kept as bytes.
                 return Ok(Some(Value::Opaque(Box::new(Opaque {
@@ -264,7 +264,7 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
                 _ => (3, NumericKind::Float3, true),
             };
             let width = if floats { 4 } else { 8 };
-            if chunk.payload.len() % (n * width) != 0 {
+            if !chunk.payload.len().is_multiple_of(n * width) {
                 return Err(r.err(&format!("a whole number of {}", nk.name())));
             }
             let mut v = if floats {
@@ -333,7 +333,9 @@ pub fn decode(chunk: &AttrChunk<'_>, ctx: &ValueContext<'_>) -> Result<Option<Va
         }
         // Numeric leaves as doubles; other layouts (sparse multis such as skin weights
         // `wl[0:n].w`: a count and index/value pairs per element) are kept opaque.
-        ChunkKind::Compound if chunk.payload.len() % 8 == 0 => Value::Untyped(f64s(chunk.payload)),
+        ChunkKind::Compound if chunk.payload.len().is_multiple_of(8) => {
+            Value::Untyped(f64s(chunk.payload))
+        }
         ChunkKind::Compound => Value::Opaque(Box::new(Opaque {
             type_name: "compound".into(),
             raw: chunk.payload.to_vec(),

@@ -320,7 +320,7 @@ impl<'a> Walker<'a, '_> {
             return false;
         };
         // Inside a Maya file's groups a chunk tag may be a plug-in data type's id.
-        if !raw.tag.is_valid() && !(self.maya && !stack.is_empty()) {
+        if !raw.tag.is_valid() && (!self.maya || stack.is_empty()) {
             let code = if stack.is_empty() && at > 0 {
                 "trailing-bytes"
             } else {

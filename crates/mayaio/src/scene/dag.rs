@@ -60,7 +60,10 @@ impl<'s> Node<'s> {
     /// The names of `chain` (top down) joined with `|`, with a leading `|` when `absolute`.
     pub(crate) fn join(&self, chain: &[NodeId], absolute: bool) -> String {
         let m = &self.scene.model;
-        let len: usize = chain.iter().map(|&id| m.nodes[id as usize].name.len() + 1).sum();
+        let len: usize = chain
+            .iter()
+            .map(|&id| m.nodes[id as usize].name.len() + 1)
+            .sum();
         let mut out = Vec::with_capacity(len);
         for &id in chain {
             if absolute || !out.is_empty() {

@@ -103,8 +103,8 @@ pub mod xform;
 
 use std::path::{Path, PathBuf};
 
-pub use dag::{MAX_PATHS, OUTPUT_PATH_LEVELS, SHORT_NAME_MAX_LEVELS};
 pub use connections::{Connection, Direction, Hop, Relationship, TraverseOptions};
+pub use dag::{MAX_PATHS, OUTPUT_PATH_LEVELS, SHORT_NAME_MAX_LEVELS};
 pub use edit::{
     ConnectOptions, EditReport, InputItem, NewNode, NewReference, ReparentOptions, SetOptions,
     ValueInput,

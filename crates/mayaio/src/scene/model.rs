@@ -143,8 +143,7 @@ pub enum ResolveError {
 /// Names come from files: a hasher seeded per process, so that no file can make its
 /// names collide on purpose (an unseeded hash turns the name index quadratic).
 pub(crate) fn hash_name(name: &[u8]) -> u64 {
-    static HASHER: std::sync::OnceLock<hashbrown::DefaultHashBuilder> =
-        std::sync::OnceLock::new();
+    static HASHER: std::sync::OnceLock<hashbrown::DefaultHashBuilder> = std::sync::OnceLock::new();
     HASHER.get_or_init(Default::default).hash_one(name)
 }
 
@@ -269,7 +268,10 @@ impl Model {
         let nodes = &self.nodes;
         let name = &nodes[id as usize].name;
         let h = hash_name(name);
-        match self.names.find_mut(h, |e| nodes[e.head as usize].name == *name) {
+        match self
+            .names
+            .find_mut(h, |e| nodes[e.head as usize].name == *name)
+        {
             Some(e) => {
                 let tail = e.tail;
                 e.tail = id;
@@ -470,8 +472,7 @@ impl Model {
     /// appended to `out` (possibly more than once).
     pub(crate) fn children_named(&self, parent: NodeId, name: &[u8], out: &mut Vec<NodeId>) {
         for c in self.children.candidates(parent, hash_name(name)) {
-            if self.live(c) && *self.nodes[c as usize].name == *name && self.has_parent(c, parent)
-            {
+            if self.live(c) && *self.nodes[c as usize].name == *name && self.has_parent(c, parent) {
                 out.push(c);
             }
         }
@@ -666,9 +667,9 @@ impl Model {
         let Some((last, rest)) = components.split_last() else {
             return !absolute || self.under_world(id);
         };
-        self.parents(id).into_iter().any(|p| {
-            *self.nodes[p as usize].name == **last && self.path_matches(p, rest, absolute)
-        })
+        self.parents(id)
+            .into_iter()
+            .any(|p| *self.nodes[p as usize].name == **last && self.path_matches(p, rest, absolute))
     }
 
     /// Groups the member pairs by node (a stable counting sort).

@@ -283,7 +283,13 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
             return;
         }
     };
-    let mut child = Scene::load(Layer::Ascii(src.document), cx.options, Some(resolved), ancestry, cx.opener);
+    let mut child = Scene::load(
+        Layer::Ascii(src.document),
+        cx.options,
+        Some(resolved),
+        ancestry,
+        cx.opener,
+    );
     child.problems.extend(src.problems);
     r.status = ReferenceStatus::Loaded;
     attach(b, index, &child);

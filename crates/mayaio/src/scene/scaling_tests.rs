@@ -29,7 +29,9 @@ fn a_long_absolute_parent_path_is_linear() {
         let s = scene(&text);
         counts.push(ops() - before);
         assert_eq!(s.node_count(), k + 2);
-        let y = s.find(&format!("{}|x|y", "|a".repeat(k))).expect("y resolves");
+        let y = s
+            .find(&format!("{}|x|y", "|a".repeat(k)))
+            .expect("y resolves");
         assert_eq!(y.depth(), k + 2);
         assert_eq!(y.path(), format!("{}|x|y", "|a".repeat(k)));
         assert!(s.problems().is_empty(), "{:?}", s.problems());
@@ -83,7 +85,10 @@ fn many_nodes_of_one_leaf_name_resolve_in_constant_steps_each() {
 #[test]
 fn relative_paths_through_same_named_chains() {
     // |a|a|a|a|a: every relative suffix names several nodes; an absolute path names one.
-    let text = format!("{HEAD}createNode transform -n \"z\" -p \"{}\";\n", "|a".repeat(5));
+    let text = format!(
+        "{HEAD}createNode transform -n \"z\" -p \"{}\";\n",
+        "|a".repeat(5)
+    );
     let s = scene(&text);
     let ids = |name: &str| match s.resolve(name) {
         Ok(id) => vec![id],
@@ -112,7 +117,10 @@ fn paths_and_world_matrices_past_a_hundred_thousand_levels() {
     let mut t = String::from(HEAD);
     t += "createNode transform -n \"n0\";\n\tsetAttr \".tx\" 1;\n";
     for i in 1..n {
-        t += &format!("createNode transform -n \"n{i}\" -p \"n{}\";\n\tsetAttr \".tx\" 1;\n", i - 1);
+        t += &format!(
+            "createNode transform -n \"n{i}\" -p \"n{}\";\n\tsetAttr \".tx\" 1;\n",
+            i - 1
+        );
     }
     let s = scene(&t);
     let last = s.find(&format!("n{}", n - 1)).expect("last");

@@ -139,6 +139,9 @@ impl NodeKind {
 }
 
 /// What an attribute entry holds.
+// Entries are held in a list per node and a curve is the common case: boxing it would
+// cost an allocation per curve for no gain.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum AttrData {
     /// `static`: the attribute's value (usually one number), as written, in file units.
