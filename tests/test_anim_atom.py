@@ -110,7 +110,7 @@ def test_cli_export_refuses_an_atom_file_and_convert_reports(tmp_path: Path) -> 
 def test_cli_scene_to_atom_and_back(tmp_path: Path) -> None:
     scene = tmp_path / "s.ma"
     scene.write_text(
-        "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya \"2024\";\n"
+        '//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya "2024";\n'
         "currentUnit -l centimeter -a degree -t film;\n"
         'createNode transform -n "ball";\ncreateNode mesh -n "ballShape" -p "ball";\n'
         'createNode animCurveTL -n "ball_translateY";\n\tsetAttr ".tan" 18;\n'
@@ -126,7 +126,7 @@ def test_cli_scene_to_atom_and_back(tmp_path: Path) -> None:
     keyed = tmp_path / "keyed.ma"
     empty = tmp_path / "empty.ma"
     empty.write_text(
-        "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya \"2024\";\n"
+        '//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya "2024";\n'
         "currentUnit -l centimeter -a degree -t film;\n"
         'createNode transform -n "ball";\n'
     )

@@ -26,7 +26,7 @@ def scene(tmp_path: Path, codeset: str, codec: str, text: str) -> Path:
     # Maya's spelling: escapes per character (only the real backslash doubled).
     quoted = text.replace("\\", "\\\\").encode(codec)
     body = (
-        f"//Maya ASCII 2024 scene\n//Codeset: {codeset}\nrequires maya \"2024\";\n".encode()
+        f'//Maya ASCII 2024 scene\n//Codeset: {codeset}\nrequires maya "2024";\n'.encode()
         + b'createNode transform -n "a";\n\tsetAttr ".nts" -type "string" "'
         + quoted
         + b'";\nfileInfo "note" "'

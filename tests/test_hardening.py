@@ -21,8 +21,8 @@ import pytest
 
 import mayaio
 import mayaio.iff
-import mayaio.scene
 import mayaio.image as mi
+import mayaio.scene
 from conftest import mayaio_exe, run_mayaio
 from mayaio import _native
 
@@ -293,7 +293,10 @@ def chain_scene(tmp_path: Path, n: int) -> Path:
     """A DAG chain `n` levels deep, each level translated by 1 in x."""
     head = SCENE.split(b"createNode")[0]
     body = [b'createNode transform -n "n0";\n\tsetAttr ".tx" 1;\n']
-    body += [b'createNode transform -n "n%d" -p "n%d";\n\tsetAttr ".tx" 1;\n' % (i, i - 1) for i in range(1, n)]
+    body += [
+        b'createNode transform -n "n%d" -p "n%d";\n\tsetAttr ".tx" 1;\n' % (i, i - 1)
+        for i in range(1, n)
+    ]
     p = tmp_path / "chain.ma"
     p.write_bytes(head + b"".join(body))
     return p

@@ -8,7 +8,6 @@ import struct
 from pathlib import Path
 
 import mayaio.scene
-
 from conftest import run_mayaio, shared_path
 
 

@@ -70,15 +70,15 @@ def test_the_same_edit_writes_the_same_bytes_on_every_face(tmp_path: Path) -> No
 
 FIXTURE = (
     "//Maya ASCII 2022 scene\n"
-    "requires maya \"2022\";\n"
+    'requires maya "2022";\n'
     "currentUnit -l centimeter -a degree -t film;\n"
-    "createNode transform -n \"box\";\n"
-    "\tsetAttr \".t\" -type \"double3\" 1 2 3 ;\n"
-    "createNode imagePlane -n \"imagePlaneShape1\";\n"
-    "\tsetAttr \".imn\" -type \"string\" \"plate.exr\";\n"
-    "createNode mesh -n \"boxShape\" -p \"box\";\n"
-    "\taddAttr -ci true -sn \"ws\" -ln \"weights\" -dt \"doubleArray\";\n"
-    "\taddAttr -ci true -sn \"tags\" -ln \"tags\" -dt \"stringArray\";\n"
+    'createNode transform -n "box";\n'
+    '\tsetAttr ".t" -type "double3" 1 2 3 ;\n'
+    'createNode imagePlane -n "imagePlaneShape1";\n'
+    '\tsetAttr ".imn" -type "string" "plate.exr";\n'
+    'createNode mesh -n "boxShape" -p "box";\n'
+    '\taddAttr -ci true -sn "ws" -ln "weights" -dt "doubleArray";\n'
+    '\taddAttr -ci true -sn "tags" -ln "tags" -dt "stringArray";\n'
 )
 
 

@@ -156,7 +156,9 @@ def scene_cases(cli: str, timeout: float) -> None:
             if name == "chain150k.ma":
                 cmds = [["get", "n149999.tx"], ["get", "n149999.worldMatrix"]]
             for c in cmds:
-                s, rss, code, out = counted([cli, *c, str(f)] if c[0] != "get" else [cli, "get", str(f), c[1]], timeout)
+                s, rss, code, out = counted(
+                    [cli, *c, str(f)] if c[0] != "get" else [cli, "get", str(f), c[1]], timeout
+                )
                 print(
                     f"| {label} | {len(data) / 1e6:.2f} MB | `{' '.join(c)}` | {s} | "
                     f"{rss >> 10} MiB | {code} | {out:,} |"
