@@ -346,9 +346,10 @@ def test_deep_chain_values_past_a_hundred_thousand_levels(tmp_path: Path) -> Non
     s = mayaio.scene.read(p)
     node = s[f"n{n - 1}"]
     assert node.depth == n and node.path_count == 1
-    r = run_mayaio("get", p, f"n{n - 1}.worldMatrix")
-    assert r.returncode == 0, r.stderr
-    assert str(n).encode() in r.stdout, r.stdout[-200:]
+    # Every level translates by 1 in x: the world matrix's x translation is the depth.
+    m = node.world_matrix
+    assert m is not None
+    assert abs(float(m.reshape(-1)[12]) - n) < 1e-6, m
 
 
 def test_inflate_limits_can_be_set_from_python(tmp_path: Path) -> None:

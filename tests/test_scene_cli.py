@@ -480,7 +480,8 @@ def test_to_json_of_a_written_scene(scene: Path, tmp_path: Path) -> None:
 
 def test_to_json_of_corpus_scenes_decodes_every_value(tmp_path: Path) -> None:
     def check(path: Path) -> None:
-        out = tmp_path / f"{path.stem}.json"
+        # Corpus files in different folders share names: one output per input.
+        out = tmp_path / f"{abs(hash(str(path)))}-{path.stem}.json"
         r = run_mayaio("to-json", path, "-o", out)
         assert r.returncode == 0, (path, r.stderr)
         doc = json.loads(out.read_text())

@@ -102,8 +102,12 @@ def test_arrays_strings_and_compounds_agree(
     s = mscene.read(src)
     s.set_attr(node, attr, value)
     assert s.to_bytes() == by_cli
-    # Maya never wraps a string value onto a second line.
-    assert len(by_cli.splitlines()) == len(FIXTURE.splitlines()) + 1 or plug.startswith("box.")
+    # One statement added, or the file's own replaced (imageName, translate) - never a
+    # value wrapped onto a second line, as Maya never wraps a string value.
+    n = len(FIXTURE.splitlines())
+    assert len(by_cli.splitlines()) in (n, n + 1)
+    if isinstance(value, str):
+        assert any(line.endswith(b'"' + value.encode() + b'";') for line in by_cli.splitlines())
 
 
 def test_wrong_values_fail_the_same_everywhere(tmp_path: Path) -> None:

@@ -10,7 +10,7 @@ use mayaio::scene::value::SetAttr;
 use mayaio::scene::{Node, Origin, Scene};
 use serde::Serialize;
 
-use super::paths::{PathArgs, Paths};
+use super::paths::{DagPathArgs, Paths};
 use super::LoadArgs;
 use crate::common::{CmdResult, Ctx, Failure};
 
@@ -30,7 +30,7 @@ pub struct ToJsonArgs {
     #[arg(long)]
     pub no_values: bool,
     #[command(flatten)]
-    pub paths: PathArgs,
+    pub paths: DagPathArgs,
     #[command(flatten)]
     pub load: LoadArgs,
 }

@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use mayaio::scene::{Node, Origin, Scene};
 use serde::Serialize;
 
-use super::paths::{PathArgs, Paths};
+use super::paths::{DagPathArgs, Paths};
 use super::LoadArgs;
 use crate::common::{print_json, CmdResult, Ctx};
 
@@ -65,7 +65,7 @@ pub struct LsArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub paths: PathArgs,
+    pub paths: DagPathArgs,
     #[command(flatten)]
     pub load: LoadArgs,
 }
@@ -85,7 +85,7 @@ pub struct TreeArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub paths: PathArgs,
+    pub paths: DagPathArgs,
     #[command(flatten)]
     pub load: LoadArgs,
 }

@@ -13,7 +13,7 @@ use mayaio::scene::{Node, MAX_PATHS, OUTPUT_PATH_LEVELS};
 
 /// `--full-paths`, shared by the listing commands.
 #[derive(Args, Debug, Clone, Copy, Default)]
-pub struct PathArgs {
+pub struct DagPathArgs {
     /// Write every DAG path whole. By default a path deeper than 64 levels is written
     /// as its last 64 components (no leading `|`), and the number shortened is reported.
     #[arg(long)]
@@ -30,7 +30,7 @@ pub(crate) struct Paths {
 }
 
 impl Paths {
-    pub fn new(args: PathArgs) -> Paths {
+    pub fn new(args: DagPathArgs) -> Paths {
         Paths {
             levels: if args.full_paths {
                 usize::MAX
