@@ -298,40 +298,8 @@ impl Scene {
 
     /// Runs the layer's loader over every record.
     fn build(&mut self, opener: &crate::io::Opener) {
-        let Scene {
-            layer,
-            model,
-            references,
-            requires,
-            file_info,
-            unit_changes,
-            problems,
-            foreign,
-            options,
-            path,
-            ancestry,
-            ..
-        } = self;
-        let mut b = build::ModelBuilder {
-            records: &*layer,
-            model,
-            references,
-            requires,
-            file_info,
-            unit_changes,
-            problems,
-            foreign,
-            cx: references::LoadContext {
-                options,
-                path: path.as_deref(),
-                ancestry,
-                opener,
-            },
-            current: model::NONE,
-            pending: Vec::new(),
-            tally: Default::default(),
-        };
-        match &*layer {
+        let (mut b, layer) = self.builder_over_layer(opener);
+        match layer {
             Layer::Ascii(doc) => crate::ascii::load::load(doc, &mut b),
         }
         b.finish();

@@ -37,7 +37,7 @@ pub use report::EditReport;
 use super::build::ModelBuilder;
 use super::model::{NodeId, Origin, NONE};
 use super::node::Node;
-use super::Scene;
+use super::{Layer, Scene};
 use crate::ascii::command::Command;
 use crate::ascii::format::Stmt;
 use crate::ascii::StatementId;
@@ -164,6 +164,14 @@ impl Scene {
 
     /// The builder, to feed records an edit added through the API loading uses.
     fn builder<'s>(&'s mut self, opener: &'s crate::io::Opener) -> ModelBuilder<'s> {
+        self.builder_over_layer(opener).0
+    }
+
+    /// The builder, and the layer it reads (for the layer's own loader).
+    pub(in crate::scene) fn builder_over_layer<'s>(
+        &'s mut self,
+        opener: &'s crate::io::Opener,
+    ) -> (ModelBuilder<'s>, &'s Layer) {
         let Scene {
             layer,
             model,
@@ -178,7 +186,7 @@ impl Scene {
             ancestry,
             ..
         } = self;
-        ModelBuilder {
+        let builder = ModelBuilder {
             records: &*layer,
             model,
             references,
@@ -196,7 +204,8 @@ impl Scene {
             current: NONE,
             pending: Vec::new(),
             tally: Default::default(),
-        }
+        };
+        (builder, &*layer)
     }
 
     /// The end of every edit. The model's tables were brought up to date through the
