@@ -168,6 +168,11 @@ impl Sniffed {
         &self.name
     }
 
+    /// True when the bytes read are the whole (decompressed) input.
+    pub fn is_whole(&self) -> bool {
+        self.rest.is_none()
+    }
+
     /// The bytes read (decompressed; at most [`SNIFF_LEN`], fewer when the input is
     /// shorter).
     pub fn head(&self) -> &[u8] {

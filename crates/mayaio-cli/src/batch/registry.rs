@@ -180,9 +180,25 @@ impl Job {
     }
 }
 
-/// The kind of a file ([`mayaio::detect::sniff`]), `unknown` when unreadable.
-fn kind_of(ctx: &Ctx, path: &str) -> &'static str {
-    mayaio::detect::sniff(&ctx.opener, path).map_or("unknown", |s| s.kind.name())
+/// The kind of a file ([`mayaio::detect::sniff`]), `unknown` when unreadable, and the
+/// context to run a command that only reads in: when the sniff read the whole file and it
+/// is not compressed, the command gets those bytes under the file's name instead of
+/// opening, stat-ing and reading it again (most of a small file's fixed cost).
+fn sniff(ctx: &Ctx, job: &Job, path: &str) -> (&'static str, Option<Ctx>) {
+    let Ok(s) = mayaio::detect::sniff(&ctx.opener, path) else {
+        return ("unknown", None);
+    };
+    let kind = s.kind.name();
+    let reuse = job.command.writes == Writes::Nothing
+        && s.compression == mayaio::io::Compression::None
+        && s.is_whole();
+    if !reuse {
+        return (kind, None);
+    }
+    match s.into_opener(&ctx.opener) {
+        Ok(opener) => (kind, Some(Ctx { opener })),
+        Err(_) => (kind, None),
+    }
 }
 
 fn failure_problem(failure: &Failure, path: &str) -> Option<Value> {
@@ -221,7 +237,9 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// file is read (after path mapping); `out` the output file of a command that writes.
 pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
     let start = Instant::now();
-    let kind = kind_of(ctx, path).to_string();
+    let (kind, sniffed) = sniff(ctx, job, path);
+    let kind = kind.to_string();
+    let ctx = sniffed.as_ref().unwrap_or(ctx);
     let mut problems = Vec::new();
     let sha256 = if job.sha256 {
         match mayaio::batch::sha256_file(std::path::Path::new(path)) {

@@ -200,8 +200,13 @@ pub fn local_records(
 enum Sink {
     None,
     Stdout,
-    File(std::io::BufWriter<std::fs::File>, String),
+    /// The file, and when it was last flushed (None: nothing waits to be written).
+    File(std::io::BufWriter<std::fs::File>, String, Option<Instant>),
 }
+
+/// How long a finished file's record may wait in the buffer: records reach the output at
+/// once to the eye, without a write per file (thousands of small files a second).
+const FLUSH_EVERY: Duration = Duration::from_millis(50);
 
 impl Sink {
     fn line(&mut self, line: &str) -> Result<(), Failure> {
@@ -213,14 +218,43 @@ impl Sink {
                     .and_then(|()| out.write_all(b"\n"))
                     .and_then(|()| out.flush())
             }
-            Sink::File(w, _) => w
-                .write_all(line.as_bytes())
-                .and_then(|()| w.write_all(b"\n"))
-                .and_then(|()| w.flush()),
+            Sink::File(w, _, since) => {
+                let first = *since.get_or_insert_with(Instant::now);
+                w.write_all(line.as_bytes())
+                    .and_then(|()| w.write_all(b"\n"))
+                    .and_then(|()| {
+                        if first.elapsed() >= FLUSH_EVERY {
+                            *since = None;
+                            w.flush()
+                        } else {
+                            Ok(())
+                        }
+                    })
+            }
         };
+        self.failed(r)
+    }
+
+    /// Writes out what waits in the buffer: when it has waited [`FLUSH_EVERY`] (`all`
+    /// false), or now (`all`: the run ends or stops).
+    fn flush(&mut self, all: bool) -> Result<(), Failure> {
+        let r = match self {
+            Sink::File(w, _, since) => match since {
+                Some(t) if all || t.elapsed() >= FLUSH_EVERY => {
+                    *since = None;
+                    w.flush()
+                }
+                _ => Ok(()),
+            },
+            _ => Ok(()),
+        };
+        self.failed(r)
+    }
+
+    fn failed(&self, r: std::io::Result<()>) -> Result<(), Failure> {
         r.map_err(|e| {
             let name = match self {
-                Sink::File(_, n) => n.clone(),
+                Sink::File(_, n, _) => n.clone(),
                 _ => "stdout".into(),
             };
             Failure::Error(mayaio::Error::io(name, e))
@@ -258,7 +292,11 @@ fn open_sink(name: Option<&str>, prefix: &str) -> Result<Sink, Failure> {
         .append(true)
         .open(path)
         .map_err(io)?;
-    Ok(Sink::File(std::io::BufWriter::new(file), name.to_string()))
+    Ok(Sink::File(
+        std::io::BufWriter::with_capacity(1 << 16, file),
+        name.to_string(),
+        None,
+    ))
 }
 
 struct Progress {
@@ -291,6 +329,9 @@ impl Progress {
 
     fn done(&mut self, bytes: u64) {
         self.files_done += 1;
+        if self.bar.is_hidden() {
+            return;
+        }
         self.bar.inc(bytes);
         let secs = self.start.elapsed().as_secs_f64().max(1e-9);
         self.bar.set_message(format!(
@@ -362,6 +403,14 @@ impl Events for Runner<'_> {
     fn done(&mut self, index: usize, outcome: Outcome) {
         let entry = self.tasks_entry[index];
         self.record(entry, outcome);
+    }
+
+    fn tick(&mut self) {
+        if self.error.is_none() {
+            if let Err(f) = self.sink.flush(false) {
+                self.error = Some(f);
+            }
+        }
     }
 
     fn worker_text(&self, line: &str) {
@@ -612,6 +661,7 @@ pub fn run(_ctx: &Ctx, words: &[String], globals: &[String]) -> CmdResult {
     runner
         .sink
         .line(&Record::Summary(summary.clone()).to_line())?;
+    runner.sink.flush(true)?;
     if !args.quiet.quiet {
         let rate = |n: f64| n / elapsed.max(1e-9);
         eprintln!(

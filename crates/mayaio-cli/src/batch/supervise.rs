@@ -3,6 +3,12 @@
 //! makes that file `crashed`; one that takes longer than the timeout is killed and the file
 //! is `timeout`; either way a new worker takes its place and the batch goes on. Memory stays
 //! bounded: each worker holds one file at a time, and a slow file holds up one worker only.
+//!
+//! Each worker has [`DEPTH`] requests in its pipe: the next one is waiting when it answers,
+//! so it never idles until the supervisor is scheduled again (on busy cores that wait cost
+//! a small file's whole time). A worker answers in order; the file it works on is the first
+//! of its queue, whose clock starts when the one before it is answered. When a worker dies
+//! or is stopped, the first file gets the verdict and the others go back to the queue.
 
 use std::collections::VecDeque;
 use std::ffi::OsString;
@@ -56,7 +62,8 @@ struct Slot {
     child: Option<Child>,
     stdin: Option<ChildStdin>,
     gen: u64,
-    task: Option<(usize, Instant)>,
+    /// Tasks sent and not answered, in order: the first is being worked on, since when.
+    tasks: VecDeque<(usize, Instant)>,
     tail: Arc<Mutex<VecDeque<String>>>,
 }
 
@@ -70,6 +77,9 @@ struct Pool<'a> {
 }
 
 const TAIL: usize = 12;
+
+/// Requests each worker holds at once (one at work, the rest waiting in its pipe).
+const DEPTH: usize = 2;
 
 impl Pool<'_> {
     fn spawn(&mut self, slot: usize) -> std::io::Result<()> {
@@ -121,7 +131,7 @@ impl Pool<'_> {
             });
         }
         s.child = Some(child);
-        s.task = None;
+        s.tasks.clear();
         Ok(())
     }
 
@@ -147,7 +157,7 @@ impl Pool<'_> {
         {
             return false;
         }
-        s.task = Some((index, Instant::now()));
+        s.tasks.push_back((index, Instant::now()));
         true
     }
 
@@ -232,7 +242,7 @@ pub fn run(
                 child: None,
                 stdin: None,
                 gen: 0,
-                task: None,
+                tasks: VecDeque::new(),
                 tail: Arc::new(Mutex::new(VecDeque::new())),
             })
             .collect(),
@@ -264,7 +274,9 @@ pub fn run(
                         next - 1
                     }
                     None => {
-                        pool.slots[slot].stdin = None; // no more work: let it exit
+                        if pool.slots[slot].tasks.is_empty() {
+                            pool.slots[slot].stdin = None; // no more work: let it exit
+                        }
                         break;
                     }
                 };
@@ -275,6 +287,11 @@ pub fn run(
                     break;
                 }
                 retry.push_front(index);
+                if !pool.slots[slot].tasks.is_empty() {
+                    // It died at work: its exit reports the file and requeues the rest.
+                    pool.slots[slot].stdin = None;
+                    break;
+                }
                 pool.kill(slot);
                 pool.early_deaths += 1;
                 if pool.early_deaths > 3 && !pool.answered {
@@ -286,8 +303,31 @@ pub fn run(
             }
         }};
     }
+    // Fills a worker's queue up to DEPTH.
+    macro_rules! fill {
+        ($slot:expr) => {{
+            let slot = $slot;
+            while pool.slots[slot].tasks.len() < DEPTH
+                && (next < tasks.len() || !retry.is_empty())
+                && (pool.slots[slot].stdin.is_some() || pool.slots[slot].child.is_none())
+            {
+                feed!(slot);
+            }
+            if pool.slots[slot].tasks.is_empty() {
+                feed!(slot); // nothing left: closes its input
+            }
+        }};
+    }
+    // The files a worker still held behind the one it worked on, back to the queue front.
+    macro_rules! requeue {
+        ($slot:expr) => {{
+            for (index, _) in pool.slots[$slot].tasks.drain(..).rev() {
+                retry.push_front(index);
+            }
+        }};
+    }
     for slot in 0..jobs {
-        feed!(slot);
+        fill!(slot);
     }
     while remaining > 0 {
         if stop.load(Ordering::SeqCst) {
@@ -313,9 +353,13 @@ pub fn run(
                         continue;
                     }
                 };
-                let Some((index, _)) = pool.slots[slot].task.take() else {
+                let Some((index, _)) = pool.slots[slot].tasks.pop_front() else {
                     continue;
                 };
+                // The next one starts now.
+                if let Some((_, since)) = pool.slots[slot].tasks.front_mut() {
+                    *since = Instant::now();
+                }
                 if reply.id as usize != index {
                     events.worker_text("mayaio: worker answered for another file");
                 }
@@ -323,13 +367,14 @@ pub fn run(
                 pool.early_deaths = 0;
                 remaining -= 1;
                 events.done(index, reply.outcome);
-                feed!(slot);
+                fill!(slot);
             }
             Ok(Event::Exit { slot, gen }) => {
                 if gen != pool.slots[slot].gen {
                     continue;
                 }
-                let task = pool.slots[slot].task.take();
+                let task = pool.slots[slot].tasks.pop_front();
+                requeue!(slot);
                 let status = pool.reap(slot);
                 if let Some((index, started)) = task {
                     let tail = pool.tail(slot);
@@ -352,9 +397,9 @@ pub fn run(
                     o.elapsed = started.elapsed().as_secs_f64();
                     remaining -= 1;
                     events.done(index, o);
-                    feed!(slot);
+                    fill!(slot);
                 } else if next < tasks.len() || !retry.is_empty() {
-                    feed!(slot);
+                    fill!(slot);
                 }
             }
             Err(RecvTimeoutError::Timeout) => {}
@@ -362,13 +407,15 @@ pub fn run(
         }
         if let Some(limit) = options.timeout {
             for slot in 0..jobs {
-                let late = matches!(pool.slots[slot].task, Some((_, t)) if t.elapsed() > limit);
+                let late =
+                    matches!(pool.slots[slot].tasks.front(), Some((_, t)) if t.elapsed() > limit);
                 if !late {
                     continue;
                 }
-                let Some((index, started)) = pool.slots[slot].task.take() else {
+                let Some((index, started)) = pool.slots[slot].tasks.pop_front() else {
                     continue;
                 };
+                requeue!(slot);
                 pool.kill(slot);
                 let mut o = Outcome::batch(
                     Status::Timeout,
@@ -382,7 +429,7 @@ pub fn run(
                 o.elapsed = started.elapsed().as_secs_f64();
                 remaining -= 1;
                 events.done(index, o);
-                feed!(slot);
+                fill!(slot);
             }
         }
         events.tick();

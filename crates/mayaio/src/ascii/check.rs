@@ -305,6 +305,9 @@ fn kept_arguments(command: Command) -> usize {
 /// A statement parsed for the checks (see [`kept_arguments`]), and its positional count.
 type CheckParse<'d> = crate::Result<(Parsed<'d>, usize)>;
 
+/// A [`CheckParse`] as the checks read it (borrowed, possibly from a reused scratch).
+type CheckParseRef<'p, 'd> = Result<(&'p Parsed<'d>, usize), &'p crate::Error>;
+
 fn parse_for_check<'d>(s: &Statement<'d>) -> CheckParse<'d> {
     s.parse_capped(kept_arguments(s.command()))
 }
@@ -385,7 +388,7 @@ impl<'d> Checker<'d> {
         }
     }
 
-    fn statement(&mut self, s: Statement<'d>, parse: CheckParse<'d>) {
+    fn statement(&mut self, s: Statement<'d>, parse: CheckParseRef<'_, 'd>) {
         let command = s.command();
         if !s.is_complete() {
             return; // already reported as a broken end of input
@@ -393,7 +396,7 @@ impl<'d> Checker<'d> {
         let (parsed, positional) = match parse {
             Ok(p) => p,
             Err(e) => {
-                let (location, message) = match &e {
+                let (location, message) = match e {
                     crate::Error::Format(f) => (
                         f.location.clone(),
                         format!("expected {}, found {}", f.expected, f.found),
@@ -660,7 +663,7 @@ impl<'d> Checker<'d> {
             let ((), parses) = rayon::join(
                 || {
                     for (s, parse) in pending.drain(..) {
-                        self.statement(s, parse);
+                        self.statement(s, parse.as_ref().map(|(p, n)| (p, *n)));
                     }
                 },
                 || {
@@ -693,8 +696,12 @@ pub fn check(doc: &Document) -> CheckReport {
         doc,
         problems: doc.problems().to_vec(),
         limit: 1000,
-        created: FxHashSet::default(),
-        dag: FxHashMap::default(),
+        // Sized once from the scan's node statements (no rehash while checking).
+        created: FxHashSet::with_capacity_and_hasher(
+            doc.node_statement_count(),
+            Default::default(),
+        ),
+        dag: FxHashMap::with_capacity_and_hasher(doc.node_statement_count(), Default::default()),
         namespaces: Vec::new(),
         prefixes: Vec::new(),
         open_reference: false,
@@ -728,9 +735,13 @@ pub fn check(doc: &Document) -> CheckReport {
     if rayon::current_num_threads() > 1 && doc.len() >= PARALLEL_FROM {
         checker.parallel(doc);
     } else {
+        // One parse reused for every statement: no allocation per statement.
+        let mut scratch = Parsed::empty(&[]);
         for s in doc.statements() {
-            let parse = parse_for_check(&s);
-            checker.statement(s, parse);
+            let parse = s
+                .parse_capped_into(kept_arguments(s.command()), &mut scratch)
+                .map(|n| (&scratch, n));
+            checker.statement(s, parse.as_ref().map(|&(p, n)| (p, n)));
         }
     }
     for d in std::mem::take(&mut checker.scripts)

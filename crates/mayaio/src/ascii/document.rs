@@ -243,6 +243,12 @@ impl Document {
         })
     }
 
+    /// How many statements set the current node (createNode, select): what sizes a
+    /// table of node names.
+    pub(crate) fn node_statement_count(&self) -> usize {
+        self.nodes.len()
+    }
+
     /// Names the document's source (used in error locations).
     pub fn with_name(mut self, name: impl Into<String>) -> Self {
         let name = name.into();
@@ -924,8 +930,16 @@ impl<'d> Statement<'d> {
     /// [`Statement::parse`] keeping only the first `keep` positional arguments, and their
     /// total count (see [`parse::parse_capped`]).
     pub fn parse_capped(&self, keep: usize) -> crate::Result<(Parsed<'d>, usize)> {
+        let mut parsed = Parsed::empty(self.text());
+        let total = self.parse_capped_into(keep, &mut parsed)?;
+        Ok((parsed, total))
+    }
+
+    /// [`Statement::parse_capped`] into a reused `parsed` (see
+    /// [`parse::parse_capped_into`]); returns the positional count.
+    pub fn parse_capped_into(&self, keep: usize, parsed: &mut Parsed<'d>) -> crate::Result<usize> {
         let text = self.text();
-        parse::parse_capped(text, keep).map_err(|e| {
+        parse::parse_capped_into(text, keep, CodePage::SingleByte, parsed).map_err(|e| {
             let loc = self.location_of(e.offset);
             crate::Error::format_at(loc, e.expected, e.found)
         })

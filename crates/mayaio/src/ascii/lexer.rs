@@ -253,42 +253,51 @@ fn clean_blocks(text: &[u8], start: usize) -> (usize, usize) {
     fn space(b: u8) -> bool {
         (b == b' ') | (b.wrapping_sub(9) < 5)
     }
+    #[inline]
+    fn dirty_at(b: u8, next: u8) -> bool {
+        let special = (b == b';')
+            | (b == b'"')
+            | (b == b'(')
+            | (b == b')')
+            | (b == b'{')
+            | (b == b'}')
+            | (b == b',')
+            | (b == 0)
+            | (b == b'/')
+            | (b == b'+');
+        let flag = (b == b'-') & (((next | 0x20).wrapping_sub(b'a') < 26) | (next == b'_'));
+        special | flag
+    }
     let mut pos = start;
     let mut count = 0;
-    // The byte before `start` ends a token (or is whitespace): a word at `start` is new.
+    // Whether the last clean block ends in a blank.
     let mut before_space = true;
+    // The word start at `pos` counted by the last clean block (it belongs to what follows).
+    let mut at_end = 0;
     while let Some(window) = text.get(pos..pos + BLOCK + 1) {
+        // The same two-byte window at each of the BLOCK positions, no branch: the compiler
+        // vectorizes it whole. A word start is counted where a blank is followed by a
+        // non-blank, so at block positions 1..=BLOCK (the last is the next block's first).
         let mut dirty = 0u8;
         let mut starts = 0u8;
         for i in 0..BLOCK {
-            let b = window[i];
-            let next = window[i + 1];
-            let special = (b == b';')
-                | (b == b'"')
-                | (b == b'(')
-                | (b == b')')
-                | (b == b'{')
-                | (b == b'}')
-                | (b == b',')
-                | (b == 0)
-                | (b == b'/')
-                | (b == b'+');
-            let flag = (b == b'-') & (((next | 0x20).wrapping_sub(b'a') < 26) | (next == b'_'));
-            dirty |= (special | flag) as u8;
-            let prev_space = if i == 0 {
-                before_space
-            } else {
-                space(window[i - 1])
-            };
-            starts = starts.wrapping_add((!space(b) & prev_space) as u8);
+            let (b, next) = (window[i], window[i + 1]);
+            dirty |= dirty_at(b, next) as u8;
+            starts = starts.wrapping_add((space(b) & !space(next)) as u8);
         }
         if dirty != 0 {
             break;
         }
+        if pos == start {
+            // A word at `start` itself is new (the caller's promise).
+            count += !space(window[0]) as usize;
+        }
         count += starts as usize;
+        at_end = (space(window[BLOCK - 1]) & !space(window[BLOCK])) as usize;
         pos += BLOCK;
         before_space = space(window[BLOCK - 1]);
     }
+    count -= at_end;
     // A word running on past the last clean block is left whole for the caller.
     if pos > start && !before_space && text.get(pos).is_some_and(|&b| !space(b)) {
         while pos > start && text.get(pos - 1).is_some_and(|&b| !space(b)) {

@@ -212,6 +212,40 @@ pub fn parse_capped_in(
     keep: usize,
     cp: CodePage,
 ) -> Result<(Parsed<'_>, usize), ParseError> {
+    let mut parsed = Parsed::empty(text);
+    let total = parse_capped_into(text, keep, cp, &mut parsed)?;
+    Ok((parsed, total))
+}
+
+impl<'a> Parsed<'a> {
+    /// A parse of nothing yet, to be filled by [`parse_capped_into`].
+    pub fn empty(text: &'a [u8]) -> Parsed<'a> {
+        Parsed {
+            text,
+            command: Command::Other,
+            word: &[],
+            flags: Vec::new(),
+            flag_args: Vec::new(),
+            args: Vec::new(),
+        }
+    }
+}
+
+/// [`parse_capped_in`] into `parsed`, whose vectors are cleared and reused: a scan over
+/// every statement of a file allocates nothing per statement. Returns the positional
+/// count; after an error `parsed` holds what was parsed before it.
+pub fn parse_capped_into<'a>(
+    text: &'a [u8],
+    keep: usize,
+    cp: CodePage,
+    parsed: &mut Parsed<'a>,
+) -> Result<usize, ParseError> {
+    parsed.text = text;
+    parsed.command = Command::Other;
+    parsed.word = &[];
+    parsed.flags.clear();
+    parsed.flag_args.clear();
+    parsed.args.clear();
     let mut total = 0usize;
     let mut lexer = Lexer::new(text).with_code_page(cp);
     let first = match lexer.next() {
@@ -234,14 +268,8 @@ pub fn parse_capped_in(
     let word = first.bytes(text);
     let command = Command::from_word(word);
     let lenient = command == Command::Other;
-    let mut parsed = Parsed {
-        text,
-        command,
-        word,
-        flags: Vec::new(),
-        flag_args: Vec::new(),
-        args: Vec::new(),
-    };
+    parsed.command = command;
+    parsed.word = word;
     let mut ended = false;
     loop {
         if !ended && parsed.args.len() >= keep {
@@ -320,7 +348,7 @@ pub fn parse_capped_in(
             found: "end of statement".into(),
         });
     }
-    Ok((parsed, total))
+    Ok(total)
 }
 
 fn simple_arg<'a>(text: &'a [u8], t: &Token, code_page: CodePage) -> Arg<'a> {

@@ -26,8 +26,20 @@ pub struct Decoded {
     pub truncated: bool,
 }
 
+/// The base64 characters of either alphabet (and `=`), as a table: one load per byte.
+const B64: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut b = 0;
+    while b < 256 {
+        let c = b as u8;
+        t[b] = c.is_ascii_alphanumeric() || matches!(c, b'+' | b'/' | b'-' | b'_' | b'=');
+        b += 1;
+    }
+    t
+};
+
 fn is_b64(b: u8) -> bool {
-    b.is_ascii_alphanumeric() || matches!(b, b'+' | b'/' | b'-' | b'_' | b'=')
+    B64[b as usize]
 }
 
 fn engine() -> GeneralPurpose {
@@ -151,34 +163,38 @@ pub fn payloads(text: &[u8], limit: usize) -> Vec<Decoded> {
 }
 
 /// Folds string concatenation (`"ab" + "cd"`, `'ab' + 'cd'`) so that split markers match.
+/// `None` when there is none (nothing is copied then).
 pub fn fold_concatenation(text: &[u8]) -> Option<Vec<u8>> {
-    let mut out = Vec::with_capacity(text.len());
+    let blank = |b: u8| matches!(b, b' ' | b'\t' | b'\r' | b'\n' | b'\\');
+    let skip = |mut j: usize| {
+        while text.get(j).is_some_and(|&b| blank(b)) {
+            j += 1;
+        }
+        j
+    };
+    let mut out: Option<Vec<u8>> = None;
+    // `text[..copied]` is in `out` (with the joins dropped).
+    let mut copied = 0;
     let mut i = 0;
-    let mut changed = false;
-    while i < text.len() {
-        let b = text[i];
-        if b == b'"' || b == b'\'' {
-            // A closing quote, spaces, '+', spaces, an opening quote: drop them all.
-            let mut j = i + 1;
-            while j < text.len() && matches!(text[j], b' ' | b'\t' | b'\r' | b'\n' | b'\\') {
-                j += 1;
-            }
-            if j < text.len() && text[j] == b'+' {
-                let mut k = j + 1;
-                while k < text.len() && matches!(text[k], b' ' | b'\t' | b'\r' | b'\n' | b'\\') {
-                    k += 1;
-                }
-                if k < text.len() && (text[k] == b'"' || text[k] == b'\'') {
-                    i = k + 1;
-                    changed = true;
-                    continue;
-                }
+    while let Some(q) = memchr::memchr2(b'"', b'\'', text.get(i..).unwrap_or_default()) {
+        let q = i + q;
+        // A closing quote, spaces, '+', spaces, an opening quote: drop them all.
+        let j = skip(q + 1);
+        if text.get(j) == Some(&b'+') {
+            let k = skip(j + 1);
+            if matches!(text.get(k), Some(b'"' | b'\'')) {
+                let o = out.get_or_insert_with(|| Vec::with_capacity(text.len()));
+                o.extend_from_slice(text.get(copied..q).unwrap_or_default());
+                copied = k + 1;
+                i = k + 1;
+                continue;
             }
         }
-        out.push(b);
-        i += 1;
+        i = q + 1;
     }
-    changed.then_some(out)
+    let mut out = out?;
+    out.extend_from_slice(text.get(copied..).unwrap_or_default());
+    Some(out)
 }
 
 #[cfg(test)]
@@ -210,5 +226,10 @@ mod tests {
             b"x = \"vaccine_gene\""
         );
         assert!(fold_concatenation(b"a + b").is_none());
+        assert_eq!(
+            fold_concatenation(b"'a' + 'b' \\\n + \"c\" + d \"e\"+\"f").unwrap(),
+            b"'abc\" + d \"ef"
+        );
+        assert!(fold_concatenation(b"\"a\" +").is_none());
     }
 }

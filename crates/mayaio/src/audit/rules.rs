@@ -1,7 +1,7 @@
 //! The rule pack: family signatures and sinks as data (`data/audit_rules.toml`, plus studio
 //! files in the same format), compiled into one multi-pattern matcher.
 
-use aho_corasick::{AhoCorasick, AhoCorasickBuilder, MatchKind};
+use aho_corasick::{AhoCorasick, AhoCorasickBuilder, AhoCorasickKind, MatchKind};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
@@ -178,9 +178,12 @@ impl RulePack {
             texts.push(&s.pattern);
         }
         let longest = texts.iter().map(|t| t.len()).max().unwrap_or(1);
+        // A full DFA: one table step per byte in the overlapping search every string value
+        // goes through (the automaton is built once per process; the pack is small).
         let matcher = AhoCorasickBuilder::new()
             .ascii_case_insensitive(true)
             .match_kind(MatchKind::Standard)
+            .kind(Some(AhoCorasickKind::DFA))
             .build(&texts)
             .or_else(|_| AhoCorasick::new(Vec::<&str>::new()));
         let matcher = match matcher {

@@ -211,7 +211,12 @@ pub(crate) fn map_unguarded(file: &File) -> std::io::Result<memmap2::Mmap> {
     // SAFETY: the mapping is read-only and private; mayaio never writes through it. A
     // concurrent truncation is handled by the guard (Unix) or is the caller's explicit
     // choice (`mmap:` elsewhere), see the module docs.
-    unsafe { memmap2::Mmap::map(file) }
+    let map = unsafe { memmap2::Mmap::map(file) }?;
+    // Every reader of a whole-file mapping goes front to back: ask for large readahead
+    // (a cold file on shared storage streams in ahead of the scan). Only a hint.
+    #[cfg(unix)]
+    let _ = map.advise(memmap2::Advice::Sequential);
+    Ok(map)
 }
 
 /// A guarded mapping of `name`, or the caller's explicit unguarded one.
