@@ -292,6 +292,23 @@ fn plug_node(plug: &[u8]) -> &[u8] {
     }
 }
 
+/// Whether a value holds more than blanks once unescaped. A string whose first non-blank
+/// byte is not an escape answers at once (a script's code is not unescaped just for this).
+fn has_text(value: &super::parse::Arg<'_>) -> bool {
+    if value.kind == super::parse::ArgKind::String {
+        let inner = value
+            .raw
+            .get(1..value.raw.len().saturating_sub(1))
+            .unwrap_or_default();
+        match inner.iter().find(|b| !b.is_ascii_whitespace()) {
+            None => return false,
+            Some(&b) if b != b'\\' => return true,
+            Some(_) => {}
+        }
+    }
+    !value.bytes().trim_ascii().is_empty()
+}
+
 /// Positional arguments the checks look at, per command: setAttr needs its plug and first
 /// value (the rest are only counted, at scan speed); the others are small statements whose
 /// arguments are all names.
@@ -598,8 +615,8 @@ impl<'d> Checker<'d> {
         match attr.bytes().as_ref() {
             b".st" | b".scriptType" => script.timing = number().unwrap_or(script.timing),
             b".stp" | b".sourceType" => script.language = number().unwrap_or(script.language),
-            b".b" | b".before" => script.before = !value.bytes().trim_ascii().is_empty(),
-            b".a" | b".after" => script.after = !value.bytes().trim_ascii().is_empty(),
+            b".b" | b".before" => script.before = has_text(value),
+            b".a" | b".after" => script.after = has_text(value),
             _ => {}
         }
     }
