@@ -9,7 +9,9 @@ Builds two trees outside the repository (``--dir``, default ``/tmp/mayaio-batch-
   (supervisor + workers, resident set sampled every 10 ms);
 * the same files through plain ``mayaio check --json`` in one process on one thread
   (``RAYON_NUM_THREADS=1``), the yardstick for the per-file overhead of the batch:
-  (batch -j 1 wall - plain wall) / files.
+  (batch -j 1 wall - plain wall) / files;
+* beside the wall time, the CPU time (user + system, of the whole process tree) per GB: the
+  figure that still means something on a loaded machine.
 
 Usage: ``python benches/python/batch_scale.py [--mayaio PATH] [--dir DIR] [--runs 3]``
 (best of the runs is reported).
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -86,8 +89,14 @@ def tree_rss(pid: int) -> int:
     return total
 
 
-def timed(cmd: list[str], env: dict | None = None) -> tuple[float, int]:
-    """Wall seconds and peak tree RSS of a command."""
+def children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def timed(cmd: list[str], env: dict | None = None) -> tuple[float, int, float]:
+    """Wall seconds, peak tree RSS and CPU seconds (user + system) of a command."""
+    cpu0 = children_cpu()
     start = time.perf_counter()
     proc = subprocess.Popen(
         cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env={**os.environ, **(env or {})}
@@ -107,12 +116,16 @@ def timed(cmd: list[str], env: dict | None = None) -> tuple[float, int]:
     wall = time.perf_counter() - start
     done.set()
     t.join()
-    return wall, peak
+    return wall, peak, children_cpu() - cpu0
 
 
-def best(runs: int, cmd: list[str], env: dict | None = None) -> tuple[float, int]:
+def best(runs: int, cmd: list[str], env: dict | None = None) -> tuple[float, int, float]:
     results = [timed(cmd, env) for _ in range(runs)]
-    return min(r[0] for r in results), max(r[1] for r in results)
+    return (
+        min(r[0] for r in results),
+        max(r[1] for r in results),
+        min(r[2] for r in results),
+    )
 
 
 def main() -> None:
@@ -130,9 +143,12 @@ def main() -> None:
     root = Path(a.dir)
     trees = {"small": make_small(root, a.small), "big": make_big(root, a.big_mb, a.each_mb)}
     out = root / "out.jsonl"
-    print(f"mayaio: {a.mayaio}; {os.cpu_count()} cores; best of {a.runs}")
-    print("| command | tree | files | MB | run | wall s | files/s | MB/s | peak RSS MiB |")
-    print("|---|---|---:|---:|---|---:|---:|---:|---:|")
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(f"mayaio: {a.mayaio}; {os.cpu_count()} cores; best of {a.runs}; load average {load}")
+    print(
+        "| command | tree | files | MB | run | wall s | files/s | MB/s | peak RSS MiB | CPU s/GB |"
+    )
+    print("|---|---|---:|---:|---|---:|---:|---:|---:|---:|")
     for command in a.commands.split(","):
         for name, tree in trees.items():
             paths = sorted(str(p) for p in tree.rglob("*.ma"))
@@ -148,18 +164,19 @@ def main() -> None:
                 ("batch -j 1", [*batch, "-j", "1"], None),
                 ("batch -j 2", [*batch, "-j", "2"], None),
             ]:
-                wall, peak = best(a.runs, cmd, env)
+                wall, peak, cpu = best(a.runs, cmd, env)
                 rows[label] = wall
                 print(
                     f"| {command} | {name} | {len(paths)} | {mb:.0f} | {label} | {wall:.2f} | "
-                    f"{len(paths) / wall:.0f} | {mb / wall:.0f} | {peak / 2**20:.0f} |"
+                    f"{len(paths) / wall:.0f} | {mb / wall:.0f} | {peak / 2**20:.0f} | "
+                    f"{cpu / (mb / 1e3):.2f} |"
                 )
             speedup = rows["batch -j 1"] / rows["batch -j 2"]
             plain = rows[f"plain `mayaio {command}`, 1 thread"]
             overhead = (rows["batch -j 1"] - plain) / len(paths)
             print(
                 f"| {command} | {name} | | | -j 2 speed-up {speedup:.2f}x; per-file overhead "
-                f"of batch {overhead * 1e3:.3f} ms | | | | |"
+                f"of batch {overhead * 1e3:.3f} ms | | | | | |"
             )
 
 

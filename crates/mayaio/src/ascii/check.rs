@@ -547,7 +547,7 @@ impl<'d> Checker<'d> {
             }
             Command::SetAttr | Command::AddAttr => {
                 if command == Command::SetAttr {
-                    self.script_attr(&parsed);
+                    self.script_attr(parsed);
                 }
                 let target = if command == Command::SetAttr {
                     arg(0)
@@ -556,7 +556,7 @@ impl<'d> Checker<'d> {
                 };
                 if command == Command::SetAttr {
                     if let Some(t) = &target {
-                        self.array_size(&s, &parsed, t, positional);
+                        self.array_size(&s, parsed, t, positional);
                     }
                 }
                 match target {
