@@ -18,12 +18,12 @@ TOOL = ROOT / "tools" / "module_graph.py"
 
 # The one circle allowed: the loader's recursion into references. A scene holds its
 # references and a loaded reference holds its scene (scene/mod.rs <-> scene/references.rs);
-# reading a .ma file runs the loader (ascii/load.rs), which feeds the model builder
+# reading a .ma file runs the loader (scene/ma/load.rs), which feeds the model builder
 # (scene/build.rs), which loads each `file -r` it meets as a scene of its own
-# (scene/references.rs -> Scene::load -> ascii/load.rs) before the statements after it are
+# (scene/references.rs -> Scene::load -> scene/ma/load.rs) before the statements after it are
 # read, because those may name the referenced nodes.
 ALLOWED = [
-    {"ascii/load.rs", "scene/build.rs", "scene/mod.rs", "scene/references.rs"},
+    {"scene/ma/load.rs", "scene/build.rs", "scene/mod.rs", "scene/references.rs"},
 ]
 
 

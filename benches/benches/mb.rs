@@ -6,9 +6,9 @@
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use mayaio::ascii::scene::Scene;
 use mayaio::binary::{to_ma, MbFile, TypeIds};
 use mayaio::scene::schema::Schema;
+use mayaio::scene::Scene;
 
 fn bench(c: &mut Criterion) {
     let dir = mayaio_benches::shared_dir().join("corpus/mb-pairs/renaudll+omtk/omtk/examples");

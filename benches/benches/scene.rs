@@ -11,8 +11,8 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use mayaio::ascii::scene::{LoadOptions, Scene};
 use mayaio::ascii::{Document, ReadOptions};
+use mayaio::scene::{LoadOptions, Scene};
 use mayaio_benches::{ma_corpus, maya_mel_full};
 
 fn big_file() -> Option<PathBuf> {

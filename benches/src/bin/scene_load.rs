@@ -5,8 +5,8 @@
 
 use std::time::Instant;
 
-use mayaio::ascii::scene::{LoadOptions, Scene};
 use mayaio::ascii::ReadOptions;
+use mayaio::scene::{LoadOptions, Scene};
 
 fn peak_rss_bytes() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;

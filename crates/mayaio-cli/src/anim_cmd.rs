@@ -27,11 +27,11 @@ use mayaio::anim::atom::{AtomFile, Conversion};
 use mayaio::anim::file::{self, AnimFile, CurveUnits, ReadOptions, Strictness, WriteOptions};
 use mayaio::anim::scene::{self as anim_scene, ExportOptions, ImportOptions, PasteMode};
 use mayaio::anim::{json, Curve};
-use mayaio::ascii::scene::{LoadOptions, Scene};
 use mayaio::ascii::Document;
 use mayaio::detect::FileKind;
 use mayaio::error::{Diagnostic, Severity};
 use mayaio::report::anim::{AnimInfo, AtomValues, EvalReport, ExportReport, ImportSummary};
+use mayaio::scene::{LoadOptions, Scene};
 use mayaio::units::Units;
 
 use crate::common::{self, print_json, write_output, CmdResult, Ctx, Failure};

@@ -795,9 +795,9 @@ fn anim_scene_curves<'py>(
     let curves = py
         .detach(|| -> mayaio::Result<Vec<mayaio::anim::scene::SceneCurve>> {
             let doc = mayaio::ascii::Document::parse(bytes)?;
-            let scene = mayaio::ascii::Scene::from_document_with(
+            let scene = mayaio::scene::Scene::from_document_with(
                 doc,
-                &mayaio::ascii::LoadOptions::default(),
+                &mayaio::scene::LoadOptions::default(),
                 path.as_deref(),
             );
             mayaio::anim::scene::curves(&scene)

@@ -1,12 +1,56 @@
 //! Located findings of checkers and lenient readers: [`Diagnostic`], its [`Severity`] and
-//! its [`Code`].
+//! its [`Code`], and the [`Location`] they and [`crate::Error`] point at.
 //!
 //! Every code has a stable kebab-case id (what JSON output and Python show, and what
 //! `docs/diagnostics.md` lists); the ids never change meaning once released.
 
 use std::fmt;
 
-use crate::error::Location;
+/// Where in a source something is.
+#[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize)]
+pub struct Location {
+    /// Path or logical name of the source; `None` until the caller that opened it says.
+    pub source: Option<String>,
+    /// Byte offset from the start of the (decompressed) source.
+    pub offset: u64,
+    /// 1-based line, for text formats.
+    pub line: Option<u32>,
+    /// 1-based column in bytes, for text formats.
+    pub column: Option<u32>,
+}
+
+impl Location {
+    /// A location known only by its byte offset.
+    pub fn at(offset: u64) -> Self {
+        Location {
+            offset,
+            ..Location::default()
+        }
+    }
+
+    /// A location in a text source.
+    pub fn text(offset: u64, line: u32, column: u32) -> Self {
+        Location {
+            source: None,
+            offset,
+            line: Some(line),
+            column: Some(column),
+        }
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let source = self.source.as_deref().unwrap_or("<input>");
+        match (self.line, self.column) {
+            (Some(line), Some(column)) => {
+                write!(f, "{source}:{line}:{column} (byte {})", self.offset)
+            }
+            (Some(line), None) => write!(f, "{source}:{line} (byte {})", self.offset),
+            _ => write!(f, "{source}: byte {}", self.offset),
+        }
+    }
+}
 
 /// How serious a diagnostic is.
 #[derive(

@@ -1,60 +1,12 @@
 //! The one error type of the library and its [`Category`]; located diagnostics for
-//! checkers live in [`crate::diagnostic`] (re-exported here).
+//! checkers and the [`Location`] both use live in [`crate::diagnostic`] (re-exported here).
 //!
 //! Every error that comes from input bytes carries a [`Location`]: the source (a path or a
 //! logical name such as `mem:` or `stdin`), the byte offset, and for text formats the
 //! 1-based line and column. Parsers usually do not know the name of what they parse; the
 //! caller that opened the source fills it in with [`Error::with_source`].
 
-use std::fmt;
-
-pub use crate::diagnostic::{Code, Diagnostic, Severity};
-
-/// Where in a source something is.
-#[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize)]
-pub struct Location {
-    /// Path or logical name of the source; `None` until the caller that opened it says.
-    pub source: Option<String>,
-    /// Byte offset from the start of the (decompressed) source.
-    pub offset: u64,
-    /// 1-based line, for text formats.
-    pub line: Option<u32>,
-    /// 1-based column in bytes, for text formats.
-    pub column: Option<u32>,
-}
-
-impl Location {
-    /// A location known only by its byte offset.
-    pub fn at(offset: u64) -> Self {
-        Location {
-            offset,
-            ..Location::default()
-        }
-    }
-
-    /// A location in a text source.
-    pub fn text(offset: u64, line: u32, column: u32) -> Self {
-        Location {
-            source: None,
-            offset,
-            line: Some(line),
-            column: Some(column),
-        }
-    }
-}
-
-impl fmt::Display for Location {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let source = self.source.as_deref().unwrap_or("<input>");
-        match (self.line, self.column) {
-            (Some(line), Some(column)) => {
-                write!(f, "{source}:{line}:{column} (byte {})", self.offset)
-            }
-            (Some(line), None) => write!(f, "{source}:{line} (byte {})", self.offset),
-            _ => write!(f, "{source}: byte {}", self.offset),
-        }
-    }
-}
+pub use crate::diagnostic::{Code, Diagnostic, Location, Severity};
 
 /// A problem found in input bytes: where, what was expected and what was there instead.
 #[derive(Debug, Clone, PartialEq, Eq)]

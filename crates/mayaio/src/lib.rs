@@ -1,15 +1,27 @@
 //! mayaio: Maya's file formats without Maya.
 //!
-//! Layers, lowest first (nothing depends on a layer above it):
+//! Layers, lowest first (nothing depends on a layer above it; `tests/test_architecture.py`
+//! checks that the top-level modules form no import circle and that the file layers never
+//! name [`scene`]):
+//! - [`diagnostic`] (located findings, their codes, [`Location`]) under [`error`] (the one
+//!   [`Error`] type and its [`Category`]).
 //! - [`io`]: logical file names (flib's `FLopen`), search paths, compression, atomic writes.
+//! - [`units`]: time, linear and angular units.
+//! - The layer-neutral scene vocabulary both file layers speak: [`names`] (node name and
+//!   plug syntax), [`schema`] (attribute definitions of Maya's node types) and [`value`]
+//!   (typed attribute values and the decoded record of one assignment).
 //! - [`iff`]: generic structured files (IFF / flib): reader, writer, walker, checker.
 //! - [`image`]: Maya IFF images on top of [`iff`].
-//! - [`binary`]: Maya binary scenes (`.mb`) on top of [`iff`]: structure, values, chunk edits.
-//! - [`units`]: time, linear and angular units shared by [`ascii`] and [`anim`].
-//! - [`ascii`]: Maya ASCII scenes, lossless.
+//! - The file layers, like OpenUSD's Sdf: [`ascii`] (Maya ASCII scenes, lossless) and
+//!   [`binary`] (Maya binary scenes, `.mb`, on top of [`iff`]: structure, values, chunk
+//!   edits).
+//! - [`scene`]: the scene model over a file layer, like OpenUSD's Usd over Sdf (nodes, DAG,
+//!   connections, references, typed edits); its loaders and the scene's side of the `.mb`
+//!   edits live in `scene::ma` and [`scene::mb`].
 //! - [`anim`]: animation curves, their evaluation, `.anim` and `.mov` files.
+//! - [`audit`], [`report`], [`detect`]: scanning, summaries and sniffing over the layers.
 //! - [`batch`]: one command over thousands of files: discovery, shards, records, merge.
-//! - [`jobs`]: pipeline jobs: dependencies, repath.
+//! - [`jobs`]: pipeline jobs: dependencies, repath, requires, downgrade.
 #![deny(unsafe_code)]
 
 pub mod anim;
@@ -24,8 +36,11 @@ pub mod iff;
 pub mod image;
 pub mod io;
 pub mod jobs;
+pub mod names;
 pub mod report;
 pub mod scene;
+pub mod schema;
 pub mod units;
+pub mod value;
 
 pub use error::{Category, Error, Location, Result};

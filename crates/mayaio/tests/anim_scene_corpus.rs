@@ -8,7 +8,7 @@ mod common;
 use mayaio::anim::file::{self, ReadOptions, WriteOptions};
 use mayaio::anim::node::{input_factor, output_factor};
 use mayaio::anim::scene::{self, ExportOptions, ImportOptions};
-use mayaio::ascii::scene::{Origin, Scene};
+use mayaio::scene::{Origin, Scene};
 
 /// animCurve createNode statements counted from the raw text.
 fn count_by_text(bytes: &[u8]) -> usize {

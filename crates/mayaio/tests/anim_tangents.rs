@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 
 use mayaio::anim::scene;
 use mayaio::anim::{Curve, Key, Tangent, TangentType};
-use mayaio::ascii::scene::Scene;
+use mayaio::scene::Scene;
 use serde_json::Value;
 
 /// Angle between two tangent vectors (radians).

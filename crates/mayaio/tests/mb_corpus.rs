@@ -7,11 +7,11 @@ mod common;
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
-use mayaio::ascii::scene::Scene;
 use mayaio::ascii::schema::Schema;
 use mayaio::binary::file::NodeKind;
 use mayaio::binary::value::{decode, ValueContext};
 use mayaio::binary::{Edit, Edits, MbFile, TypeIds};
+use mayaio::scene::Scene;
 use mayaio::units::Units;
 
 fn mb_files(shared: &Path) -> Vec<PathBuf> {
@@ -152,7 +152,7 @@ fn compare_pair(mb_path: &Path) -> Agreement {
     let types = TypeIds::builtin();
     let units = scene.units();
     let mut a = Agreement::default();
-    let mut ma_nodes: HashMap<String, mayaio::ascii::scene::Node<'_>> = HashMap::new();
+    let mut ma_nodes: HashMap<String, mayaio::scene::Node<'_>> = HashMap::new();
     for n in scene.nodes() {
         ma_nodes.entry(n.name()).or_insert(n);
     }
@@ -484,9 +484,9 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
         assert_eq!(scene.created_count(), created.len(), "{}", p.display());
         // Names repeat under different DAG parents: match by name and parent.
         // Names repeat under different DAG parents: match by UUID, else name and parent.
-        let mut by_name: HashMap<(String, Option<String>), mayaio::ascii::scene::Node<'_>> =
+        let mut by_name: HashMap<(String, Option<String>), mayaio::scene::Node<'_>> =
             HashMap::new();
-        let mut by_uuid: HashMap<String, mayaio::ascii::scene::Node<'_>> = HashMap::new();
+        let mut by_uuid: HashMap<String, mayaio::scene::Node<'_>> = HashMap::new();
         for n in scene.nodes() {
             if let Some(u) = n.uuid() {
                 by_uuid.entry(u).or_insert(n);

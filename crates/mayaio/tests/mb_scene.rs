@@ -7,12 +7,12 @@ mod common;
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
-use mayaio::ascii::scene::Scene;
 use mayaio::ascii::schema::Schema;
 use mayaio::ascii::value::{Numeric, Value};
 use mayaio::binary::file::NodeKind;
 use mayaio::binary::value::{decode, ValueContext};
 use mayaio::binary::{MbFile, TypeIds};
+use mayaio::scene::Scene;
 
 fn pairs(shared: &Path) -> Vec<PathBuf> {
     common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
@@ -64,7 +64,7 @@ fn pct(t: (usize, usize)) -> f64 {
 fn compare(mb_path: &Path) -> Figures {
     let mb = Scene::read(mb_path.to_str().unwrap()).unwrap();
     let ma = Scene::read(mb_path.with_extension("ma").to_str().unwrap()).unwrap();
-    let key = |n: &mayaio::ascii::scene::Node<'_>| {
+    let key = |n: &mayaio::scene::Node<'_>| {
         (
             n.name(),
             n.type_name().map(str::to_string),

@@ -4,7 +4,7 @@
 
 mod common;
 
-use mayaio::ascii::scene::{Origin, Scene};
+use mayaio::scene::{Origin, Scene};
 
 /// Counts by the first word of each line outside strings: a crude reading that does not
 /// share code with the scanner or the parser.

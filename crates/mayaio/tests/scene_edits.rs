@@ -7,11 +7,11 @@ mod common;
 use std::collections::HashSet;
 use std::ops::Range;
 
-use mayaio::ascii::scene::{
-    ConnectOptions, EditReport, NewNode, NewReference, Origin, ReparentOptions, Scene,
-};
 use mayaio::ascii::{Command, Document, Value};
 use mayaio::error::Severity;
+use mayaio::scene::{
+    ConnectOptions, EditReport, NewNode, NewReference, Origin, ReparentOptions, Scene,
+};
 
 const INSTANCES: &str =
     "corpus/ma/maya-usd/test/lib/usd/translators/UsdExportInstancesTest/UsdExportInstancesTest.ma";

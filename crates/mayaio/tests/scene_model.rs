@@ -2,8 +2,8 @@
 //! instancing, world matrices against hand-computed points (pivots, rotate orders, shear,
 //! joint orient, inverse scale, inherits transform, units), connections and traversal.
 
-use mayaio::ascii::scene::xform::Matrix;
-use mayaio::ascii::scene::{Direction, Origin, ResolveError, Scene, TraverseOptions};
+use mayaio::scene::xform::Matrix;
+use mayaio::scene::{Direction, Origin, ResolveError, Scene, TraverseOptions};
 
 fn scene(body: &str) -> Scene {
     let text = format!("//Maya ASCII 2024 scene\n//Name: t.ma\n//Codeset: UTF-8\nrequires maya \"2024\";\n{body}\n// End of t.ma\n");

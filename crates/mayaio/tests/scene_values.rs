@@ -4,8 +4,8 @@
 
 mod common;
 
-use mayaio::ascii::scene::Scene;
 use mayaio::ascii::value::Value;
+use mayaio::scene::Scene;
 
 fn scene(body: &str) -> Scene {
     let text = format!(
@@ -187,7 +187,7 @@ fn rename_with_the_long_uuid_flag_sets_the_uuid_not_the_name() {
 
 #[test]
 fn referenced_nodes_keep_their_dag_place_and_values_come_from_the_referenced_file() {
-    use mayaio::ascii::scene::{LoadOptions, ReferenceMode};
+    use mayaio::scene::{LoadOptions, ReferenceMode};
     let dir = tempfile::tempdir().unwrap();
     let head = "//Maya ASCII 2024 scene\n//Codeset: UTF-8\nrequires maya \"2024\";\n";
     std::fs::write(

@@ -5,10 +5,10 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use mayaio::ascii::mesh::Mesh;
 use mayaio::ascii::schema::Schema;
 use mayaio::ascii::value::{decode_chunks, DecodeContext, RefEditKind, SetAttr, Value, Walker};
 use mayaio::ascii::{Command, Document};
+use mayaio::scene::mesh::Mesh;
 
 fn corpus() -> Vec<std::path::PathBuf> {
     let Some(shared) = common::shared() else {

@@ -2,7 +2,7 @@
 //! strictness, and saying what a conversion could not carry over.
 
 use mayaio::anim::atom::{self, AtomFile, Conversion, NodeKind};
-use mayaio::ascii::scene::Scene;
+use mayaio::scene::Scene;
 
 use super::{report, ReadOpts};
 use crate::common::Failure;

@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 
 use mayaio::anim::file::CurveUnits;
 use mayaio::anim::Curve;
-use mayaio::ascii::scene::names::glob_match;
+use mayaio::names::glob_match;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 

@@ -7,7 +7,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use mayaio::ascii::mesh::Mesh;
+use mayaio::scene::mesh::Mesh;
 use mayaio::ascii::schema::Schema;
 use mayaio::ascii::value::{
     apply_current_unit, decode_chunks, peek_plug, set_attr_stmts, DecodeContext, SetAttr, Walker,

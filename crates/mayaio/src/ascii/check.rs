@@ -238,7 +238,7 @@ struct Script {
 
 impl Script {
     fn diagnostic(&self) -> Diagnostic {
-        use crate::ascii::scene::ScriptTiming as T;
+        use crate::value::script::ScriptTiming as T;
         let timing = T::from_code(self.timing);
         let when = match timing {
             T::Demand => "only when run explicitly (scriptType 0, demand)",

@@ -48,7 +48,7 @@ pub(crate) fn splice(doc: &mut Document, id: StatementId, mut edits: Splices) ->
 pub(crate) fn arg_text(kind: ArgKind, value: &[u8]) -> Vec<u8> {
     let bare_ok = !value.is_empty()
         && value.iter().all(|&b| {
-            crate::scene::names::is_name_byte(b) || matches!(b, b':' | b'|' | b'.' | b'[' | b']')
+            crate::names::is_name_byte(b) || matches!(b, b':' | b'|' | b'.' | b'[' | b']')
         });
     if kind == ArgKind::Word && bare_ok {
         value.to_vec()

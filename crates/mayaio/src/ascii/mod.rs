@@ -29,7 +29,6 @@ pub mod format;
 pub mod header;
 pub mod lexer;
 pub(crate) mod light;
-pub(crate) mod load;
 pub(crate) mod parallel;
 pub mod parse;
 pub(crate) mod record;
@@ -49,9 +48,8 @@ pub use format::{Part, Stmt, Style, Value};
 pub use header::{encoding_for_codeset, Header};
 pub use lexer::{Lexer, Token, TokenKind};
 pub use parse::{Arg, ArgKind, Flag, Parsed};
-// The scene model moved above this layer (`crate::scene`); its old paths keep working.
-pub use crate::scene::{self, mesh, schema};
-pub use crate::scene::{LoadOptions, Node, NodeId, Scene};
+// The attribute schema moved below this layer (`crate::schema`); its old path keeps working.
+pub use crate::schema;
 pub use stream::{OwnedStatement, StatementReader, StreamStatement};
 
 impl From<Vec<u8>> for crate::io::Data {

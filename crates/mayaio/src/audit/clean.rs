@@ -236,7 +236,7 @@ fn excise_config(
 ) -> Result<Vec<u8>> {
     use crate::ascii::format::Value as Arg;
     use crate::ascii::scan::{self, Scan};
-    use crate::scene::value::Value;
+    use crate::value::Value;
     let mut scene = crate::scene::Scene::parse(data.to_vec())?;
     let mut changed = false;
     for n in kept {

@@ -15,10 +15,10 @@ use rustc_hash::FxHashMap;
 
 use crate::ascii::format::{Stmt, Style, Value as Arg};
 use crate::ascii::header::Header;
-use crate::ascii::schema::{AttrDef, Schema};
 use crate::ascii::value::{set_attr_stmts, PlugPath, WriteOptions};
 use crate::error::{Diagnostic, Location, Result, Severity};
-use crate::scene::value::plug::{Index, Segment};
+use crate::schema::{AttrDef, Schema};
+use crate::value::plug::{Index, Segment};
 
 use super::file::{AttrChunk, MbFile, NodeKind};
 use super::type_ids::TypeIds;

@@ -4,7 +4,7 @@
 //! downgrade removes). Every other byte stays; the edited file must read back with the
 //! change and with as many nodes, or nothing is returned.
 //!
-//! [`crate::scene::Scene::mb_header_mirrored`] runs such an edit as the `.mb` half of the
+//! `Scene::mb_header_mirrored` (in [`crate::scene::mb`]) runs such an edit as the `.mb` half of the
 //! scene's own `.ma`-form edit (requires removal, downgrade), so that the scene can write
 //! `.mb` bytes afterwards.
 
@@ -179,40 +179,6 @@ pub fn plan(bytes: &[u8], e: &HeaderEdit) -> Result<Vec<u8>> {
         }
     }
     Ok(out)
-}
-
-impl crate::scene::Scene {
-    /// The `.mb` bytes of a Maya binary scene as its mirrored edits left them; None for a
-    /// `.ma` scene.
-    pub fn mb_bytes(&self) -> Option<&[u8]> {
-        match self.layer() {
-            crate::scene::Layer::Binary(m) => Some(m.bytes()),
-            crate::scene::Layer::Ascii(_) => None,
-        }
-    }
-
-    /// Runs the `.ma`-form edit `f` with `e` as its `.mb` half: for a Maya binary scene
-    /// the `.mb` bytes are planned first ([`plan`]; a failure there is the error and
-    /// nothing changes), then `f` runs and, when it succeeds, the scene's `.mb` bytes
-    /// become the planned ones. For a `.ma` scene, `f` alone.
-    pub fn mb_header_mirrored<T>(
-        &mut self,
-        e: &HeaderEdit,
-        f: impl FnOnce(&mut Self) -> Result<T>,
-    ) -> Result<T> {
-        let planned = match self.layer() {
-            crate::scene::Layer::Ascii(_) => return f(self),
-            crate::scene::Layer::Binary(m) => {
-                if m.diverged() {
-                    return Err(Error::Invalid(
-                        "the scene has edits the .mb does not hold".into(),
-                    ));
-                }
-                plan(m.bytes(), e)?
-            }
-        };
-        self.mb_mirrored(planned, f)
-    }
 }
 
 #[cfg(test)]

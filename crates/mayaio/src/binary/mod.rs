@@ -31,7 +31,6 @@ pub mod file;
 pub mod header_edit;
 pub mod layer;
 pub mod refs;
-pub mod scene;
 pub mod set;
 pub mod type_ids;
 pub mod value;

@@ -7,8 +7,8 @@
 
 use crate::error::{Error, Result};
 use crate::iff::{Tag, Width};
-use crate::scene::schema::UnitKind;
-use crate::scene::value::{Numeric, Text, Value};
+use crate::schema::UnitKind;
+use crate::value::{Numeric, Text, Value};
 
 use super::edit::{attr_data, encode_chunk, Edit, Edits};
 use super::file::{split_attr_data, AttrChunk, MbFile, MbNode};

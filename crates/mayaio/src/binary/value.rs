@@ -24,10 +24,10 @@
 //! | `ATTR` | a dynamic attribute definition (`addAttr`): kept, decoded by [`crate::binary`] later |
 //! | `MESH` `NRBC` `NRBS` `CMP#` `SECR` `PRNT`, plug-in data ids | kept as opaque bytes |
 
-use crate::ascii::schema::{AttrDef, AttrKind, Schema, UnitKind};
 use crate::ascii::value::{AttributeAlias, EnumValue, Numeric, NumericKind, Opaque, Text, Value};
 use crate::error::{Error, Result};
 use crate::iff::Tag;
+use crate::schema::{AttrDef, AttrKind, Schema, UnitKind};
 use crate::units::Units;
 
 use super::file::AttrChunk;

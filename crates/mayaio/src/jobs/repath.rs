@@ -182,11 +182,11 @@ fn repath_mb(
     report: &mut RepathReport,
 ) -> Result<Vec<u8>> {
     use crate::binary::value::{decode, ValueContext};
-    use crate::scene::value::{Text, Value};
+    use crate::value::{Text, Value};
     let mb = crate::binary::MbFile::parse(data)?;
     let types = crate::binary::TypeIds::builtin();
     let units = mb.units();
-    let schema = crate::scene::schema::Schema::builtin();
+    let schema = crate::schema::Schema::builtin();
     let mut edits = crate::binary::Edits::new();
     report.warnings.push(
         "reference edits of a .mb (the reference node's edit records) are not read: not repathed"

@@ -21,11 +21,11 @@ use super::defaults;
 use super::layer::{RecordId, Records};
 use super::model::{ConnData, Model, NodeId, NodeSpec, Origin, RelData, ResolveError, NONE};
 use super::model::{DAG, LOCKED, SHARED};
-use super::names::{self, NamePath};
 use super::references::{self, LoadContext, PreloadRecord, Reference};
 use super::{FileInfo, Requirement};
 use crate::diagnostic::Code;
 use crate::error::{Diagnostic, Severity};
+use crate::names::{self, NamePath};
 use crate::units::Units;
 
 /// Most problems listed per scene: a broken file can hold millions of bad statements; a

@@ -4,12 +4,12 @@
 use std::collections::VecDeque;
 
 use super::model::{self, ConnData, NONE};
-use super::names;
 use super::node::Node;
 use super::plug::plug_matches;
 use super::references::plug_attrs;
 use super::{Reference, Scene};
 use crate::ascii::{Document, Statement};
+use crate::names;
 
 /// The statement of a connection, following references down to the file that holds it.
 fn statement_of<'s>(

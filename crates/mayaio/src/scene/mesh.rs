@@ -6,9 +6,9 @@
 //! a negative id `-e-1` walks edge `e` backwards. The face-vertex of each loop edge is the
 //! vertex it is walked from.
 
-use super::value::data::{MeshData, NurbsCurve, PolyFaces};
-use super::value::{Numbers, PlugPath, SetAttr, Value};
 use crate::units::Units;
+use crate::value::data::{MeshData, NurbsCurve, PolyFaces};
+use crate::value::{Numbers, PlugPath, SetAttr, Value};
 use crate::{Error, Result};
 
 /// One UV set.

@@ -85,10 +85,10 @@ pub mod defaults;
 mod edit;
 mod index;
 pub mod layer;
-mod matrix;
+pub(crate) mod ma;
+pub(crate) mod mb;
 pub mod mesh;
 pub(crate) mod model;
-pub mod names;
 pub(crate) mod node;
 pub mod plug;
 pub mod references;
@@ -96,11 +96,12 @@ pub mod report;
 pub mod resolve;
 #[cfg(test)]
 mod scaling_tests;
-pub mod schema;
 mod scripts;
-pub mod value;
 mod values;
 pub mod xform;
+
+// The layer-neutral vocabulary moved below the file layers; its old paths keep working.
+pub use crate::{names, schema, value};
 
 use std::path::{Path, PathBuf};
 
@@ -160,7 +161,7 @@ pub struct LoadOptions {
     /// Most levels of nested references to load (0 means the default, 32).
     pub max_depth: usize,
     /// The attribute definitions values are typed with (`None`: the built-in schema).
-    pub schema: Option<std::sync::Arc<crate::scene::schema::Schema>>,
+    pub schema: Option<std::sync::Arc<crate::schema::Schema>>,
 }
 
 /// A `requires` statement.
@@ -233,7 +234,7 @@ impl Scene {
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
         // A .mb is read through its .ma form (`crate::binary::scene`).
-        let src = crate::binary::scene::read_source(opener, name, &options.read)?;
+        let src = crate::scene::mb::source::read_source(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         let (layer, problems) = src.into_layer();
@@ -284,7 +285,7 @@ impl Scene {
         bytes: impl Into<crate::io::Data>,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        let src = crate::binary::scene::document_of(bytes.into(), None, &options.read)?;
+        let src = crate::scene::mb::source::document_of(bytes.into(), None, &options.read)?;
         let scene = Scene::from_source(src, options, None);
         scene.check_unchanged("<input>")?;
         Ok(scene)
@@ -292,7 +293,7 @@ impl Scene {
 
     /// The scene of a read source (a `.ma` document, or a `.mb` with its `.ma` form).
     pub(crate) fn from_source(
-        src: crate::binary::scene::SceneSource,
+        src: crate::scene::mb::source::SceneSource,
         options: &LoadOptions,
         path: Option<PathBuf>,
     ) -> Scene {
@@ -332,8 +333,8 @@ impl Scene {
     fn build(&mut self, opener: &crate::io::Opener) {
         let (mut b, layer) = self.builder_over_layer(opener);
         match layer {
-            Layer::Ascii(doc) => crate::ascii::load::load(doc, &mut b),
-            Layer::Binary(m) => crate::ascii::load::load(m.ma(), &mut b),
+            Layer::Ascii(doc) => crate::scene::ma::load::load(doc, &mut b),
+            Layer::Binary(m) => crate::scene::ma::load::load(m.ma(), &mut b),
         }
         b.finish();
     }
@@ -497,7 +498,7 @@ impl Scene {
             }
             return m.write(name);
         }
-        crate::binary::scene::check_output_name(name)?;
+        crate::scene::mb::source::check_output_name(name)?;
         self.layer.write(name)
     }
 }

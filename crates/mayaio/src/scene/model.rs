@@ -15,7 +15,7 @@ use hashbrown::HashTable;
 
 use super::index::ChildIndex;
 use super::layer::RecordId;
-use super::names::{self, NamePath};
+use crate::names::{self, NamePath};
 
 mod derived;
 

@@ -3,12 +3,12 @@
 //! statements until asked for).
 
 use super::model::{self, NodeId, Origin, ResolveError, NONE};
-use super::names;
 use super::plug::{plug_matches, split_first_component};
 use super::{shorten, Scene, AMBIGUOUS_LISTED, AMBIGUOUS_NAME_BYTES, AMBIGUOUS_PATH_LEVELS};
 use crate::ascii::command::Command;
 use crate::ascii::parse::Arg;
 use crate::ascii::{Statement, StatementId};
+use crate::names;
 
 /// Finding nodes: by id, by name (as Maya resolves names), by type and name glob.
 impl Scene {

@@ -12,10 +12,10 @@ use std::path::{Path, PathBuf};
 use super::build::ModelBuilder;
 use super::layer::{RecordId, Records};
 use super::model::{self, ConnData, NodeId, NodeSpec, Origin, NONE};
-use super::names;
 use super::resolve;
 use super::{LoadOptions, Scene};
 use crate::error::Severity;
+use crate::names;
 
 pub use super::resolve::{expand_vars, map_root, resolve_path, RootMapping, SearchOptions};
 
@@ -269,7 +269,7 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
         return;
     }
     let name = resolved.to_string_lossy().into_owned();
-    let src = match crate::binary::scene::read_source(cx.opener, &name, &cx.options.read) {
+    let src = match crate::scene::mb::source::read_source(cx.opener, &name, &cx.options.read) {
         Ok(d) => d,
         Err(e) => {
             r.status = ReferenceStatus::Failed(e.to_string());

@@ -245,13 +245,13 @@ pub struct GetReport {
     /// `file` (currentUnit) or `internal` (cm, rad, s).
     pub units: &'static str,
     /// The value, when one statement group sets exactly this attribute.
-    pub value: Option<super::value::Value>,
+    pub value: Option<crate::value::Value>,
     /// The same value as plain JSON where it has a plain form: a number, bool, string,
     /// or list of numbers or strings ([`plain_value`]).
     pub plain: Option<serde_json::Value>,
     /// Otherwise every group (chunks merged) that sets part of it.
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub groups: Vec<super::value::SetAttr>,
+    pub groups: Vec<crate::value::SetAttr>,
     /// True when the file does not set the attribute: `value` is the schema's default
     /// (internal units), if it has one.
     pub default: bool,
@@ -284,8 +284,8 @@ impl GetReport {
 
 /// A plain JSON form of simple values (what scripts want from `get --json`): numbers,
 /// bools, strings, lists of them; None for values without one.
-pub fn plain_value(v: &super::value::Value) -> Option<serde_json::Value> {
-    use super::value::Value;
+pub fn plain_value(v: &crate::value::Value) -> Option<serde_json::Value> {
+    use crate::value::Value;
     use serde_json::json;
     Some(match v {
         Value::Bool(b) => json!(b),

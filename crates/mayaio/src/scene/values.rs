@@ -17,7 +17,7 @@ use crate::ascii::value::{
 };
 use crate::ascii::Statement;
 use crate::scene::mesh::{nurbs_curve_from_values, Mesh};
-use crate::scene::schema::{AttrDef, Schema};
+use crate::schema::{AttrDef, Schema};
 use crate::units::Units;
 use crate::Result;
 
@@ -85,7 +85,7 @@ impl<'s> Node<'s> {
     /// own (`addAttr`) first, then the schema's for the node's type.
     pub fn definition(&self, attr: &str) -> Option<AttrDef> {
         let attr = attr.strip_prefix('.').unwrap_or(attr);
-        let path = crate::scene::value::PlugPath::parse(attr).ok()?;
+        let path = crate::value::PlugPath::parse(attr).ok()?;
         let dynamic = self.dynamic_attributes();
         if let Some(d) = dynamic.iter().find(|d| d.is_named(path.leaf())) {
             return Some(d.clone());
@@ -365,8 +365,8 @@ impl<'s> Node<'s> {
 /// A schema default as a value: defaults are in internal units, shown in the file's
 /// `units` unless internal ones are asked for.
 fn default_value(def: &AttrDef, file: &Units, units: ValueUnits) -> Option<Value> {
-    use crate::scene::schema::DefaultValue;
-    use crate::scene::value::{Text, UnitKind};
+    use crate::schema::DefaultValue;
+    use crate::value::{Text, UnitKind};
     let factor = if units == ValueUnits::Internal || def.unit == UnitKind::None {
         1.0
     } else {

@@ -18,10 +18,10 @@ use super::node::Node;
 use super::Scene;
 use crate::ascii::command::Command;
 
-pub use super::matrix::{
+pub use crate::value::matrix::{
     mul, rotation, scaling, shearing, translation, Matrix, RotateOrder, IDENTITY,
 };
-use super::matrix::{product, Transformation};
+use crate::value::matrix::{product, Transformation};
 
 /// A transform's or joint's channels in internal units (cm, radians).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -367,7 +367,7 @@ impl AnimFile {
     /// Errors name what was looked for: nothing matched (with some channel names), or a
     /// short name that several curves share (with them).
     pub fn select(&self, name: &str) -> crate::Result<Vec<(&Entry, &FileCurve)>> {
-        use crate::ascii::scene::names::glob_match;
+        use crate::names::glob_match;
         if let Some(hit) = self.find(name) {
             return Ok(vec![hit]);
         }

@@ -9,8 +9,8 @@ use crate::anim::node::NodeArrays;
 use crate::anim::types::kinds_of_node_type;
 use crate::ascii::value::{decode_set_attr, DecodeContext, Index};
 use crate::ascii::Statement;
-use crate::scene::schema::Schema;
 use crate::scene::{Direction, Node, Scene};
+use crate::schema::Schema;
 use crate::units::Units;
 use crate::{Error, Result};
 

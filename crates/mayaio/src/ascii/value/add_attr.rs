@@ -9,7 +9,7 @@
 use super::cursor::{err, Cursor, DResult, Next};
 use crate::ascii::command::Command;
 use crate::ascii::Statement;
-use crate::scene::schema::{AttrDef, AttrKind, DefaultValue, UnitKind};
+use crate::schema::{AttrDef, AttrKind, DefaultValue, UnitKind};
 use crate::Result;
 
 /// A decoded addAttr statement.
@@ -203,7 +203,7 @@ fn decode(text: &[u8]) -> DResult<AddAttr> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::value::link_children;
+    use crate::value::link_children;
 
     #[test]
     fn definitions_from_real_forms() {

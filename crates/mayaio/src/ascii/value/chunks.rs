@@ -5,8 +5,8 @@
 
 use super::decode::decode_set_attr;
 use crate::ascii::Statement;
-use crate::scene::value::merge::{append, single_as_elements};
-use crate::scene::value::{DecodeContext, Index, SetAttr, TypeSource};
+use crate::value::merge::{append, single_as_elements};
+use crate::value::{DecodeContext, Index, SetAttr, TypeSource};
 use crate::{Error, Result};
 
 /// Decodes the successive setAttr statements of one attribute (same plug but for the last

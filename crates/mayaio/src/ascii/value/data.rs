@@ -1,10 +1,10 @@
 //! Decoding Maya's data types from setAttr text (the types are
-//! [`crate::scene::value::data`]). Each decoder reads from a `Cursor` and checks every
+//! [`crate::value::data`]). Each decoder reads from a `Cursor` and checks every
 //! count against the bytes present.
 
 use super::cursor::{err, Cursor, DResult, Next};
-pub use crate::scene::value::data::*;
-use crate::scene::value::Text;
+pub use crate::value::data::*;
+use crate::value::Text;
 
 fn int32(c: &mut Cursor<'_>, what: &str) -> DResult<i32> {
     let at = c.pos;

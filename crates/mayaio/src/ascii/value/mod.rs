@@ -1,9 +1,9 @@
 //! Attribute values in Maya ASCII: decoding them from setAttr / addAttr text, and
 //! rendering them back as Maya writes them. The value types themselves are the scene's,
-//! layer-independent ([`crate::scene::value`], re-exported here).
+//! layer-independent ([`crate::value`], re-exported here).
 //!
 //! - [`decode`]: [`decode_set_attr`]: flags, plug, and the value by `-type`, by the
-//!   attribute's definition ([`crate::scene::schema`] or the file's `addAttr`), or, for
+//!   attribute's definition ([`crate::schema`] or the file's `addAttr`), or, for
 //!   continuation chunks, by the type of the chunk before;
 //! - [`data`] and [`refedits`]: the data types and reference edits, from their text;
 //! - [`add_attr`]: dynamic attribute definitions from `addAttr`;
@@ -20,7 +20,7 @@ pub mod refedits;
 pub mod walk;
 pub mod write;
 
-pub use crate::scene::value::*;
+pub use crate::value::*;
 pub use add_attr::{parse_add_attr, parse_add_attr_bytes, AddAttr};
 pub use chunks::decode_chunks;
 pub use cursor::DecodeError;

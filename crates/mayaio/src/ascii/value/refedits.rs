@@ -1,9 +1,9 @@
 //! Decoding reference edits (`dataReferenceEdits`, `sceneEdits`) from setAttr text; the
-//! record types and their codes are [`crate::scene::value::refedits`].
+//! record types and their codes are [`crate::value::refedits`].
 
 use super::cursor::{err, Cursor, DResult, Next};
-pub use crate::scene::value::refedits::*;
-use crate::scene::value::Text;
+pub use crate::value::refedits::*;
+use crate::value::Text;
 
 fn text_arg(
     c: &mut Cursor<'_>,

@@ -8,10 +8,10 @@ use super::add_attr::parse_add_attr;
 use super::decode::decode_set_attr;
 use crate::ascii::command::Command;
 use crate::ascii::{Document, Statement};
-use crate::scene::schema::{AttrDef, Schema};
-use crate::scene::value::link_children;
-use crate::scene::value::{DecodeContext, SetAttr, TypeSource};
+use crate::schema::{AttrDef, Schema};
 use crate::units::{AngularUnit, LinearUnit, TimeUnit, Units};
+use crate::value::link_children;
+use crate::value::{DecodeContext, SetAttr, TypeSource};
 use crate::Result;
 
 /// The units a `currentUnit` statement sets (unchanged ones stay as they were).

@@ -7,8 +7,8 @@
 use super::{ColumnKind, Elements, Numbers, PlugPath, SetAttr, Value};
 use crate::ascii::format::{Stmt, Style, Value as Arg};
 use crate::ascii::text;
-use crate::scene::value::data::{NurbsCurve, PolyFaces};
-use crate::scene::value::refedits::{EditArg, RefEdit};
+use crate::value::data::{NurbsCurve, PolyFaces};
+use crate::value::refedits::{EditArg, RefEdit};
 
 /// Flags and layout for [`set_attr_stmts`].
 #[derive(Debug, Clone, Default)]

@@ -35,8 +35,8 @@ use crate::ascii::{Document, ReadOptions};
 pub fn read_source(
     opener: &crate::io::Opener,
     name: &str,
-) -> crate::Result<crate::binary::scene::SceneSource> {
-    crate::binary::scene::read_source(opener, name, &ReadOptions::default())
+) -> crate::Result<crate::scene::mb::source::SceneSource> {
+    crate::scene::mb::source::read_source(opener, name, &ReadOptions::default())
 }
 
 /// What a `.mb` adds to the scan of its `.ma` form: the registry types of nodes whose type
@@ -121,7 +121,7 @@ pub fn deps_of_document(
 /// The dependencies of a scene source: a `.ma` document, or a `.mb`'s `.ma` form with
 /// what only the `.mb` bytes say ([`mb_extras`]).
 pub fn deps_of_source(
-    src: &crate::binary::scene::SceneSource,
+    src: &crate::scene::mb::source::SceneSource,
     scene: Option<&Path>,
     options: &DepsOptions,
     listings: &mut Listings,
@@ -185,7 +185,7 @@ pub fn deps_file(
 /// The dependencies of a scene's bytes (no path: relative paths resolve through the search
 /// rules and the project only).
 pub fn deps_bytes(bytes: Vec<u8>, options: &DepsOptions) -> crate::Result<DepsReport> {
-    let src = crate::binary::scene::document_of(bytes.into(), None, &ReadOptions::default())?;
+    let src = crate::scene::mb::source::document_of(bytes.into(), None, &ReadOptions::default())?;
     let mut listings = Listings::default();
     Ok(deps_of_source(&src, None, options, &mut listings))
 }

@@ -5,7 +5,7 @@
 //! 1. The attribute's definition is found (the file's `addAttr`, the schema, the `-type`
 //!    the file already writes for it, or a type given in [`SetOptions`]), long and short
 //!    names alike.
-//! 2. The input is typed by it ([`crate::scene::value::input`]): enum labels become
+//! 2. The input is typed by it ([`crate::value::input`]): enum labels become
 //!    indices, units are converted, counts are checked, `nan`/`inf` refused.
 //! 3. The value is rendered only through the .ma writer ([`crate::ascii::value::write`]),
 //!    chunked as Maya chunks big arrays (500 numbers a statement: 166 float3 elements, 250
@@ -24,16 +24,16 @@ use crate::ascii::{edit, Statement, StatementId};
 use crate::scene::model::NodeId;
 use crate::scene::node::Node;
 use crate::scene::plug::plug_matches;
-use crate::scene::value::attr::columns;
-use crate::scene::value::input::{Target, Typed};
-use crate::scene::value::merge::append;
-use crate::scene::value::{
+use crate::scene::Scene;
+use crate::value::attr::columns;
+use crate::value::input::{Target, Typed};
+use crate::value::merge::append;
+use crate::value::{
     AttrKind, DecodeContext, Index, PlugPath, SetAttr, TypeSource, UnitKind, Value,
 };
-use crate::scene::Scene;
 use crate::Result;
 
-pub use crate::scene::value::input::{InputItem, ValueInput};
+pub use crate::value::input::{InputItem, ValueInput};
 
 /// How [`Scene::set_value`] types its input.
 #[derive(Debug, Clone, Default)]
@@ -473,7 +473,7 @@ fn read_back(
             Some(m) => {
                 let next = d
                     .value
-                    .map(|v| crate::scene::value::merge::single_as_elements(&d.plug, v));
+                    .map(|v| crate::value::merge::single_as_elements(&d.plug, v));
                 append(&mut m.value, next).map_err(fail)?;
             }
         }

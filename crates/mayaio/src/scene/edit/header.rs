@@ -68,7 +68,7 @@ impl Scene {
             .get(id)
             .ok_or_else(|| invalid("statement gone"))?
             .parse()?;
-        let r = crate::ascii::load::requirement(id, &parsed);
+        let r = crate::scene::ma::load::requirement(id, &parsed);
         match self.requires.iter().position(|x| x.statement == id) {
             Some(i) => self.requires[i] = r,
             None => self.requires.push(r),

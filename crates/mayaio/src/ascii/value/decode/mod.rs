@@ -15,8 +15,8 @@ mod typed;
 use super::cursor::{err, Cursor, DResult, DecodeError, Next};
 use crate::ascii::command::Command;
 use crate::ascii::Statement;
-use crate::scene::value::attr::columns;
-use crate::scene::value::{AttrDef, AttrKind, DecodeContext, PlugPath, SetAttr, TypeSource, Value};
+use crate::value::attr::columns;
+use crate::value::{AttrDef, AttrKind, DecodeContext, PlugPath, SetAttr, TypeSource, Value};
 use crate::Result;
 use numbers::{color_set_columns, numeric_elements, scalar, sparse_elements, untyped};
 use typed::typed_values;
@@ -308,9 +308,9 @@ fn decode_value(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::schema::Schema;
-    use crate::scene::value::{EnumValue, Numbers, NumericKind, UnitKind};
+    use crate::schema::Schema;
     use crate::units::Units;
+    use crate::value::{EnumValue, Numbers, NumericKind, UnitKind};
 
     fn ctx_for<'a>(schema: &'a Schema, units: &'a Units, node_type: &'a str) -> DecodeContext<'a> {
         DecodeContext::new(schema, units).with_node_type(Some(node_type))

@@ -2,7 +2,7 @@
 //! (`.vt[0:7]`), sparse multis (`.wl[0:421].w`), and numbers nobody types.
 
 use super::super::cursor::{err, Cursor, DResult, Next};
-use crate::scene::value::{
+use crate::value::{
     AttrDef, AttrKind, Column, ColumnKind, Elements, EnumValue, Numbers, Numeric, NumericKind,
     Opaque, PlugPath, Sparse, UnitKind, Value,
 };

@@ -4,8 +4,8 @@
 use super::super::cursor::{err, Cursor, DResult, Next};
 use super::super::{data, refedits};
 use super::numbers::{numeric_elements, raw_between};
-use crate::scene::value::attr::{column_kind, columns};
-use crate::scene::value::{
+use crate::value::attr::{column_kind, columns};
+use crate::value::{
     AttrDef, AttrKind, Column, ColumnKind, DecodeContext, NumericKind, Opaque, PlugPath, Text,
     UnitKind, Value, Xform,
 };

@@ -20,7 +20,7 @@ use crate::error::Location;
 use crate::{Error, Result};
 
 /// The schema shipped with mayaio.
-const BUILTIN: &str = include_str!("../../data/schema/maya-nodes.json");
+const BUILTIN: &str = include_str!("../data/schema/maya-nodes.json");
 const BUILTIN_NAME: &str = "<builtin maya-nodes.json>";
 
 /// Which unit an attribute's untyped numbers are written in (the file's `currentUnit`).

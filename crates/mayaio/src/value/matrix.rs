@@ -1,7 +1,7 @@
 //! 4x4 matrices in Maya's convention (row vectors, points multiply on the left,
 //! translation in the last row) and the rotations, scalings and shears transforms are made
-//! of. A leaf: [`super::xform`] composes a node's local and world matrices from them, and
-//! [`super::value::Xform`] (a `-type "matrix" "xform"` value) its matrix.
+//! of. A leaf: [`crate::scene::xform`] composes a node's local and world matrices from them, and
+//! [`super::Xform`] (a `-type "matrix" "xform"` value) its matrix.
 
 /// A 4x4 matrix, rows first (Maya's `MMatrix` layout: translation in row 3).
 pub type Matrix = [[f64; 4]; 4];

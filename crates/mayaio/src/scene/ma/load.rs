@@ -5,12 +5,12 @@
 //! Only the structural statements are parsed (createNode, rename, select, parent,
 //! connectAttr, relationship, file, requires, currentUnit, fileInfo, lockNode); a setAttr
 //! contributes only its plug's node part, found with the allocation-free lexer without
-//! reading its value ([`super::light`]). Values are decoded when asked for.
+//! reading its value ([`crate::ascii::light`]). Values are decoded when asked for.
 
-use super::command::Command;
-use super::light;
-use super::parse::Parsed;
-use super::{Document, Statement, StatementId};
+use crate::ascii::command::Command;
+use crate::ascii::light;
+use crate::ascii::parse::Parsed;
+use crate::ascii::{Document, Statement, StatementId};
 use crate::diagnostic::Code;
 use crate::error::{Diagnostic, Severity};
 use crate::scene::build::{
@@ -42,7 +42,7 @@ pub(crate) fn statement(s: &Statement<'_>, b: &mut ModelBuilder<'_>, units: &mut
             match plug.as_deref() {
                 // An absolute plug (`setAttr "pCube1.tx" 1;`) names its node itself.
                 Some(p) if !p.starts_with(b".") && !p.is_empty() => {
-                    let node = crate::scene::names::split_plug(p).0;
+                    let node = crate::names::split_plug(p).0;
                     b.attribute(id, Some(node));
                 }
                 _ => b.attribute(id, None),

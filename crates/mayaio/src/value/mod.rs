@@ -18,12 +18,14 @@
 pub mod attr;
 pub mod data;
 pub mod input;
+pub(crate) mod matrix;
 pub mod merge;
 pub mod plug;
 pub mod refedits;
+pub mod script;
 mod text;
 
-pub use super::schema::{AttrDef, AttrKind, UnitKind};
+pub use crate::schema::{AttrDef, AttrKind, UnitKind};
 pub use attr::{link_children, DecodeContext, DynamicAttrs, NoDynamicAttrs, SetAttr, TypeSource};
 pub use data::{
     AttributeAlias, Component, ComponentList, Lattice, MeshData, NurbsCurve, NurbsSurface,
@@ -34,8 +36,8 @@ pub use plug::{Index, PlugError, PlugPath, Segment};
 pub use refedits::{EditArg, RefEdit, RefEditKind, ReferenceEdits, SceneEdit, SceneEdits};
 pub use text::Text;
 
-use super::matrix::{quaternion, rotation, RotateOrder, Transformation};
 use crate::units::Units;
+use matrix::{quaternion, rotation, RotateOrder, Transformation};
 
 /// The numeric compound types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]

@@ -2,12 +2,12 @@
 //! bytes are a `.mb`.
 //!
 //! Today a `.mb` reaches the model through its Maya ASCII form: the file is parsed
-//! ([`MbFile::parse`]), written as `.ma` text in memory ([`super::to_ma`]) and read by the
+//! ([`MbFile::parse`]), written as `.ma` text in memory ([`crate::binary::to_ma`]) and read by the
 //! `.ma` layer, so that nodes, types, the DAG, typed values, connections, requires and
 //! fileInfo are exactly those of the `.ma` reader. What the conversion cannot carry yet
 //! (opaque geometry, `addAttr` definitions, unknown node types) is added to the scene's
 //! problems, located at the `.mb` byte offset. Such a scene's layer
-//! ([`super::layer::MbLayer`]) holds the `.mb` bytes beside their `.ma` form: the edits
+//! ([`crate::binary::layer::MbLayer`]) holds the `.mb` bytes beside their `.ma` form: the edits
 //! with a chunk-level form change both, byte-exact, and the scene writes `.mb` bytes under
 //! a `.mb` name, the `.ma` form under a `.ma` one. The next step is a binary layer feeding
 //! the model builder straight from the chunks (see `NOTES-mb.md`).
@@ -15,10 +15,10 @@
 use crate::ascii::{Document, ReadOptions};
 use crate::error::{Diagnostic, Error, Result};
 use crate::io::Data;
-use crate::scene::schema::Schema;
+use crate::schema::Schema;
 
-use super::file::MbFile;
-use super::type_ids::TypeIds;
+use crate::binary::file::MbFile;
+use crate::binary::type_ids::TypeIds;
 
 /// A document for the scene model, and the problems met on the way (for a `.mb`: what the
 /// conversion could not carry, located in the `.mb`).
@@ -35,9 +35,10 @@ impl SceneSource {
     /// The scene layer: the `.ma` document, or for a `.mb` its bytes with their `.ma` form.
     pub fn into_layer(self) -> (crate::scene::Layer, Vec<Diagnostic>) {
         let layer = match self.mb {
-            Some(mb) => {
-                crate::scene::Layer::Binary(Box::new(super::layer::MbLayer::new(self.document, mb)))
-            }
+            Some(mb) => crate::scene::Layer::Binary(Box::new(crate::binary::layer::MbLayer::new(
+                self.document,
+                mb,
+            ))),
             None => crate::scene::Layer::Ascii(self.document),
         };
         (layer, self.problems)
@@ -51,7 +52,7 @@ pub fn document_of(data: Data, name: Option<&str>, read: &ReadOptions) -> Result
         Some(n) => e.with_source(n),
         None => e,
     };
-    if !super::is_mb(&data) {
+    if !crate::binary::is_mb(&data) {
         let doc = Document::parse_with(data, read).map_err(named)?;
         return Ok(SceneSource {
             document: match name {
@@ -73,7 +74,7 @@ pub fn document_of(data: Data, name: Option<&str>, read: &ReadOptions) -> Result
             format!("{file}.ma")
         },
     );
-    let (text, report) = super::to_ma(&mb, &label, Schema::builtin(), TypeIds::builtin())?;
+    let (text, report) = crate::binary::to_ma(&mb, &label, Schema::builtin(), TypeIds::builtin())?;
     let mut problems = mb.problems.clone();
     problems.extend(report.problems);
     if let Some(n) = name {

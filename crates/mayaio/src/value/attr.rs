@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use super::plug::PlugPath;
 use super::{AttrDef, AttrKind, Column, ColumnKind, NumericKind, Value};
-use crate::scene::schema::Schema;
+use crate::schema::Schema;
 use crate::units::Units;
 
 /// The file's own attribute definitions (`addAttr`) of the node a statement acts on.

@@ -1,0 +1,8 @@
+//! The scene over a Maya binary file ([`crate::binary`]): how a `.mb` becomes a scene
+//! ([`source`]: today through its `.ma` form) and the scene's side of the edits that are
+//! mirrored byte-exactly into the `.mb` chunks (`edit`, `header`). The chunk-level code
+//! itself stays in [`crate::binary`], which knows nothing of the scene model.
+
+mod edit;
+mod header;
+pub mod source;
