@@ -7,21 +7,21 @@
 //!   [`Error`] type and its [`Category`]).
 //! - [`io`]: logical file names (flib's `FLopen`), search paths, compression, atomic writes.
 //! - [`units`]: time, linear and angular units.
-//! - The layer-neutral scene vocabulary both file layers speak: [`names`] (node name and
-//!   plug syntax), [`schema`] (attribute definitions of Maya's node types) and [`value`]
-//!   (typed attribute values and the decoded record of one assignment).
-//! - [`iff`]: generic structured files (IFF / flib): reader, writer, walker, checker.
-//! - [`image`]: Maya IFF images on top of [`iff`].
+//! - The layer-neutral scene vocabulary both file layers and the scene model speak:
+//!   [`names`] (node name and plug syntax), [`schema`] (attribute definitions of Maya's node
+//!   types) and [`value`] (typed attribute values, the decoded record of one assignment).
+//! - [`iff`]: generic structured files (IFF / flib): reader, writer, walker, checker;
+//!   [`image`]: Maya IFF images on top of it; [`detect`]: what kind of file a prefix is.
 //! - The file layers, like OpenUSD's Sdf: [`ascii`] (Maya ASCII scenes, lossless) and
 //!   [`binary`] (Maya binary scenes, `.mb`, on top of [`iff`]: structure, values, chunk
-//!   edits).
+//!   edits, the conversion to `.ma`).
 //! - [`scene`]: the scene model over a file layer, like OpenUSD's Usd over Sdf (nodes, DAG,
-//!   connections, references, typed edits); its loaders and the scene's side of the `.mb`
-//!   edits live in `scene::ma` and [`scene::mb`].
+//!   connections, references, typed edits); the `.ma` loader (`scene::ma`) and the scene's
+//!   side of a `.mb` ([`scene::mb`]) live there, not in the layers.
 //! - [`anim`]: animation curves, their evaluation, `.anim` and `.mov` files.
-//! - [`audit`], [`report`], [`detect`]: scanning, summaries and sniffing over the layers.
-//! - [`batch`]: one command over thousands of files: discovery, shards, records, merge.
-//! - [`jobs`]: pipeline jobs: dependencies, repath, requires, downgrade.
+//! - [`batch`]: one command over thousands of files: discovery, shards, records, merge;
+//!   [`jobs`]: pipeline jobs (dependencies, repath, requires, downgrade, diff);
+//!   [`audit`]: scene security; [`report`]: the summaries of every file kind.
 #![deny(unsafe_code)]
 
 pub mod anim;

@@ -86,7 +86,7 @@ mod edit;
 mod index;
 pub mod layer;
 pub(crate) mod ma;
-pub(crate) mod mb;
+pub mod mb;
 pub mod mesh;
 pub(crate) mod model;
 pub(crate) mod node;

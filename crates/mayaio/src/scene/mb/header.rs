@@ -15,7 +15,7 @@ impl crate::scene::Scene {
     }
 
     /// Runs the `.ma`-form edit `f` with `e` as its `.mb` half: for a Maya binary scene
-    /// the `.mb` bytes are planned first ([`plan`](crate::binary::header_edit::plan); a failure there is the error and
+    /// the `.mb` bytes are planned first ([`plan`]; a failure there is the error and
     /// nothing changes), then `f` runs and, when it succeeds, the scene's `.mb` bytes
     /// become the planned ones. For a `.ma` scene, `f` alone.
     pub fn mb_header_mirrored<T>(
