@@ -32,7 +32,6 @@ def strip(text: str) -> str:
     literals blanked, newlines kept (so that line numbers still hold)."""
     out: list[str] = []
     i, n = 0, len(text)
-    blank = lambda s: re.sub(r"[^\n]", " ", s)  # noqa: E731
     while i < n:
         m = _TOKEN.search(text, i)
         if m is None:
@@ -63,7 +62,7 @@ def strip(text: str) -> str:
             while j < n and text[j] != '"':
                 j += 2 if text[j] == "\\" else 1
             end = min(n, j + 1)
-        out.append(blank(text[m.start() : end]))
+        out.append(re.sub(r"[^\n]", " ", text[m.start() : end]))
         i = end
     return "".join(out)
 
@@ -74,7 +73,7 @@ def _heads(text: str, at: int) -> list[str]:
     m = re.match(r"\s*([A-Za-z_]\w*)", text[at:])
     if m:
         return [m.group(1)]
-    if not text.startswith("{", at) and not text[at:].lstrip().startswith("{"):
+    if not text[at:].lstrip().startswith("{"):
         return []
     start = text.index("{", at)
     depth, j, heads, item = 0, start, [], ""
@@ -140,7 +139,7 @@ def find_cycle(edges) -> list[str] | None:
         stack.append(node)
         for nxt in sorted(graph[node]):
             if state.get(nxt) == 1:
-                return stack[stack.index(nxt) :] + [nxt]
+                return [*stack[stack.index(nxt) :], nxt]
             if nxt not in state:
                 found = visit(nxt)
                 if found:
