@@ -15,6 +15,8 @@ import re
 from collections import defaultdict
 from pathlib import Path
 
+from test_module_graph import load_tool
+
 from conftest import ROOT
 
 SRC = ROOT / "crates" / "mayaio" / "src"
@@ -23,48 +25,11 @@ FILE_LAYERS = ("ascii", "binary", "iff")
 # What the file layers and the scene model share, below both.
 VOCABULARY = ("names", "schema", "value")
 
-_TOKEN = re.compile(r'//[^\n]*|/\*|\bb?r(#*)"|(?:\bb)?"|\'(?:\\.[^\']*|[^\'\\])\'')
 _CRATE_PATH = re.compile(r"(?<![\w:])crate\s*::\s*")
 
 
-def strip(text: str) -> str:
-    """The code of a Rust file: comments (doc comments included) and string and char
-    literals blanked, newlines kept (so that line numbers still hold)."""
-    out: list[str] = []
-    i, n = 0, len(text)
-    while i < n:
-        m = _TOKEN.search(text, i)
-        if m is None:
-            out.append(text[i:])
-            break
-        out.append(text[i : m.start()])
-        tok = m.group(0)
-        if tok.startswith("//"):
-            end = m.end()
-        elif tok == "/*":
-            depth, j = 1, m.end()
-            while j < n and depth:
-                if text.startswith("/*", j):
-                    depth, j = depth + 1, j + 2
-                elif text.startswith("*/", j):
-                    depth, j = depth - 1, j + 2
-                else:
-                    j += 1
-            end = j
-        elif tok.startswith("'"):
-            end = m.end()
-        elif "r" in tok.split('"')[0]:
-            close = '"' + (m.group(1) or "")
-            j = text.find(close, m.end())
-            end = n if j < 0 else j + len(close)
-        else:
-            j = m.end()
-            while j < n and text[j] != '"':
-                j += 2 if text[j] == "\\" else 1
-            end = min(n, j + 1)
-        out.append(re.sub(r"[^\n]", " ", text[m.start() : end]))
-        i = end
-    return "".join(out)
+# One reader of Rust text: the comment and literal blanker of tools/module_graph.py.
+strip = load_tool().strip_code
 
 
 def _heads(text: str, at: int) -> list[str]:
