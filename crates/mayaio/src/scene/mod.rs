@@ -44,7 +44,7 @@
 //!    The builder asks the layer, through the `layer::Records` trait, only where a
 //!    record is (`location`, for located problems) and the two plugs of a connection
 //!    record (`link_plugs`, to match a disconnection). The .ma loader is
-//!    [`crate::ascii`]'s `load` module; a .mb loader is the same shape.
+//!    `scene::ma::load` (over a [`crate::ascii`] document); a .mb loader is the same shape.
 //! 2. **Values: decoded lazily by the layer**, into the layer-independent
 //!    [`value::SetAttr`] (plug, flags, typed [`value::Value`]) with a
 //!    [`value::DecodeContext`] (the schema, the node's `addAttr` definitions, the units in
@@ -69,14 +69,19 @@
 //! # Modules
 //!
 //! [`layer`] (the boundary), `build` (the builder), `model` (the tables and their
-//! mutation API), [`names`] (node name syntax), [`plug`] (attribute names in plugs: a leaf
+//! mutation API), [`plug`] (attribute names in plugs: a leaf
 //! every other module uses), [`defaults`] (default nodes and DAG types), `node` (the
 //! [`Node`] view), `dag` (paths), `connections` (queries and traversal), [`references`]
 //! (references and recursive loading), [`resolve`] (the path resolver: variables, root
 //! mappings, search paths, confinement, untrusted mode), `scripts`, [`xform`] (world
-//! matrices), [`mesh`], `values` (decoding on the model), [`value`] and [`schema`]
-//! (value types and attribute definitions), [`report`] (`info` and `refs`), `edit` (the
-//! edits).
+//! matrices), [`mesh`], `values` (decoding on the model), [`report`] (`info` and `refs`),
+//! `edit` (the edits); `ma` (the .ma loader) and [`mb`] (a .mb read through its .ma form,
+//! and the scene's side of the edits mirrored into its chunks): the scene's side of each
+//! file layer, which knows nothing of the scene.
+//!
+//! Below the file layers, shared with them and re-exported here at their old paths:
+//! [`names`] (node name syntax), [`value`] and [`schema`] (value types and attribute
+//! definitions).
 
 pub(crate) mod build;
 pub(crate) mod connections;
@@ -233,7 +238,7 @@ impl Scene {
         name: &str,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        // A .mb is read through its .ma form (`crate::binary::scene`).
+        // A .mb is read through its .ma form (`mb::source`).
         let src = crate::scene::mb::source::read_source(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
