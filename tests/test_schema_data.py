@@ -362,10 +362,12 @@ COVERAGE_TOOL = ROOT / "tools" / "schema" / "coverage.py"
 
 # Lower bounds (the corpus grows; the figures must not fall): of the (node type, attribute)
 # pairs and statements that setAttr uses under createNode in ma/, ma-anim/ and malware/.
-# Measured 1370/2338 pairs (58.6%), 39645/43477 statements (91.2%); on Maya's own node
-# types in the schema 575/584 pairs (98.5%) (harden4: particle, motionTrailShape colours).
-MIN_DISTINCT = 0.585
-MIN_STATEMENTS = 0.91
+# Measured 1778/2338 pairs (76.0%), 41377/43477 statements (95.2%); on Maya's own node
+# types in the schema 575/584 pairs (98.5%) (schema15: the RenderMan for Maya parameters of
+# PxrSurface, PxrPathTracer, PxrManifold2D and eight Pxr*Light shapes; controlPoint's tweak,
+# surfaceShape's ignoreHwShader and boundingBoxScale).
+MIN_DISTINCT = 0.76
+MIN_STATEMENTS = 0.95
 MIN_MAYA_TYPES = 0.984
 
 
