@@ -44,7 +44,7 @@
 //!    The builder asks the layer, through the `layer::Records` trait, only where a
 //!    record is (`location`, for located problems) and the two plugs of a connection
 //!    record (`link_plugs`, to match a disconnection). The .ma loader is
-//!    [`crate::ascii`]'s `load` module; a .mb loader is the same shape.
+//!    `scene::ma::load` (over a [`crate::ascii`] document); a .mb loader is the same shape.
 //! 2. **Values: decoded lazily by the layer**, into the layer-independent
 //!    [`value::SetAttr`] (plug, flags, typed [`value::Value`]) with a
 //!    [`value::DecodeContext`] (the schema, the node's `addAttr` definitions, the units in
@@ -69,14 +69,19 @@
 //! # Modules
 //!
 //! [`layer`] (the boundary), `build` (the builder), `model` (the tables and their
-//! mutation API), [`names`] (node name syntax), [`plug`] (attribute names in plugs: a leaf
+//! mutation API), [`plug`] (attribute names in plugs: a leaf
 //! every other module uses), [`defaults`] (default nodes and DAG types), `node` (the
 //! [`Node`] view), `dag` (paths), `connections` (queries and traversal), [`references`]
 //! (references and recursive loading), [`resolve`] (the path resolver: variables, root
 //! mappings, search paths, confinement, untrusted mode), `scripts`, [`xform`] (world
-//! matrices), [`mesh`], `values` (decoding on the model), [`value`] and [`schema`]
-//! (value types and attribute definitions), [`report`] (`info` and `refs`), `edit` (the
-//! edits).
+//! matrices), [`mesh`], `values` (decoding on the model), [`report`] (`info` and `refs`),
+//! `edit` (the edits); `ma` (the .ma loader) and [`mb`] (a .mb read through its .ma form,
+//! and the scene's side of the edits mirrored into its chunks): the scene's side of each
+//! file layer, which knows nothing of the scene.
+//!
+//! Below the file layers, shared with them and re-exported here at their old paths:
+//! [`names`] (node name syntax), [`value`] and [`schema`] (value types and attribute
+//! definitions).
 
 pub(crate) mod build;
 pub(crate) mod connections;
@@ -85,10 +90,10 @@ pub mod defaults;
 mod edit;
 mod index;
 pub mod layer;
-mod matrix;
+pub(crate) mod ma;
+pub mod mb;
 pub mod mesh;
 pub(crate) mod model;
-pub mod names;
 pub(crate) mod node;
 pub mod plug;
 pub mod references;
@@ -96,11 +101,12 @@ pub mod report;
 pub mod resolve;
 #[cfg(test)]
 mod scaling_tests;
-pub mod schema;
 mod scripts;
-pub mod value;
 mod values;
 pub mod xform;
+
+// The layer-neutral vocabulary moved below the file layers; its old paths keep working.
+pub use crate::{names, schema, value};
 
 use std::path::{Path, PathBuf};
 
@@ -160,7 +166,7 @@ pub struct LoadOptions {
     /// Most levels of nested references to load (0 means the default, 32).
     pub max_depth: usize,
     /// The attribute definitions values are typed with (`None`: the built-in schema).
-    pub schema: Option<std::sync::Arc<crate::scene::schema::Schema>>,
+    pub schema: Option<std::sync::Arc<crate::schema::Schema>>,
 }
 
 /// A `requires` statement.
@@ -232,8 +238,8 @@ impl Scene {
         name: &str,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        // A .mb is read through its .ma form (`crate::binary::scene`).
-        let src = crate::binary::scene::read_source(opener, name, &options.read)?;
+        // A .mb is read through its .ma form (`mb::source`).
+        let src = crate::scene::mb::source::read_source(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         let (layer, problems) = src.into_layer();
@@ -284,7 +290,7 @@ impl Scene {
         bytes: impl Into<crate::io::Data>,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        let src = crate::binary::scene::document_of(bytes.into(), None, &options.read)?;
+        let src = crate::scene::mb::source::document_of(bytes.into(), None, &options.read)?;
         let scene = Scene::from_source(src, options, None);
         scene.check_unchanged("<input>")?;
         Ok(scene)
@@ -292,7 +298,7 @@ impl Scene {
 
     /// The scene of a read source (a `.ma` document, or a `.mb` with its `.ma` form).
     pub(crate) fn from_source(
-        src: crate::binary::scene::SceneSource,
+        src: crate::scene::mb::source::SceneSource,
         options: &LoadOptions,
         path: Option<PathBuf>,
     ) -> Scene {
@@ -332,8 +338,8 @@ impl Scene {
     fn build(&mut self, opener: &crate::io::Opener) {
         let (mut b, layer) = self.builder_over_layer(opener);
         match layer {
-            Layer::Ascii(doc) => crate::ascii::load::load(doc, &mut b),
-            Layer::Binary(m) => crate::ascii::load::load(m.ma(), &mut b),
+            Layer::Ascii(doc) => crate::scene::ma::load::load(doc, &mut b),
+            Layer::Binary(m) => crate::scene::ma::load::load(m.ma(), &mut b),
         }
         b.finish();
     }
@@ -497,7 +503,7 @@ impl Scene {
             }
             return m.write(name);
         }
-        crate::binary::scene::check_output_name(name)?;
+        crate::scene::mb::source::check_output_name(name)?;
         self.layer.write(name)
     }
 }
