@@ -366,9 +366,13 @@ COVERAGE_TOOL = ROOT / "tools" / "schema" / "coverage.py"
 # types in the schema 575/584 pairs (98.5%) (schema15: the RenderMan for Maya parameters of
 # PxrSurface, PxrPathTracer, PxrManifold2D and eight Pxr*Light shapes; controlPoint's tweak,
 # surfaceShape's ignoreHwShader and boundingBoxScale).
-MIN_DISTINCT = 0.76
-MIN_STATEMENTS = 0.95
-MIN_MAYA_TYPES = 0.984
+# schema15b: nParticle and nBase (nBase's collisionFlag/selfCollide), hyperView, deformFunc's
+# deformerData/handleWidth, bump2d's vertexCameraOne/Two: 1803/2338 (77.1%), 41437/43477
+# (95.3%); Maya-own 600/626 (95.8%), lower than before only because nParticle now counts, with
+# 21 ramp/collision pairs (bosc, rdc, igsg ...) no reachable page gives short names for.
+MIN_DISTINCT = 0.771
+MIN_STATEMENTS = 0.953
+MIN_MAYA_TYPES = 0.958
 
 
 @cache
