@@ -84,7 +84,12 @@ fn mismatch(
     let ok = match (def.type_name.as_str(), value) {
         ("bool", Value::Bool(_)) => true,
         ("long" | "short" | "byte" | "char", Value::Int(_)) => !boolean_word,
-        ("float" | "double", Value::Float { .. }) => !boolean_word,
+        (
+            "float" | "double" | "time" | "doubleLinear" | "doubleAngle" | "floatLinear"
+            | "floatAngle",
+            Value::Float { .. },
+        ) => !boolean_word,
+        ("enum", Value::Enum(_)) => !boolean_word,
         (_, Value::Elements(_)) => def.multi && !boolean_word,
         _ => false,
     };
