@@ -30,15 +30,62 @@ fn group(width: Width, kind: &[u8; 4], records: &[Vec<u8>]) -> Vec<u8> {
     w.into_bytes().unwrap()
 }
 
-fn frdi(depth: u32, path: &str) -> Vec<u8> {
-    let mut d = depth.to_be_bytes().to_vec();
-    d.extend_from_slice(path.as_bytes());
-    d.push(0);
+/// A reference record in the layout the public readers agree on: [depth], path, namespace,
+/// two flag bytes (the second: deferred), reference node, options, file type, padding.
+fn record(depth: Option<u32>, path: &str, ns: &str, deferred: bool, rfn: &str) -> Vec<u8> {
+    let mut d = depth.map(|x| x.to_be_bytes().to_vec()).unwrap_or_default();
+    for s in [path, ns] {
+        d.extend_from_slice(s.as_bytes());
+        d.push(0);
+    }
+    d.extend_from_slice(&[1, u8::from(deferred)]);
+    d.extend_from_slice(rfn.as_bytes());
+    d.extend_from_slice(b"\0\0mayaAscii\0");
+    d.extend_from_slice(if depth.is_some() { &[0; 3] } else { &[0; 12] });
     d
 }
 
-/// `bytes` with a preload group (depth 1 and a nested depth 2) and a reference group
-/// (path plus two more fields) before the first node group.
+fn u32be(x: u32) -> [u8; 4] {
+    x.to_be_bytes()
+}
+
+/// The `REFE` chunk data of reference node `aRN`: a setAttr of a file node's texture
+/// path, a lock, then an empty second section.
+fn refe() -> Vec<u8> {
+    let mut d = b"ed\0\x00aRN\0".to_vec();
+    d.extend(u32be(1));
+    d.extend_from_slice(b"aRN\0");
+    d.extend(u32be(2));
+    d.extend(u32be(2));
+    for s in [
+        "|a:file1",
+        "fileTextureName",
+        " -type \"string\" \"C:/proj/tex/wood \\\"1\\\".png\"",
+    ] {
+        d.extend_from_slice(s.as_bytes());
+        d.push(0);
+    }
+    d.extend(u32be(8));
+    d.extend_from_slice(b"|a:file1\0tx\0");
+    d.extend(u32be(0));
+    d
+}
+
+/// The `.ma` twin of what [`with_references`] adds: the oracle for deps.
+const MA_TWIN: &str = concat!(
+    "//Maya ASCII 2018 scene\n",
+    "file -rdi 1 -ns \"a\" -dr 1 -rfn \"aRN\" -typ \"mayaAscii\" \"C:/proj/assets/a.ma\";\n",
+    "file -rdi 2 -ns \"b\" -rfn \"a:bRN\" -typ \"mayaAscii\" \"C:/proj/assets/nested/b.mb\";\n",
+    "file -r -ns \"a\" -dr 1 -rfn \"aRN\" -typ \"mayaAscii\" \"C:/proj/assets/a.ma\";\n",
+    "requires maya \"2018\";\n",
+    "createNode reference -n \"aRN\";\n",
+    "\tsetAttr \".ed\" -type \"dataReferenceEdits\" \n\t\t\"aRN\"\n\t\t\"aRN\" 2\n",
+    "\t\t2 \"|a:file1\" \"fileTextureName\" \" -type \\\"string\\\" \\\"C:/proj/tex/wood \\\\\\\"1\\\\\\\".png\\\"\"\n",
+    "\t\t8 \"|a:file1\" \"tx\";\n",
+);
+
+/// `bytes` with a preload group (depth 1 and a nested depth 2), a reference group and a
+/// reference node with edits before the first node group.
 fn with_references(bytes: &[u8]) -> Vec<u8> {
     let file = MbFile::parse(bytes).unwrap();
     let first = file.nodes.first().expect("a node").offset;
@@ -47,15 +94,25 @@ fn with_references(bytes: &[u8]) -> Vec<u8> {
         width,
         b"FRDI",
         &[
-            frdi(1, "C:/proj/assets/a.ma"),
-            frdi(2, "C:/proj/assets/nested/b.mb"),
+            record(Some(1), "C:/proj/assets/a.ma", "a", true, "aRN"),
+            record(Some(2), "C:/proj/assets/nested/b.mb", "b", false, "a:bRN"),
         ],
     );
     block.extend(group(
         width,
         b"FREF",
-        &[b"C:/proj/assets/a.ma\0a\0aRN\0".to_vec()],
+        &[record(None, "C:/proj/assets/a.ma", "a", true, "aRN")],
     ));
+    let form = match width {
+        Width::Bits32 => Tag::new(b"FOR4"),
+        Width::Bits64 => Tag::new(b"FOR8"),
+    };
+    let mut w = Writer::memory(width);
+    w.begin_group(form, Tag::new(b"REFN")).unwrap();
+    w.chunk(Tag::new(b"CREA"), b"\0aRN\0").unwrap();
+    w.chunk(Tag::new(b"REFE"), &refe()).unwrap();
+    w.end_group().unwrap();
+    block.extend(w.into_bytes().unwrap());
     let mut edits = Edits::new();
     edits.push(Edit::Insert {
         before: first,
@@ -81,11 +138,12 @@ fn fixtures() -> Vec<(String, Vec<u8>)> {
     out
 }
 
-/// Every chunk of a file that is not a reference record: (tag, data), in file order.
+/// Every chunk of a file that is not a reference record or reference edit value: (tag,
+/// data), in file order.
 fn other_chunks(bytes: &[u8]) -> Vec<(Tag, Vec<u8>)> {
     let doc = mayaio::iff::parse(bytes).unwrap();
     doc.iter()
-        .filter(|n| !n.is_group())
+        .filter(|n| !n.is_group() && &n.tag().0 != b"REFE")
         .filter(|n| {
             !n.parent()
                 .and_then(|p| p.type_tag())
@@ -108,7 +166,27 @@ fn mb_references_are_read_in_both_widths() {
         assert_eq!(recs[1].path_text(), "C:/proj/assets/nested/b.mb");
         assert_eq!(recs[2].kind, RefKind::Reference);
         assert_eq!(recs[2].path_text(), "C:/proj/assets/a.ma");
-        assert_eq!(recs[2].fields(), vec!["a".to_string(), "aRN".to_string()]);
+        assert_eq!(recs[2].namespace().as_deref(), Some("a"));
+        assert_eq!(recs[2].node().as_deref(), Some("aRN"));
+        assert_eq!(recs[2].deferred(), Some(true));
+        assert_eq!(recs[1].node().as_deref(), Some("a:bRN"));
+        assert_eq!(recs[1].deferred(), Some(false));
+        assert_eq!(
+            recs[2].fields(),
+            vec![String::new(), "mayaAscii".to_string()]
+        );
+        // The reference node's edits.
+        let file = MbFile::parse(bytes).unwrap();
+        let edits = refs::reference_edits(&file);
+        assert_eq!(edits.len(), 1, "{name}");
+        assert!(edits[0].stopped.is_none(), "{:?}", edits[0].stopped);
+        assert_eq!(edits[0].node, b"aRN");
+        assert_eq!(edits[0].edits.len(), 2);
+        let sets: Vec<_> = edits[0].set_attrs().collect();
+        assert_eq!(
+            (sets[0].1, sets[0].2),
+            (&b"|a:file1"[..], &b"fileTextureName"[..])
+        );
         // The rest of the file still reads as it did.
         MbFile::parse(bytes).unwrap();
     }
@@ -144,7 +222,75 @@ fn deps_lists_mb_references_like_ma_ones() {
             (2, "C:/proj/assets/nested/b.mb")
         );
         assert!(r.missing >= 2);
-        assert!(r.warnings.iter().any(|w| w.contains("reference record")));
+    }
+}
+
+/// The reference and reference-edit dependencies of a deps report, as compared between
+/// a `.mb` and its `.ma` twin (every JSON field but the line).
+fn reference_deps(r: &deps::DepsReport) -> Vec<String> {
+    let mut v: Vec<String> = r
+        .dependencies
+        .iter()
+        .filter(|d| matches!(d.place.origin, Origin::Reference | Origin::ReferenceEdit))
+        .map(|d| {
+            let mut d = d.clone();
+            d.place.line = 0;
+            serde_json::to_string(&d).unwrap()
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn deps_of_mb_references_and_edits_equal_the_ma_form() {
+    let ma = deps::deps_bytes(MA_TWIN.as_bytes().to_vec(), &DepsOptions::new()).unwrap();
+    let expect = reference_deps(&ma);
+    assert_eq!(expect.len(), 3, "{expect:#?}");
+    assert!(expect.iter().any(|d| d.contains("wood")), "{expect:#?}");
+    for (name, bytes) in fixtures() {
+        let r = deps::deps_bytes(bytes, &DepsOptions::new()).unwrap();
+        assert_eq!(reference_deps(&r), expect, "{name}");
+        assert!(
+            !r.warnings.iter().any(|w| w.contains("not read")),
+            "{name}: {:?}",
+            r.warnings
+        );
+    }
+}
+
+#[test]
+fn an_unconfirmed_edit_kind_is_reported_and_kept() {
+    for (name, bytes) in fixtures() {
+        // The lock edit (kind 8) made a kind 3 one, whose layout the readers disagree on.
+        let file = MbFile::parse(&bytes).unwrap();
+        let e = &refs::reference_edits(&file)[0];
+        let lock = e.edits[1].strings[0].start - 4;
+        let mut data = e.data.to_vec();
+        data[lock..lock + 4].copy_from_slice(&u32be(3));
+        let mut edits = Edits::new();
+        edits.push(Edit::ReplaceData {
+            chunk: e.chunk,
+            data,
+        });
+        let changed = edits.apply(&bytes).unwrap();
+        let r = deps::deps_bytes(changed.clone(), &DepsOptions::new()).unwrap();
+        assert!(
+            r.warnings
+                .iter()
+                .any(|w| w.contains("kind 3") && w.contains("not read")),
+            "{name}: {:?}",
+            r.warnings
+        );
+        // The setAttr edit before it is still listed, and repathed.
+        let mut rules = PathRules::default();
+        rules.add_map("C:/proj=/p").unwrap();
+        let (_, rr) = repath_bytes(changed.into(), &name, &rules, &Registry::builtin()).unwrap();
+        assert!(rr
+            .changes
+            .iter()
+            .any(|c| c.place.origin == Origin::ReferenceEdit));
+        assert!(rr.warnings.iter().any(|w| w.contains("not repathed")));
     }
 }
 
@@ -163,6 +309,7 @@ fn repath_rewrites_mb_references_byte_exactly() {
             .filter(|c| c.place.origin == Origin::Reference)
             .collect();
         assert_eq!(refs_changed.len(), 3, "{name}: {:#?}", r.changes);
+        assert_eq!(r.changes.len(), 4, "{name}: {:#?}", r.changes);
         assert!(refs_changed
             .iter()
             .all(|c| c.after.starts_with("/mnt/projects/show/assets/")));
@@ -178,8 +325,38 @@ fn repath_rewrites_mb_references_byte_exactly() {
                 "/mnt/projects/show/assets/a.ma"
             ]
         );
-        assert_eq!(recs[2].fields(), vec!["a".to_string(), "aRN".to_string()]);
+        assert_eq!(
+            recs[2].fields(),
+            vec![String::new(), "mayaAscii".to_string()]
+        );
+        assert_eq!(recs[2].node().as_deref(), Some("aRN"));
         assert_eq!(recs[1].depth, Some(2));
+        // The reference edit's path, re-quoted inside its value text; nothing else of the
+        // value changed.
+        let edit_changes: Vec<_> = r
+            .changes
+            .iter()
+            .filter(|c| c.place.origin == Origin::ReferenceEdit)
+            .collect();
+        assert_eq!(edit_changes.len(), 1, "{name}: {:#?}", r.changes);
+        assert_eq!(edit_changes[0].before, "C:/proj/tex/wood \"1\".png");
+        assert_eq!(
+            edit_changes[0].after,
+            "/mnt/projects/show/tex/wood \"1\".png"
+        );
+        let file = MbFile::parse(&out).unwrap();
+        let edits = refs::reference_edits(&file);
+        let (_, _, _, value) = edits[0].set_attrs().next().unwrap();
+        assert_eq!(
+            value,
+            &b" -type \"string\" \"/mnt/projects/show/tex/wood \\\"1\\\".png\""[..]
+        );
+        assert_eq!(edits[0].edits.len(), 2);
+        assert!(
+            !r.warnings.iter().any(|w| w.contains("not read")),
+            "{:?}",
+            r.warnings
+        );
         assert!(
             other_chunks(&out) == other_chunks(&bytes),
             "{name}: a chunk outside the records changed"

@@ -62,7 +62,8 @@ impl MbNode<'_> {
     }
 }
 
-fn latin1(b: &[u8]) -> String {
+/// Text of name bytes: UTF-8, or Latin-1 when they are not UTF-8.
+pub fn latin1(b: &[u8]) -> String {
     match std::str::from_utf8(b) {
         Ok(s) => s.to_string(),
         Err(_) => b.iter().map(|&c| c as char).collect(),

@@ -188,10 +188,6 @@ fn repath_mb(
     let units = mb.units();
     let schema = crate::scene::schema::Schema::builtin();
     let mut edits = crate::binary::Edits::new();
-    report.warnings.push(
-        "reference edits of a .mb (the reference node's edit records) are not read: not repathed"
-            .into(),
-    );
     // File references: the FREF / FRDI records, the path alone replaced in each.
     let (refs, problems) = crate::binary::refs::references(data)?;
     for p in problems {
@@ -214,6 +210,23 @@ fn repath_mb(
         }
     }
     edits.list.extend(ref_edits.list);
+    // An INCL chunk of the header or trailer that names a changed reference's path: one
+    // public reader says the trailer's lists the top-level references; not changed.
+    for (tag, d, off) in mb.header.chunks.iter().chain(&mb.trailer.chunks) {
+        if &tag.0 != b"INCL" {
+            continue;
+        }
+        for (i, _) in &changed {
+            let old = refs[*i].path_bytes();
+            if memchr::memmem::find(d, old).is_some() {
+                report.warnings.push(format!(
+                    "byte {off}: an INCL chunk also names {}: not changed (its layout is not confirmed)",
+                    refs[*i].path_text()
+                ));
+                break;
+            }
+        }
+    }
     for (i, after) in changed {
         let f = super::deps::mb_reference_found(&refs[i]);
         report.changes.push(Change {
@@ -224,6 +237,56 @@ fn repath_mb(
             before: f.written,
             after: String::from_utf8_lossy(&after).into_owned(),
         });
+    }
+    // Reference edits: the path inside each setAttr edit's value text.
+    for re in crate::binary::refs::reference_edits(&mb) {
+        if let Some(w) = super::deps::mb_ref_edits_stopped(&re) {
+            report.warnings.push(format!("{w}: those are not repathed"));
+        }
+        let mut parts: Vec<(Range<usize>, Vec<u8>)> = Vec::new();
+        for (e, node, attr, fragment) in re.set_attrs() {
+            let Some(ep) = scan::edit_path(registry, attr, fragment) else {
+                continue;
+            };
+            let Ok(before) = std::str::from_utf8(&ep.path) else {
+                report.warnings.push(format!(
+                    "byte {}: a reference edit path that is not UTF-8: not repathed",
+                    re.chunk
+                ));
+                continue;
+            };
+            if before.is_empty() {
+                continue;
+            }
+            let Some(after) = rules.apply(before).filter(|a| a != before) else {
+                report.unchanged += 1;
+                continue;
+            };
+            let mut value = fragment[..ep.range.start].to_vec();
+            value.extend_from_slice(&crate::ascii::text::quote(after.as_bytes()));
+            value.extend_from_slice(&fragment[ep.range.end..]);
+            parts.push((e.strings[2].clone(), value));
+            let f = ep.found(
+                scan::Site::NONE,
+                crate::binary::file::latin1(node),
+                attr,
+                before.to_string(),
+                0,
+                &crate::binary::file::latin1(re.node),
+            );
+            report.changes.push(Change {
+                place: PathPlace::of(&f),
+                before: f.written,
+                after,
+            });
+        }
+        if !parts.is_empty() {
+            let parts: Vec<(Range<usize>, &[u8])> = parts
+                .iter()
+                .map(|(r, v)| (r.clone(), v.as_slice()))
+                .collect();
+            edits.push(re.replace_edit(&parts)?);
+        }
     }
     for node in &mb.nodes {
         let type_name = mb.type_name(node, types);

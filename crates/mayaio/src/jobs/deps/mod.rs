@@ -41,8 +41,9 @@ pub fn read_source(
 
 /// What a `.mb` adds to the scan of its `.ma` form: the registry types of nodes whose type
 /// id the binary type table does not know (the `.ma` form names them `unknown`), the
-/// reference records (`FREF`/`FRDI` groups, which the `.ma` form does not carry), and
-/// warnings.
+/// reference records (`FREF`/`FRDI` groups, which the `.ma` form does not carry), the
+/// path values its reference nodes' edits set (`REFE` chunks, which the `.ma` form keeps
+/// opaque), and warnings.
 pub fn mb_extras(
     mb: &[u8],
     registry: &Registry,
@@ -50,6 +51,13 @@ pub fn mb_extras(
     let mut typed = HashMap::new();
     let mut found = Vec::new();
     let mut warnings = Vec::new();
+    match crate::binary::refs::references(mb) {
+        Ok((refs, problems)) => {
+            warnings.extend(problems);
+            found.extend(refs.iter().map(mb_reference_found));
+        }
+        Err(e) => warnings.push(format!("the .mb's file references were not read: {e}")),
+    }
     match crate::binary::MbFile::parse(mb) {
         Ok(file) => {
             let types = crate::binary::TypeIds::builtin();
@@ -62,38 +70,53 @@ pub fn mb_extras(
                     typed.insert(n.name.to_vec(), e.node_type.clone());
                 }
             }
-        }
-        Err(e) => warnings.push(format!("the .mb's node types were not read: {e}")),
-    }
-    match crate::binary::refs::references(mb) {
-        Ok((refs, problems)) => {
-            warnings.extend(problems);
-            let mut fields = false;
-            for r in &refs {
-                fields |= !r.fields().is_empty();
-                found.push(mb_reference_found(r));
+            for edits in crate::binary::refs::reference_edits(&file) {
+                for (_, node, attr, fragment) in edits.set_attrs() {
+                    let Some(edit) = scan::edit_path(registry, attr, fragment) else {
+                        continue;
+                    };
+                    if edit.path.is_empty() {
+                        continue;
+                    }
+                    found.push(edit.found(
+                        Site::NONE,
+                        crate::binary::file::latin1(node),
+                        attr,
+                        crate::binary::file::latin1(&edit.path),
+                        0,
+                        &crate::binary::file::latin1(edits.node),
+                    ));
+                }
+                if let Some(w) = mb_ref_edits_stopped(&edits) {
+                    warnings.push(w);
+                }
             }
-            if !refs.is_empty() {
-                warnings.push(format!(
-                    "{} reference record(s) of the .mb (FREF/FRDI): their path and preload depth are read; reference node, namespace and deferred state are not{}",
-                    refs.len(),
-                    if fields { " (the records' other fields are kept, not interpreted)" } else { "" }
-                ));
-            }
         }
-        Err(e) => warnings.push(format!("the .mb's file references were not read: {e}")),
+        Err(e) => warnings.push(format!("the .mb's nodes were not read: {e}")),
     }
     (typed, found, warnings)
 }
 
-/// A `.mb` reference record as a scan value (origin reference, no statement, line 0).
+/// The warning for a reference node's edits read only in part (`None`: read whole).
+pub fn mb_ref_edits_stopped(e: &crate::binary::refs::MbRefEdits<'_>) -> Option<String> {
+    let (at, why) = e.stopped.as_ref()?;
+    Some(format!(
+        "byte {}: the reference edits of {} are read up to {why}; the edits after it are not read (kept as they are)",
+        e.chunk + *at as u64,
+        crate::binary::file::latin1(e.node)
+    ))
+}
+
+/// A `.mb` reference record as a scan value (origin reference, no statement, line 0), with
+/// its reference node, namespace and deferred state as the `.ma` form's `file` statement
+/// gives them.
 pub fn mb_reference_found(r: &crate::binary::refs::MbReference<'_>) -> Found {
     use crate::binary::refs::RefKind;
     let preload = r.kind == RefKind::Preload;
     Found {
         site: Site::NONE,
         origin: Origin::Reference,
-        node: String::new(),
+        node: r.node().unwrap_or_default(),
         node_type: Some("reference".into()),
         attr: if preload { "file -rdi" } else { "file -r" }.into(),
         plug: String::new(),
@@ -101,8 +124,8 @@ pub fn mb_reference_found(r: &crate::binary::refs::MbReference<'_>) -> Found {
         written: r.path_text(),
         line: 0,
         node_index: None,
-        namespace: None,
-        deferred: false,
+        namespace: r.namespace(),
+        deferred: r.deferred().unwrap_or(false),
         level: if preload { r.depth.unwrap_or(1) } else { 0 },
         element: None,
     }

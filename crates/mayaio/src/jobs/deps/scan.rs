@@ -10,7 +10,7 @@ use std::collections::HashMap;
 
 use memchr::memmem;
 
-use super::registry::Registry;
+use super::registry::{Registry, TypeEntry};
 use crate::ascii::parse::{Arg, ArgKind};
 use crate::ascii::{Command, Document, Lexer, StatementId, TokenKind};
 
@@ -411,6 +411,65 @@ fn file_statement(
     });
 }
 
+/// What a reference edit's setAttr (`attr`, the value `fragment`) sets when its attribute
+/// is a registry attribute (by name: the edit does not say the node's type) and its value
+/// a string: the entry, the attribute's long name, and the path (range in the fragment,
+/// unescaped bytes).
+pub struct EditPath<'r> {
+    pub entry: &'r TypeEntry,
+    pub long: String,
+    pub range: std::ops::Range<usize>,
+    pub path: Vec<u8>,
+}
+
+impl EditPath<'_> {
+    /// The scan value of the edit (`node`: the edited node as the edit names it, `plug`:
+    /// the attribute as written, `reference_node`: the reference node holding the edits).
+    pub fn found(
+        &self,
+        site: Site,
+        node: String,
+        plug: &[u8],
+        written: String,
+        line: u32,
+        reference_node: &str,
+    ) -> Found {
+        Found {
+            site,
+            origin: Origin::ReferenceEdit,
+            node,
+            node_type: None,
+            attr: self.long.clone(),
+            plug: String::from_utf8_lossy(plug).into_owned(),
+            kind: self.entry.kind.clone(),
+            written,
+            line,
+            node_index: None,
+            namespace: Some(reference_node.to_string()),
+            deferred: false,
+            level: 0,
+            element: None,
+        }
+    }
+}
+
+/// See [`EditPath`].
+pub fn edit_path<'r>(registry: &'r Registry, attr: &[u8], fragment: &[u8]) -> Option<EditPath<'r>> {
+    let leaf = leaf_attribute(attr);
+    let entry = registry.any_attribute(leaf)?;
+    let (range, path) = fragment_path(fragment)?;
+    let long = entry
+        .attribute(leaf)
+        .map(|a| a.long.clone())
+        .unwrap_or_default();
+    Some(EditPath {
+        entry,
+        long,
+        range,
+        path,
+    })
+}
+
 /// Edits of type 2 (`2 "node" "attr" " -type \"string\" \"path\""`) that set a registry
 /// attribute (by its name: the edit does not say the node's type).
 fn reference_edits(
@@ -429,36 +488,19 @@ fn reference_edits(
         let is_set = args[i].kind == ArgKind::Number && args[i].raw == b"2";
         if is_set && args[i + 1].is_string() && args[i + 2].is_string() && args[i + 3].is_string() {
             let attr = args[i + 2].bytes();
-            if let Some(e) = registry.any_attribute(leaf_attribute(&attr)) {
-                let fragment = args[i + 3].bytes();
-                if let Some((_, path)) = fragment_path(&fragment) {
-                    let (value, _, _) = enc.decode(&path);
-                    if !value.is_empty() {
-                        let long = e
-                            .attribute(leaf_attribute(&attr))
-                            .map(|a| a.long.clone())
-                            .unwrap_or_default();
-                        out.found.push(Found {
-                            site: Site {
-                                statement: s.id(),
-                                arg: i + 3,
-                                fragment: true,
-                            },
-                            origin: Origin::ReferenceEdit,
-                            node: text(&args[i + 1], enc),
-                            node_type: None,
-                            attr: long,
-                            plug: String::from_utf8_lossy(&attr).into_owned(),
-                            kind: e.kind.clone(),
-                            written: value.into_owned(),
-                            line,
-                            node_index: None,
-                            namespace: Some(reference_node.clone()),
-                            deferred: false,
-                            level: 0,
-                            element: None,
-                        });
-                    }
+            let fragment = args[i + 3].bytes();
+            if let Some(edit) = edit_path(registry, &attr, &fragment) {
+                let (value, _, _) = enc.decode(&edit.path);
+                if !value.is_empty() {
+                    let site = Site {
+                        statement: s.id(),
+                        arg: i + 3,
+                        fragment: true,
+                    };
+                    let node = text(&args[i + 1], enc);
+                    let written = value.into_owned();
+                    out.found
+                        .push(edit.found(site, node, &attr, written, line, &reference_node));
                 }
             }
             i += 4;
