@@ -203,15 +203,192 @@ fn attribute_chunks_of_a_node_are_deleted_alone() {
             .collect();
         h != head.as_bytes()
     }));
-    // A plug-in the file does not require, or a fileInfo it lacks: refused.
+    // A plug-in the file does not require: refused.
     let bad = HeaderEdit {
         remove_requires: vec!["noSuchPlugin".into()],
         ..HeaderEdit::default()
     };
     assert!(header_edit::plan(&bytes, &bad).is_err());
-    let bad = HeaderEdit {
-        file_info: vec![("noSuchKey".into(), "x".into())],
-        ..HeaderEdit::default()
+}
+
+/// The `.ma` form of a `.mb`'s bytes (what mb -> ma writes).
+fn ma_form(mb: &[u8]) -> Vec<u8> {
+    let s = Scene::parse(mb.to_vec()).unwrap();
+    let mayaio::scene::Layer::Binary(m) = s.layer() else {
+        panic!("not a binary layer");
     };
-    assert!(header_edit::plan(&bytes, &bad).is_err());
+    m.ma().to_bytes()
+}
+
+/// Corpus `.mb` files of both widths, with and without `PLUG` chunks after the `FINF`s.
+fn header_fixtures() -> Vec<String> {
+    let Some(shared) = common::shared() else {
+        return Vec::new();
+    };
+    let c = shared.join("corpus");
+    [
+        "mb-pairs/cpcgskill+VirusKiller_240429/testfiles/normal.mb",
+        "mb-pairs/kombiHQ+kombi/src/data/tests/test.mb",
+        "mb-more/alembic+alembic/prman/Tests/testdata/cube.mb",
+        "mb-more/renaudll+omtk/omtk/test/rig_splineik.mb",
+    ]
+    .iter()
+    .map(|r| c.join(r).to_string_lossy().into_owned())
+    .collect()
+}
+
+#[test]
+fn a_new_file_info_key_is_a_new_finf_chunk_as_the_ma_form_adds_it() {
+    let files = header_fixtures();
+    let mut widths = Vec::new();
+    for name in &files {
+        let bytes = std::fs::read(name).unwrap();
+        let file = MbFile::parse(&bytes).unwrap();
+        widths.push(file.is_64_bit());
+        let product = file
+            .header
+            .file_info()
+            .iter()
+            .any(|(k, _)| *k == b"product");
+        let mut e = HeaderEdit {
+            file_info: vec![
+                ("mayaioNote".into(), "a \"quoted\" value, odd length".into()),
+                ("mayaioSecond".into(), "x".into()),
+            ],
+            ..HeaderEdit::default()
+        };
+        if product {
+            e.file_info.push(("product".into(), "Maya 2099".into()));
+        }
+        let out = header_edit::plan(&bytes, &e).unwrap();
+        // The .ma path for the same edit, on the .ma form of the original.
+        let mut ma = Scene::parse(ma_form(&bytes)).unwrap();
+        for (k, v) in &e.file_info {
+            ma.set_file_info(k, v).unwrap();
+        }
+        assert!(
+            ma_form(&out) == ma.to_bytes(),
+            "{name}: the .mb's new fileInfo differs from the .ma path's"
+        );
+        // Every other chunk as it was; the new chunks after the last FINF.
+        let finf = |t: Tag, d: &[u8]| {
+            &t.0 == b"FINF" && matches!(plug_of(d), b"mayaioNote" | b"mayaioSecond" | b"product")
+        };
+        assert!(chunks(&out, finf) == chunks(&bytes, finf), "{name}");
+        let back = MbFile::parse(&out).unwrap();
+        let tags: Vec<&[u8]> = back.header.chunks.iter().map(|c| &c.0 .0[..]).collect();
+        let last_finf = tags.iter().rposition(|t| *t == b"FINF").unwrap();
+        let keys: Vec<&[u8]> = back.header.file_info().iter().map(|(k, _)| *k).collect();
+        assert_eq!(
+            &keys[keys.len() - 2..],
+            [&b"mayaioNote"[..], b"mayaioSecond"]
+        );
+        assert!(tags[last_finf + 1..].iter().all(|t| *t != b"FINF"));
+        assert_eq!(back.nodes.len(), file.nodes.len());
+    }
+    if !files.is_empty() {
+        assert!(widths.contains(&true) && widths.contains(&false));
+    }
+}
+
+#[test]
+fn node_uuids_are_removed_from_the_crea_chunks_alone() {
+    let mut done = 0;
+    for name in mb_files() {
+        let bytes = std::fs::read(&name).unwrap();
+        let Ok(file) = MbFile::parse(&bytes) else {
+            continue;
+        };
+        if !file.nodes.iter().any(|n| n.uuid.is_some()) {
+            continue;
+        }
+        let e = HeaderEdit {
+            remove_uuids: true,
+            ..HeaderEdit::default()
+        };
+        let out = header_edit::plan(&bytes, &e).unwrap();
+        let back = MbFile::parse(&out).unwrap();
+        assert!(back.nodes.iter().all(|n| n.uuid.is_none()), "{name}");
+        // The CREA chunks lost their 16 UUID bytes and flag 0x80; nothing else changed.
+        let crea = |t: Tag, _: &[u8]| &t.0 == b"CREA";
+        assert!(chunks(&out, crea) == chunks(&bytes, crea), "{name}");
+        let before = chunks(&bytes, |t, _| &t.0 != b"CREA");
+        let after = chunks(&out, |t, _| &t.0 != b"CREA");
+        assert_eq!(before.len(), after.len());
+        for ((_, a), (_, b)) in before.iter().zip(&after) {
+            let has_uuid = a[0] & 0x80 != 0 || a.len() > b.len();
+            if has_uuid {
+                assert_eq!(b.len(), a.len() - 16, "{name}");
+                assert_eq!(b[0], a[0] & !0x80);
+                assert_eq!(&b[1..], &a[1..a.len() - 16]);
+            }
+        }
+        // The .ma form: the original's without its `rename -uid` lines.
+        let expected: Vec<u8> = ma_form(&bytes)
+            .split_inclusive(|&b| b == b'\n')
+            .filter(|l| !l.starts_with(b"\trename -uid "))
+            .flatten()
+            .copied()
+            .collect();
+        assert!(ma_form(&out) == expected, "{name}: the .ma form differs");
+        done += 1;
+    }
+    eprintln!("{done} corpus .mb files with UUIDs");
+    if common::shared().is_some() {
+        assert!(done >= 10);
+    }
+}
+
+#[test]
+fn downgrading_a_mb_below_2016_drops_its_uuids() {
+    let Some(name) = header_fixtures().into_iter().next() else {
+        return;
+    };
+    let mut s = Scene::read(&name).unwrap();
+    let r = downgrade::downgrade(&mut s, "2015", &name).unwrap();
+    assert!(r.mb_refused.is_none(), "{:?}", r.mb_refused);
+    assert!(
+        r.findings.iter().any(|f| f.construct.contains("uid")),
+        "{}",
+        r.to_text()
+    );
+    let mayaio::scene::Layer::Binary(m) = s.layer() else {
+        panic!("not a binary layer");
+    };
+    let bytes = m.checked_bytes(&name).unwrap().to_vec();
+    let file = MbFile::parse(&bytes).unwrap();
+    assert_eq!(file.header.version().as_deref(), Some("2015"));
+    assert!(file.nodes.iter().all(|n| n.uuid.is_none()));
+    // The written .mb and the downgraded .ma form say the same (comment lines aside, and
+    // the .ma edit's spelling `requires "maya"` of mb -> ma's `requires maya`).
+    let statements = |b: Vec<u8>| -> Vec<Vec<u8>> {
+        b.split(|&c| c == b'\n')
+            .filter(|l| !l.starts_with(b"//"))
+            .map(|l| match l.strip_prefix(b"requires \"maya\" ") {
+                Some(rest) => [&b"requires maya "[..], rest].concat(),
+                None => l.to_vec(),
+            })
+            .collect()
+    };
+    let (a, b) = (statements(ma_form(&bytes)), statements(m.ma().to_bytes()));
+    let diff: Vec<String> = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| x != y)
+        .take(3)
+        .map(|(x, y)| {
+            format!(
+                "{} | {}",
+                String::from_utf8_lossy(x),
+                String::from_utf8_lossy(y)
+            )
+        })
+        .collect();
+    assert!(
+        a.len() == b.len() && diff.is_empty(),
+        "{} {} {diff:#?}",
+        a.len(),
+        b.len()
+    );
+    assert!(!String::from_utf8_lossy(&ma_form(&bytes)).contains("rename -uid"));
 }

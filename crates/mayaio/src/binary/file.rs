@@ -151,6 +151,8 @@ pub struct Instance<'a> {
 pub struct Header<'a> {
     /// Every header chunk in file order: tag, payload, offset of the chunk.
     pub chunks: Vec<(Tag, &'a [u8], u64)>,
+    /// Offset of the `HEAD` group's header (0 when the file has none).
+    pub offset: u64,
 }
 
 impl<'a> Header<'a> {
@@ -580,6 +582,11 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
             let t = g.type_tag;
             if &t.0 == b"HEAD" {
                 // First HEAD is the header, a later one the trailer.
+                if self.seen_head {
+                    self.file.trailer.offset = g.header.offset;
+                } else {
+                    self.file.header.offset = g.header.offset;
+                }
             } else if &t.0 != b"CONS" && g.kind == crate::iff::GroupKind::Form {
                 let kind = if &t.0 == b"SLCT" {
                     NodeKind::Selected

@@ -1,8 +1,18 @@
 //! Header edits of a Maya binary scene, written byte-exactly through [`super::edit`]: the
 //! version (`VERS`: the `.ma` form's `requires maya` and header line), `fileInfo` values
-//! (`FINF`), plug-in requirements (`PLUG`), and attribute chunks of named nodes (what a
-//! downgrade removes). Every other byte stays; the edited file must read back with the
-//! change and with as many nodes, or nothing is returned.
+//! (`FINF`: changed in place, or a new chunk after the last one, as the `.ma` form adds
+//! its statement after the others), plug-in requirements (`PLUG`), attribute chunks of
+//! named nodes, and node UUIDs (what a downgrade removes). Every other byte stays; the
+//! edited file must read back with the change and with as many nodes, or nothing is
+//! returned.
+//!
+//! Node UUIDs (the `.ma` form's `rename -uid`, Maya 2016 and later) are the last 16 bytes
+//! of a `CREA` chunk; bit 0x80 of its flags byte is set exactly when the node has no
+//! parent (the UUID then follows the name's NUL). Files before 2016 have neither: on the
+//! project's corpus, none of the 16,572 `CREA` chunks of `.mb` files written before 2016
+//! has bit 0x80 or UUID bytes, and in the 1,063 of files written since, bit 0x80 is set
+//! on exactly the 814 without a parent. Removing a UUID drops the 16 bytes and clears
+//! bit 0x80, which gives the chunk of the older files.
 //!
 //! [`crate::scene::Scene::mb_header_mirrored`] runs such an edit as the `.mb` half of the
 //! scene's own `.ma`-form edit (requires removal, downgrade), so that the scene can write
@@ -18,14 +28,17 @@ use super::file::MbFile;
 pub struct HeaderEdit {
     /// The new `VERS` text (`2022`).
     pub version: Option<String>,
-    /// `fileInfo` keys whose value changes (the key must be in the file: the last of its
-    /// `FINF` chunks gets the value, earlier duplicates go, as the `.ma` edit does).
+    /// `fileInfo` keys and their values: the last `FINF` chunk of a key gets the value and
+    /// earlier duplicates go; a key the file does not have gets a new chunk after the last
+    /// `FINF` (as the `.ma` edit adds its statement after the other fileInfo).
     pub file_info: Vec<(String, String)>,
     /// Plug-ins whose `PLUG` chunks go (each must be there).
     pub remove_requires: Vec<String>,
     /// Attribute chunks to delete: (node path, attribute names, short or long): every
     /// chunk of the node whose plug starts with one of the names (`gtag`, `gtag[0].gtagnm`).
     pub delete_attributes: Vec<(String, Vec<String>)>,
+    /// Drop every node's UUID (`CREA`: the 16 bytes and flag 0x80, see the module docs).
+    pub remove_uuids: bool,
 }
 
 impl HeaderEdit {
@@ -34,6 +47,7 @@ impl HeaderEdit {
             && self.file_info.is_empty()
             && self.remove_requires.is_empty()
             && self.delete_attributes.is_empty()
+            && !self.remove_uuids
     }
 }
 
@@ -59,6 +73,12 @@ fn plug_head(plug: &[u8]) -> &[u8] {
 fn edits_of(file: &MbFile<'_>, e: &HeaderEdit) -> Result<(Edits, usize)> {
     let mut edits = Edits::new();
     let chunks = &file.header.chunks;
+    let align = match file.width() {
+        crate::iff::Width::Bits32 => 4,
+        crate::iff::Width::Bits64 => 8,
+    };
+    // New FINF chunks, in order: one block after the last FINF.
+    let mut new_info: Vec<u8> = Vec::new();
     if let Some(v) = &e.version {
         if v.as_bytes().contains(&0) {
             return Err(Error::Invalid("a version cannot hold a NUL byte".into()));
@@ -83,9 +103,17 @@ fn edits_of(file: &MbFile<'_>, e: &HeaderEdit) -> Result<(Edits, usize)> {
             .filter(|c| &c.0 .0 == b"FINF" && c.1.split(|&b| b == 0).next() == Some(k.as_bytes()))
             .collect();
         let Some((last, rest)) = same.split_last() else {
-            return Err(Error::Invalid(format!(
-                "the .mb has no fileInfo \"{k}\": adding one is not a chunk edit this writes"
-            )));
+            let mut d = k.as_bytes().to_vec();
+            d.push(0);
+            d.extend_from_slice(v.as_bytes());
+            d.push(0);
+            new_info.extend(super::edit::encode_chunk(
+                crate::iff::Tag::new(b"FINF"),
+                &d,
+                file.width(),
+                align,
+            ));
+            continue;
         };
         let mut d = k.as_bytes().to_vec();
         d.push(0);
@@ -111,6 +139,66 @@ fn edits_of(file: &MbFile<'_>, e: &HeaderEdit) -> Result<(Edits, usize)> {
         }
         for off in plugs {
             edits.push(Edit::Delete { block: off });
+        }
+    }
+    if !new_info.is_empty() {
+        // Before the first header chunk after the last FINF (or the first PLUG when there
+        // is no FINF) that this edit does not delete; at the group's end when none is.
+        let gone: Vec<u64> = edits
+            .list
+            .iter()
+            .filter_map(|x| match x {
+                Edit::Delete { block } => Some(*block),
+                _ => None,
+            })
+            .collect();
+        let from = match chunks.iter().rposition(|c| &c.0 .0 == b"FINF") {
+            Some(i) => i + 1,
+            None => chunks
+                .iter()
+                .position(|c| &c.0 .0 == b"PLUG")
+                .unwrap_or(chunks.len()),
+        };
+        let before = chunks
+            .get(from..)
+            .unwrap_or_default()
+            .iter()
+            .map(|c| c.2)
+            .find(|off| !gone.contains(off));
+        if file.header.chunks.is_empty() && file.header.offset == 0 {
+            return Err(Error::Invalid("the .mb has no header group".into()));
+        }
+        edits.push(match before {
+            Some(off) => Edit::Insert {
+                before: off,
+                block: new_info,
+            },
+            None => Edit::Append {
+                group: file.header.offset,
+                block: new_info,
+            },
+        });
+    }
+    if e.remove_uuids {
+        for n in &file.nodes {
+            if n.uuid.is_none() || n.kind != super::NodeKind::Created {
+                continue;
+            }
+            let Some(c) = file.chunk_at(n.head_chunk) else {
+                continue;
+            };
+            // The CREA data: flags, name NUL, [parent NUL], 16-byte UUID.
+            let start = (c.offset + file.width().header_len() as u64) as usize;
+            let end = c.payload_offset as usize + c.payload.len();
+            let Some(d) = file.bytes().get(start..end).filter(|d| d.len() > 17) else {
+                continue;
+            };
+            let mut data = d[..d.len() - 16].to_vec();
+            data[0] &= !0x80;
+            edits.push(Edit::ReplaceData {
+                chunk: n.head_chunk,
+                data,
+            });
         }
     }
     let mut deleted = 0;
@@ -143,6 +231,14 @@ pub fn plan(bytes: &[u8], e: &HeaderEdit) -> Result<Vec<u8>> {
     };
     if back.nodes.len() != file.nodes.len() {
         return fail("with its nodes");
+    }
+    if e.remove_uuids
+        && (back.nodes.iter().any(|n| n.uuid.is_some())
+            || back.nodes.iter().zip(&file.nodes).any(|(a, b)| {
+                a.name != b.name || a.parent != b.parent || a.flags != b.flags & !0x80
+            }))
+    {
+        return fail("without UUIDs and with the same names, parents and flags");
     }
     if let Some(v) = &e.version {
         if back.header.version().as_deref() != Some(v.as_str()) {

@@ -283,6 +283,12 @@ pub fn downgrade_with(
                     for n in &nodes {
                         mb_edit.delete_attributes.push((n.clone(), c.names.clone()));
                     }
+                } else if c.kind == "flag"
+                    && c.command.as_deref() == Some("rename")
+                    && matches!(c.flag.as_deref(), Some("uid" | "uuid"))
+                {
+                    // `rename -uid`: the UUID bytes of each CREA chunk.
+                    mb_edit.remove_uuids = true;
                 } else {
                     mb_refused.push(format!(
                         "{} (Maya {}+) has no chunk-level form this writes in a .mb",
