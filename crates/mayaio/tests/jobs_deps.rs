@@ -580,6 +580,16 @@ fn confirmed_plugin_attributes_are_registry_attributes() {
         ("RedshiftDomeLight", "tex1", "image"),
         ("xgmPalette", "xfn", "xgen"),
         ("mayaUsdLayerManager", "id", "usd layer"),
+        // Long names confirmed by submitters and pipeline tools (getAttr / setAttr).
+        ("aiVolume", "filename", "volume"),
+        ("aiPhotometricLight", "aiFilename", "light profile"),
+        ("RedshiftVolumeShape", "fileName", "volume"),
+        ("VRayMesh", "fileName", "proxy"),
+        ("VRayVolumeGrid", "inFile", "volume"),
+        ("VRayVolumeGrid", "inPath", "volume"),
+        ("pgYetiMaya", "cacheFileName", "fur"),
+        ("pgYetiMaya", "imageSearchPath", "fur"),
+        ("MASH_Audio", "filename", "audio"),
     ];
     let mut scene = String::from("//Maya ASCII 2024 scene\nrequires maya \"2024\";\n");
     for (i, (t, a, _)) in cases.iter().enumerate() {
