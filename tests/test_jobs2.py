@@ -284,3 +284,52 @@ def test_python_writes_the_same_mb_as_the_cli(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="64-bit"):
         mayaio.downgrade(mb, "2013", output=tmp_path / "old.mb")
     assert not (tmp_path / "old.mb").exists()
+
+
+def _with_reference(mb: bytes) -> bytes:
+    """A 32-bit .mb with a FREF group (one reference, the layout of binary/refs.rs) after
+    its header group: the root group's size grows by the block."""
+    import struct
+
+    assert mb[:4] == b"FOR4" and mb[8:12] == b"Maya"
+    record = b"C:/proj/assets/a.ma\0a\0\x01\x00aRN\0\0mayaAscii\0" + b"\0" * 12
+    chunk = b"FREF" + struct.pack(">I", len(record)) + record
+    chunk += b"\0" * (-len(chunk) % 4)
+    group = b"FOR4" + struct.pack(">I", 4 + len(chunk)) + b"FREF" + chunk
+    head_size = struct.unpack(">I", mb[16:20])[0]
+    end = 12 + 8 + head_size + (-head_size % 4)
+    size = struct.unpack(">I", mb[4:8])[0] + len(group)
+    return b"FOR4" + struct.pack(">I", size) + mb[8:end] + group + mb[end:]
+
+
+def test_mb_references_and_uuid_downgrade_same_bytes_from_both_faces(tmp_path: Path) -> None:
+    corpus = shared_path("corpus")
+    src = tmp_path / "ref.mb"
+    cube = corpus / "mb-more/alembic+alembic/prman/Tests/testdata/cube.mb"
+    src.write_bytes(_with_reference(cube.read_bytes()))
+    # deps: the reference with its node, namespace and deferred state, from both faces.
+    p = run_mayaio("deps", src, "--json")
+    assert p.returncode in (0, 1), p.stderr
+    cli = json.loads(p.stdout)
+    rep = [d for d in cli["files"][0]["dependencies"] if d["origin"] == "reference"]
+    assert [(d["node"], d["namespace"], d["deferred"]) for d in rep] == [("aRN", "a", False)]
+    py = mayaio.deps(src)
+    assert [d.written for d in py.dependencies if d.origin == "reference"] == [
+        "C:/proj/assets/a.ma"
+    ]
+    # repath: the same bytes from both faces, and back.
+    cli_out, py_out = tmp_path / "cli.mb", tmp_path / "py.mb"
+    p = run_mayaio("repath", src, "--map", "C:/proj=/mnt/show", "-o", cli_out)
+    assert p.returncode == 0, p.stderr
+    r = mayaio.repath(src, ["C:/proj=/mnt/show"], output=py_out)
+    assert py_out.read_bytes() == cli_out.read_bytes() != src.read_bytes()
+    assert len(r.changes) == 1
+    assert mayaio.repath(py_out, ["/mnt/show=C:/proj"]).data == src.read_bytes()
+    # downgrade below 2016: the UUIDs go from the CREA chunks, the same bytes from both.
+    mb = corpus / "mb-pairs/cpcgskill+VirusKiller_240429/testfiles/normal.mb"
+    cli_old, py_old = tmp_path / "cli-2015.mb", tmp_path / "py-2015.mb"
+    p = run_mayaio("downgrade", mb, "--to", "2015", "-o", cli_old)
+    assert p.returncode in (0, 1), p.stderr
+    mayaio.downgrade(mb, "2015", output=py_old)
+    assert py_old.read_bytes() == cli_old.read_bytes()
+    assert py_old.read_bytes()[:4] == b"FOR8" and len(py_old.read_bytes()) < mb.stat().st_size

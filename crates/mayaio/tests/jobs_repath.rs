@@ -110,7 +110,13 @@ fn mb_string_edits_there_and_back() {
                 continue;
             };
             assert_eq!(r.format, "mb");
-            assert!(r.warnings.iter().any(|w| w.contains("not repathed")));
+            // Reference edits are read now: no warning says they are not (corpus .mb files
+            // have no reference nodes, so none says anything of them).
+            assert!(
+                !r.warnings.iter().any(|w| w.contains("reference edits")),
+                "{name}: {:?}",
+                r.warnings
+            );
             if r.changes.is_empty() {
                 assert!(out == bytes);
                 continue;
