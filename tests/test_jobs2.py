@@ -311,7 +311,7 @@ def test_mb_references_and_uuid_downgrade_same_bytes_from_both_faces(tmp_path: P
     p = run_mayaio("deps", src, "--json")
     assert p.returncode in (0, 1), p.stderr
     cli = json.loads(p.stdout)
-    rep = [d for d in cli["files"][0]["dependencies"] if d["origin"] == "reference"]
+    rep = [d for d in cli[0]["dependencies"] if d["origin"] == "reference"]
     assert [(d["node"], d["namespace"], d["deferred"]) for d in rep] == [("aRN", "a", False)]
     py = mayaio.deps(src)
     assert [d.written for d in py.dependencies if d.origin == "reference"] == [
