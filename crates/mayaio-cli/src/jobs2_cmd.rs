@@ -78,28 +78,15 @@ pub fn textconv(ctx: &Ctx, args: TextconvArgs) -> CmdResult {
     Ok(())
 }
 
-/// Writes an edited scene: a `.ma` scene's document; a `.mb` scene's `.mb` bytes (refused
-/// when an edit left them behind), or its `.ma` form under a `.ma` / `.ma.gz` name.
+/// Writes an edited scene in the form the library's [`Scene::write_to`] chooses for
+/// `output` (a `.mb` scene's `.mb` bytes, or its `.ma` form under a `.ma` / `.ma.gz` name);
+/// a refused form is a usage error before the output is created.
 fn write_scene(ctx: &Ctx, scene: &Scene, output: &str) -> CmdResult {
-    let lower = output.to_ascii_lowercase();
-    let as_ma = lower.ends_with(".ma") || lower.ends_with(".ma.gz");
-    let mb = match scene.layer() {
-        mayaio::scene::Layer::Binary(m) if !as_ma => Some(
-            m.checked_bytes(output)
-                .map_err(|e| Failure::Usage(e.to_string()))?,
-        ),
-        _ => None,
-    };
+    scene
+        .check_output(output)
+        .map_err(|e| Failure::Usage(e.to_string()))?;
     let mut out = Sink::create(ctx, output)?;
-    match mb {
-        Some(bytes) => out
-            .write_all(bytes)
-            .map_err(|e| mayaio::Error::io(output, e))?,
-        None => scene
-            .document()
-            .write_to(&mut out)
-            .map_err(|e| mayaio::Error::io(output, e))?,
-    }
+    scene.write_to(&mut out, output)?;
     out.commit()
 }
 

@@ -196,13 +196,10 @@ impl DowngradeReport {
     /// downgrade has no chunk-level form ([`Self::mb_refused`]) is refused unless `output`
     /// names the `.ma` form (`.ma` / `.ma.gz`). The one check behind every face.
     pub fn check_output(&self, file: &str, output: &str) -> Result<()> {
-        let lower = output.to_ascii_lowercase();
         match self.mb_refused.as_deref() {
-            Some(why) if !(lower.ends_with(".ma") || lower.ends_with(".ma.gz")) => {
-                Err(Error::Invalid(format!(
-                    "{file}: {why}: the .mb is not written (write the .ma form: -o OUT.ma)"
-                )))
-            }
+            Some(why) if !crate::scene::ma_name(output) => Err(Error::Invalid(format!(
+                "{file}: {why}: the .mb is not written (write the .ma form: -o OUT.ma)"
+            ))),
             _ => Ok(()),
         }
     }

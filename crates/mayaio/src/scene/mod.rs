@@ -490,14 +490,41 @@ impl Scene {
     /// (chunk-edited) `.mb` bytes, or its `.ma` form under a `.ma`/`.ma.gz` name; a `.ma`
     /// scene refuses `.mb` names.
     pub fn write(&self, name: &str) -> crate::Result<()> {
-        if let Layer::Binary(m) = &self.layer {
-            let l = name.to_ascii_lowercase();
-            if l.ends_with(".ma") || l.ends_with(".ma.gz") {
-                return m.ma().write(name);
-            }
-            return m.write(name);
-        }
-        crate::binary::scene::check_output_name(name)?;
-        self.layer.write(name)
+        self.check_output(name)?;
+        let mut out = crate::io::create(name)?;
+        self.write_to(&mut out, name)?;
+        out.commit()
     }
+
+    /// Writes what [`Scene::write`] writes under `name` to `w` (no compression: `name`
+    /// only chooses the form). Every face that writes a scene (the CLI's `-o`, Python's
+    /// output files and file objects) calls this; nothing is written when the form is
+    /// refused ([`Scene::check_output`]).
+    pub fn write_to(&self, w: &mut dyn std::io::Write, name: &str) -> crate::Result<()> {
+        let io = |e| crate::Error::io(name, e);
+        match &self.layer {
+            Layer::Binary(m) if !ma_name(name) => w.write_all(m.checked_bytes(name)?).map_err(io),
+            Layer::Binary(m) => m.ma().write_to(&mut &mut *w).map_err(io),
+            Layer::Ascii(d) => {
+                crate::binary::scene::check_output_name(name)?;
+                d.write_to(&mut &mut *w).map_err(io)
+            }
+        }
+    }
+
+    /// Refuses an output name before anything is created: a `.ma` scene under a `.mb`
+    /// name, or a `.mb` scene an edit left without `.mb` bytes.
+    pub fn check_output(&self, name: &str) -> crate::Result<()> {
+        match &self.layer {
+            Layer::Binary(m) if !ma_name(name) => m.checked_bytes(name).map(|_| ()),
+            Layer::Binary(_) => Ok(()),
+            Layer::Ascii(_) => crate::binary::scene::check_output_name(name),
+        }
+    }
+}
+
+/// A `.ma` / `.ma.gz` output name: a `.mb` scene is written in its `.ma` form.
+pub fn ma_name(name: &str) -> bool {
+    let l = name.to_ascii_lowercase();
+    l.ends_with(".ma") || l.ends_with(".ma.gz")
 }
