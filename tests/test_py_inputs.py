@@ -130,9 +130,8 @@ READERS: dict[str, tuple[str, Callable[[], bytes], Reader]] = {
     ),
 }
 
-# Readers whose native half belongs to another module (audit.rs, jobs.rs) and does not
-# take file objects or names that are not UTF-8 yet (see docs/python.md).
-NAME_OR_BYTES_ONLY = {"audit", "deps"}
+# Every reader takes every form now (the job functions too: tests/test_py_job_inputs.py).
+NAME_OR_BYTES_ONLY: set[str] = set()
 
 
 def _forms(path: Path, data: bytes) -> dict[str, Callable[[], Any]]:

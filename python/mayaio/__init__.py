@@ -20,7 +20,7 @@ from . import _native, anim, ascii, iff, image, mov
 from . import batch as batch
 from . import scene as scene
 from ._native import Diagnostic, FormatError, UnsupportedError, io_options, set_io_options
-from ._types import Source
+from ._types import Output, Source
 from .jobs import deps, repath
 
 __version__: str = _native.__version__
@@ -85,7 +85,7 @@ __all__ += ["diff", "downgrade", "requires", "textconv"]
 _PathLike = Union[str, "os.PathLike[str]"]
 
 
-def diff(a: _PathLike, b: _PathLike, tolerance: float = 0.0) -> dict[str, Any]:
+def diff(a: Source, b: Source, tolerance: float = 0.0) -> dict[str, Any]:
     """Semantic diff of two scenes (.ma, .ma.gz, .mb): the report of ``mayaio diff --json``
     (nodes added/removed/renamed, matched by UUID first; attribute values with old and new
     values, numbers equal within ``tolerance``; connections, relationships, references,
@@ -93,17 +93,17 @@ def diff(a: _PathLike, b: _PathLike, tolerance: float = 0.0) -> dict[str, Any]:
     return _native.diff(a, b, tolerance)
 
 
-def textconv(path: _PathLike) -> str:
+def textconv(path: Source) -> str:
     """The scene as the stable, line-oriented text of ``mayaio textconv`` (for git)."""
     return _native.textconv(path)
 
 
 def requires(
-    path: _PathLike,
+    path: Source,
     remove: Union[list[str], None] = None,
     force: bool = False,
     remove_dead: bool = False,
-    output: Union[_PathLike, None] = None,
+    output: Union[Output, None] = None,
     in_place: bool = False,
 ) -> dict[str, Any]:
     """Each ``requires`` of the scene, the node and data types it declares and the nodes
@@ -115,9 +115,9 @@ def requires(
 
 
 def downgrade(
-    path: _PathLike,
+    path: Source,
     to: str,
-    output: Union[_PathLike, None] = None,
+    output: Union[Output, None] = None,
     in_place: bool = False,
 ) -> dict[str, Any]:
     """Makes the scene one Maya ``to`` opens (``mayaio downgrade --json``): header,
@@ -136,8 +136,9 @@ def audit(
     rules: Union[list[Union[str, os.PathLike]], None] = None,
     follow_references: bool = True,
 ) -> dict[str, Any]:
-    """Security audit of a scene or script: a path (.ma, .ma.gz, .mb, .mel, .py), bytes
-    (``name`` picks the kind by its extension; ``.ma`` by default) or a
+    """Security audit of a scene or script: a path (.ma, .ma.gz, .mb, .mel, .py), its
+    content as bytes or a binary file object (``name`` picks the kind by its extension;
+    the file object's name, else ``.ma``, by default) or a
     :class:`mayaio.scene.Scene`. Returns the record of ``mayaio audit --json``
     (docs/audit.md): ``verdict`` (``clean``, ``notice``, ``suspicious``, ``infected``),
     ``families``, ``findings`` (node, attribute, line/column or byte offset, trigger,
@@ -148,10 +149,10 @@ def audit(
 
 
 def clean(
-    path: Union[str, os.PathLike],
+    path: Source,
     *,
     in_place: bool = False,
-    output: Union[str, os.PathLike, None] = None,
+    output: Union[Output, None] = None,
     backup_dir: Union[str, os.PathLike, None] = None,
     neutralize: bool = False,
     approve: Union[list[str], None] = None,
@@ -159,13 +160,14 @@ def clean(
 ) -> dict[str, Any]:
     """Removes what :func:`audit` found (a known family's nodes and everything referring
     to them); report only unless ``in_place`` (backup in ``_virus/`` beside the file, or
-    ``backup_dir``) or ``output``. ``approve``: SHA-256s the file must match. Returns the
-    record of ``mayaio clean --json``."""
+    ``backup_dir``) or ``output`` (a path or a binary file object). ``path`` is a file,
+    the scene's bytes or a binary file object. ``approve``: SHA-256s the file must match.
+    Returns the record of ``mayaio clean --json``."""
     paths = [os.fspath(r) for r in rules] if rules is not None else None
     return _native.clean_file(
-        os.fspath(path),
+        path,
         in_place=in_place,
-        output=os.fspath(output) if output is not None else None,
+        output=output,
         backup_dir=os.fspath(backup_dir) if backup_dir is not None else None,
         neutralize=neutralize,
         approve=approve,

@@ -83,6 +83,7 @@ def run_cli(args: list[str]) -> int: ...
 # What every reader takes (see mayaio._types.Source); targets are names only.
 _Source = Union[str, os.PathLike[str], bytes, bytearray, memoryview, IO[bytes]]
 _Path = Union[str, os.PathLike[str]]
+_Output = Union[str, os.PathLike[str], os.PathLike[bytes], bytes, IO[bytes]]
 
 def set_io_options(
     *, allow_exec: Optional[bool] = None, allow_remote: Optional[bool] = None
@@ -964,7 +965,7 @@ def batch_run(
 
 # --- jobs: deps and repath --------------------------------------------------------------
 def jobs_deps(
-    source: Union[str, os.PathLike[str], bytes],
+    source: _Source,
     project: Optional[Union[str, os.PathLike[str]]] = ...,
     sidecars: bool = ...,
     missing_only: bool = ...,
@@ -974,31 +975,29 @@ def jobs_deps(
     no_environment: bool = ...,
 ) -> tuple[str, str]: ...
 def jobs_repath(
-    source: Union[str, os.PathLike[str], bytes],
+    source: _Source,
     maps: list[str] = ...,
     rules_json: list[str] = ...,
-    output: Optional[str] = ...,
+    output: Optional[_Output] = ...,
     in_place: bool = ...,
     registry: list[Union[str, os.PathLike[str]]] = ...,
 ) -> tuple[str, Optional[bytes]]: ...
 
 # Pipeline jobs (issue 13).
-def diff(
-    a: Union[str, os.PathLike[str]], b: Union[str, os.PathLike[str]], tolerance: float = 0.0
-) -> dict[str, Any]: ...
-def textconv(path: Union[str, os.PathLike[str]]) -> str: ...
+def diff(a: _Source, b: _Source, tolerance: float = 0.0) -> dict[str, Any]: ...
+def textconv(path: _Source) -> str: ...
 def requires(
-    path: Union[str, os.PathLike[str]],
+    path: _Source,
     remove: list[str] = ...,
     force: bool = False,
     remove_dead: bool = False,
-    output: Optional[Union[str, os.PathLike[str]]] = None,
+    output: Optional[_Output] = None,
     in_place: bool = False,
 ) -> dict[str, Any]: ...
 def downgrade(
-    path: Union[str, os.PathLike[str]],
+    path: _Source,
     to: str,
-    output: Optional[Union[str, os.PathLike[str]]] = None,
+    output: Optional[_Output] = None,
     in_place: bool = False,
 ) -> dict[str, Any]: ...
 def audit_source(
@@ -1009,10 +1008,10 @@ def audit_source(
     follow_references: bool = True,
 ) -> dict[str, Any]: ...
 def clean_file(
-    path: str,
+    source: _Source,
     *,
     in_place: bool = False,
-    output: str | None = None,
+    output: Optional[_Output] = None,
     backup_dir: str | None = None,
     neutralize: bool = False,
     approve: list[str] | None = None,

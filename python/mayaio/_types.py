@@ -16,6 +16,11 @@ PathLike = Union[str, "os.PathLike[str]"]
 #: ``open(path, "rb")``; read to its end).
 Source = Union[str, "os.PathLike[str]", bytes, bytearray, memoryview, IO[bytes]]
 
+#: Where a job function (``requires``, ``downgrade``, ``clean``, ``repath``) writes: a
+#: path (``str``, ``os.PathLike``, or ``bytes`` naming a file, as ``open()`` takes them) or
+#: a binary file object (its ``write()`` gets the bytes).
+Output = Union[str, "os.PathLike[str]", "os.PathLike[bytes]", bytes, IO[bytes]]
+
 # The words every mode and kind string can be (what the native functions accept/return).
 Severity = Literal["info", "warning", "error"]
 TangentType = Literal[

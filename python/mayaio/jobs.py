@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any, Optional, Sequence, Union
 
 from . import _native
+from ._types import Output, Source
 
 _PathLike = Union[str, "os.PathLike[str]"]
 
@@ -87,7 +88,7 @@ class RepathReport:
 
 
 def deps(
-    source: Union[_PathLike, bytes],
+    source: Source,
     project: Optional[_PathLike] = None,
     *,
     sidecars: bool = False,
@@ -97,7 +98,8 @@ def deps(
     map_root: Sequence[str] = (),
     no_environment: bool = False,
 ) -> DepsReport:
-    """Every external file a scene (path or bytes; .ma, .ma.gz, .mb) needs, resolved:
+    """Every external file a scene (a path, its bytes or a binary file object; .ma,
+    .ma.gz, .mb) needs, resolved:
     tokens (frames, UDIM tiles) expanded, ``project`` (a Maya project directory, its
     workspace.mel rules) for project-relative paths, ``variables`` before the
     environment. The report's ``asset_references_yaml`` is the Deadline Cloud
@@ -124,24 +126,25 @@ def deps(
 
 
 def repath(
-    source: Union[_PathLike, bytes],
+    source: Source,
     maps: Sequence[str] = (),
     *,
     rules: Sequence[Union[str, dict[str, Any], list[Any]]] = (),
-    output: Optional[_PathLike] = None,
+    output: Optional[Output] = None,
     in_place: bool = False,
     registry: Sequence[_PathLike] = (),
 ) -> RepathReport:
     """Rewrites the registry's path values (and reference paths) of a scene by ``maps``
     (``"SRC=DST"``) and ``rules`` (OpenJD / Deadline Cloud path-mapping JSON text or
-    objects, regex rules). Without ``output`` or ``in_place`` nothing is written and the
-    new bytes are in the report's ``data``."""
+    objects, regex rules). ``source`` is a path, the scene's bytes or a binary file object;
+    ``output`` a path or a binary file object. Without ``output`` or ``in_place`` nothing
+    is written and the new bytes are in the report's ``data``."""
     texts = [r if isinstance(r, str) else json.dumps(r) for r in rules]
     text, data = _native.jobs_repath(
         source,
         maps=list(maps),
         rules_json=texts,
-        output=os.fspath(output) if output is not None else None,
+        output=output,
         in_place=in_place,
         registry=[os.fspath(r) for r in registry],
     )

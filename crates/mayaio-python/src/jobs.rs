@@ -11,6 +11,8 @@ use mayaio::jobs::deps::{self, AssetReferences, DepsOptions, Listings, Registry}
 use mayaio::jobs::repath;
 use mayaio::scene::resolve::{PathRules, RootMapping};
 
+use crate::source::JobInput;
+
 fn json(v: &impl serde::Serialize) -> PyResult<String> {
     serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))
 }
@@ -24,7 +26,7 @@ fn registry_of(files: &[PathBuf]) -> PyResult<Registry> {
 }
 
 /// Dependencies of scenes: `(reports JSON, asset_references YAML)`. `source` is a path
-/// (str) or the scene's bytes.
+/// (str, bytes, os.PathLike), the scene's bytes or a binary file object.
 #[pyfunction]
 #[pyo3(signature = (source, project=None, sidecars=false, missing_only=false, registry=Vec::new(), variables=Vec::new(), map_root=Vec::new(), no_environment=false))]
 #[allow(clippy::too_many_arguments)]
@@ -58,23 +60,24 @@ fn jobs_deps(
     if let Some(p) = &project {
         options.project = Some(deps::Project::open(p).map_err(crate::errors::to_py)?);
     }
-    if let Ok(bytes) = source.extract::<Vec<u8>>() {
-        if !source.is_instance_of::<pyo3::types::PyString>() {
-            let r = py
-                .detach(|| deps::deps_bytes(bytes, &options))
-                .map_err(crate::errors::to_py)?;
-            let yaml = AssetReferences::of(std::slice::from_ref(&r), &[]).to_yaml();
-            return Ok((json(&r)?, yaml));
-        }
+    let input = JobInput::from_py(source)?;
+    if let (Some(bytes), None) = (&input.content, &input.file) {
+        // Content has no folder: relative paths resolve through the rules only.
+        let bytes = bytes.to_vec();
+        let r = py
+            .detach(|| deps::deps_bytes(bytes, &options))
+            .map_err(crate::errors::to_py)?;
+        let yaml = AssetReferences::of(std::slice::from_ref(&r), &[]).to_yaml();
+        return Ok((json(&r)?, yaml));
     }
-    let name: String = source.extract::<PathBuf>()?.to_string_lossy().into_owned();
+    let name = &input.name;
     let r = py
         .detach(|| {
             let mut listings = Listings::default();
-            deps::deps_file(&mayaio::io::Opener::new(), &name, &options, &mut listings)
+            deps::deps_file(&input.opener(), name, &options, &mut listings)
         })
         .map_err(crate::errors::to_py)?;
-    let yaml = AssetReferences::of(std::slice::from_ref(&r), &[deps::scene_path(&name)]).to_yaml();
+    let yaml = AssetReferences::of(std::slice::from_ref(&r), &[deps::scene_path(name)]).to_yaml();
     Ok((json(&r)?, yaml))
 }
 
@@ -87,7 +90,7 @@ fn jobs_repath(
     source: &Bound<'_, PyAny>,
     maps: Vec<String>,
     rules_json: Vec<String>,
-    output: Option<String>,
+    output: Option<Bound<'_, PyAny>>,
     in_place: bool,
     registry: Vec<PathBuf>,
 ) -> PyResult<(String, Option<Vec<u8>>)> {
@@ -104,35 +107,16 @@ fn jobs_repath(
         return Err(PyValueError::new_err("repath needs rules: maps or rules"));
     }
     let registry = registry_of(&registry)?;
-    let (data, name) = match source.extract::<Vec<u8>>() {
-        Ok(b) if !source.is_instance_of::<pyo3::types::PyString>() => (b, "<bytes>".to_string()),
-        _ => {
-            let name = source.extract::<PathBuf>()?.to_string_lossy().into_owned();
-            let data = py
-                .detach(|| mayaio::io::Opener::new().read(&name))
-                .map_err(crate::errors::to_py)?;
-            (data.to_vec(), name)
-        }
-    };
-    let target = if in_place {
-        if name == "<bytes>" {
-            return Err(PyValueError::new_err("in_place needs a path"));
-        }
-        Some(name.clone())
-    } else {
-        output
-    };
-    if let (Some(t), false) = (&target, in_place) {
-        mayaio::io::ensure_in_place(&name, t, false).map_err(crate::errors::to_py)?;
-    }
+    let input = JobInput::from_py(source)?;
+    let target = crate::source::output_of(&input, output.as_ref(), in_place)?;
+    let data = input.data(py)?;
     let (bytes, report) = py
-        .detach(|| repath::repath_bytes(data.into(), &name, &rules, &registry))
+        .detach(|| repath::repath_bytes(data, &input.name, &rules, &registry))
         .map_err(crate::errors::to_py)?;
     match target {
         Some(t) => {
             if !(in_place && report.changes.is_empty()) {
-                py.detach(|| mayaio::io::write(&t, &bytes))
-                    .map_err(crate::errors::to_py)?;
+                t.write(py, &bytes)?;
             }
             Ok((json(&report)?, None))
         }

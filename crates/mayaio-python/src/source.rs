@@ -7,8 +7,10 @@
 //! binding takes its input through [`Source::from_py`]; every writer names its target
 //! through [`target`].
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -54,16 +56,33 @@ fn describe(obj: &Bound<'_, PyAny>) -> String {
 /// A path (`str`, `os.PathLike` of str or bytes) as a name or an OS path; None when
 /// `obj` is not a path.
 fn path_of(obj: &Bound<'_, PyAny>) -> PyResult<Option<Source>> {
-    let is_path = obj.cast::<PyString>().is_ok() || obj.hasattr("__fspath__")?;
-    if !is_path {
-        return Ok(None);
-    }
-    // os.fspath, then the file system encoding with surrogateescape (what open() does).
-    let path: PathBuf = obj.extract()?;
-    Ok(Some(match path.to_str() {
+    Ok(os_path(obj, false)?.map(|path| match path.to_str() {
         Some(s) => Source::Name(s.to_string()),
         None => Source::Path(path),
     }))
+}
+
+/// A path as `open()` takes it: `str`, `os.PathLike` (of str or bytes) and, when
+/// `bytes_are_paths` (outputs: there bytes cannot be content), `bytes`; names that are not
+/// UTF-8 kept byte for byte (`os.fsdecode`'s surrogateescape, encoded back). None when
+/// `obj` is not a path.
+fn os_path(obj: &Bound<'_, PyAny>, bytes_are_paths: bool) -> PyResult<Option<PathBuf>> {
+    let is_path = obj.cast::<PyString>().is_ok()
+        || obj.hasattr("__fspath__")?
+        || (bytes_are_paths && obj.cast::<PyBytes>().is_ok());
+    if !is_path {
+        return Ok(None);
+    }
+    let text = obj.py().import("os")?.call_method1("fsdecode", (obj,))?;
+    Ok(Some(text.extract()?))
+}
+
+/// The name of a file object (its `name` attribute, when it is a str), or `default`.
+fn file_object_name(obj: &Bound<'_, PyAny>, default: &str) -> String {
+    obj.getattr("name")
+        .ok()
+        .and_then(|n| n.extract::<String>().ok())
+        .unwrap_or_else(|| default.into())
 }
 
 impl Source {
@@ -92,11 +111,7 @@ impl Source {
                     "the file object's read() must return bytes: open the file in binary mode ('rb')",
                 )
             })?;
-            let name = obj
-                .getattr("name")
-                .ok()
-                .and_then(|n| n.extract::<String>().ok())
-                .unwrap_or_else(|| "<file>".into());
+            let name = file_object_name(obj, "<file>");
             return Ok(Source::Bytes {
                 bytes: bytes.unbind(),
                 name,
@@ -157,6 +172,204 @@ impl Source {
                 })
             }
         }
+    }
+}
+
+impl Source {
+    /// The input of a job function (audit, clean, deps, repath, diff, textconv,
+    /// requires, downgrade): a logical name stays a name the library opens itself;
+    /// content, and a file whose name is not UTF-8, are read here once and served under
+    /// their name by [`JobInput::opener`].
+    pub fn job(self, py: Python<'_>) -> PyResult<JobInput> {
+        Ok(match self {
+            Source::Name(n) => JobInput {
+                file: mayaio::io::file_path(&n).map(|_| Target::Name(n.clone())),
+                name: n,
+                content: None,
+            },
+            Source::Path(p) => {
+                let data = py.detach(|| opener().read_content_path(&p)).py_err()?;
+                JobInput {
+                    name: p.display().to_string(),
+                    content: Some(Arc::new(data.into_vec())),
+                    file: Some(Target::Path(p)),
+                }
+            }
+            Source::Bytes { bytes, name } => JobInput {
+                content: Some(Arc::new(bytes.as_bytes(py).to_vec())),
+                name,
+                file: None,
+            },
+        })
+    }
+}
+
+/// What a job function reads: see [`Source::job`].
+pub struct JobInput {
+    /// The name the library reads and reports show: the logical name, the lossy form of
+    /// a name that is not UTF-8, or a file object's name (`<bytes>`, `<file>`).
+    pub name: String,
+    /// The bytes, when they were read here (content, a name that is not UTF-8).
+    pub content: Option<Arc<Vec<u8>>>,
+    /// The input file itself, when there is one (what `in_place` replaces).
+    pub file: Option<Target>,
+}
+
+impl JobInput {
+    /// Converts a job function's input argument.
+    pub fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<JobInput> {
+        Source::from_py(obj)?.job(obj.py())
+    }
+
+    /// `o` serving this input's content under its name.
+    pub fn serve(&self, o: mayaio::io::Opener) -> mayaio::io::Opener {
+        match &self.content {
+            Some(bytes) => o.with_content(&self.name, bytes.clone()),
+            None => o,
+        }
+    }
+
+    /// The binding's [`opener`], serving this input's content.
+    pub fn opener(&self) -> mayaio::io::Opener {
+        self.serve(opener())
+    }
+
+    /// The path of the input file (None for content): where references and relative
+    /// paths resolve from.
+    pub fn path(&self) -> Option<&Path> {
+        match &self.file {
+            Some(Target::Name(n)) => Some(Path::new(n)),
+            Some(Target::Path(p)) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// The whole (decompressed) input.
+    pub fn data(&self, py: Python<'_>) -> PyResult<mayaio::io::Data> {
+        match &self.content {
+            Some(bytes) => Ok(mayaio::io::Data::Owned(bytes.to_vec())),
+            None => py.detach(|| opener().read(&self.name)).py_err(),
+        }
+    }
+}
+
+/// Where a job function writes: a logical name (`.gz` compresses), a path that is not
+/// UTF-8 (written as it is), or a binary file object (its `write()` gets the bytes).
+pub enum Target {
+    Name(String),
+    Path(PathBuf),
+    File { file: Py<PyAny>, name: String },
+}
+
+impl Target {
+    /// Converts an `output` argument: a path (str, bytes, os.PathLike) or an object with
+    /// `write()`.
+    pub fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Target> {
+        if let Some(p) = os_path(obj, true)? {
+            return Ok(match p.to_str() {
+                Some(s) => Target::Name(s.to_string()),
+                None => Target::Path(p),
+            });
+        }
+        if obj.hasattr("write")? {
+            return Ok(Target::File {
+                name: file_object_name(obj, "<file>"),
+                file: obj.clone().unbind(),
+            });
+        }
+        Err(PyTypeError::new_err(format!(
+            "the output must be a path (str, bytes or os.PathLike) or a binary file object \
+             with write(), not {}",
+            describe(obj)
+        )))
+    }
+
+    /// The name reports show (and that chooses a scene's form: `.ma` or `.mb`).
+    pub fn name(&self) -> String {
+        match self {
+            Target::Name(n) => n.clone(),
+            Target::Path(p) => p.display().to_string(),
+            Target::File { name, .. } => name.clone(),
+        }
+    }
+
+    /// True when this output is the file `input` reads (by device and inode).
+    fn is_file_of(&self, input: &JobInput) -> bool {
+        let mine = match self {
+            Target::Name(n) => mayaio::io::file_path(n),
+            Target::Path(p) => Some(p.clone()),
+            Target::File { .. } => None,
+        };
+        match (mine, input.path()) {
+            (Some(a), Some(b)) => mayaio::io::same_path(&a, b),
+            _ => false,
+        }
+    }
+
+    /// Writes through `write(w, name)`: a file atomically (mode kept, `.gz` names
+    /// compressed), or into the file object's `write()` once `write` succeeded.
+    pub fn write_with<F>(&self, py: Python<'_>, write: F) -> PyResult<()>
+    where
+        F: FnOnce(&mut dyn Write, &str) -> mayaio::Result<()> + Send,
+    {
+        let name = self.name();
+        let Target::File { file, .. } = self else {
+            return py
+                .detach(|| {
+                    let mut out = match self {
+                        Target::Path(p) => opener().create_path(p),
+                        _ => opener().create(&name),
+                    }?;
+                    write(&mut out, &name)?;
+                    out.commit()
+                })
+                .py_err();
+        };
+        let mut buf = Vec::new();
+        py.detach(|| write(&mut buf, &name)).py_err()?;
+        file.bind(py)
+            .call_method1("write", (PyBytes::new(py, &buf),))?;
+        Ok(())
+    }
+
+    /// Writes `bytes` (see [`Target::write_with`]).
+    pub fn write(&self, py: Python<'_>, bytes: &[u8]) -> PyResult<()> {
+        self.write_with(py, |w, name| {
+            w.write_all(bytes).map_err(|e| mayaio::Error::io(name, e))
+        })
+    }
+}
+
+/// The output of the write convention: None (report only), `output` (refused when it is
+/// the input file), or with `in_place` the input file itself (refused for content).
+pub fn output_of(
+    input: &JobInput,
+    output: Option<&Bound<'_, PyAny>>,
+    in_place: bool,
+) -> PyResult<Option<Target>> {
+    match (output, in_place) {
+        (Some(_), true) => Err(PyValueError::new_err(
+            "give output or in_place=True, not both",
+        )),
+        (Some(o), false) => {
+            let t = Target::from_py(o)?;
+            if t.is_file_of(input) {
+                return Err(PyValueError::new_err(format!(
+                    "output {} is the input file: use in_place=True to rewrite it",
+                    t.name()
+                )));
+            }
+            Ok(Some(t))
+        }
+        (None, true) => match &input.file {
+            Some(Target::Name(n)) => Ok(Some(Target::Name(n.clone()))),
+            Some(Target::Path(p)) => Ok(Some(Target::Path(p.clone()))),
+            _ => Err(PyValueError::new_err(format!(
+                "in_place=True rewrites a file: {} is content (bytes or a file object); give output=",
+                input.name
+            ))),
+        },
+        (None, false) => Ok(None),
     }
 }
 

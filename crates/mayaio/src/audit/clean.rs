@@ -445,6 +445,20 @@ pub fn approved_hashes(text: &str) -> Result<Vec<String>> {
     Ok(out)
 }
 
+/// Refuses content whose SHA-256 is not one of `approved` (the hashes of an earlier
+/// report: [`approved_hashes`]); None approves anything.
+pub fn check_approved(data: &[u8], name: &str, approved: Option<&[String]>) -> Result<()> {
+    if let Some(hashes) = approved {
+        let h = super::sha256_hex(data);
+        if !hashes.contains(&h) {
+            return Err(Error::Invalid(format!(
+                "{name}: its SHA-256 {h} is not in the approved report (changed since?)"
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Cleans a file on disk as `clean` says: report only by default.
 pub fn clean_file(path: &str, options: &Options, clean: &CleanOptions) -> Result<CleanReport> {
     let p = Path::new(path);
@@ -455,14 +469,7 @@ pub fn clean_file(path: &str, options: &Options, clean: &CleanOptions) -> Result
         )));
     }
     let data = std::fs::read(p).map_err(|e| Error::io(path, e))?;
-    if let Some(hashes) = &clean.approved {
-        let h = super::sha256_hex(&data);
-        if !hashes.contains(&h) {
-            return Err(Error::Invalid(format!(
-                "{path}: its SHA-256 {h} is not in the approved report (changed since?)"
-            )));
-        }
-    }
+    check_approved(&data, path, clean.approved.as_deref())?;
     let (out, mut report) = clean_bytes(&data, path, options, clean.neutralize)?;
     let Some(out) = out else {
         return Ok(report);

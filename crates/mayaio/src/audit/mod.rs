@@ -232,11 +232,28 @@ pub fn audit_scene(scene: &crate::scene::Scene, options: &Options) -> crate::Res
     );
     if options.follow_references {
         if let Some(p) = scene.path() {
-            let mut ancestry = vec![p.to_path_buf()];
-            follow(&mut report, p, options, &mut ancestry);
+            follow_from(&mut report, p, options);
         }
     }
     Ok(report)
+}
+
+/// Audits the content of the file at `path`, read already (a file name that is not
+/// UTF-8, read by the Python binding): [`audit_bytes`], then references followed relative
+/// to `path` as `options` say, as [`audit_path`] follows them.
+pub fn audit_bytes_at(data: &[u8], path: &Path, options: &Options) -> crate::Result<FileReport> {
+    let mut report = audit_bytes(data, &path.display().to_string(), options)?;
+    if options.follow_references {
+        let me = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        follow_from(&mut report, &me, options);
+    }
+    Ok(report)
+}
+
+/// Follows the references of a top-level file (its own path the only ancestor).
+fn follow_from(report: &mut FileReport, me: &Path, options: &Options) {
+    let mut ancestry = vec![me.to_path_buf()];
+    follow(report, me, options, &mut ancestry);
 }
 
 /// A `.mel` / `.py` file as one surface.

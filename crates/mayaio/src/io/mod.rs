@@ -46,7 +46,7 @@ pub(crate) use opener::Stream;
 pub use opener::{Data, Opener};
 pub use output::Output;
 pub use search_path::SearchPath;
-pub use stamp::{ensure_in_place, ensure_not_input, same_file};
+pub use stamp::{ensure_in_place, ensure_not_input, file_path, same_file, same_path};
 pub use temp::{cleanup_on_signals, set_warning_handler, stale_temp_files};
 
 /// Reads a whole source with default (safe) options: paths, `-`, `fd:N`, `mmap:`, `.Z`/`.gz`.

@@ -75,8 +75,8 @@ pub struct Opener {
     mmap_threshold: u64,
     limits: Limits,
     force: bool,
-    /// One name served from bytes already read (see [`Opener::with_content`]).
-    content: Option<(String, std::sync::Arc<Vec<u8>>)>,
+    /// Names served from bytes already read (see [`Opener::with_content`]).
+    content: Vec<(String, std::sync::Arc<Vec<u8>>)>,
 }
 
 impl Default for Opener {
@@ -89,7 +89,7 @@ impl Default for Opener {
             mmap_threshold: 1 << 20,
             limits: Limits::default(),
             force: false,
-            content: None,
+            content: Vec::new(),
         }
     }
 }
@@ -146,16 +146,16 @@ impl Opener {
 
     /// Serves `name` from `bytes` (its decompressed content) instead of reading its
     /// source again: an input read once ([`crate::detect::sniff`]) handed on, so standard
-    /// input and pipes are never read twice.
+    /// input and pipes are never read twice. Each call adds a name (a name given again
+    /// is served from the latest bytes).
     pub fn with_content(mut self, name: &str, bytes: std::sync::Arc<Vec<u8>>) -> Self {
-        self.content = Some((name.to_string(), bytes));
+        self.content.retain(|(n, _)| n != name);
+        self.content.push((name.to_string(), bytes));
         self
     }
 
     fn content_of(&self, name: &str) -> Option<&std::sync::Arc<Vec<u8>>> {
-        self.content
-            .as_ref()
-            .and_then(|(n, b)| (n == name).then_some(b))
+        self.content.iter().find(|(n, _)| n == name).map(|(_, b)| b)
     }
 
     pub fn get_limits(&self) -> Limits {
@@ -467,7 +467,16 @@ impl Opener {
 
     /// Creates an output. Paths are written atomically; `.gz` / `.Z` names are compressed.
     pub fn create(&self, name: &str) -> crate::Result<Output> {
-        let logical = LogicalName::parse(name)?;
+        self.create_logical(LogicalName::parse(name)?)
+    }
+
+    /// Creates an output at a path, whatever its bytes (a name that is not UTF-8 is
+    /// written as it is, never read as a logical name): [`Opener::create`] for a path.
+    pub fn create_path(&self, path: &Path) -> crate::Result<Output> {
+        self.create_logical(LogicalName::Path(path.to_path_buf()))
+    }
+
+    fn create_logical(&self, logical: LogicalName) -> crate::Result<Output> {
         let display = logical.to_string();
         match &logical {
             LogicalName::Pipe(_) => self.check_exec(&display)?,

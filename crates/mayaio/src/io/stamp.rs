@@ -83,16 +83,25 @@ pub(crate) fn recall(path: &Path) -> Option<Stamp> {
 /// so `./x.ma`, `x.ma`, a symlink to it and a hard link all match; `-` and commands never
 /// do).
 pub fn same_file(a: &str, b: &str) -> bool {
-    fn path_of(name: &str) -> Option<PathBuf> {
-        match LogicalName::parse(name).ok()? {
-            LogicalName::Path(p) | LogicalName::Mmap(p) => Some(p),
-            _ => None,
-        }
-    }
-    match (path_of(a), path_of(b)) {
-        (Some(x), Some(y)) => same_file::is_same_file(x, y).unwrap_or(false),
+    match (file_path(a), file_path(b)) {
+        (Some(x), Some(y)) => same_path(&x, &y),
         _ => false,
     }
+}
+
+/// The file a logical name names (a path, `mmap:path`); None for `-`, descriptors,
+/// commands and remote names.
+pub fn file_path(name: &str) -> Option<PathBuf> {
+    match LogicalName::parse(name).ok()? {
+        LogicalName::Path(p) | LogicalName::Mmap(p) => Some(p),
+        _ => None,
+    }
+}
+
+/// True when the paths `a` and `b` are the same existing file (device and inode), for
+/// names that are not UTF-8 as for any other.
+pub fn same_path(a: &Path, b: &Path) -> bool {
+    same_file::is_same_file(a, b).unwrap_or(false)
 }
 
 /// Refuses to write `output` when it is the file `input` (by device and inode): a command
