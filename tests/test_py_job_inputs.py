@@ -2,14 +2,17 @@
 their inputs as every reader does (one conversion, crates/mayaio-python/src/source.rs): a
 path, a name that is not UTF-8 (surrogate-escaped str, or an os.PathLike giving bytes),
 and a binary file object, with the same result from each; and they write the same bytes
-to a path, a name that is not UTF-8 and a binary file object."""
+to a path, a name that is not UTF-8 and a binary file object. `mayaio.read` reads a
+stream once."""
 
 from __future__ import annotations
 
 import dataclasses
 import io
 import os
+import shutil
 import sys
+import threading
 from pathlib import Path
 from typing import Any, Callable
 
@@ -239,3 +242,56 @@ def test_write_convention_with_content(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="input file"):
         mayaio.requires(src, remove=["stereoCamera"], output=str(src))
     assert src.read_bytes() == DATA
+
+
+SMALL = b'//Maya ASCII 2024 scene\nrequires maya "2024";\ncreateNode transform -n "p";\n'
+
+
+def _piped(data: bytes) -> tuple[int, threading.Thread]:
+    """The read end of a pipe that a thread fills with `data` (then closes)."""
+    r, w = os.pipe()
+
+    def feed() -> None:
+        with os.fdopen(w, "wb") as f:
+            f.write(data)
+
+    t = threading.Thread(target=feed)
+    t.start()
+    return r, t
+
+
+@posix_only
+def test_read_takes_a_pipe_once() -> None:
+    """`fd:N` of a pipe: the sniffing read and the reader's read are one read (a second
+    read of the pipe would get nothing)."""
+    r, t = _piped(SMALL)
+    try:
+        scene = mayaio.read(f"fd:{r}")
+    finally:
+        t.join()
+        os.close(r)
+    assert [n.name for n in scene.nodes() if n.name == "p"] == ["p"]
+
+
+@posix_only
+def test_read_takes_a_non_seekable_file_object_once() -> None:
+    r, t = _piped(SMALL)
+    with os.fdopen(r, "rb") as f:
+        scene = mayaio.read(f)
+        t.join()
+        assert f.read() == b""  # consumed, once
+    assert "p" in [n.name for n in scene.nodes()]
+
+
+@pytest.mark.skipif(shutil.which("sh") is None, reason="needs sh")
+def test_read_runs_a_pipe_command_once(tmp_path: Path) -> None:
+    scene_file = tmp_path / "s.ma"
+    scene_file.write_bytes(SMALL)
+    runs = tmp_path / "runs"
+    mayaio.set_io_options(allow_exec=True)
+    try:
+        scene = mayaio.read(f"pipe:echo run >> '{runs}'; cat '{scene_file}'")
+    finally:
+        mayaio.set_io_options(allow_exec=False)
+    assert "p" in [n.name for n in scene.nodes()]
+    assert runs.read_text().splitlines() == ["run"]  # the command ran once

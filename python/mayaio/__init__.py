@@ -13,6 +13,7 @@ aliases of :class:`Diagnostic`, kept for one release.
 
 from __future__ import annotations
 
+import io
 import os
 from typing import Any, Callable, Union
 
@@ -62,7 +63,13 @@ def read(path: Source) -> Any:
     """
     if hasattr(path, "read"):
         path = path.read()  # a binary file object: read once, detect and parse the bytes
-    kind = _native.detect_kind(path)
+    # A stream (``pipe:``, ``-``, ``fd:N``, a FIFO) comes back read whole, by the same one
+    # read that told its kind: the reader gets those bytes, under the stream's name.
+    kind, streamed = _native.sniff_kind(path)
+    if streamed is not None:
+        named = io.BytesIO(streamed)
+        named.name = os.fspath(path) if isinstance(path, (str, os.PathLike)) else "<stream>"
+        path = named
     readers: dict[str, Callable[[Any], Any]] = {
         "maya-ascii": scene.read,
         "iff": iff.read,

@@ -168,6 +168,12 @@ impl Sniffed {
         &self.name
     }
 
+    /// A regular file: reading it again by name gives the same bytes (a stream, a pipe
+    /// or a device does not: hand on [`Sniffed::into_data`] instead).
+    pub fn is_regular(&self) -> bool {
+        self.regular
+    }
+
     /// The bytes read (decompressed; at most [`SNIFF_LEN`], fewer when the input is
     /// shorter).
     pub fn head(&self) -> &[u8] {
