@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::anim::atom::{AtomFile, AttrData};
 use crate::anim::curve::TangentSources;
-use crate::anim::file::{AnimFile, CurveUnits, Header};
+use crate::anim::file::{AnimFile, CurveUnits, Entry, Header};
 use crate::units::Units;
 
 /// The units of a curve's input, output and tangent angles, by name.
@@ -295,15 +295,13 @@ impl EvalReport {
     }
 }
 
-/// An entry of an exported clipboard.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+/// An entry of an exported clipboard: its channel, the entry's place (node, attribute,
+/// row, child, attr: [`Entry`]'s own fields, flattened), its key count.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ExportEntry {
     pub channel: String,
-    pub node: Option<String>,
-    pub attribute: Option<String>,
-    pub row: u32,
-    pub child: u32,
-    pub attr: u32,
+    #[serde(flatten)]
+    pub entry: Entry,
     /// Keys of the curve (None for a placeholder).
     pub keys: Option<usize>,
     pub placeholder: bool,
@@ -343,11 +341,7 @@ impl ExportReport {
                 .iter()
                 .map(|e| ExportEntry {
                     channel: e.channel(),
-                    node: e.node.clone(),
-                    attribute: e.attribute.clone(),
-                    row: e.row,
-                    child: e.child,
-                    attr: e.attr,
+                    entry: e.clone(),
                     keys: e.curve.as_ref().map(|c| c.curve.len()),
                     placeholder: e.is_placeholder(),
                 })
@@ -425,5 +419,35 @@ impl ImportSummary {
                 })
                 .collect(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The export report's JSON, byte for byte as before [`ExportEntry`] flattened
+    /// [`Entry`]: channel, node, attribute, row, child, attr, keys, placeholder.
+    #[test]
+    fn export_entries_keep_their_json() {
+        let text = b"animVersion 1.1;\nmayaVersion 2024;\ntimeUnit film;\nlinearUnit cm;\n\
+            angularUnit deg;\nstartTime 1;\nendTime 2;\n\
+            anim translate.translateY translateY ball 0 1 2;\nanimData {\n  input time;\n\
+            output linear;\n  weighted 0;\n  preInfinity constant;\n  postInfinity constant;\n\
+            keys {\n    1 0 linear linear 1 1 0;\n    2 5 linear linear 1 1 0;\n  }\n}\n\
+            anim lamp 1 0 0;\n";
+        let (file, _) =
+            crate::anim::file::read::read_bytes(text, &Default::default()).expect("parses");
+        let report = ExportReport::of("s.ma", "o.anim", &file, &["c1".into()], "why");
+        let json = serde_json::to_string(&report).expect("serialises");
+        assert_eq!(
+            json,
+            "{\"scene\":\"s.ma\",\"output\":\"o.anim\",\"entries\":[\
+             {\"channel\":\"ball.translateY\",\"node\":\"ball\",\"attribute\":\"translate.translateY\",\
+             \"row\":0,\"child\":1,\"attr\":2,\"keys\":2,\"placeholder\":false},\
+             {\"channel\":\"lamp\",\"node\":\"lamp\",\"attribute\":null,\
+             \"row\":1,\"child\":0,\"attr\":0,\"keys\":null,\"placeholder\":true}],\
+             \"skipped\":[{\"curve\":\"c1\",\"reason\":\"why\"}]}"
+        );
     }
 }

@@ -234,22 +234,29 @@ impl CurveUnits {
 
 /// One clipboard item: `anim` line plus, unless it is a placeholder, its curve.
 /// (Equality ignores [`Entry::line`], which only says where it was read.)
-#[derive(Debug, Clone)]
+///
+/// It serialises as its place on the clipboard (`node`, `attribute`, `row`, `child`,
+/// `attr`), the fields reports show for it ([`crate::report::anim::ExportEntry`] flattens
+/// it); the whole entry, curve included, is the JSON of [`crate::anim::json`].
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct Entry {
+    /// The node name, when the line names it (always, for placeholders).
+    pub node: Option<String>,
     /// The full attribute name (`rotate.rotateX`); `None` for an unconnected curve or a
     /// placeholder.
     pub attribute: Option<String>,
     /// The leaf attribute name (`rotateX`), when the line names it.
+    #[serde(skip)]
     pub leaf: Option<String>,
-    /// The node name, when the line names it (always, for placeholders).
-    pub node: Option<String>,
     /// Clipboard addressing: row (object), child (hierarchy depth), attr (attribute index).
     pub row: u32,
     pub child: u32,
     pub attr: u32,
     /// `None` for a placeholder object.
+    #[serde(skip)]
     pub curve: Option<FileCurve>,
     /// Line of the `anim` statement in the file it came from (0 when built in memory).
+    #[serde(skip)]
     pub line: u32,
 }
 
