@@ -465,14 +465,7 @@ impl RequiresReport {
             if !p.data_types.is_empty() {
                 out.push_str(&format!("  data types: {}\n", p.data_types.join(", ")));
             }
-            for n in &p.nodes {
-                out.push_str(&format!(
-                    "  {} ({}, {})\n",
-                    n.node,
-                    n.type_name.as_deref().unwrap_or("?"),
-                    n.via
-                ));
-            }
+            push_users(&mut out, &p.nodes);
         }
         for l in &self.leftovers {
             out.push_str(&format!(
@@ -480,15 +473,20 @@ impl RequiresReport {
                 l.plugin,
                 l.nodes.len()
             ));
-            for n in &l.nodes {
-                out.push_str(&format!(
-                    "  {} ({}, {})\n",
-                    n.node,
-                    n.type_name.as_deref().unwrap_or("?"),
-                    n.via
-                ));
-            }
+            push_users(&mut out, &l.nodes);
         }
         out
+    }
+}
+
+/// One line a node that uses a plug-in: `  node (type, why)`.
+fn push_users(out: &mut String, nodes: &[UserNode]) {
+    for n in nodes {
+        out.push_str(&format!(
+            "  {} ({}, {})\n",
+            n.node,
+            n.type_name.as_deref().unwrap_or("?"),
+            n.via
+        ));
     }
 }
