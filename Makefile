@@ -33,7 +33,7 @@ lint: develop
 	RUSTDOCFLAGS=-Dwarnings cargo doc --workspace --no-deps --quiet
 	$(VENV)/bin/ruff check python tests benches examples tools
 	$(VENV)/bin/ruff format --check python tests benches examples tools
-	$(VENV)/bin/mypy python/mayaio tests/test_py_inputs.py
+	$(VENV)/bin/mypy python/mayaio tests/test_py_inputs.py tests/test_py_job_inputs.py
 	$(VENV)/bin/python -m mypy.stubtest mayaio --allowlist python/stubtest-allowlist.txt
 
 rust-test:

@@ -78,7 +78,7 @@ def _inputs(tmp_path: Path, data: bytes) -> dict[str, Callable[[], Any]]:
         "str": lambda: str(plain),
         "PathLike": lambda: plain,
         "BytesIO": lambda: io.BytesIO(data),
-        "open-rb": lambda: open(plain, "rb"),
+        "open-rb": lambda: open(plain, "rb"),  # noqa: SIM115 (closed by the caller)
     }
     if sys.platform != "win32":
         raw = _write_odd(tmp_path, "a.ma", data)

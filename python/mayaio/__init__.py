@@ -68,7 +68,7 @@ def read(path: Source) -> Any:
     kind, streamed = _native.sniff_kind(path)
     if streamed is not None:
         named = io.BytesIO(streamed)
-        named.name = os.fspath(path) if isinstance(path, (str, os.PathLike)) else "<stream>"
+        named.name = os.fsdecode(path) if isinstance(path, (str, os.PathLike)) else "<stream>"
         path = named
     readers: dict[str, Callable[[Any], Any]] = {
         "maya-ascii": scene.read,
@@ -81,7 +81,7 @@ def read(path: Source) -> Any:
     }
     reader = readers.get(kind)
     if reader is None:
-        shown = os.fspath(path) if isinstance(path, (str, os.PathLike)) else "<bytes>"
+        shown = os.fsdecode(path) if isinstance(path, (str, os.PathLike)) else "<bytes>"
         raise FormatError(f"{shown}: no reader for files of kind '{kind}'")
     return reader(path)
 

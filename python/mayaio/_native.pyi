@@ -81,7 +81,7 @@ def run_cli(args: list[str]) -> int: ...
 
 # --- iff -------------------------------------------------------------------------------
 # What every reader takes (see mayaio._types.Source); targets are names only.
-_Source = Union[str, os.PathLike[str], bytes, bytearray, memoryview, IO[bytes]]
+_Source = Union[str, os.PathLike[str], os.PathLike[bytes], bytes, bytearray, memoryview, IO[bytes]]
 _Path = Union[str, os.PathLike[str]]
 _Output = Union[str, os.PathLike[str], os.PathLike[bytes], bytes, IO[bytes]]
 

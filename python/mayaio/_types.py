@@ -11,10 +11,12 @@ from typing import IO, Literal, Union
 #: plain files.
 PathLike = Union[str, "os.PathLike[str]"]
 
-#: What every reader takes: a file name (:data:`PathLike`), the file's content
-#: (``bytes``, ``bytearray``, ``memoryview``) or a binary file object (``io.BytesIO``,
-#: ``open(path, "rb")``; read to its end).
-Source = Union[str, "os.PathLike[str]", bytes, bytearray, memoryview, IO[bytes]]
+#: What every reader takes: a file name (:data:`PathLike`, or an ``os.PathLike`` whose
+#: path is bytes), the file's content (``bytes``, ``bytearray``, ``memoryview``) or a
+#: binary file object (``io.BytesIO``, ``open(path, "rb")``; read to its end).
+Source = Union[
+    str, "os.PathLike[str]", "os.PathLike[bytes]", bytes, bytearray, memoryview, IO[bytes]
+]
 
 #: Where a job function (``requires``, ``downgrade``, ``clean``, ``repath``) writes: a
 #: path (``str``, ``os.PathLike``, or ``bytes`` naming a file, as ``open()`` takes them) or

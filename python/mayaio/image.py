@@ -483,7 +483,7 @@ def preview(
     if dst is None:
         if not isinstance(src, (str, os.PathLike)):
             raise TypeError("preview of content (bytes, a file object) needs dst")
-        dst = Path(src).stem + ".preview.png"
+        dst = Path(os.fsdecode(src)).stem + ".preview.png"
     out = Path(dst)
     _native.image_preview(src, out, depth_range)
     return out

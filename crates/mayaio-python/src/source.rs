@@ -365,7 +365,7 @@ pub fn output_of(
             Some(Target::Name(n)) => Ok(Some(Target::Name(n.clone()))),
             Some(Target::Path(p)) => Ok(Some(Target::Path(p.clone()))),
             _ => Err(PyValueError::new_err(format!(
-                "in_place=True rewrites a file: {} is content (bytes or a file object); give output=",
+                "in_place=True rewrites a file: {} is not one (content, a file object or a stream); give output=",
                 input.name
             ))),
         },
