@@ -28,6 +28,7 @@ pub mod attr_def;
 pub mod convert;
 pub mod edit;
 pub mod file;
+pub mod geometry;
 pub mod header_edit;
 pub mod layer;
 pub mod refs;

@@ -22,7 +22,8 @@
 //! | `CMPD` | the numeric leaves of a compound element, f64 each |
 //! | `ATAL` | u32 count, then alias NUL plug NUL pairs (`attributeAlias`) |
 //! | `ATTR` | a dynamic attribute definition (`addAttr`): kept, decoded by [`crate::binary`] later |
-//! | `MESH` `NRBC` `NRBS` `CMP#` `SECR` `PRNT`, plug-in data ids | kept as opaque bytes |
+//! | `NRBC` `CMP#` | nurbsCurve, componentList: see [`super::geometry`] |
+//! | `MESH` `NRBS` `SECR` `PRNT`, plug-in data ids, unconfirmed geometry variants | kept as opaque bytes |
 
 use crate::ascii::value::{AttributeAlias, EnumValue, Numeric, NumericKind, Opaque, Text, Value};
 use crate::error::{Error, Result};
@@ -112,14 +113,14 @@ impl<'a> ValueContext<'a> {
 }
 
 /// A bounded big-endian reader over a payload; every failure names the payload offset.
-struct Reader<'a> {
-    data: &'a [u8],
-    pos: usize,
-    base: u64,
+pub(super) struct Reader<'a> {
+    pub(super) data: &'a [u8],
+    pub(super) pos: usize,
+    pub(super) base: u64,
 }
 
 impl<'a> Reader<'a> {
-    fn err(&self, expected: &str) -> Error {
+    pub(super) fn err(&self, expected: &str) -> Error {
         Error::format(
             self.base + self.pos as u64,
             expected.to_string(),
@@ -127,7 +128,7 @@ impl<'a> Reader<'a> {
         )
     }
 
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8]> {
+    pub(super) fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8]> {
         let end = self
             .pos
             .checked_add(n)
@@ -146,14 +147,14 @@ impl<'a> Reader<'a> {
         self.u32()
     }
 
-    fn u32(&mut self) -> Result<u32> {
+    pub(super) fn u32(&mut self) -> Result<u32> {
         let b = self.take(4, "a 32-bit count")?;
         Ok(u32::from_be_bytes([b[0], b[1], b[2], b[3]]))
     }
 
     /// A count of items of `item` bytes each, checked against the bytes present so that
     /// nothing is allocated for elements that are not there.
-    fn count(&mut self, item: usize, what: &str) -> Result<usize> {
+    pub(super) fn count(&mut self, item: usize, what: &str) -> Result<usize> {
         let at = self.pos;
         let n = self.u32_or_empty()? as usize;
         let left = self.data.len() - self.pos;
@@ -183,7 +184,7 @@ impl<'a> Reader<'a> {
     }
 }
 
-fn f64s(b: &[u8]) -> Vec<f64> {
+pub(super) fn f64s(b: &[u8]) -> Vec<f64> {
     b.chunks_exact(8)
         .map(|c| f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
         .collect()
@@ -351,10 +352,13 @@ pub fn decode_as(
             }
             Value::AttributeAlias(alias(pairs))
         }
-        ChunkKind::Definition | ChunkKind::Opaque => Value::Opaque(Box::new(Opaque {
-            type_name: data_type_name(chunk.tag),
-            raw: r.rest().to_vec(),
-        })),
+        ChunkKind::Definition | ChunkKind::Opaque => match super::geometry::decode(chunk)? {
+            Some(v) => v,
+            None => Value::Opaque(Box::new(Opaque {
+                type_name: data_type_name(chunk.tag),
+                raw: r.rest().to_vec(),
+            })),
+        },
     }))
 }
 
