@@ -292,6 +292,23 @@ fn plug_node(plug: &[u8]) -> &[u8] {
     }
 }
 
+/// Whether a value holds more than blanks once unescaped. A string whose first non-blank
+/// byte is not an escape answers at once (a script's code is not unescaped just for this).
+fn has_text(value: &super::parse::Arg<'_>) -> bool {
+    if value.kind == super::parse::ArgKind::String {
+        let inner = value
+            .raw
+            .get(1..value.raw.len().saturating_sub(1))
+            .unwrap_or_default();
+        match inner.iter().find(|b| !b.is_ascii_whitespace()) {
+            None => return false,
+            Some(&b) if b != b'\\' => return true,
+            Some(_) => {}
+        }
+    }
+    !value.bytes().trim_ascii().is_empty()
+}
+
 /// Positional arguments the checks look at, per command: setAttr needs its plug and first
 /// value (the rest are only counted, at scan speed); the others are small statements whose
 /// arguments are all names.
@@ -304,6 +321,9 @@ fn kept_arguments(command: Command) -> usize {
 
 /// A statement parsed for the checks (see [`kept_arguments`]), and its positional count.
 type CheckParse<'d> = crate::Result<(Parsed<'d>, usize)>;
+
+/// A [`CheckParse`] as the checks read it (borrowed, possibly from a reused scratch).
+type CheckParseRef<'p, 'd> = Result<(&'p Parsed<'d>, usize), &'p crate::Error>;
 
 fn parse_for_check<'d>(s: &Statement<'d>) -> CheckParse<'d> {
     s.parse_capped(kept_arguments(s.command()))
@@ -385,7 +405,7 @@ impl<'d> Checker<'d> {
         }
     }
 
-    fn statement(&mut self, s: Statement<'d>, parse: CheckParse<'d>) {
+    fn statement(&mut self, s: Statement<'d>, parse: CheckParseRef<'_, 'd>) {
         let command = s.command();
         if !s.is_complete() {
             return; // already reported as a broken end of input
@@ -393,7 +413,7 @@ impl<'d> Checker<'d> {
         let (parsed, positional) = match parse {
             Ok(p) => p,
             Err(e) => {
-                let (location, message) = match &e {
+                let (location, message) = match e {
                     crate::Error::Format(f) => (
                         f.location.clone(),
                         format!("expected {}, found {}", f.expected, f.found),
@@ -527,7 +547,7 @@ impl<'d> Checker<'d> {
             }
             Command::SetAttr | Command::AddAttr => {
                 if command == Command::SetAttr {
-                    self.script_attr(&parsed);
+                    self.script_attr(parsed);
                 }
                 let target = if command == Command::SetAttr {
                     arg(0)
@@ -536,7 +556,7 @@ impl<'d> Checker<'d> {
                 };
                 if command == Command::SetAttr {
                     if let Some(t) = &target {
-                        self.array_size(&s, &parsed, t, positional);
+                        self.array_size(&s, parsed, t, positional);
                     }
                 }
                 match target {
@@ -595,8 +615,8 @@ impl<'d> Checker<'d> {
         match attr.bytes().as_ref() {
             b".st" | b".scriptType" => script.timing = number().unwrap_or(script.timing),
             b".stp" | b".sourceType" => script.language = number().unwrap_or(script.language),
-            b".b" | b".before" => script.before = !value.bytes().trim_ascii().is_empty(),
-            b".a" | b".after" => script.after = !value.bytes().trim_ascii().is_empty(),
+            b".b" | b".before" => script.before = has_text(value),
+            b".a" | b".after" => script.after = has_text(value),
             _ => {}
         }
     }
@@ -660,7 +680,7 @@ impl<'d> Checker<'d> {
             let ((), parses) = rayon::join(
                 || {
                     for (s, parse) in pending.drain(..) {
-                        self.statement(s, parse);
+                        self.statement(s, parse.as_ref().map(|(p, n)| (p, *n)));
                     }
                 },
                 || {
@@ -693,8 +713,12 @@ pub fn check(doc: &Document) -> CheckReport {
         doc,
         problems: doc.problems().to_vec(),
         limit: 1000,
-        created: FxHashSet::default(),
-        dag: FxHashMap::default(),
+        // Sized once from the scan's node statements (no rehash while checking).
+        created: FxHashSet::with_capacity_and_hasher(
+            doc.node_statement_count(),
+            Default::default(),
+        ),
+        dag: FxHashMap::with_capacity_and_hasher(doc.node_statement_count(), Default::default()),
         namespaces: Vec::new(),
         prefixes: Vec::new(),
         open_reference: false,
@@ -728,9 +752,13 @@ pub fn check(doc: &Document) -> CheckReport {
     if rayon::current_num_threads() > 1 && doc.len() >= PARALLEL_FROM {
         checker.parallel(doc);
     } else {
+        // One parse reused for every statement: no allocation per statement.
+        let mut scratch = Parsed::empty(&[]);
         for s in doc.statements() {
-            let parse = parse_for_check(&s);
-            checker.statement(s, parse);
+            let parse = s
+                .parse_capped_into(kept_arguments(s.command()), &mut scratch)
+                .map(|n| (&scratch, n));
+            checker.statement(s, parse.as_ref().map(|&(p, n)| (p, n)));
         }
     }
     for d in std::mem::take(&mut checker.scripts)
