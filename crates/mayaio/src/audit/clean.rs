@@ -2,7 +2,9 @@
 //! by the family strings their code holds), with everything that refers to them (the scene
 //! edits' own referrer walk: [`crate::scene::Scene::delete_node`] for `.ma`, the binary
 //! layer's [`crate::binary::edit::Edits::delete_node`] for `.mb`), or `neutralize`
-//! (scriptType 0, empty before / after). Maya's own configuration nodes are never deleted.
+//! (scriptType 0, empty before / after). Maya's own configuration nodes are never deleted:
+//! the injected statements are cut out of their scripts ([`excise_script`], one rule for
+//! `.ma` and `.mb`).
 //! The result is re-parsed and re-audited before anything is written; every byte outside
 //! the removed statements stays the same.
 
@@ -113,18 +115,13 @@ pub fn clean_bytes(
         notes: Vec::new(),
     };
     let format = Format::detect(name, data).unwrap_or(Format::Ma);
-    if !report.kept.is_empty() && format != Format::Ma {
-        report.notes.push(format!(
-            "Maya's own configuration node(s) {} hold family strings: kept, review them",
-            report.kept.join(", ")
-        ));
-    }
-    if nodes.is_empty() && (report.kept.is_empty() || format != Format::Ma) {
+    let scene = matches!(format, Format::Ma | Format::Mb);
+    if nodes.is_empty() && (report.kept.is_empty() || !scene) {
         return Ok((None, report));
     }
     let out = match (format, neutralize) {
         (Format::Ma, _) if nodes.is_empty() => data.to_vec(),
-        (Format::Mb, _) => clean_mb(data, &nodes, neutralize, &mut report)?,
+        (Format::Mb, _) => clean_mb(data, &nodes, &options.rules, neutralize, &mut report)?,
         (Format::Ma, false) => clean_ma(data, &nodes, &mut report)?,
         (Format::Ma, true) => neutralize_ma(data, &nodes, &mut report)?,
         _ => {
@@ -222,12 +219,105 @@ fn remove_blocks(bytes: &[u8], nodes: &[String], report: &mut CleanReport) -> Re
     Ok(out)
 }
 
-/// Takes the injected statements out of the scripts (`.b`, `.a`) of Maya's own
-/// configuration nodes, keeping Maya's configuration: the script is split into MEL
-/// statements with the `.ma` statement scanner (strings, comments and braces as MEL reads
-/// them), and a statement goes when its code (as written, folded, or one level decoded)
-/// holds a family string or a strong sink. The setAttr is rewritten with what is left;
-/// each removal is listed in `excised`.
+/// What to cut out of the script of one of Maya's own configuration nodes — the one rule
+/// for `.ma` and `.mb`: the script (`code`, as Maya reads it: the string value, unescaped)
+/// is split into MEL statements with the `.ma` statement scanner (strings, comments and
+/// braces as MEL reads them), and a statement goes when its code (as written, folded, or
+/// one level decoded) holds a family string or a strong sink. Returns what is left (`None`:
+/// nothing to cut); each cut is pushed to `excised`.
+pub fn excise_script(
+    code: &[u8],
+    node: &str,
+    attr: &str,
+    pack: &super::RulePack,
+    excised: &mut Vec<Excision>,
+) -> Option<Vec<u8>> {
+    use crate::ascii::scan::{self, Scan};
+    let injected = |text: &[u8]| {
+        let mut hits = super::rules::Hits::default();
+        super::classify::analyse(text, pack, &mut hits);
+        hits.family_strings().next().is_some()
+            || hits
+                .sinks()
+                .any(|i| pack.sinks.get(i).is_some_and(|k| k.dangerous() && k.strong))
+    };
+    let mut cuts: Vec<(usize, usize)> = Vec::new();
+    let mut pos = 0usize;
+    loop {
+        match scan::next(code, pos, true) {
+            Scan::Statement { start, end, .. } => {
+                if injected(&code[start..end]) {
+                    cuts.push((start, end));
+                }
+                pos = end;
+            }
+            Scan::Broken { start, .. } => {
+                // Trailing code without its ';' (MEL runs it all the same).
+                if injected(&code[start..]) {
+                    cuts.push((start, code.len()));
+                }
+                break;
+            }
+            Scan::End | Scan::NeedMore { .. } => break,
+        }
+    }
+    if cuts.is_empty() {
+        return None;
+    }
+    let mut left = Vec::with_capacity(code.len());
+    let mut copied = 0usize;
+    for (start, end) in cuts {
+        left.extend_from_slice(&code[copied..start]);
+        copied = end;
+        excised.push(Excision {
+            node: node.to_string(),
+            attribute: attr.to_string(),
+            start,
+            end,
+            statement: super::surfaces::excerpt(&code[start..end], 0, 160),
+        });
+    }
+    left.extend_from_slice(&code[copied..]);
+    Some(left)
+}
+
+/// The `.b` / `.a` of a script node's plug as a `.mb` writes it (`b`, `before`, ...).
+fn script_attr(plug: &[u8]) -> Option<&'static str> {
+    match plug.strip_prefix(b".").unwrap_or(plug) {
+        b"b" | b"before" => Some("b"),
+        b"a" | b"after" => Some("a"),
+        _ => None,
+    }
+}
+
+/// The notes on the configuration nodes after [`excise_script`] ran on them: how many
+/// statements went, and which kept nodes still hold family strings nothing was cut from.
+fn note_excised(report: &mut CleanReport) {
+    if !report.excised.is_empty() {
+        report.notes.push(format!(
+            "{} injected statement(s) removed from Maya's own configuration node(s) {} (the nodes stay)",
+            report.excised.len(),
+            report.kept.join(", ")
+        ));
+    }
+    let untouched: Vec<&str> = report
+        .kept
+        .iter()
+        .filter(|k| !report.excised.iter().any(|e| &e.node == *k))
+        .map(String::as_str)
+        .collect();
+    if !untouched.is_empty() {
+        report.notes.push(format!(
+            "Maya's own configuration node(s) {} hold family strings outside an injected \
+             statement of .b / .a: kept, review them",
+            untouched.join(", ")
+        ));
+    }
+}
+
+/// Takes the injected statements ([`excise_script`]) out of the scripts (`.b`, `.a`) of
+/// Maya's own configuration nodes in a `.ma`, keeping Maya's configuration: the setAttr is
+/// rewritten with what is left.
 fn excise_config(
     data: &[u8],
     kept: &[String],
@@ -235,7 +325,6 @@ fn excise_config(
     report: &mut CleanReport,
 ) -> Result<Vec<u8>> {
     use crate::ascii::format::Value as Arg;
-    use crate::ascii::scan::{self, Scan};
     use crate::scene::value::Value;
     let mut scene = crate::scene::Scene::parse(data.to_vec())?;
     let mut changed = false;
@@ -246,68 +335,49 @@ fn excise_config(
             else {
                 continue;
             };
-            let code = code.bytes;
-            let mut left = Vec::with_capacity(code.len());
-            let mut copied = 0usize;
-            let mut pos = 0usize;
-            let mut cut = |start: usize, end: usize, left: &mut Vec<u8>, copied: &mut usize| {
-                left.extend_from_slice(&code[*copied..start]);
-                *copied = end;
-                report.excised.push(Excision {
-                    node: n.clone(),
-                    attribute: attr.to_string(),
-                    start,
-                    end,
-                    statement: super::surfaces::excerpt(&code[start..end], 0, 160),
-                });
-            };
-            let injected = |text: &[u8]| {
-                let mut hits = super::rules::Hits::default();
-                super::classify::analyse(text, pack, &mut hits);
-                hits.family_strings().next().is_some()
-                    || hits
-                        .sinks()
-                        .any(|i| pack.sinks.get(i).is_some_and(|k| k.dangerous() && k.strong))
-            };
-            loop {
-                match scan::next(&code, pos, true) {
-                    Scan::Statement { start, end, .. } => {
-                        if injected(&code[start..end]) {
-                            cut(start, end, &mut left, &mut copied);
-                        }
-                        pos = end;
-                    }
-                    Scan::Broken { start, .. } => {
-                        // Trailing code without its ';' (MEL runs it all the same).
-                        if injected(&code[start..]) {
-                            cut(start, code.len(), &mut left, &mut copied);
-                        }
-                        break;
-                    }
-                    Scan::End | Scan::NeedMore { .. } => break,
-                }
-            }
-            if copied == 0 && left.is_empty() {
+            let Some(left) = excise_script(&code.bytes, n, attr, pack, &mut report.excised) else {
                 continue;
-            }
-            left.extend_from_slice(&code[copied..]);
+            };
             let r = scene.set_attr(n, attr, Some("string"), &[Arg::Str(left)])?;
             report.edits += r.inserted.len() + r.changed.len();
             changed = true;
         }
     }
-    if !report.excised.is_empty() {
-        report.notes.push(format!(
-            "{} injected statement(s) removed from Maya's own configuration node(s) {} (the nodes stay)",
-            report.excised.len(),
-            report.kept.join(", ")
-        ));
-    }
+    note_excised(report);
     Ok(if changed {
         scene.to_bytes()
     } else {
         data.to_vec()
     })
+}
+
+/// [`excise_script`] on the configuration nodes of a `.mb`: each `.b` / `.a` string chunk
+/// of every node group of that name gets the text that is left
+/// ([`crate::binary::edit::Edits::set_string`]: the chunk's plug, flags and header word
+/// kept, the sizes of the groups above fixed on apply, every other byte the same).
+fn excise_config_mb(
+    file: &crate::binary::file::MbFile<'_>,
+    kept: &[String],
+    pack: &super::RulePack,
+    edits: &mut crate::binary::edit::Edits,
+    report: &mut CleanReport,
+) -> Result<()> {
+    use crate::binary::edit::string_text;
+    for n in kept {
+        for node in file.nodes.iter().filter(|x| x.name == n.as_bytes()) {
+            for c in file.chunks(node) {
+                let (Some(attr), Some(code)) = (script_attr(c.plug), string_text(&c)) else {
+                    continue;
+                };
+                if let Some(left) = excise_script(code, n, attr, pack, &mut report.excised) {
+                    edits.set_string(&c, &left)?;
+                    report.edits += 1;
+                }
+            }
+        }
+    }
+    note_excised(report);
+    Ok(())
 }
 
 fn neutralize_ma(data: &[u8], nodes: &[String], report: &mut CleanReport) -> Result<Vec<u8>> {
@@ -334,9 +404,12 @@ fn neutralize_ma(data: &[u8], nodes: &[String], report: &mut CleanReport) -> Res
     Ok(scene.to_bytes())
 }
 
+/// Deletes (or neutralises) `nodes` in a `.mb` and cuts the injected statements out of the
+/// kept configuration nodes ([`excise_config_mb`]), in one set of chunk edits.
 fn clean_mb(
     data: &[u8],
     nodes: &[String],
+    pack: &super::RulePack,
     neutralize: bool,
     report: &mut CleanReport,
 ) -> Result<Vec<u8>> {
@@ -352,13 +425,9 @@ fn clean_mb(
                 .iter()
                 .filter(|x| {
                     x.name == n.as_bytes()
-                        && file.chunks(x).any(|c| {
-                            c.tag.0 == *b"STR "
-                                && matches!(
-                                    c.plug.strip_prefix(b".").unwrap_or(c.plug),
-                                    b"b" | b"before" | b"a" | b"after"
-                                )
-                        })
+                        && file
+                            .chunks(x)
+                            .any(|c| c.tag.0 == *b"STR " && script_attr(c.plug).is_some())
                 })
                 .collect();
             if !blocks.is_empty() {
@@ -404,6 +473,13 @@ fn clean_mb(
                 report.edits += 1;
             }
         }
+    }
+    if !report.kept.is_empty() {
+        let kept = report.kept.clone();
+        excise_config_mb(&file, &kept, pack, &mut edits, report)?;
+    }
+    if edits.list.is_empty() {
+        return Ok(data.to_vec());
     }
     edits.apply(data)
 }

@@ -74,6 +74,29 @@ impl Edits {
         })
     }
 
+    /// A new text for a string chunk (`STR `): plug, flags and what follows the text's NUL
+    /// kept, the sizes of the groups above fixed when applied.
+    pub fn set_string(&mut self, chunk: &AttrChunk<'_>, text: &[u8]) -> Result<&mut Self> {
+        let Some(old) = string_text(chunk) else {
+            return Err(Error::Invalid(format!(
+                "the {} chunk at byte {} is not a string",
+                chunk.tag.text(),
+                chunk.offset
+            )));
+        };
+        if text.contains(&0) {
+            return Err(Error::Invalid(
+                "a string value cannot hold a NUL byte".into(),
+            ));
+        }
+        let mut payload = text.to_vec();
+        match chunk.payload.get(old.len()..) {
+            Some(tail) if !tail.is_empty() => payload.extend_from_slice(tail),
+            _ => payload.push(0),
+        }
+        Ok(self.set_payload(chunk, &payload))
+    }
+
     /// Replaces every occurrence of the string `from` in string chunks (`STR `, `STR#`) of
     /// the file by `to` (whole strings only: a path and nothing else). Returns how many
     /// chunks changed.
@@ -254,6 +277,11 @@ impl Edits {
     pub fn apply(&self, data: &[u8]) -> Result<Vec<u8>> {
         apply(data, &self.list)
     }
+}
+
+/// The text of a string chunk (`STR `: its payload up to the NUL); `None` for other chunks.
+pub fn string_text<'a>(chunk: &AttrChunk<'a>) -> Option<&'a [u8]> {
+    (chunk.tag.0 == *b"STR ").then(|| trim(chunk.payload))
 }
 
 fn trim(b: &[u8]) -> &[u8] {
