@@ -70,7 +70,14 @@ pub fn clean(ctx: &Ctx, args: CleanArgs) -> CmdResult {
         crate::common::print_json(&report)?;
     } else {
         let mut out = std::io::stdout().lock();
-        let what = if report.nodes.is_empty() {
+        let what = if report.nodes.is_empty() && !report.excised.is_empty() {
+            format!(
+                "cut {} injected statement(s) out of {} ({} edits)",
+                report.excised.len(),
+                report.kept.join(", "),
+                report.edits
+            )
+        } else if report.nodes.is_empty() {
             "nothing to remove".to_string()
         } else {
             format!(
@@ -97,7 +104,7 @@ pub fn clean(ctx: &Ctx, args: CleanArgs) -> CmdResult {
         match (&report.written, &report.backup) {
             (Some(w), Some(b)) => writeln!(out, "  written: {w} (backup: {b})")?,
             (Some(w), None) => writeln!(out, "  written: {w}")?,
-            (None, _) if !report.nodes.is_empty() => {
+            (None, _) if !report.nodes.is_empty() || !report.excised.is_empty() => {
                 writeln!(out, "  report only: --in-place or -o OUT to write")?
             }
             _ => {}
