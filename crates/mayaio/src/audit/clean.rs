@@ -140,8 +140,8 @@ pub fn clean_bytes(
         return Ok((None, report));
     }
     // Re-parse and re-audit before anyone writes it.
-    crate::scene::Scene::parse(out.clone())?;
-    let after = audit_bytes(&out, name, options)?;
+    let reread = crate::scene::Scene::parse(out.clone())?;
+    let after = super::audit_bytes_read(&out, name, options, Some(&reread))?;
     report.verdict_after = after.verdict;
     report.sha256_after = super::sha256_hex(&out);
     if after.verdict == Verdict::Infected {

@@ -8,7 +8,16 @@ use crate::binary::file::MbFile;
 
 /// Scans `.mb` bytes.
 pub fn scan(data: &[u8], pack: &RulePack) -> crate::Result<Collected> {
-    let scene = crate::scene::Scene::parse(data.to_vec())?;
+    scan_scene(data, &crate::scene::Scene::parse(data.to_vec())?, pack)
+}
+
+/// [`scan`] of `.mb` bytes already read into `scene` (a clean's re-audit of the scene it
+/// re-parsed).
+pub fn scan_scene(
+    data: &[u8],
+    scene: &crate::scene::Scene,
+    pack: &RulePack,
+) -> crate::Result<Collected> {
     // The statement form (a binary scene writes its .mb bytes; the scan reads its .ma form).
     let text = scene.document().to_bytes();
     let mut c = super::ma::scan_slice(&text, pack)?;

@@ -197,11 +197,22 @@ fn read_up_to(r: &mut impl Read, buf: &mut [u8]) -> std::io::Result<usize> {
 /// Audits bytes (a `.ma`, a `.mb`, or script text named by `name`'s extension).
 /// References are listed, not followed (bytes have no folder).
 pub fn audit_bytes(data: &[u8], name: &str, options: &Options) -> crate::Result<FileReport> {
+    audit_bytes_read(data, name, options, None)
+}
+
+/// [`audit_bytes`], with the scene a `.mb`'s bytes were already read into (not read again).
+pub(crate) fn audit_bytes_read(
+    data: &[u8],
+    name: &str,
+    options: &Options,
+    scene: Option<&crate::scene::Scene>,
+) -> crate::Result<FileReport> {
     let format = Format::detect(name, data).unwrap_or(Format::Ma);
-    let collected = match format {
-        Format::Ma => ma::scan_slice(data, &options.rules)?,
-        Format::Mb => mb::scan(data, &options.rules)?,
-        Format::Mel | Format::Py => {
+    let collected = match (format, scene) {
+        (Format::Ma, _) => ma::scan_slice(data, &options.rules)?,
+        (Format::Mb, Some(s)) => mb::scan_scene(data, s, &options.rules)?,
+        (Format::Mb, None) => mb::scan(data, &options.rules)?,
+        (Format::Mel | Format::Py, _) => {
             script_file(data, format, is_startup_script(name), &options.rules)?
         }
     };
