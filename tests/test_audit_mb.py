@@ -9,8 +9,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 import mayaio
-from conftest import run_mayaio, shared_path
+from conftest import ROOT, run_mayaio, shared_path
 
 UI = "uiConfigurationScriptNode"
 
@@ -36,6 +38,10 @@ def test_cli_and_python_cut_the_same_bytes(tmp_path: Path) -> None:
     done = run_mayaio("clean", infected, "-o", cli_out, "--json")
     assert done.returncode == 0, done.stderr
     cli = json.loads(done.stdout)
+    # The record with its `excised` entries is what docs/schemas/clean.schema.json says.
+    jsonschema = pytest.importorskip("jsonschema")
+    schema = json.loads((ROOT / "docs" / "schemas" / "clean.schema.json").read_text())
+    jsonschema.validate(cli, schema)
     py = mayaio.clean(infected, output=py_out)
     assert cli_out.read_bytes() == py_out.read_bytes() == original
     assert cli["excised"] == py["excised"]
