@@ -221,6 +221,18 @@ fn worm_in_mb_configuration_nodes_is_cut_out_byte_exactly() {
             }
         }
     }
+    // The string writer refuses what a string chunk cannot hold, and chunks that are not
+    // strings.
+    if let Some(f) = hosts.first() {
+        let data = std::fs::read(f).unwrap();
+        let file = MbFile::parse(&data).unwrap();
+        let n = file.node(SCENE).unwrap();
+        let b = file.chunks(n).find(|c| c.plug == b"b").unwrap();
+        assert!(Edits::new().set_string(&b, b"a\0b").is_err());
+        let st = file.chunks(n).find(|c| &c.tag.0 != b"STR ").unwrap();
+        assert!(string_text(&st).is_none());
+        assert!(Edits::new().set_string(&st, b"x").is_err());
+    }
     eprintln!(
         "{} corpus .mb hosts: {} 32-bit, {} 64-bit",
         hosts.len(),
