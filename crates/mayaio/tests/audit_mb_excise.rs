@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use mayaio::audit::{self, clean, Options, Verdict};
 use mayaio::binary::edit::{string_text, Edits};
 use mayaio::binary::file::MbFile;
-use mayaio::scene::value::Value;
+use mayaio::value::Value;
 
 const UI: &str = "uiConfigurationScriptNode";
 const SCENE: &str = "sceneConfigurationScriptNode";

@@ -325,7 +325,7 @@ fn excise_config(
     report: &mut CleanReport,
 ) -> Result<Vec<u8>> {
     use crate::ascii::format::Value as Arg;
-    use crate::scene::value::Value;
+    use crate::value::Value;
     let mut scene = crate::scene::Scene::parse(data.to_vec())?;
     let mut changed = false;
     for n in kept {
