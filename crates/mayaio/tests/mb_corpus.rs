@@ -92,6 +92,7 @@ fn every_corpus_mb_checks_loads_and_counts_its_nodes() {
                 node_type: tn,
                 units: &units,
                 encoding: encoding_rs::UTF_8,
+                ticks: mb.ticks_per_second(),
             };
             for c in mb.chunks(n) {
                 decode(&c, &ctx).unwrap_or_else(|e| {
@@ -126,6 +127,8 @@ struct Agreement {
     parents: (usize, usize),
     connections: (usize, usize),
     values: (usize, usize),
+    /// The values of `time` attributes (tick counts in the .mb), also in `values`.
+    times: (usize, usize),
     mismatches: Vec<String>,
 }
 
@@ -144,6 +147,34 @@ fn pct(t: (usize, usize)) -> f64 {
     }
 }
 
+/// Node, type and parent agreement of a created node.
+fn compare_node(
+    a: &mut Agreement,
+    n: &mayaio::binary::MbNode<'_>,
+    m: &mayaio::ascii::scene::Node<'_>,
+    t: Option<&str>,
+    name: &str,
+) {
+    tally(&mut a.nodes, true);
+    tally(&mut a.types, t == m.type_name());
+    if t != m.type_name() {
+        a.mismatches.push(format!(
+            "type of {name}: {t:?} vs {:?} ({})",
+            m.type_name(),
+            n.type_id.hex()
+        ));
+    }
+    let mp = m.parent().map(|p| p.name());
+    let bp = n
+        .parent_text()
+        .map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
+    tally(&mut a.parents, mp == bp);
+    if mp != bp {
+        a.mismatches
+            .push(format!("parent of {name}: {bp:?} vs {mp:?}"));
+    }
+}
+
 fn compare_pair(mb_path: &Path) -> Agreement {
     let ma_path = mb_path.with_extension("ma");
     let scene = Scene::read(ma_path.to_str().unwrap()).unwrap();
@@ -156,31 +187,20 @@ fn compare_pair(mb_path: &Path) -> Agreement {
     for n in scene.nodes() {
         ma_nodes.entry(n.name()).or_insert(n);
     }
-    for n in mb.nodes.iter().filter(|n| n.kind == NodeKind::Created) {
-        let name = n.name_text();
+    for n in &mb.nodes {
+        // Selections of default nodes (`select -ne :time1`): their values only.
+        let selected = n.kind == NodeKind::Selected;
+        let name = n.name_text().trim_start_matches(':').to_string();
         let Some(m) = ma_nodes.get(&name) else {
-            tally(&mut a.nodes, false);
-            a.mismatches.push(format!("node {name} not in the .ma"));
+            if !selected {
+                tally(&mut a.nodes, false);
+                a.mismatches.push(format!("node {name} not in the .ma"));
+            }
             continue;
         };
-        tally(&mut a.nodes, true);
         let t = mb.type_name(n, types);
-        tally(&mut a.types, t == m.type_name());
-        if t != m.type_name() {
-            a.mismatches.push(format!(
-                "type of {name}: {t:?} vs {:?} ({})",
-                m.type_name(),
-                n.type_id.hex()
-            ));
-        }
-        let mp = m.parent().map(|p| p.name());
-        let bp = n
-            .parent_text()
-            .map(|p| p.rsplit('|').next().unwrap_or(&p).to_string());
-        tally(&mut a.parents, mp == bp);
-        if mp != bp {
-            a.mismatches
-                .push(format!("parent of {name}: {bp:?} vs {mp:?}"));
+        if !selected {
+            compare_node(&mut a, n, m, t, &name);
         }
         // Values: every decodable chunk against the .ma statement of the same plug.
         let ctx = ValueContext {
@@ -188,6 +208,7 @@ fn compare_pair(mb_path: &Path) -> Agreement {
             node_type: t,
             units: &units,
             encoding: scene.document().encoding(),
+            ticks: mb.ticks_per_second(),
         };
         let decoded = m.decoded();
         let mut by_plug: HashMap<String, &mayaio::ascii::value::SetAttr> = HashMap::new();
@@ -221,6 +242,9 @@ fn compare_pair(mb_path: &Path) -> Agreement {
                 },
             };
             tally(&mut a.values, ok);
+            if mayaio::binary::value::definition(&c, &ctx).is_some_and(|d| d.type_name == "time") {
+                tally(&mut a.times, ok);
+            }
             if !ok && a.mismatches.len() < 40 {
                 let short = |x: &mayaio::ascii::value::Value| {
                     format!("{x:?}").chars().take(160).collect::<String>()
@@ -268,8 +292,19 @@ fn pairs_agree_with_their_ma_twins() {
         .filter(|p| p.with_extension("ma").is_file())
         .collect();
     assert!(pairs.len() >= 5, "{} pairs", pairs.len());
+    let mut times = 0;
     for p in &pairs {
         let a = compare_pair(p);
+        // Time values are tick counts (32-bit at 6000 a second, or 64-bit at the header's
+        // TDUR): every one equals its .ma twin (time1.o/unw in all pairs).
+        assert_eq!(
+            a.times.0,
+            a.times.1,
+            "{}: time values {:?}",
+            p.display(),
+            a.mismatches
+        );
+        times += a.times.1;
         println!(
             "{}: nodes {:.1}% ({}/{}), types {:.1}%, parents {:.1}%, connections {:.1}% ({}/{}), values {:.1}% ({}/{})",
             p.file_name().unwrap().to_string_lossy(),
@@ -289,6 +324,7 @@ fn pairs_agree_with_their_ma_twins() {
             println!("    {m}");
         }
     }
+    assert!(times >= 10, "{times} time values compared");
 }
 
 #[test]
@@ -454,6 +490,7 @@ fn hostile_mb_gives_located_errors() {
         node_type: None,
         units: &units,
         encoding: encoding_rs::UTF_8,
+        ticks: None,
     };
     let err = decode(&c2, &ctx).unwrap_err().to_string();
     assert!(

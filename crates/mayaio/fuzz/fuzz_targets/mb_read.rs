@@ -16,6 +16,7 @@ fuzz_target!(|data: &[u8]| {
             node_type: mb.type_name(n, TypeIds::builtin()),
             units: &units,
             encoding: encoding_rs::UTF_8,
+            ticks: mb.ticks_per_second(),
         };
         for c in mb.chunks(n) {
             let _ = decode(&c, &ctx);

@@ -14,7 +14,8 @@ fuzz_target!(|data: &[u8]| {
     let types = TypeIds::builtin();
     let units = mb.units();
     for node in mb.nodes.iter().take(8) {
-        let ctx = ValueContext::new(Schema::builtin(), mb.type_name(node, types), &units);
+        let ctx = ValueContext::new(Schema::builtin(), mb.type_name(node, types), &units)
+            .with_ticks(mb.ticks_per_second());
         for c in mb.chunks(node).take(8) {
             let Ok(Some(value)) = decode(&c, &ctx) else { continue };
             if value.is_opaque() {

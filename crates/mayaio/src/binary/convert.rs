@@ -197,6 +197,7 @@ pub fn to_ma(
         out.bytes.extend_from_slice(b";\n");
     }
     let units = file.units();
+    let ticks = file.ticks_per_second();
     out.stmt(
         &Stmt::new("currentUnit")
             .flag("l", [Arg::Word(long_linear(units.linear).into())])
@@ -264,6 +265,7 @@ pub fn to_ma(
             node_type: type_name,
             units: &units,
             encoding: encoding_rs::UTF_8,
+            ticks,
         };
         let defs = defs.entry(u32::from_be_bytes(node.type_id.0)).or_default();
         for c in file.chunks(node) {

@@ -334,6 +334,13 @@ impl<'a> MbFile<'a> {
         self.width
     }
 
+    /// Ticks a second of the file's 64-bit time values (`TDUR`, `141120000` as Maya
+    /// writes it); `None` when the header has none (time values are then 32-bit ticks).
+    pub fn ticks_per_second(&self) -> Option<u64> {
+        let t = self.header.text(b"TDUR")?;
+        std::str::from_utf8(t).ok()?.trim().parse().ok()
+    }
+
     /// The units the file's values are in (`LUNI`, `AUNI`, `TUNI`; Maya's defaults for
     /// any that is missing or unknown).
     pub fn units(&self) -> crate::units::Units {
@@ -374,11 +381,16 @@ impl<'a> MbFile<'a> {
         self.nodes.iter().find(|n| n.name == name.as_bytes())
     }
 
-    /// The node type name of a node (`None` for unknown ids and selections).
+    /// The node type name of a node: its type id's, or for a selection of one of Maya's
+    /// default nodes (`select -ne :time1`) that node's type; `None` for unknown ids and
+    /// other selections.
     pub fn type_name<'t>(&self, node: &MbNode<'_>, types: &'t TypeIds) -> Option<&'t str> {
         match node.kind {
             NodeKind::Created => types.name(node.type_id),
-            NodeKind::Selected => None,
+            NodeKind::Selected => {
+                let name = node.name.strip_prefix(b":").unwrap_or(node.name);
+                crate::scene::defaults::default_node_type(name)
+            }
         }
     }
 }

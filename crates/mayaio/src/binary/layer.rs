@@ -207,7 +207,8 @@ pub fn plan_set(bytes: &[u8], node_path: &str, written: &[SetAttr]) -> Result<(V
         crate::scene::schema::Schema::builtin(),
         file.type_name(node, types),
         &units,
-    );
+    )
+    .with_ticks(file.ticks_per_second());
     let plug = set.plug.attribute_path();
     let (edits, added) = super::set::set_value(&file, node, &plug, value, &vctx)?;
     let out = edits.apply(bytes)?;

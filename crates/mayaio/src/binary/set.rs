@@ -12,7 +12,7 @@ use crate::scene::value::{Numeric, Text, Value};
 
 use super::edit::{attr_data, encode_chunk, Edit, Edits};
 use super::file::{split_attr_data, AttrChunk, MbFile, MbNode};
-use super::value::{decode, definition, ChunkKind, ValueContext};
+use super::value::{self, decode, definition, ChunkKind, ValueContext};
 
 /// Flags of a new value chunk: "a value is written" (what Maya writes for plain values).
 const NEW_CHUNK_FLAGS: u8 = 0x20;
@@ -181,7 +181,8 @@ fn tag_for(value: &Value) -> Option<Tag> {
 /// Encodes `value` in the layout of chunk `c` (values in the file's units are stored in
 /// Maya's internal ones, as [`decode`] reads them).
 pub fn encode_for(c: &AttrChunk<'_>, value: &Value, ctx: &ValueContext<'_>) -> Result<Vec<u8>> {
-    let unit = definition(c, ctx).map_or(UnitKind::None, |d| d.unit);
+    let def = definition(c, ctx);
+    let unit = def.map_or(UnitKind::None, |d| d.unit);
     let factor = unit.factor(ctx.units);
     let internal = |x: f64| {
         if unit == UnitKind::None {
@@ -198,6 +199,20 @@ pub fn encode_for(c: &AttrChunk<'_>, value: &Value, ctx: &ValueContext<'_>) -> R
             c.plug_text()
         ))
     };
+    if c.kind() == ChunkKind::Doubles && value::is_time(def) {
+        let seconds = match value {
+            Value::Float { value, .. } => vec![internal(*value)],
+            Value::Int(i) => vec![internal(*i as f64)],
+            Value::Untyped(v) => v.iter().map(|x| internal(*x)).collect(),
+            _ => return Err(mismatch()),
+        };
+        return value::seconds_to_ticks(&seconds, c.payload.len(), ctx).ok_or_else(|| {
+            Error::Invalid(format!(
+                "a time past the tick range of the chunk of .{}",
+                c.plug_text()
+            ))
+        });
+    }
     let mut out = Vec::new();
     let f64s = |v: &[f64], out: &mut Vec<u8>| {
         for x in v {

@@ -8,7 +8,7 @@
 //!
 //! | tag | payload |
 //! | --- | --- |
-//! | `DBLE` | f64 per value (bool, int, enum, float, time and doubles are all stored so) |
+//! | `DBLE` | f64 per value (bool, int, enum, float and doubles are all stored so); a `time` attribute's value is a tick count instead: i32 at 6000 ticks a second in files without a `TDUR`, else i64 at `TDUR` ticks a second (141120000) |
 //! | `DBL2` `DBL3` `DBL4` | 2, 3, 4 f64 per element |
 //! | `FLT2` `FLT3` | 2, 3 f32 per element |
 //! | `FLGS` | u32: the multi's size (`setAttr -s N` without a value) |
@@ -96,19 +96,95 @@ pub struct ValueContext<'a> {
     pub node_type: Option<&'a str>,
     pub units: &'a Units,
     pub encoding: &'static encoding_rs::Encoding,
+    /// Ticks a second of the file's 64-bit `time` values (the header's `TDUR`); `None`
+    /// for files without one, whose time values are 32-bit at [`OLD_TICKS`].
+    pub ticks: Option<u64>,
 }
+
+/// Ticks a second of the 32-bit time values Maya writes in files with no `TDUR`.
+pub const OLD_TICKS: u64 = 6000;
 
 impl<'a> ValueContext<'a> {
     /// A context for a node of `node_type` in a file with `units`; strings as UTF-8 bytes
-    /// (they are kept as written either way).
+    /// (they are kept as written either way), time values as 32-bit ticks.
     pub fn new(schema: &'a Schema, node_type: Option<&'a str>, units: &'a Units) -> Self {
         ValueContext {
             schema,
             node_type,
             units,
             encoding: encoding_rs::UTF_8,
+            ticks: None,
         }
     }
+
+    /// The same context with the file's tick rate ([`super::MbFile::ticks_per_second`]).
+    pub fn with_ticks(self, ticks: Option<u64>) -> Self {
+        ValueContext { ticks, ..self }
+    }
+
+    /// How a `time` chunk of `len` payload bytes stores its tick counts: (bytes per count,
+    /// ticks a second). 64-bit at the file's rate when it has one (and the payload is a
+    /// whole number of them), else 32-bit at [`OLD_TICKS`].
+    fn tick_layout(&self, len: usize) -> (usize, u64) {
+        match self.ticks {
+            Some(t) if t > 0 && len.is_multiple_of(8) => (8, t),
+            _ => (4, OLD_TICKS),
+        }
+    }
+}
+
+/// Whether `def` is a `time` attribute, whose `DBLE` chunk holds tick counts.
+pub(crate) fn is_time(def: Option<&AttrDef>) -> bool {
+    def.is_some_and(|d| d.type_name == "time")
+}
+
+/// The times in seconds of a `time` chunk's tick counts; `None` when the payload is not
+/// a whole number of them.
+fn ticks_to_seconds(payload: &[u8], ctx: &ValueContext<'_>) -> Option<Vec<f64>> {
+    let (width, rate) = ctx.tick_layout(payload.len());
+    if payload.is_empty() || !payload.len().is_multiple_of(width) {
+        return None;
+    }
+    let rate = rate as f64;
+    Some(
+        payload
+            .chunks_exact(width)
+            .map(|c| match *c {
+                [a, b, c, d] => f64::from(i32::from_be_bytes([a, b, c, d])) / rate,
+                [a, b, c, d, e, f, g, h] => {
+                    i64::from_be_bytes([a, b, c, d, e, f, g, h]) as f64 / rate
+                }
+                _ => 0.0,
+            })
+            .collect(),
+    )
+}
+
+/// Times in seconds as the tick counts of a `time` chunk whose payload is now `len`
+/// bytes (the inverse of [`ticks_to_seconds`], rounded to the nearest tick); `None` when a
+/// time does not fit the chunk's integers.
+pub(crate) fn seconds_to_ticks(
+    seconds: &[f64],
+    len: usize,
+    ctx: &ValueContext<'_>,
+) -> Option<Vec<u8>> {
+    let (width, rate) = ctx.tick_layout(len);
+    let mut out = Vec::with_capacity(seconds.len() * width);
+    for s in seconds {
+        let n = (s * rate as f64).round();
+        if width == 4 {
+            if !(f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&n) {
+                return None;
+            }
+            out.extend_from_slice(&(n as i32).to_be_bytes());
+        } else {
+            if !(-9.2e18..=9.2e18).contains(&n) {
+                return None;
+            }
+            out.extend_from_slice(&(n as i64).to_be_bytes());
+        }
+    }
+    Some(out)
 }
 
 /// A bounded big-endian reader over a payload; every failure names the payload offset.
@@ -234,6 +310,14 @@ pub fn decode_as(
     let text = |b: &[u8]| Text::new(b.to_vec(), ctx.encoding);
     Ok(Some(match chunk.kind() {
         ChunkKind::Size => return Ok(None),
+        ChunkKind::Doubles if is_time(def) => {
+            let seconds = ticks_to_seconds(chunk.payload, ctx)
+                .ok_or_else(|| r.err("whole 32- or 64-bit tick counts (time values)"))?;
+            match (seconds.as_slice(), def) {
+                ([x], Some(d)) => scalar(*x, d, k),
+                _ => Value::Untyped(seconds.iter().map(|x| x * k).collect()),
+            }
+        }
         ChunkKind::Doubles => {
             if !chunk.payload.len().is_multiple_of(8) {
                 // A sparse multi (`wl[0:n].w`: per element a count, then index/value
@@ -401,4 +485,37 @@ pub fn size(chunk: &AttrChunk<'_>) -> Option<u32> {
         .then(|| p.get(..4))
         .flatten()
         .map(|b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_values_are_tick_counts_both_ways() {
+        let units = Units::default();
+        let old = ValueContext::new(Schema::builtin(), Some("time"), &units);
+        let new = old.with_ticks(Some(141_120_000));
+        // Frame 1 at film (24 fps): 250 ticks of 1/6000 s, or 5880000 of 1/141120000 s.
+        let four = 250i32.to_be_bytes();
+        let eight = 5_880_000i64.to_be_bytes();
+        assert_eq!(ticks_to_seconds(&four, &old), Some(vec![1.0 / 24.0]));
+        assert_eq!(ticks_to_seconds(&four, &new), Some(vec![1.0 / 24.0]));
+        assert_eq!(ticks_to_seconds(&eight, &new), Some(vec![1.0 / 24.0]));
+        // Without a TDUR, 8 bytes are two 32-bit counts (a time multi's elements).
+        assert_eq!(ticks_to_seconds(&eight, &old).map(|v| v.len()), Some(2));
+        assert_eq!(ticks_to_seconds(&[0; 3], &new), None);
+        assert_eq!(
+            seconds_to_ticks(&[1.0 / 24.0], 4, &new),
+            Some(four.to_vec())
+        );
+        assert_eq!(
+            seconds_to_ticks(&[1.0 / 24.0], 8, &new),
+            Some(eight.to_vec())
+        );
+        assert_eq!(seconds_to_ticks(&[1e9], 4, &old), None);
+        let def = Schema::builtin().attribute("time", "o");
+        assert!(is_time(def));
+        assert!(!is_time(Schema::builtin().attribute("transform", "tx")));
+    }
 }
