@@ -575,3 +575,66 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
         );
     }
 }
+
+/// The mb -> ma text of every corpus .mb stays byte for byte what it was when the hashes in
+/// `tests/data/mb_to_ma.sha256` were taken (speed work on the writer and number formatter
+/// must not change a byte). A deliberate change of the output re-takes them:
+/// `MAYAIO_BLESS=1 cargo test -p mayaio --test mb_corpus mb_to_ma_bytes`.
+#[test]
+fn mb_to_ma_bytes_are_unchanged() {
+    use sha2::{Digest, Sha256};
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let corpus = shared.join("corpus");
+    let mut lines = Vec::new();
+    for p in mb_files(&shared) {
+        let data = load(&p);
+        let Ok(mb) = MbFile::parse(&data) else {
+            continue;
+        };
+        let Ok((ma, _)) = mayaio::binary::to_ma(&mb, "x.ma", Schema::builtin(), TypeIds::builtin())
+        else {
+            continue;
+        };
+        let rel = p.strip_prefix(&corpus).unwrap_or(&p);
+        let rel = rel.to_string_lossy().replace('\\', "/");
+        let hash: String = Sha256::digest(&ma)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        lines.push(format!("{hash}  {rel}"));
+    }
+    lines.sort();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/mb_to_ma.sha256");
+    if std::env::var_os("MAYAIO_BLESS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        println!("wrote {} hashes to {}", lines.len(), path.display());
+        return;
+    }
+    let want = std::fs::read_to_string(&path).unwrap();
+    let want: BTreeSet<&str> = want.lines().collect();
+    assert!(want.len() >= 30, "{} hashes", want.len());
+    let mut compared = 0;
+    let mut changed = Vec::new();
+    for l in &lines {
+        let name = l.split_once("  ").map_or("", |x| x.1);
+        if !want.iter().any(|w| w.ends_with(&format!("  {name}"))) {
+            continue;
+        }
+        compared += 1;
+        if !want.contains(l.as_str()) {
+            changed.push(name.to_string());
+        }
+    }
+    println!(
+        "mb -> ma bytes: {compared} files compared, {} changed",
+        changed.len()
+    );
+    assert!(compared >= 30, "{compared} files compared");
+    assert!(
+        changed.is_empty(),
+        "mb -> ma output changed for {changed:?}"
+    );
+}

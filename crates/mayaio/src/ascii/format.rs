@@ -165,12 +165,13 @@ impl Stmt {
     }
 
     /// The `-type` of a setAttr, if any (unquoted).
-    fn type_name(&self) -> Option<Vec<u8>> {
+    fn type_name(&self) -> Option<std::borrow::Cow<'_, [u8]>> {
+        use std::borrow::Cow;
         self.parts.iter().find_map(|p| match p {
             Part::Flag(n, v) if n == "type" || n == "typ" => match v.first() {
-                Some(Value::Str(s)) => Some(s.clone()),
-                Some(Value::Raw(r)) => Some(text::unescape(r).into_owned()),
-                Some(Value::Word(w)) => Some(w.as_bytes().to_vec()),
+                Some(Value::Str(s)) => Some(Cow::Borrowed(s.as_slice())),
+                Some(Value::Raw(r)) => Some(text::unescape(r)),
+                Some(Value::Word(w)) => Some(Cow::Borrowed(w.as_bytes())),
                 _ => None,
             },
             _ => None,
@@ -186,8 +187,8 @@ impl Stmt {
     /// Maya puts two spaces between an untyped multi element and its values
     /// (`setAttr -s 8 ".vt[0:7]"  -5 -5 10`), except on the continuation chunks of a
     /// range, which carry no `-s`.
-    fn double_space_after_attr(&self, command: Command) -> bool {
-        if command != Command::SetAttr || self.type_name().is_some() {
+    fn double_space_after_attr(&self, command: Command, typed: bool) -> bool {
+        if command != Command::SetAttr || typed {
             return false;
         }
         let attr = self.parts.iter().find_map(|p| match p {
@@ -204,27 +205,37 @@ impl Stmt {
 
     /// The statement's text in Maya's style (no indentation before the command word).
     pub fn to_bytes(&self, style: &Style) -> Vec<u8> {
+        let mut out = Vec::with_capacity(64);
+        self.write_into(&mut out, style);
+        out
+    }
+
+    /// Appends [`Stmt::to_bytes`] to `out`, rendering every token in place (nothing is
+    /// allocated but `out`'s growth).
+    pub fn write_into(&self, out: &mut Vec<u8>, style: &Style) {
         let command = Command::from_word(self.word.as_bytes());
         let mut w = LineWriter {
-            out: Vec::with_capacity(64),
-            line_start: 0,
+            line_start: out.len(),
+            out,
             style,
             // The document indents node statements by one tab; count it for wrapping.
             indent: if command.acts_on_current_node() { 8 } else { 0 },
             doubled: false,
         };
         w.out.extend_from_slice(self.word.as_bytes());
+        let type_name = match command {
+            Command::SetAttr => self.type_name(),
+            _ => None,
+        };
         let mut seen_positional = false;
-        let double_space = self.double_space_after_attr(command);
+        let double_space = self.double_space_after_attr(command, type_name.is_some());
         for part in &self.parts {
             match part {
                 Part::Flag(name, values) => {
-                    let mut token = Vec::with_capacity(name.len() + 1);
-                    token.push(b'-');
-                    token.extend_from_slice(name.as_bytes());
-                    w.token(&token, false);
+                    w.out.extend_from_slice(b" -");
+                    w.out.extend_from_slice(name.as_bytes());
                     for v in values {
-                        w.value(&render(v, command, true, style), false);
+                        w.value(v, command, true, false);
                     }
                 }
                 Part::Arg(v) => {
@@ -234,79 +245,67 @@ impl Stmt {
                     }
                     // Maya never moves a string onto a continuation line.
                     let wrappable = seen_positional && !matches!(v, Value::Str(_));
-                    w.value(&render(v, command, false, style), wrappable);
+                    w.value(v, command, false, wrappable);
                     seen_positional = true;
                 }
             }
         }
         let spaced = match command {
-            Command::SetAttr => self.type_name().is_some_and(|t| spaced_terminator(&t)),
+            Command::SetAttr => type_name.as_deref().is_some_and(spaced_terminator),
             Command::Parent | Command::LockNode => true,
             _ => false,
         };
         if spaced {
             w.out.push(b' ');
             // Maya ends string arrays with two spaces (each element carries its own).
-            if command == Command::SetAttr && self.type_name().as_deref() == Some(b"stringArray") {
+            if type_name.as_deref() == Some(b"stringArray") {
                 w.out.push(b' ');
             }
         }
         w.out.push(b';');
-        w.out
     }
 }
 
 /// Tracks the current line while appending tokens, to wrap like Maya.
-struct LineWriter<'s> {
-    out: Vec<u8>,
+struct LineWriter<'o, 's> {
+    out: &'o mut Vec<u8>,
     line_start: usize,
     style: &'s Style,
     indent: usize,
     doubled: bool,
 }
 
-impl LineWriter<'_> {
-    fn column(&self) -> usize {
-        self.out.len() - self.line_start + self.indent
-    }
-
-    fn break_line(&mut self) {
-        self.out.extend_from_slice(&self.style.newline);
-        self.out.extend_from_slice(b"\t\t");
-        self.line_start = self.out.len();
-        self.indent = 16;
-    }
-
-    fn token(&mut self, token: &[u8], wrappable: bool) {
-        if wrappable && self.column() + 1 + token.len() > self.style.wrap_column {
-            self.break_line();
-        }
+impl LineWriter<'_, '_> {
+    /// Appends a space and the value's token. Values may wrap after the first positional
+    /// argument (the attribute), never before: a token that would pass the wrap column
+    /// moves onto a `\t\t` continuation line.
+    fn value(&mut self, v: &Value, command: Command, in_flag: bool, wrappable: bool) {
+        let at = self.out.len();
+        let column = at - self.line_start + self.indent;
         self.out.push(b' ');
-        self.out.extend_from_slice(token);
-    }
-
-    /// Values may wrap after the first positional argument (the attribute), never before.
-    fn value(&mut self, token: &[u8], wrappable: bool) {
+        render_into(v, command, in_flag, self.style, self.out);
+        let token = &self.out[at + 1..];
         // A multi-line rendering (a split string) carries its own line breaks.
         if let Some(last_nl) = memchr::memrchr(b'\n', token) {
-            self.out.push(b' ');
-            let base = self.out.len();
-            self.out.extend_from_slice(token);
-            self.line_start = base + last_nl + 1;
+            self.line_start = at + 1 + last_nl + 1;
             self.indent = 0;
             return;
         }
-        self.token(token, wrappable);
+        if wrappable && column + token.len() + 1 > self.style.wrap_column {
+            let brk = self.style.newline.iter().chain(b"\t\t").copied();
+            drop(self.out.splice(at..at, brk));
+            self.line_start = at + self.style.newline.len() + 2;
+            self.indent = 16;
+        }
     }
 }
 
-/// A value's token text.
-fn render(v: &Value, command: Command, in_flag: bool, style: &Style) -> Vec<u8> {
-    let mut out = Vec::new();
+/// Appends a value's token text.
+fn render_into(v: &Value, command: Command, in_flag: bool, style: &Style, out: &mut Vec<u8>) {
     match v {
-        Value::Str(s) => quote_long(s, style, &mut out),
-        Value::Int(i) => out.extend_from_slice(i.to_string().as_bytes()),
-        Value::Float(f) => text::format_f64_into(*f, &mut out),
+        Value::Str(s) => quote_long(s, style, out),
+        Value::Int(i) => out.extend_from_slice(itoa::Buffer::new().format(*i).as_bytes()),
+        Value::Float(f) => text::format_f64_into(*f, out),
         Value::Bool(b) => out.extend_from_slice(match (command, in_flag, *b) {
             (Command::SetAttr, false, true) => b"yes",
             (Command::SetAttr, false, false) => b"no",
@@ -318,7 +317,6 @@ fn render(v: &Value, command: Command, in_flag: bool, style: &Style) -> Vec<u8> 
         Value::Word(w) => out.extend_from_slice(w.as_bytes()),
         Value::Raw(r) => out.extend_from_slice(r),
     }
-    out
 }
 
 /// Quotes a string; one longer than the style's piece size becomes `(\n\t\t"a"\n\t\t+ "b")`

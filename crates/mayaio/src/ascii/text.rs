@@ -196,15 +196,61 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
         });
         return;
     }
-    // `{:e}` gives the shortest round-trip digits: "d.ddddde-5".
-    let sci = format!("{value:e}");
-    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exp: i32 = exp.parse().unwrap_or(0);
-    let (neg, mantissa) = match mantissa.strip_prefix('-') {
-        Some(m) => (true, m),
-        None => (false, mantissa),
+    // `{:e}` gives the shortest round-trip digits ("d.ddddde-5"), printed into a stack
+    // buffer (no allocation); read back its digits and decimal exponent, then lay them out
+    // as `%g` would. (zmij/ryu give the same digits except on exact ties, which they
+    // round to even where std rounds up: `750.3486938476562` vs `...563`.)
+    let mut buf = StackText::default();
+    let _ = std::fmt::Write::write_fmt(&mut buf, format_args!("{value:e}"));
+    let printed = buf.as_bytes();
+    let (neg, printed) = match printed.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, printed),
     };
-    let digits: Vec<u8> = mantissa.bytes().filter(u8::is_ascii_digit).collect();
+    let (mantissa, exp_text) = match memchr::memchr(b'e', printed) {
+        Some(i) => (&printed[..i], &printed[i + 1..]),
+        None => (printed, &b""[..]),
+    };
+    let mut explicit = 0i32;
+    let (exp_neg, exp_digits) = match exp_text.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        Some((b'+', rest)) => (false, rest),
+        _ => (false, exp_text),
+    };
+    for &d in exp_digits {
+        explicit = explicit * 10 + i32::from(d - b'0');
+    }
+    if exp_neg {
+        explicit = -explicit;
+    }
+    // Significant digits (at most 17 for a double) and where the point was.
+    let mut digits = [0u8; 24];
+    let mut n = 0usize;
+    let mut before_point = 0i32;
+    let mut seen_point = false;
+    let mut leading = 0i32;
+    for &c in mantissa {
+        if c == b'.' {
+            seen_point = true;
+            continue;
+        }
+        if !seen_point {
+            before_point += 1;
+        }
+        if n == 0 && c == b'0' {
+            leading += 1;
+            continue;
+        }
+        if n < digits.len() {
+            digits[n] = c;
+            n += 1;
+        }
+    }
+    while n > 1 && digits[n - 1] == b'0' {
+        n -= 1;
+    }
+    let digits = &digits[..n.max(1)];
+    let exp = before_point - leading - 1 + explicit;
     if neg {
         out.push(b'-');
     }
@@ -220,21 +266,53 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
         if e < 10 {
             out.push(b'0');
         }
-        out.extend_from_slice(e.to_string().as_bytes());
+        out.extend_from_slice(itoa::Buffer::new().format(e).as_bytes());
     } else if exp < 0 {
         out.extend_from_slice(b"0.");
         out.resize(out.len() + (-exp - 1) as usize, b'0');
-        out.extend_from_slice(&digits);
+        out.extend_from_slice(digits);
     } else {
         let int_len = exp as usize + 1;
         if digits.len() <= int_len {
-            out.extend_from_slice(&digits);
+            out.extend_from_slice(digits);
             out.resize(out.len() + int_len - digits.len(), b'0');
         } else {
             out.extend_from_slice(&digits[..int_len]);
             out.push(b'.');
             out.extend_from_slice(&digits[int_len..]);
         }
+    }
+}
+
+/// A small text buffer on the stack for one formatted number (`{:e}` of a double is at
+/// most 24 bytes).
+struct StackText {
+    buf: [u8; 40],
+    len: usize,
+}
+
+impl Default for StackText {
+    fn default() -> Self {
+        StackText {
+            buf: [0; 40],
+            len: 0,
+        }
+    }
+}
+
+impl StackText {
+    fn as_bytes(&self) -> &[u8] {
+        &self.buf[..self.len]
+    }
+}
+
+impl std::fmt::Write for StackText {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let end = self.len + s.len();
+        let dst = self.buf.get_mut(self.len..end).ok_or(std::fmt::Error)?;
+        dst.copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
     }
 }
 
@@ -248,6 +326,91 @@ pub fn format_f64(value: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The allocating layout this replaced (std's shortest `{:e}` digits), kept as the oracle.
+    fn format_f64_std(value: f64) -> String {
+        if !value.is_finite() || value == 0.0 {
+            return format_f64(value);
+        }
+        let sci = format!("{value:e}");
+        let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
+        let exp: i32 = exp.parse().unwrap_or(0);
+        let (neg, mantissa) = match mantissa.strip_prefix('-') {
+            Some(m) => ("-", m),
+            None => ("", mantissa),
+        };
+        let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+        let body = if !(-4..17).contains(&exp) {
+            let rest = if digits.len() > 1 {
+                format!(".{}", &digits[1..])
+            } else {
+                String::new()
+            };
+            let sign = if exp < 0 { '-' } else { '+' };
+            format!("{}{rest}e{sign}{:02}", &digits[..1], exp.unsigned_abs())
+        } else if exp < 0 {
+            format!("0.{}{digits}", "0".repeat((-exp - 1) as usize))
+        } else {
+            let int_len = exp as usize + 1;
+            if digits.len() <= int_len {
+                format!("{digits}{}", "0".repeat(int_len - digits.len()))
+            } else {
+                format!("{}.{}", &digits[..int_len], &digits[int_len..])
+            }
+        };
+        format!("{neg}{body}")
+    }
+
+    #[test]
+    #[allow(clippy::excessive_precision)]
+    fn doubles_are_written_as_before() {
+        let mut special = vec![
+            1.0,
+            -1.0,
+            0.1,
+            1000.1,
+            1e16,
+            1e17,
+            1.5e17,
+            123456789012345678.0,
+            1e-4,
+            1e-5,
+            0.00012345,
+            -4.2066309562858749e-16,
+            3.4028234663852886e38,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            2.5,
+            100.0,
+            1e100,
+            1e-100,
+            0.3,
+            2.0f64.powi(60),
+        ];
+        // Every f32 widened is a common case (float chunks).
+        special.extend([0.1f32, 1.1f32, 3.3f32, 16777217.0f32, 750.3487f32].map(f64::from));
+        for v in special {
+            assert_eq!(format_f64(v), format_f64_std(v), "{v:e}");
+        }
+        // Pseudo-random bit patterns over the whole range, and random short decimals.
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        for i in 0..200_000u64 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                assert_eq!(format_f64(v), format_f64_std(v), "{v:e}");
+            }
+            let d = (x % 2_000_000) as f64 / 1000.0 - 1000.0;
+            assert_eq!(format_f64(d), format_f64_std(d), "{d:e}");
+            let f = f64::from(f32::from_bits((x >> 32) as u32));
+            if f.is_finite() {
+                assert_eq!(format_f64(f), format_f64_std(f), "{f:e} ({i})");
+            }
+        }
+    }
 
     #[test]
     fn escapes_round_trip() {

@@ -69,7 +69,7 @@ struct Out {
 
 impl Out {
     fn stmt(&mut self, s: &Stmt) {
-        self.bytes.extend_from_slice(&s.to_bytes(&self.style));
+        s.write_into(&mut self.bytes, &self.style);
         self.bytes.push(b'\n');
     }
 
