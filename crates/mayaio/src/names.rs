@@ -3,6 +3,10 @@
 //!
 //! Names are bytes in the file's code page; nothing here decodes them.
 
+/// The names (and so the types) of the nodes every Maya scene has, shared by the .mb
+/// reader (`select -ne :time1` chunks) and the scene model.
+pub mod defaults;
+
 /// A node name as written, split into its DAG components.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct NamePath<'a> {

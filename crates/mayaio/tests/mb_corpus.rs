@@ -151,7 +151,7 @@ fn pct(t: (usize, usize)) -> f64 {
 fn compare_node(
     a: &mut Agreement,
     n: &mayaio::binary::MbNode<'_>,
-    m: &mayaio::ascii::scene::Node<'_>,
+    m: &mayaio::scene::Node<'_>,
     t: Option<&str>,
     name: &str,
 ) {

@@ -389,7 +389,7 @@ impl<'a> MbFile<'a> {
             NodeKind::Created => types.name(node.type_id),
             NodeKind::Selected => {
                 let name = node.name.strip_prefix(b":").unwrap_or(node.name);
-                crate::scene::defaults::default_node_type(name)
+                crate::names::defaults::default_node_type(name)
             }
         }
     }

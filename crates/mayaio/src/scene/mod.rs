@@ -86,7 +86,7 @@
 pub(crate) mod build;
 pub(crate) mod connections;
 mod dag;
-pub mod defaults;
+pub use crate::names::defaults;
 mod edit;
 mod index;
 pub mod layer;
