@@ -134,7 +134,8 @@ impl Stmt {
     pub fn new(word: impl Into<String>) -> Stmt {
         Stmt {
             word: word.into(),
-            parts: Vec::new(),
+            // Most statements have a few parts (flags, the plug, a value): one allocation.
+            parts: Vec::with_capacity(4),
         }
     }
 

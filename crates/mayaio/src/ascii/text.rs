@@ -127,10 +127,19 @@ fn escape_byte(b: u8, out: &mut Vec<u8>) {
 pub fn quote_into(value: &[u8], out: &mut Vec<u8>) {
     out.reserve(value.len() + 2);
     out.push(b'"');
-    for &b in value {
-        escape_byte(b, out);
+    // Runs with nothing to escape (most plugs and paths: all of it) are copied at once.
+    let mut rest = value;
+    while let Some(i) = rest.iter().position(|&b| needs_escape(b)) {
+        out.extend_from_slice(&rest[..i]);
+        escape_byte(rest[i], out);
+        rest = &rest[i + 1..];
     }
+    out.extend_from_slice(rest);
     out.push(b'"');
+}
+
+fn needs_escape(b: u8) -> bool {
+    matches!(b, b'"' | b'\\' | b'\n' | b'\t' | b'\r')
 }
 
 /// `value` quoted, as a new vector.
