@@ -80,6 +80,7 @@ fn geometry_values_equal_the_ma_twins() {
                 node_type: mb.type_name(n, types),
                 units: &units,
                 encoding: twin.document().encoding(),
+                ticks: mb.ticks_per_second(),
             };
             for c in mb.chunks(n) {
                 if !GEOMETRY.contains(&&c.tag.0) {
