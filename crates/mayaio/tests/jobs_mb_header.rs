@@ -359,15 +359,12 @@ fn downgrading_a_mb_below_2016_drops_its_uuids() {
     let file = MbFile::parse(&bytes).unwrap();
     assert_eq!(file.header.version().as_deref(), Some("2015"));
     assert!(file.nodes.iter().all(|n| n.uuid.is_none()));
-    // The written .mb and the downgraded .ma form say the same (comment lines aside, and
-    // the .ma edit's spelling `requires "maya"` of mb -> ma's `requires maya`).
+    // The written .mb and the downgraded .ma form say the same (comment lines aside; both
+    // spell `requires maya "2015";` as Maya does).
     let statements = |b: Vec<u8>| -> Vec<Vec<u8>> {
         b.split(|&c| c == b'\n')
             .filter(|l| !l.starts_with(b"//"))
-            .map(|l| match l.strip_prefix(b"requires \"maya\" ") {
-                Some(rest) => [&b"requires maya "[..], rest].concat(),
-                None => l.to_vec(),
-            })
+            .map(<[u8]>::to_vec)
             .collect()
     };
     let (a, b) = (statements(ma_form(&bytes)), statements(m.ma().to_bytes()));

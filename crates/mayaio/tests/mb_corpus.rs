@@ -638,3 +638,45 @@ fn mb_to_ma_bytes_are_unchanged() {
         "mb -> ma output changed for {changed:?}"
     );
 }
+
+/// mb -> ma spells the header's statements as Maya does in the `.ma` twins: `requires maya
+/// "<version>";` with `maya` bare, then the plug-ins' names quoted (a regression: the
+/// converter once wrote `requires "maya"`).
+#[test]
+fn mb_to_ma_header_statements_are_spelled_as_the_twins() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let pairs: Vec<PathBuf> = common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
+        .into_iter()
+        .filter(|p| p.with_extension("ma").is_file())
+        .collect();
+    assert!(pairs.len() >= 5, "{} pairs", pairs.len());
+    let shape = |text: &[u8]| -> Vec<String> {
+        // The first word of each requires line and whether its plug-in name is quoted.
+        text.split(|&c| c == b'\n')
+            .filter(|l| l.starts_with(b"requires "))
+            .map(|l| {
+                let rest = &l[b"requires ".len()..];
+                let name_quoted = rest.first() == Some(&b'"');
+                let maya = rest.starts_with(b"maya ") || rest.starts_with(b"\"maya\" ");
+                format!("maya={maya} quoted={name_quoted}")
+            })
+            .take(1)
+            .collect()
+    };
+    for p in &pairs {
+        let data = load(p);
+        let mb = MbFile::parse(&data).unwrap();
+        let (ma, _) =
+            mayaio::binary::to_ma(&mb, "x.ma", Schema::builtin(), TypeIds::builtin()).unwrap();
+        let twin = std::fs::read(p.with_extension("ma")).unwrap();
+        assert_eq!(
+            shape(&ma),
+            shape(&twin),
+            "{}: the first requires line is not spelled as Maya spells it",
+            p.display()
+        );
+        assert_eq!(shape(&ma), ["maya=true quoted=false"], "{}", p.display());
+    }
+}

@@ -184,7 +184,11 @@ pub fn to_ma(
     };
     out.bytes.extend_from_slice(&header.to_lines(b"\n"));
     out.bytes.push(b'\n');
-    out.stmt(&Stmt::new("requires").arg("maya").arg(version.as_str()));
+    out.stmt(
+        &Stmt::new("requires")
+            .arg(Arg::Word("maya".into()))
+            .arg(version.as_str()),
+    );
     for r in file.header.requires() {
         out.bytes.extend_from_slice(b"requires ");
         if !r.flags.is_empty() {
