@@ -2,4 +2,5 @@
 
 from mayaio._cli import main
 
-main()
+if __name__ == "__main__":  # importing the module (stubtest, docs tools) runs nothing
+    main()
