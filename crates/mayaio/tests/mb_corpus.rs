@@ -287,10 +287,7 @@ fn pairs_agree_with_their_ma_twins() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let pairs: Vec<PathBuf> = common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
-        .into_iter()
-        .filter(|p| p.with_extension("ma").is_file())
-        .collect();
+    let pairs = common::mb_pairs(&shared);
     assert!(pairs.len() >= 5, "{} pairs", pairs.len());
     let mut times = 0;
     for p in &pairs {
@@ -647,10 +644,7 @@ fn mb_to_ma_header_statements_are_spelled_as_the_twins() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let pairs: Vec<PathBuf> = common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
-        .into_iter()
-        .filter(|p| p.with_extension("ma").is_file())
-        .collect();
+    let pairs = common::mb_pairs(&shared);
     assert!(pairs.len() >= 5, "{} pairs", pairs.len());
     let shape = |text: &[u8]| -> Vec<String> {
         // The first word of each requires line and whether its plug-in name is quoted.

@@ -58,10 +58,7 @@ fn geometry_values_equal_the_ma_twins() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let pairs: Vec<PathBuf> = mb_files(&shared, &["mb-pairs"])
-        .into_iter()
-        .filter(|p| p.with_extension("ma").is_file())
-        .collect();
+    let pairs = common::mb_pairs(&shared);
     assert!(pairs.len() >= 5, "{} pairs", pairs.len());
     let types = TypeIds::builtin();
     let mut total = Tally::default();

@@ -5,7 +5,7 @@
 mod common;
 
 use std::collections::{BTreeSet, HashMap};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use mayaio::ascii::schema::Schema;
 use mayaio::ascii::value::{Numeric, Value};
@@ -13,13 +13,6 @@ use mayaio::binary::file::NodeKind;
 use mayaio::binary::value::{decode, ValueContext};
 use mayaio::binary::{MbFile, TypeIds};
 use mayaio::scene::Scene;
-
-fn pairs(shared: &Path) -> Vec<PathBuf> {
-    common::files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
-        .into_iter()
-        .filter(|p| p.with_extension("ma").is_file())
-        .collect()
-}
 
 fn close(a: f64, b: f64) -> bool {
     a == b || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) || (a.abs() < 1e-12 && b.abs() < 1e-12)
@@ -149,7 +142,7 @@ fn scene_over_mb_agrees_with_the_ma_twin() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let files = pairs(&shared);
+    let files = common::mb_pairs(&shared);
     assert!(files.len() >= 5, "{} pairs", files.len());
     for p in &files {
         let f = compare(p);
@@ -186,7 +179,7 @@ fn mb_scene_refuses_to_be_written_as_mb() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let p = &pairs(&shared)[0];
+    let p = &common::mb_pairs(&shared)[0];
     let scene = Scene::read(p.to_str().unwrap()).unwrap();
     let dir = std::env::temp_dir().join(format!("mayaio-mb-scene-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -23,6 +23,15 @@ pub fn shared() -> Option<PathBuf> {
     None
 }
 
+/// The `.mb` files of `corpus/mb-pairs` that have their `.ma` twin (the `.ma` Maya saved of
+/// the same scene) beside them.
+pub fn mb_pairs(shared: &std::path::Path) -> Vec<PathBuf> {
+    files_with_suffix(&shared.join("corpus/mb-pairs"), &[".mb"])
+        .into_iter()
+        .filter(|p| p.with_extension("ma").is_file())
+        .collect()
+}
+
 /// Every file under `dir` (recursively) whose name ends with one of `suffixes`, sorted.
 pub fn files_with_suffix(dir: &std::path::Path, suffixes: &[&str]) -> Vec<PathBuf> {
     let mut out = Vec::new();
