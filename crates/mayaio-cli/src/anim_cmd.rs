@@ -485,7 +485,7 @@ fn info(ctx: &Ctx, a: InfoArgs) -> CmdResult {
         writeln!(
             out,
             "  {:<32} {:>5} keys  {:<8} {:<3} {}  t {}  v {} {}  {}{}",
-            c.channel,
+            c.place.channel,
             c.keys,
             c.output,
             Some(c.units.output.as_str())

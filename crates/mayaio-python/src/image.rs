@@ -52,24 +52,24 @@ fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound
     py.import("json")?.call_method1("loads", (text,))
 }
 
+/// The rows of a 2-D array of `T` (None when `lut` is not one).
+fn lut_rows<'py, T: numpy::Element + Clone>(lut: &Bound<'py, PyAny>) -> Option<Vec<Vec<T>>> {
+    let a = lut.extract::<PyReadonlyArray2<'py, T>>().ok()?;
+    Some(
+        a.as_array()
+            .rows()
+            .into_iter()
+            .map(|r| r.to_vec())
+            .collect(),
+    )
+}
+
 fn parse_lut(lut: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Lut>> {
     let Some(lut) = lut else { return Ok(None) };
-    if let Ok(a) = lut.extract::<PyReadonlyArray2<'_, u8>>() {
-        let rows = a
-            .as_array()
-            .rows()
-            .into_iter()
-            .map(|r| r.to_vec())
-            .collect();
+    if let Some(rows) = lut_rows::<u8>(lut) {
         return Ok(Some(Lut::U8(rows)));
     }
-    if let Ok(a) = lut.extract::<PyReadonlyArray2<'_, u16>>() {
-        let rows = a
-            .as_array()
-            .rows()
-            .into_iter()
-            .map(|r| r.to_vec())
-            .collect();
+    if let Some(rows) = lut_rows::<u16>(lut) {
         return Ok(Some(Lut::U16(rows)));
     }
     Err(PyTypeError::new_err(

@@ -3,28 +3,12 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use mayaio::image::{self, Channels, Samples};
 
 fn iff_dir() -> Option<PathBuf> {
     Some(common::shared()?.join("corpus/iff"))
-}
-
-/// The Maya images (`FOR4 ... CIMG`) of the corpus, found by content.
-fn maya_images(dir: &Path, at_least: usize) -> Vec<PathBuf> {
-    let files: Vec<PathBuf> = common::files_with_suffix(dir, &[".iff"])
-        .into_iter()
-        .filter(|p| {
-            let b = std::fs::read(p).unwrap();
-            b.len() >= 12 && &b[..4] == b"FOR4" && &b[8..12] == b"CIMG"
-        })
-        .collect();
-    assert!(
-        files.len() >= at_least,
-        "expected the corpus' Maya images, found {files:?}"
-    );
-    files
 }
 
 const HOSTILE: &[&str] = &[
@@ -36,7 +20,7 @@ const HOSTILE: &[&str] = &[
 #[test]
 fn every_maya_image_reads_or_fails_located() {
     let Some(dir) = iff_dir() else { return };
-    for path in maya_images(&dir, 11) {
+    for path in common::maya_images(&dir, 11) {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let result =
             image::open(path.to_str().unwrap()).and_then(|f| f.read().map(|i| (f.info(), i)));
@@ -72,7 +56,7 @@ fn every_maya_image_reads_or_fails_located() {
 fn kde_images_match_their_reference_pngs() {
     let Some(dir) = iff_dir() else { return };
     let mut compared = 0;
-    for path in maya_images(&dir.join("kde"), 6) {
+    for path in common::maya_images(&dir.join("kde"), 6) {
         let png = path.with_extension("png");
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let ours = image::open(path.to_str().unwrap()).unwrap().read().unwrap();

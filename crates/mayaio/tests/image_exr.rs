@@ -10,19 +10,10 @@ use std::path::PathBuf;
 use mayaio::image::{self, convert, Channels};
 
 fn maya_images() -> Option<Vec<PathBuf>> {
-    let dir = common::shared()?.join("corpus/iff");
-    let files: Vec<PathBuf> = common::files_with_suffix(&dir, &[".iff"])
-        .into_iter()
-        .filter(|p| {
-            let b = std::fs::read(p).unwrap();
-            b.len() >= 12 && &b[..4] == b"FOR4" && &b[8..12] == b"CIMG"
-        })
-        .collect();
-    assert!(
-        files.len() >= 11,
-        "expected the corpus' Maya images, found {files:?}"
-    );
-    Some(files)
+    Some(common::maya_images(
+        &common::shared()?.join("corpus/iff"),
+        11,
+    ))
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! (ATOM's node fields added), and one way of reading either with its diagnostics.
 
 use mayaio::anim::atom::{AtomAttr, AtomNode, AttrData};
-use mayaio::anim::file::{self, FileCurve, ReadOptions, Strictness};
+use mayaio::anim::file::{self, EntryPlace, FileCurve, ReadOptions, Strictness};
 use mayaio::error::Diagnostic;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -95,20 +95,8 @@ impl PyHeader {
 /// ``layer`` (None elsewhere).
 #[pyclass(module = "mayaio.anim", frozen, name = "Entry")]
 pub struct PyEntry {
-    #[pyo3(get)]
-    channel: String,
-    #[pyo3(get)]
-    attribute: Option<String>,
-    #[pyo3(get)]
-    leaf: Option<String>,
-    #[pyo3(get)]
-    node: Option<String>,
-    #[pyo3(get)]
-    row: u32,
-    #[pyo3(get)]
-    child: u32,
-    #[pyo3(get)]
-    attr: u32,
+    /// `channel` ... `attr`: the library's one shape of an entry's place.
+    place: EntryPlace,
     #[pyo3(get)]
     line: u32,
     #[pyo3(get)]
@@ -133,10 +121,46 @@ pub struct PyEntry {
 
 #[pymethods]
 impl PyEntry {
+    #[getter]
+    fn channel(&self) -> &str {
+        &self.place.channel
+    }
+
+    #[getter]
+    fn attribute(&self) -> Option<&str> {
+        self.place.attribute.as_deref()
+    }
+
+    #[getter]
+    fn leaf(&self) -> Option<&str> {
+        self.place.leaf.as_deref()
+    }
+
+    #[getter]
+    fn node(&self) -> Option<&str> {
+        self.place.node.as_deref()
+    }
+
+    #[getter]
+    fn row(&self) -> u32 {
+        self.place.row
+    }
+
+    #[getter]
+    fn child(&self) -> u32 {
+        self.place.child
+    }
+
+    #[getter]
+    fn attr(&self) -> u32 {
+        self.place.attr
+    }
+
     fn __repr__(&self) -> String {
+        let p = &self.place;
         format!(
             "<mayaio.anim.Entry {} {} (row {}, child {}, attr {})>",
-            self.kind, self.channel, self.row, self.child, self.attr
+            self.kind, p.channel, p.row, p.child, p.attr
         )
     }
 }
@@ -178,13 +202,7 @@ impl PyEntry {
     pub fn of_anim(py: Python<'_>, e: &file::Entry) -> PyResult<PyEntry> {
         let c = curve_parts(py, e.curve.as_ref())?;
         Ok(PyEntry {
-            channel: e.channel(),
-            attribute: e.attribute.clone(),
-            leaf: e.leaf.clone(),
-            node: e.node.clone(),
-            row: e.row,
-            child: e.child,
-            attr: e.attr,
+            place: e.place(),
             line: e.line,
             kind: if e.curve.is_some() {
                 "anim"
@@ -215,13 +233,15 @@ impl PyEntry {
         };
         let c = curve_parts(py, fc)?;
         Ok(PyEntry {
-            channel: format!("{}.{}", n.name, a.leaf),
-            attribute: Some(a.attribute.clone()),
-            leaf: Some(a.leaf.clone()),
-            node: Some(n.name.clone()),
-            row,
-            child: n.child_count,
-            attr: a.index,
+            place: EntryPlace {
+                channel: format!("{}.{}", n.name, a.leaf),
+                attribute: Some(a.attribute.clone()),
+                leaf: Some(a.leaf.clone()),
+                node: Some(n.name.clone()),
+                row,
+                child: n.child_count,
+                attr: a.index,
+            },
             line: a.line,
             kind: a.data.keyword(),
             curve: c.curve,

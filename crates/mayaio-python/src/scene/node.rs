@@ -1,7 +1,7 @@
 //! `Node` and `Attribute`: views of one node of a `Scene` (a scene handle and the node's
 //! id), looked up again on every access so that they follow edits.
 
-use mayaio::scene::{Attr, Direction, Node, NodeId, Origin};
+use mayaio::scene::{Attr, Direction, Node, NodeId};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyKeyError, PyLookupError, PyValueError};
 use pyo3::prelude::*;
@@ -80,16 +80,6 @@ pub fn parse_direction(d: &str) -> PyResult<Direction> {
         other => Err(PyValueError::new_err(format!(
             "direction must be 'upstream', 'downstream' or 'both', not {other:?}"
         ))),
-    }
-}
-
-fn origin_name(o: Origin) -> &'static str {
-    match o {
-        Origin::Created => "created",
-        Origin::Default => "default",
-        Origin::Referenced => "referenced",
-        Origin::Unloaded => "unloaded",
-        Origin::Unknown => "unknown",
     }
 }
 
@@ -179,7 +169,7 @@ impl PyNode {
     /// `created`, `default`, `referenced`, `unloaded` or `unknown`.
     #[getter]
     fn origin(&self, py: Python<'_>) -> PyResult<&'static str> {
-        self.with(py, |n| Ok(origin_name(n.origin())))
+        self.with(py, |n| Ok(n.origin().name()))
     }
 
     #[getter]

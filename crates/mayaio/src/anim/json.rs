@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::curve::{Curve, CurveSettings};
-use super::file::{AnimFile, Entry, FileCurve, Header, OutputUnit};
+use super::file::{AnimFile, Entry, EntryPlace, FileCurve, Header, OutputUnit};
 use super::key::{Key, Tangent};
 use super::types::{Infinity, InputKind, OutputKind, TangentType};
 use crate::units::{AngularUnit, TimeUnit};
@@ -45,17 +45,8 @@ impl Default for InternalUnits {
 
 #[derive(Debug, Serialize, Deserialize)]
 struct JsonEntry {
-    #[serde(default, skip_deserializing)]
-    channel: String,
-    attribute: Option<String>,
-    leaf: Option<String>,
-    node: Option<String>,
-    #[serde(default)]
-    row: u32,
-    #[serde(default)]
-    child: u32,
-    #[serde(default)]
-    attr: u32,
+    #[serde(flatten)]
+    place: EntryPlace,
     curve: Option<JsonCurve>,
 }
 
@@ -123,13 +114,7 @@ pub fn to_string(file: &AnimFile) -> String {
 
 fn entry_to_json(e: &Entry) -> JsonEntry {
     JsonEntry {
-        channel: e.channel(),
-        attribute: e.attribute.clone(),
-        leaf: e.leaf.clone(),
-        node: e.node.clone(),
-        row: e.row,
-        child: e.child,
-        attr: e.attr,
+        place: e.place(),
         curve: e.curve.as_ref().map(|fc| {
             let c = &fc.curve;
             JsonCurve {
@@ -179,16 +164,7 @@ pub fn from_slice(bytes: &[u8]) -> Result<AnimFile> {
                 curve_from_json(c).map_err(|err| Error::Invalid(format!("entry {i}: {err}")))?,
             ),
         };
-        entries.push(Entry {
-            attribute: e.attribute,
-            leaf: e.leaf,
-            node: e.node,
-            row: e.row,
-            child: e.child,
-            attr: e.attr,
-            curve,
-            line: 0,
-        });
+        entries.push(e.place.into_entry(curve, 0));
     }
     Ok(AnimFile {
         header: doc.header,

@@ -206,6 +206,22 @@ pub(crate) struct TileCodec {
     pub swap_alpha_rle: bool,
 }
 
+impl TileCodec {
+    /// The codec of the image `f`, and which of its planes `options` want decoded: colour
+    /// (when the file has any) and depth (when it has it).
+    fn plan(f: &Format, swap_alpha_rle: bool, options: &ReadOptions) -> (TileCodec, bool, bool) {
+        let codec = TileCodec {
+            channels: f.channels.count(),
+            bits: f.bits,
+            alpha: f.channels.has_alpha(),
+            swap_alpha_rle,
+        };
+        let want_colour = options.colour && f.channels != Channels::None;
+        let want_depth = options.depth && f.depth;
+        (codec, want_colour, want_depth)
+    }
+}
+
 /// Expands an RLE tile into its byte planes (file order), with located errors.
 pub(crate) fn expand_tile(data: &[u8], tile: &TileChunk, planes: usize) -> crate::Result<Vec<u8>> {
     let mut out = Vec::new();
@@ -590,14 +606,7 @@ pub fn decode(
     }
     let parallel = options.threads != Some(1);
     let n = region.width as usize * region.height as usize;
-    let codec = TileCodec {
-        channels: f.channels.count(),
-        bits: f.bits,
-        alpha: f.channels.has_alpha(),
-        swap_alpha_rle,
-    };
-    let want_colour = options.colour && f.channels != Channels::None;
-    let want_depth = options.depth && f.depth;
+    let (codec, want_colour, want_depth) = TileCodec::plan(f, swap_alpha_rle, options);
     let image = with_threads(options.threads, || -> crate::Result<Image> {
         let pixels = if want_colour {
             let len = n * codec.channels;
@@ -849,14 +858,7 @@ impl<'a> RowStream<'a> {
     ) -> crate::Result<RowStream<'a>> {
         check_threads(options.threads)?;
         let f = &structure.format;
-        let codec = TileCodec {
-            channels: f.channels.count(),
-            bits: f.bits,
-            alpha: f.channels.has_alpha(),
-            swap_alpha_rle,
-        };
-        let want_colour = options.colour && f.channels != Channels::None;
-        let want_depth = options.depth && f.depth;
+        let (codec, want_colour, want_depth) = TileCodec::plan(f, swap_alpha_rle, options);
         if !want_colour && !want_depth {
             return Err(Error::Invalid(
                 "nothing to decode: the options exclude every channel the file has".into(),

@@ -44,13 +44,54 @@ impl std::fmt::Display for LzwFault {
 
 impl std::error::Error for LzwFault {}
 
-struct Encoder {
+/// The code-width state `compress.c` and its reader share: the widest code, the current
+/// width, the next free code and whether the table was just cleared.
+struct Codes {
     max_bits: u32,
     max_max_code: u32,
     n_bits: u32,
     max_code: u32,
     free_ent: u32,
     clear_flag: bool,
+}
+
+impl Codes {
+    fn new(max_bits: u32, free_ent: u32) -> Self {
+        Codes {
+            max_bits,
+            max_max_code: 1 << max_bits,
+            n_bits: INIT_BITS,
+            max_code: max_code(INIT_BITS),
+            free_ent,
+            clear_flag: false,
+        }
+    }
+
+    /// The width changes before the next code: the table was cleared or outgrew it.
+    fn due(&self) -> bool {
+        self.clear_flag || self.free_ent > self.max_code
+    }
+
+    /// At a group boundary: back to 9 bits after a clear, else one bit wider once the
+    /// table has outgrown the width (both sides step at the same codes).
+    fn step(&mut self) {
+        if self.clear_flag {
+            self.n_bits = INIT_BITS;
+            self.max_code = max_code(INIT_BITS);
+            self.clear_flag = false;
+        } else if self.free_ent > self.max_code {
+            self.n_bits += 1;
+            self.max_code = if self.n_bits == self.max_bits {
+                self.max_max_code
+            } else {
+                max_code(self.n_bits)
+            };
+        }
+    }
+}
+
+struct Encoder {
+    codes: Codes,
     buf: [u8; 20],
     bit_offset: u32,
     out: Vec<u8>,
@@ -62,12 +103,7 @@ struct Encoder {
 impl Encoder {
     fn new(max_bits: u32) -> Self {
         Encoder {
-            max_bits,
-            max_max_code: 1 << max_bits,
-            n_bits: INIT_BITS,
-            max_code: max_code(INIT_BITS),
-            free_ent: CLEAR + 1,
-            clear_flag: false,
+            codes: Codes::new(max_bits, CLEAR + 1),
             buf: [0; 20],
             bit_offset: 0,
             out: Vec::new(),
@@ -79,7 +115,7 @@ impl Encoder {
 
     fn run(mut self, data: &[u8]) -> Vec<u8> {
         self.out.extend_from_slice(&MAGIC);
-        self.out.push(BLOCK_MODE | self.max_bits as u8);
+        self.out.push(BLOCK_MODE | self.codes.max_bits as u8);
         let Some((&first, rest)) = data.split_first() else {
             return self.out;
         };
@@ -95,9 +131,9 @@ impl Encoder {
             }
             self.output(ent);
             ent = u32::from(c);
-            if self.free_ent < self.max_max_code {
-                table.insert(key, self.free_ent);
-                self.free_ent += 1;
+            if self.codes.free_ent < self.codes.max_max_code {
+                table.insert(key, self.codes.free_ent);
+                self.codes.free_ent += 1;
             } else if self.in_count >= self.checkpoint {
                 self.check_ratio(&mut table);
             }
@@ -127,8 +163,8 @@ impl Encoder {
         } else {
             self.ratio = 0;
             table.clear();
-            self.free_ent = CLEAR + 1;
-            self.clear_flag = true;
+            self.codes.free_ent = CLEAR + 1;
+            self.codes.clear_flag = true;
             self.output(CLEAR);
         }
     }
@@ -140,32 +176,21 @@ impl Encoder {
         self.buf[idx] |= wide as u8;
         self.buf[idx + 1] |= (wide >> 8) as u8;
         self.buf[idx + 2] |= (wide >> 16) as u8;
-        self.bit_offset += self.n_bits;
-        let group_bytes = self.n_bits as usize;
-        if self.bit_offset == self.n_bits * 8 {
+        self.bit_offset += self.codes.n_bits;
+        let group_bytes = self.codes.n_bits as usize;
+        if self.bit_offset == self.codes.n_bits * 8 {
             self.out.extend_from_slice(&self.buf[..group_bytes]);
             self.buf = [0; 20];
             self.bit_offset = 0;
         }
-        if self.free_ent > self.max_code || self.clear_flag {
+        if self.codes.due() {
             // The reader only notices the width change after a whole group: pad it.
             if self.bit_offset > 0 {
                 self.out.extend_from_slice(&self.buf[..group_bytes]);
                 self.buf = [0; 20];
             }
             self.bit_offset = 0;
-            if self.clear_flag {
-                self.n_bits = INIT_BITS;
-                self.max_code = max_code(INIT_BITS);
-                self.clear_flag = false;
-            } else {
-                self.n_bits += 1;
-                self.max_code = if self.n_bits == self.max_bits {
-                    self.max_max_code
-                } else {
-                    max_code(self.n_bits)
-                };
-            }
+            self.codes.step();
         }
     }
 }
@@ -176,12 +201,7 @@ pub struct LzwReader<R> {
     started: bool,
     finished: bool,
     block_mode: bool,
-    max_bits: u32,
-    max_max_code: u32,
-    n_bits: u32,
-    max_code: u32,
-    free_ent: u32,
-    clear_flag: bool,
+    codes: Codes,
     buf: [u8; 20],
     bit_offset: i64,
     bit_size: i64,
@@ -201,12 +221,7 @@ impl<R: Read> LzwReader<R> {
             started: false,
             finished: false,
             block_mode: true,
-            max_bits: 16,
-            max_max_code: 1 << 16,
-            n_bits: INIT_BITS,
-            max_code: max_code(INIT_BITS),
-            free_ent: CLEAR + 1,
-            clear_flag: false,
+            codes: Codes::new(16, CLEAR + 1),
             buf: [0; 20],
             bit_offset: 0,
             bit_size: 0,
@@ -250,17 +265,13 @@ impl<R: Read> LzwReader<R> {
             return Err(self.fault("the .Z magic 1f 9d and a flags byte"));
         }
         let flags = self.buf[2];
-        self.max_bits = u32::from(flags & BITS_MASK);
+        let max_bits = u32::from(flags & BITS_MASK);
         self.block_mode = flags & BLOCK_MODE != 0;
-        if !(INIT_BITS..=16).contains(&self.max_bits) {
-            return Err(self.fault(format!(
-                "a code width of 9 to 16 bits, found {}",
-                self.max_bits
-            )));
+        if !(INIT_BITS..=16).contains(&max_bits) {
+            return Err(self.fault(format!("a code width of 9 to 16 bits, found {max_bits}")));
         }
-        self.max_max_code = 1 << self.max_bits;
-        self.free_ent = if self.block_mode { CLEAR + 1 } else { CLEAR };
-        let table = self.max_max_code as usize;
+        self.codes = Codes::new(max_bits, if self.block_mode { CLEAR + 1 } else { CLEAR });
+        let table = self.codes.max_max_code as usize;
         self.prefix = vec![0; table];
         self.suffix = (0..table).map(|i| i as u8).collect();
         self.bit_offset = 0;
@@ -269,24 +280,12 @@ impl<R: Read> LzwReader<R> {
     }
 
     fn next_code(&mut self) -> io::Result<Option<u32>> {
-        if self.clear_flag || self.bit_offset >= self.bit_size || self.free_ent > self.max_code {
-            if self.free_ent > self.max_code {
-                self.n_bits += 1;
-                self.max_code = if self.n_bits == self.max_bits {
-                    self.max_max_code
-                } else {
-                    max_code(self.n_bits)
-                };
-            }
-            if self.clear_flag {
-                self.n_bits = INIT_BITS;
-                self.max_code = max_code(INIT_BITS);
-                self.clear_flag = false;
-            }
+        if self.codes.due() || self.bit_offset >= self.bit_size {
+            self.codes.step();
             self.buf = [0; 20];
-            let got = self.fill(self.n_bits as usize)?;
+            let got = self.fill(self.codes.n_bits as usize)?;
             self.bit_offset = 0;
-            self.bit_size = (got as i64) * 8 - (i64::from(self.n_bits) - 1);
+            self.bit_size = (got as i64) * 8 - (i64::from(self.codes.n_bits) - 1);
             if self.bit_size <= 0 {
                 return Ok(None);
             }
@@ -296,8 +295,8 @@ impl<R: Read> LzwReader<R> {
         let raw = u32::from(self.buf[idx])
             | (u32::from(self.buf[idx + 1]) << 8)
             | (u32::from(self.buf[idx + 2]) << 16);
-        self.bit_offset += i64::from(self.n_bits);
-        Ok(Some((raw >> shift) & ((1 << self.n_bits) - 1)))
+        self.bit_offset += i64::from(self.codes.n_bits);
+        Ok(Some((raw >> shift) & ((1 << self.codes.n_bits) - 1)))
     }
 
     /// Decodes one code into `pending`; false at the end of the stream.
@@ -319,8 +318,8 @@ impl<R: Read> LzwReader<R> {
             return Ok(false);
         };
         if code == CLEAR && self.block_mode {
-            self.clear_flag = true;
-            self.free_ent = CLEAR;
+            self.codes.clear_flag = true;
+            self.codes.free_ent = CLEAR;
             match self.next_code()? {
                 Some(c) => code = c,
                 None => return Ok(false),
@@ -328,14 +327,17 @@ impl<R: Read> LzwReader<R> {
         }
         let in_code = code;
         let start = self.pending.len();
-        if code >= self.free_ent {
-            if code > self.free_ent {
-                return Err(self.fault(format!("a code at most {}, found {code}", self.free_ent)));
+        if code >= self.codes.free_ent {
+            if code > self.codes.free_ent {
+                return Err(self.fault(format!(
+                    "a code at most {}, found {code}",
+                    self.codes.free_ent
+                )));
             }
             self.pending.push(self.fin_char);
             code = self.old_code;
         }
-        let limit = self.max_max_code as usize + 1;
+        let limit = self.codes.max_max_code as usize + 1;
         while code >= CLEAR {
             if self.pending.len() - start > limit {
                 return Err(self.fault("an acyclic code table"));
@@ -346,10 +348,10 @@ impl<R: Read> LzwReader<R> {
         self.fin_char = self.suffix[code as usize];
         self.pending.push(self.fin_char);
         self.pending[start..].reverse();
-        if self.free_ent < self.max_max_code {
-            self.prefix[self.free_ent as usize] = self.old_code as u16;
-            self.suffix[self.free_ent as usize] = self.fin_char;
-            self.free_ent += 1;
+        if self.codes.free_ent < self.codes.max_max_code {
+            self.prefix[self.codes.free_ent as usize] = self.old_code as u16;
+            self.suffix[self.codes.free_ent as usize] = self.fin_char;
+            self.codes.free_ent += 1;
         }
         self.old_code = in_code;
         Ok(true)

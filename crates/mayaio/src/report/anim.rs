@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::anim::atom::{AtomFile, AttrData};
 use crate::anim::curve::TangentSources;
-use crate::anim::file::{AnimFile, CurveUnits, Entry, Header};
+use crate::anim::file::{AnimFile, CurveUnits, Entry, EntryPlace, Header};
 use crate::units::Units;
 
 /// The units of a curve's input, output and tangent angles, by name.
@@ -33,13 +33,9 @@ impl UnitNames {
 /// One curve (times in the file's time unit, values in its display units).
 #[derive(Debug, Clone, Serialize)]
 pub struct CurveInfo {
-    pub channel: String,
-    pub attribute: Option<String>,
-    pub leaf: Option<String>,
-    pub node: Option<String>,
-    pub row: u32,
-    pub child: u32,
-    pub attr: u32,
+    /// Channel and clipboard place (`channel` ... `attr`), flattened.
+    #[serde(flatten)]
+    pub place: EntryPlace,
     pub input: &'static str,
     pub output: &'static str,
     pub weighted: bool,
@@ -210,13 +206,7 @@ impl AnimInfo {
             types.sort_unstable();
             types.dedup();
             curves.push(CurveInfo {
-                channel: e.channel(),
-                attribute: e.attribute.clone(),
-                leaf: e.leaf.clone(),
-                node: e.node.clone(),
-                row: e.row,
-                child: e.child,
-                attr: e.attr,
+                place: e.place(),
                 input: c.input().name(),
                 output: c.output().name(),
                 weighted: c.is_weighted(),

@@ -61,6 +61,20 @@ pub enum Origin {
     Unknown,
 }
 
+impl Origin {
+    /// The name reports and bindings show: `created`, `default`, `referenced`, `unloaded`,
+    /// `unknown` (its serde form).
+    pub fn name(self) -> &'static str {
+        match self {
+            Origin::Created => "created",
+            Origin::Default => "default",
+            Origin::Referenced => "referenced",
+            Origin::Unloaded => "unloaded",
+            Origin::Unknown => "unknown",
+        }
+    }
+}
+
 pub(crate) const SHARED: u8 = 1;
 pub(crate) const LOCKED: u8 = 2;
 pub(crate) const DELETED: u8 = 4;

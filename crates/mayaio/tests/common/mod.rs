@@ -32,6 +32,23 @@ pub fn mb_pairs(shared: &std::path::Path) -> Vec<PathBuf> {
         .collect()
 }
 
+/// The Maya images (`FOR4 ... CIMG`, found by content) among the `.iff` files under `dir`;
+/// fails unless there are at least `at_least`.
+pub fn maya_images(dir: &std::path::Path, at_least: usize) -> Vec<PathBuf> {
+    let files: Vec<PathBuf> = files_with_suffix(dir, &[".iff"])
+        .into_iter()
+        .filter(|p| {
+            let b = std::fs::read(p).unwrap();
+            b.len() >= 12 && &b[..4] == b"FOR4" && &b[8..12] == b"CIMG"
+        })
+        .collect();
+    assert!(
+        files.len() >= at_least,
+        "expected the corpus' Maya images, found {files:?}"
+    );
+    files
+}
+
 /// Every file under `dir` (recursively) whose name ends with one of `suffixes`, sorted.
 pub fn files_with_suffix(dir: &std::path::Path, suffixes: &[&str]) -> Vec<PathBuf> {
     let mut out = Vec::new();

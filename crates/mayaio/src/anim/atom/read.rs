@@ -19,25 +19,14 @@
 
 use super::{AtomAttr, AtomFile, AtomHeader, AtomNode, AttrData, NodeKind, ATOM_VERSION};
 use crate::anim::file::lexer::{Kind, Token};
-use crate::anim::file::read::{HeaderUnits, Parser, Stmt};
+use crate::anim::file::read::{is_header_keyword, HeaderUnits, Parser, Stmt};
 use crate::anim::file::ReadOptions;
 use crate::diagnostic::Code;
 use crate::error::Diagnostic;
 use crate::Result;
 
-const HEADER_KEYWORDS: [&str; 11] = [
-    "atomVersion",
-    "mayaVersion",
-    "mayaSceneFile",
-    "timeUnit",
-    "linearUnit",
-    "angularUnit",
-    "startTime",
-    "endTime",
-    "startUnitless",
-    "endUnitless",
-    "offlineFile",
-];
+/// ATOM's own header keywords (besides those it shares with `.anim`).
+const HEADER_KEYWORDS: [&str; 4] = ["atomVersion", "mayaVersion", "mayaSceneFile", "offlineFile"];
 
 /// Reads the ATOM file `name` (any [`crate::io`] logical name; `.gz` by content).
 pub fn read(name: &str, options: &ReadOptions) -> Result<(AtomFile, Vec<Diagnostic>)> {
@@ -61,7 +50,7 @@ fn file(p: &mut Parser<'_>, bytes: &[u8]) -> Result<AtomFile> {
     let mut header = AtomHeader::default();
     let mut has_version = false;
     while let Some(word) = p.peek_word() {
-        if !HEADER_KEYWORDS.iter().any(|k| k.as_bytes() == word) {
+        if !is_header_keyword(word, &HEADER_KEYWORDS) {
             break;
         }
         has_version |= word == b"atomVersion";
@@ -103,7 +92,7 @@ fn file(p: &mut Parser<'_>, bytes: &[u8]) -> Result<AtomFile> {
                     out.offline_data = Some(rest.to_vec());
                     break;
                 }
-                word if HEADER_KEYWORDS.iter().any(|k| k.as_bytes() == word) => {
+                word if is_header_keyword(word, &HEADER_KEYWORDS) => {
                     p.off_spec(
                         Code::HeaderInBody,
                         token.location(),

@@ -232,6 +232,44 @@ impl CurveUnits {
     }
 }
 
+/// Where an entry sits: its channel ([`Entry::channel`]) and its place on the clipboard,
+/// the fields every shape of an entry shows in this order: the JSON form
+/// ([`crate::anim::json`], which flattens it), `anim info`'s curves
+/// ([`crate::report::anim::CurveInfo`]) and Python's `Entry`. For an ATOM attribute, the
+/// binding fills it from the node block.
+#[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub struct EntryPlace {
+    /// `node.leaf`, the attribute name or the node name ([`Entry::channel`]); derived from
+    /// the other fields, so it is not read back.
+    #[serde(default, skip_deserializing)]
+    pub channel: String,
+    pub attribute: Option<String>,
+    pub leaf: Option<String>,
+    pub node: Option<String>,
+    #[serde(default)]
+    pub row: u32,
+    #[serde(default)]
+    pub child: u32,
+    #[serde(default)]
+    pub attr: u32,
+}
+
+impl EntryPlace {
+    /// The entry at this place, holding `curve` (None: a placeholder), read at `line`.
+    pub fn into_entry(self, curve: Option<FileCurve>, line: u32) -> Entry {
+        Entry {
+            node: self.node,
+            attribute: self.attribute,
+            leaf: self.leaf,
+            row: self.row,
+            child: self.child,
+            attr: self.attr,
+            curve,
+            line,
+        }
+    }
+}
+
 /// One clipboard item: `anim` line plus, unless it is a placeholder, its curve.
 /// (Equality ignores [`Entry::line`], which only says where it was read.)
 ///
@@ -328,6 +366,19 @@ impl Entry {
             (_, _, Some(a)) => a.clone(),
             (Some(n), _, _) => n.clone(),
             _ => String::new(),
+        }
+    }
+
+    /// Its channel and place ([`EntryPlace`]).
+    pub fn place(&self) -> EntryPlace {
+        EntryPlace {
+            channel: self.channel(),
+            attribute: self.attribute.clone(),
+            leaf: self.leaf.clone(),
+            node: self.node.clone(),
+            row: self.row,
+            child: self.child,
+            attr: self.attr,
         }
     }
 }

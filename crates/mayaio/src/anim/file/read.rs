@@ -148,9 +148,11 @@ pub(in crate::anim) struct Stmt<'a> {
 /// that a file without separators cannot make the reader hold more than a line's worth.
 const MAX_WORDS: usize = 256;
 
-const HEADER_KEYWORDS: [&str; 9] = [
-    "animVersion",
-    "mayaVersion",
+/// `.anim`'s own header keywords (besides the shared ones).
+const HEADER_KEYWORDS: [&str; 2] = ["animVersion", "mayaVersion"];
+
+/// The header keywords `.anim` and ATOM share, which [`Parser::shared_header`] reads.
+const SHARED_HEADER_KEYWORDS: [&str; 7] = [
     "timeUnit",
     "linearUnit",
     "angularUnit",
@@ -159,6 +161,13 @@ const HEADER_KEYWORDS: [&str; 9] = [
     "startUnitless",
     "endUnitless",
 ];
+
+/// True when `word` is one of a format's `own` header keywords or one both share.
+pub(in crate::anim) fn is_header_keyword(word: &[u8], own: &[&str]) -> bool {
+    own.iter()
+        .chain(&SHARED_HEADER_KEYWORDS)
+        .any(|k| k.as_bytes() == word)
+}
 
 /// The `.anim` grammar's reader, which ATOM files ([`crate::anim::atom`]) share: the same
 /// lexer, statements, located errors and `animData` blocks.
@@ -449,12 +458,10 @@ impl<'a> Parser<'a> {
         };
         let mut has_version = false;
         while let Some(word) = self.peek_word() {
-            let Some(keyword) = HEADER_KEYWORDS.iter().find(|k| k.as_bytes() == word) else {
+            if !is_header_keyword(word, &HEADER_KEYWORDS) {
                 break;
-            };
-            if *keyword == "animVersion" {
-                has_version = true;
             }
+            has_version |= word == b"animVersion";
             self.header_statement(&mut header)?;
         }
         if !has_version {
@@ -477,7 +484,7 @@ impl<'a> Parser<'a> {
         while let Some(token) = self.peek().cloned() {
             match token.kind {
                 Kind::Word if token.text == b"anim" => entries.extend(self.entry_or_skip(&header)?),
-                Kind::Word if HEADER_KEYWORDS.iter().any(|k| k.as_bytes() == token.text) => {
+                Kind::Word if is_header_keyword(token.text, &HEADER_KEYWORDS) => {
                     self.off_spec(
                         Code::HeaderInBody,
                         token.location(),
