@@ -268,18 +268,18 @@ fn the_formatter_writes_one_line_statements_as_maya_does() {
             let p = s.parse().unwrap();
             // Parts in written order: flags sit before the positional argument they precede.
             let mut parts = Vec::new();
+            let flag_part = |f| {
+                let values = p
+                    .args_of(f)
+                    .iter()
+                    .map(|v| Value::Raw(v.raw.to_vec()))
+                    .collect();
+                Part::Flag(String::from_utf8_lossy(f.name).into_owned(), values)
+            };
             let mut flags = p.flags.iter().peekable();
             for (i, a) in p.args.iter().enumerate() {
                 while let Some(f) = flags.next_if(|f| f.position <= i) {
-                    let values = p
-                        .args_of(f)
-                        .iter()
-                        .map(|v| Value::Raw(v.raw.to_vec()))
-                        .collect();
-                    parts.push(Part::Flag(
-                        String::from_utf8_lossy(f.name).into_owned(),
-                        values,
-                    ));
+                    parts.push(flag_part(f));
                 }
                 let v = if a.kind == ascii::ArgKind::String {
                     Value::Str(a.bytes().into_owned())
@@ -288,17 +288,7 @@ fn the_formatter_writes_one_line_statements_as_maya_does() {
                 };
                 parts.push(Part::Arg(v));
             }
-            for f in flags {
-                let values = p
-                    .args_of(f)
-                    .iter()
-                    .map(|v| Value::Raw(v.raw.to_vec()))
-                    .collect();
-                parts.push(Part::Flag(
-                    String::from_utf8_lossy(f.name).into_owned(),
-                    values,
-                ));
-            }
+            parts.extend(flags.map(flag_part));
             let stmt = Stmt {
                 word: String::from_utf8_lossy(p.word).into_owned(),
                 parts,
