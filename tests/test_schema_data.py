@@ -370,9 +370,13 @@ COVERAGE_TOOL = ROOT / "tools" / "schema" / "coverage.py"
 # deformerData/handleWidth, bump2d's vertexCameraOne/Two: 1803/2338 (77.1%), 41437/43477
 # (95.3%); Maya-own 600/626 (95.8%), lower than before only because nParticle now counts, with
 # 21 ramp/collision pairs (bosc, rdc, igsg ...) no reachable page gives short names for.
-MIN_DISTINCT = 0.771
-MIN_STATEMENTS = 0.953
-MIN_MAYA_TYPES = 0.958
+# schema15c: those 21 (nParticle's ramps, nBase's, particle's lifespanMode/instanceData),
+# pointLight.us, blendShape.dfo, nodeGraphEditorInfo.pee, timeEditor, and the lookdevKit
+# colorCorrect/floatCorrect/colorComposite: 1840/2338 (78.7%), 41521/43477 (95.5%);
+# Maya-own 625/627 (99.7%; left: MtoA's ai_translator on mesh and camera).
+MIN_DISTINCT = 0.786
+MIN_STATEMENTS = 0.955
+MIN_MAYA_TYPES = 0.996
 
 
 @cache
