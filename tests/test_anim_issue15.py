@@ -138,3 +138,36 @@ def test_check_reports_script_nodes(legs: Path) -> None:
     text = ok(run_mayaio("check", legs))
     assert text.count("script-node") == 2 or text.count("script node") == 2
     assert ok(run_mayaio("check", "--quiet", legs)) == ""
+
+
+# Tangent type codes: 29 is autoCustom (evaluated); 40 is no code Maya documents.
+CODES = """//Maya ASCII 2024 scene
+//Name: codes.ma
+//Codeset: UTF-8
+requires maya "2024";
+currentUnit -l centimeter -a degree -t film;
+createNode animCurveTL -n "custom";
+\tsetAttr -s 3 ".ktv[0:2]"  0 0 10 5 20 0;
+\tsetAttr -s 3 ".kit[0:2]"  29 29 29;
+\tsetAttr -s 3 ".kot[0:2]"  29 29 29;
+createNode animCurveTL -n "odd";
+\tsetAttr -s 2 ".ktv[0:1]"  0 0 10 5;
+\tsetAttr -s 2 ".kit[0:1]"  40 40;
+\tsetAttr -s 2 ".kot[0:1]"  40 40;
+"""
+
+
+def test_unknown_tangent_codes_warn_on_every_face(tmp_path: Path) -> None:
+    import mayaio.anim
+
+    path = tmp_path / "codes.ma"
+    path.write_text(CODES)
+    with pytest.warns(UserWarning, match="odd: .*40") as caught:
+        curves = {c.name: c for c in mayaio.anim.from_scene(path)}
+    assert len(caught) == 4  # each key and side
+    assert curves["custom"].warnings == ()
+    assert curves["custom"].curve.keys[1]["in_type"] == "autocustom"
+    assert len(curves["odd"].warnings) == 4 and all("40" in w for w in curves["odd"].warnings)
+    r = run_mayaio("anim", "info", path)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.count(b"odd:") == 4 and b"40" in r.stderr

@@ -37,6 +37,7 @@ ATOM files (atomImportExport) keep curves with their nodes, static and baked val
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Iterable, Mapping
 from typing import Any, NamedTuple, Optional, Union, get_args
 
@@ -175,6 +176,9 @@ class SceneCurve(NamedTuple):
     """The plug feeding ``.input`` (set-driven keys), or ``None``."""
     units: dict[str, str]
     """The scene units ``.ktv`` is written in (``time``, ``linear``, ``angular``)."""
+    warnings: tuple[str, ...] = ()
+    """What is not evaluated as Maya wrote it (tangent type codes no Maya version
+    documents); each is also issued with :func:`warnings.warn`."""
 
 
 def from_scene(source: Union[Source, Any]) -> list[SceneCurve]:
@@ -199,6 +203,9 @@ def from_scene(source: Union[Source, Any]) -> list[SceneCurve]:
                 driven=driven,
                 input=d["input"],
                 units=d["units"],
+                warnings=tuple(d["warnings"]),
             )
         )
+        for w in d["warnings"]:
+            warnings.warn(f"{d['name']}: {w}", stacklevel=2)
     return out

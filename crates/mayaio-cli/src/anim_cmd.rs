@@ -339,12 +339,8 @@ pub(crate) fn scene_of(name: &str, data: mayaio::io::Data) -> Result<Scene, Fail
     let doc = Document::parse(data).map_err(|e| e.with_source(name))?;
     let path = (name != "-").then(|| std::path::Path::new(name));
     let scene = Scene::from_document_with(doc, &LoadOptions::default(), path);
-    for node in anim_scene::curve_nodes(&scene) {
-        if let Ok(arrays) = anim_scene::node_arrays(&node) {
-            for w in arrays.warnings() {
-                eprintln!("mayaio: {name}: warning: {}: {w}", node.name());
-            }
-        }
+    for (node, w) in anim_scene::tangent_warnings(&scene) {
+        eprintln!("mayaio: {name}: warning: {node}: {w}");
     }
     Ok(scene)
 }

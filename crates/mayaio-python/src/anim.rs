@@ -792,15 +792,17 @@ fn anim_scene_curves<'py>(
     let input = src.input(py)?;
     let name = input.name.clone();
     let bytes = input.bytes.as_bytes(py).to_vec();
-    let curves = py
-        .detach(|| -> mayaio::Result<Vec<mayaio::anim::scene::SceneCurve>> {
+    type Curves = (Vec<mayaio::anim::scene::SceneCurve>, Vec<(String, String)>);
+    let (curves, warnings) = py
+        .detach(|| -> mayaio::Result<Curves> {
             let doc = mayaio::ascii::Document::parse(bytes)?;
             let scene = mayaio::scene::Scene::from_document_with(
                 doc,
                 &mayaio::scene::LoadOptions::default(),
                 path.as_deref(),
             );
-            mayaio::anim::scene::curves(&scene)
+            let warnings = mayaio::anim::scene::tangent_warnings(&scene);
+            Ok((mayaio::anim::scene::curves(&scene)?, warnings))
         })
         .map_err(|e| e.with_source(&name))
         .py_err()?;
@@ -808,6 +810,12 @@ fn anim_scene_curves<'py>(
     for c in curves {
         let d = PyDict::new(py);
         d.set_item("name", &c.name)?;
+        let mine: Vec<&str> = warnings
+            .iter()
+            .filter(|(n, _)| *n == c.name)
+            .map(|(_, w)| w.as_str())
+            .collect();
+        d.set_item("warnings", mine)?;
         d.set_item("node_type", &c.node_type)?;
         let driven = PyList::empty(py);
         for p in &c.driven {

@@ -270,3 +270,60 @@ fn both_spellings_of_a_0x5c_trail_byte_round_trip_byte_for_byte() {
         assert_eq!(lenient.to_bytes(), file, "{codeset} doubled at the end");
     }
 }
+
+/// The scene layer reads the same strings per character too (issue 15): the setAttr value
+/// decoder and the loader's light statement reader were per byte, so in a cp932 scene
+/// `"A表B"` read back as `A稗` and a node named `表` (its `-n "\x95\x5c"` swallowing the
+/// quote) vanished from the scene. Every code page, through `Scene::get` and `Node::read`.
+#[test]
+fn scene_values_and_node_names_with_0x5c_trail_bytes_read_per_character() {
+    use mayaio::scene::{Scene, ValueUnits};
+    use mayaio::value::Value;
+    for (codeset, _) in PAGES {
+        let enc = encoding(codeset);
+        let cp = CodePage::of_encoding(enc);
+        let want = tricky(codeset);
+        let name = match codeset {
+            "932" => "表",
+            "936" => "乗",
+            "949" => "한",
+            _ => "許",
+        };
+        let q = |s: &str| text::quote_in(&enc.encode(s).0, cp);
+        let mut body = b"createNode transform -n ".to_vec();
+        body.extend_from_slice(&q(name));
+        body.extend_from_slice(
+            b";\n\taddAttr -ci true -sn \"note\" -ln \"note\" -dt \"string\";\n",
+        );
+        body.extend_from_slice(b"\tsetAttr \".note\" -type \"string\" ");
+        body.extend_from_slice(&q(want));
+        body.extend_from_slice(b";\n\tsetAttr \".tx\" 3;\ncreateNode transform -n \"child\" -p ");
+        body.extend_from_slice(&q(name));
+        body.extend_from_slice(b";\nconnectAttr ");
+        body.extend_from_slice(&q(&format!("{name}.tx")));
+        body.extend_from_slice(b" \"child.ty\";\n");
+        let file = scene(codeset, &body);
+        // `check` parses each statement in the file's code page too (it reported a false
+        // syntax error at `-n "表"`).
+        let report = ascii::check(&Document::parse(file.clone()).unwrap());
+        assert!(report.is_valid(), "{codeset}: {:?}", report.problems);
+        let scene = Scene::parse(file).unwrap();
+        let node = scene.get(name).unwrap_or_else(|e| panic!("{codeset}: {e}"));
+        let note = node.read("note", ValueUnits::File).unwrap().value;
+        match note {
+            Some(Value::String(t)) => assert_eq!(t.text(), want, "{codeset}"),
+            other => panic!("{codeset}: {other:?}"),
+        }
+        assert!(matches!(
+            node.read("tx", ValueUnits::File).unwrap().value,
+            Some(Value::Float { value, .. }) if value == 3.0
+        ));
+        let child = scene.get("child").unwrap();
+        assert_eq!(
+            child.parent().map(|p| p.name().to_string()).as_deref(),
+            Some(name),
+            "{codeset}"
+        );
+        assert_eq!(scene.connection_count(), 1, "{codeset}");
+    }
+}

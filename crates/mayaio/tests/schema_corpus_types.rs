@@ -158,12 +158,19 @@ fn corpus_statements_of_added_attributes_decode_with_their_type() {
                 return;
             }
             *checked.entry((t.clone(), def.long.clone())).or_default() += 1;
-            // The statement sets the added attribute itself (not a child of it).
-            if sa.plug.segments.len() == 1 {
+            // The statement sets an added attribute: the listed one itself, or a listed child
+            // of it (`.cl[0].clc -type "float3"`, `.cl[0].cli 1`): its leaf is checked.
+            let leaf = sa
+                .plug
+                .segments
+                .last()
+                .and_then(|s| schema.attribute(t, &s.name))
+                .filter(|l| names.contains(&l.long));
+            if let Some(leaf) = leaf {
                 if sa.unknown_attribute {
-                    failures.push(format!("{where_}: {t}.{} unknown", def.long));
-                } else if let Some(why) = mismatch(def, &sa, stmt.text()) {
-                    failures.push(format!("{where_}: {t}.{}: {why}", def.long));
+                    failures.push(format!("{where_}: {t}.{} unknown", leaf.long));
+                } else if let Some(why) = mismatch(leaf, &sa, stmt.text()) {
+                    failures.push(format!("{where_}: {t}.{}: {why}", leaf.long));
                 }
             }
         });

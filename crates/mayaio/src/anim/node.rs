@@ -19,7 +19,7 @@
 //!   direction matters; on weighted curves the length is the weight and is also kept as the
 //!   key's in/out weight). Using them reproduces what Maya shows even where the rule here
 //!   is an approximation (clamped, plateau, slow, fast, autoCustom). On every corpus scene
-//!   the recomputed vectors agree with the stored ones (see `tests/anim_tangent_oracle.rs`).
+//!   the recomputed vectors agree with the stored ones (see `tests/anim_tangents.rs`).
 //! - **Computed types without a stored vector**: computed from the neighbouring keys
 //!   ([`super::tangents`]), as Maya does when it loads such a key.
 //! - **Codes no Maya version documents** (see [`describe_code`]): the stored vector is

@@ -939,7 +939,7 @@ impl<'d> Statement<'d> {
     /// [`parse::parse_capped_into`]); returns the positional count.
     pub fn parse_capped_into(&self, keep: usize, parsed: &mut Parsed<'d>) -> crate::Result<usize> {
         let text = self.text();
-        parse::parse_capped_into(text, keep, CodePage::SingleByte, parsed).map_err(|e| {
+        parse::parse_capped_into(text, keep, self.doc.code_page(), parsed).map_err(|e| {
             let loc = self.location_of(e.offset);
             crate::Error::format_at(loc, e.expected, e.found)
         })

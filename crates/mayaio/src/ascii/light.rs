@@ -4,14 +4,16 @@
 
 use std::borrow::Cow;
 
+use crate::ascii::codepage::CodePage;
 use crate::ascii::command::Command;
 use crate::ascii::lexer::{Lexer, Token, TokenKind};
 use crate::ascii::text;
 
-fn token_text<'a>(text: &'a [u8], kind: TokenKind, raw: &'a [u8]) -> Option<Cow<'a, [u8]>> {
-    let _ = text;
+/// A string or word token's text; strings are read per character of `cp` (a 0x5C trail
+/// byte, as in Shift_JIS `表`, is part of its character, never an escape).
+fn token_text(kind: TokenKind, raw: &[u8], cp: CodePage) -> Option<Cow<'_, [u8]>> {
     match kind {
-        TokenKind::String => Some(text::unescape(raw)),
+        TokenKind::String => Some(text::unescape_in(raw, cp)),
         TokenKind::Word => Some(Cow::Borrowed(raw)),
         _ => None,
     }
@@ -19,9 +21,9 @@ fn token_text<'a>(text: &'a [u8], kind: TokenKind, raw: &'a [u8]) -> Option<Cow<
 
 /// The first positional argument of a statement of `command` (a setAttr's plug, an
 /// addAttr-free select's node), skipping flags by the command's arity table. Stops at the
-/// argument: the value after it is never read.
-pub(crate) fn first_arg(command: Command, text: &[u8]) -> Option<Cow<'_, [u8]>> {
-    let mut lexer = Lexer::new(text);
+/// argument: the value after it is never read. `cp`: the file's code page.
+pub(crate) fn first_arg(command: Command, text: &[u8], cp: CodePage) -> Option<Cow<'_, [u8]>> {
+    let mut lexer = Lexer::new(text).with_code_page(cp);
     lexer.next()?.ok()?;
     loop {
         let t = lexer.next()?.ok()?;
@@ -37,7 +39,7 @@ pub(crate) fn first_arg(command: Command, text: &[u8]) -> Option<Cow<'_, [u8]>> 
                 }
             }
             TokenKind::String | TokenKind::Word => {
-                return token_text(text, t.kind, t.bytes(text));
+                return token_text(t.kind, t.bytes(text), cp);
             }
             _ => return None,
         }
@@ -70,8 +72,8 @@ pub(crate) struct Create<'a> {
     pub shared: bool,
 }
 
-pub(crate) fn create_node(text: &[u8]) -> Option<Create<'_>> {
-    let mut lexer = Lexer::new(text);
+pub(crate) fn create_node(text: &[u8], cp: CodePage) -> Option<Create<'_>> {
+    let mut lexer = Lexer::new(text).with_code_page(cp);
     lexer.next()?.ok()?;
     let mut out = Create {
         type_name: Cow::Borrowed(&[]),
@@ -87,7 +89,7 @@ pub(crate) fn create_node(text: &[u8]) -> Option<Create<'_>> {
             TokenKind::Flag => {
                 let (short, arg) = flag(&mut lexer, text, Command::CreateNode, &t)?;
                 let value = match arg {
-                    Some(a) => Some(token_text(text, a.kind, a.bytes(text))?),
+                    Some(a) => Some(token_text(a.kind, a.bytes(text), cp)?),
                     None => None,
                 };
                 match short {
@@ -98,7 +100,7 @@ pub(crate) fn create_node(text: &[u8]) -> Option<Create<'_>> {
                 }
             }
             TokenKind::String | TokenKind::Word if !have_type => {
-                out.type_name = token_text(text, t.kind, t.bytes(text))?;
+                out.type_name = token_text(t.kind, t.bytes(text), cp)?;
                 have_type = true;
             }
             _ => return None,
@@ -113,7 +115,7 @@ pub(crate) fn link_of(
     id: crate::ascii::StatementId,
 ) -> Option<Link<'_>> {
     let s = doc.get(id)?;
-    link(s.command(), s.text())
+    link(s.command(), s.text(), doc.code_page())
 }
 
 /// What a connectAttr or disconnectAttr says.
@@ -126,8 +128,8 @@ pub(crate) struct Link<'a> {
 }
 
 /// The plugs and flags of a connectAttr / disconnectAttr (flags may come after the plugs).
-pub(crate) fn link(command: Command, text: &[u8]) -> Option<Link<'_>> {
-    let mut lexer = Lexer::new(text);
+pub(crate) fn link(command: Command, text: &[u8], cp: CodePage) -> Option<Link<'_>> {
+    let mut lexer = Lexer::new(text).with_code_page(cp);
     lexer.next()?.ok()?;
     let mut plugs: [Option<Cow<'_, [u8]>>; 2] = [None, None];
     let mut count = 0;
@@ -148,7 +150,7 @@ pub(crate) fn link(command: Command, text: &[u8]) -> Option<Link<'_>> {
             }
             TokenKind::String | TokenKind::Word => {
                 if count < 2 {
-                    plugs[count] = token_text(text, t.kind, t.bytes(text));
+                    plugs[count] = token_text(t.kind, t.bytes(text), cp);
                 }
                 count += 1;
             }
@@ -173,22 +175,63 @@ mod tests {
 
     #[test]
     fn plugs_without_values() {
-        let p = first_arg(Command::SetAttr, b"setAttr -k off -s 3 \".v\" no;").unwrap();
+        let p = first_arg(
+            Command::SetAttr,
+            b"setAttr -k off -s 3 \".v\" no;",
+            CodePage::SingleByte,
+        )
+        .unwrap();
         assert_eq!(&*p, b".v");
         let p = first_arg(
             Command::SetAttr,
             b"setAttr \".vt[0:2]\" -type \"float3\" 1 2 3 4 5 6 7 8 9;",
+            CodePage::SingleByte,
         )
         .unwrap();
         assert_eq!(&*p, b".vt[0:2]");
-        assert!(first_arg(Command::SetAttr, b"setAttr -s;").is_none());
+        assert!(first_arg(Command::SetAttr, b"setAttr -s;", CodePage::SingleByte).is_none());
         let l = link(
             Command::ConnectAttr,
             b"connectAttr \"a.o\" \"b.i\" -na -l on;",
+            CodePage::SingleByte,
         )
         .unwrap();
         assert_eq!((&*l.src, &*l.dst), (&b"a.o"[..], &b"b.i"[..]));
         assert!(l.next_available && !l.force && l.lock == Some(true));
-        assert!(link(Command::ConnectAttr, b"connectAttr \"a.o\";").is_none());
+        assert!(link(
+            Command::ConnectAttr,
+            b"connectAttr \"a.o\";",
+            CodePage::SingleByte
+        )
+        .is_none());
+    }
+
+    /// Issue 15: in Shift_JIS `表` is `95 5C`; read per byte, its trail byte escaped the
+    /// closing quote and the node `表` vanished from the scene.
+    #[test]
+    fn names_ending_in_a_0x5c_trail_byte_are_read_per_character() {
+        let sjis = CodePage::ShiftJis;
+        let c = create_node(
+            b"createNode transform -n \"\x95\x5c\" -p \"A\x95\x5cB\";",
+            sjis,
+        )
+        .unwrap();
+        assert_eq!(c.name.as_deref(), Some(&b"\x95\x5c"[..]));
+        assert_eq!(c.parent.as_deref(), Some(&b"A\x95\x5cB"[..]));
+        let l = link(
+            Command::ConnectAttr,
+            b"connectAttr \"\x95\x5c.t\" \"b.t\";",
+            sjis,
+        )
+        .unwrap();
+        assert_eq!((&*l.src, &*l.dst), (&b"\x95\x5c.t"[..], &b"b.t"[..]));
+        let p = first_arg(Command::SetAttr, b"setAttr \"\x95\x5c.tx\" 1;", sjis).unwrap();
+        assert_eq!(&*p, b"\x95\x5c.tx");
+        // Per byte (a UTF-8 or single-byte file) the same bytes are an escaped quote.
+        let c = create_node(
+            b"createNode transform -n \"\x95\x5c\";",
+            CodePage::SingleByte,
+        );
+        assert!(c.is_none_or(|c| c.name.as_deref() != Some(&b"\x95\x5c"[..])));
     }
 }

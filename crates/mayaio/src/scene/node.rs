@@ -284,7 +284,7 @@ impl<'s> Attr<'s> {
 
 /// The plug of a setAttr without the leading dot, node part dropped.
 pub(crate) fn plug_of(s: &Statement<'_>) -> Option<Vec<u8>> {
-    let p = crate::ascii::light::first_arg(Command::SetAttr, s.text())?;
+    let p = crate::ascii::light::first_arg(Command::SetAttr, s.text(), s.document().code_page())?;
     let (node, attr) = names::split_plug(&p);
     let _ = node;
     Some(attr.to_vec())

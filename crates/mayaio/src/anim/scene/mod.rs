@@ -41,7 +41,7 @@ pub use export::{to_anim_file, ExportOptions};
 pub use paste::{import, ImportOptions, ImportReport, PasteMode};
 pub use read::{
     canonical_channel, curve_for, curve_nodes, curves, node_arrays, node_curve, scene_curve,
-    scene_curve_with, Placeholders,
+    scene_curve_with, tangent_warnings, Placeholders,
 };
 pub use write::{create_curve, curve_attributes, unique_name};
 

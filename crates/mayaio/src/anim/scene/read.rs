@@ -411,6 +411,24 @@ pub fn curve_nodes(scene: &Scene) -> Vec<Node<'_>> {
         .collect()
 }
 
+/// What a scene's animCurves hold that is not evaluated as Maya wrote it (tangent type
+/// codes no Maya version documents, see [`NodeArrays::warnings`]), as (curve node name,
+/// warning) pairs in load order: what every face reports instead of substituting silently.
+pub fn tangent_warnings(scene: &Scene) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for node in curve_nodes(scene) {
+        if let Ok(arrays) = node_arrays(&node) {
+            out.extend(
+                arrays
+                    .warnings()
+                    .into_iter()
+                    .map(|w| (node.name().to_string(), w)),
+            );
+        }
+    }
+    out
+}
+
 /// Every animCurve of a scene, in load order.
 pub fn curves(scene: &Scene) -> Result<Vec<SceneCurve>> {
     let mut placeholders = Placeholders::default();

@@ -5,6 +5,7 @@
 
 use std::borrow::Cow;
 
+use crate::ascii::codepage::CodePage;
 use crate::ascii::{lexer, scan, text};
 
 /// A decoding problem at a byte offset of the statement's text.
@@ -79,6 +80,9 @@ pub(crate) struct Cursor<'a> {
     pub pos: usize,
     /// Where reading stops (the statement's end, or the first flag after the values).
     pub end: usize,
+    /// How the file's strings group bytes into characters: in a double-byte code page a
+    /// 0x5C trail byte belongs to its character and never escapes what follows.
+    pub cp: CodePage,
 }
 
 /// Powers of ten exactly representable as doubles.
@@ -216,7 +220,14 @@ impl<'a> Cursor<'a> {
             text,
             pos,
             end: text.len(),
+            cp: CodePage::SingleByte,
         }
+    }
+
+    /// The same cursor reading strings per character of code page `cp`.
+    pub fn in_code_page(mut self, cp: CodePage) -> Self {
+        self.cp = cp;
+        self
     }
 
     /// Skips whitespace and comments.
@@ -320,7 +331,7 @@ impl<'a> Cursor<'a> {
                 crate::error::describe_bytes(&self.text[s..e])
             }
             Next::String => {
-                let end = scan::string_end(self.text, self.pos)
+                let end = scan::string_end_in(self.text, self.pos, self.cp)
                     .unwrap_or(self.end)
                     .min(self.end);
                 let s = &self.text[self.pos..end];
@@ -416,7 +427,7 @@ impl<'a> Cursor<'a> {
         match self.peek() {
             Next::String => {
                 let start = self.pos;
-                let end = match scan::string_end(self.text, start) {
+                let end = match scan::string_end_in(self.text, start, self.cp) {
                     Ok(e) if e <= self.end => e,
                     _ => {
                         return err(
@@ -428,7 +439,7 @@ impl<'a> Cursor<'a> {
                 };
                 self.pos = end;
                 let raw = &self.text[start..end];
-                Ok((start, raw, text::unescape(raw)))
+                Ok((start, raw, text::unescape_in(raw, self.cp)))
             }
             Next::Paren => {
                 let start = self.pos;
@@ -439,7 +450,7 @@ impl<'a> Cursor<'a> {
                     match self.peek() {
                         Next::String if expect_string => {
                             let s = self.pos;
-                            let e = match scan::string_end(self.text, s) {
+                            let e = match scan::string_end_in(self.text, s, self.cp) {
                                 Ok(e) if e <= self.end => e,
                                 _ => {
                                     return err(
@@ -449,7 +460,7 @@ impl<'a> Cursor<'a> {
                                     )
                                 }
                             };
-                            text::unescape_into(&self.text[s + 1..e - 1], &mut out);
+                            text::unescape_into_in(&self.text[s + 1..e - 1], &mut out, self.cp);
                             self.pos = e;
                             expect_string = false;
                         }
@@ -500,7 +511,7 @@ impl<'a> Cursor<'a> {
         let mut depth = 0usize;
         while self.pos < self.end {
             match self.text[self.pos] {
-                b'"' => match scan::string_end(self.text, self.pos) {
+                b'"' => match scan::string_end_in(self.text, self.pos, self.cp) {
                     Ok(e) if e <= self.end => {
                         self.pos = e;
                         continue;

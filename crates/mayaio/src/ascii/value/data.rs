@@ -377,7 +377,7 @@ pub(crate) fn attribute_alias(
     encoding: &'static encoding_rs::Encoding,
 ) -> DResult<AttributeAlias> {
     let (start, raw) = c.braces()?;
-    let mut inner = Cursor::new(c.text, start + 1);
+    let mut inner = Cursor::new(c.text, start + 1).in_code_page(c.cp);
     inner.end = start + raw.len() - 1;
     let mut strings = Vec::new();
     loop {

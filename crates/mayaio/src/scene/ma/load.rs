@@ -38,7 +38,7 @@ pub(crate) fn statement(s: &Statement<'_>, b: &mut ModelBuilder<'_>, units: &mut
     let id = s.id();
     match s.command() {
         Command::SetAttr => {
-            let plug = light::first_arg(Command::SetAttr, s.text());
+            let plug = light::first_arg(Command::SetAttr, s.text(), s.document().code_page());
             match plug.as_deref() {
                 // An absolute plug (`setAttr "pCube1.tx" 1;`) names its node itself.
                 Some(p) if !p.starts_with(b".") && !p.is_empty() => {
@@ -208,7 +208,7 @@ fn current_unit(
 }
 
 fn create_node(s: &Statement<'_>, b: &mut ModelBuilder<'_>) {
-    let Some(c) = light::create_node(s.text()) else {
+    let Some(c) = light::create_node(s.text(), s.document().code_page()) else {
         // Let the full parser say what is wrong.
         if parsed(s, b).is_some() {
             b.problem(
@@ -288,7 +288,7 @@ fn parent(s: &Statement<'_>, b: &mut ModelBuilder<'_>) {
 
 fn link(s: &Statement<'_>, b: &mut ModelBuilder<'_>) {
     let command = s.command();
-    let Some(l) = light::link(command, s.text()) else {
+    let Some(l) = light::link(command, s.text(), s.document().code_page()) else {
         // Let the full parser say what is wrong.
         if parsed(s, b).is_some() {
             b.problem(

@@ -13,6 +13,7 @@ mod numbers;
 mod typed;
 
 use super::cursor::{err, Cursor, DResult, DecodeError, Next};
+use crate::ascii::codepage::CodePage;
 use crate::ascii::command::Command;
 use crate::ascii::Statement;
 use crate::value::attr::columns;
@@ -46,7 +47,10 @@ pub fn decode_set_attr_bytes(text: &[u8], ctx: &DecodeContext<'_>) -> Result<Set
 }
 
 fn decode_text(text: &[u8], ctx: &DecodeContext<'_>) -> std::result::Result<SetAttr, DecodeError> {
-    let mut c = Cursor::new(text, 0);
+    let cp = ctx
+        .encoding
+        .map_or(CodePage::SingleByte, CodePage::of_encoding);
+    let mut c = Cursor::new(text, 0).in_code_page(cp);
     let (at, word) = c.word("setAttr")?;
     if word != b"setAttr" {
         return err(
@@ -128,7 +132,7 @@ fn decode_text(text: &[u8], ctx: &DecodeContext<'_>) -> std::result::Result<SetA
         let flag_at = c.pos;
         flag(&mut c, &mut out, &mut explicit_type)?;
         if explicit_type != before_late && has_values {
-            let mut again = Cursor::new(text, value_start);
+            let mut again = Cursor::new(text, value_start).in_code_page(cp);
             again.end = flag_at;
             value = Some(values(&mut again, &out, explicit_type.as_deref())?);
             again.skip_space();
