@@ -327,3 +327,60 @@ fn scene_values_and_node_names_with_0x5c_trail_bytes_read_per_character() {
         assert_eq!(scene.connection_count(), 1, "{codeset}");
     }
 }
+
+/// The two statement reads outside the scene loader that parsed per byte (issue 15 review):
+/// `stats`' node-type count and the re-parenting of a descendant when a node is deleted. A
+/// name ending in a 0x5C trail byte before the type or the `-p` flag hid both.
+#[test]
+fn stats_and_delete_read_names_with_0x5c_trail_bytes_per_character() {
+    use mayaio::scene::Scene;
+    for (codeset, _) in PAGES {
+        if codeset == "949" {
+            continue; // no 0x5C trail bytes in 949
+        }
+        let enc = encoding(codeset);
+        let cp = CodePage::of_encoding(enc);
+        let name = match codeset {
+            "932" => "表",
+            "936" => "乗",
+            _ => "許",
+        };
+        let q = |s: &str| text::quote_in(&enc.encode(s).0, cp);
+        // stats: the statement must parse whole for its type to count.
+        let mut body = b"createNode joint -n ".to_vec();
+        body.extend_from_slice(&q(name));
+        body.extend_from_slice(b";\n");
+        let file = scene(codeset, &body);
+        let mut reader = ascii::StatementReader::new(&file[..]);
+        let stats = mayaio::report::ascii::Stats::read(&mut reader, "cp.ma").unwrap();
+        assert_eq!(
+            stats.node_types.get("joint"),
+            Some(&1),
+            "{codeset}: {stats:?}"
+        );
+        // delete: `d` is instanced under V and S (created later); deleting V moves d's
+        // block after S, and d's child, whose `-p` names the path through V, is named
+        // afresh.
+        let mut body = b"createNode transform -n \"V\";\ncreateNode transform -n \"d\" -p \"V\";\ncreateNode transform -n ".to_vec();
+        body.extend_from_slice(&q(name));
+        body.extend_from_slice(b" -p \"|V|d\";\ncreateNode transform -n \"S\";\nparent -s -nc -r -add \"|V|d\" \"S\";\n");
+        let file = scene(codeset, &body);
+        let mut s = Scene::parse(file).unwrap();
+        s.delete_node("V")
+            .unwrap_or_else(|e| panic!("{codeset}: {e}"));
+        let out = s.to_bytes();
+        let again = Scene::parse(out.clone()).unwrap_or_else(|e| panic!("{codeset}: {e}"));
+        let child = again.get(name).unwrap_or_else(|e| panic!("{codeset}: {e}"));
+        assert_eq!(
+            child.parent().map(|p| p.name().to_string()).as_deref(),
+            Some("d"),
+            "{codeset}: {}",
+            String::from_utf8_lossy(&out)
+        );
+        assert!(
+            !out.windows(4).any(|w| w == b"|V|d"),
+            "{codeset}: a path through the deleted node is left: {}",
+            String::from_utf8_lossy(&out)
+        );
+    }
+}

@@ -71,9 +71,10 @@ pub struct Largest {
     pub command: String,
 }
 
-/// The first positional argument of a statement, unquoted.
-fn first_arg(text: &[u8]) -> Option<Vec<u8>> {
-    let p = crate::ascii::parse::parse(text).ok()?;
+/// The first positional argument of a statement, unquoted (strings read per character of
+/// the file's code page).
+fn first_arg(text: &[u8], cp: crate::ascii::CodePage) -> Option<Vec<u8>> {
+    let p = crate::ascii::parse::parse_in(text, cp).ok()?;
     p.args.first().map(|a| a.bytes().into_owned())
 }
 
@@ -96,11 +97,13 @@ impl Stats {
             largest_statement: None,
         };
         let mut header_seen = false;
+        let mut cp = crate::ascii::CodePage::SingleByte;
         let mut end = 0u64;
         let mut last_line = 1u64;
         while let Some(s) = reader.next_statement()? {
             if !header_seen {
                 let h = crate::ascii::Header::parse(s.leading);
+                cp = crate::ascii::CodePage::of_encoding(h.encoding());
                 stats.version = h.version;
                 stats.name = h.name;
                 stats.last_modified = h.last_modified;
@@ -123,7 +126,7 @@ impl Stats {
             entry.bytes += len;
             match s.command {
                 crate::ascii::Command::CreateNode => {
-                    if let Some(t) = first_arg(s.text) {
+                    if let Some(t) = first_arg(s.text, cp) {
                         *stats
                             .node_types
                             .entry(String::from_utf8_lossy(&t).into_owned())

@@ -442,7 +442,7 @@ impl Scene {
                 // A descendant's `-p` may name a path through the deleted node: name its
                 // parent afresh.
                 let parent = self.model.nodes[n as usize].parent;
-                let span = crate::ascii::parse::parse(t)
+                let span = crate::ascii::parse::parse_in(t, doc.code_page())
                     .ok()
                     .and_then(|p| p.flag_value("parent").map(|a| (a.span.clone(), a.kind)));
                 if let (Some((span, kind)), true) = (span, self.model.live(parent)) {
