@@ -5,13 +5,14 @@ repathed there and back."""
 from __future__ import annotations
 
 import json
+import subprocess
 from pathlib import Path
 
 import pytest
 import yaml
 
 import mayaio
-from conftest import run_mayaio, shared_path
+from conftest import mayaio_exe, run_mayaio, shared_path
 
 
 def make_tree(root: Path) -> Path:
@@ -70,6 +71,32 @@ def test_deps_records_and_asset_references(tmp_path: Path) -> None:
     # Bytes work too (relative paths resolve through the project only).
     rb = mayaio.deps(scene.read_bytes(), project=tmp_path)
     assert {d.node for d in rb.dependencies} == set(by)
+
+
+def test_asset_references_are_absolute_from_relative_inputs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A submitter runs deps on relative names; the job bundle is read from elsewhere, so
+    # every file and directory it lists is absolute (the dependencies keep their own form).
+    scene = make_tree(tmp_path / "proj")
+    monkeypatch.chdir(tmp_path)
+    rel_scene = Path("proj") / "scenes" / scene.name
+    out = tmp_path / "asset_references.yaml"
+    p = subprocess.run(
+        [*mayaio_exe(), "deps", str(rel_scene), "--project", "proj", "--asset-references", out],
+        capture_output=True,
+        timeout=600,
+    )
+    assert p.returncode == 1, p.stderr
+    inputs = yaml.safe_load(out.read_text())["assetReferences"]["inputs"]
+    assert inputs["filenames"], inputs
+    assert all(Path(f).is_absolute() for f in inputs["filenames"] + inputs["directories"])
+    assert str(tmp_path / "proj" / "sourceimages" / "wood.png") in inputs["filenames"]
+    assert str(tmp_path / rel_scene) in inputs["filenames"]
+    # The Python face gives the same file.
+    r = mayaio.deps(rel_scene, project="proj")
+    py_inputs = yaml.safe_load(r.asset_references_yaml)["assetReferences"]["inputs"]
+    assert py_inputs == inputs
 
 
 def test_deps_cli_json_yaml_and_exit_codes(tmp_path: Path) -> None:

@@ -220,6 +220,36 @@ def test_check_rules(scene: Path, tmp_path: Path) -> None:
     assert "rules" not in json.loads(run_mayaio("check", "--json", scene).stdout)[0]
 
 
+def test_check_rules_python_face_equals_the_cli(scene: Path, tmp_path: Path) -> None:
+    rules = tmp_path / "rules.toml"
+    rules.write_text(
+        'format = 1\n[[rule]]\nid = "plugins"\nkind = "plugin_allow_list"\nallow = ["mtoa"]\n'
+        '[[rule]]\nid = "abs"\nkind = "absolute_paths"\n'
+    )
+    # A plug-in path attribute the schema does not know, but the deps registry does.
+    proxy = tmp_path / "proxy.ma"
+    proxy.write_text(
+        SCENE.replace(
+            "// End of a.ma",
+            'createNode VRayMesh -n "tree";\n'
+            '\tsetAttr ".fn" -type "string" "C:/Users/bob/tree.vrmesh";\n// End of a.ma',
+        ),
+        newline="\n",
+    )
+    for path in (scene, proxy):
+        findings = mayaio.check_rules(path, rules)
+        cli = json.loads(run_mayaio("check", "--rules", rules, "--json", path).stdout)
+        assert findings == cli[0]["rules"]
+    by_rule = {f["rule"]: f for f in mayaio.check_rules(proxy, rules)}
+    assert by_rule["abs"]["node"] == "tree" and by_rule["abs"]["plug"] == "fn"
+    assert by_rule["plugins"]["severity"] == "error"
+    assert mayaio.check_rules(scene.read_bytes(), rules)[0]["rule"] == "plugins"
+    bad = tmp_path / "bad.toml"
+    bad.write_text('format = 1\n[[rule]]\nid = "x"\nkind = "nope"\n')
+    with pytest.raises(ValueError):
+        mayaio.check_rules(scene, bad)
+
+
 def test_mb_pairs_diff_and_textconv() -> None:
     ma = shared_path("corpus", "mb-pairs", "renaudll+omtk", "omtk", "examples", "rig_ik.ma")
     mb = ma.with_suffix(".mb")

@@ -133,6 +133,17 @@ def downgrade(
     return _native.downgrade(path, to, output, in_place)
 
 
+__all__ += ["check_rules"]
+
+
+def check_rules(path: Source, rules: Union[str, os.PathLike]) -> list[dict[str, Any]]:
+    """Studio rules (a TOML rule file, docs/rules.md) over one scene: the findings
+    ``mayaio check --rules RULES --json`` lists under ``rules`` (each with ``rule``,
+    ``kind``, ``severity``, ``file``, ``node``, ``plug``, ``line``, ``message``). A finding
+    of severity ``error`` is what makes ``mayaio check`` exit 1."""
+    return _native.check_rules(path, os.fspath(rules))
+
+
 __all__ += ["audit", "clean"]
 
 

@@ -1001,6 +1001,7 @@ def downgrade(
     output: Optional[_Output] = None,
     in_place: bool = False,
 ) -> dict[str, Any]: ...
+def check_rules(path: _Source, rules: str | os.PathLike[str]) -> list[dict[str, Any]]: ...
 def audit_source(
     source: Any,
     *,

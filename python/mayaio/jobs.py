@@ -83,6 +83,9 @@ class RepathReport:
     sha256_before: str
     sha256_after: str
     warnings: list[str]
+    #: ``.mb``: entries of the header's ``INCL`` chunks (the file's reference list)
+    #: rewritten with the references they name.
+    include_entries: int = 0
     #: The new bytes (when neither ``output`` nor ``in_place`` was given).
     data: Optional[bytes] = field(repr=False, default=None)
 
@@ -158,5 +161,6 @@ def repath(
         sha256_before=raw["sha256_before"],
         sha256_after=raw["sha256_after"],
         warnings=raw["warnings"],
+        include_entries=raw.get("include_entries", 0),
         data=data,
     )

@@ -1,6 +1,7 @@
-//! `mayaio.diff`, `mayaio.textconv`, `mayaio.requires`, `mayaio.downgrade`: thin faces over
-//! `mayaio::jobs` (the same library calls as the CLI's `diff`, `textconv`, `requires` and
-//! `downgrade`; reports come back as the CLI's `--json` objects).
+//! `mayaio.diff`, `mayaio.textconv`, `mayaio.requires`, `mayaio.downgrade`,
+//! `mayaio.check_rules`: thin faces over `mayaio::jobs` (the same library calls as the
+//! CLI's `diff`, `textconv`, `requires`, `downgrade` and `check --rules`; reports come back
+//! as the CLI's `--json` objects).
 
 use mayaio::jobs;
 use mayaio::scene::{LoadOptions, Scene};
@@ -118,7 +119,25 @@ fn downgrade<'py>(
     json_to_py(py, &report)
 }
 
+/// Studio rules over one scene: the findings `mayaio check --rules RULES --json` lists
+/// under `rules` for it.
+#[pyfunction]
+fn check_rules<'py>(
+    py: Python<'py>,
+    path: &Bound<'py, PyAny>,
+    rules: std::path::PathBuf,
+) -> PyResult<Bound<'py, PyAny>> {
+    let input = JobInput::from_py(path)?;
+    let set =
+        jobs::rules::RuleSet::read(&rules).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let findings = py
+        .detach(|| set.check_file(&input.opener(), &input.name))
+        .py_err()?;
+    json_to_py(py, &findings)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(check_rules, m)?)?;
     m.add_function(wrap_pyfunction!(diff, m)?)?;
     m.add_function(wrap_pyfunction!(textconv, m)?)?;
     m.add_function(wrap_pyfunction!(requires, m)?)?;

@@ -590,6 +590,11 @@ fn confirmed_plugin_attributes_are_registry_attributes() {
         ("pgYetiMaya", "cacheFileName", "fur"),
         ("pgYetiMaya", "imageSearchPath", "fur"),
         ("MASH_Audio", "filename", "audio"),
+        // Dynamic attributes of a Maya-written bifrostContainer (addAttr -sn = -ln).
+        ("bifrostContainer", "liquidCachePath", "cache"),
+        ("bifrostContainer", "solidCachePath", "cache"),
+        ("bifrostContainer", "foamCachePath", "cache"),
+        ("bifrostContainer", "simulationCachePath", "cache"),
     ];
     let mut scene = String::from("//Maya ASCII 2024 scene\nrequires maya \"2024\";\n");
     for (i, (t, a, _)) in cases.iter().enumerate() {

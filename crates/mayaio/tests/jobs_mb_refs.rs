@@ -118,7 +118,34 @@ fn with_references(bytes: &[u8]) -> Vec<u8> {
         before: first,
         block,
     });
+    // The header's (and closing group's) INCL lists the top-level reference, as Maya
+    // writes it: the path, then `(` (an empty list is `undef(`).
+    for (tag, data, offset) in file.header.chunks.iter().chain(&file.trailer.chunks) {
+        if *tag == Tag::INCL {
+            assert_eq!(*data, b"undef(", "a corpus INCL other than undef(");
+            edits.push(Edit::ReplaceData {
+                chunk: *offset,
+                data: INCL_THERE.to_vec(),
+            });
+        }
+    }
     edits.apply(bytes).unwrap()
+}
+
+/// The fixtures' INCL data before and after the repath of [`repath_rewrites_mb_references_byte_exactly`].
+const INCL_THERE: &[u8] = b"C:/proj/assets/a.ma(";
+const INCL_BACK: &[u8] = b"/mnt/projects/show/assets/a.ma(";
+
+/// The data of the header's and closing group's `INCL` chunks.
+fn includes(bytes: &[u8]) -> Vec<Vec<u8>> {
+    let file = MbFile::parse(bytes).unwrap();
+    file.header
+        .chunks
+        .iter()
+        .chain(&file.trailer.chunks)
+        .filter(|(t, _, _)| *t == Tag::INCL)
+        .map(|(_, d, _)| d.to_vec())
+        .collect()
 }
 
 fn fixtures() -> Vec<(String, Vec<u8>)> {
@@ -138,12 +165,12 @@ fn fixtures() -> Vec<(String, Vec<u8>)> {
     out
 }
 
-/// Every chunk of a file that is not a reference record or reference edit value: (tag,
-/// data), in file order.
+/// Every chunk of a file that is not a reference record, reference edit value or `INCL`
+/// reference list: (tag, data), in file order.
 fn other_chunks(bytes: &[u8]) -> Vec<(Tag, Vec<u8>)> {
     let doc = mayaio::iff::parse(bytes).unwrap();
     doc.iter()
-        .filter(|n| !n.is_group() && &n.tag().0 != b"REFE")
+        .filter(|n| !n.is_group() && &n.tag().0 != b"REFE" && n.tag() != Tag::INCL)
         .filter(|n| {
             !n.parent()
                 .and_then(|p| p.type_tag())
@@ -361,6 +388,13 @@ fn repath_rewrites_mb_references_byte_exactly() {
             other_chunks(&out) == other_chunks(&bytes),
             "{name}: a chunk outside the records changed"
         );
+        // The INCL reference lists follow the reference (the header's, and the closing
+        // group's where the file has one).
+        let incl = includes(&out);
+        assert!(!incl.is_empty(), "{name}: no INCL chunk");
+        assert!(incl.iter().all(|d| d == INCL_BACK), "{name}: {incl:?}");
+        assert_eq!(r.include_entries, incl.len(), "{name}");
+        assert!(includes(&bytes).iter().all(|d| d == INCL_THERE));
         let a = MbFile::parse(&bytes).unwrap();
         let b = MbFile::parse(&out).unwrap();
         assert_eq!(a.nodes.len(), b.nodes.len());

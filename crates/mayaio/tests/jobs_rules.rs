@@ -148,6 +148,46 @@ fn each_rule_triggers_on_the_dirty_scene() {
     );
 }
 
+/// The path rules see what `mayaio deps` lists: plug-in path attributes the schema does
+/// not know (the deps registry's) and the paths of reference edits.
+#[test]
+fn path_rules_cover_the_deps_registry_and_reference_edits() {
+    let text = r#"//Maya ASCII 2024 scene
+//Codeset: UTF-8
+requires maya "2024";
+createNode VRayMesh -n "proxy";
+	setAttr ".fn" -type "string" "C:/Users/bob/tree.vrmesh";
+createNode RedshiftProxyMesh -n "rsProxy";
+	setAttr ".fn" -type "string" "proxies/rock.rs";
+createNode reference -n "charRN";
+	setAttr ".ed" -type "dataReferenceEdits" 
+		"charRN"
+		"charRN" 0
+		"charRN" 1
+		2 "|char:skin" "fileTextureName" " -type \"string\" \"/home/bob/skin.png\"";
+// End of scene.ma
+"#;
+    let found = check(text);
+    let abs: Vec<_> = found.iter().filter(|f| f.rule == "abs-paths").collect();
+    let got: Vec<(Option<&str>, Option<&str>, Option<u32>)> = abs
+        .iter()
+        .map(|f| (f.node.as_deref(), f.plug.as_deref(), f.line))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            (Some("proxy"), Some("fn"), Some(5)),
+            // The edited node inside the reference, at the reference node's `.ed` line.
+            (Some("|char:skin"), Some("fileTextureName"), Some(9)),
+        ],
+        "{abs:#?}"
+    );
+    // The relative proxy path is inside the project, the absolute ones are not.
+    let out: Vec<_> = found.iter().filter(|f| f.rule == "in-project").collect();
+    assert_eq!(out.len(), 2, "{out:#?}");
+    assert!(out.iter().all(|f| f.node.as_deref() != Some("rsProxy")));
+}
+
 #[test]
 fn file_size_rule_triggers_over_the_limit_and_says_when_unknown() {
     let scene = Scene::parse(CLEAN.as_bytes().to_vec()).unwrap();

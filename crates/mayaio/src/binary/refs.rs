@@ -32,6 +32,16 @@
 //!   7 and 9 and on kind 5 with both ends referenced: reading stops at such an edit, and
 //!   what follows is reported as not read ([`MbRefEdits::stopped`]).
 //!
+//! The header (`HEAD`) and closing groups carry an `INCL` chunk: the file's references,
+//! each path as written followed by `(` (`a.ma(b.mb(`), or `undef(` when it has none.
+//! Evidence (Maya-written files): every corpus `.mb` (none with references) has `undef(`;
+//! Maya copies a referenced `.mb`'s header fields into the `-op` option of the referencing
+//! `.ma`'s `file` statements (`...|OBJN|1137|INCL|<path>.mb(|LUNI|cm|...`), and in public
+//! Maya-written scenes those `INCL` values list the referenced file's own references with a
+//! `(` after each (`.../Default_Character_DefMesh.mb(`, the path its `file -rdi 2` record
+//! names; `.../liqstore_anim.ma(.../building two.ma(.../building one.ma(...` for four).
+//! [`include_edits`] rewrites the entries that name a repathed reference.
+//!
 //! The strings after the reference node (options, file type) are kept byte for byte and
 //! listed as [`MbReference::fields`], not interpreted. No Maya-written `.mb` with
 //! references is in the corpus the project tests on; the tests build such files with
@@ -281,6 +291,90 @@ pub fn repath<'a>(
     Ok((edits, changed))
 }
 
+/// The entries of an `INCL` chunk's data (byte ranges, without their `(`): `None` when
+/// the data is not a list of `(`-terminated entries; `undef(` gives no entries.
+pub fn include_entries(data: &[u8]) -> Option<Vec<Range<usize>>> {
+    if data == b"undef(" {
+        return Some(Vec::new());
+    }
+    if data.last() != Some(&b'(') || data.contains(&0) {
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut start = 0;
+    for (i, &b) in data.iter().enumerate() {
+        if b == b'(' {
+            out.push(start..i);
+            start = i + 1;
+        }
+    }
+    Some(out)
+}
+
+/// What [`include_edits`] did.
+#[derive(Debug, Default)]
+pub struct IncludeEdits {
+    pub edits: Edits,
+    /// Entries rewritten.
+    pub entries: usize,
+    /// `INCL` chunks that name a changed path but could not be rewritten, and why.
+    pub warnings: Vec<String>,
+}
+
+/// Rewrites the entries of `INCL` chunks (tag, data, chunk offset: the header's and the
+/// closing group's) that equal a changed reference path (`changed`: old path, new path);
+/// every other byte of the chunk stays. An entry or a path with a `(` in it cannot be told
+/// apart from the list's separators: such a chunk is left as it was, with a warning.
+pub fn include_edits<'a>(
+    chunks: impl IntoIterator<Item = (Tag, &'a [u8], u64)>,
+    changed: &[(&[u8], &[u8])],
+) -> IncludeEdits {
+    let mut out = IncludeEdits::default();
+    for (tag, data, offset) in chunks {
+        if tag != Tag::INCL {
+            continue;
+        }
+        let named = changed
+            .iter()
+            .filter(|(old, _)| memchr::memmem::find(data, old).is_some())
+            .count();
+        if named == 0 {
+            continue;
+        }
+        let ambiguous = changed
+            .iter()
+            .any(|(old, new)| old.contains(&b'(') || new.contains(&b'('));
+        let Some(entries) = include_entries(data).filter(|_| !ambiguous) else {
+            out.warnings.push(format!(
+                "byte {offset}: an INCL chunk names a repathed reference but is not a list of \
+                 '('-terminated paths (or a path holds a '('): not changed"
+            ));
+            continue;
+        };
+        let mut new_data = Vec::with_capacity(data.len());
+        let mut rewritten = 0;
+        for r in entries {
+            let entry = &data[r];
+            match changed.iter().find(|(old, _)| *old == entry) {
+                Some((_, new)) => {
+                    new_data.extend_from_slice(new);
+                    rewritten += 1;
+                }
+                None => new_data.extend_from_slice(entry),
+            }
+            new_data.push(b'(');
+        }
+        if rewritten > 0 {
+            out.entries += rewritten;
+            out.edits.push(Edit::ReplaceData {
+                chunk: offset,
+                data: new_data,
+            });
+        }
+    }
+    out
+}
+
 /// The number of strings after the kind word of each reference edit kind whose layout
 /// the public readers agree on (kind 5 only with one referenced end, after its side
 /// word; see the module docs).
@@ -464,6 +558,35 @@ pub fn reference_edits<'a>(file: &super::MbFile<'a>) -> Vec<MbRefEdits<'a>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn include_lists_follow_their_references() {
+        assert_eq!(include_entries(b"undef("), Some(Vec::new()));
+        assert_eq!(include_entries(b"a.ma(b.mb("), Some(vec![0..4, 5..9]));
+        assert_eq!(include_entries(b"a.ma"), None);
+        assert_eq!(include_entries(b"a.ma(\0"), None);
+        let chunks = [
+            (Tag::INCL, &b"C:/a.ma(C:/b.mb("[..], 10),
+            (Tag::INCL, &b"undef("[..], 40),
+            (Tag::new(b"OBJN"), &b"C:/a.ma("[..], 60),
+        ];
+        let r = include_edits(chunks, &[(b"C:/a.ma", b"/mnt/a.ma")]);
+        assert_eq!(r.entries, 1);
+        assert!(r.warnings.is_empty());
+        assert_eq!(
+            r.edits.list,
+            vec![Edit::ReplaceData {
+                chunk: 10,
+                data: b"/mnt/a.ma(C:/b.mb(".to_vec()
+            }]
+        );
+        // A path holding a '(' cannot be told from the separators: warned, not changed.
+        let r = include_edits(chunks, &[(b"C:/a.ma", b"/mnt/(x)/a.ma")]);
+        assert_eq!((r.entries, r.edits.list.len(), r.warnings.len()), (0, 0, 1));
+        // An entry that only contains the old path is another file: kept.
+        let r = include_edits(chunks, &[(b"C:/b", b"/mnt/b")]);
+        assert_eq!((r.entries, r.edits.list.len()), (0, 0));
+    }
 
     fn record(data: &[u8], start: usize) -> MbReference<'_> {
         let path = cstr(data, start).unwrap();

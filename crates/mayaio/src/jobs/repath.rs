@@ -10,7 +10,8 @@
 //! - `.mb`: registry attributes of registry node types, through the binary layer's
 //!   byte-exact string edits ([`crate::binary::set`]), and the file references (`FREF` /
 //!   `FRDI` records, [`crate::binary::refs`]: the path replaced, the record's other bytes
-//!   kept); reference edits of a `.mb` are not read, and the report says so.
+//!   kept), the paths inside their reference edits (`REFE`), and the entries of the
+//!   header's `INCL` chunks that name a repathed reference.
 
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -61,6 +62,9 @@ pub struct RepathReport {
     pub review: Vec<ReviewItem>,
     pub sha256_before: String,
     pub sha256_after: String,
+    /// `.mb`: entries of the header's `INCL` chunks (the file's reference list) rewritten
+    /// with the references they name.
+    pub include_entries: usize,
     /// Things not handled, said once each.
     pub warnings: Vec<String>,
 }
@@ -157,21 +161,41 @@ pub fn repath_bytes(
 ) -> Result<(Vec<u8>, RepathReport)> {
     let mut report = RepathReport {
         file: name.to_string(),
-        sha256_before: sha256_hex(&data),
         ..RepathReport::default()
     };
-    let out = if crate::binary::is_mb(&data) {
+    let (out, before, after) = if crate::binary::is_mb(&data) {
         report.format = "mb".into();
-        repath_mb(&data, rules, registry, &mut report)?
+        let out = repath_mb(&data, rules, registry, &mut report)?;
+        let (before, after) = hash_pair(&data, &out);
+        (out, before, after)
     } else {
         report.format = "ma".into();
         let mut doc =
             Document::parse_with(data, &ReadOptions::default()).map_err(|e| e.with_source(name))?;
         repath_document(&mut doc, rules, registry, &mut report)?;
-        doc.to_bytes()
+        let out = doc.to_bytes();
+        let (before, after) = hash_pair(doc.source(), &out);
+        (out, before, after)
     };
-    report.sha256_after = sha256_hex(&out);
+    report.sha256_before = before;
+    report.sha256_after = after;
     Ok((out, report))
+}
+
+/// The SHA-256 of the input and of the output, the two hashed at once on two threads (the
+/// hashes are most of a large scene's repath time); one hash when the bytes are equal.
+fn hash_pair(input: &[u8], output: &[u8]) -> (String, String) {
+    if input == output {
+        let h = sha256_hex(input);
+        return (h.clone(), h);
+    }
+    std::thread::scope(|s| {
+        let before = s.spawn(|| sha256_hex(input));
+        let after = sha256_hex(output);
+        // A hashing thread cannot fail; were it to, hash here instead.
+        let before = before.join().unwrap_or_else(|_| sha256_hex(input));
+        (before, after)
+    })
 }
 
 /// `.mb`: registry attributes through the binary layer's string edits.
@@ -210,23 +234,19 @@ fn repath_mb(
         }
     }
     edits.list.extend(ref_edits.list);
-    // An INCL chunk of the header or trailer that names a changed reference's path: one
-    // public reader says the trailer's lists the top-level references; not changed.
-    for (tag, d, off) in mb.header.chunks.iter().chain(&mb.trailer.chunks) {
-        if &tag.0 != b"INCL" {
-            continue;
-        }
-        for (i, _) in &changed {
-            let old = refs[*i].path_bytes();
-            if memchr::memmem::find(d, old).is_some() {
-                report.warnings.push(format!(
-                    "byte {off}: an INCL chunk also names {}: not changed (its layout is not confirmed)",
-                    refs[*i].path_text()
-                ));
-                break;
-            }
-        }
-    }
+    // The INCL chunks of the header and the closing group list the references' paths:
+    // the entries of the changed ones follow them.
+    let moved: Vec<(&[u8], &[u8])> = changed
+        .iter()
+        .map(|(i, after)| (refs[*i].path_bytes(), after.as_slice()))
+        .collect();
+    let incl = crate::binary::refs::include_edits(
+        mb.header.chunks.iter().chain(&mb.trailer.chunks).copied(),
+        &moved,
+    );
+    report.warnings.extend(incl.warnings);
+    report.include_entries = incl.entries;
+    edits.list.extend(incl.edits.list);
     for (i, after) in changed {
         let f = super::deps::mb_reference_found(&refs[i]);
         report.changes.push(Change {

@@ -337,13 +337,17 @@ pub struct AssetReferences {
 }
 
 impl AssetReferences {
-    /// Collects the references of reports (`scenes`: the scene files' own paths).
+    /// Collects the references of reports (`scenes`: the scene files' own paths). The
+    /// files and directories found are absolute (made so against the current directory,
+    /// symbolic links kept as they are): a job bundle is read from another directory
+    /// than the one `deps` ran in.
     pub fn of(reports: &[DepsReport], scenes: &[PathBuf]) -> AssetReferences {
+        let absolute = |p: &Path| show(&std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()));
         let mut files = BTreeSet::new();
         let mut dirs = BTreeSet::new();
         let mut referenced = BTreeSet::new();
         for s in scenes {
-            files.insert(show(s));
+            files.insert(absolute(s));
         }
         for r in reports {
             for d in &r.dependencies {
@@ -352,10 +356,11 @@ impl AssetReferences {
                 }
                 if d.exists {
                     for p in d.resolved.iter().chain(&d.sidecars) {
-                        if Path::new(p).is_dir() {
-                            dirs.insert(p.clone());
+                        let p = Path::new(p);
+                        if p.is_dir() {
+                            dirs.insert(absolute(p));
                         } else {
-                            files.insert(p.clone());
+                            files.insert(absolute(p));
                         }
                     }
                 } else {

@@ -9,8 +9,10 @@
 //! `no_unknown_nodes`, `naming` (`node_type`, `pattern`, `exact_type`),
 //! `max_file_size` (`max`).
 //!
-//! Paths are the reference paths and the string values of attributes the schema marks
-//! as file names (`usedAsFilename`: `file.fileTextureName`, `cacheFile.cachePath` ...).
+//! Paths are the reference paths, the path values of the dependency registry
+//! ([`super::deps::registry`]: plug-in attributes such as `VRayMesh.fileName`, and the
+//! paths reference edits set) and the string values of attributes the schema marks as
+//! file names (`usedAsFilename`: `file.fileTextureName`, `cacheFile.cachePath` ...).
 
 use std::path::{Component, Path, PathBuf};
 
@@ -442,8 +444,11 @@ struct PathValue {
     line: Option<u32>,
 }
 
-/// Reference paths and the values of file-name attributes.
+/// Reference paths, the path values the dependency registry knows (plug-in attributes,
+/// reference edits: what `mayaio deps` lists, its "review" strings left out) and the
+/// values of the schema's file-name attributes.
 fn scene_paths(scene: &Scene) -> Vec<PathValue> {
+    use super::deps::scan::{self, Origin};
     let doc = scene.document();
     let mut out = Vec::new();
     for r in scene.references() {
@@ -452,6 +457,26 @@ fn scene_paths(scene: &Scene) -> Vec<PathValue> {
             node: r.reference_node.clone(),
             plug: None,
             line: doc.get(r.statement).and_then(|s| s.line()),
+        });
+    }
+    // (line, value) of the registry's values: a schema file-name attribute the registry
+    // also knows is listed once.
+    let mut seen = std::collections::HashSet::new();
+    let registry = super::deps::Registry::builtin();
+    for f in scan::scan(doc, &registry).found {
+        if matches!(f.origin, Origin::Review | Origin::Reference) || f.written.is_empty() {
+            continue;
+        }
+        seen.insert((f.line, f.written.clone()));
+        out.push(PathValue {
+            value: f.written,
+            node: Some(f.node),
+            plug: Some(if f.origin == Origin::ReferenceEdit {
+                f.attr
+            } else {
+                f.plug.trim_start_matches('.').to_string()
+            }),
+            line: Some(f.line),
         });
     }
     for n in scene.nodes() {
@@ -464,18 +489,20 @@ fn scene_paths(scene: &Scene) -> Vec<PathValue> {
                 continue;
             }
             if let Some(v) = a.string() {
-                if v.is_empty() {
+                let line = a.statements.last().and_then(|s| s.line());
+                if v.is_empty() || line.is_some_and(|l| seen.contains(&(l, v.clone()))) {
                     continue;
                 }
                 out.push(PathValue {
                     value: v,
                     node: Some(n.path()),
                     plug: Some(a.name.clone()),
-                    line: a.statements.last().and_then(|s| s.line()),
+                    line,
                 });
             }
         }
     }
+    out.sort_by_key(|p| p.line.unwrap_or(u32::MAX));
     out
 }
 
