@@ -570,7 +570,7 @@ mod tests {
             (Tag::INCL, &b"undef("[..], 40),
             (Tag::new(b"OBJN"), &b"C:/a.ma("[..], 60),
         ];
-        let r = include_edits(chunks, &[(b"C:/a.ma", b"/mnt/a.ma")]);
+        let r = include_edits(chunks, &[(&b"C:/a.ma"[..], &b"/mnt/a.ma"[..])]);
         assert_eq!(r.entries, 1);
         assert!(r.warnings.is_empty());
         assert_eq!(
@@ -581,10 +581,10 @@ mod tests {
             }]
         );
         // A path holding a '(' cannot be told from the separators: warned, not changed.
-        let r = include_edits(chunks, &[(b"C:/a.ma", b"/mnt/(x)/a.ma")]);
+        let r = include_edits(chunks, &[(&b"C:/a.ma"[..], &b"/mnt/(x)/a.ma"[..])]);
         assert_eq!((r.entries, r.edits.list.len(), r.warnings.len()), (0, 0, 1));
         // An entry that only contains the old path is another file: kept.
-        let r = include_edits(chunks, &[(b"C:/b", b"/mnt/b")]);
+        let r = include_edits(chunks, &[(&b"C:/b"[..], &b"/mnt/b"[..])]);
         assert_eq!((r.entries, r.edits.list.len()), (0, 0));
     }
 
