@@ -21,7 +21,7 @@ use sha2::Digest;
 use super::deps::registry::Registry;
 use super::deps::report::PathPlace;
 use super::deps::scan::{self, fragment_path, Origin};
-use crate::ascii::{Document, ReadOptions};
+use crate::ascii::{CodePage, Document, ReadOptions};
 use crate::scene::resolve::PathRules;
 use crate::{Error, Result};
 
@@ -125,7 +125,7 @@ pub fn repath_document(
         };
         let new_text = if f.site.fragment {
             let fragment = arg.bytes();
-            let Some((range, _)) = fragment_path(&fragment) else {
+            let Some((range, _)) = fragment_path(&fragment, cp) else {
                 continue;
             };
             let mut inner = fragment[..range.start].to_vec();
@@ -265,7 +265,8 @@ fn repath_mb(
         }
         let mut parts: Vec<(Range<usize>, Vec<u8>)> = Vec::new();
         for (e, node, attr, fragment) in re.set_attrs() {
-            let Some(ep) = scan::edit_path(registry, attr, fragment) else {
+            // .mb strings are UTF-8 (no 0x5C trail bytes).
+            let Some(ep) = scan::edit_path(registry, attr, fragment, CodePage::SingleByte) else {
                 continue;
             };
             let Ok(before) = std::str::from_utf8(&ep.path) else {

@@ -28,7 +28,7 @@ pub use report::{AssetReferences, Dependency, DepsOptions, DepsReport, PathPlace
 pub use scan::{Found, Origin, Scan, Site};
 pub use tokens::Listings;
 
-use crate::ascii::{Document, ReadOptions};
+use crate::ascii::{CodePage, Document, ReadOptions};
 
 /// The document of a scene file (`.ma`, `.ma.gz`, `.mb`, `.mb.gz`): for a `.mb`, its
 /// `.ma` form with the `.mb` bytes.
@@ -72,7 +72,9 @@ pub fn mb_extras(
             }
             for edits in crate::binary::refs::reference_edits(&file) {
                 for (_, node, attr, fragment) in edits.set_attrs() {
-                    let Some(edit) = scan::edit_path(registry, attr, fragment) else {
+                    let Some(edit) =
+                        scan::edit_path(registry, attr, fragment, CodePage::SingleByte)
+                    else {
                         continue;
                     };
                     if edit.path.is_empty() {

@@ -12,7 +12,7 @@ use memchr::memmem;
 
 use super::registry::{Registry, TypeEntry};
 use crate::ascii::parse::{Arg, ArgKind};
-use crate::ascii::{Command, Document, Lexer, StatementId, TokenKind};
+use crate::ascii::{CodePage, Command, Document, Lexer, StatementId, TokenKind};
 
 /// Where a path value is written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -150,11 +150,12 @@ fn text(arg: &Arg<'_>, enc: &'static encoding_rs::Encoding) -> String {
 }
 
 /// The path inside a reference edit's value fragment (` -type "string" "C:/a.png"`): the
-/// last string token, when the fragment sets a string.
-pub fn fragment_path(fragment: &[u8]) -> Option<(std::ops::Range<usize>, Vec<u8>)> {
+/// last string token, when the fragment sets a string. `cp` is the file's code page (its
+/// strings are read per character: a 0x5C trail byte is not an escape).
+pub fn fragment_path(fragment: &[u8], cp: CodePage) -> Option<(std::ops::Range<usize>, Vec<u8>)> {
     memmem::find(fragment, b"\"string\"")?;
     let mut last = None;
-    for t in Lexer::new(fragment).flatten() {
+    for t in Lexer::new(fragment).with_code_page(cp).flatten() {
         if t.kind == TokenKind::String {
             last = Some(t);
         }
@@ -166,7 +167,7 @@ pub fn fragment_path(fragment: &[u8]) -> Option<(std::ops::Range<usize>, Vec<u8>
     }
     Some((
         t.start..t.start + raw.len(),
-        crate::ascii::text::unescape(raw).into_owned(),
+        crate::ascii::text::unescape_in(raw, cp).into_owned(),
     ))
 }
 
@@ -454,10 +455,15 @@ impl EditPath<'_> {
 }
 
 /// See [`EditPath`].
-pub fn edit_path<'r>(registry: &'r Registry, attr: &[u8], fragment: &[u8]) -> Option<EditPath<'r>> {
+pub fn edit_path<'r>(
+    registry: &'r Registry,
+    attr: &[u8],
+    fragment: &[u8],
+    cp: CodePage,
+) -> Option<EditPath<'r>> {
     let leaf = leaf_attribute(attr);
     let entry = registry.any_attribute(leaf)?;
-    let (range, path) = fragment_path(fragment)?;
+    let (range, path) = fragment_path(fragment, cp)?;
     let long = entry
         .attribute(leaf)
         .map(|a| a.long.clone())
@@ -489,7 +495,7 @@ fn reference_edits(
         if is_set && args[i + 1].is_string() && args[i + 2].is_string() && args[i + 3].is_string() {
             let attr = args[i + 2].bytes();
             let fragment = args[i + 3].bytes();
-            if let Some(edit) = edit_path(registry, &attr, &fragment) {
+            if let Some(edit) = edit_path(registry, &attr, &fragment, CodePage::of_encoding(enc)) {
                 let (value, _, _) = enc.decode(&edit.path);
                 if !value.is_empty() {
                     let site = Site {
@@ -524,9 +530,10 @@ mod tests {
         assert_eq!(leaf_attribute(b".sl[0].id"), b"id");
         assert_eq!(leaf_attribute(b"file1.ftn"), b"ftn");
         assert_eq!(node_part(b"file1.ftn"), b"file1");
-        let (r, p) = fragment_path(b" -type \"string\" \"C:/a b.png\"").unwrap();
+        let (r, p) =
+            fragment_path(b" -type \"string\" \"C:/a b.png\"", CodePage::SingleByte).unwrap();
         assert_eq!(p, b"C:/a b.png");
         assert_eq!(r.start, 16);
-        assert!(fragment_path(b" -type \"double3\" 0 0 0").is_none());
+        assert!(fragment_path(b" -type \"double3\" 0 0 0", CodePage::SingleByte).is_none());
     }
 }
