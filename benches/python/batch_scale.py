@@ -4,17 +4,23 @@ Builds two trees outside the repository (``--dir``, default ``/tmp/mayaio-batch-
 ``small/``, 10,000 copies of the shared corpus's small .ma files in 100 directories, and
 ``big/``, copies of a scene from ``gen_bigma.py`` adding up to 1 GB. Then, in one run:
 
-* ``mayaio batch check TREE -j 1`` and ``-j 2`` (records to a file): wall time, files/s,
-  MB/s, the speed-up of two workers, and the peak memory of the whole process tree
-  (supervisor + workers, resident set sampled every 10 ms);
+* ``mayaio batch check TREE -j 1`` and ``-j 2`` (records to a file), interleaved (j1, j2,
+  j1, j2 ...) so that both see the same machine: best and median wall time, CPU time (user
+  + system of the whole process tree, ``getrusage`` of the children), the load average
+  before each run, and the speed-up of two workers both as the ratio of the best walls
+  and as the median of the paired ratios (run i of -j 1 over run i of -j 2). CPU of -j 2
+  over -j 1 above 1.0 is work the second worker adds (contention), below the wall ratio
+  the machine's other load;
 * the same files through plain ``mayaio check --json`` in one process on one thread
   (``RAYON_NUM_THREADS=1``), the yardstick for the per-file overhead of the batch:
-  (batch -j 1 wall - plain wall) / files;
-* beside the wall time, the CPU time (user + system, of the whole process tree) per GB: the
-  figure that still means something on a loaded machine.
+  (best batch -j 1 wall - best plain wall) / files;
+* the peak memory of the whole process tree (supervisor + workers, resident set sampled
+  every 10 ms) in one untimed warm-up run of each configuration (the sampler would
+  otherwise take CPU from the timed runs).
 
-Usage: ``python benches/python/batch_scale.py [--mayaio PATH] [--dir DIR] [--runs 3]``
-(best of the runs is reported).
+Usage: ``python benches/python/batch_scale.py [--mayaio PATH] [--dir DIR] [--runs 7]
+[--quick] [--commands check,audit] [--trees small,big]``; ``--quick`` (5 rounds, the plain
+peer 3 times) takes under 8 minutes on the 2-core VM.
 """
 
 from __future__ import annotations
@@ -23,10 +29,12 @@ import argparse
 import os
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 SHARED = Path(os.environ.get("MAYAIO_SHARED", Path(__file__).resolve().parents[3] / "shared"))
@@ -94,8 +102,18 @@ def children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def timed(cmd: list[str], env: dict | None = None) -> tuple[float, int, float]:
-    """Wall seconds, peak tree RSS and CPU seconds (user + system) of a command."""
+@dataclass
+class Run:
+    wall: float
+    cpu: float
+    load: float  # 1-minute load average just before the run
+    peak: int = 0
+
+
+def timed(cmd: list[str], env: dict | None = None, sample: bool = False) -> Run:
+    """One run: wall seconds, CPU seconds (user + system of the whole process tree), the
+    load average before it, and (``sample``) the peak resident memory of the tree."""
+    load = os.getloadavg()[0]
     cpu0 = children_cpu()
     start = time.perf_counter()
     proc = subprocess.Popen(
@@ -104,80 +122,105 @@ def timed(cmd: list[str], env: dict | None = None) -> tuple[float, int, float]:
     peak = 0
     done = threading.Event()
 
-    def sample() -> None:
+    def sampler() -> None:
         nonlocal peak
         while not done.is_set():
             peak = max(peak, tree_rss(proc.pid))
             time.sleep(0.01)
 
-    t = threading.Thread(target=sample)
-    t.start()
+    t = threading.Thread(target=sampler) if sample else None
+    if t:
+        t.start()
     proc.wait()
     wall = time.perf_counter() - start
     done.set()
-    t.join()
-    return wall, peak, children_cpu() - cpu0
-
-
-def best(runs: int, cmd: list[str], env: dict | None = None) -> tuple[float, int, float]:
-    results = [timed(cmd, env) for _ in range(runs)]
-    return (
-        min(r[0] for r in results),
-        max(r[1] for r in results),
-        min(r[2] for r in results),
-    )
+    if t:
+        t.join()
+    return Run(wall, children_cpu() - cpu0, load, peak)
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--mayaio", default=shutil.which("mayaio") or "mayaio")
     ap.add_argument("--dir", default="/tmp/mayaio-batch-bench")
-    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--runs", type=int, default=7, help="timed rounds (at least 5)")
+    ap.add_argument(
+        "--quick", action="store_true", help="5 rounds, the plain peer 3 times: under 8 minutes"
+    )
     ap.add_argument("--small", type=int, default=10_000)
     ap.add_argument("--big-mb", type=int, default=1000)
     ap.add_argument("--each-mb", type=int, default=100)
     ap.add_argument(
         "--commands", default="check,audit", help="comma-separated per-file commands to time"
     )
+    ap.add_argument("--trees", default="small,big", help="comma-separated: small, big")
     a = ap.parse_args()
+    runs = 5 if a.quick else max(a.runs, 5)
+    plain_runs = 3 if a.quick else runs
     root = Path(a.dir)
-    trees = {"small": make_small(root, a.small), "big": make_big(root, a.big_mb, a.each_mb)}
+    makers = {
+        "small": lambda: make_small(root, a.small),
+        "big": lambda: make_big(root, a.big_mb, a.each_mb),
+    }
+    trees = {name: makers[name]() for name in a.trees.split(",")}
     out = root / "out.jsonl"
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(f"mayaio: {a.mayaio}; {os.cpu_count()} cores; best of {a.runs}; load average {load}")
     print(
-        "| command | tree | files | MB | run | wall s | files/s | MB/s | peak RSS MiB | CPU s/GB |"
+        f"mayaio: {a.mayaio}; {os.cpu_count()} cores; {runs} rounds (j1, j2 interleaved; "
+        f"plain {plain_runs}x) after one untimed warm-up round that samples memory; "
+        f"load average at start {load}"
     )
-    print("|---|---|---:|---:|---|---:|---:|---:|---:|---:|")
+    print(
+        "| command | tree | files | MB | run | best wall s | median wall s | MB/s (best) "
+        "| median CPU s | CPU s/GB | peak RSS MiB | load before runs |"
+    )
+    print("|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|")
+    summary = []
     for command in a.commands.split(","):
         for name, tree in trees.items():
             paths = sorted(str(p) for p in tree.rglob("*.ma"))
             mb = sum(os.path.getsize(p) for p in paths) / 1e6
-            rows = {}
             batch = [a.mayaio, "batch", command, str(tree), "--jsonl", str(out), "-q"]
-            for label, cmd, env in [
-                (
-                    f"plain `mayaio {command}`, 1 thread",
-                    [a.mayaio, command, "--json", *paths],
-                    {"RAYON_NUM_THREADS": "1"},
-                ),
-                ("batch -j 1", [*batch, "-j", "1"], None),
-                ("batch -j 2", [*batch, "-j", "2"], None),
-            ]:
-                wall, peak, cpu = best(a.runs, cmd, env)
-                rows[label] = wall
+            configs = {
+                "plain": ([a.mayaio, command, "--json", *paths], {"RAYON_NUM_THREADS": "1"}),
+                "j1": ([*batch, "-j", "1"], None),
+                "j2": ([*batch, "-j", "2"], None),
+            }
+            results: dict[str, list[Run]] = {k: [] for k in configs}
+            peaks = {k: timed(cmd, env, sample=True).peak for k, (cmd, env) in configs.items()}
+            for i in range(runs):
+                for k, (cmd, env) in configs.items():
+                    if k == "plain" and i >= plain_runs:
+                        continue
+                    results[k].append(timed(cmd, env))
+            labels = {
+                "plain": f"plain `mayaio {command}`, 1 thread",
+                "j1": "batch -j 1",
+                "j2": "batch -j 2",
+            }
+            for k, rs in results.items():
+                walls = [r.wall for r in rs]
+                cpu = statistics.median(r.cpu for r in rs)
+                loads = " ".join(f"{r.load:.1f}" for r in rs)
                 print(
-                    f"| {command} | {name} | {len(paths)} | {mb:.0f} | {label} | {wall:.2f} | "
-                    f"{len(paths) / wall:.0f} | {mb / wall:.0f} | {peak / 2**20:.0f} | "
-                    f"{cpu / (mb / 1e3):.2f} |"
+                    f"| {command} | {name} | {len(paths)} | {mb:.0f} | {labels[k]} | "
+                    f"{min(walls):.2f} | {statistics.median(walls):.2f} | {mb / min(walls):.0f} | "
+                    f"{cpu:.2f} | {cpu / (mb / 1e3):.2f} | {peaks[k] / 2**20:.0f} | {loads} |"
                 )
-            speedup = rows["batch -j 1"] / rows["batch -j 2"]
-            plain = rows[f"plain `mayaio {command}`, 1 thread"]
-            overhead = (rows["batch -j 1"] - plain) / len(paths)
-            print(
-                f"| {command} | {name} | | | -j 2 speed-up {speedup:.2f}x; per-file overhead "
-                f"of batch {overhead * 1e3:.3f} ms | | | | | |"
+            j1, j2 = results["j1"], results["j2"]
+            best_ratio = min(r.wall for r in j1) / min(r.wall for r in j2)
+            paired = statistics.median(x.wall / y.wall for x, y in zip(j1, j2))
+            cpu_ratio = statistics.median(r.cpu for r in j2) / statistics.median(r.cpu for r in j1)
+            plain = min(r.wall for r in results["plain"])
+            overhead = (min(r.wall for r in j1) - plain) / len(paths)
+            summary.append(
+                f"- {command} {name}: -j 2 speed-up {best_ratio:.2f}x (best walls), "
+                f"{paired:.2f}x (median of {len(j1)} paired ratios); CPU of -j 2 / -j 1 "
+                f"{cpu_ratio:.2f}; per-file overhead of batch -j 1 {overhead * 1e3:.3f} ms"
             )
+    print()
+    print("\n".join(summary))
+    print(f"load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 if __name__ == "__main__":

@@ -45,12 +45,15 @@ pub(crate) fn options(
     no_refs: bool,
     dirs: &[PathBuf],
 ) -> Result<audit::Options, Failure> {
+    // The default options hold the built-in pack already: a second copy only with rules.
     let mut o = audit::Options {
-        rules: audit::RulePack::with_files(rules)?,
         opener: ctx.opener.clone(),
         follow_references: !no_refs,
         ..audit::Options::default()
     };
+    if !rules.is_empty() {
+        o.rules = audit::RulePack::with_files(rules)?;
+    }
     o.search.dirs.extend(dirs.iter().cloned());
     Ok(o)
 }

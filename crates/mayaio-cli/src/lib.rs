@@ -235,10 +235,85 @@ where
         tree.get_or_insert_with(<Cli as clap::CommandFactory>::command)
             .try_get_matches_from_mut(args)
     })?;
-    let cli = <Cli as clap::FromArgMatches>::from_arg_matches(&matches)?;
-    Ok(match cli.command {
-        Command::Batch(_) => Err(Failure::Usage("batch inside batch".into())),
-        other => dispatch(ctx, other),
+    run_matches(ctx, &matches, None)
+}
+
+/// A per-file command line parsed once (by [`parse_per_file`]) and run on many files.
+#[derive(Debug, Clone)]
+pub(crate) struct PerFileMatches(clap::ArgMatches);
+
+/// Parses a per-file command line whose only input is `probe` once, for
+/// [`run_matches`] to run on any other input; None when the command does not take its
+/// input that way (it is then parsed for every file).
+pub(crate) fn parse_per_file<I, T>(args: I, probe: &str) -> Option<PerFileMatches>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    thread_local! {
+        static TREE: std::cell::RefCell<Option<clap::Command>> =
+            const { std::cell::RefCell::new(None) };
+    }
+    let matches = TREE
+        .with(|tree| {
+            let mut tree = tree.borrow_mut();
+            tree.get_or_insert_with(<Cli as clap::CommandFactory>::command)
+                .try_get_matches_from_mut(args)
+        })
+        .ok()?;
+    let cli = <Cli as clap::FromArgMatches>::from_arg_matches(&matches).ok()?;
+    // Only a command whose input field is known, and holds `probe` alone.
+    with_input(cli.command, probe).map(|_| PerFileMatches(matches))
+}
+
+/// Runs parsed arguments, on `input` instead of the parsed input when given.
+pub(crate) fn run_matches(
+    ctx: &Ctx,
+    matches: &clap::ArgMatches,
+    input: Option<&str>,
+) -> Result<common::CmdResult, clap::Error> {
+    let cli = <Cli as clap::FromArgMatches>::from_arg_matches(matches)?;
+    let command = match input {
+        None => Some(cli.command),
+        Some(path) => with_input(cli.command, path),
+    };
+    Ok(match command {
+        Some(Command::Batch(_)) => Err(Failure::Usage("batch inside batch".into())),
+        Some(other) => dispatch(ctx, other),
+        None => Err(Failure::Usage(
+            "the command's input cannot be replaced".into(),
+        )),
+    })
+}
+
+/// [`run_matches`] on a command line parsed once by [`parse_per_file`].
+pub(crate) fn run_per_file(
+    ctx: &Ctx,
+    parsed: &PerFileMatches,
+    input: &str,
+) -> Result<common::CmdResult, clap::Error> {
+    run_matches(ctx, &parsed.0, Some(input))
+}
+
+/// The command with its one input replaced by `path` (None for a command whose input
+/// is not one known positional, or that holds more than one input): what lets the batch
+/// parse a per-file command line once per worker.
+fn with_input(command: Command, path: &str) -> Option<Command> {
+    let one = |inputs: &mut Vec<String>| (inputs.len() == 1).then(|| inputs[0] = path.to_string());
+    Some(match command {
+        Command::Check(mut args) => {
+            one(&mut args.files)?;
+            Command::Check(args)
+        }
+        Command::Audit(mut args) => {
+            one(&mut args.inputs)?;
+            Command::Audit(args)
+        }
+        Command::Stats(mut args) => {
+            args.file = path.to_string();
+            Command::Stats(args)
+        }
+        _ => return None,
     })
 }
 

@@ -234,10 +234,13 @@ impl Sniffed {
             return Ok(opener.clone());
         }
         let name = self.name.clone();
-        let data = self.into_data(opener)?;
-        Ok(opener
-            .clone()
-            .with_content(&name, Arc::new(data.into_vec())))
+        let file = self.regular && self.compression == Compression::None;
+        let bytes = Arc::new(self.into_data(opener)?.into_vec());
+        Ok(if file {
+            opener.clone().with_file_content(&name, bytes)
+        } else {
+            opener.clone().with_content(&name, bytes)
+        })
     }
 }
 

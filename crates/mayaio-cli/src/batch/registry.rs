@@ -201,6 +201,36 @@ fn sniff(ctx: &Ctx, job: &Job, path: &str) -> (&'static str, Option<Ctx>) {
     }
 }
 
+/// The input a job's command line is parsed with once (any path: only its place matters).
+const PROBE: &str = "mayaio-batch-input";
+
+/// Runs `f` with the job's command line parsed once on this thread (a worker runs one
+/// job; Python's threads one job each), for a command that only reads: clap parsing every
+/// file's arguments again cost about 7% of a small file's time. None: parse per file.
+fn with_parsed<R>(
+    job: &Job,
+    out: Option<&str>,
+    f: impl FnOnce(Option<&crate::PerFileMatches>) -> R,
+) -> R {
+    if job.command.writes != Writes::Nothing || out.is_some() {
+        return f(None);
+    }
+    type Cached = Option<((&'static str, Vec<String>), Option<crate::PerFileMatches>)>;
+    thread_local! {
+        static PARSED: std::cell::RefCell<Cached> = const { std::cell::RefCell::new(None) };
+    }
+    PARSED.with(|cell| {
+        let fresh = matches!(&*cell.borrow(),
+            Some(((name, args), _)) if *name == job.command.name && *args == job.args);
+        if !fresh {
+            let parsed = crate::parse_per_file(job.argv(PROBE, None), PROBE);
+            *cell.borrow_mut() = Some(((job.command.name, job.args.clone()), parsed));
+        }
+        let cached = cell.borrow();
+        f(cached.as_ref().and_then(|(_, parsed)| parsed.as_ref()))
+    })
+}
+
 fn failure_problem(failure: &Failure, path: &str) -> Option<Value> {
     let (code, message, location) = match failure {
         Failure::Reported | Failure::Exit(_) => return None,
@@ -269,9 +299,13 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
             }
         }
     }
-    let argv = job.argv(path, out);
     let ran = std::panic::catch_unwind(AssertUnwindSafe(|| {
-        super::capture::capture(|| crate::run_parsed(ctx, &argv))
+        super::capture::capture(|| {
+            with_parsed(job, out, |parsed| match parsed {
+                Some(parsed) => crate::run_per_file(ctx, parsed, path),
+                None => crate::run_parsed(ctx, job.argv(path, out)),
+            })
+        })
     }));
     let (status, exit, result) = match ran {
         Err(payload) => {
@@ -316,5 +350,100 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
         problems,
         sha256,
         elapsed: start.elapsed().as_secs_f64(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx() -> Ctx {
+        Ctx {
+            opener: mayaio::io::Opener::new(),
+        }
+    }
+
+    /// What the command gives when its whole command line is parsed for the file.
+    fn parsed_alone(job: &Job, path: &str) -> (Option<i32>, Vec<Value>) {
+        let argv = job.argv(path, None);
+        let (ran, values) = super::super::capture::capture(|| {
+            crate::run_parsed(&ctx(), &argv).map(|r| r.err().map(|f| failure_code(&f)))
+        });
+        (ran.ok().map(|c| c.unwrap_or(0)), values)
+    }
+
+    #[test]
+    fn a_command_line_parsed_once_runs_each_file_as_parsed_alone() {
+        let dir = tempfile::tempdir().unwrap();
+        let good = dir.path().join("good.ma");
+        std::fs::write(
+            &good,
+            "//Maya ASCII 2024 scene\ncreateNode transform -n \"a\";\n",
+        )
+        .unwrap();
+        let bad = dir.path().join("bad.ma");
+        std::fs::write(
+            &bad,
+            "//Maya ASCII 2024 scene\nscriptNode -n \"s\";\n\tsetAttr \".b\" -type \"string\" \"python(\\\"import os; os.system('x')\\\")\";\n\tsetAttr \".st\" 1;\nconnectAttr \"nope.x\" \"a.y\";\n",
+        )
+        .unwrap();
+        for (name, args) in [
+            ("check", vec![]),
+            ("audit", vec![]),
+            ("audit", vec!["--no-references".to_string()]),
+            ("stats", vec![]),
+        ] {
+            let job = Job {
+                command: find(name).unwrap(),
+                args,
+                sha256: false,
+            };
+            for file in [&good, &bad, &good] {
+                let path = file.to_str().unwrap();
+                let once = run_one(&ctx(), &job, path, None);
+                let (exit, values) = parsed_alone(&job, path);
+                let mut alone = values.into_iter().last().unwrap_or(Value::Null);
+                if job.command.array {
+                    if let Value::Array(items) = &mut alone {
+                        if items.len() == 1 {
+                            alone = items.pop().unwrap();
+                        }
+                    }
+                }
+                assert_eq!(once.exit, exit, "{name} {path}");
+                assert_eq!(once.result, alone, "{name} {path}");
+                assert!(
+                    once.result.to_string().contains("good.ma") == (file == &good)
+                        || name == "stats",
+                    "{name} {path}: {}",
+                    once.result
+                );
+            }
+        }
+        // A command line that cannot be parsed is a usage error for each file, as before.
+        let job = Job {
+            command: find("check").unwrap(),
+            args: vec!["--no-such-option".into()],
+            sha256: false,
+        };
+        let o = run_one(&ctx(), &job, good.to_str().unwrap(), None);
+        assert_eq!(o.exit, Some(2));
+        assert_eq!(o.problems[0]["code"], "usage");
+    }
+
+    #[test]
+    fn workers_keep_their_heap_unless_the_user_tunes_it() {
+        let t = super::super::supervise::malloc_tunables();
+        if cfg!(all(target_os = "linux", target_env = "gnu"))
+            && std::env::var_os("GLIBC_TUNABLES").is_none()
+        {
+            let t = t.unwrap();
+            assert!(
+                t.contains("glibc.malloc.trim_threshold=") && !t.contains(' '),
+                "{t}"
+            );
+        } else {
+            assert!(t.is_none());
+        }
     }
 }

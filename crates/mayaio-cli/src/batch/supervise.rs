@@ -88,9 +88,14 @@ impl Pool<'_> {
             .command
             .split_first()
             .ok_or_else(|| std::io::Error::other("no worker program"))?;
-        let mut child = Command::new(program)
+        let mut command = Command::new(program);
+        command
             .args(rest)
-            .env("RAYON_NUM_THREADS", self.options.threads.max(1).to_string())
+            .env("RAYON_NUM_THREADS", self.options.threads.max(1).to_string());
+        if let Some(tunables) = malloc_tunables() {
+            command.env("GLIBC_TUNABLES", tunables);
+        }
+        let mut child = command
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -199,6 +204,26 @@ impl Pool<'_> {
             .unwrap_or_default()
     }
 }
+
+/// glibc's allocator settings for a worker (unless the user set their own): a worker
+/// allocates and frees the same few hundred KiB for every file, and by default glibc gives
+/// the top of the heap back to the system after each file and faults it in again for
+/// the next (`brk` and page clearing were about 10% of a small file's CPU time). Keeping
+/// up to 32 MiB free, growing by 4 MiB, and mapping only blocks of 1 MiB and more: a
+/// worker holds at most 32 MiB it no longer uses.
+pub(crate) fn malloc_tunables() -> Option<&'static str> {
+    if !cfg!(all(target_os = "linux", target_env = "gnu"))
+        || std::env::var_os("GLIBC_TUNABLES").is_some()
+    {
+        return None;
+    }
+    Some(MALLOC_TUNABLES)
+}
+
+/// See [`malloc_tunables`].
+const MALLOC_TUNABLES: &str = "glibc.malloc.trim_threshold=33554432:\
+                                   glibc.malloc.top_pad=4194304:\
+                                   glibc.malloc.mmap_threshold=1048576";
 
 fn describe(status: Option<std::process::ExitStatus>) -> String {
     let Some(status) = status else {

@@ -120,16 +120,26 @@ fn audit_path_in(
     ancestry: &mut Vec<PathBuf>,
 ) -> crate::Result<FileReport> {
     let path = Path::new(name);
-    let meta = std::fs::metadata(path).map_err(|e| crate::Error::io(name, e))?;
-    if meta.is_dir() {
-        return Err(crate::Error::Invalid(format!(
-            "{name} is a folder (audit its files, or use `mayaio batch audit`)"
-        )));
-    }
     let mut head = [0u8; 64];
-    let got = {
-        let mut f = std::fs::File::open(path).map_err(|e| crate::Error::io(name, e))?;
-        read_up_to(&mut f, &mut head).map_err(|e| crate::Error::io(name, e))?
+    // A file the opener already holds whole (a batch's sniff read it): its size and first
+    // bytes are known without a stat and a second open.
+    let (len, got) = match options.opener.served_file(name) {
+        Some(bytes) => {
+            let got = bytes.len().min(head.len());
+            head[..got].copy_from_slice(&bytes[..got]);
+            (bytes.len() as u64, got)
+        }
+        None => {
+            let meta = std::fs::metadata(path).map_err(|e| crate::Error::io(name, e))?;
+            if meta.is_dir() {
+                return Err(crate::Error::Invalid(format!(
+                    "{name} is a folder (audit its files, or use `mayaio batch audit`)"
+                )));
+            }
+            let mut f = std::fs::File::open(path).map_err(|e| crate::Error::io(name, e))?;
+            let got = read_up_to(&mut f, &mut head).map_err(|e| crate::Error::io(name, e))?;
+            (meta.len(), got)
+        }
     };
     let mut head = &head[..got];
     let gz;
@@ -150,7 +160,7 @@ fn audit_path_in(
     let collected = match format {
         // A plain scene up to MAP_MAX is scanned in place (mapped: no copy); larger or
         // compressed ones are streamed through the scanner's window (bounded memory).
-        Format::Ma if !compressed && meta.len() <= MAP_MAX => {
+        Format::Ma if !compressed && len <= MAP_MAX => {
             let data = options.opener.read(name)?;
             let c = ma::scan_slice(&data, &options.rules)?;
             data.check()?;
@@ -168,7 +178,7 @@ fn audit_path_in(
             script_file(r, format, is_startup_script(name), &options.rules)?
         }
     };
-    let mut report = finish(name, format, meta.len(), collected, &options.rules);
+    let mut report = finish(name, format, len, collected, &options.rules);
     if options.follow_references {
         let me = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         ancestry.push(me.clone());

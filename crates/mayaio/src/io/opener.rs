@@ -17,6 +17,8 @@ use super::search_path::SearchPath;
 pub enum Data {
     Owned(Vec<u8>),
     Mapped(Mapping),
+    /// Bytes an [`Opener`] serves for a name (read once, handed on without a copy).
+    Shared(std::sync::Arc<Vec<u8>>),
 }
 
 impl std::ops::Deref for Data {
@@ -25,6 +27,7 @@ impl std::ops::Deref for Data {
         match self {
             Data::Owned(v) => v,
             Data::Mapped(m) => m.bytes(),
+            Data::Shared(v) => v,
         }
     }
 }
@@ -40,6 +43,7 @@ impl std::fmt::Debug for Data {
         let kind = match self {
             Data::Owned(_) => "Owned",
             Data::Mapped(_) => "Mapped",
+            Data::Shared(_) => "Shared",
         };
         write!(f, "Data::{kind}({} bytes)", self.len())
     }
@@ -51,6 +55,7 @@ impl Data {
         match self {
             Data::Owned(v) => v,
             Data::Mapped(m) => m.bytes().to_vec(),
+            Data::Shared(v) => std::sync::Arc::try_unwrap(v).unwrap_or_else(|v| v.to_vec()),
         }
     }
 
@@ -76,7 +81,17 @@ pub struct Opener {
     limits: Limits,
     force: bool,
     /// Names served from bytes already read (see [`Opener::with_content`]).
-    content: Vec<(String, std::sync::Arc<Vec<u8>>)>,
+    content: Vec<Served>,
+}
+
+/// A name served from bytes already read.
+#[derive(Debug, Clone)]
+struct Served {
+    name: String,
+    bytes: std::sync::Arc<Vec<u8>>,
+    /// The bytes are a regular file's whole content as it is on disk (not decompressed,
+    /// not a stream): its size is theirs ([`Opener::with_file_content`]).
+    file: bool,
 }
 
 impl Default for Opener {
@@ -148,14 +163,41 @@ impl Opener {
     /// source again: an input read once ([`crate::detect::sniff`]) handed on, so standard
     /// input and pipes are never read twice. Each call adds a name (a name given again
     /// is served from the latest bytes).
-    pub fn with_content(mut self, name: &str, bytes: std::sync::Arc<Vec<u8>>) -> Self {
-        self.content.retain(|(n, _)| n != name);
-        self.content.push((name.to_string(), bytes));
+    pub fn with_content(self, name: &str, bytes: std::sync::Arc<Vec<u8>>) -> Self {
+        self.serve(name, bytes, false)
+    }
+
+    /// [`Opener::with_content`] for bytes that are the whole of the regular, uncompressed
+    /// file `name` as read from disk: whoever reads it next also learns its size and first
+    /// bytes from them ([`Opener::served_file`]) instead of stat-ing and opening it again.
+    pub fn with_file_content(self, name: &str, bytes: std::sync::Arc<Vec<u8>>) -> Self {
+        self.serve(name, bytes, true)
+    }
+
+    fn serve(mut self, name: &str, bytes: std::sync::Arc<Vec<u8>>, file: bool) -> Self {
+        self.content.retain(|s| s.name != name);
+        self.content.push(Served {
+            name: name.to_string(),
+            bytes,
+            file,
+        });
         self
     }
 
     fn content_of(&self, name: &str) -> Option<&std::sync::Arc<Vec<u8>>> {
-        self.content.iter().find(|(n, _)| n == name).map(|(_, b)| b)
+        self.content
+            .iter()
+            .find(|s| s.name == name)
+            .map(|s| &s.bytes)
+    }
+
+    /// The bytes of `name` when they are served as a whole regular file's content
+    /// ([`Opener::with_file_content`]): its size on disk is their length.
+    pub fn served_file(&self, name: &str) -> Option<&[u8]> {
+        self.content
+            .iter()
+            .find(|s| s.name == name && s.file)
+            .map(|s| s.bytes.as_slice())
     }
 
     pub fn get_limits(&self) -> Limits {
@@ -185,6 +227,10 @@ impl Opener {
     }
 
     fn resolve_path(&self, p: PathBuf) -> PathBuf {
+        // Without a search path a name is itself (no stat to find that out).
+        if self.search_path.is_empty() {
+            return p;
+        }
         self.search_path.resolve(&p).unwrap_or(p)
     }
 
@@ -214,7 +260,7 @@ impl Opener {
     /// the [`Limits`].
     pub fn read(&self, name: &str) -> crate::Result<Data> {
         if let Some(bytes) = self.content_of(name) {
-            return Ok(Data::Owned(bytes.to_vec()));
+            return Ok(Data::Shared(bytes.clone()));
         }
         let logical = self.resolve(name)?;
         let display = logical.to_string();
@@ -389,30 +435,28 @@ impl Opener {
             return Ok(Stream {
                 compression: Compression::None,
                 regular: false,
-                reader: Box::new(io::Cursor::new(bytes.to_vec())),
+                reader: Box::new(io::Cursor::new(SharedBytes(bytes.clone()))),
             });
         }
         let logical = self.resolve(name)?;
         let display = logical.to_string();
-        let raw: Box<dyn Read + Send> = match &self.filter {
-            Some(_) => Box::new(io::Cursor::new(self.read(name)?.into_vec())),
-            None => self.raw_reader(&logical, &display)?,
+        // A file's own metadata (the fstat of the open file) says whether it is regular.
+        let (raw, regular): (Box<dyn Read + Send>, bool) = match &self.filter {
+            Some(_) => (
+                Box::new(io::Cursor::new(self.read(name)?.into_vec())),
+                false,
+            ),
+            None => self.raw_reader_of(&logical, &display)?,
         };
         let mut buffered = BufReader::with_capacity(1 << 16, raw);
+        // The first bytes say the compression (and must match the name's suffix).
         let head = buffered
             .fill_buf()
-            .map_err(|e| crate::Error::io(display.clone(), e))?
-            .to_vec();
+            .map_err(|e| crate::Error::io(display.clone(), e))?;
+        let head = head[..head.len().min(HEAD)].to_vec();
         if self.filter.is_none() {
             self.expect_suffix(&logical, &display, &head)?;
         }
-        let regular = self.filter.is_none()
-            && match &logical {
-                LogicalName::Path(p) | LogicalName::Mmap(p) => {
-                    std::fs::metadata(p).is_ok_and(|m| m.is_file())
-                }
-                _ => false,
-            };
         let compression = Compression::sniff(&head);
         let reader: Box<dyn Read + Send> = match compression {
             // A regular file's size is known; anything else is bounded.
@@ -436,14 +480,28 @@ impl Opener {
         logical: &LogicalName,
         display: &str,
     ) -> crate::Result<Box<dyn Read + Send>> {
+        Ok(self.raw_reader_of(logical, display)?.0)
+    }
+
+    /// [`Opener::raw_reader`], and whether the source is a regular file (by the metadata
+    /// of the file opened: one stat).
+    fn raw_reader_of(
+        &self,
+        logical: &LogicalName,
+        display: &str,
+    ) -> crate::Result<(Box<dyn Read + Send>, bool)> {
         let io_err = |e: io::Error| crate::Error::io(display.to_string(), e);
-        Ok(match logical {
+        let reader: Box<dyn Read + Send> = match logical {
             LogicalName::Path(p) | LogicalName::Mmap(p) => {
                 let file = File::open(p).map_err(io_err)?;
-                if let Ok(meta) = file.metadata() {
-                    super::stamp::remember(p, &meta);
-                }
-                Box::new(file)
+                let regular = match file.metadata() {
+                    Ok(meta) => {
+                        super::stamp::remember(p, &meta);
+                        meta.is_file()
+                    }
+                    Err(_) => false,
+                };
+                return Ok((Box::new(file), regular));
             }
             LogicalName::Dash | LogicalName::Stdin => Box::new(io::stdin()),
             LogicalName::Fd(n) => Box::new(File::open(format!("/dev/fd/{n}")).map_err(io_err)?),
@@ -462,7 +520,8 @@ impl Opener {
                     display,
                 )?)
             }
-        })
+        };
+        Ok((reader, false))
     }
 
     /// Creates an output. Paths are written atomically; `.gz` / `.Z` names are compressed.
@@ -487,6 +546,18 @@ impl Opener {
             self.check_exec(&display)?;
         }
         Output::open(&logical, self.filter.clone(), self.force)
+    }
+}
+
+/// How many first bytes of a stream [`Opener::stream`] looks at (compression, suffix).
+const HEAD: usize = 16;
+
+/// Served bytes as a cursor's buffer (shared, not copied).
+struct SharedBytes(std::sync::Arc<Vec<u8>>);
+
+impl AsRef<[u8]> for SharedBytes {
+    fn as_ref(&self) -> &[u8] {
+        &self.0
     }
 }
 

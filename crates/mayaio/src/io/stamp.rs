@@ -52,31 +52,58 @@ impl Stamp {
     }
 }
 
-/// Files read by this process, by canonical path (bounded: the oldest are forgotten).
-static READ: Mutex<Option<HashMap<PathBuf, Stamp>>> = Mutex::new(None);
+/// Files read by this process, by the path they were read by (made absolute, no file
+/// system access); bounded: the oldest are forgotten.
+///
+/// Reading a file costs no more than its open and fstat: the canonical paths (symlinks
+/// resolved) of the files read are worked out, once each, when a write next asks.
+static READ: Mutex<Option<Remembered>> = Mutex::new(None);
 const REMEMBERED: usize = 4096;
+
+#[derive(Default)]
+struct Remembered {
+    /// Reads whose canonical path is not worked out yet: path (absolute) and stamp.
+    pending: Vec<(PathBuf, Stamp)>,
+    /// By canonical path (the latest read of a file, by whatever name, wins).
+    canonical: HashMap<PathBuf, Stamp>,
+}
 
 /// Remembers how `path` looked when it was read.
 pub(crate) fn remember(path: &Path, meta: &std::fs::Metadata) {
     if !meta.is_file() {
         return;
     }
-    let Ok(key) = std::fs::canonicalize(path) else {
+    let Ok(key) = std::path::absolute(path) else {
         return;
     };
     if let Ok(mut map) = READ.lock() {
-        let map = map.get_or_insert_with(HashMap::new);
-        if map.len() >= REMEMBERED && !map.contains_key(&key) {
-            map.clear();
+        let map = map.get_or_insert_with(Remembered::default);
+        if map.pending.len() + map.canonical.len() >= REMEMBERED {
+            map.pending.clear();
+            map.canonical.clear();
         }
-        map.insert(key, Stamp::of(meta));
+        map.pending.push((key, Stamp::of(meta)));
     }
 }
 
-/// How `path` looked when this process last read it (or wrote it).
+impl Remembered {
+    /// Works out the canonical paths of the pending reads, in the order they were read.
+    fn settle(&mut self) {
+        for (path, stamp) in self.pending.drain(..) {
+            if let Ok(key) = std::fs::canonicalize(&path) {
+                self.canonical.insert(key, stamp);
+            }
+        }
+    }
+}
+
+/// How `path` looked when this process last read it (or wrote it), by whatever name.
 pub(crate) fn recall(path: &Path) -> Option<Stamp> {
     let key = std::fs::canonicalize(path).ok()?;
-    READ.lock().ok()?.as_ref()?.get(&key).copied()
+    let mut guard = READ.lock().ok()?;
+    let map = guard.as_mut()?;
+    map.settle();
+    map.canonical.get(&key).copied()
 }
 
 /// True when the logical names `a` and `b` are the same existing file (device and inode,
@@ -159,5 +186,28 @@ mod tests {
         assert!(ensure_not_input(a_str, &dotted).is_err());
         assert!(ensure_in_place(a_str, &dotted, true).is_ok());
         assert!(ensure_in_place(a_str, &dotted, false).is_err());
+    }
+
+    #[test]
+    fn a_read_is_recalled_by_any_name_of_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("r.ma");
+        std::fs::write(&a, b"one").unwrap();
+        let meta = std::fs::metadata(&a).unwrap();
+        let dotted = dir.path().join(".").join("r.ma");
+        remember(&dotted, &meta);
+        assert_eq!(recall(&a), Some(Stamp::of(&meta)));
+        #[cfg(unix)]
+        {
+            let soft = dir.path().join("link.ma");
+            std::os::unix::fs::symlink(&a, &soft).unwrap();
+            std::fs::write(&a, b"longer").unwrap();
+            let now = std::fs::metadata(&a).unwrap();
+            // Read again through the link: the latest read is what a write compares with.
+            remember(&soft, &now);
+            assert_eq!(recall(&a), Some(Stamp::of(&now)));
+            assert_eq!(recall(&soft), Some(Stamp::of(&now)));
+        }
+        assert_eq!(recall(&dir.path().join("never-read.ma")), None);
     }
 }
