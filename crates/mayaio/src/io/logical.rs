@@ -68,8 +68,9 @@ impl LogicalName {
                 "{name}: mem: addresses are not supported; pass in-memory bytes through the API"
             )));
         }
-        if !Path::new(name).exists() {
-            if let Some(remote) = parse_remote(name) {
+        // `host:path` unless a file has that name (the stat only for names that look so).
+        if let Some(remote) = parse_remote(name) {
+            if !Path::new(name).exists() {
                 return Ok(remote);
             }
         }
