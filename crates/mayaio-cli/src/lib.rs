@@ -225,17 +225,25 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    run_matches(ctx, &parse_matches(args)?, None)
+}
+
+/// Parses a command line on this thread's command tree.
+fn parse_matches<I, T>(args: I) -> Result<clap::ArgMatches, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
     // The command tree is built once per thread: building it costs more than a small file.
     thread_local! {
         static TREE: std::cell::RefCell<Option<clap::Command>> =
             const { std::cell::RefCell::new(None) };
     }
-    let matches = TREE.with(|tree| {
+    TREE.with(|tree| {
         let mut tree = tree.borrow_mut();
         tree.get_or_insert_with(<Cli as clap::CommandFactory>::command)
             .try_get_matches_from_mut(args)
-    })?;
-    run_matches(ctx, &matches, None)
+    })
 }
 
 /// A per-file command line parsed once (by [`parse_per_file`]) and run on many files.
@@ -250,17 +258,7 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    thread_local! {
-        static TREE: std::cell::RefCell<Option<clap::Command>> =
-            const { std::cell::RefCell::new(None) };
-    }
-    let matches = TREE
-        .with(|tree| {
-            let mut tree = tree.borrow_mut();
-            tree.get_or_insert_with(<Cli as clap::CommandFactory>::command)
-                .try_get_matches_from_mut(args)
-        })
-        .ok()?;
+    let matches = parse_matches(args).ok()?;
     let cli = <Cli as clap::FromArgMatches>::from_arg_matches(&matches).ok()?;
     // Only a command whose input field is known, and holds `probe` alone.
     with_input(cli.command, probe).map(|_| PerFileMatches(matches))
