@@ -7,7 +7,7 @@ export MAYAIO_SHARED ?= $(abspath ../shared)
 FUZZ_SECONDS ?= 30
 FUZZ_TARGETS = $(notdir $(basename $(wildcard crates/mayaio/fuzz/fuzz_targets/*.rs)))
 
-.PHONY: demo test lint rust-test py-test develop install wheel bench fuzz examples clean
+.PHONY: demo test lint rust-test py-test develop install wheel bench bench-ab fuzz examples clean
 
 $(VENV)/.dev-ready: requirements-dev.txt
 	$(PYTHON) -m venv $(VENV)
@@ -65,6 +65,11 @@ bench: $(VENV)/.dev-ready
 	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --quiet --release
 	cargo bench -p mayaio-benches
 	for b in benches/python/*.py; do [ -e "$$b" ] || continue; $(VPY) "$$b" || exit 1; done
+
+## bench-ab: every benchmark for BASE (a git revision) against this tree, interleaved (issue 10;
+## BENCHMARKS.md). AB_ARGS=--quick for the short run.
+bench-ab:
+	$(PYTHON) benches/python/ab_compare.py --build $(BASE) $(AB_ARGS)
 
 ## fuzz: a short run of every cargo-fuzz target (FUZZ_SECONDS each, default 30).
 fuzz:

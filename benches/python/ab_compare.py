@@ -48,11 +48,15 @@ REPO = Path(__file__).resolve().parents[2]
 PROBES = ["ascii_probe", "scene_load", "mb_probe"]
 CRITERION = ["ascii", "scene", "values", "anim", "iff", "image", "mb"]
 # Criterion groups run by --quick (the ones without the 1 GB file, which takes minutes).
+# maya-mel's parses (the peer, the same code in A and B) and the 128 MiB prefix groups take
+# minutes per binary on 2 cores, so --quick keeps mayaio's own corpus benchmarks.
 QUICK_FILTER = {
-    "ascii": "^ascii_(corpus|big_prefix)/",
-    "scene": "^scene_(corpus|big_prefix)/",
-    "values": "^values_(corpus|big_prefix)/",
+    "ascii": "^ascii_corpus/mayaio_",
+    "scene": "^scene_corpus/mayaio_",
+    "values": "^values_corpus/mayaio_",
 }
+# Bench binaries --quick leaves out: their set-up reads the 1 GB file whatever the filter.
+QUICK_SKIP = {"values": "its set-up decodes the 1 GB file; see probe scene_load --decode"}
 NODE = "lf_ft_scapular_002_cnt_rotateX_c7"  # an animCurveTA of gen_bigma.py's copies
 
 
@@ -76,10 +80,10 @@ def build(tree: Path, target: Path, out: Path) -> None:
     env = dict(os.environ, CARGO_TARGET_DIR=str(target))
     started = time.time()
     cmd = ["cargo", "build", "--release", "-p", "mayaio-cli"]
-    sh(cmd + ["-p", "mayaio-benches", "--bins", "--benches"], cwd=tree, env=env)
+    sh([*cmd, "-p", "mayaio-benches", "--bins", "--benches"], cwd=tree, env=env)
     out.mkdir(parents=True, exist_ok=True)
     rel = target / "release"
-    for name in ["mayaio"] + PROBES:
+    for name in ["mayaio", *PROBES]:
         if (rel / name).exists() and (rel / name).stat().st_mtime >= started - 1:
             shutil.copy2(rel / name, out / name)
         elif (out / name).exists():
@@ -159,7 +163,7 @@ def cli_benchmarks(p: dict[str, Path], quick: bool) -> list[tuple[str, list[str]
         ("cli stats big1000", ["stats", big1000], "stats"),
         ("cli stats big100", ["stats", big100], "stats"),
         ("cli check big100", ["check", big100], "check"),
-        ("cli check corpus/ma (167 files)", ["check"] + corpus_files(p), "check"),
+        ("cli check corpus/ma (167 files)", ["check", *corpus_files(p)], "check"),
         ("cli info big100", ["info", big100], "info"),
         ("cli ls big100", ["ls", big100], "ls"),
         ("cli tree big100", ["tree", big100], "tree"),
@@ -169,9 +173,21 @@ def cli_benchmarks(p: dict[str, Path], quick: bool) -> list[tuple[str, list[str]
         ("cli refs big100", ["refs", big100], "refs"),
         ("cli to-json big100", ["to-json", big100], "to-json"),
         ("cli grep big100 -c animCurveTA", ["grep", big100, "--type", "animCurveTA", "-c"], "grep"),
-        ("cli anim export big100", ["anim", "export", "--unconnected", big100, "-o", str(p["tmpanim"])], "anim"),
-        ("cli anim eval 1000 frames", ["anim", "eval", str(p["anim"]), "--frames", "1:1000"], "anim"),
-        ("cli anim convert .anim -> json", ["anim", "convert", str(p["anim"]), str(p["tmpjson"])], "anim"),
+        (
+            "cli anim export big100",
+            ["anim", "export", "--unconnected", big100, "-o", str(p["tmpanim"])],
+            "anim",
+        ),
+        (
+            "cli anim eval 1000 frames",
+            ["anim", "eval", str(p["anim"]), "--frames", "1:1000"],
+            "anim",
+        ),
+        (
+            "cli anim convert .anim -> json",
+            ["anim", "convert", str(p["anim"]), str(p["tmpjson"])],
+            "anim",
+        ),
         ("cli iff check img4k.iff", ["iff", "check", str(p["iff"])], "iff"),
         ("cli image info img4k.iff", ["image", "info", str(p["iff"])], "image"),
         ("cli convert iff -> png", ["convert", str(p["iff"]), str(p["png"])], "convert"),
@@ -180,8 +196,11 @@ def cli_benchmarks(p: dict[str, Path], quick: bool) -> list[tuple[str, list[str]
         ("cli deps big50", ["deps", big50], "deps"),
         ("cli repath big50 (report)", ["repath", big50, "--map", "C:/Users=/mnt/users"], "repath"),
         ("cli audit big50", ["audit", "--no-references", "--json", big50], "audit"),
-        ("cli batch check corpus/ma -j 1", ["batch", "check", str(p["corpus"]), "-q", "-j", "1",
-                                             "--jsonl", str(p["tmpjson"])], "batch"),
+        (
+            "cli batch check corpus/ma -j 1",
+            ["batch", "check", str(p["corpus"]), "-q", "-j", "1", "--jsonl", str(p["tmpjson"])],
+            "batch",
+        ),
         ("cli view (headless server start)", ["view", "--help"], "view"),
     ]
     if quick:  # the slowest rows: their big100 twins stay
@@ -203,8 +222,13 @@ def probe_benchmarks(p: dict[str, Path], quick: bool) -> list[tuple[str, str, li
     ]
     shared = Path(os.environ.get("MAYAIO_SHARED", REPO.parent / "shared"))
     rig = shared / "corpus" / "mb-pairs" / "renaudll+omtk" / "omtk" / "examples"
-    rows.append(("probe mb_probe scene rig_example_02.mb", "mb_probe",
-                 ["scene", str(rig / "rig_example_02.mb"), "5"]))
+    rows.append(
+        (
+            "probe mb_probe scene rig_example_02.mb",
+            "mb_probe",
+            ["scene", str(rig / "rig_example_02.mb"), "5"],
+        )
+    )
     if quick:
         rows = [r for r in rows if "write-plain" not in r[0]]
     return rows
@@ -263,8 +287,17 @@ def parse_criterion(text: str) -> dict[str, float]:
 
 
 def criterion_run(exe: Path, home: Path, flt: str | None, args, env: dict) -> dict[str, float]:
-    cmd = [str(exe), "--bench", "--noplot", "--sample-size", "10",
-           "--warm-up-time", str(args.warm_up), "--measurement-time", str(args.measurement)]
+    cmd = [
+        str(exe),
+        "--bench",
+        "--noplot",
+        "--sample-size",
+        "10",
+        "--warm-up-time",
+        str(args.warm_up),
+        "--measurement-time",
+        str(args.measurement),
+    ]
     if flt:
         cmd.append(flt)
     r = subprocess.run(cmd, capture_output=True, text=True, env=dict(env, CRITERION_HOME=str(home)))
@@ -306,22 +339,28 @@ def main() -> int:
     ap.add_argument("--a", help="folder of build A's binaries")
     ap.add_argument("--b", help="folder of build B's binaries")
     ap.add_argument("--data", default=os.environ.get("MAYAIO_BENCH_DATA", "/work/bench-data"))
-    ap.add_argument("--runs", type=int, default=5, help="timed runs of each build (CLI, probes)")
-    ap.add_argument("--rounds", type=int, default=2, help="criterion rounds of each build")
+    ap.add_argument("--runs", type=int, help="timed runs of each build (CLI, probes; 5, quick 3)")
+    ap.add_argument("--rounds", type=int, help="criterion rounds of each build (2, quick 1)")
     ap.add_argument("--warm-up", type=float, default=1.0, help="criterion warm-up seconds")
     ap.add_argument("--measurement", type=float, default=2.0, help="criterion measurement s")
-    ap.add_argument("--quick", action="store_true",
-                    help="3 runs, 1 criterion round without the 1 GB groups (under 12 minutes)")
+    ap.add_argument(
+        "--quick",
+        action="store_true",
+        help="3 runs, 1 criterion round without the 1 GB groups (under 12 minutes)",
+    )
     ap.add_argument("--only", help="run only benchmarks whose name contains this")
     ap.add_argument("--no-criterion", action="store_true")
     args = ap.parse_args()
     if args.quick:
-        args.runs, args.rounds = min(args.runs, 3), 1
         args.warm_up, args.measurement = 0.5, 1.0
+    args.runs = args.runs or (3 if args.quick else 5)
+    args.rounds = args.rounds or (1 if args.quick else 2)
     if args.build:
         do_builds(args)
     if not (args.a and args.b):
-        ap.error("give --build BASE, or --a and --b")
+        # `make bench` runs every script here without arguments: say why nothing ran.
+        print("ab_compare.py: skipped (no builds to compare: give --build BASE, or --a and --b)")
+        return 0
     a_dir, b_dir = Path(args.a), Path(args.b)
     work = Path(tempfile.mkdtemp(prefix="mayaio-ab-"))
     data = Path(args.data)
@@ -332,16 +371,21 @@ def main() -> int:
     started = time.time()
     inputs = prepare_inputs(data, data / "ab", b_dir / "mayaio", args.quick)
     load0 = os.getloadavg()
-    print(f"A: {a_dir}  B: {b_dir}  runs {args.runs}  load average {load0[0]:.2f} "
-          f"{load0[1]:.2f} {load0[2]:.2f}  cores {os.cpu_count()}", flush=True)
+    print(
+        f"A: {a_dir}  B: {b_dir}  runs {args.runs}  load average {load0[0]:.2f} "
+        f"{load0[1]:.2f} {load0[2]:.2f}  cores {os.cpu_count()}",
+        flush=True,
+    )
     rows: list[tuple] = []
 
     def record(name, ta, tb, note=""):
         v, ratio, min_ratio, spread = verdict(ta, tb)
         rows.append((name, ta, tb, v, ratio, min_ratio, spread, note))
-        print(f"  {name}: A {fmt(statistics.median(ta))}  B {fmt(statistics.median(tb))}  "
-              f"B/A {ratio:.3f} (min {min_ratio:.3f}, A spread {spread:.3f})  {v} {note}",
-              flush=True)
+        print(
+            f"  {name}: A {fmt(statistics.median(ta))}  B {fmt(statistics.median(tb))}  "
+            f"B/A {ratio:.3f} (min {min_ratio:.3f}, A spread {spread:.3f})  {v} {note}",
+            flush=True,
+        )
 
     def new(name, why="new, no baseline"):
         rows.append((name, None, None, why, None, None, None, ""))
@@ -362,8 +406,9 @@ def main() -> int:
         if needs == "view":
             new(name, "not measured here: needs a browser (view_bench.py)")
             continue
-        ta, tb, codes = interleave([str(a_dir / "mayaio")] + argv,
-                                   [str(b_dir / "mayaio")] + argv, args.runs, env, work)
+        ta, tb, codes = interleave(
+            [str(a_dir / "mayaio"), *argv], [str(b_dir / "mayaio"), *argv], args.runs, env, work
+        )
         exits = sorted({rc for _, rc in codes})
         note = "" if exits == [0] else "exit " + "/".join(str(c) for c in exits)
         if {rc for is_a, rc in codes if is_a} != {rc for is_a, rc in codes if not is_a}:
@@ -378,13 +423,15 @@ def main() -> int:
         if not (a_dir / probe).exists():
             new(name)
             continue
-        ta, tb, codes = interleave([str(a_dir / probe)] + argv, [str(b_dir / probe)] + argv,
-                                   args.runs, env, work)
+        ta, tb, codes = interleave(
+            [str(a_dir / probe), *argv], [str(b_dir / probe), *argv], args.runs, env, work
+        )
         exits = sorted({rc for _, rc in codes})
         record(name, ta, tb, "" if exits == [0] else "exit " + "/".join(map(str, exits)))
     if not args.no_criterion:
         for bench in CRITERION:
-            if args.only and not bench.startswith(args.only.removeprefix("criterion ")):
+            label = f"criterion {bench}"
+            if args.only and args.only not in label and not args.only.startswith(label):
                 continue
             ea, eb = a_dir / f"bench-{bench}", b_dir / f"bench-{bench}"
             if not eb.exists():
@@ -392,6 +439,9 @@ def main() -> int:
                 continue
             if not ea.exists():
                 new(f"criterion {bench} (every benchmark)")
+                continue
+            if args.quick and bench in QUICK_SKIP:
+                new(f"criterion {bench}", "not run by --quick (" + QUICK_SKIP[bench] + ")")
                 continue
             flt = QUICK_FILTER.get(bench) if args.quick else None
             res_a: dict[str, list[float]] = {}
@@ -409,26 +459,36 @@ def main() -> int:
                 elif k not in res_b:
                     new(f"criterion {k}", "not in B")
                 else:
-                    record(f"criterion {k}", res_a[k], res_b[k],
-                           "1 round" if args.rounds == 1 else "")
-    for skipped in ("python image_vs_oiio.py", "python anim_eval.py",
-                    "python scene_python_vs_rust.py"):
+                    record(
+                        f"criterion {k}", res_a[k], res_b[k], "1 round" if args.rounds == 1 else ""
+                    )
+    for skipped in (
+        "python image_vs_oiio.py",
+        "python anim_eval.py",
+        "python scene_python_vs_rust.py",
+    ):
         new(skipped, "not run: needs each build's Python extension (Rust rows above cover it)")
     load1 = os.getloadavg()
     print()
-    print(f"A = {a_dir}, B = {b_dir}; {args.runs} runs each (criterion: {args.rounds} rounds), "
-          f"interleaved; load average {load0[0]:.2f} at the start, {load1[0]:.2f} at the end; "
-          f"{time.time() - started:.0f} s")
-    print("| benchmark | A median | A min | B median | B min | B/A median | B/A min "
-          "| A spread | verdict |")
+    print(
+        f"A = {a_dir}, B = {b_dir}; {args.runs} runs each (criterion: {args.rounds} rounds), "
+        f"interleaved; load average {load0[0]:.2f} at the start, {load1[0]:.2f} at the end; "
+        f"{time.time() - started:.0f} s"
+    )
+    print(
+        "| benchmark | A median | A min | B median | B min | B/A median | B/A min "
+        "| A spread | verdict |"
+    )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
     for name, ta, tb, v, ratio, min_ratio, spread, note in rows:
         if ta is None:
             print(f"| {name} | | | | | | | | {v} |")
             continue
-        print(f"| {name} | {fmt(statistics.median(ta))} | {fmt(min(ta))} | "
-              f"{fmt(statistics.median(tb))} | {fmt(min(tb))} | {ratio:.3f} | {min_ratio:.3f} | "
-              f"{spread:.3f} | {v}{' ' + note if note else ''} |")
+        print(
+            f"| {name} | {fmt(statistics.median(ta))} | {fmt(min(ta))} | "
+            f"{fmt(statistics.median(tb))} | {fmt(min(tb))} | {ratio:.3f} | {min_ratio:.3f} | "
+            f"{spread:.3f} | {v}{' ' + note if note else ''} |"
+        )
     shutil.rmtree(work, ignore_errors=True)
     return 0
 

@@ -56,14 +56,27 @@ pub fn number(x: f64) -> String {
 /// vector `t` (`back` is the reader's conversion), so that a file Maya wrote with `45`
 /// is written back as `45`, not `44.99999999999999`; the full digits when nothing
 /// shorter does.
+///
+/// Only roundings close enough to `x` to possibly read back to `t` are formatted and
+/// tried ([`rounding_is_far`]): trying every digit count made writing a file of random
+/// fixed tangents 6x slower (issue 10's benchmark re-run).
 fn shortest_polar(
     angle: f64,
     weight: f64,
     t: Tangent,
     back: &dyn Fn(f64, f64) -> Tangent,
 ) -> (String, String) {
+    // The filter's argument needs both components normal (no zero, subnormal or overflow).
+    let filter = t.x.is_normal() && t.y.is_normal() && t.x.abs().max(t.y.abs()) < 1e300;
     let shortest = |x: f64, ok: &dyn Fn(f64) -> bool| -> String {
+        let sci = (filter && x.is_normal()).then(|| format!("{x:e}"));
         for digits in 1..17 {
+            if sci
+                .as_deref()
+                .is_some_and(|s| rounding_is_far(s, digits + 1))
+            {
+                continue;
+            }
             let text = format!("{x:.digits$e}");
             if let Ok(y) = text.parse::<f64>() {
                 if ok(y) {
@@ -77,6 +90,31 @@ fn shortest_polar(
     let a = a_text.parse::<f64>().unwrap_or(angle);
     let w_text = shortest(weight, &|w| back(a, w) == t);
     (a_text, w_text)
+}
+
+/// Whether rounding the number whose shortest form is `sci` (`{:e}`: `-4.4999999999999986e1`)
+/// to `significant` digits certainly moves it by more than 1e-14 of itself. Such a rounding
+/// cannot read back to the same fixed tangent: a tangent is `3 w (cos θ, sin θ)` scaled, a
+/// relative change δ of the weight changes both components by δ, and of the angle changes
+/// one of them by at least 0.78 δ (`max(|θ cot θ|, |θ tan θ|) >= π/4`), while each computed
+/// component is within a few ulps (< 1e-15) of its exact value; with both components
+/// normal, a change above 1e-14 (6x that margin) always shows. `sci` is within half an
+/// ulp (< 1.2e-16 relative) of the number itself, which the bound subtracts.
+fn rounding_is_far(sci: &str, significant: usize) -> bool {
+    let mantissa = sci.split('e').next().unwrap_or_default();
+    let digits: Vec<u8> = mantissa.bytes().filter(u8::is_ascii_digit).collect();
+    let Some(tail) = digits.get(significant..).filter(|t| !t.is_empty()) else {
+        return false; // the rounding is the number itself
+    };
+    // The dropped digits as a fraction of one unit in the last kept digit.
+    let mut frac = 0.0;
+    for &d in tail.iter().rev() {
+        frac = (frac + f64::from(d - b'0')) / 10.0;
+    }
+    let units = frac.min(1.0 - frac);
+    // The number is below 10 units of its first digit: relative error > units * 10^-significant.
+    let exponent = i32::try_from(significant).unwrap_or(i32::MAX);
+    units * 10f64.powi(-exponent) - 2.5e-16 > 1e-14
 }
 
 /// Seconds in `unit`s. Times on Maya's tick grid (all that Maya itself writes) go through
@@ -305,4 +343,94 @@ pub(in crate::anim) fn anim_data(
         out.push_str(";\n");
     }
     let _ = writeln!(out, "{indent}  }}\n{indent}}}");
+}
+
+#[cfg(test)]
+mod shortest_polar_tests {
+    use super::super::read::{angle_and_weight, polar_tangent};
+    use super::{number, rounding_is_far, shortest_polar};
+    use crate::anim::key::Tangent;
+
+    /// The search without the filter: every digit count tried (the writer before the
+    /// filter), the oracle the filtered search must equal.
+    fn unfiltered(
+        angle: f64,
+        weight: f64,
+        t: Tangent,
+        back: &dyn Fn(f64, f64) -> Tangent,
+    ) -> (String, String) {
+        let shortest = |x: f64, ok: &dyn Fn(f64) -> bool| -> String {
+            for digits in 1..17 {
+                let text = format!("{x:.digits$e}");
+                if let Ok(y) = text.parse::<f64>() {
+                    if ok(y) {
+                        return number(y);
+                    }
+                }
+            }
+            number(x)
+        };
+        let a_text = shortest(angle, &|a| back(a, weight) == t);
+        let a = a_text.parse::<f64>().unwrap_or(angle);
+        let w_text = shortest(weight, &|w| back(a, w) == t);
+        (a_text, w_text)
+    }
+
+    #[test]
+    fn far_roundings_are_told_from_near_ones() {
+        assert!(!rounding_is_far("4.5e1", 2)); // the number itself
+        assert!(!rounding_is_far("4.4999999999999986e1", 2)); // 45 is 3e-16 away
+        assert!(rounding_is_far("4.4123456789012345e1", 2));
+        assert!(!rounding_is_far("4.4123456789012345e1", 15)); // never skips past 13 digits
+        assert!(rounding_is_far("-1.2345678901234567e-3", 8));
+    }
+
+    /// The filtered search writes exactly what trying every digit count writes, over
+    /// random tangents, round angles, unit factors and both tangent forms.
+    #[test]
+    fn filtered_search_equals_trying_every_digit_count() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cases = Vec::new();
+        for _ in 0..3000 {
+            let (x, y) = (next() * 20.0 - 10.0, next() * 20.0 - 10.0);
+            cases.push(Tangent::new(x, y));
+        }
+        for deg in [
+            0.0f64, 1.0, 12.5, 30.0, 45.0, 60.0, 89.0, 90.0, 135.0, -45.0, 179.0,
+        ] {
+            for w in [0.1, 1.0, 2.5, 7.0] {
+                let r = deg.to_radians();
+                cases.push(Tangent::new(3.0 * w * r.cos(), 3.0 * w * r.sin()));
+            }
+        }
+        cases.push(Tangent::new(0.0, 1.0));
+        cases.push(Tangent::new(1e-310, 2.0));
+        let mut checked = 0;
+        for (tx, vy, unit, weighted, maya2) in [
+            (1.0 / 24.0, 1.0, 1.0f64.to_radians(), true, false),
+            (1.0 / 30.0, 0.01, 1.0, false, false),
+            (1.0, 1.0, 1.0f64.to_radians(), true, true),
+        ] {
+            for &t in &cases {
+                let (angle, weight) = angle_and_weight(t, tx, vy, maya2);
+                let back = |a: f64, w: f64| polar_tangent(a * unit, w, tx, vy, weighted, maya2);
+                // The stored tangent, and the one the angle and weight read back to.
+                for t in [t, back(angle / unit, weight)] {
+                    assert_eq!(
+                        shortest_polar(angle / unit, weight, t, &back),
+                        unfiltered(angle / unit, weight, t, &back),
+                        "{t:?}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 18000);
+    }
 }
