@@ -69,12 +69,21 @@ fn shortest_polar(
     // The filter's argument needs both components normal (no zero, subnormal or overflow).
     let filter = t.x.is_normal() && t.y.is_normal() && t.x.abs().max(t.y.abs()) < 1e300;
     let shortest = |x: f64, ok: &dyn Fn(f64) -> bool| -> String {
-        let sci = (filter && x.is_normal()).then(|| format!("{x:e}"));
+        // The significant digits of x's shortest form, once per number.
+        let mut sig = [0u8; 24];
+        let mut n = 0;
+        if filter && x.is_normal() {
+            let sci = format!("{x:e}");
+            let mantissa = sci.split('e').next().unwrap_or_default();
+            for d in mantissa.bytes().filter(u8::is_ascii_digit) {
+                if let Some(slot) = sig.get_mut(n) {
+                    *slot = d - b'0';
+                    n += 1;
+                }
+            }
+        }
         for digits in 1..17 {
-            if sci
-                .as_deref()
-                .is_some_and(|s| rounding_is_far(s, digits + 1))
-            {
+            if n > 0 && rounding_is_far(&sig[..n], digits + 1) {
                 continue;
             }
             let text = format!("{x:.digits$e}");
@@ -92,24 +101,22 @@ fn shortest_polar(
     (a_text, w_text)
 }
 
-/// Whether rounding the number whose shortest form is `sci` (`{:e}`: `-4.4999999999999986e1`)
-/// to `significant` digits certainly moves it by more than 1e-14 of itself. Such a rounding
+/// Whether rounding the number whose shortest form has the significant `digits` (of
+/// `{:e}`: `-4.4999999999999986e1` gives 4, 4, 9, ...; each 0-9) to `significant` digits certainly moves it by more than 1e-14 of itself. Such a rounding
 /// cannot read back to the same fixed tangent: a tangent is `3 w (cos θ, sin θ)` scaled, a
 /// relative change δ of the weight changes both components by δ, and of the angle changes
 /// one of them by at least 0.78 δ (`max(|θ cot θ|, |θ tan θ|) >= π/4`), while each computed
 /// component is within a few ulps (< 1e-15) of its exact value; with both components
 /// normal, a change above 1e-14 (6x that margin) always shows. `sci` is within half an
 /// ulp (< 1.2e-16 relative) of the number itself, which the bound subtracts.
-fn rounding_is_far(sci: &str, significant: usize) -> bool {
-    let mantissa = sci.split('e').next().unwrap_or_default();
-    let digits: Vec<u8> = mantissa.bytes().filter(u8::is_ascii_digit).collect();
+fn rounding_is_far(digits: &[u8], significant: usize) -> bool {
     let Some(tail) = digits.get(significant..).filter(|t| !t.is_empty()) else {
         return false; // the rounding is the number itself
     };
     // The dropped digits as a fraction of one unit in the last kept digit.
     let mut frac = 0.0;
     for &d in tail.iter().rev() {
-        frac = (frac + f64::from(d - b'0')) / 10.0;
+        frac = (frac + f64::from(d)) / 10.0;
     }
     let units = frac.min(1.0 - frac);
     // The number is below 10 units of its first digit: relative error > units * 10^-significant.
@@ -378,11 +385,12 @@ mod shortest_polar_tests {
 
     #[test]
     fn far_roundings_are_told_from_near_ones() {
-        assert!(!rounding_is_far("4.5e1", 2)); // the number itself
-        assert!(!rounding_is_far("4.4999999999999986e1", 2)); // 45 is 3e-16 away
-        assert!(rounding_is_far("4.4123456789012345e1", 2));
-        assert!(!rounding_is_far("4.4123456789012345e1", 15)); // never skips past 13 digits
-        assert!(rounding_is_far("-1.2345678901234567e-3", 8));
+        let d = |s: &str| s.bytes().map(|b| b - b'0').collect::<Vec<u8>>();
+        assert!(!rounding_is_far(&d("45"), 2)); // the number itself
+        assert!(!rounding_is_far(&d("44999999999999986"), 2)); // 45 is 3e-16 away
+        assert!(rounding_is_far(&d("44123456789012345"), 2));
+        assert!(!rounding_is_far(&d("44123456789012345"), 15)); // never past 13 digits
+        assert!(rounding_is_far(&d("12345678901234567"), 8));
     }
 
     /// The filtered search writes exactly what trying every digit count writes, over
