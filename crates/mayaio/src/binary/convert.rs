@@ -364,6 +364,20 @@ fn node_value<'s>(
         }
         return;
     }
+    // A mesh shape's data writes several plugs (`.vt`, `.ed`, `.fc` ...): binary/mesh.rs.
+    if &c.tag.0 == b"MESH" {
+        match super::mesh::to_stmts(c, ctx.units.linear, &w.style) {
+            Ok(stmts) => {
+                stmts.iter().for_each(|s| w.member(s));
+                report.values += 1;
+            }
+            Err((offset, why)) => {
+                let at = format!("{}.{}", node.name_text(), c.plug_text());
+                report.skip("mesh".into(), offset, format!("{at}: {why}: not written"));
+            }
+        }
+        return;
+    }
     let def = definition(defs, names, ctx);
     let mut opts = WriteOptions::default();
     if c.locked() {

@@ -31,6 +31,7 @@ pub mod file;
 pub mod geometry;
 pub mod header_edit;
 pub mod layer;
+pub mod mesh;
 pub mod refs;
 pub mod set;
 pub mod type_ids;

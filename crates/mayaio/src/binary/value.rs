@@ -245,7 +245,7 @@ impl<'a> Reader<'a> {
         Ok(n)
     }
 
-    fn cstr(&mut self) -> Result<&'a [u8]> {
+    pub(super) fn cstr(&mut self) -> Result<&'a [u8]> {
         let rest = &self.data[self.pos..];
         let n = rest
             .iter()
@@ -266,7 +266,7 @@ pub(super) fn f64s(b: &[u8]) -> Vec<f64> {
         .collect()
 }
 
-fn f32s(b: &[u8]) -> Vec<f64> {
+pub(super) fn f32s(b: &[u8]) -> Vec<f64> {
     b.chunks_exact(4)
         .map(|c| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])))
         .collect()

@@ -27,6 +27,9 @@ pub struct WriteOptions {
     pub chunk_faces: usize,
     /// Write `-type` on numeric element ranges even when the value was read untyped.
     pub force_type: bool,
+    /// polyFaces split into several statements: `-ch` is on a size statement written
+    /// before them (`setAttr -s 1877 -ch 7420 ".fc"`, as Maya does), not on each chunk.
+    pub capacity_on_size: bool,
 }
 
 impl WriteOptions {
@@ -50,7 +53,12 @@ impl SetAttr {
         let opts = WriteOptions::from_set_attr(self);
         match &self.value {
             Some(v) => set_attr_stmts(&self.plug, v, &opts, style),
-            None => vec![head(&self.plug.to_string(), &opts, true, None)],
+            None => vec![head(
+                &self.plug.to_string(),
+                &opts,
+                true,
+                self.capacity_hint,
+            )],
         }
     }
 }
@@ -592,7 +600,8 @@ fn poly_faces_stmts(
             )
         };
         let ch = opts.capacity_hint.filter(|_| n <= per).unwrap_or(capacity);
-        let s = head(&p, opts, out.is_empty(), Some(ch));
+        let ch = Some(ch).filter(|_| n <= per || !opts.capacity_on_size);
+        let s = head(&p, opts, out.is_empty(), ch);
         out.push(typed(s, "polyFaces").arg(Arg::Raw(body)));
         start = end;
         if start >= n {

@@ -1,0 +1,514 @@
+//! The `MESH` chunk of a Maya binary scene (a mesh shape's `.o` / `.ci` data): decoded into
+//! the shape's own `.ma` statements — `.vt` (vertices), `.ed` (edges), `.fc` (polyFaces
+//! with the `mu` UV ids) and the empty `dataPolyComponent` lists `.cd`/`.cvd`/`.pd[i]`/
+//! `.hfd` Maya writes beside them — rendered by the one setAttr renderer
+//! ([`set_attr_stmts`]) with Maya's own split (`setAttr -s 1837 ".vt"` then `.vt[0:165]`
+//! ..., 166 elements or 500 faces a statement). One chunk writes several plugs, so it has
+//! its own hook in [`super::convert`] rather than one [`crate::value::Value`].
+//!
+//! Payload (big-endian, after the plug and the flags byte), checked against the three
+//! meshes of the `rig_example_02` pair (every value equal to the `.ma` twin) and parsed to
+//! the last byte on the corpus meshes:
+//!
+//! | part | layout |
+//! | --- | --- |
+//! | vertices | u32 float count (3 per vertex), f32 x y z (the `.vt` values) |
+//! | edges | u32 index count (2 per edge), u32 start and end vertex; the start's bit 31 set: a hard edge (`.ed` third number 0) |
+//! | faces | u32 count (one per face vertex, `-ch`), u32 edge id; bit 31: walked backwards (`-(e+1)`), bits 30 and 29 together: the face's last edge |
+//! | normals | u32 float count: only 0 is confirmed |
+//! | UV sets | u32 set count (only 1 confirmed), then per set u32 0 (its index: only 0 confirmed), name NUL (= `.uvst[0].uvsn`), u32 float count, f32 u v (= the `.uvst[0].uvsp` chunks the node also has), u32 id count (= face vertices), u32 UV id per face vertex (the `mu 0` lists) |
+//! | tail | all zero: 8 bytes (Maya 8.5: nothing written), 16 (2012-2015: empty `.cd` `.cvd` `.hfd`, the twin's), 20 (2016+: also `.pd[0]`, as every 2016+ `.ma` writes) |
+//!
+//! Anything else stays opaque and is reported with its byte offset ([`Decoded::Unconfirmed`]):
+//! normals (their count matches no count of the mesh in the corpus files that have them),
+//! several or re-indexed UV sets, other face or edge bits (holes `h` are not confirmed),
+//! UV ids past the UVs, a tail that is not all zero (Maya 2024's component tags `gtag`),
+//! and meshes of files whose linear unit is not centimetres (the unit of the floats is not
+//! confirmed). Every count is checked against the bytes left before anything is allocated;
+//! errors name the payload offset.
+
+use crate::ascii::format::{Stmt, Style};
+use crate::ascii::value::{set_attr_stmts, SetAttr, WriteOptions};
+use crate::error::{Error, Result};
+use crate::units::LinearUnit;
+use crate::value::data::{PolyComponentData, PolyFaces};
+use crate::value::plug::{Index, Segment};
+use crate::value::{Column, ColumnKind, Elements, Numbers, PlugPath, TypeSource, UnitKind, Value};
+
+use super::file::AttrChunk;
+use super::value::{f32s, Reader};
+
+/// A decoded `MESH` chunk.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    /// x y z per vertex (the file's f32 values, widened).
+    pub vertices: Vec<f64>,
+    /// Start vertex, end vertex and smooth flag (`.ed`'s third number) per edge.
+    pub edges: Vec<(u32, u32, bool)>,
+    /// The faces, one loop each, with the UV ids of set 0.
+    pub faces: PolyFaces,
+    /// Number of UV sets (the `.pd[i]` lists of Maya 2016+).
+    pub uv_sets: usize,
+    /// The empty component lists the tail stands for.
+    pub lists: &'static [(&'static str, &'static str)],
+}
+
+/// What a `MESH` chunk holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Decoded {
+    Mesh(Box<Mesh>),
+    /// A variant no pair or structural check confirms: kept opaque, reported.
+    Unconfirmed {
+        /// File offset of the first byte not understood.
+        offset: u64,
+        what: String,
+    },
+}
+
+const END: u32 = 0x6000_0000;
+const REVERSED: u32 = 0x8000_0000;
+
+fn unconfirmed(r: &Reader<'_>, at: usize, what: String) -> Result<Decoded> {
+    Ok(Decoded::Unconfirmed {
+        offset: r.base + at as u64,
+        what,
+    })
+}
+
+fn words(r: &mut Reader<'_>, what: &str) -> Result<Vec<u32>> {
+    let n = r.count(4, what)?;
+    let b = r.take(n * 4, what)?;
+    Ok(b.chunks_exact(4)
+        .map(|c| u32::from_be_bytes([c[0], c[1], c[2], c[3]]))
+        .collect())
+}
+
+/// Decodes a `MESH` chunk of a file whose linear unit is `unit`.
+pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
+    let mut r = Reader {
+        data: chunk.payload,
+        pos: 0,
+        base: chunk.payload_offset,
+    };
+    if unit != LinearUnit::Centimeter {
+        return unconfirmed(
+            &r,
+            0,
+            "a mesh in a file whose linear unit is not centimetres".into(),
+        );
+    }
+    let at = r.pos;
+    let n = r.count(4, "vertex coordinates")?;
+    if n % 3 != 0 {
+        return Err(Error::format(
+            r.base + at as u64,
+            "a count of x y z vertex coordinates (a multiple of 3)",
+            n.to_string(),
+        ));
+    }
+    let vertices = f32s(r.take(n * 4, "vertex coordinates")?);
+    let vertex_count = n / 3;
+
+    let at = r.pos;
+    let ends = words(&mut r, "edge vertex indices")?;
+    if ends.len() % 2 != 0 {
+        return Err(Error::format(
+            r.base + at as u64,
+            "a count of edge start and end vertices (a multiple of 2)",
+            ends.len().to_string(),
+        ));
+    }
+    let mut edges = Vec::with_capacity(ends.len() / 2);
+    for (i, pair) in ends.chunks_exact(2).enumerate() {
+        let (start, end) = (pair[0] & !REVERSED, pair[1]);
+        if start as usize >= vertex_count || end as usize >= vertex_count {
+            return Err(Error::format(
+                r.base + (at + 4 + 8 * i) as u64,
+                format!("an edge between two of the {vertex_count} vertices"),
+                format!("{start} {end}"),
+            ));
+        }
+        edges.push((start, end, pair[0] & REVERSED == 0));
+    }
+
+    let at = r.pos;
+    let entries = words(&mut r, "face edge ids")?;
+    let mut faces = PolyFaces {
+        loop_starts: vec![0],
+        face_starts: vec![0],
+        ..PolyFaces::default()
+    };
+    faces.edges.reserve(entries.len());
+    for (i, &x) in entries.iter().enumerate() {
+        let edge = x & 0x1fff_ffff;
+        let here = at + 4 + 4 * i;
+        if edge as usize >= edges.len() {
+            return Err(Error::format(
+                r.base + here as u64,
+                format!("an edge id below {}", edges.len()),
+                edge.to_string(),
+            ));
+        }
+        let id = edge as i32;
+        faces
+            .edges
+            .push(if x & REVERSED != 0 { -id - 1 } else { id });
+        match x & END {
+            0 => {}
+            END => {
+                faces.loop_starts.push(faces.edges.len() as u32);
+                faces.face_starts.push(faces.loop_starts.len() as u32 - 1);
+            }
+            bits => return unconfirmed(&r, here, format!("face edge bits {bits:#x}")),
+        }
+    }
+    if faces.loop_starts.last().copied() != Some(faces.edges.len() as u32) {
+        return unconfirmed(&r, r.pos, "a face whose last edge is not marked".into());
+    }
+
+    let at = r.pos;
+    if r.u32()? != 0 {
+        return unconfirmed(&r, at, "normals".into());
+    }
+    let at = r.pos;
+    let sets = r.u32()?;
+    if sets != 1 {
+        return unconfirmed(&r, at, format!("{sets} UV sets"));
+    }
+    let at = r.pos;
+    if r.u32()? != 0 {
+        return unconfirmed(&r, at, "a UV set index other than 0".into());
+    }
+    r.cstr()?;
+    let at = r.pos;
+    let uv_floats = r.count(4, "UV coordinates")?;
+    if uv_floats % 2 != 0 {
+        return Err(Error::format(
+            r.base + at as u64,
+            "a count of u v coordinates (a multiple of 2)",
+            uv_floats.to_string(),
+        ));
+    }
+    r.take(uv_floats * 4, "UV coordinates")?;
+    let at = r.pos;
+    let ids = words(&mut r, "UV ids")?;
+    if ids.len() != entries.len() {
+        return Err(Error::format(
+            r.base + at as u64,
+            format!("one UV id per face vertex ({})", entries.len()),
+            ids.len().to_string(),
+        ));
+    }
+    if let Some(i) = ids.iter().position(|&u| u as usize >= uv_floats / 2) {
+        return unconfirmed(
+            &r,
+            at + 4 + 4 * i,
+            format!("a UV id past the {} UVs", uv_floats / 2),
+        );
+    }
+    faces.uv_sets = vec![(0, ids.iter().map(|&u| u as i32).collect())];
+
+    let tail = &r.data[r.pos..];
+    let zero = tail.iter().all(|&b| b == 0);
+    let lists: &'static [(&str, &str)] = match (zero, tail.len()) {
+        (true, 8) => &[],
+        (true, 16) => &[("cd", "Edge"), ("cvd", "Vertex"), ("hfd", "Face")],
+        (true, 20) => &[
+            ("cd", "Edge"),
+            ("cvd", "Vertex"),
+            ("pd[0]", "UV"),
+            ("hfd", "Face"),
+        ],
+        _ => {
+            return unconfirmed(
+                &r,
+                r.pos,
+                format!(
+                    "a mesh tail of {} bytes that is not 8, 16 or 20 zero bytes",
+                    tail.len()
+                ),
+            )
+        }
+    };
+    Ok(Decoded::Mesh(Box::new(Mesh {
+        vertices,
+        edges,
+        faces,
+        uv_sets: 1,
+        lists,
+    })))
+}
+
+/// `.name` or `.name[i]` (`pd[0]`).
+fn plug(text: &str) -> PlugPath {
+    let text = text.trim_start_matches('.');
+    let (name, indices) = match text.split_once('[') {
+        Some((n, i)) => (
+            n,
+            i.trim_end_matches(']')
+                .parse()
+                .map(|i| vec![Index::Single(i)])
+                .unwrap_or_default(),
+        ),
+        None => (text, Vec::new()),
+    };
+    PlugPath {
+        node: None,
+        segments: vec![Segment {
+            name: name.to_string(),
+            indices,
+        }],
+    }
+}
+
+fn columns(kind: ColumnKind, n: usize) -> Vec<Column> {
+    (0..n)
+        .map(|i| Column {
+            name: i.to_string(),
+            kind,
+            unit: UnitKind::None,
+        })
+        .collect()
+}
+
+/// `setAttr -s N ".name"` (and `-ch`) alone, as Maya writes before a split value.
+fn size_stmt(name: &str, size: u64, capacity: Option<u64>, style: &Style) -> Vec<Stmt> {
+    SetAttr {
+        plug: plug(name),
+        size: Some(size),
+        type_name: None,
+        type_source: TypeSource::Schema,
+        value: None,
+        keyable: None,
+        lock: None,
+        channel_box: None,
+        altered: false,
+        capacity_hint: capacity,
+        caching: None,
+        clamp: false,
+        unknown_flags: Vec::new(),
+        unknown_attribute: false,
+        attribute: None,
+        dynamic: false,
+    }
+    .to_stmts(style)
+}
+
+/// Triples (x y z, or start end smooth) at `name`, split as Maya does: one statement with
+/// `-s` when they fit (166 triples), else a size statement and the ranges.
+fn elements(
+    name: &str,
+    type_name: &str,
+    data: Numbers,
+    kind: ColumnKind,
+    style: &Style,
+) -> Vec<Stmt> {
+    let width = 3;
+    let count = data.len() / width;
+    let per = 500 / width;
+    let value = Value::Elements(Box::new(Elements {
+        type_name: type_name.into(),
+        typed: false,
+        ranges: vec![(0, count.saturating_sub(1) as u64)],
+        count,
+        width,
+        columns: columns(kind, width),
+        data,
+    }));
+    let mut opts = WriteOptions::default();
+    let mut out = Vec::new();
+    if count > per {
+        out = size_stmt(name, count as u64, None, style);
+    } else {
+        opts.size = Some(count as u64);
+    }
+    if count > 0 {
+        out.extend(set_attr_stmts(&plug(name), &value, &opts, style));
+    }
+    out
+}
+
+impl Mesh {
+    /// The shape's setAttr statements for this mesh, in Maya's order and split.
+    pub fn statements(&self, style: &Style) -> Vec<Stmt> {
+        let mut out = elements(
+            ".vt",
+            "float3",
+            Numbers::Float(self.vertices.clone()),
+            ColumnKind::Float,
+            style,
+        );
+        let ed: Vec<i64> = self
+            .edges
+            .iter()
+            .flat_map(|&(a, b, smooth)| [i64::from(a), i64::from(b), i64::from(smooth)])
+            .collect();
+        out.extend(elements(
+            ".ed",
+            "long3",
+            Numbers::Int(ed),
+            ColumnKind::Int,
+            style,
+        ));
+        let faces = self.faces.face_count();
+        if faces > 0 {
+            let mut opts = WriteOptions::default();
+            let value = Value::PolyFaces(Box::new(self.faces.clone()));
+            let capacity = self.faces.edges.len() as u64;
+            if faces > 500 {
+                out.extend(size_stmt(".fc", faces as u64, Some(capacity), style));
+                opts.capacity_on_size = true;
+            } else {
+                opts.size = Some(faces as u64);
+            }
+            out.extend(set_attr_stmts(&plug(".fc"), &value, &opts, style));
+        }
+        for (name, component) in self.lists {
+            let v = Value::DataPolyComponent(Box::new(PolyComponentData {
+                format: "Index_Data".into(),
+                component: (*component).into(),
+                indices: Vec::new(),
+                values: Vec::new(),
+            }));
+            out.extend(set_attr_stmts(
+                &plug(&format!(".{name}")),
+                &v,
+                &WriteOptions::default(),
+                style,
+            ));
+        }
+        out
+    }
+}
+
+/// The statements of a `MESH` chunk, or where and why it is not decoded (the converter
+/// reports it).
+pub fn to_stmts(
+    chunk: &AttrChunk<'_>,
+    unit: LinearUnit,
+    style: &Style,
+) -> std::result::Result<Vec<Stmt>, (u64, String)> {
+    match decode(chunk, unit) {
+        Ok(Decoded::Mesh(m)) => Ok(m.statements(style)),
+        Ok(Decoded::Unconfirmed { offset, what }) => Err((
+            offset,
+            format!("mesh data with {what} at byte {offset}, a layout not confirmed yet"),
+        )),
+        Err(e) => Err((chunk.offset, e.to_string())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::iff::Tag;
+
+    fn chunk(payload: &[u8]) -> AttrChunk<'_> {
+        AttrChunk {
+            offset: 100,
+            tag: Tag(*b"MESH"),
+            plug: b"o",
+            flags: 0x20,
+            payload,
+            payload_offset: 120,
+        }
+    }
+
+    fn be(words: &[u32]) -> Vec<u8> {
+        words.iter().flat_map(|w| w.to_be_bytes()).collect()
+    }
+
+    /// One triangle: 3 vertices, 3 edges, one face, 3 UVs, `tail` zero bytes.
+    fn triangle(tail: usize) -> Vec<u8> {
+        let mut p = be(&[9]);
+        for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+            p.extend(v.to_be_bytes());
+        }
+        p.extend(be(&[6, 0, 1, 0x8000_0001, 2, 2, 0]));
+        p.extend(be(&[3, 0, 1, 2 | END]));
+        p.extend(be(&[0, 1, 0]));
+        p.extend(b"map1\0");
+        p.extend(be(&[6]));
+        p.extend(std::iter::repeat_n(0u8, 24));
+        p.extend(be(&[3, 0, 1, 2]));
+        p.extend(std::iter::repeat_n(0u8, tail));
+        p
+    }
+
+    fn mesh(p: &[u8]) -> Mesh {
+        match decode(&chunk(p), LinearUnit::Centimeter).unwrap() {
+            Decoded::Mesh(m) => *m,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_triangle_gives_maya_statements() {
+        let m = mesh(&triangle(16));
+        assert_eq!(m.edges, vec![(0, 1, true), (1, 2, false), (2, 0, true)]);
+        assert_eq!(m.faces.edges, vec![0, 1, 2]);
+        let text: Vec<String> = m
+            .statements(&Style::default())
+            .iter()
+            .map(|s| String::from_utf8(s.to_bytes(&Style::default())).unwrap())
+            .collect();
+        assert!(text[0].starts_with("setAttr -s 3 \".vt[0:2]\""), "{text:?}");
+        assert!(text[1].starts_with("setAttr -s 3 \".ed[0:2]\" 0 1 1 1 2 0 2 0 1"));
+        assert!(text[2].starts_with("setAttr -s 1 -ch 3 \".fc[0]\" -type \"polyFaces\""));
+        assert!(text[2].contains("f 3 0 1 2"), "{}", text[2]);
+        assert!(text[2].contains("mu 0 3 0 1 2"), "{}", text[2]);
+        assert_eq!(text.len(), 6);
+        assert!(text[3].contains(".cd\" -type \"dataPolyComponent\" Index_Data Edge 0"));
+        assert_eq!(mesh(&triangle(8)).lists.len(), 0);
+        assert_eq!(mesh(&triangle(20)).lists.len(), 4);
+    }
+
+    #[test]
+    fn hostile_meshes_are_located_errors() {
+        // A billion declared vertices in a 20-byte chunk.
+        let mut p = be(&[1_000_000_002]);
+        p.extend([0u8; 16]);
+        let e = decode(&chunk(&p), LinearUnit::Centimeter).unwrap_err();
+        assert!(e.to_string().contains("120"), "{e}");
+        // A billion edges, faces or UV ids after a valid start.
+        let good = triangle(16);
+        for at in [40usize, 68, 84, 101, 129] {
+            let mut p = good.clone();
+            p[at..at + 4].copy_from_slice(&1_000_000_000u32.to_be_bytes());
+            let e = decode(&chunk(&p), LinearUnit::Centimeter);
+            assert!(
+                e.is_err() || matches!(e, Ok(Decoded::Unconfirmed { .. })),
+                "{at}: {e:?}"
+            );
+        }
+        // Truncated anywhere: an error or unconfirmed, never a panic.
+        for n in 0..good.len() {
+            let _ = decode(&chunk(&good[..n]), LinearUnit::Centimeter);
+        }
+        // An edge to a vertex that is not there.
+        let mut p = good.clone();
+        p[44..48].copy_from_slice(&7u32.to_be_bytes());
+        let e = decode(&chunk(&p), LinearUnit::Centimeter).unwrap_err();
+        assert!(
+            e.to_string().contains("164") || e.to_string().contains("vertices"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn unconfirmed_variants_stay_opaque() {
+        let good = triangle(16);
+        let is_opaque =
+            |p: &[u8], unit| matches!(decode(&chunk(p), unit), Ok(Decoded::Unconfirmed { .. }));
+        assert!(is_opaque(&good, LinearUnit::Meter));
+        assert!(is_opaque(&triangle(12), LinearUnit::Centimeter));
+        let mut tail = good.clone();
+        let last = tail.len() - 1;
+        tail[last] = 1;
+        assert!(is_opaque(&tail, LinearUnit::Centimeter));
+        // A hole bit alone on a face edge.
+        let mut hole = good.clone();
+        hole[80..84].copy_from_slice(&(2 | 0x2000_0000u32).to_be_bytes());
+        assert!(is_opaque(&hole, LinearUnit::Centimeter));
+    }
+}

@@ -1,0 +1,208 @@
+//! `MESH` chunks of Maya binary scenes (`binary::mesh`): mb -> ma writes the mesh shape's
+//! `.vt` `.ed` `.fc` (and the empty `.cd` `.cvd` `.pd[i]` `.hfd`) statements, and the scene
+//! over a `.mb` exposes them. Oracles: every mesh of the pairs (`corpus/mb-pairs`) equals
+//! its `.ma` twin value by value through our `.ma` reader (vertices at the f32 precision
+//! the `.ma` prints, edges, faces and UV ids exactly); every corpus mesh decodes or stays
+//! reported, and the decoded ones form valid meshes.
+
+mod common;
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use mayaio::ascii::schema::Schema;
+use mayaio::ascii::value::Value;
+use mayaio::binary::mesh::{decode, Decoded};
+use mayaio::binary::{MbFile, TypeIds};
+use mayaio::scene::Scene;
+
+fn close(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1.0)
+}
+
+fn close_all(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| close(*x, *y))
+}
+
+fn mb_files(shared: &Path, dirs: &[&str]) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for d in dirs {
+        out.extend(common::files_with_suffix(
+            &shared.join("corpus").join(d),
+            &[".mb"],
+        ));
+    }
+    out
+}
+
+/// The mesh values of a scene's mesh nodes by node name: the mesh the node carries and its
+/// `.vt` `.ed` `.fc` `.cd` `.cvd` `.hfd` values as our `.ma` reader gives them.
+type MeshValues = HashMap<String, (mayaio::scene::mesh::Mesh, HashMap<&'static str, Value>)>;
+
+fn meshes(scene: &Scene) -> MeshValues {
+    let mut out = HashMap::new();
+    for n in scene.nodes() {
+        let Ok(Some(m)) = n.mesh() else { continue };
+        let mut values = HashMap::new();
+        for a in ["fc", "cd", "cvd", "hfd"] {
+            if let Ok(Some(v)) = n.value(a) {
+                values.insert(a, v);
+            }
+        }
+        out.insert(n.name(), (m, values));
+    }
+    out
+}
+
+#[test]
+fn pair_meshes_equal_the_ma_twins() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let pairs = common::mb_pairs(&shared);
+    assert!(pairs.len() >= 5, "{} pairs", pairs.len());
+    let mut compared = 0;
+    let mut mismatches = Vec::new();
+    for p in &pairs {
+        let twin = meshes(&Scene::read(p.with_extension("ma").to_str().unwrap()).unwrap());
+        let data = std::fs::read(p).unwrap();
+        let mb = MbFile::parse(&data).unwrap();
+        let (ma, report) =
+            mayaio::binary::to_ma(&mb, "x.ma", Schema::builtin(), TypeIds::builtin()).unwrap();
+        let ours = meshes(&Scene::parse(ma).unwrap());
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        println!(
+            "{name}: {} meshes, twin {}, skipped {:?}",
+            ours.len(),
+            twin.len(),
+            report.skipped
+        );
+        assert!(
+            !report.skipped.contains_key("mesh"),
+            "{name}: {:?}",
+            report.skipped
+        );
+        for (node, (m, values)) in &ours {
+            let Some((t, tvalues)) = twin.get(node) else {
+                mismatches.push(format!("{name} {node}: no mesh in the twin"));
+                continue;
+            };
+            compared += 1;
+            let mut bad = Vec::new();
+            if !close_all(&m.points, &t.points) {
+                bad.push("points");
+            }
+            if m.edges != t.edges || m.edge_smooth != t.edge_smooth {
+                bad.push("edges");
+            }
+            if m.face_vertex_counts != t.face_vertex_counts
+                || m.face_vertex_indices != t.face_vertex_indices
+                || m.hole_faces != t.hole_faces
+            {
+                bad.push("faces");
+            }
+            if m.uv_sets.len() != t.uv_sets.len()
+                || m.uv_sets.iter().zip(&t.uv_sets).any(|(a, b)| {
+                    a.index != b.index
+                        || a.name != b.name
+                        || a.face_vertex_uvs != b.face_vertex_uvs
+                        || !close_all(&a.uvs, &b.uvs)
+                })
+            {
+                bad.push("uv sets");
+            }
+            for (k, v) in values {
+                if tvalues.get(k) != Some(v) {
+                    bad.push(k);
+                }
+            }
+            if tvalues.len() != values.len() {
+                bad.push("the set of mesh attributes");
+            }
+            if !bad.is_empty() {
+                mismatches.push(format!("{name} {node}: {bad:?}"));
+            }
+            println!(
+                "    {node}: {} vertices, {} edges, {} faces, {} values equal: {}",
+                m.points.len() / 3,
+                m.edges.len() / 2,
+                m.face_vertex_counts.len(),
+                values.len(),
+                bad.is_empty()
+            );
+        }
+    }
+    assert!(mismatches.is_empty(), "{mismatches:#?}");
+    // rig_example_02: polySurfaceShape1, geo_bodyShapeOrig, geo_bodyShapeOrig1.
+    assert!(compared >= 3, "{compared} meshes compared");
+}
+
+/// Every `MESH` chunk of every corpus `.mb` (malware/ read only as bytes, by our parser):
+/// decoded, or kept opaque with a located reason; none is an error. The decoded ones make
+/// meshes without problems after mb -> ma -> our `.ma` reader.
+#[test]
+fn corpus_meshes_decode_or_stay_reported() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let files = mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
+    assert!(files.len() >= 30, "{} files", files.len());
+    let (mut decoded, mut opaque) = (0, 0);
+    let mut reasons: HashMap<String, usize> = HashMap::new();
+    for p in &files {
+        let data = std::fs::read(p).unwrap();
+        let Ok(mb) = MbFile::parse(&data) else {
+            continue;
+        };
+        let unit = mb.units().linear;
+        let mut here = 0;
+        for n in &mb.nodes {
+            for c in mb.chunks(n) {
+                if &c.tag.0 != b"MESH" {
+                    continue;
+                }
+                match decode(&c, unit) {
+                    Ok(Decoded::Mesh(_)) => {
+                        decoded += 1;
+                        here += 1;
+                    }
+                    Ok(Decoded::Unconfirmed { offset, what }) => {
+                        assert!(offset >= c.payload_offset, "{}", p.display());
+                        opaque += 1;
+                        *reasons.entry(what).or_default() += 1;
+                    }
+                    Err(e) => panic!("{} {}: {e}", p.display(), c.plug_text()),
+                }
+            }
+        }
+        if here == 0 {
+            continue;
+        }
+        let (ma, _) =
+            mayaio::binary::to_ma(&mb, "x.ma", Schema::builtin(), TypeIds::builtin()).unwrap();
+        let scene = Scene::parse(ma).unwrap();
+        let mut valid = 0;
+        for n in scene.nodes() {
+            if let Ok(Some(m)) = n.mesh() {
+                let problems = m.problems(None);
+                assert!(
+                    problems.is_empty(),
+                    "{} {}: {problems:?}",
+                    p.display(),
+                    n.name()
+                );
+                valid += 1;
+            }
+        }
+        assert!(valid >= here, "{}: {valid} meshes of {here}", p.display());
+    }
+    let mut reasons: Vec<_> = reasons.into_iter().collect();
+    reasons.sort();
+    println!("MESH chunks: {decoded} decoded, {opaque} still reported");
+    for (what, n) in &reasons {
+        println!("    {n} with {what}");
+    }
+    // 113 MESH chunks in mb/, mb-more/, mb-pairs/: 101 decode; the rest have normals (8)
+    // or Maya 2024 component tags (4).
+    assert!(decoded >= 100, "{decoded} decoded");
+}
