@@ -596,6 +596,12 @@ fn mb_to_ma_bytes_are_unchanged() {
         };
         let rel = p.strip_prefix(&corpus).unwrap_or(&p);
         let rel = rel.to_string_lossy().replace('\\', "/");
+        // To review a change before re-taking the hashes: every output under this dir.
+        if let Some(dir) = std::env::var_os("MAYAIO_DUMP_DIR") {
+            let out = Path::new(&dir).join(&rel).with_extension("ma");
+            std::fs::create_dir_all(out.parent().unwrap()).unwrap();
+            std::fs::write(out, &ma).unwrap();
+        }
         let hash: String = Sha256::digest(&ma)
             .iter()
             .map(|b| format!("{b:02x}"))

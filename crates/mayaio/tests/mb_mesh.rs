@@ -54,6 +54,29 @@ fn meshes(scene: &Scene) -> MeshValues {
     out
 }
 
+/// The heads (flags and plug, to the plug's closing quote) of mesh node `node`'s `.vt`
+/// `.ed` `.fc` `.cd` `.cvd` `.hfd` statements in `.ma` text: Maya's split of big values
+/// (`setAttr -s 1837 ".vt"`, `setAttr ".vt[0:165]"` ...).
+fn heads(text: &str, node: &str) -> Vec<String> {
+    let start = format!("createNode mesh -n \"{node}\"");
+    let Some(i) = text.find(&start) else {
+        return Vec::new();
+    };
+    let block = &text[i + start.len()..];
+    let end = block.find("\ncreateNode ").unwrap_or(block.len());
+    block[..end]
+        .lines()
+        .filter_map(|l| {
+            let l = l.strip_prefix("\tsetAttr ")?;
+            let q = l.find('"')?;
+            let close = q + 1 + l[q + 1..].find('"')?;
+            let name = l[q + 1..close].trim_start_matches('.').split('[').next()?;
+            matches!(name, "vt" | "ed" | "fc" | "cd" | "cvd" | "hfd")
+                .then(|| l[..=close].to_string())
+        })
+        .collect()
+}
+
 #[test]
 fn pair_meshes_equal_the_ma_twins() {
     let Some(shared) = common::shared() else {
@@ -64,11 +87,14 @@ fn pair_meshes_equal_the_ma_twins() {
     let mut compared = 0;
     let mut mismatches = Vec::new();
     for p in &pairs {
+        let twin_text =
+            String::from_utf8_lossy(&std::fs::read(p.with_extension("ma")).unwrap()).into_owned();
         let twin = meshes(&Scene::read(p.with_extension("ma").to_str().unwrap()).unwrap());
         let data = std::fs::read(p).unwrap();
         let mb = MbFile::parse(&data).unwrap();
         let (ma, report) =
             mayaio::binary::to_ma(&mb, "x.ma", Schema::builtin(), TypeIds::builtin()).unwrap();
+        let text = String::from_utf8_lossy(&ma).into_owned();
         let ours = meshes(&Scene::parse(ma).unwrap());
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
         println!(
@@ -119,15 +145,20 @@ fn pair_meshes_equal_the_ma_twins() {
             if tvalues.len() != values.len() {
                 bad.push("the set of mesh attributes");
             }
+            let (a, b) = (heads(&text, node), heads(&twin_text, node));
+            if a != b || a.len() < 4 {
+                println!("    {node}: statements {a:?}\n    twin: {b:?}");
+                bad.push("the statement split");
+            }
             if !bad.is_empty() {
                 mismatches.push(format!("{name} {node}: {bad:?}"));
             }
             println!(
-                "    {node}: {} vertices, {} edges, {} faces, {} values equal: {}",
+                "    {node}: {} vertices, {} edges, {} faces, values {:?} and split equal: {}",
                 m.points.len() / 3,
                 m.edges.len() / 2,
                 m.face_vertex_counts.len(),
-                values.len(),
+                values.keys().collect::<Vec<_>>(),
                 bad.is_empty()
             );
         }
@@ -205,4 +236,67 @@ fn corpus_meshes_decode_or_stay_reported() {
     // 113 MESH chunks in mb/, mb-more/, mb-pairs/: 101 decode; the rest have normals (8)
     // or Maya 2024 component tags (4).
     assert!(decoded >= 100, "{decoded} decoded");
+}
+
+/// Hostile variants of a real mesh chunk (the first corpus mesh of the smallest file that
+/// has one): every 32-bit word set to a huge count, and every truncation, give a mesh, an
+/// unconfirmed variant or an error located inside the payload; never a panic or a large
+/// allocation.
+#[test]
+fn hostile_mesh_chunks_are_located_errors() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let mut files = mb_files(&shared, &["mb", "mb-more", "mb-pairs"]);
+    files.sort_by_key(|p| std::fs::metadata(p).map_or(u64::MAX, |m| m.len()));
+    let mut tried = 0;
+    for p in &files {
+        let data = std::fs::read(p).unwrap();
+        let Ok(mb) = MbFile::parse(&data) else {
+            continue;
+        };
+        let Some(c) = mb
+            .nodes
+            .iter()
+            .flat_map(|n| mb.chunks(n))
+            .find(|c| &c.tag.0 == b"MESH")
+        else {
+            continue;
+        };
+        assert!(matches!(
+            decode(&c, mb.units().linear),
+            Ok(Decoded::Mesh(_))
+        ));
+        let inside = |r: &mayaio::Result<Decoded>, len: usize| match r {
+            Ok(_) => true,
+            Err(e) => {
+                let at = e.location().map_or(0, |l| l.offset);
+                at >= c.payload_offset && at <= c.payload_offset + len as u64
+            }
+        };
+        for at in (0..c.payload.len().saturating_sub(3)).step_by(4) {
+            for huge in [0x3fff_ffffu32, 1_000_000_000, u32::MAX] {
+                let mut payload = c.payload.to_vec();
+                payload[at..at + 4].copy_from_slice(&huge.to_be_bytes());
+                let mut bad = c;
+                bad.payload = &payload;
+                let r = decode(&bad, mb.units().linear);
+                assert!(inside(&r, payload.len()), "word {at}: {r:?}");
+                tried += 1;
+            }
+        }
+        for n in 0..c.payload.len() {
+            let mut bad = c;
+            bad.payload = &c.payload[..n];
+            let r = decode(&bad, mb.units().linear);
+            assert!(
+                !matches!(r, Ok(Decoded::Mesh(_))) || n == c.payload.len(),
+                "truncated to {n} still decodes"
+            );
+            assert!(inside(&r, n), "truncated to {n}: {r:?}");
+            tried += 1;
+        }
+        break;
+    }
+    assert!(tried > 100, "{tried} variants");
 }

@@ -1,5 +1,6 @@
-//! Maya binary reader: parse any bytes as an .mb and decode every attribute chunk; a
-//! located error or a value, never a panic, hang or unbounded allocation.
+//! Maya binary reader: parse any bytes as an .mb and decode every attribute chunk (and
+//! every `MESH` chunk into its statements); a located error or a value, never a panic,
+//! hang or unbounded allocation.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -20,6 +21,11 @@ fuzz_target!(|data: &[u8]| {
         };
         for c in mb.chunks(n) {
             let _ = decode(&c, &ctx);
+            if &c.tag.0 == b"MESH" {
+                // Several plugs from one chunk: the converter's own hook.
+                let style = mayaio::ascii::format::Style::default();
+                let _ = mayaio::binary::mesh::to_stmts(&c, mb.units().linear, &style);
+            }
         }
     }
     let _ = mb.header.requires();
