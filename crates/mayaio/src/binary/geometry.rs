@@ -15,7 +15,7 @@
 //! rational curves, curves of dimension 2, forms past 2 (periodic), and component kinds
 //! other than `CMDV`/`CMDF` (`CMDE`, seen only in files without a `.ma` twin). `MESH` and
 //! `NRBS` are not decoded here: a mesh shape's `.ma` form is its `.vt` `.ed` `.fc` ...
-//! attributes, not one value of the chunk's plug (`.o`, `.ci`), see NOTES-mb.md.
+//! attributes, not one value of the chunk's plug (`.o`, `.ci`): see [`super::mesh`].
 //!
 //! Every count is checked against the bytes left before anything is allocated, and a
 //! payload must be used to its last byte; errors name the payload offset.

@@ -47,9 +47,7 @@ pub struct Mesh {
     pub edges: Vec<(u32, u32, bool)>,
     /// The faces, one loop each, with the UV ids of set 0.
     pub faces: PolyFaces,
-    /// Number of UV sets (the `.pd[i]` lists of Maya 2016+).
-    pub uv_sets: usize,
-    /// The empty component lists the tail stands for.
+    /// The empty component lists (attribute, component) the all-zero tail stands for.
     pub lists: &'static [(&'static str, &'static str)],
 }
 
@@ -234,7 +232,6 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
         vertices,
         edges,
         faces,
-        uv_sets: 1,
         lists,
     })))
 }
@@ -453,7 +450,12 @@ mod tests {
             .map(|s| String::from_utf8(s.to_bytes(&Style::default())).unwrap())
             .collect();
         assert!(text[0].starts_with("setAttr -s 3 \".vt[0:2]\""), "{text:?}");
-        assert!(text[1].starts_with("setAttr -s 3 \".ed[0:2]\" 0 1 1 1 2 0 2 0 1"));
+        assert!(
+            text[1].starts_with("setAttr -s 3 \".ed[0:2]\""),
+            "{}",
+            text[1]
+        );
+        assert!(text[1].contains(" 0 1 1 1 2 0 2 0 1"), "{}", text[1]);
         assert!(text[2].starts_with("setAttr -s 1 -ch 3 \".fc[0]\" -type \"polyFaces\""));
         assert!(text[2].contains("f 3 0 1 2"), "{}", text[2]);
         assert!(text[2].contains("mu 0 3 0 1 2"), "{}", text[2]);
@@ -468,17 +470,20 @@ mod tests {
         // A billion declared vertices in a 20-byte chunk.
         let mut p = be(&[1_000_000_002]);
         p.extend([0u8; 16]);
-        let e = decode(&chunk(&p), LinearUnit::Centimeter).unwrap_err();
-        assert!(e.to_string().contains("120"), "{e}");
+        let at = |p: &[u8]| {
+            let e = decode(&chunk(p), LinearUnit::Centimeter).unwrap_err();
+            e.location().map(|l| l.offset)
+        };
+        assert_eq!(at(&p), Some(120));
         // A billion edges, faces or UV ids after a valid start.
         let good = triangle(16);
-        for at in [40usize, 68, 84, 101, 129] {
+        for word in [40usize, 68, 84, 101, 129] {
             let mut p = good.clone();
-            p[at..at + 4].copy_from_slice(&1_000_000_000u32.to_be_bytes());
+            p[word..word + 4].copy_from_slice(&1_000_000_000u32.to_be_bytes());
             let e = decode(&chunk(&p), LinearUnit::Centimeter);
             assert!(
                 e.is_err() || matches!(e, Ok(Decoded::Unconfirmed { .. })),
-                "{at}: {e:?}"
+                "{word}: {e:?}"
             );
         }
         // Truncated anywhere: an error or unconfirmed, never a panic.
@@ -488,11 +493,7 @@ mod tests {
         // An edge to a vertex that is not there.
         let mut p = good.clone();
         p[44..48].copy_from_slice(&7u32.to_be_bytes());
-        let e = decode(&chunk(&p), LinearUnit::Centimeter).unwrap_err();
-        assert!(
-            e.to_string().contains("164") || e.to_string().contains("vertices"),
-            "{e}"
-        );
+        assert_eq!(at(&p), Some(164));
     }
 
     #[test]

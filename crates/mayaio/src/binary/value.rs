@@ -23,7 +23,7 @@
 //! | `ATAL` | u32 count, then alias NUL plug NUL pairs (`attributeAlias`) |
 //! | `ATTR` | a dynamic attribute definition (`addAttr`): kept, decoded by [`crate::binary`] later |
 //! | `NRBC` `CMP#` | nurbsCurve, componentList: see [`super::geometry`] |
-//! | `MESH` `NRBS` `SECR` `PRNT`, plug-in data ids, unconfirmed geometry variants | kept as opaque bytes |
+//! | `MESH` `NRBS` `SECR` `PRNT`, plug-in data ids, unconfirmed geometry variants | kept as opaque bytes (`MESH`: mb -> ma decodes it into several plugs, [`super::mesh`]) |
 
 use crate::ascii::value::{AttributeAlias, EnumValue, Numeric, NumericKind, Opaque, Text, Value};
 use crate::error::{Error, Result};
