@@ -7,7 +7,6 @@
 mod common;
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
 use mayaio::ascii::schema::Schema;
 use mayaio::ascii::value::Value;
@@ -17,17 +16,6 @@ use mayaio::binary::{MbFile, TypeIds};
 use mayaio::scene::Scene;
 
 const GEOMETRY: [&[u8; 4]; 4] = [b"NRBC", b"NRBS", b"MESH", b"CMP#"];
-
-fn mb_files(shared: &Path, dirs: &[&str]) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for d in dirs {
-        out.extend(common::files_with_suffix(
-            &shared.join("corpus").join(d),
-            &[".mb"],
-        ));
-    }
-    out
-}
 
 /// Values by (node, attribute path) of a scene read by our `.ma` reader.
 fn values(scene: &Scene) -> HashMap<(String, String), Value> {
@@ -139,7 +127,7 @@ fn every_corpus_geometry_chunk_decodes_or_stays_reported() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let files = mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
+    let files = common::corpus_mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
     assert!(files.len() >= 30, "{} files", files.len());
     let types = TypeIds::builtin();
     let units = mayaio::units::Units::default();

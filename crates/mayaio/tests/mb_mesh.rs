@@ -8,7 +8,6 @@
 mod common;
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
 use mayaio::ascii::schema::Schema;
 use mayaio::ascii::value::Value;
@@ -22,17 +21,6 @@ fn close(a: f64, b: f64) -> bool {
 
 fn close_all(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| close(*x, *y))
-}
-
-fn mb_files(shared: &Path, dirs: &[&str]) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for d in dirs {
-        out.extend(common::files_with_suffix(
-            &shared.join("corpus").join(d),
-            &[".mb"],
-        ));
-    }
-    out
 }
 
 /// The mesh values of a scene's mesh nodes by node name: the mesh the node carries and its
@@ -176,7 +164,7 @@ fn corpus_meshes_decode_or_stay_reported() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let files = mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
+    let files = common::corpus_mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
     assert!(files.len() >= 30, "{} files", files.len());
     let (mut decoded, mut opaque) = (0, 0);
     let mut reasons: HashMap<String, usize> = HashMap::new();
@@ -247,7 +235,7 @@ fn hostile_mesh_chunks_are_located_errors() {
     let Some(shared) = common::shared() else {
         return;
     };
-    let mut files = mb_files(&shared, &["mb", "mb-more", "mb-pairs"]);
+    let mut files = common::corpus_mb_files(&shared, &["mb", "mb-more", "mb-pairs"]);
     files.sort_by_key(|p| std::fs::metadata(p).map_or(u64::MAX, |m| m.len()));
     let mut tried = 0;
     for p in &files {

@@ -33,7 +33,7 @@ use crate::error::{Error, Result};
 use crate::units::LinearUnit;
 use crate::value::data::{PolyComponentData, PolyFaces};
 use crate::value::plug::{Index, Segment};
-use crate::value::{Column, ColumnKind, Elements, Numbers, PlugPath, TypeSource, UnitKind, Value};
+use crate::value::{Column, ColumnKind, Elements, Numbers, PlugPath, UnitKind, Value};
 
 use super::file::AttrChunk;
 use super::value::{f32s, Reader};
@@ -73,12 +73,30 @@ fn unconfirmed(r: &Reader<'_>, at: usize, what: String) -> Result<Decoded> {
     })
 }
 
+fn be_u32s(b: &[u8]) -> Vec<u32> {
+    b.chunks_exact(4)
+        .map(|c| u32::from_be_bytes([c[0], c[1], c[2], c[3]]))
+        .collect()
+}
+
+/// A u32 count and that many u32s.
 fn words(r: &mut Reader<'_>, what: &str) -> Result<Vec<u32>> {
     let n = r.count(4, what)?;
-    let b = r.take(n * 4, what)?;
-    Ok(b.chunks_exact(4)
-        .map(|c| u32::from_be_bytes([c[0], c[1], c[2], c[3]]))
-        .collect())
+    Ok(be_u32s(r.take(n * 4, what)?))
+}
+
+/// A count of 32-bit numbers that come in groups of `per` (x y z, start end ...).
+fn grouped_count(r: &mut Reader<'_>, per: usize, what: &str) -> Result<usize> {
+    let at = r.pos;
+    let n = r.count(4, what)?;
+    if n % per != 0 {
+        return Err(Error::format(
+            r.base + at as u64,
+            format!("a count of {what} (a multiple of {per})"),
+            n.to_string(),
+        ));
+    }
+    Ok(n)
 }
 
 /// Decodes a `MESH` chunk of a file whose linear unit is `unit`.
@@ -95,27 +113,13 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
             "a mesh in a file whose linear unit is not centimetres".into(),
         );
     }
-    let at = r.pos;
-    let n = r.count(4, "vertex coordinates")?;
-    if n % 3 != 0 {
-        return Err(Error::format(
-            r.base + at as u64,
-            "a count of x y z vertex coordinates (a multiple of 3)",
-            n.to_string(),
-        ));
-    }
+    let n = grouped_count(&mut r, 3, "x y z vertex coordinates")?;
     let vertices = f32s(r.take(n * 4, "vertex coordinates")?);
     let vertex_count = n / 3;
 
     let at = r.pos;
-    let ends = words(&mut r, "edge vertex indices")?;
-    if ends.len() % 2 != 0 {
-        return Err(Error::format(
-            r.base + at as u64,
-            "a count of edge start and end vertices (a multiple of 2)",
-            ends.len().to_string(),
-        ));
-    }
+    let n = grouped_count(&mut r, 2, "edge start and end vertices")?;
+    let ends = be_u32s(r.take(n * 4, "edge vertex indices")?);
     let mut edges = Vec::with_capacity(ends.len() / 2);
     for (i, pair) in ends.chunks_exact(2).enumerate() {
         let (start, end) = (pair[0] & !REVERSED, pair[1]);
@@ -178,15 +182,7 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
         return unconfirmed(&r, at, "a UV set index other than 0".into());
     }
     r.cstr()?;
-    let at = r.pos;
-    let uv_floats = r.count(4, "UV coordinates")?;
-    if uv_floats % 2 != 0 {
-        return Err(Error::format(
-            r.base + at as u64,
-            "a count of u v coordinates (a multiple of 2)",
-            uv_floats.to_string(),
-        ));
-    }
+    let uv_floats = grouped_count(&mut r, 2, "u v coordinates")?;
     r.take(uv_floats * 4, "UV coordinates")?;
     let at = r.pos;
     let ids = words(&mut r, "UV ids")?;
@@ -271,22 +267,9 @@ fn columns(kind: ColumnKind, n: usize) -> Vec<Column> {
 /// `setAttr -s N ".name"` (and `-ch`) alone, as Maya writes before a split value.
 fn size_stmt(name: &str, size: u64, capacity: Option<u64>, style: &Style) -> Vec<Stmt> {
     SetAttr {
-        plug: plug(name),
         size: Some(size),
-        type_name: None,
-        type_source: TypeSource::Schema,
-        value: None,
-        keyable: None,
-        lock: None,
-        channel_box: None,
-        altered: false,
         capacity_hint: capacity,
-        caching: None,
-        clamp: false,
-        unknown_flags: Vec::new(),
-        unknown_attribute: false,
-        attribute: None,
-        dynamic: false,
+        ..SetAttr::empty(plug(name))
     }
     .to_stmts(style)
 }

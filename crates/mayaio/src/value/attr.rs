@@ -184,6 +184,28 @@ pub struct SetAttr {
 }
 
 impl SetAttr {
+    /// A statement setting nothing yet on `plug`: no flags, no value.
+    pub fn empty(plug: PlugPath) -> SetAttr {
+        SetAttr {
+            plug,
+            size: None,
+            type_name: None,
+            type_source: TypeSource::None,
+            value: None,
+            keyable: None,
+            lock: None,
+            channel_box: None,
+            altered: false,
+            capacity_hint: None,
+            caching: None,
+            clamp: false,
+            unknown_flags: Vec::new(),
+            unknown_attribute: false,
+            attribute: None,
+            dynamic: false,
+        }
+    }
+
     /// The value in internal units (cm, radians, seconds).
     pub fn internal_value(&self, units: &Units) -> Option<Value> {
         self.value.as_ref().map(|v| v.to_internal(units))

@@ -32,6 +32,14 @@ pub fn mb_pairs(shared: &std::path::Path) -> Vec<PathBuf> {
         .collect()
 }
 
+/// The `.mb` files under `corpus/<dir>` for each of `dirs` (`mb`, `mb-more`, `mb-pairs`,
+/// `malware` ...), sorted within each.
+pub fn corpus_mb_files(shared: &std::path::Path, dirs: &[&str]) -> Vec<PathBuf> {
+    dirs.iter()
+        .flat_map(|d| files_with_suffix(&shared.join("corpus").join(d), &[".mb"]))
+        .collect()
+}
+
 /// Every file under `dir` (recursively) whose name ends with one of `suffixes`, sorted.
 pub fn files_with_suffix(dir: &std::path::Path, suffixes: &[&str]) -> Vec<PathBuf> {
     let mut out = Vec::new();

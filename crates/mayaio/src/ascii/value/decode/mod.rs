@@ -55,27 +55,10 @@ fn decode_text(text: &[u8], ctx: &DecodeContext<'_>) -> std::result::Result<SetA
             crate::error::describe_bytes(word),
         );
     }
-    let mut out = SetAttr {
-        plug: PlugPath {
-            node: None,
-            segments: Vec::new(),
-        },
-        size: None,
-        type_name: None,
-        type_source: TypeSource::None,
-        value: None,
-        keyable: None,
-        lock: None,
-        channel_box: None,
-        altered: false,
-        capacity_hint: None,
-        caching: None,
-        clamp: false,
-        unknown_flags: Vec::new(),
-        unknown_attribute: false,
-        attribute: None,
-        dynamic: false,
-    };
+    let mut out = SetAttr::empty(PlugPath {
+        node: None,
+        segments: Vec::new(),
+    });
     let mut explicit_type: Option<String> = None;
     let mut plug = None;
     // Flags and the plug, up to the first value.
