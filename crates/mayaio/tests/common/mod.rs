@@ -32,6 +32,14 @@ pub fn mb_pairs(shared: &std::path::Path) -> Vec<PathBuf> {
         .collect()
 }
 
+/// The `.mb` files under `corpus/<dir>` for each of `dirs` (`mb`, `mb-more`, `mb-pairs`,
+/// `malware` ...), sorted within each.
+pub fn corpus_mb_files(shared: &std::path::Path, dirs: &[&str]) -> Vec<PathBuf> {
+    dirs.iter()
+        .flat_map(|d| files_with_suffix(&shared.join("corpus").join(d), &[".mb"]))
+        .collect()
+}
+
 /// The Maya images (`FOR4 ... CIMG`, found by content) among the `.iff` files under `dir`;
 /// fails unless there are at least `at_least`.
 pub fn maya_images(dir: &std::path::Path, at_least: usize) -> Vec<PathBuf> {
