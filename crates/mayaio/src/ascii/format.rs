@@ -197,11 +197,7 @@ impl Stmt {
             _ => None,
         });
         let Some(attr) = attr else { return false };
-        if !attr.ends_with(b"]") {
-            return false;
-        }
-        let last_index = attr.rsplit(|&b| b == b'[').next().unwrap_or_default();
-        !last_index.contains(&b':') || self.has_flag(&["s", "size"])
+        AttrShape::of(attr).double_space(self.has_flag(&["s", "size"]))
     }
 
     /// The statement's text in Maya's style (no indentation before the command word).
@@ -212,102 +208,303 @@ impl Stmt {
     }
 
     /// Appends [`Stmt::to_bytes`] to `out`, rendering every token in place (nothing is
-    /// allocated but `out`'s growth).
+    /// allocated but `out`'s growth), through the one statement writer [`StmtWriter`].
     pub fn write_into(&self, out: &mut Vec<u8>, style: &Style) {
-        let command = Command::from_word(self.word.as_bytes());
-        let mut w = LineWriter {
+        let mut w = StmtWriter::begin(out, &self.word);
+        // The layout facts come from the whole statement (a `-type` may follow values).
+        let type_name = match w.command {
+            Command::SetAttr => self.type_name(),
+            _ => None,
+        };
+        let double_space = self.double_space_after_attr(w.command, type_name.is_some());
+        w.preset(type_name.as_deref(), double_space);
+        for part in &self.parts {
+            match part {
+                Part::Flag(name, values) => {
+                    w.flag(out, name);
+                    for v in values {
+                        w.flag_value(out, style, v.token());
+                    }
+                }
+                Part::Arg(v) => w.arg(out, style, v.token()),
+            }
+        }
+        w.finish(out);
+    }
+}
+
+/// A value token borrowed from wherever it lives: what [`Value`] holds, without owning it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Token<'a> {
+    Str(&'a [u8]),
+    Int(i64),
+    Float(f64),
+    Bool(bool),
+    Word(&'a str),
+    Raw(&'a [u8]),
+}
+
+impl Value {
+    /// The value as a borrowed token.
+    pub fn token(&self) -> Token<'_> {
+        match self {
+            Value::Str(s) => Token::Str(s),
+            Value::Int(i) => Token::Int(*i),
+            Value::Float(f) => Token::Float(*f),
+            Value::Bool(b) => Token::Bool(*b),
+            Value::Word(w) => Token::Word(w),
+            Value::Raw(r) => Token::Raw(r),
+        }
+    }
+}
+
+impl Token<'_> {
+    /// The owned value.
+    pub fn to_value(self) -> Value {
+        match self {
+            Token::Str(s) => Value::Str(s.to_vec()),
+            Token::Int(i) => Value::Int(i),
+            Token::Float(f) => Value::Float(f),
+            Token::Bool(b) => Value::Bool(b),
+            Token::Word(w) => Value::Word(w.to_string()),
+            Token::Raw(r) => Value::Raw(r.to_vec()),
+        }
+    }
+}
+
+/// What the attribute argument of a setAttr says about the layout: it ends with an index,
+/// and that index is a range.
+#[derive(Debug, Clone, Copy, Default)]
+struct AttrShape {
+    indexed: bool,
+    range: bool,
+}
+
+impl AttrShape {
+    fn of(attr: &[u8]) -> AttrShape {
+        if !attr.ends_with(b"]") {
+            return AttrShape::default();
+        }
+        let last_index = attr.rsplit(|&b| b == b'[').next().unwrap_or_default();
+        AttrShape {
+            indexed: true,
+            range: last_index.contains(&b':'),
+        }
+    }
+
+    fn double_space(self, sized: bool) -> bool {
+        self.indexed && (!self.range || sized)
+    }
+}
+
+/// The setAttr layout facts a `-type` gives: typed, ends with ` ;`, a string array.
+#[derive(Debug, Clone, Copy, Default)]
+struct Typing {
+    typed: bool,
+    spaced: bool,
+    string_array: bool,
+}
+
+impl Typing {
+    fn of(type_name: Option<&[u8]>) -> Typing {
+        Typing {
+            typed: type_name.is_some(),
+            spaced: type_name.is_some_and(spaced_terminator),
+            string_array: type_name == Some(b"stringArray"),
+        }
+    }
+}
+
+/// The one statement writer: a statement written token by token straight into a byte
+/// buffer, in Maya's style (wrapping, the two spaces after an untyped multi element, the
+/// ` ;` of typed numeric values). [`Stmt::write_into`] drives it from a built statement;
+/// writers that know their statement as they go (the setAttr renderer's
+/// [`StmtSink`](crate::ascii::value::StmtSink) over bytes) drive it directly, with no
+/// statement built. Flags that decide the layout (`-s`, `-type`) must then come before
+/// the values, as Maya writes them.
+#[derive(Debug)]
+pub struct StmtWriter {
+    command: Command,
+    line: LineWriter,
+    seen_positional: bool,
+    /// Set from the whole statement ([`Stmt::write_into`]): the flags seen do not change it.
+    preset: bool,
+    typing: Typing,
+    double_space: Option<bool>,
+    sized: bool,
+    attr: Option<AttrShape>,
+    /// The flag being written, when it is `-type` and has no value yet.
+    type_flag_open: bool,
+}
+
+impl StmtWriter {
+    /// Starts a statement at the end of `out` (the command word).
+    pub fn begin(out: &mut Vec<u8>, word: &str) -> StmtWriter {
+        let command = Command::from_word(word.as_bytes());
+        let line = LineWriter {
             line_start: out.len(),
-            out,
-            style,
             // The document indents node statements by one tab; count it for wrapping.
             indent: if command.acts_on_current_node() { 8 } else { 0 },
             doubled: false,
         };
-        w.out.extend_from_slice(self.word.as_bytes());
-        let type_name = match command {
-            Command::SetAttr => self.type_name(),
-            _ => None,
-        };
-        let mut seen_positional = false;
-        let double_space = self.double_space_after_attr(command, type_name.is_some());
-        for part in &self.parts {
-            match part {
-                Part::Flag(name, values) => {
-                    w.out.extend_from_slice(b" -");
-                    w.out.extend_from_slice(name.as_bytes());
-                    for v in values {
-                        w.value(v, command, true, false);
-                    }
+        out.extend_from_slice(word.as_bytes());
+        StmtWriter {
+            command,
+            line,
+            seen_positional: false,
+            preset: false,
+            typing: Typing::default(),
+            double_space: None,
+            sized: false,
+            attr: None,
+            type_flag_open: false,
+        }
+    }
+
+    fn preset(&mut self, type_name: Option<&[u8]>, double_space: bool) {
+        self.preset = true;
+        self.typing = Typing::of(type_name);
+        self.double_space = Some(double_space);
+    }
+
+    /// Writes ` -name` (name without the dash); its values follow with [`Self::flag_value`].
+    pub fn flag(&mut self, out: &mut Vec<u8>, name: &str) {
+        let name = name.trim_start_matches('-');
+        out.extend_from_slice(b" -");
+        out.extend_from_slice(name.as_bytes());
+        self.type_flag_open = false;
+        if !self.preset {
+            match name {
+                "s" | "size" => self.sized = true,
+                "type" | "typ" if self.command == Command::SetAttr && !self.typing.typed => {
+                    self.type_flag_open = true
                 }
-                Part::Arg(v) => {
-                    if seen_positional && double_space && !w.doubled {
-                        w.out.push(b' ');
-                        w.doubled = true;
-                    }
-                    // Maya never moves a string onto a continuation line.
-                    let wrappable = seen_positional && !matches!(v, Value::Str(_));
-                    w.value(v, command, false, wrappable);
-                    seen_positional = true;
-                }
+                _ => {}
             }
         }
-        let spaced = match command {
-            Command::SetAttr => type_name.as_deref().is_some_and(spaced_terminator),
+    }
+
+    /// Writes one value of the flag just written.
+    pub fn flag_value(&mut self, out: &mut Vec<u8>, style: &Style, v: Token<'_>) {
+        if std::mem::take(&mut self.type_flag_open) {
+            let name = match v {
+                Token::Str(s) => Some(std::borrow::Cow::Borrowed(s)),
+                Token::Raw(r) => Some(text::unescape(r)),
+                Token::Word(w) => Some(std::borrow::Cow::Borrowed(w.as_bytes())),
+                _ => None,
+            };
+            if name.is_some() {
+                self.typing = Typing::of(name.as_deref());
+            }
+        }
+        self.line.value(out, style, v, self.command, true, false);
+    }
+
+    /// Writes a flag and its values.
+    pub fn flag_with(&mut self, out: &mut Vec<u8>, style: &Style, name: &str, vs: &[Token<'_>]) {
+        self.flag(out, name);
+        for &v in vs {
+            self.flag_value(out, style, v);
+        }
+    }
+
+    /// Writes a positional argument.
+    pub fn arg(&mut self, out: &mut Vec<u8>, style: &Style, v: Token<'_>) {
+        self.type_flag_open = false;
+        if self.seen_positional && !self.line.doubled {
+            let double = match self.double_space {
+                Some(d) => d,
+                None => {
+                    self.command == Command::SetAttr
+                        && !self.typing.typed
+                        && self.attr.is_some_and(|a| a.double_space(self.sized))
+                }
+            };
+            if double {
+                out.push(b' ');
+                self.line.doubled = true;
+            }
+        }
+        if self.attr.is_none() {
+            if let Token::Str(s) = v {
+                self.attr = Some(AttrShape::of(s));
+            }
+        }
+        // Maya never moves a string onto a continuation line.
+        let wrappable = self.seen_positional && !matches!(v, Token::Str(_));
+        self.line
+            .value(out, style, v, self.command, false, wrappable);
+        self.seen_positional = true;
+    }
+
+    /// Ends the statement (its terminator; no line break).
+    pub fn finish(self, out: &mut Vec<u8>) {
+        let spaced = match self.command {
+            Command::SetAttr => self.typing.spaced,
             Command::Parent | Command::LockNode => true,
             _ => false,
         };
         if spaced {
-            w.out.push(b' ');
+            out.push(b' ');
             // Maya ends string arrays with two spaces (each element carries its own).
-            if type_name.as_deref() == Some(b"stringArray") {
-                w.out.push(b' ');
+            if self.typing.string_array {
+                out.push(b' ');
             }
         }
-        w.out.push(b';');
+        out.push(b';');
     }
 }
 
 /// Tracks the current line while appending tokens, to wrap like Maya.
-struct LineWriter<'o, 's> {
-    out: &'o mut Vec<u8>,
+#[derive(Debug)]
+struct LineWriter {
     line_start: usize,
-    style: &'s Style,
     indent: usize,
     doubled: bool,
 }
 
-impl LineWriter<'_, '_> {
+impl LineWriter {
     /// Appends a space and the value's token. Values may wrap after the first positional
     /// argument (the attribute), never before: a token that would pass the wrap column
     /// moves onto a `\t\t` continuation line.
-    fn value(&mut self, v: &Value, command: Command, in_flag: bool, wrappable: bool) {
-        let at = self.out.len();
+    fn value(
+        &mut self,
+        out: &mut Vec<u8>,
+        style: &Style,
+        v: Token<'_>,
+        command: Command,
+        in_flag: bool,
+        wrappable: bool,
+    ) {
+        let at = out.len();
         let column = at - self.line_start + self.indent;
-        self.out.push(b' ');
-        render_into(v, command, in_flag, self.style, self.out);
-        let token = &self.out[at + 1..];
+        out.push(b' ');
+        render_into(v, command, in_flag, style, out);
+        let token = &out[at + 1..];
         // A multi-line rendering (a split string) carries its own line breaks.
-        if let Some(last_nl) = memchr::memrchr(b'\n', token) {
-            self.line_start = at + 1 + last_nl + 1;
-            self.indent = 0;
-            return;
+        if !matches!(v, Token::Int(_) | Token::Float(_) | Token::Bool(_)) {
+            if let Some(last_nl) = memchr::memrchr(b'\n', token) {
+                self.line_start = at + 1 + last_nl + 1;
+                self.indent = 0;
+                return;
+            }
         }
-        if wrappable && column + token.len() + 1 > self.style.wrap_column {
-            let brk = self.style.newline.iter().chain(b"\t\t").copied();
-            drop(self.out.splice(at..at, brk));
-            self.line_start = at + self.style.newline.len() + 2;
+        if wrappable && column + token.len() + 1 > style.wrap_column {
+            let brk = style.newline.iter().chain(b"\t\t").copied();
+            drop(out.splice(at..at, brk));
+            self.line_start = at + style.newline.len() + 2;
             self.indent = 16;
         }
     }
 }
 
 /// Appends a value's token text.
-fn render_into(v: &Value, command: Command, in_flag: bool, style: &Style, out: &mut Vec<u8>) {
+fn render_into(v: Token<'_>, command: Command, in_flag: bool, style: &Style, out: &mut Vec<u8>) {
     match v {
-        Value::Str(s) => quote_long(s, style, out),
-        Value::Int(i) => out.extend_from_slice(itoa::Buffer::new().format(*i).as_bytes()),
-        Value::Float(f) => text::format_f64_into(*f, out),
-        Value::Bool(b) => out.extend_from_slice(match (command, in_flag, *b) {
+        Token::Str(s) => quote_long(s, style, out),
+        Token::Int(i) => out.extend_from_slice(itoa::Buffer::new().format(i).as_bytes()),
+        Token::Float(f) => text::format_f64_into(f, out),
+        Token::Bool(b) => out.extend_from_slice(match (command, in_flag, b) {
             (Command::SetAttr, false, true) => b"yes",
             (Command::SetAttr, false, false) => b"no",
             (Command::SetAttr, true, true) => b"on",
@@ -315,8 +512,8 @@ fn render_into(v: &Value, command: Command, in_flag: bool, style: &Style, out: &
             (_, _, true) => b"true",
             (_, _, false) => b"false",
         }),
-        Value::Word(w) => out.extend_from_slice(w.as_bytes()),
-        Value::Raw(r) => out.extend_from_slice(r),
+        Token::Word(w) => out.extend_from_slice(w.as_bytes()),
+        Token::Raw(r) => out.extend_from_slice(r),
     }
 }
 

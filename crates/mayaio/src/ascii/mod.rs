@@ -44,7 +44,7 @@ pub use command::{Command, FlagSpec};
 pub use document::{Document, Newline, ReadOptions, Statement, StatementId, Statements};
 /// The encoding type of [`Document::encoding`] (re-exported so callers need no `encoding_rs`).
 pub use encoding_rs::Encoding;
-pub use format::{Part, Stmt, Style, Value};
+pub use format::{Part, Stmt, StmtWriter, Style, Value};
 pub use header::{encoding_for_codeset, Header};
 pub use lexer::{Lexer, Token, TokenKind};
 pub use parse::{Arg, ArgKind, Flag, Parsed};

@@ -205,6 +205,12 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
         });
         return;
     }
+    // An integer below 2^53 is its own shortest round-trip form (its neighbours are at
+    // most 1 away), written as `%g` lays out its digits: the integer itself.
+    if value.fract() == 0.0 && value.abs() < 1e15 {
+        out.extend_from_slice(itoa::Buffer::new().format(value as i64).as_bytes());
+        return;
+    }
     // `{:e}` gives the shortest round-trip digits ("d.ddddde-5"), printed into a stack
     // buffer (no allocation); read back its digits and decimal exponent, then lay them out
     // as `%g` would. (zmij/ryu give the same digits except on exact ties, which they

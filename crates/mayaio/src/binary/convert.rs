@@ -13,9 +13,9 @@ use std::collections::BTreeMap;
 
 use rustc_hash::FxHashMap;
 
-use crate::ascii::format::{Stmt, Style, Value as Arg};
+use crate::ascii::format::{Stmt, Style, Token, Value as Arg};
 use crate::ascii::header::Header;
-use crate::ascii::value::{set_attr_stmts, PlugPath, WriteOptions};
+use crate::ascii::value::{set_attr_into, ByteSink, PlugPath, StmtSink, WriteOptions};
 use crate::error::{Diagnostic, Location, Result, Severity};
 use crate::schema::{AttrDef, Schema};
 use crate::value::plug::{Index, Segment};
@@ -99,58 +99,82 @@ fn definition<'s>(
     d
 }
 
-/// The plug of an attribute chunk as a path, and its names without indices into `names`.
-/// One pass over what Maya writes (`t`, `vclr[3].vfcl[0].vfcr`, `uvst[0].uvsp[0:32]`);
-/// anything else goes through [`PlugPath::parse`].
-fn chunk_plug(plug: &[u8], names: &mut Vec<u8>) -> Option<PlugPath> {
+/// The plug of an attribute chunk as a path into `path` (its segments reused), and its
+/// names without indices into `names`. One pass over what Maya writes (`t`,
+/// `vclr[3].vfcl[0].vfcr`, `uvst[0].uvsp[0:32]`); anything else goes through
+/// [`PlugPath::parse`]. False when the plug does not parse.
+fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
     names.clear();
-    let fast = || -> Option<PlugPath> {
-        let mut segments = Vec::with_capacity(2);
-        for part in plug.split(|&b| b == b'.') {
-            let end = part.iter().position(|&b| b == b'[').unwrap_or(part.len());
-            let name = &part[..end];
-            if name.is_empty() || !name.iter().all(|&b| b.is_ascii_alphanumeric() || b == b'_') {
-                return None;
-            }
-            let mut indices = Vec::new();
-            let mut rest = &part[end..];
-            while let Some(r) = rest.strip_prefix(b"[") {
-                let close = r.iter().position(|&b| b == b']')?;
-                let inner = &r[..close];
-                let index = match inner.iter().position(|&b| b == b':') {
-                    Some(c) => {
-                        let (a, b) = (number(&inner[..c])?, number(&inner[c + 1..])?);
-                        (a <= b).then_some(Index::Range(a, b))?
-                    }
-                    None => Index::Single(number(inner)?),
-                };
-                indices.push(index);
-                rest = &r[close + 1..];
-            }
-            if !rest.is_empty() || indices.len() > 3 {
-                return None;
-            }
-            segments.push(Segment {
-                name: std::str::from_utf8(name).ok()?.to_string(),
-                indices,
-            });
+    path.node = None;
+    if !fast_plug(plug, &mut path.segments) {
+        match std::str::from_utf8(plug)
+            .ok()
+            .and_then(|p| PlugPath::parse(&format!(".{p}")).ok())
+        {
+            Some(p) => *path = p,
+            None => return false,
         }
-        Some(PlugPath {
-            node: None,
-            segments,
-        })
-    };
-    let path = match fast() {
-        Some(p) => p,
-        None => PlugPath::parse(&format!(".{}", std::str::from_utf8(plug).ok()?)).ok()?,
-    };
+    }
     for (i, s) in path.segments.iter().enumerate() {
         if i > 0 {
             names.push(b'.');
         }
         names.extend_from_slice(s.name.as_bytes());
     }
-    Some(path)
+    true
+}
+
+/// The segments of a plug as Maya writes it (names of letters, digits and `_`, up to 3
+/// decimal indices or ranges each), written over `segments`; false for anything else.
+fn fast_plug(plug: &[u8], segments: &mut Vec<Segment>) -> bool {
+    let mut n = 0;
+    for part in plug.split(|&b| b == b'.') {
+        let end = part.iter().position(|&b| b == b'[').unwrap_or(part.len());
+        let name = &part[..end];
+        if name.is_empty() || !name.iter().all(|&b| b.is_ascii_alphanumeric() || b == b'_') {
+            return false;
+        }
+        let Ok(name) = std::str::from_utf8(name) else {
+            return false;
+        };
+        if n == segments.len() {
+            segments.push(Segment {
+                name: String::new(),
+                indices: Vec::new(),
+            });
+        }
+        let Some(seg) = segments.get_mut(n) else {
+            return false;
+        };
+        seg.name.clear();
+        seg.name.push_str(name);
+        seg.indices.clear();
+        let mut rest = &part[end..];
+        while let Some(r) = rest.strip_prefix(b"[") {
+            let Some(close) = r.iter().position(|&b| b == b']') else {
+                return false;
+            };
+            let inner = &r[..close];
+            let index = match inner.iter().position(|&b| b == b':') {
+                Some(c) => match (number(&inner[..c]), number(&inner[c + 1..])) {
+                    (Some(a), Some(b)) if a <= b => Index::Range(a, b),
+                    _ => return false,
+                },
+                None => match number(inner) {
+                    Some(i) => Index::Single(i),
+                    None => return false,
+                },
+            };
+            seg.indices.push(index);
+            rest = &r[close + 1..];
+        }
+        if !rest.is_empty() || seg.indices.len() > 3 {
+            return false;
+        }
+        n += 1;
+    }
+    segments.truncate(n);
+    true
 }
 
 /// A decimal index as Maya writes it (digits only).
@@ -221,7 +245,7 @@ pub fn to_ma(
         style: Style::default(),
     };
     let mut defs: FxHashMap<u32, Definitions<'_>> = FxHashMap::default();
-    let mut names = Vec::new();
+    let mut scratch = Scratch::default();
     for node in &file.nodes {
         let type_name = file.type_name(node, types);
         let w = if type_name == Some("script") {
@@ -273,7 +297,7 @@ pub fn to_ma(
         };
         let defs = defs.entry(u32::from_be_bytes(node.type_id.0)).or_default();
         for c in file.chunks(node) {
-            node_value(w, &mut report, defs, &mut names, node, &c, &ctx);
+            node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
         }
     }
     for i in &file.instances {
@@ -289,14 +313,15 @@ pub fn to_ma(
     }
     out.bytes.extend_from_slice(&scripts.bytes);
     drop(scripts);
+    let mut sink = ByteSink::new(&mut out.bytes, &out.style, b"");
     for c in &file.connections {
-        let mut s = Stmt::new("connectAttr")
-            .arg(Arg::Str(c.source.to_vec()))
-            .arg(Arg::Str(c.destination.to_vec()));
+        sink.begin("connectAttr");
+        sink.arg(Token::Str(c.source));
+        sink.arg(Token::Str(c.destination));
         if c.next_available() {
-            s = s.switch("na");
+            sink.flag("na", &[]);
         }
-        out.stmt(&s);
+        sink.end();
         report.connections += 1;
     }
     for r in &file.relationships {
@@ -323,17 +348,31 @@ pub fn to_ma(
     Ok((out.bytes, report))
 }
 
+/// Buffers reused from one attribute chunk to the next: the plug as a path, its names
+/// without indices, its text.
+#[derive(Default)]
+struct Scratch {
+    plug: PlugPath,
+    names: Vec<u8>,
+    text: String,
+}
+
 /// One attribute chunk of a node as its `addAttr` or `setAttr` line(s).
 fn node_value<'s>(
     w: &mut Out,
     report: &mut ConvertReport,
     defs: &mut Definitions<'s>,
-    names: &mut Vec<u8>,
+    scratch: &mut Scratch,
     node: &super::MbNode<'_>,
     c: &AttrChunk<'_>,
     ctx: &ValueContext<'s>,
 ) {
-    let Some(plug) = chunk_plug(c.plug, names) else {
+    let Scratch {
+        plug,
+        names,
+        text: plug_text,
+    } = scratch;
+    if !chunk_plug(c.plug, names, plug) {
         report.skip(
             c.tag.text(),
             c.offset,
@@ -399,9 +438,11 @@ fn node_value<'s>(
             );
         }
         Ok(Some(v)) => {
-            for s in set_attr_stmts(&plug, &v, &opts, &w.style) {
-                w.member(&s);
-            }
+            plug_text.clear();
+            plug_text.push('.');
+            let _ = plug.write_attribute_path(plug_text);
+            let mut sink = ByteSink::new(&mut w.bytes, &w.style, b"\t");
+            set_attr_into(&mut sink, plug, plug_text, &v, &opts, &w.style);
             report.values += 1;
         }
         Err(e) => report.skip(
@@ -451,12 +492,14 @@ mod tests {
             ("wl[0:4].w", "wl.w"),
             ("a[1][2][3][4]", "a"),
         ] {
-            let p = chunk_plug(plug.as_bytes(), &mut names).unwrap();
+            let mut p = PlugPath::default();
+            assert!(chunk_plug(plug.as_bytes(), &mut names, &mut p), "{plug}");
             assert_eq!(p, PlugPath::parse(&format!(".{plug}")).unwrap(), "{plug}");
             assert_eq!(names, want.as_bytes(), "{plug}");
         }
         for bad in ["", "a..b", "a[2:1]", "a[x]", "a b", "a[1"] {
-            assert!(chunk_plug(bad.as_bytes(), &mut names).is_none(), "{bad:?}");
+            let mut p = PlugPath::default();
+            assert!(!chunk_plug(bad.as_bytes(), &mut names, &mut p), "{bad:?}");
         }
     }
 }

@@ -82,7 +82,7 @@ impl Segment {
 }
 
 /// A parsed plug path.
-#[derive(Debug, Clone, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash, serde::Serialize)]
 pub struct PlugPath {
     /// The node part (`pCube1`, `|grp|cube`, `ns:node`), `None` for `.attr` plugs that act
     /// on the current node.
@@ -161,16 +161,36 @@ impl PlugPath {
     /// The attribute segments without the node (`t.tx`).
     pub fn attribute_path(&self) -> String {
         let mut s = String::new();
+        let _ = self.write_attribute_path(&mut s);
+        s
+    }
+
+    /// Writes [`Self::attribute_path`] into `w` (indices through `itoa`, nothing allocated).
+    pub fn write_attribute_path<W: fmt::Write>(&self, w: &mut W) -> fmt::Result {
         for (i, seg) in self.segments.iter().enumerate() {
             if i > 0 {
-                s.push('.');
+                w.write_char('.')?;
             }
-            s.push_str(&seg.name);
+            w.write_str(&seg.name)?;
             for ix in &seg.indices {
-                s.push_str(&ix.to_string());
+                let mut n = itoa::Buffer::new();
+                match *ix {
+                    Index::Single(i) => {
+                        w.write_char('[')?;
+                        w.write_str(n.format(i))?;
+                    }
+                    Index::Range(a, b) => {
+                        w.write_char('[')?;
+                        w.write_str(n.format(a))?;
+                        w.write_char(':')?;
+                        w.write_str(n.format(b))?;
+                    }
+                    Index::All => w.write_str("[*")?,
+                }
+                w.write_char(']')?;
             }
         }
-        s
+        Ok(())
     }
 
     /// The names only, indices dropped (`uvst.uvsp`): what the schema resolves.
@@ -383,7 +403,7 @@ impl fmt::Display for PlugPath {
             f.write_str(n)?;
         }
         f.write_str(".")?;
-        f.write_str(&self.attribute_path())
+        self.write_attribute_path(f)
     }
 }
 

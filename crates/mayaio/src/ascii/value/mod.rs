@@ -26,4 +26,4 @@ pub use chunks::decode_chunks;
 pub use cursor::DecodeError;
 pub use decode::{decode_set_attr, decode_set_attr_bytes, peek_plug};
 pub use walk::{apply_current_unit, Walker};
-pub use write::{set_attr_stmts, WriteOptions};
+pub use write::{set_attr_into, set_attr_stmts, ByteSink, StmtSink, WriteOptions};

@@ -5,7 +5,7 @@
 //! and `-type` on the first chunk only, as Maya writes them.
 
 use super::{ColumnKind, Elements, Numbers, PlugPath, SetAttr, Value};
-use crate::ascii::format::{Stmt, Style, Value as Arg};
+use crate::ascii::format::{Part, Stmt, StmtWriter, Style, Token};
 use crate::ascii::text;
 use crate::value::data::{NurbsCurve, PolyFaces};
 use crate::value::refedits::{EditArg, RefEdit};
@@ -50,7 +50,12 @@ impl SetAttr {
         let opts = WriteOptions::from_set_attr(self);
         match &self.value {
             Some(v) => set_attr_stmts(&self.plug, v, &opts, style),
-            None => vec![head(&self.plug.to_string(), &opts, true, None)],
+            None => {
+                let mut out = Vec::new();
+                head(&mut out, &self.plug.to_string(), &opts, true, None);
+                out.end();
+                out
+            }
         }
     }
 }
@@ -62,37 +67,136 @@ impl Value {
     }
 }
 
-fn head(plug: &str, opts: &WriteOptions, first: bool, capacity: Option<u64>) -> Stmt {
-    let mut s = Stmt::new("setAttr");
+/// Where the setAttr renderer sends its statements, token by token: built as [`Stmt`]s
+/// (`Vec<Stmt>`), or written straight into `.ma` bytes ([`ByteSink`]) through the one
+/// statement writer, with nothing built in between.
+pub trait StmtSink {
+    /// Starts a statement.
+    fn begin(&mut self, word: &str);
+    /// A flag (name without the dash) and its values.
+    fn flag(&mut self, name: &str, args: &[Token<'_>]);
+    /// A positional argument.
+    fn arg(&mut self, v: Token<'_>);
+    /// Ends the statement.
+    fn end(&mut self);
+}
+
+impl StmtSink for Vec<Stmt> {
+    fn begin(&mut self, word: &str) {
+        self.push(Stmt::new(word));
+    }
+
+    fn flag(&mut self, name: &str, args: &[Token<'_>]) {
+        if let Some(s) = self.last_mut() {
+            s.parts.push(Part::Flag(
+                name.trim_start_matches('-').to_string(),
+                args.iter().map(|a| a.to_value()).collect(),
+            ));
+        }
+    }
+
+    fn arg(&mut self, v: Token<'_>) {
+        if let Some(s) = self.last_mut() {
+            s.parts.push(Part::Arg(v.to_value()));
+        }
+    }
+
+    fn end(&mut self) {}
+}
+
+/// Statements written into `.ma` bytes as they are rendered, each after `indent` and
+/// followed by a line break (a node member: `indent` is a tab).
+pub struct ByteSink<'o, 's> {
+    pub out: &'o mut Vec<u8>,
+    pub style: &'s Style,
+    pub indent: &'static [u8],
+    writer: Option<StmtWriter>,
+}
+
+impl<'o, 's> ByteSink<'o, 's> {
+    pub fn new(out: &'o mut Vec<u8>, style: &'s Style, indent: &'static [u8]) -> Self {
+        ByteSink {
+            out,
+            style,
+            indent,
+            writer: None,
+        }
+    }
+}
+
+impl StmtSink for ByteSink<'_, '_> {
+    fn begin(&mut self, word: &str) {
+        self.end();
+        self.out.extend_from_slice(self.indent);
+        self.writer = Some(StmtWriter::begin(self.out, word));
+    }
+
+    fn flag(&mut self, name: &str, args: &[Token<'_>]) {
+        if let Some(w) = &mut self.writer {
+            w.flag_with(self.out, self.style, name, args);
+        }
+    }
+
+    fn arg(&mut self, v: Token<'_>) {
+        if let Some(w) = &mut self.writer {
+            w.arg(self.out, self.style, v);
+        }
+    }
+
+    fn end(&mut self) {
+        if let Some(w) = self.writer.take() {
+            w.finish(self.out);
+            self.out.extend_from_slice(&self.style.newline);
+        }
+    }
+}
+
+/// Starts a setAttr of `plug` with its flags in Maya's order.
+fn head<S: StmtSink + ?Sized>(
+    sink: &mut S,
+    plug: &str,
+    opts: &WriteOptions,
+    first: bool,
+    capacity: Option<u64>,
+) {
+    sink.begin("setAttr");
     if first {
         if let Some(n) = opts.size {
-            s = s.flag("s", [Arg::Int(n as i64)]);
+            sink.flag("s", &[Token::Int(n as i64)]);
         }
     }
     if let Some(ch) = capacity {
-        s = s.flag("ch", [Arg::Int(ch as i64)]);
+        sink.flag("ch", &[Token::Int(ch as i64)]);
     }
     if opts.altered {
-        s = s.switch("av");
+        sink.flag("av", &[]);
     }
     if let Some(l) = opts.lock {
-        s = s.flag("l", [Arg::Bool(l)]);
+        sink.flag("l", &[Token::Bool(l)]);
     }
     if let Some(k) = opts.keyable {
-        s = s.flag("k", [Arg::Bool(k)]);
+        sink.flag("k", &[Token::Bool(k)]);
     }
     if let Some(cb) = opts.channel_box {
-        s = s.flag("cb", [Arg::Bool(cb)]);
+        sink.flag("cb", &[Token::Bool(cb)]);
     }
-    s.arg(plug)
+    sink.arg(Token::Str(plug.as_bytes()));
 }
 
-fn typed(s: Stmt, t: &str) -> Stmt {
-    s.flag("type", [t])
+/// [`head`] and `-type t`.
+fn typed_head<S: StmtSink + ?Sized>(sink: &mut S, plug: &str, opts: &WriteOptions, t: &str) {
+    head(sink, plug, opts, true, None);
+    sink.flag("type", &[Token::Str(t.as_bytes())]);
 }
 
-fn num(v: f64) -> Arg {
-    Arg::Float(v)
+fn num(v: f64) -> Token<'static> {
+    Token::Float(v)
+}
+
+fn args<'a, S: StmtSink + ?Sized>(sink: &mut S, vs: impl IntoIterator<Item = Token<'a>>) {
+    for v in vs {
+        sink.arg(v);
+    }
 }
 
 fn push_f64(out: &mut Vec<u8>, v: f64) {
@@ -220,8 +324,7 @@ fn edit_text(out: &mut Vec<u8>, e: &RefEdit, style: &Style) {
     }
 }
 
-fn element_args(e: &Elements, range: std::ops::Range<usize>) -> Vec<Arg> {
-    let mut out = Vec::with_capacity(range.len() * e.width);
+fn element_args<S: StmtSink + ?Sized>(sink: &mut S, e: &Elements, range: std::ops::Range<usize>) {
     for i in range {
         for k in 0..e.width {
             let idx = i * e.width + k;
@@ -230,14 +333,13 @@ fn element_args(e: &Elements, range: std::ops::Range<usize>) -> Vec<Arg> {
                 Numbers::Int(d) => d.get(idx).map(|&x| x as f64).unwrap_or(0.0),
                 Numbers::Float(d) => d.get(idx).copied().unwrap_or(0.0),
             };
-            out.push(match kind {
-                ColumnKind::Bool => Arg::Bool(v != 0.0),
-                ColumnKind::Int | ColumnKind::Enum => Arg::Int(v as i64),
+            sink.arg(match kind {
+                ColumnKind::Bool => Token::Bool(v != 0.0),
+                ColumnKind::Int | ColumnKind::Enum => Token::Int(v as i64),
                 ColumnKind::Float => num(v),
             });
         }
     }
-    out
 }
 
 /// The statement(s) setting `plug` to `value`.
@@ -247,80 +349,121 @@ pub fn set_attr_stmts(
     opts: &WriteOptions,
     style: &Style,
 ) -> Vec<Stmt> {
-    let p = plug.to_string();
-    let one = |s: Stmt| vec![s];
-    let raw =
-        |t: &str, body: Vec<u8>| one(typed(head(&p, opts, true, None), t).arg(Arg::Raw(body)));
+    let mut out = Vec::new();
+    set_attr_into(&mut out, plug, &plug.to_string(), value, opts, style);
+    out
+}
+
+/// [`set_attr_stmts`] sent to `sink` (`plug_text` is `plug` as text, `plug.to_string()`):
+/// the one setAttr renderer.
+pub fn set_attr_into<S: StmtSink + ?Sized>(
+    sink: &mut S,
+    plug: &PlugPath,
+    plug_text: &str,
+    value: &Value,
+    opts: &WriteOptions,
+    style: &Style,
+) {
+    let p = plug_text;
+    let raw = |sink: &mut S, t: &str, body: &[u8]| {
+        typed_head(sink, p, opts, t);
+        sink.arg(Token::Raw(body));
+        sink.end();
+    };
     match value {
-        Value::Bool(b) => one(head(&p, opts, true, None).arg(Arg::Bool(*b))),
-        Value::Int(i) => one(head(&p, opts, true, None).arg(Arg::Int(*i))),
-        Value::Float { value, .. } => one(head(&p, opts, true, None).arg(num(*value))),
-        Value::Enum(e) => one(head(&p, opts, true, None).arg(Arg::Int(e.index))),
-        Value::Untyped(v) => one(head(&p, opts, true, None).args(v.iter().map(|&x| num(x)))),
+        Value::Bool(b) => {
+            head(sink, p, opts, true, None);
+            sink.arg(Token::Bool(*b));
+        }
+        Value::Int(i) => {
+            head(sink, p, opts, true, None);
+            sink.arg(Token::Int(*i));
+        }
+        Value::Float { value, .. } => {
+            head(sink, p, opts, true, None);
+            sink.arg(num(*value));
+        }
+        Value::Enum(e) => {
+            head(sink, p, opts, true, None);
+            sink.arg(Token::Int(e.index));
+        }
+        Value::Untyped(v) => {
+            head(sink, p, opts, true, None);
+            args(sink, v.iter().map(|&x| num(x)));
+        }
         Value::String(t) => {
-            one(typed(head(&p, opts, true, None), "string").arg(Arg::Str(t.bytes.clone())))
+            typed_head(sink, p, opts, "string");
+            sink.arg(Token::Str(&t.bytes));
         }
         Value::Numeric(n) => {
-            let args: Vec<Arg> = n
-                .as_slice()
-                .iter()
-                .map(|&x| {
-                    if n.kind.is_int() {
-                        Arg::Int(x as i64)
-                    } else {
-                        num(x)
-                    }
-                })
-                .collect();
-            one(typed(head(&p, opts, true, None), n.kind.name()).args(args))
+            typed_head(sink, p, opts, n.kind.name());
+            let int = n.kind.is_int();
+            args(
+                sink,
+                n.as_slice()
+                    .iter()
+                    .map(|&x| if int { Token::Int(x as i64) } else { num(x) }),
+            );
         }
         Value::Matrix(m) => {
-            one(typed(head(&p, opts, true, None), "matrix").args(m.iter().map(|&x| num(x))))
+            typed_head(sink, p, opts, "matrix");
+            args(sink, m.iter().map(|&x| num(x)));
         }
         Value::Xform(x) => {
             let v = x.to_values();
-            let mut args: Vec<Arg> = vec![Arg::Str(b"xform".to_vec())];
+            typed_head(sink, p, opts, "matrix");
+            sink.arg(Token::Str(b"xform"));
             for (i, &n) in v.iter().enumerate() {
-                args.push(match i {
-                    6 => Arg::Int(n as i64),
-                    36 => Arg::Bool(n != 0.0),
+                sink.arg(match i {
+                    6 => Token::Int(n as i64),
+                    36 => Token::Bool(n != 0.0),
                     _ => num(n),
                 });
             }
-            one(typed(head(&p, opts, true, None), "matrix").args(args))
         }
-        Value::Int32Array(v) => one(typed(head(&p, opts, true, None), "Int32Array")
-            .arg(Arg::Int(v.len() as i64))
-            .args(v.iter().map(|&x| Arg::Int(x as i64)))),
-        Value::Int64Array(v) => one(typed(head(&p, opts, true, None), "Int64Array")
-            .arg(Arg::Int(v.len() as i64))
-            .args(v.iter().map(|&x| Arg::Int(x)))),
-        Value::DoubleArray(v) => one(typed(head(&p, opts, true, None), "doubleArray")
-            .arg(Arg::Int(v.len() as i64))
-            .args(v.iter().map(|&x| num(x)))),
-        Value::FloatArray(v) => one(typed(head(&p, opts, true, None), "floatArray")
-            .arg(Arg::Int(v.len() as i64))
-            .args(v.iter().map(|&x| num(x as f64)))),
+        Value::Int32Array(v) => {
+            typed_head(sink, p, opts, "Int32Array");
+            sink.arg(Token::Int(v.len() as i64));
+            args(sink, v.iter().map(|&x| Token::Int(x as i64)));
+        }
+        Value::Int64Array(v) => {
+            typed_head(sink, p, opts, "Int64Array");
+            sink.arg(Token::Int(v.len() as i64));
+            args(sink, v.iter().map(|&x| Token::Int(x)));
+        }
+        Value::DoubleArray(v) => {
+            typed_head(sink, p, opts, "doubleArray");
+            sink.arg(Token::Int(v.len() as i64));
+            args(sink, v.iter().map(|&x| num(x)));
+        }
+        Value::FloatArray(v) => {
+            typed_head(sink, p, opts, "floatArray");
+            sink.arg(Token::Int(v.len() as i64));
+            args(sink, v.iter().map(|&x| num(x as f64)));
+        }
         Value::PointArray(v) | Value::VectorArray(v) | Value::MatrixArray(v) => {
             let per = match value {
                 Value::PointArray(_) => 4,
                 Value::VectorArray(_) => 3,
                 _ => 16,
             };
-            one(typed(head(&p, opts, true, None), value.type_name())
-                .arg(Arg::Int((v.len() / per) as i64))
-                .args(v.iter().map(|&x| num(x))))
+            typed_head(sink, p, opts, value.type_name());
+            sink.arg(Token::Int((v.len() / per) as i64));
+            args(sink, v.iter().map(|&x| num(x)));
         }
-        Value::StringArray(v) => one(typed(head(&p, opts, true, None), "stringArray")
-            .arg(Arg::Int(v.len() as i64))
-            .args(v.iter().map(|t| Arg::Str(t.bytes.clone())))),
-        Value::ComponentList(c) => one(typed(head(&p, opts, true, None), "componentList")
-            .arg(Arg::Int(c.components.len() as i64))
-            .args(
-                c.components
-                    .iter()
-                    .map(|x| Arg::Str(x.text.clone().into_bytes())),
-            )),
+        Value::StringArray(v) => {
+            typed_head(sink, p, opts, "stringArray");
+            sink.arg(Token::Int(v.len() as i64));
+            args(sink, v.iter().map(|t| Token::Str(&t.bytes)));
+        }
+        Value::ComponentList(c) => {
+            typed_head(sink, p, opts, "componentList");
+            sink.arg(Token::Int(c.components.len() as i64));
+            args(
+                sink,
+                c.components.iter().map(|x| Token::Str(x.text.as_bytes())),
+            );
+        }
         Value::AttributeAlias(a) => {
             let mut body = vec![b'{'];
             for (i, (alias, attr)) in a.pairs.iter().enumerate() {
@@ -332,12 +475,12 @@ pub fn set_attr_stmts(
                 quoted(&mut body, &attr.bytes);
             }
             body.push(b'}');
-            raw("attributeAlias", body)
+            return raw(sink, "attributeAlias", &body);
         }
         Value::NurbsCurve(c) => {
             let mut body = Vec::new();
             curve_text(&mut body, c, style);
-            raw("nurbsCurve", body)
+            return raw(sink, "nurbsCurve", &body);
         }
         Value::NurbsSurface(s) => {
             let mut b = Vec::new();
@@ -371,7 +514,7 @@ pub fn set_attr_stmts(
             }
             nl(&mut b, style);
             nl(&mut b, style);
-            raw("nurbsSurface", b)
+            return raw(sink, "nurbsSurface", &b);
         }
         Value::NurbsTrimface(t) => {
             let mut b = Vec::new();
@@ -405,7 +548,7 @@ pub fn set_attr_stmts(
                 }
             }
             nl(&mut b, style);
-            raw("nurbsTrimface", b)
+            return raw(sink, "nurbsTrimface", &b);
         }
         Value::Mesh(m) => {
             let mut b = Vec::new();
@@ -437,21 +580,23 @@ pub fn set_attr_stmts(
             if let Some(f) = &m.faces {
                 b.extend(poly_faces_text(f, 0..f.face_count(), style).0);
             }
-            raw("mesh", b)
+            return raw(sink, "mesh", &b);
         }
-        Value::Lattice(l) => one(typed(head(&p, opts, true, None), "lattice")
-            .args(l.divisions.iter().map(|&d| Arg::Int(d as i64)))
-            .arg(Arg::Int((l.points.len() / 3) as i64))
-            .args(l.points.iter().map(|&x| num(x)))),
+        Value::Lattice(l) => {
+            typed_head(sink, p, opts, "lattice");
+            args(sink, l.divisions.iter().map(|&d| Token::Int(d as i64)));
+            sink.arg(Token::Int((l.points.len() / 3) as i64));
+            args(sink, l.points.iter().map(|&x| num(x)));
+        }
         Value::DataPolyComponent(d) => {
-            let mut s = typed(head(&p, opts, true, None), "dataPolyComponent")
-                .arg(Arg::Word(d.format.clone()))
-                .arg(Arg::Word(d.component.clone()))
-                .arg(Arg::Int(d.indices.len() as i64));
+            typed_head(sink, p, opts, "dataPolyComponent");
+            sink.arg(Token::Word(&d.format));
+            sink.arg(Token::Word(&d.component));
+            sink.arg(Token::Int(d.indices.len() as i64));
             for (i, v) in d.indices.iter().zip(&d.values) {
-                s = s.arg(Arg::Int(*i)).arg(num(*v));
+                sink.arg(Token::Int(*i));
+                sink.arg(num(*v));
             }
-            one(s)
         }
         Value::ReferenceEdits(r) => {
             let mut b = Vec::new();
@@ -465,7 +610,7 @@ pub fn set_attr_stmts(
                     edit_text(&mut b, e, style);
                 }
             }
-            raw("dataReferenceEdits", b)
+            return raw(sink, "dataReferenceEdits", &b);
         }
         Value::SceneEdits(s) => {
             let mut b = Vec::new();
@@ -488,66 +633,67 @@ pub fn set_attr_stmts(
                 let skip = style.newline.len() + 2;
                 b.extend_from_slice(one_edit.get(skip..).unwrap_or_default());
             }
-            raw("sceneEdits", b)
+            return raw(sink, "sceneEdits", &b);
         }
-        Value::Sphere(r) => one(typed(head(&p, opts, true, None), "sphere").arg(num(*r))),
+        Value::Sphere(r) => {
+            typed_head(sink, p, opts, "sphere");
+            sink.arg(num(*r));
+        }
         Value::Cone { angle, cap } => {
-            one(typed(head(&p, opts, true, None), "cone").args([num(*angle), num(*cap)]))
+            typed_head(sink, p, opts, "cone");
+            args(sink, [num(*angle), num(*cap)]);
         }
         Value::ReflectanceRgb(c) | Value::SpectrumRgb(c) => {
-            one(typed(head(&p, opts, true, None), value.type_name())
-                .args(c.iter().map(|&x| num(x))))
+            typed_head(sink, p, opts, value.type_name());
+            args(sink, c.iter().map(|&x| num(x)));
         }
         Value::Opaque(o) => {
-            let mut s = head(&p, opts, true, None);
+            head(sink, p, opts, true, None);
             if !o.type_name.is_empty() {
-                s = typed(s, &o.type_name);
+                sink.flag("type", &[Token::Str(o.type_name.as_bytes())]);
             }
             if !o.raw.is_empty() {
-                s = s.arg(Arg::Raw(o.raw.clone()));
+                sink.arg(Token::Raw(&o.raw));
             }
-            one(s)
         }
         Value::List(items) => {
-            let mut s = head(&p, opts, true, None);
+            head(sink, p, opts, true, None);
             if let Some(first) = items.first() {
-                let t = first.type_name().to_string();
-                s = typed(s, &t);
+                sink.flag("type", &[Token::Str(first.type_name().as_bytes())]);
             }
             for it in items {
                 let sub = set_attr_stmts(plug, it, &WriteOptions::default(), style);
-                for st in sub {
+                for st in &sub {
                     // Every part after the plug (the first positional argument) but -type.
                     let mut seen_plug = false;
-                    for part in st.parts {
+                    for part in &st.parts {
                         match part {
-                            crate::ascii::format::Part::Arg(a) if seen_plug => s = s.arg(a),
-                            crate::ascii::format::Part::Arg(_) => seen_plug = true,
-                            crate::ascii::format::Part::Flag(..) => {}
+                            Part::Arg(a) if seen_plug => sink.arg(a.token()),
+                            Part::Arg(_) => seen_plug = true,
+                            Part::Flag(..) => {}
                         }
                     }
                 }
             }
-            one(s)
         }
         Value::Sparse(sp) => {
-            let mut s = head(&p, opts, true, None);
+            head(sink, p, opts, true, None);
             let mut k = 0usize;
             for &n in &sp.counts {
-                s = s.arg(Arg::Int(n as i64));
+                sink.arg(Token::Int(n as i64));
                 for _ in 0..n {
-                    s = s.arg(Arg::Int(sp.indices.get(k).copied().unwrap_or(0) as i64));
+                    sink.arg(Token::Int(sp.indices.get(k).copied().unwrap_or(0) as i64));
                     for w in 0..sp.width {
-                        s = s.arg(num(sp.values.get(k * sp.width + w).copied().unwrap_or(0.0)));
+                        sink.arg(num(sp.values.get(k * sp.width + w).copied().unwrap_or(0.0)));
                     }
                     k += 1;
                 }
             }
-            one(s)
         }
-        Value::PolyFaces(f) => poly_faces_stmts(plug, f, opts, style),
-        Value::Elements(e) => element_stmts(plug, e, opts),
+        Value::PolyFaces(f) => return poly_faces_stmts(sink, plug, f, opts, style),
+        Value::Elements(e) => return element_stmts(sink, plug, e, opts),
     }
+    sink.end();
 }
 
 fn chunk_plug(plug: &PlugPath, first: u64, last: u64) -> String {
@@ -561,12 +707,13 @@ fn chunk_plug(plug: &PlugPath, first: u64, last: u64) -> String {
     .to_string()
 }
 
-fn poly_faces_stmts(
+fn poly_faces_stmts<S: StmtSink + ?Sized>(
+    sink: &mut S,
     plug: &PlugPath,
     f: &PolyFaces,
     opts: &WriteOptions,
     style: &Style,
-) -> Vec<Stmt> {
+) {
     let per = if opts.chunk_faces == 0 {
         500
     } else {
@@ -577,7 +724,7 @@ fn poly_faces_stmts(
         .last_index()
         .and_then(|i| i.bounds())
         .map_or(0, |b| b.0);
-    let mut out = Vec::new();
+    let mut first = true;
     let mut start = 0;
     loop {
         let end = (start + per).min(n);
@@ -592,17 +739,24 @@ fn poly_faces_stmts(
             )
         };
         let ch = opts.capacity_hint.filter(|_| n <= per).unwrap_or(capacity);
-        let s = head(&p, opts, out.is_empty(), Some(ch));
-        out.push(typed(s, "polyFaces").arg(Arg::Raw(body)));
+        head(sink, &p, opts, first, Some(ch));
+        sink.flag("type", &[Token::Str(b"polyFaces")]);
+        sink.arg(Token::Raw(&body));
+        sink.end();
+        first = false;
         start = end;
         if start >= n {
             break;
         }
     }
-    out
 }
 
-fn element_stmts(plug: &PlugPath, e: &Elements, opts: &WriteOptions) -> Vec<Stmt> {
+fn element_stmts<S: StmtSink + ?Sized>(
+    sink: &mut S,
+    plug: &PlugPath,
+    e: &Elements,
+    opts: &WriteOptions,
+) {
     let width = e.width.max(1);
     let per = (if opts.chunk_values == 0 {
         500
@@ -610,26 +764,28 @@ fn element_stmts(plug: &PlugPath, e: &Elements, opts: &WriteOptions) -> Vec<Stmt
         opts.chunk_values
     } / width)
         .max(1);
-    let mut out = Vec::new();
+    let mut written = 0usize;
     // Indices to write: the element ranges (or 0.. when unknown).
-    let ranges: Vec<(u64, u64)> = if e.ranges.is_empty() {
-        vec![(0, e.count.saturating_sub(1) as u64)]
+    let whole = [(0, e.count.saturating_sub(1) as u64)];
+    let ranges: &[(u64, u64)] = if e.ranges.is_empty() {
+        &whole
     } else {
-        e.ranges.clone()
+        &e.ranges
     };
     let mut element = 0usize;
-    for (a, b) in ranges {
+    for &(a, b) in ranges {
         let mut first = a;
         while first <= b && element < e.count {
             let len = ((b - first + 1) as usize).min(per).min(e.count - element);
             let last = first + len as u64 - 1;
             let p = chunk_plug(plug, first, last);
-            let mut s = head(&p, opts, out.is_empty(), None);
-            if out.is_empty() && (e.typed || opts.force_type) {
-                s = typed(s, &e.type_name);
+            head(sink, &p, opts, written == 0, None);
+            if written == 0 && (e.typed || opts.force_type) {
+                sink.flag("type", &[Token::Str(e.type_name.as_bytes())]);
             }
-            s = s.args(element_args(e, element..element + len));
-            out.push(s);
+            element_args(sink, e, element..element + len);
+            sink.end();
+            written += 1;
             element += len;
             if last == u64::MAX {
                 break;
@@ -637,8 +793,8 @@ fn element_stmts(plug: &PlugPath, e: &Elements, opts: &WriteOptions) -> Vec<Stmt
             first = last + 1;
         }
     }
-    if out.is_empty() {
-        out.push(head(&plug.to_string(), opts, true, None));
+    if written == 0 {
+        head(sink, &plug.to_string(), opts, true, None);
+        sink.end();
     }
-    out
 }
