@@ -211,61 +211,18 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
         out.extend_from_slice(itoa::Buffer::new().format(value as i64).as_bytes());
         return;
     }
-    // `{:e}` gives the shortest round-trip digits ("d.ddddde-5"), printed into a stack
-    // buffer (no allocation); read back its digits and decimal exponent, then lay them out
-    // as `%g` would. (zmij/ryu give the same digits except on exact ties, which they
-    // round to even where std rounds up: `750.3486938476562` vs `...563`.)
-    let mut buf = StackText::default();
-    let _ = std::fmt::Write::write_fmt(&mut buf, format_args!("{value:e}"));
-    let printed = buf.as_bytes();
-    let (neg, printed) = match printed.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        _ => (false, printed),
-    };
-    let (mantissa, exp_text) = match memchr::memchr(b'e', printed) {
-        Some(i) => (&printed[..i], &printed[i + 1..]),
-        None => (printed, &b""[..]),
-    };
-    let mut explicit = 0i32;
-    let (exp_neg, exp_digits) = match exp_text.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        Some((b'+', rest)) => (false, rest),
-        _ => (false, exp_text),
-    };
-    for &d in exp_digits {
-        explicit = explicit * 10 + i32::from(d - b'0');
+    // zmij (Schubfach) gives the shortest round-trip digits, as std's `{:e}` does, except
+    // when the double is exactly halfway between two shortest candidates: zmij rounds such
+    // a tie to even, std up (`750.3486938476562` vs `...563`, a widened f32). Such doubles
+    // are found (`may_tie`, then the halfway decimals read back) and take std's digits.
+    let mut z = zmij::Buffer::new();
+    let (neg, mut digits, mut n, mut exp) = shortest_digits(z.format_finite(value).as_bytes());
+    if may_tie(value) && is_tie(&digits[..n], exp, value.abs()) {
+        let mut buf = StackText::default();
+        let _ = std::fmt::Write::write_fmt(&mut buf, format_args!("{value:e}"));
+        (_, digits, n, exp) = shortest_digits(buf.as_bytes());
     }
-    if exp_neg {
-        explicit = -explicit;
-    }
-    // Significant digits (at most 17 for a double) and where the point was.
-    let mut digits = [0u8; 24];
-    let mut n = 0usize;
-    let mut before_point = 0i32;
-    let mut seen_point = false;
-    let mut leading = 0i32;
-    for &c in mantissa {
-        if c == b'.' {
-            seen_point = true;
-            continue;
-        }
-        if !seen_point {
-            before_point += 1;
-        }
-        if n == 0 && c == b'0' {
-            leading += 1;
-            continue;
-        }
-        if n < digits.len() {
-            digits[n] = c;
-            n += 1;
-        }
-    }
-    while n > 1 && digits[n - 1] == b'0' {
-        n -= 1;
-    }
-    let digits = &digits[..n.max(1)];
-    let exp = before_point - leading - 1 + explicit;
+    let digits = &digits[..n];
     if neg {
         out.push(b'-');
     }
@@ -297,6 +254,121 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
             out.extend_from_slice(&digits[int_len..]);
         }
     }
+}
+
+/// The significant digits (trailing zeros dropped, at least one) and decimal exponent of
+/// a finite non-zero double printed as `[-]d.ddde[+-]x` or `[-]ddd.ddd`, and its sign.
+fn shortest_digits(printed: &[u8]) -> (bool, [u8; 24], usize, i32) {
+    let (neg, printed) = match printed.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, printed),
+    };
+    let (mantissa, exp_text) = match memchr::memchr2(b'e', b'E', printed) {
+        Some(i) => (&printed[..i], &printed[i + 1..]),
+        None => (printed, &b""[..]),
+    };
+    let mut explicit = 0i32;
+    let (exp_neg, exp_digits) = match exp_text.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        Some((b'+', rest)) => (false, rest),
+        _ => (false, exp_text),
+    };
+    for &d in exp_digits {
+        explicit = explicit * 10 + i32::from(d.wrapping_sub(b'0'));
+    }
+    if exp_neg {
+        explicit = -explicit;
+    }
+    // Significant digits (at most 17 for a double) and where the point was.
+    let mut digits = [b'0'; 24];
+    let mut n = 0usize;
+    let mut before_point = 0i32;
+    let mut seen_point = false;
+    let mut leading = 0i32;
+    for &c in mantissa {
+        if c == b'.' {
+            seen_point = true;
+            continue;
+        }
+        if !seen_point {
+            before_point += 1;
+        }
+        if n == 0 && c == b'0' {
+            leading += 1;
+            continue;
+        }
+        if n < digits.len() {
+            digits[n] = c;
+            n += 1;
+        }
+    }
+    while n > 1 && digits[n - 1] == b'0' {
+        n -= 1;
+    }
+    (neg, digits, n.max(1), before_point - leading - 1 + explicit)
+}
+
+/// Whether a double's exact decimal expansion is short enough (at most 18 significant
+/// digits) to lie exactly halfway between two shortest candidates. Its expansion is
+/// `m * 5^s / 10^s` for the odd mantissa `m` and `s` fractional bits: at least
+/// `log10(m) + 0.69 s` digits.
+fn may_tie(value: f64) -> bool {
+    let bits = value.to_bits();
+    let exp_bits = ((bits >> 52) & 0x7ff) as i32;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e) = if exp_bits == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1u64 << 52), exp_bits - 1075)
+    };
+    if m == 0 {
+        return false;
+    }
+    let tz = m.trailing_zeros() as i32;
+    let (m, e) = (m >> tz, e + tz);
+    if e >= 0 {
+        // An integer of 2^53 or more (smaller ones do not come here): let std decide.
+        return true;
+    }
+    let s = -e;
+    let m_digits = (64 - m.leading_zeros() as i32 - 1) * 30 / 100;
+    m_digits + s * 69 / 100 <= 18
+}
+
+/// True when `value` (positive) reads back from a decimal halfway next to the shortest
+/// digits `digits` x 10^(exp - len + 1): `digits` and a 5 after, or the digits one less
+/// and a 5 (the last digit is never 0). Reading back is correctly rounded, so a halfway
+/// decimal that does not give `value` is not `value`; one that does may be.
+fn is_tie(digits: &[u8], exp: i32, value: f64) -> bool {
+    let mut buf = [0u8; 40];
+    let n = digits.len();
+    if n + 1 + 8 > buf.len() {
+        return true;
+    }
+    buf[..n].copy_from_slice(digits);
+    buf[n] = b'5';
+    let mut len = n + 1;
+    buf[len] = b'e';
+    len += 1;
+    let e = exp - n as i32;
+    let mut ib = itoa::Buffer::new();
+    let et = ib.format(e).as_bytes();
+    let Some(dst) = buf.get_mut(len..len + et.len()) else {
+        return true;
+    };
+    dst.copy_from_slice(et);
+    len += et.len();
+    let reads = |b: &[u8]| {
+        std::str::from_utf8(b)
+            .ok()
+            .and_then(|t| t.parse::<f64>().ok())
+            .is_none_or(|v| v == value)
+    };
+    if reads(&buf[..len]) {
+        return true;
+    }
+    buf[n - 1] -= 1;
+    reads(&buf[..len])
 }
 
 /// A small text buffer on the stack for one formatted number (`{:e}` of a double is at
