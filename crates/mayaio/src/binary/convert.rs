@@ -256,27 +256,32 @@ pub fn to_ma(
         match node.kind {
             NodeKind::Created => {
                 let t = match type_name {
-                    Some(t) => t.to_string(),
+                    Some(t) => t,
                     None => {
                         report.skip(
                             format!("node type {}", node.type_id.hex()),
                             node.offset,
                             format!("node {} has type id {} that the type table does not know: written as an unknown node", node.name_text(), super::type_ids::describe(node.type_id, types)),
                         );
-                        "unknown".to_string()
+                        "unknown"
                     }
                 };
-                let mut s = Stmt::new("createNode").arg(Arg::Word(t));
+                let mut s = ByteSink::new(&mut w.bytes, &w.style, b"");
+                s.begin("createNode");
+                s.arg(Token::Word(t));
                 if node.shared() {
-                    s = s.switch("s");
+                    s.flag("s", &[]);
                 }
-                s = s.flag("n", [Arg::Str(node.name.to_vec())]);
+                s.flag("n", &[Token::Str(node.name)]);
                 if let Some(p) = node.parent {
-                    s = s.flag("p", [Arg::Str(p.to_vec())]);
+                    s.flag("p", &[Token::Str(p)]);
                 }
-                w.stmt(&s);
+                s.end();
                 if let Some(u) = &node.uuid {
-                    w.member(&Stmt::new("rename").flag("uid", [u.as_str()]));
+                    let mut s = ByteSink::new(&mut w.bytes, &w.style, b"\t");
+                    s.begin("rename");
+                    s.flag("uid", &[Token::Str(u.as_bytes())]);
+                    s.end();
                 }
             }
             NodeKind::Selected => {
