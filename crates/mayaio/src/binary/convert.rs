@@ -3,10 +3,10 @@
 //! `requires`, `currentUnit`, `fileInfo`, every node block (`createNode`/`select -ne`, its
 //! `rename -uid`, `addAttr` and `setAttr` lines), `parent -add` instances, script nodes,
 //! `connectAttr`, `relationship`, the footer. Statements are rendered by the library's one
-//! statement writer ([`Stmt::to_bytes`]) and values by its one setAttr renderer
-//! ([`set_attr_stmts`]); nothing is formatted and parsed again. What `.ma` cannot carry
-//! from the file, or what the reader keeps opaque, is listed in the [`ConvertReport`],
-//! never dropped silently.
+//! statement writer ([`crate::ascii::format::StmtWriter`]) and values by its one setAttr
+//! renderer ([`crate::ascii::value::set_attr_into`]); nothing is formatted and parsed again.
+//! What `.ma` cannot carry from the file, or what the reader keeps opaque, is listed in the
+//! [`ConvertReport`], never dropped silently.
 
 use crate::diagnostic::Code;
 use std::collections::BTreeMap;
