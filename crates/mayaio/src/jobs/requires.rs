@@ -215,13 +215,7 @@ fn users(
     let mut out = Vec::new();
     for n in scene.nodes() {
         let ty = n.type_name().unwrap_or("");
-        let origin = match n.origin() {
-            Origin::Created => "created",
-            Origin::Default => "default",
-            Origin::Referenced => "referenced",
-            Origin::Unloaded => "unloaded",
-            Origin::Unknown => "unknown",
-        };
+        let origin = n.origin().name();
         if n.origin() == Origin::Unknown || n.origin() == Origin::Unloaded {
             // Named by the file but created elsewhere: not this file's use.
             continue;

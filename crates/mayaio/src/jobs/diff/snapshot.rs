@@ -126,16 +126,6 @@ pub struct Snapshot {
     pub foreign: Vec<String>,
 }
 
-fn origin_name(o: Origin) -> &'static str {
-    match o {
-        Origin::Created => "created",
-        Origin::Default => "default",
-        Origin::Referenced => "referenced",
-        Origin::Unloaded => "unloaded",
-        Origin::Unknown => "unknown",
-    }
-}
-
 impl Snapshot {
     /// The snapshot of a scene.
     pub fn of(scene: &Scene) -> Snapshot {
@@ -229,7 +219,7 @@ impl Snapshot {
                 name: n.name(),
                 type_name: n.type_name().map(str::to_string),
                 uuid: n.uuid(),
-                origin: origin_name(n.origin()),
+                origin: n.origin().name(),
                 locked: n.is_locked(),
                 parents: n
                     .parents()
