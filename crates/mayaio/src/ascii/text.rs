@@ -258,7 +258,7 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
 
 /// The significant digits (trailing zeros dropped, at least one) and decimal exponent of
 /// a finite non-zero double printed as `[-]d.ddde[+-]x` or `[-]ddd.ddd`, and its sign.
-fn shortest_digits(printed: &[u8]) -> (bool, [u8; 24], usize, i32) {
+pub(crate) fn shortest_digits(printed: &[u8]) -> (bool, [u8; 24], usize, i32) {
     let (neg, printed) = match printed.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, printed),

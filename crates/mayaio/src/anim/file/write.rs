@@ -11,6 +11,7 @@ use super::{AnimFile, Entry, FileCurve, ANIM_VERSION};
 use crate::anim::key::Tangent;
 use crate::anim::types::OutputKind;
 use crate::anim::types::{InputKind, TangentType};
+use crate::ascii::text::shortest_digits;
 use crate::units::{TimeUnit, Units};
 use crate::{Error, Result};
 
@@ -41,74 +42,174 @@ pub fn write(name: &str, file: &AnimFile, options: &WriteOptions) -> Result<()> 
 
 /// A number as the file shows it: the shortest text that reads back to the same double.
 pub fn number(x: f64) -> String {
+    let mut out = String::new();
+    number_into(&mut out, x);
+    out
+}
+
+/// Appends [`number`]'s text of `x` to `out` (no allocation of its own).
+pub fn number_into(out: &mut String, x: f64) {
     if x == 0.0 {
-        return "0".to_string();
+        out.push('0');
+        return;
     }
-    let plain = format!("{x}");
-    if plain.len() > 24 {
-        format!("{x:e}")
-    } else {
-        plain
+    let start = out.len();
+    let _ = write!(out, "{x}");
+    if out.len() - start > 24 {
+        out.truncate(start);
+        let _ = write!(out, "{x:e}");
     }
 }
 
-/// The fewest digits of a fixed tangent's angle and weight that read back to exactly the
-/// vector `t` (`back` is the reader's conversion), so that a file Maya wrote with `45`
-/// is written back as `45`, not `44.99999999999999`; the full digits when nothing
+/// Appends ` angle weight` of a fixed tangent: the fewest digits of each that read back to
+/// exactly the vector `t` (`back` is the reader's conversion), so that a file Maya wrote
+/// with `45` is written back as `45`, not `44.99999999999999`; the full digits when nothing
 /// shorter does.
 ///
-/// Only roundings close enough to `x` to possibly read back to `t` are formatted and
-/// tried ([`rounding_is_far`]): trying every digit count made writing a file of random
-/// fixed tangents 6x slower (issue 10's benchmark re-run).
-fn shortest_polar(
+/// What is written equals trying every rounding of 2 to 17 significant digits in turn
+/// ([`search`], the writer before issue 10's re-run) at about the cost of one shortest
+/// formatting per number: see [`shortest_into`].
+fn polar_into(
+    out: &mut String,
     angle: f64,
     weight: f64,
     t: Tangent,
     back: &dyn Fn(f64, f64) -> Tangent,
-) -> (String, String) {
+) {
+    #[cfg(test)]
+    if shortest_polar_tests::ORACLE.get() {
+        let (a, w) = shortest_polar_tests::unfiltered(angle, weight, t, back);
+        let _ = write!(out, " {a} {w}");
+        return;
+    }
     // The filter's argument needs both components normal (no zero, subnormal or overflow).
     let filter = t.x.is_normal() && t.y.is_normal() && t.x.abs().max(t.y.abs()) < 1e300;
-    let shortest = |x: f64, ok: &dyn Fn(f64) -> bool| -> String {
-        // The significant digits of x's shortest form, once per number.
-        let mut sig = [0u8; 24];
-        let mut n = 0;
-        if filter && x.is_normal() {
-            let sci = format!("{x:e}");
-            let mantissa = sci.split('e').next().unwrap_or_default();
-            for d in mantissa.bytes().filter(u8::is_ascii_digit) {
-                if let Some(slot) = sig.get_mut(n) {
-                    *slot = d - b'0';
-                    n += 1;
-                }
-            }
-        }
-        for digits in 1..17 {
-            if n > 0 && rounding_is_far(&sig[..n], digits + 1) {
-                continue;
-            }
-            let text = format!("{x:.digits$e}");
-            if let Ok(y) = text.parse::<f64>() {
-                if ok(y) {
-                    return number(y);
-                }
-            }
-        }
-        number(x)
-    };
-    let a_text = shortest(angle, &|a| back(a, weight) == t);
-    let a = a_text.parse::<f64>().unwrap_or(angle);
-    let w_text = shortest(weight, &|w| back(a, w) == t);
-    (a_text, w_text)
+    out.push(' ');
+    let a = shortest_into(out, angle, filter, &|a| back(a, weight) == t);
+    out.push(' ');
+    shortest_into(out, weight, filter, &|w| back(a, w) == t);
 }
 
-/// Whether rounding the number whose shortest form has the significant `digits` (of
-/// `{:e}`: `-4.4999999999999986e1` gives 4, 4, 9, ...; each 0-9) to `significant` digits certainly moves it by more than 1e-14 of itself. Such a rounding
-/// cannot read back to the same fixed tangent: a tangent is `3 w (cos θ, sin θ)` scaled, a
+/// Appends the text of the first rounding of `x` to 2, 3, ... 17 significant digits that
+/// `ok` accepts (as [`number`] writes the double it reads back to), or of `x` itself when
+/// none does; returns the double written.
+///
+/// The candidates come from `x`'s shortest digits `D` (n of them), formatted once:
+/// - a rounding to `k >= n` digits reads back to `x` itself (`D` is in `x`'s rounding
+///   interval and the rounding is no farther from `x`; the interval is symmetric unless `x`
+///   is a power of two, which takes [`search`]), so only `k < n` can give another text;
+/// - for `k < n`, rounding `D` to `k` digits is rounding `x`: a `k`-digit midpoint
+///   strictly between `x` and `D` would be a decimal of at most `n` digits inside the
+///   interval and closer to `x` than `D`, and `D` is the shortest and the closest of its
+///   length. Only when `D` itself is the midpoint (its digits after `k` are a single `5`)
+///   does `x`'s exact value decide; that tie formats `x` at `k` digits.
+///
+/// [`rounding_is_far`] skips roundings that cannot read back to the tangent, and a rounding
+/// equal to the one before is not tried again.
+fn shortest_into(out: &mut String, x: f64, filter: bool, ok: &dyn Fn(f64) -> bool) -> f64 {
+    const FRACTION: u64 = (1 << 52) - 1;
+    if !x.is_finite() || x == 0.0 || (x.is_normal() && x.to_bits() & FRACTION == 0) {
+        let text = search(x, filter, ok);
+        out.push_str(&text);
+        return text.parse().unwrap_or(x);
+    }
+    let start = out.len();
+    number_into(out, x);
+    let (negative, digits, n, exp) = shortest_digits(out[start..].as_bytes());
+    let digits = &digits[..n];
+    let filter = filter && x.is_normal();
+    let mut tried = x;
+    for k in 2..n {
+        if filter && rounding_is_far(digits, k) {
+            continue;
+        }
+        let y = match rounded(digits, exp, k) {
+            Some(y) if negative => -y,
+            Some(y) => y,
+            None => {
+                let text = format!("{x:.prec$e}", prec = k - 1);
+                text.parse().unwrap_or(x)
+            }
+        };
+        if y == tried {
+            continue;
+        }
+        tried = y;
+        if ok(y) {
+            out.truncate(start);
+            number_into(out, y);
+            return y;
+        }
+    }
+    x
+}
+
+/// The positive decimal of the significant ASCII `digits` (first digit at 10^`exp`)
+/// rounded to `k < digits.len()` digits, read as a double; `None` when it is exactly
+/// halfway (the digits after `k` are a single `5`).
+fn rounded(digits: &[u8], exp: i32, k: usize) -> Option<f64> {
+    let (keep, tail) = digits.split_at(k.min(digits.len()));
+    let up = match tail {
+        [b'5'] => return None,
+        [d, ..] => *d >= b'5',
+        [] => false,
+    };
+    let m = keep
+        .iter()
+        .fold(0u64, |m, &d| m * 10 + u64::from(d.wrapping_sub(b'0')))
+        + u64::from(up);
+    Some(decimal(m, exp - (keep.len() as i32 - 1)))
+}
+
+/// `m * 10^q` correctly rounded: one exact operation when `m` and `10^|q|` are exact
+/// doubles (Clinger's fast path), else std's reader.
+fn decimal(m: u64, q: i32) -> f64 {
+    const POW10: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    ];
+    if m < 1 << 53 {
+        if let Some(&p) = POW10.get(q.unsigned_abs() as usize) {
+            let m = m as f64;
+            return if q >= 0 { m * p } else { m / p };
+        }
+    }
+    format!("{m}e{q}").parse().unwrap_or(f64::NAN)
+}
+
+/// The search [`shortest_into`] shortcuts, for what its argument leaves out (zero,
+/// non-finite numbers, powers of two): every rounding of 2 to 17 digits formatted, read
+/// and tried, except those [`rounding_is_far`] rules out.
+fn search(x: f64, filter: bool, ok: &dyn Fn(f64) -> bool) -> String {
+    // The significant digits of x's shortest form, once per number.
+    let mut sig = [0u8; 24];
+    let mut n = 0;
+    if filter && x.is_normal() {
+        (_, sig, n, _) = shortest_digits(format!("{x:e}").as_bytes());
+    }
+    for digits in 1..17 {
+        if n > 0 && rounding_is_far(&sig[..n], digits + 1) {
+            continue;
+        }
+        let text = format!("{x:.digits$e}");
+        if let Ok(y) = text.parse::<f64>() {
+            if ok(y) {
+                return number(y);
+            }
+        }
+    }
+    number(x)
+}
+
+/// Whether rounding the number whose shortest form has the significant ASCII `digits`
+/// (`-4.4999999999999986e1` gives `44999999999999986`) to `significant` digits certainly
+/// moves it by more than 1e-14 of itself. Such a rounding cannot read back to the same
+/// fixed tangent: a tangent is `3 w (cos θ, sin θ)` scaled, a
 /// relative change δ of the weight changes both components by δ, and of the angle changes
 /// one of them by at least 0.78 δ (`max(|θ cot θ|, |θ tan θ|) >= π/4`), while each computed
 /// component is within a few ulps (< 1e-15) of its exact value; with both components
-/// normal, a change above 1e-14 (6x that margin) always shows. `sci` is within half an
-/// ulp (< 1.2e-16 relative) of the number itself, which the bound subtracts.
+/// normal, a change above 1e-14 (6x that margin) always shows. The digits are within half
+/// an ulp (< 1.2e-16 relative) of the number itself, which the bound subtracts.
 fn rounding_is_far(digits: &[u8], significant: usize) -> bool {
     let Some(tail) = digits.get(significant..).filter(|t| !t.is_empty()) else {
         return false; // the rounding is the number itself
@@ -116,7 +217,7 @@ fn rounding_is_far(digits: &[u8], significant: usize) -> bool {
     // The dropped digits as a fraction of one unit in the last kept digit.
     let mut frac = 0.0;
     for &d in tail.iter().rev() {
-        frac = (frac + f64::from(d)) / 10.0;
+        frac = (frac + f64::from(d.wrapping_sub(b'0'))) / 10.0;
     }
     let units = frac.min(1.0 - frac);
     // The number is below 10 units of its first digit: relative error > units * 10^-significant.
@@ -324,11 +425,14 @@ pub(in crate::anim) fn anim_data(
         _ => v / vy,
     };
     for k in curve.keys() {
+        out.push_str(indent);
+        out.push_str("    ");
+        number_into(out, time(k.time));
+        out.push(' ');
+        number_into(out, value(k.value));
         let _ = write!(
             out,
-            "{indent}    {} {} {} {} {} {}",
-            number(time(k.time)),
-            number(value(k.value)),
+            " {} {} {} {}",
             k.in_type.name(),
             k.out_type.name(),
             u8::from(k.tangents_locked),
@@ -343,8 +447,7 @@ pub(in crate::anim) fn anim_data(
                 let back = |a: f64, w: f64| {
                     polar_tangent(a * angle_unit, w, tx, vy, curve.is_weighted(), maya2)
                 };
-                let (a, w) = shortest_polar(angle / angle_unit, weight, t, &back);
-                let _ = write!(out, " {a} {w}");
+                polar_into(out, angle / angle_unit, weight, t, &back);
             }
         }
         out.push_str(";\n");
@@ -355,12 +458,18 @@ pub(in crate::anim) fn anim_data(
 #[cfg(test)]
 mod shortest_polar_tests {
     use super::super::read::{angle_and_weight, polar_tangent};
-    use super::{number, rounding_is_far, shortest_polar};
+    use super::{number, polar_into, rounded, rounding_is_far};
     use crate::anim::key::Tangent;
+
+    thread_local! {
+        /// Makes [`polar_into`] write [`unfiltered`]'s digits: the writer as it was, for
+        /// whole-file comparisons.
+        pub(super) static ORACLE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
 
     /// The search without the filter: every digit count tried (the writer before the
     /// filter), the oracle the filtered search must equal.
-    fn unfiltered(
+    pub(super) fn unfiltered(
         angle: f64,
         weight: f64,
         t: Tangent,
@@ -385,7 +494,7 @@ mod shortest_polar_tests {
 
     #[test]
     fn far_roundings_are_told_from_near_ones() {
-        let d = |s: &str| s.bytes().map(|b| b - b'0').collect::<Vec<u8>>();
+        let d = |s: &str| s.as_bytes().to_vec();
         assert!(!rounding_is_far(&d("45"), 2)); // the number itself
         assert!(!rounding_is_far(&d("44999999999999986"), 2)); // 45 is 3e-16 away
         assert!(rounding_is_far(&d("44123456789012345"), 2));
@@ -417,6 +526,16 @@ mod shortest_polar_tests {
                 cases.push(Tangent::new(3.0 * w * r.cos(), 3.0 * w * r.sin()));
             }
         }
+        // Powers of two as weights and angles (their rounding interval is lopsided).
+        for (x, y) in [
+            (3.0, 0.0),
+            (1.5, 0.0),
+            (0.0, 6.0),
+            (-0.75, 0.0),
+            (0.0, -3.0),
+        ] {
+            cases.push(Tangent::new(x, y));
+        }
         cases.push(Tangent::new(0.0, 1.0));
         cases.push(Tangent::new(1e-310, 2.0));
         let mut checked = 0;
@@ -430,15 +549,184 @@ mod shortest_polar_tests {
                 let back = |a: f64, w: f64| polar_tangent(a * unit, w, tx, vy, weighted, maya2);
                 // The stored tangent, and the one the angle and weight read back to.
                 for t in [t, back(angle / unit, weight)] {
-                    assert_eq!(
-                        shortest_polar(angle / unit, weight, t, &back),
-                        unfiltered(angle / unit, weight, t, &back),
-                        "{t:?}"
-                    );
+                    let mut written = String::new();
+                    polar_into(&mut written, angle / unit, weight, t, &back);
+                    let (a, w) = unfiltered(angle / unit, weight, t, &back);
+                    assert_eq!(written, format!(" {a} {w}"), "{t:?}");
                     checked += 1;
                 }
             }
         }
         assert!(checked > 18000);
+    }
+
+    /// Rounding the shortest digits equals std's exact rounding of the double (the
+    /// candidates of the fixed-tangent writer), except on the reported exact ties.
+    #[test]
+    fn rounding_the_shortest_digits_is_rounding_the_double() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut checked = 0;
+        for i in 0..40_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            // Random bit patterns, and numbers of few digits nudged by an ulp or two.
+            let x = if i % 2 == 0 {
+                f64::from_bits(seed)
+            } else {
+                let short = (seed % 100_000) as f64 / 10f64.powi((seed >> 40) as i32 % 9);
+                f64::from_bits(short.to_bits().wrapping_add(seed >> 62))
+            };
+            if !x.is_finite() || x == 0.0 {
+                continue;
+            }
+            let shortest = format!("{x:e}");
+            let (_, digits, n, exp) = crate::ascii::text::shortest_digits(shortest.as_bytes());
+            for k in 2..n {
+                let exact = format!("{:.prec$e}", x.abs(), prec = k - 1);
+                match rounded(&digits[..n], exp, k) {
+                    Some(y) => assert_eq!(y, exact.parse::<f64>().unwrap(), "{x:e} to {k}"),
+                    None => assert_eq!(digits[k], b'5', "{x:e} to {k}"),
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 100_000, "{checked}");
+    }
+
+    #[test]
+    fn numbers_are_displayed_shortest() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            1e-7,
+            123456.789,
+            1e24,
+            1.5e300,
+            -5e-324,
+            f64::NAN,
+        ] {
+            let expected = if x == 0.0 {
+                "0".to_string()
+            } else if format!("{x}").len() > 24 {
+                format!("{x:e}")
+            } else {
+                format!("{x}")
+            };
+            assert_eq!(number(x), expected);
+        }
+    }
+
+    /// Both writers' bytes of `file` as .anim and as ATOM: (ours, the oracle's).
+    fn both_ways(file: &crate::anim::file::AnimFile) -> [(Vec<u8>, Vec<u8>); 2] {
+        let options = super::WriteOptions::default();
+        let atom = crate::anim::atom::AtomFile::from_anim_file(file).0;
+        let write = || {
+            (
+                super::to_bytes(file, &options).unwrap(),
+                crate::anim::atom::write::to_bytes(&atom, &options).unwrap(),
+            )
+        };
+        let ours = write();
+        ORACLE.set(true);
+        let oracle = write();
+        ORACLE.set(false);
+        [(ours.0, oracle.0), (ours.1, oracle.1)]
+    }
+
+    /// Whole files written with the shortcut equal the writer that tried every digit count:
+    /// the in-repo .anim/.atom files, the benchmark's curves, and the animation of every
+    /// corpus scene (`corpus/ma`, `corpus/ma-anim`) exported as .anim and ATOM.
+    #[test]
+    fn files_are_written_byte_for_byte_as_by_the_full_search() {
+        use crate::anim::file::read::{read_bytes, ReadOptions};
+        let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/anim_data");
+        let mut files = Vec::new();
+        for name in ["joint_chain.anim", "every_keyword.anim", "exporter.anim"] {
+            let bytes = std::fs::read(data.join(name)).unwrap();
+            let lenient = ReadOptions::lenient();
+            files.push((name.to_string(), read_bytes(&bytes, &lenient).unwrap().0));
+        }
+        let atom = std::fs::read(data.join("jump.atom")).unwrap();
+        let atom = crate::anim::atom::read::read_bytes(&atom, &ReadOptions::default()).unwrap();
+        files.push(("jump.atom".to_string(), atom.0.to_anim_file().0));
+        // Random fixed tangents on weighted and non-weighted curves.
+        let mut seed = 0x853c_49e6_748f_ea9bu64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let mut entries = Vec::new();
+        for weighted in [false, true] {
+            let keys = (0..400)
+                .map(|k| {
+                    let (a, b) = (Tangent::new(next(), next()), Tangent::new(next(), next()));
+                    crate::anim::Key::fixed(f64::from(k) / 24.0, next(), a, b)
+                })
+                .collect();
+            let settings = crate::anim::CurveSettings {
+                weighted,
+                ..crate::anim::CurveSettings::default()
+            };
+            let curve = crate::anim::Curve::new(keys, settings).unwrap();
+            let curve = crate::anim::file::FileCurve::new(curve);
+            entries.push(crate::anim::file::Entry::new(
+                "n",
+                "translate.translateX",
+                curve,
+            ));
+        }
+        let header = crate::anim::file::Header::default();
+        files.push((
+            "random".to_string(),
+            crate::anim::file::AnimFile { header, entries },
+        ));
+        let shared = std::env::var_os("MAYAIO_SHARED").map(std::path::PathBuf::from);
+        match shared.filter(|s| s.join("corpus").is_dir()) {
+            Some(shared) => {
+                let mut scenes = 0;
+                for dir in ["corpus/ma", "corpus/ma-anim"] {
+                    let walk = walkdir::WalkDir::new(shared.join(dir)).sort_by_file_name();
+                    for entry in walk.into_iter().filter_map(|e| e.ok()) {
+                        let path = entry.path();
+                        let bytes = std::fs::read(path).unwrap_or_default();
+                        if !path.to_string_lossy().ends_with(".ma")
+                            || memchr::memmem::find(&bytes, b"createNode animCurve").is_none()
+                        {
+                            continue;
+                        }
+                        let Ok(scene) = crate::scene::Scene::read(&path.to_string_lossy()) else {
+                            continue;
+                        };
+                        let options = crate::anim::scene::ExportOptions {
+                            include_unconnected: true,
+                            ..Default::default()
+                        };
+                        if let Ok(file) = crate::anim::scene::to_anim_file(&scene, &options) {
+                            files.push((path.display().to_string(), file));
+                            scenes += 1;
+                        }
+                    }
+                }
+                assert!(scenes >= 10, "{scenes} animated corpus scenes");
+            }
+            None if std::env::var("MAYAIO_REQUIRE_SHARED").as_deref() == Ok("1") => {
+                panic!("MAYAIO_SHARED/corpus is required (MAYAIO_REQUIRE_SHARED=1)")
+            }
+            None => eprintln!("skipped: the corpus scenes (set MAYAIO_SHARED)"),
+        }
+        let mut fixed = 0;
+        for (name, file) in &files {
+            for (ours, oracle) in both_ways(file) {
+                assert!(ours == oracle, "{name}");
+            }
+            fixed += memchr::memmem::find_iter(&both_ways(file)[0].0, b" fixed").count();
+        }
+        eprintln!("{} files, {fixed} fixed tangents: the same bytes", files.len());
+        assert!(fixed > 1000, "{fixed} fixed tangents compared");
     }
 }
