@@ -4,6 +4,7 @@
 //! digits that read back to the same double, so read → write → read is exact up to the
 //! unit conversions.
 
+use std::cmp::Ordering;
 use std::fmt::Write as _;
 
 use super::read::{angle_and_weight, polar_tangent};
@@ -116,21 +117,15 @@ fn shortest_into(out: &mut String, x: f64, filter: bool, ok: &dyn Fn(f64) -> boo
     let start = out.len();
     number_into(out, x);
     let (negative, digits, n, exp) = shortest_digits(out[start..].as_bytes());
-    let digits = &digits[..n];
+    let m = digit_value(&digits[..n]);
     let filter = filter && x.is_normal();
     let mut tried = x;
     for k in 2..n {
-        if filter && rounding_is_far(digits, k) {
+        if filter && units_are_far(m, n, k) {
             continue;
         }
-        let y = match rounded(digits, exp, k) {
-            Some(y) if negative => -y,
-            Some(y) => y,
-            None => {
-                let text = format!("{x:.prec$e}", prec = k - 1);
-                text.parse().unwrap_or(x)
-            }
-        };
+        let y = rounded(x, m, n, exp, k);
+        let y = if negative { -y } else { y };
         if y == tried {
             continue;
         }
@@ -144,21 +139,89 @@ fn shortest_into(out: &mut String, x: f64, filter: bool, ok: &dyn Fn(f64) -> boo
     x
 }
 
-/// The positive decimal of the significant ASCII `digits` (first digit at 10^`exp`)
-/// rounded to `k < digits.len()` digits, read as a double; `None` when it is exactly
-/// halfway (the digits after `k` are a single `5`).
-fn rounded(digits: &[u8], exp: i32, k: usize) -> Option<f64> {
-    let (keep, tail) = digits.split_at(k.min(digits.len()));
-    let up = match tail {
-        [b'5'] => return None,
-        [d, ..] => *d >= b'5',
-        [] => false,
-    };
-    let m = keep
+/// `10^i` for the digit counts of a double's shortest form.
+const POW10_U64: [u64; 20] = {
+    let mut p = [1u64; 20];
+    let mut i = 1;
+    while i < 20 {
+        p[i] = p[i - 1] * 10;
+        i += 1;
+    }
+    p
+};
+
+/// The integer of at most 19 ASCII digits.
+fn digit_value(digits: &[u8]) -> u64 {
+    digits
         .iter()
         .fold(0u64, |m, &d| m * 10 + u64::from(d.wrapping_sub(b'0')))
-        + u64::from(up);
-    Some(decimal(m, exp - (keep.len() as i32 - 1)))
+}
+
+/// `|x|` (whose shortest form has the `n` significant digits `m`, the first at 10^`exp`)
+/// rounded to `k < n` digits as std's `{:.(k-1)e}` rounds it, read back: from the digits,
+/// and on the midpoint (the digits after `k` are a single `5`) from the side of the
+/// midpoint `|x|` is on, compared exactly; std formats the rare cases the comparison
+/// cannot settle (`|x|` equal to the midpoint, exponents out of its range).
+fn rounded(x: f64, m: u64, n: usize, exp: i32, k: usize) -> f64 {
+    let Some(&drop) = POW10_U64.get(n.saturating_sub(k)) else {
+        return f64::NAN;
+    };
+    let (keep, rest) = (m / drop, m % drop);
+    let up = match rest.cmp(&(drop / 2)) {
+        Ordering::Greater => true,
+        Ordering::Less => false,
+        Ordering::Equal => match compare_exact(x.abs(), m, exp - (n as i32 - 1)) {
+            Some(Ordering::Greater) => true,
+            Some(Ordering::Less) => false,
+            _ => {
+                let text = format!("{:.prec$e}", x.abs(), prec = k.saturating_sub(1));
+                return text.parse().unwrap_or(f64::NAN);
+            }
+        },
+    };
+    decimal(keep + u64::from(up), exp - (k as i32 - 1))
+}
+
+/// The order of the positive finite `x` and `m * 10^q`, exactly, when the integers it
+/// takes fit in 128 bits (`|q| <= 27`); `None` otherwise.
+fn compare_exact(x: f64, m: u64, q: i32) -> Option<Ordering> {
+    let bits = x.to_bits();
+    let exp_bits = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = u128::from(bits & ((1 << 52) - 1));
+    // x = mant * 2^e.
+    let (mant, e) = if exp_bits == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | 1 << 52, exp_bits - 1075)
+    };
+    let five = 5u128
+        .checked_pow(q.unsigned_abs())
+        .filter(|_| q.abs() <= 27)?;
+    let m = u128::from(m);
+    // m 10^q = m 5^q 2^q: compare mant 2^(e - q) with m 5^q, or (q < 0) mant 5^-q 2^(e - q)
+    // with m.
+    let (a, b) = if q >= 0 {
+        (mant, m * five)
+    } else {
+        (mant * five, m)
+    };
+    Some(compare_shifted(a, b, e - q))
+}
+
+/// The order of `a * 2^s` and `b` (both below 2^127).
+fn compare_shifted(a: u128, b: u128, s: i32) -> Ordering {
+    let shift = s.unsigned_abs();
+    if s >= 0 {
+        if shift > a.leading_zeros() {
+            return if a == 0 { 0.cmp(&b) } else { Ordering::Greater };
+        }
+        (a << shift).cmp(&b)
+    } else {
+        if shift > b.leading_zeros() {
+            return if b == 0 { a.cmp(&0) } else { Ordering::Less };
+        }
+        a.cmp(&(b << shift))
+    }
 }
 
 /// `m * 10^q` correctly rounded: one exact operation when `m` and `10^|q|` are exact
@@ -174,7 +237,16 @@ fn decimal(m: u64, q: i32) -> f64 {
             return if q >= 0 { m * p } else { m / p };
         }
     }
-    format!("{m}e{q}").parse().unwrap_or(f64::NAN)
+    let mut buf = [0u8; 32];
+    let len = {
+        let mut rest = &mut buf[..];
+        let _ = std::io::Write::write_fmt(&mut rest, format_args!("{m}e{q}"));
+        32 - rest.len()
+    };
+    std::str::from_utf8(&buf[..len])
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(f64::NAN)
 }
 
 /// The search [`shortest_into`] shortcuts, for what its argument leaves out (zero,
@@ -211,17 +283,19 @@ fn search(x: f64, filter: bool, ok: &dyn Fn(f64) -> bool) -> String {
 /// normal, a change above 1e-14 (6x that margin) always shows. The digits are within half
 /// an ulp (< 1.2e-16 relative) of the number itself, which the bound subtracts.
 fn rounding_is_far(digits: &[u8], significant: usize) -> bool {
-    let Some(tail) = digits.get(significant..).filter(|t| !t.is_empty()) else {
+    digits.len() <= POW10_U64.len() && units_are_far(digit_value(digits), digits.len(), significant)
+}
+
+/// [`rounding_is_far`] of the `n` digits `m` to `k` significant digits.
+fn units_are_far(m: u64, n: usize, k: usize) -> bool {
+    let Some(&drop) = POW10_U64.get(n.saturating_sub(k)).filter(|_| k < n) else {
         return false; // the rounding is the number itself
     };
-    // The dropped digits as a fraction of one unit in the last kept digit.
-    let mut frac = 0.0;
-    for &d in tail.iter().rev() {
-        frac = (frac + f64::from(d.wrapping_sub(b'0'))) / 10.0;
-    }
-    let units = frac.min(1.0 - frac);
-    // The number is below 10 units of its first digit: relative error > units * 10^-significant.
-    let exponent = i32::try_from(significant).unwrap_or(i32::MAX);
+    // The distance to the nearer rounding, in units of the last of the n digits; the
+    // number is below 10 units of its first digit: relative error > units * 10^-n.
+    let rest = m % drop;
+    let units = rest.min(drop - rest) as f64;
+    let exponent = i32::try_from(n).unwrap_or(i32::MAX);
     units * 10f64.powi(-exponent) - 2.5e-16 > 1e-14
 }
 
@@ -430,16 +504,15 @@ pub(in crate::anim) fn anim_data(
         number_into(out, time(k.time));
         out.push(' ');
         number_into(out, value(k.value));
-        let _ = write!(
-            out,
-            " {} {} {} {}",
-            k.in_type.name(),
-            k.out_type.name(),
-            u8::from(k.tangents_locked),
-            u8::from(k.weights_locked),
-        );
+        let flag = |on: bool| if on { " 1" } else { " 0" };
+        out.push(' ');
+        out.push_str(k.in_type.name());
+        out.push(' ');
+        out.push_str(k.out_type.name());
+        out.push_str(flag(k.tangents_locked));
+        out.push_str(flag(k.weights_locked));
         if !v10 {
-            let _ = write!(out, " {}", u8::from(k.breakdown));
+            out.push_str(flag(k.breakdown));
         }
         for (kind, t) in [(k.in_type, k.in_tangent), (k.out_type, k.out_tangent)] {
             if kind == TangentType::Fixed {
@@ -561,11 +634,11 @@ mod shortest_polar_tests {
     }
 
     /// Rounding the shortest digits equals std's exact rounding of the double (the
-    /// candidates of the fixed-tangent writer), except on the reported exact ties.
+    /// candidates of the fixed-tangent writer), midpoints included.
     #[test]
     fn rounding_the_shortest_digits_is_rounding_the_double() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut checked = 0;
+        let (mut checked, mut ties) = (0, 0);
         for i in 0..40_000 {
             seed ^= seed << 13;
             seed ^= seed >> 7;
@@ -582,16 +655,19 @@ mod shortest_polar_tests {
             }
             let shortest = format!("{x:e}");
             let (_, digits, n, exp) = crate::ascii::text::shortest_digits(shortest.as_bytes());
+            let m = super::digit_value(&digits[..n]);
             for k in 2..n {
                 let exact = format!("{:.prec$e}", x.abs(), prec = k - 1);
-                match rounded(&digits[..n], exp, k) {
-                    Some(y) => assert_eq!(y, exact.parse::<f64>().unwrap(), "{x:e} to {k}"),
-                    None => assert_eq!(digits[k], b'5', "{x:e} to {k}"),
-                }
+                let y = rounded(x, m, n, exp, k);
+                assert_eq!(y, exact.parse::<f64>().unwrap(), "{x:e} to {k}");
+                ties += usize::from(digits[k] == b'5' && k + 1 == n);
                 checked += 1;
             }
         }
-        assert!(checked > 100_000, "{checked}");
+        assert!(
+            checked > 100_000 && ties > 1000,
+            "{checked} roundings, {ties} ties"
+        );
     }
 
     #[test]
@@ -726,7 +802,10 @@ mod shortest_polar_tests {
             }
             fixed += memchr::memmem::find_iter(&both_ways(file)[0].0, b" fixed").count();
         }
-        eprintln!("{} files, {fixed} fixed tangents: the same bytes", files.len());
+        eprintln!(
+            "{} files, {fixed} fixed tangents: the same bytes",
+            files.len()
+        );
         assert!(fixed > 1000, "{fixed} fixed tangents compared");
     }
 }
