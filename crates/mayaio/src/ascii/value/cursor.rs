@@ -230,8 +230,20 @@ impl<'a> Cursor<'a> {
         self
     }
 
+    /// Past the string opening at `open` ([`scan::string_end_in`]), with the single-byte
+    /// code page's quote-to-quote scan inlined here: value decoding ends a string per
+    /// string value, and the double-byte walk made the shared function too large to inline.
+    #[inline(always)]
+    fn string_end(&self, open: usize) -> Result<usize, (scan::Problem, usize)> {
+        if self.cp.is_double_byte() {
+            scan::string_end_in(self.text, open, self.cp)
+        } else {
+            scan::string_end(self.text, open)
+        }
+    }
+
     /// Skips whitespace and comments.
-    #[inline]
+    #[inline(always)]
     pub fn skip_space(&mut self) {
         let t = self.text;
         loop {
@@ -258,7 +270,7 @@ impl<'a> Cursor<'a> {
     }
 
     /// The kind of the next token (after skipping space).
-    #[inline]
+    #[inline(always)]
     pub fn peek(&mut self) -> Next {
         self.skip_space();
         match self.text.get(self.pos) {
@@ -285,7 +297,7 @@ impl<'a> Cursor<'a> {
     }
 
     /// The bareword at the cursor (call after [`Cursor::peek`] said `Bare`), without moving.
-    #[inline]
+    #[inline(always)]
     fn bare_span(&self) -> (usize, usize) {
         let t = self.text;
         let start = self.pos;
@@ -311,7 +323,7 @@ impl<'a> Cursor<'a> {
     }
 
     /// Takes the next bareword (number, word or flag).
-    #[inline]
+    #[inline(always)]
     pub fn bareword(&mut self) -> Option<(usize, &'a [u8])> {
         if self.peek() != Next::Bare {
             return None;
@@ -331,9 +343,7 @@ impl<'a> Cursor<'a> {
                 crate::error::describe_bytes(&self.text[s..e])
             }
             Next::String => {
-                let end = scan::string_end_in(self.text, self.pos, self.cp)
-                    .unwrap_or(self.end)
-                    .min(self.end);
+                let end = self.string_end(self.pos).unwrap_or(self.end).min(self.end);
                 let s = &self.text[self.pos..end];
                 crate::error::describe_bytes(&s[..s.len().min(40)])
             }
@@ -427,7 +437,7 @@ impl<'a> Cursor<'a> {
         match self.peek() {
             Next::String => {
                 let start = self.pos;
-                let end = match scan::string_end_in(self.text, start, self.cp) {
+                let end = match self.string_end(start) {
                     Ok(e) if e <= self.end => e,
                     _ => {
                         return err(
@@ -450,7 +460,7 @@ impl<'a> Cursor<'a> {
                     match self.peek() {
                         Next::String if expect_string => {
                             let s = self.pos;
-                            let e = match scan::string_end_in(self.text, s, self.cp) {
+                            let e = match self.string_end(s) {
                                 Ok(e) if e <= self.end => e,
                                 _ => {
                                     return err(
@@ -511,7 +521,7 @@ impl<'a> Cursor<'a> {
         let mut depth = 0usize;
         while self.pos < self.end {
             match self.text[self.pos] {
-                b'"' => match scan::string_end_in(self.text, self.pos, self.cp) {
+                b'"' => match self.string_end(self.pos) {
                     Ok(e) if e <= self.end => {
                         self.pos = e;
                         continue;
