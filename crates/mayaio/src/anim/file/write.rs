@@ -116,7 +116,7 @@ fn shortest_into(out: &mut String, x: f64, filter: bool, ok: &dyn Fn(f64) -> boo
     }
     let start = out.len();
     number_into(out, x);
-    let (negative, digits, n, exp) = shortest_digits(out[start..].as_bytes());
+    let (negative, digits, n, exp) = shortest_digits(&out.as_bytes()[start..]);
     let m = digit_value(&digits[..n]);
     let filter = filter && x.is_normal();
     let mut tried = x;
@@ -656,11 +656,12 @@ mod shortest_polar_tests {
             let shortest = format!("{x:e}");
             let (_, digits, n, exp) = crate::ascii::text::shortest_digits(shortest.as_bytes());
             let m = super::digit_value(&digits[..n]);
+            // The midpoint case: the last digit a 5, rounded to one digit less.
+            ties += usize::from(n > 2 && digits[n - 1] == b'5');
             for k in 2..n {
                 let exact = format!("{:.prec$e}", x.abs(), prec = k - 1);
                 let y = rounded(x, m, n, exp, k);
                 assert_eq!(y, exact.parse::<f64>().unwrap(), "{x:e} to {k}");
-                ties += usize::from(digits[k] == b'5' && k + 1 == n);
                 checked += 1;
             }
         }
