@@ -4,6 +4,7 @@ repathed there and back."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import subprocess
 from pathlib import Path
@@ -153,6 +154,22 @@ def test_repath_report_write_log_and_back(tmp_path: Path) -> None:
     assert '"sourceimages/wood.png"' in text  # relative: no rule applies
     lines = [json.loads(x) for x in log.read_text().splitlines()]
     assert len(lines) == 5 and all(len(x["sha256_after"]) == 64 for x in lines)
+    # Without a log or JSON no hash is computed; the bytes are the same. With JSON the
+    # hashes are those of the input and of the bytes written (hashed as they are written).
+    plain, shown = tmp_path / "plain.ma", tmp_path / "shown.ma"
+    assert run_mayaio("repath", scene, "--rules", rules, "-o", plain).returncode == 0
+    p = run_mayaio("repath", scene, "--rules", rules, "-o", shown, "--json")
+    assert p.returncode == 0, p.stderr
+    (report,) = json.loads(p.stdout)
+    assert plain.read_bytes() == shown.read_bytes() == out.read_bytes()
+    assert report["sha256_before"] == hashlib.sha256(before).hexdigest()
+    assert report["sha256_after"] == hashlib.sha256(out.read_bytes()).hexdigest()
+    assert lines[0]["sha256_after"] == report["sha256_after"]
+    (dry,) = json.loads(run_mayaio("repath", scene, "--rules", rules, "--json").stdout)
+    assert (dry["sha256_before"], dry["sha256_after"]) == (
+        report["sha256_before"],
+        report["sha256_after"],
+    )
     back = mayaio.repath(out, [f"Z:\\proj={tmp_path}"])
     assert back.data == before
     assert len(back.changes) == 5

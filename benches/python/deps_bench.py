@@ -6,6 +6,12 @@ statements and decode only the values they need, no scene load). Each command is
 ``RUNS`` times in turn (interleaved, so load changes hit all alike); the median wall time
 is reported with the machine and the load average.
 
+The write forms: ``-o OUT`` replaces the previous run's output (as a farm job rewriting its
+output does; replacing frees the old file's blocks inside the rename), ``-o NEW`` writes a
+name that does not exist (removed before each run, untimed), ``--in-place`` rewrites a copy
+of the scene (put back before each run, untimed), ``-o OUT --json`` also shows the two
+sha256 (hashed while the scene is scanned and while it is written).
+
 Run: ``python benches/python/deps_bench.py [SCENE] [--mayaio PATH]`` (default scene
 ``/work/bench-data/big50.ma``, default binary ``mayaio`` on PATH; use a release build).
 """
@@ -20,11 +26,16 @@ import statistics
 import subprocess
 import tempfile
 import time
+from collections.abc import Callable
 
 RUNS = 7
 
 
-def run(cmd: list[str], ok: tuple[int, ...] = (0, 1)) -> float:
+def run(
+    cmd: list[str], ok: tuple[int, ...] = (0, 1), before: Callable[[], None] | None = None
+) -> float:
+    if before is not None:
+        before()
     start = time.perf_counter()
     p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     took = time.perf_counter() - start
@@ -39,31 +50,46 @@ def main() -> None:
     ap.add_argument("--mayaio", default=shutil.which("mayaio") or "mayaio")
     a = ap.parse_args()
     exe = a.mayaio
-    out = os.path.join(tempfile.mkdtemp(prefix="mayaio-deps-bench-"), "out.ma")
+    tmp = tempfile.mkdtemp(prefix="mayaio-deps-bench-")
+    out = os.path.join(tmp, "out.ma")
+    new = os.path.join(tmp, "new.ma")
+    copy = os.path.join(tmp, "copy.ma")
     rule = "--map=C:/Users=/mnt/users"
+
+    def remove_new() -> None:
+        if os.path.exists(new):
+            os.remove(new)
+
+    def restore_copy() -> None:
+        shutil.copyfile(a.scene, copy)
+
     cases = {
-        "stats": [exe, "stats", a.scene],
-        "deps": [exe, "deps", a.scene],
-        "deps --json": [exe, "deps", "--json", a.scene],
-        "repath (report)": [exe, "repath", a.scene, rule],
-        "repath -o OUT": [exe, "repath", a.scene, rule, "-o", out],
+        "stats": ([exe, "stats", a.scene], None),
+        "deps": ([exe, "deps", a.scene], None),
+        "deps --json": ([exe, "deps", "--json", a.scene], None),
+        "repath (report)": ([exe, "repath", a.scene, rule], None),
+        "repath -o OUT": ([exe, "repath", a.scene, rule, "-o", out], None),
+        "repath -o NEW": ([exe, "repath", a.scene, rule, "-o", new], remove_new),
+        "repath --in-place": ([exe, "repath", copy, rule, "--in-place"], restore_copy),
+        "repath -o OUT --json": ([exe, "repath", a.scene, rule, "-o", out, "--json"], None),
     }
     times: dict[str, list[float]] = {k: [] for k in cases}
-    for cmd in cases.values():  # warm the page cache
-        run(cmd)
+    load_before = os.getloadavg()
+    for cmd, before in cases.values():  # warm the page cache
+        run(cmd, before=before)
     for _ in range(RUNS):
-        for name, cmd in cases.items():
-            times[name].append(run(cmd))
+        for name, (cmd, before) in cases.items():
+            times[name].append(run(cmd, before=before))
     size = os.path.getsize(a.scene) / 1e6
     print(f"scene: {a.scene} ({size:.1f} MB); binary: {exe}")
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}")
-    print(f"load average before/after: {os.getloadavg()}")
+    print(f"load average before: {load_before}, after: {os.getloadavg()}")
     base = statistics.median(times["stats"])
-    print(f"{'command':<18}{'median s':>10}{'min s':>8}{'x stats':>9}")
+    print(f"{'command':<22}{'median s':>10}{'min s':>8}{'x stats':>9}")
     for name, t in times.items():
         m = statistics.median(t)
-        print(f"{name:<18}{m:>10.3f}{min(t):>8.3f}{m / base:>9.2f}")
-    os.remove(out)
+        print(f"{name:<22}{m:>10.3f}{min(t):>8.3f}{m / base:>9.2f}")
+    shutil.rmtree(tmp)
 
 
 if __name__ == "__main__":

@@ -62,6 +62,9 @@ pub fn repath(ctx: &Ctx, args: RepathArgs) -> CmdResult {
     for r in &args.registry {
         registry.add_file(r)?;
     }
+    // The hashes cost a good part of a large scene's time; only the JSON and the log show
+    // them.
+    let hashes = args.report.json || args.log.is_some();
     let mut reports: Vec<RepathReport> = Vec::new();
     let mut log_lines = Vec::new();
     for f in &args.files {
@@ -69,16 +72,20 @@ pub fn repath(ctx: &Ctx, args: RepathArgs) -> CmdResult {
             mayaio::io::ensure_in_place(f, o, false)?;
         }
         let data = ctx.opener.read(f)?;
-        let (bytes, report) = repath::repath_bytes(data, f, &rules, &registry)?;
+        let (scene, mut report) = repath::repath_scene(data, f, &rules, &registry, hashes)?;
         let target = if args.write.in_place {
             Some(f.clone())
         } else {
             args.write.output.clone()
         };
-        if let Some(t) = &target {
-            if !(args.write.in_place && report.changes.is_empty()) {
-                common::write_output(ctx, t, &bytes)?;
+        match &target {
+            Some(t) if !(args.write.in_place && report.changes.is_empty()) => {
+                // Streamed to the output; hashed while the disk is flushed.
+                scene.commit(ctx.opener.create(t)?, &mut report)?;
             }
+            _ => scene
+                .finish(None, &mut report)
+                .map_err(|e| mayaio::Error::io(f.as_str(), e))?,
         }
         let shown = target.clone().unwrap_or_default();
         for l in report.log_lines(&shown) {

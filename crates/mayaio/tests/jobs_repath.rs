@@ -6,7 +6,7 @@ mod common;
 
 use mayaio::ascii::Document;
 use mayaio::jobs::deps::Registry;
-use mayaio::jobs::repath::{repath_bytes, sha256_hex};
+use mayaio::jobs::repath::{repath_bytes, repath_scene, sha256_hex, RepathReport};
 use mayaio::scene::resolve::PathRules;
 
 const MARK: &str = "/mayaio-repath-test/";
@@ -36,6 +36,39 @@ fn regex_escape(s: &str) -> String {
         .collect()
 }
 
+/// The streamed forms give `repath_bytes`' bytes and hashes: without hashes (what
+/// `repath -o` does when no JSON or log shows them: both stay empty) and with the output
+/// hashed as it is written (here to nowhere, as the report-only JSON does).
+fn streamed_agrees(bytes: &[u8], name: &str, rules: &PathRules, out: &[u8], r: &RepathReport) {
+    let registry = Registry::builtin();
+    let (scene, mut plain) =
+        repath_scene(bytes.to_vec().into(), name, rules, &registry, false).unwrap();
+    let mut written = Vec::new();
+    scene.finish(Some(&mut written), &mut plain).unwrap();
+    assert!(written == out, "{name}: the streamed bytes differ");
+    assert_eq!(plain.changes, r.changes, "{name}");
+    assert!(plain.sha256_before.is_empty() && plain.sha256_after.is_empty());
+    let (scene, mut hashed) =
+        repath_scene(bytes.to_vec().into(), name, rules, &registry, true).unwrap();
+    scene.finish(None, &mut hashed).unwrap();
+    assert_eq!(hashed.sha256_before, r.sha256_before, "{name}");
+    assert_eq!(hashed.sha256_after, r.sha256_after, "{name}");
+    // Committed to a file, the output hashed on a second thread meanwhile.
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("out.ma");
+    let target = target.to_str().unwrap();
+    let (scene, mut committed) =
+        repath_scene(bytes.to_vec().into(), name, rules, &registry, true).unwrap();
+    scene
+        .commit(mayaio::io::create(target).unwrap(), &mut committed)
+        .unwrap();
+    assert!(
+        std::fs::read(target).unwrap() == out,
+        "{name}: the committed bytes differ"
+    );
+    assert_eq!(committed.sha256_after, r.sha256_after, "{name}");
+}
+
 #[test]
 fn corpus_there_and_back_gives_the_original_bytes() {
     let Some(shared) = common::shared() else {
@@ -59,8 +92,12 @@ fn corpus_there_and_back_gives_the_original_bytes() {
             assert_eq!(r.sha256_after, sha256_hex(&out));
             if r.changes.is_empty() {
                 assert_eq!(out, bytes, "{name}: nothing to change, bytes changed");
+                if files % 20 == 0 {
+                    streamed_agrees(&bytes, &name, &there(), &out, &r);
+                }
                 continue;
             }
+            streamed_agrees(&bytes, &name, &there(), &out, &r);
             changed_files += 1;
             changes += r.changes.len();
             // Statement by statement: only statements holding a path changed, and only by
@@ -117,6 +154,9 @@ fn mb_string_edits_there_and_back() {
                 "{name}: {:?}",
                 r.warnings
             );
+            assert_eq!(r.sha256_before, sha256_hex(&bytes));
+            assert_eq!(r.sha256_after, sha256_hex(&out));
+            streamed_agrees(&bytes, &name, &there(), &out, &r);
             if r.changes.is_empty() {
                 assert!(out == bytes);
                 continue;

@@ -14,6 +14,23 @@
 //!   or since the output was opened, is not replaced: the write fails and says so, so that
 //!   two jobs on shared storage cannot silently undo each other's work;
 //! - temporary files are named, registered and removed as [`super::temp`] describes.
+//!
+//! Durability costs two flushes, the minimum for an atomic replace that survives a crash:
+//! the temporary file's data and metadata (`File::sync_all`) before the rename, so that the
+//! name can never point at a file whose bytes are not on disk, and, on Unix, the directory
+//! after it, so that the rename itself is on disk when `commit` returns. Where the system
+//! allows less or more:
+//! - Linux: `fsync` of the file (`fdatasync` would skip only its timestamps: no faster for
+//!   a new file, measured at stop 24) and of the directory.
+//! - macOS: Rust's `sync_all` is `fcntl(F_FULLFSYNC)` (plain `fsync` there does not wait
+//!   for the drive's cache), for the file and for the directory.
+//! - Windows: `sync_all` is `FlushFileBuffers`; a directory cannot be opened as a file
+//!   through `std`, so its flush is skipped: the rename (`MoveFileExW`) is as durable as
+//!   NTFS's metadata journal makes it.
+//!
+//! Replacing a large file also frees the old one's blocks inside the rename (on a
+//! filesystem mounted with online `discard`, ~40 ms for 52 MB on the project's VM): the
+//! price of replacing it, not of the write.
 
 use std::io::{self, BufWriter, Cursor, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};

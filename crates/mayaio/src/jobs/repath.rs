@@ -14,6 +14,7 @@
 //!   header's `INCL` chunks that name a repathed reference.
 
 use std::collections::BTreeMap;
+use std::io::Write;
 use std::ops::Range;
 
 use sha2::Digest;
@@ -82,6 +83,16 @@ pub fn repath_document(
     report: &mut RepathReport,
 ) -> Result<()> {
     let found = scan::scan(doc, registry);
+    apply_found(doc, &found, rules, report)
+}
+
+/// The splices of what the scan found, applied to the document.
+fn apply_found(
+    doc: &mut Document,
+    found: &scan::Scan,
+    rules: &PathRules,
+    report: &mut RepathReport,
+) -> Result<()> {
     for (line, m) in &found.problems {
         report
             .warnings
@@ -152,59 +163,230 @@ pub fn repath_document(
 }
 
 /// Repaths a scene's bytes (`.ma` text, decompressed `.ma.gz`, or `.mb`); returns the new
-/// bytes (equal to the input when nothing changed) and the report.
+/// bytes (equal to the input when nothing changed) and the report, with both hashes.
 pub fn repath_bytes(
     data: crate::io::Data,
     name: &str,
     rules: &PathRules,
     registry: &Registry,
 ) -> Result<(Vec<u8>, RepathReport)> {
+    let (scene, mut report) = repath_scene(data, name, rules, registry, true)?;
+    let mut out = Vec::with_capacity(scene.input().len() + 4096);
+    scene
+        .finish(Some(&mut out), &mut report)
+        .map_err(|e| Error::io(name, e))?;
+    Ok((out, report))
+}
+
+/// A repathed scene, not yet written: [`Repathed::finish`] streams its bytes to a writer
+/// (a `.ma` document is written from its statements, never copied whole first).
+pub struct Repathed {
+    scene: Scene,
+    /// True when no value changed: the output is the input.
+    unchanged: bool,
+    /// The report's hashes were asked for.
+    hashes: bool,
+}
+
+enum Scene {
+    Ma(Document),
+    Mb {
+        input: crate::io::Data,
+        /// None when nothing changed.
+        edited: Option<Vec<u8>>,
+    },
+}
+
+/// Repaths a scene (`.ma` text, decompressed `.ma.gz`, or `.mb`) without writing it.
+///
+/// With `hashes`, the report's `sha256_before` is the input's (hashed on a second thread
+/// while the values are scanned) and [`Repathed::finish`] sets `sha256_after`, hashing the
+/// bytes as they are written. Without, both stay empty: the hashes of a large scene are
+/// a good part of its repath time, and only the JSON report and the `--log` show them.
+pub fn repath_scene(
+    data: crate::io::Data,
+    name: &str,
+    rules: &PathRules,
+    registry: &Registry,
+    hashes: bool,
+) -> Result<(Repathed, RepathReport)> {
     let mut report = RepathReport {
         file: name.to_string(),
         ..RepathReport::default()
     };
-    let (out, before, after) = if crate::binary::is_mb(&data) {
+    let scene = if crate::binary::is_mb(&data) {
         report.format = "mb".into();
-        let out = repath_mb(&data, rules, registry, &mut report)?;
-        let (before, after) = hash_pair(&data, &out);
-        (out, before, after)
+        let (edited, before) = beside_input_hash(&data, hashes, || {
+            repath_mb(&data, rules, registry, &mut report)
+        });
+        report.sha256_before = before;
+        Scene::Mb {
+            edited: edited?,
+            input: data,
+        }
     } else {
         report.format = "ma".into();
         let mut doc =
             Document::parse_with(data, &ReadOptions::default()).map_err(|e| e.with_source(name))?;
-        repath_document(&mut doc, rules, registry, &mut report)?;
-        let out = doc.to_bytes();
-        let (before, after) = hash_pair(doc.source(), &out);
-        (out, before, after)
+        let (found, before) =
+            beside_input_hash(doc.source(), hashes, || scan::scan(&doc, registry));
+        report.sha256_before = before;
+        apply_found(&mut doc, &found, rules, &mut report)?;
+        Scene::Ma(doc)
     };
-    report.sha256_before = before;
-    report.sha256_after = after;
-    Ok((out, report))
+    let unchanged = match &scene {
+        Scene::Ma(_) => report.changes.is_empty(),
+        Scene::Mb { edited, .. } => edited.is_none(),
+    };
+    Ok((
+        Repathed {
+            scene,
+            unchanged,
+            hashes,
+        },
+        report,
+    ))
 }
 
-/// The SHA-256 of the input and of the output, the two hashed at once on two threads (the
-/// hashes are most of a large scene's repath time); one hash when the bytes are equal.
-fn hash_pair(input: &[u8], output: &[u8]) -> (String, String) {
-    if input == output {
-        let h = sha256_hex(input);
-        return (h.clone(), h);
+/// Runs `work` while a second thread hashes `input` (when asked; "" otherwise).
+fn beside_input_hash<T>(input: &[u8], hashes: bool, work: impl FnOnce() -> T) -> (T, String) {
+    if !hashes {
+        return (work(), String::new());
     }
     std::thread::scope(|s| {
-        let before = s.spawn(|| sha256_hex(input));
-        let after = sha256_hex(output);
+        let hash = s.spawn(|| sha256_hex(input));
+        let out = work();
         // A hashing thread cannot fail; were it to, hash here instead.
-        let before = before.join().unwrap_or_else(|_| sha256_hex(input));
-        (before, after)
+        let hash = hash.join().unwrap_or_else(|_| sha256_hex(input));
+        (out, hash)
     })
 }
 
-/// `.mb`: registry attributes through the binary layer's string edits.
+impl Repathed {
+    /// The input's bytes.
+    pub fn input(&self) -> &[u8] {
+        match &self.scene {
+            Scene::Ma(doc) => doc.source(),
+            Scene::Mb { input, .. } => input,
+        }
+    }
+
+    /// Writes the new bytes to `w`.
+    pub fn write_to(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        match &self.scene {
+            Scene::Ma(doc) => doc.write_to(&mut &mut *w),
+            Scene::Mb {
+                edited: Some(bytes),
+                ..
+            } => w.write_all(bytes),
+            Scene::Mb { input, .. } => w.write_all(input),
+        }
+    }
+
+    /// Writes the new bytes to `out` (None: nowhere) and, when the hashes were asked
+    /// for, sets the report's `sha256_after` from the bytes as they go (the input's hash
+    /// when nothing changed: the same bytes). Fails when a mapped input shrank meanwhile
+    /// (the bytes written were not the file's): the caller then does not commit them.
+    pub fn finish(
+        &self,
+        out: Option<&mut dyn Write>,
+        report: &mut RepathReport,
+    ) -> std::io::Result<()> {
+        if !self.hashes || self.unchanged {
+            if self.hashes {
+                report.sha256_after = report.sha256_before.clone();
+            }
+            if let Some(w) = out {
+                self.write_to(w)?;
+            }
+        } else {
+            let mut sink = std::io::sink();
+            report.sha256_after = self.write_hashed(out.unwrap_or(&mut sink))?;
+        }
+        self.check_input()
+    }
+
+    /// Writes the new bytes to `out` and commits it (the atomic, durable replace of
+    /// [`crate::io::Output::commit`]). When the hashes were asked for, the output's is
+    /// computed on a second thread while the commit waits for the disk; nothing is
+    /// committed when a mapped input shrank meanwhile.
+    pub fn commit(&self, mut out: crate::io::Output, report: &mut RepathReport) -> Result<()> {
+        let name = out.name().to_string();
+        let io_err = |e: std::io::Error| Error::io(&name, e);
+        self.write_to(&mut out)
+            .and_then(|()| self.check_input())
+            .map_err(io_err)?;
+        if !self.hashes || self.unchanged {
+            if self.hashes {
+                report.sha256_after = report.sha256_before.clone();
+            }
+            return out.commit();
+        }
+        let hash_output = || self.write_hashed(&mut std::io::sink());
+        std::thread::scope(|s| {
+            let hash = s.spawn(hash_output);
+            let committed = out.commit();
+            // A hashing thread cannot fail; were it to, hash here instead.
+            let hash = hash.join().unwrap_or_else(|_| hash_output());
+            committed?;
+            report.sha256_after = hash.map_err(io_err)?;
+            Ok(())
+        })
+    }
+
+    /// Writes the new bytes to `out` through a hasher: their SHA-256.
+    fn write_hashed(&self, out: &mut dyn Write) -> std::io::Result<String> {
+        let mut hashing = HashingWriter {
+            inner: out,
+            hasher: sha2::Sha256::new(),
+        };
+        {
+            // The document writes statement by statement: the hasher and the output get
+            // them in large blocks.
+            let mut buffered = std::io::BufWriter::with_capacity(1 << 20, &mut hashing);
+            self.write_to(&mut buffered)?;
+            buffered.flush()?;
+        }
+        Ok(crate::batch::hex(&hashing.hasher.finalize()))
+    }
+
+    /// Fails when the input was a memory map and its file shrank while it was read (the
+    /// bytes read since are zeros, not the file's).
+    fn check_input(&self) -> std::io::Result<()> {
+        if crate::io::mmap::is_damaged(self.input()) {
+            return Err(std::io::Error::other(
+                "the file changed (it shrank) while it was being read",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Hashes what it passes on.
+struct HashingWriter<'a> {
+    inner: &'a mut dyn Write,
+    hasher: sha2::Sha256,
+}
+
+impl Write for HashingWriter<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.hasher.update(buf.get(..n).unwrap_or(buf));
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+/// `.mb`: registry attributes through the binary layer's string edits; the new bytes, or
+/// None when nothing changed.
 fn repath_mb(
     data: &[u8],
     rules: &PathRules,
     registry: &Registry,
     report: &mut RepathReport,
-) -> Result<Vec<u8>> {
+) -> Result<Option<Vec<u8>>> {
     use crate::binary::value::{decode, ValueContext};
     use crate::value::{Text, Value};
     let mb = crate::binary::MbFile::parse(data)?;
@@ -373,7 +555,7 @@ fn repath_mb(
         }
     }
     if edits.list.is_empty() {
-        return Ok(data.to_vec());
+        return Ok(None);
     }
     let out = edits.apply(data)?;
     // The edited file must read back, with as many reference records.
@@ -384,7 +566,7 @@ fn repath_mb(
                 .into(),
         ));
     }
-    Ok(out)
+    Ok(Some(out))
 }
 
 /// One line of `--log FILE` (JSON lines): a change with the file's hashes.
