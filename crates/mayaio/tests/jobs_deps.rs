@@ -614,3 +614,51 @@ fn confirmed_plugin_attributes_are_registry_attributes() {
         assert!(d.missing());
     }
 }
+
+/// The plug-in attributes whose short names no source confirms carry the registry's
+/// `short_unconfirmed` mark (a stale mark is refused), and a value written under another
+/// spelling than the registry's guess is still listed, for review.
+#[test]
+fn unconfirmed_short_names_are_marked_and_other_spellings_stay_listed() {
+    let registry = Registry::builtin();
+    for (t, longs) in [
+        ("aiVolume", &["filename"][..]),
+        ("aiPhotometricLight", &["aiFilename"]),
+        ("RedshiftVolumeShape", &["fileName"]),
+        ("VRayMesh", &["fileName"]),
+        ("VRayVolumeGrid", &["inFile", "inPath"]),
+        ("pgYetiMaya", &["cacheFileName", "imageSearchPath"]),
+    ] {
+        let e = registry
+            .get(t)
+            .unwrap_or_else(|| panic!("{t} not in the registry"));
+        assert_eq!(e.short_unconfirmed, longs, "{t}");
+        let why = e.source.as_deref().unwrap_or_default();
+        assert!(
+            why.contains("unconfirmed"),
+            "{t}: the source says why: {why}"
+        );
+    }
+    for e in registry.entries() {
+        for u in &e.short_unconfirmed {
+            assert!(
+                e.attributes.iter().any(|a| a.long == *u),
+                "{}: {u}",
+                e.node_type
+            );
+        }
+    }
+    let mut user = Registry::builtin();
+    let stale = "[types.VRayMesh]\nkind = \"proxy\"\nattributes = [\"fileName:fn\"]\nshort_unconfirmed = [\"file\"]\n";
+    let e = user.add_toml(stale, "user.toml").unwrap_err();
+    assert!(e.to_string().contains("short_unconfirmed"), "{e}");
+    // Were V-Ray's short name not `fn`, the value is still listed (review, not repathed).
+    let scene = "//Maya ASCII 2024 scene\nrequires maya \"2024\";\ncreateNode VRayMesh -n \"proxy\";\n\tsetAttr \".fnx\" -type \"string\" \"/no/such/dir/a.vrmesh\";\n";
+    let r = deps::deps_bytes(scene.as_bytes().to_vec(), &DepsOptions::new()).unwrap();
+    let d = r
+        .dependencies
+        .iter()
+        .find(|d| d.place.node == "proxy")
+        .unwrap_or_else(|| panic!("not listed: {:#?}", r.dependencies));
+    assert_eq!(d.place.origin, Origin::Review);
+}

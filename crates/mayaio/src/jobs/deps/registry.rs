@@ -57,6 +57,9 @@ pub struct TypeEntry {
     /// The type's 4-byte ids in Maya binary files (`RTFT` for file), for `.mb` nodes whose
     /// id the binary layer's type table does not name.
     pub type_ids: Vec<String>,
+    /// Long names of attributes whose short name no source confirms (the entry's short
+    /// spelling is a guess; `source` says why).
+    pub short_unconfirmed: Vec<String>,
 }
 
 impl TypeEntry {
@@ -82,6 +85,8 @@ struct FileEntry {
     source: Option<String>,
     #[serde(default)]
     type_ids: Vec<String>,
+    #[serde(default)]
+    short_unconfirmed: Vec<String>,
 }
 
 #[derive(serde::Deserialize)]
@@ -137,6 +142,15 @@ impl Registry {
                     attributes.push(j.dir.clone());
                 }
             }
+            if let Some(stale) = e
+                .short_unconfirmed
+                .iter()
+                .find(|u| !attributes.iter().any(|a| a.long == **u))
+            {
+                return Err(Error::Invalid(format!(
+                    "{name}: types.{node_type}.short_unconfirmed names {stale:?}, not one of its attributes' long names"
+                )));
+            }
             let entry = TypeEntry {
                 node_type: node_type.clone(),
                 kind: e.kind,
@@ -148,6 +162,7 @@ impl Registry {
                 join,
                 source: e.source,
                 type_ids: e.type_ids,
+                short_unconfirmed: e.short_unconfirmed,
             };
             match self.by_type.get(&node_type) {
                 Some(&i) => self.entries[i] = entry,
