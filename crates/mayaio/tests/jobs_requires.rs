@@ -352,3 +352,51 @@ fn documented_node_types_are_reported_before_their_version() {
             .any(|f| f.construct == format!("node type {node_type}")));
     }
 }
+
+/// Every target version's cut identifier is one a scene of the corpus written by that
+/// version carries (`fileInfo "version"` and `"product"` name it, with that
+/// `cutIdentifier`): the table's facts have a real file behind them.
+#[test]
+fn downgrade_cut_identifiers_are_those_of_real_scenes_of_their_version() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let corpus = shared.join("corpus");
+    let mut seen: std::collections::BTreeSet<(String, String)> = Default::default();
+    for dir in ["ma", "ma-anim", "mb-pairs"] {
+        for f in common::files_with_suffix(&corpus.join(dir), &[".ma"]) {
+            let Ok(bytes) = std::fs::read(&f) else {
+                continue;
+            };
+            let head = &bytes[..bytes.len().min(1 << 16)];
+            let text = String::from_utf8_lossy(head);
+            let info = |key: &str| {
+                let start = format!("fileInfo \"{key}\" \"");
+                let at = text.find(&start)? + start.len();
+                let rest = &text[at..];
+                Some(rest[..rest.find('"')?].to_string())
+            };
+            if let (Some(v), Some(p), Some(c)) =
+                (info("version"), info("product"), info("cutIdentifier"))
+            {
+                if p == format!("Maya {v}") {
+                    seen.insert((v, c));
+                }
+            }
+        }
+    }
+    let table = Table::builtin();
+    let mut checked = 0;
+    for v in &table.version {
+        let Some(cut) = &v.cut_identifier else {
+            continue;
+        };
+        assert!(
+            seen.contains(&(v.name.clone(), cut.clone())),
+            "Maya {}: no corpus scene of that version writes cutIdentifier {cut}",
+            v.name
+        );
+        checked += 1;
+    }
+    assert!(checked >= 10, "{checked} versions with a cut identifier");
+}
