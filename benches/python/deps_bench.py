@@ -48,6 +48,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("scene", nargs="?", default="/work/bench-data/big50.ma")
     ap.add_argument("--mayaio", default=shutil.which("mayaio") or "mayaio")
+    ap.add_argument("--runs", type=int, default=RUNS)
     a = ap.parse_args()
     exe = a.mayaio
     tmp = tempfile.mkdtemp(prefix="mayaio-deps-bench-")
@@ -61,7 +62,13 @@ def main() -> None:
             os.remove(new)
 
     def restore_copy() -> None:
+        # On disk before the timed run, so that its writeback does not share the run's.
         shutil.copyfile(a.scene, copy)
+        fd = os.open(copy, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
 
     cases = {
         "stats": ([exe, "stats", a.scene], None),
@@ -77,7 +84,7 @@ def main() -> None:
     load_before = os.getloadavg()
     for cmd, before in cases.values():  # warm the page cache
         run(cmd, before=before)
-    for _ in range(RUNS):
+    for _ in range(a.runs):
         for name, (cmd, before) in cases.items():
             times[name].append(run(cmd, before=before))
     size = os.path.getsize(a.scene) / 1e6
