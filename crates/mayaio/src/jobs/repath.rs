@@ -61,6 +61,8 @@ pub struct RepathReport {
     /// Path values no rule applies to.
     pub unchanged: usize,
     pub review: Vec<ReviewItem>,
+    /// SHA-256 of the input and of the output (lower-case hex); empty when
+    /// [`repath_scene`] was told not to hash (nothing shows them).
     pub sha256_before: String,
     pub sha256_after: String,
     /// `.mb`: entries of the header's `INCL` chunks (the file's reference list) rewritten
