@@ -191,7 +191,7 @@ pub struct Repathed {
 }
 
 enum Scene {
-    Ma(Document),
+    Ma(Box<Document>),
     Mb {
         input: crate::io::Data,
         /// None when nothing changed.
@@ -234,7 +234,7 @@ pub fn repath_scene(
             beside_input_hash(doc.source(), hashes, || scan::scan(&doc, registry));
         report.sha256_before = before;
         apply_found(&mut doc, &found, rules, &mut report)?;
-        Scene::Ma(doc)
+        Scene::Ma(Box::new(doc))
     };
     let unchanged = match &scene {
         Scene::Ma(_) => report.changes.is_empty(),
