@@ -214,15 +214,87 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
     // zmij (Schubfach) gives the shortest round-trip digits, as std's `{:e}` does, except
     // when the double is exactly halfway between two shortest candidates: zmij rounds such
     // a tie to even, std up (`750.3486938476562` vs `...563`, a widened f32). Such doubles
-    // are found (`may_tie`, then the halfway decimals read back) and take std's digits.
+    // are found exactly, in integers (`Expansion`), and take std's digits.
     let mut z = zmij::Buffer::new();
-    let (neg, mut digits, mut n, mut exp) = shortest_digits(z.format_finite(value).as_bytes());
-    if may_tie(value) && is_tie(&digits[..n], exp, value.abs()) {
+    let printed = z.format_finite(value).as_bytes();
+    let tie = match Expansion::of(value) {
+        Expansion::Long => false,
+        Expansion::Digits(d) => d == significant_digits(printed) + 1,
+        Expansion::Unknown => true,
+    };
+    if tie {
         let mut buf = StackText::default();
         let _ = std::fmt::Write::write_fmt(&mut buf, format_args!("{value:e}"));
-        (_, digits, n, exp) = shortest_digits(buf.as_bytes());
+        let (neg, digits, n, exp) = shortest_digits(buf.as_bytes());
+        lay_out(neg, &digits[..n], exp, out);
+        return;
     }
-    let digits = &digits[..n];
+    // Most of zmij's text is already `%g`'s layout: copied with its exponent respelled.
+    if !copy_layout(printed, out) {
+        let (neg, digits, n, exp) = shortest_digits(printed);
+        lay_out(neg, &digits[..n], exp, out);
+    }
+}
+
+/// Appends zmij's text of a non-integral double in `%g`'s layout when that is a copy:
+/// fixed `ddd.ddd` / `0.00ddd` for decimal exponents -4..=15 (zmij writes fixed for
+/// -5..=15 and drops trailing zeros), `d.ddde-07` / `d.ddde+20` for the scientific form
+/// (zmij writes `e-7`, `e20`). False, with nothing written, for anything else (exponent
+/// -5 or 16, or a spelling not expected), which [`lay_out`] then writes.
+fn copy_layout(printed: &[u8], out: &mut Vec<u8>) -> bool {
+    let body = printed.strip_prefix(b"-").unwrap_or(printed);
+    let sign = &printed[..printed.len() - body.len()];
+    match memchr::memchr(b'e', body) {
+        None => {
+            // `0.0000d`: exponent -5, scientific in `%g`.
+            if body.starts_with(b"0.0000") || !body.contains(&b'.') {
+                return false;
+            }
+            let text = printed.strip_suffix(b".0").unwrap_or(printed);
+            if text.len() == printed.len() && text.ends_with(b"0") {
+                return false;
+            }
+            out.extend_from_slice(text);
+            true
+        }
+        Some(i) => {
+            let (mantissa, exp) = (&body[..i], &body[i + 1..]);
+            let (exp_neg, exp_digits) = match exp.split_first() {
+                Some((b'-', rest)) => (true, rest),
+                Some((b'+', rest)) => (false, rest),
+                _ => (false, exp),
+            };
+            if exp_digits.is_empty()
+                || exp_digits.len() > 3
+                || exp_digits[0] == b'0'
+                || !exp_digits.iter().all(u8::is_ascii_digit)
+                || mantissa.is_empty()
+                || (mantissa.contains(&b'.') && mantissa.ends_with(b"0"))
+            {
+                return false;
+            }
+            let e = exp_digits
+                .iter()
+                .fold(0i32, |e, &d| e * 10 + i32::from(d - b'0'));
+            if !exp_neg && e < 17 || exp_neg && e <= 4 {
+                return false;
+            }
+            out.extend_from_slice(sign);
+            out.extend_from_slice(mantissa);
+            out.push(b'e');
+            out.push(if exp_neg { b'-' } else { b'+' });
+            if exp_digits.len() == 1 {
+                out.push(b'0');
+            }
+            out.extend_from_slice(exp_digits);
+            true
+        }
+    }
+}
+
+/// Writes significant digits `digits` with decimal exponent `exp` as C's `%g` at 17
+/// digits lays them out.
+fn lay_out(neg: bool, digits: &[u8], exp: i32, out: &mut Vec<u8>) {
     if neg {
         out.push(b'-');
     }
@@ -254,6 +326,27 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
             out.extend_from_slice(&digits[int_len..]);
         }
     }
+}
+
+/// How many significant digits a printed double has (`-0.00120` and `1.2e-3`: 2).
+fn significant_digits(printed: &[u8]) -> usize {
+    let mantissa = match memchr::memchr(b'e', printed) {
+        Some(i) => &printed[..i],
+        None => printed,
+    };
+    let (mut n, mut zeros, mut started) = (0usize, 0usize, false);
+    for &c in mantissa {
+        match c {
+            b'0' if started => zeros += 1,
+            b'1'..=b'9' => {
+                started = true;
+                n += zeros + 1;
+                zeros = 0;
+            }
+            _ => {}
+        }
+    }
+    n
 }
 
 /// The significant digits (trailing zeros dropped, at least one) and decimal exponent of
@@ -308,67 +401,53 @@ fn shortest_digits(printed: &[u8]) -> (bool, [u8; 24], usize, i32) {
     (neg, digits, n.max(1), before_point - leading - 1 + explicit)
 }
 
-/// Whether a double's exact decimal expansion is short enough (at most 18 significant
-/// digits) to lie exactly halfway between two shortest candidates. Its expansion is
-/// `m * 5^s / 10^s` for the odd mantissa `m` and `s` fractional bits: at least
-/// `log10(m) + 0.69 s` digits.
-fn may_tie(value: f64) -> bool {
-    let bits = value.to_bits();
-    let exp_bits = ((bits >> 52) & 0x7ff) as i32;
-    let frac = bits & ((1u64 << 52) - 1);
-    let (m, e) = if exp_bits == 0 {
-        (frac, -1074)
-    } else {
-        (frac | (1u64 << 52), exp_bits - 1075)
-    };
-    if m == 0 {
-        return false;
-    }
-    let tz = m.trailing_zeros() as i32;
-    let (m, e) = (m >> tz, e + tz);
-    if e >= 0 {
-        // An integer of 2^53 or more (smaller ones do not come here): let std decide.
-        return true;
-    }
-    let s = -e;
-    let m_digits = (64 - m.leading_zeros() as i32 - 1) * 30 / 100;
-    m_digits + s * 69 / 100 <= 18
+/// The exact decimal expansion of a finite non-zero double, as far as ties need it. It
+/// is `m * 5^s / 10^s` for the odd mantissa `m` and `s` fractional bits: an odd multiple
+/// of 5, so the double lies exactly halfway between two candidates of `n` significant
+/// digits (the only doubles where zmij's digits and std's differ) only when its
+/// expansion has exactly `n + 1` digits, at most 18.
+enum Expansion {
+    /// Over 18 significant digits: never a tie.
+    Long,
+    /// This many significant digits.
+    Digits(usize),
+    /// An integer of 2^53 or more (smaller ones do not come here): std decides.
+    Unknown,
 }
 
-/// True when `value` (positive) reads back from a decimal halfway next to the shortest
-/// digits `digits` x 10^(exp - len + 1): `digits` and a 5 after, or the digits one less
-/// and a 5 (the last digit is never 0). Reading back is correctly rounded, so a halfway
-/// decimal that does not give `value` is not `value`; one that does may be.
-fn is_tie(digits: &[u8], exp: i32, value: f64) -> bool {
-    let mut buf = [0u8; 40];
-    let n = digits.len();
-    if n + 1 + 8 > buf.len() {
-        return true;
+impl Expansion {
+    fn of(value: f64) -> Expansion {
+        let bits = value.to_bits();
+        let exp_bits = ((bits >> 52) & 0x7ff) as i32;
+        let frac = bits & ((1u64 << 52) - 1);
+        let (m, e) = if exp_bits == 0 {
+            (frac, -1074)
+        } else {
+            (frac | (1u64 << 52), exp_bits - 1075)
+        };
+        if m == 0 {
+            return Expansion::Long;
+        }
+        let tz = m.trailing_zeros() as i32;
+        let (m, e) = (m >> tz, e + tz);
+        if e >= 0 {
+            return Expansion::Unknown;
+        }
+        // 5^s alone has 19 digits or more from s = 26.
+        let s = e.unsigned_abs();
+        if s > 26 {
+            return Expansion::Long;
+        }
+        let digits = 5u128
+            .checked_pow(s)
+            .and_then(|p| p.checked_mul(u128::from(m)))
+            .map_or(usize::MAX, |x| x.ilog10() as usize + 1);
+        if digits > 18 {
+            Expansion::Long
+        } else {
+            Expansion::Digits(digits)
+        }
     }
-    buf[..n].copy_from_slice(digits);
-    buf[n] = b'5';
-    let mut len = n + 1;
-    buf[len] = b'e';
-    len += 1;
-    let e = exp - n as i32;
-    let mut ib = itoa::Buffer::new();
-    let et = ib.format(e).as_bytes();
-    let Some(dst) = buf.get_mut(len..len + et.len()) else {
-        return true;
-    };
-    dst.copy_from_slice(et);
-    len += et.len();
-    let reads = |b: &[u8]| {
-        std::str::from_utf8(b)
-            .ok()
-            .and_then(|t| t.parse::<f64>().ok())
-            .is_none_or(|v| v == value)
-    };
-    if reads(&buf[..len]) {
-        return true;
-    }
-    buf[n - 1] -= 1;
-    reads(&buf[..len])
 }
 
 /// A small text buffer on the stack for one formatted number (`{:e}` of a double is at

@@ -106,11 +106,11 @@ fn definition<'s>(
 fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
     names.clear();
     path.node = None;
+    let Ok(plug) = std::str::from_utf8(plug) else {
+        return false;
+    };
     if !fast_plug(plug, &mut path.segments) {
-        match std::str::from_utf8(plug)
-            .ok()
-            .and_then(|p| PlugPath::parse(&format!(".{p}")).ok())
-        {
+        match PlugPath::parse(&format!(".{plug}")).ok() {
             Some(p) => *path = p,
             None => return false,
         }
@@ -126,17 +126,14 @@ fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
 
 /// The segments of a plug as Maya writes it (names of letters, digits and `_`, up to 3
 /// decimal indices or ranges each), written over `segments`; false for anything else.
-fn fast_plug(plug: &[u8], segments: &mut Vec<Segment>) -> bool {
+fn fast_plug(plug: &str, segments: &mut Vec<Segment>) -> bool {
     let mut n = 0;
-    for part in plug.split(|&b| b == b'.') {
-        let end = part.iter().position(|&b| b == b'[').unwrap_or(part.len());
-        let name = &part[..end];
-        if name.is_empty() || !name.iter().all(|&b| b.is_ascii_alphanumeric() || b == b'_') {
+    for part in plug.split('.') {
+        let end = part.find('[').unwrap_or(part.len());
+        let (name, indices) = part.split_at(end);
+        if name.is_empty() || !name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
             return false;
         }
-        let Ok(name) = std::str::from_utf8(name) else {
-            return false;
-        };
         if n == segments.len() {
             segments.push(Segment {
                 name: String::new(),
@@ -149,7 +146,7 @@ fn fast_plug(plug: &[u8], segments: &mut Vec<Segment>) -> bool {
         seg.name.clear();
         seg.name.push_str(name);
         seg.indices.clear();
-        let mut rest = &part[end..];
+        let mut rest = indices.as_bytes();
         while let Some(r) = rest.strip_prefix(b"[") {
             let Some(close) = r.iter().position(|&b| b == b']') else {
                 return false;
@@ -201,9 +198,11 @@ pub fn to_ma(
         codeset: Some("UTF-8".to_string()),
         has_signature: true,
     };
-    // The .ma is about the size of the .mb (numbers as text, no chunk headers).
+    // The .ma is about the size of the .mb (numbers as text, no chunk headers), up to a
+    // fifth more: room for twice, which is only reserved, so that it never grows (a copy
+    // of everything written, and the old and new buffers resident at once).
     let mut out = Out {
-        bytes: Vec::with_capacity(file.bytes().len() + 4096),
+        bytes: Vec::with_capacity(file.bytes().len().saturating_mul(2) + 65536),
         style: Style::default(),
     };
     out.bytes.extend_from_slice(&header.to_lines(b"\n"));

@@ -328,6 +328,14 @@ pub fn decode_as(
                     raw: chunk.payload.to_vec(),
                 }))));
             }
+            // One value (most chunks): no list in between.
+            if let Ok(b) = <[u8; 8]>::try_from(chunk.payload) {
+                let x = f64::from_be_bytes(b);
+                return Ok(Some(match def {
+                    Some(d) => scalar(x, d, k),
+                    None => Value::Untyped(vec![x]),
+                }));
+            }
             let v = f64s(chunk.payload);
             match (v.as_slice(), def) {
                 ([x], Some(d)) => scalar(*x, d, k),
@@ -354,30 +362,34 @@ pub fn decode_as(
             if !chunk.payload.len().is_multiple_of(n * width) {
                 return Err(r.err(&format!("a whole number of {}", nk.name())));
             }
-            let mut v = if floats {
-                f32s(chunk.payload)
-            } else {
-                f64s(chunk.payload)
-            };
-            if unit != UnitKind::None {
-                for x in v.iter_mut() {
-                    *x *= k;
-                }
-            }
             // The schema may name the exact compound type (long3 stored as doubles ...).
             let nk = def
                 .and_then(|d| NumericKind::parse(&d.type_name))
                 .filter(|d| d.len() == n)
                 .unwrap_or(nk);
-            if v.len() == n {
+            let scale = |x: f64| if unit != UnitKind::None { x * k } else { x };
+            if chunk.payload.len() == n * width {
+                // One element (most chunks): straight into the value, no list in between.
                 let mut values = [0.0; 4];
-                values[..n].copy_from_slice(&v);
+                for (v, c) in values.iter_mut().zip(chunk.payload.chunks_exact(width)) {
+                    *v = scale(match *c {
+                        [a, b, c, d] => f64::from(f32::from_be_bytes([a, b, c, d])),
+                        [a, b, c, d, e, f, g, h] => f64::from_be_bytes([a, b, c, d, e, f, g, h]),
+                        _ => 0.0,
+                    });
+                }
                 Value::Numeric(Numeric {
                     kind: nk,
                     values,
                     unit,
                 })
             } else {
+                let mut v = if floats {
+                    f32s(chunk.payload)
+                } else {
+                    f64s(chunk.payload)
+                };
+                v.iter_mut().for_each(|x| *x = scale(*x));
                 Value::Untyped(v)
             }
         }
@@ -412,9 +424,11 @@ pub fn decode_as(
             Value::PointArray(f64s(r.take(n * 32, "pointArray points")?))
         }
         ChunkKind::Matrix => {
-            let v = f64s(r.take(128, "16 matrix doubles")?);
+            let b = r.take(128, "16 matrix doubles")?;
             let mut m = [0.0; 16];
-            m.copy_from_slice(&v);
+            for (x, c) in m.iter_mut().zip(b.chunks_exact(8)) {
+                *x = f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]);
+            }
             Value::Matrix(Box::new(m))
         }
         // Numeric leaves as doubles; other layouts (sparse multis such as skin weights

@@ -270,10 +270,12 @@ fn curve_text(out: &mut Vec<u8>, c: &NurbsCurve, style: &Style) {
 fn poly_faces_text(p: &PolyFaces, faces: std::ops::Range<usize>, style: &Style) -> (Vec<u8>, u64) {
     let mut out = Vec::new();
     let mut capacity = 0u64;
-    let ids = |out: &mut Vec<u8>, v: &[i32]| {
-        for x in v {
+    let mut itoa = itoa::Buffer::new();
+    let mut ids = |out: &mut Vec<u8>, v: &[i32]| {
+        out.extend_from_slice(itoa.format(v.len()).as_bytes());
+        for &x in v {
             out.push(b' ');
-            out.extend_from_slice(x.to_string().as_bytes());
+            out.extend_from_slice(itoa.format(x).as_bytes());
         }
     };
     for f in faces {
@@ -282,32 +284,24 @@ fn poly_faces_text(p: &PolyFaces, faces: std::ops::Range<usize>, style: &Style) 
             capacity += edges.len() as u64;
             nl(&mut out, style);
             out.extend_from_slice(if k == 0 { b"f " } else { b"h " });
-            out.extend_from_slice(edges.len().to_string().as_bytes());
             ids(&mut out, edges);
             let (a, b) = (p.loop_starts[l] as usize, p.loop_starts[l + 1] as usize);
-            for (set, uv) in &p.uv_sets {
-                if let Some(slice) = uv.get(a..b) {
+            let sets = p.uv_sets.iter().map(|(set, v)| (&b"mu"[..], Some(*set), v));
+            let colors = p
+                .color_sets
+                .iter()
+                .map(|(set, v)| (&b"mc"[..], Some(*set), v));
+            let face_colors = p.face_colors.iter().map(|v| (&b"fc"[..], None, v));
+            for (word, set, v) in sets.chain(colors).chain(face_colors) {
+                if let Some(slice) = v.get(a..b) {
                     if slice.iter().all(|&x| x >= 0) && !slice.is_empty() {
                         nl(&mut out, style);
-                        out.extend_from_slice(format!("mu {set} {}", slice.len()).as_bytes());
-                        ids(&mut out, slice);
-                    }
-                }
-            }
-            for (set, col) in &p.color_sets {
-                if let Some(slice) = col.get(a..b) {
-                    if slice.iter().all(|&x| x >= 0) && !slice.is_empty() {
-                        nl(&mut out, style);
-                        out.extend_from_slice(format!("mc {set} {}", slice.len()).as_bytes());
-                        ids(&mut out, slice);
-                    }
-                }
-            }
-            if let Some(fc) = &p.face_colors {
-                if let Some(slice) = fc.get(a..b) {
-                    if slice.iter().all(|&x| x >= 0) && !slice.is_empty() {
-                        nl(&mut out, style);
-                        out.extend_from_slice(format!("fc {}", slice.len()).as_bytes());
+                        out.extend_from_slice(word);
+                        out.push(b' ');
+                        if let Some(set) = set {
+                            out.extend_from_slice(itoa::Buffer::new().format(set).as_bytes());
+                            out.push(b' ');
+                        }
                         ids(&mut out, slice);
                     }
                 }
