@@ -207,22 +207,33 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
     }
     // An integer below 2^53 is its own shortest round-trip form (its neighbours are at
     // most 1 away), written as `%g` lays out its digits: the integer itself.
-    if value.fract() == 0.0 && value.abs() < 1e15 {
+    if value.abs() < 1e15 && (value as i64) as f64 == value {
         out.extend_from_slice(itoa::Buffer::new().format(value as i64).as_bytes());
         return;
     }
     // zmij (Schubfach) gives the shortest round-trip digits, as std's `{:e}` does, except
     // when the double is exactly halfway between two shortest candidates: zmij rounds such
     // a tie to even, std up (`750.3486938476562` vs `...563`, a widened f32). Such doubles
-    // are found exactly, in integers (`Expansion`), and take std's digits.
+    // are found exactly, in integers (`Expansion`), and take std's digits: the upper
+    // candidate (computed), or std's own text where the two candidates are not equally
+    // placed (a power of two) or the expansion was not computed.
     let mut z = zmij::Buffer::new();
     let printed = z.format_finite(value).as_bytes();
-    let tie = match Expansion::of(value) {
+    let std_digits = match Expansion::of(value) {
         Expansion::Long => false,
-        Expansion::Digits(d) => d == significant_digits(printed) + 1,
-        Expansion::Unknown => true,
+        Expansion::Digits { digits, .. } if digits != significant_digits(printed) + 1 => false,
+        Expansion::Digits {
+            expansion,
+            digits,
+            fraction,
+            power_of_two: false,
+        } => {
+            round_half_up(value < 0.0, expansion, digits, fraction, out);
+            return;
+        }
+        Expansion::Digits { .. } | Expansion::Unknown => true,
     };
-    if tie {
+    if std_digits {
         let mut buf = StackText::default();
         let _ = std::fmt::Write::write_fmt(&mut buf, format_args!("{value:e}"));
         let (neg, digits, n, exp) = shortest_digits(buf.as_bytes());
@@ -244,7 +255,7 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
 fn copy_layout(printed: &[u8], out: &mut Vec<u8>) -> bool {
     let body = printed.strip_prefix(b"-").unwrap_or(printed);
     let sign = &printed[..printed.len() - body.len()];
-    match memchr::memchr(b'e', body) {
+    match body.iter().position(|&b| b == b'e') {
         None => {
             // `0.0000d`: exponent -5, scientific in `%g`.
             if body.starts_with(b"0.0000") || !body.contains(&b'.') {
@@ -330,7 +341,7 @@ fn lay_out(neg: bool, digits: &[u8], exp: i32, out: &mut Vec<u8>) {
 
 /// How many significant digits a printed double has (`-0.00120` and `1.2e-3`: 2).
 fn significant_digits(printed: &[u8]) -> usize {
-    let mantissa = match memchr::memchr(b'e', printed) {
+    let mantissa = match printed.iter().position(|&b| b == b'e') {
         Some(i) => &printed[..i],
         None => printed,
     };
@@ -409,11 +420,27 @@ fn shortest_digits(printed: &[u8]) -> (bool, [u8; 24], usize, i32) {
 enum Expansion {
     /// Over 18 significant digits: never a tie.
     Long,
-    /// This many significant digits.
-    Digits(usize),
+    /// `expansion` x 10^-`fraction`, of `digits` significant digits.
+    Digits {
+        expansion: u64,
+        digits: usize,
+        fraction: u32,
+        power_of_two: bool,
+    },
     /// An integer of 2^53 or more (smaller ones do not come here): std decides.
     Unknown,
 }
+
+/// 5^0 ..= 5^26 (5^26 has 19 digits; 5^27 still fits a u64).
+const POW5: [u64; 27] = {
+    let mut t = [1u64; 27];
+    let mut i = 1;
+    while i < 27 {
+        t[i] = t[i - 1] * 5;
+        i += 1;
+    }
+    t
+};
 
 impl Expansion {
     fn of(value: f64) -> Expansion {
@@ -433,21 +460,39 @@ impl Expansion {
         if e >= 0 {
             return Expansion::Unknown;
         }
-        // 5^s alone has 19 digits or more from s = 26.
         let s = e.unsigned_abs();
-        if s > 26 {
+        let Some(&pow) = POW5.get(s as usize) else {
             return Expansion::Long;
-        }
-        let digits = 5u128
-            .checked_pow(s)
-            .and_then(|p| p.checked_mul(u128::from(m)))
-            .map_or(usize::MAX, |x| x.ilog10() as usize + 1);
-        if digits > 18 {
-            Expansion::Long
-        } else {
-            Expansion::Digits(digits)
+        };
+        match u64::try_from(u128::from(m) * u128::from(pow)) {
+            Ok(x) if x < 1_000_000_000_000_000_000 => Expansion::Digits {
+                expansion: x,
+                digits: x.ilog10() as usize + 1,
+                fraction: s,
+                power_of_two: m == 1,
+            },
+            _ => Expansion::Long,
         }
     }
+}
+
+/// Writes a double that lies exactly halfway between two shortest candidates as std
+/// does: the upper one. `expansion` x 10^-`fraction` is its exact value, of `digits`
+/// digits (the last a 5); the candidates have one digit less.
+fn round_half_up(neg: bool, expansion: u64, digits: usize, fraction: u32, out: &mut Vec<u8>) {
+    let up = expansion / 10 + 1;
+    let mut buf = itoa::Buffer::new();
+    let text = buf.format(up).as_bytes();
+    // `99.5` -> `100`: one digit more, the exponent one up.
+    let mut exp = digits as i32 - 1 - fraction as i32;
+    if text.len() == digits {
+        exp += 1;
+    }
+    let mut n = text.len();
+    while n > 1 && text[n - 1] == b'0' {
+        n -= 1;
+    }
+    lay_out(neg, &text[..n], exp, out);
 }
 
 /// A small text buffer on the stack for one formatted number (`{:e}` of a double is at

@@ -198,11 +198,11 @@ pub fn to_ma(
         codeset: Some("UTF-8".to_string()),
         has_signature: true,
     };
-    // The .ma is about the size of the .mb (numbers as text, no chunk headers), up to a
-    // fifth more: room for twice, which is only reserved, so that it never grows (a copy
-    // of everything written, and the old and new buffers resident at once).
+    // The .ma is about the size of the .mb (numbers as text, no chunk headers). Reserving
+    // more costs resident memory (2 MB more at twice the file, huge pages), growing once
+    // is a cheap remap.
     let mut out = Out {
-        bytes: Vec::with_capacity(file.bytes().len().saturating_mul(2) + 65536),
+        bytes: Vec::with_capacity(file.bytes().len() + 4096),
         style: Style::default(),
     };
     out.bytes.extend_from_slice(&header.to_lines(b"\n"));
