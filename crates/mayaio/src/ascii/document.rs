@@ -92,6 +92,9 @@ pub struct Document {
     edits: u64,
     live: usize,
     header: Header,
+    /// The code page of [`Document::header`]'s codeset, found once: the loader asks for it
+    /// per statement, and only the version line of the header is ever edited.
+    code_page: CodePage,
     /// The header comments as edited (the version line), replacing the preamble.
     preamble_edit: Option<Vec<u8>>,
     newline: Newline,
@@ -235,6 +238,7 @@ impl Document {
             order: None,
             edits: 0,
             live: original,
+            code_page: CodePage::of_encoding(header.encoding()),
             header,
             preamble_edit: None,
             newline,
@@ -283,7 +287,7 @@ impl Document {
     /// How the code page groups bytes into characters (strings of the double-byte code
     /// pages are read per character; see [`super::codepage`]).
     pub fn code_page(&self) -> CodePage {
-        CodePage::of_encoding(self.encoding())
+        self.code_page
     }
 
     pub fn newline(&self) -> Newline {

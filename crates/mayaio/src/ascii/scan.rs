@@ -78,6 +78,18 @@ pub fn next(data: &[u8], pos: usize, eof: bool) -> Scan {
 /// [`next`] for a file in code page `cp`: in the double-byte code pages a string's
 /// backslashes are found per character ([`super::codepage`]).
 pub fn next_in(data: &[u8], pos: usize, eof: bool, cp: CodePage) -> Scan {
+    // Two copies of the scan: with the code page a constant, the single-byte one (UTF-8
+    // and every single-byte code page, nearly every file) has no code-page test per
+    // string and inlines the string scan into the loop.
+    if cp.is_double_byte() {
+        scan_next(data, pos, eof, cp)
+    } else {
+        scan_next(data, pos, eof, CodePage::SingleByte)
+    }
+}
+
+#[inline(always)]
+fn scan_next(data: &[u8], pos: usize, eof: bool, cp: CodePage) -> Scan {
     let (gap, gap_lines) = skip_gap_counting(data, pos);
     let start = match gap {
         Gap::At(p) => p,
@@ -174,7 +186,7 @@ pub fn skip_gap(data: &[u8], pos: usize) -> Gap {
 }
 
 /// [`skip_gap`], also counting the line breaks skipped.
-#[inline]
+#[inline(always)]
 pub fn skip_gap_counting(data: &[u8], mut pos: usize) -> (Gap, usize) {
     let mut lines = 0;
     loop {
@@ -218,7 +230,7 @@ pub fn statement_end(data: &[u8], start: usize) -> Result<usize, (Problem, usize
 }
 
 /// [`statement_end`] in code page `cp`.
-#[inline]
+#[inline(always)]
 pub fn statement_end_in(
     data: &[u8],
     start: usize,
@@ -244,7 +256,7 @@ pub fn statement_end_in(
 /// A backslash escapes the byte after it, so a quote closes the string exactly when an even
 /// number of backslashes precedes it. Jumping from quote to quote (rather than stopping at
 /// every backslash) keeps script nodes, whose strings are full of `\n`, fast.
-#[inline]
+#[inline(always)]
 pub fn string_end(data: &[u8], open: usize) -> Result<usize, (Problem, usize)> {
     let body = open + 1;
     let mut pos = body;
@@ -269,11 +281,25 @@ pub fn string_end(data: &[u8], open: usize) -> Result<usize, (Problem, usize)> {
 /// [`string_end`] in code page `cp`: in a double-byte code page the string is walked one
 /// character at a time, so that a trail byte 0x5C neither escapes the byte after it nor
 /// hides the closing quote, and a backslash escapes the whole character after it.
-#[inline]
+///
+/// Always inlined, so that its single-byte case is the quote-to-quote jump of
+/// [`string_end`] in the caller's loop; the double-byte walk is out of line.
+#[inline(always)]
 pub fn string_end_in(data: &[u8], open: usize, cp: CodePage) -> Result<usize, (Problem, usize)> {
-    if !cp.is_double_byte() {
-        return string_end(data, open);
+    if cp.is_double_byte() {
+        string_end_double_byte(data, open, cp)
+    } else {
+        string_end(data, open)
     }
+}
+
+/// [`string_end_in`] for a double-byte code page: one character at a time.
+#[inline(never)]
+fn string_end_double_byte(
+    data: &[u8],
+    open: usize,
+    cp: CodePage,
+) -> Result<usize, (Problem, usize)> {
     let mut i = open + 1;
     while let Some(&b) = data.get(i) {
         match b {

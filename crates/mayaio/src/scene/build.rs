@@ -138,22 +138,21 @@ impl ModelBuilder<'_> {
     /// The node a name resolves to; a placeholder when no node has the name yet (nodes of
     /// unloaded references, Maya's default nodes); NONE for a name that is not one.
     pub fn node_for(&mut self, name: &[u8], at: RecordId) -> NodeId {
-        match self.model.resolve(name) {
-            Ok(id) => id,
-            Err(ResolveError::Ambiguous(ids)) => {
+        match self.model.resolve_first(name) {
+            Ok((id, 1)) => id,
+            Ok((first, count)) => {
                 self.problem(
                     at,
                     Severity::Warning,
                     Code::AmbiguousName,
                     format!(
-                        "more than one node matches '{}' ({} nodes); using the first",
+                        "more than one node matches '{}' ({count} nodes); using the first",
                         super::shorten(&String::from_utf8_lossy(name), super::AMBIGUOUS_NAME_BYTES),
-                        ids.len()
                     ),
                 );
-                ids[0]
+                first
             }
-            Err(ResolveError::Invalid) => {
+            Err(ResolveError::Invalid | ResolveError::Ambiguous(_)) => {
                 self.problem(
                     at,
                     Severity::Error,
@@ -228,8 +227,8 @@ impl ModelBuilder<'_> {
         parent: Option<&[u8]>,
         shared: bool,
     ) -> NodeId {
-        let name = match name {
-            Some(n) => names::strip_root_namespace(n).to_vec(),
+        let name: std::borrow::Cow<'_, [u8]> = match name {
+            Some(n) => names::strip_root_namespace(n).into(),
             None => {
                 // Maya names an unnamed node after its type: transform1, transform2 ...
                 let next = self.tally.unnamed.entry(type_name.to_vec()).or_insert(1);
@@ -237,7 +236,7 @@ impl ModelBuilder<'_> {
                     let candidate = format!("{}{}", String::from_utf8_lossy(type_name), *next);
                     *next += 1;
                     if self.model.name_count(candidate.as_bytes()) == 0 {
-                        break candidate.into_bytes();
+                        break candidate.into_bytes().into();
                     }
                 }
             }
@@ -248,12 +247,9 @@ impl ModelBuilder<'_> {
         };
         let type_id = self.model.intern_type(type_name);
         if shared {
-            let mut same = Vec::new();
-            self.model.children_named(parent, &name, &mut same);
-            let existing = same
-                .into_iter()
-                .filter(|&id| self.model.nodes[id as usize].parent == parent)
-                .min();
+            // The node of this name whose first parent is `parent` (the name index: no path
+            // to resolve, so the child index is not needed).
+            let existing = self.model.min_named(&name, |n| n.parent == parent);
             if let Some(id) = existing {
                 self.model.set_flags(id, SHARED, true);
                 let origin = self.model.nodes[id as usize].origin;
@@ -276,7 +272,7 @@ impl ModelBuilder<'_> {
                 ),
             );
         }
-        let id = self.new_node(record, type_name, &name, parent, shared);
+        let id = self.insert_created(record, type_id, &name, parent, shared, is_dag);
         self.current = id;
         id
     }
@@ -292,13 +288,27 @@ impl ModelBuilder<'_> {
         shared: bool,
     ) -> NodeId {
         let type_id = self.model.intern_type(type_name);
+        let dag = parent != NONE || defaults::is_dag_type(type_name);
+        self.insert_created(record, type_id, name, parent, shared, dag)
+    }
+
+    /// [`ModelBuilder::new_node`] with the type interned and the DAG test made.
+    fn insert_created(
+        &mut self,
+        record: RecordId,
+        type_id: u32,
+        name: &[u8],
+        parent: NodeId,
+        shared: bool,
+        dag: bool,
+    ) -> NodeId {
         let mut spec = NodeSpec::new(names::strip_root_namespace(name), type_id, Origin::Created);
         spec.create = record;
         spec.parent = parent;
         if shared {
             spec.flags |= SHARED;
         }
-        if parent != NONE || defaults::is_dag_type(type_name) {
+        if dag {
             spec.flags |= DAG;
         }
         self.model.insert_node(spec)

@@ -2,8 +2,10 @@
 //! resolves component by component from its parent instead of by scanning every node
 //! that has the leaf's name.
 //!
-//! Entries are hints. One is added whenever a node gains a parent or a name (the tables
-//! call [`super::model::Model::index_parents`]); none is ever removed. A lookup checks
+//! The model makes the index from its tables on first use (loading a scene whose names
+//! hold no paths never does). Entries are hints. From then on one is added whenever a
+//! node gains a parent or a name (the tables call
+//! [`super::model::Model::index_parents`]); none is ever removed. A lookup checks
 //! each entry against the tables (the child is live, has the name, has the parent), so a
 //! stale entry costs one comparison and can never give a wrong answer. Keys are a parent
 //! and 32 bits of the name's hash: names that collide share a chain and are told apart by
@@ -32,6 +34,9 @@ pub(crate) struct ChildIndex {
     /// The first link of each (parent, key) chain.
     heads: HashTable<u32>,
     links: Vec<Link>,
+    /// The nodes below this id were filed when the index was made from the tables (they
+    /// may have entries already, so a new entry of theirs checks first).
+    pub covered: NodeId,
 }
 
 fn slot_hash(parent: NodeId, key: u32) -> u64 {

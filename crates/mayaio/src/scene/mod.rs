@@ -137,10 +137,10 @@ pub const AMBIGUOUS_PATH_LEVELS: usize = 8;
 pub const AMBIGUOUS_NAME_BYTES: usize = 256;
 
 /// `text` cut to about `max` bytes on a character boundary: its start and end around
-/// `...(N bytes)...`.
-pub(crate) fn shorten(text: &str, max: usize) -> String {
+/// `...(N bytes)...` (borrowed when it is short enough already).
+pub(crate) fn shorten(text: &str, max: usize) -> std::borrow::Cow<'_, str> {
     if text.len() <= max {
-        return text.to_string();
+        return std::borrow::Cow::Borrowed(text);
     }
     let half = max / 2;
     let mut a = half;
@@ -151,7 +151,7 @@ pub(crate) fn shorten(text: &str, max: usize) -> String {
     while !text.is_char_boundary(b) {
         b += 1;
     }
-    format!("{}...({} bytes)...{}", &text[..a], text.len(), &text[b..])
+    format!("{}...({} bytes)...{}", &text[..a], text.len(), &text[b..]).into()
 }
 
 /// How to load a scene.

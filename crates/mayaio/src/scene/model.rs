@@ -161,6 +161,47 @@ pub(crate) fn hash_name(name: &[u8]) -> u64 {
     HASHER.get_or_init(Default::default).hash_one(name)
 }
 
+/// Calls `f` with each key `child` is filed under in the child index: each of its
+/// parents, the world for none or a dead one.
+fn each_index_key(
+    nodes: &[NodeData],
+    extra_parents: &rustc_hash::FxHashMap<NodeId, Vec<NodeId>>,
+    child: NodeId,
+    mut f: impl FnMut(NodeId),
+) {
+    let key = |p: NodeId| {
+        let live = nodes.get(p as usize).is_some_and(|n| !n.has(DELETED));
+        if p == NONE || !live {
+            WORLD
+        } else {
+            p
+        }
+    };
+    let Some(n) = nodes.get(child as usize) else {
+        return;
+    };
+    f(key(n.parent));
+    if let Some(extra) = extra_parents.get(&child) {
+        for &p in extra {
+            f(key(p));
+        }
+    }
+}
+
+/// The leaf of a plain name (no `|`, the common case: no path to split), root namespace
+/// stripped; an error for a name that is only the root namespace; None for a path.
+fn plain_leaf(name: &[u8]) -> Option<Result<&[u8], ResolveError>> {
+    if name.is_empty() || memchr::memchr(b'|', name).is_some() {
+        return None;
+    }
+    let leaf = names::strip_root_namespace(name);
+    Some(if leaf.is_empty() {
+        Err(ResolveError::Invalid)
+    } else {
+        Ok(leaf)
+    })
+}
+
 /// One leaf name in the name index: its chain of nodes (in the order they got the name)
 /// and how many there are.
 #[derive(Debug, Clone, Copy)]
@@ -178,8 +219,9 @@ pub(crate) struct Model {
     pub extra_parents: rustc_hash::FxHashMap<NodeId, Vec<NodeId>>,
     /// Leaf name -> first and last node of that name (linked by [`NodeData::same_name`]).
     names: HashTable<NameEntry>,
-    /// Children by (parent, leaf name), for resolving paths from the top.
-    children: ChildIndex,
+    /// Children by (parent, leaf name), for resolving paths from the top; made on first
+    /// use ([`Model::children`]).
+    children: OnceLock<ChildIndex>,
     pub types: Vec<Box<[u8]>>,
     type_index: HashTable<u32>,
     /// Member statements of each node in document order (its block after createNode or
@@ -294,9 +336,9 @@ impl Model {
         self.types.get(t as usize).map(|b| &**b)
     }
 
-    /// Adds a node (not yet parented: [`Model::insert_node`] gives it its parents and
-    /// indexes them); returns its id.
-    pub fn add_node(&mut self, name: &[u8], type_id: u32, origin: Origin) -> NodeId {
+    /// Adds a node named `name`, whose [`hash_name`] is `h` (not yet parented:
+    /// [`Model::insert_node`] gives it its parents and indexes them); returns its id.
+    fn add_node(&mut self, name: &[u8], h: u64, type_id: u32, origin: Origin) -> NodeId {
         self.changed();
         let id = self.nodes.len() as NodeId;
         self.nodes.push(NodeData {
@@ -311,16 +353,15 @@ impl Model {
             source: NONE,
             same_name: NONE,
         });
-        self.link_name(id);
+        self.link_name(id, h);
         id
     }
 
-    /// Appends a node to the chain of its current name (so lookups list nodes in the order
-    /// they got the name), in constant time.
-    fn link_name(&mut self, id: NodeId) {
+    /// Appends a node to the chain of its current name, whose [`hash_name`] is `h` (so
+    /// lookups list nodes in the order they got the name), in constant time.
+    fn link_name(&mut self, id: NodeId, h: u64) {
         let nodes = &self.nodes;
         let name = &nodes[id as usize].name;
-        let h = hash_name(name);
         match self
             .names
             .find_mut(h, |e| nodes[e.head as usize].name == *name)
@@ -400,8 +441,9 @@ impl Model {
         self.changed();
         self.unlink_name(id);
         self.nodes[id as usize].name = new.into();
-        self.link_name(id);
-        self.index_parents(id);
+        let h = hash_name(new);
+        self.link_name(id, h);
+        self.index_parents_hashed(id, h);
     }
 
     /// Marks a node deleted and drops it from the name index.
@@ -425,15 +467,35 @@ impl Model {
 
     /// Live nodes whose leaf name is exactly `leaf`, in the order they got it.
     pub fn named(&self, leaf: &[u8]) -> Vec<NodeId> {
-        let mut out = Vec::new();
+        self.chain(leaf).map(|(id, _)| id).collect()
+    }
+
+    /// The live nodes of this leaf name with their data, in the order they got it.
+    fn chain<'m>(&'m self, leaf: &[u8]) -> impl Iterator<Item = (NodeId, &'m NodeData)> + 'm {
         let mut cur = self.name_entry(leaf).map_or(NONE, |e| e.head);
-        while cur != NONE {
-            if !self.nodes[cur as usize].has(DELETED) {
-                out.push(cur);
+        std::iter::from_fn(move || {
+            while cur != NONE {
+                let id = cur;
+                let n = &self.nodes[id as usize];
+                cur = n.same_name;
+                if !n.has(DELETED) {
+                    return Some((id, n));
+                }
             }
-            cur = self.nodes[cur as usize].same_name;
-        }
-        out
+            None
+        })
+    }
+
+    /// The lowest id of the live nodes of this leaf name that `pred` accepts.
+    pub fn min_named(
+        &self,
+        leaf: &[u8],
+        mut pred: impl FnMut(&NodeData) -> bool,
+    ) -> Option<NodeId> {
+        self.chain(leaf)
+            .filter(|(_, n)| pred(n))
+            .map(|(id, _)| id)
+            .min()
     }
 
     /// The first live node with this leaf name, and whether there are others.
@@ -504,27 +566,62 @@ impl Model {
     /// Records a node's current parents and name in the child index. Everything that gives
     /// a node a parent (or none: the world) or a new name calls this.
     pub(crate) fn index_parents(&mut self, child: NodeId) {
-        let Some(n) = self.nodes.get_mut(child as usize) else {
+        let Some(n) = self.nodes.get(child as usize) else {
             return;
         };
-        let dedupe = n.flags & INDEXED != 0;
-        n.flags |= INDEXED;
         let h = hash_name(&n.name);
-        let first = n.parent;
-        let key = |p: NodeId| if p == NONE || !self.live(p) { WORLD } else { p };
-        let mut ks = vec![key(first)];
-        if let Some(extra) = self.extra_parents.get(&child) {
-            ks.extend(extra.iter().map(|&p| key(p)));
-        }
-        for k in ks {
-            self.children.insert(k, h, child, dedupe);
-        }
+        self.index_parents_hashed(child, h);
+    }
+
+    /// [`Model::index_parents`] of a node whose name's [`hash_name`] is `h` (no allocation).
+    fn index_parents_hashed(&mut self, child: NodeId, h: u64) {
+        let Model {
+            nodes,
+            extra_parents,
+            children,
+            ..
+        } = self;
+        let Some(ix) = children.get_mut() else {
+            // Not made yet: it is made from the tables on first use.
+            return;
+        };
+        let Some(n) = nodes.get_mut(child as usize) else {
+            return;
+        };
+        // Nodes the index was made with have entries too.
+        let dedupe = n.flags & INDEXED != 0 || child < ix.covered;
+        n.flags |= INDEXED;
+        each_index_key(nodes, extra_parents, child, |k| {
+            ix.insert(k, h, child, dedupe)
+        });
+    }
+
+    /// The child index, made from the tables on first use (a scene whose names hold no
+    /// paths never needs it); from then on every change of a node's parents or name adds
+    /// its entries ([`Model::index_parents`]).
+    fn children(&self) -> &ChildIndex {
+        self.children.get_or_init(|| {
+            let mut ix = ChildIndex::default();
+            ix.reserve(self.nodes.len());
+            for (c, n) in self.nodes.iter().enumerate() {
+                if n.has(DELETED) {
+                    continue;
+                }
+                let c = c as NodeId;
+                let h = hash_name(&n.name);
+                each_index_key(&self.nodes, &self.extra_parents, c, |k| {
+                    ix.insert(k, h, c, false)
+                });
+            }
+            ix.covered = self.nodes.len() as NodeId;
+            ix
+        })
     }
 
     /// Live nodes named `name` that have `parent` (WORLD: the world) among their parents,
     /// appended to `out` (possibly more than once).
     pub(crate) fn children_named(&self, parent: NodeId, name: &[u8], out: &mut Vec<NodeId>) {
-        for c in self.children.candidates(parent, hash_name(name)) {
+        for c in self.children().candidates(parent, hash_name(name)) {
             if self.live(c) && *self.nodes[c as usize].name == *name && self.has_parent(c, parent) {
                 out.push(c);
             }
@@ -537,32 +634,21 @@ impl Model {
         let ns = &self.nodes;
         self.names
             .reserve(nodes, |e| hash_name(&ns[e.head as usize].name));
-        self.children.reserve(nodes);
+        if let Some(ix) = self.children.get_mut() {
+            ix.reserve(nodes);
+        }
     }
 
     /// True when some live node that `pred` accepts has this leaf name.
     pub fn any_named(&self, leaf: &[u8], mut pred: impl FnMut(&NodeData) -> bool) -> bool {
-        let mut cur = self.name_entry(leaf).map_or(NONE, |e| e.head);
-        while cur != NONE {
-            let n = &self.nodes[cur as usize];
-            if !n.has(DELETED) && pred(n) {
-                return true;
-            }
-            cur = n.same_name;
-        }
-        false
+        self.chain(leaf).any(|(_, n)| pred(n))
     }
 
     /// Maya's name resolution: `|a|b` from the world, `a|b` any path ending so, `b` the node
     /// of that leaf name, `ns:b` in namespace `ns`, `:b` in the root namespace.
     pub fn resolve(&self, name: &[u8]) -> Result<NodeId, ResolveError> {
-        if !name.is_empty() && memchr::memchr(b'|', name).is_none() {
-            // The common case, a plain leaf name: no path to split.
-            let leaf = names::strip_root_namespace(name);
-            if leaf.is_empty() {
-                return Err(ResolveError::Invalid);
-            }
-            return self.by_leaf(leaf);
+        if let Some(leaf) = plain_leaf(name) {
+            return self.by_leaf(leaf?);
         }
         let path = NamePath::parse(name).ok_or(ResolveError::Invalid)?;
         if path.components.len() == 1 && !path.absolute {
@@ -575,6 +661,30 @@ impl Model {
             0 => Err(ResolveError::NotFound),
             1 => Ok(hits[0]),
             _ => Err(ResolveError::Ambiguous(hits)),
+        }
+    }
+
+    /// [`Model::resolve`] that does not list the nodes of an ambiguous name: the first of
+    /// them and how many match (1: the name is unique). Never gives
+    /// [`ResolveError::Ambiguous`]. What the loader needs, which warns about such a name and
+    /// uses its first node: a leaf name many nodes share (`persp` in concatenated scenes)
+    /// costs one lookup instead of a walk over all of them.
+    pub(crate) fn resolve_first(&self, name: &[u8]) -> Result<(NodeId, usize), ResolveError> {
+        if let Some(leaf) = plain_leaf(name) {
+            let leaf = leaf?;
+            return match self.first_named(leaf) {
+                (NONE, _) => Err(ResolveError::NotFound),
+                (id, false) => Ok((id, 1)),
+                (id, true) => Ok((id, self.name_count(leaf))),
+            };
+        }
+        match self.resolve(name) {
+            Ok(id) => Ok((id, 1)),
+            Err(ResolveError::Ambiguous(ids)) => match ids.first() {
+                Some(&first) => Ok((first, ids.len())),
+                None => Err(ResolveError::NotFound),
+            },
+            Err(e) => Err(e),
         }
     }
 
@@ -784,7 +894,8 @@ impl Model {
     /// Adds a node with its first parent (NONE: none) and flags; the parent becomes a DAG
     /// node. Returns its id.
     pub fn insert_node(&mut self, n: NodeSpec<'_>) -> NodeId {
-        let id = self.add_node(n.name, n.type_id, n.origin);
+        let h = hash_name(n.name);
+        let id = self.add_node(n.name, h, n.type_id, n.origin);
         let d = &mut self.nodes[id as usize];
         d.create = n.create;
         d.parent = n.parent;
@@ -794,7 +905,7 @@ impl Model {
         if n.parent != NONE {
             self.mark_dag(n.parent);
         }
-        self.index_parents(id);
+        self.index_parents_hashed(id, h);
         id
     }
 

@@ -89,7 +89,7 @@ impl Scene {
             .take(AMBIGUOUS_LISTED)
             .map(|&id| {
                 let (p, whole) = Node { scene: self, id }.path_within(AMBIGUOUS_PATH_LEVELS);
-                let p = shorten(&p, AMBIGUOUS_NAME_BYTES);
+                let p = shorten(&p, AMBIGUOUS_NAME_BYTES).into_owned();
                 if whole {
                     p
                 } else {

@@ -60,9 +60,7 @@ pub(crate) fn statement(s: &Statement<'_>, b: &mut ModelBuilder<'_>, units: &mut
                 None => b.set_current(crate::scene::model::NONE),
             }
         }
-        Command::AddAttr | Command::Instanceable => {
-            b.member_of_current(id, &s.command().to_string())
-        }
+        Command::AddAttr | Command::Instanceable => b.member_of_current(id, s.command().name()),
         Command::LockNode => lock_node(s, b),
         Command::Parent => parent(s, b),
         Command::Relationship => {
