@@ -18,9 +18,14 @@ Builds two trees outside the repository (``--dir``, default ``/tmp/mayaio-batch-
   every 10 ms) in one untimed warm-up run of each configuration (the sampler would
   otherwise take CPU from the timed runs).
 
-Usage: ``python benches/python/batch_scale.py [--mayaio PATH] [--dir DIR] [--runs 7]
-[--quick] [--commands check,audit] [--trees small,big]``; ``--quick`` (5 rounds, the plain
-peer 3 times) takes under 8 minutes on the 2-core VM.
+With ``--peer OLD`` (another build of ``mayaio``, e.g. the one before a change) its
+``batch -j 1`` and ``-j 2`` run in the same rounds, interleaved with this build's, and the
+summary gives the CPU of this build over the peer's: a comparison that the machine's other
+load affects far less than two separate runs.
+
+Usage: ``python benches/python/batch_scale.py [--mayaio PATH] [--peer OLD] [--dir DIR]
+[--runs 7] [--quick] [--commands check,audit] [--trees small,big]``; ``--quick`` (5 rounds,
+the plain peer 3 times) takes under 8 minutes on the 2-core VM (about 12 with ``--peer``).
 """
 
 from __future__ import annotations
@@ -142,6 +147,7 @@ def timed(cmd: list[str], env: dict | None = None, sample: bool = False) -> Run:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--mayaio", default=shutil.which("mayaio") or "mayaio")
+    ap.add_argument("--peer", help="another mayaio build timed in the same rounds (batch only)")
     ap.add_argument("--dir", default="/tmp/mayaio-batch-bench")
     ap.add_argument("--runs", type=int, default=7, help="timed rounds (at least 5)")
     ap.add_argument(
@@ -186,6 +192,10 @@ def main() -> None:
                 "j1": ([*batch, "-j", "1"], None),
                 "j2": ([*batch, "-j", "2"], None),
             }
+            if a.peer:
+                peer = [a.peer, *batch[1:]]
+                configs["peer1"] = ([*peer, "-j", "1"], None)
+                configs["peer2"] = ([*peer, "-j", "2"], None)
             results: dict[str, list[Run]] = {k: [] for k in configs}
             peaks = {k: timed(cmd, env, sample=True).peak for k, (cmd, env) in configs.items()}
             for i in range(runs):
@@ -197,6 +207,8 @@ def main() -> None:
                 "plain": f"plain `mayaio {command}`, 1 thread",
                 "j1": "batch -j 1",
                 "j2": "batch -j 2",
+                "peer1": "peer build, batch -j 1",
+                "peer2": "peer build, batch -j 2",
             }
             for k, rs in results.items():
                 walls = [r.wall for r in rs]
@@ -213,11 +225,20 @@ def main() -> None:
             cpu_ratio = statistics.median(r.cpu for r in j2) / statistics.median(r.cpu for r in j1)
             plain = min(r.wall for r in results["plain"])
             overhead = (min(r.wall for r in j1) - plain) / len(paths)
-            summary.append(
+            line = (
                 f"- {command} {name}: -j 2 speed-up {best_ratio:.2f}x (best walls), "
                 f"{paired:.2f}x (median of {len(j1)} paired ratios); CPU of -j 2 / -j 1 "
                 f"{cpu_ratio:.2f}; per-file overhead of batch -j 1 {overhead * 1e3:.3f} ms"
             )
+            if a.peer:
+                cpu = {k: statistics.median(r.cpu for r in rs) for k, rs in results.items()}
+                best = {k: min(r.wall for r in rs) for k, rs in results.items()}
+                line += (
+                    f"; CPU of this build / the peer: -j 1 {cpu['j1'] / cpu['peer1']:.2f}, "
+                    f"-j 2 {cpu['j2'] / cpu['peer2']:.2f}; peer -j 2 speed-up "
+                    f"{best['peer1'] / best['peer2']:.2f}x"
+                )
+            summary.append(line)
     print()
     print("\n".join(summary))
     print(f"load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}")

@@ -5,27 +5,25 @@
 use std::cell::RefCell;
 
 thread_local! {
-    static CAPTURED: RefCell<Option<Vec<serde_json::Value>>> = const { RefCell::new(None) };
+    static CAPTURED: RefCell<Option<Vec<String>>> = const { RefCell::new(None) };
 }
 
 /// Stores `value` when a capture is active on this thread (and says whether it did).
 pub(crate) fn store(value: &impl serde::Serialize) -> bool {
     CAPTURED.with(|c| match c.borrow_mut().as_mut() {
         Some(values) => {
-            // Through text, as the command prints it: an f32 (image metadata) reads back
-            // as written (0.1), not widened (0.10000000149011612).
-            let v = serde_json::to_string(value)
-                .and_then(|t| serde_json::from_str(&t))
-                .unwrap_or(serde_json::Value::Null);
-            values.push(v);
+            // As text, as the command prints it: an f32 (image metadata) reads back as
+            // written (0.1), not widened (0.10000000149011612); a worker passes the text
+            // on as it is (see `record::Raw`).
+            values.push(serde_json::to_string(value).unwrap_or_else(|_| "null".into()));
             true
         }
         None => false,
     })
 }
 
-/// Runs `f` with a capture; returns what it returned and the JSON values it printed.
-pub(crate) fn capture<R>(f: impl FnOnce() -> R) -> (R, Vec<serde_json::Value>) {
+/// Runs `f` with a capture; returns what it returned and the JSON texts it printed.
+pub(crate) fn capture<R>(f: impl FnOnce() -> R) -> (R, Vec<String>) {
     CAPTURED.with(|c| *c.borrow_mut() = Some(Vec::new()));
     struct Reset;
     impl Drop for Reset {

@@ -9,7 +9,7 @@
 use std::panic::AssertUnwindSafe;
 use std::time::Instant;
 
-use mayaio::batch::record::{diagnostic, Outcome, Status};
+use mayaio::batch::record::{diagnostic, Json, Outcome, Status};
 use serde_json::Value;
 
 use crate::common::{failure_code, Ctx, Failure};
@@ -266,6 +266,13 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// given, and what Python's `mayaio.batch.map` does on its threads. `path` is where the
 /// file is read (after path mapping); `out` the output file of a command that writes.
 pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
+    run_one_as(ctx, job, path, out)
+}
+
+/// [`run_one`] with the result and problems as `V`: a worker keeps the text the command
+/// wrote ([`mayaio::batch::record::Raw`]), which the supervisor copies into the record,
+/// parsed by nobody (unless a one-element array has to be unwrapped).
+pub fn run_one_as<V: Json>(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome<V> {
     let start = Instant::now();
     let (kind, sniffed) = sniff(ctx, job, path);
     let kind = kind.to_string();
@@ -315,15 +322,15 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
                 path,
                 format!("the command panicked: {}", panic_message(payload.as_ref())),
             ));
-            (Status::Crashed, None, Value::Null)
+            (Status::Crashed, None, V::from_value(Value::Null))
         }
         Ok((Err(clap_error), _)) => {
             let msg = clap_error.to_string();
             let first = msg.lines().next().unwrap_or("bad arguments").to_string();
             problems.push(diagnostic("error", "usage", path, first));
-            (Status::Error, Some(2), Value::Null)
+            (Status::Error, Some(2), V::from_value(Value::Null))
         }
-        Ok((Ok(result), values)) => {
+        Ok((Ok(result), texts)) => {
             let code = match &result {
                 Ok(()) => 0,
                 Err(f) => failure_code(f),
@@ -331,14 +338,18 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
             if let Err(f) = &result {
                 problems.extend(failure_problem(f, path));
             }
-            let mut value = values.into_iter().last().unwrap_or(Value::Null);
-            if job.command.array {
+            let text = texts.into_iter().last().unwrap_or_else(|| "null".into());
+            let value = if job.command.array {
+                let mut value = Value::from_text(text);
                 if let Value::Array(items) = &mut value {
                     if items.len() == 1 {
                         value = items.pop().unwrap_or(Value::Null);
                     }
                 }
-            }
+                V::from_value(value)
+            } else {
+                V::from_text(text)
+            };
             (Status::from_exit(code), Some(code), value)
         }
     };
@@ -347,7 +358,7 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
         exit,
         kind,
         result,
-        problems,
+        problems: problems.into_iter().map(V::from_value).collect(),
         sha256,
         elapsed: start.elapsed().as_secs_f64(),
     }
@@ -366,9 +377,10 @@ mod tests {
     /// What the command gives when its whole command line is parsed for the file.
     fn parsed_alone(job: &Job, path: &str) -> (Option<i32>, Vec<Value>) {
         let argv = job.argv(path, None);
-        let (ran, values) = super::super::capture::capture(|| {
+        let (ran, texts) = super::super::capture::capture(|| {
             crate::run_parsed(&ctx(), &argv).map(|r| r.err().map(|f| failure_code(&f)))
         });
+        let values = texts.into_iter().map(Value::from_text).collect();
         (ran.ok().map(|c| c.unwrap_or(0)), values)
     }
 

@@ -12,7 +12,7 @@ use mayaio::batch::discover::{self, Entry, FileList, Input};
 use mayaio::batch::mapping::PathMapping;
 use mayaio::batch::merge::read_output;
 use mayaio::batch::record::{
-    FileMeta, FileRecord, Header, ListInfo, Outcome, Record, Status, Tally,
+    FileMeta, FileRecord, Header, Json, ListInfo, Outcome, Raw, Record, Status, Tally,
 };
 use mayaio::batch::resume::Resume;
 use mayaio::batch::shard::{list_digest, Shard};
@@ -145,7 +145,11 @@ pub(crate) fn output_of(options: &RunOptions, key: &str) -> Option<String> {
 }
 
 /// What is decided before a file reaches a worker: too large to process.
-pub(crate) fn precheck(meta: FileMeta, options: &RunOptions, path: &str) -> Option<Outcome> {
+pub(crate) fn precheck<V: Json>(
+    meta: FileMeta,
+    options: &RunOptions,
+    path: &str,
+) -> Option<Outcome<V>> {
     let (Some(max), Some(size)) = (options.max_file_size, meta.size) else {
         return None;
     };
@@ -357,19 +361,20 @@ struct Runner<'a> {
 }
 
 impl Runner<'_> {
-    fn record(&mut self, entry_index: usize, outcome: Outcome) {
+    fn record(&mut self, entry_index: usize, outcome: Outcome<Raw>) {
         let e = &self.entries[entry_index];
         let meta = self.metas[entry_index];
         let rec = FileRecord::new(e, Some(&self.mapped[entry_index]), meta, outcome);
         self.tally.add(rec.status, rec.size);
         self.progress.done(rec.size.unwrap_or(0));
         if self.text && rec.status != Status::Ok {
-            let why = first_message(&rec);
+            let problems: Vec<serde_json::Value> = rec.problems.iter().map(Raw::to_value).collect();
+            let why = first_message(&problems, &rec.result.to_value());
             let line = format!("{}: {}{why}", rec.path, rec.status.name());
             self.progress.bar.suspend(|| println!("{line}"));
         }
         if self.error.is_none() {
-            if let Err(f) = self.sink.line(&Record::File(rec).to_line()) {
+            if let Err(f) = self.sink.line(&rec.to_line()) {
                 self.error = Some(f);
             }
         }
@@ -377,17 +382,17 @@ impl Runner<'_> {
 }
 
 /// The first message of a record (its own problems, else the result's), for text output.
-fn first_message(rec: &FileRecord) -> String {
+fn first_message(problems: &[serde_json::Value], result: &serde_json::Value) -> String {
     let from = |v: &serde_json::Value| {
         v.get("message")
             .and_then(|m| m.as_str())
             .map(|m| format!(": {}", m.lines().next().unwrap_or("")))
     };
-    rec.problems
+    problems
         .first()
         .and_then(from)
         .or_else(|| {
-            rec.result
+            result
                 .get("problems")
                 .and_then(|p| p.as_array())
                 .and_then(|p| {
@@ -400,7 +405,7 @@ fn first_message(rec: &FileRecord) -> String {
 }
 
 impl Events for Runner<'_> {
-    fn done(&mut self, index: usize, outcome: Outcome) {
+    fn done(&mut self, index: usize, outcome: Outcome<Raw>) {
         let entry = self.tasks_entry[index];
         self.record(entry, outcome);
     }

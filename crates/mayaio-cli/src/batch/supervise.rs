@@ -19,7 +19,7 @@ use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use mayaio::batch::record::{Outcome, Status};
+use mayaio::batch::record::{Outcome, Raw, Status};
 
 use super::worker::{Reply, Request, REPLY};
 
@@ -35,7 +35,7 @@ pub struct Task {
 /// What the pool reports to its owner.
 pub trait Events {
     /// Task `index` is done.
-    fn done(&mut self, index: usize, outcome: Outcome);
+    fn done(&mut self, index: usize, outcome: Outcome<Raw>);
     /// Called about ten times a second.
     fn tick(&mut self) {}
     /// A line a worker wrote on stderr (or stray stdout).

@@ -16,6 +16,8 @@ use std::io::{BufRead, Write};
 use clap::Args;
 use serde::{Deserialize, Serialize};
 
+use mayaio::batch::record::{Outcome, Raw, Status};
+
 use super::registry::{self, Job};
 use crate::common::{CmdResult, Ctx, Failure};
 
@@ -44,10 +46,12 @@ pub struct Request {
     pub out: Option<String>,
 }
 
+/// An answer. Workers and the supervisor carry the command's result as the text it wrote
+/// ([`Raw`]): nobody parses and re-encodes it on the way to the record.
 #[derive(Debug, Serialize, Deserialize)]
 pub struct Reply {
     pub id: u64,
-    pub outcome: mayaio::batch::record::Outcome,
+    pub outcome: Outcome<Raw>,
 }
 
 fn fault(path: &str) {
@@ -96,16 +100,16 @@ pub fn run(ctx: &Ctx, args: WorkerArgs) -> CmdResult {
             let path = req.path.clone();
             let ran = std::panic::catch_unwind(|| fault(&path));
             match ran {
-                Ok(()) => registry::run_one(ctx, &job, &req.path, req.out.as_deref()),
-                Err(_) => mayaio::batch::record::Outcome::batch(
-                    mayaio::batch::record::Status::Crashed,
+                Ok(()) => registry::run_one_as(ctx, &job, &req.path, req.out.as_deref()),
+                Err(_) => Outcome::batch(
+                    Status::Crashed,
                     "crashed",
                     "the command panicked: fault injected",
                     &req.path,
                 ),
             }
         } else {
-            registry::run_one(ctx, &job, &req.path, req.out.as_deref())
+            registry::run_one_as(ctx, &job, &req.path, req.out.as_deref())
         };
         let reply = Reply {
             id: req.id,

@@ -24,6 +24,7 @@ use std::borrow::Cow;
 use rayon::prelude::*;
 use rustc_hash::{FxHashMap, FxHashSet};
 
+use super::codepage::CodePage;
 use super::command::Command;
 use super::document::{Document, Statement};
 use super::header::encoding_for_codeset;
@@ -292,21 +293,24 @@ fn plug_node(plug: &[u8]) -> &[u8] {
     }
 }
 
-/// Whether a value holds more than blanks once unescaped. A string whose first non-blank
-/// byte is not an escape answers at once (a script's code is not unescaped just for this).
+/// Whether a value holds more than blanks once unescaped. A string piece whose first
+/// non-blank byte is not an escape answers at once: a script's code (often a long
+/// concatenation) is not unescaped just for this.
 fn has_text(value: &super::parse::Arg<'_>) -> bool {
-    if value.kind == super::parse::ArgKind::String {
-        let inner = value
-            .raw
-            .get(1..value.raw.len().saturating_sub(1))
-            .unwrap_or_default();
-        match inner.iter().find(|b| !b.is_ascii_whitespace()) {
-            None => return false,
-            Some(&b) if b != b'\\' => return true,
-            Some(_) => {}
-        }
+    if !value.is_string() {
+        return !value.raw.trim_ascii().is_empty();
     }
-    !value.bytes().trim_ascii().is_empty()
+    value.pieces().any(
+        |inner| match inner.iter().find(|b| !b.is_ascii_whitespace()) {
+            None => false,
+            Some(&b) if b != b'\\' => true,
+            Some(_) => {
+                let mut out = Vec::new();
+                super::text::unescape_into_in(inner, &mut out, value.code_page);
+                !out.trim_ascii().is_empty()
+            }
+        },
+    )
 }
 
 /// Positional arguments the checks look at, per command: setAttr needs its plug and first
@@ -325,8 +329,10 @@ type CheckParse<'d> = crate::Result<(Parsed<'d>, usize)>;
 /// A [`CheckParse`] as the checks read it (borrowed, possibly from a reused scratch).
 type CheckParseRef<'p, 'd> = Result<(&'p Parsed<'d>, usize), &'p crate::Error>;
 
-fn parse_for_check<'d>(s: &Statement<'d>) -> CheckParse<'d> {
-    s.parse_capped(kept_arguments(s.command()))
+fn parse_for_check<'d>(s: &Statement<'d>, cp: CodePage) -> CheckParse<'d> {
+    let mut parsed = Parsed::empty(s.text());
+    let total = s.parse_capped_into_in(kept_arguments(s.command()), cp, &mut parsed)?;
+    Ok((parsed, total))
 }
 
 impl<'d> Checker<'d> {
@@ -670,6 +676,7 @@ impl<'d> Checker<'d> {
     /// work, independent per statement) while this one checks chunk k in order, so the
     /// problems are the sequential pass's, in the same order.
     fn parallel(&mut self, doc: &'d Document) {
+        let cp = doc.code_page();
         let mut statements = doc.statements();
         let mut pending: Vec<(Statement<'d>, CheckParse<'d>)> = Vec::new();
         loop {
@@ -687,7 +694,7 @@ impl<'d> Checker<'d> {
                     chunk
                         .par_iter()
                         .with_min_len(256)
-                        .map(parse_for_check)
+                        .map(|s| parse_for_check(s, cp))
                         .collect::<Vec<_>>()
                 },
             );
@@ -754,9 +761,10 @@ pub fn check(doc: &Document) -> CheckReport {
     } else {
         // One parse reused for every statement: no allocation per statement.
         let mut scratch = Parsed::empty(&[]);
+        let cp = doc.code_page();
         for s in doc.statements() {
             let parse = s
-                .parse_capped_into(kept_arguments(s.command()), &mut scratch)
+                .parse_capped_into_in(kept_arguments(s.command()), cp, &mut scratch)
                 .map(|n| (&scratch, n));
             checker.statement(s, parse.as_ref().map(|&(p, n)| (p, n)));
         }

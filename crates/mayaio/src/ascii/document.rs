@@ -938,8 +938,19 @@ impl<'d> Statement<'d> {
     /// [`Statement::parse_capped`] into a reused `parsed` (see
     /// [`parse::parse_capped_into`]); returns the positional count.
     pub fn parse_capped_into(&self, keep: usize, parsed: &mut Parsed<'d>) -> crate::Result<usize> {
+        self.parse_capped_into_in(keep, self.doc.code_page(), parsed)
+    }
+
+    /// [`Statement::parse_capped_into`] in code page `cp`, the document's
+    /// ([`Document::code_page`]) looked up once by a caller that parses every statement.
+    pub fn parse_capped_into_in(
+        &self,
+        keep: usize,
+        cp: CodePage,
+        parsed: &mut Parsed<'d>,
+    ) -> crate::Result<usize> {
         let text = self.text();
-        parse::parse_capped_into(text, keep, self.doc.code_page(), parsed).map_err(|e| {
+        parse::parse_capped_into(text, keep, cp, parsed).map_err(|e| {
             let loc = self.location_of(e.offset);
             crate::Error::format_at(loc, e.expected, e.found)
         })

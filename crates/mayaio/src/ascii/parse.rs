@@ -47,20 +47,31 @@ impl<'a> Arg<'a> {
             ArgKind::String => text::unescape_in(self.raw, self.code_page),
             ArgKind::Concat => {
                 let mut out = Vec::new();
-                for t in Lexer::new(self.raw)
-                    .with_code_page(self.code_page)
-                    .flatten()
-                {
-                    if t.kind == TokenKind::String {
-                        let raw = t.bytes(self.raw);
-                        let inner = raw.get(1..raw.len().saturating_sub(1)).unwrap_or_default();
-                        text::unescape_into_in(inner, &mut out, self.code_page);
-                    }
+                for inner in self.pieces() {
+                    text::unescape_into_in(inner, &mut out, self.code_page);
                 }
                 Cow::Owned(out)
             }
             _ => Cow::Borrowed(self.raw),
         }
+    }
+
+    /// The inner bytes (between the quotes, escapes unresolved) of each string of a
+    /// string or concatenation, in order; nothing for every other kind. [`Arg::bytes`] is
+    /// their unescaped forms joined.
+    pub fn pieces(&self) -> impl Iterator<Item = &'a [u8]> + 'a {
+        let raw = self.raw;
+        let inner = |s: &'a [u8]| s.get(1..s.len().saturating_sub(1)).unwrap_or_default();
+        // The lexer only makes strings that close: both quotes are there.
+        let single = (self.kind == ArgKind::String).then(|| inner(raw));
+        let concat = (self.kind == ArgKind::Concat).then(|| {
+            Lexer::new(raw)
+                .with_code_page(self.code_page)
+                .flatten()
+                .filter(|t| t.kind == TokenKind::String)
+                .map(move |t| inner(t.bytes(raw)))
+        });
+        single.into_iter().chain(concat.into_iter().flatten())
     }
 
     /// [`Arg::bytes`] decoded with the file's code page (malformed bytes become U+FFFD).

@@ -74,9 +74,22 @@ pub enum Pattern {
     Sink(usize),
 }
 
-/// Compiled rules.
+/// Compiled rules, shared: a clone (every audited file takes one) copies a pointer, not
+/// the families, sinks and matcher. Reads go through to [`Rules`].
 #[derive(Debug, Clone)]
-pub struct RulePack {
+pub struct RulePack(std::sync::Arc<Rules>);
+
+impl std::ops::Deref for RulePack {
+    type Target = Rules;
+
+    fn deref(&self) -> &Rules {
+        &self.0
+    }
+}
+
+/// What a [`RulePack`] holds.
+#[derive(Debug)]
+pub struct Rules {
     /// Versions of the packs merged (built-in first).
     pub versions: Vec<String>,
     pub families: Vec<Family>,
@@ -92,8 +105,8 @@ impl RulePack {
     /// The built-in pack.
     pub fn builtin() -> RulePack {
         // Compiled once per process (a batch worker audits thousands of files); a clone
-        // shares the matcher. The shipped pack is tested; a broken one is a build defect,
-        // reported on use.
+        // shares it. The shipped pack is tested; a broken one is a build defect, reported
+        // on use.
         static PACK: std::sync::OnceLock<RulePack> = std::sync::OnceLock::new();
         PACK.get_or_init(|| {
             RulePack::from_sources(&[("builtin", BUILTIN)]).unwrap_or_else(|_| RulePack::empty())
@@ -191,7 +204,7 @@ impl RulePack {
             // Building an empty automaton cannot fail; keep a typed fallback anyway.
             Err(_) => return RulePack::empty(),
         };
-        RulePack {
+        RulePack(std::sync::Arc::new(Rules {
             versions,
             families,
             sinks,
@@ -199,9 +212,11 @@ impl RulePack {
             patterns,
             matcher,
             longest,
-        }
+        }))
     }
+}
 
+impl Rules {
     /// The patterns found in `text`, with the offset of each first hit.
     pub fn scan(&self, text: &[u8], hits: &mut Hits) {
         for m in self.matcher.find_overlapping_iter(text) {

@@ -119,9 +119,71 @@ pub struct Header {
     pub merged_shards: Option<u32>,
 }
 
+/// A JSON value as a record carries it: parsed ([`Value`], the default) or as the exact
+/// text a worker wrote ([`Raw`]), which the supervisor copies into the record unparsed.
+pub trait Json: Serialize + Sized {
+    /// The value of JSON text (`null` when it is not JSON).
+    fn from_text(text: String) -> Self;
+    /// The value of a parsed one.
+    fn from_value(value: Value) -> Self;
+}
+
+impl Json for Value {
+    fn from_text(text: String) -> Value {
+        serde_json::from_str(&text).unwrap_or(Value::Null)
+    }
+
+    fn from_value(value: Value) -> Value {
+        value
+    }
+}
+
+/// JSON text kept as written (checked to be JSON, never re-encoded): serialized, it is
+/// copied verbatim, so a record holds the bytes the command wrote.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Raw(Box<serde_json::value::RawValue>);
+
+impl Raw {
+    /// The JSON text.
+    pub fn get(&self) -> &str {
+        self.0.get()
+    }
+
+    /// The parsed value.
+    pub fn to_value(&self) -> Value {
+        serde_json::from_str(self.get()).unwrap_or(Value::Null)
+    }
+}
+
+impl Default for Raw {
+    fn default() -> Raw {
+        Raw::from_value(Value::Null)
+    }
+}
+
+impl PartialEq for Raw {
+    fn eq(&self, other: &Raw) -> bool {
+        self.get() == other.get()
+    }
+}
+
+impl Json for Raw {
+    fn from_text(text: String) -> Raw {
+        match serde_json::value::RawValue::from_string(text) {
+            Ok(raw) => Raw(raw),
+            Err(_) => Raw::default(),
+        }
+    }
+
+    fn from_value(value: Value) -> Raw {
+        Raw::from_text(serde_json::to_string(&value).unwrap_or_else(|_| "null".into()))
+    }
+}
+
 /// One file's record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FileRecord {
+pub struct FileRecord<V = Value> {
     /// The path as listed (before path mapping).
     pub path: String,
     /// The key: the path relative to its input root (see [`super::discover`]).
@@ -143,10 +205,10 @@ pub struct FileRecord {
     /// The command's exit code on this file alone (`None` when it did not finish).
     pub exit: Option<i32>,
     /// What the command prints with `--json` for this file alone (`null` when nothing).
-    pub result: Value,
+    pub result: V,
     /// What went wrong that the result does not say: the command's error message, a crash,
     /// a timeout (located diagnostics: severity, code, location, message).
-    pub problems: Vec<Value>,
+    pub problems: Vec<V>,
     /// Seconds the file took.
     pub elapsed: f64,
 }
@@ -184,12 +246,28 @@ pub enum Record {
 impl Record {
     /// One JSON line (without the newline).
     pub fn to_line(&self) -> String {
-        serde_json::to_string(self).unwrap_or_else(|e| {
-            format!(
-                "{{\"record\":\"error\",\"schema_version\":{SCHEMA_VERSION},\"message\":\"{e}\"}}"
-            )
-        })
+        line_of(self)
     }
+}
+
+/// A file record of any [`Json`] as [`Record::File`] writes it (serializing only).
+#[derive(Serialize)]
+#[serde(tag = "record", rename_all = "kebab-case")]
+enum FileLine<'a, V> {
+    File(&'a FileRecord<V>),
+}
+
+impl<V: Serialize> FileRecord<V> {
+    /// The record's JSON line, the bytes of [`Record::File`]'s (without the newline).
+    pub fn to_line(&self) -> String {
+        line_of(&FileLine::File(self))
+    }
+}
+
+fn line_of(record: &impl Serialize) -> String {
+    serde_json::to_string(record).unwrap_or_else(|e| {
+        format!("{{\"record\":\"error\",\"schema_version\":{SCHEMA_VERSION},\"message\":\"{e}\"}}")
+    })
 }
 
 /// Size and modification time of a file (what `--resume` compares).
@@ -219,28 +297,33 @@ impl FileMeta {
 
 /// What running the command on one file gave (from a worker, or in-process).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Outcome {
+pub struct Outcome<V = Value> {
     pub status: Status,
     pub exit: Option<i32>,
     pub kind: String,
     #[serde(default)]
-    pub result: Value,
+    pub result: V,
     #[serde(default)]
-    pub problems: Vec<Value>,
+    pub problems: Vec<V>,
     #[serde(default)]
     pub sha256: Option<String>,
     pub elapsed: f64,
 }
 
-impl Outcome {
+impl<V: Json> Outcome<V> {
     /// An outcome the batch itself decided (crash, timeout, too large): one diagnostic.
-    pub fn batch(status: Status, code: &str, message: impl Into<String>, path: &str) -> Outcome {
+    pub fn batch(status: Status, code: &str, message: impl Into<String>, path: &str) -> Self {
         Outcome {
             status,
             exit: None,
             kind: "unknown".into(),
-            result: Value::Null,
-            problems: vec![diagnostic("error", code, path, message.into())],
+            result: V::from_value(Value::Null),
+            problems: vec![V::from_value(diagnostic(
+                "error",
+                code,
+                path,
+                message.into(),
+            ))],
             sha256: None,
             elapsed: 0.0,
         }
@@ -257,14 +340,14 @@ pub fn diagnostic(severity: &str, code: &str, path: &str, message: String) -> Va
     })
 }
 
-impl FileRecord {
+impl<V> FileRecord<V> {
     /// The record of `entry` from its metadata and outcome.
     pub fn new(
         entry: &super::discover::Entry,
         mapped: Option<&str>,
         meta: FileMeta,
-        outcome: Outcome,
-    ) -> FileRecord {
+        outcome: Outcome<V>,
+    ) -> FileRecord<V> {
         FileRecord {
             path: entry.path.clone(),
             key: entry.key.clone(),
@@ -352,5 +435,50 @@ mod tests {
         );
         let back: Record = serde_json::from_str(&line).unwrap();
         assert_eq!(back, rec);
+    }
+
+    /// A worker's result text goes into the record as it is: the same bytes as the
+    /// record of the parsed value (what the supervisor wrote before it passed them on).
+    #[test]
+    fn raw_results_make_the_bytes_of_parsed_ones() {
+        let entry = super::super::discover::Entry {
+            key: "a.ma".into(),
+            path: "/p/a.ma".into(),
+        };
+        let text = r#"{"statements":3,"ratio":0.1,"big":1e300,"s":"\u00e9\"\n","problems":[{"a":[1,2.5,null,true]}],"z":-0.0}"#;
+        let value: Value = serde_json::from_str(text).unwrap();
+        let of = |result, problems| Outcome {
+            status: Status::Finding,
+            exit: Some(1),
+            kind: "maya-ascii".into(),
+            result,
+            problems,
+            sha256: None,
+            elapsed: 0.25,
+        };
+        let parsed = FileRecord::new(
+            &entry,
+            None,
+            FileMeta::default(),
+            of(value.clone(), vec![value.clone()]),
+        );
+        let raw_text = serde_json::to_string(&value).unwrap();
+        let raw = FileRecord::new(
+            &entry,
+            None,
+            FileMeta::default(),
+            of(
+                Raw::from_text(raw_text.clone()),
+                vec![Raw::from_text(raw_text)],
+            ),
+        );
+        assert_eq!(raw.to_line(), Record::File(parsed.clone()).to_line());
+        assert_eq!(parsed.to_line(), Record::File(parsed).to_line());
+        // Not JSON: null, as a parse would give.
+        assert_eq!(Raw::from_text("{".into()).get(), "null");
+        // The worker's reply round-trips with the text untouched.
+        let o: Outcome<Raw> = of(Raw::from_text(text.into()), Vec::new());
+        let back: Outcome<Raw> = serde_json::from_str(&serde_json::to_string(&o).unwrap()).unwrap();
+        assert_eq!(back.result.get(), text);
     }
 }
