@@ -339,18 +339,12 @@ pub fn run_one_as<V: Json>(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) 
                 problems.extend(failure_problem(f, path));
             }
             let text = texts.into_iter().last().unwrap_or_else(|| "null".into());
-            let value = if job.command.array {
-                let mut value = Value::from_text(text);
-                if let Value::Array(items) = &mut value {
-                    if items.len() == 1 {
-                        value = items.pop().unwrap_or(Value::Null);
-                    }
-                }
-                V::from_value(value)
+            let text = if job.command.array {
+                only_item(text)
             } else {
-                V::from_text(text)
+                text
             };
-            (Status::from_exit(code), Some(code), value)
+            (Status::from_exit(code), Some(code), V::from_text(text))
         }
     };
     Outcome {
@@ -361,6 +355,16 @@ pub fn run_one_as<V: Json>(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) 
         problems: problems.into_iter().map(V::from_value).collect(),
         sha256,
         elapsed: start.elapsed().as_secs_f64(),
+    }
+}
+
+/// The text of the one element of a JSON array of one element (what a command that
+/// prints one entry per input prints for one file), else `text` as it is. The elements
+/// are only delimited, not parsed.
+fn only_item(text: String) -> String {
+    match serde_json::from_str::<Vec<Box<serde_json::value::RawValue>>>(&text) {
+        Ok(items) if items.len() == 1 => items[0].get().to_string(),
+        _ => text,
     }
 }
 
@@ -441,6 +445,18 @@ mod tests {
         let o = run_one(&ctx(), &job, good.to_str().unwrap(), None);
         assert_eq!(o.exit, Some(2));
         assert_eq!(o.problems[0]["code"], "usage");
+    }
+
+    #[test]
+    fn one_element_arrays_are_unwrapped_as_written() {
+        assert_eq!(
+            only_item(r#"[{"a":[1,2],"b":0.1}]"#.into()),
+            r#"{"a":[1,2],"b":0.1}"#
+        );
+        assert_eq!(only_item("[1,2]".into()), "[1,2]");
+        assert_eq!(only_item("[]".into()), "[]");
+        assert_eq!(only_item(r#"{"a":1}"#.into()), r#"{"a":1}"#);
+        assert_eq!(only_item("[".into()), "[");
     }
 
     #[test]

@@ -447,15 +447,17 @@ mod tests {
         };
         let text = r#"{"statements":3,"ratio":0.1,"big":1e300,"s":"\u00e9\"\n","problems":[{"a":[1,2.5,null,true]}],"z":-0.0}"#;
         let value: Value = serde_json::from_str(text).unwrap();
-        let of = |result, problems| Outcome {
-            status: Status::Finding,
-            exit: Some(1),
-            kind: "maya-ascii".into(),
-            result,
-            problems,
-            sha256: None,
-            elapsed: 0.25,
-        };
+        fn of<V>(result: V, problems: Vec<V>) -> Outcome<V> {
+            Outcome {
+                status: Status::Finding,
+                exit: Some(1),
+                kind: "maya-ascii".into(),
+                result,
+                problems,
+                sha256: None,
+                elapsed: 0.25,
+            }
+        }
         let parsed = FileRecord::new(
             &entry,
             None,
