@@ -193,52 +193,14 @@ pub fn to_ma(
     types: &TypeIds,
 ) -> Result<(Vec<u8>, ConvertReport)> {
     let mut report = ConvertReport::default();
-    let version = file.header.version().unwrap_or_else(|| "2018".into());
-    let header = Header {
-        version: Some(version.clone()),
-        name: Some(name.to_string()),
-        last_modified: file.header.text(b"CHNG").map(text),
-        codeset: Some("UTF-8".to_string()),
-        has_signature: true,
-    };
     // The .ma is about the size of the .mb (numbers as text, no chunk headers).
     let mut out = Out {
         bytes: Vec::with_capacity(file.bytes().len() + 4096),
         style: Style::default(),
     };
-    out.bytes.extend_from_slice(&header.to_lines(b"\n"));
-    out.bytes.push(b'\n');
-    out.stmt(
-        &Stmt::new("requires")
-            .arg(Arg::Word("maya".into()))
-            .arg(version.as_str()),
-    );
-    for r in file.header.requires() {
-        out.bytes.extend_from_slice(b"requires ");
-        if !r.flags.is_empty() {
-            out.bytes.extend_from_slice(r.flags.trim_ascii());
-            out.bytes.push(b' ');
-        }
-        crate::ascii::text::quote_into(r.plugin, &mut out.bytes);
-        out.bytes.push(b' ');
-        crate::ascii::text::quote_into(r.version, &mut out.bytes);
-        out.bytes.extend_from_slice(b";\n");
-    }
+    write_head(file, name, &mut out);
     let units = file.units();
     let ticks = file.ticks_per_second();
-    out.stmt(
-        &Stmt::new("currentUnit")
-            .flag("l", [Arg::Word(long_linear(units.linear).into())])
-            .flag("a", [Arg::Word(long_angular(units.angular).into())])
-            .flag("t", [Arg::Word(units.time.name().to_string())]),
-    );
-    for (k, v) in file.header.file_info() {
-        out.stmt(
-            &Stmt::new("fileInfo")
-                .arg(Arg::Str(k.to_vec()))
-                .arg(Arg::Str(v.to_vec())),
-        );
-    }
     // Script nodes go after every other node, in their own section.
     let mut scripts = Out {
         bytes: Vec::new(),
@@ -255,17 +217,7 @@ pub fn to_ma(
         };
         match node.kind {
             NodeKind::Created => {
-                let t = match type_name {
-                    Some(t) => t,
-                    None => {
-                        report.skip(
-                            format!("node type {}", node.type_id.hex()),
-                            node.offset,
-                            format!("node {} has type id {} that the type table does not know: written as an unknown node", node.name_text(), super::type_ids::describe(node.type_id, types)),
-                        );
-                        "unknown"
-                    }
-                };
+                let t = created_type(&mut report, node, type_name, types);
                 let mut s = ByteSink::new(&mut w.bytes, &w.style, b"");
                 s.begin("createNode");
                 s.arg(Token::Word(t));
@@ -293,13 +245,7 @@ pub fn to_ma(
             }
         }
         report.nodes += 1;
-        let ctx = ValueContext {
-            schema,
-            node_type: type_name,
-            units: &units,
-            encoding: encoding_rs::UTF_8,
-            ticks,
-        };
+        let ctx = value_context(schema, type_name, &units, ticks);
         let defs = defs.entry(u32::from_be_bytes(node.type_id.0)).or_default();
         for c in file.chunks(node) {
             node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
@@ -338,6 +284,104 @@ pub fn to_ma(
         }
         out.stmt(&s);
     }
+    skip_other_groups(file, &mut report);
+    out.bytes
+        .extend_from_slice(format!("// End of {name}\n").as_bytes());
+    Ok((out.bytes, report))
+}
+
+/// The `.ma` text before the first node: the header comments, `requires`, `currentUnit`,
+/// `fileInfo` (the scene's direct loader reads these statements as the `.ma` reader does).
+pub(crate) fn head_text(file: &MbFile<'_>, name: &str) -> Vec<u8> {
+    let mut out = Out {
+        bytes: Vec::new(),
+        style: Style::default(),
+    };
+    write_head(file, name, &mut out);
+    out.bytes
+}
+
+fn write_head(file: &MbFile<'_>, name: &str, out: &mut Out) {
+    let version = file.header.version().unwrap_or_else(|| "2018".into());
+    let header = Header {
+        version: Some(version.clone()),
+        name: Some(name.to_string()),
+        last_modified: file.header.text(b"CHNG").map(text),
+        codeset: Some("UTF-8".to_string()),
+        has_signature: true,
+    };
+    out.bytes.extend_from_slice(&header.to_lines(b"\n"));
+    out.bytes.push(b'\n');
+    out.stmt(
+        &Stmt::new("requires")
+            .arg(Arg::Word("maya".into()))
+            .arg(version.as_str()),
+    );
+    for r in file.header.requires() {
+        out.bytes.extend_from_slice(b"requires ");
+        if !r.flags.is_empty() {
+            out.bytes.extend_from_slice(r.flags.trim_ascii());
+            out.bytes.push(b' ');
+        }
+        crate::ascii::text::quote_into(r.plugin, &mut out.bytes);
+        out.bytes.push(b' ');
+        crate::ascii::text::quote_into(r.version, &mut out.bytes);
+        out.bytes.extend_from_slice(b";\n");
+    }
+    let units = file.units();
+    out.stmt(
+        &Stmt::new("currentUnit")
+            .flag("l", [Arg::Word(long_linear(units.linear).into())])
+            .flag("a", [Arg::Word(long_angular(units.angular).into())])
+            .flag("t", [Arg::Word(units.time.name().to_string())]),
+    );
+    for (k, v) in file.header.file_info() {
+        out.stmt(
+            &Stmt::new("fileInfo")
+                .arg(Arg::Str(k.to_vec()))
+                .arg(Arg::Str(v.to_vec())),
+        );
+    }
+}
+
+/// The type a created node is written with: its name, or `unknown` (reported) for a type
+/// id the table does not know.
+fn created_type<'t>(
+    report: &mut ConvertReport,
+    node: &super::MbNode<'_>,
+    type_name: Option<&'t str>,
+    types: &TypeIds,
+) -> &'t str {
+    match type_name {
+        Some(t) => t,
+        None => {
+            report.skip(
+                format!("node type {}", node.type_id.hex()),
+                node.offset,
+                format!("node {} has type id {} that the type table does not know: written as an unknown node", node.name_text(), super::type_ids::describe(node.type_id, types)),
+            );
+            "unknown"
+        }
+    }
+}
+
+fn value_context<'s>(
+    schema: &'s Schema,
+    node_type: Option<&'s str>,
+    units: &'s crate::units::Units,
+    ticks: Option<u64>,
+) -> ValueContext<'s> {
+    ValueContext {
+        schema,
+        node_type,
+        units,
+        encoding: encoding_rs::UTF_8,
+        ticks,
+    }
+}
+
+/// Top-level blocks the reader does not interpret (instance `PING` groups aside): reported.
+fn skip_other_groups(file: &MbFile<'_>, report: &mut ConvertReport) {
     for &(offset, tag, gtype) in &file.other {
         if gtype.is_some_and(|t| &t.0 == b"PING") {
             continue;
@@ -348,9 +392,126 @@ pub fn to_ma(
             "a top-level block the reader does not interpret: not written".into(),
         );
     }
-    out.bytes
-        .extend_from_slice(format!("// End of {name}\n").as_bytes());
-    Ok((out.bytes, report))
+}
+
+/// What a statement of a node's block in the `.ma` form is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Member {
+    /// `addAttr` (a dynamic attribute definition).
+    AddAttr,
+    /// `setAttr`.
+    SetAttr,
+}
+
+/// The statements the `.ma` form gives each node, found by the same decisions as
+/// [`to_ma`] without writing any text: the members of every node in `file.nodes` order
+/// (`ends[i]` is where node `i`'s end in `members`), and the same report [`to_ma`] gives.
+pub(crate) fn plan(
+    file: &MbFile<'_>,
+    schema: &Schema,
+    types: &TypeIds,
+) -> (Vec<Member>, Vec<u32>, ConvertReport) {
+    let mut report = ConvertReport::default();
+    let units = file.units();
+    let ticks = file.ticks_per_second();
+    let mut count = Count {
+        members: Vec::with_capacity(file.chunk_offsets.len()),
+        style: Style::default(),
+    };
+    let mut ends = Vec::with_capacity(file.nodes.len());
+    let mut defs: FxHashMap<u32, Definitions<'_>> = FxHashMap::default();
+    let mut scratch = Scratch::default();
+    for node in &file.nodes {
+        let type_name = file.type_name(node, types);
+        if node.kind == NodeKind::Created {
+            created_type(&mut report, node, type_name, types);
+        }
+        report.nodes += 1;
+        let ctx = value_context(schema, type_name, &units, ticks);
+        let defs = defs.entry(u32::from_be_bytes(node.type_id.0)).or_default();
+        for c in file.chunks(node) {
+            node_value(&mut count, &mut report, defs, &mut scratch, node, &c, &ctx);
+        }
+        ends.push(count.members.len() as u32);
+    }
+    report.connections = file.connections.len();
+    skip_other_groups(file, &mut report);
+    (count.members, ends, report)
+}
+
+/// Where [`node_value`] sends a chunk's statements: written ([`Out`]) or only counted.
+trait Emit {
+    fn style(&self) -> &Style;
+    /// A whole statement of the node's block.
+    fn member(&mut self, s: &Stmt, kind: Member);
+    /// The setAttr statement(s) of a value.
+    fn set_attr(
+        &mut self,
+        plug: &PlugPath,
+        plug_text: &str,
+        v: &crate::value::Value,
+        opts: &WriteOptions,
+    );
+}
+
+impl Emit for Out {
+    fn style(&self) -> &Style {
+        &self.style
+    }
+
+    fn member(&mut self, s: &Stmt, _: Member) {
+        Out::member(self, s);
+    }
+
+    fn set_attr(
+        &mut self,
+        plug: &PlugPath,
+        plug_text: &str,
+        v: &crate::value::Value,
+        opts: &WriteOptions,
+    ) {
+        let mut sink = ByteSink::new(&mut self.bytes, &self.style, b"\t");
+        set_attr_into(&mut sink, plug, plug_text, v, opts, &self.style);
+    }
+}
+
+/// Statement kinds in order, nothing written.
+struct Count {
+    members: Vec<Member>,
+    style: Style,
+}
+
+impl Emit for Count {
+    fn style(&self) -> &Style {
+        &self.style
+    }
+
+    fn member(&mut self, _: &Stmt, kind: Member) {
+        self.members.push(kind);
+    }
+
+    fn set_attr(
+        &mut self,
+        plug: &PlugPath,
+        plug_text: &str,
+        v: &crate::value::Value,
+        opts: &WriteOptions,
+    ) {
+        let Count { members, style } = self;
+        set_attr_into(&mut Kinds(members), plug, plug_text, v, opts, style);
+    }
+}
+
+/// A statement sink that only notes one `setAttr` per statement.
+struct Kinds<'m>(&'m mut Vec<Member>);
+
+impl StmtSink for Kinds<'_> {
+    fn begin(&mut self, _: &str) {
+        self.0.push(Member::SetAttr);
+    }
+    fn flag(&mut self, _: &str, _: &[Token<'_>]) {}
+    fn arg(&mut self, _: Token<'_>) {}
+    fn end(&mut self) {}
 }
 
 /// Buffers reused from one attribute chunk to the next: the plug as a path, its names
@@ -363,8 +524,8 @@ struct Scratch {
 }
 
 /// One attribute chunk of a node as its `addAttr` or `setAttr` line(s).
-fn node_value<'s>(
-    w: &mut Out,
+fn node_value<'s, W: Emit>(
+    w: &mut W,
     report: &mut ConvertReport,
     defs: &mut Definitions<'s>,
     scratch: &mut Scratch,
@@ -393,7 +554,7 @@ fn node_value<'s>(
         let data = super::edit::attr_data(c.plug, c.flags, c.payload);
         match super::attr_def::parse(&data) {
             Some(a) => {
-                w.member(&a.to_stmt());
+                w.member(&a.to_stmt(), Member::AddAttr);
                 report.values += 1;
             }
             None => report.skip(
@@ -410,9 +571,9 @@ fn node_value<'s>(
     }
     // A mesh shape's data writes several plugs (`.vt`, `.ed`, `.fc` ...): binary/mesh.rs.
     if &c.tag.0 == b"MESH" {
-        match super::mesh::to_stmts(c, ctx.units.linear, &w.style) {
+        match super::mesh::to_stmts(c, ctx.units.linear, w.style()) {
             Ok(stmts) => {
-                stmts.iter().for_each(|s| w.member(s));
+                stmts.iter().for_each(|s| w.member(s, Member::SetAttr));
                 report.values += 1;
             }
             Err((offset, why)) => {
@@ -441,7 +602,7 @@ fn node_value<'s>(
             let mut p = Vec::with_capacity(c.plug.len() + 1);
             p.push(b'.');
             p.extend_from_slice(c.plug);
-            w.member(&s.arg(Arg::Str(p)));
+            w.member(&s.arg(Arg::Str(p)), Member::SetAttr);
             report.values += 1;
         }
         Ok(Some(v)) if v.is_opaque() => {
@@ -460,8 +621,7 @@ fn node_value<'s>(
             plug_text.clear();
             plug_text.push('.');
             let _ = plug.write_attribute_path(plug_text);
-            let mut sink = ByteSink::new(&mut w.bytes, &w.style, b"\t");
-            set_attr_into(&mut sink, plug, plug_text, &v, &opts, &w.style);
+            w.set_attr(plug, plug_text, &v, &opts);
             report.values += 1;
         }
         Err(e) => report.skip(

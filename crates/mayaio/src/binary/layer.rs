@@ -14,9 +14,10 @@
 //! here) is [`crate::scene::mb`]; nothing here knows the scene model.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
 
 use crate::ascii::value::SetAttr;
-use crate::ascii::Document;
+use crate::ascii::{Document, ReadOptions};
 use crate::error::{Error, Result};
 use crate::io::Data;
 
@@ -26,8 +27,12 @@ use super::value::ValueContext;
 
 /// A `.mb` under a scene: its bytes and its `.ma` form.
 pub struct MbLayer {
-    /// The `.ma` form the model reads (and the `.ma`-only edits change).
-    pub(crate) ma: Document,
+    /// The `.ma` form (and the `.ma`-only edits change it): made from the bytes on first
+    /// need ([`MbLayer::ma`]) when the model was built straight from the chunks.
+    ma: OnceLock<Document>,
+    /// The name the bytes were read from, and how the `.ma` form is read.
+    name: Option<String>,
+    read: ReadOptions,
     original: Data,
     pub(crate) edited: Option<Vec<u8>>,
     /// Set by an edit that changed only the `.ma` form.
@@ -39,7 +44,7 @@ pub struct MbLayer {
 impl std::fmt::Debug for MbLayer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("MbLayer")
-            .field("name", &self.ma.name())
+            .field("name", &self.name)
             .field("bytes", &self.bytes().len())
             .field("edited", &self.edited.is_some())
             .field("diverged", &self.diverged())
@@ -49,12 +54,72 @@ impl std::fmt::Debug for MbLayer {
 
 impl MbLayer {
     pub(crate) fn new(ma: Document, original: Data) -> MbLayer {
+        let name = ma.name().map(str::to_string);
+        let layer = MbLayer::lazy(original, name, ReadOptions::default());
+        let _ = layer.ma.set(ma);
+        layer
+    }
+
+    /// A layer whose `.ma` form is made on first need from `original` (read from `name`).
+    pub(crate) fn lazy(original: Data, name: Option<String>, read: ReadOptions) -> MbLayer {
         MbLayer {
-            ma,
+            ma: OnceLock::new(),
+            name,
+            read,
             original,
             edited: None,
             diverged: AtomicBool::new(false),
             mirroring: false,
+        }
+    }
+
+    /// The name the `.mb` was read from.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// True when the `.ma` form has been made.
+    pub fn has_ma(&self) -> bool {
+        self.ma.get().is_some()
+    }
+
+    /// The `.ma` form, made now if it was not yet (for a `.ma`-only edit).
+    pub(crate) fn ma_mut(&mut self) -> &mut Document {
+        if self.ma.get().is_none() {
+            let doc = self.make_ma();
+            self.ma = OnceLock::from(doc);
+        }
+        match self.ma.get_mut() {
+            Some(d) => d,
+            None => unreachable!("the .ma form was just made"),
+        }
+    }
+
+    /// The `.ma` form, giving up the layer.
+    pub(crate) fn into_ma(mut self) -> Document {
+        self.ma_mut();
+        match self.ma.into_inner() {
+            Some(d) => d,
+            None => unreachable!("the .ma form was just made"),
+        }
+    }
+
+    /// The `.ma` form of the bytes ([`super::to_ma`], read by the `.ma` reader), named
+    /// after the `.mb` as [`ma_label`] says. The bytes were read once already (the model
+    /// was built from them), so this cannot fail on them; if it did, the form is empty.
+    fn make_ma(&self) -> Document {
+        let types = super::TypeIds::builtin();
+        let made = MbFile::parse(self.bytes()).and_then(|file| {
+            let label = ma_label(self.name.as_deref());
+            super::to_ma(&file, &label, crate::schema::Schema::builtin(), types)
+        });
+        let doc = made
+            .and_then(|(text, _)| Document::parse_with(text, &self.read))
+            .or_else(|_| Document::parse_lenient(Vec::<u8>::new()));
+        match (doc, &self.name) {
+            (Ok(d), Some(n)) => d.with_name(n),
+            (Ok(d), None) => d,
+            (Err(_), _) => unreachable!("an empty document always parses"),
         }
     }
 
@@ -63,9 +128,9 @@ impl MbLayer {
         self.edited.as_deref().unwrap_or(&self.original)
     }
 
-    /// The `.ma` form of the scene.
+    /// The `.ma` form of the scene (made on first need).
     pub fn ma(&self) -> &Document {
-        &self.ma
+        self.ma.get_or_init(|| self.make_ma())
     }
 
     /// True once an edit changed the `.mb` bytes.
@@ -120,6 +185,19 @@ impl MbLayer {
     pub fn write(&self, name: &str) -> Result<()> {
         crate::io::write(name, self.checked_bytes(name)?)
     }
+}
+
+/// The `//Name:` of the `.ma` form of a `.mb` read from `name`: `file.mb.ma`.
+pub fn ma_label(name: Option<&str>) -> String {
+    name.map_or_else(
+        || "scene.ma".to_string(),
+        |n| {
+            let file = std::path::Path::new(n)
+                .file_name()
+                .map_or_else(|| n.to_string(), |f| f.to_string_lossy().into_owned());
+            format!("{file}.ma")
+        },
+    )
 }
 
 /// The `.mb` node a scene node path (`|grp|pCube1`, `pCube1`) names; default nodes

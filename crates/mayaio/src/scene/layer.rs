@@ -54,7 +54,7 @@ impl Layer {
     pub fn name(&self) -> Option<&str> {
         match self {
             Layer::Ascii(d) => d.name(),
-            Layer::Binary(m) => m.ma().name(),
+            Layer::Binary(m) => m.name(),
         }
     }
 
@@ -62,7 +62,8 @@ impl Layer {
     pub fn encoding(&self) -> &'static encoding_rs::Encoding {
         match self {
             Layer::Ascii(d) => d.encoding(),
-            Layer::Binary(m) => m.ma().encoding(),
+            // The `.ma` form of a `.mb` is UTF-8 (`to_ma` writes `//Codeset: UTF-8`).
+            Layer::Binary(_) => encoding_rs::UTF_8,
         }
     }
 

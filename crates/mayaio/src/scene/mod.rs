@@ -238,13 +238,11 @@ impl Scene {
         name: &str,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        // A .mb is read through its .ma form (`mb::source`).
-        let src = crate::scene::mb::source::read_source(opener, name, &options.read)?;
+        // A .mb's model is built from its chunks (`mb::load`).
+        let src = crate::scene::mb::source::open(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        let (layer, problems) = src.into_layer();
-        let mut scene = Scene::load(layer, options, Some(path), Vec::new(), opener);
-        scene.problems.extend(problems);
+        let scene = src.into_scene(options, Some(path), Vec::new(), opener)?;
         scene.check_unchanged(name)?;
         Ok(scene)
     }
@@ -253,7 +251,11 @@ impl Scene {
     /// that shrank under its memory map meanwhile was read, in part, as zeros. An error
     /// naming the file (or the loaded reference), not a scene built on zeros.
     fn check_unchanged(&self, name: &str) -> crate::Result<()> {
-        crate::io::check_bytes(self.document().source(), name)?;
+        let bytes = match &self.layer {
+            Layer::Ascii(d) => d.source(),
+            Layer::Binary(m) => m.bytes(),
+        };
+        crate::io::check_bytes(bytes, name)?;
         for r in &self.references {
             if let Some(child) = &r.scene {
                 let shown = r.resolved.as_deref().map(Path::display);
@@ -290,8 +292,9 @@ impl Scene {
         bytes: impl Into<crate::io::Data>,
         options: &LoadOptions,
     ) -> crate::Result<Scene> {
-        let src = crate::scene::mb::source::document_of(bytes.into(), None, &options.read)?;
-        let scene = Scene::from_source(src, options, None);
+        let src = crate::scene::mb::source::source_of(bytes.into(), None, &options.read)?;
+        let opener = crate::io::Opener::new();
+        let scene = src.into_scene(options, None, Vec::new(), &opener)?;
         scene.check_unchanged("<input>")?;
         Ok(scene)
     }
@@ -316,7 +319,50 @@ impl Scene {
         ancestry: Vec<PathBuf>,
         opener: &crate::io::Opener,
     ) -> Scene {
-        let mut scene = Scene {
+        let mut scene = Scene::empty(layer, options, path, ancestry);
+        scene.build(opener);
+        scene
+    }
+
+    /// The scene of a `.mb` whose `.ma` form is not made: the model built straight from
+    /// the chunks ([`mb::load`]), then the problems of the file and of its `.ma` form.
+    pub(crate) fn load_mb(
+        layer: crate::binary::layer::MbLayer,
+        options: &LoadOptions,
+        path: Option<PathBuf>,
+        ancestry: Vec<PathBuf>,
+        opener: &crate::io::Opener,
+    ) -> crate::Result<Scene> {
+        let mut scene = Scene::empty(Layer::Binary(Box::new(layer)), options, path, ancestry);
+        let problems = {
+            let (mut b, layer) = scene.builder_over_layer(opener);
+            let Layer::Binary(m) = layer else {
+                unreachable!("a .mb scene has a binary layer")
+            };
+            let name = m.name();
+            let named = |e: crate::Error| match name {
+                Some(n) => e.with_source(n),
+                None => e,
+            };
+            let file = crate::binary::MbFile::parse(m.bytes()).map_err(named)?;
+            let label = crate::binary::layer::ma_label(name);
+            let mut problems = mb::load::load(&file, &label, &mut b).map_err(named)?;
+            b.finish();
+            mb::source::name_problems(&mut problems, name);
+            problems
+        };
+        scene.problems.extend(problems);
+        Ok(scene)
+    }
+
+    /// A scene over `layer` with an empty model.
+    fn empty(
+        layer: Layer,
+        options: &LoadOptions,
+        path: Option<PathBuf>,
+        ancestry: Vec<PathBuf>,
+    ) -> Scene {
+        Scene {
             layer,
             model: model::Model::default(),
             references: Vec::new(),
@@ -329,9 +375,7 @@ impl Scene {
             path,
             ancestry,
             generation: 0,
-        };
-        scene.build(opener);
-        scene
+        }
     }
 
     /// Runs the layer's loader over every record.
@@ -357,7 +401,7 @@ impl Scene {
     pub fn document(&self) -> &Document {
         match &self.layer {
             Layer::Ascii(d) => d,
-            Layer::Binary(m) => &m.ma,
+            Layer::Binary(m) => m.ma(),
         }
     }
 
@@ -365,14 +409,14 @@ impl Scene {
     pub fn into_document(self) -> Document {
         match self.layer {
             Layer::Ascii(d) => d,
-            Layer::Binary(m) => m.ma,
+            Layer::Binary(m) => m.into_ma(),
         }
     }
 
     pub(crate) fn doc_mut(&mut self) -> &mut Document {
         match &mut self.layer {
             Layer::Ascii(d) => d,
-            Layer::Binary(m) => &mut m.ma,
+            Layer::Binary(m) => m.ma_mut(),
         }
     }
 

@@ -269,8 +269,10 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
         return;
     }
     let name = resolved.to_string_lossy().into_owned();
-    let src = match crate::scene::mb::source::read_source(cx.opener, &name, &cx.options.read) {
-        Ok(d) => d,
+    let child = crate::scene::mb::source::open(cx.opener, &name, &cx.options.read)
+        .and_then(|src| src.into_scene(cx.options, Some(resolved), ancestry, cx.opener));
+    let child = match child {
+        Ok(c) => c,
         Err(e) => {
             r.status = ReferenceStatus::Failed(e.to_string());
             let msg = format!("cannot read referenced file: {e}");
@@ -278,9 +280,6 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
             return;
         }
     };
-    let (layer, problems) = src.into_layer();
-    let mut child = Scene::load(layer, cx.options, Some(resolved), ancestry, cx.opener);
-    child.problems.extend(problems);
     r.status = ReferenceStatus::Loaded;
     attach(b, index, &child);
     b.references[index].scene = Some(Box::new(child));

@@ -180,9 +180,10 @@ impl crate::scene::Scene {
         let options = self.options.clone();
         let name = self.layer().name().map(str::to_string);
         let src =
-            super::source::document_of(Data::Owned(bytes.clone()), name.as_deref(), &options.read)?;
-        let fresh = crate::scene::Scene::from_source(src, &options, self.path().map(Into::into));
-        let mut fresh = fresh;
+            super::source::source_of(Data::Owned(bytes.clone()), name.as_deref(), &options.read)?;
+        let opener = crate::io::Opener::new();
+        let path = self.path().map(Into::into);
+        let mut fresh = src.into_scene(&options, path, Vec::new(), &opener)?;
         if let Some(l) = fresh.mb_layer_mut() {
             l.edited = Some(bytes);
         }

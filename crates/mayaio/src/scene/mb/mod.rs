@@ -5,4 +5,5 @@
 
 mod edit;
 mod header;
+pub(crate) mod load;
 pub mod source;

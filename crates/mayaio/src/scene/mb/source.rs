@@ -1,16 +1,17 @@
 //! The scene model over a Maya binary file: what [`crate::scene::Scene`] reads when the
 //! bytes are a `.mb`.
 //!
-//! Today a `.mb` reaches the model through its Maya ASCII form: the file is parsed
-//! ([`MbFile::parse`]), written as `.ma` text in memory ([`crate::binary::to_ma`]) and read by the
-//! `.ma` layer, so that nodes, types, the DAG, typed values, connections, requires and
-//! fileInfo are exactly those of the `.ma` reader. What the conversion cannot carry yet
-//! (opaque geometry, `addAttr` definitions, unknown node types) is added to the scene's
-//! problems, located at the `.mb` byte offset. Such a scene's layer
-//! ([`crate::binary::layer::MbLayer`]) holds the `.mb` bytes beside their `.ma` form: the edits
-//! with a chunk-level form change both, byte-exact, and the scene writes `.mb` bytes under
-//! a `.mb` name, the `.ma` form under a `.ma` one. The next step is a binary layer feeding
-//! the model builder straight from the chunks (see `NOTES-mb.md`).
+//! A scene's `.mb` is read as a [`Source::Binary`]: the model is built straight from the
+//! chunks ([`super::load`]) with the record ids of the statements of the file's Maya
+//! ASCII form ([`crate::binary::to_ma`]), so that nodes, types, the DAG, connections,
+//! requires and fileInfo are exactly those the `.ma` reader gives for that form; the form
+//! itself is made on first need (values, statements, locations: the layer's
+//! [`crate::binary::layer::MbLayer::ma`]). What the conversion cannot carry yet (opaque
+//! geometry, unknown node types) is added to the scene's problems, located at the `.mb`
+//! byte offset. The edits with a chunk-level form change both the `.mb` bytes and the
+//! `.ma` form, byte-exact, and the scene writes `.mb` bytes under a `.mb` name, the `.ma`
+//! form under a `.ma` one. [`document_of`] (the `.ma` form made at once) is what the
+//! dependency scan reads, and [`parse_through_ma`] the oracle of the direct load.
 
 use crate::ascii::{Document, ReadOptions};
 use crate::error::{Diagnostic, Error, Result};
@@ -65,25 +66,11 @@ pub fn document_of(data: Data, name: Option<&str>, read: &ReadOptions) -> Result
         });
     }
     let mb = MbFile::parse(&data).map_err(named)?;
-    let label = name.map_or_else(
-        || "scene.ma".to_string(),
-        |n| {
-            let file = std::path::Path::new(n)
-                .file_name()
-                .map_or_else(|| n.to_string(), |f| f.to_string_lossy().into_owned());
-            format!("{file}.ma")
-        },
-    );
+    let label = crate::binary::layer::ma_label(name);
     let (text, report) = crate::binary::to_ma(&mb, &label, Schema::builtin(), TypeIds::builtin())?;
     let mut problems = mb.problems.clone();
     problems.extend(report.problems);
-    if let Some(n) = name {
-        for p in &mut problems {
-            if p.location.source.is_none() {
-                p.location.source = Some(n.to_string());
-            }
-        }
-    }
+    name_problems(&mut problems, name);
     let doc = Document::parse_with(text, read).map_err(named)?;
     Ok(SceneSource {
         document: match name {
@@ -94,6 +81,85 @@ pub fn document_of(data: Data, name: Option<&str>, read: &ReadOptions) -> Result
         binary: true,
         mb: Some(data),
     })
+}
+
+/// Problems of a `.mb` read from `name` name it.
+pub(crate) fn name_problems(problems: &mut [Diagnostic], name: Option<&str>) {
+    if let Some(n) = name {
+        for p in problems {
+            if p.location.source.is_none() {
+                p.location.source = Some(n.to_string());
+            }
+        }
+    }
+}
+
+/// What a scene is read from: a `.ma` document, or the bytes of a `.mb` (whose model is
+/// built straight from its chunks, [`super::load`], its `.ma` form made on first need).
+pub(crate) enum Source {
+    Ascii(Document),
+    Binary { data: Data, name: Option<String> },
+}
+
+/// The source of the bytes `data` (`name` names them in errors and problems).
+pub(crate) fn source_of(data: Data, name: Option<&str>, read: &ReadOptions) -> Result<Source> {
+    if crate::binary::is_mb(&data) {
+        return Ok(Source::Binary {
+            data,
+            name: name.map(str::to_string),
+        });
+    }
+    let doc = Document::parse_with(data, read).map_err(|e| match name {
+        Some(n) => e.with_source(n),
+        None => e,
+    })?;
+    Ok(Source::Ascii(match name {
+        Some(n) => doc.with_name(n),
+        None => doc,
+    }))
+}
+
+/// Reads the source of a scene file (`.ma`, `.ma.gz`, `.mb`, `.mb.gz`).
+pub(crate) fn open(opener: &crate::io::Opener, name: &str, read: &ReadOptions) -> Result<Source> {
+    source_of(opener.read(name)?, Some(name), read)
+}
+
+impl Source {
+    /// The scene of this source, references loaded as `options` ask.
+    pub(crate) fn into_scene(
+        self,
+        options: &crate::scene::LoadOptions,
+        path: Option<std::path::PathBuf>,
+        ancestry: Vec<std::path::PathBuf>,
+        opener: &crate::io::Opener,
+    ) -> Result<crate::scene::Scene> {
+        use crate::scene::{Layer, Scene};
+        match self {
+            Source::Ascii(doc) => Ok(Scene::load(
+                Layer::Ascii(doc),
+                options,
+                path,
+                ancestry,
+                opener,
+            )),
+            Source::Binary { data, name } => {
+                let layer = crate::binary::layer::MbLayer::lazy(data, name, options.read.clone());
+                Scene::load_mb(layer, options, path, ancestry, opener)
+            }
+        }
+    }
+}
+
+/// The scene of `.mb` bytes built through their `.ma` form (`.ma` text read by the `.ma`
+/// reader), as every `.mb` scene was before the direct loader ([`super::load`]): kept as
+/// the oracle the direct load is tested against.
+#[doc(hidden)]
+pub fn parse_through_ma(
+    bytes: impl Into<Data>,
+    options: &crate::scene::LoadOptions,
+) -> Result<crate::scene::Scene> {
+    let src = document_of(bytes.into(), None, &options.read)?;
+    Ok(crate::scene::Scene::from_source(src, options, None))
 }
 
 /// Reads the document of a scene file (`.ma`, `.ma.gz`, `.mb`, `.mb.gz`).
