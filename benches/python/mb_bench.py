@@ -1,6 +1,9 @@
 """Maya binary scenes (issue 11): .mb scene load vs the .ma scene load of the same scene
 saved by Maya as .ma (corpus/mb-pairs), mb -> ma conversion, and the memory each takes,
-every figure from a fresh process (benches/src/bin/mb_probe.rs, release build).
+every figure from a fresh process (benches/src/bin/mb_probe.rs, release build). The .mb scene
+is loaded straight from the chunks; "via .ma" is the same bytes through their .ma form (the
+load before the direct loader, `parse_through_ma`), "+ .ma form" the direct load followed by
+making the .ma form (what the first value query adds).
 
 Usage: python benches/python/mb_bench.py [--runs 7] [--top 4] [--no-build] [--probe PATH]
 Files: the largest .mb of corpus/mb-pairs (with their .ma twins) and of corpus/mb-more
@@ -83,15 +86,18 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()}")
     print(
         "| file | .mb bytes | mb parse MB/s | mb -> ma MB/s (mem) | .mb scene MB/s (mem) "
+        "| .mb scene via .ma MB/s (mem) | .mb scene + .ma form MB/s "
         "| .ma twin bytes | .ma scene MB/s (mem) |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     files = largest(SHARED / "corpus/mb-pairs", args.top)
     files += largest(SHARED / "corpus/mb-more", args.top)
     for mb in files:
         p = probe("parse", mb, args.runs)
         c = probe("convert", mb, args.runs)
         s = probe("scene", mb, args.runs)
+        v = probe("scene-via-ma", mb, args.runs)
+        f = probe("scene-then-ma", mb, args.runs)
         twin = mb.with_suffix(".ma")
         if twin.is_file():
             t = probe("scene", twin, args.runs)
@@ -100,7 +106,8 @@ def main() -> None:
             tw = "— | —"
         print(
             f"| {mb.relative_to(SHARED / 'corpus')} | {p['bytes']} | {mbs(p):.0f} "
-            f"| {mbs(c):.1f} ({mem(c)}) | {mbs(s):.1f} ({mem(s)}) | {tw} |"
+            f"| {mbs(c):.1f} ({mem(c)}) | {mbs(s):.1f} ({mem(s)}) | {mbs(v):.1f} ({mem(v)}) "
+            f"| {mbs(f):.1f} | {tw} |"
         )
     print(f"load average after: {os.getloadavg()}")
 

@@ -1,7 +1,9 @@
 //! One measurement of a Maya binary (or ASCII) scene in a fresh process, for
 //! `benches/python/mb_bench.py`: `mb_probe MODE FILE [RUNS]` with MODE `parse` (the .mb
 //! structure: `MbFile::parse`), `convert` (mb -> ma text: parse + `to_ma`) or `scene`
-//! (`Scene::parse`, a .mb or a .ma). Prints one JSON line: the best and median seconds of
+//! (`Scene::parse`, a .mb or a .ma), `scene-via-ma` (a .mb scene through its .ma form, the
+//! load before the direct chunk loader) or `scene-then-ma` (the direct load, then the .ma
+//! form made, as the first value query makes it). Prints one JSON line: the best and median seconds of
 //! RUNS runs, the resident memory before the first run (the process baseline, file bytes
 //! already read) and the peak (VmHWM) after, so the growth the operation causes is
 //! `peak - baseline`; `tables_rss` is how much of it the built-in schema and node type
@@ -35,6 +37,17 @@ fn once(mode: &str, bytes: &[u8]) -> Result<usize, Box<dyn std::error::Error>> {
                 .len()
         }
         "scene" => Scene::parse(bytes.to_vec())?.node_count(),
+        // The .mb scene through its .ma form (the load before the direct chunk loader).
+        "scene-via-ma" => mayaio::scene::mb::source::parse_through_ma(
+            bytes.to_vec(),
+            &mayaio::scene::LoadOptions::default(),
+        )?
+        .node_count(),
+        // The direct load, then the .ma form made (what a value query costs on top).
+        "scene-then-ma" => {
+            let s = Scene::parse(bytes.to_vec())?;
+            s.document().len() + s.node_count()
+        }
         other => return Err(format!("unknown mode {other:?}").into()),
     })
 }
@@ -42,7 +55,9 @@ fn once(mode: &str, bytes: &[u8]) -> Result<usize, Box<dyn std::error::Error>> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (Some(mode), Some(name)) = (args.first(), args.get(1)) else {
-        return Err("usage: mb_probe parse|convert|scene FILE [RUNS]".into());
+        return Err(
+            "usage: mb_probe parse|convert|scene|scene-via-ma|scene-then-ma FILE [RUNS]".into(),
+        );
     };
     let runs: usize = args.get(2).map_or(Ok(5), |r| r.parse())?;
     let bytes = std::fs::read(name)?;

@@ -444,11 +444,11 @@ trait Emit {
     fn style(&self) -> &Style;
     /// A whole statement of the node's block.
     fn member(&mut self, s: &Stmt, kind: Member);
-    /// The setAttr statement(s) of a value.
+    /// The setAttr statement(s) of a value (`plug_text`: a buffer for the plug as text).
     fn set_attr(
         &mut self,
         plug: &PlugPath,
-        plug_text: &str,
+        plug_text: &mut String,
         v: &crate::value::Value,
         opts: &WriteOptions,
     );
@@ -466,10 +466,13 @@ impl Emit for Out {
     fn set_attr(
         &mut self,
         plug: &PlugPath,
-        plug_text: &str,
+        plug_text: &mut String,
         v: &crate::value::Value,
         opts: &WriteOptions,
     ) {
+        plug_text.clear();
+        plug_text.push('.');
+        let _ = plug.write_attribute_path(plug_text);
         let mut sink = ByteSink::new(&mut self.bytes, &self.style, b"\t");
         set_attr_into(&mut sink, plug, plug_text, v, opts, &self.style);
     }
@@ -493,12 +496,13 @@ impl Emit for Count {
     fn set_attr(
         &mut self,
         plug: &PlugPath,
-        plug_text: &str,
+        _: &mut String,
         v: &crate::value::Value,
         opts: &WriteOptions,
     ) {
+        // The plug's text only shows in the statement; it changes no count.
         let Count { members, style } = self;
-        set_attr_into(&mut Kinds(members), plug, plug_text, v, opts, style);
+        set_attr_into(&mut Kinds(members), plug, "", v, opts, style);
     }
 }
 
@@ -618,9 +622,6 @@ fn node_value<'s, W: Emit>(
             );
         }
         Ok(Some(v)) => {
-            plug_text.clear();
-            plug_text.push('.');
-            let _ = plug.write_attribute_path(plug_text);
             w.set_attr(plug, plug_text, &v, &opts);
             report.values += 1;
         }
