@@ -19,6 +19,7 @@ use crate::ascii::value::{set_attr_into, ByteSink, PlugPath, StmtSink, WriteOpti
 use crate::error::{Diagnostic, Location, Result, Severity};
 use crate::schema::{AttrDef, Schema};
 use crate::value::plug::{Index, Segment};
+use crate::value::Value;
 
 use super::file::{AttrChunk, MbFile, NodeKind};
 use super::type_ids::TypeIds;
@@ -445,13 +446,7 @@ trait Emit {
     /// A whole statement of the node's block.
     fn member(&mut self, s: &Stmt, kind: Member);
     /// The setAttr statement(s) of a value (`plug_text`: a buffer for the plug as text).
-    fn set_attr(
-        &mut self,
-        plug: &PlugPath,
-        plug_text: &mut String,
-        v: &crate::value::Value,
-        opts: &WriteOptions,
-    );
+    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions);
 }
 
 impl Emit for Out {
@@ -463,18 +458,12 @@ impl Emit for Out {
         Out::member(self, s);
     }
 
-    fn set_attr(
-        &mut self,
-        plug: &PlugPath,
-        plug_text: &mut String,
-        v: &crate::value::Value,
-        opts: &WriteOptions,
-    ) {
-        plug_text.clear();
-        plug_text.push('.');
-        let _ = plug.write_attribute_path(plug_text);
+    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions) {
+        text.clear();
+        text.push('.');
+        let _ = plug.write_attribute_path(text);
         let mut sink = ByteSink::new(&mut self.bytes, &self.style, b"\t");
-        set_attr_into(&mut sink, plug, plug_text, v, opts, &self.style);
+        set_attr_into(&mut sink, plug, text, v, opts, &self.style);
     }
 }
 
@@ -493,13 +482,7 @@ impl Emit for Count {
         self.members.push(kind);
     }
 
-    fn set_attr(
-        &mut self,
-        plug: &PlugPath,
-        _: &mut String,
-        v: &crate::value::Value,
-        opts: &WriteOptions,
-    ) {
+    fn set_attr(&mut self, plug: &PlugPath, _: &mut String, v: &Value, opts: &WriteOptions) {
         // The plug's text only shows in the statement; it changes no count.
         let Count { members, style } = self;
         set_attr_into(&mut Kinds(members), plug, "", v, opts, style);
