@@ -96,6 +96,8 @@ pub(crate) fn name_problems(problems: &mut [Diagnostic], name: Option<&str>) {
 
 /// What a scene is read from: a `.ma` document, or the bytes of a `.mb` (whose model is
 /// built straight from its chunks, [`super::load`], its `.ma` form made on first need).
+// Short-lived (made and turned into a scene at once), so the document stays inline.
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum Source {
     Ascii(Document),
     Binary { data: Data, name: Option<String> },
