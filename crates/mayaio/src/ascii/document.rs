@@ -92,6 +92,9 @@ pub struct Document {
     edits: u64,
     live: usize,
     header: Header,
+    /// The code page of [`Document::header`]'s codeset, found once: the loader asks for it
+    /// per statement, and only the version line of the header is ever edited.
+    code_page: CodePage,
     /// The header comments as edited (the version line), replacing the preamble.
     preamble_edit: Option<Vec<u8>>,
     newline: Newline,
@@ -235,6 +238,7 @@ impl Document {
             order: None,
             edits: 0,
             live: original,
+            code_page: CodePage::of_encoding(header.encoding()),
             header,
             preamble_edit: None,
             newline,
@@ -283,7 +287,7 @@ impl Document {
     /// How the code page groups bytes into characters (strings of the double-byte code
     /// pages are read per character; see [`super::codepage`]).
     pub fn code_page(&self) -> CodePage {
-        CodePage::of_encoding(self.encoding())
+        self.code_page
     }
 
     pub fn newline(&self) -> Newline {
@@ -938,8 +942,19 @@ impl<'d> Statement<'d> {
     /// [`Statement::parse_capped`] into a reused `parsed` (see
     /// [`parse::parse_capped_into`]); returns the positional count.
     pub fn parse_capped_into(&self, keep: usize, parsed: &mut Parsed<'d>) -> crate::Result<usize> {
+        self.parse_capped_into_in(keep, self.doc.code_page(), parsed)
+    }
+
+    /// [`Statement::parse_capped_into`] in code page `cp`, the document's
+    /// ([`Document::code_page`]) looked up once by a caller that parses every statement.
+    pub fn parse_capped_into_in(
+        &self,
+        keep: usize,
+        cp: CodePage,
+        parsed: &mut Parsed<'d>,
+    ) -> crate::Result<usize> {
         let text = self.text();
-        parse::parse_capped_into(text, keep, self.doc.code_page(), parsed).map_err(|e| {
+        parse::parse_capped_into(text, keep, cp, parsed).map_err(|e| {
             let loc = self.location_of(e.offset);
             crate::Error::format_at(loc, e.expected, e.found)
         })
