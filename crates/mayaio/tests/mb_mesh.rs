@@ -166,7 +166,7 @@ fn corpus_meshes_decode_or_stay_reported() {
     };
     let files = common::corpus_mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
     assert!(files.len() >= 30, "{} files", files.len());
-    let (mut decoded, mut opaque) = (0, 0);
+    let (mut decoded, mut opaque, mut tagged) = (0, 0, 0);
     let mut reasons: HashMap<String, usize> = HashMap::new();
     for p in &files {
         let data = std::fs::read(p).unwrap();
@@ -181,9 +181,13 @@ fn corpus_meshes_decode_or_stay_reported() {
                     continue;
                 }
                 match decode(&c, unit) {
-                    Ok(Decoded::Mesh(_)) => {
+                    Ok(Decoded::Mesh(m)) => {
                         decoded += 1;
                         here += 1;
+                        if !m.tags.is_empty() {
+                            assert_tags_are_the_nodes(&mb, n, &m.tags, p);
+                            tagged += 1;
+                        }
                     }
                     Ok(Decoded::Unconfirmed { offset, what }) => {
                         assert!(offset >= c.payload_offset, "{}", p.display());
@@ -217,13 +221,49 @@ fn corpus_meshes_decode_or_stay_reported() {
     }
     let mut reasons: Vec<_> = reasons.into_iter().collect();
     reasons.sort();
-    println!("MESH chunks: {decoded} decoded, {opaque} still reported");
+    println!(
+        "MESH chunks: {decoded} decoded ({tagged} with component tags), {opaque} still reported"
+    );
     for (what, n) in &reasons {
         println!("    {n} with {what}");
     }
-    // 113 MESH chunks in mb/, mb-more/, mb-pairs/: 101 decode; the rest have normals (8)
-    // or Maya 2024 component tags (4).
-    assert!(decoded >= 100, "{decoded} decoded");
+    // 113 MESH chunks in mb/, mb-more/, mb-pairs/: 105 decode, 4 of them with Maya 2024
+    // component tags; the rest have normals (7) or are in a foot-unit file (1).
+    assert!(decoded >= 104, "{decoded} decoded");
+    assert!(tagged >= 4, "{tagged} meshes with component tags");
+}
+
+/// The component tags inside a `MESH` chunk equal the node's own `gtag[i].gtagnm` (name)
+/// and `gtag[i].gtagcmp` (`CMP#` list) chunks, tag by tag, and the node has no more tags.
+fn assert_tags_are_the_nodes(
+    mb: &MbFile<'_>,
+    node: &mayaio::binary::MbNode<'_>,
+    tags: &[(Vec<u8>, mayaio::ascii::value::ComponentList)],
+    p: &std::path::Path,
+) {
+    let chunks: HashMap<String, _> = mb.chunks(node).map(|c| (c.plug_text(), c)).collect();
+    for (i, (name, list)) in tags.iter().enumerate() {
+        let nm = chunks.get(&format!("gtag[{i}].gtagnm"));
+        let mut want = name.clone();
+        want.push(0);
+        assert_eq!(
+            nm.map(|c| c.payload),
+            Some(want.as_slice()),
+            "{}",
+            p.display()
+        );
+        let cmp = chunks
+            .get(&format!("gtag[{i}].gtagcmp"))
+            .map(|c| mayaio::binary::geometry::decode(c).unwrap());
+        assert_eq!(
+            cmp,
+            Some(Some(Value::ComponentList(list.clone()))),
+            "{} tag {i}",
+            p.display()
+        );
+    }
+    let more = format!("gtag[{}].gtagnm", tags.len());
+    assert!(!chunks.contains_key(&more), "{}: {more}", p.display());
 }
 
 /// Hostile variants of a real mesh chunk (the first corpus mesh of the smallest file that

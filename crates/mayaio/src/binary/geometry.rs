@@ -90,7 +90,7 @@ fn nurbs_curve(r: &mut Reader<'_>) -> Result<Option<NurbsCurve>> {
     }))
 }
 
-fn component_list(r: &mut Reader<'_>) -> Result<Option<ComponentList>> {
+pub(super) fn component_list(r: &mut Reader<'_>) -> Result<Option<ComponentList>> {
     // Smallest group: its kind and a range count.
     let groups = r.count(8, "component groups")?;
     let mut components = Vec::new();

@@ -18,16 +18,18 @@
 //! | normals | u32 float count: only 0 is confirmed |
 //! | UV sets | u32 set count (only 1 confirmed), then per set u32 0 (its index: only 0 confirmed), name NUL (= `.uvst[0].uvsn`), u32 float count, f32 u v (= the `.uvst[0].uvsp` chunks the node also has), u32 id count (= face vertices), u32 UV id per face vertex (the `mu 0` lists) |
 //! | tail | all zero: 8 bytes (Maya 8.5: nothing written), 16 (2012-2015: empty `.cd` `.cvd` `.hfd`, the twin's), 20 (2016+: also `.pd[0]`, as every 2016+ `.ma` writes) |
+//! | component tags | Maya 2022+, after the 20 zero bytes: `gtag` NUL, u32 tag count, per tag its name NUL and a `CMP#` component list ([`super::geometry`]); equal to the node's own `gtag[i].gtagnm` / `.gtagcmp` chunks (all 4 corpus meshes checked), which write them: nothing more is written |
 //!
 //! Anything else stays opaque and is reported with its byte offset ([`Decoded::Unconfirmed`]):
 //! normals (their count matches no count of the mesh in the corpus files that have them),
 //! several or re-indexed UV sets, other face or edge bits (holes `h` are not confirmed),
-//! UV ids past the UVs, a tail that is not all zero (Maya 2024's component tags `gtag`),
-//! and meshes of files whose linear unit is not centimetres (the unit of the floats is not
+//! UV ids past the UVs, a tail that is neither all zero nor followed by component tags
+//! of confirmed kinds and in-range indices, and meshes of files whose linear unit is not centimetres (the unit of the floats is not
 //! confirmed). Every count is checked against the bytes left before anything is allocated;
 //! errors name the payload offset.
 
 use crate::ascii::format::{Stmt, Style};
+use crate::ascii::value::ComponentList;
 use crate::ascii::value::{set_attr_stmts, SetAttr, WriteOptions};
 use crate::error::{Error, Result};
 use crate::units::LinearUnit;
@@ -49,6 +51,10 @@ pub struct Mesh {
     pub faces: PolyFaces,
     /// The empty component lists (attribute, component) the all-zero tail stands for.
     pub lists: &'static [(&'static str, &'static str)],
+    /// The component tags (name, components) after the lists, Maya 2022+: the node's
+    /// `gtag[i].gtagnm` / `.gtagcmp` chunks hold the same and write them, so the mesh
+    /// statements do not.
+    pub tags: Vec<(Vec<u8>, ComponentList)>,
 }
 
 /// What a `MESH` chunk holds.
@@ -202,9 +208,15 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
     }
     faces.uv_sets = vec![(0, ids.iter().map(|&u| u as i32).collect())];
 
+    // The all-zero lists, then (Maya 2022+) the component tags `gtag`.
     let tail = &r.data[r.pos..];
-    let zero = tail.iter().all(|&b| b == 0);
-    let lists: &'static [(&str, &str)] = match (zero, tail.len()) {
+    let lists_len = if tail.get(20..25) == Some(b"gtag\0".as_slice()) {
+        20
+    } else {
+        tail.len()
+    };
+    let zero = tail[..lists_len].iter().all(|&b| b == 0);
+    let lists: &'static [(&str, &str)] = match (zero, lists_len) {
         (true, 8) => &[],
         (true, 16) => &[("cd", "Edge"), ("cvd", "Vertex"), ("hfd", "Face")],
         (true, 20) => &[
@@ -224,12 +236,63 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
             )
         }
     };
+    r.pos += lists_len;
+    let mut tags = Vec::new();
+    if r.pos < r.data.len() {
+        r.pos += 5;
+        let counts = [vertex_count, edges.len(), faces.face_count()];
+        match component_tags(&mut r, counts)? {
+            Ok(t) => tags = t,
+            Err(at) => return unconfirmed(&r, at, "a component tag not confirmed".into()),
+        }
+    }
     Ok(Decoded::Mesh(Box::new(Mesh {
         vertices,
         edges,
         faces,
         lists,
+        tags,
     })))
+}
+
+/// The component tags after `gtag\0`: u32 count, per tag its name NUL and a `CMP#`
+/// component list (the node's own `gtag[i].gtagnm` / `.gtagcmp` chunks hold the same, and
+/// write them). `Err(offset)` when a list has a kind [`super::geometry`] does not confirm,
+/// an index past the mesh's `counts` (vertices, edges, faces) or bytes after the last tag.
+fn component_tags(
+    r: &mut Reader<'_>,
+    counts: [usize; 3],
+) -> Result<std::result::Result<Vec<(Vec<u8>, ComponentList)>, usize>> {
+    // Smallest tag: an empty name and a group count.
+    let n = r.count(5, "component tags")?;
+    let mut tags = Vec::with_capacity(n);
+    for _ in 0..n {
+        let name = r.cstr()?.to_vec();
+        let at = r.pos;
+        let Some(list) = super::geometry::component_list(r)? else {
+            return Ok(Err(at));
+        };
+        let inside = list.components.iter().all(|c| {
+            let count = match c.name.as_str() {
+                "vtx" => counts[0],
+                "e" => counts[1],
+                "f" => counts[2],
+                _ => 0,
+            };
+            c.indices.iter().all(|i| match *i {
+                Index::Single(a) | Index::Range(_, a) => (a as usize) < count,
+                Index::All => true,
+            })
+        });
+        if !inside {
+            return Ok(Err(at));
+        }
+        tags.push((name, list));
+    }
+    if r.pos != r.data.len() {
+        return Ok(Err(r.pos));
+    }
+    Ok(Ok(tags))
 }
 
 /// `.name` or `.name[i]` (`pd[0]`).
@@ -446,6 +509,55 @@ mod tests {
         assert!(text[3].contains(".cd\" -type \"dataPolyComponent\" Index_Data Edge 0"));
         assert_eq!(mesh(&triangle(8)).lists.len(), 0);
         assert_eq!(mesh(&triangle(20)).lists.len(), 4);
+    }
+
+    /// The triangle's 20 zero bytes, then `gtag` and `tags` (name, CMDF face range).
+    fn tagged(tags: &[(&str, u32, u32)]) -> Vec<u8> {
+        let mut p = triangle(20);
+        p.extend(b"gtag\0");
+        p.extend(be(&[tags.len() as u32]));
+        for (name, a, b) in tags {
+            p.extend(name.as_bytes());
+            p.push(0);
+            p.extend(be(&[1]));
+            p.extend(b"CMDF");
+            p.extend(be(&[1, *a, *b]));
+        }
+        p
+    }
+
+    #[test]
+    fn component_tags_decode_and_bad_ones_stay_opaque() {
+        let m = mesh(&tagged(&[("top", 0, 0), ("all", 0, 0)]));
+        assert_eq!(m.lists.len(), 4);
+        let names: Vec<_> = m.tags.iter().map(|(n, _)| n.as_slice()).collect();
+        assert_eq!(names, [b"top".as_slice(), b"all"]);
+        assert_eq!(m.tags[0].1.components[0].text, "f[0]");
+        // The statements are the untagged mesh's: the node's gtag chunks write the tags.
+        let style = Style::default();
+        assert_eq!(m.statements(&style), mesh(&triangle(20)).statements(&style));
+        let opaque = |p: &[u8]| {
+            matches!(
+                decode(&chunk(p), LinearUnit::Centimeter),
+                Ok(Decoded::Unconfirmed { .. })
+            )
+        };
+        // A face past the mesh's one face, a byte after the last tag, an unknown kind.
+        assert!(opaque(&tagged(&[("top", 0, 1)])));
+        let mut p = tagged(&[("top", 0, 0)]);
+        p.push(0);
+        assert!(opaque(&p));
+        let mut p = tagged(&[("top", 0, 0)]);
+        let at = p.len() - 16;
+        p[at..at + 4].copy_from_slice(b"CMDE");
+        assert!(opaque(&p));
+        // A billion declared tags: a located error.
+        let mut p = triangle(20);
+        p.extend(b"gtag\0");
+        let at = p.len();
+        p.extend(be(&[1_000_000_000]));
+        let e = decode(&chunk(&p), LinearUnit::Centimeter).unwrap_err();
+        assert_eq!(e.location().map(|l| l.offset), Some(120 + at as u64));
     }
 
     #[test]
