@@ -266,10 +266,10 @@ fn assert_tags_are_the_nodes(
     assert!(!chunks.contains_key(&more), "{}: {more}", p.display());
 }
 
-/// Hostile variants of a real mesh chunk (the first corpus mesh of the smallest file that
-/// has one): every 32-bit word set to a huge count, and every truncation, give a mesh, an
-/// unconfirmed variant or an error located inside the payload; never a panic or a large
-/// allocation.
+/// Hostile variants of a real mesh chunk (the first corpus mesh without component tags of
+/// the smallest file that has one): every 32-bit word set to a huge count, and every
+/// truncation, give a mesh, an unconfirmed variant or an error located inside the payload;
+/// never a panic or a large allocation.
 #[test]
 fn hostile_mesh_chunks_are_located_errors() {
     let Some(shared) = common::shared() else {
@@ -284,12 +284,12 @@ fn hostile_mesh_chunks_are_located_errors() {
             continue;
         };
         let unit = mb.units().linear;
-        let Some(c) = mb
-            .nodes
-            .iter()
-            .flat_map(|n| mb.chunks(n))
-            .find(|c| &c.tag.0 == b"MESH" && matches!(decode(c, unit), Ok(Decoded::Mesh(_))))
-        else {
+        let Some(c) = mb.nodes.iter().flat_map(|n| mb.chunks(n)).find(|c| {
+            // Without component tags: cut inside its tags, a tagged mesh can read as an
+            // untagged one with the 8-byte tail of Maya 8.5.
+            &c.tag.0 == b"MESH"
+                && matches!(decode(c, unit), Ok(Decoded::Mesh(m)) if m.tags.is_empty())
+        }) else {
             continue;
         };
         let inside = |r: &mayaio::Result<Decoded>, len: usize| match r {

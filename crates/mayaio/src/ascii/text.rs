@@ -403,6 +403,121 @@ impl std::fmt::Write for StackText {
     }
 }
 
+/// Appends a float (an f32 of a `.mb`) in Maya's own `.ma` spelling, which is not the
+/// shortest round-trip form (NOTES-mb.md "Float32 values", checked on every Maya `.ma` of
+/// the corpus and the `.mb` twins):
+/// - attribute values (`float2`/`float3` chunks, `.pt`, `.n` ...): `%.8g`, 8 significant
+///   digits (`18.150337`, `2.3841858e-07`, `1e+20`);
+/// - `point`, a mesh's vertex and UV coordinates (`.vt`, `.uvst[i].uvsp`): `%.8g` below 1;
+///   from 1 on, the integer part, then the fraction to 8 significant digits, at most 13
+///   digits in all (`2.34218884`, `70.00038909912`, `1.000000119209`).
+///
+/// Digits are rounded from the exact value, a tie away from zero (`12.0751953125` ->
+/// `12.075195313`); `nan`, `inf`, `0` and `-0` are spelled as [`format_f64_into`] does.
+pub fn format_f32_maya_into(value: f32, point: bool, out: &mut Vec<u8>) {
+    const fn powers<const N: usize>(base: u128) -> [u128; N] {
+        let mut t = [1u128; N];
+        let mut i = 1;
+        while i < N {
+            t[i] = t[i - 1] * base;
+            i += 1;
+        }
+        t
+    }
+    // 5^k times a 24-bit mantissa fits a u128 for k <= 44; 10^38 < 2^128.
+    const POW5: [u128; 45] = powers(5);
+    const POW10: [u128; 39] = powers(10);
+    let digits_of = |n: u128| POW10.iter().position(|&t| t > n).unwrap_or(39);
+    let a = value.abs();
+    if !a.is_finite() || a == 0.0 {
+        return format_f64_into(f64::from(value), out);
+    }
+    let bits = a.to_bits();
+    let frac = u128::from(bits & 0x7f_ffff);
+    let (m, e) = match (bits >> 23) as i32 {
+        0 => (frac, -149),
+        x => (frac | 1 << 23, x - 150),
+    };
+    let tz = m.trailing_zeros() as i32;
+    let (m, e) = (m >> tz, e + tz);
+    let mut buf = [0u8; 40];
+    let (len, mut exp, precision);
+    if e > -45 {
+        // The exact value: n / 10^k, n with d digits.
+        let k = (-e).max(0) as usize;
+        let n = if e >= 0 { m << e } else { m * POW5[k] };
+        let d = digits_of(n);
+        exp = d as i32 - 1 - k as i32;
+        let p = if point && exp >= 0 {
+            let fraction = n % POW10[k];
+            let lead = if fraction == 0 {
+                0
+            } else {
+                k - digits_of(fraction) + 8
+            };
+            (exp as usize + 1 + lead).min(13)
+        } else {
+            8
+        };
+        let mut q = n;
+        if d > p {
+            let s = d - p;
+            q = n / POW10[s] + u128::from(n % POW10[s] >= 5 * POW10[s - 1]);
+            if q == POW10[p] {
+                q /= 10;
+                exp += 1;
+            }
+        }
+        let mut ib = itoa::Buffer::new();
+        let text = ib.format(q).as_bytes();
+        len = text.len().min(buf.len());
+        buf[..len].copy_from_slice(&text[..len]);
+        precision = p as i32;
+    } else {
+        // Below 2^-21: `%.8g` only, and never a tie (the exact value has >= 32 digits).
+        let mut t = StackText::default();
+        let _ = std::fmt::Write::write_fmt(&mut t, format_args!("{:.7e}", f64::from(a)));
+        let (_, digits, n, x) = shortest_digits(t.as_bytes());
+        len = n;
+        buf[..n.min(24)].copy_from_slice(&digits[..n.min(24)]);
+        exp = x;
+        precision = 8;
+    }
+    let mut digits = &buf[..len];
+    while digits.len() > 1 && digits.last() == Some(&b'0') {
+        digits = &digits[..digits.len() - 1];
+    }
+    if value.is_sign_negative() {
+        out.push(b'-');
+    }
+    if exp < -4 || exp >= precision {
+        out.push(digits[0]);
+        if digits.len() > 1 {
+            out.push(b'.');
+            out.extend_from_slice(&digits[1..]);
+        }
+        out.push(b'e');
+        out.push(if exp < 0 { b'-' } else { b'+' });
+        if exp.unsigned_abs() < 10 {
+            out.push(b'0');
+        }
+        out.extend_from_slice(itoa::Buffer::new().format(exp.unsigned_abs()).as_bytes());
+    } else if exp < 0 {
+        out.extend_from_slice(b"0.");
+        out.resize(out.len() + (-exp - 1) as usize, b'0');
+        out.extend_from_slice(digits);
+    } else {
+        let int_len = exp as usize + 1;
+        let head = int_len.min(digits.len());
+        out.extend_from_slice(&digits[..head]);
+        out.resize(out.len() + int_len - head, b'0');
+        if digits.len() > int_len {
+            out.push(b'.');
+            out.extend_from_slice(&digits[int_len..]);
+        }
+    }
+}
+
 /// [`format_f64_into`] as a string.
 pub fn format_f64(value: f64) -> String {
     let mut out = Vec::new();
@@ -412,6 +527,70 @@ pub fn format_f64(value: f64) -> String {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn f32s_are_spelled_as_maya_writes_them() {
+        let maya = |v: f32, point: bool| {
+            let mut out = Vec::new();
+            format_f32_maya_into(v, point, &mut out);
+            String::from_utf8(out).unwrap()
+        };
+        // Mesh points and UVs (the rig_example_02 twin and the corpus `.ma` files).
+        for (v, text) in [
+            (2.342_188_8_f32, "2.34218884"),
+            (66.568_115_234_375, "66.56811523"),
+            (71.017_036_437_988_28, "71.017036438"),
+            (70.000_389_099_121_09, "70.00038909912"),
+            (1.000_000_119_209_289_6, "1.000000119209"),
+            (12.075_195_312_5, "12.075195313"),
+            (1.734_040_498_733_520_5, "1.7340405"),
+            (-0.013_038_986_362_516_88, "-0.013038986"),
+            (2.384_185_791_015_625e-7, "2.3841858e-07"),
+            (3.0, "3"),
+            (0.5, "0.5"),
+        ] {
+            assert_eq!(maya(v, true), text, "{v}");
+        }
+        // Attribute values: `%.8g`.
+        for (v, text) in [
+            (18.150_337_219_238_28_f32, "18.150337"),
+            (1.083_333_373_069_763_2, "1.0833334"),
+            (1e20, "1e+20"),
+            (-1e20, "-1e+20"),
+            (123_456_792.0, "1.2345679e+08"),
+            (f32::MAX, "3.4028235e+38"),
+            (5.587_935_4e-9, "5.5879354e-09"),
+            (f32::from_bits(1), "1.4012985e-45"),
+            (0.000_244_140_625, "0.00024414063"),
+            (0.588, "0.588"),
+            (-0.0, "-0"),
+            (0.0, "0"),
+            (16_777_216.0, "16777216"),
+        ] {
+            assert_eq!(maya(v, false), text, "{v}");
+        }
+        assert_eq!(maya(1.083_333_4, true), "1.083333373");
+        assert_eq!(maya(f32::NAN, false), "nan");
+        assert_eq!(maya(f32::NEG_INFINITY, true), "-inf");
+        // `%.8g` can lose the last bit (Maya's `.ma` does: no corpus `.ma` has a 9-digit
+        // float attribute value): a spelling reads back within one step of the f32 and
+        // spells itself again; points from 1 on (at least 9 digits) read back exactly.
+        for bits in (0..u32::MAX).step_by(999_983) {
+            let v = f32::from_bits(bits);
+            if v.is_finite() {
+                for point in [false, true] {
+                    let text = maya(v, point);
+                    let back: f32 = text.parse().unwrap();
+                    let step = back.to_bits().abs_diff(v.to_bits());
+                    assert!(step <= 1, "{v:e} {point}: {text}");
+                    assert_eq!(maya(back, point), text, "{v:e} {point}");
+                    if point && v.abs() >= 1.0 {
+                        assert_eq!(step, 0, "{v:e}: {text}");
+                    }
+                }
+            }
+        }
+    }
     use super::*;
 
     /// The allocating layout this replaced (std's shortest `{:e}` digits), kept as the oracle.

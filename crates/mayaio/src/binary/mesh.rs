@@ -38,12 +38,13 @@ use crate::value::plug::{Index, Segment};
 use crate::value::{Column, ColumnKind, Elements, Numbers, PlugPath, UnitKind, Value};
 
 use super::file::AttrChunk;
-use super::value::{f32s, Reader};
+use super::value::{maya_f32s, Reader};
 
 /// A decoded `MESH` chunk.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
-    /// x y z per vertex (the file's f32 values, widened).
+    /// x y z per vertex: the file's f32 values as the `.ma` reader gives Maya's spelling of
+    /// them (`2.34218884`, [`crate::ascii::text::format_f32_maya_into`]).
     pub vertices: Vec<f64>,
     /// Start vertex, end vertex and smooth flag (`.ed`'s third number) per edge.
     pub edges: Vec<(u32, u32, bool)>,
@@ -120,7 +121,7 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
         );
     }
     let n = grouped_count(&mut r, 3, "x y z vertex coordinates")?;
-    let vertices = f32s(r.take(n * 4, "vertex coordinates")?);
+    let vertices = maya_f32s(r.take(n * 4, "vertex coordinates")?, true);
     let vertex_count = n / 3;
 
     let at = r.pos;

@@ -266,6 +266,21 @@ pub(super) fn f64s(b: &[u8]) -> Vec<f64> {
         .collect()
 }
 
+/// f32s as the doubles a `.ma` reader gives for Maya's spelling of them
+/// ([`crate::ascii::text::format_f32_maya_into`]; `point`: mesh vertex and UV
+/// coordinates), so that mb -> ma prints Maya's digits and the values equal the twin's.
+pub(super) fn maya_f32s(b: &[u8], point: bool) -> Vec<f64> {
+    let mut text = Vec::with_capacity(24);
+    b.chunks_exact(4)
+        .map(|c| {
+            let x = f32::from_be_bytes([c[0], c[1], c[2], c[3]]);
+            text.clear();
+            crate::ascii::text::format_f32_maya_into(x, point, &mut text);
+            crate::ascii::text::parse_f64(&text).unwrap_or(f64::from(x))
+        })
+        .collect()
+}
+
 pub(super) fn f32s(b: &[u8]) -> Vec<f64> {
     b.chunks_exact(4)
         .map(|c| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])))
@@ -354,7 +369,12 @@ pub fn decode_as(
             if !chunk.payload.len().is_multiple_of(n * width) {
                 return Err(r.err(&format!("a whole number of {}", nk.name())));
             }
-            let mut v = if floats {
+            let mut v = if floats && k == 1.0 {
+                // A mesh's UVs are spelled as its points (`.uvst[i].uvsp`).
+                let leaf = chunk.plug.rsplit(|&b| b == b'.').next().unwrap_or_default();
+                let uvs = ctx.node_type == Some("mesh") && leaf.starts_with(b"uvsp");
+                maya_f32s(chunk.payload, uvs)
+            } else if floats {
                 f32s(chunk.payload)
             } else {
                 f64s(chunk.payload)
