@@ -226,7 +226,13 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
     if neg {
         out.push(b'-');
     }
-    if !(-4..17).contains(&exp) {
+    push_g_layout(digits, exp, 17, out);
+}
+
+/// Lays out significant `digits` (no trailing zeros) times 10^`exp` as C's `%g` does at
+/// `precision` digits: `d.ddde[+-]xx` below 1e-4 or from 10^precision on, else fixed.
+fn push_g_layout(digits: &[u8], exp: i32, precision: i32, out: &mut Vec<u8>) {
+    if exp < -4 || exp >= precision {
         out.push(digits[0]);
         if digits.len() > 1 {
             out.push(b'.');
@@ -234,22 +240,20 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
         }
         out.push(b'e');
         out.push(if exp < 0 { b'-' } else { b'+' });
-        let e = exp.unsigned_abs();
-        if e < 10 {
+        if exp.unsigned_abs() < 10 {
             out.push(b'0');
         }
-        out.extend_from_slice(itoa::Buffer::new().format(e).as_bytes());
+        out.extend_from_slice(itoa::Buffer::new().format(exp.unsigned_abs()).as_bytes());
     } else if exp < 0 {
         out.extend_from_slice(b"0.");
         out.resize(out.len() + (-exp - 1) as usize, b'0');
         out.extend_from_slice(digits);
     } else {
         let int_len = exp as usize + 1;
-        if digits.len() <= int_len {
-            out.extend_from_slice(digits);
-            out.resize(out.len() + int_len - digits.len(), b'0');
-        } else {
-            out.extend_from_slice(&digits[..int_len]);
+        let head = int_len.min(digits.len());
+        out.extend_from_slice(&digits[..head]);
+        out.resize(out.len() + int_len - head, b'0');
+        if digits.len() > int_len {
             out.push(b'.');
             out.extend_from_slice(&digits[int_len..]);
         }
@@ -490,32 +494,7 @@ pub fn format_f32_maya_into(value: f32, point: bool, out: &mut Vec<u8>) {
     if value.is_sign_negative() {
         out.push(b'-');
     }
-    if exp < -4 || exp >= precision {
-        out.push(digits[0]);
-        if digits.len() > 1 {
-            out.push(b'.');
-            out.extend_from_slice(&digits[1..]);
-        }
-        out.push(b'e');
-        out.push(if exp < 0 { b'-' } else { b'+' });
-        if exp.unsigned_abs() < 10 {
-            out.push(b'0');
-        }
-        out.extend_from_slice(itoa::Buffer::new().format(exp.unsigned_abs()).as_bytes());
-    } else if exp < 0 {
-        out.extend_from_slice(b"0.");
-        out.resize(out.len() + (-exp - 1) as usize, b'0');
-        out.extend_from_slice(digits);
-    } else {
-        let int_len = exp as usize + 1;
-        let head = int_len.min(digits.len());
-        out.extend_from_slice(&digits[..head]);
-        out.resize(out.len() + int_len - head, b'0');
-        if digits.len() > int_len {
-            out.push(b'.');
-            out.extend_from_slice(&digits[int_len..]);
-        }
-    }
+    push_g_layout(digits, exp, precision, out);
 }
 
 /// [`format_f64_into`] as a string.
