@@ -273,12 +273,20 @@ pub(super) fn maya_f32s(b: &[u8], point: bool) -> Vec<f64> {
     let mut text = Vec::with_capacity(24);
     b.chunks_exact(4)
         .map(|c| {
-            let x = f32::from_be_bytes([c[0], c[1], c[2], c[3]]);
-            text.clear();
-            crate::ascii::text::format_f32_maya_into(x, point, &mut text);
-            crate::ascii::text::parse_f64(&text).unwrap_or(f64::from(x))
+            maya_f32(
+                f32::from_be_bytes([c[0], c[1], c[2], c[3]]),
+                point,
+                &mut text,
+            )
         })
         .collect()
+}
+
+/// One of [`maya_f32s`] (`text`: scratch space for its digits).
+fn maya_f32(x: f32, point: bool, text: &mut Vec<u8>) -> f64 {
+    text.clear();
+    crate::ascii::text::format_f32_maya_into(x, point, text);
+    crate::ascii::text::parse_f64(text).unwrap_or(f64::from(x))
 }
 
 pub(super) fn f32s(b: &[u8]) -> Vec<f64> {
@@ -343,6 +351,14 @@ pub fn decode_as(
                     raw: chunk.payload.to_vec(),
                 }))));
             }
+            // One value (most chunks): no list in between.
+            if let Ok(b) = <[u8; 8]>::try_from(chunk.payload) {
+                let x = f64::from_be_bytes(b);
+                return Ok(Some(match def {
+                    Some(d) => scalar(x, d, k),
+                    None => Value::Untyped(vec![x]),
+                }));
+            }
             let v = f64s(chunk.payload);
             match (v.as_slice(), def) {
                 ([x], Some(d)) => scalar(*x, d, k),
@@ -369,35 +385,45 @@ pub fn decode_as(
             if !chunk.payload.len().is_multiple_of(n * width) {
                 return Err(r.err(&format!("a whole number of {}", nk.name())));
             }
-            let mut v = if floats && k == 1.0 {
-                // A mesh's UVs are spelled as its points (`.uvst[i].uvsp`).
-                let leaf = chunk.plug.rsplit(|&b| b == b'.').next().unwrap_or_default();
-                let uvs = ctx.node_type == Some("mesh") && leaf.starts_with(b"uvsp");
-                maya_f32s(chunk.payload, uvs)
-            } else if floats {
-                f32s(chunk.payload)
-            } else {
-                f64s(chunk.payload)
-            };
-            if unit != UnitKind::None {
-                for x in v.iter_mut() {
-                    *x *= k;
-                }
-            }
+            // f32s in Maya's digits when no unit factor comes in between; a mesh's UVs
+            // (`.uvst[i].uvsp`) are spelled as its points.
+            let maya = floats && k == 1.0;
+            let leaf = chunk.plug.rsplit(|&b| b == b'.').next().unwrap_or_default();
+            let uvs = maya && ctx.node_type == Some("mesh") && leaf.starts_with(b"uvsp");
+            let mut text = Vec::new();
             // The schema may name the exact compound type (long3 stored as doubles ...).
             let nk = def
                 .and_then(|d| NumericKind::parse(&d.type_name))
                 .filter(|d| d.len() == n)
                 .unwrap_or(nk);
-            if v.len() == n {
+            let scale = |x: f64| if unit != UnitKind::None { x * k } else { x };
+            if chunk.payload.len() == n * width {
+                // One element (most chunks): straight into the value, no list in between.
                 let mut values = [0.0; 4];
-                values[..n].copy_from_slice(&v);
+                for (v, c) in values.iter_mut().zip(chunk.payload.chunks_exact(width)) {
+                    *v = scale(match *c {
+                        [a, b, c, d] if maya => {
+                            maya_f32(f32::from_be_bytes([a, b, c, d]), uvs, &mut text)
+                        }
+                        [a, b, c, d] => f64::from(f32::from_be_bytes([a, b, c, d])),
+                        [a, b, c, d, e, f, g, h] => f64::from_be_bytes([a, b, c, d, e, f, g, h]),
+                        _ => 0.0,
+                    });
+                }
                 Value::Numeric(Numeric {
                     kind: nk,
                     values,
                     unit,
                 })
             } else {
+                let mut v = if maya {
+                    maya_f32s(chunk.payload, uvs)
+                } else if floats {
+                    f32s(chunk.payload)
+                } else {
+                    f64s(chunk.payload)
+                };
+                v.iter_mut().for_each(|x| *x = scale(*x));
                 Value::Untyped(v)
             }
         }
@@ -432,9 +458,11 @@ pub fn decode_as(
             Value::PointArray(f64s(r.take(n * 32, "pointArray points")?))
         }
         ChunkKind::Matrix => {
-            let v = f64s(r.take(128, "16 matrix doubles")?);
+            let b = r.take(128, "16 matrix doubles")?;
             let mut m = [0.0; 16];
-            m.copy_from_slice(&v);
+            for (x, c) in m.iter_mut().zip(b.chunks_exact(8)) {
+                *x = f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]);
+            }
             Value::Matrix(Box::new(m))
         }
         // Numeric leaves as doubles; other layouts (sparse multis such as skin weights
