@@ -632,6 +632,8 @@ pub fn format_f64(value: f64) -> String {
 mod tests {
 
     #[test]
+    // The inputs are the exact expansions the twins print (more digits than an f32 holds).
+    #[allow(clippy::excessive_precision)]
     fn f32s_are_spelled_as_maya_writes_them() {
         let maya = |v: f32, point: bool| {
             let mut out = Vec::new();

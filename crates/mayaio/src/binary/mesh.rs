@@ -256,6 +256,9 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
     })))
 }
 
+/// A mesh's component tags: (name, components).
+type Tags = Vec<(Vec<u8>, ComponentList)>;
+
 /// The component tags after `gtag\0`: u32 count, per tag its name NUL and a `CMP#`
 /// component list (the node's own `gtag[i].gtagnm` / `.gtagcmp` chunks hold the same, and
 /// write them). `Err(offset)` when a list has a kind [`super::geometry`] does not confirm,
@@ -263,7 +266,7 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
 fn component_tags(
     r: &mut Reader<'_>,
     counts: [usize; 3],
-) -> Result<std::result::Result<Vec<(Vec<u8>, ComponentList)>, usize>> {
+) -> Result<std::result::Result<Tags, usize>> {
     // Smallest tag: an empty name and a group count.
     let n = r.count(5, "component tags")?;
     let mut tags = Vec::with_capacity(n);
