@@ -9,7 +9,7 @@
 use std::panic::AssertUnwindSafe;
 use std::time::Instant;
 
-use mayaio::batch::record::{diagnostic, Outcome, Status};
+use mayaio::batch::record::{diagnostic, Json, Outcome, Status};
 use serde_json::Value;
 
 use crate::common::{failure_code, Ctx, Failure};
@@ -266,6 +266,13 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// given, and what Python's `mayaio.batch.map` does on its threads. `path` is where the
 /// file is read (after path mapping); `out` the output file of a command that writes.
 pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
+    run_one_as(ctx, job, path, out)
+}
+
+/// [`run_one`] with the result and problems as `V`: a worker keeps the text the command
+/// wrote ([`mayaio::batch::record::Raw`]), which the supervisor copies into the record,
+/// parsed by nobody (unless a one-element array has to be unwrapped).
+pub fn run_one_as<V: Json>(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome<V> {
     let start = Instant::now();
     let (kind, sniffed) = sniff(ctx, job, path);
     let kind = kind.to_string();
@@ -315,15 +322,15 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
                 path,
                 format!("the command panicked: {}", panic_message(payload.as_ref())),
             ));
-            (Status::Crashed, None, Value::Null)
+            (Status::Crashed, None, V::from_value(Value::Null))
         }
         Ok((Err(clap_error), _)) => {
             let msg = clap_error.to_string();
             let first = msg.lines().next().unwrap_or("bad arguments").to_string();
             problems.push(diagnostic("error", "usage", path, first));
-            (Status::Error, Some(2), Value::Null)
+            (Status::Error, Some(2), V::from_value(Value::Null))
         }
-        Ok((Ok(result), values)) => {
+        Ok((Ok(result), texts)) => {
             let code = match &result {
                 Ok(()) => 0,
                 Err(f) => failure_code(f),
@@ -331,15 +338,13 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
             if let Err(f) = &result {
                 problems.extend(failure_problem(f, path));
             }
-            let mut value = values.into_iter().last().unwrap_or(Value::Null);
-            if job.command.array {
-                if let Value::Array(items) = &mut value {
-                    if items.len() == 1 {
-                        value = items.pop().unwrap_or(Value::Null);
-                    }
-                }
-            }
-            (Status::from_exit(code), Some(code), value)
+            let text = texts.into_iter().last().unwrap_or_else(|| "null".into());
+            let text = if job.command.array {
+                only_item(text)
+            } else {
+                text
+            };
+            (Status::from_exit(code), Some(code), V::from_text(text))
         }
     };
     Outcome {
@@ -347,9 +352,19 @@ pub fn run_one(ctx: &Ctx, job: &Job, path: &str, out: Option<&str>) -> Outcome {
         exit,
         kind,
         result,
-        problems,
+        problems: problems.into_iter().map(V::from_value).collect(),
         sha256,
         elapsed: start.elapsed().as_secs_f64(),
+    }
+}
+
+/// The text of the one element of a JSON array of one element (what a command that
+/// prints one entry per input prints for one file), else `text` as it is. The elements
+/// are only delimited, not parsed.
+fn only_item(text: String) -> String {
+    match serde_json::from_str::<Vec<Box<serde_json::value::RawValue>>>(&text) {
+        Ok(items) if items.len() == 1 => items[0].get().to_string(),
+        _ => text,
     }
 }
 
@@ -366,9 +381,10 @@ mod tests {
     /// What the command gives when its whole command line is parsed for the file.
     fn parsed_alone(job: &Job, path: &str) -> (Option<i32>, Vec<Value>) {
         let argv = job.argv(path, None);
-        let (ran, values) = super::super::capture::capture(|| {
+        let (ran, texts) = super::super::capture::capture(|| {
             crate::run_parsed(&ctx(), &argv).map(|r| r.err().map(|f| failure_code(&f)))
         });
+        let values = texts.into_iter().map(Value::from_text).collect();
         (ran.ok().map(|c| c.unwrap_or(0)), values)
     }
 
@@ -429,6 +445,18 @@ mod tests {
         let o = run_one(&ctx(), &job, good.to_str().unwrap(), None);
         assert_eq!(o.exit, Some(2));
         assert_eq!(o.problems[0]["code"], "usage");
+    }
+
+    #[test]
+    fn one_element_arrays_are_unwrapped_as_written() {
+        assert_eq!(
+            only_item(r#"[{"a":[1,2],"b":0.1}]"#.into()),
+            r#"{"a":[1,2],"b":0.1}"#
+        );
+        assert_eq!(only_item("[1,2]".into()), "[1,2]");
+        assert_eq!(only_item("[]".into()), "[]");
+        assert_eq!(only_item(r#"{"a":1}"#.into()), r#"{"a":1}"#);
+        assert_eq!(only_item("[".into()), "[");
     }
 
     #[test]
