@@ -266,6 +266,29 @@ pub(super) fn f64s(b: &[u8]) -> Vec<f64> {
         .collect()
 }
 
+/// f32s as the doubles a `.ma` reader gives for Maya's spelling of them
+/// ([`crate::ascii::text::format_f32_maya_into`]; `point`: mesh vertex and UV
+/// coordinates), so that mb -> ma prints Maya's digits and the values equal the twin's.
+pub(super) fn maya_f32s(b: &[u8], point: bool) -> Vec<f64> {
+    let mut text = Vec::with_capacity(24);
+    b.chunks_exact(4)
+        .map(|c| {
+            maya_f32(
+                f32::from_be_bytes([c[0], c[1], c[2], c[3]]),
+                point,
+                &mut text,
+            )
+        })
+        .collect()
+}
+
+/// One of [`maya_f32s`] (`text`: scratch space for its digits).
+fn maya_f32(x: f32, point: bool, text: &mut Vec<u8>) -> f64 {
+    text.clear();
+    crate::ascii::text::format_f32_maya_into(x, point, text);
+    crate::ascii::text::parse_f64(text).unwrap_or(f64::from(x))
+}
+
 pub(super) fn f32s(b: &[u8]) -> Vec<f64> {
     b.chunks_exact(4)
         .map(|c| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])))
@@ -362,6 +385,12 @@ pub fn decode_as(
             if !chunk.payload.len().is_multiple_of(n * width) {
                 return Err(r.err(&format!("a whole number of {}", nk.name())));
             }
+            // f32s in Maya's digits when no unit factor comes in between; a mesh's UVs
+            // (`.uvst[i].uvsp`) are spelled as its points.
+            let maya = floats && k == 1.0;
+            let leaf = chunk.plug.rsplit(|&b| b == b'.').next().unwrap_or_default();
+            let uvs = maya && ctx.node_type == Some("mesh") && leaf.starts_with(b"uvsp");
+            let mut text = Vec::new();
             // The schema may name the exact compound type (long3 stored as doubles ...).
             let nk = def
                 .and_then(|d| NumericKind::parse(&d.type_name))
@@ -373,6 +402,9 @@ pub fn decode_as(
                 let mut values = [0.0; 4];
                 for (v, c) in values.iter_mut().zip(chunk.payload.chunks_exact(width)) {
                     *v = scale(match *c {
+                        [a, b, c, d] if maya => {
+                            maya_f32(f32::from_be_bytes([a, b, c, d]), uvs, &mut text)
+                        }
                         [a, b, c, d] => f64::from(f32::from_be_bytes([a, b, c, d])),
                         [a, b, c, d, e, f, g, h] => f64::from_be_bytes([a, b, c, d, e, f, g, h]),
                         _ => 0.0,
@@ -384,7 +416,9 @@ pub fn decode_as(
                     unit,
                 })
             } else {
-                let mut v = if floats {
+                let mut v = if maya {
+                    maya_f32s(chunk.payload, uvs)
+                } else if floats {
                     f32s(chunk.payload)
                 } else {
                     f64s(chunk.payload)
