@@ -1,8 +1,8 @@
 //! The scene model over a Maya binary file: what [`crate::scene::Scene`] reads when the
 //! bytes are a `.mb`.
 //!
-//! A scene's `.mb` is read as a [`Source::Binary`]: the model is built straight from the
-//! chunks ([`super::load`]) with the record ids of the statements of the file's Maya
+//! A scene's `.mb` is read as a `Source::Binary`: the model is built straight from the
+//! chunks (`scene::mb::load`) with the record ids of the statements of the file's Maya
 //! ASCII form ([`crate::binary::to_ma`]), so that nodes, types, the DAG, connections,
 //! requires and fileInfo are exactly those the `.ma` reader gives for that form; the form
 //! itself is made on first need (values, statements, locations: the layer's
