@@ -21,9 +21,17 @@ TOOL = ROOT / "tools" / "module_graph.py"
 # reading a .ma file runs the loader (scene/ma/load.rs), which feeds the model builder
 # (scene/build.rs), which loads each `file -r` it meets as a scene of its own
 # (scene/references.rs -> Scene::load -> scene/ma/load.rs) before the statements after it are
-# read, because those may name the referenced nodes.
+# read, because those may name the referenced nodes. A .mb scene is loaded the same way: its
+# chunk loader (scene/mb/load.rs) feeds the same model builder, and a `.mb` reference is read
+# by the same recursion.
 ALLOWED = [
-    {"scene/ma/load.rs", "scene/build.rs", "scene/mod.rs", "scene/references.rs"},
+    {
+        "scene/ma/load.rs",
+        "scene/mb/load.rs",
+        "scene/build.rs",
+        "scene/mod.rs",
+        "scene/references.rs",
+    },
 ]
 
 

@@ -38,7 +38,7 @@ fn once(mode: &str, bytes: &[u8]) -> Result<usize, Box<dyn std::error::Error>> {
         }
         "scene" => Scene::parse(bytes.to_vec())?.node_count(),
         // The .mb scene through its .ma form (the load before the direct chunk loader).
-        "scene-via-ma" => mayaio::scene::mb::source::parse_through_ma(
+        "scene-via-ma" => mayaio::scene::Scene::parse_through_ma(
             bytes.to_vec(),
             &mayaio::scene::LoadOptions::default(),
         )?

@@ -6,7 +6,6 @@
 
 mod common;
 
-use mayaio::scene::mb::source::parse_through_ma;
 use mayaio::scene::{Layer, LoadOptions, Scene};
 
 /// Everything the comparison looks at, as text, one line per item.
@@ -88,7 +87,7 @@ fn direct_mb_load_equals_the_load_through_the_ma_form() {
             Ok(s) => s,
             Err(e) => {
                 // A file the text path cannot read either (the same error).
-                let text = parse_through_ma(bytes, &LoadOptions::default());
+                let text = Scene::parse_through_ma(bytes, &LoadOptions::default());
                 let text = text.err().map(|e| e.to_string());
                 assert_eq!(Some(e.to_string()), text, "{name}: errors differ");
                 continue;
@@ -96,7 +95,7 @@ fn direct_mb_load_equals_the_load_through_the_ma_form() {
         };
         assert!(matches!(direct.layer(), Layer::Binary(_)), "{name}");
         let made_at_load = form_made(&direct);
-        let text = parse_through_ma(bytes.clone(), &LoadOptions::default()).unwrap();
+        let text = Scene::parse_through_ma(bytes.clone(), &LoadOptions::default()).unwrap();
         let (a, b) = (picture(&direct), picture(&text));
         if let Some(i) = (0..a.len().max(b.len())).find(|&i| a.get(i) != b.get(i)) {
             panic!(

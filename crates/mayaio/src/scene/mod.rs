@@ -242,7 +242,7 @@ impl Scene {
         let src = crate::scene::mb::source::open(opener, name, &options.read)?;
         let path = Path::new(name);
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        let scene = src.into_scene(options, Some(path), Vec::new(), opener)?;
+        let scene = Scene::from_parsed(src, options, Some(path), Vec::new(), opener)?;
         scene.check_unchanged(name)?;
         Ok(scene)
     }
@@ -294,9 +294,45 @@ impl Scene {
     ) -> crate::Result<Scene> {
         let src = crate::scene::mb::source::source_of(bytes.into(), None, &options.read)?;
         let opener = crate::io::Opener::new();
-        let scene = src.into_scene(options, None, Vec::new(), &opener)?;
+        let scene = Scene::from_parsed(src, options, None, Vec::new(), &opener)?;
         scene.check_unchanged("<input>")?;
         Ok(scene)
+    }
+
+    /// The scene of a parsed source (`.ma` document or `.mb` bytes), references loaded as
+    /// `options` ask.
+    pub(crate) fn from_parsed(
+        src: mb::source::Source,
+        options: &LoadOptions,
+        path: Option<std::path::PathBuf>,
+        ancestry: Vec<std::path::PathBuf>,
+        opener: &crate::io::Opener,
+    ) -> crate::Result<Scene> {
+        match src {
+            mb::source::Source::Ascii(doc) => Ok(Scene::load(
+                Layer::Ascii(doc),
+                options,
+                path,
+                ancestry,
+                opener,
+            )),
+            mb::source::Source::Binary { data, name } => {
+                let layer = crate::binary::layer::MbLayer::lazy(data, name, options.read.clone());
+                Scene::load_mb(layer, options, path, ancestry, opener)
+            }
+        }
+    }
+
+    /// The scene of `.mb` bytes built through their `.ma` form (`.ma` text read by the
+    /// `.ma` reader), as every `.mb` scene was before the direct loader (`mb::load`): kept
+    /// as the oracle the direct load is tested against.
+    #[doc(hidden)]
+    pub fn parse_through_ma(
+        bytes: impl Into<crate::io::Data>,
+        options: &LoadOptions,
+    ) -> crate::Result<Scene> {
+        let src = mb::source::document_of(bytes.into(), None, &options.read)?;
+        Ok(Scene::from_source(src, options, None))
     }
 
     /// The scene of a read source (a `.ma` document, or a `.mb` with its `.ma` form).

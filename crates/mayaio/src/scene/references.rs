@@ -269,8 +269,10 @@ pub(crate) fn load(b: &mut ModelBuilder<'_>, index: usize) {
         return;
     }
     let name = resolved.to_string_lossy().into_owned();
-    let child = crate::scene::mb::source::open(cx.opener, &name, &cx.options.read)
-        .and_then(|src| src.into_scene(cx.options, Some(resolved), ancestry, cx.opener));
+    let child =
+        crate::scene::mb::source::open(cx.opener, &name, &cx.options.read).and_then(|src| {
+            crate::scene::Scene::from_parsed(src, cx.options, Some(resolved), ancestry, cx.opener)
+        });
     let child = match child {
         Ok(c) => c,
         Err(e) => {

@@ -183,7 +183,7 @@ impl crate::scene::Scene {
             super::source::source_of(Data::Owned(bytes.clone()), name.as_deref(), &options.read)?;
         let opener = crate::io::Opener::new();
         let path = self.path().map(Into::into);
-        let mut fresh = src.into_scene(&options, path, Vec::new(), &opener)?;
+        let mut fresh = crate::scene::Scene::from_parsed(src, &options, path, Vec::new(), &opener)?;
         if let Some(l) = fresh.mb_layer_mut() {
             l.edited = Some(bytes);
         }

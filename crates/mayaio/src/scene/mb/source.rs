@@ -11,7 +11,7 @@
 //! byte offset. The edits with a chunk-level form change both the `.mb` bytes and the
 //! `.ma` form, byte-exact, and the scene writes `.mb` bytes under a `.mb` name, the `.ma`
 //! form under a `.ma` one. [`document_of`] (the `.ma` form made at once) is what the
-//! dependency scan reads, and [`parse_through_ma`] the oracle of the direct load.
+//! dependency scan reads, and [`Scene::parse_through_ma`](crate::scene::Scene::parse_through_ma) the oracle of the direct load.
 
 use crate::ascii::{Document, ReadOptions};
 use crate::error::{Diagnostic, Error, Result};
@@ -95,7 +95,8 @@ pub(crate) fn name_problems(problems: &mut [Diagnostic], name: Option<&str>) {
 }
 
 /// What a scene is read from: a `.ma` document, or the bytes of a `.mb` (whose model is
-/// built straight from its chunks, [`super::load`], its `.ma` form made on first need).
+/// built straight from its chunks, `scene::mb::load`, its `.ma` form made on first need;
+/// `Scene::from_parsed` makes the scene).
 // Short-lived (made and turned into a scene at once), so the document stays inline.
 #[allow(clippy::large_enum_variant)]
 pub(crate) enum Source {
@@ -124,44 +125,6 @@ pub(crate) fn source_of(data: Data, name: Option<&str>, read: &ReadOptions) -> R
 /// Reads the source of a scene file (`.ma`, `.ma.gz`, `.mb`, `.mb.gz`).
 pub(crate) fn open(opener: &crate::io::Opener, name: &str, read: &ReadOptions) -> Result<Source> {
     source_of(opener.read(name)?, Some(name), read)
-}
-
-impl Source {
-    /// The scene of this source, references loaded as `options` ask.
-    pub(crate) fn into_scene(
-        self,
-        options: &crate::scene::LoadOptions,
-        path: Option<std::path::PathBuf>,
-        ancestry: Vec<std::path::PathBuf>,
-        opener: &crate::io::Opener,
-    ) -> Result<crate::scene::Scene> {
-        use crate::scene::{Layer, Scene};
-        match self {
-            Source::Ascii(doc) => Ok(Scene::load(
-                Layer::Ascii(doc),
-                options,
-                path,
-                ancestry,
-                opener,
-            )),
-            Source::Binary { data, name } => {
-                let layer = crate::binary::layer::MbLayer::lazy(data, name, options.read.clone());
-                Scene::load_mb(layer, options, path, ancestry, opener)
-            }
-        }
-    }
-}
-
-/// The scene of `.mb` bytes built through their `.ma` form (`.ma` text read by the `.ma`
-/// reader), as every `.mb` scene was before the direct loader ([`super::load`]): kept as
-/// the oracle the direct load is tested against.
-#[doc(hidden)]
-pub fn parse_through_ma(
-    bytes: impl Into<Data>,
-    options: &crate::scene::LoadOptions,
-) -> Result<crate::scene::Scene> {
-    let src = document_of(bytes.into(), None, &options.read)?;
-    Ok(crate::scene::Scene::from_source(src, options, None))
 }
 
 /// Reads the document of a scene file (`.ma`, `.ma.gz`, `.mb`, `.mb.gz`).
