@@ -11,7 +11,9 @@
 //! byte offset. The edits with a chunk-level form change both the `.mb` bytes and the
 //! `.ma` form, byte-exact, and the scene writes `.mb` bytes under a `.mb` name, the `.ma`
 //! form under a `.ma` one. [`document_of`] (the `.ma` form made at once) is what the
-//! dependency scan reads, and [`Scene::parse_through_ma`](crate::scene::Scene::parse_through_ma) the oracle of the direct load.
+//! dependency scan reads, and
+//! [`Scene::parse_through_ma`](crate::scene::Scene::parse_through_ma) the oracle of the
+//! direct load.
 
 use crate::ascii::{Document, ReadOptions};
 use crate::error::{Diagnostic, Error, Result};
