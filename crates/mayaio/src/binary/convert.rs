@@ -439,9 +439,38 @@ pub(crate) fn plan(
     (count.members, ends, report)
 }
 
-/// Where [`node_value`] sends a chunk's statements: written ([`Out`]) or only counted.
-trait Emit {
+/// One node's attribute chunks sent to `w` with [`to_ma`]'s own decisions (what the
+/// scene's values of a `.mb` are read from, with no `.ma` text: `scene/mb/values.rs`).
+pub(crate) fn emit_node<W: Emit>(
+    w: &mut W,
+    file: &MbFile<'_>,
+    node: &super::MbNode<'_>,
+    schema: &Schema,
+    types: &TypeIds,
+) -> ConvertReport {
+    let mut report = ConvertReport::default();
+    let units = file.units();
+    let ctx = value_context(
+        schema,
+        file.type_name(node, types),
+        &units,
+        file.ticks_per_second(),
+    );
+    let mut defs = Definitions::default();
+    let mut scratch = Scratch::default();
+    for c in file.chunks(node) {
+        w.chunk(c.offset);
+        node_value(w, &mut report, &mut defs, &mut scratch, node, &c, &ctx);
+    }
+    report
+}
+
+/// Where [`node_value`] sends a chunk's statements: written ([`Out`]), only counted, or
+/// kept as values ([`emit_node`]).
+pub(crate) trait Emit {
     fn style(&self) -> &Style;
+    /// The attribute chunk at `offset` comes next.
+    fn chunk(&mut self, _offset: u64) {}
     /// A whole statement of the node's block.
     fn member(&mut self, s: &Stmt, kind: Member);
     /// The setAttr statement(s) of a value (`plug_text`: a buffer for the plug as text).

@@ -1,7 +1,8 @@
 //! The scene layer of a Maya binary file: the `.mb` bytes (as read, then as edited) and
 //! the `.ma` form the model was built from ([`crate::scene::mb::source`]).
 //!
-//! The model answers queries from the `.ma` form. The edits that have a byte-exact
+//! The model answers value queries from the chunks (`scene/mb/values.rs`) and statement
+//! queries from the `.ma` form, made on first need. The edits that have a byte-exact
 //! chunk-level form — [`crate::scene::Scene::delete_node`], `rename_node`, `set_value`
 //! (and so `set_attr`), [`crate::scene::Scene::replace_mb_string`] — change both: the `.ma`
 //! form through the scene's own edit (checks, model update, report), the `.mb` bytes
@@ -39,6 +40,9 @@ pub struct MbLayer {
     diverged: AtomicBool,
     /// Set while a mirrored edit runs its `.ma` half.
     mirroring: bool,
+    /// The HEAD chunk's Maya version, as the `.ma` form's header gives it (read on first
+    /// need, again after an edit of the bytes).
+    version: OnceLock<Option<String>>,
 }
 
 impl std::fmt::Debug for MbLayer {
@@ -70,6 +74,7 @@ impl MbLayer {
             edited: None,
             diverged: AtomicBool::new(false),
             mirroring: false,
+            version: OnceLock::new(),
         }
     }
 
@@ -123,6 +128,16 @@ impl MbLayer {
         }
     }
 
+    /// The Maya version the HEAD chunk gives (`VERS`), as the header of the `.ma` form
+    /// reads (its `//Maya ASCII 2018 scene`), with no form made.
+    pub fn version(&self) -> &Option<String> {
+        self.version.get_or_init(|| {
+            let file = MbFile::parse(self.bytes()).ok()?;
+            let head = super::convert::head_text(&file, &ma_label(self.name.as_deref()));
+            crate::ascii::Header::parse(&head).version
+        })
+    }
+
     /// The `.mb` bytes: as read, or as the mirrored edits left them.
     pub fn bytes(&self) -> &[u8] {
         self.edited.as_deref().unwrap_or(&self.original)
@@ -162,6 +177,7 @@ impl MbLayer {
         self.mirroring = false;
         if let Some(b) = bytes {
             self.edited = Some(b);
+            self.version = OnceLock::new();
         }
     }
 

@@ -123,7 +123,7 @@ pub use references::{
     Reference, ReferenceMode, ReferenceStatus, RootMapping, SearchOptions as ReferenceSearch,
 };
 pub use scripts::{ScriptNode, ScriptTiming};
-pub use values::{DecodedValues, Reading, ValueUnits};
+pub use values::{DecodedValues, Reading, ValueAt, ValueReader, ValueUnits, Values};
 
 use crate::ascii::{Document, ReadOptions, StatementId};
 use crate::error::Diagnostic;
@@ -470,6 +470,10 @@ impl Scene {
 
     /// The Maya version of the header (`//Maya ASCII 2024 scene`).
     pub fn version(&self) -> Option<&str> {
+        if let Layer::Binary(m) = &self.layer {
+            // From the HEAD chunk, as the `.ma` form's header gives it (no form made).
+            return m.version().as_deref();
+        }
         self.document().header().version.as_deref()
     }
 

@@ -282,6 +282,22 @@ impl<'s> Attr<'s> {
     }
 }
 
+/// The long and short names of dynamic attribute definitions, as
+/// [`Node::dynamic_attribute_names`] gives them.
+pub(crate) fn dynamic_names(defs: &[crate::schema::AttrDef]) -> Vec<(String, Option<String>)> {
+    defs.iter()
+        .map(|d| {
+            let short = (!d.short.is_empty()).then(|| d.short.clone());
+            let long = if d.long.is_empty() {
+                d.short.clone()
+            } else {
+                d.long.clone()
+            };
+            (long, short)
+        })
+        .collect()
+}
+
 /// The plug of a setAttr without the leading dot, node part dropped.
 pub(crate) fn plug_of(s: &Statement<'_>) -> Option<Vec<u8>> {
     let p = crate::ascii::light::first_arg(Command::SetAttr, s.text(), s.document().code_page())?;
@@ -489,11 +505,20 @@ impl<'s> Node<'s> {
     /// spelling (long or short) from the file's `addAttr` or the schema (`imageName` and
     /// `imn`, `translate[0]`... and `t[0]`...).
     pub fn spellings(&self, name: &str) -> Vec<String> {
+        self.spellings_with(name, &self.dynamic_attribute_names())
+    }
+
+    /// [`Node::spellings`] with the node's dynamic attribute names given.
+    pub(crate) fn spellings_with(
+        &self,
+        name: &str,
+        dynamic: &[(String, Option<String>)],
+    ) -> Vec<String> {
         let want = name.strip_prefix('.').unwrap_or(name);
         let split = want.find(['.', '[']).unwrap_or(want.len());
         let (head, rest) = want.split_at(split);
         let mut others: Vec<String> = Vec::new();
-        for (long, short) in self.dynamic_attribute_names() {
+        for (long, short) in dynamic.iter().cloned() {
             if long == head {
                 others.extend(short);
             } else if short.as_deref() == Some(head) {

@@ -37,20 +37,22 @@ impl Scene {
         self.options.schema = Some(Arc::new(schema));
     }
 
-    /// Decodes every node's values at once and hands each node's ([`Node::decoded`]) to
+    /// Decodes every node's values at once and hands each node's ([`Node::values`]) to
     /// `f`, keeping only what `f` returns (in [`Scene::nodes`] order); the nodes are shared
-    /// out over `threads` threads (0: one per core, 1: this thread only).
+    /// out over `threads` threads (0: one per core, 1: this thread only). A `.mb` scene's
+    /// values come from its chunks (its `.ma` form is not made).
     pub fn decode_all<T, F>(&self, threads: usize, f: F) -> Vec<T>
     where
         T: Send,
-        F: Fn(Node<'_>, DecodedValues<'_>) -> T + Sync,
+        F: Fn(Node<'_>, Values<'_>) -> T + Sync,
     {
         use rayon::prelude::*;
         let nodes: Vec<Node<'_>> = self.nodes().collect();
+        let reader = self.value_reader();
         if threads == 1 {
-            return nodes.into_iter().map(|n| f(n, n.decoded())).collect();
+            return nodes.into_iter().map(|n| f(n, reader.values(&n))).collect();
         }
-        let run = || nodes.par_iter().map(|n| f(*n, n.decoded())).collect();
+        let run = || nodes.par_iter().map(|n| f(*n, reader.values(n))).collect();
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
         match pool {
             Ok(pool) => pool.install(run),
@@ -61,6 +63,71 @@ impl Scene {
 
 /// A node's setAttr statements with their decoded values ([`Node::decoded`]).
 pub type DecodedValues<'s> = Vec<(Statement<'s>, Result<SetAttr>)>;
+
+/// Where a decoded value stands in its file ([`Node::values`]).
+#[derive(Debug, Clone, Copy)]
+pub enum ValueAt<'s> {
+    /// A setAttr statement of a `.ma` (or of the `.ma` form of a `.mb` that was edited,
+    /// or of a referenced node).
+    Statement(Statement<'s>),
+    /// The attribute chunk of a `.mb` the value starts in (the byte offset of its header).
+    Chunk(u64),
+}
+
+impl<'s> ValueAt<'s> {
+    /// The line of the statement (None for a chunk).
+    pub fn line(&self) -> Option<u32> {
+        match self {
+            ValueAt::Statement(s) => s.line(),
+            ValueAt::Chunk(_) => None,
+        }
+    }
+
+    /// The statement (None for a chunk).
+    pub fn statement(&self) -> Option<Statement<'s>> {
+        match self {
+            ValueAt::Statement(s) => Some(*s),
+            ValueAt::Chunk(_) => None,
+        }
+    }
+}
+
+/// A node's decoded values and where each stands ([`Node::values`]).
+pub type Values<'s> = Vec<(ValueAt<'s>, Result<SetAttr>)>;
+
+/// Answers value queries of many nodes of one scene: a `.mb` scene's chunks are read
+/// once ([`Scene::value_reader`]).
+pub struct ValueReader<'s> {
+    mb: Option<super::mb::values::MbValues<'s>>,
+}
+
+impl<'s> ValueReader<'s> {
+    /// `node`'s values: from the `.mb` chunks when they can answer, else from the
+    /// statements (see [`Node::values`]).
+    pub fn values(&self, node: &Node<'s>) -> Values<'s> {
+        if let Some(c) = self.mb.as_ref().and_then(|m| m.node(node)) {
+            return c
+                .values
+                .into_iter()
+                .map(|v| (ValueAt::Chunk(v.offset), v.value))
+                .collect();
+        }
+        node.decoded()
+            .into_iter()
+            .map(|(s, r)| (ValueAt::Statement(s), r))
+            .collect()
+    }
+}
+
+impl Scene {
+    /// A reader of node values ([`ValueReader::values`]) that reads a `.mb` scene's
+    /// chunks once for all its queries.
+    pub fn value_reader(&self) -> ValueReader<'_> {
+        ValueReader {
+            mb: super::mb::values::MbValues::of(self),
+        }
+    }
+}
 
 impl<'s> Node<'s> {
     /// The node's dynamic attribute definitions (`addAttr`), compound children linked to
@@ -76,17 +143,34 @@ impl<'s> Node<'s> {
     }
 
     /// Every setAttr that applies to this node, decoded, in the order Maya runs them; a
-    /// run of chunks of one array is one entry (keyed by its first statement).
+    /// run of chunks of one array is one entry (keyed by its first statement). On a `.mb`
+    /// scene this makes its `.ma` form (the statements): [`Node::values`] does not.
     pub fn decoded(&self) -> DecodedValues<'s> {
         decode_statements(self, &self.set_attr_statements())
+    }
+
+    /// Every value the file sets on this node, decoded, in the order Maya runs them (as
+    /// [`Node::decoded`]), each with where it stands: on an unedited `.mb` scene, straight
+    /// from its chunks (no `.ma` form made), else from the statements.
+    pub fn values(&self) -> Values<'s> {
+        self.scene.value_reader().values(self)
+    }
+
+    /// This node's values from the chunks of its `.mb` (`None`: the statements answer).
+    pub(crate) fn chunk_values(&self) -> Option<super::mb::values::ChunkValues> {
+        super::mb::values::MbValues::of(self.scene)?.node(self)
     }
 
     /// The definition of an attribute path (`t`, `uvst[0].uvsp`, `imageName`): the file's
     /// own (`addAttr`) first, then the schema's for the node's type.
     pub fn definition(&self, attr: &str) -> Option<AttrDef> {
+        self.definition_with(attr, &self.dynamic_attributes())
+    }
+
+    /// [`Node::definition`] with the node's dynamic attributes given.
+    fn definition_with(&self, attr: &str, dynamic: &[AttrDef]) -> Option<AttrDef> {
         let attr = attr.strip_prefix('.').unwrap_or(attr);
         let path = crate::value::PlugPath::parse(attr).ok()?;
-        let dynamic = self.dynamic_attributes();
         if let Some(d) = dynamic.iter().find(|d| d.is_named(path.leaf())) {
             return Some(d.clone());
         }
@@ -101,6 +185,9 @@ impl<'s> Node<'s> {
     /// The value the file gives attribute `name` (long or short name), decoded; `None`
     /// when no statement sets it. See [`Attr::value`].
     pub fn value(&self, name: &str) -> Result<Option<Value>> {
+        if let Some(c) = self.chunk_values() {
+            return Ok(chunk_attr(self, name, c)?.and_then(|a| a.value()));
+        }
         match self.attr(name) {
             Some(a) => a.value(),
             None => Ok(None),
@@ -173,24 +260,99 @@ impl<'s> Attr<'s> {
     /// Maya). `None` when only elements or children are set separately (e.g. `.pt[3]`,
     /// `.pt[7]`): [`Attr::decode`] gives those.
     pub fn value(&self) -> Result<Option<Value>> {
-        let mut groups = self.decode()?;
-        if groups.len() == 1 {
-            return Ok(groups.pop().and_then(|g| g.value));
-        }
-        let names: Vec<&str> = std::iter::once(self.name.as_str())
-            .chain(self.alias.as_deref())
-            .collect();
-        Ok(groups
-            .into_iter()
-            .rev()
-            .find(|g| {
-                let plug = g.plug.attribute_path();
-                names
-                    .iter()
-                    .any(|n| plug_matches(plug.as_bytes(), n.as_bytes(), true))
-            })
-            .and_then(|g| g.value))
+        Ok(pick_value(
+            self.decode()?,
+            &self.name,
+            self.alias.as_deref(),
+        ))
     }
+}
+
+/// The value of an attribute's decoded groups ([`Attr::value`]): that of the only group,
+/// else that of the last group setting exactly the attribute (`name` or `alias`).
+fn pick_value(mut groups: Vec<SetAttr>, name: &str, alias: Option<&str>) -> Option<Value> {
+    if groups.len() == 1 {
+        return groups.pop().and_then(|g| g.value);
+    }
+    let names: Vec<&str> = std::iter::once(name).chain(alias).collect();
+    groups
+        .into_iter()
+        .rev()
+        .find(|g| {
+            let plug = g.plug.attribute_path();
+            names
+                .iter()
+                .any(|n| plug_matches(plug.as_bytes(), n.as_bytes(), true))
+        })
+        .and_then(|g| g.value)
+}
+
+/// An attribute of a `.mb` node as its chunks set it ([`Node::attr`] from the chunks):
+/// the groups whose plug is the attribute or an element or child of it.
+struct ChunkAttr {
+    name: String,
+    alias: Option<String>,
+    groups: Vec<SetAttr>,
+}
+
+impl ChunkAttr {
+    fn value(&self) -> Option<Value> {
+        pick_value(self.groups.clone(), &self.name, self.alias.as_deref())
+    }
+
+    /// The flags the groups give ([`Attr::flags`]): the last group that sets each wins.
+    fn flags(&self) -> super::node::AttrFlags {
+        let mut f = super::node::AttrFlags::default();
+        for g in &self.groups {
+            if g.keyable.is_some() {
+                f.keyable = g.keyable;
+            }
+            if g.lock.is_some() {
+                f.locked = g.lock;
+            }
+            if g.channel_box.is_some() {
+                f.channel_box = g.channel_box;
+            }
+            f.altered_value |= g.altered;
+            if let Some(n) = g.size {
+                f.size.get_or_insert(n as i64);
+            }
+            if g.type_source == crate::value::TypeSource::Explicit {
+                if let Some(t) = &g.type_name {
+                    f.type_name.get_or_insert_with(|| t.clone());
+                }
+            }
+        }
+        f
+    }
+}
+
+/// The attribute `name` of `node` from its chunk values `c` (None when none sets it);
+/// a value of it that does not decode is the error, as [`Attr::decode`] gives.
+fn chunk_attr(
+    node: &Node<'_>,
+    name: &str,
+    c: super::mb::values::ChunkValues,
+) -> Result<Option<ChunkAttr>> {
+    let names = super::node::dynamic_names(&c.dynamic);
+    let spellings = node.spellings_with(name, &names);
+    let groups: Vec<SetAttr> = c
+        .values
+        .into_iter()
+        .filter(|v| {
+            spellings
+                .iter()
+                .any(|w| plug_matches(v.plug.as_bytes(), w.as_bytes(), false))
+        })
+        .map(|v| v.value)
+        .collect::<Result<_>>()?;
+    let mut spellings = spellings.into_iter();
+    let name = spellings.next().unwrap_or_default();
+    Ok((!groups.is_empty()).then(|| ChunkAttr {
+        name,
+        alias: spellings.next(),
+        groups,
+    }))
 }
 
 /// Decodes `stmts` (setAttrs of `node`, from this scene's document or from the files its
@@ -202,18 +364,10 @@ fn decode_statements<'s>(
     let dynamic = node.dynamic_attributes();
     let node_type = node.type_name();
     let chain = source_chain(node);
-    let chunks: Vec<_> = stmts.iter().map(chunk_of).collect();
     let mut out = Vec::with_capacity(stmts.len());
-    let mut i = 0;
-    while i < stmts.len() {
+    for run in runs(stmts) {
+        let (i, end) = (run.start, run.end);
         let first = stmts[i];
-        let mut end = i + 1;
-        while end < stmts.len()
-            && std::ptr::eq(stmts[end - 1].document(), stmts[end].document())
-            && continues(chunks[end - 1], chunks[end])
-        {
-            end += 1;
-        }
         let scene = chain
             .iter()
             .find(|s| std::ptr::eq(s.document(), first.document()))
@@ -230,6 +384,26 @@ fn decode_statements<'s>(
             decode_chunks(stmts[i..end].iter().copied(), &ctx)
         };
         out.push((first, decoded));
+    }
+    out
+}
+
+/// The runs of `stmts` that are one value each: a statement alone, or successive chunks
+/// of one array (same document, same plug but for the last index, each range starting
+/// right after the one before ends).
+pub(crate) fn runs(stmts: &[Statement<'_>]) -> Vec<std::ops::Range<usize>> {
+    let chunks: Vec<_> = stmts.iter().map(chunk_of).collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < stmts.len() {
+        let mut end = i + 1;
+        while end < stmts.len()
+            && std::ptr::eq(stmts[end - 1].document(), stmts[end].document())
+            && continues(chunks[end - 1], chunks[end])
+        {
+            end += 1;
+        }
+        out.push(i..end);
         i = end;
     }
     out
@@ -326,6 +500,16 @@ impl<'s> Node<'s> {
     /// `units`; when the file does not set it, the schema's default (see [`Reading`]).
     /// Long and short names read the same on every face.
     pub fn read(&self, attr: &str, units: ValueUnits) -> Result<Reading> {
+        match self.chunk_values() {
+            Some(c) => self.read_chunks(attr, units, c),
+            None => self.read_statements(attr, units),
+        }
+    }
+
+    /// [`Node::read`] answered from the statements (on a `.mb`, from its `.ma` form: the
+    /// oracle of the chunk answers).
+    #[doc(hidden)]
+    pub fn read_statements(&self, attr: &str, units: ValueUnits) -> Result<Reading> {
         let definition = self.definition(attr);
         let Some(a) = self.attr(attr) else {
             let value = definition
@@ -347,6 +531,50 @@ impl<'s> Node<'s> {
         let mut groups = Vec::new();
         if value.is_none() {
             groups = a.decode()?;
+            for g in &mut groups {
+                g.value = g.value.take().map(convert);
+            }
+        }
+        Ok(Reading {
+            value,
+            groups,
+            default: false,
+            set: true,
+            definition,
+            flags: a.flags(),
+        })
+    }
+}
+
+impl<'s> Node<'s> {
+    /// [`Node::read`] answered from the node's `.mb` chunks.
+    fn read_chunks(
+        &self,
+        attr: &str,
+        units: ValueUnits,
+        c: super::mb::values::ChunkValues,
+    ) -> Result<Reading> {
+        let definition = self.definition_with(attr, &c.dynamic);
+        let file_units = self.scene().units();
+        let Some(a) = chunk_attr(self, attr, c)? else {
+            let value = definition
+                .as_ref()
+                .and_then(|d| default_value(d, &file_units, units));
+            return Ok(Reading {
+                default: value.is_some(),
+                value,
+                definition,
+                ..Reading::default()
+            });
+        };
+        let convert = |v: Value| match units {
+            ValueUnits::File => v,
+            ValueUnits::Internal => v.to_internal(&file_units),
+        };
+        let value = a.value().map(convert);
+        let mut groups = Vec::new();
+        if value.is_none() {
+            groups = a.groups.clone();
             for g in &mut groups {
                 g.value = g.value.take().map(convert);
             }

@@ -1,0 +1,358 @@
+//! Values of a `.mb` scene straight from its chunks, with no `.ma` form made.
+//!
+//! A node's attribute chunks go through the converter's own decisions
+//! ([`crate::binary::convert::emit_node`]): [`crate::binary::value::decode_as`], the
+//! chunk's plug and its flags. The value is kept as it is decoded; the numbers are never
+//! written as text. Only the statement's head is made (the plug, `-type`, `-s`, `-l`,
+//! `-k`), and the `.ma` reader's one setAttr decoder reads it. That decoder gives the
+//! attribute, the type and where the type comes from, as it does for the value's
+//! statement in the `.ma` form. So an answer from here is the `.ma` form's answer.
+//! Three kinds of statement are still decoded from their few lines of text, as the
+//! form's are: the statements of a mesh chunk, `addAttr` definitions and size-only
+//! `setAttr -s`. `tests/mb_values.rs` checks every value against the `.ma` form on
+//! every corpus `.mb`.
+//!
+//! A node is matched to its blocks (`createNode`, `select -ne`) by name and parent. The
+//! answer is `None`, and the caller then reads the `.ma` form, in these cases:
+//! - the scene was edited;
+//! - the node comes from a reference;
+//! - a block of the node's name does not resolve to one node.
+
+use rustc_hash::FxHashMap;
+
+use crate::ascii::format::{Stmt, Style, Token};
+use crate::ascii::value::{
+    decode_set_attr_bytes, link_children, parse_add_attr_bytes, set_attr_into, DecodeContext,
+    PlugPath, StmtSink, WriteOptions,
+};
+use crate::ascii::Document;
+use crate::binary::convert::{emit_node, Emit, Member};
+use crate::binary::file::{MbFile, MbNode, NodeKind};
+use crate::binary::type_ids::TypeIds;
+use crate::names;
+use crate::scene::layer::Layer;
+use crate::scene::model::{NodeId, Origin, ResolveError};
+use crate::scene::node::Node;
+use crate::scene::Scene;
+use crate::schema::{AttrDef, Schema};
+use crate::value::{Index, SetAttr, Value};
+use crate::Result;
+
+/// A node's values as its chunks give them.
+pub(crate) struct ChunkValues {
+    /// Each value (a run of chunks as one, as in the `.ma` form).
+    pub values: Vec<ChunkValue>,
+    /// The dynamic attribute definitions (`addAttr`), children linked.
+    pub dynamic: Vec<AttrDef>,
+}
+
+/// One value of a node from its chunks.
+pub(crate) struct ChunkValue {
+    /// The offset of the chunk it starts in.
+    pub offset: u64,
+    /// The plug as its statement writes it, without the node (`t`, `vt[0:7]`).
+    pub plug: String,
+    pub value: Result<SetAttr>,
+}
+
+/// The `.mb` chunks of a scene, parsed once for any number of node queries.
+pub(crate) struct MbValues<'s> {
+    scene: &'s Scene,
+    file: MbFile<'s>,
+    /// Blocks by leaf name (root namespace stripped), in file order.
+    by_leaf: FxHashMap<&'s [u8], Vec<u32>>,
+}
+
+impl<'s> MbValues<'s> {
+    /// The chunks of `scene`, when it is an unedited `.mb` scene whose values can be
+    /// answered from them.
+    pub(crate) fn of(scene: &'s Scene) -> Option<MbValues<'s>> {
+        let Layer::Binary(m) = &scene.layer else {
+            return None;
+        };
+        if scene.layer.is_modified() {
+            return None;
+        }
+        let file = MbFile::parse(m.bytes()).ok()?;
+        let mut by_leaf: FxHashMap<&'s [u8], Vec<u32>> = FxHashMap::default();
+        for (i, b) in file.nodes.iter().enumerate() {
+            by_leaf
+                .entry(names::strip_root_namespace(b.name))
+                .or_default()
+                .push(i as u32);
+        }
+        Some(MbValues {
+            scene,
+            file,
+            by_leaf,
+        })
+    }
+
+    /// The blocks that make `node`; `None` when one of its name does not resolve.
+    fn blocks(&self, node: &Node<'_>) -> Option<Vec<&MbNode<'s>>> {
+        if !std::ptr::eq(node.scene(), self.scene) || node.origin() == Origin::Referenced {
+            return None;
+        }
+        let mut out = Vec::new();
+        let none = Vec::new();
+        // A node no block makes (a default node a connection names) sets nothing here.
+        for &i in self.by_leaf.get(node.name_bytes()).unwrap_or(&none) {
+            let b = self.file.nodes.get(i as usize)?;
+            if block_node(self.scene, b)? == node.id() {
+                out.push(b);
+            }
+        }
+        Some(out)
+    }
+
+    /// `node`'s values and dynamic attributes from its chunks.
+    pub(crate) fn node(&self, node: &Node<'_>) -> Option<ChunkValues> {
+        let blocks = self.blocks(node)?;
+        let types = TypeIds::builtin();
+        let mut items = Collect::default();
+        for b in &blocks {
+            // What the conversion reports is the load's problems already.
+            let _ = emit_node(&mut items, &self.file, b, Schema::builtin(), types);
+        }
+        let mut dynamic: Vec<AttrDef> = items
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Text(_, Member::AddAttr, t) => parse_add_attr_bytes(t).ok().map(|a| a.def),
+                _ => None,
+            })
+            .collect();
+        link_children(&mut dynamic);
+        let units = self.scene.units();
+        let ctx = DecodeContext::new(self.scene.schema(), &units)
+            .with_node_type(node.type_name())
+            .with_dynamic(&dynamic)
+            .with_encoding(self.scene.layer.encoding());
+        let values = decode(items.items, &ctx);
+        Some(ChunkValues { values, dynamic })
+    }
+}
+
+/// The node a block made, as the model resolves its name (and parent).
+fn block_node(scene: &Scene, b: &MbNode<'_>) -> Option<NodeId> {
+    let path: std::borrow::Cow<'_, [u8]> = match (b.kind, b.parent) {
+        (NodeKind::Created, Some(p)) => [p, b"|", b.name].concat().into(),
+        _ => b.name.into(),
+    };
+    match scene.model.resolve(&path) {
+        Ok(id) => Some(id),
+        // A node under the world: the one of that name without a parent.
+        Err(ResolveError::Ambiguous(ids)) if b.kind == NodeKind::Created && b.parent.is_none() => {
+            let mut top = ids
+                .into_iter()
+                .filter(|&id| scene.node(id).is_some_and(|n| n.parent().is_none()));
+            match (top.next(), top.next()) {
+                (Some(id), None) => Some(id),
+                _ => None,
+            }
+        }
+        Err(_) => None,
+    }
+}
+
+/// What a node's chunks give, in order.
+enum Item {
+    /// A value, the head of its (first) statement, the plug of its last statement when
+    /// the value is written as several.
+    Value {
+        offset: u64,
+        plug: String,
+        value: Value,
+        head: Vec<u8>,
+        last_plug: Option<Vec<u8>>,
+    },
+    /// A whole statement as text (mesh statements, `addAttr`, `setAttr -s` alone).
+    Text(u64, Member, Vec<u8>),
+}
+
+#[derive(Default)]
+struct Collect {
+    style: Style,
+    offset: u64,
+    items: Vec<Item>,
+}
+
+impl Emit for Collect {
+    fn style(&self) -> &Style {
+        &self.style
+    }
+
+    fn chunk(&mut self, offset: u64) {
+        self.offset = offset;
+    }
+
+    fn member(&mut self, s: &Stmt, kind: Member) {
+        let mut text = Vec::new();
+        s.write_into(&mut text, &self.style);
+        self.items.push(Item::Text(self.offset, kind, text));
+    }
+
+    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions) {
+        text.clear();
+        text.push('.');
+        let _ = plug.write_attribute_path(text);
+        let mut head = Head::default();
+        set_attr_into(&mut head, plug, text, v, opts, &self.style);
+        let mut bytes = Vec::new();
+        if let Some(s) = head.first {
+            s.write_into(&mut bytes, &self.style);
+        }
+        self.items.push(Item::Value {
+            offset: self.offset,
+            plug: text.get(1..).unwrap_or_default().to_string(),
+            value: v.clone(),
+            head: bytes,
+            last_plug: (head.count > 1).then_some(head.last_plug).flatten(),
+        });
+    }
+}
+
+/// A statement sink that keeps the first statement's head (its flags and plug, no
+/// values) and the plug of the last statement.
+#[derive(Default)]
+struct Head {
+    first: Option<Stmt>,
+    count: usize,
+    args: usize,
+    last_plug: Option<Vec<u8>>,
+}
+
+impl StmtSink for Head {
+    fn begin(&mut self, word: &str) {
+        self.count += 1;
+        self.args = 0;
+        if self.count == 1 {
+            self.first = Some(Stmt::new(word));
+        }
+    }
+
+    fn flag(&mut self, name: &str, args: &[Token<'_>]) {
+        if self.count == 1 {
+            if let Some(s) = self.first.take() {
+                self.first = Some(s.flag(name, args.iter().map(|t| t.clone().to_value())));
+            }
+        }
+    }
+
+    fn arg(&mut self, v: Token<'_>) {
+        if self.args == 0 {
+            if let Token::Str(p) = v {
+                self.last_plug = Some(p.to_vec());
+            }
+            if self.count == 1 {
+                if let Some(s) = self.first.take() {
+                    self.first = Some(s.arg(v.to_value()));
+                }
+            }
+        }
+        self.args += 1;
+    }
+
+    fn end(&mut self) {}
+}
+
+/// The node's values from its items: heads decoded and given their values; runs of
+/// whole statements decoded as the `.ma` form's are.
+fn decode(items: Vec<Item>, ctx: &DecodeContext<'_>) -> Vec<ChunkValue> {
+    let mut out = Vec::with_capacity(items.len());
+    let mut texts: Vec<(u64, Vec<u8>)> = Vec::new();
+    for item in items {
+        match item {
+            Item::Text(offset, Member::SetAttr, t) => texts.push((offset, t)),
+            Item::Text(_, Member::AddAttr, _) => {}
+            Item::Value {
+                offset,
+                plug,
+                value,
+                head,
+                last_plug,
+            } => {
+                decode_texts(&mut texts, ctx, &mut out);
+                out.push(ChunkValue {
+                    offset,
+                    plug,
+                    value: with_value(&head, value, last_plug, ctx),
+                });
+            }
+        }
+    }
+    decode_texts(&mut texts, ctx, &mut out);
+    out
+}
+
+/// A value's SetAttr: its head decoded, the value put in; the plug of a value written
+/// as several chunks covers them all (as [`crate::ascii::value::decode_chunks`] gives).
+fn with_value(
+    head: &[u8],
+    value: Value,
+    last_plug: Option<Vec<u8>>,
+    ctx: &DecodeContext<'_>,
+) -> Result<SetAttr> {
+    let mut s = decode_set_attr_bytes(head, ctx)?;
+    s.value = Some(value);
+    let last = last_plug
+        .and_then(|p| PlugPath::parse(&String::from_utf8_lossy(&p)).ok())
+        .and_then(|p| p.last_index())
+        .and_then(|i| i.bounds());
+    let first = s.plug.last_index().and_then(|i| i.bounds());
+    if let (Some((a, _)), Some((_, b))) = (first, last) {
+        if b >= a {
+            s.plug = s.plug.with_last_index(Index::Range(a, b));
+        }
+    }
+    Ok(s)
+}
+
+/// Decodes the whole statements gathered so far (one small document), runs of chunks
+/// as one value.
+fn decode_texts(
+    texts: &mut Vec<(u64, Vec<u8>)>,
+    ctx: &DecodeContext<'_>,
+    out: &mut Vec<ChunkValue>,
+) {
+    if texts.is_empty() {
+        return;
+    }
+    let mut doc = Vec::new();
+    for (_, t) in texts.iter() {
+        doc.extend_from_slice(t);
+        doc.push(b'\n');
+    }
+    let offsets: Vec<u64> = texts.drain(..).map(|(o, _)| o).collect();
+    let doc = match Document::parse(doc) {
+        Ok(d) => d,
+        Err(e) => {
+            out.push(ChunkValue {
+                offset: offsets.first().copied().unwrap_or(0),
+                plug: String::new(),
+                value: Err(e),
+            });
+            return;
+        }
+    };
+    let stmts: Vec<_> = doc.statements().collect();
+    for run in crate::scene::values::runs(&stmts) {
+        let Some(first) = stmts.get(run.start) else {
+            continue;
+        };
+        let offset = offsets.get(run.start).copied().unwrap_or(0);
+        let plug = crate::scene::node::plug_of(first)
+            .map(|p| String::from_utf8_lossy(&p).into_owned())
+            .unwrap_or_default();
+        let value = if run.len() == 1 {
+            crate::ascii::value::decode_set_attr(first, ctx)
+        } else {
+            crate::ascii::value::decode_chunks(stmts[run].iter().copied(), ctx)
+        };
+        out.push(ChunkValue {
+            offset,
+            plug,
+            value,
+        });
+    }
+}
