@@ -21,10 +21,8 @@
 use crate::diagnostic::Code;
 use std::borrow::Cow;
 
-use rayon::prelude::*;
 use rustc_hash::{FxHashMap, FxHashSet};
 
-use super::codepage::CodePage;
 use super::command::Command;
 use super::document::{Document, Statement};
 use super::header::encoding_for_codeset;
@@ -163,10 +161,6 @@ const DEFAULT_NODES: &[&str] = &[
 
 /// Positional arguments kept per statement while checking (the rest are counted).
 pub const KEPT_ARGUMENTS: usize = 4096;
-
-/// Statements from which a check parses on every thread, and how many per chunk.
-const PARALLEL_FROM: usize = 1 << 16;
-const PARALLEL_CHUNK: usize = 8192;
 
 /// Values per element of a numeric type, for the array-size check.
 fn arity(type_name: &str) -> Option<u64> {
@@ -323,17 +317,9 @@ fn kept_arguments(command: Command) -> usize {
     }
 }
 
-/// A statement parsed for the checks (see [`kept_arguments`]), and its positional count.
-type CheckParse<'d> = crate::Result<(Parsed<'d>, usize)>;
-
-/// A [`CheckParse`] as the checks read it (borrowed, possibly from a reused scratch).
+/// A statement parsed for the checks (see [`kept_arguments`]) and its positional count, as
+/// the checks read it (borrowed from the reused scratch parse).
 type CheckParseRef<'p, 'd> = Result<(&'p Parsed<'d>, usize), &'p crate::Error>;
-
-fn parse_for_check<'d>(s: &Statement<'d>, cp: CodePage) -> CheckParse<'d> {
-    let mut parsed = Parsed::empty(s.text());
-    let total = s.parse_capped_into_in(kept_arguments(s.command()), cp, &mut parsed)?;
-    Ok((parsed, total))
-}
 
 impl<'d> Checker<'d> {
     fn push(&mut self, d: Diagnostic) {
@@ -672,36 +658,6 @@ impl<'d> Checker<'d> {
         }
     }
 
-    /// The statements of `doc` in chunks: the threads parse chunk k+1 (the bulk of the
-    /// work, independent per statement) while this one checks chunk k in order, so the
-    /// problems are the sequential pass's, in the same order.
-    fn parallel(&mut self, doc: &'d Document) {
-        let cp = doc.code_page();
-        let mut statements = doc.statements();
-        let mut pending: Vec<(Statement<'d>, CheckParse<'d>)> = Vec::new();
-        loop {
-            let chunk: Vec<Statement<'d>> = statements.by_ref().take(PARALLEL_CHUNK).collect();
-            if chunk.is_empty() && pending.is_empty() {
-                break;
-            }
-            let ((), parses) = rayon::join(
-                || {
-                    for (s, parse) in pending.drain(..) {
-                        self.statement(s, parse.as_ref().map(|(p, n)| (p, *n)));
-                    }
-                },
-                || {
-                    chunk
-                        .par_iter()
-                        .with_min_len(256)
-                        .map(|s| parse_for_check(s, cp))
-                        .collect::<Vec<_>>()
-                },
-            );
-            pending = chunk.into_iter().zip(parses).collect();
-        }
-    }
-
     fn no_context(&mut self, s: &Statement<'_>) {
         let msg = || {
             format!(
@@ -756,18 +712,18 @@ pub fn check(doc: &Document) -> CheckReport {
             ));
         }
     }
-    if rayon::current_num_threads() > 1 && doc.len() >= PARALLEL_FROM {
-        checker.parallel(doc);
-    } else {
-        // One parse reused for every statement: no allocation per statement.
-        let mut scratch = Parsed::empty(&[]);
-        let cp = doc.code_page();
-        for s in doc.statements() {
-            let parse = s
-                .parse_capped_into_in(kept_arguments(s.command()), cp, &mut scratch)
-                .map(|n| (&scratch, n));
-            checker.statement(s, parse.as_ref().map(|&(p, n)| (p, n)));
-        }
+    // One parse reused for every statement: no allocation per statement. On one thread:
+    // parsing chunks on the others while this one checked (b73939b) took 28% more
+    // instructions (a parse allocated per statement, freed on another thread) and was
+    // slower on 2 cores (`cli check big100` 963 ms against 858 ms of the pre-refactor build,
+    // idle; one thread: 0.41x its instructions).
+    let mut scratch = Parsed::empty(&[]);
+    let cp = doc.code_page();
+    for s in doc.statements() {
+        let parse = s
+            .parse_capped_into_in(kept_arguments(s.command()), cp, &mut scratch)
+            .map(|n| (&scratch, n));
+        checker.statement(s, parse.as_ref().map(|&(p, n)| (p, n)));
     }
     for d in std::mem::take(&mut checker.scripts)
         .iter()
