@@ -202,12 +202,15 @@ fn describe(text: &[u8], t: &Token) -> String {
 /// Parses one statement's text (from its command word to its `;`), strings read byte by
 /// byte (UTF-8 and single-byte code pages).
 pub fn parse(text: &[u8]) -> Result<Parsed<'_>, ParseError> {
-    parse_capped_in(text, usize::MAX, CodePage::SingleByte).map(|(p, _)| p)
+    parse_in(text, CodePage::SingleByte)
 }
 
 /// [`parse`] for a statement of a file in code page `cp` (see [`super::codepage`]).
 pub fn parse_in(text: &[u8], cp: CodePage) -> Result<Parsed<'_>, ParseError> {
-    parse_capped_in(text, usize::MAX, cp).map(|(p, _)| p)
+    let mut parsed = Parsed::empty(text);
+    // Every argument kept: the uncapped copy of the loop, without the cap's checks.
+    parse_into::<false>(text, usize::MAX, cp, &mut parsed)?;
+    Ok(parsed)
 }
 
 /// [`parse`] that keeps only the first `keep` positional arguments (every token is still
@@ -251,6 +254,19 @@ pub fn parse_capped_into<'a>(
     cp: CodePage,
     parsed: &mut Parsed<'a>,
 ) -> Result<usize, ParseError> {
+    parse_into::<true>(text, keep, cp, parsed)
+}
+
+/// The parser's loop, in two copies: `CAPPED` false for [`parse_in`] (every argument kept,
+/// `keep` unused), true for [`parse_capped_into`]. Always inlined into both, so the
+/// per-token work of a plain parse is what it was before the cap existed.
+#[inline(always)]
+fn parse_into<'a, const CAPPED: bool>(
+    text: &'a [u8],
+    keep: usize,
+    cp: CodePage,
+    parsed: &mut Parsed<'a>,
+) -> Result<usize, ParseError> {
     parsed.text = text;
     parsed.command = Command::Other;
     parsed.word = &[];
@@ -283,7 +299,7 @@ pub fn parse_capped_into<'a>(
     parsed.word = word;
     let mut ended = false;
     loop {
-        if !ended && parsed.args.len() >= keep {
+        if CAPPED && !ended && parsed.args.len() >= keep {
             // Past the kept arguments plain numbers and words are only counted.
             total += lexer.skip_plain_words();
         }
@@ -295,10 +311,10 @@ pub fn parse_capped_into<'a>(
             if lenient {
                 // A foreign block statement (`{ ... }`) may be followed by nothing at all,
                 // but a stray token after ';' is kept as an argument.
-                if parsed.args.len() < keep {
+                if !CAPPED || parsed.args.len() < keep {
                     parsed.args.push(simple_arg(text, &token, cp));
                 }
-                total += 1;
+                total += usize::from(CAPPED);
                 continue;
             }
             return Err(LexError {
@@ -340,15 +356,16 @@ pub fn parse_capped_into<'a>(
                     spec,
                     span: token.start..token.end,
                     args: first_arg..parsed.flag_args.len(),
-                    position: total,
+                    position: if CAPPED { total } else { parsed.args.len() },
                 });
             }
             _ => {
                 let arg = value(text, token, &mut lexer, lenient)?;
-                if parsed.args.len() < keep {
+                if !CAPPED || parsed.args.len() < keep {
                     parsed.args.push(arg);
                 }
-                total += 1;
+                // Uncapped, the count is the kept arguments' (no counter in the loop).
+                total += usize::from(CAPPED);
             }
         }
     }
@@ -359,9 +376,10 @@ pub fn parse_capped_into<'a>(
             found: "end of statement".into(),
         });
     }
-    Ok(total)
+    Ok(if CAPPED { total } else { parsed.args.len() })
 }
 
+#[inline(always)]
 fn simple_arg<'a>(text: &'a [u8], t: &Token, code_page: CodePage) -> Arg<'a> {
     let kind = match t.kind {
         TokenKind::String => ArgKind::String,
@@ -377,6 +395,10 @@ fn simple_arg<'a>(text: &'a [u8], t: &Token, code_page: CodePage) -> Arg<'a> {
 }
 
 /// One argument starting with `first`; groups consume tokens up to their closing token.
+///
+/// The single-token arguments (nearly every one) are made here, inlined into the parser's
+/// loop; groups go out of line to [`group_value`].
+#[inline(always)]
 fn value<'a>(
     text: &'a [u8],
     first: Token,
@@ -387,6 +409,20 @@ fn value<'a>(
         TokenKind::String | TokenKind::Number | TokenKind::Word | TokenKind::Flag => {
             Ok(simple_arg(text, &first, lexer.code_page()))
         }
+        _ => group_value(text, first, lexer, lenient),
+    }
+}
+
+/// [`value`] for every token that is not an argument by itself: `(` and `{` groups, and
+/// anything else (an argument only in lenient statements).
+#[inline(never)]
+fn group_value<'a>(
+    text: &'a [u8],
+    first: Token,
+    lexer: &mut Lexer<'a>,
+    lenient: bool,
+) -> Result<Arg<'a>, ParseError> {
+    match first.kind {
         TokenKind::LParen | TokenKind::LBrace => {
             let (open, close) = if first.kind == TokenKind::LParen {
                 (TokenKind::LParen, TokenKind::RParen)
