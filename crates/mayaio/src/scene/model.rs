@@ -222,6 +222,9 @@ pub(crate) struct Model {
     /// Children by (parent, leaf name), for resolving paths from the top; made on first
     /// use ([`Model::children`]).
     children: OnceLock<ChildIndex>,
+    /// Nodes the loader said to expect ([`Model::reserve`]): the child index, made later,
+    /// is sized for them too (it grew four times over a big scene, 0.4% of a load).
+    expected_nodes: usize,
     pub types: Vec<Box<[u8]>>,
     type_index: HashTable<u32>,
     /// Member statements of each node in document order (its block after createNode or
@@ -602,7 +605,7 @@ impl Model {
     fn children(&self) -> &ChildIndex {
         self.children.get_or_init(|| {
             let mut ix = ChildIndex::default();
-            ix.reserve(self.nodes.len());
+            ix.reserve(self.nodes.len().max(self.expected_nodes));
             for (c, n) in self.nodes.iter().enumerate() {
                 if n.has(DELETED) {
                     continue;
@@ -630,6 +633,7 @@ impl Model {
 
     /// Room for `nodes` nodes without rehashing.
     pub fn reserve(&mut self, nodes: usize) {
+        self.expected_nodes = self.expected_nodes.max(self.nodes.len() + nodes);
         self.nodes.reserve(nodes);
         let ns = &self.nodes;
         self.names
