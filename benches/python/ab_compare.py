@@ -57,6 +57,10 @@ QUICK_FILTER = {
 }
 # Bench binaries --quick leaves out: their set-up reads the 1 GB file whatever the filter.
 QUICK_SKIP = {"values": "its set-up decodes the 1 GB file; see probe scene_load --decode"}
+# Criterion benchmarks renamed since the baseline: B's name -> the name A reports, so that a
+# renamed benchmark still gets a verdict (rows keep B's name). Between d1077f9 and main at
+# stop 25 no name changed (`bench-X --bench --list` of A and B are equal for every bench).
+RENAMED: dict[str, str] = {}
 NODE = "lf_ft_scapular_002_cnt_rotateX_c7"  # an animCurveTA of gen_bigma.py's copies
 
 
@@ -286,6 +290,13 @@ def parse_criterion(text: str) -> dict[str, float]:
     return out
 
 
+def criterion_list(exe: Path, env: dict) -> set[str]:
+    """The benchmark names `exe` registers (`--list` runs no set-up beyond registration)."""
+    r = subprocess.run([str(exe), "--bench", "--list"], capture_output=True, text=True, env=env)
+    lines = r.stdout.splitlines()
+    return {line.rsplit(": ", 1)[0] for line in lines if line.endswith(": benchmark")}
+
+
 def criterion_run(exe: Path, home: Path, flt: str | None, args, env: dict) -> dict[str, float]:
     cmd = [
         str(exe),
@@ -301,9 +312,15 @@ def criterion_run(exe: Path, home: Path, flt: str | None, args, env: dict) -> di
     if flt:
         cmd.append(flt)
     r = subprocess.run(cmd, capture_output=True, text=True, env=dict(env, CRITERION_HOME=str(home)))
-    if r.returncode != 0:
-        print(f"  {exe.name} exited {r.returncode}: {r.stderr.strip()[-300:]}", flush=True)
-    return parse_criterion(r.stdout)
+    got = parse_criterion(r.stdout)
+    if r.returncode != 0 or not got:
+        # Never silent: a run that gives no time says why (a bench whose set-up found no
+        # input registers nothing and still exits 0).
+        why = r.stderr.strip().splitlines()[-3:] if r.stderr.strip() else ["(nothing on stderr)"]
+        print(
+            f"  {exe} exited {r.returncode} with {len(got)} results: {' | '.join(why)}", flush=True
+        )
+    return got
 
 
 def verdict(ta: list[float], tb: list[float]) -> tuple[str, float, float, float]:
@@ -453,15 +470,23 @@ def main() -> int:
                     got = criterion_run(exe, work / f"crit-{tag}", flt, args, env)
                     for k, v in got.items():
                         res.setdefault(k, []).append(v)
+            listed_a = criterion_list(ea, env) if set(res_b) - set(res_a) else set()
             for k in sorted(set(res_a) | set(res_b), key=lambda k: k):
-                if k not in res_a:
-                    new(f"criterion {k}")
+                old = RENAMED.get(k, k)
+                if old not in res_a and k in res_b:
+                    if old in listed_a:
+                        # A has the benchmark but gave no time: a failure, not a new row.
+                        new(f"criterion {k}", "A registers it but gave no time (see above)")
+                    else:
+                        new(f"criterion {k}")
                 elif k not in res_b:
-                    new(f"criterion {k}", "not in B")
+                    if k not in RENAMED.values():
+                        new(f"criterion {k}", "not in B")
                 else:
-                    record(
-                        f"criterion {k}", res_a[k], res_b[k], "1 round" if args.rounds == 1 else ""
-                    )
+                    note = "1 round" if args.rounds == 1 else ""
+                    if old != k:
+                        note = f"A: {old}; " + note
+                    record(f"criterion {k}", res_a[old], res_b[k], note)
     for skipped in (
         "python image_vs_oiio.py",
         "python anim_eval.py",
