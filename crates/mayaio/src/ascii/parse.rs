@@ -409,7 +409,7 @@ fn value<'a>(
         TokenKind::String | TokenKind::Number | TokenKind::Word | TokenKind::Flag => {
             Ok(simple_arg(text, &first, lexer.code_page()))
         }
-        _ => group_value(text, first, lexer, lenient),
+        _ => group_value(lexer, text, first, lenient),
     }
 }
 
@@ -417,9 +417,9 @@ fn value<'a>(
 /// anything else (an argument only in lenient statements).
 #[inline(never)]
 fn group_value<'a>(
+    lexer: &mut Lexer<'a>,
     text: &'a [u8],
     first: Token,
-    lexer: &mut Lexer<'a>,
     lenient: bool,
 ) -> Result<Arg<'a>, ParseError> {
     match first.kind {
