@@ -36,8 +36,10 @@ fn additions() -> BTreeMap<String, BTreeSet<String>> {
 
 #[test]
 fn every_addition_is_in_the_schema() {
-    // The shipped file loads (Schema::builtin() falls back to an empty schema otherwise).
-    if let Err(e) = Schema::with_user_texts(&[]) {
+    // The shipped file loads through the checks user files get (Schema::builtin() is its
+    // static tables, compared with this reading in tests/schema_builtin.rs).
+    let shipped = include_str!("../data/schema/maya-nodes.json");
+    if let Err(e) = Schema::from_json_texts(&[("maya-nodes.json", shipped)]) {
         panic!("the shipped schema does not load: {e}");
     }
     let schema = Schema::builtin();

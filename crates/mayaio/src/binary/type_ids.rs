@@ -1,68 +1,78 @@
 //! Node type ids -> node type names: the 4-byte group type of a node in a Maya binary file.
 //!
-//! Shipped as data (`data/binary/node-type-ids.json`, see its README) and extensible by
-//! user files in the same format, merged over it in order. An id nobody names stays
-//! unknown: the reader keeps it and its bytes and reports it, never guesses.
+//! Shipped as data (`data/binary/node-type-ids.json`, see its README), made into static
+//! tables at build time (`build.rs`: the same merge as user files, looked up by perfect hash,
+//! nothing parsed at start-up), and extensible by user files in the same format, merged over
+//! it in order. An id nobody names stays unknown: the reader keeps it and its bytes and
+//! reports it, never guesses.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use crate::error::{Error, Result};
 use crate::iff::Tag;
+use crate::schema::phf::Phf;
 
-const BUILTIN: &str = include_str!("../../data/binary/node-type-ids.json");
-const BUILTIN_NAME: &str = "node-type-ids.json (shipped)";
+mod merge;
 
-/// What a table entry says about one id.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct TypeEntry {
-    /// The node type name (`transform`, `decomposeMatrix`).
-    pub name: String,
-    /// The plug-in that registers the type, when it is not Maya's own.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub plugin: Option<String>,
-    /// How the id was established (`pair`: a .mb and its .ma twin saved by Maya;
-    /// `default-name`: Maya's default node names in Maya-written files; `user`: a user file).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub evidence: Option<String>,
+pub use merge::{parse_id, TypeEntry};
+
+/// One shipped entry as the file writes it.
+struct EntryRaw {
+    name: &'static str,
+    plugin: Option<&'static str>,
+    evidence: Option<&'static str>,
 }
 
-#[derive(serde::Deserialize)]
-struct FileDoc {
-    format: u32,
-    #[serde(default)]
-    types: HashMap<String, TypeEntry>,
-}
+include!(concat!(env!("OUT_DIR"), "/type_id_tables.rs"));
+
+/// The shipped entries, each made on first use.
+static CELLS: [OnceLock<TypeEntry>; ID_COUNT] = [const { OnceLock::new() }; ID_COUNT];
 
 /// The id -> name table.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct TypeIds {
+    /// `None`: the shipped tables; `Some`: a table of its own (empty, or with user files
+    /// merged in).
+    owned: Option<Owned>,
+}
+
+/// An empty table.
+impl Default for TypeIds {
+    fn default() -> TypeIds {
+        TypeIds {
+            owned: Some(Owned::default()),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+struct Owned {
     by_id: HashMap<[u8; 4], TypeEntry>,
     by_name: HashMap<String, [u8; 4]>,
 }
 
-/// Parses an id key: eight hex digits (`58000300`) or four printable characters (`XFRM`).
-pub fn parse_id(key: &str) -> Option<[u8; 4]> {
-    if key.len() == 8 && key.bytes().all(|b| b.is_ascii_hexdigit()) {
-        return u32::from_str_radix(key, 16).ok().map(u32::to_be_bytes);
+/// The shipped entry index of an id.
+fn shipped(id: [u8; 4]) -> Option<usize> {
+    let i = ID_HASH.get(&id)? as usize;
+    (IDS.get(i) == Some(&id)).then_some(i)
+}
+
+fn make(raw: &EntryRaw) -> TypeEntry {
+    TypeEntry {
+        name: raw.name.to_string(),
+        plugin: raw.plugin.map(str::to_string),
+        evidence: raw.evidence.map(str::to_string),
     }
-    let b = key.as_bytes();
-    (b.len() == 4 && b.iter().all(|c| (0x20..=0x7e).contains(c))).then(|| [b[0], b[1], b[2], b[3]])
 }
 
 impl TypeIds {
-    /// The shipped table, parsed once.
+    /// The shipped table: static, nothing parsed.
     pub fn builtin() -> &'static TypeIds {
-        static BUILT: OnceLock<TypeIds> = OnceLock::new();
-        BUILT.get_or_init(|| {
-            let mut t = TypeIds::default();
-            // Checked by the unit test below; an empty table is the only safe fallback.
-            if t.merge(BUILTIN_NAME, BUILTIN).is_err() {
-                t = TypeIds::default();
-            }
-            t
-        })
+        static BUILT: TypeIds = TypeIds { owned: None };
+        &BUILT
     }
 
     /// The shipped table with user files merged over it in order (an entry for an id
@@ -79,50 +89,55 @@ impl TypeIds {
 
     /// Merges one document (JSON text) over this table.
     pub fn merge(&mut self, source: &str, text: &str) -> Result<()> {
-        let bad = |what: String| {
+        let owned = self.owned.get_or_insert_with(|| Owned {
+            by_id: IDS.iter().copied().zip(ENTRIES.iter().map(make)).collect(),
+            by_name: NAMES.iter().map(|n| n.to_string()).zip(NAME_IDS).collect(),
+        });
+        merge::merge_text(&mut owned.by_id, &mut owned.by_name, text).map_err(|what| {
             Error::format(0, "a node type id table (format 1)", what).with_source(source)
-        };
-        let doc: FileDoc = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
-        if doc.format != 1 {
-            return Err(bad(format!("format {}", doc.format)));
-        }
-        let mut keys: Vec<_> = doc.types.into_iter().collect();
-        keys.sort_by(|a, b| a.0.cmp(&b.0));
-        for (key, entry) in keys {
-            let id = parse_id(&key).ok_or_else(|| bad(format!("id key {key:?}")))?;
-            if entry.name.is_empty() {
-                return Err(bad(format!("an empty name for {key}")));
-            }
-            if let Some(old) = self.by_id.get(&id) {
-                self.by_name.remove(&old.name);
-            }
-            self.by_name.insert(entry.name.clone(), id);
-            self.by_id.insert(id, entry);
-        }
-        Ok(())
+        })
     }
 
     /// The entry of an id.
     pub fn get(&self, id: Tag) -> Option<&TypeEntry> {
-        self.by_id.get(&id.0)
+        match &self.owned {
+            Some(o) => o.by_id.get(&id.0),
+            None => {
+                let i = shipped(id.0)?;
+                let raw = ENTRIES.get(i)?;
+                Some(CELLS.get(i)?.get_or_init(|| make(raw)))
+            }
+        }
     }
 
     /// The type name of an id.
     pub fn name(&self, id: Tag) -> Option<&str> {
-        self.get(id).map(|e| e.name.as_str())
+        match &self.owned {
+            Some(o) => o.by_id.get(&id.0).map(|e| e.name.as_str()),
+            None => ENTRIES.get(shipped(id.0)?).map(|e| e.name),
+        }
     }
 
     /// The id of a type name.
     pub fn id(&self, name: &str) -> Option<Tag> {
-        self.by_name.get(name).copied().map(Tag)
+        match &self.owned {
+            Some(o) => o.by_name.get(name).copied().map(Tag),
+            None => {
+                let i = NAME_HASH.get(name.as_bytes())? as usize;
+                (NAMES.get(i) == Some(&name)).then(|| NAME_IDS.get(i).copied().map(Tag))?
+            }
+        }
     }
 
     pub fn len(&self) -> usize {
-        self.by_id.len()
+        match &self.owned {
+            Some(o) => o.by_id.len(),
+            None => IDS.len(),
+        }
     }
 
     pub fn is_empty(&self) -> bool {
-        self.by_id.is_empty()
+        self.len() == 0
     }
 }
 
@@ -139,6 +154,36 @@ pub fn describe(id: Tag, table: &TypeIds) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const BUILTIN: &str = include_str!("../../data/binary/node-type-ids.json");
+
+    #[test]
+    fn static_tables_answer_as_the_json_merged_at_run_time() {
+        let mut t = TypeIds::default();
+        assert!(t.is_empty());
+        t.merge("shipped", BUILTIN).unwrap();
+        let b = TypeIds::builtin();
+        let o = t.owned.as_ref().unwrap();
+        assert_eq!(b.len(), t.len());
+        for (id, e) in &o.by_id {
+            assert_eq!(b.get(Tag(*id)), Some(e), "{id:?}");
+            assert_eq!(b.name(Tag(*id)), Some(e.name.as_str()));
+        }
+        assert_eq!(NAMES.len(), o.by_name.len());
+        for (name, id) in &o.by_name {
+            assert_eq!(b.id(name), Some(Tag(*id)), "{name}");
+        }
+        // Misses: an id and names no entry has.
+        assert_eq!(b.get(Tag(*b"zzzz")), None);
+        assert_eq!(b.id("noSuchNodeType"), None);
+        assert_eq!(b.id(""), None);
+        // A clone merged over starts from every shipped entry.
+        let mut c = b.clone();
+        c.merge("empty.json", r#"{"format": 1, "types": {}}"#)
+            .unwrap();
+        assert_eq!(c.owned.as_ref().unwrap().by_id, o.by_id);
+        assert_eq!(c.owned.as_ref().unwrap().by_name, o.by_name);
+    }
 
     #[test]
     fn shipped_table_parses_and_names_known_ids() {

@@ -1,8 +1,10 @@
 //! The node/attribute schema: what Maya's node types are, which attributes each introduces,
 //! and what an untyped number in a `.ma` file means for each attribute (its type, unit,
 //! compound structure, enum labels, default). The data is `data/schema/maya-nodes.json`
-//! (see its README), parsed once; users extend or correct it with files in the same format,
-//! merged in order over the shipped one.
+//! (see its README), made into static tables at build time (`build.rs`, [`builtin`]): a
+//! process sets nothing up, and a node type's definitions are made on the first lookup that
+//! lands on it. Users extend or correct it with files in the same format, merged in order
+//! over the shipped one (read at run time by the same [`json`] reading).
 //!
 //! Lookups go through the inheritance chain (`joint` -> `transform` -> `dagNode` -> ... ->
 //! `node`) by long or short name, and accept child paths (`"t.tx"`, `"uvst[0].uvsp"`). Node
@@ -10,17 +12,23 @@
 //! node type (plug-ins included) derives from; anything else on them is unknown.
 
 use std::borrow::Cow;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-
-use serde::Deserialize;
 
 use crate::error::Location;
 use crate::{Error, Result};
 
-/// The schema shipped with mayaio.
-const BUILTIN: &str = include_str!("../data/schema/maya-nodes.json");
+mod builtin;
+mod index;
+mod json;
+pub(crate) mod phf;
+
+use builtin::AttrRaw;
+use index::{Index, TypeNames};
+use json::{AttrJson, FileJson, RawDefault, TypeJson};
+
+/// The name the shipped schema has in [`Schema::sources`].
 const BUILTIN_NAME: &str = "<builtin maya-nodes.json>";
 
 /// Which unit an attribute's untyped numbers are written in (the file's `currentUnit`).
@@ -253,81 +261,23 @@ pub struct NodeType {
     pub attributes: Vec<AttrDef>,
 }
 
-/// Where one resolvable name points: (type index, attribute index).
-type Slot = (u32, u32);
-
 /// The schema.
 #[derive(Debug, Clone)]
 pub struct Schema {
-    types: Vec<NodeType>,
-    by_name: HashMap<String, u32>,
-    /// Per type: every long and short name reachable through the chain.
-    resolved: Vec<HashMap<String, Slot>>,
+    types: Types,
+    index: Cow<'static, Index>,
+    /// The index of `node`, which unknown node types resolve through.
+    node: Option<u32>,
     sources: Vec<String>,
 }
 
-// ---- the JSON format -----------------------------------------------------------------
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FileJson {
-    format: u32,
-    #[serde(default)]
-    source: Option<String>,
-    types: serde_json::Map<String, serde_json::Value>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TypeJson {
-    /// `Some(Null)` for `"parent": null` (the root), `None` when the key is absent.
-    #[serde(default, deserialize_with = "present")]
-    parent: Option<serde_json::Value>,
-    #[serde(default, rename = "abstract")]
-    is_abstract: Option<bool>,
-    #[serde(default)]
-    plugin: Option<String>,
-    #[serde(default)]
-    attributes: Option<Vec<AttrJson>>,
-}
-
-fn present<'de, D: serde::Deserializer<'de>>(
-    d: D,
-) -> std::result::Result<Option<serde_json::Value>, D::Error> {
-    serde_json::Value::deserialize(d).map(Some)
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
-struct AttrJson {
-    long: String,
-    short: String,
-    #[serde(rename = "type")]
-    type_name: String,
-    #[serde(default)]
-    unit: Option<String>,
-    #[serde(default)]
-    multi: Option<bool>,
-    #[serde(default)]
-    parent: Option<String>,
-    #[serde(default)]
-    children: Option<Vec<String>>,
-    #[serde(default)]
-    default: Option<serde_json::Value>,
-    #[serde(default, rename = "enum")]
-    enum_names: Option<BTreeMap<String, String>>,
-    #[serde(default)]
-    keyable: Option<bool>,
-    #[serde(default)]
-    storable: Option<bool>,
-    #[serde(default)]
-    readable: Option<bool>,
-    #[serde(default)]
-    writable: Option<bool>,
-    #[serde(default)]
-    used_as_color: Option<bool>,
-    #[serde(default)]
-    used_as_filename: Option<bool>,
+/// Where a schema's node types live.
+#[derive(Debug, Clone)]
+enum Types {
+    /// The shipped tables, each type made on first use.
+    Builtin,
+    /// A schema with user files merged in.
+    Owned(Vec<NodeType>),
 }
 
 /// A file being merged: its name and text, to locate problems in it.
@@ -391,79 +341,97 @@ impl SourceText<'_> {
     }
 }
 
-fn attr_from_json(src: &SourceText<'_>, owner: &str, a: AttrJson) -> Result<AttrDef> {
-    let mut def = AttrDef::new(&a.long, &a.short, &a.type_name);
-    if let Some(u) = &a.unit {
-        def.unit = UnitKind::parse(u).ok_or_else(|| {
-            src.attr_error(
-                owner,
-                &a.long,
-                "a unit of linear, angular or time",
-                format!("{u:?}"),
-            )
-        })?;
+/// What is wrong with an attribute entry: (expected, found).
+type Problem = (&'static str, String);
+
+/// An attribute entry as written -> its definition (the one conversion, for the shipped
+/// tables and for user files alike).
+fn attr_def(a: &AttrRaw<'_>) -> std::result::Result<AttrDef, Problem> {
+    let mut def = AttrDef::new(a.long, a.short, a.type_name);
+    if let Some(u) = a.unit {
+        def.unit = UnitKind::parse(u)
+            .ok_or_else(|| ("a unit of linear, angular or time", format!("{u:?}")))?;
     }
     def.multi = a.multi.unwrap_or(false);
-    def.parent = a.parent;
-    def.children = a.children.unwrap_or_default();
+    def.parent = a.parent.map(str::to_string);
+    def.children = a.children.iter().map(|c| c.to_string()).collect();
     def.keyable = a.keyable.unwrap_or(false);
     def.storable = a.storable.unwrap_or(true);
     def.readable = a.readable.unwrap_or(true);
     def.writable = a.writable.unwrap_or(true);
     def.used_as_color = a.used_as_color.unwrap_or(false);
     def.used_as_filename = a.used_as_filename.unwrap_or(false);
-    if let Some(names) = a.enum_names {
-        let mut out = Vec::with_capacity(names.len());
-        for (index, label) in names {
-            let i: i64 = index.parse().map_err(|_| {
-                src.attr_error(
-                    owner,
-                    &a.long,
-                    "an enum index (decimal integer)",
-                    format!("{index:?}"),
-                )
-            })?;
-            out.push((i, label));
+    if !a.enum_names.is_empty() {
+        let mut out = Vec::with_capacity(a.enum_names.len());
+        for &(index, label) in a.enum_names {
+            let i: i64 = index
+                .parse()
+                .map_err(|_| ("an enum index (decimal integer)", format!("{index:?}")))?;
+            out.push((i, label.to_string()));
         }
         out.sort_by_key(|(i, _)| *i);
         def.enum_names = out;
     }
     def.default = match a.default {
-        None | Some(serde_json::Value::Null) => None,
-        Some(serde_json::Value::Bool(b)) => Some(DefaultValue::Bool(b)),
-        Some(serde_json::Value::Number(n)) => Some(match n.as_i64() {
+        RawDefault::None => None,
+        RawDefault::Bool(b) => Some(DefaultValue::Bool(b)),
+        RawDefault::Number { int, float } => Some(match int {
             Some(i) if def.kind != AttrKind::Float => DefaultValue::Int(i),
-            _ => DefaultValue::Float(n.as_f64().unwrap_or(0.0)),
+            _ => DefaultValue::Float(float),
         }),
-        Some(serde_json::Value::String(s)) => Some(DefaultValue::String(s)),
-        Some(other) => {
-            return Err(src.attr_error(
-                owner,
-                &a.long,
-                "a default that is a boolean, number or string",
-                other.to_string(),
-            ))
-        }
+        RawDefault::Str(s) => Some(DefaultValue::String(s.to_string())),
     };
     Ok(def)
 }
 
+fn attr_from_json(src: &SourceText<'_>, owner: &str, a: &AttrJson) -> Result<AttrDef> {
+    let default = a.raw_default();
+    let children: Vec<&str> = a.children.iter().flatten().map(String::as_str).collect();
+    let enum_names = a.enum_pairs();
+    let raw = AttrRaw {
+        long: &a.long,
+        short: &a.short,
+        type_name: &a.type_name,
+        unit: a.unit.as_deref(),
+        multi: a.multi,
+        parent: a.parent.as_deref(),
+        children: &children,
+        default: default.unwrap_or(RawDefault::None),
+        enum_names: &enum_names,
+        keyable: a.keyable,
+        storable: a.storable,
+        readable: a.readable,
+        writable: a.writable,
+        used_as_color: a.used_as_color,
+        used_as_filename: a.used_as_filename,
+    };
+    let def = attr_def(&raw)
+        .map_err(|(expected, found)| src.attr_error(owner, &a.long, expected, found))?;
+    match default {
+        Ok(_) => Ok(def),
+        Err(v) => Err(src.attr_error(
+            owner,
+            &a.long,
+            "a default that is a boolean, number or string",
+            v.to_string(),
+        )),
+    }
+}
+
 impl Schema {
-    /// The shipped schema, parsed once.
+    /// The shipped schema: static tables, nothing parsed (see [`builtin`]).
     pub fn builtin() -> &'static Schema {
         static BUILT: OnceLock<Schema> = OnceLock::new();
-        BUILT.get_or_init(|| {
-            // The shipped file is checked by tests (tests/test_schema_data.py and the unit
-            // tests below); an empty schema is the only safe answer if it ever were broken.
-            Schema::from_sources(&[(Cow::Borrowed(BUILTIN_NAME), BUILTIN)]).unwrap_or_else(|_| {
-                Schema {
-                    types: Vec::new(),
-                    by_name: HashMap::new(),
-                    resolved: Vec::new(),
-                    sources: Vec::new(),
-                }
-            })
-        })
+        BUILT.get_or_init(|| Schema::of(Types::Builtin, Cow::Borrowed(builtin::index())))
+    }
+
+    fn of(types: Types, index: Cow<'static, Index>) -> Schema {
+        Schema {
+            types,
+            node: index.type_index("node"),
+            index,
+            sources: vec![BUILTIN_NAME.to_string()],
+        }
     }
 
     /// The shipped schema with user files merged over it in order (see the schema README:
@@ -481,26 +449,45 @@ impl Schema {
             })?;
             texts.push((p.as_path(), text));
         }
-        let mut sources: Vec<(Cow<'_, str>, &str)> = vec![(Cow::Borrowed(BUILTIN_NAME), BUILTIN)];
+        let mut sources: Vec<(Cow<'_, str>, &str)> = Vec::new();
         for (p, t) in &texts {
             sources.push((Cow::Owned(display(p)), t.as_str()));
         }
-        Schema::from_sources(&sources)
+        Schema::merged(builtin::all_types(), true, &sources)
     }
 
     /// The shipped schema with schema documents given as text (name, JSON) merged over it.
     pub fn with_user_texts(docs: &[(&str, &str)]) -> Result<Schema> {
-        let mut sources: Vec<(Cow<'_, str>, &str)> = vec![(Cow::Borrowed(BUILTIN_NAME), BUILTIN)];
-        for (n, t) in docs {
-            sources.push((Cow::Borrowed(n), t));
-        }
-        Schema::from_sources(&sources)
+        let sources: Vec<(Cow<'_, str>, &str)> =
+            docs.iter().map(|(n, t)| (Cow::Borrowed(*n), *t)).collect();
+        Schema::merged(builtin::all_types(), true, &sources)
     }
 
-    fn from_sources(sources: &[(Cow<'_, str>, &str)]) -> Result<Schema> {
-        let mut types: Vec<NodeType> = Vec::new();
-        let mut by_name: HashMap<String, u32> = HashMap::new();
+    /// Schema documents merged in order over nothing, the first one named as the shipped
+    /// file: the shipped JSON read at run time, the oracle of the static tables (tests).
+    #[doc(hidden)]
+    pub fn from_json_texts(docs: &[(&str, &str)]) -> Result<Schema> {
+        let sources: Vec<(Cow<'_, str>, &str)> =
+            docs.iter().map(|(n, t)| (Cow::Borrowed(*n), *t)).collect();
+        Schema::merged(Vec::new(), false, &sources)
+    }
+
+    /// `sources` merged in order over `types` (the shipped ones when `over_builtin`), each
+    /// checked after its merge.
+    fn merged(
+        mut types: Vec<NodeType>,
+        over_builtin: bool,
+        sources: &[(Cow<'_, str>, &str)],
+    ) -> Result<Schema> {
+        let mut by_name: HashMap<String, u32> = types
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (t.name.clone(), i as u32))
+            .collect();
         let mut names = Vec::new();
+        if over_builtin {
+            names.push(BUILTIN_NAME.to_string());
+        }
         for (name, text) in sources {
             let src = SourceText {
                 name: name.clone(),
@@ -510,13 +497,23 @@ impl Schema {
             check(&src, &types, &by_name)?;
             names.push(name.to_string());
         }
-        let resolved = resolve_all(&types, &by_name);
-        Ok(Schema {
-            types,
-            by_name,
-            resolved,
-            sources: names,
-        })
+        let index = Index::build(
+            &types
+                .iter()
+                .map(|t| TypeNames {
+                    name: &t.name,
+                    parent: t.parent.as_deref(),
+                    attributes: t
+                        .attributes
+                        .iter()
+                        .map(|a| (a.long.as_str(), a.short.as_str()))
+                        .collect(),
+                })
+                .collect::<Vec<_>>(),
+        );
+        let mut schema = Schema::of(Types::Owned(types), Cow::Owned(index));
+        schema.sources = names;
+        Ok(schema)
     }
 
     /// The files merged into this schema, shipped one first.
@@ -524,53 +521,63 @@ impl Schema {
         &self.sources
     }
 
+    /// Type `i` (made on first use for the shipped tables).
+    fn type_at(&self, i: u32) -> Option<&NodeType> {
+        match &self.types {
+            Types::Builtin => builtin::node_type(i),
+            Types::Owned(v) => v.get(i as usize),
+        }
+    }
+
     /// True when the schema describes `node_type`.
     pub fn knows(&self, node_type: &str) -> bool {
-        self.by_name.contains_key(node_type)
+        self.index.type_index(node_type).is_some()
     }
 
     /// A node type's entry.
     pub fn node_type(&self, node_type: &str) -> Option<&NodeType> {
-        self.by_name
-            .get(node_type)
-            .and_then(|&i| self.types.get(i as usize))
+        self.type_at(self.index.type_index(node_type)?)
     }
 
     /// Every node type, in file order.
     pub fn node_types(&self) -> impl Iterator<Item = &NodeType> {
-        self.types.iter()
+        (0..self.index.type_count() as u32).filter_map(|i| self.type_at(i))
     }
 
     /// `node_type` and its ancestors, nearest first (empty for unknown types).
     pub fn type_chain(&self, node_type: &str) -> Vec<&str> {
         let mut out = Vec::new();
-        let mut current = self.by_name.get(node_type).copied();
+        let mut current = self.index.type_index(node_type);
         while let Some(i) = current {
-            let Some(t) = self.types.get(i as usize) else {
+            let Some(name) = self.index.type_names.get(i as usize) else {
                 break;
             };
-            if out.len() > self.types.len() {
+            if out.len() > self.index.type_count() {
                 break;
             }
-            out.push(t.name.as_str());
-            current = t.parent.as_ref().and_then(|p| self.by_name.get(p).copied());
+            out.push(name.as_ref());
+            current = self.index.parent(i);
         }
         out
     }
 
     /// True when `node_type` is `base` or derives from it.
     pub fn is_a(&self, node_type: &str, base: &str) -> bool {
-        node_type == base || self.type_chain(node_type).contains(&base)
+        node_type == base
+            || match (
+                self.index.type_index(node_type),
+                self.index.type_index(base),
+            ) {
+                (Some(t), Some(b)) => self.index.in_chain(t, b),
+                _ => false,
+            }
     }
 
     fn slot(&self, node_type: &str, name: &str) -> Option<&AttrDef> {
-        let index = match self.by_name.get(node_type) {
-            Some(&i) => i,
-            // Every node type derives from `node`, plug-in types included.
-            None => *self.by_name.get("node")?,
-        };
-        let &(t, a) = self.resolved.get(index as usize)?.get(name)?;
-        self.types.get(t as usize)?.attributes.get(a as usize)
+        // Every node type derives from `node`, plug-in types included.
+        let t = self.index.type_index(node_type).or(self.node)?;
+        let (owner, a) = self.index.resolve(t, name)?;
+        self.type_at(owner)?.attributes.get(a as usize)
     }
 
     /// The attribute `name` of `node_type`: a long or short name found through the
@@ -680,7 +687,7 @@ fn merge_file(
         };
         let mut attributes = Vec::new();
         for a in entry.attributes.unwrap_or_default() {
-            attributes.push(attr_from_json(src, &type_name, a)?);
+            attributes.push(attr_from_json(src, &type_name, &a)?);
         }
         match by_name.get(&type_name).copied() {
             Some(i) => {
@@ -856,37 +863,6 @@ fn check(src: &SourceText<'_>, types: &[NodeType], by_name: &HashMap<String, u32
         ));
     }
     Ok(())
-}
-
-fn resolve_all(types: &[NodeType], by_name: &HashMap<String, u32>) -> Vec<HashMap<String, Slot>> {
-    let mut out: Vec<Option<HashMap<String, Slot>>> = vec![None; types.len()];
-    fn build(
-        i: usize,
-        types: &[NodeType],
-        by_name: &HashMap<String, u32>,
-        out: &mut Vec<Option<HashMap<String, Slot>>>,
-        depth: usize,
-    ) {
-        if out[i].is_some() || depth > types.len() {
-            return;
-        }
-        let mut map = match types[i].parent.as_ref().and_then(|p| by_name.get(p)) {
-            Some(&pi) => {
-                build(pi as usize, types, by_name, out, depth + 1);
-                out[pi as usize].clone().unwrap_or_default()
-            }
-            None => HashMap::new(),
-        };
-        for (ai, a) in types[i].attributes.iter().enumerate() {
-            map.insert(a.long.clone(), (i as u32, ai as u32));
-            map.insert(a.short.clone(), (i as u32, ai as u32));
-        }
-        out[i] = Some(map);
-    }
-    for i in 0..types.len() {
-        build(i, types, by_name, &mut out, 0);
-    }
-    out.into_iter().map(Option::unwrap_or_default).collect()
 }
 
 #[cfg(test)]
