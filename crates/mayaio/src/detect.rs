@@ -141,16 +141,28 @@ impl std::fmt::Debug for Sniffed {
 /// short reads of pipes are retried until the prefix is full or the input ends) and tells
 /// what the input is.
 pub fn sniff(opener: &Opener, name: &str) -> crate::Result<Sniffed> {
-    sniff_stream(name, opener.stream(name)?)
+    let (stream, head) = opener.stream_head(name, SNIFF_LEN)?;
+    sniff_stream(name, stream, head)
 }
 
-fn sniff_stream(name: &str, stream: crate::io::Stream) -> crate::Result<Sniffed> {
+/// `head`: the prefix already read by the opener (a regular file), else None.
+fn sniff_stream(
+    name: &str,
+    stream: crate::io::Stream,
+    head: Option<Vec<u8>>,
+) -> crate::Result<Sniffed> {
     let mut reader = stream.reader;
-    let mut head = Vec::with_capacity(SNIFF_LEN.min(1 << 16));
-    (&mut reader)
-        .take(SNIFF_LEN as u64)
-        .read_to_end(&mut head)
-        .map_err(|e| crate::Error::io(name, e))?;
+    let head = match head {
+        Some(head) => head,
+        None => {
+            let mut head = Vec::with_capacity(SNIFF_LEN.min(1 << 16));
+            (&mut reader)
+                .take(SNIFF_LEN as u64)
+                .read_to_end(&mut head)
+                .map_err(|e| crate::Error::io(name, e))?;
+            head
+        }
+    };
     let complete = head.len() < SNIFF_LEN;
     Ok(Sniffed {
         kind: detect(name, &head),
@@ -359,7 +371,7 @@ mod tests {
             regular: false,
             reader: Box::new(Slow(text.to_vec(), 0, chunk)),
         };
-        Ok((sniff_stream("-", stream)?, Opener::new()))
+        Ok((sniff_stream("-", stream, None)?, Opener::new()))
     }
 
     #[test]

@@ -605,6 +605,7 @@ pub fn run(_ctx: &Ctx, words: &[String], globals: &[String]) -> CmdResult {
         .map(|&i| Task {
             path: mapped[i].clone(),
             out: output_of(&args.options, &mine[i].key),
+            size: metas[i].size.unwrap_or(0),
         })
         .collect();
     runner.tasks_entry = work;

@@ -4,11 +4,19 @@
 //! is `timeout`; either way a new worker takes its place and the batch goes on. Memory stays
 //! bounded: each worker holds one file at a time, and a slow file holds up one worker only.
 //!
-//! Each worker has [`DEPTH`] requests in its pipe: the next one is waiting when it answers,
-//! so it never idles until the supervisor is scheduled again (on busy cores that wait cost
-//! a small file's whole time). A worker answers in order; the file it works on is the first
-//! of its queue, whose clock starts when the one before it is answered. When a worker dies
-//! or is stopped, the first file gets the verdict and the others go back to the queue.
+//! Each worker has at least [`DEPTH`] requests in its pipe (more for small files, up to
+//! [`MAX_DEPTH`] or [`QUEUE_BYTES`]): the next one is waiting when it answers, so it never
+//! idles until the supervisor is scheduled again (on busy cores that wait cost a small
+//! file's whole time). A worker answers in order; the file it works on is the first of its
+//! queue, whose clock starts when the one before it is answered. When a worker dies or is
+//! stopped, the first file gets the verdict and the others go back to the queue.
+//!
+//! Small files cost the supervisor a wake-up each unless answers and requests travel in
+//! groups: a worker still writes one line per file (nothing it finished is lost when it
+//! dies), but the thread reading its answers takes every line already there at once and
+//! then pauses [`COALESCE`] before reading again, and the supervisor answers a group with
+//! one write of the next requests. With `-j 2` on 2 cores the supervisor's wake-ups were
+//! about a sixth of the batch's CPU time on 10,000 small files.
 
 use std::collections::VecDeque;
 use std::ffi::OsString;
@@ -30,6 +38,8 @@ pub struct Task {
     pub path: String,
     /// The output file, for commands that write.
     pub out: Option<String>,
+    /// Its size in bytes (0 when unknown): how many files a worker's queue holds.
+    pub size: u64,
 }
 
 /// What the pool reports to its owner.
@@ -53,9 +63,19 @@ pub struct PoolOptions {
 }
 
 enum Event {
-    Line { slot: usize, gen: u64, line: String },
-    Stderr { line: String },
-    Exit { slot: usize, gen: u64 },
+    /// The answer lines a worker wrote, as many as had arrived (at least one).
+    Lines {
+        slot: usize,
+        gen: u64,
+        lines: Vec<String>,
+    },
+    Stderr {
+        line: String,
+    },
+    Exit {
+        slot: usize,
+        gen: u64,
+    },
 }
 
 struct Slot {
@@ -64,6 +84,11 @@ struct Slot {
     gen: u64,
     /// Tasks sent and not answered, in order: the first is being worked on, since when.
     tasks: VecDeque<(usize, Instant)>,
+    /// The bytes of the files in `tasks`.
+    queued: u64,
+    /// Requests not yet written to the worker (the last `unsent` of `tasks`).
+    pending: Vec<u8>,
+    unsent: usize,
     tail: Arc<Mutex<VecDeque<String>>>,
 }
 
@@ -78,8 +103,66 @@ struct Pool<'a> {
 
 const TAIL: usize = 12;
 
-/// Requests each worker holds at once (one at work, the rest waiting in its pipe).
+/// Requests each worker holds at least (one at work, the rest waiting in its pipe).
 const DEPTH: usize = 2;
+
+/// Requests a worker holds at most, while their files add up to less than [`QUEUE_BYTES`]:
+/// enough small files that a worker does not run dry while its answers wait [`COALESCE`],
+/// few enough that at the end no worker sits on a long queue while the others idle.
+const MAX_DEPTH: usize = 16;
+
+/// See [`MAX_DEPTH`].
+const QUEUE_BYTES: u64 = 4 << 20;
+
+/// How long the thread reading a worker's answers waits after handing on what it read:
+/// the answers written meanwhile come in one read, to the supervisor in one wake-up.
+/// Windows sleeps in steps of about 15 ms, longer than a queue of small files lasts: no
+/// pause there.
+const COALESCE: Duration = if cfg!(unix) {
+    Duration::from_millis(1)
+} else {
+    Duration::ZERO
+};
+
+/// Reads a worker's stdout: every complete line already read at once, then a pause
+/// ([`COALESCE`]); the end of the stream (or text that is not UTF-8) ends it.
+fn read_answers(out: impl std::io::Read, slot: usize, gen: u64, tx: &Sender<Event>) {
+    let mut reader = BufReader::with_capacity(1 << 16, out);
+    loop {
+        let mut lines = Vec::new();
+        let mut end = false;
+        loop {
+            let mut line = String::new();
+            match reader.read_line(&mut line) {
+                Ok(0) | Err(_) => {
+                    end = true;
+                    break;
+                }
+                Ok(_) => {}
+            }
+            if line.ends_with('\n') {
+                line.pop();
+                if line.ends_with('\r') {
+                    line.pop();
+                }
+            }
+            lines.push(line);
+            if !reader.buffer().contains(&b'\n') {
+                break;
+            }
+        }
+        if !lines.is_empty() && tx.send(Event::Lines { slot, gen, lines }).is_err() {
+            return;
+        }
+        if end {
+            break;
+        }
+        if !COALESCE.is_zero() {
+            std::thread::sleep(COALESCE);
+        }
+    }
+    let _ = tx.send(Event::Exit { slot, gen });
+}
 
 impl Pool<'_> {
     fn spawn(&mut self, slot: usize) -> std::io::Result<()> {
@@ -107,15 +190,7 @@ impl Pool<'_> {
         s.stdin = child.stdin.take();
         if let Some(out) = child.stdout.take() {
             let tx = self.tx.clone();
-            std::thread::spawn(move || {
-                for line in BufReader::new(out).lines() {
-                    let Ok(line) = line else { break };
-                    if tx.send(Event::Line { slot, gen, line }).is_err() {
-                        return;
-                    }
-                }
-                let _ = tx.send(Event::Exit { slot, gen });
-            });
+            std::thread::spawn(move || read_answers(out, slot, gen, &tx));
         }
         if let Some(err) = child.stderr.take() {
             let tx = self.tx.clone();
@@ -137,10 +212,20 @@ impl Pool<'_> {
         }
         s.child = Some(child);
         s.tasks.clear();
+        s.queued = 0;
+        s.pending.clear();
+        s.unsent = 0;
         Ok(())
     }
 
-    /// Sends a task; false when the worker is gone (the task is not taken).
+    /// True when the worker's queue takes one more file.
+    fn wants(&self, slot: usize) -> bool {
+        let s = &self.slots[slot];
+        s.tasks.len() < DEPTH || (s.tasks.len() < MAX_DEPTH && s.queued < QUEUE_BYTES)
+    }
+
+    /// Queues a task for the worker (written by [`Pool::flush`]); false when the worker is
+    /// gone (the task is not taken).
     fn send(&mut self, slot: usize, index: usize, task: &Task) -> bool {
         let req = Request {
             id: index as u64,
@@ -152,24 +237,57 @@ impl Pool<'_> {
         };
         line.push('\n');
         let s = &mut self.slots[slot];
-        let Some(stdin) = s.stdin.as_mut() else {
-            return false;
-        };
-        if stdin
-            .write_all(line.as_bytes())
-            .and_then(|()| stdin.flush())
-            .is_err()
-        {
+        if s.stdin.is_none() {
             return false;
         }
+        s.pending.extend_from_slice(line.as_bytes());
+        s.unsent += 1;
+        s.queued += task.size;
         s.tasks.push_back((index, Instant::now()));
         true
+    }
+
+    /// Writes the queued requests in one go. When the worker is gone, the tasks they
+    /// carried are taken back and returned (in order).
+    fn flush(&mut self, slot: usize, tasks: &[Task]) -> Result<(), Vec<usize>> {
+        let s = &mut self.slots[slot];
+        let unsent = std::mem::take(&mut s.unsent);
+        if unsent == 0 {
+            return Ok(());
+        }
+        let written = match s.stdin.as_mut() {
+            Some(stdin) => stdin
+                .write_all(&s.pending)
+                .and_then(|()| stdin.flush())
+                .is_ok(),
+            None => false,
+        };
+        s.pending.clear();
+        if written {
+            return Ok(());
+        }
+        let keep = s.tasks.len().saturating_sub(unsent);
+        let back: Vec<usize> = s.tasks.drain(keep..).map(|(i, _)| i).collect();
+        for &i in &back {
+            s.queued = s.queued.saturating_sub(tasks[i].size);
+        }
+        Err(back)
+    }
+
+    /// Takes the first task off a worker's queue (answered, or given its verdict).
+    fn pop(&mut self, slot: usize, tasks: &[Task]) -> Option<(usize, Instant)> {
+        let s = &mut self.slots[slot];
+        let first = s.tasks.pop_front()?;
+        s.queued = s.queued.saturating_sub(tasks[first.0].size);
+        Some(first)
     }
 
     fn kill(&mut self, slot: usize) -> Option<std::process::ExitStatus> {
         let s = &mut self.slots[slot];
         s.stdin = None;
         s.gen += 1;
+        s.pending.clear();
+        s.unsent = 0;
         let mut child = s.child.take()?;
         let _ = child.kill();
         child.wait().ok()
@@ -268,6 +386,9 @@ pub fn run(
                 stdin: None,
                 gen: 0,
                 tasks: VecDeque::new(),
+                queued: 0,
+                pending: Vec::new(),
+                unsent: 0,
                 tail: Arc::new(Mutex::new(VecDeque::new())),
             })
             .collect(),
@@ -328,18 +449,39 @@ pub fn run(
             }
         }};
     }
-    // Fills a worker's queue up to DEPTH.
+    // Fills a worker's queue (`Pool::wants`) and writes the new requests in one go.
     macro_rules! fill {
         ($slot:expr) => {{
             let slot = $slot;
-            while pool.slots[slot].tasks.len() < DEPTH
-                && (next < tasks.len() || !retry.is_empty())
-                && (pool.slots[slot].stdin.is_some() || pool.slots[slot].child.is_none())
-            {
-                feed!(slot);
-            }
-            if pool.slots[slot].tasks.is_empty() {
-                feed!(slot); // nothing left: closes its input
+            loop {
+                while pool.wants(slot)
+                    && (next < tasks.len() || !retry.is_empty())
+                    && (pool.slots[slot].stdin.is_some() || pool.slots[slot].child.is_none())
+                {
+                    feed!(slot);
+                }
+                if pool.slots[slot].tasks.is_empty() {
+                    feed!(slot); // nothing left: closes its input
+                }
+                let Err(back) = pool.flush(slot, tasks) else {
+                    break;
+                };
+                for &index in back.iter().rev() {
+                    retry.push_front(index);
+                }
+                if !pool.slots[slot].tasks.is_empty() {
+                    // It died at work: its exit reports the file and requeues the rest.
+                    pool.slots[slot].stdin = None;
+                    break;
+                }
+                pool.kill(slot);
+                pool.early_deaths += 1;
+                if pool.early_deaths > 3 && !pool.answered {
+                    return Err(format!(
+                        "workers die before answering:\n{}",
+                        pool.tail(slot)
+                    ));
+                }
             }
         }};
     }
@@ -349,6 +491,7 @@ pub fn run(
             for (index, _) in pool.slots[$slot].tasks.drain(..).rev() {
                 retry.push_front(index);
             }
+            pool.slots[$slot].queued = 0;
         }};
     }
     for slot in 0..jobs {
@@ -363,42 +506,44 @@ pub fn run(
         }
         match rx.recv_timeout(Duration::from_millis(100)) {
             Ok(Event::Stderr { line }) => events.worker_text(&line),
-            Ok(Event::Line { slot, gen, line }) => {
+            Ok(Event::Lines { slot, gen, lines }) => {
                 if gen != pool.slots[slot].gen {
                     continue;
                 }
-                let Some(json) = line.strip_prefix(REPLY) else {
-                    events.worker_text(&line);
-                    continue;
-                };
-                let reply: Reply = match serde_json::from_str(json) {
-                    Ok(r) => r,
-                    Err(e) => {
-                        events.worker_text(&format!("mayaio: bad worker answer: {e}"));
+                for line in lines {
+                    let Some(json) = line.strip_prefix(REPLY) else {
+                        events.worker_text(&line);
                         continue;
+                    };
+                    let reply: Reply = match serde_json::from_str(json) {
+                        Ok(r) => r,
+                        Err(e) => {
+                            events.worker_text(&format!("mayaio: bad worker answer: {e}"));
+                            continue;
+                        }
+                    };
+                    let Some((index, _)) = pool.pop(slot, tasks) else {
+                        continue;
+                    };
+                    // The next one starts now.
+                    if let Some((_, since)) = pool.slots[slot].tasks.front_mut() {
+                        *since = Instant::now();
                     }
-                };
-                let Some((index, _)) = pool.slots[slot].tasks.pop_front() else {
-                    continue;
-                };
-                // The next one starts now.
-                if let Some((_, since)) = pool.slots[slot].tasks.front_mut() {
-                    *since = Instant::now();
+                    if reply.id as usize != index {
+                        events.worker_text("mayaio: worker answered for another file");
+                    }
+                    pool.answered = true;
+                    pool.early_deaths = 0;
+                    remaining -= 1;
+                    events.done(index, reply.outcome);
                 }
-                if reply.id as usize != index {
-                    events.worker_text("mayaio: worker answered for another file");
-                }
-                pool.answered = true;
-                pool.early_deaths = 0;
-                remaining -= 1;
-                events.done(index, reply.outcome);
                 fill!(slot);
             }
             Ok(Event::Exit { slot, gen }) => {
                 if gen != pool.slots[slot].gen {
                     continue;
                 }
-                let task = pool.slots[slot].tasks.pop_front();
+                let task = pool.pop(slot, tasks);
                 requeue!(slot);
                 let status = pool.reap(slot);
                 if let Some((index, started)) = task {
@@ -437,7 +582,7 @@ pub fn run(
                 if !late {
                     continue;
                 }
-                let Some((index, started)) = pool.slots[slot].tasks.pop_front() else {
+                let Some((index, started)) = pool.pop(slot, tasks) else {
                     continue;
                 };
                 requeue!(slot);

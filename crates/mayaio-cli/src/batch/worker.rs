@@ -89,6 +89,7 @@ pub fn run(ctx: &Ctx, args: WorkerArgs) -> CmdResult {
     };
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
+    let mut answer = Vec::new();
     for line in stdin.lock().lines() {
         let line = line?;
         if line.trim().is_empty() {
@@ -115,12 +116,15 @@ pub fn run(ctx: &Ctx, args: WorkerArgs) -> CmdResult {
             id: req.id,
             outcome,
         };
-        let text = serde_json::to_string(&reply)
+        // One write per answer, whatever its length (stdout's line buffer would write a
+        // long one in three).
+        answer.clear();
+        answer.extend_from_slice(REPLY.as_bytes());
+        serde_json::to_writer(&mut answer, &reply)
             .map_err(|e| Failure::Usage(format!("worker reply: {e}")))?;
+        answer.push(b'\n');
         let mut out = stdout.lock();
-        out.write_all(REPLY.as_bytes())?;
-        out.write_all(text.as_bytes())?;
-        out.write_all(b"\n")?;
+        out.write_all(&answer)?;
         out.flush()?;
     }
     Ok(())

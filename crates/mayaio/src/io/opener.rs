@@ -431,31 +431,74 @@ impl Opener {
     /// [`Opener::reader`], and what the source was: its compression (by content) and
     /// whether it is a regular file that can be read again by name.
     pub(crate) fn stream(&self, name: &str) -> crate::Result<Stream> {
+        Ok(self.stream_head(name, 0)?.0)
+    }
+
+    /// [`Opener::stream`]; for a regular, uncompressed file also its first `want` bytes
+    /// (fewer when it is shorter), read straight into the returned buffer, the stream
+    /// going on after them. The prefix of a small file is then read once, into its own
+    /// buffer, not into the stream's buffer and copied out ([`crate::detect::sniff`]).
+    /// None: nothing was read ahead.
+    pub(crate) fn stream_head(
+        &self,
+        name: &str,
+        want: usize,
+    ) -> crate::Result<(Stream, Option<Vec<u8>>)> {
         if let Some(bytes) = self.content_of(name) {
-            return Ok(Stream {
+            let stream = Stream {
                 compression: Compression::None,
                 regular: false,
                 reader: Box::new(io::Cursor::new(SharedBytes(bytes.clone()))),
-            });
+            };
+            return Ok((stream, None));
         }
         let logical = self.resolve(name)?;
         let display = logical.to_string();
         // A file's own metadata (the fstat of the open file) says whether it is regular.
-        let (raw, regular): (Box<dyn Read + Send>, bool) = match &self.filter {
+        let (mut raw, regular): (Box<dyn Read + Send>, bool) = match &self.filter {
             Some(_) => (
                 Box::new(io::Cursor::new(self.read(name)?.into_vec())),
                 false,
             ),
             None => self.raw_reader_of(&logical, &display)?,
         };
+        if want > 0 && regular {
+            let mut head = Vec::with_capacity(want);
+            (&mut raw)
+                .take(want as u64)
+                .read_to_end(&mut head)
+                .map_err(|e| crate::Error::io(display.clone(), e))?;
+            if Compression::sniff(&head) == Compression::None {
+                self.expect_suffix(&logical, &display, &head[..head.len().min(HEAD)])?;
+                let stream = Stream {
+                    compression: Compression::None,
+                    regular,
+                    reader: Box::new(BufReader::new(raw)),
+                };
+                return Ok((stream, Some(head)));
+            }
+            // Compressed: the bytes read go first into the decompression below.
+            raw = Box::new(io::Cursor::new(head).chain(raw));
+        }
+        Ok((self.stream_of(&logical, &display, raw, regular)?, None))
+    }
+
+    /// The decompressed stream of a source opened as `raw`.
+    fn stream_of(
+        &self,
+        logical: &LogicalName,
+        display: &str,
+        raw: Box<dyn Read + Send>,
+        regular: bool,
+    ) -> crate::Result<Stream> {
         let mut buffered = BufReader::with_capacity(1 << 16, raw);
         // The first bytes say the compression (and must match the name's suffix).
         let head = buffered
             .fill_buf()
-            .map_err(|e| crate::Error::io(display.clone(), e))?;
+            .map_err(|e| crate::Error::io(display, e))?;
         let head = head[..head.len().min(HEAD)].to_vec();
         if self.filter.is_none() {
-            self.expect_suffix(&logical, &display, &head)?;
+            self.expect_suffix(logical, display, &head)?;
         }
         let compression = Compression::sniff(&head);
         let reader: Box<dyn Read + Send> = match compression {
@@ -464,7 +507,7 @@ impl Opener {
             kind => Box::new(BufReader::new(inflate::inflate(
                 buffered,
                 kind,
-                &display,
+                display,
                 self.limits,
             ))),
         };
