@@ -22,13 +22,16 @@ pub fn mb_to_ma(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
     let name = std::path::Path::new(output)
         .file_name()
         .map_or_else(|| output.to_string(), |n| n.to_string_lossy().into_owned());
-    let (bytes, report) = mayaio::binary::to_ma(
+    // The text goes to the output as it is made (committed only when whole).
+    let mut out = ctx.opener.create(output)?;
+    let report = mayaio::binary::to_ma_into(
         &mb,
         &name,
         mayaio::ascii::schema::Schema::builtin(),
         mayaio::binary::TypeIds::builtin(),
+        &mut out,
     )?;
-    write_output(ctx, output, &bytes)?;
+    out.commit()?;
     if json {
         print_json(&report)?;
     } else {

@@ -479,29 +479,41 @@ impl LineWriter {
         let at = out.len();
         let column = at - self.line_start + self.indent;
         out.push(b' ');
-        render_into(v, command, in_flag, style, out);
-        let token = &out[at + 1..];
-        // A multi-line rendering (a split string) carries its own line breaks.
-        if !matches!(v, Token::Int(_) | Token::Float(_) | Token::Bool(_)) {
-            if let Some(last_nl) = memchr::memrchr(b'\n', token) {
+        // A multi-line rendering (a split string, raw text) carries its own line breaks.
+        if render_into(v, command, in_flag, style, out) {
+            if let Some(last_nl) = memchr::memrchr(b'\n', &out[at + 1..]) {
                 self.line_start = at + 1 + last_nl + 1;
                 self.indent = 0;
                 return;
             }
         }
-        if wrappable && column + token.len() + 1 > style.wrap_column {
-            let brk = style.newline.iter().chain(b"\t\t").copied();
-            drop(out.splice(at..at, brk));
-            self.line_start = at + style.newline.len() + 2;
+        let token_len = out.len() - at - 1;
+        if wrappable && column + token_len + 1 > style.wrap_column {
+            // The token moves onto a continuation line: the line break goes before it.
+            let brk = style.newline.len() + 2;
+            let end = out.len();
+            out.resize(end + brk, b'\t');
+            out.copy_within(at..end, at + brk);
+            out[at..at + style.newline.len()].copy_from_slice(&style.newline);
+            out[at + style.newline.len()..at + brk].fill(b'\t');
+            self.line_start = at + brk;
             self.indent = 16;
         }
     }
 }
 
-/// Appends a value's token text.
-fn render_into(v: Token<'_>, command: Command, in_flag: bool, style: &Style, out: &mut Vec<u8>) {
+/// Appends a value's token text; true when that text may hold a line break (a string split
+/// into pieces, raw text), false when it cannot (numbers, booleans, a string quoted on its
+/// line: its line breaks are escaped).
+fn render_into(
+    v: Token<'_>,
+    command: Command,
+    in_flag: bool,
+    style: &Style,
+    out: &mut Vec<u8>,
+) -> bool {
     match v {
-        Token::Str(s) => quote_long(s, style, out),
+        Token::Str(s) => return quote_long(s, style, out),
         Token::Int(i) => out.extend_from_slice(itoa::Buffer::new().format(i).as_bytes()),
         Token::Float(f) => text::format_f64_into(f, out),
         Token::Bool(b) => out.extend_from_slice(match (command, in_flag, b) {
@@ -512,18 +524,27 @@ fn render_into(v: Token<'_>, command: Command, in_flag: bool, style: &Style, out
             (_, _, true) => b"true",
             (_, _, false) => b"false",
         }),
-        Token::Word(w) => out.extend_from_slice(w.as_bytes()),
-        Token::Raw(r) => out.extend_from_slice(r),
+        Token::Word(w) => {
+            out.extend_from_slice(w.as_bytes());
+            return true;
+        }
+        Token::Raw(r) => {
+            out.extend_from_slice(r);
+            return true;
+        }
     }
+    false
 }
 
 /// Quotes a string; one longer than the style's piece size becomes `(\n\t\t"a"\n\t\t+ "b")`
-/// with pieces ending after a newline where possible, as Maya writes script nodes.
-fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
+/// with pieces ending after a newline where possible, as Maya writes script nodes. True when
+/// the text may hold a line break: split, or quoted in a double-byte code page (whose
+/// characters are copied as they are).
+fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) -> bool {
     // Maya cuts only after newlines: a long string without one stays on one line.
     if s.len() <= style.string_piece || piece_end(s, style.string_piece) == s.len() {
         text::quote_into_in(s, out, style.code_page);
-        return;
+        return style.code_page.is_double_byte();
     }
     out.push(b'(');
     let mut rest = s;
@@ -537,6 +558,7 @@ fn quote_long(s: &[u8], style: &Style, out: &mut Vec<u8>) {
         first = false;
     }
     out.push(b')');
+    true
 }
 
 /// Where the next piece of a long string ends: after the first newline at or past `size`

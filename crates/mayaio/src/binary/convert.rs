@@ -19,7 +19,6 @@ use crate::ascii::value::{set_attr_into, ByteSink, PlugPath, StmtSink, WriteOpti
 use crate::error::{Diagnostic, Location, Result, Severity};
 use crate::schema::{AttrDef, Schema};
 use crate::value::plug::{Index, Segment};
-use crate::value::Value;
 
 use super::file::{AttrChunk, MbFile, NodeKind};
 use super::type_ids::TypeIds;
@@ -190,12 +189,30 @@ pub fn to_ma(
     schema: &Schema,
     types: &TypeIds,
 ) -> Result<(Vec<u8>, ConvertReport)> {
-    let mut report = ConvertReport::default();
     // The .ma is about the size of the .mb (numbers as text, no chunk headers). Reserving
     // more costs resident memory (2 MB more at twice the file, huge pages), growing once
     // is a cheap remap.
+    let mut bytes = Vec::with_capacity(file.bytes().len() + 4096);
+    let report = to_ma_into(file, name, schema, types, &mut bytes)?;
+    Ok((bytes, report))
+}
+
+/// Bytes of `.ma` text gathered before they go to the writer of [`to_ma_into`].
+const FLUSH_AT: usize = 256 * 1024;
+
+/// [`to_ma`] written to `writer` as it is made (a file: [`crate::io::output::Output`]), in
+/// pieces of about [`FLUSH_AT`] bytes, so the whole text is never held.
+pub fn to_ma_into<W: std::io::Write + ?Sized>(
+    file: &MbFile<'_>,
+    name: &str,
+    schema: &Schema,
+    types: &TypeIds,
+    writer: &mut W,
+) -> Result<ConvertReport> {
+    let io = |e: std::io::Error| crate::Error::io(name, e);
+    let mut report = ConvertReport::default();
     let mut out = Out {
-        bytes: Vec::with_capacity(file.bytes().len() + 4096),
+        bytes: Vec::with_capacity(FLUSH_AT + FLUSH_AT / 4),
         style: Style::default(),
     };
     write_head(file, name, &mut out);
@@ -250,6 +267,10 @@ pub fn to_ma(
         for c in file.chunks(node) {
             node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
         }
+        if out.bytes.len() >= FLUSH_AT {
+            writer.write_all(&out.bytes).map_err(io)?;
+            out.bytes.clear();
+        }
     }
     for i in &file.instances {
         out.stmt(
@@ -287,7 +308,8 @@ pub fn to_ma(
     skip_other_groups(file, &mut report);
     out.bytes
         .extend_from_slice(format!("// End of {name}\n").as_bytes());
-    Ok((out.bytes, report))
+    writer.write_all(&out.bytes).map_err(io)?;
+    Ok(report)
 }
 
 /// The `.ma` text before the first node: the header comments, `requires`, `currentUnit`,
@@ -441,28 +463,28 @@ pub(crate) fn plan(
 
 /// Where [`node_value`] sends a chunk's statements: written ([`Out`]) or only counted.
 trait Emit {
-    fn style(&self) -> &Style;
+    /// The statement sink of a node's members.
+    type Sink<'a>: StmtSink
+    where
+        Self: 'a;
+    /// The sink and the style its statements are rendered in.
+    fn sink(&mut self) -> (Self::Sink<'_>, &Style);
     /// A whole statement of the node's block.
     fn member(&mut self, s: &Stmt, kind: Member);
-    /// The setAttr statement(s) of a value (`plug_text`: a buffer for the plug as text).
-    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions);
 }
 
 impl Emit for Out {
-    fn style(&self) -> &Style {
-        &self.style
+    type Sink<'a> = ByteSink<'a, 'a>;
+
+    fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
+        (
+            ByteSink::new(&mut self.bytes, &self.style, b"\t"),
+            &self.style,
+        )
     }
 
     fn member(&mut self, s: &Stmt, _: Member) {
         Out::member(self, s);
-    }
-
-    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions) {
-        text.clear();
-        text.push('.');
-        let _ = plug.write_attribute_path(text);
-        let mut sink = ByteSink::new(&mut self.bytes, &self.style, b"\t");
-        set_attr_into(&mut sink, plug, text, v, opts, &self.style);
     }
 }
 
@@ -473,22 +495,19 @@ struct Count {
 }
 
 impl Emit for Count {
-    fn style(&self) -> &Style {
-        &self.style
+    type Sink<'a> = Kinds<'a>;
+
+    fn sink(&mut self) -> (Kinds<'_>, &Style) {
+        (Kinds(&mut self.members), &self.style)
     }
 
     fn member(&mut self, _: &Stmt, kind: Member) {
         self.members.push(kind);
     }
-
-    fn set_attr(&mut self, plug: &PlugPath, _: &mut String, v: &Value, opts: &WriteOptions) {
-        // The plug's text only shows in the statement; it changes no count.
-        let Count { members, style } = self;
-        set_attr_into(&mut Kinds(members), plug, "", v, opts, style);
-    }
 }
 
-/// A statement sink that only notes one `setAttr` per statement.
+/// A statement sink that only notes one `setAttr` per statement, and takes no tokens
+/// (the renderer makes no text for it).
 struct Kinds<'m>(&'m mut Vec<Member>);
 
 impl StmtSink for Kinds<'_> {
@@ -498,6 +517,9 @@ impl StmtSink for Kinds<'_> {
     fn flag(&mut self, _: &str, _: &[Token<'_>]) {}
     fn arg(&mut self, _: Token<'_>) {}
     fn end(&mut self) {}
+    fn tokens(&self) -> bool {
+        false
+    }
 }
 
 /// Buffers reused from one attribute chunk to the next: the plug as a path, its names
@@ -557,11 +579,9 @@ fn node_value<'s, W: Emit>(
     }
     // A mesh shape's data writes several plugs (`.vt`, `.ed`, `.fc` ...): binary/mesh.rs.
     if &c.tag.0 == b"MESH" {
-        match super::mesh::to_stmts(c, ctx.units.linear, w.style()) {
-            Ok(stmts) => {
-                stmts.iter().for_each(|s| w.member(s, Member::SetAttr));
-                report.values += 1;
-            }
+        let (mut sink, style) = w.sink();
+        match super::mesh::write_into(c, ctx.units.linear, &mut sink, style) {
+            Ok(()) => report.values += 1,
             Err((offset, why)) => {
                 let at = format!("{}.{}", node.name_text(), c.plug_text());
                 report.skip("mesh".into(), offset, format!("{at}: {why}: not written"));
@@ -580,15 +600,20 @@ fn node_value<'s, W: Emit>(
     }
     match value::decode_as(c, def, ctx) {
         Ok(None) => {
-            opts.size = value::size(c).map(u64::from);
-            let mut s = Stmt::new("setAttr");
-            if let Some(n) = opts.size {
-                s = s.flag("s", [Arg::Int(n as i64)]);
+            // `setAttr -s N ".plug"`, the plug as the file spells it.
+            let (mut sink, _) = w.sink();
+            sink.begin("setAttr");
+            if let Some(n) = value::size(c) {
+                sink.flag("s", &[Token::Int(i64::from(n))]);
             }
-            let mut p = Vec::with_capacity(c.plug.len() + 1);
-            p.push(b'.');
-            p.extend_from_slice(c.plug);
-            w.member(&s.arg(Arg::Str(p)), Member::SetAttr);
+            plug_text.clear();
+            if sink.tokens() {
+                plug_text.push('.');
+                // UTF-8: checked by `chunk_plug`.
+                plug_text.push_str(std::str::from_utf8(c.plug).unwrap_or_default());
+            }
+            sink.arg(Token::Str(plug_text.as_bytes()));
+            sink.end();
             report.values += 1;
         }
         Ok(Some(v)) if v.is_opaque() => {
@@ -604,7 +629,14 @@ fn node_value<'s, W: Emit>(
             );
         }
         Ok(Some(v)) => {
-            w.set_attr(plug, plug_text, &v, &opts);
+            let (mut sink, style) = w.sink();
+            plug_text.clear();
+            // The plug's text only shows in the statement; it changes no count.
+            if sink.tokens() {
+                plug_text.push('.');
+                let _ = plug.write_attribute_path(plug_text);
+            }
+            set_attr_into(&mut sink, plug, plug_text, &v, &opts, style);
             report.values += 1;
         }
         Err(e) => report.skip(

@@ -2,7 +2,7 @@
 //! the shape's own `.ma` statements — `.vt` (vertices), `.ed` (edges), `.fc` (polyFaces
 //! with the `mu` UV ids) and the empty `dataPolyComponent` lists `.cd`/`.cvd`/`.pd[i]`/
 //! `.hfd` Maya writes beside them — rendered by the one setAttr renderer
-//! ([`set_attr_stmts`]) with Maya's own split (`setAttr -s 1837 ".vt"` then `.vt[0:165]`
+//! ([`set_attr_into`]) with Maya's own split (`setAttr -s 1837 ".vt"` then `.vt[0:165]`
 //! ..., 166 elements or 500 faces a statement). One chunk writes several plugs, so it has
 //! its own hook in [`super::convert`] rather than one [`crate::value::Value`].
 //!
@@ -30,7 +30,7 @@
 
 use crate::ascii::format::{Stmt, Style};
 use crate::ascii::value::ComponentList;
-use crate::ascii::value::{set_attr_stmts, SetAttr, WriteOptions};
+use crate::ascii::value::{set_attr_into, SetAttr, StmtSink, WriteOptions};
 use crate::error::{Error, Result};
 use crate::units::LinearUnit;
 use crate::value::data::{PolyComponentData, PolyFaces};
@@ -108,6 +108,12 @@ fn grouped_count(r: &mut Reader<'_>, per: usize, what: &str) -> Result<usize> {
 
 /// Decodes a `MESH` chunk of a file whose linear unit is `unit`.
 pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
+    decode_with(chunk, unit, true)
+}
+
+/// [`decode`]; `values: false` leaves the vertex coordinates unconverted (zeros, for a
+/// count of statements), every count and check the same.
+fn decode_with(chunk: &AttrChunk<'_>, unit: LinearUnit, values: bool) -> Result<Decoded> {
     let mut r = Reader {
         data: chunk.payload,
         pos: 0,
@@ -121,7 +127,12 @@ pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
         );
     }
     let n = grouped_count(&mut r, 3, "x y z vertex coordinates")?;
-    let vertices = maya_f32s(r.take(n * 4, "vertex coordinates")?, true);
+    let coordinates = r.take(n * 4, "vertex coordinates")?;
+    let vertices = if values {
+        maya_f32s(coordinates, true)
+    } else {
+        vec![0.0; n]
+    };
     let vertex_count = n / 3;
 
     let at = r.pos;
@@ -332,24 +343,48 @@ fn columns(kind: ColumnKind, n: usize) -> Vec<Column> {
 }
 
 /// `setAttr -s N ".name"` (and `-ch`) alone, as Maya writes before a split value.
-fn size_stmt(name: &str, size: u64, capacity: Option<u64>, style: &Style) -> Vec<Stmt> {
+fn size_stmt<S: StmtSink + ?Sized>(
+    sink: &mut S,
+    name: &str,
+    size: u64,
+    capacity: Option<u64>,
+    style: &Style,
+) {
     SetAttr {
         size: Some(size),
         capacity_hint: capacity,
         ..SetAttr::empty(plug(name))
     }
-    .to_stmts(style)
+    .write_into(sink, style);
+}
+
+/// One value of the mesh at `name`, through the one setAttr renderer.
+fn set<S: StmtSink + ?Sized>(
+    sink: &mut S,
+    name: &str,
+    value: &Value,
+    opts: &WriteOptions,
+    style: &Style,
+) {
+    let p = plug(name);
+    let text = if sink.tokens() {
+        p.to_string()
+    } else {
+        String::new()
+    };
+    set_attr_into(sink, &p, &text, value, opts, style);
 }
 
 /// Triples (x y z, or start end smooth) at `name`, split as Maya does: one statement with
 /// `-s` when they fit (166 triples), else a size statement and the ranges.
-fn elements(
+fn elements<S: StmtSink + ?Sized>(
+    sink: &mut S,
     name: &str,
     type_name: &str,
     data: Numbers,
     kind: ColumnKind,
     style: &Style,
-) -> Vec<Stmt> {
+) {
     let width = 3;
     let count = data.len() / width;
     let per = 500 / width;
@@ -363,86 +398,116 @@ fn elements(
         data,
     }));
     let mut opts = WriteOptions::default();
-    let mut out = Vec::new();
     if count > per {
-        out = size_stmt(name, count as u64, None, style);
+        size_stmt(sink, name, count as u64, None, style);
     } else {
         opts.size = Some(count as u64);
     }
     if count > 0 {
-        out.extend(set_attr_stmts(&plug(name), &value, &opts, style));
+        set(sink, name, &value, &opts, style);
     }
-    out
 }
 
 impl Mesh {
     /// The shape's setAttr statements for this mesh, in Maya's order and split.
     pub fn statements(&self, style: &Style) -> Vec<Stmt> {
-        let mut out = elements(
+        let mut out = Vec::new();
+        self.clone().write_into(&mut out, style);
+        out
+    }
+
+    /// [`Self::statements`] sent to `sink` (the converter's `.ma` bytes, or a count of
+    /// statements), rendered as they go, nothing built in between.
+    pub fn write_into<S: StmtSink + ?Sized>(self, sink: &mut S, style: &Style) {
+        let Mesh {
+            vertices,
+            edges,
+            faces,
+            lists,
+            ..
+        } = self;
+        elements(
+            sink,
             ".vt",
             "float3",
-            Numbers::Float(self.vertices.clone()),
+            Numbers::Float(vertices),
             ColumnKind::Float,
             style,
         );
-        let ed: Vec<i64> = self
-            .edges
+        let ed: Vec<i64> = edges
             .iter()
             .flat_map(|&(a, b, smooth)| [i64::from(a), i64::from(b), i64::from(smooth)])
             .collect();
-        out.extend(elements(
+        elements(
+            sink,
             ".ed",
             "long3",
             Numbers::Int(ed),
             ColumnKind::Int,
             style,
-        ));
-        let faces = self.faces.face_count();
-        if faces > 0 {
+        );
+        let count = faces.face_count();
+        if count > 0 {
             let mut opts = WriteOptions::default();
-            let value = Value::PolyFaces(Box::new(self.faces.clone()));
-            let capacity = self.faces.edges.len() as u64;
-            if faces > 500 {
-                out.extend(size_stmt(".fc", faces as u64, Some(capacity), style));
+            let capacity = faces.edges.len() as u64;
+            if count > 500 {
+                size_stmt(sink, ".fc", count as u64, Some(capacity), style);
                 opts.capacity_on_size = true;
             } else {
-                opts.size = Some(faces as u64);
+                opts.size = Some(count as u64);
             }
-            out.extend(set_attr_stmts(&plug(".fc"), &value, &opts, style));
+            set(
+                sink,
+                ".fc",
+                &Value::PolyFaces(Box::new(faces)),
+                &opts,
+                style,
+            );
         }
-        for (name, component) in self.lists {
+        for (name, component) in lists {
             let v = Value::DataPolyComponent(Box::new(PolyComponentData {
                 format: "Index_Data".into(),
                 component: (*component).into(),
                 indices: Vec::new(),
                 values: Vec::new(),
             }));
-            out.extend(set_attr_stmts(
-                &plug(&format!(".{name}")),
-                &v,
-                &WriteOptions::default(),
-                style,
-            ));
+            set(sink, name, &v, &WriteOptions::default(), style);
         }
-        out
     }
 }
 
-/// The statements of a `MESH` chunk, or where and why it is not decoded (the converter
+/// A `MESH` chunk's statements sent to `sink` (the converter's `.ma` bytes, or only
+/// counted when the sink takes no tokens: then the vertex coordinates are not converted,
+/// every count and check is the same), or where and why it is not decoded (the converter
 /// reports it).
-pub fn to_stmts(
+pub fn write_into<S: StmtSink + ?Sized>(
     chunk: &AttrChunk<'_>,
     unit: LinearUnit,
+    sink: &mut S,
     style: &Style,
-) -> std::result::Result<Vec<Stmt>, (u64, String)> {
-    match decode(chunk, unit) {
-        Ok(Decoded::Mesh(m)) => Ok(m.statements(style)),
+) -> std::result::Result<(), (u64, String)> {
+    match decode_with(chunk, unit, sink.tokens()) {
+        Ok(Decoded::Mesh(m)) => {
+            m.write_into(sink, style);
+            Ok(())
+        }
         Ok(Decoded::Unconfirmed { offset, what }) => Err((
             offset,
             format!("mesh data with {what} at byte {offset}, a layout not confirmed yet"),
         )),
         Err(e) => Err((chunk.offset, e.to_string())),
     }
+}
+
+/// The statements of a `MESH` chunk, or where and why it is not decoded.
+pub fn to_stmts(
+    chunk: &AttrChunk<'_>,
+    unit: LinearUnit,
+    style: &Style,
+) -> std::result::Result<Vec<Stmt>, (u64, String)> {
+    let mut out = Vec::new();
+    write_into(chunk, unit, &mut out, style)?;
+    Ok(out)
 }
 
 #[cfg(test)]

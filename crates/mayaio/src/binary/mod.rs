@@ -37,7 +37,7 @@ pub mod set;
 pub mod type_ids;
 pub mod value;
 
-pub use convert::{to_ma, ConvertReport};
+pub use convert::{to_ma, to_ma_into, ConvertReport};
 pub use edit::{Edit, Edits};
 pub use file::{AttrChunk, Connection, Header, MbFile, MbNode, NodeKind, Relationship};
 pub use type_ids::{describe as describe_type_id, TypeEntry, TypeIds};

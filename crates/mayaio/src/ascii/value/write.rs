@@ -50,20 +50,20 @@ impl WriteOptions {
 impl SetAttr {
     /// This statement again (flags, plug, value) in Maya's style.
     pub fn to_stmts(&self, style: &Style) -> Vec<Stmt> {
+        let mut out = Vec::new();
+        self.write_into(&mut out, style);
+        out
+    }
+
+    /// [`Self::to_stmts`] sent to `sink`.
+    pub fn write_into<S: StmtSink + ?Sized>(&self, sink: &mut S, style: &Style) {
         let opts = WriteOptions::from_set_attr(self);
+        let plug = self.plug.to_string();
         match &self.value {
-            Some(v) => set_attr_stmts(&self.plug, v, &opts, style),
+            Some(v) => set_attr_into(sink, &self.plug, &plug, v, &opts, style),
             None => {
-                let mut out = Vec::new();
-                head(
-                    &mut out,
-                    &self.plug.to_string(),
-                    &opts,
-                    true,
-                    self.capacity_hint,
-                );
-                out.end();
-                out
+                head(sink, &plug, &opts, true, self.capacity_hint);
+                sink.end();
             }
         }
     }
@@ -88,6 +88,11 @@ pub trait StmtSink {
     fn arg(&mut self, v: Token<'_>);
     /// Ends the statement.
     fn end(&mut self);
+    /// False for a sink that only counts statements: the renderer then skips making the
+    /// values' text (a polyFaces body, a chunk's plug), with the same statements and split.
+    fn tokens(&self) -> bool {
+        true
+    }
 }
 
 impl StmtSink for Vec<Stmt> {
@@ -731,8 +736,14 @@ fn poly_faces_stmts<S: StmtSink + ?Sized>(
     let mut start = 0;
     loop {
         let end = (start + per).min(n);
-        let (body, capacity) = poly_faces_text(f, start..end, style);
-        let p = if n <= per && plug.last_index().is_some() {
+        let (body, capacity) = if sink.tokens() {
+            poly_faces_text(f, start..end, style)
+        } else {
+            (Vec::new(), 0)
+        };
+        let p = if !sink.tokens() {
+            String::new()
+        } else if n <= per && plug.last_index().is_some() {
             plug.to_string()
         } else {
             chunk_plug(
@@ -782,12 +793,16 @@ fn element_stmts<S: StmtSink + ?Sized>(
         while first <= b && element < e.count {
             let len = ((b - first + 1) as usize).min(per).min(e.count - element);
             let last = first + len as u64 - 1;
-            let p = chunk_plug(plug, first, last);
-            head(sink, &p, opts, written == 0, None);
-            if written == 0 && (e.typed || opts.force_type) {
-                sink.flag("type", &[Token::Str(e.type_name.as_bytes())]);
+            if sink.tokens() {
+                let p = chunk_plug(plug, first, last);
+                head(sink, &p, opts, written == 0, None);
+                if written == 0 && (e.typed || opts.force_type) {
+                    sink.flag("type", &[Token::Str(e.type_name.as_bytes())]);
+                }
+                element_args(sink, e, element..element + len);
+            } else {
+                sink.begin("setAttr");
             }
-            element_args(sink, e, element..element + len);
             sink.end();
             written += 1;
             element += len;
