@@ -369,7 +369,10 @@ impl StmtWriter {
 
     /// Writes ` -name` (name without the dash); its values follow with [`Self::flag_value`].
     pub fn flag(&mut self, out: &mut Vec<u8>, name: &str) {
-        let name = name.trim_start_matches('-');
+        let name = match name.as_bytes().first() {
+            Some(b'-') => name.trim_start_matches('-'),
+            _ => name,
+        };
         out.extend_from_slice(b" -");
         out.extend_from_slice(name.as_bytes());
         self.type_flag_open = false;
