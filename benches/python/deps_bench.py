@@ -10,7 +10,9 @@ The write forms: ``-o OUT`` replaces the previous run's output (as a farm job re
 output does; replacing frees the old file's blocks inside the rename), ``-o NEW`` writes a
 name that does not exist (removed before each run, untimed), ``--in-place`` rewrites a copy
 of the scene (put back before each run, untimed), ``-o OUT --json`` also shows the two
-sha256 (hashed while the scene is scanned and while it is written).
+sha256 (hashed while the scene is scanned and while it is written). Beside the wall times,
+the median CPU time (user + system of the command's threads, from ``getrusage`` of the
+children) and its ratio to ``stats``': the load of other jobs changes it less.
 
 Run: ``python benches/python/deps_bench.py [SCENE] [--mayaio PATH]`` (default scene
 ``/work/bench-data/big50.ma``, default binary ``mayaio`` on PATH; use a release build).
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import resource
 import shutil
 import statistics
 import subprocess
@@ -33,15 +36,19 @@ RUNS = 7
 
 def run(
     cmd: list[str], ok: tuple[int, ...] = (0, 1), before: Callable[[], None] | None = None
-) -> float:
+) -> tuple[float, float]:
+    """Wall time and CPU time (user + system, of the process and its threads)."""
     if before is not None:
         before()
+    cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     took = time.perf_counter() - start
+    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode not in ok:
         raise SystemExit(f"{cmd}: exit {p.returncode}: {p.stderr.decode(errors='replace')}")
-    return took
+    cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
+    return took, cpu
 
 
 def main() -> None:
@@ -81,21 +88,34 @@ def main() -> None:
         "repath -o OUT --json": ([exe, "repath", a.scene, rule, "-o", out, "--json"], None),
     }
     times: dict[str, list[float]] = {k: [] for k in cases}
+    cpus: dict[str, list[float]] = {k: [] for k in cases}
     load_before = os.getloadavg()
     for cmd, before in cases.values():  # warm the page cache
         run(cmd, before=before)
     for _ in range(a.runs):
         for name, (cmd, before) in cases.items():
-            times[name].append(run(cmd, before=before))
+            took, cpu = run(cmd, before=before)
+            times[name].append(took)
+            cpus[name].append(cpu)
     size = os.path.getsize(a.scene) / 1e6
     print(f"scene: {a.scene} ({size:.1f} MB); binary: {exe}")
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}")
     print(f"load average before: {load_before}, after: {os.getloadavg()}")
     base = statistics.median(times["stats"])
-    print(f"{'command':<22}{'median s':>10}{'min s':>8}{'x stats':>9}")
+    cpu_base = statistics.median(cpus["stats"])
+    # Wall time: what the goal is about; CPU time (user + system of all the command's
+    # threads): what the load of other jobs changes less. Disk waits show in neither
+    # the CPU column nor its ratio.
+    print(
+        f"{'command':<22}{'median s':>10}{'min s':>8}{'x stats':>9}"
+        f"{'CPU s':>8}{'CPU x stats':>13}"
+    )
     for name, t in times.items():
         m = statistics.median(t)
-        print(f"{name:<22}{m:>10.3f}{min(t):>8.3f}{m / base:>9.2f}")
+        c = statistics.median(cpus[name])
+        print(
+            f"{name:<22}{m:>10.3f}{min(t):>8.3f}{m / base:>9.2f}{c:>8.3f}{c / cpu_base:>13.2f}"
+        )
     shutil.rmtree(tmp)
 
 

@@ -72,21 +72,32 @@ pub fn repath(ctx: &Ctx, args: RepathArgs) -> CmdResult {
             mayaio::io::ensure_in_place(f, o, false)?;
         }
         let data = ctx.opener.read(f)?;
-        let (scene, mut report) = repath::repath_scene(data, f, &rules, &registry, hashes)?;
         let target = if args.write.in_place {
             Some(f.clone())
         } else {
             args.write.output.clone()
         };
-        match &target {
-            Some(t) if !(args.write.in_place && report.changes.is_empty()) => {
-                // Streamed to the output; hashed while the disk is flushed.
-                scene.commit(ctx.opener.create(t)?, &mut report)?;
+        let output = target.as_deref().map(|t| ctx.opener.create(t));
+        let report = match output {
+            // Written while it is scanned; `--in-place` only when something changes.
+            Some(Ok(out)) => {
+                repath::repath_into(data, f, &rules, &registry, hashes, out, args.write.in_place)?
             }
-            _ => scene
-                .finish(None, &mut report)
-                .map_err(|e| mayaio::Error::io(f.as_str(), e))?,
-        }
+            // A file `--in-place` may not replace is refused only when it would change.
+            Some(Err(e)) if !args.write.in_place => return Err(e.into()),
+            refused => {
+                let (scene, mut report) = repath::repath_scene(data, f, &rules, &registry, hashes)?;
+                if let Some(Err(e)) = refused {
+                    if !report.changes.is_empty() {
+                        return Err(e.into());
+                    }
+                }
+                scene
+                    .finish(None, &mut report)
+                    .map_err(|e| mayaio::Error::io(f.as_str(), e))?;
+                report
+            }
+        };
         let shown = target.clone().unwrap_or_default();
         for l in report.log_lines(&shown) {
             log_lines.push(

@@ -6,7 +6,7 @@ mod common;
 
 use mayaio::ascii::Document;
 use mayaio::jobs::deps::Registry;
-use mayaio::jobs::repath::{repath_bytes, repath_scene, sha256_hex, RepathReport};
+use mayaio::jobs::repath::{repath_bytes, repath_into, repath_scene, sha256_hex, RepathReport};
 use mayaio::scene::resolve::PathRules;
 
 const MARK: &str = "/mayaio-repath-test/";
@@ -67,6 +67,96 @@ fn streamed_agrees(bytes: &[u8], name: &str, rules: &PathRules, out: &[u8], r: &
         "{name}: the committed bytes differ"
     );
     assert_eq!(committed.sha256_after, r.sha256_after, "{name}");
+    // Written while it is scanned (what `repath -o` and `--in-place` do), with and
+    // without the hashes; `--in-place` writes only a file that changes.
+    for (hashes, only_if_changed) in [(false, false), (true, false), (true, true)] {
+        let target = dir
+            .path()
+            .join(format!("into-{hashes}-{only_if_changed}.ma"));
+        let target = target.to_str().unwrap();
+        let output = mayaio::io::create(target).unwrap();
+        let into = repath_into(
+            bytes.to_vec().into(),
+            name,
+            rules,
+            &registry,
+            hashes,
+            output,
+            only_if_changed,
+        )
+        .unwrap();
+        assert_eq!(into.changes, r.changes, "{name}");
+        assert_eq!(into.review, r.review, "{name}");
+        assert_eq!(into.unchanged, r.unchanged, "{name}");
+        assert_eq!(into.warnings, r.warnings, "{name}");
+        if hashes {
+            assert_eq!(into.sha256_before, r.sha256_before, "{name}");
+            assert_eq!(into.sha256_after, r.sha256_after, "{name}");
+        } else {
+            assert!(into.sha256_before.is_empty() && into.sha256_after.is_empty());
+        }
+        match std::fs::read(target) {
+            Ok(written) => assert!(
+                written == out,
+                "{name}: the bytes written while scanning differ"
+            ),
+            Err(_) => assert!(
+                only_if_changed && r.changes.is_empty(),
+                "{name}: not written"
+            ),
+        }
+        if only_if_changed && r.changes.is_empty() {
+            assert!(
+                std::fs::metadata(target).is_err(),
+                "{name}: written unchanged"
+            );
+        }
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{name}: {leftovers:?}");
+}
+
+/// A rule whose result the file's code page cannot hold fails the repath after the
+/// writer has begun: neither the output nor its temporary file is left, and a file
+/// replaced in place keeps its bytes.
+#[test]
+fn a_repath_failing_midway_leaves_no_output_and_no_temporary_file() {
+    let registry = Registry::builtin();
+    let mut text = String::from(
+        "//Maya ASCII 2020 scene\n//Codeset: 1252\nrequires maya \"2020\";\n\
+         createNode file -n \"early\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/a.png\";\n",
+    );
+    // Past a few of the writer's flush steps, so that it has written when the rule fails.
+    for i in 0..400_000 {
+        text.push_str(&format!("createNode transform -n \"t{i}\";\n"));
+    }
+    text.push_str(
+        "createNode file -n \"late\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/bad/b.png\";\n",
+    );
+    let mut rules = PathRules::default();
+    rules.add_map("C:/ok=/mnt/ok").unwrap();
+    rules.add_map("C:/bad=/mnt/\u{65e5}\u{672c}").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.ma");
+    std::fs::write(&input, &text).unwrap();
+    for (target, in_place) in [(dir.path().join("out.ma"), false), (input.clone(), true)] {
+        let name = target.to_str().unwrap();
+        let opener = mayaio::io::Opener::new();
+        let data = opener.read(input.to_str().unwrap()).unwrap();
+        let out = opener.create(name).unwrap();
+        let e = repath_into(data, "in.ma", &rules, &registry, true, out, in_place).unwrap_err();
+        assert!(e.to_string().contains("code page"), "{e}");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        assert_eq!(names, vec!["in.ma".to_string()], "{name}");
+        assert!(std::fs::read(&input).unwrap() == text.as_bytes());
+    }
 }
 
 #[test]

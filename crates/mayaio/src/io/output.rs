@@ -33,7 +33,9 @@
 //! price of replacing it, not of the write.
 
 use std::io::{self, BufWriter, Cursor, Seek, SeekFrom, Write};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 
 use super::compress::Compression;
 use super::logical::LogicalName;
@@ -377,6 +379,240 @@ impl Seek for Output {
     }
 }
 
+/// Bytes written between two flushes to disk of a spliced output (Linux).
+const WRITE_BACK_STEP: usize = 8 << 20;
+/// Unchanged source bytes a [`Splicer`] gathers before handing them to its writer.
+const COPY_BATCH: usize = 1 << 20;
+
+/// One piece of a spliced output, in order.
+enum Piece {
+    /// Bytes of the source, as they are.
+    Copy(Range<usize>),
+    /// A range of the source replaced by new bytes.
+    Replace(Range<usize>, Vec<u8>),
+}
+
+/// How [`Output::write_spliced`] writes.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SpliceOptions {
+    /// The SHA-256 of the source and of the output, computed by the writer as the bytes
+    /// go out.
+    pub hashes: bool,
+    /// Write only when something is replaced: nothing is written before the first
+    /// replacement, and with none the output is dropped, not committed (`--in-place` of a
+    /// file that does not change leaves it alone).
+    pub only_if_changed: bool,
+}
+
+/// What [`Output::write_spliced`] did.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Spliced {
+    /// The output was committed.
+    pub committed: bool,
+    /// Replacements made.
+    pub replacements: usize,
+    /// With [`SpliceOptions::hashes`], when the bytes were written: lower-case hex SHA-256
+    /// of the source and of the output.
+    pub source_sha256: Option<String>,
+    pub output_sha256: Option<String>,
+}
+
+/// The producing side of [`Output::write_spliced`]: says, in source order, up to where the
+/// output is the source's bytes and which ranges of the source are replaced.
+pub struct Splicer {
+    len: usize,
+    tx: mpsc::Sender<Vec<Piece>>,
+    batch: Vec<Piece>,
+    /// Source bytes before `pos` are in `batch` or with the writer.
+    pos: usize,
+    /// Source bytes from `pos` to `known` are unchanged, not yet batched.
+    known: usize,
+    /// Nothing is handed over before the first replacement.
+    hold: bool,
+    replacements: usize,
+}
+
+impl Splicer {
+    /// The output has the source's bytes up to `end` (past the last replacement).
+    pub fn copy_to(&mut self, end: usize) {
+        self.known = self.known.max(end.min(self.len));
+        if !self.hold && self.known - self.pos >= COPY_BATCH {
+            self.batch.push(Piece::Copy(self.pos..self.known));
+            self.pos = self.known;
+            self.send();
+        }
+    }
+
+    /// The source's `range` is replaced by `bytes`; the source's bytes before it (since the
+    /// previous replacement) are copied. Ranges come in source order, after what
+    /// [`Splicer::copy_to`] said is unchanged.
+    pub fn replace(&mut self, range: Range<usize>, bytes: Vec<u8>) -> crate::Result<()> {
+        if range.start < self.known || range.start > range.end || range.end > self.len {
+            return Err(crate::Error::Invalid(format!(
+                "a replacement of bytes {}..{} out of order (the output is written up to byte {})",
+                range.start, range.end, self.known
+            )));
+        }
+        if range.start > self.pos {
+            self.batch.push(Piece::Copy(self.pos..range.start));
+        }
+        self.batch.push(Piece::Replace(range.clone(), bytes));
+        (self.pos, self.known) = (range.end, range.end);
+        self.hold = false;
+        self.replacements += 1;
+        self.send();
+        Ok(())
+    }
+
+    /// The rest of the source, unchanged.
+    fn finish(&mut self) {
+        if !self.hold && self.pos < self.len {
+            self.batch.push(Piece::Copy(self.pos..self.len));
+        }
+        (self.pos, self.known) = (self.len, self.len);
+        self.send();
+    }
+
+    fn send(&mut self) {
+        if !self.batch.is_empty() {
+            // A writer that stopped says why when it is joined.
+            let _ = self.tx.send(std::mem::take(&mut self.batch));
+        }
+    }
+}
+
+/// The writer thread of [`Output::write_spliced`]: writes the pieces as they come, hashing
+/// them when asked, and flushes each [`WRITE_BACK_STEP`] to disk (Linux) so that the commit's
+/// final flush has little left.
+fn write_pieces(
+    out: &mut Output,
+    source: &[u8],
+    pieces: mpsc::Receiver<Vec<Piece>>,
+    hashes: bool,
+) -> io::Result<Option<(sha2::Sha256, sha2::Sha256)>> {
+    use sha2::Digest;
+    let mut hashers = hashes.then(|| (sha2::Sha256::new(), sha2::Sha256::new()));
+    let mut unflushed = 0usize;
+    let range = |r: &Range<usize>| {
+        source
+            .get(r.clone())
+            .ok_or_else(|| io::Error::other("a spliced range past the end of its source"))
+    };
+    for batch in pieces {
+        for piece in batch {
+            let (old, new) = match &piece {
+                Piece::Copy(r) => (range(r)?, None),
+                Piece::Replace(r, bytes) => (range(r)?, Some(bytes.as_slice())),
+            };
+            if let Some((before, after)) = &mut hashers {
+                before.update(old);
+                after.update(new.unwrap_or(old));
+            }
+            for chunk in new.unwrap_or(old).chunks(WRITE_BACK_STEP) {
+                out.write_all(chunk)?;
+                unflushed += chunk.len();
+                if unflushed >= WRITE_BACK_STEP {
+                    out.write_back()?;
+                    unflushed = 0;
+                }
+            }
+        }
+    }
+    Ok(hashers)
+}
+
+impl Output {
+    /// Writes an output made of one source's bytes with some ranges replaced, from a second
+    /// thread while `produce` finds the replacements (giving them to the [`Splicer`] in
+    /// source order), then commits it as [`Output::commit`] does: the write, and on Linux
+    /// most of its flush to disk, overlap the work that finds what to write.
+    ///
+    /// Nothing is committed when `produce` fails, when the writer fails, when a memory-mapped
+    /// source shrank meanwhile (its bytes were not the file's), or, with
+    /// [`SpliceOptions::only_if_changed`], when nothing was replaced: the output is dropped
+    /// then, its temporary file removed.
+    ///
+    /// Flushing while writing, each 8 MB from the writer thread: Linux `fdatasync`
+    /// (`File::sync_data`) of what was written; elsewhere nothing before the commit's
+    /// flush (macOS's `sync_data` is a full `F_FULLFSYNC` of the drive's cache, not
+    /// measured here as a step-wise flush; Windows' `FlushFileBuffers` likewise).
+    pub fn write_spliced<T>(
+        self,
+        source: &[u8],
+        options: SpliceOptions,
+        produce: impl FnOnce(&mut Splicer) -> crate::Result<T>,
+    ) -> crate::Result<(T, Spliced)> {
+        let name = self.name.clone();
+        let (tx, rx) = mpsc::channel();
+        let (produced, replacements, written) = std::thread::scope(|s| {
+            let writer = s.spawn(move || {
+                let mut out = self;
+                let hashes = write_pieces(&mut out, source, rx, options.hashes);
+                (out, hashes)
+            });
+            let mut splicer = Splicer {
+                len: source.len(),
+                tx,
+                batch: Vec::new(),
+                pos: 0,
+                known: 0,
+                hold: options.only_if_changed,
+                replacements: 0,
+            };
+            let produced = produce(&mut splicer);
+            if produced.is_ok() {
+                splicer.finish();
+            }
+            let replacements = splicer.replacements;
+            // Dropping the splicer ends the writer's pieces.
+            drop(splicer);
+            (produced, replacements, writer.join())
+        });
+        let Ok((out, hashes)) = written else {
+            return Err(crate::Error::io(
+                &name,
+                io::Error::other("the writer thread stopped"),
+            ));
+        };
+        let value = produced?;
+        let hashers = hashes.map_err(|e| crate::Error::io(&name, e))?;
+        if super::mmap::is_damaged(source) {
+            return Err(crate::Error::io(
+                &name,
+                io::Error::other("the source changed (it shrank) while it was being read"),
+            ));
+        }
+        let mut done = Spliced {
+            replacements,
+            ..Spliced::default()
+        };
+        if options.only_if_changed && replacements == 0 {
+            return Ok((value, done));
+        }
+        if let Some((before, after)) = hashers {
+            use sha2::Digest;
+            done.source_sha256 = Some(crate::batch::hex(&before.finalize()));
+            done.output_sha256 = Some(crate::batch::hex(&after.finalize()));
+        }
+        out.commit()?;
+        done.committed = true;
+        Ok((value, done))
+    }
+
+    /// Flushes what was written so far to disk (Linux, files only), so that the commit has
+    /// less to flush.
+    fn write_back(&mut self) -> io::Result<()> {
+        #[cfg(target_os = "linux")]
+        if self.staged.is_none() {
+            if let Some(Sink::Atomic(a)) = &mut self.sink {
+                a.temp.flush()?;
+                a.temp.get_ref().file.sync_data()?;
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::Opener;
@@ -561,5 +797,107 @@ mod tests {
         assert_eq!(super::super::stale_temp_files(dir.path()), vec![dead]);
         drop(out);
         assert!(!mine[0].exists(), "dropped output left its temporary file");
+    }
+
+    /// Files in `dir` (the temporary files of an output included).
+    fn names_in(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn spliced_outputs_are_the_source_with_its_replacements_and_hashed() {
+        use sha2::Digest;
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.ma");
+        let name = p.to_str().unwrap();
+        // Larger than a copy batch and a flush step, so that both happen.
+        let mut source = b"head \"C:/a.png\" middle \"C:/b.png\" ".to_vec();
+        source.extend(std::iter::repeat_n(b'x', WRITE_BACK_STEP + 3 * COPY_BATCH));
+        source.extend_from_slice(b" \"C:/c.png\" tail");
+        let at = |needle: &[u8]| {
+            let i = memchr::memmem::find(&source, needle).unwrap();
+            i..i + needle.len()
+        };
+        let (a, b, c) = (at(b"C:/a.png"), at(b"C:/b.png"), at(b"C:/c.png"));
+        let options = SpliceOptions {
+            hashes: true,
+            only_if_changed: false,
+        };
+        let out = Opener::new().create(name).unwrap();
+        let (v, done) = out
+            .write_spliced(&source, options, |sp| {
+                sp.replace(a.clone(), b"/mnt/a.png".to_vec())?;
+                sp.copy_to(b.start);
+                sp.replace(b.clone(), b"B".to_vec())?;
+                for end in (b.end..c.start).step_by(4096) {
+                    sp.copy_to(end);
+                }
+                // Out of order: refused, nothing else changes.
+                assert!(sp.replace(a.clone(), Vec::new()).is_err());
+                sp.replace(c.clone(), b"/mnt/c.png".to_vec())?;
+                Ok(7)
+            })
+            .unwrap();
+        assert_eq!(v, 7);
+        let mut expected = source[..a.start].to_vec();
+        expected.extend_from_slice(b"/mnt/a.png");
+        expected.extend_from_slice(&source[a.end..b.start]);
+        expected.extend_from_slice(b"B");
+        expected.extend_from_slice(&source[b.end..c.start]);
+        expected.extend_from_slice(b"/mnt/c.png");
+        expected.extend_from_slice(&source[c.end..]);
+        let written = std::fs::read(&p).unwrap();
+        assert!(written == expected, "the spliced bytes differ");
+        let hex = |b: &[u8]| crate::batch::hex(&sha2::Sha256::digest(b));
+        assert_eq!(done.replacements, 3);
+        assert!(done.committed);
+        assert_eq!(done.source_sha256, Some(hex(&source)));
+        assert_eq!(done.output_sha256, Some(hex(&expected)));
+        assert_eq!(names_in(dir.path()), vec!["out.ma".to_string()]);
+    }
+
+    #[test]
+    fn a_spliced_output_that_fails_midway_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("old.ma"), b"old bytes").unwrap();
+        let source = vec![b'y'; 3 * COPY_BATCH + 10];
+        for target in ["new.ma", "old.ma"] {
+            let p = dir.path().join(target);
+            let out = Opener::new().create(p.to_str().unwrap()).unwrap();
+            let e = out
+                .write_spliced(&source, SpliceOptions::default(), |sp| {
+                    sp.copy_to(2 * COPY_BATCH);
+                    sp.replace(2 * COPY_BATCH + 1..2 * COPY_BATCH + 2, b"z".to_vec())?;
+                    Err::<(), _>(crate::Error::Invalid("a rule failed".into()))
+                })
+                .unwrap_err();
+            assert!(e.to_string().contains("a rule failed"), "{e}");
+            assert_eq!(names_in(dir.path()), vec!["old.ma".to_string()], "{target}");
+            assert_eq!(
+                std::fs::read(dir.path().join("old.ma")).unwrap(),
+                b"old bytes"
+            );
+        }
+        // Nothing replaced with only_if_changed: not written, not committed.
+        let p = dir.path().join("old.ma");
+        let out = Opener::new().create(p.to_str().unwrap()).unwrap();
+        let options = SpliceOptions {
+            hashes: true,
+            only_if_changed: true,
+        };
+        let ((), done) = out
+            .write_spliced(&source, options, |sp| {
+                sp.copy_to(source.len());
+                Ok(())
+            })
+            .unwrap();
+        assert_eq!(done, Spliced::default());
+        assert_eq!(names_in(dir.path()), vec!["old.ma".to_string()]);
+        assert_eq!(std::fs::read(&p).unwrap(), b"old bytes");
     }
 }

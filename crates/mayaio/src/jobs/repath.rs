@@ -22,7 +22,7 @@ use sha2::Digest;
 use super::deps::registry::Registry;
 use super::deps::report::PathPlace;
 use super::deps::scan::{self, fragment_path, Origin};
-use crate::ascii::{CodePage, Document, ReadOptions};
+use crate::ascii::{CodePage, Document, ReadOptions, StatementId};
 use crate::scene::resolve::PathRules;
 use crate::{Error, Result};
 
@@ -95,73 +95,172 @@ fn apply_found(
     rules: &PathRules,
     report: &mut RepathReport,
 ) -> Result<()> {
-    for (line, m) in &found.problems {
-        report
-            .warnings
-            .push(format!("line {line}: not read ({m}), not repathed"));
-    }
-    let enc = doc.encoding();
-    let cp = doc.code_page();
+    problems_found(found, report);
     // Statement -> (argument range, new bytes).
     let mut edits: BTreeMap<u32, Vec<Splice>> = BTreeMap::new();
     for f in &found.found {
-        let mapped = rules.apply(&f.written);
-        if f.origin == Origin::Review {
-            report.review.push(ReviewItem {
-                node: f.node.clone(),
-                node_type: f.node_type.clone(),
-                plug: f.plug.clone(),
-                line: f.line,
-                value: f.written.clone(),
-                would_be: mapped,
-            });
-            continue;
+        if let Some((id, splice)) = splice_of(doc, f, rules, report)? {
+            edits.entry(id).or_default().push(splice);
         }
-        let Some(after) = mapped.filter(|m| *m != f.written) else {
-            report.unchanged += 1;
-            continue;
-        };
-        let (encoded, _, unmappable) = enc.encode(&after);
-        if unmappable {
-            return Err(Error::Invalid(format!(
-                "line {}: {after:?} cannot be written in the file's code page ({})",
-                f.line,
-                enc.name()
-            )));
-        }
-        let Some(stmt) = doc.get(f.site.statement) else {
-            continue;
-        };
-        let parsed = stmt.parse()?;
-        let Some(arg) = parsed.args.get(f.site.arg) else {
-            continue;
-        };
-        let new_text = if f.site.fragment {
-            let fragment = arg.bytes();
-            let Some((range, _)) = fragment_path(&fragment, cp) else {
-                continue;
-            };
-            let mut inner = fragment[..range.start].to_vec();
-            inner.extend_from_slice(&crate::ascii::text::quote_in(&encoded, cp));
-            inner.extend_from_slice(&fragment[range.end..]);
-            crate::ascii::text::quote_in(&inner, cp)
-        } else {
-            crate::ascii::text::quote_in(&encoded, cp)
-        };
-        edits
-            .entry(f.site.statement)
-            .or_default()
-            .push((arg.span.clone(), new_text));
-        report.changes.push(Change {
-            place: PathPlace::of(f),
-            before: f.written.clone(),
-            after,
-        });
     }
     for (id, splices) in edits {
         crate::ascii::edit::splice(doc, id, splices)?;
     }
     Ok(())
+}
+
+/// The statements the scan could not read, as warnings.
+fn problems_found(found: &scan::Scan, report: &mut RepathReport) {
+    for (line, m) in &found.problems {
+        report
+            .warnings
+            .push(format!("line {line}: not read ({m}), not repathed"));
+    }
+}
+
+/// What one value the scan found becomes, said in the report (listed for review, left as
+/// it was, or changed); for a change, its statement and the splice into the statement's
+/// text.
+fn splice_of(
+    doc: &Document,
+    f: &scan::Found,
+    rules: &PathRules,
+    report: &mut RepathReport,
+) -> Result<Option<(StatementId, Splice)>> {
+    let mapped = rules.apply(&f.written);
+    if f.origin == Origin::Review {
+        report.review.push(ReviewItem {
+            node: f.node.clone(),
+            node_type: f.node_type.clone(),
+            plug: f.plug.clone(),
+            line: f.line,
+            value: f.written.clone(),
+            would_be: mapped,
+        });
+        return Ok(None);
+    }
+    let Some(after) = mapped.filter(|m| *m != f.written) else {
+        report.unchanged += 1;
+        return Ok(None);
+    };
+    let enc = doc.encoding();
+    let cp = doc.code_page();
+    let (encoded, _, unmappable) = enc.encode(&after);
+    if unmappable {
+        return Err(Error::Invalid(format!(
+            "line {}: {after:?} cannot be written in the file's code page ({})",
+            f.line,
+            enc.name()
+        )));
+    }
+    let Some(stmt) = doc.get(f.site.statement) else {
+        return Ok(None);
+    };
+    let parsed = stmt.parse()?;
+    let Some(arg) = parsed.args.get(f.site.arg) else {
+        return Ok(None);
+    };
+    let new_text = if f.site.fragment {
+        let fragment = arg.bytes();
+        let Some((range, _)) = fragment_path(&fragment, cp) else {
+            return Ok(None);
+        };
+        let mut inner = fragment[..range.start].to_vec();
+        inner.extend_from_slice(&crate::ascii::text::quote_in(&encoded, cp));
+        inner.extend_from_slice(&fragment[range.end..]);
+        crate::ascii::text::quote_in(&inner, cp)
+    } else {
+        crate::ascii::text::quote_in(&encoded, cp)
+    };
+    report.changes.push(Change {
+        place: PathPlace::of(f),
+        before: f.written.clone(),
+        after,
+    });
+    Ok(Some((f.site.statement, (arg.span.clone(), new_text))))
+}
+
+/// Repaths a scene into `out` and commits it; with `only_if_changed` (`--in-place`), only
+/// when a value changed (the output is dropped otherwise). A `.ma` is written by a second
+/// thread while its statements are scanned ([`crate::io::Output::write_spliced`]: each
+/// statement once the scan has passed it), so that the write, its hashes when asked for,
+/// and most of its flush to disk overlap the scan; a `.mb` is edited, then written. Same
+/// bytes and report as [`repath_scene`] with [`Repathed::commit`].
+pub fn repath_into(
+    data: crate::io::Data,
+    name: &str,
+    rules: &PathRules,
+    registry: &Registry,
+    hashes: bool,
+    out: crate::io::Output,
+    only_if_changed: bool,
+) -> Result<RepathReport> {
+    if crate::binary::is_mb(&data) {
+        let (scene, mut report) = repath_scene(data, name, rules, registry, hashes)?;
+        if only_if_changed && report.changes.is_empty() {
+            scene
+                .finish(None, &mut report)
+                .map_err(|e| Error::io(name, e))?;
+        } else {
+            scene.commit(out, &mut report)?;
+        }
+        return Ok(report);
+    }
+    let mut report = RepathReport {
+        file: name.to_string(),
+        format: "ma".into(),
+        ..RepathReport::default()
+    };
+    let doc =
+        Document::parse_with(data, &ReadOptions::default()).map_err(|e| e.with_source(name))?;
+    let source = doc.source();
+    let options = crate::io::SpliceOptions {
+        hashes,
+        only_if_changed,
+    };
+    let (found, done) = out.write_spliced(source, options, |splicer| {
+        let mut failed = None;
+        let mut done = 0;
+        let found = scan::scan_each(&doc, registry, &Default::default(), &mut |scan, next| {
+            for f in scan.found.get(done..).unwrap_or_default() {
+                let at = splice_of(&doc, f, rules, &mut report).and_then(|s| match s {
+                    Some((id, (range, bytes))) => {
+                        let start = doc
+                            .get(id)
+                            .and_then(|s| s.original_span())
+                            .map_or(0, |r| r.start as usize);
+                        splicer.replace(start + range.start..start + range.end, bytes)
+                    }
+                    None => Ok(()),
+                });
+                if let Err(e) = at {
+                    failed = Some(e);
+                    return false;
+                }
+            }
+            done = scan.found.len();
+            if let Some(span) = next.and_then(|s| s.original_span()) {
+                splicer.copy_to(span.start as usize);
+            }
+            true
+        });
+        failed.map_or(Ok(found), Err)
+    })?;
+    problems_found(&found, &mut report);
+    if hashes {
+        match (done.source_sha256, done.output_sha256) {
+            (Some(before), Some(after)) => {
+                report.sha256_before = before;
+                report.sha256_after = after;
+            }
+            // Nothing written: the output would be the input.
+            _ => {
+                report.sha256_before = sha256_hex(source);
+                report.sha256_after = report.sha256_before.clone();
+            }
+        }
+    }
+    Ok(report)
 }
 
 /// Repaths a scene's bytes (`.ma` text, decompressed `.ma.gz`, or `.mb`); returns the new

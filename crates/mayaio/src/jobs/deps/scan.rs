@@ -180,6 +180,23 @@ pub fn scan(doc: &Document, registry: &Registry) -> Scan {
 /// to the type to read them as (the `.ma` form of a `.mb` writes nodes whose type id the
 /// binary type table does not know as `unknown`; the registry knows some of those ids).
 pub fn scan_typed(doc: &Document, registry: &Registry, typed: &HashMap<Vec<u8>, String>) -> Scan {
+    scan_each(doc, registry, typed, &mut |_, _| true)
+}
+
+/// Statements between two calls of [`scan_each`]'s `visit` when nothing was found.
+const VISIT_EVERY: u32 = 1024;
+
+/// Scans like [`scan_typed`], telling `visit` how far it got: `visit(scan, next)` is called
+/// before the statement `next` is read whenever the statement before it found values (and
+/// every [`VISIT_EVERY`] statements otherwise), and once at the end (`next` None). The
+/// values found so far are final then, and so are the bytes before `next`: what `repath`
+/// writes while it scans. `visit` returning false stops the scan.
+pub fn scan_each(
+    doc: &Document,
+    registry: &Registry,
+    typed: &HashMap<Vec<u8>, String>,
+    visit: &mut dyn FnMut(&Scan, Option<&crate::ascii::Statement<'_>>) -> bool,
+) -> Scan {
     let enc = doc.encoding();
     let mut out = Scan::default();
     let mut by_name: HashMap<Vec<u8>, usize> = HashMap::new();
@@ -187,7 +204,15 @@ pub fn scan_typed(doc: &Document, registry: &Registry, typed: &HashMap<Vec<u8>, 
     let mut current: Option<(String, Option<String>, Option<usize>)> = None;
     let string_marker = memmem::Finder::new(b"-type \"string");
     let edits_marker = memmem::Finder::new(b"dataReferenceEdits");
+    let (mut seen, mut since) = (0, 0u32);
     for s in doc.statements() {
+        since += 1;
+        if out.found.len() != seen || since == VISIT_EVERY {
+            (seen, since) = (out.found.len(), 0);
+            if !visit(&out, Some(&s)) {
+                return out;
+            }
+        }
         match s.command() {
             Command::CreateNode => {
                 current = None;
@@ -349,6 +374,7 @@ pub fn scan_typed(doc: &Document, registry: &Registry, typed: &HashMap<Vec<u8>, 
             _ => {}
         }
     }
+    visit(&out, None);
     out
 }
 
