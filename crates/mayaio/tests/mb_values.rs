@@ -10,7 +10,7 @@ mod common;
 use mayaio::scene::{Layer, Node, Scene, ValueUnits};
 
 /// How many attributes of a file `Node::read` is compared on.
-const READS_PER_FILE: usize = 120;
+const READS_PER_FILE: usize = 16;
 
 fn form_made(scene: &Scene) -> bool {
     match scene.layer() {

@@ -22,8 +22,8 @@ use rustc_hash::FxHashMap;
 
 use crate::ascii::format::{Stmt, Style, Token};
 use crate::ascii::value::{
-    decode_set_attr_bytes, link_children, parse_add_attr_bytes, set_attr_into, DecodeContext,
-    PlugPath, StmtSink, WriteOptions,
+    decode_set_attr_bytes, link_children, parse_add_attr_bytes, set_attr_into, ByteSink,
+    DecodeContext, PlugPath, StmtSink, WriteOptions,
 };
 use crate::ascii::Document;
 use crate::binary::convert::{emit_node, Emit, Member};
@@ -113,6 +113,7 @@ impl<'s> MbValues<'s> {
         for b in &blocks {
             // What the conversion reports is the load's problems already.
             let _ = emit_node(&mut items, &self.file, b, Schema::builtin(), types);
+            items.flush();
         }
         let mut dynamic: Vec<AttrDef> = items
             .items
@@ -174,30 +175,50 @@ enum Item {
 struct Collect {
     style: Style,
     offset: u64,
+    /// Statements rendered into [`Emit::sink`] (mesh statements, `setAttr -s` alone),
+    /// not yet an item.
+    pending: Vec<u8>,
     items: Vec<Item>,
 }
 
+impl Collect {
+    fn flush(&mut self) {
+        if !self.pending.is_empty() {
+            let text = std::mem::take(&mut self.pending);
+            self.items
+                .push(Item::Text(self.offset, Member::SetAttr, text));
+        }
+    }
+}
+
 impl Emit for Collect {
-    fn style(&self) -> &Style {
-        &self.style
+    type Sink<'a> = ByteSink<'a, 'a>;
+
+    fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
+        (
+            ByteSink::new(&mut self.pending, &self.style, b""),
+            &self.style,
+        )
     }
 
     fn chunk(&mut self, offset: u64) {
+        self.flush();
         self.offset = offset;
     }
 
     fn member(&mut self, s: &Stmt, kind: Member) {
+        self.flush();
         let mut text = Vec::new();
         s.write_into(&mut text, &self.style);
         self.items.push(Item::Text(self.offset, kind, text));
     }
 
-    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions) {
-        text.clear();
-        text.push('.');
-        let _ = plug.write_attribute_path(text);
+    fn value(&mut self, plug: &PlugPath, v: &Value, opts: &WriteOptions) -> bool {
+        self.flush();
+        let mut text = String::from(".");
+        let _ = plug.write_attribute_path(&mut text);
         let mut head = Head::default();
-        set_attr_into(&mut head, plug, text, v, opts, &self.style);
+        set_attr_into(&mut head, plug, &text, v, opts, &self.style);
         let mut bytes = Vec::new();
         if let Some(s) = head.first {
             s.write_into(&mut bytes, &self.style);
@@ -209,6 +230,7 @@ impl Emit for Collect {
             head: bytes,
             last_plug: (head.count > 1).then_some(head.last_plug).flatten(),
         });
+        true
     }
 }
 
@@ -308,51 +330,43 @@ fn with_value(
     Ok(s)
 }
 
-/// Decodes the whole statements gathered so far (one small document), runs of chunks
-/// as one value.
+/// Decodes the whole statements gathered so far, each item's as one small document
+/// (runs of chunks as one value).
 fn decode_texts(
     texts: &mut Vec<(u64, Vec<u8>)>,
     ctx: &DecodeContext<'_>,
     out: &mut Vec<ChunkValue>,
 ) {
-    if texts.is_empty() {
-        return;
-    }
-    let mut doc = Vec::new();
-    for (_, t) in texts.iter() {
-        doc.extend_from_slice(t);
-        doc.push(b'\n');
-    }
-    let offsets: Vec<u64> = texts.drain(..).map(|(o, _)| o).collect();
-    let doc = match Document::parse(doc) {
-        Ok(d) => d,
-        Err(e) => {
+    for (offset, text) in texts.drain(..) {
+        let doc = match Document::parse(text) {
+            Ok(d) => d,
+            Err(e) => {
+                out.push(ChunkValue {
+                    offset,
+                    plug: String::new(),
+                    value: Err(e),
+                });
+                continue;
+            }
+        };
+        let stmts: Vec<_> = doc.statements().collect();
+        for run in crate::scene::values::runs(&stmts) {
+            let Some(first) = stmts.get(run.start) else {
+                continue;
+            };
+            let plug = crate::scene::node::plug_of(first)
+                .map(|p| String::from_utf8_lossy(&p).into_owned())
+                .unwrap_or_default();
+            let value = if run.len() == 1 {
+                crate::ascii::value::decode_set_attr(first, ctx)
+            } else {
+                crate::ascii::value::decode_chunks(stmts[run].iter().copied(), ctx)
+            };
             out.push(ChunkValue {
-                offset: offsets.first().copied().unwrap_or(0),
-                plug: String::new(),
-                value: Err(e),
+                offset,
+                plug,
+                value,
             });
-            return;
         }
-    };
-    let stmts: Vec<_> = doc.statements().collect();
-    for run in crate::scene::values::runs(&stmts) {
-        let Some(first) = stmts.get(run.start) else {
-            continue;
-        };
-        let offset = offsets.get(run.start).copied().unwrap_or(0);
-        let plug = crate::scene::node::plug_of(first)
-            .map(|p| String::from_utf8_lossy(&p).into_owned())
-            .unwrap_or_default();
-        let value = if run.len() == 1 {
-            crate::ascii::value::decode_set_attr(first, ctx)
-        } else {
-            crate::ascii::value::decode_chunks(stmts[run].iter().copied(), ctx)
-        };
-        out.push(ChunkValue {
-            offset,
-            plug,
-            value,
-        });
     }
 }
