@@ -716,7 +716,7 @@ pub fn check(doc: &Document) -> CheckReport {
     // parsing chunks on the others while this one checked (b73939b) took 28% more
     // instructions (a parse allocated per statement, freed on another thread) and was
     // slower on 2 cores (`cli check big100` 963 ms against 858 ms of the pre-refactor build,
-    // idle; one thread: 0.41x its instructions).
+    // idle; one thread: 0.40x its instructions).
     let mut scratch = Parsed::empty(&[]);
     let cp = doc.code_page();
     for s in doc.statements() {
