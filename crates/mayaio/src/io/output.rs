@@ -28,9 +28,22 @@
 //!   through `std`, so its flush is skipped: the rename (`MoveFileExW`) is as durable as
 //!   NTFS's metadata journal makes it.
 //!
-//! Replacing a large file also frees the old one's blocks inside the rename (on a
-//! filesystem mounted with online `discard`, ~40 ms for 52 MB on the project's VM): the
-//! price of replacing it, not of the write.
+//! An output made of one source's bytes with a few ranges replaced (`repath -o` of a
+//! large `.ma`) can be written while the replacements are still being found:
+//! [`Output::write_spliced`] hands the pieces to a writer thread, which hashes them when
+//! asked and, on Linux, flushes each 8 MB to disk as it goes (`File::sync_data`), so that
+//! the commit's `sync_all` has little left (stop 25: 3-20 ms instead of ~90 ms for 52 MB).
+//! `sync_file_range(SYNC_FILE_RANGE_WRITE)` kicks instead were measured (same write, a
+//! Python model): they start the writeback without waiting, but the final flush still
+//! waited 75-78 ms, against 7-11 ms after step-wise `fdatasync`; so `std` it is.
+//!
+//! Replacing a large file also frees the old one's blocks when its last name goes, which
+//! is inside the rename (on a filesystem mounted with online `discard`, 25-55 ms for 52 MB
+//! on the project's VM): the price of replacing it, not of the write. It cannot leave the
+//! command's time: a second hard link taken first makes the rename cheap (0.02 ms) but
+//! its unlink then costs the same (28 ms), a descriptor kept open moves it to the close
+//! (30 ms) or to the process's exit, and dropping the old file's cached pages first
+//! (`posix_fadvise(DONTNEED)`, 3 ms) saves only ~6 ms of it (measured at stop 25).
 
 use std::io::{self, BufWriter, Cursor, Seek, SeekFrom, Write};
 use std::ops::Range;
