@@ -107,15 +107,12 @@ def main() -> None:
     # threads): what the load of other jobs changes less. Disk waits show in neither
     # the CPU column nor its ratio.
     print(
-        f"{'command':<22}{'median s':>10}{'min s':>8}{'x stats':>9}"
-        f"{'CPU s':>8}{'CPU x stats':>13}"
+        f"{'command':<22}{'median s':>10}{'min s':>8}{'x stats':>9}{'CPU s':>8}{'CPU x stats':>13}"
     )
     for name, t in times.items():
         m = statistics.median(t)
         c = statistics.median(cpus[name])
-        print(
-            f"{name:<22}{m:>10.3f}{min(t):>8.3f}{m / base:>9.2f}{c:>8.3f}{c / cpu_base:>13.2f}"
-        )
+        print(f"{name:<22}{m:>10.3f}{min(t):>8.3f}{m / base:>9.2f}{c:>8.3f}{c / cpu_base:>13.2f}")
     shutil.rmtree(tmp)
 
 
