@@ -192,16 +192,21 @@ pub fn to_ma(
     // The .ma is about the size of the .mb (numbers as text, no chunk headers). Reserving
     // more costs resident memory (2 MB more at twice the file, huge pages), growing once
     // is a cheap remap.
-    let mut bytes = Vec::with_capacity(file.bytes().len() + 4096);
-    let report = to_ma_into(file, name, schema, types, &mut bytes)?;
-    Ok((bytes, report))
+    let mut out = Out {
+        bytes: Vec::with_capacity(file.bytes().len() + 4096),
+        style: Style::default(),
+    };
+    // Kept whole: nothing to hand on before the end.
+    let report = convert(file, name, schema, types, &mut out, &mut |_| Ok(()))?;
+    Ok((out.bytes, report))
 }
 
 /// Bytes of `.ma` text gathered before they go to the writer of [`to_ma_into`].
 const FLUSH_AT: usize = 256 * 1024;
 
 /// [`to_ma`] written to `writer` as it is made (a file: [`crate::io::output::Output`]), in
-/// pieces of about [`FLUSH_AT`] bytes, so the whole text is never held.
+/// pieces of about [`FLUSH_AT`] bytes (a chunk's statements are never cut), so the whole
+/// text is never held.
 pub fn to_ma_into<W: std::io::Write + ?Sized>(
     file: &MbFile<'_>,
     name: &str,
@@ -209,13 +214,34 @@ pub fn to_ma_into<W: std::io::Write + ?Sized>(
     types: &TypeIds,
     writer: &mut W,
 ) -> Result<ConvertReport> {
-    let io = |e: std::io::Error| crate::Error::io(name, e);
-    let mut report = ConvertReport::default();
     let mut out = Out {
         bytes: Vec::with_capacity(FLUSH_AT + FLUSH_AT / 4),
         style: Style::default(),
     };
-    write_head(file, name, &mut out);
+    let report = convert(file, name, schema, types, &mut out, &mut |b| {
+        writer.write_all(b)?;
+        b.clear();
+        Ok(())
+    })?;
+    writer
+        .write_all(&out.bytes)
+        .map_err(|e| crate::Error::io(name, e))?;
+    Ok(report)
+}
+
+/// What [`to_ma`] and [`to_ma_into`] share: the text made into `out`, handed to `flush`
+/// whenever it holds [`FLUSH_AT`] bytes or more between chunks (`flush` may keep it).
+fn convert(
+    file: &MbFile<'_>,
+    name: &str,
+    schema: &Schema,
+    types: &TypeIds,
+    out: &mut Out,
+    flush: &mut dyn FnMut(&mut Vec<u8>) -> std::io::Result<()>,
+) -> Result<ConvertReport> {
+    let io = |e: std::io::Error| crate::Error::io(name, e);
+    let mut report = ConvertReport::default();
+    write_head(file, name, out);
     let units = file.units();
     let ticks = file.ticks_per_second();
     // Script nodes go after every other node, in their own section.
@@ -227,11 +253,8 @@ pub fn to_ma_into<W: std::io::Write + ?Sized>(
     let mut scratch = Scratch::default();
     for node in &file.nodes {
         let type_name = file.type_name(node, types);
-        let w = if type_name == Some("script") {
-            &mut scripts
-        } else {
-            &mut out
-        };
+        let script = type_name == Some("script");
+        let w = if script { &mut scripts } else { &mut *out };
         match node.kind {
             NodeKind::Created => {
                 let t = created_type(&mut report, node, type_name, types);
@@ -265,11 +288,11 @@ pub fn to_ma_into<W: std::io::Write + ?Sized>(
         let ctx = value_context(schema, type_name, &units, ticks);
         let defs = defs.entry(u32::from_be_bytes(node.type_id.0)).or_default();
         for c in file.chunks(node) {
+            let w = if script { &mut scripts } else { &mut *out };
             node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
-        }
-        if out.bytes.len() >= FLUSH_AT {
-            writer.write_all(&out.bytes).map_err(io)?;
-            out.bytes.clear();
+            if out.bytes.len() >= FLUSH_AT {
+                flush(&mut out.bytes).map_err(io)?;
+            }
         }
     }
     for i in &file.instances {
@@ -285,6 +308,7 @@ pub fn to_ma_into<W: std::io::Write + ?Sized>(
     }
     out.bytes.extend_from_slice(&scripts.bytes);
     drop(scripts);
+    flush(&mut out.bytes).map_err(io)?;
     let mut sink = ByteSink::new(&mut out.bytes, &out.style, b"");
     for c in &file.connections {
         sink.begin("connectAttr");
@@ -308,7 +332,6 @@ pub fn to_ma_into<W: std::io::Write + ?Sized>(
     skip_other_groups(file, &mut report);
     out.bytes
         .extend_from_slice(format!("// End of {name}\n").as_bytes());
-    writer.write_all(&out.bytes).map_err(io)?;
     Ok(report)
 }
 
