@@ -101,21 +101,23 @@ fn definition<'s>(
 }
 
 /// The plug of an attribute chunk as a path into `path` (its segments reused), and its
-/// names without indices into `names`. One pass over what Maya writes (`t`,
+/// names without indices into `names`. One pass over the bytes of what Maya writes (`t`,
 /// `vclr[3].vfcl[0].vfcr`, `uvst[0].uvsp[0:32]`); anything else goes through
 /// [`PlugPath::parse`]. False when the plug does not parse.
 fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
     names.clear();
     path.node = None;
-    let Ok(plug) = std::str::from_utf8(plug) else {
+    if fast_plug(plug, names, &mut path.segments) {
+        return true;
+    }
+    names.clear();
+    let Some(p) = std::str::from_utf8(plug)
+        .ok()
+        .and_then(|p| PlugPath::parse(&format!(".{p}")).ok())
+    else {
         return false;
     };
-    if !fast_plug(plug, &mut path.segments) {
-        match PlugPath::parse(&format!(".{plug}")).ok() {
-            Some(p) => *path = p,
-            None => return false,
-        }
-    }
+    *path = p;
     for (i, s) in path.segments.iter().enumerate() {
         if i > 0 {
             names.push(b'.');
@@ -125,16 +127,29 @@ fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
     true
 }
 
-/// The segments of a plug as Maya writes it (names of letters, digits and `_`, up to 3
-/// decimal indices or ranges each), written over `segments`; false for anything else.
-fn fast_plug(plug: &str, segments: &mut Vec<Segment>) -> bool {
+/// The segments of a plug as Maya writes it (names of ASCII letters, digits and `_`, up to
+/// 3 decimal indices or ranges each), written over `segments`, and its names joined by `.`
+/// appended to `names`; false for anything else (both then hold a part of it).
+fn fast_plug(plug: &[u8], names: &mut Vec<u8>, segments: &mut Vec<Segment>) -> bool {
     let mut n = 0;
-    for part in plug.split('.') {
-        let end = part.find('[').unwrap_or(part.len());
-        let (name, indices) = part.split_at(end);
-        if name.is_empty() || !name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
+    let mut rest = plug;
+    loop {
+        let end = rest
+            .iter()
+            .position(|&b| !(b.is_ascii_alphanumeric() || b == b'_'))
+            .unwrap_or(rest.len());
+        let (name, mut tail) = rest.split_at(end);
+        // ASCII letters, digits and `_` only, so the bytes are the name's text.
+        let Ok(name) = std::str::from_utf8(name) else {
+            return false;
+        };
+        if name.is_empty() {
             return false;
         }
+        if n > 0 {
+            names.push(b'.');
+        }
+        names.extend_from_slice(name.as_bytes());
         if n == segments.len() {
             segments.push(Segment {
                 name: String::new(),
@@ -147,12 +162,11 @@ fn fast_plug(plug: &str, segments: &mut Vec<Segment>) -> bool {
         seg.name.clear();
         seg.name.push_str(name);
         seg.indices.clear();
-        let mut rest = indices.as_bytes();
-        while let Some(r) = rest.strip_prefix(b"[") {
+        while let Some(r) = tail.strip_prefix(b"[") {
             let Some(close) = r.iter().position(|&b| b == b']') else {
                 return false;
             };
-            let inner = &r[..close];
+            let (inner, after) = r.split_at(close);
             let index = match inner.iter().position(|&b| b == b':') {
                 Some(c) => match (number(&inner[..c]), number(&inner[c + 1..])) {
                     (Some(a), Some(b)) if a <= b => Index::Range(a, b),
@@ -163,13 +177,18 @@ fn fast_plug(plug: &str, segments: &mut Vec<Segment>) -> bool {
                     None => return false,
                 },
             };
+            if seg.indices.len() == 3 {
+                return false;
+            }
             seg.indices.push(index);
-            rest = &r[close + 1..];
-        }
-        if !rest.is_empty() || seg.indices.len() > 3 {
-            return false;
+            tail = after.get(1..).unwrap_or_default();
         }
         n += 1;
+        match tail.split_first() {
+            None => break,
+            Some((b'.', r)) => rest = r,
+            Some(_) => return false,
+        }
     }
     segments.truncate(n);
     true
@@ -439,22 +458,34 @@ pub(crate) fn plan(
     (count.members, ends, report)
 }
 
-/// Where [`node_value`] sends a chunk's statements: written ([`Out`]) or only counted.
+/// Where [`node_value`] sends a chunk's statements: written ([`Out`]) or only counted
+/// ([`Count`]).
 trait Emit {
+    /// What the decoder makes of a value for this emitter: the value, or only whether and
+    /// to what it decodes ([`value::Checked`]), by the same decisions.
+    type Value: value::Make;
     fn style(&self) -> &Style;
-    /// A whole statement of the node's block.
-    fn member(&mut self, s: &Stmt, kind: Member);
+    /// A whole statement of the node's block (`s`: made when it is written).
+    fn member(&mut self, kind: Member, s: impl FnOnce() -> Stmt);
     /// The setAttr statement(s) of a value (`plug_text`: a buffer for the plug as text).
-    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions);
+    fn set_attr(
+        &mut self,
+        plug: &PlugPath,
+        text: &mut String,
+        v: &Self::Value,
+        opts: &WriteOptions,
+    );
 }
 
 impl Emit for Out {
+    type Value = Value;
+
     fn style(&self) -> &Style {
         &self.style
     }
 
-    fn member(&mut self, s: &Stmt, _: Member) {
-        Out::member(self, s);
+    fn member(&mut self, _: Member, s: impl FnOnce() -> Stmt) {
+        Out::member(self, &s());
     }
 
     fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions) {
@@ -466,25 +497,44 @@ impl Emit for Out {
     }
 }
 
-/// Statement kinds in order, nothing written.
+/// Statement kinds in order, nothing written and no value built.
 struct Count {
     members: Vec<Member>,
     style: Style,
 }
 
 impl Emit for Count {
+    type Value = value::Checked;
+
     fn style(&self) -> &Style {
         &self.style
     }
 
-    fn member(&mut self, _: &Stmt, kind: Member) {
+    fn member(&mut self, kind: Member, _: impl FnOnce() -> Stmt) {
         self.members.push(kind);
     }
 
-    fn set_attr(&mut self, plug: &PlugPath, _: &mut String, v: &Value, opts: &WriteOptions) {
-        // The plug's text only shows in the statement; it changes no count.
+    fn set_attr(
+        &mut self,
+        plug: &PlugPath,
+        _: &mut String,
+        v: &value::Checked,
+        opts: &WriteOptions,
+    ) {
         let Count { members, style } = self;
-        set_attr_into(&mut Kinds(members), plug, "", v, opts, style);
+        match v {
+            // The plug's text only shows in the statement; it changes no count.
+            value::Checked::Made(v) => {
+                set_attr_into(&mut Kinds(members), plug, "", v, opts, style);
+            }
+            // A value of the decoder's own layouts (a scalar, a compound, an array, a
+            // string, a matrix, an alias: `set_attr_into` writes each as one statement;
+            // tests/mb_direct_load.rs checks every statement id against `to_ma`'s).
+            // Opaque values never come here (node_value reports them).
+            value::Checked::Layout | value::Checked::Opaque(_) => {
+                members.push(Member::SetAttr);
+            }
+        }
     }
 }
 
@@ -540,7 +590,7 @@ fn node_value<'s, W: Emit>(
         let data = super::edit::attr_data(c.plug, c.flags, c.payload);
         match super::attr_def::parse(&data) {
             Some(a) => {
-                w.member(&a.to_stmt(), Member::AddAttr);
+                w.member(Member::AddAttr, || a.to_stmt());
                 report.values += 1;
             }
             None => report.skip(
@@ -559,7 +609,9 @@ fn node_value<'s, W: Emit>(
     if &c.tag.0 == b"MESH" {
         match super::mesh::to_stmts(c, ctx.units.linear, w.style()) {
             Ok(stmts) => {
-                stmts.iter().for_each(|s| w.member(s, Member::SetAttr));
+                for s in stmts {
+                    w.member(Member::SetAttr, || s);
+                }
                 report.values += 1;
             }
             Err((offset, why)) => {
@@ -578,35 +630,39 @@ fn node_value<'s, W: Emit>(
     if c.keyable() != default_keyable && def.is_some() {
         opts.keyable = Some(c.keyable());
     }
-    match value::decode_as(c, def, ctx) {
+    match value::decode_into::<W::Value>(c, def, ctx) {
         Ok(None) => {
             opts.size = value::size(c).map(u64::from);
-            let mut s = Stmt::new("setAttr");
-            if let Some(n) = opts.size {
-                s = s.flag("s", [Arg::Int(n as i64)]);
+            w.member(Member::SetAttr, || {
+                let mut s = Stmt::new("setAttr");
+                if let Some(n) = opts.size {
+                    s = s.flag("s", [Arg::Int(n as i64)]);
+                }
+                let mut p = Vec::with_capacity(c.plug.len() + 1);
+                p.push(b'.');
+                p.extend_from_slice(c.plug);
+                s.arg(Arg::Str(p))
+            });
+            report.values += 1;
+        }
+        Ok(Some(v)) => match value::Make::opaque_type(&v) {
+            Some(what) => {
+                let what = what.to_string();
+                report.skip(
+                    what.clone(),
+                    c.offset,
+                    format!(
+                        "{}.{}: {what} data is not decoded yet: not written",
+                        node.name_text(),
+                        c.plug_text()
+                    ),
+                );
             }
-            let mut p = Vec::with_capacity(c.plug.len() + 1);
-            p.push(b'.');
-            p.extend_from_slice(c.plug);
-            w.member(&s.arg(Arg::Str(p)), Member::SetAttr);
-            report.values += 1;
-        }
-        Ok(Some(v)) if v.is_opaque() => {
-            let what = v.type_name().to_string();
-            report.skip(
-                what.clone(),
-                c.offset,
-                format!(
-                    "{}.{}: {what} data is not decoded yet: not written",
-                    node.name_text(),
-                    c.plug_text()
-                ),
-            );
-        }
-        Ok(Some(v)) => {
-            w.set_attr(plug, plug_text, &v, &opts);
-            report.values += 1;
-        }
+            None => {
+                w.set_attr(plug, plug_text, &v, &opts);
+                report.values += 1;
+            }
+        },
         Err(e) => report.skip(
             c.tag.text(),
             c.offset,

@@ -139,26 +139,31 @@ pub(crate) fn is_time(def: Option<&AttrDef>) -> bool {
     def.is_some_and(|d| d.type_name == "time")
 }
 
+/// How a `time` chunk's payload holds its tick counts (bytes per count, ticks a second);
+/// `None` when the payload is not a whole number of them.
+fn tick_counts(payload: &[u8], ctx: &ValueContext<'_>) -> Option<(usize, u64)> {
+    let (width, rate) = ctx.tick_layout(payload.len());
+    (!payload.is_empty() && payload.len().is_multiple_of(width)).then_some((width, rate))
+}
+
+/// The times in seconds of tick counts laid out as [`tick_counts`] found.
+fn seconds_of(payload: &[u8], (width, rate): (usize, u64)) -> Vec<f64> {
+    let rate = rate as f64;
+    payload
+        .chunks_exact(width)
+        .map(|c| match *c {
+            [a, b, c, d] => f64::from(i32::from_be_bytes([a, b, c, d])) / rate,
+            [a, b, c, d, e, f, g, h] => i64::from_be_bytes([a, b, c, d, e, f, g, h]) as f64 / rate,
+            _ => 0.0,
+        })
+        .collect()
+}
+
 /// The times in seconds of a `time` chunk's tick counts; `None` when the payload is not
 /// a whole number of them.
+#[cfg(test)]
 fn ticks_to_seconds(payload: &[u8], ctx: &ValueContext<'_>) -> Option<Vec<f64>> {
-    let (width, rate) = ctx.tick_layout(payload.len());
-    if payload.is_empty() || !payload.len().is_multiple_of(width) {
-        return None;
-    }
-    let rate = rate as f64;
-    Some(
-        payload
-            .chunks_exact(width)
-            .map(|c| match *c {
-                [a, b, c, d] => f64::from(i32::from_be_bytes([a, b, c, d])) / rate,
-                [a, b, c, d, e, f, g, h] => {
-                    i64::from_be_bytes([a, b, c, d, e, f, g, h]) as f64 / rate
-                }
-                _ => 0.0,
-            })
-            .collect(),
-    )
+    tick_counts(payload, ctx).map(|layout| seconds_of(payload, layout))
 }
 
 /// Times in seconds as the tick counts of a `time` chunk whose payload is now `len`
@@ -255,6 +260,15 @@ impl<'a> Reader<'a> {
         Ok(&rest[..n])
     }
 
+    /// `n` NUL-terminated strings, as one slice (the last NUL included).
+    fn cstrs(&mut self, n: usize) -> Result<&'a [u8]> {
+        let start = self.pos;
+        for _ in 0..n {
+            self.cstr()?;
+        }
+        Ok(&self.data[start..self.pos])
+    }
+
     fn rest(&self) -> &'a [u8] {
         &self.data[self.pos..]
     }
@@ -320,13 +334,97 @@ pub fn decode_as(
     def: Option<&AttrDef>,
     ctx: &ValueContext<'_>,
 ) -> Result<Option<Value>> {
+    decode_into(chunk, def, ctx)
+}
+
+/// What the decoder makes of a chunk's value once it has decided that it decodes: the
+/// [`Value`] itself ([`decode_as`]), or only a [`Checked`] (what the converter's plan
+/// needs to count statements). One decoder, one set of decisions; only whether the value
+/// is built differs.
+pub(crate) trait Make: Sized {
+    /// A value of one of the decoder's own layouts (scalars, compounds, arrays, strings,
+    /// matrices, aliases), built by `f` when wanted.
+    fn layout(f: impl FnOnce() -> Value) -> Self;
+    /// A value kept as bytes (`raw`), of the data type `type_name`.
+    fn opaque(type_name: String, raw: &[u8]) -> Self;
+    /// A value another reader has made (geometry, [`super::geometry::decode`]).
+    fn made(v: Value) -> Self;
+    /// The data type of a value kept as bytes; `None` for a decoded value.
+    fn opaque_type(&self) -> Option<&str>;
+}
+
+impl Make for Value {
+    fn layout(f: impl FnOnce() -> Value) -> Self {
+        f()
+    }
+
+    fn opaque(type_name: String, raw: &[u8]) -> Self {
+        Value::Opaque(Box::new(Opaque {
+            type_name,
+            raw: raw.to_vec(),
+        }))
+    }
+
+    fn made(v: Value) -> Self {
+        v
+    }
+
+    fn opaque_type(&self) -> Option<&str> {
+        self.is_opaque().then(|| self.type_name())
+    }
+}
+
+/// A chunk's value as [`check`] finds it, not built.
+#[derive(Debug)]
+pub(crate) enum Checked {
+    /// One of the decoder's own layouts ([`Make::layout`]).
+    Layout,
+    /// Kept as bytes, of this data type (`sparse`, `compound`, a plug-in's data ...).
+    Opaque(String),
+    /// Made by another reader while checking (NURBS curves, component lists).
+    Made(Value),
+}
+
+impl Make for Checked {
+    fn layout(_: impl FnOnce() -> Value) -> Self {
+        Checked::Layout
+    }
+
+    fn opaque(type_name: String, _: &[u8]) -> Self {
+        Checked::Opaque(type_name)
+    }
+
+    fn made(v: Value) -> Self {
+        match v {
+            Value::Opaque(o) => Checked::Opaque(o.type_name),
+            v => Checked::Made(v),
+        }
+    }
+
+    fn opaque_type(&self) -> Option<&str> {
+        match self {
+            Checked::Opaque(t) => Some(t),
+            _ => None,
+        }
+    }
+}
+
+/// The decoder: every decision whether and how a chunk's value decodes (an error, kept as
+/// bytes, or a value), the value built only as `M` wants it ([`Value`]: built,
+/// [`Checked`]: not built).
+pub(crate) fn decode_into<M: Make>(
+    chunk: &AttrChunk<'_>,
+    def: Option<&AttrDef>,
+    ctx: &ValueContext<'_>,
+) -> Result<Option<M>> {
+    let p = chunk.payload;
     let mut r = Reader {
-        data: chunk.payload,
+        data: p,
         pos: 0,
         base: chunk.payload_offset,
     };
     // Flag 0x08 with a bare 32-bit payload: only the multi's size (`setAttr -s N`).
-    if chunk.flags & 0x08 != 0 && chunk.payload.len() == 4 {
+    if chunk.flags & 0x08 != 0 && p.len() == 4 {
         return Ok(None);
     }
     let unit = def.map_or(UnitKind::None, |d| d.unit);
@@ -335,39 +433,41 @@ pub fn decode_as(
     Ok(Some(match chunk.kind() {
         ChunkKind::Size => return Ok(None),
         ChunkKind::Doubles if is_time(def) => {
-            let seconds = ticks_to_seconds(chunk.payload, ctx)
+            let layout = tick_counts(p, ctx)
                 .ok_or_else(|| r.err("whole 32- or 64-bit tick counts (time values)"))?;
-            match (seconds.as_slice(), def) {
-                ([x], Some(d)) => scalar(*x, d, k),
-                _ => Value::Untyped(seconds.iter().map(|x| x * k).collect()),
-            }
+            M::layout(|| {
+                let seconds = seconds_of(p, layout);
+                match (seconds.as_slice(), def) {
+                    ([x], Some(d)) => scalar(*x, d, k),
+                    _ => Value::Untyped(seconds.iter().map(|x| x * k).collect()),
+                }
+            })
         }
         ChunkKind::Doubles => {
-            if !chunk.payload.len().is_multiple_of(8) {
+            if !p.len().is_multiple_of(8) {
                 // A sparse multi (`wl[0:n].w`: per element a count, then index/value
                 // pairs): kept as bytes.
-                return Ok(Some(Value::Opaque(Box::new(Opaque {
-                    type_name: "sparse".into(),
-                    raw: chunk.payload.to_vec(),
-                }))));
+                return Ok(Some(M::opaque("sparse".into(), p)));
             }
-            // One value (most chunks): no list in between.
-            if let Ok(b) = <[u8; 8]>::try_from(chunk.payload) {
-                let x = f64::from_be_bytes(b);
-                return Ok(Some(match def {
-                    Some(d) => scalar(x, d, k),
-                    None => Value::Untyped(vec![x]),
-                }));
-            }
-            let v = f64s(chunk.payload);
-            match (v.as_slice(), def) {
-                ([x], Some(d)) => scalar(*x, d, k),
-                ([x], None) => Value::Untyped(vec![*x]),
-                (_, Some(d)) if d.unit != UnitKind::None => {
-                    Value::Untyped(v.iter().map(|x| x * k).collect())
+            M::layout(|| {
+                // One value (most chunks): no list in between.
+                if let Ok(b) = <[u8; 8]>::try_from(p) {
+                    let x = f64::from_be_bytes(b);
+                    return match def {
+                        Some(d) => scalar(x, d, k),
+                        None => Value::Untyped(vec![x]),
+                    };
                 }
-                _ => Value::Untyped(v),
-            }
+                let v = f64s(p);
+                match (v.as_slice(), def) {
+                    ([x], Some(d)) => scalar(*x, d, k),
+                    ([x], None) => Value::Untyped(vec![*x]),
+                    (_, Some(d)) if d.unit != UnitKind::None => {
+                        Value::Untyped(v.iter().map(|x| x * k).collect())
+                    }
+                    _ => Value::Untyped(v),
+                }
+            })
         }
         kind @ (ChunkKind::Double2
         | ChunkKind::Double3
@@ -382,116 +482,126 @@ pub fn decode_as(
                 _ => (3, NumericKind::Float3, true),
             };
             let width = if floats { 4 } else { 8 };
-            if !chunk.payload.len().is_multiple_of(n * width) {
+            if !p.len().is_multiple_of(n * width) {
                 return Err(r.err(&format!("a whole number of {}", nk.name())));
             }
-            // f32s in Maya's digits when no unit factor comes in between; a mesh's UVs
-            // (`.uvst[i].uvsp`) are spelled as its points.
-            let maya = floats && k == 1.0;
-            let leaf = chunk.plug.rsplit(|&b| b == b'.').next().unwrap_or_default();
-            let uvs = maya && ctx.node_type == Some("mesh") && leaf.starts_with(b"uvsp");
-            let mut text = Vec::new();
-            // The schema may name the exact compound type (long3 stored as doubles ...).
-            let nk = def
-                .and_then(|d| NumericKind::parse(&d.type_name))
-                .filter(|d| d.len() == n)
-                .unwrap_or(nk);
-            let scale = |x: f64| if unit != UnitKind::None { x * k } else { x };
-            if chunk.payload.len() == n * width {
-                // One element (most chunks): straight into the value, no list in between.
-                let mut values = [0.0; 4];
-                for (v, c) in values.iter_mut().zip(chunk.payload.chunks_exact(width)) {
-                    *v = scale(match *c {
-                        [a, b, c, d] if maya => {
-                            maya_f32(f32::from_be_bytes([a, b, c, d]), uvs, &mut text)
-                        }
-                        [a, b, c, d] => f64::from(f32::from_be_bytes([a, b, c, d])),
-                        [a, b, c, d, e, f, g, h] => f64::from_be_bytes([a, b, c, d, e, f, g, h]),
-                        _ => 0.0,
-                    });
-                }
-                Value::Numeric(Numeric {
-                    kind: nk,
-                    values,
-                    unit,
-                })
-            } else {
-                let mut v = if maya {
-                    maya_f32s(chunk.payload, uvs)
-                } else if floats {
-                    f32s(chunk.payload)
-                } else {
-                    f64s(chunk.payload)
-                };
-                v.iter_mut().for_each(|x| *x = scale(*x));
-                Value::Untyped(v)
-            }
+            M::layout(|| numbers(chunk, def, ctx, (n, nk, floats), k))
         }
-        ChunkKind::String => Value::String(text(r.cstr()?)),
+        ChunkKind::String => {
+            let s = r.cstr()?;
+            M::layout(|| Value::String(text(s)))
+        }
         ChunkKind::StringArray => {
             let n = r.count(1, "strings")?;
-            let mut out = Vec::with_capacity(n);
-            for _ in 0..n {
-                out.push(text(r.cstr()?));
-            }
-            Value::StringArray(out)
+            let body = r.cstrs(n)?;
+            M::layout(|| Value::StringArray(body.split(|&b| b == 0).take(n).map(text).collect()))
         }
         ChunkKind::Int32Array => {
             let n = r.count(4, "Int32Array values")?;
             let b = r.take(n * 4, "Int32Array values")?;
-            Value::Int32Array(
-                b.chunks_exact(4)
-                    .map(|c| i32::from_be_bytes([c[0], c[1], c[2], c[3]]))
-                    .collect(),
-            )
+            M::layout(|| {
+                Value::Int32Array(
+                    b.chunks_exact(4)
+                        .map(|c| i32::from_be_bytes([c[0], c[1], c[2], c[3]]))
+                        .collect(),
+                )
+            })
         }
         ChunkKind::DoubleArray => {
             let n = r.count(8, "doubleArray values")?;
-            Value::DoubleArray(f64s(r.take(n * 8, "doubleArray values")?))
+            let b = r.take(n * 8, "doubleArray values")?;
+            M::layout(|| Value::DoubleArray(f64s(b)))
         }
         ChunkKind::VectorArray => {
             let n = r.count(24, "vectorArray vectors")?;
-            Value::VectorArray(f64s(r.take(n * 24, "vectorArray vectors")?))
+            let b = r.take(n * 24, "vectorArray vectors")?;
+            M::layout(|| Value::VectorArray(f64s(b)))
         }
         ChunkKind::PointArray => {
             let n = r.count(32, "pointArray points")?;
-            Value::PointArray(f64s(r.take(n * 32, "pointArray points")?))
+            let b = r.take(n * 32, "pointArray points")?;
+            M::layout(|| Value::PointArray(f64s(b)))
         }
         ChunkKind::Matrix => {
             let b = r.take(128, "16 matrix doubles")?;
-            let mut m = [0.0; 16];
-            for (x, c) in m.iter_mut().zip(b.chunks_exact(8)) {
-                *x = f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]);
-            }
-            Value::Matrix(Box::new(m))
+            M::layout(|| {
+                let mut m = [0.0; 16];
+                for (x, c) in m.iter_mut().zip(b.chunks_exact(8)) {
+                    *x = f64::from_be_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]);
+                }
+                Value::Matrix(Box::new(m))
+            })
         }
         // Numeric leaves as doubles; other layouts (sparse multis such as skin weights
         // `wl[0:n].w`: a count and index/value pairs per element) are kept opaque.
-        ChunkKind::Compound if chunk.payload.len().is_multiple_of(8) => {
-            Value::Untyped(f64s(chunk.payload))
-        }
-        ChunkKind::Compound => Value::Opaque(Box::new(Opaque {
-            type_name: "compound".into(),
-            raw: chunk.payload.to_vec(),
-        })),
+        ChunkKind::Compound if p.len().is_multiple_of(8) => M::layout(|| Value::Untyped(f64s(p))),
+        ChunkKind::Compound => M::opaque("compound".into(), p),
         ChunkKind::AttributeAlias => {
             let n = r.count(4, "alias pairs")?;
-            let mut pairs = Vec::with_capacity(n / 2);
-            for _ in 0..n / 2 {
-                let a = r.cstr()?;
-                let p = r.cstr()?;
-                pairs.push((text(a), text(p)));
-            }
-            Value::AttributeAlias(alias(pairs))
+            let body = r.cstrs(n / 2 * 2)?;
+            M::layout(|| {
+                let mut parts = body.split(|&b| b == 0);
+                let mut next = || text(parts.next().unwrap_or_default());
+                Value::AttributeAlias(alias((0..n / 2).map(|_| (next(), next())).collect()))
+            })
         }
         ChunkKind::Definition | ChunkKind::Opaque => match super::geometry::decode(chunk)? {
-            Some(v) => v,
-            None => Value::Opaque(Box::new(Opaque {
-                type_name: data_type_name(chunk.tag),
-                raw: r.rest().to_vec(),
-            })),
+            Some(v) => M::made(v),
+            None => M::opaque(data_type_name(chunk.tag), r.rest()),
         },
     }))
+}
+
+/// The value of a `DBL2`..`DBL4`, `FLT2`, `FLT3` chunk whose payload is a whole number of
+/// `n`-tuples of `kind` (`floats`: f32), in the file's units (`k`: the unit factor).
+fn numbers(
+    chunk: &AttrChunk<'_>,
+    def: Option<&AttrDef>,
+    ctx: &ValueContext<'_>,
+    (n, nk, floats): (usize, NumericKind, bool),
+    k: f64,
+) -> Value {
+    let unit = def.map_or(UnitKind::None, |d| d.unit);
+    let width = if floats { 4 } else { 8 };
+    // f32s in Maya's digits when no unit factor comes in between; a mesh's UVs
+    // (`.uvst[i].uvsp`) are spelled as its points.
+    let maya = floats && k == 1.0;
+    let leaf = chunk.plug.rsplit(|&b| b == b'.').next().unwrap_or_default();
+    let uvs = maya && ctx.node_type == Some("mesh") && leaf.starts_with(b"uvsp");
+    let mut text = Vec::new();
+    // The schema may name the exact compound type (long3 stored as doubles ...).
+    let nk = def
+        .and_then(|d| NumericKind::parse(&d.type_name))
+        .filter(|d| d.len() == n)
+        .unwrap_or(nk);
+    let scale = |x: f64| if unit != UnitKind::None { x * k } else { x };
+    if chunk.payload.len() == n * width {
+        // One element (most chunks): straight into the value, no list in between.
+        let mut values = [0.0; 4];
+        for (v, c) in values.iter_mut().zip(chunk.payload.chunks_exact(width)) {
+            *v = scale(match *c {
+                [a, b, c, d] if maya => maya_f32(f32::from_be_bytes([a, b, c, d]), uvs, &mut text),
+                [a, b, c, d] => f64::from(f32::from_be_bytes([a, b, c, d])),
+                [a, b, c, d, e, f, g, h] => f64::from_be_bytes([a, b, c, d, e, f, g, h]),
+                _ => 0.0,
+            });
+        }
+        Value::Numeric(Numeric {
+            kind: nk,
+            values,
+            unit,
+        })
+    } else {
+        let mut v = if maya {
+            maya_f32s(chunk.payload, uvs)
+        } else if floats {
+            f32s(chunk.payload)
+        } else {
+            f64s(chunk.payload)
+        };
+        v.iter_mut().for_each(|x| *x = scale(*x));
+        Value::Untyped(v)
+    }
 }
 
 fn alias(pairs: Vec<(Text, Text)>) -> AttributeAlias {
