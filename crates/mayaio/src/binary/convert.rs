@@ -107,14 +107,14 @@ fn definition<'s>(
 fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
     names.clear();
     path.node = None;
+    let Ok(plug) = std::str::from_utf8(plug) else {
+        return false;
+    };
     if fast_plug(plug, names, &mut path.segments) {
         return true;
     }
     names.clear();
-    let Some(p) = std::str::from_utf8(plug)
-        .ok()
-        .and_then(|p| PlugPath::parse(&format!(".{p}")).ok())
-    else {
+    let Ok(p) = PlugPath::parse(&format!(".{plug}")) else {
         return false;
     };
     *path = p;
@@ -130,19 +130,17 @@ fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
 /// The segments of a plug as Maya writes it (names of ASCII letters, digits and `_`, up to
 /// 3 decimal indices or ranges each), written over `segments`, and its names joined by `.`
 /// appended to `names`; false for anything else (both then hold a part of it).
-fn fast_plug(plug: &[u8], names: &mut Vec<u8>, segments: &mut Vec<Segment>) -> bool {
+fn fast_plug(plug: &str, names: &mut Vec<u8>, segments: &mut Vec<Segment>) -> bool {
     let mut n = 0;
     let mut rest = plug;
     loop {
         let end = rest
-            .iter()
-            .position(|&b| !(b.is_ascii_alphanumeric() || b == b'_'))
+            .bytes()
+            .position(|b| !(b.is_ascii_alphanumeric() || b == b'_'))
             .unwrap_or(rest.len());
-        let (name, mut tail) = rest.split_at(end);
-        // ASCII letters, digits and `_` only, so the bytes are the name's text.
-        let Ok(name) = std::str::from_utf8(name) else {
-            return false;
-        };
+        // Split at an ASCII byte: a character boundary.
+        let (name, tail) = rest.split_at(end);
+        let mut tail = tail.as_bytes();
         if name.is_empty() {
             return false;
         }
@@ -186,7 +184,8 @@ fn fast_plug(plug: &[u8], names: &mut Vec<u8>, segments: &mut Vec<Segment>) -> b
         n += 1;
         match tail.split_first() {
             None => break,
-            Some((b'.', r)) => rest = r,
+            // After the ASCII `.`: a character boundary.
+            Some((b'.', _)) => rest = rest.get(rest.len() - tail.len() + 1..).unwrap_or_default(),
             Some(_) => return false,
         }
     }
@@ -209,12 +208,30 @@ pub fn to_ma(
     schema: &Schema,
     types: &TypeIds,
 ) -> Result<(Vec<u8>, ConvertReport)> {
-    let mut report = ConvertReport::default();
     // The .ma is about the size of the .mb (numbers as text, no chunk headers). Reserving
     // more costs resident memory (2 MB more at twice the file, huge pages), growing once
     // is a cheap remap.
+    let mut bytes = Vec::with_capacity(file.bytes().len() + 4096);
+    let report = to_ma_into(file, name, schema, types, &mut bytes)?;
+    Ok((bytes, report))
+}
+
+/// Bytes of `.ma` text gathered before they go to the writer of [`to_ma_into`].
+const FLUSH_AT: usize = 256 * 1024;
+
+/// [`to_ma`] written to `writer` as it is made (a file: [`crate::io::output::Output`]), in
+/// pieces of about [`FLUSH_AT`] bytes, so the whole text is never held.
+pub fn to_ma_into<W: std::io::Write + ?Sized>(
+    file: &MbFile<'_>,
+    name: &str,
+    schema: &Schema,
+    types: &TypeIds,
+    writer: &mut W,
+) -> Result<ConvertReport> {
+    let io = |e: std::io::Error| crate::Error::io(name, e);
+    let mut report = ConvertReport::default();
     let mut out = Out {
-        bytes: Vec::with_capacity(file.bytes().len() + 4096),
+        bytes: Vec::with_capacity(FLUSH_AT + FLUSH_AT / 4),
         style: Style::default(),
     };
     write_head(file, name, &mut out);
@@ -269,6 +286,10 @@ pub fn to_ma(
         for c in file.chunks(node) {
             node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
         }
+        if out.bytes.len() >= FLUSH_AT {
+            writer.write_all(&out.bytes).map_err(io)?;
+            out.bytes.clear();
+        }
     }
     for i in &file.instances {
         out.stmt(
@@ -306,7 +327,8 @@ pub fn to_ma(
     skip_other_groups(file, &mut report);
     out.bytes
         .extend_from_slice(format!("// End of {name}\n").as_bytes());
-    Ok((out.bytes, report))
+    writer.write_all(&out.bytes).map_err(io)?;
+    Ok(report)
 }
 
 /// The `.ma` text before the first node: the header comments, `requires`, `currentUnit`,
@@ -458,42 +480,41 @@ pub(crate) fn plan(
     (count.members, ends, report)
 }
 
-/// Where [`node_value`] sends a chunk's statements: written ([`Out`]) or only counted
-/// ([`Count`]).
+/// Where [`node_value`] sends a chunk's statements: written ([`Out`]) or only counted.
 trait Emit {
+    /// The statement sink of a node's members.
+    type Sink<'a>: StmtSink
+    where
+        Self: 'a;
     /// What the decoder makes of a value for this emitter: the value, or only whether and
     /// to what it decodes ([`value::Checked`]), by the same decisions.
     type Value: value::Make;
-    fn style(&self) -> &Style;
+    /// The sink and the style its statements are rendered in.
+    fn sink(&mut self) -> (Self::Sink<'_>, &Style);
     /// A whole statement of the node's block (`s`: made when it is written).
     fn member(&mut self, kind: Member, s: impl FnOnce() -> Stmt);
-    /// The setAttr statement(s) of a value (`plug_text`: a buffer for the plug as text).
-    fn set_attr(
-        &mut self,
-        plug: &PlugPath,
-        text: &mut String,
-        v: &Self::Value,
-        opts: &WriteOptions,
-    );
+    /// The value to render of what the decoder made; `None` for a value of the decoder's
+    /// own layouts that was not built (counting: one statement, see [`Count`]).
+    fn built(v: &Self::Value) -> Option<&Value>;
 }
 
 impl Emit for Out {
+    type Sink<'a> = ByteSink<'a, 'a>;
     type Value = Value;
 
-    fn style(&self) -> &Style {
-        &self.style
+    fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
+        (
+            ByteSink::new(&mut self.bytes, &self.style, b"\t"),
+            &self.style,
+        )
     }
 
     fn member(&mut self, _: Member, s: impl FnOnce() -> Stmt) {
         Out::member(self, &s());
     }
 
-    fn set_attr(&mut self, plug: &PlugPath, text: &mut String, v: &Value, opts: &WriteOptions) {
-        text.clear();
-        text.push('.');
-        let _ = plug.write_attribute_path(text);
-        let mut sink = ByteSink::new(&mut self.bytes, &self.style, b"\t");
-        set_attr_into(&mut sink, plug, text, v, opts, &self.style);
+    fn built(v: &Value) -> Option<&Value> {
+        Some(v)
     }
 }
 
@@ -504,41 +525,31 @@ struct Count {
 }
 
 impl Emit for Count {
+    type Sink<'a> = Kinds<'a>;
     type Value = value::Checked;
 
-    fn style(&self) -> &Style {
-        &self.style
+    fn sink(&mut self) -> (Kinds<'_>, &Style) {
+        (Kinds(&mut self.members), &self.style)
     }
 
     fn member(&mut self, kind: Member, _: impl FnOnce() -> Stmt) {
         self.members.push(kind);
     }
 
-    fn set_attr(
-        &mut self,
-        plug: &PlugPath,
-        _: &mut String,
-        v: &value::Checked,
-        opts: &WriteOptions,
-    ) {
-        let Count { members, style } = self;
+    /// Values of the decoder's own layouts (scalars, compounds, arrays, strings, matrices,
+    /// aliases) are not built: `set_attr_into` writes each as one statement, the count
+    /// node_value gives them (tests/mb_direct_load.rs checks every statement id against
+    /// `to_ma`'s). Values another reader made (geometry) are counted by the renderer.
+    fn built(v: &value::Checked) -> Option<&Value> {
         match v {
-            // The plug's text only shows in the statement; it changes no count.
-            value::Checked::Made(v) => {
-                set_attr_into(&mut Kinds(members), plug, "", v, opts, style);
-            }
-            // A value of the decoder's own layouts (a scalar, a compound, an array, a
-            // string, a matrix, an alias: `set_attr_into` writes each as one statement;
-            // tests/mb_direct_load.rs checks every statement id against `to_ma`'s).
-            // Opaque values never come here (node_value reports them).
-            value::Checked::Layout | value::Checked::Opaque(_) => {
-                members.push(Member::SetAttr);
-            }
+            value::Checked::Made(v) => Some(v),
+            value::Checked::Layout | value::Checked::Opaque(_) => None,
         }
     }
 }
 
-/// A statement sink that only notes one `setAttr` per statement.
+/// A statement sink that only notes one `setAttr` per statement, and takes no tokens
+/// (the renderer makes no text for it).
 struct Kinds<'m>(&'m mut Vec<Member>);
 
 impl StmtSink for Kinds<'_> {
@@ -548,6 +559,9 @@ impl StmtSink for Kinds<'_> {
     fn flag(&mut self, _: &str, _: &[Token<'_>]) {}
     fn arg(&mut self, _: Token<'_>) {}
     fn end(&mut self) {}
+    fn tokens(&self) -> bool {
+        false
+    }
 }
 
 /// Buffers reused from one attribute chunk to the next: the plug as a path, its names
@@ -607,13 +621,9 @@ fn node_value<'s, W: Emit>(
     }
     // A mesh shape's data writes several plugs (`.vt`, `.ed`, `.fc` ...): binary/mesh.rs.
     if &c.tag.0 == b"MESH" {
-        match super::mesh::to_stmts(c, ctx.units.linear, w.style()) {
-            Ok(stmts) => {
-                for s in stmts {
-                    w.member(Member::SetAttr, || s);
-                }
-                report.values += 1;
-            }
+        let (mut sink, style) = w.sink();
+        match super::mesh::write_into(c, ctx.units.linear, &mut sink, style) {
+            Ok(()) => report.values += 1,
             Err((offset, why)) => {
                 let at = format!("{}.{}", node.name_text(), c.plug_text());
                 report.skip("mesh".into(), offset, format!("{at}: {why}: not written"));
@@ -632,17 +642,20 @@ fn node_value<'s, W: Emit>(
     }
     match value::decode_into::<W::Value>(c, def, ctx) {
         Ok(None) => {
-            opts.size = value::size(c).map(u64::from);
-            w.member(Member::SetAttr, || {
-                let mut s = Stmt::new("setAttr");
-                if let Some(n) = opts.size {
-                    s = s.flag("s", [Arg::Int(n as i64)]);
-                }
-                let mut p = Vec::with_capacity(c.plug.len() + 1);
-                p.push(b'.');
-                p.extend_from_slice(c.plug);
-                s.arg(Arg::Str(p))
-            });
+            // `setAttr -s N ".plug"`, the plug as the file spells it.
+            let (mut sink, _) = w.sink();
+            sink.begin("setAttr");
+            if let Some(n) = value::size(c) {
+                sink.flag("s", &[Token::Int(i64::from(n))]);
+            }
+            plug_text.clear();
+            if sink.tokens() {
+                plug_text.push('.');
+                // UTF-8: checked by `chunk_plug`.
+                plug_text.push_str(std::str::from_utf8(c.plug).unwrap_or_default());
+            }
+            sink.arg(Token::Str(plug_text.as_bytes()));
+            sink.end();
             report.values += 1;
         }
         Ok(Some(v)) => match value::Make::opaque_type(&v) {
@@ -659,7 +672,21 @@ fn node_value<'s, W: Emit>(
                 );
             }
             None => {
-                w.set_attr(plug, plug_text, &v, &opts);
+                let (mut sink, style) = w.sink();
+                plug_text.clear();
+                // The plug's text only shows in the statement; it changes no count.
+                if sink.tokens() {
+                    plug_text.push('.');
+                    let _ = plug.write_attribute_path(plug_text);
+                }
+                match W::built(&v) {
+                    Some(v) => set_attr_into(&mut sink, plug, plug_text, v, &opts, style),
+                    // Not built (counting): one statement, see `Count::built`.
+                    None => {
+                        sink.begin("setAttr");
+                        sink.end();
+                    }
+                }
                 report.values += 1;
             }
         },
