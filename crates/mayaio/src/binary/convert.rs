@@ -19,6 +19,7 @@ use crate::ascii::value::{set_attr_into, ByteSink, PlugPath, StmtSink, WriteOpti
 use crate::error::{Diagnostic, Location, Result, Severity};
 use crate::schema::{AttrDef, Schema};
 use crate::value::plug::{Index, Segment};
+use crate::value::Value;
 
 use super::file::{AttrChunk, MbFile, NodeKind};
 use super::type_ids::TypeIds;
@@ -100,7 +101,7 @@ fn definition<'s>(
 }
 
 /// The plug of an attribute chunk as a path into `path` (its segments reused), and its
-/// names without indices into `names`. One pass over what Maya writes (`t`,
+/// names without indices into `names`. One pass over the bytes of what Maya writes (`t`,
 /// `vclr[3].vfcl[0].vfcr`, `uvst[0].uvsp[0:32]`); anything else goes through
 /// [`PlugPath::parse`]. False when the plug does not parse.
 fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
@@ -109,12 +110,14 @@ fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
     let Ok(plug) = std::str::from_utf8(plug) else {
         return false;
     };
-    if !fast_plug(plug, &mut path.segments) {
-        match PlugPath::parse(&format!(".{plug}")).ok() {
-            Some(p) => *path = p,
-            None => return false,
-        }
+    if fast_plug(plug, names, &mut path.segments) {
+        return true;
     }
+    names.clear();
+    let Ok(p) = PlugPath::parse(&format!(".{plug}")) else {
+        return false;
+    };
+    *path = p;
     for (i, s) in path.segments.iter().enumerate() {
         if i > 0 {
             names.push(b'.');
@@ -124,16 +127,27 @@ fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
     true
 }
 
-/// The segments of a plug as Maya writes it (names of letters, digits and `_`, up to 3
-/// decimal indices or ranges each), written over `segments`; false for anything else.
-fn fast_plug(plug: &str, segments: &mut Vec<Segment>) -> bool {
+/// The segments of a plug as Maya writes it (names of ASCII letters, digits and `_`, up to
+/// 3 decimal indices or ranges each), written over `segments`, and its names joined by `.`
+/// appended to `names`; false for anything else (both then hold a part of it).
+fn fast_plug(plug: &str, names: &mut Vec<u8>, segments: &mut Vec<Segment>) -> bool {
     let mut n = 0;
-    for part in plug.split('.') {
-        let end = part.find('[').unwrap_or(part.len());
-        let (name, indices) = part.split_at(end);
-        if name.is_empty() || !name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
+    let mut rest = plug;
+    loop {
+        let end = rest
+            .bytes()
+            .position(|b| !(b.is_ascii_alphanumeric() || b == b'_'))
+            .unwrap_or(rest.len());
+        // Split at an ASCII byte: a character boundary.
+        let (name, tail) = rest.split_at(end);
+        let mut tail = tail.as_bytes();
+        if name.is_empty() {
             return false;
         }
+        if n > 0 {
+            names.push(b'.');
+        }
+        names.extend_from_slice(name.as_bytes());
         if n == segments.len() {
             segments.push(Segment {
                 name: String::new(),
@@ -146,12 +160,11 @@ fn fast_plug(plug: &str, segments: &mut Vec<Segment>) -> bool {
         seg.name.clear();
         seg.name.push_str(name);
         seg.indices.clear();
-        let mut rest = indices.as_bytes();
-        while let Some(r) = rest.strip_prefix(b"[") {
+        while let Some(r) = tail.strip_prefix(b"[") {
             let Some(close) = r.iter().position(|&b| b == b']') else {
                 return false;
             };
-            let inner = &r[..close];
+            let (inner, after) = r.split_at(close);
             let index = match inner.iter().position(|&b| b == b':') {
                 Some(c) => match (number(&inner[..c]), number(&inner[c + 1..])) {
                     (Some(a), Some(b)) if a <= b => Index::Range(a, b),
@@ -162,13 +175,19 @@ fn fast_plug(plug: &str, segments: &mut Vec<Segment>) -> bool {
                     None => return false,
                 },
             };
+            if seg.indices.len() == 3 {
+                return false;
+            }
             seg.indices.push(index);
-            rest = &r[close + 1..];
-        }
-        if !rest.is_empty() || seg.indices.len() > 3 {
-            return false;
+            tail = after.get(1..).unwrap_or_default();
         }
         n += 1;
+        match tail.split_first() {
+            None => break,
+            // After the ASCII `.`: a character boundary.
+            Some((b'.', _)) => rest = rest.get(rest.len() - tail.len() + 1..).unwrap_or_default(),
+            Some(_) => return false,
+        }
     }
     segments.truncate(n);
     true
@@ -490,14 +509,21 @@ trait Emit {
     type Sink<'a>: StmtSink
     where
         Self: 'a;
+    /// What the decoder makes of a value for this emitter: the value, or only whether and
+    /// to what it decodes ([`value::Checked`]), by the same decisions.
+    type Value: value::Make;
     /// The sink and the style its statements are rendered in.
     fn sink(&mut self) -> (Self::Sink<'_>, &Style);
-    /// A whole statement of the node's block.
-    fn member(&mut self, s: &Stmt, kind: Member);
+    /// A whole statement of the node's block (`s`: made when it is written).
+    fn member(&mut self, kind: Member, s: impl FnOnce() -> Stmt);
+    /// The value to render of what the decoder made; `None` for a value of the decoder's
+    /// own layouts that was not built (counting: one statement, see [`Count`]).
+    fn built(v: &Self::Value) -> Option<&Value>;
 }
 
 impl Emit for Out {
     type Sink<'a> = ByteSink<'a, 'a>;
+    type Value = Value;
 
     fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
         (
@@ -506,12 +532,16 @@ impl Emit for Out {
         )
     }
 
-    fn member(&mut self, s: &Stmt, _: Member) {
-        Out::member(self, s);
+    fn member(&mut self, _: Member, s: impl FnOnce() -> Stmt) {
+        Out::member(self, &s());
+    }
+
+    fn built(v: &Value) -> Option<&Value> {
+        Some(v)
     }
 }
 
-/// Statement kinds in order, nothing written.
+/// Statement kinds in order, nothing written and no value built.
 struct Count {
     members: Vec<Member>,
     style: Style,
@@ -519,13 +549,25 @@ struct Count {
 
 impl Emit for Count {
     type Sink<'a> = Kinds<'a>;
+    type Value = value::Checked;
 
     fn sink(&mut self) -> (Kinds<'_>, &Style) {
         (Kinds(&mut self.members), &self.style)
     }
 
-    fn member(&mut self, _: &Stmt, kind: Member) {
+    fn member(&mut self, kind: Member, _: impl FnOnce() -> Stmt) {
         self.members.push(kind);
+    }
+
+    /// Values of the decoder's own layouts (scalars, compounds, arrays, strings, matrices,
+    /// aliases) are not built: `set_attr_into` writes each as one statement, the count
+    /// node_value gives them (tests/mb_direct_load.rs checks every statement id against
+    /// `to_ma`'s). Values another reader made (geometry) are counted by the renderer.
+    fn built(v: &value::Checked) -> Option<&Value> {
+        match v {
+            value::Checked::Made(v) => Some(v),
+            value::Checked::Layout | value::Checked::Opaque(_) => None,
+        }
     }
 }
 
@@ -585,7 +627,7 @@ fn node_value<'s, W: Emit>(
         let data = super::edit::attr_data(c.plug, c.flags, c.payload);
         match super::attr_def::parse(&data) {
             Some(a) => {
-                w.member(&a.to_stmt(), Member::AddAttr);
+                w.member(Member::AddAttr, || a.to_stmt());
                 report.values += 1;
             }
             None => report.skip(
@@ -621,7 +663,7 @@ fn node_value<'s, W: Emit>(
     if c.keyable() != default_keyable && def.is_some() {
         opts.keyable = Some(c.keyable());
     }
-    match value::decode_as(c, def, ctx) {
+    match value::decode_into::<W::Value>(c, def, ctx) {
         Ok(None) => {
             // `setAttr -s N ".plug"`, the plug as the file spells it.
             let (mut sink, _) = w.sink();
@@ -639,29 +681,38 @@ fn node_value<'s, W: Emit>(
             sink.end();
             report.values += 1;
         }
-        Ok(Some(v)) if v.is_opaque() => {
-            let what = v.type_name().to_string();
-            report.skip(
-                what.clone(),
-                c.offset,
-                format!(
-                    "{}.{}: {what} data is not decoded yet: not written",
-                    node.name_text(),
-                    c.plug_text()
-                ),
-            );
-        }
-        Ok(Some(v)) => {
-            let (mut sink, style) = w.sink();
-            plug_text.clear();
-            // The plug's text only shows in the statement; it changes no count.
-            if sink.tokens() {
-                plug_text.push('.');
-                let _ = plug.write_attribute_path(plug_text);
+        Ok(Some(v)) => match value::Make::opaque_type(&v) {
+            Some(what) => {
+                let what = what.to_string();
+                report.skip(
+                    what.clone(),
+                    c.offset,
+                    format!(
+                        "{}.{}: {what} data is not decoded yet: not written",
+                        node.name_text(),
+                        c.plug_text()
+                    ),
+                );
             }
-            set_attr_into(&mut sink, plug, plug_text, &v, &opts, style);
-            report.values += 1;
-        }
+            None => {
+                let (mut sink, style) = w.sink();
+                plug_text.clear();
+                // The plug's text only shows in the statement; it changes no count.
+                if sink.tokens() {
+                    plug_text.push('.');
+                    let _ = plug.write_attribute_path(plug_text);
+                }
+                match W::built(&v) {
+                    Some(v) => set_attr_into(&mut sink, plug, plug_text, v, &opts, style),
+                    // Not built (counting): one statement, see `Count::built`.
+                    None => {
+                        sink.begin("setAttr");
+                        sink.end();
+                    }
+                }
+                report.values += 1;
+            }
+        },
         Err(e) => report.skip(
             c.tag.text(),
             c.offset,
