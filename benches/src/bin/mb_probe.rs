@@ -14,18 +14,7 @@ use std::time::Instant;
 use mayaio::binary::{to_ma, MbFile, TypeIds};
 use mayaio::scene::schema::Schema;
 use mayaio::scene::Scene;
-
-fn status_kib(field: &str) -> u64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with(field))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|v| v.parse().ok())
-        })
-        .unwrap_or(0)
-}
+use mayaio_benches::status_kib;
 
 fn once(mode: &str, bytes: &[u8]) -> Result<usize, Box<dyn std::error::Error>> {
     Ok(match mode {

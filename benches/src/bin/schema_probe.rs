@@ -16,18 +16,7 @@ use mayaio::binary::type_ids::parse_id;
 use mayaio::binary::TypeIds;
 use mayaio::iff::Tag;
 use mayaio::scene::schema::Schema;
-
-fn status_kib(field: &str) -> u64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with(field))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|v| v.parse().ok())
-        })
-        .unwrap_or(0)
-}
+use mayaio_benches::status_kib;
 
 /// The lookups of `lookup`: (node type, attribute name or path).
 fn queries(s: &Schema) -> Vec<(String, String)> {
@@ -50,12 +39,34 @@ fn queries(s: &Schema) -> Vec<(String, String)> {
     out
 }
 
+/// ROUNDS timed rounds of `f` over `items` after one warm round: the best nanoseconds per
+/// item, and a checksum of the answers.
+fn timed<T>(rounds: usize, items: &[T], f: impl Fn(&T) -> Option<u64>) -> (f64, u64) {
+    let mut best = f64::MAX;
+    let mut sum = 0u64;
+    for round in 0..=rounds {
+        let t0 = Instant::now();
+        let mut check = 0u64;
+        for it in items {
+            if let Some(v) = f(it) {
+                check = check.wrapping_mul(31).wrapping_add(v);
+            }
+        }
+        let ns = t0.elapsed().as_nanos() as f64 / items.len().max(1) as f64;
+        if round > 0 {
+            best = best.min(ns);
+        }
+        sum = check;
+    }
+    (best, sum)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mode = args.first().map(String::as_str).unwrap_or("none");
     let rounds: usize = args.get(1).and_then(|r| r.parse().ok()).unwrap_or(20);
     let base = status_kib("VmRSS:");
-    let mut extra = String::new();
+    let mut timing = None;
     match mode {
         "none" => {}
         "schema" => {
@@ -71,26 +82,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "lookup" => {
             let s = Schema::builtin();
             let q = queries(s);
-            let mut best = f64::MAX;
-            let mut sum = 0u64;
-            for round in 0..=rounds {
-                let t0 = Instant::now();
-                let mut check = 0u64;
-                for (t, n) in &q {
-                    if let Some(d) = s.attribute(t, n) {
-                        check = check.wrapping_mul(31).wrapping_add(d.long.len() as u64 + 1);
-                    }
-                }
-                let ns = t0.elapsed().as_nanos() as f64 / q.len() as f64;
-                if round > 0 {
-                    best = best.min(ns);
-                }
-                sum = check;
-            }
-            extra = format!(
-                r#","lookups":{},"ns_per_lookup":{best:.2},"check":{sum}"#,
-                q.len()
-            );
+            let (best, sum) = timed(rounds, &q, |(t, n)| {
+                s.attribute(t, n).map(|d| d.long.len() as u64 + 1)
+            });
+            timing = Some((q.len(), best, sum));
         }
         "ids" => {
             let t = TypeIds::builtin();
@@ -105,29 +100,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .filter_map(parse_id)
                 .collect();
             ids.push(*b"nope");
-            let mut best = f64::MAX;
-            let mut sum = 0u64;
-            for round in 0..=rounds {
-                let t0 = Instant::now();
-                let mut check = 0u64;
-                for id in &ids {
-                    if let Some(n) = t.name(Tag(*id)) {
-                        check = check.wrapping_mul(31).wrapping_add(n.len() as u64);
-                    }
-                }
-                let ns = t0.elapsed().as_nanos() as f64 / ids.len() as f64;
-                if round > 0 {
-                    best = best.min(ns);
-                }
-                sum = check;
-            }
-            extra = format!(
-                r#","lookups":{},"ns_per_lookup":{best:.2},"check":{sum}"#,
-                ids.len()
-            );
+            let (best, sum) = timed(rounds, &ids, |id| t.name(Tag(*id)).map(|n| n.len() as u64));
+            timing = Some((ids.len(), best, sum));
         }
         other => return Err(format!("unknown mode {other:?}").into()),
     }
+    let extra = match timing {
+        Some((n, best, sum)) => {
+            format!(r#","lookups":{n},"ns_per_lookup":{best:.2},"check":{sum}"#)
+        }
+        None => String::new(),
+    };
     println!(
         r#"{{"mode":"{mode}","rss_before_kib":{base},"rss_after_kib":{},"hwm_kib":{}{extra}}}"#,
         status_kib("VmRSS:"),
