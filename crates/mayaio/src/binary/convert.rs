@@ -223,8 +223,8 @@ pub fn to_ma(
 /// Bytes of `.ma` text gathered before they go to the writer of [`to_ma_into`].
 const FLUSH_AT: usize = 256 * 1024;
 
-/// [`to_ma`] written to `writer` as it is made (a file: [`crate::io::output::Output`]), in
-/// pieces of about [`FLUSH_AT`] bytes (a chunk's statements are never cut), so the whole
+/// [`to_ma`] written to `writer` as it is made (a file: [`crate::io::Output`]), in
+/// pieces of about `FLUSH_AT` bytes (a chunk's statements are never cut), so the whole
 /// text is never held.
 pub fn to_ma_into<W: std::io::Write + ?Sized>(
     file: &MbFile<'_>,

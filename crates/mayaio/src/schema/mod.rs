@@ -1,10 +1,10 @@
 //! The node/attribute schema: what Maya's node types are, which attributes each introduces,
 //! and what an untyped number in a `.ma` file means for each attribute (its type, unit,
 //! compound structure, enum labels, default). The data is `data/schema/maya-nodes.json`
-//! (see its README), made into static tables at build time (`build.rs`, [`builtin`]): a
+//! (see its README), made into static tables at build time (`build.rs`, `builtin`): a
 //! process sets nothing up, and a node type's definitions are made on the first lookup that
 //! lands on it. Users extend or correct it with files in the same format, merged in order
-//! over the shipped one (read at run time by the same [`json`] reading).
+//! over the shipped one (read at run time by the same `json` reading).
 //!
 //! Lookups go through the inheritance chain (`joint` -> `transform` -> `dagNode` -> ... ->
 //! `node`) by long or short name, and accept child paths (`"t.tx"`, `"uvst[0].uvsp"`). Node
@@ -419,7 +419,7 @@ fn attr_from_json(src: &SourceText<'_>, owner: &str, a: &AttrJson) -> Result<Att
 }
 
 impl Schema {
-    /// The shipped schema: static tables, nothing parsed (see [`builtin`]).
+    /// The shipped schema: static tables, nothing parsed (see the `builtin` module).
     pub fn builtin() -> &'static Schema {
         static BUILT: OnceLock<Schema> = OnceLock::new();
         BUILT.get_or_init(|| Schema::of(Types::Builtin, Cow::Borrowed(builtin::index())))

@@ -188,7 +188,7 @@ const VISIT_EVERY: u32 = 1024;
 
 /// Scans like [`scan_typed`], telling `visit` how far it got: `visit(scan, next)` is called
 /// before the statement `next` is read whenever the statement before it found values (and
-/// every [`VISIT_EVERY`] statements otherwise), and once at the end (`next` None). The
+/// every `VISIT_EVERY` statements otherwise), and once at the end (`next` None). The
 /// values found so far are final then, and so are the bytes before `next`: what `repath`
 /// writes while it scans. `visit` returning false stops the scan.
 pub fn scan_each(
