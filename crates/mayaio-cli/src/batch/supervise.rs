@@ -314,6 +314,26 @@ impl Pool<'_> {
         }
     }
 
+    /// A worker that could not take its requests. One that died at work is left to its
+    /// exit, which reports the file and requeues the rest (`Ok(true)`: stop feeding it);
+    /// one that died before it started is killed and counted (`Ok(false)`: respawn and
+    /// try again), and a batch whose workers keep dying before any answer gives up.
+    fn lost(&mut self, slot: usize) -> Result<bool, String> {
+        if !self.slots[slot].tasks.is_empty() {
+            self.slots[slot].stdin = None;
+            return Ok(true);
+        }
+        self.kill(slot);
+        self.early_deaths += 1;
+        if self.early_deaths > 3 && !self.answered {
+            return Err(format!(
+                "workers die before answering:\n{}",
+                self.tail(slot)
+            ));
+        }
+        Ok(false)
+    }
+
     fn tail(&self, slot: usize) -> String {
         self.slots[slot]
             .tail
@@ -433,18 +453,8 @@ pub fn run(
                     break;
                 }
                 retry.push_front(index);
-                if !pool.slots[slot].tasks.is_empty() {
-                    // It died at work: its exit reports the file and requeues the rest.
-                    pool.slots[slot].stdin = None;
+                if pool.lost(slot)? {
                     break;
-                }
-                pool.kill(slot);
-                pool.early_deaths += 1;
-                if pool.early_deaths > 3 && !pool.answered {
-                    return Err(format!(
-                        "workers die before answering:\n{}",
-                        pool.tail(slot)
-                    ));
                 }
             }
         }};
@@ -469,18 +479,8 @@ pub fn run(
                 for &index in back.iter().rev() {
                     retry.push_front(index);
                 }
-                if !pool.slots[slot].tasks.is_empty() {
-                    // It died at work: its exit reports the file and requeues the rest.
-                    pool.slots[slot].stdin = None;
+                if pool.lost(slot)? {
                     break;
-                }
-                pool.kill(slot);
-                pool.early_deaths += 1;
-                if pool.early_deaths > 3 && !pool.answered {
-                    return Err(format!(
-                        "workers die before answering:\n{}",
-                        pool.tail(slot)
-                    ));
                 }
             }
         }};

@@ -25,16 +25,8 @@ pub mod shard;
 /// The version of the record format (`schema_version` in every record).
 pub const SCHEMA_VERSION: u32 = 1;
 
-/// Lower-case hexadecimal.
-pub(crate) fn hex(bytes: &[u8]) -> String {
-    const DIGITS: &[u8; 16] = b"0123456789abcdef";
-    let mut s = String::with_capacity(bytes.len() * 2);
-    for b in bytes {
-        s.push(DIGITS[usize::from(b >> 4)] as char);
-        s.push(DIGITS[usize::from(b & 15)] as char);
-    }
-    s
-}
+/// Lower-case hexadecimal (the io layer's, which hashes what it writes).
+pub(crate) use crate::io::hex;
 
 /// The SHA-256 of a file's bytes, as hex, read in 1 MiB blocks (constant memory).
 pub fn sha256_file(path: &std::path::Path) -> crate::Result<String> {

@@ -49,6 +49,17 @@ pub use search_path::SearchPath;
 pub use stamp::{ensure_in_place, ensure_not_input, file_path, same_file, same_path};
 pub use temp::{cleanup_on_signals, set_warning_handler, stale_temp_files};
 
+/// Lower-case hexadecimal (hashes in reports: sha256 of inputs and outputs).
+pub(crate) fn hex(bytes: &[u8]) -> String {
+    const DIGITS: &[u8; 16] = b"0123456789abcdef";
+    let mut s = String::with_capacity(bytes.len() * 2);
+    for b in bytes {
+        s.push(DIGITS[usize::from(b >> 4)] as char);
+        s.push(DIGITS[usize::from(b & 15)] as char);
+    }
+    s
+}
+
 /// Reads a whole source with default (safe) options: paths, `-`, `fd:N`, `mmap:`, `.Z`/`.gz`.
 pub fn read(name: &str) -> crate::Result<Data> {
     Opener::new().read(name)

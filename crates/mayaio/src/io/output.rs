@@ -604,8 +604,8 @@ impl Output {
         }
         if let Some((before, after)) = hashers {
             use sha2::Digest;
-            done.source_sha256 = Some(crate::batch::hex(&before.finalize()));
-            done.output_sha256 = Some(crate::batch::hex(&after.finalize()));
+            done.source_sha256 = Some(crate::io::hex(&before.finalize()));
+            done.output_sha256 = Some(crate::io::hex(&after.finalize()));
         }
         out.commit()?;
         done.committed = true;
@@ -866,7 +866,7 @@ mod tests {
         expected.extend_from_slice(&source[c.end..]);
         let written = std::fs::read(&p).unwrap();
         assert!(written == expected, "the spliced bytes differ");
-        let hex = |b: &[u8]| crate::batch::hex(&sha2::Sha256::digest(b));
+        let hex = |b: &[u8]| crate::io::hex(&sha2::Sha256::digest(b));
         assert_eq!(done.replacements, 3);
         assert!(done.committed);
         assert_eq!(done.source_sha256, Some(hex(&source)));

@@ -74,7 +74,7 @@ pub struct RepathReport {
 
 /// Lower-case hex SHA-256 of bytes.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    crate::batch::hex(&sha2::Sha256::digest(bytes))
+    crate::io::hex(&sha2::Sha256::digest(bytes))
 }
 
 /// Rewrites the registry's path values of a `.ma` document in place.
@@ -448,7 +448,7 @@ impl Repathed {
             self.write_to(&mut buffered)?;
             buffered.flush()?;
         }
-        Ok(crate::batch::hex(&hashing.hasher.finalize()))
+        Ok(crate::io::hex(&hashing.hasher.finalize()))
     }
 
     /// Fails when the input was a memory map and its file shrank while it was read (the
