@@ -97,15 +97,12 @@ pub fn cat(ctx: &Ctx, args: CatArgs) -> CmdResult {
         // statements' syntax on the way.
         let mut reader = StatementReader::open_with(&ctx.opener, &args.file)?;
         let io = |e| mayaio::Error::io(&args.output, e);
-        // Standard output is line-buffered: without a block buffer of our own, every line
-        // of a statement would be one write(2) (155,000 for 20 MB).
-        let mut buf = std::io::BufWriter::with_capacity(1 << 16, &mut out);
+        // The output buffers in blocks (io::Output), so a line is not a write(2).
         while let Some(s) = reader.next_statement()? {
-            buf.write_all(s.leading).map_err(io)?;
-            buf.write_all(s.text).map_err(io)?;
+            out.write_all(s.leading).map_err(io)?;
+            out.write_all(s.text).map_err(io)?;
         }
-        buf.write_all(reader.trailing()).map_err(io)?;
-        buf.flush().map_err(io)?;
+        out.write_all(reader.trailing()).map_err(io)?;
     }
     out.commit()?;
     Ok(())

@@ -56,6 +56,14 @@ use super::process::{self, ChildWriter};
 use super::stamp::{self, Stamp};
 use super::temp::{self, TempFile};
 
+/// A stream sink (standard output, a descriptor, a device or FIFO) with a block buffer of
+/// its own: standard output is line-buffered, and a raw file is not buffered at all, so
+/// without it a statement of many lines is as many write(2) calls (155,000 for 20 MB of
+/// `.ma`). [`Output::commit`] flushes it.
+fn stream(w: impl Write + Send + 'static) -> Sink {
+    Sink::Stream(Box::new(BufWriter::with_capacity(1 << 16, w)))
+}
+
 enum Sink {
     /// A temporary file beside `target`, renamed over it on commit.
     Atomic(Box<Atomic>),
@@ -188,12 +196,12 @@ impl Output {
                     // A device, FIFO or socket (`/dev/null`, a named pipe): renaming a
                     // temp file over it would replace the device with a plain file, so
                     // the bytes go to it directly, as a stream.
-                    Ok(m) if !m.is_file() => Sink::Stream(Box::new(
+                    Ok(m) if !m.is_file() => stream(
                         std::fs::OpenOptions::new()
                             .write(true)
                             .open(&target)
                             .map_err(io_err)?,
-                    )),
+                    ),
                     existing => {
                         let before = match &existing {
                             Ok(meta) => {
@@ -221,14 +229,14 @@ impl Output {
                     }
                 }
             }
-            LogicalName::Dash | LogicalName::Stdout => Sink::Stream(Box::new(io::stdout())),
+            LogicalName::Dash | LogicalName::Stdout => stream(io::stdout()),
             LogicalName::Stderr => Sink::Stream(Box::new(io::stderr())),
-            LogicalName::Fd(n) => Sink::Stream(Box::new(
+            LogicalName::Fd(n) => stream(
                 std::fs::OpenOptions::new()
                     .write(true)
                     .open(format!("/dev/fd/{n}"))
                     .map_err(io_err)?,
-            )),
+            ),
             LogicalName::Stdin => {
                 return Err(crate::Error::Invalid(format!("{name}: cannot be written")))
             }
