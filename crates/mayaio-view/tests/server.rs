@@ -113,7 +113,9 @@ fn token_is_required_except_for_the_page() {
     assert_eq!(request(s, "/assets/app.js", &[]).status, 200);
     assert_eq!(request(s, "/api/items", &[]).status, 403);
     assert_eq!(request(s, "/api/items?token=wrong", &[]).status, 403);
-    let almost = format!("{}0", &s.token[..s.token.len() - 1]);
+    // One character off (never the token itself: a token ending in '0' once made this 200).
+    let last = if s.token.ends_with('0') { '1' } else { '0' };
+    let almost = format!("{}{last}", &s.token[..s.token.len() - 1]);
     assert_eq!(
         request(s, &format!("/api/items?token={almost}"), &[]).status,
         403
