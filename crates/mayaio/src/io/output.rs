@@ -28,9 +28,22 @@
 //!   through `std`, so its flush is skipped: the rename (`MoveFileExW`) is as durable as
 //!   NTFS's metadata journal makes it.
 //!
-//! Replacing a large file also frees the old one's blocks inside the rename (on a
-//! filesystem mounted with online `discard`, ~40 ms for 52 MB on the project's VM): the
-//! price of replacing it, not of the write.
+//! An output made of one source's bytes with a few ranges replaced (`repath -o` of a
+//! large `.ma`) can be written while the replacements are still being found:
+//! [`Output::write_spliced`] hands the pieces to a writer thread, which hashes them when
+//! asked and, on Linux, flushes each 8 MB to disk as it goes (`File::sync_data`), so that
+//! the commit's `sync_all` has little left (stop 25: 3-20 ms instead of ~90 ms for 52 MB).
+//! `sync_file_range(SYNC_FILE_RANGE_WRITE)` kicks instead were measured (same write, a
+//! Python model): they start the writeback without waiting, but the final flush still
+//! waited 75-78 ms, against 7-11 ms after step-wise `fdatasync`; so `std` it is.
+//!
+//! Replacing a large file also frees the old one's blocks when its last name goes, which
+//! is inside the rename (on a filesystem mounted with online `discard`, 25-55 ms for 52 MB
+//! on the project's VM): the price of replacing it, not of the write. It cannot leave the
+//! command's time: a second hard link taken first makes the rename cheap (0.02 ms) but
+//! its unlink then costs the same (28 ms), a descriptor kept open moves it to the close
+//! (30 ms) or to the process's exit, and dropping the old file's cached pages first
+//! (`posix_fadvise(DONTNEED)`, 3 ms) saves only ~6 ms of it (measured at stop 25).
 
 use std::io::{self, BufWriter, Cursor, Seek, SeekFrom, Write};
 use std::ops::Range;
@@ -42,6 +55,14 @@ use super::logical::LogicalName;
 use super::process::{self, ChildWriter};
 use super::stamp::{self, Stamp};
 use super::temp::{self, TempFile};
+
+/// A stream sink (standard output, a descriptor, a device or FIFO) with a block buffer of
+/// its own: standard output is line-buffered, and a raw file is not buffered at all, so
+/// without it a statement of many lines is as many write(2) calls (155,000 for 20 MB of
+/// `.ma`). [`Output::commit`] flushes it.
+fn stream(w: impl Write + Send + 'static) -> Sink {
+    Sink::Stream(Box::new(BufWriter::with_capacity(1 << 16, w)))
+}
 
 enum Sink {
     /// A temporary file beside `target`, renamed over it on commit.
@@ -175,12 +196,12 @@ impl Output {
                     // A device, FIFO or socket (`/dev/null`, a named pipe): renaming a
                     // temp file over it would replace the device with a plain file, so
                     // the bytes go to it directly, as a stream.
-                    Ok(m) if !m.is_file() => Sink::Stream(Box::new(
+                    Ok(m) if !m.is_file() => stream(
                         std::fs::OpenOptions::new()
                             .write(true)
                             .open(&target)
                             .map_err(io_err)?,
-                    )),
+                    ),
                     existing => {
                         let before = match &existing {
                             Ok(meta) => {
@@ -208,14 +229,14 @@ impl Output {
                     }
                 }
             }
-            LogicalName::Dash | LogicalName::Stdout => Sink::Stream(Box::new(io::stdout())),
+            LogicalName::Dash | LogicalName::Stdout => stream(io::stdout()),
             LogicalName::Stderr => Sink::Stream(Box::new(io::stderr())),
-            LogicalName::Fd(n) => Sink::Stream(Box::new(
+            LogicalName::Fd(n) => stream(
                 std::fs::OpenOptions::new()
                     .write(true)
                     .open(format!("/dev/fd/{n}"))
                     .map_err(io_err)?,
-            )),
+            ),
             LogicalName::Stdin => {
                 return Err(crate::Error::Invalid(format!("{name}: cannot be written")))
             }
@@ -591,8 +612,8 @@ impl Output {
         }
         if let Some((before, after)) = hashers {
             use sha2::Digest;
-            done.source_sha256 = Some(crate::batch::hex(&before.finalize()));
-            done.output_sha256 = Some(crate::batch::hex(&after.finalize()));
+            done.source_sha256 = Some(crate::io::hex(&before.finalize()));
+            done.output_sha256 = Some(crate::io::hex(&after.finalize()));
         }
         out.commit()?;
         done.committed = true;
@@ -853,7 +874,7 @@ mod tests {
         expected.extend_from_slice(&source[c.end..]);
         let written = std::fs::read(&p).unwrap();
         assert!(written == expected, "the spliced bytes differ");
-        let hex = |b: &[u8]| crate::batch::hex(&sha2::Sha256::digest(b));
+        let hex = |b: &[u8]| crate::io::hex(&sha2::Sha256::digest(b));
         assert_eq!(done.replacements, 3);
         assert!(done.committed);
         assert_eq!(done.source_sha256, Some(hex(&source)));

@@ -193,6 +193,7 @@ impl Collect {
 
 impl Emit for Collect {
     type Sink<'a> = ByteSink<'a, 'a>;
+    type Value = Value;
 
     fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
         (
@@ -206,8 +207,9 @@ impl Emit for Collect {
         self.offset = offset;
     }
 
-    fn member(&mut self, s: &Stmt, kind: Member) {
+    fn member(&mut self, kind: Member, s: impl FnOnce() -> Stmt) {
         self.flush();
+        let s = s();
         let mut text = Vec::new();
         s.write_into(&mut text, &self.style);
         self.items.push(Item::Text(self.offset, kind, text));
@@ -231,6 +233,10 @@ impl Emit for Collect {
             last_plug: (head.count > 1).then_some(head.last_plug).flatten(),
         });
         true
+    }
+
+    fn built(v: &Value) -> Option<&Value> {
+        Some(v)
     }
 }
 
