@@ -9,8 +9,17 @@ mod common;
 
 use mayaio::scene::{Layer, Node, Scene, ValueUnits};
 
-/// How many attributes of a file `Node::read` is compared on.
-const READS_PER_FILE: usize = 16;
+/// How many attributes of a file `Node::read` is compared on (at most 4 a node).
+const READS_PER_FILE: usize = 400;
+
+/// What a value's error says, without where: the chunk answer's is located at the `.mb`
+/// chunk, the form's in the `.ma` text made from it.
+fn why(e: mayaio::Error) -> String {
+    match e {
+        mayaio::Error::Format(f) => format!("expected {}, found {}", f.expected, f.found),
+        e => e.to_string(),
+    }
+}
 
 fn form_made(scene: &Scene) -> bool {
     match scene.layer() {
@@ -45,11 +54,11 @@ fn answers(
     let mut out = Vec::new();
     if from_chunks {
         for (_, v) in reader.values(n) {
-            out.push(format!("value {:?}", v.map_err(|e| e.to_string())));
+            out.push(format!("value {:?}", v.map_err(why)));
         }
     } else {
         for (_, v) in n.decoded() {
-            out.push(format!("value {:?}", v.map_err(|e| e.to_string())));
+            out.push(format!("value {:?}", v.map_err(why)));
         }
     }
     for a in attrs {
@@ -59,10 +68,7 @@ fn answers(
             } else {
                 n.read_statements(a, units)
             };
-            out.push(format!(
-                "read {a} {units:?} {:?}",
-                r.map_err(|e| e.to_string())
-            ));
+            out.push(format!("read {a} {units:?} {:?}", r.map_err(why)));
         }
     }
     out
@@ -90,7 +96,7 @@ fn mb_values_from_chunks_equal_those_of_the_ma_form() {
         let mut attrs = Vec::new();
         let mut first_to_make: Option<String> = None;
         let reader = scene.value_reader();
-        // Each read parses the chunks again: a sample of the attributes is read.
+        // A sample of the attributes is read (each read decodes its node's chunks).
         let mut reads = 0usize;
         for n in scene.nodes() {
             let before = form_made(&scene);
@@ -101,7 +107,7 @@ fn mb_values_from_chunks_equal_those_of_the_ma_form() {
                 .collect();
             values += plugs.len();
             let mut names = attribute_names(&plugs);
-            names.truncate(READS_PER_FILE.saturating_sub(reads).min(2));
+            names.truncate(READS_PER_FILE.saturating_sub(reads).min(4));
             reads += names.len();
             chunk_answers.push(answers(&n, &reader, true, &names));
             attrs.push(names);

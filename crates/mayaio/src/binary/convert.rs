@@ -503,26 +503,22 @@ pub(crate) fn plan(
     (count.members, ends, report)
 }
 
-/// One node's attribute chunks sent to `w` with [`to_ma`]'s own decisions (what the
-/// scene's values of a `.mb` are read from, with no `.ma` text: `scene/mb/values.rs`).
-pub(crate) fn emit_node<W: Emit>(
+/// One node's attribute chunks (`chunks`, in file order) sent to `w` with [`to_ma`]'s own
+/// decisions (what the scene's values of a `.mb` are read from, with no `.ma` text:
+/// `scene/mb/values.rs`); `type_name`, `units` and `ticks` as the file gives them.
+pub(crate) fn emit_node<'a, W: Emit>(
     w: &mut W,
-    file: &MbFile<'_>,
     node: &super::MbNode<'_>,
-    schema: &Schema,
-    types: &TypeIds,
+    chunks: impl Iterator<Item = AttrChunk<'a>>,
+    type_name: Option<&str>,
+    units: &crate::units::Units,
+    ticks: Option<u64>,
 ) -> ConvertReport {
     let mut report = ConvertReport::default();
-    let units = file.units();
-    let ctx = value_context(
-        schema,
-        file.type_name(node, types),
-        &units,
-        file.ticks_per_second(),
-    );
+    let ctx = value_context(Schema::builtin(), type_name, units, ticks);
     let mut defs = Definitions::default();
     let mut scratch = Scratch::default();
-    for c in file.chunks(node) {
+    for c in chunks {
         w.chunk(c.offset);
         node_value(w, &mut report, &mut defs, &mut scratch, node, &c, &ctx);
     }

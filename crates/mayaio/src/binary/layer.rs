@@ -20,7 +20,9 @@ use std::sync::OnceLock;
 use crate::ascii::value::SetAttr;
 use crate::ascii::{Document, ReadOptions};
 use crate::error::{Error, Result};
+use crate::iff::Width;
 use crate::io::Data;
+use rustc_hash::FxHashMap;
 
 use super::edit::Edits;
 use super::file::{MbFile, NodeKind};
@@ -40,9 +42,131 @@ pub struct MbLayer {
     diverged: AtomicBool,
     /// Set while a mirrored edit runs its `.ma` half.
     mirroring: bool,
-    /// The HEAD chunk's Maya version, as the `.ma` form's header gives it (read on first
-    /// need, again after an edit of the bytes).
-    version: OnceLock<Option<String>>,
+    /// The node and chunk layout of the bytes (parsed on first need, again after an edit
+    /// of the bytes; `None`: they do not parse).
+    layout: OnceLock<Option<Layout>>,
+}
+
+/// The node and chunk layout of a `.mb`'s bytes, owned, so that value queries read a
+/// node's chunks without parsing the file again ([`MbLayer::layout`]).
+#[derive(Debug)]
+pub(crate) struct Layout {
+    width: Width,
+    pub units: crate::units::Units,
+    /// Ticks a second of 64-bit time values ([`MbFile::ticks_per_second`]).
+    pub ticks: Option<u64>,
+    /// The Maya version, as the `.ma` form's header reads it.
+    pub version: Option<String>,
+    pub nodes: Vec<LayoutNode>,
+    chunk_offsets: Vec<u64>,
+    /// Node indices by leaf name (root namespace stripped), in file order.
+    by_leaf: FxHashMap<Box<[u8]>, Vec<u32>>,
+}
+
+/// One node group of a [`Layout`] (an [`MbNode`] with its names owned).
+#[derive(Debug)]
+pub(crate) struct LayoutNode {
+    kind: NodeKind,
+    offset: u64,
+    end: u64,
+    type_id: crate::iff::Tag,
+    flags: u8,
+    name: Box<[u8]>,
+    parent: Option<Box<[u8]>>,
+    pub uuid: Option<String>,
+    head_chunk: u64,
+    chunks: std::ops::Range<u32>,
+    /// The node type name ([`MbFile::type_name`] with the builtin ids).
+    pub type_name: Option<&'static str>,
+}
+
+impl Layout {
+    fn of(file: &MbFile<'_>, label: &str) -> Layout {
+        let types = super::TypeIds::builtin();
+        let mut by_leaf: FxHashMap<Box<[u8]>, Vec<u32>> = FxHashMap::default();
+        let nodes = file
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                by_leaf
+                    .entry(crate::names::strip_root_namespace(n.name).into())
+                    .or_default()
+                    .push(i as u32);
+                LayoutNode {
+                    kind: n.kind,
+                    offset: n.offset,
+                    end: n.end,
+                    type_id: n.type_id,
+                    flags: n.flags,
+                    name: n.name.into(),
+                    parent: n.parent.map(Into::into),
+                    uuid: n.uuid.clone(),
+                    head_chunk: n.head_chunk,
+                    chunks: n.chunks.clone(),
+                    type_name: file.type_name(n, types),
+                }
+            })
+            .collect();
+        let head = super::convert::head_text(file, label);
+        Layout {
+            width: file.width(),
+            units: file.units(),
+            ticks: file.ticks_per_second(),
+            version: crate::ascii::Header::parse(&head).version,
+            nodes,
+            chunk_offsets: file.chunk_offsets.clone(),
+            by_leaf,
+        }
+    }
+
+    /// The indices of the nodes whose leaf name (root namespace stripped) is `leaf`.
+    pub fn named(&self, leaf: &[u8]) -> &[u32] {
+        self.by_leaf.get(leaf).map_or(&[], Vec::as_slice)
+    }
+
+    /// Node `i` as the file parser gives it.
+    pub fn node(&self, i: u32) -> Option<super::MbNode<'_>> {
+        let n = self.nodes.get(i as usize)?;
+        Some(super::MbNode {
+            kind: n.kind,
+            offset: n.offset,
+            end: n.end,
+            type_id: n.type_id,
+            flags: n.flags,
+            name: &n.name,
+            parent: n.parent.as_deref(),
+            uuid: n.uuid.clone(),
+            head_chunk: n.head_chunk,
+            chunks: n.chunks.clone(),
+        })
+    }
+
+    /// The attribute chunks of `node` in `bytes` (the bytes the layout was made of), as
+    /// [`MbFile::chunks`] gives them.
+    pub fn chunks<'a>(
+        &'a self,
+        bytes: &'a [u8],
+        node: &super::MbNode<'_>,
+    ) -> impl Iterator<Item = super::AttrChunk<'a>> + 'a {
+        let width = self.width;
+        self.chunk_offsets
+            .get(node.chunks.start as usize..node.chunks.end as usize)
+            .unwrap_or_default()
+            .iter()
+            .filter_map(move |&off| {
+                let raw = crate::iff::header::RawHeader::read(bytes, off as usize, width)?;
+                let start = off as usize + width.header_len();
+                let end = start.checked_add(usize::try_from(raw.raw_size).ok()?)?;
+                let data = bytes.get(start..end)?;
+                Some(super::file::split_attr_data(
+                    raw.tag,
+                    off,
+                    start as u64,
+                    data,
+                ))
+            })
+    }
 }
 
 impl std::fmt::Debug for MbLayer {
@@ -74,7 +198,7 @@ impl MbLayer {
             edited: None,
             diverged: AtomicBool::new(false),
             mirroring: false,
-            version: OnceLock::new(),
+            layout: OnceLock::new(),
         }
     }
 
@@ -130,12 +254,19 @@ impl MbLayer {
 
     /// The Maya version the HEAD chunk gives (`VERS`), as the header of the `.ma` form
     /// reads (its `//Maya ASCII 2018 scene`), with no form made.
-    pub fn version(&self) -> &Option<String> {
-        self.version.get_or_init(|| {
-            let file = MbFile::parse(self.bytes()).ok()?;
-            let head = super::convert::head_text(&file, &ma_label(self.name.as_deref()));
-            crate::ascii::Header::parse(&head).version
-        })
+    pub fn version(&self) -> Option<&str> {
+        self.layout()?.version.as_deref()
+    }
+
+    /// The node and chunk layout of the bytes, parsed once (again after an edit of the
+    /// bytes); `None` when they do not parse.
+    pub(crate) fn layout(&self) -> Option<&Layout> {
+        self.layout
+            .get_or_init(|| {
+                let file = MbFile::parse(self.bytes()).ok()?;
+                Some(Layout::of(&file, &ma_label(self.name.as_deref())))
+            })
+            .as_ref()
     }
 
     /// The `.mb` bytes: as read, or as the mirrored edits left them.
@@ -177,7 +308,7 @@ impl MbLayer {
         self.mirroring = false;
         if let Some(b) = bytes {
             self.edited = Some(b);
-            self.version = OnceLock::new();
+            self.layout = OnceLock::new();
         }
     }
 

@@ -472,7 +472,7 @@ impl Scene {
     pub fn version(&self) -> Option<&str> {
         if let Layer::Binary(m) = &self.layer {
             // From the HEAD chunk, as the `.ma` form's header gives it (no form made).
-            return m.version().as_deref();
+            return m.version();
         }
         self.document().header().version.as_deref()
     }

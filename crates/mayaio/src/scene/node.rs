@@ -399,6 +399,10 @@ impl<'s> Node<'s> {
         if u == NONE {
             return self.source().and_then(|s| s.uuid());
         }
+        // A `.mb` node's from its block (no `.ma` form made).
+        if let Some(u) = super::mb::values::MbValues::of(self.scene).and_then(|m| m.uuid(self)) {
+            return u;
+        }
         let s = self.scene.document().get(u)?;
         let p = s.parse().ok()?;
         p.args

@@ -7,9 +7,11 @@
 //! `-k`), and the `.ma` reader's one setAttr decoder reads it. That decoder gives the
 //! attribute, the type and where the type comes from, as it does for the value's
 //! statement in the `.ma` form. So an answer from here is the `.ma` form's answer.
-//! Three kinds of statement are still decoded from their few lines of text, as the
-//! form's are: the statements of a mesh chunk, `addAttr` definitions and size-only
-//! `setAttr -s`. `tests/mb_values.rs` checks every value against the `.ma` form on
+//! Four kinds of statement are still decoded from their few lines of text, as the
+//! form's are: the statements of a mesh chunk, `addAttr` definitions, size-only
+//! `setAttr -s`, and numbers the chunk's layout does not type ([`Value::Untyped`]:
+//! compounds, element ranges and sparse multis, which the `.ma` decoder types from the
+//! attribute's definition). `tests/mb_values.rs` checks every value against the `.ma` form on
 //! every corpus `.mb`.
 //!
 //! A node is matched to its blocks (`createNode`, `select -ne`) by name and parent. The
@@ -18,8 +20,6 @@
 //! - the node comes from a reference;
 //! - a block of the node's name does not resolve to one node.
 
-use rustc_hash::FxHashMap;
-
 use crate::ascii::format::{Stmt, Style, Token};
 use crate::ascii::value::{
     decode_set_attr_bytes, link_children, parse_add_attr_bytes, set_attr_into, ByteSink,
@@ -27,14 +27,13 @@ use crate::ascii::value::{
 };
 use crate::ascii::Document;
 use crate::binary::convert::{emit_node, Emit, Member};
-use crate::binary::file::{MbFile, MbNode, NodeKind};
-use crate::binary::type_ids::TypeIds;
-use crate::names;
+use crate::binary::file::{MbNode, NodeKind};
+use crate::binary::layer::{Layout, LayoutNode};
 use crate::scene::layer::Layer;
 use crate::scene::model::{NodeId, Origin, ResolveError};
 use crate::scene::node::Node;
 use crate::scene::Scene;
-use crate::schema::{AttrDef, Schema};
+use crate::schema::AttrDef;
 use crate::value::{Index, SetAttr, Value};
 use crate::Result;
 
@@ -55,12 +54,12 @@ pub(crate) struct ChunkValue {
     pub value: Result<SetAttr>,
 }
 
-/// The `.mb` chunks of a scene, parsed once for any number of node queries.
+/// The `.mb` chunks of a scene, read through the layer's [`Layout`] (parsed once for
+/// every query): a node's values cost its own chunks.
 pub(crate) struct MbValues<'s> {
     scene: &'s Scene,
-    file: MbFile<'s>,
-    /// Blocks by leaf name (root namespace stripped), in file order.
-    by_leaf: FxHashMap<&'s [u8], Vec<u32>>,
+    layout: &'s Layout,
+    bytes: &'s [u8],
 }
 
 impl<'s> MbValues<'s> {
@@ -73,46 +72,50 @@ impl<'s> MbValues<'s> {
         if scene.layer.is_modified() {
             return None;
         }
-        let file = MbFile::parse(m.bytes()).ok()?;
-        let mut by_leaf: FxHashMap<&'s [u8], Vec<u32>> = FxHashMap::default();
-        for (i, b) in file.nodes.iter().enumerate() {
-            by_leaf
-                .entry(names::strip_root_namespace(b.name))
-                .or_default()
-                .push(i as u32);
-        }
         Some(MbValues {
             scene,
-            file,
-            by_leaf,
+            layout: m.layout()?,
+            bytes: m.bytes(),
         })
     }
 
     /// The blocks that make `node`; `None` when one of its name does not resolve.
-    fn blocks(&self, node: &Node<'_>) -> Option<Vec<&MbNode<'s>>> {
+    fn blocks(&self, node: &Node<'_>) -> Option<Vec<(&'s LayoutNode, MbNode<'s>)>> {
         if !std::ptr::eq(node.scene(), self.scene) || node.origin() == Origin::Referenced {
             return None;
         }
         let mut out = Vec::new();
-        let none = Vec::new();
         // A node no block makes (a default node a connection names) sets nothing here.
-        for &i in self.by_leaf.get(node.name_bytes()).unwrap_or(&none) {
-            let b = self.file.nodes.get(i as usize)?;
-            if block_node(self.scene, b)? == node.id() {
-                out.push(b);
+        for &i in self.layout.named(node.name_bytes()) {
+            let b = self.layout.node(i)?;
+            if block_node(self.scene, &b)? == node.id() {
+                out.push((self.layout.nodes.get(i as usize)?, b));
             }
         }
         Some(out)
     }
 
+    /// The UUID the block that creates `node` gives (`None`: none, or the statements
+    /// answer).
+    pub(crate) fn uuid(&self, node: &Node<'_>) -> Option<Option<String>> {
+        let blocks = self.blocks(node)?;
+        Some(
+            blocks
+                .into_iter()
+                .find(|(_, b)| b.kind == NodeKind::Created)
+                .and_then(|(_, b)| b.uuid),
+        )
+    }
+
     /// `node`'s values and dynamic attributes from its chunks.
     pub(crate) fn node(&self, node: &Node<'_>) -> Option<ChunkValues> {
         let blocks = self.blocks(node)?;
-        let types = TypeIds::builtin();
         let mut items = Collect::default();
-        for b in &blocks {
+        let l = self.layout;
+        for (n, b) in &blocks {
             // What the conversion reports is the load's problems already.
-            let _ = emit_node(&mut items, &self.file, b, Schema::builtin(), types);
+            let chunks = l.chunks(self.bytes, b);
+            let _ = emit_node(&mut items, b, chunks, n.type_name, &l.units, l.ticks);
             items.flush();
         }
         let mut dynamic: Vec<AttrDef> = items
@@ -216,6 +219,11 @@ impl Emit for Collect {
     }
 
     fn value(&mut self, plug: &PlugPath, v: &Value, opts: &WriteOptions) -> bool {
+        if let Value::Untyped(_) = v {
+            // Numbers the chunk's layout does not type (compounds, element ranges, sparse
+            // multis): typed by the `.ma` decoder from their text, as the form's are.
+            return false;
+        }
         self.flush();
         let mut text = String::from(".");
         let _ = plug.write_attribute_path(&mut text);
@@ -304,7 +312,8 @@ fn decode(items: Vec<Item>, ctx: &DecodeContext<'_>) -> Vec<ChunkValue> {
                 out.push(ChunkValue {
                     offset,
                     plug,
-                    value: with_value(&head, value, last_plug, ctx),
+                    value: with_value(&head, value, last_plug, ctx)
+                        .map_err(|e| at_chunk(e, offset)),
                 });
             }
         }
@@ -350,7 +359,7 @@ fn decode_texts(
                 out.push(ChunkValue {
                     offset,
                     plug: String::new(),
-                    value: Err(e),
+                    value: Err(at_chunk(e, offset)),
                 });
                 continue;
             }
@@ -371,8 +380,17 @@ fn decode_texts(
             out.push(ChunkValue {
                 offset,
                 plug,
-                value,
+                value: value.map_err(|e| at_chunk(e, offset)),
             });
         }
+    }
+}
+
+/// An error of a value's statement text located at the `.mb` chunk it was made from (the
+/// text is the decoder's, not the user's).
+fn at_chunk(e: crate::Error, offset: u64) -> crate::Error {
+    match e {
+        crate::Error::Format(f) => crate::Error::format(offset, f.expected, f.found),
+        e => e,
     }
 }
