@@ -578,17 +578,20 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// must not change a byte). A deliberate change of the output re-takes them:
 /// `MAYAIO_BLESS=1 cargo test -p mayaio --test mb_corpus mb_to_ma_bytes`.
 ///
-/// Re-taken (reviewed, `MAYAIO_DUMP_DIR` outputs diffed statement by statement against
-/// the bytes of the previous hashes) once: when the schema learnt the `orientConstraint`
-/// type (its `lastTargetRotation`/`offset` doubleAngle double3s, parent `constraint`), in
-/// the 3 files with orientConstraints, and in no statement of another node type:
-/// - rig_example_02.mb: 10 of 36744 statements: `.lr` (4) and `.o` (2) in degrees (were
-///   the radians of the chunk; the `.ma` twin prints the same degrees), `.erp` (4) `yes`
-///   (was `1`; the twin prints `yes`: a bool of the type, now known);
-/// - samurai_jet_graph.mb: 195 of 13595: `.lr` (71), `.o` (48) in degrees, `.erp` (75)
-///   `yes`, and one `setAttr -k off ".t"` (the chunk's keyable flag, now written against
-///   the type's keyable `.t`, as the twin of rig_example_02 writes `-k off ".tx"`);
-/// - MetaRig_anim_jump.mb: 19 of 11312: `.lr` (9), `.o` (1) in degrees, `.erp` (9) `yes`.
+/// Re-taken (reviewed: the `MAYAIO_DUMP_DIR` outputs diffed statement by statement
+/// against main's, whose bytes give the previous hashes) once: when the schema learnt the
+/// `orientConstraint` type (parent `constraint`; `lastTargetRotation`, `offset`,
+/// `restRotate`: double3 angles), in the 3 files with orientConstraints, and in no
+/// statement of another node type:
+/// - rig_example_02.mb: 14 of 36744 statements: `.lr` (4), `.o` (2), `.rsrr` (4) in
+///   degrees (were the chunk's radians; the `.ma` twin prints the same degrees), `.erp`
+///   (4) `yes` (was `1`: a bool of the type, now known; the twin prints `yes`);
+/// - samurai_jet_graph.mb: 264 of 13595: `.lr` (71), `.o` (48), `.rsrr` (69) in degrees,
+///   `.erp` (75) `yes`, and one `setAttr -k off ".t"` (the chunk's keyable flag, now
+///   written against the type's keyable `.t`, as rig_example_02's twin writes
+///   `setAttr -k off ".tx"` on its orientConstraints);
+/// - MetaRig_anim_jump.mb: 23 of 11312: `.lr` (9), `.o` (1), `.rsrr` (4) in degrees,
+///   `.erp` (9) `yes`.
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};

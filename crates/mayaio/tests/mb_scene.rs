@@ -39,11 +39,92 @@ fn documented_exception(node: &str, plug: &str) -> bool {
     ) || node == "uiConfigurationScriptNode"
 }
 
+const HYPERGRAPH: &str = "the Hypergraph's view and layout (its panel state, and which node each \
+     of its entries shows) were changed between the saves";
+const OMTK_RESAVED: &str = "rig_example_01.ma is a re-save months later (//Last modified: Aug 28 \
+     2014, the .mb May 10 2014) by a newer omtk, which writes its `_class` as the full class path \
+     and renamed the RigRoot's `aChildrens` attribute to `children`";
+const EVALUATED: &str = "an IK- or constraint-evaluated rotation that Maya recomputed between the \
+     saves (the .ma 70 minutes after the .mb, //Last modified: 11:45 and 10:35 PM): components \
+     near zero differ by less than 1e-5 degrees";
+const EDITED: &str = "edited between the saves (the .ma 12 days after the .mb, //Last modified: \
+     Aug 21 and Aug 09 2014): the joint orient is another rotation";
+
+/// Values the two saves of a pair differ in: (file stem, node, plug, why). A `*` node is
+/// any node; a plug ending in `*` is a prefix. Each must still occur (the test fails on
+/// one that no longer does).
+const VALUE_EXCEPTIONS: &[(&str, &str, &str, &str)] = &[
+    ("rig_example_01", "hyperView1", "vl", HYPERGRAPH),
+    ("rig_example_01", "hyperView1", "vh", HYPERGRAPH),
+    ("rig_example_01", "hyperLayout1", "hyp[*", HYPERGRAPH),
+    ("rig_example_01", "*", "_class", OMTK_RESAVED),
+    (
+        "rig_example_02",
+        "anm_thigh_l_atts_offset_parentConstraint1",
+        "lr",
+        EVALUATED,
+    ),
+    ("rig_example_02", "rig_thigh_l_ik", "r", EVALUATED),
+    ("rig_example_02", "rig_toes_l_ik", "r", EVALUATED),
+    ("rig_example_02", "rig_toes_r_ik", "r", EVALUATED),
+    ("rig_example_02", "rig_upperarm_r_ik", "r", EVALUATED),
+    (
+        "rig_example_02",
+        "jnt_thigh_l_parentConstraint1",
+        "lr",
+        EVALUATED,
+    ),
+    (
+        "rig_example_02",
+        "jnt_toes_r_parentConstraint1",
+        "lr",
+        EVALUATED,
+    ),
+    ("rig_ik", "jnt_arm_01", "jo", EDITED),
+];
+
+/// Connections only one save of a pair has: (file stem, destination plug, why); a
+/// destination ending in `*` is a prefix.
+const CONNECTION_EXCEPTIONS: &[(&str, &str, &str)] = &[
+    ("rig_example_01", "hyperLayout1.hyp[*", HYPERGRAPH),
+    ("rig_example_01", "RigRoot.aChildrens[*", OMTK_RESAVED),
+    ("rig_example_01", "RigRoot.children[*", OMTK_RESAVED),
+];
+
+fn matches_pattern(pattern: &str, text: &str) -> bool {
+    match pattern.strip_suffix('*') {
+        Some(prefix) => text.starts_with(prefix),
+        None => pattern == text,
+    }
+}
+
+/// The value exception (its index) that names `node.plug` of the pair `stem`.
+fn value_exception(stem: &str, node: &str, plug: &str) -> Option<usize> {
+    VALUE_EXCEPTIONS.iter().position(|(f, n, p, _)| {
+        *f == stem && (*n == "*" || *n == node) && matches_pattern(p, plug)
+    })
+}
+
+fn connection_exception(stem: &str, destination: &str) -> Option<usize> {
+    CONNECTION_EXCEPTIONS
+        .iter()
+        .position(|(f, d, _)| *f == stem && matches_pattern(d, destination))
+}
+
+#[derive(Default)]
 struct Figures {
     nodes: (usize, usize),
+    /// Agreeing, and compared (both outside the documented exceptions).
     connections: (usize, usize),
     values: (usize, usize),
+    /// Differences no exception names.
     mismatches: Vec<String>,
+    /// Differences a documented exception names, and which.
+    excepted: Vec<(String, &'static str)>,
+    value_exceptions_used: BTreeSet<usize>,
+    /// Values of the `.mb` whose plug no statement of the `.ma` node sets as one value.
+    unpaired: Vec<String>,
+    connection_exceptions_used: BTreeSet<usize>,
 }
 
 fn pct(t: (usize, usize)) -> f64 {
@@ -55,6 +136,7 @@ fn pct(t: (usize, usize)) -> f64 {
 }
 
 fn compare(mb_path: &Path) -> Figures {
+    let stem = mb_path.file_stem().unwrap().to_string_lossy().into_owned();
     let mb = Scene::read(mb_path.to_str().unwrap()).unwrap();
     let ma = Scene::read(mb_path.with_extension("ma").to_str().unwrap()).unwrap();
     let key = |n: &mayaio::scene::Node<'_>| {
@@ -65,15 +147,12 @@ fn compare(mb_path: &Path) -> Figures {
         )
     };
     let ma_nodes: HashMap<_, _> = ma.nodes().map(|n| (key(&n), n)).collect();
-    let mut f = Figures {
-        nodes: (0, 0),
-        connections: (0, 0),
-        values: (0, 0),
-        mismatches: Vec::new(),
-    };
+    let mut f = Figures::default();
     for n in mb.nodes() {
         f.nodes.1 += 1;
         let Some(m) = ma_nodes.get(&key(&n)) else {
+            f.mismatches
+                .push(format!("node {} only in the .mb", n.name()));
             continue;
         };
         f.nodes.0 += 1;
@@ -83,25 +162,35 @@ fn compare(mb_path: &Path) -> Figures {
             .filter_map(|(_, r)| r.ok())
             .filter_map(|s| Some((s.plug.attribute_path(), s.value?)))
             .collect();
-        for (_, r) in n.decoded() {
+        // The `.mb`'s values as a user reads them: from its chunks (tests/mb_values.rs
+        // checks them against the statements of its `.ma` form).
+        for (_, r) in n.values() {
             let Ok(s) = r else { continue };
             let Some(v) = s.value else { continue };
             let plug = s.plug.attribute_path();
             if documented_exception(&n.name(), &plug) {
                 continue;
             }
-            let Some(w) = theirs.get(&plug) else { continue };
-            f.values.1 += 1;
+            let Some(w) = theirs.get(&plug) else {
+                f.unpaired.push(format!("{}.{plug}", n.name()));
+                continue;
+            };
             if same_value(&v, w) {
                 f.values.0 += 1;
-            } else if f.mismatches.len() < 8 {
-                let short = |x: &Value| format!("{x:?}").chars().take(120).collect::<String>();
-                f.mismatches.push(format!(
-                    "{}.{plug}: {} vs {}",
-                    n.name(),
-                    short(&v),
-                    short(w)
-                ));
+                f.values.1 += 1;
+                continue;
+            }
+            let short = |x: &Value| format!("{x:?}").chars().take(160).collect::<String>();
+            let what = format!("{}.{plug}: {} vs {}", n.name(), short(&v), short(w));
+            match value_exception(&stem, &n.name(), &plug) {
+                Some(i) => {
+                    f.value_exceptions_used.insert(i);
+                    f.excepted.push((what, VALUE_EXCEPTIONS[i].3));
+                }
+                None => {
+                    f.values.1 += 1;
+                    f.mismatches.push(what);
+                }
             }
         }
     }
@@ -116,7 +205,24 @@ fn compare(mb_path: &Path) -> Figures {
             .collect()
     };
     let (a, b) = (conns(&mb), conns(&ma));
-    f.connections = (a.intersection(&b).count(), a.len());
+    let agreed = a.intersection(&b).count();
+    let mut excepted = 0;
+    for (only, (x, y)) in a
+        .difference(&b)
+        .map(|c| ("mb", c))
+        .chain(b.difference(&a).map(|c| ("ma", c)))
+    {
+        let what = format!("connection {x} -> {y}: only in the .{only}");
+        match connection_exception(&stem, y) {
+            Some(i) => {
+                f.connection_exceptions_used.insert(i);
+                f.excepted.push((what, CONNECTION_EXCEPTIONS[i].2));
+                excepted += usize::from(only == "mb");
+            }
+            None => f.mismatches.push(what),
+        }
+    }
+    f.connections = (agreed, a.len() - excepted);
     // Header: the same requires (plug-ins and versions; rig_example_01's .ma says the
     // Maya that re-saved it).
     let resaved = mb_path.to_string_lossy().contains("rig_example_01");
@@ -137,6 +243,10 @@ fn compare(mb_path: &Path) -> Figures {
     f
 }
 
+/// Every pair's `.mb` scene agrees with its `.ma` twin in node names, types, parents,
+/// connections and every value both set (numbers to 1e-6 relative, as the `.ma` prints
+/// them): 100% of what the documented exceptions (differences between Maya's two saves,
+/// each named above with its reason) leave.
 #[test]
 fn scene_over_mb_agrees_with_the_ma_twin() {
     let Some(shared) = common::shared() else {
@@ -144,11 +254,13 @@ fn scene_over_mb_agrees_with_the_ma_twin() {
     };
     let files = common::mb_pairs(&shared);
     assert!(files.len() >= 5, "{} pairs", files.len());
+    let (mut used_values, mut used_connections) = (BTreeSet::new(), BTreeSet::new());
+    let mut mismatches = 0;
     for p in &files {
         let f = compare(p);
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
         println!(
-            "{name}: nodes {:.1}% ({}/{}), connections {:.1}% ({}/{}), values {:.1}% ({}/{})",
+            "{name}: nodes {:.1}% ({}/{}), connections {:.1}% ({}/{}), values {:.1}% ({}/{}); {} documented exceptions",
             pct(f.nodes),
             f.nodes.0,
             f.nodes.1,
@@ -157,20 +269,37 @@ fn scene_over_mb_agrees_with_the_ma_twin() {
             f.connections.1,
             pct(f.values),
             f.values.0,
-            f.values.1
+            f.values.1,
+            f.excepted.len()
         );
-        for m in &f.mismatches {
-            println!("    {m}");
+        for (what, why) in &f.excepted {
+            println!("    exception: {what}\n      ({why})");
         }
-        // rig_example_01.ma was re-saved by another Maya version: not a true twin.
-        let twin = !name.starts_with("rig_example_01");
-        assert!(pct(f.nodes) >= if twin { 99.0 } else { 95.0 }, "{name}");
-        assert!(
-            pct(f.connections) >= if twin { 95.0 } else { 80.0 },
-            "{name}"
+        for m in &f.mismatches {
+            println!("    MISMATCH {m}");
+        }
+        println!(
+            "    .mb values with no .ma value of the same plug: {}",
+            f.unpaired.len()
         );
-        assert!(pct(f.values) >= if twin { 95.0 } else { 90.0 }, "{name}");
+        if let Some(out) = std::env::var_os("MB_SCENE_UNPAIRED") {
+            let text = f.unpaired.join("\n");
+            std::fs::write(Path::new(&out).join(&name), text).unwrap();
+        }
+        mismatches += f.mismatches.len();
         assert!(f.values.1 > 0, "{name}");
+        used_values.extend(f.value_exceptions_used);
+        used_connections.extend(f.connection_exceptions_used);
+    }
+    assert_eq!(mismatches, 0, "differences no documented exception names");
+    for (i, e) in VALUE_EXCEPTIONS.iter().enumerate() {
+        assert!(used_values.contains(&i), "exception {e:?} no longer occurs");
+    }
+    for (i, e) in CONNECTION_EXCEPTIONS.iter().enumerate() {
+        assert!(
+            used_connections.contains(&i),
+            "exception {e:?} no longer occurs"
+        );
     }
 }
 
