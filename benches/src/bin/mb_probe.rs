@@ -3,7 +3,9 @@
 //! structure: `MbFile::parse`), `convert` (mb -> ma text: parse + `to_ma`) or `scene`
 //! (`Scene::parse`, a .mb or a .ma), `scene-via-ma` (a .mb scene through its .ma form, the
 //! load before the direct chunk loader) or `scene-then-ma` (the direct load, then the .ma
-//! form made, as the first value query makes it). Prints one JSON line: the best and median seconds of
+//! form made, as the first value query makes it), `values-form` (the direct load, then every
+//! node's values through the statements of the .ma form) or `values` (the direct load, then
+//! every node's values from the chunks, `Node::values`). Prints one JSON line: the best and median seconds of
 //! RUNS runs, the resident memory before the first run (the process baseline, file bytes
 //! already read) and the peak (VmHWM) after, so the growth the operation causes is
 //! `peak - baseline`; `tables_rss` is how much of it the built-in schema and node type
@@ -37,6 +39,17 @@ fn once(mode: &str, bytes: &[u8]) -> Result<usize, Box<dyn std::error::Error>> {
             let s = Scene::parse(bytes.to_vec())?;
             s.document().len() + s.node_count()
         }
+        // Every node's values through the statements of the .ma form (made once): the only
+        // way before values were read from the chunks; `Node::decoded` is unchanged.
+        "values-form" => {
+            let s = Scene::parse(bytes.to_vec())?;
+            s.nodes().map(|n| n.decoded().len()).sum()
+        }
+        // Every node's values from the chunks (no .ma form made).
+        "values" => {
+            let s = Scene::parse(bytes.to_vec())?;
+            s.nodes().map(|n| n.values().len()).sum()
+        }
         other => return Err(format!("unknown mode {other:?}").into()),
     })
 }
@@ -45,7 +58,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (Some(mode), Some(name)) = (args.first(), args.get(1)) else {
         return Err(
-            "usage: mb_probe parse|convert|scene|scene-via-ma|scene-then-ma FILE [RUNS]".into(),
+            "usage: mb_probe parse|convert|scene|scene-via-ma|scene-then-ma|values-form|values FILE [RUNS]"
+                .into(),
         );
     };
     let runs: usize = args.get(2).map_or(Ok(5), |r| r.parse())?;

@@ -592,6 +592,11 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 ///   `setAttr -k off ".tx"` on its orientConstraints);
 /// - MetaRig_anim_jump.mb: 23 of 11312: `.lr` (9), `.o` (1), `.rsrr` (4) in degrees,
 ///   `.erp` (9) `yes`.
+///
+/// And once more for rig_example_02.mb when parentConstraint's `target[].targetOffsetRotate`
+/// learnt its doubleAngle children: 66 statements `setAttr ".tg[0].torx"` (`tory`, `torz`)
+/// in degrees (were radians; the twin's `.tg[0].tor` double3 prints the same degrees);
+/// nothing else changed in any file.
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};
