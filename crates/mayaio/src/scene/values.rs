@@ -512,41 +512,19 @@ impl<'s> Node<'s> {
     pub fn read_statements(&self, attr: &str, units: ValueUnits) -> Result<Reading> {
         let definition = self.definition(attr);
         let Some(a) = self.attr(attr) else {
-            let value = definition
-                .as_ref()
-                .and_then(|d| default_value(d, &self.scene().units(), units));
-            return Ok(Reading {
-                default: value.is_some(),
-                value,
-                definition,
-                ..Reading::default()
-            });
+            return Ok(unset_reading(definition, &self.scene().units(), units));
         };
-        let file_units = a.units();
-        let convert = |v: Value| match units {
-            ValueUnits::File => v,
-            ValueUnits::Internal => v.to_internal(&file_units),
-        };
-        let value = a.value()?.map(convert);
-        let mut groups = Vec::new();
-        if value.is_none() {
-            groups = a.decode()?;
-            for g in &mut groups {
-                g.value = g.value.take().map(convert);
-            }
-        }
-        Ok(Reading {
+        let value = a.value()?;
+        set_reading(
             value,
-            groups,
-            default: false,
-            set: true,
+            || a.decode(),
+            units,
+            &a.units(),
             definition,
-            flags: a.flags(),
-        })
+            a.flags(),
+        )
     }
-}
 
-impl<'s> Node<'s> {
     /// [`Node::read`] answered from the node's `.mb` chunks.
     fn read_chunks(
         &self,
@@ -557,37 +535,57 @@ impl<'s> Node<'s> {
         let definition = self.definition_with(attr, &c.dynamic);
         let file_units = self.scene().units();
         let Some(a) = chunk_attr(self, attr, c)? else {
-            let value = definition
-                .as_ref()
-                .and_then(|d| default_value(d, &file_units, units));
-            return Ok(Reading {
-                default: value.is_some(),
-                value,
-                definition,
-                ..Reading::default()
-            });
+            return Ok(unset_reading(definition, &file_units, units));
         };
-        let convert = |v: Value| match units {
-            ValueUnits::File => v,
-            ValueUnits::Internal => v.to_internal(&file_units),
-        };
-        let value = a.value().map(convert);
-        let mut groups = Vec::new();
-        if value.is_none() {
-            groups = a.groups.clone();
-            for g in &mut groups {
-                g.value = g.value.take().map(convert);
-            }
-        }
-        Ok(Reading {
-            value,
-            groups,
-            default: false,
-            set: true,
-            definition,
-            flags: a.flags(),
-        })
+        let groups = || Ok(a.groups.clone());
+        set_reading(a.value(), groups, units, &file_units, definition, a.flags())
     }
+}
+
+/// The reading of an attribute the file does not set: the schema's default, if any.
+fn unset_reading(definition: Option<AttrDef>, file: &Units, units: ValueUnits) -> Reading {
+    let value = definition
+        .as_ref()
+        .and_then(|d| default_value(d, file, units));
+    Reading {
+        default: value.is_some(),
+        value,
+        definition,
+        ..Reading::default()
+    }
+}
+
+/// The reading of an attribute the file sets: its `value` in `units`, else (only elements
+/// or children set apart) its `groups`, each in `units`.
+fn set_reading(
+    value: Option<Value>,
+    groups: impl FnOnce() -> Result<Vec<SetAttr>>,
+    units: ValueUnits,
+    file: &Units,
+    definition: Option<AttrDef>,
+    flags: super::node::AttrFlags,
+) -> Result<Reading> {
+    let convert = |v: Value| match units {
+        ValueUnits::File => v,
+        ValueUnits::Internal => v.to_internal(file),
+    };
+    let value = value.map(convert);
+    let mut groups = if value.is_none() {
+        groups()?
+    } else {
+        Vec::new()
+    };
+    for g in &mut groups {
+        g.value = g.value.take().map(convert);
+    }
+    Ok(Reading {
+        value,
+        groups,
+        default: false,
+        set: true,
+        definition,
+        flags,
+    })
 }
 
 /// A schema default as a value: defaults are in internal units, shown in the file's

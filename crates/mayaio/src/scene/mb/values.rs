@@ -270,7 +270,7 @@ impl StmtSink for Head {
     fn flag(&mut self, name: &str, args: &[Token<'_>]) {
         if self.count == 1 {
             if let Some(s) = self.first.take() {
-                self.first = Some(s.flag(name, args.iter().map(|t| t.clone().to_value())));
+                self.first = Some(s.flag(name, args.iter().map(|t| (*t).to_value())));
             }
         }
     }
