@@ -81,124 +81,235 @@ impl Out {
 }
 
 /// The attribute definitions of one node type's plugs, looked up once per attribute
-/// path (names only: `vclr.vfcl.vfcr` for every `vclr[i].vfcl[j].vfcr`).
-type Definitions<'s> = FxHashMap<Box<[u8]>, Option<&'s AttrDef>>;
+/// path (names only: `vclr.vfcl.vfcr` for every `vclr[i].vfcl[j].vfcr`). Chunks mostly
+/// come in the same order of paths (node after node of a type, element after element of
+/// a multi), so each path remembers the one that followed it last: the next chunk's path
+/// is compared with that one before any hash.
+#[derive(Default)]
+struct Definitions<'s> {
+    /// The entry of each path.
+    map: FxHashMap<Box<[u8]>, u32>,
+    entries: Vec<DefEntry<'s>>,
+    /// The paths of the entries, one after the other.
+    names: Vec<u8>,
+    /// The entry of the node's previous chunk; `None` at the start of a node.
+    prev: Option<u32>,
+    /// The entry that came first in the last node.
+    first: Option<u32>,
+}
+
+struct DefEntry<'s> {
+    names: std::ops::Range<usize>,
+    def: Option<&'s AttrDef>,
+    /// The entry that followed this one last.
+    next: Option<u32>,
+}
+
+impl<'s> Definitions<'s> {
+    /// The definitions of `node`'s type in `all`, at the start of the node.
+    fn of<'d>(all: &'d mut FxHashMap<u32, Self>, node: &super::MbNode<'_>) -> &'d mut Self {
+        let d = all.entry(u32::from_be_bytes(node.type_id.0)).or_default();
+        d.prev = None;
+        d
+    }
+
+    /// The entry after the previous chunk's, if its path is `names`.
+    fn foreseen(&self, names: &[u8]) -> Option<u32> {
+        let i = match self.prev {
+            Some(p) => self.entries.get(p as usize)?.next?,
+            None => self.first?,
+        };
+        let e = self.entries.get(i as usize)?;
+        (self.names.get(e.names.clone())? == names).then_some(i)
+    }
+}
 
 fn definition<'s>(
     defs: &mut Definitions<'s>,
     names: &[u8],
     ctx: &ValueContext<'s>,
 ) -> Option<&'s AttrDef> {
-    if let Some(d) = defs.get(names) {
-        return *d;
+    if let Some(i) = defs.foreseen(names) {
+        defs.prev = Some(i);
+        return defs.entries.get(i as usize).and_then(|e| e.def);
     }
-    let d = ctx
-        .node_type
-        .zip(std::str::from_utf8(names).ok())
-        .and_then(|(t, n)| ctx.schema.attribute(t, n));
-    defs.insert(names.into(), d);
-    d
+    let i = match defs.map.get(names) {
+        Some(&i) => i,
+        None => {
+            let def = ctx
+                .node_type
+                .zip(std::str::from_utf8(names).ok())
+                .and_then(|(t, n)| ctx.schema.attribute(t, n));
+            let i = defs.entries.len() as u32;
+            let start = defs.names.len();
+            defs.names.extend_from_slice(names);
+            defs.entries.push(DefEntry {
+                names: start..defs.names.len(),
+                def,
+                next: None,
+            });
+            defs.map.insert(names.into(), i);
+            i
+        }
+    };
+    match defs.prev.and_then(|p| defs.entries.get_mut(p as usize)) {
+        Some(p) => p.next = Some(i),
+        None => defs.first = Some(i),
+    }
+    defs.prev = Some(i);
+    defs.entries.get(i as usize).and_then(|e| e.def)
 }
 
-/// The plug of an attribute chunk as a path into `path` (its segments reused), and its
-/// names without indices into `names`. One pass over the bytes of what Maya writes (`t`,
-/// `vclr[3].vfcl[0].vfcr`, `uvst[0].uvsp[0:32]`); anything else goes through
-/// [`PlugPath::parse`]. False when the plug does not parse.
-fn chunk_plug(plug: &[u8], names: &mut Vec<u8>, path: &mut PlugPath) -> bool {
+/// How [`chunk_plug`] read an attribute chunk's plug.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PlugRead {
+    /// As Maya writes plugs (names of ASCII letters, digits and `_`, up to 3 decimal
+    /// indices or ranges a segment, no leading zeros): the chunk's own text is the text
+    /// [`PlugPath::write_attribute_path`] writes for its path. The path is built only
+    /// when asked for.
+    Canonical,
+    /// Anything else [`PlugPath::parse`] takes: the path is built.
+    Parsed,
+}
+
+/// The plug of an attribute chunk: how it read, and its names without indices
+/// (`vclr.vfcl.vfcr` for `vclr[3].vfcl[0].vfcr`, made in `names`). Its path goes into
+/// `path` (its segments reused) when `build` is set or the plug is not
+/// [`PlugRead::Canonical`] (a canonical plug's path is otherwise left as it was). One pass
+/// over the bytes of what Maya writes (`t`, `vclr[3].vfcl[0].vfcr`,
+/// `uvst[0].uvsp[0:32]`); anything else goes through [`PlugPath::parse`]. `None` when the
+/// plug does not parse.
+pub(crate) fn chunk_plug<'n>(
+    plug: &[u8],
+    names: &'n mut Vec<u8>,
+    path: &mut PlugPath,
+    build: bool,
+) -> Option<(PlugRead, &'n [u8])> {
     names.clear();
-    path.node = None;
-    let Ok(plug) = std::str::from_utf8(plug) else {
-        return false;
+    let segments = if build {
+        path.node = None;
+        Some(&mut path.segments)
+    } else {
+        None
     };
-    if fast_plug(plug, names, &mut path.segments) {
-        return true;
+    if fast_plug(plug, names, segments) {
+        return Some((PlugRead::Canonical, names));
     }
     names.clear();
-    let Ok(p) = PlugPath::parse(&format!(".{plug}")) else {
-        return false;
-    };
-    *path = p;
+    let text = std::str::from_utf8(plug).ok()?;
+    *path = PlugPath::parse(&format!(".{text}")).ok()?;
     for (i, s) in path.segments.iter().enumerate() {
         if i > 0 {
             names.push(b'.');
         }
         names.extend_from_slice(s.name.as_bytes());
     }
-    true
+    Some((PlugRead::Parsed, names))
 }
 
-/// The segments of a plug as Maya writes it (names of ASCII letters, digits and `_`, up to
-/// 3 decimal indices or ranges each), written over `segments`, and its names joined by `.`
-/// appended to `names`; false for anything else (both then hold a part of it).
-fn fast_plug(plug: &str, names: &mut Vec<u8>, segments: &mut Vec<Segment>) -> bool {
+/// Bytes of attribute names in Maya's plugs: ASCII letters, digits and `_`.
+static NAME_BYTE: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut i = 0;
+    while i < 256 {
+        let b = i as u8;
+        t[i] = b.is_ascii_alphanumeric() || b == b'_';
+        i += 1;
+    }
+    t
+};
+
+/// Whether `plug` is [`PlugRead::Canonical`]; its names joined by `.` appended to
+/// `names` byte by byte as they are checked (plugs are short: no copy calls), and, with
+/// `segments`, its segments written over them. False for anything else (both then hold a
+/// part of it).
+fn fast_plug(plug: &[u8], names: &mut Vec<u8>, mut segments: Option<&mut Vec<Segment>>) -> bool {
+    names.reserve(plug.len());
     let mut n = 0;
-    let mut rest = plug;
+    let mut i = 0;
     loop {
-        let end = rest
-            .bytes()
-            .position(|b| !(b.is_ascii_alphanumeric() || b == b'_'))
-            .unwrap_or(rest.len());
-        // Split at an ASCII byte: a character boundary.
-        let (name, tail) = rest.split_at(end);
-        let mut tail = tail.as_bytes();
-        if name.is_empty() {
+        let start = i;
+        while let Some(&b) = plug.get(i).filter(|&&b| NAME_BYTE[usize::from(b)]) {
+            names.push(b);
+            i += 1;
+        }
+        if i == start {
             return false;
         }
-        if n > 0 {
-            names.push(b'.');
+        let mut seg = None;
+        if let Some(segs) = segments.as_deref_mut() {
+            if n == segs.len() {
+                segs.push(Segment {
+                    name: String::new(),
+                    indices: Vec::new(),
+                });
+            }
+            if let Some(s) = segs.get_mut(n) {
+                s.name.clear();
+                // ASCII: checked by NAME_BYTE.
+                let name = plug.get(start..i).unwrap_or_default();
+                s.name
+                    .push_str(std::str::from_utf8(name).unwrap_or_default());
+                s.indices.clear();
+                seg = Some(s);
+            }
         }
-        names.extend_from_slice(name.as_bytes());
-        if n == segments.len() {
-            segments.push(Segment {
-                name: String::new(),
-                indices: Vec::new(),
-            });
-        }
-        let Some(seg) = segments.get_mut(n) else {
-            return false;
-        };
-        seg.name.clear();
-        seg.name.push_str(name);
-        seg.indices.clear();
-        while let Some(r) = tail.strip_prefix(b"[") {
-            let Some(close) = r.iter().position(|&b| b == b']') else {
-                return false;
-            };
-            let (inner, after) = r.split_at(close);
-            let index = match inner.iter().position(|&b| b == b':') {
-                Some(c) => match (number(&inner[..c]), number(&inner[c + 1..])) {
-                    (Some(a), Some(b)) if a <= b => Index::Range(a, b),
-                    _ => return false,
-                },
-                None => match number(inner) {
-                    Some(i) => Index::Single(i),
-                    None => return false,
-                },
-            };
-            if seg.indices.len() == 3 {
+        let mut count = 0;
+        while plug.get(i) == Some(&b'[') {
+            if count == 3 {
                 return false;
             }
-            seg.indices.push(index);
-            tail = after.get(1..).unwrap_or_default();
+            let Some(a) = number(plug, &mut i) else {
+                return false;
+            };
+            let index = match plug.get(i) {
+                Some(b':') => match number(plug, &mut i) {
+                    Some(b) if a <= b => Index::Range(a, b),
+                    _ => return false,
+                },
+                _ => Index::Single(a),
+            };
+            if plug.get(i) != Some(&b']') {
+                return false;
+            }
+            i += 1;
+            if let Some(s) = seg.as_deref_mut() {
+                s.indices.push(index);
+            }
+            count += 1;
         }
         n += 1;
-        match tail.split_first() {
+        match plug.get(i) {
             None => break,
-            // After the ASCII `.`: a character boundary.
-            Some((b'.', _)) => rest = rest.get(rest.len() - tail.len() + 1..).unwrap_or_default(),
+            Some(b'.') => {
+                names.push(b'.');
+                i += 1;
+            }
             Some(_) => return false,
         }
     }
-    segments.truncate(n);
+    if let Some(segs) = segments {
+        segs.truncate(n);
+    }
     true
 }
 
-/// A decimal index as Maya writes it (digits only).
-fn number(b: &[u8]) -> Option<u64> {
-    if b.is_empty() || b.len() > 19 || !b.iter().all(u8::is_ascii_digit) {
-        return None;
+/// A decimal index as Maya writes it (digits, no leading zero, at most 19 of them: what
+/// u64 holds for sure) after the byte at `*at` (`[` or `:`); `*at` is moved past it.
+fn number(b: &[u8], at: &mut usize) -> Option<u64> {
+    let start = *at + 1;
+    let mut i = start;
+    let mut n = 0u64;
+    while let Some(d) = b.get(i).map(|&c| c.wrapping_sub(b'0')).filter(|&d| d < 10) {
+        if i - start == 19 || (i > start && n == 0) {
+            // Past what u64 holds for sure, or a leading zero.
+            return None;
+        }
+        n = n * 10 + u64::from(d);
+        i += 1;
     }
-    Some(b.iter().fold(0u64, |n, &d| n * 10 + u64::from(d - b'0')))
+    *at = i;
+    (i > start).then_some(n)
 }
 
 /// Converts a parsed `.mb` to `.ma` bytes named `name` (the `//Name:` line).
@@ -305,7 +416,7 @@ fn convert(
         }
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
-        let defs = defs.entry(u32::from_be_bytes(node.type_id.0)).or_default();
+        let defs = Definitions::of(&mut defs, node);
         for c in file.chunks(node) {
             let w = if script { &mut scripts } else { &mut *out };
             node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
@@ -492,7 +603,7 @@ pub(crate) fn plan(
         }
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
-        let defs = defs.entry(u32::from_be_bytes(node.type_id.0)).or_default();
+        let defs = Definitions::of(&mut defs, node);
         for c in file.chunks(node) {
             node_value(&mut count, &mut report, defs, &mut scratch, node, &c, &ctx);
         }
@@ -512,6 +623,9 @@ trait Emit {
     /// What the decoder makes of a value for this emitter: the value, or only whether and
     /// to what it decodes ([`value::Checked`]), by the same decisions.
     type Value: value::Make;
+    /// Whether every chunk's plug path is built ([`chunk_plug`]); the counting emitter
+    /// builds one only for a value it renders.
+    const PATHS: bool;
     /// The sink and the style its statements are rendered in.
     fn sink(&mut self) -> (Self::Sink<'_>, &Style);
     /// A whole statement of the node's block (`s`: made when it is written).
@@ -524,6 +638,7 @@ trait Emit {
 impl Emit for Out {
     type Sink<'a> = ByteSink<'a, 'a>;
     type Value = Value;
+    const PATHS: bool = true;
 
     fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
         (
@@ -550,6 +665,7 @@ struct Count {
 impl Emit for Count {
     type Sink<'a> = Kinds<'a>;
     type Value = value::Checked;
+    const PATHS: bool = false;
 
     fn sink(&mut self) -> (Kinds<'_>, &Style) {
         (Kinds(&mut self.members), &self.style)
@@ -611,7 +727,7 @@ fn node_value<'s, W: Emit>(
         names,
         text: plug_text,
     } = scratch;
-    if !chunk_plug(c.plug, names, plug) {
+    let Some((_read, names)) = chunk_plug(c.plug, names, plug, W::PATHS) else {
         report.skip(
             c.tag.text(),
             c.offset,
@@ -703,7 +819,13 @@ fn node_value<'s, W: Emit>(
                     let _ = plug.write_attribute_path(plug_text);
                 }
                 match W::built(&v) {
-                    Some(v) => set_attr_into(&mut sink, plug, plug_text, v, &opts, style),
+                    Some(v) => {
+                        if !W::PATHS {
+                            // Not built by the counting read: the renderer needs it.
+                            chunk_plug(c.plug, &mut Vec::new(), plug, true);
+                        }
+                        set_attr_into(&mut sink, plug, plug_text, v, &opts, style)
+                    }
                     // Not built (counting): one statement, see `Count::built`.
                     None => {
                         sink.begin("setAttr");
@@ -752,22 +874,59 @@ mod tests {
     #[test]
     fn chunk_plugs_are_the_paths_the_parser_gives() {
         let mut names = Vec::new();
-        for (plug, want) in [
-            ("t", "t"),
-            ("vclr[3].vfcl[0].vfcr", "vclr.vfcl.vfcr"),
-            ("uvst[0].uvsp[0:32]", "uvst.uvsp"),
-            ("cv[3][2]", "cv"),
-            ("wl[0:4].w", "wl.w"),
-            ("a[1][2][3][4]", "a"),
+        for (plug, want, canonical) in [
+            ("t", "t", true),
+            ("vclr[3].vfcl[0].vfcr", "vclr.vfcl.vfcr", true),
+            ("uvst[0].uvsp[0:32]", "uvst.uvsp", true),
+            ("cv[3][2]", "cv", true),
+            ("wl[0:4].w", "wl.w", true),
+            ("a[10][0][105]", "a", true),
+            ("a[1][2][3][4]", "a", false),
+            ("a[01].b", "a.b", false),
+            ("a[*]", "a", false),
+        ] {
+            let parsed = PlugPath::parse(&format!(".{plug}")).unwrap();
+            for build in [true, false] {
+                let mut p = PlugPath::default();
+                let want_read = if canonical {
+                    PlugRead::Canonical
+                } else {
+                    PlugRead::Parsed
+                };
+                let read = chunk_plug(plug.as_bytes(), &mut names, &mut p, build);
+                assert_eq!(read, Some((want_read, want.as_bytes())), "{plug}");
+                if build || !canonical {
+                    assert_eq!(p, parsed, "{plug}");
+                } else {
+                    assert_eq!(p, PlugPath::default(), "{plug}: not built");
+                }
+            }
+            if canonical {
+                // The chunk's own text is the path's text.
+                assert_eq!(parsed.attribute_path(), plug);
+            }
+        }
+        // Segments reused from a longer plug are cut back.
+        let mut p = PlugPath::parse(".a[1].b[2].c").unwrap();
+        chunk_plug(b"x[3]", &mut names, &mut p, true);
+        assert_eq!(p, PlugPath::parse(".x[3]").unwrap());
+        for bad in [
+            "",
+            "a..b",
+            "a.",
+            ".a",
+            "a[2:1]",
+            "a[x]",
+            "a b",
+            "a[1",
+            "a[]",
+            "a[1:]",
+            "a[99999999999999999999]",
         ] {
             let mut p = PlugPath::default();
-            assert!(chunk_plug(plug.as_bytes(), &mut names, &mut p), "{plug}");
-            assert_eq!(p, PlugPath::parse(&format!(".{plug}")).unwrap(), "{plug}");
-            assert_eq!(names, want.as_bytes(), "{plug}");
+            let read = chunk_plug(bad.as_bytes(), &mut names, &mut p, false);
+            assert!(read.is_none(), "{bad:?}");
         }
-        for bad in ["", "a..b", "a[2:1]", "a[x]", "a b", "a[1"] {
-            let mut p = PlugPath::default();
-            assert!(!chunk_plug(bad.as_bytes(), &mut names, &mut p), "{bad:?}");
-        }
+        assert!(chunk_plug(b"a\xffb", &mut names, &mut PlugPath::default(), true).is_none());
     }
 }

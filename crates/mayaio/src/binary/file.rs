@@ -401,6 +401,7 @@ impl<'a> MbFile<'a> {
 /// Splits an attribute chunk's data into plug, flags and payload (`offset`: the chunk
 /// header's, `data_offset`: the data's).
 pub fn split_attr_data(tag: Tag, offset: u64, data_offset: u64, data: &[u8]) -> AttrChunk<'_> {
+    // Plugs are short: a plain loop beats memchr's set-up.
     let nul = data.iter().position(|&b| b == 0);
     let (plug, flags, payload, poff) = match nul {
         Some(i) if i + 1 < data.len() => (&data[..i], data[i + 1], &data[i + 2..], i + 2),

@@ -61,24 +61,45 @@ pub enum ChunkKind {
 
 impl ChunkKind {
     pub fn of(tag: Tag) -> ChunkKind {
-        match &tag.0 {
-            b"DBLE" => ChunkKind::Doubles,
-            b"DBL2" => ChunkKind::Double2,
-            b"DBL3" => ChunkKind::Double3,
-            b"DBL4" => ChunkKind::Double4,
-            b"FLT2" => ChunkKind::Float2,
-            b"FLT3" => ChunkKind::Float3,
-            b"FLGS" => ChunkKind::Size,
-            b"STR " => ChunkKind::String,
-            b"STR#" => ChunkKind::StringArray,
-            b"I32#" => ChunkKind::Int32Array,
-            b"DBL#" => ChunkKind::DoubleArray,
-            b"VEC#" => ChunkKind::VectorArray,
-            b"PNT#" => ChunkKind::PointArray,
-            b"MATR" => ChunkKind::Matrix,
-            b"CMPD" => ChunkKind::Compound,
-            b"ATAL" => ChunkKind::AttributeAlias,
-            b"ATTR" => ChunkKind::Definition,
+        // One integer match (a jump table or a few compares), not a compare per tag.
+        const fn t(b: &[u8; 4]) -> u32 {
+            u32::from_be_bytes(*b)
+        }
+        const DBLE: u32 = t(b"DBLE");
+        const DBL2: u32 = t(b"DBL2");
+        const DBL3: u32 = t(b"DBL3");
+        const DBL4: u32 = t(b"DBL4");
+        const FLT2: u32 = t(b"FLT2");
+        const FLT3: u32 = t(b"FLT3");
+        const FLGS: u32 = t(b"FLGS");
+        const STR: u32 = t(b"STR ");
+        const STRS: u32 = t(b"STR#");
+        const I32S: u32 = t(b"I32#");
+        const DBLS: u32 = t(b"DBL#");
+        const VECS: u32 = t(b"VEC#");
+        const PNTS: u32 = t(b"PNT#");
+        const MATR: u32 = t(b"MATR");
+        const CMPD: u32 = t(b"CMPD");
+        const ATAL: u32 = t(b"ATAL");
+        const ATTR: u32 = t(b"ATTR");
+        match u32::from_be_bytes(tag.0) {
+            DBLE => ChunkKind::Doubles,
+            DBL2 => ChunkKind::Double2,
+            DBL3 => ChunkKind::Double3,
+            DBL4 => ChunkKind::Double4,
+            FLT2 => ChunkKind::Float2,
+            FLT3 => ChunkKind::Float3,
+            FLGS => ChunkKind::Size,
+            STR => ChunkKind::String,
+            STRS => ChunkKind::StringArray,
+            I32S => ChunkKind::Int32Array,
+            DBLS => ChunkKind::DoubleArray,
+            VECS => ChunkKind::VectorArray,
+            PNTS => ChunkKind::PointArray,
+            MATR => ChunkKind::Matrix,
+            CMPD => ChunkKind::Compound,
+            ATAL => ChunkKind::AttributeAlias,
+            ATTR => ChunkKind::Definition,
             _ => ChunkKind::Opaque,
         }
     }

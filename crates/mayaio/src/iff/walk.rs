@@ -321,7 +321,9 @@ impl<'a> Walker<'a, '_> {
             return false;
         };
         // Inside a Maya file's groups a chunk tag may be a plug-in data type's id.
-        if !raw.tag.is_valid() && (!self.maya || stack.is_empty()) {
+        // (The tag is tested only where it matters: most blocks of a Maya file are chunks
+        // inside groups.)
+        if (!self.maya || stack.is_empty()) && !raw.tag.is_valid() {
             let code = if stack.is_empty() && at > 0 {
                 Code::TrailingBytes
             } else {
