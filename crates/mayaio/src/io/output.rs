@@ -178,6 +178,53 @@ fn keep_attributes(temp: &TempFile, target: &Path, meta: &std::fs::Metadata) -> 
     Ok(())
 }
 
+/// Replaced files at least this large are held open across the rename (Linux, local
+/// filesystems), so that freeing them is not inside the rename.
+const HOLD_REPLACED: u64 = 4 << 20;
+
+/// The file a commit replaces, opened so that the rename does not free it (Linux, a
+/// regular file of [`HOLD_REPLACED`] bytes or more on a local filesystem; None otherwise,
+/// and when it cannot be opened: the rename frees it then, as before).
+///
+/// Freeing a large file when its last name goes is inside the rename that replaces it; on a
+/// filesystem mounted with online `discard` and no journal (the project's VM) that is a
+/// synchronous discard, 25-55 ms for 52 MB (stop 25). Held open, the rename is cheap and
+/// the descriptor's close frees it instead, which [`Output::commit`] does beside the
+/// directory's flush; nothing outlives the commit. Network filesystems are left out: NFS
+/// keeps a renamed-over file that is still open as a `.nfs*` file ("silly rename") until it
+/// is closed, an extra round trip for no gain (the server frees it).
+fn hold_replaced(target: &Path, meta: &std::fs::Metadata) -> Option<std::fs::File> {
+    #[cfg(target_os = "linux")]
+    {
+        if !meta.is_file() || meta.len() < HOLD_REPLACED {
+            return None;
+        }
+        let f = std::fs::File::open(target).ok()?;
+        local_filesystem(&f).then_some(f)
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        let _ = (target, meta);
+        None
+    }
+}
+
+/// True for the local filesystems whose freeing [`hold_replaced`] moves (ext2/3/4, XFS,
+/// Btrfs, F2FS, tmpfs).
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+fn local_filesystem(f: &std::fs::File) -> bool {
+    use std::os::fd::AsRawFd;
+    const LOCAL: [i64; 5] = [0xEF53, 0x5846_5342, 0x9123_683E, 0xF2F5_2010, 0x0102_1994];
+    // SAFETY: fstatfs fills the zeroed struct it is given, for an open descriptor.
+    let mut st: libc::statfs = unsafe { std::mem::zeroed() };
+    if unsafe { libc::fstatfs(f.as_raw_fd(), &mut st) } != 0 {
+        return false;
+    }
+    #[allow(clippy::unnecessary_cast)]
+    LOCAL.contains(&(st.f_type as i64))
+}
+
 impl Output {
     pub(crate) fn open(
         logical: &LogicalName,
@@ -327,13 +374,21 @@ impl Output {
                         }
                     }
                 }
+                let replaced = now.as_ref().and_then(|m| hold_replaced(&target, m));
                 temp.persist(&target).map_err(io_err)?;
-                #[cfg(unix)]
-                if let Some(dir) = target.parent() {
-                    if let Ok(d) = std::fs::File::open(dir) {
-                        let _ = d.sync_all();
+                // The replaced file is freed (its last name is gone) beside the directory's
+                // flush, when it was held open; both are done when commit returns.
+                std::thread::scope(|s| {
+                    if let Some(old) = replaced {
+                        s.spawn(move || drop(old));
                     }
-                }
+                    #[cfg(unix)]
+                    if let Some(dir) = target.parent() {
+                        if let Ok(d) = std::fs::File::open(dir) {
+                            let _ = d.sync_all();
+                        }
+                    }
+                });
                 if let Ok(meta) = std::fs::metadata(&target) {
                     stamp::remember(&target, &meta);
                 }
@@ -400,8 +455,8 @@ impl Seek for Output {
     }
 }
 
-/// Bytes written between two flushes to disk of a spliced output (Linux).
-const WRITE_BACK_STEP: usize = 8 << 20;
+/// Bytes written between two kicks of a spliced output's flusher (Linux).
+const WRITE_BACK_STEP: usize = 4 << 20;
 /// Unchanged source bytes a [`Splicer`] gathers before handing them to its writer.
 const COPY_BATCH: usize = 1 << 20;
 
@@ -432,8 +487,9 @@ pub struct Spliced {
     pub committed: bool,
     /// Replacements made.
     pub replacements: usize,
-    /// With [`SpliceOptions::hashes`], when the bytes were written: lower-case hex SHA-256
-    /// of the source and of the output.
+    /// With [`SpliceOptions::hashes`]: lower-case hex SHA-256 of the source, and of the
+    /// output when it was written (None with nothing replaced and
+    /// [`SpliceOptions::only_if_changed`]: the output would be the source).
     pub source_sha256: Option<String>,
     pub output_sha256: Option<String>,
 }
@@ -503,74 +559,125 @@ impl Splicer {
 }
 
 /// The writer thread of [`Output::write_spliced`]: writes the pieces as they come, hashing
-/// them when asked, and flushes each [`WRITE_BACK_STEP`] to disk (Linux) so that the commit's
-/// final flush has little left.
+/// the output when asked, and (Linux) has a flusher thread take each [`WRITE_BACK_STEP`]
+/// written to disk behind it, so that the commit's final flush has little left and the
+/// writer never waits for the disk.
 fn write_pieces(
     out: &mut Output,
     source: &[u8],
     pieces: mpsc::Receiver<Vec<Piece>>,
-    hashes: bool,
-) -> io::Result<Option<(sha2::Sha256, sha2::Sha256)>> {
+    hash: bool,
+) -> io::Result<Option<sha2::Sha256>> {
     use sha2::Digest;
-    let mut hashers = hashes.then(|| (sha2::Sha256::new(), sha2::Sha256::new()));
-    let mut unflushed = 0usize;
+    let mut hasher = hash.then(sha2::Sha256::new);
     let range = |r: &Range<usize>| {
         source
             .get(r.clone())
             .ok_or_else(|| io::Error::other("a spliced range past the end of its source"))
     };
-    for batch in pieces {
-        for piece in batch {
-            let (old, new) = match &piece {
-                Piece::Copy(r) => (range(r)?, None),
-                Piece::Replace(r, bytes) => (range(r)?, Some(bytes.as_slice())),
-            };
-            if let Some((before, after)) = &mut hashers {
-                before.update(old);
-                after.update(new.unwrap_or(old));
-            }
-            for chunk in new.unwrap_or(old).chunks(WRITE_BACK_STEP) {
-                out.write_all(chunk)?;
-                unflushed += chunk.len();
-                if unflushed >= WRITE_BACK_STEP {
-                    out.write_back()?;
-                    unflushed = 0;
+    let behind = out.flush_behind_handle();
+    std::thread::scope(|s| {
+        let (kick, kicks) = mpsc::channel::<()>();
+        let flusher = behind.map(|file| s.spawn(move || flush_behind(&file, &kicks)));
+        let mut unflushed = 0usize;
+        let written = (|| {
+            for batch in pieces {
+                for piece in batch {
+                    let bytes = match &piece {
+                        Piece::Copy(r) => range(r)?,
+                        Piece::Replace(r, bytes) => {
+                            range(r)?;
+                            bytes.as_slice()
+                        }
+                    };
+                    if let Some(h) = &mut hasher {
+                        h.update(bytes);
+                    }
+                    for chunk in bytes.chunks(WRITE_BACK_STEP) {
+                        out.write_all(chunk)?;
+                        unflushed += chunk.len();
+                        if flusher.is_some() && unflushed >= WRITE_BACK_STEP {
+                            // In the kernel before the flusher is told.
+                            out.flush()?;
+                            let _ = kick.send(());
+                            unflushed = 0;
+                        }
+                    }
                 }
             }
+            Ok(())
+        })();
+        // The flusher stops once told there is nothing more (the commit flushes the rest).
+        drop(kick);
+        let flushed = match flusher {
+            Some(f) => f
+                .join()
+                .unwrap_or_else(|_| Err(io::Error::other("the flusher thread stopped"))),
+            None => Ok(()),
+        };
+        written.and(flushed)
+    })?;
+    Ok(hasher)
+}
+
+/// The flusher of a spliced output (Linux): `fdatasync` of what was written whenever the
+/// writer says another [`WRITE_BACK_STEP`] is in the kernel, one flush for every kick that
+/// came while the previous one ran, none once the writer is done (the commit's `fsync`
+/// follows). It runs beside the writer, so the disk writes while the writer copies. An
+/// error fails the output: the descriptor shares the file's error state, so the commit's
+/// own `fsync` might not see it again.
+fn flush_behind(file: &std::fs::File, kicks: &mpsc::Receiver<()>) -> io::Result<()> {
+    while kicks.recv().is_ok() {
+        loop {
+            match kicks.try_recv() {
+                Ok(()) => continue,
+                Err(mpsc::TryRecvError::Empty) => break,
+                Err(mpsc::TryRecvError::Disconnected) => return Ok(()),
+            }
         }
+        file.sync_data()?;
     }
-    Ok(hashers)
+    Ok(())
 }
 
 impl Output {
     /// Writes an output made of one source's bytes with some ranges replaced, from a second
     /// thread while `produce` finds the replacements (giving them to the [`Splicer`] in
-    /// source order), then commits it as [`Output::commit`] does: the write, and on Linux
-    /// most of its flush to disk, overlap the work that finds what to write.
+    /// source order): the write, its hashes and on Linux most of its flush to disk overlap
+    /// the work that finds what to write. [`SplicedOutput::commit`] then commits it as
+    /// [`Output::commit`] does; the source need not live until then (a memory-mapped input
+    /// that the commit replaces, `--in-place`, can be unmapped first, so that the replaced
+    /// file is freed beside the commit's directory flush, see [`Output::commit`]).
     ///
-    /// Nothing is committed when `produce` fails, when the writer fails, when a memory-mapped
-    /// source shrank meanwhile (its bytes were not the file's), or, with
+    /// Nothing is written or committed when `produce` fails, when the writer fails, when a
+    /// memory-mapped source shrank meanwhile (its bytes were not the file's), or, with
     /// [`SpliceOptions::only_if_changed`], when nothing was replaced: the output is dropped
     /// then, its temporary file removed.
     ///
-    /// Flushing while writing, each 8 MB from the writer thread: Linux `fdatasync`
-    /// (`File::sync_data`) of what was written; elsewhere nothing before the commit's
-    /// flush (macOS's `sync_data` is a full `F_FULLFSYNC` of the drive's cache, not
-    /// measured here as a step-wise flush; Windows' `FlushFileBuffers` likewise).
+    /// Threads: the writer; with [`SpliceOptions::hashes`] a hasher of the source (the
+    /// writer hashes the output, so the two SHA-256 run side by side); on Linux a flusher
+    /// behind the writer (`fdatasync`, `File::sync_data`, each 4 MB written;
+    /// elsewhere nothing before the commit's flush: macOS's `sync_data` is a full
+    /// `F_FULLFSYNC` of the drive's cache and Windows' `FlushFileBuffers` likewise, neither
+    /// measured as a step-wise flush).
     pub fn write_spliced<T>(
         self,
         source: &[u8],
         options: SpliceOptions,
         produce: impl FnOnce(&mut Splicer) -> crate::Result<T>,
-    ) -> crate::Result<(T, Spliced)> {
+    ) -> crate::Result<(T, SplicedOutput)> {
+        use sha2::Digest;
         let name = self.name.clone();
         let (tx, rx) = mpsc::channel();
-        let (produced, replacements, written) = std::thread::scope(|s| {
+        let (produced, replacements, written, source_sha256) = std::thread::scope(|s| {
             let writer = s.spawn(move || {
                 let mut out = self;
                 let hashes = write_pieces(&mut out, source, rx, options.hashes);
                 (out, hashes)
             });
+            let source_hash = options
+                .hashes
+                .then(|| s.spawn(|| crate::io::hex(&sha2::Sha256::digest(source))));
             let mut splicer = Splicer {
                 len: source.len(),
                 tx,
@@ -587,7 +694,12 @@ impl Output {
             let replacements = splicer.replacements;
             // Dropping the splicer ends the writer's pieces.
             drop(splicer);
-            (produced, replacements, writer.join())
+            let source_sha256 = source_hash.map(|h| {
+                // A hashing thread cannot fail; were it to, hash here instead.
+                h.join()
+                    .unwrap_or_else(|_| crate::io::hex(&sha2::Sha256::digest(source)))
+            });
+            (produced, replacements, writer.join(), source_sha256)
         });
         let Ok((out, hashes)) = written else {
             return Err(crate::Error::io(
@@ -596,7 +708,7 @@ impl Output {
             ));
         };
         let value = produced?;
-        let hashers = hashes.map_err(|e| crate::Error::io(&name, e))?;
+        let hasher = hashes.map_err(|e| crate::Error::io(&name, e))?;
         if super::mmap::is_damaged(source) {
             return Err(crate::Error::io(
                 &name,
@@ -605,32 +717,59 @@ impl Output {
         }
         let mut done = Spliced {
             replacements,
+            source_sha256,
             ..Spliced::default()
         };
         if options.only_if_changed && replacements == 0 {
-            return Ok((value, done));
+            return Ok((value, SplicedOutput { out: None, done }));
         }
-        if let Some((before, after)) = hashers {
-            use sha2::Digest;
-            done.source_sha256 = Some(crate::io::hex(&before.finalize()));
-            done.output_sha256 = Some(crate::io::hex(&after.finalize()));
-        }
-        out.commit()?;
-        done.committed = true;
-        Ok((value, done))
+        done.output_sha256 = hasher.map(|h| crate::io::hex(&h.finalize()));
+        Ok((
+            value,
+            SplicedOutput {
+                out: Some(out),
+                done,
+            },
+        ))
     }
 
-    /// Flushes what was written so far to disk (Linux, files only), so that the commit has
-    /// less to flush.
-    fn write_back(&mut self) -> io::Result<()> {
+    /// A second descriptor of the temporary file for [`flush_behind`] (Linux, uncompressed
+    /// files only; None elsewhere: no flush before the commit's).
+    fn flush_behind_handle(&self) -> Option<std::fs::File> {
         #[cfg(target_os = "linux")]
         if self.staged.is_none() {
-            if let Some(Sink::Atomic(a)) = &mut self.sink {
-                a.temp.flush()?;
-                a.temp.get_ref().file.sync_data()?;
+            if let Some(Sink::Atomic(a)) = &self.sink {
+                return a.temp.get_ref().file.try_clone().ok();
             }
         }
-        Ok(())
+        None
+    }
+}
+
+/// A spliced output, written and checked ([`Output::write_spliced`]), not yet committed.
+/// Dropping it discards it (the temporary file is removed).
+#[must_use = "a spliced output is discarded unless committed"]
+pub struct SplicedOutput {
+    /// None: nothing to commit ([`SpliceOptions::only_if_changed`] with no replacement).
+    out: Option<Output>,
+    done: Spliced,
+}
+
+impl SplicedOutput {
+    /// What was written (not yet committed).
+    pub fn spliced(&self) -> &Spliced {
+        &self.done
+    }
+
+    /// Commits the output ([`Output::commit`]); with nothing to commit, does nothing
+    /// ([`Spliced::committed`] false).
+    pub fn commit(self) -> crate::Result<Spliced> {
+        let SplicedOutput { out, mut done } = self;
+        if let Some(out) = out {
+            out.commit()?;
+            done.committed = true;
+        }
+        Ok(done)
     }
 }
 
@@ -850,7 +989,7 @@ mod tests {
             only_if_changed: false,
         };
         let out = Opener::new().create(name).unwrap();
-        let (v, done) = out
+        let (v, pending) = out
             .write_spliced(&source, options, |sp| {
                 sp.replace(a.clone(), b"/mnt/a.png".to_vec())?;
                 sp.copy_to(b.start);
@@ -865,6 +1004,10 @@ mod tests {
             })
             .unwrap();
         assert_eq!(v, 7);
+        // Written, not yet committed: only the temporary file is there.
+        assert!(!p.exists());
+        assert!(!pending.spliced().committed);
+        let done = pending.commit().unwrap();
         let mut expected = source[..a.start].to_vec();
         expected.extend_from_slice(b"/mnt/a.png");
         expected.extend_from_slice(&source[a.end..b.start]);
@@ -890,13 +1033,13 @@ mod tests {
         for target in ["new.ma", "old.ma"] {
             let p = dir.path().join(target);
             let out = Opener::new().create(p.to_str().unwrap()).unwrap();
-            let e = out
-                .write_spliced(&source, SpliceOptions::default(), |sp| {
-                    sp.copy_to(2 * COPY_BATCH);
-                    sp.replace(2 * COPY_BATCH + 1..2 * COPY_BATCH + 2, b"z".to_vec())?;
-                    Err::<(), _>(crate::Error::Invalid("a rule failed".into()))
-                })
-                .unwrap_err();
+            let Err(e) = out.write_spliced(&source, SpliceOptions::default(), |sp| {
+                sp.copy_to(2 * COPY_BATCH);
+                sp.replace(2 * COPY_BATCH + 1..2 * COPY_BATCH + 2, b"z".to_vec())?;
+                Err::<(), _>(crate::Error::Invalid("a rule failed".into()))
+            }) else {
+                panic!("a failing producer was committed");
+            };
             assert!(e.to_string().contains("a rule failed"), "{e}");
             assert_eq!(names_in(dir.path()), vec!["old.ma".to_string()], "{target}");
             assert_eq!(
@@ -911,14 +1054,99 @@ mod tests {
             hashes: true,
             only_if_changed: true,
         };
-        let ((), done) = out
+        let ((), pending) = out
             .write_spliced(&source, options, |sp| {
                 sp.copy_to(source.len());
                 Ok(())
             })
             .unwrap();
-        assert_eq!(done, Spliced::default());
+        let done = pending.commit().unwrap();
+        assert!(!done.committed);
+        assert_eq!(done.replacements, 0);
+        // The source's hash is there (it was hashed beside the scan); no output's.
+        let hex = |b: &[u8]| crate::io::hex(&<sha2::Sha256 as sha2::Digest>::digest(b));
+        assert_eq!(done.source_sha256, Some(hex(&source)));
+        assert_eq!(done.output_sha256, None);
         assert_eq!(names_in(dir.path()), vec!["old.ma".to_string()]);
         assert_eq!(std::fs::read(&p).unwrap(), b"old bytes");
+    }
+
+    #[test]
+    fn a_written_spliced_output_dropped_uncommitted_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("old.ma");
+        std::fs::write(&p, b"old bytes").unwrap();
+        let source = vec![b'q'; WRITE_BACK_STEP + COPY_BATCH];
+        let out = Opener::new().create(p.to_str().unwrap()).unwrap();
+        let ((), pending) = out
+            .write_spliced(&source, SpliceOptions::default(), |sp| {
+                sp.replace(5..6, b"Q".to_vec())
+            })
+            .unwrap();
+        assert_eq!(pending.spliced().replacements, 1);
+        drop(pending);
+        assert_eq!(names_in(dir.path()), vec!["old.ma".to_string()]);
+        assert_eq!(std::fs::read(&p).unwrap(), b"old bytes");
+    }
+
+    /// A compressed target is staged and compressed at the commit: no flusher (its
+    /// fallback is the commit's single flush), same bytes.
+    #[test]
+    fn a_spliced_compressed_output_is_written_without_a_flusher() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.ma.gz");
+        let source: Vec<u8> = (0..WRITE_BACK_STEP + 5)
+            .map(|i| b"abc \"C:/x\";\n"[i % 12])
+            .collect();
+        let out = Opener::new().create(p.to_str().unwrap()).unwrap();
+        assert!(out.flush_behind_handle().is_none());
+        let at = memchr::memmem::find(&source, b"C:/x").unwrap();
+        let ((), pending) = out
+            .write_spliced(&source, SpliceOptions::default(), |sp| {
+                sp.replace(at..at + 4, b"/mnt/x".to_vec())
+            })
+            .unwrap();
+        assert!(pending.commit().unwrap().committed);
+        let mut expected = source[..at].to_vec();
+        expected.extend_from_slice(b"/mnt/x");
+        expected.extend_from_slice(&source[at + 4..]);
+        let read = Opener::new().read(p.to_str().unwrap()).unwrap();
+        assert!(*read == expected[..], "the decompressed output differs");
+        assert_eq!(names_in(dir.path()), vec!["out.ma.gz".to_string()]);
+    }
+
+    /// A large replaced file is held open across the rename (Linux, local filesystems) and
+    /// freed beside the directory's flush; small ones, and other systems, are not held.
+    /// Either way the commit replaces it whole and leaves nothing behind.
+    #[test]
+    fn a_large_replaced_file_is_freed_beside_the_commit() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("big.ma");
+        let old = vec![b'o'; HOLD_REPLACED as usize + 1];
+        std::fs::write(&p, &old).unwrap();
+        let meta = std::fs::metadata(&p).unwrap();
+        let held = hold_replaced(&p, &meta);
+        #[cfg(target_os = "linux")]
+        if let Ok(f) = std::fs::File::open(&p) {
+            assert_eq!(held.is_some(), local_filesystem(&f));
+        }
+        #[cfg(not(target_os = "linux"))]
+        assert!(held.is_none());
+        drop(held);
+        std::fs::write(dir.path().join("small.ma"), b"s").unwrap();
+        let small = dir.path().join("small.ma");
+        assert!(hold_replaced(&small, &std::fs::metadata(&small).unwrap()).is_none());
+        // An open reader of the old file keeps its bytes; the name gets the new ones.
+        let mut reader = std::fs::File::open(&p).unwrap();
+        let mut out = Opener::new().create(p.to_str().unwrap()).unwrap();
+        out.write_all(b"new").unwrap();
+        out.commit().unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"new");
+        let mut kept = Vec::new();
+        io::Read::read_to_end(&mut reader, &mut kept).unwrap();
+        assert!(kept == old, "the old file's bytes changed under its reader");
+        let mut names = names_in(dir.path());
+        names.sort();
+        assert_eq!(names, vec!["big.ma".to_string(), "small.ma".to_string()]);
     }
 }

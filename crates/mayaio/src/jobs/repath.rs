@@ -218,7 +218,7 @@ pub fn repath_into(
         hashes,
         only_if_changed,
     };
-    let (found, done) = out.write_spliced(source, options, |splicer| {
+    let (found, pending) = out.write_spliced(source, options, |splicer| {
         let mut failed = None;
         let mut done = 0;
         let found = scan::scan_each(&doc, registry, &Default::default(), &mut |scan, next| {
@@ -246,19 +246,15 @@ pub fn repath_into(
         });
         failed.map_or(Ok(found), Err)
     })?;
+    // The input is no longer read: unmapped before the commit, so that `--in-place`
+    // frees the replaced input beside the commit's directory flush, not after it.
+    drop(doc);
+    let done = pending.commit()?;
     problems_found(&found, &mut report);
-    if hashes {
-        match (done.source_sha256, done.output_sha256) {
-            (Some(before), Some(after)) => {
-                report.sha256_before = before;
-                report.sha256_after = after;
-            }
-            // Nothing written: the output would be the input.
-            _ => {
-                report.sha256_before = sha256_hex(source);
-                report.sha256_after = report.sha256_before.clone();
-            }
-        }
+    if let (true, Some(before)) = (hashes, done.source_sha256) {
+        // Nothing written: the output would be the input.
+        report.sha256_after = done.output_sha256.unwrap_or_else(|| before.clone());
+        report.sha256_before = before;
     }
     Ok(report)
 }
