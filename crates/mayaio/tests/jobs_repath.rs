@@ -159,6 +159,59 @@ fn a_repath_failing_midway_leaves_no_output_and_no_temporary_file() {
     }
 }
 
+/// A large scene (past the writer's flush steps, and large enough that the file it
+/// replaces is held open across the rename and freed beside the directory's flush)
+/// repathed in place from its memory map, and over an existing large output: the
+/// document-edit path's bytes and hashes, and no temporary file left.
+#[test]
+fn a_large_repath_in_place_and_over_an_old_output_gives_the_document_bytes() {
+    let registry = Registry::builtin();
+    let mut text = String::from(
+        "//Maya ASCII 2020 scene\n//Codeset: 1252\nrequires maya \"2020\";\n\
+         createNode file -n \"early\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/a.png\";\n",
+    );
+    for i in 0..300_000 {
+        text.push_str(&format!("createNode transform -n \"t{i}\";\n"));
+    }
+    text.push_str(
+        "createNode file -n \"late\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/b.png\";\n",
+    );
+    let mut rules = PathRules::default();
+    rules.add_map("C:/ok=/mnt/ok").unwrap();
+    let (expected, r) =
+        repath_bytes(text.clone().into_bytes().into(), "in.ma", &rules, &registry).unwrap();
+    assert_eq!(r.changes.len(), 2);
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.ma");
+    let old_output = dir.path().join("out.ma");
+    std::fs::write(&input, &text).unwrap();
+    std::fs::write(&old_output, &text).unwrap();
+    for (target, in_place) in [(old_output.clone(), false), (input.clone(), true)] {
+        let name = target.to_str().unwrap();
+        let opener = mayaio::io::Opener::new();
+        let data = opener.read(input.to_str().unwrap()).unwrap();
+        let out = opener.create(name).unwrap();
+        let into = repath_into(data, "in.ma", &rules, &registry, true, out, in_place).unwrap();
+        assert_eq!(into.changes, r.changes, "{name}");
+        assert_eq!(into.sha256_before, r.sha256_before, "{name}");
+        assert_eq!(into.sha256_after, r.sha256_after, "{name}");
+        assert!(
+            std::fs::read(&target).unwrap() == expected,
+            "{name}: bytes differ"
+        );
+        let mut names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            vec!["in.ma".to_string(), "out.ma".to_string()],
+            "{name}"
+        );
+    }
+}
+
 #[test]
 fn corpus_there_and_back_gives_the_original_bytes() {
     let Some(shared) = common::shared() else {
