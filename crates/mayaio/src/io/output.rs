@@ -30,20 +30,27 @@
 //!
 //! An output made of one source's bytes with a few ranges replaced (`repath -o` of a
 //! large `.ma`) can be written while the replacements are still being found:
-//! [`Output::write_spliced`] hands the pieces to a writer thread, which hashes them when
-//! asked and, on Linux, flushes each 8 MB to disk as it goes (`File::sync_data`), so that
-//! the commit's `sync_all` has little left (stop 25: 3-20 ms instead of ~90 ms for 52 MB).
-//! `sync_file_range(SYNC_FILE_RANGE_WRITE)` kicks instead were measured (same write, a
-//! Python model): they start the writeback without waiting, but the final flush still
-//! waited 75-78 ms, against 7-11 ms after step-wise `fdatasync`; so `std` it is.
+//! [`Output::write_spliced`] hands the pieces to a writer thread, which hashes the output
+//! when asked (the source is hashed on a thread of its own, so the two SHA-256 run side by
+//! side) and, on Linux, has a flusher thread `fdatasync` (`File::sync_data`) what was
+//! written each 4 MB behind it, so that the disk writes while the writer copies and the
+//! commit's `sync_all` has little left. Measured (stop 26, 52 MB, a model and the command):
+//! the writer waiting for its own `fdatasync` every 8 MB (stop 25) kept the disk idle while
+//! it copied, and the writer, not the scan, set the time; `sync_file_range(WRITE)` kicks
+//! (stop 25) left 75-78 ms to the final flush. Copying the unchanged spans in the kernel
+//! (`copy_file_range` from the source file) and preallocating the output (`fallocate`)
+//! were measured with the same model (load ~5) and gave nothing over `write` from the
+//! mapping: the in-kernel copy 25-46 ms against 26-49 ms, 104-136 ms against 93-122 ms
+//! with its flush; preallocated 78-124 ms in all. Neither is used.
 //!
-//! Replacing a large file also frees the old one's blocks when its last name goes, which
-//! is inside the rename (on a filesystem mounted with online `discard`, 25-55 ms for 52 MB
-//! on the project's VM): the price of replacing it, not of the write. It cannot leave the
-//! command's time: a second hard link taken first makes the rename cheap (0.02 ms) but
-//! its unlink then costs the same (28 ms), a descriptor kept open moves it to the close
-//! (30 ms) or to the process's exit, and dropping the old file's cached pages first
-//! (`posix_fadvise(DONTNEED)`, 3 ms) saves only ~6 ms of it (measured at stop 25).
+//! Replacing a large file also frees the old one's blocks when its last name goes; on a
+//! filesystem mounted with online `discard` and no journal (the project's VM) that is a
+//! synchronous discard of every block, 25-55 ms for 52 MB. It cannot leave the command's
+//! time without leaving a file or a process behind (stop 25: a second hard link moves it
+//! to the unlink, a kept descriptor to its close). On Linux the commit holds a large
+//! replaced file open across the rename and closes it beside the directory's flush, so
+//! that the two overlap (see `hold_replaced`); `--in-place` unmaps its input first, so
+//! that the replaced input is freed there too.
 
 use std::io::{self, BufWriter, Cursor, Seek, SeekFrom, Write};
 use std::ops::Range;
@@ -180,6 +187,7 @@ fn keep_attributes(temp: &TempFile, target: &Path, meta: &std::fs::Metadata) -> 
 
 /// Replaced files at least this large are held open across the rename (Linux, local
 /// filesystems), so that freeing them is not inside the rename.
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 const HOLD_REPLACED: u64 = 4 << 20;
 
 /// The file a commit replaces, opened so that the rename does not free it (Linux, a
