@@ -72,7 +72,8 @@ def phases(cmd: list[str]) -> dict[str, float]:
         subprocess.run(
             [*trace, "-o", log.name, *cmd], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
         )
-        lines = open(log.name, encoding="utf-8", errors="replace").read().splitlines()
+        with open(log.name, encoding="utf-8", errors="replace") as f:
+            lines = f.read().splitlines()
     marks: dict[str, float] = {}
     pending: dict[tuple[str, str], float] = {}
     tmp_fd = None

@@ -120,23 +120,30 @@ fn streamed_agrees(bytes: &[u8], name: &str, rules: &PathRules, out: &[u8], r: &
     assert!(leftovers.is_empty(), "{name}: {leftovers:?}");
 }
 
+/// A codeset-1252 scene: a file node with `C:/ok/a.png`, `transforms` transform nodes,
+/// then a file node with `late`.
+fn large_scene(transforms: usize, late: &str) -> String {
+    let mut text = String::from(
+        "//Maya ASCII 2020 scene\n//Codeset: 1252\nrequires maya \"2020\";\n\
+         createNode file -n \"early\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/a.png\";\n",
+    );
+    for i in 0..transforms {
+        text.push_str(&format!("createNode transform -n \"t{i}\";\n"));
+    }
+    text.push_str(&format!(
+        "createNode file -n \"late\";\n\tsetAttr \".ftn\" -type \"string\" \"{late}\";\n"
+    ));
+    text
+}
+
 /// A rule whose result the file's code page cannot hold fails the repath after the
 /// writer has begun: neither the output nor its temporary file is left, and a file
 /// replaced in place keeps its bytes.
 #[test]
 fn a_repath_failing_midway_leaves_no_output_and_no_temporary_file() {
     let registry = Registry::builtin();
-    let mut text = String::from(
-        "//Maya ASCII 2020 scene\n//Codeset: 1252\nrequires maya \"2020\";\n\
-         createNode file -n \"early\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/a.png\";\n",
-    );
     // Past a few of the writer's flush steps, so that it has written when the rule fails.
-    for i in 0..400_000 {
-        text.push_str(&format!("createNode transform -n \"t{i}\";\n"));
-    }
-    text.push_str(
-        "createNode file -n \"late\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/bad/b.png\";\n",
-    );
+    let text = large_scene(400_000, "C:/bad/b.png");
     let mut rules = PathRules::default();
     rules.add_map("C:/ok=/mnt/ok").unwrap();
     rules.add_map("C:/bad=/mnt/\u{65e5}\u{672c}").unwrap();
@@ -166,16 +173,7 @@ fn a_repath_failing_midway_leaves_no_output_and_no_temporary_file() {
 #[test]
 fn a_large_repath_in_place_and_over_an_old_output_gives_the_document_bytes() {
     let registry = Registry::builtin();
-    let mut text = String::from(
-        "//Maya ASCII 2020 scene\n//Codeset: 1252\nrequires maya \"2020\";\n\
-         createNode file -n \"early\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/a.png\";\n",
-    );
-    for i in 0..300_000 {
-        text.push_str(&format!("createNode transform -n \"t{i}\";\n"));
-    }
-    text.push_str(
-        "createNode file -n \"late\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/b.png\";\n",
-    );
+    let text = large_scene(300_000, "C:/ok/b.png");
     let mut rules = PathRules::default();
     rules.add_map("C:/ok=/mnt/ok").unwrap();
     let (expected, r) =
