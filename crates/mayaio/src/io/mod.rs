@@ -44,7 +44,7 @@ pub use lzw::{compress_lzw, decompress_lzw, LzwReader};
 pub use mmap::{check_bytes, damaged_inputs, guarded_faults, Mapping};
 pub(crate) use opener::Stream;
 pub use opener::{Data, Opener};
-pub use output::{Output, SpliceOptions, Spliced, Splicer};
+pub use output::{Output, SpliceOptions, Spliced, SplicedOutput, Splicer};
 pub use search_path::SearchPath;
 pub use stamp::{ensure_in_place, ensure_not_input, file_path, same_file, same_path};
 pub use temp::{cleanup_on_signals, set_warning_handler, stale_temp_files};
