@@ -120,23 +120,30 @@ fn streamed_agrees(bytes: &[u8], name: &str, rules: &PathRules, out: &[u8], r: &
     assert!(leftovers.is_empty(), "{name}: {leftovers:?}");
 }
 
+/// A codeset-1252 scene: a file node with `C:/ok/a.png`, `transforms` transform nodes,
+/// then a file node with `late`.
+fn large_scene(transforms: usize, late: &str) -> String {
+    let mut text = String::from(
+        "//Maya ASCII 2020 scene\n//Codeset: 1252\nrequires maya \"2020\";\n\
+         createNode file -n \"early\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/a.png\";\n",
+    );
+    for i in 0..transforms {
+        text.push_str(&format!("createNode transform -n \"t{i}\";\n"));
+    }
+    text.push_str(&format!(
+        "createNode file -n \"late\";\n\tsetAttr \".ftn\" -type \"string\" \"{late}\";\n"
+    ));
+    text
+}
+
 /// A rule whose result the file's code page cannot hold fails the repath after the
 /// writer has begun: neither the output nor its temporary file is left, and a file
 /// replaced in place keeps its bytes.
 #[test]
 fn a_repath_failing_midway_leaves_no_output_and_no_temporary_file() {
     let registry = Registry::builtin();
-    let mut text = String::from(
-        "//Maya ASCII 2020 scene\n//Codeset: 1252\nrequires maya \"2020\";\n\
-         createNode file -n \"early\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/ok/a.png\";\n",
-    );
     // Past a few of the writer's flush steps, so that it has written when the rule fails.
-    for i in 0..400_000 {
-        text.push_str(&format!("createNode transform -n \"t{i}\";\n"));
-    }
-    text.push_str(
-        "createNode file -n \"late\";\n\tsetAttr \".ftn\" -type \"string\" \"C:/bad/b.png\";\n",
-    );
+    let text = large_scene(400_000, "C:/bad/b.png");
     let mut rules = PathRules::default();
     rules.add_map("C:/ok=/mnt/ok").unwrap();
     rules.add_map("C:/bad=/mnt/\u{65e5}\u{672c}").unwrap();
@@ -156,6 +163,50 @@ fn a_repath_failing_midway_leaves_no_output_and_no_temporary_file() {
             .collect();
         assert_eq!(names, vec!["in.ma".to_string()], "{name}");
         assert!(std::fs::read(&input).unwrap() == text.as_bytes());
+    }
+}
+
+/// A large scene (past the writer's flush steps, and large enough that the file it
+/// replaces is held open across the rename and freed beside the directory's flush)
+/// repathed in place from its memory map, and over an existing large output: the
+/// document-edit path's bytes and hashes, and no temporary file left.
+#[test]
+fn a_large_repath_in_place_and_over_an_old_output_gives_the_document_bytes() {
+    let registry = Registry::builtin();
+    let text = large_scene(300_000, "C:/ok/b.png");
+    let mut rules = PathRules::default();
+    rules.add_map("C:/ok=/mnt/ok").unwrap();
+    let (expected, r) =
+        repath_bytes(text.clone().into_bytes().into(), "in.ma", &rules, &registry).unwrap();
+    assert_eq!(r.changes.len(), 2);
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.ma");
+    let old_output = dir.path().join("out.ma");
+    std::fs::write(&input, &text).unwrap();
+    std::fs::write(&old_output, &text).unwrap();
+    for (target, in_place) in [(old_output.clone(), false), (input.clone(), true)] {
+        let name = target.to_str().unwrap();
+        let opener = mayaio::io::Opener::new();
+        let data = opener.read(input.to_str().unwrap()).unwrap();
+        let out = opener.create(name).unwrap();
+        let into = repath_into(data, "in.ma", &rules, &registry, true, out, in_place).unwrap();
+        assert_eq!(into.changes, r.changes, "{name}");
+        assert_eq!(into.sha256_before, r.sha256_before, "{name}");
+        assert_eq!(into.sha256_after, r.sha256_after, "{name}");
+        assert!(
+            std::fs::read(&target).unwrap() == expected,
+            "{name}: bytes differ"
+        );
+        let mut names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            vec!["in.ma".to_string(), "out.ma".to_string()],
+            "{name}"
+        );
     }
 }
 
