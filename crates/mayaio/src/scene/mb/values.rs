@@ -197,6 +197,8 @@ impl Collect {
 impl Emit for Collect {
     type Sink<'a> = ByteSink<'a, 'a>;
     type Value = Value;
+    // The value hook gets every value's plug path.
+    const PATHS: bool = true;
 
     fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
         (
