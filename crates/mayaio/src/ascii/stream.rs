@@ -129,6 +129,23 @@ impl<R: Read> StatementReader<R> {
         Ok(())
     }
 
+    /// Where the first statement's scan starts, once the header is read: a UTF-8
+    /// byte-order mark before the header is trivia (the first leading). Out of the
+    /// per-statement path.
+    #[cold]
+    #[inline(never)]
+    fn before_first(&mut self) -> usize {
+        if self.code_page.is_none() && (self.filled > 0 || self.eof) {
+            self.note_header();
+        }
+        match (self.base, self.start) {
+            (0, 0) if self.buf[..self.filled].starts_with(crate::detect::BOM) => {
+                crate::detect::BOM.len()
+            }
+            _ => self.start,
+        }
+    }
+
     fn note_header(&mut self) {
         // The header comments are at the very start and well inside one buffer.
         let header = super::header::Header::parse(&self.buf[..self.filled]);
@@ -233,16 +250,14 @@ impl<R: Read> StatementReader<R> {
             return Ok(None);
         }
         loop {
-            if self.code_page.is_none() && (self.filled > 0 || self.eof) {
-                self.note_header();
-            }
+            // Until the first statement: the header's code page, and a byte-order mark.
+            let from = if self.index == 0 {
+                self.before_first()
+            } else {
+                self.start
+            };
             let cp = self.code_page();
             let data = &self.buf[..self.filled];
-            // A UTF-8 byte-order mark before the header is trivia (the first leading).
-            let from = match (self.base, self.index, self.start) {
-                (0, 0, 0) if data.starts_with(crate::detect::BOM) => crate::detect::BOM.len(),
-                _ => self.start,
-            };
             match scan::next_in(data, from, self.eof, cp) {
                 Scan::Statement {
                     start,

@@ -39,6 +39,11 @@ pub fn unescape_into(inner: &[u8], out: &mut Vec<u8>) {
 /// [`unescape`] for a file in code page `cp`: escapes are read per character, so the
 /// trail byte 0x5C of a double-byte character (`表` in Shift_JIS) is part of it, and a
 /// backslash escapes the whole character after it (see [`super::codepage`]).
+///
+/// Inline: nearly every string of a scene has no backslash, and its callers (the scene
+/// build reads every name and plug through it) then pay one `memchr` and no call; the
+/// copy with escapes resolved is made out of line.
+#[inline]
 pub fn unescape_in(token: &[u8], cp: CodePage) -> Cow<'_, [u8]> {
     let inner = match token {
         [b'"', inner @ .., b'"'] => inner,
@@ -48,13 +53,15 @@ pub fn unescape_in(token: &[u8], cp: CodePage) -> Cow<'_, [u8]> {
     if memchr::memchr(b'\\', inner).is_none() {
         return Cow::Borrowed(inner);
     }
+    Cow::Owned(unescaped(inner, cp))
+}
+
+/// The inner bytes of a string holding a backslash, escapes resolved in code page `cp`.
+#[inline(never)]
+fn unescaped(inner: &[u8], cp: CodePage) -> Vec<u8> {
     let mut out = Vec::with_capacity(inner.len());
-    if cp.is_double_byte() {
-        unescape_into_in(inner, &mut out, cp);
-    } else {
-        unescape_into(inner, &mut out);
-    }
-    Cow::Owned(out)
+    unescape_into_in(inner, &mut out, cp);
+    out
 }
 
 /// [`unescape_into`] in code page `cp`.

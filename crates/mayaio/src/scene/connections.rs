@@ -275,7 +275,7 @@ impl Scene {
 
 impl<'s> Node<'s> {
     fn adjacent(&self, incoming: bool) -> Vec<Connection<'s>> {
-        let d = self.scene.derived();
+        let d = self.scene.connection_lists();
         let (start, ids) = if incoming {
             (&d.in_start, &d.in_ids)
         } else {

@@ -21,10 +21,10 @@ pub const OUTPUT_PATH_LEVELS: usize = 64;
 impl Scene {
     /// DAG nodes directly under the world, in creation order.
     pub fn roots(&self) -> Vec<Node<'_>> {
-        let d = self.derived();
+        let d = self.child_lists();
         let w = self.model.nodes.len();
-        let (a, b) = (d.child_start[w] as usize, d.child_start[w + 1] as usize);
-        d.child_ids[a..b]
+        let (a, b) = (d.start[w] as usize, d.start[w + 1] as usize);
+        d.ids[a..b]
             .iter()
             .map(|&id| Node { scene: self, id })
             .collect()

@@ -563,8 +563,12 @@ impl Scene {
         self.layer.encoding().encode(text).0.into_owned()
     }
 
-    pub(crate) fn derived(&self) -> &model::Derived {
-        self.model.derived()
+    pub(crate) fn child_lists(&self) -> &model::ChildLists {
+        self.model.child_lists()
+    }
+
+    pub(crate) fn connection_lists(&self) -> &model::ConnectionLists {
+        self.model.connection_lists()
     }
 
     /// The bytes of the (possibly edited) document.

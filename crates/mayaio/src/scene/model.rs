@@ -239,36 +239,57 @@ pub(crate) struct Model {
     pub relationships: Vec<RelData>,
     /// Indexes over the tables, made on first use; every change of the tables through
     /// the mutation API drops them.
-    derived: OnceLock<Derived>,
+    derived: Derived,
 }
 
-/// Indexes computed on first use and dropped by changes of the tables.
+/// Indexes computed on first use and dropped by changes of the tables. Each is made when
+/// first asked for: a connection query makes no DAG child lists, a DAG walk no
+/// connection lists.
 #[derive(Default)]
-pub(crate) struct Derived {
-    /// DAG children per node (CSR), the world's children last.
-    pub child_start: Vec<u32>,
-    pub child_ids: Vec<NodeId>,
-    /// Connection indices by source node and by destination node (CSR).
+struct Derived {
+    children: OnceLock<ChildLists>,
+    links: OnceLock<ConnectionLists>,
+}
+
+/// DAG children per node (CSR), the world's children last.
+pub(crate) struct ChildLists {
+    pub start: Vec<u32>,
+    pub ids: Vec<NodeId>,
+}
+
+/// Connection indices by source node and by destination node (CSR).
+pub(crate) struct ConnectionLists {
     pub out_start: Vec<u32>,
     pub out_ids: Vec<u32>,
     pub in_start: Vec<u32>,
     pub in_ids: Vec<u32>,
 }
 
-/// The indexes over the tables: DAG children (the world's last) and connections by source
-/// and by destination, in CSR form.
-fn derive(m: &Model) -> Derived {
+/// The DAG children of every node, the world's last: a node's live parents (its
+/// `parent`, then its extra instance parents) and the world when it is under it, as
+/// [`Model::parents`] and [`Model::under_world`] give them, without a list per node.
+fn derive_children(m: &Model) -> ChildLists {
     let n = m.nodes.len();
     let world = n;
     let child_pairs = (0..n as NodeId).filter(|&c| m.live(c)).flat_map(move |c| {
         let data = &m.nodes[c as usize];
-        let mut ps: Vec<usize> = m.parents(c).into_iter().map(|p| p as usize).collect();
-        if data.has(DAG) && m.under_world(c) {
-            ps.push(world);
-        }
-        ps.into_iter().map(move |p| (p, c))
+        let extra: &[NodeId] = m.extra_parents.get(&c).map_or(&[], Vec::as_slice);
+        let under_world =
+            data.has(DAG) && (data.parent == NONE || !m.live(data.parent) || extra.contains(&NONE));
+        std::iter::once(data.parent)
+            .chain(extra.iter().copied())
+            .filter(move |&p| m.live(p))
+            .map(|p| p as usize)
+            .chain(under_world.then_some(world))
+            .map(move |p| (p, c))
     });
-    let (child_start, child_ids) = derived::csr(n + 1, child_pairs);
+    let (start, ids) = derived::csr(n + 1, child_pairs);
+    ChildLists { start, ids }
+}
+
+/// The live connections by source node and by destination node.
+fn derive_links(m: &Model) -> ConnectionLists {
+    let n = m.nodes.len();
     let live = |c: &&ConnData| c.flags & CONN_DELETED == 0;
     let out = m
         .connections
@@ -284,9 +305,7 @@ fn derive(m: &Model) -> Derived {
         .filter(|(_, c)| live(c))
         .map(|(i, c)| (c.dst as usize, i as u32));
     let (in_start, in_ids) = derived::csr(n, inc);
-    Derived {
-        child_start,
-        child_ids,
+    ConnectionLists {
         out_start,
         out_ids,
         in_start,
@@ -295,14 +314,21 @@ fn derive(m: &Model) -> Derived {
 }
 
 impl Model {
-    /// The indexes over the tables (DAG children, connections by node), made on first use.
-    pub fn derived(&self) -> &Derived {
-        self.derived.get_or_init(|| derive(self))
+    /// The DAG children of every node (CSR, the world's last), made on first use.
+    pub fn child_lists(&self) -> &ChildLists {
+        self.derived.children.get_or_init(|| derive_children(self))
+    }
+
+    /// The live connections of every node, by source and by destination (CSR), made on
+    /// first use.
+    pub fn connection_lists(&self) -> &ConnectionLists {
+        self.derived.links.get_or_init(|| derive_links(self))
     }
 
     /// The tables changed: the indexes over them are made again on next use.
     fn changed(&mut self) {
-        self.derived.take();
+        self.derived.children.take();
+        self.derived.links.take();
     }
 
     pub fn node(&self, id: NodeId) -> Option<&NodeData> {

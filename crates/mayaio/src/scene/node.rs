@@ -410,10 +410,10 @@ impl<'s> Node<'s> {
 
     /// DAG children in creation order.
     pub fn children(&self) -> Vec<Node<'s>> {
-        let d = self.scene.derived();
+        let d = self.scene.child_lists();
         let i = self.id as usize;
-        let (a, b) = (d.child_start[i] as usize, d.child_start[i + 1] as usize);
-        d.child_ids[a..b]
+        let (a, b) = (d.start[i] as usize, d.start[i + 1] as usize);
+        d.ids[a..b]
             .iter()
             .map(|&id| Node {
                 scene: self.scene,

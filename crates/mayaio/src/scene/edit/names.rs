@@ -79,12 +79,12 @@ impl Scene {
     /// createNode `-p`, connections, relationships, parent and disconnectAttr statements).
     pub(super) fn mention_statements(&self, nodes: &HashSet<NodeId>) -> Vec<StatementId> {
         let mut out: Vec<StatementId> = Vec::new();
-        let d = self.derived();
+        let (ch, d) = (self.child_lists(), self.connection_lists());
         for &n in nodes {
             out.extend(self.model.members(n));
             let i = n as usize;
-            if i + 1 < d.child_start.len() {
-                for &c in &d.child_ids[d.child_start[i] as usize..d.child_start[i + 1] as usize] {
+            if i + 1 < ch.start.len() {
+                for &c in &ch.ids[ch.start[i] as usize..ch.start[i + 1] as usize] {
                     let create = self.model.nodes[c as usize].create;
                     if create != NONE {
                         out.push(create);
