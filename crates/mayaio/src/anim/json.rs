@@ -93,21 +93,25 @@ fn flat() -> [f64; 2] {
     [1.0, 0.0]
 }
 
-/// The file as a JSON value.
-pub fn to_value(file: &AnimFile) -> serde_json::Value {
-    let doc = JsonFile {
+fn document(file: &AnimFile) -> JsonFile {
+    JsonFile {
         format: FORMAT.into(),
         version: 1,
         internal_units: InternalUnits::default(),
         header: file.header.clone(),
         entries: file.entries.iter().map(entry_to_json).collect(),
-    };
-    serde_json::to_value(doc).unwrap_or(serde_json::Value::Null)
+    }
 }
 
-/// The file as pretty JSON text.
+/// The file as a JSON value.
+pub fn to_value(file: &AnimFile) -> serde_json::Value {
+    serde_json::to_value(document(file)).unwrap_or(serde_json::Value::Null)
+}
+
+/// The file as pretty JSON text: the text of [`to_value`], written straight from the
+/// document (no tree of values in between; keys keep their order either way).
 pub fn to_string(file: &AnimFile) -> String {
-    let mut s = serde_json::to_string_pretty(&to_value(file)).unwrap_or_default();
+    let mut s = serde_json::to_string_pretty(&document(file)).unwrap_or_default();
     s.push('\n');
     s
 }
@@ -256,6 +260,9 @@ mod tests {
         let text = "animVersion 1.1;\nmayaVersion 2024;\ntimeUnit ntsc;\nanim rotate.rotateY rotateY ball 0 1 1;\nanimData {\n  output angular;\n  weighted 1;\n  outputUnit rad;\n  preInfinity cycle;\n  keys {\n    1 0 fixed automix 1 0 1 30 0.5;\n    12 1.5 autoease linear 0 0 0;\n  }\n}\nanim ghost 1 0 0;\n";
         let (file, _) = read_bytes(text.as_bytes(), &ReadOptions::default()).unwrap();
         let json = to_string(&file);
+        // Written straight from the document, the text is that of the value tree.
+        let tree = serde_json::to_string_pretty(&to_value(&file)).unwrap();
+        assert_eq!(json, tree + "\n");
         assert!(
             json.contains("\"in_type\": \"fixed\"") && json.contains("\"out_type\": \"automix\"")
         );

@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, HashMap};
 use super::{is_curve_type, DrivenPlug, SceneCurve};
 use crate::anim::curve::Curve;
 use crate::anim::node::NodeArrays;
-use crate::anim::types::kinds_of_node_type;
+use crate::anim::types::{kinds_of_node_type, TangentType};
 use crate::ascii::value::{decode_set_attr, DecodeContext, Index};
 use crate::ascii::Statement;
 use crate::scene::{Direction, Node, Scene};
@@ -417,6 +417,11 @@ pub fn curve_nodes(scene: &Scene) -> Vec<Node<'_>> {
 pub fn tangent_warnings(scene: &Scene) -> Vec<(String, String)> {
     let mut out = Vec::new();
     for node in curve_nodes(scene) {
+        // Nearly every curve holds documented codes only: then there is nothing to say,
+        // and its key arrays need not be decoded (a second time, before an export).
+        if tangent_codes_documented(&node) {
+            continue;
+        }
         if let Ok(arrays) = node_arrays(&node) {
             out.extend(
                 arrays
@@ -427,6 +432,97 @@ pub fn tangent_warnings(scene: &Scene) -> Vec<(String, String)> {
         }
     }
     out
+}
+
+/// The per-key arrays [`NodeArrays::warnings`] does not read (times and values, tangent
+/// vectors, lock and breakdown flags), by the short and long names a plug is written with.
+const NOT_TANGENT_CODES: [&str; 16] = [
+    "ktv",
+    "keyTimeValue",
+    "kix",
+    "keyTanInX",
+    "kiy",
+    "keyTanInY",
+    "kox",
+    "keyTanOutX",
+    "koy",
+    "keyTanOutY",
+    "ktl",
+    "keyTanLocked",
+    "kwl",
+    "keyWeightLocked",
+    "kbd",
+    "keyBreakdown",
+];
+
+/// True when every tangent type code of an animCurve node (`.tan`, `.kit`, `.kot`) is one
+/// Maya documents, so that [`NodeArrays::warnings`] of its arrays is empty. Decodes every
+/// setAttr but those of [`NOT_TANGENT_CODES`] (known from the plug before the values);
+/// false (decode it all) at anything unusual.
+fn tangent_codes_documented(node: &Node<'_>) -> bool {
+    let Some(type_name) = node.type_name() else {
+        return false;
+    };
+    let schema = Schema::builtin();
+    for stmt in node.set_attr_statements() {
+        if written_attr(stmt.text()).is_some_and(|a| NOT_TANGENT_CODES.contains(&a)) {
+            continue;
+        }
+        let units = units_of(node, &stmt);
+        let ctx = DecodeContext::new(schema, &units).with_node_type(Some(type_name));
+        let Ok(set) = decode_set_attr(&stmt, &ctx) else {
+            return false;
+        };
+        let attribute = set.attribute.as_deref().unwrap_or("");
+        if !matches!(attribute, "tangentType" | "keyTanInType" | "keyTanOutType") {
+            continue;
+        }
+        let Some(numbers) = set.value.as_ref().and_then(|v| v.numbers()) else {
+            continue;
+        };
+        let documented = |x: &f64| {
+            x.fract() == 0.0 && x.abs() < 1e6 && TangentType::from_code(*x as i32).is_some()
+        };
+        if !numbers.iter().all(documented) {
+            return false;
+        }
+    }
+    true
+}
+
+/// The attribute of a setAttr statement's plug as written (`ktv` of
+/// `setAttr -s 4 ".ktv[0:3]" ...`), read from the tokens before the values; None when the
+/// plug is not a plain `.attr` or `.attr[...]` of the current node.
+fn written_attr(text: &[u8]) -> Option<&str> {
+    use crate::ascii::{Command, Lexer, TokenKind};
+    let mut tokens = Lexer::new(text);
+    let first = tokens.next()?.ok()?;
+    if first.bytes(text) != b"setAttr" {
+        return None;
+    }
+    while let Some(t) = tokens.next() {
+        let t = t.ok()?;
+        let bytes = t.bytes(text);
+        let plug = match t.kind {
+            TokenKind::Flag => {
+                let spec = Command::SetAttr.flag(bytes.get(1..)?)?;
+                for _ in 0..spec.arity {
+                    tokens.next()?.ok()?;
+                }
+                continue;
+            }
+            TokenKind::String => bytes.strip_prefix(b"\"")?.strip_suffix(b"\"")?,
+            TokenKind::Word => bytes,
+            _ => return None,
+        };
+        let attr = plug.strip_prefix(b".")?;
+        let attr = attr.split(|&b| b == b'[').next()?;
+        if attr.iter().any(|&b| b == b'.' || b == b'\\' || b == b'"') {
+            return None;
+        }
+        return std::str::from_utf8(attr).ok();
+    }
+    None
 }
 
 /// Every animCurve of a scene, in load order.
@@ -523,5 +619,52 @@ pub fn canonical_channel(scene: &Scene, name: &str) -> Option<String> {
                     .map_or_else(|| node.short_name(), DrivenPlug::channel),
             )
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`tangent_warnings`] without its shortcut: every curve's arrays decoded.
+    fn every_warning(scene: &Scene) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        for node in curve_nodes(scene) {
+            if let Ok(arrays) = node_arrays(&node) {
+                let name = node.name().to_string();
+                out.extend(arrays.warnings().into_iter().map(|w| (name.clone(), w)));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn tangent_warnings_skip_only_curves_without_any() {
+        let text = "//Maya ASCII 2024 scene\nrequires maya \"2024\";\ncurrentUnit -l centimeter -a degree -t film;\n\
+createNode animCurveTL -n \"custom\";\n\tsetAttr -s 3 \".ktv[0:2]\"  0 0 10 5 20 0;\n\tsetAttr -s 3 \".kit[0:2]\"  29 29 29;\n\
+createNode animCurveTL -n \"odd\";\n\tsetAttr -s 2 \".ktv[0:1]\"  0 0 10 5;\n\tsetAttr -s 2 \".kit[0:1]\"  40 40;\n\tsetAttr -s 2 \".kox[0:1]\"  1 1;\n\tsetAttr -s 2 \".kot[0:1]\"  2 40;\n\
+createNode animCurveTA -n \"tan\";\n\tsetAttr \".tan\" 42;\n\tsetAttr -s 2 \".ktv[0:1]\"  0 0 10 5;\n\
+createNode animCurveTU -n \"long\";\n\tsetAttr -k on \".keyTimeValue[0:1]\"  0 0 10 5;\n\tsetAttr -l on \".keyTanOutType[1]\"  77;\n\
+createNode animCurveTU -n \"unkeyed\";\n\tsetAttr -s 1 \".ktv[0]\"  0 0;\n\tsetAttr \".kit[5]\"  55;\n\
+createNode animCurveTU -n \"fraction\";\n\tsetAttr -s 1 \".ktv[0]\"  0 0;\n\tsetAttr \".kit[0]\"  40.5;\n\tsetAttr \".tan\" 42;\n\
+createNode animCurveTU -n \"plain\";\n\tsetAttr -s 2 \".ktv[0:1]\"  0 0 10 5;\n\tsetAttr -s 2 \".kit[0:1]\"  1 2;\n\tsetAttr \".pre\" 1;\n";
+        let scene = Scene::parse(text.as_bytes().to_vec()).unwrap();
+        let fast = tangent_warnings(&scene);
+        assert_eq!(fast, every_warning(&scene));
+        let named = |n: &str| fast.iter().filter(|(c, _)| c == n).count();
+        assert_eq!(
+            [named("odd"), named("tan"), named("long"), named("custom")],
+            [3, 1, 1, 0],
+            "{fast:?}"
+        );
+        assert_eq!(
+            written_attr(b"setAttr -s 2 -k on \".ktv[0:1]\"  0 0 10 5"),
+            Some("ktv")
+        );
+        assert_eq!(written_attr(b"setAttr \".o.x\" 1"), None);
+        assert_eq!(
+            written_attr(b"setAttr -type \"string\" \".n\" \"a\""),
+            Some("n")
+        );
     }
 }
