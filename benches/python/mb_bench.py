@@ -1,6 +1,11 @@
 """Maya binary scenes (issue 11): .mb scene load vs the .ma scene load of the same scene
 saved by Maya as .ma (corpus/mb-pairs), mb -> ma conversion, and the memory each takes,
-every figure from a fresh process (benches/src/bin/mb_probe.rs, release build). The .mb scene
+every figure from a fresh process (benches/src/bin/mb_probe.rs, release build). mb -> ma is
+measured three ways: `to_ma` (the text held whole, in-process), "streamed" (`to_ma_into` a
+writer that drops the bytes, in-process: what `mayaio convert` does) and the whole
+`mayaio convert FILE OUT.ma` process (wall time of the process, best of the runs; memory:
+its max RSS minus the max RSS of the same binary converting the smallest corpus .mb, over
+the file size: the mapped file's pages count, as they do for the user). The .mb scene
 is loaded straight from the chunks; "via .ma" is the same bytes through their .ma form (the
 load before the direct loader, `parse_through_ma`), "+ .ma form" the direct load followed by
 making the .ma form (what the first value query adds).
@@ -21,6 +26,8 @@ import argparse
 import json
 import os
 import subprocess
+import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -28,11 +35,25 @@ SHARED = Path(os.environ.get("MAYAIO_SHARED", ROOT.parent / "shared"))
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 PROBE = TARGET / "release" / "mb_probe"
 PROBE_USED = PROBE
+CLI = TARGET / "release" / "mayaio"
 
 
 def build() -> None:
     subprocess.run(
-        ["cargo", "build", "--release", "-q", "-p", "mayaio-benches", "--bin", "mb_probe"],
+        [
+            "cargo",
+            "build",
+            "--release",
+            "-q",
+            "-p",
+            "mayaio-benches",
+            "--bin",
+            "mb_probe",
+            "-p",
+            "mayaio-cli",
+            "--bin",
+            "mayaio",
+        ],
         cwd=ROOT,
         check=True,
     )
@@ -43,6 +64,30 @@ def probe(mode: str, path: Path, runs: int) -> dict:
         [str(PROBE_USED), mode, str(path), str(runs)], capture_output=True, text=True, check=True
     )
     return json.loads(out.stdout)
+
+
+def cli_convert(path: Path, runs: int, out_dir: Path) -> tuple[float, int]:
+    """Best wall seconds and the largest max RSS (bytes) of `mayaio convert path OUT.ma`."""
+    best, rss = float("inf"), 0
+    for _ in range(max(1, runs)):
+        t = time.perf_counter()
+        proc = subprocess.Popen(
+            [str(CLI), "convert", str(path), str(out_dir / "out.ma")],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        _, status, usage = os.wait4(proc.pid, 0)
+        best = min(best, time.perf_counter() - t)
+        # Reaped here (for its rusage): tell Popen so.
+        proc.returncode = code = os.waitstatus_to_exitcode(status)
+        if code not in (0, 1):
+            raise SystemExit(f"mayaio convert {path}: exit {code}")
+        rss = max(rss, usage.ru_maxrss * 1024)
+    return best, rss
+
+
+def smallest(folder: Path) -> Path:
+    return min((p for p in folder.rglob("*.mb") if p.is_file()), key=lambda p: p.stat().st_size)
 
 
 def mbs(r: dict) -> float:
@@ -73,10 +118,14 @@ def main() -> None:
     ap.add_argument("--top", type=int, default=4)
     ap.add_argument("--no-build", action="store_true")
     ap.add_argument("--probe", type=Path, help="another mb_probe binary (implies --no-build)")
+    ap.add_argument("--cli", type=Path, help="another mayaio binary (implies --no-build)")
     args = ap.parse_args()
-    global PROBE_USED
+    global PROBE_USED, CLI
     if args.probe:
         PROBE_USED = args.probe
+        args.no_build = True
+    if args.cli:
+        CLI = args.cli
         args.no_build = True
     if not (SHARED / "corpus").is_dir():
         print("mb_bench: no shared corpus, skipped")
@@ -84,17 +133,26 @@ def main() -> None:
     if not args.no_build:
         build()
     print(f"load average before: {os.getloadavg()}")
+    out_dir = Path(tempfile.mkdtemp(prefix="mb_bench"))
+    tiny = smallest(SHARED / "corpus")
+    _, tiny_rss = cli_convert(tiny, args.runs, out_dir)
+    print(f"`mayaio convert` memory baseline: {tiny.name} ({tiny.stat().st_size} bytes)")
     print(
-        "| file | .mb bytes | mb parse MB/s | mb -> ma MB/s (mem) | .mb scene MB/s (mem) "
+        "| file | .mb bytes | mb parse MB/s | mb -> ma MB/s (mem) | streamed MB/s (mem) "
+        "| `mayaio convert` MB/s (mem) | .mb scene MB/s (mem) "
         "| .mb scene via .ma MB/s (mem) | .mb scene + .ma form MB/s "
         "| .ma twin bytes | .ma scene MB/s (mem) |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     files = largest(SHARED / "corpus/mb-pairs", args.top)
     files += largest(SHARED / "corpus/mb-more", args.top)
     for mb in files:
         p = probe("parse", mb, args.runs)
         c = probe("convert", mb, args.runs)
+        ci = probe("convert-into", mb, args.runs)
+        cli_s, cli_rss = cli_convert(mb, args.runs, out_dir)
+        size = mb.stat().st_size
+        cli = f"{size / cli_s / 1e6:.1f} ({max(0, cli_rss - tiny_rss) / size:.2f}x)"
         s = probe("scene", mb, args.runs)
         v = probe("scene-via-ma", mb, args.runs)
         f = probe("scene-then-ma", mb, args.runs)
@@ -106,7 +164,8 @@ def main() -> None:
             tw = "— | —"
         print(
             f"| {mb.relative_to(SHARED / 'corpus')} | {p['bytes']} | {mbs(p):.0f} "
-            f"| {mbs(c):.1f} ({mem(c)}) | {mbs(s):.1f} ({mem(s)}) | {mbs(v):.1f} ({mem(v)}) "
+            f"| {mbs(c):.1f} ({mem(c)}) | {mbs(ci):.1f} ({mem(ci)}) | {cli} "
+            f"| {mbs(s):.1f} ({mem(s)}) | {mbs(v):.1f} ({mem(v)}) "
             f"| {mbs(f):.1f} | {tw} |"
         )
     print(f"load average after: {os.getloadavg()}")

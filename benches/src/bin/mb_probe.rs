@@ -1,6 +1,8 @@
 //! One measurement of a Maya binary (or ASCII) scene in a fresh process, for
 //! `benches/python/mb_bench.py`: `mb_probe MODE FILE [RUNS]` with MODE `parse` (the .mb
-//! structure: `MbFile::parse`), `convert` (mb -> ma text: parse + `to_ma`) or `scene`
+//! structure: `MbFile::parse`), `convert` (mb -> ma text: parse + `to_ma`, the text held
+//! whole), `convert-into` (parse + `to_ma_into` a writer that drops the bytes: the text
+//! streamed as `mayaio convert` streams it to its file) or `scene`
 //! (`Scene::parse`, a .mb or a .ma), `scene-via-ma` (a .mb scene through its .ma form, the
 //! load before the direct chunk loader) or `scene-then-ma` (the direct load, then the .ma
 //! form made, as the first value query makes it). Prints one JSON line: the best and median seconds of
@@ -11,7 +13,7 @@
 
 use std::time::Instant;
 
-use mayaio::binary::{to_ma, MbFile, TypeIds};
+use mayaio::binary::{to_ma, to_ma_into, MbFile, TypeIds};
 use mayaio::scene::schema::Schema;
 use mayaio::scene::Scene;
 use mayaio_benches::status_kib;
@@ -24,6 +26,11 @@ fn once(mode: &str, bytes: &[u8]) -> Result<usize, Box<dyn std::error::Error>> {
             to_ma(&f, "x.ma", Schema::builtin(), TypeIds::builtin())?
                 .0
                 .len()
+        }
+        "convert-into" => {
+            let f = MbFile::parse(bytes)?;
+            let mut sink = std::io::sink();
+            to_ma_into(&f, "x.ma", Schema::builtin(), TypeIds::builtin(), &mut sink)?.values
         }
         "scene" => Scene::parse(bytes.to_vec())?.node_count(),
         // The .mb scene through its .ma form (the load before the direct chunk loader).
@@ -45,7 +52,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (Some(mode), Some(name)) = (args.first(), args.get(1)) else {
         return Err(
-            "usage: mb_probe parse|convert|scene|scene-via-ma|scene-then-ma FILE [RUNS]".into(),
+            "usage: mb_probe parse|convert|convert-into|scene|scene-via-ma|scene-then-ma FILE [RUNS]"
+                .into(),
         );
     };
     let runs: usize = args.get(2).map_or(Ok(5), |r| r.parse())?;

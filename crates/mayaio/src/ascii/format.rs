@@ -242,6 +242,13 @@ pub enum Token<'a> {
     Bool(bool),
     Word(&'a str),
     Raw(&'a [u8]),
+    /// An f32 of a `.mb` as the double Maya's spelling of it reads back as, written from
+    /// its digits ([`text::format_f32_maya_f64_into`]; `point`: a mesh's vertex or UV
+    /// coordinate): the bytes a [`Token::Float`] of that double gives.
+    F32 {
+        value: f32,
+        point: bool,
+    },
 }
 
 impl Value {
@@ -268,6 +275,7 @@ impl Token<'_> {
             Token::Bool(b) => Value::Bool(b),
             Token::Word(w) => Value::Word(w.to_string()),
             Token::Raw(r) => Value::Raw(r.to_vec()),
+            Token::F32 { value, point } => Value::Float(text::maya_f32_value(value, point)),
         }
     }
 }
@@ -519,6 +527,7 @@ fn render_into(
         Token::Str(s) => return quote_long(s, style, out),
         Token::Int(i) => out.extend_from_slice(itoa::Buffer::new().format(i).as_bytes()),
         Token::Float(f) => text::format_f64_into(f, out),
+        Token::F32 { value, point } => text::format_f32_maya_f64_into(value, point, out),
         Token::Bool(b) => out.extend_from_slice(match (command, in_flag, b) {
             (Command::SetAttr, false, true) => b"yes",
             (Command::SetAttr, false, false) => b"no",

@@ -129,7 +129,7 @@ pub fn quote_into(value: &[u8], out: &mut Vec<u8>) {
     out.push(b'"');
     // Runs with nothing to escape (most plugs and paths: all of it) are copied at once.
     let mut rest = value;
-    while let Some(i) = rest.iter().position(|&b| needs_escape(b)) {
+    while let Some(i) = escape_at(rest) {
         out.extend_from_slice(&rest[..i]);
         escape_byte(rest[i], out);
         rest = &rest[i + 1..];
@@ -140,6 +140,35 @@ pub fn quote_into(value: &[u8], out: &mut Vec<u8>) {
 
 fn needs_escape(b: u8) -> bool {
     matches!(b, b'"' | b'\\' | b'\n' | b'\t' | b'\r')
+}
+
+/// The first byte of `b` that [`quote_into`] escapes, eight bytes at a time: a word with
+/// no `"`, no backslash and no byte below 0x0e (tab, newline and carriage return are 9, 10 and
+/// 13) has none, and only a word with one of those is looked at byte by byte.
+fn escape_at(b: &[u8]) -> Option<usize> {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    // Some byte of `x` below `n` (n <= 0x80): the high bit of `byte - n` without `byte`'s own.
+    let below = |x: u64, n: u8| x.wrapping_sub(ONES * u64::from(n)) & !x & HIGH != 0;
+    let mut words = b.chunks_exact(8);
+    let mut at = 0;
+    for w in &mut words {
+        let x = u64::from_le_bytes([w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]]);
+        if below(x ^ (ONES * u64::from(b'"')), 1)
+            || below(x ^ (ONES * u64::from(b'\\')), 1)
+            || below(x, 0x0e)
+        {
+            if let Some(k) = w.iter().position(|&c| needs_escape(c)) {
+                return Some(at + k);
+            }
+        }
+        at += 8;
+    }
+    words
+        .remainder()
+        .iter()
+        .position(|&c| needs_escape(c))
+        .map(|k| at + k)
 }
 
 /// `value` quoted, as a new vector.
@@ -531,6 +560,140 @@ impl std::fmt::Write for StackText {
     }
 }
 
+/// Maya's significant digits of a finite non-zero f32 (see [`format_f32_maya_into`]):
+/// `digits` (no trailing zeros, at most 13) times 10^(`exp` - its length + 1), laid out
+/// by `%g` at `precision`.
+#[derive(Debug, Clone, Copy)]
+struct MayaF32 {
+    neg: bool,
+    digits: u64,
+    len: u32,
+    exp: i32,
+    precision: i32,
+}
+
+impl MayaF32 {
+    /// None for `0`, `-0`, `nan` and the infinities (spelled as doubles).
+    fn of(value: f32, point: bool) -> Option<MayaF32> {
+        const fn powers<const N: usize>(base: u128) -> [u128; N] {
+            let mut t = [1u128; N];
+            let mut i = 1;
+            while i < N {
+                t[i] = t[i - 1] * base;
+                i += 1;
+            }
+            t
+        }
+        // 5^k times a 24-bit mantissa fits a u128 for k <= 44; 10^38 < 2^128.
+        const POW5: [u128; 45] = powers(5);
+        const POW10: [u128; 39] = powers(10);
+        let digits_of = |n: u128| if n == 0 { 0 } else { n.ilog10() as usize + 1 };
+        let a = value.abs();
+        if !a.is_finite() || a == 0.0 {
+            return None;
+        }
+        let bits = a.to_bits();
+        let frac = u128::from(bits & 0x7f_ffff);
+        let (m, e) = match (bits >> 23) as i32 {
+            0 => (frac, -149),
+            x => (frac | 1 << 23, x - 150),
+        };
+        let tz = m.trailing_zeros() as i32;
+        let (m, e) = (m >> tz, e + tz);
+        let (mut q, mut exp, precision);
+        if e > -45 {
+            // The exact value: n / 10^k, n with d digits.
+            let k = (-e).max(0) as usize;
+            let n = if e >= 0 { m << e } else { m * POW5[k] };
+            let d = digits_of(n);
+            exp = d as i32 - 1 - k as i32;
+            let p = if point && exp >= 0 {
+                // The fraction's digits (k of them, leading zeros included).
+                let fraction = if k == 0 { 0 } else { n % POW10[k] };
+                let lead = if fraction == 0 {
+                    0
+                } else {
+                    k - digits_of(fraction) + 8
+                };
+                (exp as usize + 1 + lead).min(13)
+            } else {
+                8
+            };
+            let mut r = n;
+            if d > p {
+                let s = d - p;
+                let unit = POW10[s];
+                let t = n / unit;
+                let rest = n - t * unit;
+                r = t + u128::from(rest >= 5 * POW10[s - 1]);
+                if r == POW10[p] {
+                    r /= 10;
+                    exp += 1;
+                }
+            }
+            // At most 13 digits here (p <= 13, or n itself below 10^p).
+            q = r as u64;
+            precision = p as i32;
+        } else {
+            // Below 2^-21: `%.8g` only, and never a tie (the exact value has >= 32 digits).
+            let mut t = StackText::default();
+            let _ = std::fmt::Write::write_fmt(&mut t, format_args!("{:.7e}", f64::from(a)));
+            let (_, digits, n, x) = shortest_digits(t.as_bytes());
+            q = digits[..n.min(24)]
+                .iter()
+                .fold(0u64, |q, &c| q * 10 + u64::from(c.wrapping_sub(b'0') % 10));
+            exp = x;
+            precision = 8;
+        }
+        while q >= 10 && q % 10 == 0 {
+            q /= 10;
+        }
+        let len = if q == 0 { 1 } else { q.ilog10() + 1 };
+        Some(MayaF32 {
+            neg: value.is_sign_negative(),
+            digits: q,
+            len,
+            exp,
+            precision,
+        })
+    }
+
+    /// Appends the digits laid out by `%g` at `precision`.
+    fn write(self, precision: i32, out: &mut Vec<u8>) {
+        if self.neg {
+            out.push(b'-');
+        }
+        let mut ib = itoa::Buffer::new();
+        push_g_layout(ib.format(self.digits).as_bytes(), self.exp, precision, out);
+    }
+
+    /// The double these digits read back as: one correctly rounded operation when the
+    /// digits and the power of ten are both exact doubles (at most 13 digits, a power
+    /// within 10^±22), else the text read back.
+    fn value(self) -> f64 {
+        const POW10: [f64; 23] = [
+            1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+        ];
+        let p10 = self.exp - self.len as i32 + 1;
+        let q = self.digits as f64;
+        let v = match POW10.get(p10.unsigned_abs() as usize) {
+            Some(&t) if p10 >= 0 => q * t,
+            Some(&t) => q / t,
+            None => {
+                let mut text = Vec::with_capacity(24);
+                self.write(self.precision, &mut text);
+                return parse_f64(&text).unwrap_or(f64::NAN);
+            }
+        };
+        if self.neg {
+            -v
+        } else {
+            v
+        }
+    }
+}
+
 /// Appends a float (an f32 of a `.mb`) in Maya's own `.ma` spelling, which is not the
 /// shortest round-trip form (NOTES-mb.md "Float32 values", checked on every Maya `.ma` of
 /// the corpus and the `.mb` twins):
@@ -543,82 +706,30 @@ impl std::fmt::Write for StackText {
 /// Digits are rounded from the exact value, a tie away from zero (`12.0751953125` ->
 /// `12.075195313`); `nan`, `inf`, `0` and `-0` are spelled as [`format_f64_into`] does.
 pub fn format_f32_maya_into(value: f32, point: bool, out: &mut Vec<u8>) {
-    const fn powers<const N: usize>(base: u128) -> [u128; N] {
-        let mut t = [1u128; N];
-        let mut i = 1;
-        while i < N {
-            t[i] = t[i - 1] * base;
-            i += 1;
-        }
-        t
+    match MayaF32::of(value, point) {
+        Some(m) => m.write(m.precision, out),
+        None => format_f64_into(f64::from(value), out),
     }
-    // 5^k times a 24-bit mantissa fits a u128 for k <= 44; 10^38 < 2^128.
-    const POW5: [u128; 45] = powers(5);
-    const POW10: [u128; 39] = powers(10);
-    let digits_of = |n: u128| POW10.iter().position(|&t| t > n).unwrap_or(39);
-    let a = value.abs();
-    if !a.is_finite() || a == 0.0 {
-        return format_f64_into(f64::from(value), out);
+}
+
+/// The double that [`format_f32_maya_into`]'s text reads back as (the value a `.ma` reader
+/// gives for Maya's spelling of the f32), without making the text.
+pub fn maya_f32_value(value: f32, point: bool) -> f64 {
+    match MayaF32::of(value, point) {
+        Some(m) => m.value(),
+        None => f64::from(value),
     }
-    let bits = a.to_bits();
-    let frac = u128::from(bits & 0x7f_ffff);
-    let (m, e) = match (bits >> 23) as i32 {
-        0 => (frac, -149),
-        x => (frac | 1 << 23, x - 150),
-    };
-    let tz = m.trailing_zeros() as i32;
-    let (m, e) = (m >> tz, e + tz);
-    let mut buf = [0u8; 40];
-    let (len, mut exp, precision);
-    if e > -45 {
-        // The exact value: n / 10^k, n with d digits.
-        let k = (-e).max(0) as usize;
-        let n = if e >= 0 { m << e } else { m * POW5[k] };
-        let d = digits_of(n);
-        exp = d as i32 - 1 - k as i32;
-        let p = if point && exp >= 0 {
-            let fraction = n % POW10[k];
-            let lead = if fraction == 0 {
-                0
-            } else {
-                k - digits_of(fraction) + 8
-            };
-            (exp as usize + 1 + lead).min(13)
-        } else {
-            8
-        };
-        let mut q = n;
-        if d > p {
-            let s = d - p;
-            q = n / POW10[s] + u128::from(n % POW10[s] >= 5 * POW10[s - 1]);
-            if q == POW10[p] {
-                q /= 10;
-                exp += 1;
-            }
-        }
-        let mut ib = itoa::Buffer::new();
-        let text = ib.format(q).as_bytes();
-        len = text.len().min(buf.len());
-        buf[..len].copy_from_slice(&text[..len]);
-        precision = p as i32;
-    } else {
-        // Below 2^-21: `%.8g` only, and never a tie (the exact value has >= 32 digits).
-        let mut t = StackText::default();
-        let _ = std::fmt::Write::write_fmt(&mut t, format_args!("{:.7e}", f64::from(a)));
-        let (_, digits, n, x) = shortest_digits(t.as_bytes());
-        len = n;
-        buf[..n.min(24)].copy_from_slice(&digits[..n.min(24)]);
-        exp = x;
-        precision = 8;
+}
+
+/// Appends [`maya_f32_value`] as [`format_f64_into`] writes it, straight from Maya's
+/// digits: the same bytes, since those digits (at most 13) are the shortest that read back
+/// as that double (two decimals of at most 15 digits never read back as the same double),
+/// laid out as `%g` at 17 digits.
+pub fn format_f32_maya_f64_into(value: f32, point: bool, out: &mut Vec<u8>) {
+    match MayaF32::of(value, point) {
+        Some(m) => m.write(17, out),
+        None => format_f64_into(f64::from(value), out),
     }
-    let mut digits = &buf[..len];
-    while digits.len() > 1 && digits.last() == Some(&b'0') {
-        digits = &digits[..digits.len() - 1];
-    }
-    if value.is_sign_negative() {
-        out.push(b'-');
-    }
-    push_g_layout(digits, exp, precision, out);
 }
 
 /// [`format_f64_into`] as a string.
@@ -779,6 +890,74 @@ mod tests {
             let f = f64::from(f32::from_bits((x >> 32) as u32));
             if f.is_finite() {
                 assert_eq!(format_f64(f), format_f64_std(f), "{f:e} ({i})");
+            }
+        }
+    }
+
+    /// Maya's f32 digits straight to text and to a double give what the text read back
+    /// gives (the double, and [`format_f64_into`]'s bytes of it).
+    #[test]
+    fn maya_f32_digits_are_the_double_they_read_back_as() {
+        let mut text = Vec::new();
+        let mut direct = Vec::new();
+        let mut shortest = Vec::new();
+        let mut check = |v: f32| {
+            for point in [false, true] {
+                text.clear();
+                format_f32_maya_into(v, point, &mut text);
+                let back = parse_f64(&text).unwrap();
+                let value = maya_f32_value(v, point);
+                assert!(
+                    value.to_bits() == back.to_bits() || value.is_nan() && back.is_nan(),
+                    "{v:e} {point}"
+                );
+                shortest.clear();
+                format_f64_into(back, &mut shortest);
+                direct.clear();
+                format_f32_maya_f64_into(v, point, &mut direct);
+                assert_eq!(direct, shortest, "{v:e} {point}");
+            }
+        };
+        for bits in (0..u32::MAX).step_by(49_999) {
+            check(f32::from_bits(bits));
+        }
+        for v in [
+            0.0,
+            -0.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::MIN_POSITIVE,
+            1e-40,
+            1e13,
+            1e16,
+        ] {
+            check(v);
+        }
+        // Mesh-like coordinates: every f32 in a few ranges.
+        for start in [0.5f32, 1.0, 2.342, 66.5, 1000.0, -3.0] {
+            let b = start.to_bits();
+            for i in 0..20_000 {
+                check(f32::from_bits(b + i));
+            }
+        }
+    }
+
+    #[test]
+    fn quoting_escapes_every_byte_maya_escapes() {
+        for len in 0..40 {
+            for at in 0..len {
+                for c in [
+                    b'"', b'\\', b'\n', b'\t', b'\r', 1u8, 0x0e, b'a', 0x80, 0xff,
+                ] {
+                    let mut v = vec![b'x'; len];
+                    v[at] = c;
+                    let mut want = vec![b'"'];
+                    for &b in &v {
+                        escape_byte(b, &mut want);
+                    }
+                    want.push(b'"');
+                    assert_eq!(quote(&v), want, "{len} {at} {c}");
+                }
             }
         }
     }

@@ -15,6 +15,7 @@ use rustc_hash::FxHashMap;
 
 use crate::ascii::format::{Stmt, Style, Token, Value as Arg};
 use crate::ascii::header::Header;
+use crate::ascii::value::write::Drain;
 use crate::ascii::value::{set_attr_into, ByteSink, PlugPath, StmtSink, WriteOptions};
 use crate::error::{Diagnostic, Location, Result, Severity};
 use crate::schema::{AttrDef, Schema};
@@ -62,13 +63,41 @@ fn text(b: &[u8]) -> String {
 }
 
 /// The `.ma` text being written: statements in Maya's style, one per line, node members
-/// indented by a tab.
-struct Out {
+/// indented by a tab; handed to `drain` (when there is one: [`to_ma_into`]) between
+/// statements whenever it holds [`FLUSH_AT`] bytes or more.
+struct Out<'d> {
     bytes: Vec<u8>,
     style: Style,
+    drain: Option<&'d mut dyn FnMut(&mut Vec<u8>)>,
 }
 
-impl Out {
+impl Out<'_> {
+    fn new(bytes: Vec<u8>) -> Self {
+        Out {
+            bytes,
+            style: Style::default(),
+            drain: None,
+        }
+    }
+
+    /// A statement sink over the text, each statement after `indent`, draining it.
+    fn sink(&mut self, indent: &'static [u8]) -> ByteSink<'_, '_> {
+        let drain = self
+            .drain
+            .as_deref_mut()
+            .map(|to| Drain { at: FLUSH_AT, to });
+        ByteSink::new(&mut self.bytes, &self.style, indent).draining(drain)
+    }
+
+    /// Hands the text on when it holds `at` bytes or more.
+    fn drain_at(&mut self, at: usize) {
+        if let Some(d) = &mut self.drain {
+            if self.bytes.len() >= at {
+                d(&mut self.bytes);
+            }
+        }
+    }
+
     fn stmt(&mut self, s: &Stmt) {
         s.write_into(&mut self.bytes, &self.style);
         self.bytes.push(b'\n');
@@ -211,21 +240,19 @@ pub fn to_ma(
     // The .ma is about the size of the .mb (numbers as text, no chunk headers). Reserving
     // more costs resident memory (2 MB more at twice the file, huge pages), growing once
     // is a cheap remap.
-    let mut out = Out {
-        bytes: Vec::with_capacity(file.bytes().len() + 4096),
-        style: Style::default(),
-    };
     // Kept whole: nothing to hand on before the end.
-    let report = convert(file, name, schema, types, &mut out, &mut |_| Ok(()))?;
+    let mut out = Out::new(Vec::with_capacity(file.bytes().len() + 4096));
+    let report = convert(file, name, schema, types, &mut out);
     Ok((out.bytes, report))
 }
 
-/// Bytes of `.ma` text gathered before they go to the writer of [`to_ma_into`].
-const FLUSH_AT: usize = 256 * 1024;
+/// Bytes of `.ma` text gathered before they go to the writer of [`to_ma_into`] (the
+/// buffer of [`crate::io::Output`]'s file: a piece this size is written through).
+const FLUSH_AT: usize = 64 * 1024;
 
 /// [`to_ma`] written to `writer` as it is made (a file: [`crate::io::Output`]), in
-/// pieces of about `FLUSH_AT` bytes (a chunk's statements are never cut), so the whole
-/// text is never held.
+/// pieces of about `FLUSH_AT` bytes (never inside a statement), so the whole text, or a
+/// whole mesh's, is never held.
 pub fn to_ma_into<W: std::io::Write + ?Sized>(
     file: &MbFile<'_>,
     name: &str,
@@ -233,41 +260,40 @@ pub fn to_ma_into<W: std::io::Write + ?Sized>(
     types: &TypeIds,
     writer: &mut W,
 ) -> Result<ConvertReport> {
-    let mut out = Out {
-        bytes: Vec::with_capacity(FLUSH_AT + FLUSH_AT / 4),
-        style: Style::default(),
-    };
-    let report = convert(file, name, schema, types, &mut out, &mut |b| {
-        writer.write_all(b)?;
+    // The first write error; nothing is written after it.
+    let mut failed = None;
+    let mut write = |b: &mut Vec<u8>| {
+        if failed.is_none() {
+            failed = writer.write_all(b).err();
+        }
         b.clear();
-        Ok(())
-    })?;
-    writer
-        .write_all(&out.bytes)
-        .map_err(|e| crate::Error::io(name, e))?;
-    Ok(report)
+    };
+    let mut out = Out::new(Vec::with_capacity(FLUSH_AT + FLUSH_AT / 4));
+    out.drain = Some(&mut write);
+    let report = convert(file, name, schema, types, &mut out);
+    out.drain_at(0);
+    drop(out);
+    match failed {
+        Some(e) => Err(crate::Error::io(name, e)),
+        None => Ok(report),
+    }
 }
 
-/// What [`to_ma`] and [`to_ma_into`] share: the text made into `out`, handed to `flush`
-/// whenever it holds [`FLUSH_AT`] bytes or more between chunks (`flush` may keep it).
+/// What [`to_ma`] and [`to_ma_into`] share: the text made into `out` (and drained from
+/// it, see [`Out`]).
 fn convert(
     file: &MbFile<'_>,
     name: &str,
     schema: &Schema,
     types: &TypeIds,
-    out: &mut Out,
-    flush: &mut dyn FnMut(&mut Vec<u8>) -> std::io::Result<()>,
-) -> Result<ConvertReport> {
-    let io = |e: std::io::Error| crate::Error::io(name, e);
+    out: &mut Out<'_>,
+) -> ConvertReport {
     let mut report = ConvertReport::default();
     write_head(file, name, out);
     let units = file.units();
     let ticks = file.ticks_per_second();
     // Script nodes go after every other node, in their own section.
-    let mut scripts = Out {
-        bytes: Vec::new(),
-        style: Style::default(),
-    };
+    let mut scripts = Out::new(Vec::new());
     let mut defs: FxHashMap<u32, Definitions<'_>> = FxHashMap::default();
     let mut scratch = Scratch::default();
     for node in &file.nodes {
@@ -277,7 +303,7 @@ fn convert(
         match node.kind {
             NodeKind::Created => {
                 let t = created_type(&mut report, node, type_name, types);
-                let mut s = ByteSink::new(&mut w.bytes, &w.style, b"");
+                let mut s = w.sink(b"");
                 s.begin("createNode");
                 s.arg(Token::Word(t));
                 if node.shared() {
@@ -289,7 +315,7 @@ fn convert(
                 }
                 s.end();
                 if let Some(u) = &node.uuid {
-                    let mut s = ByteSink::new(&mut w.bytes, &w.style, b"\t");
+                    let mut s = w.sink(b"\t");
                     s.begin("rename");
                     s.flag("uid", &[Token::Str(u.as_bytes())]);
                     s.end();
@@ -309,9 +335,7 @@ fn convert(
         for c in file.chunks(node) {
             let w = if script { &mut scripts } else { &mut *out };
             node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
-            if out.bytes.len() >= FLUSH_AT {
-                flush(&mut out.bytes).map_err(io)?;
-            }
+            out.drain_at(FLUSH_AT);
         }
     }
     for i in &file.instances {
@@ -325,10 +349,11 @@ fn convert(
                 .arg(Arg::Str(i.parent.to_vec())),
         );
     }
+    out.drain_at(0);
     out.bytes.extend_from_slice(&scripts.bytes);
     drop(scripts);
-    flush(&mut out.bytes).map_err(io)?;
-    let mut sink = ByteSink::new(&mut out.bytes, &out.style, b"");
+    out.drain_at(0);
+    let mut sink = out.sink(b"");
     for c in &file.connections {
         sink.begin("connectAttr");
         sink.arg(Token::Str(c.source));
@@ -347,25 +372,23 @@ fn convert(
             s = s.arg(Arg::Str(p.to_vec()));
         }
         out.stmt(&s);
+        out.drain_at(FLUSH_AT);
     }
     skip_other_groups(file, &mut report);
     out.bytes
         .extend_from_slice(format!("// End of {name}\n").as_bytes());
-    Ok(report)
+    report
 }
 
 /// The `.ma` text before the first node: the header comments, `requires`, `currentUnit`,
 /// `fileInfo` (the scene's direct loader reads these statements as the `.ma` reader does).
 pub(crate) fn head_text(file: &MbFile<'_>, name: &str) -> Vec<u8> {
-    let mut out = Out {
-        bytes: Vec::new(),
-        style: Style::default(),
-    };
+    let mut out = Out::new(Vec::new());
     write_head(file, name, &mut out);
     out.bytes
 }
 
-fn write_head(file: &MbFile<'_>, name: &str, out: &mut Out) {
+fn write_head(file: &MbFile<'_>, name: &str, out: &mut Out<'_>) {
     let version = file.header.version().unwrap_or_else(|| "2018".into());
     let header = Header {
         version: Some(version.clone()),
@@ -521,13 +544,20 @@ trait Emit {
     fn built(v: &Self::Value) -> Option<&Value>;
 }
 
-impl Emit for Out {
-    type Sink<'a> = ByteSink<'a, 'a>;
+impl Emit for Out<'_> {
+    type Sink<'a>
+        = ByteSink<'a, 'a>
+    where
+        Self: 'a;
     type Value = Value;
 
     fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
+        let drain = self
+            .drain
+            .as_deref_mut()
+            .map(|to| Drain { at: FLUSH_AT, to });
         (
-            ByteSink::new(&mut self.bytes, &self.style, b"\t"),
+            ByteSink::new(&mut self.bytes, &self.style, b"\t").draining(drain),
             &self.style,
         )
     }

@@ -28,7 +28,8 @@
 //! confirmed). Every count is checked against the bytes left before anything is allocated;
 //! errors name the payload offset.
 
-use crate::ascii::format::{Stmt, Style};
+use crate::ascii::format::{Stmt, Style, Token};
+use crate::ascii::value::write::element_stmts_with;
 use crate::ascii::value::ComponentList;
 use crate::ascii::value::{set_attr_into, SetAttr, StmtSink, WriteOptions};
 use crate::error::{Error, Result};
@@ -73,11 +74,14 @@ pub enum Decoded {
 const END: u32 = 0x6000_0000;
 const REVERSED: u32 = 0x8000_0000;
 
-fn unconfirmed(r: &Reader<'_>, at: usize, what: String) -> Result<Decoded> {
-    Ok(Decoded::Unconfirmed {
-        offset: r.base + at as u64,
-        what,
-    })
+fn unconfirmed<'c>(r: &Reader<'_>, at: usize, what: String) -> Result<(Decoded, &'c [u8])> {
+    Ok((
+        Decoded::Unconfirmed {
+            offset: r.base + at as u64,
+            what,
+        },
+        &[],
+    ))
 }
 
 fn be_u32s(b: &[u8]) -> Vec<u32> {
@@ -108,12 +112,17 @@ fn grouped_count(r: &mut Reader<'_>, per: usize, what: &str) -> Result<usize> {
 
 /// Decodes a `MESH` chunk of a file whose linear unit is `unit`.
 pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
-    decode_with(chunk, unit, true)
+    decode_with(chunk, unit, true).map(|(d, _)| d)
 }
 
-/// [`decode`]; `values: false` leaves the vertex coordinates unconverted (zeros, for a
-/// count of statements), every count and check the same.
-fn decode_with(chunk: &AttrChunk<'_>, unit: LinearUnit, values: bool) -> Result<Decoded> {
+/// [`decode`], and the vertex coordinates' bytes (f32 x y z, big-endian); `values: false`
+/// leaves [`Mesh::vertices`] empty (the coordinates are written from their bytes, or only
+/// counted), every count and check the same.
+fn decode_with<'c>(
+    chunk: &AttrChunk<'c>,
+    unit: LinearUnit,
+    values: bool,
+) -> Result<(Decoded, &'c [u8])> {
     let mut r = Reader {
         data: chunk.payload,
         pos: 0,
@@ -131,7 +140,7 @@ fn decode_with(chunk: &AttrChunk<'_>, unit: LinearUnit, values: bool) -> Result<
     let vertices = if values {
         maya_f32s(coordinates, true)
     } else {
-        vec![0.0; n]
+        Vec::new()
     };
     let vertex_count = n / 3;
 
@@ -258,13 +267,14 @@ fn decode_with(chunk: &AttrChunk<'_>, unit: LinearUnit, values: bool) -> Result<
             Err(at) => return unconfirmed(&r, at, "a component tag not confirmed".into()),
         }
     }
-    Ok(Decoded::Mesh(Box::new(Mesh {
+    let mesh = Mesh {
         vertices,
         edges,
         faces,
         lists,
         tags,
-    })))
+    };
+    Ok((Decoded::Mesh(Box::new(mesh)), coordinates))
 }
 
 /// A mesh's component tags: (name, components).
@@ -375,20 +385,30 @@ fn set<S: StmtSink + ?Sized>(
     set_attr_into(sink, &p, &text, value, opts, style);
 }
 
+/// The numbers of [`elements`]: built, or a mesh's f32 coordinates as the file has them
+/// (written from their bytes with Maya's digits, [`Token::F32`]).
+enum Triples<'a> {
+    Numbers(Numbers),
+    F32(&'a [u8]),
+}
+
 /// Triples (x y z, or start end smooth) at `name`, split as Maya does: one statement with
 /// `-s` when they fit (166 triples), else a size statement and the ranges.
 fn elements<S: StmtSink + ?Sized>(
     sink: &mut S,
     name: &str,
     type_name: &str,
-    data: Numbers,
+    data: Triples<'_>,
     kind: ColumnKind,
     style: &Style,
 ) {
     let width = 3;
-    let count = data.len() / width;
+    let (count, data, raw) = match data {
+        Triples::Numbers(d) => (d.len() / width, d, None),
+        Triples::F32(b) => (b.len() / (4 * width), Numbers::Float(Vec::new()), Some(b)),
+    };
     let per = 500 / width;
-    let value = Value::Elements(Box::new(Elements {
+    let e = Elements {
         type_name: type_name.into(),
         typed: false,
         ranges: vec![(0, count.saturating_sub(1) as u64)],
@@ -396,15 +416,28 @@ fn elements<S: StmtSink + ?Sized>(
         width,
         columns: columns(kind, width),
         data,
-    }));
+    };
     let mut opts = WriteOptions::default();
     if count > per {
         size_stmt(sink, name, count as u64, None, style);
     } else {
         opts.size = Some(count as u64);
     }
-    if count > 0 {
-        set(sink, name, &value, &opts, style);
+    if count == 0 {
+        return;
+    }
+    match raw {
+        None => set(sink, name, &Value::Elements(Box::new(e)), &opts, style),
+        // What `set` writes for these elements, each value from its 4 bytes.
+        Some(b) => element_stmts_with(sink, &plug(name), &e, &opts, |sink, range| {
+            let bytes = b.get(range.start * 12..range.end * 12).unwrap_or_default();
+            for c in bytes.chunks_exact(4) {
+                sink.arg(Token::F32 {
+                    value: f32::from_be_bytes([c[0], c[1], c[2], c[3]]),
+                    point: true,
+                });
+            }
+        }),
     }
 }
 
@@ -419,6 +452,17 @@ impl Mesh {
     /// [`Self::statements`] sent to `sink` (the converter's `.ma` bytes, or a count of
     /// statements), rendered as they go, nothing built in between.
     pub fn write_into<S: StmtSink + ?Sized>(self, sink: &mut S, style: &Style) {
+        self.write_with(None, sink, style);
+    }
+
+    /// [`Self::write_into`], the vertices from `coordinates` (their bytes in the file)
+    /// when given, else from [`Self::vertices`].
+    fn write_with<S: StmtSink + ?Sized>(
+        self,
+        coordinates: Option<&[u8]>,
+        sink: &mut S,
+        style: &Style,
+    ) {
         let Mesh {
             vertices,
             edges,
@@ -426,14 +470,11 @@ impl Mesh {
             lists,
             ..
         } = self;
-        elements(
-            sink,
-            ".vt",
-            "float3",
-            Numbers::Float(vertices),
-            ColumnKind::Float,
-            style,
-        );
+        let vt = match coordinates {
+            Some(b) => Triples::F32(b),
+            None => Triples::Numbers(Numbers::Float(vertices)),
+        };
+        elements(sink, ".vt", "float3", vt, ColumnKind::Float, style);
         let ed: Vec<i64> = edges
             .iter()
             .flat_map(|&(a, b, smooth)| [i64::from(a), i64::from(b), i64::from(smooth)])
@@ -442,7 +483,7 @@ impl Mesh {
             sink,
             ".ed",
             "long3",
-            Numbers::Int(ed),
+            Triples::Numbers(Numbers::Int(ed)),
             ColumnKind::Int,
             style,
         );
@@ -476,22 +517,21 @@ impl Mesh {
     }
 }
 
-/// A `MESH` chunk's statements sent to `sink` (the converter's `.ma` bytes, or only
-/// counted when the sink takes no tokens: then the vertex coordinates are not converted,
-/// every count and check is the same), or where and why it is not decoded (the converter
-/// reports it).
+/// A `MESH` chunk's statements sent to `sink` (the converter's `.ma` bytes, the vertex
+/// coordinates written from their bytes; or only counted when the sink takes no tokens),
+/// or where and why it is not decoded (the converter reports it).
 pub fn write_into<S: StmtSink + ?Sized>(
     chunk: &AttrChunk<'_>,
     unit: LinearUnit,
     sink: &mut S,
     style: &Style,
 ) -> std::result::Result<(), (u64, String)> {
-    match decode_with(chunk, unit, sink.tokens()) {
-        Ok(Decoded::Mesh(m)) => {
-            m.write_into(sink, style);
+    match decode_with(chunk, unit, false) {
+        Ok((Decoded::Mesh(m), coordinates)) => {
+            m.write_with(Some(coordinates), sink, style);
             Ok(())
         }
-        Ok(Decoded::Unconfirmed { offset, what }) => Err((
+        Ok((Decoded::Unconfirmed { offset, what }, _)) => Err((
             offset,
             format!("mesh data with {what} at byte {offset}, a layout not confirmed yet"),
         )),

@@ -284,23 +284,14 @@ pub(super) fn f64s(b: &[u8]) -> Vec<f64> {
 /// ([`crate::ascii::text::format_f32_maya_into`]; `point`: mesh vertex and UV
 /// coordinates), so that mb -> ma prints Maya's digits and the values equal the twin's.
 pub(super) fn maya_f32s(b: &[u8], point: bool) -> Vec<f64> {
-    let mut text = Vec::with_capacity(24);
     b.chunks_exact(4)
-        .map(|c| {
-            maya_f32(
-                f32::from_be_bytes([c[0], c[1], c[2], c[3]]),
-                point,
-                &mut text,
-            )
-        })
+        .map(|c| maya_f32(f32::from_be_bytes([c[0], c[1], c[2], c[3]]), point))
         .collect()
 }
 
-/// One of [`maya_f32s`] (`text`: scratch space for its digits).
-fn maya_f32(x: f32, point: bool, text: &mut Vec<u8>) -> f64 {
-    text.clear();
-    crate::ascii::text::format_f32_maya_into(x, point, text);
-    crate::ascii::text::parse_f64(text).unwrap_or(f64::from(x))
+/// One of [`maya_f32s`], from Maya's digits without their text.
+fn maya_f32(x: f32, point: bool) -> f64 {
+    crate::ascii::text::maya_f32_value(x, point)
 }
 
 pub(super) fn f32s(b: &[u8]) -> Vec<f64> {
@@ -568,7 +559,6 @@ fn numbers(
     let maya = floats && k == 1.0;
     let leaf = chunk.plug.rsplit(|&b| b == b'.').next().unwrap_or_default();
     let uvs = maya && ctx.node_type == Some("mesh") && leaf.starts_with(b"uvsp");
-    let mut text = Vec::new();
     // The schema may name the exact compound type (long3 stored as doubles ...).
     let nk = def
         .and_then(|d| NumericKind::parse(&d.type_name))
@@ -580,7 +570,7 @@ fn numbers(
         let mut values = [0.0; 4];
         for (v, c) in values.iter_mut().zip(chunk.payload.chunks_exact(width)) {
             *v = scale(match *c {
-                [a, b, c, d] if maya => maya_f32(f32::from_be_bytes([a, b, c, d]), uvs, &mut text),
+                [a, b, c, d] if maya => maya_f32(f32::from_be_bytes([a, b, c, d]), uvs),
                 [a, b, c, d] => f64::from(f32::from_be_bytes([a, b, c, d])),
                 [a, b, c, d, e, f, g, h] => f64::from_be_bytes([a, b, c, d, e, f, g, h]),
                 _ => 0.0,

@@ -125,6 +125,15 @@ pub struct ByteSink<'o, 's> {
     pub style: &'s Style,
     pub indent: &'static [u8],
     writer: Option<StmtWriter>,
+    drain: Option<Drain<'o>>,
+}
+
+/// Where a [`ByteSink`] hands its bytes on between statements once it holds `at` bytes or
+/// more (`to`: given the buffer, it takes what it writes), so a long value (a mesh's
+/// thousands of statements) is never held whole.
+pub struct Drain<'o> {
+    pub at: usize,
+    pub to: &'o mut dyn FnMut(&mut Vec<u8>),
 }
 
 impl<'o, 's> ByteSink<'o, 's> {
@@ -134,13 +143,25 @@ impl<'o, 's> ByteSink<'o, 's> {
             style,
             indent,
             writer: None,
+            drain: None,
         }
+    }
+
+    /// [`Self::new`], handing the bytes on to `drain` between statements.
+    pub fn draining(mut self, drain: Option<Drain<'o>>) -> Self {
+        self.drain = drain;
+        self
     }
 }
 
 impl StmtSink for ByteSink<'_, '_> {
     fn begin(&mut self, word: &str) {
         self.end();
+        if let Some(d) = &mut self.drain {
+            if self.out.len() >= d.at {
+                (d.to)(self.out);
+            }
+        }
         self.out.extend_from_slice(self.indent);
         self.writer = Some(StmtWriter::begin(self.out, word));
     }
@@ -772,6 +793,21 @@ fn element_stmts<S: StmtSink + ?Sized>(
     e: &Elements,
     opts: &WriteOptions,
 ) {
+    element_stmts_with(sink, plug, e, opts, |sink, range| {
+        element_args(sink, e, range)
+    });
+}
+
+/// The statements [`set_attr_into`] writes for the element range `e`, with each
+/// statement's values (elements `range`) written by `values` instead of from `e.data`
+/// (a `.mb` mesh's coordinates as they are in the file: `binary/mesh.rs`).
+pub fn element_stmts_with<S: StmtSink + ?Sized>(
+    sink: &mut S,
+    plug: &PlugPath,
+    e: &Elements,
+    opts: &WriteOptions,
+    mut values: impl FnMut(&mut S, std::ops::Range<usize>),
+) {
     let width = e.width.max(1);
     let per = (if opts.chunk_values == 0 {
         500
@@ -799,7 +835,7 @@ fn element_stmts<S: StmtSink + ?Sized>(
                 if written == 0 && (e.typed || opts.force_type) {
                     sink.flag("type", &[Token::Str(e.type_name.as_bytes())]);
                 }
-                element_args(sink, e, element..element + len);
+                values(sink, element..element + len);
             } else {
                 sink.begin("setAttr");
             }
