@@ -420,6 +420,7 @@ impl StmtWriter {
     }
 
     /// Writes a positional argument.
+    #[inline]
     pub fn arg(&mut self, out: &mut Vec<u8>, style: &Style, v: Token<'_>) {
         self.type_flag_open = false;
         if self.seen_positional && !self.line.doubled {
@@ -478,6 +479,7 @@ impl LineWriter {
     /// Appends a space and the value's token. Values may wrap after the first positional
     /// argument (the attribute), never before: a token that would pass the wrap column
     /// moves onto a `\t\t` continuation line.
+    #[inline]
     fn value(
         &mut self,
         out: &mut Vec<u8>,

@@ -150,25 +150,33 @@ fn escape_at(b: &[u8]) -> Option<usize> {
     const HIGH: u64 = 0x8080_8080_8080_8080;
     // Some byte of `x` below `n` (n <= 0x80): the high bit of `byte - n` without `byte`'s own.
     let below = |x: u64, n: u8| x.wrapping_sub(ONES * u64::from(n)) & !x & HIGH != 0;
+    let may_escape = |w: &[u8]| {
+        let x = u64::from_le_bytes([w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]]);
+        below(x ^ (ONES * u64::from(b'"')), 1)
+            || below(x ^ (ONES * u64::from(b'\\')), 1)
+            || below(x, 0x0e)
+    };
+    let first = |w: &[u8], at: usize| w.iter().position(|&c| needs_escape(c)).map(|k| at + k);
+    if b.len() < 8 {
+        return first(b, 0);
+    }
     let mut words = b.chunks_exact(8);
     let mut at = 0;
     for w in &mut words {
-        let x = u64::from_le_bytes([w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]]);
-        if below(x ^ (ONES * u64::from(b'"')), 1)
-            || below(x ^ (ONES * u64::from(b'\\')), 1)
-            || below(x, 0x0e)
-        {
-            if let Some(k) = w.iter().position(|&c| needs_escape(c)) {
-                return Some(at + k);
+        if may_escape(w) {
+            if let Some(k) = first(w, at) {
+                return Some(k);
             }
         }
         at += 8;
     }
-    words
-        .remainder()
-        .iter()
-        .position(|&c| needs_escape(c))
-        .map(|k| at + k)
+    // The last bytes as the word ending the string (overlapping the words before).
+    let tail = b.len() - 8;
+    match words.remainder() {
+        [] => None,
+        _ if !may_escape(&b[tail..]) => None,
+        rest => first(rest, at),
+    }
 }
 
 /// `value` quoted, as a new vector.
@@ -587,7 +595,15 @@ impl MayaF32 {
         // 5^k times a 24-bit mantissa fits a u128 for k <= 44; 10^38 < 2^128.
         const POW5: [u128; 45] = powers(5);
         const POW10: [u128; 39] = powers(10);
-        let digits_of = |n: u128| if n == 0 { 0 } else { n.ilog10() as usize + 1 };
+        // Decimal digits of n: from its bit length (floor((bits - 1) log10 2), 1233/4096
+        // just below log10 2, is the digit count less one or two), then one comparison.
+        let digits_of = |n: u128| {
+            if n == 0 {
+                return 0;
+            }
+            let est = ((127 - n.leading_zeros() as usize) * 1233) >> 12;
+            est + 1 + usize::from(POW10.get(est + 1).is_some_and(|&t| n >= t))
+        };
         let a = value.abs();
         if !a.is_finite() || a == 0.0 {
             return None;
