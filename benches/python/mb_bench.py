@@ -36,6 +36,7 @@ TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 PROBE = TARGET / "release" / "mb_probe"
 PROBE_USED = PROBE
 CLI = TARGET / "release" / "mayaio"
+GNU_TIME = "/usr/bin/time"
 
 
 def build() -> None:
@@ -59,30 +60,33 @@ def build() -> None:
     )
 
 
-def probe(mode: str, path: Path, runs: int) -> dict:
-    out = subprocess.run(
-        [str(PROBE_USED), mode, str(path), str(runs)], capture_output=True, text=True, check=True
-    )
+def probe(mode: str, path: Path, runs: int) -> dict | None:
+    """The probe's figures; None for a mode an older probe (`--probe`) does not have."""
+    cmd = [str(PROBE_USED), mode, str(path), str(runs)]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0 and "unknown mode" in out.stderr:
+        return None
+    out.check_returncode()
     return json.loads(out.stdout)
 
 
 def cli_convert(path: Path, runs: int, out_dir: Path) -> tuple[float, int]:
-    """Best wall seconds and the largest max RSS (bytes) of `mayaio convert path OUT.ma`."""
+    """Best wall seconds of `mayaio convert path OUT.ma` and its largest max RSS (bytes).
+
+    The max RSS comes from GNU time wrapping the process (a child forked from this Python
+    process would count the Python process's pages from before its exec); 0 without it.
+    """
+    cmd = [str(CLI), "convert", str(path), str(out_dir / "out.ma")]
     best, rss = float("inf"), 0
     for _ in range(max(1, runs)):
         t = time.perf_counter()
-        proc = subprocess.Popen(
-            [str(CLI), "convert", str(path), str(out_dir / "out.ma")],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        _, status, usage = os.wait4(proc.pid, 0)
+        code = subprocess.run(cmd, capture_output=True).returncode
         best = min(best, time.perf_counter() - t)
-        # Reaped here (for its rusage): tell Popen so.
-        proc.returncode = code = os.waitstatus_to_exitcode(status)
         if code not in (0, 1):
             raise SystemExit(f"mayaio convert {path}: exit {code}")
-        rss = max(rss, usage.ru_maxrss * 1024)
+        if Path(GNU_TIME).is_file():
+            r = subprocess.run([GNU_TIME, "-f", "%M", *cmd], capture_output=True, text=True)
+            rss = max(rss, int(r.stderr.strip().splitlines()[-1]) * 1024)
     return best, rss
 
 
@@ -150,6 +154,7 @@ def main() -> None:
         p = probe("parse", mb, args.runs)
         c = probe("convert", mb, args.runs)
         ci = probe("convert-into", mb, args.runs)
+        streamed = "—" if ci is None else f"{mbs(ci):.1f} ({mem(ci)})"
         cli_s, cli_rss = cli_convert(mb, args.runs, out_dir)
         size = mb.stat().st_size
         cli = f"{size / cli_s / 1e6:.1f} ({max(0, cli_rss - tiny_rss) / size:.2f}x)"
@@ -164,7 +169,7 @@ def main() -> None:
             tw = "— | —"
         print(
             f"| {mb.relative_to(SHARED / 'corpus')} | {p['bytes']} | {mbs(p):.0f} "
-            f"| {mbs(c):.1f} ({mem(c)}) | {mbs(ci):.1f} ({mem(ci)}) | {cli} "
+            f"| {mbs(c):.1f} ({mem(c)}) | {streamed} | {cli} "
             f"| {mbs(s):.1f} ({mem(s)}) | {mbs(v):.1f} ({mem(v)}) "
             f"| {mbs(f):.1f} | {tw} |"
         )
