@@ -15,7 +15,7 @@ use rustc_hash::FxHashMap;
 
 use crate::ascii::format::{Stmt, Style, Token, Value as Arg};
 use crate::ascii::header::Header;
-use crate::ascii::value::write::Drain;
+use crate::ascii::value::write::{Drain, DrainFn};
 use crate::ascii::value::{set_attr_into, ByteSink, PlugPath, StmtSink, WriteOptions};
 use crate::error::{Diagnostic, Location, Result, Severity};
 use crate::schema::{AttrDef, Schema};
@@ -68,7 +68,7 @@ fn text(b: &[u8]) -> String {
 struct Out<'d> {
     bytes: Vec<u8>,
     style: Style,
-    drain: Option<&'d mut dyn FnMut(&mut Vec<u8>)>,
+    drain: Option<&'d mut DrainFn<'d>>,
 }
 
 impl Out<'_> {

@@ -133,8 +133,11 @@ pub struct ByteSink<'o, 's> {
 /// thousands of statements) is never held whole.
 pub struct Drain<'o> {
     pub at: usize,
-    pub to: &'o mut dyn FnMut(&mut Vec<u8>),
+    pub to: &'o mut DrainFn<'o>,
 }
+
+/// What a [`Drain`] hands the bytes to.
+pub type DrainFn<'o> = dyn FnMut(&mut Vec<u8>) + 'o;
 
 impl<'o, 's> ByteSink<'o, 's> {
     pub fn new(out: &'o mut Vec<u8>, style: &'s Style, indent: &'static [u8]) -> Self {
