@@ -135,9 +135,14 @@ struct DefEntry<'s> {
 }
 
 impl<'s> Definitions<'s> {
-    /// The definitions of `node`'s type in `all`, at the start of the node.
-    fn of<'d>(all: &'d mut FxHashMap<u32, Self>, node: &super::MbNode<'_>) -> &'d mut Self {
-        let d = all.entry(u32::from_be_bytes(node.type_id.0)).or_default();
+    /// The definitions of the node type `type_name` in `all`, at the start of a node.
+    /// Keyed by the type's name, not the group's type id: every `select -ne` node's group
+    /// is `SLCT`, whatever its type (`time1`, `renderPartition` ...).
+    fn of<'d, 't>(
+        all: &'d mut FxHashMap<Option<&'t str>, Self>,
+        type_name: Option<&'t str>,
+    ) -> &'d mut Self {
+        let d = all.entry(type_name).or_default();
         d.prev = None;
         d
     }
@@ -405,7 +410,7 @@ fn convert(
     let ticks = file.ticks_per_second();
     // Script nodes go after every other node, in their own section.
     let mut scripts = Out::new(Vec::new());
-    let mut defs: FxHashMap<u32, Definitions<'_>> = FxHashMap::default();
+    let mut defs: FxHashMap<Option<&str>, Definitions<'_>> = FxHashMap::default();
     let mut scratch = Scratch::default();
     for node in &file.nodes {
         let type_name = file.type_name(node, types);
@@ -442,7 +447,7 @@ fn convert(
         }
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
-        let defs = Definitions::of(&mut defs, node);
+        let defs = Definitions::of(&mut defs, type_name);
         for c in file.chunks(node) {
             let w = if script { &mut scripts } else { &mut *out };
             node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
@@ -617,7 +622,7 @@ pub(crate) fn plan(
         style: Style::default(),
     };
     let mut ends = Vec::with_capacity(file.nodes.len());
-    let mut defs: FxHashMap<u32, Definitions<'_>> = FxHashMap::default();
+    let mut defs: FxHashMap<Option<&str>, Definitions<'_>> = FxHashMap::default();
     let mut scratch = Scratch::default();
     for node in &file.nodes {
         let type_name = file.type_name(node, types);
@@ -626,7 +631,7 @@ pub(crate) fn plan(
         }
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
-        let defs = Definitions::of(&mut defs, node);
+        let defs = Definitions::of(&mut defs, type_name);
         for c in file.chunks(node) {
             node_value(&mut count, &mut report, defs, &mut scratch, node, &c, &ctx);
         }
