@@ -99,6 +99,7 @@ pub mod plug;
 pub mod references;
 pub mod report;
 pub mod resolve;
+mod runs;
 #[cfg(test)]
 mod scaling_tests;
 mod scripts;

@@ -4,6 +4,7 @@
 
 use super::model::{self, NodeId, Origin, ResolveError, NONE};
 use super::plug::{plug_matches, split_first_component};
+pub(crate) use super::runs::plug_of;
 use super::{shorten, Scene, AMBIGUOUS_LISTED, AMBIGUOUS_NAME_BYTES, AMBIGUOUS_PATH_LEVELS};
 use crate::ascii::command::Command;
 use crate::ascii::parse::Arg;
@@ -298,15 +299,18 @@ pub(crate) fn dynamic_names(defs: &[crate::schema::AttrDef]) -> Vec<(String, Opt
         .collect()
 }
 
-/// The plug of a setAttr without the leading dot, node part dropped.
-pub(crate) fn plug_of(s: &Statement<'_>) -> Option<Vec<u8>> {
-    let p = crate::ascii::light::first_arg(Command::SetAttr, s.text(), s.document().code_page())?;
-    let (node, attr) = names::split_plug(&p);
-    let _ = node;
-    Some(attr.to_vec())
-}
-
 impl<'s> Node<'s> {
+    /// This node as the `.mb` chunk reader takes it.
+    pub(crate) fn mb_ref(&self) -> super::mb::values::NodeRef<'s> {
+        super::mb::values::NodeRef {
+            scene: self.scene,
+            id: self.id,
+            name: self.name_bytes(),
+            origin: self.origin(),
+            type_name: self.type_name(),
+        }
+    }
+
     pub fn id(&self) -> NodeId {
         self.id
     }
@@ -400,7 +404,9 @@ impl<'s> Node<'s> {
             return self.source().and_then(|s| s.uuid());
         }
         // A `.mb` node's from its block (no `.ma` form made).
-        if let Some(u) = super::mb::values::MbValues::of(self.scene).and_then(|m| m.uuid(self)) {
+        if let Some(u) =
+            super::mb::values::MbValues::of(self.scene).and_then(|m| m.uuid(&self.mb_ref()))
+        {
             return u;
         }
         let s = self.scene.document().get(u)?;

@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use super::node::{Attr, Node};
 use super::plug::plug_matches;
+use super::runs::runs;
 use super::Scene;
-use crate::ascii::value::decode::peek_plug_token;
 use crate::ascii::value::{
     decode_chunks, decode_set_attr, link_children, parse_add_attr, DecodeContext, NurbsCurve,
     SetAttr, Value,
@@ -105,7 +105,7 @@ impl<'s> ValueReader<'s> {
     /// `node`'s values: from the `.mb` chunks when they can answer, else from the
     /// statements (see [`Node::values`]).
     pub fn values(&self, node: &Node<'s>) -> Values<'s> {
-        if let Some(c) = self.mb.as_ref().and_then(|m| m.node(node)) {
+        if let Some(c) = self.mb.as_ref().and_then(|m| m.node(&node.mb_ref())) {
             return c
                 .values
                 .into_iter()
@@ -158,7 +158,7 @@ impl<'s> Node<'s> {
 
     /// This node's values from the chunks of its `.mb` (`None`: the statements answer).
     pub(crate) fn chunk_values(&self) -> Option<super::mb::values::ChunkValues> {
-        super::mb::values::MbValues::of(self.scene)?.node(self)
+        super::mb::values::MbValues::of(self.scene)?.node(&self.mb_ref())
     }
 
     /// The definition of an attribute path (`t`, `uvst[0].uvsp`, `imageName`): the file's
@@ -388,27 +388,6 @@ fn decode_statements<'s>(
     out
 }
 
-/// The runs of `stmts` that are one value each: a statement alone, or successive chunks
-/// of one array (same document, same plug but for the last index, each range starting
-/// right after the one before ends).
-pub(crate) fn runs(stmts: &[Statement<'_>]) -> Vec<std::ops::Range<usize>> {
-    let chunks: Vec<_> = stmts.iter().map(chunk_of).collect();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < stmts.len() {
-        let mut end = i + 1;
-        while end < stmts.len()
-            && std::ptr::eq(stmts[end - 1].document(), stmts[end].document())
-            && continues(chunks[end - 1], chunks[end])
-        {
-            end += 1;
-        }
-        out.push(i..end);
-        i = end;
-    }
-    out
-}
-
 /// The scenes a node's statements can come from: its own, then those of the referenced
 /// files it is defined in.
 fn source_chain<'s>(node: &Node<'s>) -> Vec<&'s Scene> {
@@ -422,32 +401,6 @@ fn source_chain<'s>(node: &Node<'s>) -> Vec<&'s Scene> {
         at = n.source();
     }
     chain
-}
-
-/// The chunk a setAttr writes, read from its plug token without parsing the plug: the
-/// plug without its last index, and that index's range (`".vt[0:165]"` gives `.vt`, 0,
-/// 165). `None` unless the last index is a range.
-fn chunk_of<'t>(s: &Statement<'t>) -> Option<(&'t [u8], u64, u64)> {
-    let raw = peek_plug_token(s.text())?;
-    let inner = raw.strip_suffix(b"\"").unwrap_or(raw);
-    let body = inner.strip_suffix(b"]")?;
-    let open = memchr::memrchr(b'[', body)?;
-    let range = std::str::from_utf8(&body[open + 1..]).ok()?;
-    let (a, b) = range.split_once(':')?;
-    let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
-    let base = &body[..open];
-    Some((base.strip_prefix(b"\"").unwrap_or(base), a, b))
-}
-
-/// True when `next` is the chunk after `prev` of one array: same document, same plug but
-/// for its last index, both ranges, `next` starting right after `prev` ends.
-fn continues(prev: Option<(&[u8], u64, u64)>, next: Option<(&[u8], u64, u64)>) -> bool {
-    match (prev, next) {
-        (Some((a, _, a_end)), Some((b, b_start, _))) => {
-            a_end.checked_add(1) == Some(b_start) && a == b
-        }
-        _ => false,
-    }
 }
 
 /// The units values are read in.

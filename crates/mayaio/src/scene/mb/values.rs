@@ -31,11 +31,21 @@ use crate::binary::file::{MbNode, NodeKind};
 use crate::binary::layer::{Layout, LayoutNode};
 use crate::scene::layer::Layer;
 use crate::scene::model::{NodeId, Origin, ResolveError};
-use crate::scene::node::Node;
 use crate::scene::Scene;
 use crate::schema::AttrDef;
 use crate::value::{Index, SetAttr, Value};
 use crate::Result;
+
+/// The node a query is about, as this module needs it (the scene's `Node` handle is
+/// above this module: `scene::node` and `scene::values` ask here, never the reverse).
+pub(crate) struct NodeRef<'n> {
+    pub scene: &'n Scene,
+    pub id: NodeId,
+    /// The leaf name with its namespace, as bytes.
+    pub name: &'n [u8],
+    pub origin: Origin,
+    pub type_name: Option<&'n str>,
+}
 
 /// A node's values as its chunks give them.
 pub(crate) struct ChunkValues {
@@ -80,15 +90,15 @@ impl<'s> MbValues<'s> {
     }
 
     /// The blocks that make `node`; `None` when one of its name does not resolve.
-    fn blocks(&self, node: &Node<'_>) -> Option<Vec<(&'s LayoutNode, MbNode<'s>)>> {
-        if !std::ptr::eq(node.scene(), self.scene) || node.origin() == Origin::Referenced {
+    fn blocks(&self, node: &NodeRef<'_>) -> Option<Vec<(&'s LayoutNode, MbNode<'s>)>> {
+        if !std::ptr::eq(node.scene, self.scene) || node.origin == Origin::Referenced {
             return None;
         }
         let mut out = Vec::new();
         // A node no block makes (a default node a connection names) sets nothing here.
-        for &i in self.layout.named(node.name_bytes()) {
+        for &i in self.layout.named(node.name) {
             let b = self.layout.node(i)?;
-            if block_node(self.scene, &b)? == node.id() {
+            if block_node(self.scene, &b)? == node.id {
                 out.push((self.layout.nodes.get(i as usize)?, b));
             }
         }
@@ -97,7 +107,7 @@ impl<'s> MbValues<'s> {
 
     /// The UUID the block that creates `node` gives (`None`: none, or the statements
     /// answer).
-    pub(crate) fn uuid(&self, node: &Node<'_>) -> Option<Option<String>> {
+    pub(crate) fn uuid(&self, node: &NodeRef<'_>) -> Option<Option<String>> {
         let blocks = self.blocks(node)?;
         Some(
             blocks
@@ -108,7 +118,7 @@ impl<'s> MbValues<'s> {
     }
 
     /// `node`'s values and dynamic attributes from its chunks.
-    pub(crate) fn node(&self, node: &Node<'_>) -> Option<ChunkValues> {
+    pub(crate) fn node(&self, node: &NodeRef<'_>) -> Option<ChunkValues> {
         let blocks = self.blocks(node)?;
         let mut items = Collect::default();
         let l = self.layout;
@@ -129,7 +139,7 @@ impl<'s> MbValues<'s> {
         link_children(&mut dynamic);
         let units = self.scene.units();
         let ctx = DecodeContext::new(self.scene.schema(), &units)
-            .with_node_type(node.type_name())
+            .with_node_type(node.type_name)
             .with_dynamic(&dynamic)
             .with_encoding(self.scene.layer.encoding());
         let values = decode(items.items, &ctx);
@@ -367,11 +377,11 @@ fn decode_texts(
             }
         };
         let stmts: Vec<_> = doc.statements().collect();
-        for run in crate::scene::values::runs(&stmts) {
+        for run in crate::scene::runs::runs(&stmts) {
             let Some(first) = stmts.get(run.start) else {
                 continue;
             };
-            let plug = crate::scene::node::plug_of(first)
+            let plug = crate::scene::runs::plug_of(first)
                 .map(|p| String::from_utf8_lossy(&p).into_owned())
                 .unwrap_or_default();
             let value = if run.len() == 1 {
