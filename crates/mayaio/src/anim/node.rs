@@ -197,7 +197,10 @@ impl NodeArrays {
     }
 
     /// What a reader should be told about these arrays: tangent type codes that name no
-    /// type Maya documents (each key and side), and what was used for them.
+    /// type Maya documents (each key and side), and what was used for them. Only the
+    /// tangent codes: `anim::scene::tangent_warnings` skips a curve whose codes are all
+    /// documented without decoding its arrays, so a warning of another kind added here
+    /// must widen that test too.
     pub fn warnings(&self) -> Vec<String> {
         let mut out = Vec::new();
         let default_code = self.tan.unwrap_or(TangentType::Auto.code());
