@@ -597,6 +597,20 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// learnt its doubleAngle children: 66 statements `setAttr ".tg[0].torx"` (`tory`, `torz`)
 /// in degrees (were radians; the twin's `.tg[0].tor` double3 prints the same degrees);
 /// nothing else changed in any file.
+///
+/// And once more when the type id table learnt 12 ids (`attributes`: NSRF nurbsSurface,
+/// SPTL spotLight; `mayascenekit`: PCTU/PCUU animCurveTU/UU, RTFT file, DFCN facade, FBLS
+/// blendShape, DIRL directionalLight, DDMN distanceDimShape, ADMN arcLengthDimension, AGDN
+/// angleDimension, NCVG curveVarGroup): reviewed with main's table against this one
+/// (difflib, statement by statement), every changed statement lies in a node of those
+/// types: its `createNode unknown` now names the type (879 nodes), and inside such nodes a
+/// few values are now typed (`.wgt` `no` for `0`, `.vir`/`.vif` `yes` for `1`, spotLight
+/// `.ca` in degrees with `-k on`, `.cl` `-k off`); no statement of another node changed.
+/// 14 files: large_scene_2500.mb 1802 of 20349 statements (560 nurbsSurface, 122 facade),
+/// samurai_jet_graph.mb 138 of 32991, MetaRig_anim_jump.mb 24, AnimatedSpotlights.mb 17,
+/// AnimatedMorphCube.mb 16, SimpleAnim.mb 16, allnodetypes_2008.0/2009.0/2010.0.mb 16
+/// each, allnodetypes_8.5.mb 15, anim_curve_on_mesh.mb 8, cube.mb 8, BackFaceCulling.mb 6,
+/// TestLightOcclusion.mb 6.
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};

@@ -15,6 +15,7 @@ use crate::error::{Error, Result};
 use crate::iff::Tag;
 use crate::schema::phf::Phf;
 
+pub mod evidence;
 mod merge;
 
 pub use merge::{parse_id, TypeEntry};
@@ -196,6 +197,17 @@ mod tests {
         assert_eq!(b.name(Tag([0x58, 0, 3, 0])), Some("decomposeMatrix"));
         assert_eq!(b.name(Tag([0, 0x11, 0x5c, 0])), Some("aiOptions"));
         assert_eq!(b.id("joint"), Some(Tag(*b"JOIN")));
+        // By the attributes rule and from MayaSceneKit's facts (README "evidence").
+        assert_eq!(b.name(Tag(*b"NSRF")), Some("nurbsSurface"));
+        assert_eq!(b.name(Tag(*b"SPTL")), Some("spotLight"));
+        assert_eq!(b.name(Tag(*b"PCUU")), Some("animCurveUU"));
+        assert_eq!(b.name(Tag(*b"RTFT")), Some("file"));
+        assert_eq!(
+            b.get(Tag(*b"NSRF")).unwrap().evidence.as_deref(),
+            Some("attributes")
+        );
+        // Ambiguous by attributes, and no fact names it: stays unknown.
+        assert_eq!(b.name(Tag(*b"SDSS")), None);
         assert_eq!(
             describe(Tag([0x58, 0, 3, 0]), b),
             "58000300 decomposeMatrix"
