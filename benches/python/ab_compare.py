@@ -21,6 +21,15 @@ What runs (the BENCHMARKS.md sections):
   the middle estimate per round (`--quick`: the groups that do not need the 1 GB file; the
   1 GB rows are covered by the probes above).
 
+Inputs: both builds read the same files, and the script says which. The CLI rows, the probes
+and the ascii/scene/values criterion benches read `--data` ($MAYAIO_BENCH_DATA). The iff
+criterion bench reads its synthetic FOR8 file from `<tree>/bench-data`, the build tree's path
+compiled in (benches/src/lib.rs `data_dir`): two builds would read two copies of the same
+bytes, and two copies are two sets of page-cache pages (stop 26: `cat` read A's in 25 ms,
+B's in 29-31 ms). Before those rows the script finds the files each build opens (strace of
+`bench-NAME --bench --list`, whose set-up makes a missing file), checks that their bytes are
+equal, and makes each a hard link of one file in `--data`.
+
 Builds: `--build BASE` makes a detached worktree of BASE (default /work/wt-base), builds
 it and this tree in release (`mayaio-cli` and the `mayaio-benches` bins and benches) in
 `--target-dir`, and copies the binaries to `OUT/A` and `OUT/B` (one cargo at a time).
@@ -29,11 +38,13 @@ Without `--build`, `--a DIR --b DIR` name folders holding `mayaio`, the probes a
 
     python3 benches/python/ab_compare.py --build d1077f9 --quick
     python3 benches/python/ab_compare.py --a /work/bench-ab/A --b /work/bench-ab/B --runs 5
+    python3 benches/python/ab_compare.py --a A --b B --only criterion --groups iff,anim
 """
 
 from __future__ import annotations
 
 import argparse
+import filecmp
 import os
 import re
 import shutil
@@ -61,6 +72,9 @@ QUICK_SKIP = {"values": "its set-up decodes the 1 GB file; see probe scene_load 
 # renamed benchmark still gets a verdict (rows keep B's name). Between d1077f9 and main at
 # stop 25 no name changed (`bench-X --bench --list` of A and B are equal for every bench).
 RENAMED: dict[str, str] = {}
+# Criterion benches that read their input from `<tree>/bench-data` (benches/src/lib.rs
+# `data_dir`, compiled in), not from $MAYAIO_BENCH_DATA: made one file before they run.
+TREE_DATA = {"iff"}
 NODE = "lf_ft_scapular_002_cnt_rotateX_c7"  # an animCurveTA of gen_bigma.py's copies
 
 
@@ -323,6 +337,67 @@ def criterion_run(exe: Path, home: Path, flt: str | None, args, env: dict) -> di
     return got
 
 
+def opened_data_files(exe: Path, env: dict) -> list[Path] | None:
+    """The files in a `bench-data` folder that `exe --bench --list` opens (its set-up, which
+    makes a missing input), in order; None when strace is not there to tell."""
+    if shutil.which("strace") is None:
+        return None
+    with tempfile.TemporaryDirectory(prefix="mayaio-ab-strace-") as tmp:
+        log = Path(tmp) / "log"
+        argv = ["strace", "-f", "-qq", "-e", "trace=openat", "-o", str(log)]
+        subprocess.run([*argv, str(exe), "--bench", "--list"], capture_output=True, env=env)
+        text = log.read_text(errors="replace") if log.exists() else ""
+    found: list[Path] = []
+    for line in text.splitlines():
+        m = re.search(r'"([^"]*/bench-data/[^"]+)"', line)
+        if m and "= -1" not in line:
+            p = Path(os.path.realpath(m.group(1)))
+            if p.is_file() and p not in found:
+                found.append(p)
+    return found
+
+
+def share_data_files(ea: Path, eb: Path, env: dict, data: Path) -> list[str]:
+    """Make the `<tree>/bench-data` inputs of A's and B's `bench-NAME` one file: each becomes a
+    hard link of `data/FILE` (made from A's copy when absent) once its bytes are checked
+    equal. Returns what each build reads, for the output."""
+    files = {tag: opened_data_files(exe, env) for tag, exe in (("A", ea), ("B", eb))}
+    if files["A"] is None or files["B"] is None:
+        return [
+            f"{ea.name}: strace not found, so which data files A and B read is unknown; "
+            "their rows may compare two page-cache copies of one file"
+        ]
+    by_name: dict[str, dict[str, Path]] = {}
+    for tag, paths in files.items():
+        for p in paths:
+            by_name.setdefault(p.name, {})[tag] = p
+    notes = []
+    for name, paths in sorted(by_name.items()):
+        one = data / name
+        try:
+            if not one.exists():
+                os.link(paths.get("A") or paths["B"], one)
+            for tag, p in paths.items():
+                if p.samefile(one):
+                    continue
+                if not filecmp.cmp(p, one, shallow=False):
+                    notes.append(f"{name}: {tag}'s {p} differs from {one}: not linked")
+                    continue
+                tmp = p.with_name(p.name + ".ab-link")
+                tmp.unlink(missing_ok=True)
+                os.link(one, tmp)
+                os.replace(tmp, p)
+        except OSError as e:  # another file system, say: the rows would still run, unequal
+            notes.append(f"{name}: could not link the copies to {one}: {e}")
+            continue
+        st = one.stat()
+        same = all(p.samefile(one) for p in paths.values())
+        reads = ", ".join(f"{tag} reads {p}" for tag, p in sorted(paths.items()))
+        state = "one file" if same and len(paths) == 2 else "NOT one file"
+        notes.append(f"{name}: {one} (inode {st.st_ino}, {st.st_size} bytes); {reads}: {state}")
+    return notes or [f"{ea.name} / {eb.name}: no file in a bench-data folder opened"]
+
+
 def verdict(ta: list[float], tb: list[float]) -> tuple[str, float, float, float]:
     ma, mb = statistics.median(ta), statistics.median(tb)
     ratio = mb / ma if ma > 0 else float("nan")
@@ -367,11 +442,21 @@ def main() -> int:
     )
     ap.add_argument("--only", help="run only benchmarks whose name contains this")
     ap.add_argument("--no-criterion", action="store_true")
+    ap.add_argument(
+        "--groups",
+        help="criterion bench binaries to run, comma-separated (" + ",".join(CRITERION) + ")",
+    )
     args = ap.parse_args()
     if args.quick:
         args.warm_up, args.measurement = 0.5, 1.0
     args.runs = args.runs or (3 if args.quick else 5)
     args.rounds = args.rounds or (1 if args.quick else 2)
+    groups = CRITERION
+    if args.groups:
+        groups = [g.strip() for g in args.groups.split(",") if g.strip()]
+        unknown = sorted(set(groups) - set(CRITERION))
+        if unknown:
+            ap.error(f"--groups: unknown {', '.join(unknown)} (known: {', '.join(CRITERION)})")
     if args.build:
         do_builds(args)
     if not (args.a and args.b):
@@ -393,6 +478,8 @@ def main() -> int:
         f"{load0[1]:.2f} {load0[2]:.2f}  cores {os.cpu_count()}",
         flush=True,
     )
+    data_notes = [f"--data (MAYAIO_BENCH_DATA) {data}: CLI, probes, criterion ascii/scene/values"]
+    print(f"data: {data_notes[0]}", flush=True)
     rows: list[tuple] = []
 
     def record(name, ta, tb, note=""):
@@ -446,7 +533,7 @@ def main() -> int:
         exits = sorted({rc for _, rc in codes})
         record(name, ta, tb, "" if exits == [0] else "exit " + "/".join(map(str, exits)))
     if not args.no_criterion:
-        for bench in CRITERION:
+        for bench in groups:
             label = f"criterion {bench}"
             if args.only and args.only not in label and not args.only.startswith(label):
                 continue
@@ -460,6 +547,10 @@ def main() -> int:
             if args.quick and bench in QUICK_SKIP:
                 new(f"criterion {bench}", "not run by --quick (" + QUICK_SKIP[bench] + ")")
                 continue
+            if bench in TREE_DATA:
+                for note in share_data_files(ea, eb, env, data):
+                    data_notes.append(f"criterion {bench}: {note}")
+                    print(f"data: {data_notes[-1]}", flush=True)
             flt = QUICK_FILTER.get(bench) if args.quick else None
             res_a: dict[str, list[float]] = {}
             res_b: dict[str, list[float]] = {}
@@ -500,6 +591,8 @@ def main() -> int:
         f"interleaved; load average {load0[0]:.2f} at the start, {load1[0]:.2f} at the end; "
         f"{time.time() - started:.0f} s"
     )
+    for note in data_notes:
+        print(f"data: {note}")
     print(
         "| benchmark | A median | A min | B median | B min | B/A median | B/A min "
         "| A spread | verdict |"
