@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import argparse
 import filecmp
+import json
 import os
 import re
 import shutil
@@ -83,36 +84,33 @@ def sh(cmd: list[str], cwd: Path | None = None, env: dict | None = None) -> None
     subprocess.run(cmd, cwd=cwd, env=env, check=True)
 
 
-def newest(deps: Path, stem: str) -> Path | None:
-    """The newest executable `deps/STEM-HASH` cargo built."""
-    found = [
-        p
-        for p in deps.glob(f"{stem}-*")
-        if p.suffix == "" and os.access(p, os.X_OK) and p.is_file()
-    ]
-    return max(found, key=lambda p: p.stat().st_mtime) if found else None
-
-
 def build(tree: Path, target: Path, out: Path) -> None:
-    """Release build of the CLI and the bench crate of `tree`; binaries copied into `out`."""
+    """Release build of the CLI and the bench crate of `tree`; binaries copied into `out`.
+
+    The executables copied are the ones cargo names for this build (its JSON messages), not
+    the newest in the target dir: a target dir shared with other trees holds their bench
+    executables too, and their release binaries at the same paths."""
     env = dict(os.environ, CARGO_TARGET_DIR=str(target))
-    started = time.time()
-    cmd = ["cargo", "build", "--release", "-p", "mayaio-cli"]
-    sh([*cmd, "-p", "mayaio-benches", "--bins", "--benches"], cwd=tree, env=env)
+    cmd = ["cargo", "build", "--release", "-p", "mayaio-cli", "-p", "mayaio-benches"]
+    cmd += ["--bins", "--benches", "--message-format=json-render-diagnostics"]
+    print("+", " ".join(cmd), flush=True)
+    r = subprocess.run(cmd, cwd=tree, env=env, check=True, stdout=subprocess.PIPE, text=True)
+    built: dict[str, str] = {}  # bin name or bench-NAME -> executable
+    for line in r.stdout.splitlines():
+        msg = json.loads(line) if line.startswith("{") else {}
+        exe, t = msg.get("executable"), msg.get("target", {})
+        if msg.get("reason") != "compiler-artifact" or not exe:
+            continue
+        if "bench" in t.get("kind", []):
+            built[f"bench-{t['name']}"] = exe
+        elif "bin" in t.get("kind", []) and not msg.get("profile", {}).get("test"):
+            built[t["name"]] = exe  # not the bin's test harness (--benches builds it too)
     out.mkdir(parents=True, exist_ok=True)
-    rel = target / "release"
-    for name in ["mayaio", *PROBES]:
-        if (rel / name).exists() and (rel / name).stat().st_mtime >= started - 1:
-            shutil.copy2(rel / name, out / name)
+    for name in ["mayaio", *PROBES, *(f"bench-{n}" for n in CRITERION)]:
+        if name in built:
+            shutil.copy2(built[name], out / name)
         elif (out / name).exists():
             (out / name).unlink()  # not built by this tree: a stale copy must not be used
-    tree_benches = {p.stem for p in (tree / "benches" / "benches").glob("*.rs")}
-    for name in CRITERION:
-        exe = newest(rel / "deps", name)
-        if name in tree_benches and exe is not None:
-            shutil.copy2(exe, out / f"bench-{name}")
-        elif (out / f"bench-{name}").exists():
-            (out / f"bench-{name}").unlink()
 
 
 def do_builds(args) -> None:
