@@ -610,7 +610,11 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// samurai_jet_graph.mb 138 of 32991, MetaRig_anim_jump.mb 24, AnimatedSpotlights.mb 17,
 /// AnimatedMorphCube.mb 16, SimpleAnim.mb 16, allnodetypes_2008.0/2009.0/2010.0.mb 16
 /// each, allnodetypes_8.5.mb 15, anim_curve_on_mesh.mb 8, cube.mb 8, BackFaceCulling.mb 6,
-/// TestLightOcclusion.mb 6.
+/// TestLightOcclusion.mb 6. Then 3 more facts (SDSS subdiv, NSVG surfaceVarGroup, SSVG
+/// subdivSurfaceVarGroup), reviewed the same way against the output above: only those
+/// nodes' `createNode unknown` lines now name the type, no value changed (their chunks set
+/// only `.v`-like inherited values and subdiv's opaque `SECR`): large_scene_2500.mb 537
+/// statements, allnodetypes_2008.0/2009.0/2010.0/8.5.mb 3 each.
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};

@@ -206,8 +206,9 @@ mod tests {
             b.get(Tag(*b"NSRF")).unwrap().evidence.as_deref(),
             Some("attributes")
         );
-        // Ambiguous by attributes, and no fact names it: stays unknown.
-        assert_eq!(b.name(Tag(*b"SDSS")), None);
+        assert_eq!(b.name(Tag(*b"SDSS")), Some("subdiv"));
+        // Ambiguous by attributes (locator or motionTrailShape), and no fact names it.
+        assert_eq!(b.name(Tag(*b"LOCT")), None);
         assert_eq!(
             describe(Tag([0x58, 0, 3, 0]), b),
             "58000300 decomposeMatrix"
