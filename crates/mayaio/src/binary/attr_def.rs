@@ -1,116 +1,236 @@
 //! Dynamic attribute definitions (`addAttr`) of a Maya binary scene: the `ATTR` chunks.
 //!
-//! Layout, established on the `mb-pairs` corpus against the `.ma` twins' `addAttr`
-//! statements (all big-endian):
+//! Layout, established on the corpus: every `addAttr` of the `mb-pairs` twins against the
+//! `ATTR` chunk of the same node and long name (Maya 2015 saves), the 2014 save of
+//! `rig_example_01` (whose twin is a later re-save) and the 32-bit `FOR4` files of `mb-more/`
+//! (Maya 8.5 to 2013, checked against the same attributes' `addAttr` in other corpus `.ma`
+//! files: `dss`, `lifespanPP0`, `UDP3DSMAX` ...). All big-endian; an `ATTR` chunk has no
+//! plug, its data starts with the class.
 //!
 //! | field | bytes |
 //! | --- | --- |
-//! | attribute class (`aDBL` double, `aFLT` float, `aBOL` bool, `aLI1` long, `aMSG` message, `aTYP` typed) | 4, then NUL |
-//! | flags | 3: byte 0 bit 0x20 storable; byte 1 bit 0x80 nice name written, 0x40 keyable; byte 2 bit 0x01 multi, 0x02 min, 0x04 max, 0x08 default |
-//! | count | u32 (1) |
-//! | data type | 4: the chunk tag of the typed data (`STR ` for `-dt "string"`), `aMSG`, or zero |
-//! | long name, short name, [nice name], parent | NUL-terminated each |
-//! | reserved | 4 |
-//! | \[min\] \[max\] | f64 each when flagged |
-//! | \[default\] | `DBLE` and an f64 when flagged |
+//! | class | 4: `aDBL` double, `aFLT` float, `aBOL` bool, `aLI1` long, `aSI1` short, `aENM` enum, `aMSG` message, `aTYP` typed (`-dt`), `aCPD` compound, `aFL2` `aFL3` `aDB3` float2, float3, double3 |
+//! | flags | u16 `BC` in files up to Maya 2012; u32 `0A BC` since 2013 (told apart by the u32 after: in a u16 layout it is the children count, 1 to 65535; in a u32 layout it is `BC` then zeros, 0 or at least 65536). `A` is 0 up to Maya 2014 |
+//! | children | u32: 1, or the number of children of a compound (`-nc`) |
+//! | data types | `aTYP`, `aMSG`: one tag (the data's chunk tag: `STR ` string, `STR#`, `DBL#`, `ATAL` attributeAlias ..., or `aMSG`); other classes: u32 count, then that many tags (`FLT3 DBL3 SRT3 LNG3` for a float3), 0 for a scalar |
+//! | long name, short name | NUL-terminated each |
+//! | nice name | NUL-terminated, when `B & 0x80` (up to Maya 2014: `B & 0xc0` = `0xc0`) |
+//! | enum names | NUL-terminated (`A:B:C`), class `aENM` |
+//! | parent | NUL-terminated, when `C & 0x20` |
+//! | reserved | 4: zero since Maya 2013; older files leave other bytes there (`W000`, `UNKN`, bytes of a name) |
+//! | min, max | f64 each, when `C & 0x02`, `C & 0x04` |
+//! | soft min, soft max | f64 each, when `B & 0x08`, `B & 0x10` |
+//! | default | `DBLE` and an f64, when `C & 0x08` |
 //!
-//! Classes and data types this module does not know come back as `None` ([`parse`]), and
-//! the caller reports the chunk as not converted.
+//! Flag bits and the `addAttr` flags they write (in the order Maya writes them):
+//!
+//! | bit | flag |
+//! | --- | --- |
+//! | `A & 0x20` clear | `-s false` (storable) |
+//! | `C & 0x80` | `-is true` (internalSet) |
+//! | `A & 0x40` clear | `-dcb 0` (disconnectBehaviour delete: constraint weights) |
+//! | `C & 0x40` | `-ci true` (cachedInternally) |
+//! | `B & 0x20` | `-h true` (hidden) |
+//! | `B & 0x04` | `-uac` (usedAsColor) |
+//! | `B & 0x40` | `-k true` (keyable); up to Maya 2014 (`A` = 0) `B & 0xc0` = `0xc0` is a nice name and not keyable (the 2015 re-saves of the same attributes), `0x40` keyable |
+//! | `C & 0x01` | `-m` (multi) |
+//! | `C & 0x10` | a compound (`-nc` from the children count) |
+//! | `B & 0x02` | set on every `aENM` |
+//!
+//! `A` is `0xf8` with every default (bits `0x80 0x10 0x08` are always set where `A` is not 0);
+//! a chunk with bits this table does not name, a class or data type it does not know, or
+//! bytes left over comes back as `None` ([`parse`]) and is reported, not written. Up to
+//! Maya 2014 (`A` = 0) nothing in the chunk says `-s false` or `-dcb`: such attributes are
+//! written storable, without `-dcb` ([`DynamicAttr::pre_2015`]; the `.ma` of other saves
+//! write `-s false` on `lifespanPP` and on OMTK's message attributes, which these chunks
+//! do not tell apart). Numbers are written as the doubles they are (`-dv
+//! 0.33000001311302185` for a float attribute, as Maya writes it).
 
 use crate::ascii::format::{Stmt, Value as Arg};
-use crate::iff::Tag;
 
 /// One `addAttr` definition.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicAttr {
-    /// `-at` type (`double`, `message` ...) or, with [`DynamicAttr::data_type`], none.
+    /// `-at` type (`double`, `message` ...); `None` for a typed (`-dt`) attribute.
     pub attribute_type: Option<&'static str>,
     /// `-dt` type (`string` ...).
-    pub data_type: Option<String>,
+    pub data_type: Option<&'static str>,
     pub long_name: Vec<u8>,
     pub short_name: Vec<u8>,
     pub nice_name: Option<Vec<u8>>,
+    /// `-en`.
+    pub enum_names: Option<Vec<u8>>,
     pub parent: Option<Vec<u8>>,
+    /// `-nc` of a compound.
+    pub children: Option<u32>,
     pub multi: bool,
     pub keyable: bool,
     pub storable: bool,
+    pub hidden: bool,
+    pub internal_set: bool,
+    pub cached_internally: bool,
+    pub used_as_color: bool,
+    /// `-dcb 0`.
+    pub disconnect_delete: bool,
+    /// A Maya 2014 or older chunk (flags without the `A` byte).
+    pub pre_2015: bool,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    pub soft_min: Option<f64>,
+    pub soft_max: Option<f64>,
     pub default: Option<f64>,
 }
 
-fn cstr<'a>(d: &mut &'a [u8]) -> Option<&'a [u8]> {
-    let n = d.iter().position(|&b| b == 0)?;
-    let s = &d[..n];
-    *d = &d[n + 1..];
-    Some(s)
+struct Cursor<'a> {
+    d: &'a [u8],
 }
 
-fn f64_at(d: &mut &[u8]) -> Option<f64> {
-    let b: [u8; 8] = d.get(..8)?.try_into().ok()?;
-    *d = &d[8..];
-    Some(f64::from_be_bytes(b))
-}
-
-/// Parses an `ATTR` chunk's data (the class, NUL, and the rest). `None` for layouts this
-/// module does not know.
-pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
-    let class: &[u8; 4] = data.get(..4)?.try_into().ok()?;
-    if data.get(4) != Some(&0) {
-        return None;
+impl<'a> Cursor<'a> {
+    fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+        let (a, b) = (self.d.get(..n)?, self.d.get(n..)?);
+        self.d = b;
+        Some(a)
     }
-    let flags = data.get(5..8)?;
-    let mut d = data.get(12..)?;
-    let dtype = Tag::new(d.get(..4)?.try_into().ok()?);
-    d = &d[4..];
-    let (attribute_type, data_type) = match class {
-        b"aDBL" => (Some("double"), None),
-        b"aFLT" => (Some("float"), None),
-        b"aBOL" => (Some("bool"), None),
-        b"aLI1" => (Some("long"), None),
-        b"aMSG" => (Some("message"), None),
-        b"aTYP" => match &dtype.0 {
-            b"STR " => (None, Some("string".to_string())),
-            b"STR#" => (None, Some("stringArray".to_string())),
-            b"DBL#" => (None, Some("doubleArray".to_string())),
-            b"I32#" => (None, Some("Int32Array".to_string())),
-            b"VEC#" => (None, Some("vectorArray".to_string())),
-            b"PNT#" => (None, Some("pointArray".to_string())),
-            b"MATR" => (None, Some("matrix".to_string())),
-            _ => return None,
-        },
+
+    fn u32(&mut self) -> Option<u32> {
+        Some(u32::from_be_bytes(self.take(4)?.try_into().ok()?))
+    }
+
+    fn f64(&mut self) -> Option<f64> {
+        Some(f64::from_be_bytes(self.take(8)?.try_into().ok()?))
+    }
+
+    fn cstr(&mut self) -> Option<&'a [u8]> {
+        let n = self.d.iter().position(|&b| b == 0)?;
+        let s = self.take(n)?;
+        self.take(1)?;
+        Some(s)
+    }
+
+    fn f64_if(&mut self, yes: bool) -> Option<Option<f64>> {
+        if yes {
+            self.f64().map(Some)
+        } else {
+            Some(None)
+        }
+    }
+}
+
+/// The `-at` type of a class; `None` for `aTYP` (typed) and unknown classes.
+fn attribute_type(class: &[u8]) -> Option<&'static str> {
+    Some(match class {
+        b"aDBL" => "double",
+        b"aFLT" => "float",
+        b"aBOL" => "bool",
+        b"aLI1" => "long",
+        b"aSI1" => "short",
+        b"aENM" => "enum",
+        b"aMSG" => "message",
+        b"aCPD" => "compound",
+        b"aFL2" => "float2",
+        b"aFL3" => "float3",
+        b"aDB3" => "double3",
         _ => return None,
-    };
-    let long_name = cstr(&mut d)?.to_vec();
-    let short_name = cstr(&mut d)?.to_vec();
-    let nice_name = if flags[1] & 0x80 != 0 {
-        Some(cstr(&mut d)?.to_vec())
+    })
+}
+
+/// The `-dt` type of a typed attribute's data tag.
+fn data_type(tag: &[u8]) -> Option<&'static str> {
+    Some(match tag {
+        b"STR " => "string",
+        b"STR#" => "stringArray",
+        b"DBL#" => "doubleArray",
+        b"I32#" => "Int32Array",
+        b"VEC#" => "vectorArray",
+        b"PNT#" => "pointArray",
+        b"MATR" => "matrix",
+        b"ATAL" => "attributeAlias",
+        _ => return None,
+    })
+}
+
+/// Bits of `A` always set where `A` is not 0, and the two that vary.
+const A_SET: u8 = 0x98;
+const A_KNOWN: u8 = 0xf8;
+
+/// Parses an `ATTR` chunk's data (the class and the rest). `None` for layouts this
+/// module does not know (see the module doc).
+pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
+    let mut c = Cursor { d: data };
+    let class = c.take(4)?;
+    let after = data.get(6..10)?;
+    let short_flags = (1..=0xffff).contains(&u32::from_be_bytes(after.try_into().ok()?));
+    let (a, b, f) = if short_flags {
+        let f = c.take(2)?;
+        (0, f[0], f[1])
     } else {
-        None
-    };
-    let parent = cstr(&mut d)?;
-    let parent = (!parent.is_empty()).then(|| parent.to_vec());
-    d = d.get(4..)?;
-    let min = if flags[2] & 0x02 != 0 {
-        Some(f64_at(&mut d)?)
-    } else {
-        None
-    };
-    let max = if flags[2] & 0x04 != 0 {
-        Some(f64_at(&mut d)?)
-    } else {
-        None
-    };
-    let default = if flags[2] & 0x08 != 0 {
-        if d.get(..4) != Some(b"DBLE") {
+        let f = c.take(4)?;
+        if f[0] != 0 {
             return None;
         }
-        d = &d[4..];
-        Some(f64_at(&mut d)?)
+        (f[1], f[2], f[3])
+    };
+    if a != 0 && (a & A_SET != A_SET || a & !A_KNOWN != 0) {
+        return None;
+    }
+    let enum_class = class == b"aENM";
+    // B bit 0x01 and 0x02 outside an enum are not known.
+    if b & 0x01 != 0 || (b & 0x02 != 0) != enum_class {
+        return None;
+    }
+    let children = c.u32()?;
+    let (attribute_type, data_type) = match class {
+        b"aTYP" => (None, Some(data_type(c.take(4)?)?)),
+        b"aMSG" => {
+            if c.take(4)? != b"aMSG" {
+                return None;
+            }
+            (Some("message"), None)
+        }
+        _ => {
+            let n = c.u32()? as usize;
+            c.take(n.checked_mul(4)?)?;
+            (Some(attribute_type(class)?), None)
+        }
+    };
+    // Up to Maya 2014 a nice name sets both high bits of `B` (see the module doc).
+    let (nice, keyable) = match (a, b & 0xc0) {
+        (0, 0x80) => return None,
+        (0, 0xc0) => (true, false),
+        (0, k) => (false, k != 0),
+        _ => (b & 0x80 != 0, b & 0x40 != 0),
+    };
+    let compound = f & 0x10 != 0;
+    if compound != (children != 1 || class == b"aCPD") {
+        return None;
+    }
+    let long_name = c.cstr()?.to_vec();
+    let short_name = c.cstr()?.to_vec();
+    let nice_name = if nice { Some(c.cstr()?.to_vec()) } else { None };
+    let enum_names = if enum_class {
+        Some(c.cstr()?.to_vec())
     } else {
         None
     };
-    if long_name.is_empty() || short_name.is_empty() {
+    let parent = if f & 0x20 != 0 {
+        Some(c.cstr()?.to_vec())
+    } else {
+        None
+    };
+    c.take(4)?;
+    let min = c.f64_if(f & 0x02 != 0)?;
+    let max = c.f64_if(f & 0x04 != 0)?;
+    let soft_min = c.f64_if(b & 0x08 != 0)?;
+    let soft_max = c.f64_if(b & 0x10 != 0)?;
+    let default = if f & 0x08 != 0 {
+        if c.take(4)? != b"DBLE" {
+            return None;
+        }
+        Some(c.f64()?)
+    } else {
+        None
+    };
+    if !c.d.is_empty() || long_name.is_empty() || short_name.is_empty() {
         return None;
     }
     Some(DynamicAttr {
@@ -119,12 +239,22 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
         long_name,
         short_name,
         nice_name,
+        enum_names,
         parent,
-        multi: flags[2] & 0x01 != 0,
-        keyable: flags[1] & 0x40 != 0,
-        storable: flags[0] & 0x20 != 0,
+        children: compound.then_some(children),
+        multi: f & 0x01 != 0,
+        keyable,
+        storable: a == 0 || a & 0x20 != 0,
+        hidden: b & 0x20 != 0,
+        internal_set: f & 0x80 != 0,
+        cached_internally: f & 0x40 != 0,
+        used_as_color: b & 0x04 != 0,
+        disconnect_delete: a != 0 && a & 0x40 == 0,
+        pre_2015: a == 0,
         min,
         max,
+        soft_min,
+        soft_max,
         default,
     })
 }
@@ -136,12 +266,26 @@ impl DynamicAttr {
         if !self.storable {
             s = s.flag("s", [Arg::Bool(false)]);
         }
-        s = s.flag("ci", [Arg::Bool(true)]);
-        if self.multi {
-            s = s.switch("m");
+        if self.internal_set {
+            s = s.flag("is", [Arg::Bool(true)]);
+        }
+        if self.disconnect_delete {
+            s = s.flag("dcb", [Arg::Int(0)]);
+        }
+        if self.cached_internally {
+            s = s.flag("ci", [Arg::Bool(true)]);
+        }
+        if self.hidden {
+            s = s.flag("h", [Arg::Bool(true)]);
+        }
+        if self.used_as_color {
+            s = s.switch("uac");
         }
         if self.keyable {
             s = s.flag("k", [Arg::Bool(true)]);
+        }
+        if self.multi {
+            s = s.switch("m");
         }
         s = s
             .flag("sn", [Arg::Str(self.short_name.clone())])
@@ -149,51 +293,78 @@ impl DynamicAttr {
         if let Some(n) = &self.nice_name {
             s = s.flag("nn", [Arg::Str(n.clone())]);
         }
-        if let Some(p) = &self.parent {
-            s = s.flag("p", [Arg::Str(p.clone())]);
-        }
         if let Some(v) = self.default.filter(|&v| v != 0.0) {
             s = s.flag("dv", [Arg::Float(v)]);
         }
-        if let Some(v) = self.min {
-            s = s.flag("min", [Arg::Float(v)]);
+        for (name, v) in [
+            ("min", self.min),
+            ("max", self.max),
+            ("smn", self.soft_min),
+            ("smx", self.soft_max),
+        ] {
+            if let Some(v) = v {
+                s = s.flag(name, [Arg::Float(v)]);
+            }
         }
-        if let Some(v) = self.max {
-            s = s.flag("max", [Arg::Float(v)]);
+        if let Some(e) = &self.enum_names {
+            s = s.flag("en", [Arg::Str(e.clone())]);
         }
-        match (&self.attribute_type, &self.data_type) {
+        s = match (self.attribute_type, self.data_type) {
             (Some(t), _) => s.flag("at", [Arg::Str(t.as_bytes().to_vec())]),
             (None, Some(t)) => s.flag("dt", [Arg::Str(t.as_bytes().to_vec())]),
             (None, None) => s,
+        };
+        if let Some(n) = self.children {
+            s = s.flag("nc", [Arg::Int(i64::from(n))]);
         }
+        if let Some(p) = &self.parent {
+            s = s.flag("p", [Arg::Str(p.clone())]);
+        }
+        s
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ascii::format::Style;
 
-    #[test]
-    fn a_double_with_min_and_default() {
-        let d = b"aDBL\x00\xb8\x40\x4a\x00\x00\x00\x01\x00\x00\x00\x00jnt_spineW0\x00w0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00DBLE\x3f\xf0\x00\x00\x00\x00\x00\x00";
-        let a = parse(d).unwrap();
-        assert_eq!(a.attribute_type, Some("double"));
-        assert_eq!(a.long_name, b"jnt_spineW0");
-        assert_eq!(a.short_name, b"w0");
-        assert_eq!((a.min, a.max, a.default), (Some(0.0), None, Some(1.0)));
-        assert!(a.keyable && !a.multi);
+    fn text(d: &[u8]) -> String {
+        String::from_utf8(parse(d).unwrap().to_stmt().to_bytes(&Style::default())).unwrap()
     }
 
     #[test]
-    fn a_multi_message_and_a_string() {
-        let d = b"aMSG\x00\xd8\x80\x41\x00\x00\x00\x01aMSGchildren\x00children\x00children\x00\x00\x00\x00\x00\x00";
-        let a = parse(d).unwrap();
-        assert!(a.multi && !a.storable);
-        assert_eq!(a.nice_name.as_deref(), Some(&b"children"[..]));
-        let d = b"aTYP\x00\xf8\x80\x40\x00\x00\x00\x01STR _class\x00_class\x00_class\x00\x00\x00\x00\x00\x00";
-        let a = parse(d).unwrap();
-        assert_eq!(a.data_type.as_deref(), Some("string"));
+    fn a_constraint_weight_of_maya_2015() {
+        let d = b"aDBL\x00\xb8\x40\x4a\x00\x00\x00\x01\x00\x00\x00\x00jnt_spineW0\x00w0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00DBLE\x3f\xf0\x00\x00\x00\x00\x00\x00";
+        assert_eq!(
+            text(d),
+            "addAttr -dcb 0 -ci true -k true -sn \"w0\" -ln \"jnt_spineW0\" -dv 1 -min 0 -at \"double\";"
+        );
+    }
+
+    #[test]
+    fn a_multi_message_a_string_and_an_old_float() {
+        let d = b"aMSG\x00\xd8\x80\x41\x00\x00\x00\x01aMSGchildren\x00children\x00children\x00\x00\x00\x00\x00";
+        assert_eq!(
+            text(d),
+            "addAttr -s false -ci true -m -sn \"children\" -ln \"children\" -nn \"children\" -at \"message\";"
+        );
+        let d = b"aTYP\x00\xf8\x20\x40\x00\x00\x00\x01STR defaultSurfaceShader\x00dss\x00\x00\x00\x00\x00";
+        assert_eq!(
+            text(d),
+            "addAttr -ci true -h true -sn \"dss\" -ln \"defaultSurfaceShader\" -dt \"string\";"
+        );
+        // Maya 2009: u16 flags, bytes of a name in the reserved field, a soft max.
+        let d = b"aFLT\x10J\x00\x00\x00\x01\x00\x00\x00\x00miShadingSamples\x00msh\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00@ \x00\x00\x00\x00\x00\x00DBLE\x00\x00\x00\x00\x00\x00\x00\x00";
+        assert_eq!(
+            text(d),
+            "addAttr -ci true -sn \"msh\" -ln \"miShadingSamples\" -min 0 -smx 8 -at \"float\";"
+        );
         assert!(parse(b"aXYZ\x00\x00\x00\x00").is_none());
         assert!(parse(b"aDBL\x00\xf8").is_none());
+        // A byte left over.
+        let mut d = d.to_vec();
+        d.push(0);
+        assert!(parse(&d).is_none());
     }
 }

@@ -775,6 +775,70 @@ struct Scratch {
     plug: PlugPath,
     names: Vec<u8>,
     text: String,
+    dynamic: Dynamic,
+}
+
+/// The definitions of the current node's own `addAttr` chunks, which type its values
+/// where the schema has no definition.
+#[derive(Default)]
+struct Dynamic {
+    /// The offset of the node they belong to.
+    node: u64,
+    defs: Vec<AttrDef>,
+}
+
+impl Dynamic {
+    /// The definitions of `node` (none yet when it is not the node of the last call).
+    fn of(&mut self, node: &super::MbNode<'_>) -> &mut Vec<AttrDef> {
+        if self.node != node.offset {
+            self.node = node.offset;
+            self.defs.clear();
+        }
+        &mut self.defs
+    }
+
+    /// The definition of a chunk's attribute path (`names`, no indices): its last name.
+    fn find(&self, node: &super::MbNode<'_>, names: &[u8]) -> Option<&AttrDef> {
+        if self.node != node.offset || self.defs.is_empty() {
+            return None;
+        }
+        let leaf = names.rsplit(|&b| b == b'.').next()?;
+        let leaf = std::str::from_utf8(leaf).ok()?;
+        self.defs.iter().find(|d| d.is_named(leaf))
+    }
+}
+
+/// An `ATTR` chunk as its `addAttr` statement, its definition kept for the node's values.
+fn add_attr<W: Emit>(
+    w: &mut W,
+    report: &mut ConvertReport,
+    dynamic: &mut Dynamic,
+    node: &super::MbNode<'_>,
+    c: &AttrChunk<'_>,
+) {
+    let data = super::edit::attr_data(c.plug, c.flags, c.payload);
+    let Some(a) = super::attr_def::parse(&data) else {
+        report.skip(
+            "addAttr".into(),
+            c.offset,
+            format!(
+                "{}: an addAttr definition (class {:?}) of a layout the reader does not know: not written",
+                node.name_text(),
+                String::from_utf8_lossy(data.get(..4).unwrap_or_default())
+            ),
+        );
+        return;
+    };
+    let s = a.to_stmt();
+    let mut text = Vec::new();
+    s.write_into(&mut text, &Style::default());
+    if let Ok(def) = crate::ascii::value::parse_add_attr_bytes(&text) {
+        let defs = dynamic.of(node);
+        defs.push(def.def);
+        crate::value::link_children(defs);
+    }
+    w.member(Member::AddAttr, || s);
+    report.values += 1;
 }
 
 /// One attribute chunk of a node as its `addAttr` or `setAttr` line(s).
@@ -791,7 +855,14 @@ fn node_value<'s, W: Emit>(
         plug,
         names,
         text: plug_text,
+        dynamic,
     } = scratch;
+    // An `ATTR` chunk's data starts with the class, not a plug (and has no NUL after it
+    // in files up to Maya 2012).
+    if c.kind() == value::ChunkKind::Definition {
+        add_attr(w, report, dynamic, node, c);
+        return;
+    }
     let Some((_read, names)) = chunk_plug(c.plug, names, plug, W::PATHS) else {
         report.skip(
             c.tag.text(),
@@ -804,25 +875,6 @@ fn node_value<'s, W: Emit>(
         );
         return;
     };
-    if c.kind() == value::ChunkKind::Definition {
-        let data = super::edit::attr_data(c.plug, c.flags, c.payload);
-        match super::attr_def::parse(&data) {
-            Some(a) => {
-                w.member(Member::AddAttr, || a.to_stmt());
-                report.values += 1;
-            }
-            None => report.skip(
-                "addAttr".into(),
-                c.offset,
-                format!(
-                    "{}: an addAttr definition of class {:?} that the reader does not know: not written",
-                    node.name_text(),
-                    c.plug_text()
-                ),
-            ),
-        }
-        return;
-    }
     // A mesh shape's data writes several plugs (`.vt`, `.ed`, `.fc` ...): binary/mesh.rs.
     if &c.tag.0 == b"MESH" {
         let (mut sink, style) = w.sink();
@@ -835,12 +887,14 @@ fn node_value<'s, W: Emit>(
         }
         return;
     }
-    let def = definition(defs, names, ctx);
+    let def = definition(defs, names, ctx).or_else(|| dynamic.find(node, names));
     let mut opts = WriteOptions::default();
     if c.locked() {
         opts.lock = Some(true);
     }
-    let default_keyable = def.is_some_and(|d| d.keyable);
+    // A keyable plug of a dynamic attribute is written `-k on` whatever its `addAttr`
+    // says (rig_example_02's twin: `addAttr ... -k true ...` then `setAttr -k on`).
+    let default_keyable = def.is_some_and(|d| d.keyable && !d.dynamic);
     if c.keyable() != default_keyable && def.is_some() {
         opts.keyable = Some(c.keyable());
     }
