@@ -597,6 +597,22 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// learnt its doubleAngle children: 66 statements `setAttr ".tg[0].torx"` (`tory`, `torz`)
 /// in degrees (were radians; the twin's `.tg[0].tor` double3 prints the same degrees);
 /// nothing else changed in any file.
+///
+/// And when every `ATTR` chunk came to be decoded (`binary/attr_def.rs`, branch
+/// mbattr11e), in 26 of the 37 files (reviewed against main's output statement by
+/// statement): 1648 `addAttr` lines, one per `ATTR` chunk (before: 1285 not written and
+/// 183 FOR4 chunks skipped as unparsable plugs), 174 of them in place of a wrong one
+/// (samurai_jet_graph 74, BackFaceCulling 74 and CustomUserAttributes 15: `-at` now
+/// before `-p` as Maya writes it; the FOR4 files' misread names such as `-ln "fespan" -p
+/// "lifeDBLE"`: allnodetypes_2010.0 8, _8.5 3, _2008.0 2, the two cube.mb 2 each); and
+/// values of dynamic attributes typed by their definitions: bools printed `yes` (were
+/// `1`: rig_example_02 4, rig_ik 1, rig_splineik 1, as the twins print `.bStretch`;
+/// AnimatedSpotlights 6, BackFaceCulling 4, CustomUserAttributes 3, RiggedElf_foot 2,
+/// samurai_jet_graph 2, Elf_run 1), and a keyable plug of a dynamic attribute written
+/// `-k on` (the twins' rule, whatever the addAttr says: rig_example_02 `.MaxHandle` 1,
+/// as its twin; rig_example_01 23, rig_example 23, Elf 46, Elf_run 46, RiggedElf_foot 46,
+/// CustomUserAttributes 23, samurai_jet_graph 9, MetaRig_anim_jump 7, allnodetypes_2010.0
+/// 4, _8.5 3, BackFaceCulling 2). No other statement changed.
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};

@@ -14,7 +14,7 @@
 //! | children | u32: 1, or the number of children of a compound (`-nc`) |
 //! | data types | `aTYP`, `aMSG`: one tag (the data's chunk tag: `STR ` string, `STR#`, `DBL#`, `ATAL` attributeAlias ..., or `aMSG`); other classes: u32 count, then that many tags (`FLT3 DBL3 SRT3 LNG3` for a float3), 0 for a scalar |
 //! | long name, short name | NUL-terminated each |
-//! | nice name | NUL-terminated, when `B & 0x80` (up to Maya 2014: `B & 0xc0` = `0xc0`) |
+//! | nice name | NUL-terminated, when `B & 0x80` |
 //! | enum names | NUL-terminated (`A:B:C`), class `aENM` |
 //! | parent | NUL-terminated, when `C & 0x20` |
 //! | reserved | 4: zero since Maya 2013; older files leave other bytes there (`W000`, `UNKN`, bytes of a name) |
@@ -32,7 +32,7 @@
 //! | `C & 0x40` | `-ci true` (cachedInternally) |
 //! | `B & 0x20` | `-h true` (hidden) |
 //! | `B & 0x04` | `-uac` (usedAsColor) |
-//! | `B & 0x40` | `-k true` (keyable); up to Maya 2014 (`A` = 0) `B & 0xc0` = `0xc0` is a nice name and not keyable (the 2015 re-saves of the same attributes), `0x40` keyable |
+//! | `B & 0x40` | `-k true` (keyable; in the 2013/2014 saves of OMTK's rigs set on every attribute with a nice name, whose value chunks are keyable too, where the 2015 rebuilds write neither) |
 //! | `C & 0x01` | `-m` (multi) |
 //! | `C & 0x10` | a compound (`-nc` from the children count) |
 //! | `B & 0x02` | set on every `aENM` |
@@ -193,20 +193,17 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
             (Some(attribute_type(class)?), None)
         }
     };
-    // Up to Maya 2014 a nice name sets both high bits of `B` (see the module doc).
-    let (nice, keyable) = match (a, b & 0xc0) {
-        (0, 0x80) => return None,
-        (0, 0xc0) => (true, false),
-        (0, k) => (false, k != 0),
-        _ => (b & 0x80 != 0, b & 0x40 != 0),
-    };
     let compound = f & 0x10 != 0;
     if compound != (children != 1 || class == b"aCPD") {
         return None;
     }
     let long_name = c.cstr()?.to_vec();
     let short_name = c.cstr()?.to_vec();
-    let nice_name = if nice { Some(c.cstr()?.to_vec()) } else { None };
+    let nice_name = if b & 0x80 != 0 {
+        Some(c.cstr()?.to_vec())
+    } else {
+        None
+    };
     let enum_names = if enum_class {
         Some(c.cstr()?.to_vec())
     } else {
@@ -243,7 +240,7 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
         parent,
         children: compound.then_some(children),
         multi: f & 0x01 != 0,
-        keyable,
+        keyable: b & 0x40 != 0,
         storable: a == 0 || a & 0x20 != 0,
         hidden: b & 0x20 != 0,
         internal_set: f & 0x80 != 0,
