@@ -32,20 +32,6 @@ fn name(p: &Path) -> String {
     p.file_name().unwrap().to_string_lossy().into_owned()
 }
 
-fn load(p: &Path) -> Vec<u8> {
-    let raw = std::fs::read(p).unwrap();
-    if raw.starts_with(&[0x1f, 0x8b]) {
-        use std::io::Read;
-        let mut out = Vec::new();
-        flate2::read::GzDecoder::new(&raw[..])
-            .read_to_end(&mut out)
-            .unwrap();
-        out
-    } else {
-        raw
-    }
-}
-
 fn convert(mb: &MbFile<'_>) -> Vec<u8> {
     mayaio::binary::to_ma(mb, "x.ma", Schema::builtin(), TypeIds::builtin())
         .unwrap()
@@ -79,7 +65,7 @@ fn every_twin_add_attr_is_written_as_maya_writes_it() {
     assert!(pairs.len() >= 5, "{pairs:?}");
     let mut full = 0;
     for p in &pairs {
-        let data = load(p);
+        let data = std::fs::read(p).unwrap();
         let mb = MbFile::parse(&data).unwrap();
         let ours = Scene::parse(convert(&mb)).unwrap();
         let twin = Scene::parse(std::fs::read(p.with_extension("ma")).unwrap()).unwrap();
@@ -138,7 +124,7 @@ fn every_attr_chunk_of_the_corpus_decodes_and_reads_back() {
     let (mut chunks, mut files_with) = (0, 0);
     let mut undecoded = Vec::new();
     for p in &files {
-        let data = load(p);
+        let data = std::fs::read(p).unwrap();
         let Ok(mb) = MbFile::parse(&data) else {
             continue;
         };
@@ -209,7 +195,7 @@ fn dynamic_values_are_typed_by_their_definitions() {
         return;
     };
     let p = shared.join("corpus/mb-pairs/renaudll+omtk/omtk/examples/rig_example_02.mb");
-    let data = load(&p);
+    let data = std::fs::read(&p).unwrap();
     let mb = MbFile::parse(&data).unwrap();
     let ma = String::from_utf8(convert(&mb)).unwrap();
     let twin = std::fs::read_to_string(p.with_extension("ma")).unwrap();
