@@ -12,13 +12,15 @@ pub fn wants_scene(output: &str, format: Option<&str>) -> bool {
 /// Converts an `.mb` (or `.mb.gz`) to `.ma`; what could not be written is listed on
 /// standard error (or in the JSON report) and makes the exit status 1.
 pub fn mb_to_ma(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
-    let data = ctx.opener.read(input)?;
+    // Mapped whatever its size, so that the pages the one pass is done with can go
+    // (`MbFile::parse_once`).
+    let data = ctx.opener.clone().mmap_threshold(0).read(input)?;
     if !mayaio::binary::is_mb(&data) {
         return Err(Failure::Usage(format!(
             "{input} is not a Maya binary scene: convert writes .ma from .mb"
         )));
     }
-    let mb = mayaio::binary::MbFile::parse(&data).map_err(|e| e.with_source(input))?;
+    let mb = mayaio::binary::MbFile::parse_once(&data).map_err(|e| e.with_source(input))?;
     let name = std::path::Path::new(output)
         .file_name()
         .map_or_else(|| output.to_string(), |n| n.to_string_lossy().into_owned());

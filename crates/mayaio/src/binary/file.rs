@@ -4,6 +4,7 @@
 
 use crate::diagnostic::Code;
 use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Diagnostic, Error, Location, Result, Severity};
 use crate::iff::header::RawHeader;
@@ -256,6 +257,116 @@ fn split_pair(b: &[u8]) -> (&[u8], &[u8]) {
     }
 }
 
+/// The offsets of a file's attribute chunks: 32-bit in files below 4 GiB, 64-bit above.
+#[derive(Debug, Clone)]
+pub enum ChunkOffsets {
+    Narrow(Vec<u32>),
+    Wide(Vec<u64>),
+}
+
+impl ChunkOffsets {
+    /// Empty, of the width a file of `len` bytes needs.
+    fn for_file(len: usize) -> ChunkOffsets {
+        if u32::try_from(len).is_ok() {
+            ChunkOffsets::Narrow(Vec::new())
+        } else {
+            ChunkOffsets::Wide(Vec::new())
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        match self {
+            ChunkOffsets::Narrow(v) => v.len(),
+            ChunkOffsets::Wide(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Offset `i`.
+    pub fn get(&self, i: usize) -> Option<u64> {
+        match self {
+            ChunkOffsets::Narrow(v) => v.get(i).map(|&o| u64::from(o)),
+            ChunkOffsets::Wide(v) => v.get(i).copied(),
+        }
+    }
+
+    /// The offsets of indices `range` (those that exist).
+    pub fn range(&self, range: Range<u32>) -> impl Iterator<Item = u64> + '_ {
+        range.filter_map(move |i| self.get(i as usize))
+    }
+
+    /// Appends `offset` (below the file's length, so it fits the width), growing as
+    /// [`grow`] does (`total`: the file's length).
+    fn push(&mut self, offset: u64, total: u64) {
+        match self {
+            ChunkOffsets::Narrow(v) => {
+                grow(v, offset, 0, total);
+                v.push(offset as u32);
+            }
+            ChunkOffsets::Wide(v) => {
+                grow(v, offset, 0, total);
+                v.push(offset);
+            }
+        }
+    }
+
+    fn shrink_to_fit(&mut self) {
+        match self {
+            ChunkOffsets::Narrow(v) => v.shrink_to_fit(),
+            ChunkOffsets::Wide(v) => v.shrink_to_fit(),
+        }
+    }
+}
+
+/// Makes room in a full `v` for the count its density so far projects for the part it
+/// is filled from (`at` of `[from, total)` read), by at least a quarter: no doubling past
+/// what the bytes present hold. Every element takes at least 8 of those bytes, so the
+/// projection is bounded by them.
+fn grow<T>(v: &mut Vec<T>, at: u64, from: u64, total: u64) {
+    if v.len() < v.capacity() {
+        return;
+    }
+    let len = v.len() as u64;
+    let done = at.saturating_sub(from).max(1);
+    let projected = len.saturating_mul(total.saturating_sub(from)) / done;
+    let extra = projected.saturating_sub(len).max(len / 4).max(16);
+    v.reserve_exact(usize::try_from(extra).unwrap_or(16));
+}
+
+/// How far a one-pass reader ([`MbFile::parse_once`]) has let go of the file's pages.
+#[derive(Debug, Default)]
+struct Behind {
+    on: bool,
+    upto: AtomicU64,
+}
+
+/// The pages of at least this many bytes are let go of at once.
+const RELEASE_STEP: u64 = 256 << 10;
+
+impl Behind {
+    /// The reader is past `at`: the pages before it go (see [`crate::io::mmap::release`]).
+    fn pass(&self, data: &[u8], at: u64) {
+        if !self.on || at < self.upto.load(Ordering::Relaxed) + RELEASE_STEP {
+            return;
+        }
+        self.upto.store(at, Ordering::Relaxed);
+        let end = usize::try_from(at).unwrap_or(usize::MAX).min(data.len());
+        crate::io::mmap::release(&data[..end]);
+    }
+}
+
+impl Clone for Behind {
+    fn clone(&self) -> Behind {
+        Behind {
+            on: self.on,
+            upto: AtomicU64::new(self.upto.load(Ordering::Relaxed)),
+        }
+    }
+}
+
 /// A parsed Maya binary scene: structure and offsets over borrowed bytes.
 #[derive(Debug, Clone)]
 pub struct MbFile<'a> {
@@ -266,7 +377,7 @@ pub struct MbFile<'a> {
     pub trailer: Header<'a>,
     pub nodes: Vec<MbNode<'a>>,
     /// Offsets of the attribute chunks of every node, node after node.
-    pub chunk_offsets: Vec<u64>,
+    pub chunk_offsets: ChunkOffsets,
     pub connections: Vec<Connection<'a>>,
     pub relationships: Vec<Relationship<'a>>,
     /// `parent -add` instances (`FOR* PING` groups with a `PRNT` chunk).
@@ -277,6 +388,7 @@ pub struct MbFile<'a> {
     /// Things the reader met and could not interpret (unknown node type ids, chunks it
     /// does not know), located; never errors.
     pub problems: Vec<Diagnostic>,
+    behind: Behind,
 }
 
 impl<'a> MbFile<'a> {
@@ -286,8 +398,21 @@ impl<'a> MbFile<'a> {
         MbFile::parse_with(data, TypeIds::builtin())
     }
 
+    /// [`MbFile::parse`] for a reader that goes through the file once, front to back
+    /// (`mayaio convert`): when `data` is a guarded mapping ([`crate::io::Opener`]), the
+    /// file's pages behind the parse, and behind [`MbFile::chunks`] of later nodes, are let
+    /// go of as it goes ([`crate::io::mmap::release`]), so that the file's pages resident
+    /// at once stay a window, not the file. The bytes read are the same.
+    pub fn parse_once(data: &'a [u8]) -> Result<MbFile<'a>> {
+        MbFile::parse_inner(data, TypeIds::builtin(), true)
+    }
+
     /// [`MbFile::parse`] with a node type table (to report unknown ids).
     pub fn parse_with(data: &'a [u8], types: &TypeIds) -> Result<MbFile<'a>> {
+        MbFile::parse_inner(data, types, false)
+    }
+
+    fn parse_inner(data: &'a [u8], types: &TypeIds, once: bool) -> Result<MbFile<'a>> {
         if !super::is_mb(data) {
             return Err(Error::format(
                 0,
@@ -302,13 +427,18 @@ impl<'a> MbFile<'a> {
                 header: Header::default(),
                 trailer: Header::default(),
                 nodes: Vec::new(),
-                chunk_offsets: Vec::new(),
+                chunk_offsets: ChunkOffsets::for_file(data.len()),
                 connections: Vec::new(),
                 relationships: Vec::new(),
                 instances: Vec::new(),
                 other: Vec::new(),
                 problems: Vec::new(),
+                behind: Behind {
+                    on: once,
+                    upto: AtomicU64::new(0),
+                },
             },
+            first_connection: None,
             stack: Vec::new(),
             seen_head: false,
             error: None,
@@ -320,6 +450,15 @@ impl<'a> MbFile<'a> {
         }
         let mut file = b.file;
         file.width = walked.width;
+        file.nodes.shrink_to_fit();
+        file.chunk_offsets.shrink_to_fit();
+        file.connections.shrink_to_fit();
+        file.relationships.shrink_to_fit();
+        file.instances.shrink_to_fit();
+        file.other.shrink_to_fit();
+        file.problems.shrink_to_fit();
+        // The reader of the nodes starts again from the front.
+        file.behind.upto.store(0, Ordering::Relaxed);
         if let Some(open) = file.nodes.last() {
             if open.chunks.end < file.chunk_offsets.len() as u32 {
                 // Cannot happen: every chunk is assigned to the open node.
@@ -365,18 +504,15 @@ impl<'a> MbFile<'a> {
 
     /// The attribute chunks of a node.
     pub fn chunks<'s>(&'s self, node: &'s MbNode<'a>) -> impl Iterator<Item = AttrChunk<'a>> + 's {
-        self.chunk_offsets[node.chunks.start as usize..node.chunks.end as usize]
-            .iter()
-            .filter_map(move |&off| self.chunk_at(off))
+        self.behind.pass(self.data, node.offset);
+        self.chunk_offsets
+            .range(node.chunks.clone())
+            .filter_map(move |off| self.chunk_at(off))
     }
 
     /// The attribute chunk whose header is at `offset`.
     pub fn chunk_at(&self, offset: u64) -> Option<AttrChunk<'a>> {
-        let raw = RawHeader::read(self.data, offset as usize, self.width)?;
-        let start = offset as usize + self.width.header_len();
-        let end = start.checked_add(usize::try_from(raw.raw_size).ok()?)?;
-        let data = self.data.get(start..end)?;
-        Some(split_attr_data(raw.tag, offset, start as u64, data))
+        attr_chunk_at(self.data, self.width, offset)
     }
 
     /// Node by name (first match).
@@ -396,6 +532,15 @@ impl<'a> MbFile<'a> {
             }
         }
     }
+}
+
+/// The attribute chunk whose header is at `offset` of `bytes` (a file of `width`).
+pub(crate) fn attr_chunk_at(bytes: &[u8], width: Width, offset: u64) -> Option<AttrChunk<'_>> {
+    let raw = RawHeader::read(bytes, usize::try_from(offset).ok()?, width)?;
+    let start = offset as usize + width.header_len();
+    let end = start.checked_add(usize::try_from(raw.raw_size).ok()?)?;
+    let data = bytes.get(start..end)?;
+    Some(split_attr_data(raw.tag, offset, start as u64, data))
 }
 
 /// Splits an attribute chunk's data into plug, flags and payload (`offset`: the chunk
@@ -425,6 +570,8 @@ struct Frame {
 
 struct Builder<'a, 't> {
     file: MbFile<'a>,
+    /// Offset of the first connection chunk (connections are projected from there).
+    first_connection: Option<u64>,
     stack: Vec<Frame>,
     seen_head: bool,
     error: Option<Error>,
@@ -517,6 +664,10 @@ impl<'a> Builder<'a, '_> {
                     );
                     return;
                 }
+                let at = c.header.offset;
+                let from = *self.first_connection.get_or_insert(at);
+                let total = self.file.data.len() as u64;
+                grow(&mut self.file.connections, at, from, total);
                 self.file.connections.push(Connection {
                     offset: c.header.offset,
                     flags,
@@ -611,6 +762,8 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
                     self.warn(Code::MbUnknownTypeId, g.header.offset, format!("node type id {shown} is not in the type table; the node is kept as unknown"));
                 }
                 let start = self.file.chunk_offsets.len() as u32;
+                let total = self.file.data.len() as u64;
+                grow(&mut self.file.nodes, g.header.offset, 0, total);
                 self.file.nodes.push(MbNode {
                     kind,
                     offset: g.header.offset,
@@ -643,6 +796,9 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
         if let Some(f) = self.stack.pop() {
             if &f.type_tag.0 == b"HEAD" && self.stack.len() == 1 {
                 self.seen_head = true;
+            }
+            if self.stack.len() == 1 {
+                self.file.behind.pass(self.file.data, g.start.header.offset);
             }
             if let Some(n) = f.node {
                 if self.file.nodes[n].head_chunk == 0 {
@@ -721,7 +877,8 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
                         }
                     }
                 }
-                self.file.chunk_offsets.push(c.header.offset);
+                let total = self.file.data.len() as u64;
+                self.file.chunk_offsets.push(c.header.offset, total);
                 self.file.nodes[n].chunks.end = self.file.chunk_offsets.len() as u32;
             }
             (3, Some((t, None))) if &t.0 == b"CONN" => self.connection(c),

@@ -58,7 +58,7 @@ pub(crate) struct Layout {
     /// The Maya version, as the `.ma` form's header reads it.
     pub version: Option<String>,
     pub nodes: Vec<LayoutNode>,
-    chunk_offsets: Vec<u64>,
+    chunk_offsets: super::file::ChunkOffsets,
     /// Node indices by leaf name (root namespace stripped), in file order.
     by_leaf: FxHashMap<Box<[u8]>, Vec<u32>>,
 }
@@ -151,21 +151,8 @@ impl Layout {
     ) -> impl Iterator<Item = super::AttrChunk<'a>> + 'a {
         let width = self.width;
         self.chunk_offsets
-            .get(node.chunks.start as usize..node.chunks.end as usize)
-            .unwrap_or_default()
-            .iter()
-            .filter_map(move |&off| {
-                let raw = crate::iff::header::RawHeader::read(bytes, off as usize, width)?;
-                let start = off as usize + width.header_len();
-                let end = start.checked_add(usize::try_from(raw.raw_size).ok()?)?;
-                let data = bytes.get(start..end)?;
-                Some(super::file::split_attr_data(
-                    raw.tag,
-                    off,
-                    start as u64,
-                    data,
-                ))
-            })
+            .range(node.chunks.clone())
+            .filter_map(move |off| super::file::attr_chunk_at(bytes, width, off))
     }
 }
 

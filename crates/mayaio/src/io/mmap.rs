@@ -205,6 +205,31 @@ pub(crate) fn map_guarded(file: &File, name: &str) -> std::io::Result<Option<Map
     }
 }
 
+/// Lets go of the resident pages that lie wholly inside `bytes`, when `bytes` are part of
+/// a guarded mapping (a front-to-back reader done with them: if touched again they are
+/// read from the file again, the same bytes). Owned bytes, unguarded mappings and systems
+/// without the guard are left alone. Linux frees the pages at once (`MADV_DONTNEED`);
+/// other Unix systems may take it as a hint only.
+pub fn release(bytes: &[u8]) {
+    #[cfg(unix)]
+    {
+        let start = bytes.as_ptr() as usize;
+        let end = start + bytes.len();
+        let mapped = SLOTS.iter().any(|s| {
+            let (a, b) = (
+                s.start.load(Ordering::Acquire),
+                s.end.load(Ordering::Acquire),
+            );
+            a != 0 && a <= start && end <= b && !s.damaged.load(Ordering::Acquire)
+        });
+        if mapped {
+            guard::dont_need(start, end);
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = bytes;
+}
+
 /// Maps without a guard (`mmap:` names where no guard exists).
 #[allow(unsafe_code)]
 pub(crate) fn map_unguarded(file: &File) -> std::io::Result<memmap2::Mmap> {
@@ -282,6 +307,26 @@ mod guard {
         unsafe {
             libc::sigemptyset(&mut ours.sa_mask);
             libc::sigaction(libc::SIGBUS, &ours, std::ptr::null_mut());
+        }
+    }
+
+    /// `MADV_DONTNEED` on the whole pages of `[start, end)`, which lie in a live guarded
+    /// mapping ([`super::release`]).
+    pub(super) fn dont_need(start: usize, end: usize) {
+        let page = PAGE.load(Ordering::Acquire);
+        let first = start.div_ceil(page) * page;
+        let last = end / page * page;
+        if first < last {
+            // SAFETY: the range is whole pages of a read-only private file mapping that
+            // the caller's borrow keeps alive; nothing writes through it, so dropping its
+            // pages only means that a later read faults the file's pages in again.
+            unsafe {
+                libc::madvise(
+                    first as *mut libc::c_void,
+                    last - first,
+                    libc::MADV_DONTNEED,
+                );
+            }
         }
     }
 

@@ -577,7 +577,10 @@ impl Schema {
         // Every node type derives from `node`, plug-in types included.
         let t = self.index.type_index(node_type).or(self.node)?;
         let (owner, a) = self.index.resolve(t, name)?;
-        self.type_at(owner)?.attributes.get(a as usize)
+        match &self.types {
+            Types::Builtin => builtin::attribute(owner, a),
+            Types::Owned(v) => v.get(owner as usize)?.attributes.get(a as usize),
+        }
     }
 
     /// The attribute `name` of `node_type`: a long or short name found through the
