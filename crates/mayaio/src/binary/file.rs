@@ -439,6 +439,7 @@ impl<'a> MbFile<'a> {
                 },
             },
             first_connection: None,
+            unknown: Default::default(),
             stack: Vec::new(),
             seen_head: false,
             error: None,
@@ -448,6 +449,7 @@ impl<'a> MbFile<'a> {
         if let Some(e) = b.error {
             return Err(e);
         }
+        b.count_unknown();
         let mut file = b.file;
         file.width = walked.width;
         file.nodes.shrink_to_fit();
@@ -572,6 +574,8 @@ struct Builder<'a, 't> {
     file: MbFile<'a>,
     /// Offset of the first connection chunk (connections are projected from there).
     first_connection: Option<u64>,
+    /// Per unknown node type id: its problem's index and how many nodes have it.
+    unknown: rustc_hash::FxHashMap<Tag, (usize, u32)>,
     stack: Vec<Frame>,
     seen_head: bool,
     error: Option<Error>,
@@ -587,6 +591,40 @@ impl<'a> Builder<'a, '_> {
                 Location::at(offset),
                 msg,
             ));
+        }
+    }
+
+    /// A node of type id `t`, which the table does not know: one problem per id, at its
+    /// first node, counting the others ([`Builder::count_unknown`]).
+    fn unknown_type(&mut self, t: Tag, offset: u64) {
+        if let Some((_, n)) = self.unknown.get_mut(&t) {
+            *n += 1;
+            return;
+        }
+        let at = self.file.problems.len();
+        let shown = super::type_ids::describe(t, self.types);
+        self.warn(
+            Code::MbUnknownTypeId,
+            offset,
+            format!("node type id {shown} is not in the type table; the node is kept as unknown"),
+        );
+        if self.file.problems.len() > at {
+            self.unknown.insert(t, (at, 1));
+        }
+    }
+
+    /// Each unknown type id's problem says how many nodes have the id.
+    fn count_unknown(&mut self) {
+        for (&t, &(at, n)) in &self.unknown {
+            if n < 2 {
+                continue;
+            }
+            if let Some(p) = self.file.problems.get_mut(at) {
+                let shown = super::type_ids::describe(t, self.types);
+                p.message = format!(
+                    "node type id {shown} is not in the type table; its {n} nodes (the first here) are kept as unknown"
+                );
+            }
         }
     }
 
@@ -758,8 +796,7 @@ impl<'a> Visitor<'a> for Builder<'a, '_> {
                     NodeKind::Created
                 };
                 if kind == NodeKind::Created && self.types.get(t).is_none() {
-                    let shown = super::type_ids::describe(t, self.types);
-                    self.warn(Code::MbUnknownTypeId, g.header.offset, format!("node type id {shown} is not in the type table; the node is kept as unknown"));
+                    self.unknown_type(t, g.header.offset);
                 }
                 let start = self.file.chunk_offsets.len() as u32;
                 let total = self.file.data.len() as u64;

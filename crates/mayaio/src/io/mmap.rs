@@ -416,6 +416,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn released_pages_read_the_same_bytes_and_owned_bytes_are_left_alone() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("released.bin");
+        let data: Vec<u8> = (0..3u32 << 20).map(|i| (i % 251) as u8).collect();
+        std::fs::write(&p, &data).unwrap();
+        let file = File::open(&p).unwrap();
+        let m = map_guarded(&file, "released.bin").unwrap().unwrap();
+        assert!(m.bytes() == &data[..]);
+        release(&m.bytes()[..1 << 20]);
+        release(&m.bytes()[12_345..]);
+        assert!(m.bytes() == &data[..], "the file's bytes again");
+        // Heap bytes are not a mapping: releasing them must not zero them.
+        let owned = vec![9u8; 1 << 20];
+        release(&owned);
+        assert!(owned.iter().all(|&b| b == 9));
+    }
+
+    #[test]
     fn a_file_truncated_under_its_mapping_reads_zeros_and_is_marked() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("shrinks.bin");
