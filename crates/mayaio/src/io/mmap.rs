@@ -205,6 +205,31 @@ pub(crate) fn map_guarded(file: &File, name: &str) -> std::io::Result<Option<Map
     }
 }
 
+/// Lets go of the resident pages that lie wholly inside `bytes`, when `bytes` are part of
+/// a guarded mapping (a front-to-back reader done with them: if touched again they are
+/// read from the file again, the same bytes). Owned bytes, unguarded mappings and systems
+/// without the guard are left alone. Linux frees the pages at once (`MADV_DONTNEED`);
+/// other Unix systems may take it as a hint only.
+pub fn release(bytes: &[u8]) {
+    #[cfg(unix)]
+    {
+        let start = bytes.as_ptr() as usize;
+        let end = start + bytes.len();
+        let mapped = SLOTS.iter().any(|s| {
+            let (a, b) = (
+                s.start.load(Ordering::Acquire),
+                s.end.load(Ordering::Acquire),
+            );
+            a != 0 && a <= start && end <= b && !s.damaged.load(Ordering::Acquire)
+        });
+        if mapped {
+            guard::dont_need(start, end);
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = bytes;
+}
+
 /// Maps without a guard (`mmap:` names where no guard exists).
 #[allow(unsafe_code)]
 pub(crate) fn map_unguarded(file: &File) -> std::io::Result<memmap2::Mmap> {
@@ -282,6 +307,26 @@ mod guard {
         unsafe {
             libc::sigemptyset(&mut ours.sa_mask);
             libc::sigaction(libc::SIGBUS, &ours, std::ptr::null_mut());
+        }
+    }
+
+    /// `MADV_DONTNEED` on the whole pages of `[start, end)`, which lie in a live guarded
+    /// mapping ([`super::release`]).
+    pub(super) fn dont_need(start: usize, end: usize) {
+        let page = PAGE.load(Ordering::Acquire);
+        let first = start.div_ceil(page) * page;
+        let last = end / page * page;
+        if first < last {
+            // SAFETY: the range is whole pages of a read-only private file mapping that
+            // the caller's borrow keeps alive; nothing writes through it, so dropping its
+            // pages only means that a later read faults the file's pages in again.
+            unsafe {
+                libc::madvise(
+                    first as *mut libc::c_void,
+                    last - first,
+                    libc::MADV_DONTNEED,
+                );
+            }
         }
     }
 
@@ -369,6 +414,24 @@ mod guard {
 #[cfg(all(test, unix))]
 mod tests {
     use super::*;
+
+    #[test]
+    fn released_pages_read_the_same_bytes_and_owned_bytes_are_left_alone() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("released.bin");
+        let data: Vec<u8> = (0..3u32 << 20).map(|i| (i % 251) as u8).collect();
+        std::fs::write(&p, &data).unwrap();
+        let file = File::open(&p).unwrap();
+        let m = map_guarded(&file, "released.bin").unwrap().unwrap();
+        assert!(m.bytes() == &data[..]);
+        release(&m.bytes()[..1 << 20]);
+        release(&m.bytes()[12_345..]);
+        assert!(m.bytes() == &data[..], "the file's bytes again");
+        // Heap bytes are not a mapping: releasing them must not zero them.
+        let owned = vec![9u8; 1 << 20];
+        release(&owned);
+        assert!(owned.iter().all(|&b| b == 9));
+    }
 
     #[test]
     fn a_file_truncated_under_its_mapping_reads_zeros_and_is_marked() {
