@@ -248,3 +248,67 @@ fn value_and_structure_queries_leave_the_ma_form_unmade() {
         );
     }
 }
+
+/// Values of the mb -> ma text our `.ma` reader cannot decode: (file name, plug prefix,
+/// why). Each must still occur (the test fails on one that no longer does).
+const READ_BACK_EXCEPTIONS: &[(&str, &str, &str)] = &[];
+
+/// mb -> ma -> our `.ma` reader: every value statement the converter writes, on every
+/// corpus `.mb`, decodes (the `.ktv` of 32-bit animation curves once wrote a tick count
+/// and a double as three doubles, which the reader rejected: "expected a number, found
+/// ';'"). Errors other than the named exceptions fail the test.
+#[test]
+fn every_converted_value_reads_back() {
+    let Some(shared) = common::shared() else {
+        return;
+    };
+    let files = common::corpus_mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
+    assert!(files.len() >= 30, "corpus .mb files: {}", files.len());
+    let (mut values, mut problems) = (0usize, Vec::new());
+    let mut used = std::collections::BTreeSet::new();
+    for path in &files {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let Ok(scene) = Scene::parse(std::fs::read(path).unwrap()) else {
+            continue;
+        };
+        for n in scene.nodes() {
+            // The form: the converter's statements, decoded by the `.ma` reader.
+            for (s, v) in n.decoded() {
+                values += 1;
+                let Err(e) = v else { continue };
+                // The statement's plug: its first quoted argument.
+                let text = String::from_utf8_lossy(s.text());
+                let plug = text.split('"').nth(1).unwrap_or_default();
+                let plug = plug.trim_start_matches('.').to_string();
+                let what = format!("{name}: {}.{plug}: {}", n.name(), why(e));
+                match READ_BACK_EXCEPTIONS
+                    .iter()
+                    .position(|(f, p, _)| *f == name && plug.starts_with(p))
+                {
+                    Some(i) => {
+                        used.insert(i);
+                        println!("    exception: {what} ({})", READ_BACK_EXCEPTIONS[i].2);
+                    }
+                    None => problems.push(what),
+                }
+            }
+        }
+    }
+    println!(
+        "mb -> ma -> .ma reader: {} files, {values} values, {} problems",
+        files.len(),
+        problems.len()
+    );
+    for p in &problems {
+        println!("    PROBLEM {p}");
+    }
+    assert!(values > 50_000, "{values} values");
+    assert!(
+        problems.is_empty(),
+        "{} values do not read back",
+        problems.len()
+    );
+    for (i, e) in READ_BACK_EXCEPTIONS.iter().enumerate() {
+        assert!(used.contains(&i), "exception {e:?} no longer occurs");
+    }
+}

@@ -775,6 +775,40 @@ struct Scratch {
     plug: PlugPath,
     names: Vec<u8>,
     text: String,
+    /// The node (its offset) whose `addAttr` short names follow, for [`flag_options`].
+    dynamic: (u64, Vec<Box<[u8]>>),
+}
+
+/// The `-l`/`-k` flags of a chunk's statement as Maya writes them: `-l on` for a locked
+/// plug; `-k` only on the plug of a whole attribute (Maya writes none on an element or a
+/// child, `.w[0]`, `.tg[0].tot`), of a single number (none on a compound parent such as
+/// `.t`, whose children carry it, nor on a string), not beside `-s`, when the chunk's
+/// keyable bit differs from the attribute's default: the schema's, `off` for a `dynamic`
+/// (`addAttr`) one whatever its `-k` (the twins write `addAttr -k true` and then
+/// `setAttr -k on`); none for an attribute the schema does not know. (No `.ma` of the
+/// corpus has a `-k` where these rules write none.)
+fn flag_options(
+    c: &AttrChunk<'_>,
+    def: Option<&AttrDef>,
+    dynamic: bool,
+    sized: bool,
+) -> WriteOptions {
+    let mut opts = WriteOptions::default();
+    if c.locked() {
+        opts.lock = Some(true);
+    }
+    let whole = !sized && !c.plug.iter().any(|&b| b == b'[' || b == b'.');
+    let default = match def {
+        Some(d) => {
+            use crate::schema::AttrKind as K;
+            matches!(d.kind, K::Bool | K::Int | K::Enum | K::Float).then_some(d.keyable)
+        }
+        None => dynamic.then_some(false),
+    };
+    if whole && default.is_some_and(|k| k != c.keyable()) {
+        opts.keyable = Some(c.keyable());
+    }
+    opts
 }
 
 /// One attribute chunk of a node as its `addAttr` or `setAttr` line(s).
@@ -791,7 +825,11 @@ fn node_value<'s, W: Emit>(
         plug,
         names,
         text: plug_text,
+        dynamic,
     } = scratch;
+    if dynamic.0 != node.offset {
+        *dynamic = (node.offset, Vec::new());
+    }
     let Some((_read, names)) = chunk_plug(c.plug, names, plug, W::PATHS) else {
         report.skip(
             c.tag.text(),
@@ -808,6 +846,7 @@ fn node_value<'s, W: Emit>(
         let data = super::edit::attr_data(c.plug, c.flags, c.payload);
         match super::attr_def::parse(&data) {
             Some(a) => {
+                dynamic.1.push(a.short_name.as_slice().into());
                 w.member(Member::AddAttr, || a.to_stmt());
                 report.values += 1;
             }
@@ -836,21 +875,23 @@ fn node_value<'s, W: Emit>(
         return;
     }
     let def = definition(defs, names, ctx);
-    let mut opts = WriteOptions::default();
-    if c.locked() {
-        opts.lock = Some(true);
-    }
-    let default_keyable = def.is_some_and(|d| d.keyable);
-    if c.keyable() != default_keyable && def.is_some() {
-        opts.keyable = Some(c.keyable());
-    }
+    let is_dynamic = def.is_none() && dynamic.1.iter().any(|n| **n == *c.plug);
+    let opts = flag_options(c, def, is_dynamic, false);
     match value::decode_into::<W::Value>(c, def, ctx) {
         Ok(None) => {
             // `setAttr -s N ".plug"`, the plug as the file spells it.
             let (mut sink, _) = w.sink();
             sink.begin("setAttr");
-            if let Some(n) = value::size(c) {
+            let size = value::size(c);
+            if let Some(n) = size {
                 sink.flag("s", &[Token::Int(i64::from(n))]);
+            }
+            let flags = flag_options(c, def, is_dynamic, size.is_some());
+            if let Some(l) = flags.lock {
+                sink.flag("l", &[Token::Bool(l)]);
+            }
+            if let Some(k) = flags.keyable {
+                sink.flag("k", &[Token::Bool(k)]);
             }
             plug_text.clear();
             if sink.tokens() {

@@ -455,12 +455,16 @@ pub(crate) fn decode_into<M: Make>(
                 }
             })
         }
-        ChunkKind::Doubles => {
-            if !p.len().is_multiple_of(8) {
-                // A sparse multi (`wl[0:n].w`: per element a count, then index/value
-                // pairs): kept as bytes.
-                return Ok(Some(M::opaque("sparse".into(), p)));
+        ChunkKind::Doubles if !p.len().is_multiple_of(8) || sparse_leaf(chunk, def) => {
+            // A sparse multi (`wl[0:n].w`): per element a count, then index/value pairs;
+            // kept as bytes when they do not make the plug's elements.
+            match sparse_counts(chunk) {
+                Some(_) => M::layout(|| Value::Untyped(sparse_numbers(p))),
+                None if p.len().is_multiple_of(8) => M::layout(|| Value::Untyped(f64s(p))),
+                None => return Ok(Some(M::opaque("sparse".into(), p))),
             }
+        }
+        ChunkKind::Doubles => {
             M::layout(|| {
                 // One value (most chunks): no list in between.
                 if let Ok(b) = <[u8; 8]>::try_from(p) {
@@ -546,6 +550,13 @@ pub(crate) fn decode_into<M: Make>(
         }
         // Numeric leaves as doubles; other layouts (sparse multis such as skin weights
         // `wl[0:n].w`: a count and index/value pairs per element) are kept opaque.
+        ChunkKind::Compound if def.is_some_and(|d| !d.children.is_empty()) => {
+            match timed_columns(chunk, def, ctx) {
+                Some(cols) => M::layout(|| Value::Untyped(timed_numbers(p, &cols))),
+                None if p.len().is_multiple_of(8) => M::layout(|| Value::Untyped(f64s(p))),
+                None => M::opaque("compound".into(), p),
+            }
+        }
         ChunkKind::Compound if p.len().is_multiple_of(8) => M::layout(|| Value::Untyped(f64s(p))),
         ChunkKind::Compound => M::opaque("compound".into(), p),
         ChunkKind::AttributeAlias => {
@@ -649,6 +660,137 @@ fn scalar(x: f64, d: &AttrDef, k: f64) -> Value {
         },
         _ => Value::Untyped(vec![x]),
     }
+}
+
+/// How many elements the last index of a chunk's plug names (`ktv[0:457]`: 458,
+/// `wl[0:9].w`: 10, `wl[3].w`: 1); `None` for a plug without an index.
+fn plug_elements(plug: &[u8]) -> Option<usize> {
+    let open = plug.iter().rposition(|&b| b == b'[')?;
+    let close = open + plug.get(open..)?.iter().position(|&b| b == b']')?;
+    let inside = std::str::from_utf8(plug.get(open + 1..close)?).ok()?;
+    let (a, b) = inside.split_once(':').unwrap_or((inside, inside));
+    let (a, b): (usize, usize) = (a.parse().ok()?, b.parse().ok()?);
+    b.checked_sub(a)?.checked_add(1)
+}
+
+/// Whether a `DBLE` chunk sets a multi leaf over a range of its parent's elements
+/// (`wl[0:9].w`, the leaf `w` itself a multi, without an index): a sparse multi.
+fn sparse_leaf(chunk: &AttrChunk<'_>, def: Option<&AttrDef>) -> bool {
+    def.is_some_and(|d| d.multi) && chunk.plug.last() != Some(&b']') && chunk.plug.contains(&b'[')
+}
+
+/// The entry counts of a sparse multi's chunk (`wl[0:n].w`: for each of the plug's
+/// elements a 32-bit count, then that many 32-bit indices each followed by its double),
+/// when its payload is exactly that; `None` otherwise.
+fn sparse_counts(chunk: &AttrChunk<'_>) -> Option<Vec<u32>> {
+    let n = plug_elements(chunk.plug)?;
+    let p = chunk.payload;
+    // Each element takes 4 bytes at least: at most one element for 4 bytes present.
+    if n > p.len() / 4 {
+        return None;
+    }
+    let mut counts = Vec::with_capacity(n);
+    let mut at = 0usize;
+    for _ in 0..n {
+        let b: [u8; 4] = p.get(at..at + 4)?.try_into().ok()?;
+        let k = u32::from_be_bytes(b);
+        at = at.checked_add((k as usize).checked_mul(12)?.checked_add(4)?)?;
+        if at > p.len() {
+            return None;
+        }
+        counts.push(k);
+    }
+    (at == p.len()).then_some(counts)
+}
+
+/// A sparse multi's payload (checked by [`sparse_counts`]) as the numbers its `.ma`
+/// statement writes: per element the count, then each entry's index and value.
+fn sparse_numbers(p: &[u8]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(p.len() / 6);
+    let mut at = 0usize;
+    let u32_at = |at: usize| {
+        p.get(at..at + 4)
+            .map_or(0, |b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    while at + 4 <= p.len() {
+        let k = u32_at(at) as usize;
+        out.push(k as f64);
+        at += 4;
+        for _ in 0..k {
+            out.push(f64::from(u32_at(at)));
+            out.extend(p.get(at + 4..at + 12).map(f64s).unwrap_or_default());
+            at += 12;
+        }
+    }
+    out
+}
+
+/// How one child of a compound element is stored: a tick count of `usize` bytes at
+/// `u64` ticks a second, or a double; each times its unit factor to the file's units.
+#[derive(Debug, Clone, Copy)]
+enum TimedColumn {
+    Ticks(usize, u64, f64),
+    Double(f64),
+}
+
+/// The children's layout of a compound multi's chunk whose children include a `time`
+/// (an animation curve's `ktv[0:n]`: per key the time as a tick count, then the value),
+/// when the payload is exactly the plug's elements of it; `None` for any other compound
+/// or payload (32-bit counts without a `TDUR`, as [`ValueContext::tick_layout`]).
+fn timed_columns(
+    chunk: &AttrChunk<'_>,
+    def: Option<&AttrDef>,
+    ctx: &ValueContext<'_>,
+) -> Option<Vec<TimedColumn>> {
+    let (def, node_type) = (def?, ctx.node_type?);
+    let (width, rate) = ctx.tick_layout(8);
+    let mut cols = Vec::with_capacity(def.children.len());
+    let mut bytes = 0usize;
+    for c in &def.children {
+        let c = ctx.schema.attribute(node_type, c)?;
+        let k = to_file(c.unit, ctx.units);
+        let col = match c.type_name.as_str() {
+            "time" => TimedColumn::Ticks(width, rate, k),
+            "double" | "doubleLinear" | "doubleAngle" => TimedColumn::Double(k),
+            _ => return None,
+        };
+        bytes += if let TimedColumn::Ticks(w, ..) = col {
+            w
+        } else {
+            8
+        };
+        cols.push(col);
+    }
+    let any_time = cols.iter().any(|c| matches!(c, TimedColumn::Ticks(..)));
+    let n = plug_elements(chunk.plug)?;
+    (any_time && bytes > 0 && n.checked_mul(bytes) == Some(chunk.payload.len())).then_some(cols)
+}
+
+/// The numbers of a compound multi's chunk laid out as [`timed_columns`] found: times
+/// in the file's time unit, values in its units.
+fn timed_numbers(p: &[u8], cols: &[TimedColumn]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(p.len() / 6);
+    let mut at = 0usize;
+    'elements: while at < p.len() {
+        for c in cols {
+            let (w, x) = match *c {
+                TimedColumn::Ticks(w, rate, k) => match p.get(at..at + w) {
+                    Some(b) => (
+                        w,
+                        seconds_of(b, (w, rate)).first().copied().unwrap_or(0.0) * k,
+                    ),
+                    None => break 'elements,
+                },
+                TimedColumn::Double(k) => match p.get(at..at + 8) {
+                    Some(b) => (8, f64s(b).first().copied().unwrap_or(0.0) * k),
+                    None => break 'elements,
+                },
+            };
+            out.push(x);
+            at += w;
+        }
+    }
+    out
 }
 
 /// The multi's size of a `FLGS` chunk (`setAttr -s N`).
