@@ -597,6 +597,27 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// learnt its doubleAngle children: 66 statements `setAttr ".tg[0].torx"` (`tory`, `torz`)
 /// in degrees (were radians; the twin's `.tg[0].tor` double3 prints the same degrees);
 /// nothing else changed in any file.
+///
+/// And once more, in all 37 files (branch mbdetail11e), reviewed statement by statement
+/// (a script pairing main's and the new statements, classifying each change): only
+/// `setAttr` flags, four value kinds, and no statement added or dropped but three:
+/// - flags as Maya writes them (the `.ma` twins of mb-pairs, and no corpus `.ma` writes a
+///   `-k` these rules leave out): flag-only statements now carry the chunk's `-l on` /
+///   `-k on|off` (`setAttr -k on ".nds"`, `-k off ".v"`, `-l on -k off ".tx"`: 3,083 gain
+///   `-k off`, 1,121 `-l on -k off`, 528 `-l on`, 351 `-k on`); no `-k` on an element or
+///   child plug, a compound parent or a string (27,352 lose `-k on`, 1,394 `-k off`:
+///   rig_example_02's 26,873 `vclr[]`/`wl[]` elements, every file's `persp.t`/`.r`);
+///   camera `.coi`, ikEffector `.hd`, phong `.cp`, polyColorPerVertex `.clam` keyable by
+///   default (their `-k on` gone);
+/// - `.lo` (63) and `.erp` (41) `yes` (were `1`): constraint `lockOutput`, and the
+///   pointConstraint/poleVectorConstraint types, now known;
+/// - `.ktv[a:b]` of the 32-bit animation curves (306 statements in cube.mb, Elf*.mb,
+///   AnimatedSpotlights, SimpleAnim, anim_curve_on_mesh, MetaRig_anim_jump): per key the
+///   time in frames and the value (were three doubles for two keys, read from a tick
+///   count and a double);
+/// - sparse multis: `.wl[0:1266].w` of Elf.mb, Elf_run.mb, RiggedElf_foot.mb written (3
+///   statements added; were skipped), `.wl[0:7].w` of rig.anim.mb and rig.layout.mb as
+///   counts, indices and weights (were each 16 bytes read as two doubles).
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};

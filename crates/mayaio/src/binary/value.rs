@@ -833,4 +833,85 @@ mod tests {
         assert!(is_time(def));
         assert!(!is_time(Schema::builtin().attribute("transform", "tx")));
     }
+
+    fn chunk<'a>(tag: &[u8; 4], plug: &'a [u8], payload: &'a [u8]) -> AttrChunk<'a> {
+        AttrChunk {
+            offset: 0,
+            tag: Tag::new(tag),
+            plug,
+            flags: 0x20,
+            payload,
+            payload_offset: 0,
+        }
+    }
+
+    fn numbers_of(c: &AttrChunk<'_>, node_type: &str) -> Vec<f64> {
+        let units = Units::default();
+        let ctx = ValueContext::new(Schema::builtin(), Some(node_type), &units);
+        match decode(c, &ctx) {
+            Ok(Some(Value::Untyped(v))) => v,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn sparse_multis_decode_as_their_ma_numbers() {
+        // `wl[0:1].w`: element 0 has 2 entries (index 0: 0.25, index 3: 0.75), element 1
+        // has 1 (index 1: 1.0): per element a 32-bit count, then index and double.
+        let mut p = Vec::new();
+        p.extend(2u32.to_be_bytes());
+        p.extend(0u32.to_be_bytes());
+        p.extend(0.25f64.to_be_bytes());
+        p.extend(3u32.to_be_bytes());
+        p.extend(0.75f64.to_be_bytes());
+        p.extend(1u32.to_be_bytes());
+        p.extend(1u32.to_be_bytes());
+        p.extend(1.0f64.to_be_bytes());
+        let c = chunk(b"DBLE", b"wl[0:1].w", &p);
+        assert_eq!(
+            numbers_of(&c, "skinCluster"),
+            vec![2.0, 0.0, 0.25, 3.0, 0.75, 1.0, 1.0, 1.0]
+        );
+        // A whole number of doubles (one entry in each of two elements: 16 bytes each) is
+        // still sparse when the leaf is a multi.
+        let mut q = Vec::new();
+        for (i, w) in [(2u32, 1.0f64), (0, 0.5)] {
+            q.extend(1u32.to_be_bytes());
+            q.extend(i.to_be_bytes());
+            q.extend(w.to_be_bytes());
+        }
+        let c = chunk(b"DBLE", b"wl[0:1].w", &q);
+        assert_eq!(
+            numbers_of(&c, "skinCluster"),
+            vec![1.0, 2.0, 1.0, 1.0, 0.0, 0.5]
+        );
+        // Counts that overrun the payload (and not a whole number of doubles): bytes.
+        let c = chunk(b"DBLE", b"wl[0:2].w", &p[..p.len() - 2]);
+        let units = Units::default();
+        let ctx = ValueContext::new(Schema::builtin(), Some("skinCluster"), &units);
+        assert!(matches!(decode(&c, &ctx), Ok(Some(Value::Opaque(_)))));
+    }
+
+    #[test]
+    fn animation_keys_of_32_bit_files_are_ticks_and_doubles() {
+        // `ktv[0:1]` of an animCurveTA without a TDUR: per key a 32-bit tick count (1/6000
+        // s) and the value in radians; written in frames (film) and degrees.
+        let mut p = Vec::new();
+        for (t, v) in [(250_250i32, 0.0f64), (252_750, std::f64::consts::PI)] {
+            p.extend(t.to_be_bytes());
+            p.extend(v.to_be_bytes());
+        }
+        let c = chunk(b"CMPD", b"ktv[0:1]", &p);
+        let v = numbers_of(&c, "animCurveTA");
+        assert_eq!(v.len(), 4);
+        assert!(
+            (v[0] - 1001.0).abs() < 1e-9 && (v[2] - 1011.0).abs() < 1e-9,
+            "{v:?}"
+        );
+        assert!(v[1] == 0.0 && (v[3] - 180.0).abs() < 1e-9, "{v:?}");
+        // 16 bytes a key (Maya 8.5's doubles): not this layout, doubles as before.
+        let q = [0u8; 32];
+        let c = chunk(b"CMPD", b"ktv[0:1]", &q);
+        assert_eq!(numbers_of(&c, "animCurveTA").len(), 4);
+    }
 }
