@@ -775,40 +775,94 @@ struct Scratch {
     plug: PlugPath,
     names: Vec<u8>,
     text: String,
-    /// The node (its offset) whose `addAttr` short names follow, for [`flag_options`].
-    dynamic: (u64, Vec<Box<[u8]>>),
+    dynamic: Dynamic,
+}
+
+/// The definitions of the current node's own `addAttr` chunks, which type its values
+/// where the schema has no definition.
+#[derive(Default)]
+struct Dynamic {
+    /// The offset of the node they belong to.
+    node: u64,
+    defs: Vec<AttrDef>,
+}
+
+impl Dynamic {
+    /// The definitions of `node` (none yet when it is not the node of the last call).
+    fn of(&mut self, node: &super::MbNode<'_>) -> &mut Vec<AttrDef> {
+        if self.node != node.offset {
+            self.node = node.offset;
+            self.defs.clear();
+        }
+        &mut self.defs
+    }
+
+    /// The definition of a chunk's attribute path (`names`, no indices): its last name.
+    fn find(&self, node: &super::MbNode<'_>, names: &[u8]) -> Option<&AttrDef> {
+        if self.node != node.offset || self.defs.is_empty() {
+            return None;
+        }
+        let leaf = names.rsplit(|&b| b == b'.').next()?;
+        let leaf = std::str::from_utf8(leaf).ok()?;
+        self.defs.iter().find(|d| d.is_named(leaf))
+    }
 }
 
 /// The `-l`/`-k` flags of a chunk's statement as Maya writes them: `-l on` for a locked
 /// plug; `-k` only on the plug of a whole attribute (Maya writes none on an element or a
 /// child, `.w[0]`, `.tg[0].tot`), of a single number (none on a compound parent such as
-/// `.t`, whose children carry it, nor on a string), not beside `-s`, when the chunk's
-/// keyable bit differs from the attribute's default: the schema's, `off` for a `dynamic`
-/// (`addAttr`) one whatever its `-k` (the twins write `addAttr -k true` and then
-/// `setAttr -k on`); none for an attribute the schema does not know. (No `.ma` of the
+/// `.t`, whose children carry it, nor on a string), not beside `-s` (`sized`), when the
+/// chunk's keyable bit differs from the attribute's default: the schema's, `off` for a
+/// dynamic (`addAttr`) one whatever its `-k` (the twins write `addAttr -k true` and then
+/// `setAttr -k on`); none for an attribute of no known definition. (No `.ma` of the
 /// corpus has a `-k` where these rules write none.)
-fn flag_options(
-    c: &AttrChunk<'_>,
-    def: Option<&AttrDef>,
-    dynamic: bool,
-    sized: bool,
-) -> WriteOptions {
+fn flag_options(c: &AttrChunk<'_>, def: Option<&AttrDef>, sized: bool) -> WriteOptions {
+    use crate::schema::AttrKind as K;
     let mut opts = WriteOptions::default();
     if c.locked() {
         opts.lock = Some(true);
     }
     let whole = !sized && !c.plug.iter().any(|&b| b == b'[' || b == b'.');
-    let default = match def {
-        Some(d) => {
-            use crate::schema::AttrKind as K;
-            matches!(d.kind, K::Bool | K::Int | K::Enum | K::Float).then_some(d.keyable)
-        }
-        None => dynamic.then_some(false),
-    };
+    let default = def
+        .filter(|d| matches!(d.kind, K::Bool | K::Int | K::Enum | K::Float))
+        .map(|d| d.keyable && !d.dynamic);
     if whole && default.is_some_and(|k| k != c.keyable()) {
         opts.keyable = Some(c.keyable());
     }
     opts
+}
+
+/// An `ATTR` chunk as its `addAttr` statement, its definition kept for the node's values.
+fn add_attr<W: Emit>(
+    w: &mut W,
+    report: &mut ConvertReport,
+    dynamic: &mut Dynamic,
+    node: &super::MbNode<'_>,
+    c: &AttrChunk<'_>,
+) {
+    let data = super::edit::attr_data(c.plug, c.flags, c.payload);
+    let Some(a) = super::attr_def::parse(&data) else {
+        report.skip(
+            "addAttr".into(),
+            c.offset,
+            format!(
+                "{}: an addAttr definition (class {:?}) of a layout the reader does not know: not written",
+                node.name_text(),
+                String::from_utf8_lossy(data.get(..4).unwrap_or_default())
+            ),
+        );
+        return;
+    };
+    let s = a.to_stmt();
+    let mut text = Vec::new();
+    s.write_into(&mut text, &Style::default());
+    if let Ok(def) = crate::ascii::value::parse_add_attr_bytes(&text) {
+        let defs = dynamic.of(node);
+        defs.push(def.def);
+        crate::value::link_children(defs);
+    }
+    w.member(Member::AddAttr, || s);
+    report.values += 1;
 }
 
 /// One attribute chunk of a node as its `addAttr` or `setAttr` line(s).
@@ -827,8 +881,11 @@ fn node_value<'s, W: Emit>(
         text: plug_text,
         dynamic,
     } = scratch;
-    if dynamic.0 != node.offset {
-        *dynamic = (node.offset, Vec::new());
+    // An `ATTR` chunk's data starts with the class, not a plug (and has no NUL after it
+    // in files up to Maya 2012).
+    if c.kind() == value::ChunkKind::Definition {
+        add_attr(w, report, dynamic, node, c);
+        return;
     }
     let Some((_read, names)) = chunk_plug(c.plug, names, plug, W::PATHS) else {
         report.skip(
@@ -842,26 +899,6 @@ fn node_value<'s, W: Emit>(
         );
         return;
     };
-    if c.kind() == value::ChunkKind::Definition {
-        let data = super::edit::attr_data(c.plug, c.flags, c.payload);
-        match super::attr_def::parse(&data) {
-            Some(a) => {
-                dynamic.1.push(a.short_name.as_slice().into());
-                w.member(Member::AddAttr, || a.to_stmt());
-                report.values += 1;
-            }
-            None => report.skip(
-                "addAttr".into(),
-                c.offset,
-                format!(
-                    "{}: an addAttr definition of class {:?} that the reader does not know: not written",
-                    node.name_text(),
-                    c.plug_text()
-                ),
-            ),
-        }
-        return;
-    }
     // A mesh shape's data writes several plugs (`.vt`, `.ed`, `.fc` ...): binary/mesh.rs.
     if &c.tag.0 == b"MESH" {
         let (mut sink, style) = w.sink();
@@ -874,9 +911,8 @@ fn node_value<'s, W: Emit>(
         }
         return;
     }
-    let def = definition(defs, names, ctx);
-    let is_dynamic = def.is_none() && dynamic.1.iter().any(|n| **n == *c.plug);
-    let opts = flag_options(c, def, is_dynamic, false);
+    let def = definition(defs, names, ctx).or_else(|| dynamic.find(node, names));
+    let opts = flag_options(c, def, false);
     match value::decode_into::<W::Value>(c, def, ctx) {
         Ok(None) => {
             // `setAttr -s N ".plug"`, the plug as the file spells it.
@@ -886,7 +922,7 @@ fn node_value<'s, W: Emit>(
             if let Some(n) = size {
                 sink.flag("s", &[Token::Int(i64::from(n))]);
             }
-            let flags = flag_options(c, def, is_dynamic, size.is_some());
+            let flags = flag_options(c, def, size.is_some());
             if let Some(l) = flags.lock {
                 sink.flag("l", &[Token::Bool(l)]);
             }
