@@ -808,6 +808,30 @@ impl Dynamic {
     }
 }
 
+/// The `-l`/`-k` flags of a chunk's statement as Maya writes them: `-l on` for a locked
+/// plug; `-k` only on the plug of a whole attribute (Maya writes none on an element or a
+/// child, `.w[0]`, `.tg[0].tot`), of a single number (none on a compound parent such as
+/// `.t`, whose children carry it, nor on a string), not beside `-s` (`sized`), when the
+/// chunk's keyable bit differs from the attribute's default: the schema's, `off` for a
+/// dynamic (`addAttr`) one whatever its `-k` (the twins write `addAttr -k true` and then
+/// `setAttr -k on`); none for an attribute of no known definition. (No `.ma` of the
+/// corpus has a `-k` where these rules write none.)
+fn flag_options(c: &AttrChunk<'_>, def: Option<&AttrDef>, sized: bool) -> WriteOptions {
+    use crate::schema::AttrKind as K;
+    let mut opts = WriteOptions::default();
+    if c.locked() {
+        opts.lock = Some(true);
+    }
+    let whole = !sized && !c.plug.iter().any(|&b| b == b'[' || b == b'.');
+    let default = def
+        .filter(|d| matches!(d.kind, K::Bool | K::Int | K::Enum | K::Float))
+        .map(|d| d.keyable && !d.dynamic);
+    if whole && default.is_some_and(|k| k != c.keyable()) {
+        opts.keyable = Some(c.keyable());
+    }
+    opts
+}
+
 /// An `ATTR` chunk as its `addAttr` statement, its definition kept for the node's values.
 fn add_attr<W: Emit>(
     w: &mut W,
@@ -888,23 +912,22 @@ fn node_value<'s, W: Emit>(
         return;
     }
     let def = definition(defs, names, ctx).or_else(|| dynamic.find(node, names));
-    let mut opts = WriteOptions::default();
-    if c.locked() {
-        opts.lock = Some(true);
-    }
-    // A keyable plug of a dynamic attribute is written `-k on` whatever its `addAttr`
-    // says (rig_example_02's twin: `addAttr ... -k true ...` then `setAttr -k on`).
-    let default_keyable = def.is_some_and(|d| d.keyable && !d.dynamic);
-    if c.keyable() != default_keyable && def.is_some() {
-        opts.keyable = Some(c.keyable());
-    }
+    let opts = flag_options(c, def, false);
     match value::decode_into::<W::Value>(c, def, ctx) {
         Ok(None) => {
             // `setAttr -s N ".plug"`, the plug as the file spells it.
             let (mut sink, _) = w.sink();
             sink.begin("setAttr");
-            if let Some(n) = value::size(c) {
+            let size = value::size(c);
+            if let Some(n) = size {
                 sink.flag("s", &[Token::Int(i64::from(n))]);
+            }
+            let flags = flag_options(c, def, size.is_some());
+            if let Some(l) = flags.lock {
+                sink.flag("l", &[Token::Bool(l)]);
+            }
+            if let Some(k) = flags.keyable {
+                sink.flag("k", &[Token::Bool(k)]);
             }
             plug_text.clear();
             if sink.tokens() {
