@@ -237,6 +237,10 @@ impl Stmt {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Token<'a> {
     Str(&'a [u8]),
+    /// A string with nothing to escape (ASCII letters, digits and `_.[]:`: a plug as
+    /// Maya writes it, [`crate::binary`]'s canonical chunk plugs), written between quotes
+    /// as it is: the bytes a [`Token::Str`] of it gives, without looking for escapes.
+    Plain(&'a [u8]),
     Int(i64),
     Float(f64),
     Bool(bool),
@@ -269,7 +273,7 @@ impl Token<'_> {
     /// The owned value.
     pub fn to_value(self) -> Value {
         match self {
-            Token::Str(s) => Value::Str(s.to_vec()),
+            Token::Str(s) | Token::Plain(s) => Value::Str(s.to_vec()),
             Token::Int(i) => Value::Int(i),
             Token::Float(f) => Value::Float(f),
             Token::Bool(b) => Value::Bool(b),
@@ -399,7 +403,7 @@ impl StmtWriter {
     pub fn flag_value(&mut self, out: &mut Vec<u8>, style: &Style, v: Token<'_>) {
         if std::mem::take(&mut self.type_flag_open) {
             let name = match v {
-                Token::Str(s) => Some(std::borrow::Cow::Borrowed(s)),
+                Token::Str(s) | Token::Plain(s) => Some(std::borrow::Cow::Borrowed(s)),
                 Token::Raw(r) => Some(text::unescape(r)),
                 Token::Word(w) => Some(std::borrow::Cow::Borrowed(w.as_bytes())),
                 _ => None,
@@ -438,12 +442,12 @@ impl StmtWriter {
             }
         }
         if self.attr.is_none() {
-            if let Token::Str(s) = v {
+            if let Token::Str(s) | Token::Plain(s) = v {
                 self.attr = Some(AttrShape::of(s));
             }
         }
         // Maya never moves a string onto a continuation line.
-        let wrappable = self.seen_positional && !matches!(v, Token::Str(_));
+        let wrappable = self.seen_positional && !matches!(v, Token::Str(_) | Token::Plain(_));
         self.line
             .value(out, style, v, self.command, false, wrappable);
         self.seen_positional = true;
@@ -527,6 +531,11 @@ fn render_into(
 ) -> bool {
     match v {
         Token::Str(s) => return quote_long(s, style, out),
+        Token::Plain(s) => {
+            out.push(b'"');
+            out.extend_from_slice(s);
+            out.push(b'"');
+        }
         Token::Int(i) => out.extend_from_slice(itoa::Buffer::new().format(i).as_bytes()),
         Token::Float(f) => text::format_f64_into(f, out),
         Token::F32 { value, point } => text::format_f32_maya_f64_into(value, point, out),

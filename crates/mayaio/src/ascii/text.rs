@@ -299,10 +299,17 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
 fn copy_layout(printed: &[u8], out: &mut Vec<u8>) -> bool {
     let body = printed.strip_prefix(b"-").unwrap_or(printed);
     let sign = &printed[..printed.len() - body.len()];
-    match body.iter().position(|&b| b == b'e') {
+    // An exponent is at most `e-324`: only the last 5 bytes are looked at for its `e`.
+    let tail = body.len().saturating_sub(5);
+    let e_at = body
+        .get(tail..)
+        .and_then(|t| t.iter().position(|&b| b == b'e'))
+        .map(|i| tail + i);
+    match e_at {
         None => {
-            // `0.0000d`: exponent -5, scientific in `%g`.
-            if body.starts_with(b"0.0000") || !body.contains(&b'.') {
+            // `0.0000d`: exponent -5, scientific in `%g`. The point comes early (a
+            // digit or a few, then `.`): looked for from the start.
+            if body.starts_with(b"0.0000") || !body.iter().any(|&b| b == b'.') {
                 return false;
             }
             let text = printed.strip_suffix(b".0").unwrap_or(printed);

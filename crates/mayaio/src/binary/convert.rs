@@ -15,8 +15,9 @@ use rustc_hash::FxHashMap;
 
 use crate::ascii::format::{Stmt, Style, Token, Value as Arg};
 use crate::ascii::header::Header;
+use crate::ascii::value::write::{reads_plug_path, set_attr_token_into};
 use crate::ascii::value::write::{Drain, DrainFn};
-use crate::ascii::value::{set_attr_into, ByteSink, PlugPath, StmtSink, WriteOptions};
+use crate::ascii::value::{ByteSink, PlugPath, StmtSink, WriteOptions};
 use crate::error::{Diagnostic, Location, Result, Severity};
 use crate::schema::{AttrDef, Schema};
 use crate::value::plug::{Index, Segment};
@@ -207,27 +208,28 @@ pub(crate) enum PlugRead {
 }
 
 /// The plug of an attribute chunk: how it read, and its names without indices
-/// (`vclr.vfcl.vfcr` for `vclr[3].vfcl[0].vfcr`, made in `names`). Its path goes into
-/// `path` (its segments reused) when `build` is set or the plug is not
-/// [`PlugRead::Canonical`] (a canonical plug's path is otherwise left as it was). One pass
-/// over the bytes of what Maya writes (`t`, `vclr[3].vfcl[0].vfcr`,
-/// `uvst[0].uvsp[0:32]`); anything else goes through [`PlugPath::parse`]. `None` when the
-/// plug does not parse.
+/// (`vclr.vfcl.vfcr` for `vclr[3].vfcl[0].vfcr`, made in `names`; the plug itself when
+/// it has no indices). Its path goes into `path` (its segments reused) when `build` is
+/// set or the plug is not [`PlugRead::Canonical`] (a canonical plug's path is otherwise
+/// left as it was). One pass over the bytes of what Maya writes (`t`,
+/// `vclr[3].vfcl[0].vfcr`, `uvst[0].uvsp[0:32]`); anything else goes through
+/// [`PlugPath::parse`]. `None` when the plug does not parse.
 pub(crate) fn chunk_plug<'n>(
-    plug: &[u8],
+    plug: &'n [u8],
     names: &'n mut Vec<u8>,
     path: &mut PlugPath,
     build: bool,
 ) -> Option<(PlugRead, &'n [u8])> {
-    names.clear();
     let segments = if build {
         path.node = None;
         Some(&mut path.segments)
     } else {
         None
     };
-    if fast_plug(plug, names, segments) {
-        return Some((PlugRead::Canonical, names));
+    match fast_plug(plug, names, segments) {
+        Some(false) => return Some((PlugRead::Canonical, plug)),
+        Some(true) => return Some((PlugRead::Canonical, names)),
+        None => {}
     }
     names.clear();
     let text = std::str::from_utf8(plug).ok()?;
@@ -253,22 +255,27 @@ static NAME_BYTE: [bool; 256] = {
     t
 };
 
-/// Whether `plug` is [`PlugRead::Canonical`]; its names joined by `.` appended to
-/// `names` byte by byte as they are checked (plugs are short: no copy calls), and, with
-/// `segments`, its segments written over them. False for anything else (both then hold a
-/// part of it).
-fn fast_plug(plug: &[u8], names: &mut Vec<u8>, mut segments: Option<&mut Vec<Segment>>) -> bool {
-    names.reserve(plug.len());
+/// Whether `plug` is [`PlugRead::Canonical`] (`None` when not) and has indices. With
+/// indices its names joined by `.` are made in `names` (without, they are the plug
+/// itself: nothing is copied), and, with `segments`, its segments are written over them.
+fn fast_plug(
+    plug: &[u8],
+    names: &mut Vec<u8>,
+    mut segments: Option<&mut Vec<Segment>>,
+) -> Option<bool> {
+    names.clear();
+    // Whether an index came yet: from then on the names are copied into `names`.
+    let mut indexed = false;
     let mut n = 0;
     let mut i = 0;
     loop {
         let start = i;
-        while let Some(&b) = plug.get(i).filter(|&&b| NAME_BYTE[usize::from(b)]) {
-            names.push(b);
+        while plug.get(i).is_some_and(|&b| NAME_BYTE[usize::from(b)]) {
             i += 1;
         }
-        if i == start {
-            return false;
+        let name = plug.get(start..i).filter(|n| !n.is_empty())?;
+        if indexed {
+            names.extend_from_slice(name);
         }
         let mut seg = None;
         if let Some(segs) = segments.as_deref_mut() {
@@ -281,7 +288,6 @@ fn fast_plug(plug: &[u8], names: &mut Vec<u8>, mut segments: Option<&mut Vec<Seg
             if let Some(s) = segs.get_mut(n) {
                 s.name.clear();
                 // ASCII: checked by NAME_BYTE.
-                let name = plug.get(start..i).unwrap_or_default();
                 s.name
                     .push_str(std::str::from_utf8(name).unwrap_or_default());
                 s.indices.clear();
@@ -291,20 +297,23 @@ fn fast_plug(plug: &[u8], names: &mut Vec<u8>, mut segments: Option<&mut Vec<Seg
         let mut count = 0;
         while plug.get(i) == Some(&b'[') {
             if count == 3 {
-                return false;
+                return None;
             }
-            let Some(a) = number(plug, &mut i) else {
-                return false;
-            };
+            if !indexed {
+                // The names so far are the plug so far.
+                indexed = true;
+                names.extend_from_slice(plug.get(..i)?);
+            }
+            let a = number(plug, &mut i)?;
             let index = match plug.get(i) {
                 Some(b':') => match number(plug, &mut i) {
                     Some(b) if a <= b => Index::Range(a, b),
-                    _ => return false,
+                    _ => return None,
                 },
                 _ => Index::Single(a),
             };
             if plug.get(i) != Some(&b']') {
-                return false;
+                return None;
             }
             i += 1;
             if let Some(s) = seg.as_deref_mut() {
@@ -316,34 +325,37 @@ fn fast_plug(plug: &[u8], names: &mut Vec<u8>, mut segments: Option<&mut Vec<Seg
         match plug.get(i) {
             None => break,
             Some(b'.') => {
-                names.push(b'.');
+                if indexed {
+                    names.push(b'.');
+                }
                 i += 1;
             }
-            Some(_) => return false,
+            Some(_) => return None,
         }
     }
     if let Some(segs) = segments {
         segs.truncate(n);
     }
-    true
+    Some(indexed)
 }
 
 /// A decimal index as Maya writes it (digits, no leading zero, at most 19 of them: what
 /// u64 holds for sure) after the byte at `*at` (`[` or `:`); `*at` is moved past it.
+/// The digits are found first, then checked once (not digit by digit).
 fn number(b: &[u8], at: &mut usize) -> Option<u64> {
     let start = *at + 1;
-    let mut i = start;
-    let mut n = 0u64;
-    while let Some(d) = b.get(i).map(|&c| c.wrapping_sub(b'0')).filter(|&d| d < 10) {
-        if i - start == 19 || (i > start && n == 0) {
-            // Past what u64 holds for sure, or a leading zero.
-            return None;
-        }
-        n = n * 10 + u64::from(d);
-        i += 1;
+    let digits = b.get(start..)?;
+    let len = digits.iter().take_while(|c| c.is_ascii_digit()).count();
+    // None, past what u64 holds for sure, or a leading zero.
+    if len == 0 || len > 19 || (len > 1 && digits.first() == Some(&b'0')) {
+        return None;
     }
-    *at = i;
-    (i > start).then_some(n)
+    let n = digits
+        .get(..len)?
+        .iter()
+        .fold(0u64, |n, &d| n * 10 + u64::from(d - b'0'));
+    *at = start + len;
+    Some(n)
 }
 
 /// Converts a parsed `.mb` to `.ma` bytes named `name` (the `//Name:` line).
@@ -699,7 +711,9 @@ impl Emit for Out<'_> {
     where
         Self: 'a;
     type Value = Value;
-    const PATHS: bool = true;
+    // Built only for a value whose statements read it (`write::reads_plug_path`): the
+    // chunk's own text is the plug's text.
+    const PATHS: bool = false;
 
     fn sink(&mut self) -> (ByteSink<'_, '_>, &Style) {
         let drain = self
@@ -769,12 +783,25 @@ impl StmtSink for Kinds<'_> {
 }
 
 /// Buffers reused from one attribute chunk to the next: the plug as a path, its names
-/// without indices, its text.
+/// without indices, its text (as the path writes it, and as the chunk spells it).
 #[derive(Default)]
 struct Scratch {
     plug: PlugPath,
     names: Vec<u8>,
     text: String,
+    own: Vec<u8>,
+}
+
+/// The plug's text token of a chunk's statement: `.` and the chunk's own text (`own`),
+/// as it is ([`Token::Plain`]) when `read` is [`PlugRead::Canonical`].
+fn own_plug<'t>(c: &AttrChunk<'_>, read: PlugRead, own: &'t mut Vec<u8>) -> Token<'t> {
+    own.clear();
+    own.push(b'.');
+    own.extend_from_slice(c.plug);
+    match read {
+        PlugRead::Canonical => Token::Plain(own),
+        PlugRead::Parsed => Token::Str(own),
+    }
 }
 
 /// One attribute chunk of a node as its `addAttr` or `setAttr` line(s).
@@ -791,8 +818,9 @@ fn node_value<'s, W: Emit>(
         plug,
         names,
         text: plug_text,
+        own,
     } = scratch;
-    let Some((_read, names)) = chunk_plug(c.plug, names, plug, W::PATHS) else {
+    let Some((read, names)) = chunk_plug(c.plug, names, plug, W::PATHS) else {
         report.skip(
             c.tag.text(),
             c.offset,
@@ -852,13 +880,11 @@ fn node_value<'s, W: Emit>(
             if let Some(n) = value::size(c) {
                 sink.flag("s", &[Token::Int(i64::from(n))]);
             }
-            plug_text.clear();
             if sink.tokens() {
-                plug_text.push('.');
-                // UTF-8: checked by `chunk_plug`.
-                plug_text.push_str(std::str::from_utf8(c.plug).unwrap_or_default());
+                sink.arg(own_plug(c, read, own));
+            } else {
+                sink.arg(Token::Str(b""));
             }
-            sink.arg(Token::Str(plug_text.as_bytes()));
             sink.end();
             report.values += 1;
         }
@@ -883,19 +909,25 @@ fn node_value<'s, W: Emit>(
                     }
                 }
                 let (mut sink, style) = w.sink();
-                plug_text.clear();
-                // The plug's text only shows in the statement; it changes no count.
-                if sink.tokens() {
+                // The plug's text only shows in the statement; it changes no count. A
+                // canonical chunk plug's own text is its path's; any other is respelled.
+                let text = if !sink.tokens() {
+                    Token::Str(b"")
+                } else if read == PlugRead::Canonical {
+                    own_plug(c, read, own)
+                } else {
+                    plug_text.clear();
                     plug_text.push('.');
                     let _ = plug.write_attribute_path(plug_text);
-                }
+                    Token::Str(plug_text.as_bytes())
+                };
                 match W::built(&v) {
                     Some(v) => {
-                        if !W::PATHS {
-                            // Not built by the counting read: the renderer needs it.
+                        if !W::PATHS && read == PlugRead::Canonical && reads_plug_path(v) {
+                            // Not built by the first read: the renderer needs it.
                             chunk_plug(c.plug, &mut Vec::new(), plug, true);
                         }
-                        set_attr_into(&mut sink, plug, plug_text, v, &opts, style)
+                        set_attr_token_into(&mut sink, plug, text, v, &opts, style)
                     }
                     // Not built (counting): one statement, see `Count::built`.
                     None => {

@@ -62,7 +62,13 @@ impl SetAttr {
         match &self.value {
             Some(v) => set_attr_into(sink, &self.plug, &plug, v, &opts, style),
             None => {
-                head(sink, &plug, &opts, true, self.capacity_hint);
+                head(
+                    sink,
+                    Token::Str(plug.as_bytes()),
+                    &opts,
+                    true,
+                    self.capacity_hint,
+                );
                 sink.end();
             }
         }
@@ -165,7 +171,10 @@ impl StmtSink for ByteSink<'_, '_> {
                 (d.to)(self.out);
             }
         }
-        self.out.extend_from_slice(self.indent);
+        // A tab or nothing: pushed, not copied.
+        for &b in self.indent {
+            self.out.push(b);
+        }
         self.writer = Some(StmtWriter::begin(self.out, word));
     }
 
@@ -189,10 +198,10 @@ impl StmtSink for ByteSink<'_, '_> {
     }
 }
 
-/// Starts a setAttr of `plug` with its flags in Maya's order.
+/// Starts a setAttr of `plug` (its text's token) with its flags in Maya's order.
 fn head<S: StmtSink + ?Sized>(
     sink: &mut S,
-    plug: &str,
+    plug: Token<'_>,
     opts: &WriteOptions,
     first: bool,
     capacity: Option<u64>,
@@ -218,11 +227,11 @@ fn head<S: StmtSink + ?Sized>(
     if let Some(cb) = opts.channel_box {
         sink.flag("cb", &[Token::Bool(cb)]);
     }
-    sink.arg(Token::Str(plug.as_bytes()));
+    sink.arg(plug);
 }
 
 /// [`head`] and `-type t`.
-fn typed_head<S: StmtSink + ?Sized>(sink: &mut S, plug: &str, opts: &WriteOptions, t: &str) {
+fn typed_head<S: StmtSink + ?Sized>(sink: &mut S, plug: Token<'_>, opts: &WriteOptions, t: &str) {
     head(sink, plug, opts, true, None);
     sink.flag("type", &[Token::Str(t.as_bytes())]);
 }
@@ -392,6 +401,35 @@ pub fn set_attr_into<S: StmtSink + ?Sized>(
     sink: &mut S,
     plug: &PlugPath,
     plug_text: &str,
+    value: &Value,
+    opts: &WriteOptions,
+    style: &Style,
+) {
+    set_attr_token_into(
+        sink,
+        plug,
+        Token::Str(plug_text.as_bytes()),
+        value,
+        opts,
+        style,
+    )
+}
+
+/// Whether [`set_attr_into`] reads `plug`'s path for `value` (its element ranges and
+/// chunks); for every other value only the plug's text is written.
+pub fn reads_plug_path(value: &Value) -> bool {
+    matches!(
+        value,
+        Value::List(_) | Value::PolyFaces(_) | Value::Elements(_)
+    )
+}
+
+/// [`set_attr_into`] with the plug's text as a token ([`Token::Plain`] for a plug known
+/// to need no escapes: the chunk's own text of a `.mb`).
+pub fn set_attr_token_into<S: StmtSink + ?Sized>(
+    sink: &mut S,
+    plug: &PlugPath,
+    plug_text: Token<'_>,
     value: &Value,
     opts: &WriteOptions,
     style: &Style,
@@ -778,7 +816,7 @@ fn poly_faces_stmts<S: StmtSink + ?Sized>(
         };
         let ch = opts.capacity_hint.filter(|_| n <= per).unwrap_or(capacity);
         let ch = Some(ch).filter(|_| n <= per || !opts.capacity_on_size);
-        head(sink, &p, opts, first, ch);
+        head(sink, Token::Str(p.as_bytes()), opts, first, ch);
         sink.flag("type", &[Token::Str(b"polyFaces")]);
         sink.arg(Token::Raw(&body));
         sink.end();
@@ -834,7 +872,7 @@ pub fn element_stmts_with<S: StmtSink + ?Sized>(
             let last = first + len as u64 - 1;
             if sink.tokens() {
                 let p = chunk_plug(plug, first, last);
-                head(sink, &p, opts, written == 0, None);
+                head(sink, Token::Str(p.as_bytes()), opts, written == 0, None);
                 if written == 0 && (e.typed || opts.force_type) {
                     sink.flag("type", &[Token::Str(e.type_name.as_bytes())]);
                 }
@@ -852,7 +890,13 @@ pub fn element_stmts_with<S: StmtSink + ?Sized>(
         }
     }
     if written == 0 {
-        head(sink, &plug.to_string(), opts, true, None);
+        head(
+            sink,
+            Token::Str(plug.to_string().as_bytes()),
+            opts,
+            true,
+            None,
+        );
         sink.end();
     }
 }
