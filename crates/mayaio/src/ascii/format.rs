@@ -471,6 +471,71 @@ impl StmtWriter {
     }
 }
 
+/// The flags a setAttr statement starts with, in Maya's order (`-s -ch -av -l -k -cb`),
+/// before its plug: what [`StmtWriter::set_attr_head`] writes at once.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SetAttrHead {
+    pub size: Option<u64>,
+    pub capacity: Option<u64>,
+    pub altered: bool,
+    pub lock: Option<bool>,
+    pub keyable: Option<bool>,
+    pub channel_box: Option<bool>,
+}
+
+impl SetAttrHead {
+    /// Each flag written, in order, with its value.
+    pub fn flags(&self) -> impl Iterator<Item = (&'static str, Option<Token<'static>>)> {
+        [
+            self.size.map(|n| ("s", Some(Token::Int(n as i64)))),
+            self.capacity.map(|n| ("ch", Some(Token::Int(n as i64)))),
+            self.altered.then_some(("av", None)),
+            self.lock.map(|b| ("l", Some(Token::Bool(b)))),
+            self.keyable.map(|b| ("k", Some(Token::Bool(b)))),
+            self.channel_box.map(|b| ("cb", Some(Token::Bool(b)))),
+        ]
+        .into_iter()
+        .flatten()
+    }
+}
+
+impl StmtWriter {
+    /// [`Self::begin`] of `setAttr`, `head`'s flags and the plug (its first positional
+    /// argument) written at once: the same bytes and the same writer as those calls give
+    /// one by one (none of them wraps: flag values and the first positional never do).
+    pub fn set_attr_head(
+        out: &mut Vec<u8>,
+        style: &Style,
+        head: &SetAttrHead,
+        plug: Token<'_>,
+    ) -> StmtWriter {
+        let mut w = StmtWriter::begin(out, "setAttr");
+        for (name, v) in head.flags() {
+            out.extend_from_slice(b" -");
+            out.extend_from_slice(name.as_bytes());
+            if let Some(v) = v {
+                out.push(b' ');
+                render_into(v, Command::SetAttr, true, style, out);
+            }
+        }
+        w.sized = head.size.is_some();
+        out.push(b' ');
+        if render_into(plug, Command::SetAttr, false, style, out) {
+            // A plug never holds a line break; should one (raw text), the writer's own
+            // bookkeeping is kept.
+            if let Some(last_nl) = memchr::memrchr(b'\n', &out[w.line.line_start..]) {
+                w.line.line_start += last_nl + 1;
+                w.line.indent = 0;
+            }
+        }
+        if let Token::Str(s) | Token::Plain(s) = plug {
+            w.attr = Some(AttrShape::of(s));
+        }
+        w.seen_positional = true;
+        w
+    }
+}
+
 /// Tracks the current line while appending tokens, to wrap like Maya.
 #[derive(Debug)]
 struct LineWriter {
