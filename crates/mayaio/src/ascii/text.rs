@@ -622,7 +622,7 @@ impl MayaF32 {
         if !a.is_finite() || a == 0.0 {
             return None;
         }
-        if a < 1e8 && (a as u32) as f32 == a {
+        if a < 1e8 && a.fract() == 0.0 {
             // An integer of at most 8 digits (`1`, `250`): its own digits at either
             // precision (8, or a point's integer digits and no fraction), none rounded.
             let n = a as u64;

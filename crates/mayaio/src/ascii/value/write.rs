@@ -5,7 +5,7 @@
 //! and `-type` on the first chunk only, as Maya writes them.
 
 use super::{ColumnKind, Elements, Numbers, PlugPath, SetAttr, Value};
-use crate::ascii::format::{Part, SetAttrHead, Stmt, StmtWriter, Style, Token};
+use crate::ascii::format::{Part, Stmt, StmtWriter, Style, Token};
 use crate::ascii::text;
 use crate::value::data::{NurbsCurve, PolyFaces};
 use crate::value::refedits::{EditArg, RefEdit};
@@ -99,15 +99,6 @@ pub trait StmtSink {
     fn tokens(&self) -> bool {
         true
     }
-    /// Starts a setAttr with `head`'s flags and `plug`: [`Self::begin`], [`Self::flag`]
-    /// for each and [`Self::arg`], or the same written at once.
-    fn set_attr_head(&mut self, head: &SetAttrHead, plug: Token<'_>) {
-        self.begin("setAttr");
-        for (name, v) in head.flags() {
-            self.flag(name, v.as_slice());
-        }
-        self.arg(plug);
-    }
 }
 
 impl StmtSink for Vec<Stmt> {
@@ -174,7 +165,16 @@ impl<'o, 's> ByteSink<'o, 's> {
 
 impl StmtSink for ByteSink<'_, '_> {
     fn begin(&mut self, word: &str) {
-        self.start();
+        self.end();
+        if let Some(d) = &mut self.drain {
+            if self.out.len() >= d.at {
+                (d.to)(self.out);
+            }
+        }
+        // A tab or nothing: pushed, not copied.
+        for &b in self.indent {
+            self.out.push(b);
+        }
         self.writer = Some(StmtWriter::begin(self.out, word));
     }
 
@@ -196,27 +196,6 @@ impl StmtSink for ByteSink<'_, '_> {
             self.out.extend_from_slice(&self.style.newline);
         }
     }
-
-    fn set_attr_head(&mut self, head: &SetAttrHead, plug: Token<'_>) {
-        self.start();
-        self.writer = Some(StmtWriter::set_attr_head(self.out, self.style, head, plug));
-    }
-}
-
-impl ByteSink<'_, '_> {
-    /// Ends the statement before, hands the bytes on when due, writes the indent.
-    fn start(&mut self) {
-        self.end();
-        if let Some(d) = &mut self.drain {
-            if self.out.len() >= d.at {
-                (d.to)(self.out);
-            }
-        }
-        // A tab or nothing: pushed, not copied.
-        for &b in self.indent {
-            self.out.push(b);
-        }
-    }
 }
 
 /// Starts a setAttr of `plug` (its text's token) with its flags in Maya's order.
@@ -227,15 +206,28 @@ fn head<S: StmtSink + ?Sized>(
     first: bool,
     capacity: Option<u64>,
 ) {
-    let h = SetAttrHead {
-        size: opts.size.filter(|_| first),
-        capacity,
-        altered: opts.altered,
-        lock: opts.lock,
-        keyable: opts.keyable,
-        channel_box: opts.channel_box,
-    };
-    sink.set_attr_head(&h, plug);
+    sink.begin("setAttr");
+    if first {
+        if let Some(n) = opts.size {
+            sink.flag("s", &[Token::Int(n as i64)]);
+        }
+    }
+    if let Some(ch) = capacity {
+        sink.flag("ch", &[Token::Int(ch as i64)]);
+    }
+    if opts.altered {
+        sink.flag("av", &[]);
+    }
+    if let Some(l) = opts.lock {
+        sink.flag("l", &[Token::Bool(l)]);
+    }
+    if let Some(k) = opts.keyable {
+        sink.flag("k", &[Token::Bool(k)]);
+    }
+    if let Some(cb) = opts.channel_box {
+        sink.flag("cb", &[Token::Bool(cb)]);
+    }
+    sink.arg(plug);
 }
 
 /// [`head`] and `-type t`.
