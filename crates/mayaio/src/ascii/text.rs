@@ -622,23 +622,6 @@ impl MayaF32 {
         if !a.is_finite() || a == 0.0 {
             return None;
         }
-        if a < 1e8 && a.fract() == 0.0 {
-            // An integer of at most 8 digits (`1`, `250`): its own digits at either
-            // precision (8, or a point's integer digits and no fraction), none rounded.
-            let n = a as u64;
-            let d = n.ilog10();
-            let mut q = n;
-            while q % 10 == 0 {
-                q /= 10;
-            }
-            return Some(MayaF32 {
-                neg: value.is_sign_negative(),
-                digits: q,
-                len: q.ilog10() + 1,
-                exp: d as i32,
-                precision: if point { d as i32 + 1 } else { 8 },
-            });
-        }
         let bits = a.to_bits();
         let frac = u128::from(bits & 0x7f_ffff);
         let (m, e) = match (bits >> 23) as i32 {
@@ -979,19 +962,6 @@ mod tests {
             1e16,
         ] {
             check(v);
-        }
-        // Integers below 1e8 are their own digits at either precision (the fast path).
-        for n in (0..100_000).chain((0..100_000_000).step_by(9_973)) {
-            for v in [n as f32, -(n as f32)] {
-                check(v);
-                if n > 0 {
-                    for point in [false, true] {
-                        let mut t = Vec::new();
-                        format_f32_maya_into(v, point, &mut t);
-                        assert_eq!(t, format!("{}", v as i64).as_bytes(), "{v} {point}");
-                    }
-                }
-            }
         }
         // Mesh-like coordinates: every f32 in a few ranges.
         for start in [0.5f32, 1.0, 2.342, 66.5, 1000.0, -3.0] {
