@@ -307,9 +307,8 @@ fn copy_layout(printed: &[u8], out: &mut Vec<u8>) -> bool {
         .map(|i| tail + i);
     match e_at {
         None => {
-            // `0.0000d`: exponent -5, scientific in `%g`. The point comes early (a
-            // digit or a few, then `.`): looked for from the start.
-            if body.starts_with(b"0.0000") || !body.iter().any(|&b| b == b'.') {
+            // `0.0000d`: exponent -5, scientific in `%g`.
+            if body.starts_with(b"0.0000") || !body.contains(&b'.') {
                 return false;
             }
             let text = printed.strip_suffix(b".0").unwrap_or(printed);
