@@ -633,8 +633,10 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// statements, allnodetypes_2008.0/2009.0/2010.0/8.5.mb 3 each.
 /// The two changes were reviewed each against main; the hashes of their combination were
 /// re-taken at the merge of main into mbtypes11e without a review of the combination.
-/// And once more, in all 37 files (branch mbdetail11e, before the merge with mbattr11e's), reviewed statement by statement
-/// (a script pairing main's and the new statements, classifying each change): only
+///
+/// And once more, in all 37 files (branch mbdetail11e, before the merge with mbattr11e's),
+/// reviewed statement by statement (a script pairing main's and the new statements,
+/// classifying each change): only
 /// `setAttr` flags, four value kinds, and no statement added or dropped but three:
 /// - flags as Maya writes them (the `.ma` twins of mb-pairs, and no corpus `.ma` writes a
 ///   `-k` these rules leave out): flag-only statements now carry the chunk's `-l on` /
@@ -653,6 +655,7 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// - sparse multis: `.wl[0:1266].w` of Elf.mb, Elf_run.mb, RiggedElf_foot.mb written (3
 ///   statements added; were skipped), `.wl[0:7].w` of rig.anim.mb and rig.layout.mb as
 ///   counts, indices and weights (were each 16 bytes read as two doubles).
+///
 /// The combination of the three (addAttr, type ids, flags/ktv/sparse) re-taken at the lead's
 /// merge: the combined output against mbdetail11e's merged one (which has the addAttr
 /// changes) differs only inside nodes of the newly named types.
