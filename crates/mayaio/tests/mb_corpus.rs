@@ -659,6 +659,11 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 /// The combination of the three (addAttr, type ids, flags/ktv/sparse) re-taken at the lead's
 /// merge: the combined output against mbdetail11e's merged one (which has the addAttr
 /// changes) differs only inside nodes of the newly named types.
+///
+/// And once more when the regenerated table named `NPAR nParticle` (the `attributes` rule
+/// now that dynamic attributes are left out): allnodetypes_2009.0.mb and
+/// allnodetypes_2010.0.mb, the node `nParticleShape1` only: `createNode nParticle` (was
+/// `unknown`) and `setAttr -k off ".v"` (was without `-k`); nothing else.
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};
