@@ -458,10 +458,12 @@ pub(crate) fn decode_into<M: Make>(
         ChunkKind::Doubles if !p.len().is_multiple_of(8) || sparse_leaf(chunk, def) => {
             // A sparse multi (`wl[0:n].w`): per element a count, then index/value pairs;
             // kept as bytes when they do not make the plug's elements.
-            match sparse_counts(chunk) {
-                Some(_) => M::layout(|| Value::Untyped(sparse_numbers(p))),
-                None if p.len().is_multiple_of(8) => M::layout(|| Value::Untyped(f64s(p))),
-                None => return Ok(Some(M::opaque("sparse".into(), p))),
+            if is_sparse_layout(chunk) {
+                M::layout(|| Value::Untyped(sparse_numbers(p)))
+            } else if p.len().is_multiple_of(8) {
+                M::layout(|| Value::Untyped(f64s(p)))
+            } else {
+                return Ok(Some(M::opaque("sparse".into(), p)));
             }
         }
         ChunkKind::Doubles => {
@@ -679,31 +681,28 @@ fn sparse_leaf(chunk: &AttrChunk<'_>, def: Option<&AttrDef>) -> bool {
     def.is_some_and(|d| d.multi) && chunk.plug.last() != Some(&b']') && chunk.plug.contains(&b'[')
 }
 
-/// The entry counts of a sparse multi's chunk (`wl[0:n].w`: for each of the plug's
-/// elements a 32-bit count, then that many 32-bit indices each followed by its double),
-/// when its payload is exactly that; `None` otherwise.
-fn sparse_counts(chunk: &AttrChunk<'_>) -> Option<Vec<u32>> {
-    let n = plug_elements(chunk.plug)?;
+/// Whether a sparse multi's chunk (`wl[0:n].w`) is exactly, for each of the plug's
+/// elements, a 32-bit count, then that many 32-bit indices each followed by its double.
+fn is_sparse_layout(chunk: &AttrChunk<'_>) -> bool {
+    let Some(n) = plug_elements(chunk.plug) else {
+        return false;
+    };
     let p = chunk.payload;
-    // Each element takes 4 bytes at least: at most one element for 4 bytes present.
-    if n > p.len() / 4 {
-        return None;
-    }
-    let mut counts = Vec::with_capacity(n);
     let mut at = 0usize;
     for _ in 0..n {
-        let b: [u8; 4] = p.get(at..at + 4)?.try_into().ok()?;
-        let k = u32::from_be_bytes(b);
-        at = at.checked_add((k as usize).checked_mul(12)?.checked_add(4)?)?;
-        if at > p.len() {
-            return None;
+        let Some(b) = p.get(at..at + 4) else {
+            return false;
+        };
+        let k = u32::from_be_bytes([b[0], b[1], b[2], b[3]]) as usize;
+        match k.checked_mul(12).and_then(|x| x.checked_add(4 + at)) {
+            Some(next) if next <= p.len() => at = next,
+            _ => return false,
         }
-        counts.push(k);
     }
-    (at == p.len()).then_some(counts)
+    at == p.len()
 }
 
-/// A sparse multi's payload (checked by [`sparse_counts`]) as the numbers its `.ma`
+/// A sparse multi's payload (checked by [`is_sparse_layout`]) as the numbers its `.ma`
 /// statement writes: per element the count, then each entry's index and value.
 fn sparse_numbers(p: &[u8]) -> Vec<f64> {
     let mut out = Vec::with_capacity(p.len() / 6);
