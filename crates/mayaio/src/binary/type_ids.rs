@@ -13,19 +13,24 @@ use std::sync::OnceLock;
 
 use crate::error::{Error, Result};
 use crate::iff::Tag;
-use crate::schema::phf::Phf;
+use crate::schema::phf::{Phf, StrTable};
 
 pub mod evidence;
 mod merge;
 
 pub use merge::{parse_id, TypeEntry};
 
-/// One shipped entry as the file writes it.
+/// One shipped entry as the file writes it, its strings as indices into `STRS` ([`NO`] for
+/// none): the generated tables hold no pointers, so nothing in them is relocated when the
+/// executable is loaded.
 struct EntryRaw {
-    name: &'static str,
-    plugin: Option<&'static str>,
-    evidence: Option<&'static str>,
+    name: u32,
+    plugin: u32,
+    evidence: u32,
 }
+
+/// The index in `STRS` of no string.
+const NO: u32 = u32::MAX;
 
 include!(concat!(env!("OUT_DIR"), "/type_id_tables.rs"));
 
@@ -61,11 +66,27 @@ fn shipped(id: [u8; 4]) -> Option<usize> {
     (IDS.get(i) == Some(&id)).then_some(i)
 }
 
+impl EntryRaw {
+    /// The type name ("" for an index out of range: the build script writes only valid
+    /// ones, the tests check every entry).
+    fn name(&self) -> &'static str {
+        STRS.get(self.name as usize).unwrap_or("")
+    }
+
+    fn plugin(&self) -> Option<&'static str> {
+        (self.plugin != NO).then(|| STRS.get(self.plugin as usize).unwrap_or(""))
+    }
+
+    fn evidence(&self) -> Option<&'static str> {
+        (self.evidence != NO).then(|| STRS.get(self.evidence as usize).unwrap_or(""))
+    }
+}
+
 fn make(raw: &EntryRaw) -> TypeEntry {
     TypeEntry {
-        name: raw.name.to_string(),
-        plugin: raw.plugin.map(str::to_string),
-        evidence: raw.evidence.map(str::to_string),
+        name: raw.name().to_string(),
+        plugin: raw.plugin().map(str::to_string),
+        evidence: raw.evidence().map(str::to_string),
     }
 }
 
@@ -115,7 +136,7 @@ impl TypeIds {
     pub fn name(&self, id: Tag) -> Option<&str> {
         match &self.owned {
             Some(o) => o.by_id.get(&id.0).map(|e| e.name.as_str()),
-            None => ENTRIES.get(shipped(id.0)?).map(|e| e.name),
+            None => ENTRIES.get(shipped(id.0)?).map(EntryRaw::name),
         }
     }
 
@@ -125,7 +146,7 @@ impl TypeIds {
             Some(o) => o.by_name.get(name).copied().map(Tag),
             None => {
                 let i = NAME_HASH.get(name.as_bytes())? as usize;
-                (NAMES.get(i) == Some(&name)).then(|| NAME_IDS.get(i).copied().map(Tag))?
+                (NAMES.get(i) == Some(name)).then(|| NAME_IDS.get(i).copied().map(Tag))?
             }
         }
     }
@@ -173,6 +194,13 @@ mod tests {
         assert_eq!(NAMES.len(), o.by_name.len());
         for (name, id) in &o.by_name {
             assert_eq!(b.id(name), Some(Tag(*id)), "{name}");
+        }
+        // Every string index of the generated tables is in range.
+        for e in &ENTRIES {
+            assert!(STRS.get(e.name as usize).is_some());
+            for i in [e.plugin, e.evidence] {
+                assert!(i == NO || STRS.get(i as usize).is_some());
+            }
         }
         // Misses: an id and names no entry has.
         assert_eq!(b.get(Tag(*b"zzzz")), None);

@@ -10,7 +10,7 @@
 use std::borrow::Cow;
 use std::collections::HashMap;
 
-use super::phf::Phf;
+use super::phf::{Phf, StrTable};
 
 /// No parent.
 pub const NONE: u32 = u32::MAX;
@@ -20,7 +20,7 @@ pub const NONE: u32 = u32::MAX;
 pub struct Index {
     pub type_hash: Phf,
     /// Node type names, in schema order (the type index).
-    pub type_names: Cow<'static, [Cow<'static, str>]>,
+    pub type_names: StrTable,
     /// Per type: its parent's index, or [`NONE`].
     pub parents: Cow<'static, [u32]>,
     /// `u64` words per type in `chains`.
@@ -29,7 +29,7 @@ pub struct Index {
     pub chains: Cow<'static, [u64]>,
     pub name_hash: Phf,
     /// Every long and short attribute name of every type.
-    pub names: Cow<'static, [Cow<'static, str>]>,
+    pub names: StrTable,
     /// Per name `i`, its candidates are `candidates[starts[i]..starts[i + 1]]`.
     pub starts: Cow<'static, [u32]>,
     /// (type index, attribute index in that type's own list).
@@ -100,17 +100,12 @@ impl Index {
         let type_names: Vec<&str> = types.iter().map(|t| t.name).collect();
         Index {
             type_hash: Phf::build(&type_names),
-            type_names: Cow::Owned(
-                type_names
-                    .iter()
-                    .map(|s| Cow::Owned(s.to_string()))
-                    .collect(),
-            ),
+            type_names: StrTable::new(&type_names),
             parents: Cow::Owned(parents),
             chain_words: words,
             chains: Cow::Owned(chains),
             name_hash: Phf::build(&names),
-            names: Cow::Owned(names.iter().map(|s| Cow::Owned(s.to_string())).collect()),
+            names: StrTable::new(&names),
             starts: Cow::Owned(starts),
             candidates: Cow::Owned(candidates),
         }
@@ -120,7 +115,7 @@ impl Index {
     #[inline]
     pub fn type_index(&self, name: &str) -> Option<u32> {
         let i = self.type_hash.get(name.as_bytes())?;
-        (self.type_names.get(i as usize)?.as_ref() == name).then_some(i)
+        (self.type_names.get(i as usize)? == name).then_some(i)
     }
 
     /// True when type `ancestor` is type `t` or one of its ancestors.
@@ -136,7 +131,7 @@ impl Index {
     #[inline]
     pub fn resolve(&self, t: u32, name: &str) -> Option<(u32, u32)> {
         let i = self.name_hash.get(name.as_bytes())? as usize;
-        if self.names.get(i)?.as_ref() != name {
+        if self.names.get(i)? != name {
             return None;
         }
         let (&from, &to) = (self.starts.get(i)?, self.starts.get(i + 1)?);

@@ -4,7 +4,10 @@
 //! run time. std only.
 //!
 //! `get` answers a candidate index for any key; the caller compares the key stored at that
-//! index (a key outside the set lands on some index too).
+//! index (a key outside the set lands on some index too). The keys themselves are kept in a
+//! [`StrTable`]: one text and the end offset of each string, no pointer per string, so that a
+//! static table needs no relocation when the loader maps the executable (a table of `&str`
+//! costs the loader a write, and a copy-on-write page, per string at start-up).
 
 use std::borrow::Cow;
 
@@ -150,6 +153,52 @@ impl Phf {
     }
 }
 
+/// Strings as one text and the end offset of each in it: string `i` is
+/// `text[ends[i - 1]..ends[i]]` (from 0 for the first). Static (generated) and owned (built at
+/// run time) tables are the same form.
+#[derive(Debug, Clone)]
+pub struct StrTable {
+    pub text: Cow<'static, str>,
+    /// Per string, the offset in `text` where it ends (ascending).
+    pub ends: Cow<'static, [u32]>,
+}
+
+impl StrTable {
+    /// The table of `items`, in order.
+    pub fn new<S: AsRef<str>>(items: &[S]) -> StrTable {
+        let mut text = String::new();
+        let mut ends = Vec::with_capacity(items.len());
+        for s in items {
+            text.push_str(s.as_ref());
+            ends.push(u32::try_from(text.len()).expect("a string table under 4 GiB"));
+        }
+        StrTable {
+            text: Cow::Owned(text),
+            ends: Cow::Owned(ends),
+        }
+    }
+
+    /// String `i`.
+    #[inline]
+    pub fn get(&self, i: usize) -> Option<&str> {
+        let end = *self.ends.get(i)? as usize;
+        let start = match i {
+            0 => 0,
+            _ => *self.ends.get(i - 1)? as usize,
+        };
+        self.text.get(start..end)
+    }
+
+    /// Every string, in order.
+    pub fn iter(&self) -> impl Iterator<Item = &str> + '_ {
+        (0..self.len()).filter_map(|i| self.get(i))
+    }
+
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -169,5 +218,27 @@ mod tests {
             Some(0),
             "a miss lands on a slot the caller checks"
         );
+    }
+
+    #[test]
+    fn str_table_gives_back_each_string() {
+        let items = ["translate", "", "t", "double3", "\u{e9}t\u{e9}"];
+        let t = StrTable::new(&items);
+        assert_eq!(t.len(), items.len());
+        for (i, s) in items.iter().enumerate() {
+            assert_eq!(t.get(i), Some(*s));
+        }
+        assert_eq!(t.get(items.len()), None);
+        assert_eq!(t.iter().collect::<Vec<_>>(), items);
+        let empty = StrTable::new::<&str>(&[]);
+        assert_eq!(empty.len(), 0);
+        assert_eq!(empty.get(0), None);
+        // A bad offset (a hand-made table) answers None, never panics.
+        let bad = StrTable {
+            text: Cow::Borrowed("ab"),
+            ends: Cow::Borrowed(&[1, 9]),
+        };
+        assert_eq!(bad.get(0), Some("a"));
+        assert_eq!(bad.get(1), None);
     }
 }
