@@ -393,6 +393,142 @@ fn push_g_layout(digits: &[u8], exp: i32, precision: i32, out: &mut Vec<u8>) {
     }
 }
 
+/// The two-digit strings `00` to `99`, one after the other.
+static DIGIT_PAIRS: [u8; 200] = {
+    let mut t = [0u8; 200];
+    let mut i = 0;
+    while i < 100 {
+        t[2 * i] = b'0' + (i / 10) as u8;
+        t[2 * i + 1] = b'0' + (i % 10) as u8;
+        i += 1;
+    }
+    t
+};
+
+/// The 8 decimal digits of `x` (below 10^8, leading zeros included) as bytes of 0 to 9 in
+/// one word, the first digit in the lowest byte (the order of `to_le_bytes`): split into
+/// halves, quarters and single digits in every lane at once by multiplies and shifts.
+fn eight_digits(x: u32) -> u64 {
+    let (hi, lo) = (u64::from(x / 10_000), u64::from(x % 10_000));
+    let merged = hi | lo << 32;
+    // x / 100 in each 32-bit lane (exact below 10^4).
+    let top = ((merged * 10_486) >> 20) & 0x0000_007f_0000_007f;
+    let hundreds = (merged - 100 * top) << 16 | top;
+    // x / 10 in each 16-bit lane (exact below 100).
+    let tens = ((hundreds * 103) >> 10) & 0x000f_000f_000f_000f;
+    (hundreds - 10 * tens) << 8 | tens
+}
+
+/// How many of the last digits of an [`eight_digits`] word are zeros (8 for 0).
+fn trailing_zero_digits(w: u64) -> usize {
+    (w.leading_zeros() / 8) as usize
+}
+
+/// Where [`push_g_digits`] puts the digits in its buffer: room for the sign and `0.000`
+/// before them, and for a whole word of leading zeros.
+const DIGITS_AT: usize = 32;
+
+/// [`push_g_layout`] of the `n` significant digits of the integer `d` (below 10^n, at
+/// most 20 digits; trailing zeros allowed, they are dropped), after a `-` when `neg`:
+/// the same bytes, made in a buffer on the stack (8 digits at a time: [`eight_digits`])
+/// and appended at once.
+fn push_g_digits(neg: bool, d: u64, n: usize, exp: i32, precision: i32, out: &mut Vec<u8>) {
+    const ZEROS: u64 = u64::from_le_bytes([b'0'; 8]);
+    const B: usize = DIGITS_AT;
+    let mut buf = [0u8; 96];
+    let n = n.clamp(1, 20);
+    // The digits at B..B + n, in words of 8 from the end (the first word's leading
+    // zeros fall before B).
+    let end = B + n;
+    let lo = eight_digits((d % 100_000_000) as u32);
+    buf[end - 8..end].copy_from_slice(&(lo | ZEROS).to_le_bytes());
+    let mut zeros = trailing_zero_digits(lo);
+    if n > 8 {
+        let rest = d / 100_000_000;
+        let mid = eight_digits((rest % 100_000_000) as u32);
+        buf[end - 16..end - 8].copy_from_slice(&(mid | ZEROS).to_le_bytes());
+        if lo == 0 {
+            zeros += trailing_zero_digits(mid);
+        }
+        if n > 16 {
+            let top = eight_digits((rest / 100_000_000 % 100_000_000) as u32);
+            buf[end - 24..end - 16].copy_from_slice(&(top | ZEROS).to_le_bytes());
+            if lo == 0 && mid == 0 {
+                zeros += trailing_zero_digits(top);
+            }
+        }
+    }
+    let k = n.saturating_sub(zeros).max(1);
+    let (mut start, end) = if exp < -4 || exp >= precision {
+        // d.ddde+XX: the first digit one byte back, the point in its place.
+        buf[B - 1] = buf[B];
+        let mut e = B;
+        if k > 1 {
+            buf[B] = b'.';
+            e = B + k;
+        }
+        buf[e] = b'e';
+        buf[e + 1] = if exp < 0 { b'-' } else { b'+' };
+        let x = exp.unsigned_abs() as usize;
+        let pair = 2 * (x % 100);
+        if x < 100 {
+            buf[e + 2] = DIGIT_PAIRS[pair];
+            buf[e + 3] = DIGIT_PAIRS[pair + 1];
+            (B - 1, e + 4)
+        } else {
+            buf[e + 2] = b'0' + (x / 100 % 10) as u8;
+            buf[e + 3] = DIGIT_PAIRS[pair];
+            buf[e + 4] = DIGIT_PAIRS[pair + 1];
+            (B - 1, e + 5)
+        }
+    } else if exp < 0 {
+        // 0.000ddd: `0.` and -exp - 1 zeros before the digits.
+        let z = exp.unsigned_abs() as usize;
+        buf[B - 8..B].copy_from_slice(&ZEROS.to_le_bytes());
+        buf[B - z] = b'.';
+        (B - z - 1, B + k)
+    } else {
+        let int_len = exp as usize + 1;
+        if k > int_len && int_len < 8 {
+            // The integer digits one byte back, the point after them, the fraction's
+            // digits where they are: one word written at B - 1.
+            let mut word = [0u8; 8];
+            word.copy_from_slice(&buf[B..B + 8]);
+            let digits = u64::from_le_bytes(word);
+            word.copy_from_slice(&buf[B - 1..B + 7]);
+            let before = u64::from_le_bytes(word);
+            let int_mask = (1u64 << (8 * int_len)) - 1;
+            let dot_mask = 0xffu64 << (8 * int_len);
+            let w = (digits & int_mask)
+                | (u64::from(b'.') << (8 * int_len))
+                | (before & !(int_mask | dot_mask));
+            buf[B - 1..B + 7].copy_from_slice(&w.to_le_bytes());
+            (B - 1, B + k)
+        } else if k > int_len {
+            buf.copy_within(B..B + int_len, B - 1);
+            buf[B - 1 + int_len] = b'.';
+            (B - 1, B + k)
+        } else {
+            // Zeros after the digits up to the point (at most 20).
+            for i in 0..3 {
+                let at = B + k + 8 * i;
+                buf[at..at + 8].copy_from_slice(&ZEROS.to_le_bytes());
+            }
+            (B, B + int_len)
+        }
+    };
+    if neg {
+        start -= 1;
+        buf[start] = b'-';
+    }
+    // At most 26 bytes: one fixed-size copy, then cut back.
+    let len = out.len() + (end - start);
+    let mut piece = [0u8; 32];
+    piece.copy_from_slice(&buf[start..start + 32]);
+    out.extend_from_slice(&piece);
+    out.truncate(len);
+}
+
 /// How many significant digits a printed double has (`-0.00120` and `1.2e-3`: 2).
 fn significant_digits(printed: &[u8]) -> usize {
     let mantissa = match printed.iter().position(|&b| b == b'e') {
@@ -582,8 +718,8 @@ impl std::fmt::Write for StackText {
 }
 
 /// Maya's significant digits of a finite non-zero f32 (see [`format_f32_maya_into`]):
-/// `digits` (no trailing zeros, at most 13) times 10^(`exp` - its length + 1), laid out
-/// by `%g` at `precision`.
+/// `digits` (`len` of them, at most 13, trailing zeros not yet dropped) times
+/// 10^(`exp` - `len` + 1), laid out by `%g` at `precision`.
 #[derive(Debug, Clone, Copy)]
 struct MayaF32 {
     neg: bool,
@@ -629,7 +765,7 @@ impl MayaF32 {
         };
         let tz = m.trailing_zeros() as i32;
         let (m, e) = (m >> tz, e + tz);
-        let (mut q, mut exp, precision);
+        let (q, mut exp, precision, len);
         if e > -45 {
             // The exact value: n / 10^k, n with d digits.
             let k = (-e).max(0) as usize;
@@ -673,8 +809,10 @@ impl MayaF32 {
                     exp += 1;
                 }
             }
-            // At most 13 digits here (p <= 13, or n itself below 10^p).
+            // At most 13 digits here (p <= 13, or n itself below 10^p): p when rounded, else
+            // n's d.
             q = r as u64;
+            len = d.min(p) as u32;
             precision = p as i32;
         } else {
             // Below 2^-21: `%.8g` only, and never a tie (the exact value has >= 32 digits).
@@ -684,13 +822,10 @@ impl MayaF32 {
             q = digits[..n.min(24)]
                 .iter()
                 .fold(0u64, |q, &c| q * 10 + u64::from(c.wrapping_sub(b'0') % 10));
+            len = n.clamp(1, 20) as u32;
             exp = x;
             precision = 8;
         }
-        while q >= 10 && q % 10 == 0 {
-            q /= 10;
-        }
-        let len = if q == 0 { 1 } else { q.ilog10() + 1 };
         Some(MayaF32 {
             neg: value.is_sign_negative(),
             digits: q,
@@ -702,11 +837,14 @@ impl MayaF32 {
 
     /// Appends the digits laid out by `%g` at `precision`.
     fn write(self, precision: i32, out: &mut Vec<u8>) {
-        if self.neg {
-            out.push(b'-');
-        }
-        let mut ib = itoa::Buffer::new();
-        push_g_layout(ib.format(self.digits).as_bytes(), self.exp, precision, out);
+        push_g_digits(
+            self.neg,
+            self.digits,
+            self.len as usize,
+            self.exp,
+            precision,
+            out,
+        );
     }
 
     /// The double these digits read back as: one correctly rounded operation when the
@@ -818,7 +956,8 @@ fn write_maya(value: f64, ties: Ties, full: bool, out: &mut Vec<u8>) {
         out.push(b'-');
     }
     // An integer below 10^17 has at most 17 digits: both write it exactly, fixed.
-    if a < 1e17 && a.fract() == 0.0 {
+    // (`as u64` truncates: the same test as `fract() == 0`, without the libm call.)
+    if a < 1e17 && (a as u64) as f64 == a {
         out.extend_from_slice(itoa::Buffer::new().format(a as u64).as_bytes());
         return;
     }
@@ -840,11 +979,12 @@ fn write_maya(value: f64, ties: Ties, full: bool, out: &mut Vec<u8>) {
         push_g_layout(&digits[..n], exp, 17, out);
         return;
     };
-    let (d, exp) = match short8(a, d, exp) {
-        Some(short) if !full => short,
-        _ => (d, exp),
+    // 8 digits from `short8` (10^7 to 10^8), else 17 (10^16 to 10^17).
+    let (d, n, exp) = match short8(a, d, exp) {
+        Some((c, e)) if !full => (c, 8, e),
+        _ => (d, 17, exp),
     };
-    push_digits(d, exp, out);
+    push_g_digits(false, d, n, exp, 17, out);
 }
 
 /// The 8 significant digits of `a` (from its 17, `d` x 10^(`exp` - 16)) when they read
@@ -869,18 +1009,6 @@ fn short8(a: f64, d: u64, exp: i32) -> Option<(u64, i32)> {
     let p = *POW10.get(k.unsigned_abs() as usize)?;
     let back = if k >= 0 { c as f64 * p } else { c as f64 / p };
     (back == a).then_some((c, e))
-}
-
-/// Writes significant digits `d` (trailing zeros allowed) x 10^(`exp` - its length + 1)
-/// laid out as `%g` at 17 digits.
-fn push_digits(mut d: u64, exp: i32, out: &mut Vec<u8>) {
-    if d.is_multiple_of(100_000_000) {
-        d /= 100_000_000;
-    }
-    while d.is_multiple_of(10) {
-        d /= 10;
-    }
-    push_g_layout(itoa::Buffer::new().format(d).as_bytes(), exp, 17, out);
 }
 
 /// The 17 significant digits of a normal positive double from 1e-16 up to 1e17 (as an
@@ -1072,11 +1200,58 @@ mod tests {
             }
             for point in [false, true] {
                 let m = MayaF32::of(v, point).unwrap();
+                let mut digits = m.digits;
+                while digits >= 10 && digits % 10 == 0 {
+                    digits /= 10;
+                }
                 assert_eq!(
-                    (m.digits, m.exp, m.precision),
+                    (digits, m.exp, m.precision),
                     maya_f32_by_division(v, point),
                     "{v:e} {point}"
                 );
+            }
+        }
+    }
+
+    /// The stack-buffer layout of an integer's digits is [`push_g_layout`]'s of its text,
+    /// every exponent and precision the writers use, signs, trailing zeros.
+    #[test]
+    fn g_digits_are_the_g_layout() {
+        let mut seeds = vec![1u64, 5, 10, 12, 100, 1_000_000_000_000, 9_999_999_999_999];
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..200 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            seeds.push(x % 100_000_000_000_000_000);
+        }
+        for &seed in &seeds {
+            for n in 1..=17usize {
+                let d = seed % 10u64.pow(n as u32);
+                // Trailing zeros kept as given (`d` may have fewer than n digits when the
+                // caller counts leading zeros: not a case the writers make, but laid out
+                // the same way as the digits text).
+                if d < 10u64.pow(n as u32 - 1) {
+                    continue;
+                }
+                let mut text = d.to_string().into_bytes();
+                while text.len() > 1 && text.last() == Some(&b'0') {
+                    text.pop();
+                }
+                for exp in (-330..-300).chain(-20..30).chain(300..309) {
+                    for precision in [8, 13, 17] {
+                        for neg in [false, true] {
+                            let mut want = Vec::new();
+                            if neg {
+                                want.push(b'-');
+                            }
+                            push_g_layout(&text, exp, precision, &mut want);
+                            let mut got = Vec::new();
+                            push_g_digits(neg, d, n, exp, precision, &mut got);
+                            assert_eq!(got, want, "{d} {n} {exp} {precision}");
+                        }
+                    }
+                }
             }
         }
     }
