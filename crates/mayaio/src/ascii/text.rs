@@ -956,8 +956,9 @@ fn write_maya(value: f64, ties: Ties, full: bool, out: &mut Vec<u8>) {
         out.push(b'-');
     }
     // An integer below 10^17 has at most 17 digits: both write it exactly, fixed.
-    // (`as u64` truncates: the same test as `fract() == 0`, without the libm call.)
-    if a < 1e17 && (a as u64) as f64 == a {
+    // (`as i64` truncates, exactly below 2^63: the same test as `fract() == 0`, without
+    // the libm call.)
+    if a < 1e17 && (a as i64) as f64 == a {
         out.extend_from_slice(itoa::Buffer::new().format(a as u64).as_bytes());
         return;
     }

@@ -959,11 +959,12 @@ fn flag_options(c: &AttrChunk<'_>, def: Option<&AttrDef>, sized: bool) -> WriteO
     if c.locked() {
         opts.lock = Some(true);
     }
-    let whole = !sized && !c.plug.iter().any(|&b| b == b'[' || b == b'.');
     let default = def
         .filter(|d| matches!(d.kind, K::Bool | K::Int | K::Enum | K::Float))
         .map(|d| d.keyable && !d.dynamic);
-    if whole && default.is_some_and(|k| k != c.keyable()) {
+    // The plug is scanned only when the bit differs (most chunks: it does not).
+    let differs = default.is_some_and(|k| k != c.keyable());
+    if differs && !sized && !c.plug.iter().any(|&b| b == b'[' || b == b'.') {
         opts.keyable = Some(c.keyable());
     }
     opts
