@@ -255,6 +255,17 @@ pub fn format_f64_into(value: f64, out: &mut Vec<u8>) {
         out.extend_from_slice(itoa::Buffer::new().format(value as i64).as_bytes());
         return;
     }
+    // A double whose shortest form has at most 8 digits (most values of a file: an f32's
+    // digits read back, short decimals) has those digits as the only 8-digit decimal that
+    // reads back as it (two 8-digit decimals are never within one double's rounding of
+    // each other, so no tie between shortest candidates either): found from its exact 17
+    // digits as Maya's `%.8g` is ([`short8`]), laid out from the integer.
+    if let Some((d, exp)) = digits17(value.abs(), Ties::Even) {
+        if let Some((c, e)) = short8(value.abs(), d, exp) {
+            push_g_digits(value < 0.0, c, 8, e, 17, out);
+            return;
+        }
+    }
     // zmij (Schubfach) gives the shortest round-trip digits, as std's `{:e}` does, except
     // when the double is exactly halfway between two shortest candidates: zmij rounds such
     // a tie to even, std up (`750.3486938476562` vs `...563`, a widened f32). Such doubles
