@@ -35,6 +35,7 @@ DATA_TYPES = {
     "stringArray", "matrixArray", "componentList", "attributeAlias", "polyFaces",
     "dataPolyComponent", "dataReferenceEdits", "sceneEdits", "sphere", "cone",
     "reflectanceRGB", "spectrumRGB", "characterMapping", "dynArrayAttrsData",
+    "subdivEdgeCrease",
 }  # fmt: skip
 ALL_TYPES = NUMERIC_TYPES | VECTOR_TYPES | OTHER_TYPES | DATA_TYPES
 
