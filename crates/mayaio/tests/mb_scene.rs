@@ -99,16 +99,11 @@ const MAYA_RESAVED: &str = "rig_example_01.ma was re-saved by Maya 2015 (//Maya 
      scene; the .mb is Maya 2014's), which writes no `.fn` \"im\" on defaultHardwareRenderGlobals";
 
 /// Leaves one save sets that the other neither sets nor has a known default for: (file
-/// stem, which save, node, plug pattern, why). Each must still occur.
-const UNMATCHED: &[(&str, &str, &str, &str, &str)] = &[(
-    "rig_example_02",
-    "ma",
-    "layeredShader1",
-    "cs[*].g",
-    "the .ma writes layeredShader's glowColor `.cs[i].g -type \"float3\" 0 0 0`, the .mb \
-     nothing (its default); the schema has no default for the compound (its children's names \
-     are not confirmed)",
-)];
+/// stem, which save, node, plug pattern, why). Each must still occur. None is left: the last
+/// one, rig_example_02's layeredShader `.cs[i].g` (the .ma writes glowColor `-type "float3" 0
+/// 0 0`, the .mb nothing), compares against the schema's default since glowColor has its
+/// children (`gr gg gb`, default 0: MayaDataModel's LayeredShader).
+const UNMATCHED: &[(&str, &str, &str, &str, &str)] = &[];
 
 fn unmatched_kind(stem: &str, side: &str, node: &str, plug: &str) -> Option<usize> {
     UNMATCHED.iter().position(|(f, s, n, p, _)| {

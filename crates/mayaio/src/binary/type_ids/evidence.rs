@@ -336,7 +336,12 @@ pub fn detail(obs: &IdObservation, own: &[String]) -> String {
 /// The facts files, each `<source>.tsv` in the facts directory
 /// (`examples/type_id_evidence/`); the source is the `evidence` of the entries its facts
 /// make. In order: an id or name an earlier file states is not taken from a later one.
-pub const FACT_SOURCES: &[&str] = &["mayascenekit", "maya-node-list", "plugin-source"];
+pub const FACT_SOURCES: &[&str] = &[
+    "mayascenekit",
+    "maya-node-list",
+    "plugin-source",
+    "maya-requires",
+];
 
 /// True for an entry this module makes: `attributes...` (the rule) and one of
 /// [`FACT_SOURCES`] (the facts files); every other entry is kept as it is.
@@ -352,7 +357,7 @@ pub fn is_generated(entry: &serde_json::Value) -> bool {
 }
 
 /// The table's `source` line.
-pub const SOURCE: &str = "mayaio corpus cross-checks: .mb/.ma pairs (pair), Maya default node names in Maya-written .mb files (default-name), the attribute names nodes set against the node schema (attributes), ../shared/DESIGN.md (design), MayaSceneKit schemas/node_info.yaml (mayascenekit, MIT), yamahigashi/maya-node-list's dump of Maya's node types (maya-node-list), the plug-in sources that register them (plugin-source); see README.md";
+pub const SOURCE: &str = "mayaio corpus cross-checks: .mb/.ma pairs (pair), Maya default node names in Maya-written .mb files (default-name), the attribute names nodes set against the node schema (attributes), ../shared/DESIGN.md (design), MayaSceneKit schemas/node_info.yaml (mayascenekit, MIT), yamahigashi/maya-node-list's dump of Maya's node types (maya-node-list), the plug-in sources that register them (plugin-source), the type ids Maya writes in the corpus .mb files' requires records (maya-requires); see README.md";
 
 /// One id -> name fact read from a public source (one of [`FACT_SOURCES`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
