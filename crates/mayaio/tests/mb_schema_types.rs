@@ -40,7 +40,9 @@ fn untyped(mb: &MbFile<'_>, schema: &Schema, out: &mut BTreeMap<(String, String)
                 }
                 continue;
             }
-            if c.kind() == ChunkKind::Size || &c.tag.0 == b"MESH" {
+            // Sizes only (`setAttr -s N`, no value) and meshes (several plugs, mesh.rs).
+            let size_only = c.flags & 0x08 != 0 && c.payload.len() == 4;
+            if c.kind() == ChunkKind::Size || size_only || &c.tag.0 == b"MESH" {
                 continue;
             }
             let plug = c.plug_text();
