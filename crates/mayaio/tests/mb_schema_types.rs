@@ -8,7 +8,10 @@
 //!
 //! `cargo test -p mayaio --test mb_schema_types -- --nocapture` prints the count per node
 //! type and attribute; `MAYAIO_SCHEMA_BEFORE=old-maya-nodes.json` adds the same count with that
-//! schema file in place of the shipped one (how NOTES-mb.md "Phase 7q" measured main's).
+//! schema file in place of the shipped one (how NOTES-mb.md "Phase 7q" measured main's), and
+//! with `MAYAIO_DUMP_DIR=dir` also writes mb -> ma of every file under `dir/before/` (that
+//! schema) and `dir/after/` (the shipped one), `binary::to_ma` as tests/mb_corpus.rs calls it,
+//! to review a schema change statement by statement before re-taking the mb -> ma hashes.
 
 mod common;
 
@@ -81,6 +84,23 @@ fn measure(files: &[std::path::PathBuf], schema: &Schema) -> (usize, BTreeMap<(S
     (typed, out)
 }
 
+/// mb -> ma of every file with `schema`, under `dir` by corpus path.
+fn dump(files: &[std::path::PathBuf], corpus: &std::path::Path, schema: &Schema, dir: &std::path::Path) {
+    for p in files {
+        let data = std::fs::read(p).unwrap();
+        let Ok(mb) = MbFile::parse(&data) else {
+            continue;
+        };
+        let Ok((ma, _)) = mayaio::binary::to_ma(&mb, "x.ma", schema, TypeIds::builtin()) else {
+            continue;
+        };
+        let rel = p.strip_prefix(corpus).unwrap_or(p);
+        let out = dir.join(rel).with_extension("ma");
+        std::fs::create_dir_all(out.parent().unwrap()).unwrap();
+        std::fs::write(out, &ma).unwrap();
+    }
+}
+
 fn report(label: &str, typed: usize, untyped: &BTreeMap<(String, String), usize>) -> usize {
     let total: usize = untyped.values().sum();
     let mut by_type: BTreeMap<&str, usize> = BTreeMap::new();
@@ -116,6 +136,12 @@ fn corpus_mb_values_have_definitions() {
         let old = Schema::from_json_texts(&[("before", &text)]).unwrap();
         let (typed, u) = measure(&files, &old);
         report(&format!("before ({})", before.to_string_lossy()), typed, &u);
+        if let Some(dir) = std::env::var_os("MAYAIO_DUMP_DIR") {
+            let dir = std::path::Path::new(&dir);
+            let corpus = shared.join("corpus");
+            dump(&files, &corpus, &old, &dir.join("before"));
+            dump(&files, &corpus, Schema::builtin(), &dir.join("after"));
+        }
     }
     let (typed, u) = measure(&files, Schema::builtin());
     let total = report("shipped schema", typed, &u);

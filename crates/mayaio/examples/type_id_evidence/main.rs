@@ -1,7 +1,8 @@
 //! Regenerates the generated entries of `data/binary/node-type-ids.json` (the facts of the
-//! `.tsv` files beside this file: `mayascenekit`, `maya-node-list`, `plugin-source`, and the
-//! `attributes` rule over a corpus of Maya binary scenes; see `data/binary/README.md` and
-//! `mayaio::binary::type_ids::evidence`). Every other entry is kept as it is.
+//! `.tsv` files beside this file: `mayascenekit`, `maya-node-list`, `plugin-source`,
+//! `maya-requires`, and the `attributes` rule over a corpus of Maya binary scenes; see
+//! `data/binary/README.md` and `mayaio::binary::type_ids::evidence`). Every other entry is
+//! kept as it is.
 //!
 //! ```text
 //! cargo run -p mayaio --example type_id_evidence -- [--write] [--report] [DIR...]
