@@ -92,13 +92,19 @@ fn the_last_skipped_values_are_written() {
             }
             edges += 1;
         }
-        // A lone 4-byte DBLE of an attribute the schema does not know: a tick count.
+        // A lone 4-byte DBLE: a tick count (rigidSolver.startTime, a `time` the schema knows
+        // since mbschema12; the same value as the untyped tick count it was read as before).
         for (node, plug, payload, v) in decoded(&mb, &[b"DBLE"]) {
             if payload.len() != 4 || !node.starts_with("rigidSolver") {
                 continue;
             }
-            let Some(Value::Untyped(x)) = v else {
-                panic!("{name} {node}.{plug}: {v:?}")
+            let x = match v {
+                Some(Value::Untyped(x)) => x,
+                Some(Value::Float {
+                    value,
+                    unit: mayaio::schema::UnitKind::Time,
+                }) => vec![value],
+                v => panic!("{name} {node}.{plug}: {v:?}"),
             };
             // 250 ticks of 1/6000 s: frame 1 at film (24 fps), 1.0417 at pal (25).
             let fps = if text.contains("-t pal;") { 25.0 } else { 24.0 };

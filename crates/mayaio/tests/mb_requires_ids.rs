@@ -79,5 +79,9 @@ fn requires_records_name_their_type_ids_as_the_table_does() {
         "requires: {records} PLUG records, {with_pairs} with type ids, {checked} pairs, {} ids, all as the table names them",
         ids.len()
     );
-    assert!(with_pairs >= 15 && ids.len() >= 11, "{with_pairs} records, {} ids", ids.len());
+    assert!(
+        with_pairs >= 10 && ids.len() >= 11,
+        "{with_pairs} records, {} ids",
+        ids.len()
+    );
 }

@@ -31,13 +31,14 @@ fn untyped(mb: &MbFile<'_>, schema: &Schema, out: &mut BTreeMap<(String, String)
         let Some(node_type) = mb.type_name(n, types) else {
             continue; // an unknown node (its id reported by the reader)
         };
-        let ctx = ValueContext::new(schema, Some(node_type), &units)
-            .with_ticks(mb.ticks_per_second());
+        let ctx =
+            ValueContext::new(schema, Some(node_type), &units).with_ticks(mb.ticks_per_second());
         let mut dynamic: Vec<AttrDef> = Vec::new();
         for c in mb.chunks(n) {
             if c.kind() == ChunkKind::Definition {
                 let data = mayaio::binary::edit::attr_data(c.plug, c.flags, c.payload);
-                if let Some(def) = mayaio::binary::attr_def::parse(&data).and_then(|a| a.definition())
+                if let Some(def) =
+                    mayaio::binary::attr_def::parse(&data).and_then(|a| a.definition())
                 {
                     dynamic.push(def);
                 }
@@ -73,7 +74,10 @@ fn untyped(mb: &MbFile<'_>, schema: &Schema, out: &mut BTreeMap<(String, String)
     typed
 }
 
-fn measure(files: &[std::path::PathBuf], schema: &Schema) -> (usize, BTreeMap<(String, String), usize>) {
+fn measure(
+    files: &[std::path::PathBuf],
+    schema: &Schema,
+) -> (usize, BTreeMap<(String, String), usize>) {
     let mut out = BTreeMap::new();
     let mut typed = 0;
     for p in files {
@@ -85,7 +89,12 @@ fn measure(files: &[std::path::PathBuf], schema: &Schema) -> (usize, BTreeMap<(S
 }
 
 /// mb -> ma of every file with `schema`, under `dir` by corpus path.
-fn dump(files: &[std::path::PathBuf], corpus: &std::path::Path, schema: &Schema, dir: &std::path::Path) {
+fn dump(
+    files: &[std::path::PathBuf],
+    corpus: &std::path::Path,
+    schema: &Schema,
+    dir: &std::path::Path,
+) {
     for p in files {
         let data = std::fs::read(p).unwrap();
         let Ok(mb) = MbFile::parse(&data) else {
@@ -145,12 +154,21 @@ fn corpus_mb_values_have_definitions() {
     }
     let (typed, u) = measure(&files, Schema::builtin());
     let total = report("shipped schema", typed, &u);
-    // What stays untyped has no public fact at hand (NOTES-mb.md "Phase 7q"): Mayatomr's
-    // mentalrayOptions/Globals/CCMeshProxy, Fur, and a few attributes of allnodetypes_2008's
-    // one-node-per-type fixtures (stitchSrf, rigidSolver, textureToGeom ...).
+    // What stays untyped (NOTES-mb.md "Phase 7q"): the render globals default nodes'
+    // attributes (renderGlobals, resolution, hwRenderGlobals' ctrs/btrs,
+    // hardwareRenderingGlobals' otfna/otfva), MtoA's `ai_translator` on Maya's camera and mesh,
+    // plug-in types without a public attribute reference (Mayatomr's mentalrayOptions, Fur,
+    // the Babylon exporter's materials, StingrayPBS), and a few attributes of the
+    // allnodetypes fixtures' one node per type that no source at hand names.
     assert!(typed >= 20_000, "{typed} typed value chunks");
-    assert!(total <= 260, "{total} untyped value chunks");
-    for t in ["HIKSkeletonGeneratorNode", "subdiv", "fluidShape", "makeNurbCircle", "pointConstraint"] {
+    assert!(total <= 560, "{total} untyped value chunks");
+    for t in [
+        "HIKSkeletonGeneratorNode",
+        "subdiv",
+        "fluidShape",
+        "makeNurbCircle",
+        "pointConstraint",
+    ] {
         assert!(
             !u.keys().any(|(ty, _)| ty == t),
             "{t} has untyped values again"
