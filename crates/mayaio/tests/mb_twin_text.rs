@@ -318,18 +318,21 @@ fn compare(mb_path: &Path) -> TwinFigures {
 }
 
 /// Lower bounds of the identical share of the twin's statements (today's figure minus
-/// about 2 points): a regression of the writer's statement style fails here. Today
-/// (mbpair11f): normal 94.70%, test 95.30%, rig_example_01 65.92% (its `.ma` is a re-save
-/// by Maya 2015 and a newer omtk), rig_example_02 55.08% (7,472 vertex-colour statements
-/// `.vclr[i].vfcl[j].frgb` that we write as their three children, 1,142 number spellings,
-/// 1,128 wrappings), rig_ik 90.20%, rig_splineik 90.38%.
+/// about 2 points): a regression of the writer's statement style fails here. mbpair11f:
+/// normal 94.70%, test 95.30%, rig_example_01 65.92% (its `.ma` is a re-save by Maya 2015
+/// and a newer omtk), rig_example_02 55.08%, rig_ik 90.20%, rig_splineik 90.38%; on main
+/// after stop 28: 97.0, 97.3, 71.1, 56.1, 95.4, 99.0. mbtwin12: normal 96.97%, test 97.32%,
+/// rig_example_01 76.12%, rig_example_02 96.10% (the 7,472 `.vclr[i].vfcl[j].frgb` and
+/// 46 `.tg[i].tot`/`.tor` compounds written as one plug, one space after a sized multi's
+/// element, `-s N` on a sized range, unindexed numeric compounds unwrapped), rig_ik
+/// 95.42%, rig_splineik 99.04%.
 const IDENTICAL_AT_LEAST: &[(&str, f64)] = &[
-    ("normal", 92.5),
-    ("test", 93.0),
-    ("rig_example_01", 64.0),
-    ("rig_example_02", 53.0),
-    ("rig_ik", 88.0),
-    ("rig_splineik", 88.0),
+    ("normal", 95.0),
+    ("test", 95.5),
+    ("rig_example_01", 74.0),
+    ("rig_example_02", 94.0),
+    ("rig_ik", 93.5),
+    ("rig_splineik", 97.0),
 ];
 
 /// The classes of difference known today; a statement may combine several (`number

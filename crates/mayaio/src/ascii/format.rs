@@ -92,6 +92,11 @@ pub struct Style {
     pub code_page: CodePage,
     /// How a double ([`Token::Float`]) is spelled.
     pub doubles: Doubles,
+    /// Maya's `.ma` as it writes a scene (the `.mb` converter): a numeric compound of a
+    /// plug without an index (`setAttr ".t" -type "double3" ...`) is never wrapped,
+    /// whatever its length (in the corpus `.ma` files every one up to 112 columns is on
+    /// one line, but for 4 `.rsrr` of one file).
+    pub maya_layout: bool,
 }
 
 /// The spelling of a double value.
@@ -136,6 +141,7 @@ impl Default for Style {
             string_piece: 1000,
             code_page: CodePage::SingleByte,
             doubles: Doubles::Shortest,
+            maya_layout: false,
         }
     }
 }
@@ -327,17 +333,23 @@ impl Token<'_> {
 struct AttrShape {
     indexed: bool,
     range: bool,
+    /// An index anywhere in the plug (`.tg[0].tot`).
+    any_index: bool,
 }
 
 impl AttrShape {
     fn of(attr: &[u8]) -> AttrShape {
         if !attr.ends_with(b"]") {
-            return AttrShape::default();
+            return AttrShape {
+                any_index: attr.contains(&b'['),
+                ..AttrShape::default()
+            };
         }
         let last_index = attr.rsplit(|&b| b == b'[').next().unwrap_or_default();
         AttrShape {
             indexed: true,
             range: last_index.contains(&b':'),
+            any_index: true,
         }
     }
 
@@ -352,6 +364,8 @@ struct Typing {
     typed: bool,
     spaced: bool,
     string_array: bool,
+    /// A numeric compound (`double3`, `float2` ...).
+    compound: bool,
 }
 
 impl Typing {
@@ -360,6 +374,20 @@ impl Typing {
             typed: type_name.is_some(),
             spaced: type_name.is_some_and(spaced_terminator),
             string_array: type_name == Some(b"stringArray"),
+            compound: matches!(
+                type_name,
+                Some(
+                    b"double2"
+                        | b"double3"
+                        | b"double4"
+                        | b"float2"
+                        | b"float3"
+                        | b"long2"
+                        | b"long3"
+                        | b"short2"
+                        | b"short3"
+                )
+            ),
         }
     }
 }
@@ -414,6 +442,12 @@ impl StmtWriter {
         self.preset = true;
         self.typing = Typing::of(type_name);
         self.double_space = Some(double_space);
+    }
+
+    /// One space between the plug and the values, whatever the statement's shape
+    /// (Maya's `.ma` after a size statement of the element's multi, and before bools).
+    pub fn single_space(&mut self) {
+        self.double_space = Some(false);
     }
 
     /// Writes ` -name` (name without the dash); its values follow with [`Self::flag_value`].
@@ -483,11 +517,27 @@ impl StmtWriter {
                 self.attr = Some(AttrShape::of(s));
             }
         }
-        // Maya never moves a string onto a continuation line.
-        let wrappable = self.seen_positional && !matches!(v, Token::Str(_) | Token::Plain(_));
+        // Maya never moves a string onto a continuation line, nor (as it writes a scene)
+        // a value of an unindexed numeric compound.
+        let wrappable = self.seen_positional
+            && !matches!(v, Token::Str(_) | Token::Plain(_))
+            && !(style.maya_layout
+                && self.typing.compound
+                && self.attr.is_some_and(|a| !a.any_index));
         self.line
             .value(out, style, v, self.command, false, wrappable);
         self.seen_positional = true;
+    }
+
+    /// Writes a positional argument with no space before it (a polyFaces body that
+    /// starts with its line break, after the plug of a continuation chunk: Maya's
+    /// `setAttr ".fc[500:999]"` ends there).
+    pub fn arg_unspaced(&mut self, out: &mut Vec<u8>, style: &Style, v: Token<'_>) {
+        let at = out.len();
+        self.arg(out, style, v);
+        if out.get(at) == Some(&b' ') && out.get(at + 1) == style.newline.first() {
+            out.remove(at);
+        }
     }
 
     /// Ends the statement (its terminator; no line break).

@@ -24,6 +24,7 @@ use crate::schema::{AttrDef, Schema};
 use crate::value::plug::{Index, Segment};
 use crate::value::Value;
 
+use super::compound::Merge;
 use super::file::{AttrChunk, MbFile, NodeKind};
 use super::type_ids::TypeIds;
 use super::value::{self, ValueContext};
@@ -518,12 +519,15 @@ fn convert(
     let ticks = file.ticks_per_second();
     out.doubles = Doubles::Maya(ties_of(file));
     out.style.doubles = out.doubles;
+    out.style.maya_layout = true;
     // Script nodes go after every other node, in their own section.
     let mut scripts = Out::new(Vec::new());
     scripts.doubles = out.doubles;
     scripts.style.doubles = out.doubles;
+    scripts.style.maya_layout = true;
     let mut defs: FxHashMap<Option<&str>, Definitions<'_>> = FxHashMap::default();
     let mut scratch = Scratch::default();
+    let mut merge = Merge::default();
     for node in &file.nodes {
         let type_name = file.type_name(node, types);
         let script = type_name == Some("script");
@@ -560,11 +564,11 @@ fn convert(
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
         let defs = Definitions::of(&mut defs, type_name);
-        for c in file.chunks(node) {
+        merge.run(schema, type_name, file.chunks(node), |c, size| {
             let w = if script { &mut scripts } else { &mut *out };
-            node_value(w, &mut report, defs, &mut scratch, node, &c, &ctx);
+            node_value(w, &mut report, defs, &mut scratch, node, c, size, &ctx);
             out.drain_at(FLUSH_AT);
-        }
+        });
     }
     for i in &file.instances {
         out.stmt(
@@ -740,6 +744,7 @@ pub(crate) fn plan(
     let mut ends = Vec::with_capacity(file.nodes.len());
     let mut defs: FxHashMap<Option<&str>, Definitions<'_>> = FxHashMap::default();
     let mut scratch = Scratch::default();
+    let mut merge = Merge::default();
     for node in &file.nodes {
         let type_name = file.type_name(node, types);
         if node.kind == NodeKind::Created {
@@ -748,9 +753,9 @@ pub(crate) fn plan(
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
         let defs = Definitions::of(&mut defs, type_name);
-        for c in file.chunks(node) {
-            node_value(&mut count, &mut report, defs, &mut scratch, node, &c, &ctx);
-        }
+        merge.run(schema, type_name, file.chunks(node), |c, size| {
+            node_value(&mut count, &mut report, defs, &mut scratch, node, c, size, &ctx);
+        });
         ends.push(count.members.len() as u32);
     }
     report.connections = file.connections.len();
@@ -773,10 +778,10 @@ pub(crate) fn emit_node<'a, W: Emit>(
     let ctx = value_context(Schema::builtin(), type_name, units, ticks);
     let mut defs = Definitions::default();
     let mut scratch = Scratch::default();
-    for c in chunks {
-        w.chunk(c.offset);
-        node_value(w, &mut report, &mut defs, &mut scratch, node, &c, &ctx);
-    }
+    Merge::default().run(ctx.schema, type_name, chunks, |c, size| {
+        w.chunk(size.map_or(c.offset, |s| s.offset));
+        node_value(w, &mut report, &mut defs, &mut scratch, node, c, size, &ctx);
+    });
     report.finish()
 }
 
@@ -905,6 +910,90 @@ struct Scratch {
     text: String,
     own: Vec<u8>,
     dynamic: Dynamic,
+    sized: SizedMultis,
+}
+
+/// The multis of the current node given a size statement (`setAttr -s 2 ".wl[0].w"`):
+/// Maya's `.ma` writes one space, not two, between an element of one of them and its
+/// values (`setAttr ".wl[0].w[2]" 0.56;`, where `setAttr ".wl[25].w[12]"  1;` has no size
+/// statement before it: 1,379 and 3,834 statements of the corpus `.ma` files, none
+/// otherwise).
+#[derive(Default)]
+struct SizedMultis {
+    /// The offset of the node they belong to.
+    node: u64,
+    plugs: rustc_hash::FxHashSet<Box<[u8]>>,
+}
+
+impl SizedMultis {
+    fn add(&mut self, node: &super::MbNode<'_>, plug: &[u8]) {
+        if self.node != node.offset {
+            self.node = node.offset;
+            self.plugs.clear();
+        }
+        self.plugs.insert(plug.into());
+    }
+
+    /// Whether `plug` is one element (`wl[0].w[2]`) of a multi given a size statement in
+    /// `node`.
+    fn element_of_sized(&self, node: &super::MbNode<'_>, plug: &[u8]) -> bool {
+        if self.node != node.offset || self.plugs.is_empty() || !plug.ends_with(b"]") {
+            return false;
+        }
+        match plug.iter().rposition(|&b| b == b'[') {
+            Some(i) => !plug[i..].contains(&b':') && self.plugs.contains(&plug[..i]),
+            None => false,
+        }
+    }
+}
+
+/// Whether Maya's `.ma` writes the value with one space after its plug whatever the
+/// plug: bools (`setAttr ".ac[0]" yes;`, `setAttr -s 22 ".g[0:21]" yes no`: every bool of
+/// the corpus `.ma` files).
+fn bool_values(v: &Value) -> bool {
+    match v {
+        Value::Bool(_) => true,
+        Value::Elements(e) => {
+            !e.columns.is_empty()
+                && e.columns
+                    .iter()
+                    .all(|c| c.kind == crate::value::ColumnKind::Bool)
+        }
+        _ => false,
+    }
+}
+
+/// `setAttr -s N ".plug"` of a size chunk `c` (its plug as the file spells it), noted as
+/// sized for the node's elements.
+fn size_statement<W: Emit>(
+    w: &mut W,
+    sized: &mut SizedMultis,
+    node: &super::MbNode<'_>,
+    c: &AttrChunk<'_>,
+    def: Option<&AttrDef>,
+    read: PlugRead,
+    own: &mut Vec<u8>,
+) {
+    let (mut sink, _) = w.sink();
+    sink.begin("setAttr");
+    let size = value::size(c);
+    if let Some(n) = size {
+        sink.flag("s", &[Token::Int(i64::from(n))]);
+        sized.add(node, c.plug);
+    }
+    let flags = flag_options(c, def, size.is_some());
+    if let Some(l) = flags.lock {
+        sink.flag("l", &[Token::Bool(l)]);
+    }
+    if let Some(k) = flags.keyable {
+        sink.flag("k", &[Token::Bool(k)]);
+    }
+    if sink.tokens() {
+        sink.arg(own_plug(c, read, own));
+    } else {
+        sink.arg(Token::Str(b""));
+    }
+    sink.end();
 }
 
 /// The definitions of the current node's own `addAttr` chunks, which type its values
@@ -1008,7 +1097,10 @@ fn own_plug<'t>(c: &AttrChunk<'_>, read: PlugRead, own: &'t mut Vec<u8>) -> Toke
     }
 }
 
-/// One attribute chunk of a node as its `addAttr` or `setAttr` line(s).
+/// One attribute chunk of a node as its `addAttr` or `setAttr` line(s); `size`: the size
+/// chunk of its multi that came just before it, written as the statement's `-s` (see
+/// [`super::compound::Merge::run`]).
+#[allow(clippy::too_many_arguments)]
 fn node_value<'s, W: Emit>(
     w: &mut W,
     report: &mut ConvertReport,
@@ -1016,6 +1108,7 @@ fn node_value<'s, W: Emit>(
     scratch: &mut Scratch,
     node: &super::MbNode<'_>,
     c: &AttrChunk<'_>,
+    size: Option<&AttrChunk<'_>>,
     ctx: &ValueContext<'s>,
 ) {
     let Scratch {
@@ -1024,6 +1117,7 @@ fn node_value<'s, W: Emit>(
         text: plug_text,
         own,
         dynamic,
+        sized,
     } = scratch;
     // An `ATTR` chunk's data starts with the class, not a plug (and has no NUL after it
     // in files up to Maya 2012).
@@ -1072,29 +1166,30 @@ fn node_value<'s, W: Emit>(
         return;
     }
     let def = definition(defs, names, ctx).or_else(|| dynamic.find(node, names));
-    let opts = flag_options(c, def, false);
+    // The multi's size goes on the value's statement only when the value is one of
+    // numbers; else its own statement comes first, as the chunk alone gives it.
+    let size = size.and_then(|s| {
+        let n = value::size(s)?;
+        let numbers = matches!(
+            value::decode_into::<value::Checked>(c, def, ctx),
+            Ok(Some(value::Checked::Layout))
+        );
+        if numbers {
+            sized.add(node, s.plug);
+            Some(n)
+        } else {
+            size_statement(w, sized, node, s, None, read, own);
+            report.values += 1;
+            None
+        }
+    });
+    let mut opts = flag_options(c, def, size.is_some());
+    opts.size = size.map(u64::from);
+    opts.single_space = sized.element_of_sized(node, c.plug);
     match value::decode_into::<W::Value>(c, def, ctx) {
         Ok(None) => {
             // `setAttr -s N ".plug"`, the plug as the file spells it.
-            let (mut sink, _) = w.sink();
-            sink.begin("setAttr");
-            let size = value::size(c);
-            if let Some(n) = size {
-                sink.flag("s", &[Token::Int(i64::from(n))]);
-            }
-            let flags = flag_options(c, def, size.is_some());
-            if let Some(l) = flags.lock {
-                sink.flag("l", &[Token::Bool(l)]);
-            }
-            if let Some(k) = flags.keyable {
-                sink.flag("k", &[Token::Bool(k)]);
-            }
-            if sink.tokens() {
-                sink.arg(own_plug(c, read, own));
-            } else {
-                sink.arg(Token::Str(b""));
-            }
-            sink.end();
+            size_statement(w, sized, node, c, def, read, own);
             report.values += 1;
         }
         Ok(Some(v)) => match value::Make::opaque_type(&v) {
@@ -1106,6 +1201,7 @@ fn node_value<'s, W: Emit>(
             }
             None => {
                 if let Some(v) = W::built(&v) {
+                    opts.single_space |= bool_values(v);
                     if w.value(plug, v, &opts) {
                         report.values += 1;
                         return;

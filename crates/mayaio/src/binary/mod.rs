@@ -25,6 +25,7 @@
 //! size fixed).
 
 pub mod attr_def;
+mod compound;
 pub mod convert;
 pub mod edit;
 pub mod file;

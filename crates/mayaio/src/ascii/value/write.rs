@@ -31,6 +31,12 @@ pub struct WriteOptions {
     /// before them (`setAttr -s 1877 -ch 7420 ".fc"`, as Maya does), not on each chunk,
     /// and `-type "polyFaces"` only on the first (`.fc[500:999]` has none, as in Maya's).
     pub capacity_on_size: bool,
+    /// One space between an untyped multi element and its values where the statement
+    /// writer would put two (see [`StmtSink::single_space`]): Maya's `.ma` writes one
+    /// after a size statement of the element's multi (`setAttr -s 2 ".wl[0].w";` then
+    /// `setAttr ".wl[0].w[2]" 0.56;`) and before bools (`setAttr -s 22 ".g[0:21]" yes
+    /// no`). Set by the `.mb` converter only.
+    pub single_space: bool,
 }
 
 impl WriteOptions {
@@ -99,6 +105,14 @@ pub trait StmtSink {
     /// values' text (a polyFaces body, a chunk's plug), with the same statements and split.
     fn tokens(&self) -> bool {
         true
+    }
+    /// The statement begun has one space between its plug and its values, whatever the
+    /// writer's own rule (sinks that keep no layout ignore it).
+    fn single_space(&mut self) {}
+    /// A positional argument written with no space before it (a polyFaces body that
+    /// starts with its own line break); sinks that keep no layout take it as any.
+    fn arg_unspaced(&mut self, v: Token<'_>) {
+        self.arg(v);
     }
 }
 
@@ -197,6 +211,18 @@ impl StmtSink for ByteSink<'_, '_> {
             self.out.extend_from_slice(&self.style.newline);
         }
     }
+
+    fn single_space(&mut self) {
+        if let Some(w) = &mut self.writer {
+            w.single_space();
+        }
+    }
+
+    fn arg_unspaced(&mut self, v: Token<'_>) {
+        if let Some(w) = &mut self.writer {
+            w.arg_unspaced(self.out, self.style, v);
+        }
+    }
 }
 
 /// Starts a setAttr of `plug` (its text's token) with its flags in Maya's order.
@@ -227,6 +253,9 @@ fn head<S: StmtSink + ?Sized>(
     }
     if let Some(cb) = opts.channel_box {
         sink.flag("cb", &[Token::Bool(cb)]);
+    }
+    if opts.single_space {
+        sink.single_space();
     }
     sink.arg(plug);
 }
@@ -819,11 +848,14 @@ fn poly_faces_stmts<S: StmtSink + ?Sized>(
         let ch = opts.capacity_hint.filter(|_| n <= per).unwrap_or(capacity);
         let ch = Some(ch).filter(|_| n <= per || !opts.capacity_on_size);
         head(sink, Token::Str(p.as_bytes()), opts, first, ch);
-        // Maya's own split (`capacity_on_size`) types only its first statement.
+        // Maya's own split (`capacity_on_size`) types only its first statement, and ends
+        // the line of every other right after its plug.
         if first || !opts.capacity_on_size {
             sink.flag("type", &[Token::Str(b"polyFaces")]);
+            sink.arg(Token::Raw(&body));
+        } else {
+            sink.arg_unspaced(Token::Raw(&body));
         }
-        sink.arg(Token::Raw(&body));
         sink.end();
         first = false;
         start = end;
