@@ -720,6 +720,23 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 ///   rig_example_02 8, rig_example 8, samurai_jet_graph 1), and dagPose `.g[0:N]` bools
 ///   `yes no` (were `1 0`; 6: rig_example_02 1 as its twin, samurai_jet_graph 3,
 ///   rig.anim 1, rig.layout 1).
+///
+/// And once more when the statements took Maya's own shape where the twins show it
+/// (branch mbtwin12, NOTES-mb.md "Phase 7p"), in 21 of the 37 files, reviewed statement
+/// by statement against main's output (difflib over the statements; no class but these):
+/// - the children chunks of a numeric compound under an index are one statement of the
+///   parent: 7,491 `.vclr[i].vfcl[j].frgb -type "float3"` (were 22,473 `.vfcr`/`.vfcg`/
+///   `.vfcb`), 90 `.tg[i].tot`/`.tor -type "double3"` (were 137 children; the left-out
+///   ones at their default 0, as the twins), 2 layeredShader `.cs[i].t`;
+/// - a size statement and the one range after it that makes one statement are one
+///   (`setAttr -s 7 ".cp[0:6]" -type "double3"`, `.dli`, `.g`, `.kix`/`.kox`/`.kit`/`.kot`
+///   of anim curves, small `.uvst[0].uvsp`, `.pt`, `.pndr` ...): 1,035 more such
+///   statements (138 -> 1,173), each the two it replaces;
+/// - layout only, same tokens (1,773): one space after the plug of an element whose
+///   multi has a size statement before it (`.wl[i].w[j]` 1,222, `.dpf[i]` 22, `.dli[i]`
+///   4) or of bools (`.g[i]` 13); unindexed numeric compounds on one line (`.t` 181, `.r`
+///   95, `.rsrr` 89, `.lr` 42, `.rst` 38, `.spt`, `.o`, `.jo` ...); no space after the plug
+///   of polyFaces continuation chunks (`.fc[500:999]`, 17).
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};

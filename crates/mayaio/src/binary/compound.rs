@@ -47,6 +47,9 @@ pub(crate) struct Merge {
     names: Vec<u8>,
     plug: Vec<u8>,
     payload: Vec<u8>,
+    /// Chunks written as part of another's statement (the children after the first of a
+    /// merged compound), for the report's count of values written.
+    pub(crate) absorbed: usize,
 }
 
 /// A leaf's compound and its position in it (`None`: not a child of a merged compound).
@@ -216,6 +219,7 @@ impl Merge {
                 payload: &self.payload,
                 payload_offset: c.payload_offset,
             };
+            self.absorbed += n_taken;
             each(&merged, None);
         }
     }

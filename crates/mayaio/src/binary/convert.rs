@@ -570,6 +570,7 @@ fn convert(
             out.drain_at(FLUSH_AT);
         });
     }
+    report.values += merge.absorbed;
     for i in &file.instances {
         out.stmt(
             &Stmt::new("parent")
@@ -758,6 +759,7 @@ pub(crate) fn plan(
         });
         ends.push(count.members.len() as u32);
     }
+    report.values += merge.absorbed;
     report.connections = file.connections.len();
     skip_other_groups(file, &mut report);
     (count.members, ends, report.finish())
@@ -778,10 +780,12 @@ pub(crate) fn emit_node<'a, W: Emit>(
     let ctx = value_context(Schema::builtin(), type_name, units, ticks);
     let mut defs = Definitions::default();
     let mut scratch = Scratch::default();
-    Merge::default().run(ctx.schema, type_name, chunks, |c, size| {
+    let mut merge = Merge::default();
+    merge.run(ctx.schema, type_name, chunks, |c, size| {
         w.chunk(size.map_or(c.offset, |s| s.offset));
         node_value(w, &mut report, &mut defs, &mut scratch, node, c, size, &ctx);
     });
+    report.values += merge.absorbed;
     report.finish()
 }
 
@@ -1176,6 +1180,8 @@ fn node_value<'s, W: Emit>(
         );
         if numbers {
             sized.add(node, s.plug);
+            // Written as the statement's `-s`.
+            report.values += 1;
             Some(n)
         } else {
             size_statement(w, sized, node, s, None, read, own);
