@@ -16,14 +16,13 @@
 //! | vertices | u32 float count (3 per vertex), f32 x y z (the `.vt` values) |
 //! | edges | u32 index count (2 per edge), u32 start and end vertex; the start's bit 31 set: a hard edge (`.ed` third number 0) |
 //! | faces | u32 count (one per face vertex, `-ch`), u32 edge id; bit 31: walked backwards (`-(e+1)`), bits 30 and 29 together: the face's last edge |
-//! | normals | u32 float count, f32 x y z, then (when the count is not 0) a u32 0: only a count of 0 or a block whose every normal is unset (1e20) is confirmed; the latter sets nothing and is reported, not written ([`Mesh::unset_normals`]) |
+//! | normals | u32 float count, f32 x y z (1e20: unset), then (when the count is not 0) a u32 0: the `.n` array as Maya's `.ma` writes it ([`Mesh::normals`]), one normal per shared normal (a vertex and its faces joined by soft edges, in order of first use), not per face-vertex; written between `.ed` and `.fc` |
 //! | UV sets | u32 set count (only 1 confirmed), then per set u32 0 (its index: only 0 confirmed), name NUL (= `.uvst[0].uvsn`), u32 float count, f32 u v (= the `.uvst[0].uvsp` chunks the node also has), u32 id count (= face vertices), u32 UV id per face vertex (the `mu 0` lists) |
 //! | tail | all zero: 8 bytes (Maya 8.5: nothing written), 16 (2012-2015: empty `.cd` `.cvd` `.hfd`, the twin's), 20 (2016+: also `.pd[0]`, as every 2016+ `.ma` writes) |
 //! | component tags | Maya 2022+, after the 20 zero bytes: `gtag` NUL, u32 tag count, per tag its name NUL and a `CMP#` component list ([`super::geometry`]); equal to the node's own `gtag[i].gtagnm` / `.gtagcmp` chunks (all 4 corpus meshes checked), which write them: nothing more is written |
 //!
 //! Anything else stays opaque and is reported with its byte offset ([`Decoded::Unconfirmed`]):
-//! normals that are set (their count matches no count of the mesh in the corpus files
-//! that have them, and no twin shows their `.n`),
+//! a normals count that is not of triples or a non-zero word after the normals,
 //! several or re-indexed UV sets, other face or edge bits (holes `h` are not confirmed),
 //! UV ids past the UVs, a tail that is neither all zero nor followed by component tags
 //! of confirmed kinds and in-range indices, and meshes of files whose linear unit is not centimetres (the unit of the floats is not
@@ -59,10 +58,12 @@ pub struct Mesh {
     /// `gtag[i].gtagnm` / `.gtagcmp` chunks hold the same and write them, so the mesh
     /// statements do not.
     pub tags: Vec<(Vec<u8>, ComponentList)>,
-    /// (file offset, count) of a normals block whose every normal is unset (1e20): it sets
-    /// no normal, and is not written (reported: the `.ma` spelling of such a block, whose
-    /// count is not the face vertices', is not confirmed).
-    pub unset_normals: Option<(u64, usize)>,
+    /// `.n`: x y z per normal as the `.ma` reader gives Maya's `%.8g` spelling of the
+    /// file's f32s (1e20: unset, a normal Maya computes itself); empty when the block's
+    /// count is 0. One normal per shared normal of the mesh (a vertex and the faces around
+    /// it joined by soft edges, in order of first use by the face-vertices), as Maya's own
+    /// `.ma` `.n` array, not one per face-vertex (NOTES-mb.md "Phase 7r").
+    pub normals: Vec<f64>,
 }
 
 /// What a `MESH` chunk holds.
@@ -78,16 +79,18 @@ pub enum Decoded {
 }
 
 const END: u32 = 0x6000_0000;
-/// An unset normal's coordinate: 1e20 as an f32.
-const UNSET: [u8; 4] = 1e20f32.to_be_bytes();
 const REVERSED: u32 = 0x8000_0000;
 
-fn unconfirmed<'c>(r: &Reader<'_>, at: usize, what: String) -> Result<(Decoded, &'c [u8])> {
+/// A decoded chunk and the bytes of its vertex coordinates and normals (f32 x y z each).
+type WithBytes<'c> = (Decoded, &'c [u8], &'c [u8]);
+
+fn unconfirmed<'c>(r: &Reader<'_>, at: usize, what: String) -> Result<WithBytes<'c>> {
     Ok((
         Decoded::Unconfirmed {
             offset: r.base + at as u64,
             what,
         },
+        &[],
         &[],
     ))
 }
@@ -120,17 +123,13 @@ fn grouped_count(r: &mut Reader<'_>, per: usize, what: &str) -> Result<usize> {
 
 /// Decodes a `MESH` chunk of a file whose linear unit is `unit`.
 pub fn decode(chunk: &AttrChunk<'_>, unit: LinearUnit) -> Result<Decoded> {
-    decode_with(chunk, unit, true).map(|(d, _)| d)
+    decode_with(chunk, unit, true).map(|(d, ..)| d)
 }
 
-/// [`decode`], and the vertex coordinates' bytes (f32 x y z, big-endian); `values: false`
-/// leaves [`Mesh::vertices`] empty (the coordinates are written from their bytes, or only
-/// counted), every count and check the same.
-fn decode_with<'c>(
-    chunk: &AttrChunk<'c>,
-    unit: LinearUnit,
-    values: bool,
-) -> Result<(Decoded, &'c [u8])> {
+/// [`decode`], and the vertex coordinates' and normals' bytes (f32 x y z, big-endian);
+/// `values: false` leaves [`Mesh::vertices`] and [`Mesh::normals`] empty (they are written
+/// from their bytes, or only counted), every count and check the same.
+fn decode_with<'c>(chunk: &AttrChunk<'c>, unit: LinearUnit, values: bool) -> Result<WithBytes<'c>> {
     let mut r = Reader {
         data: chunk.payload,
         pos: 0,
@@ -203,20 +202,25 @@ fn decode_with<'c>(
         return unconfirmed(&r, r.pos, "a face whose last edge is not marked".into());
     }
 
-    // Normals: a float count, the floats, a u32 0. Only a block whose every normal is
-    // unset (1e20: Maya computes them) decodes; it sets nothing, so nothing is written,
-    // and the converter reports it ([`write_into`]).
+    // Normals (`.n`): a float count (x y z each), the floats, then (when there are any)
+    // a u32 0. Written as they are, one `.n` element per triple, as Maya's `.ma` does.
     let at = r.pos;
     let n = r.count(4, "normal coordinates")?;
-    let mut unset_normals = None;
-    if n > 0 {
-        let floats = r.take(n * 4, "normal coordinates")?;
-        let unset = n % 3 == 0 && floats.chunks_exact(4).all(|c| c == UNSET.as_slice());
-        if !unset || r.u32()? != 0 {
-            return unconfirmed(&r, at, "normals".into());
-        }
-        unset_normals = Some((r.base + at as u64, n / 3));
+    let normal_bytes = r.take(n * 4, "normal coordinates")?;
+    if n % 3 != 0 {
+        return unconfirmed(&r, at, format!("{n} normal coordinates (not x y z triples)"));
     }
+    if n > 0 {
+        let after = r.pos;
+        if r.u32()? != 0 {
+            return unconfirmed(&r, after, "a word after the normals that is not 0".into());
+        }
+    }
+    let normals = if values {
+        maya_f32s(normal_bytes, false)
+    } else {
+        Vec::new()
+    };
     let at = r.pos;
     let sets = r.u32()?;
     if sets != 1 {
@@ -291,9 +295,9 @@ fn decode_with<'c>(
         faces,
         lists,
         tags,
-        unset_normals,
+        normals,
     };
-    Ok((Decoded::Mesh(Box::new(mesh)), coordinates))
+    Ok((Decoded::Mesh(Box::new(mesh)), coordinates, normal_bytes))
 }
 
 /// A mesh's component tags: (name, components).
@@ -460,6 +464,60 @@ fn elements<S: StmtSink + ?Sized>(
     }
 }
 
+/// `.n` as Maya's `.ma` writes a mesh's normals: `-type "float3"` on every statement, 166
+/// normals a statement (`setAttr -s 13530 ".n"` then `setAttr ".n[0:165]" -type "float3"
+/// ...`; one `setAttr -s 3 ".n[0:2]" -type "float3"` when they fit), each f32 `%.8g`
+/// (`1e+20` unset). Nothing when there are none.
+fn normal_stmts<S: StmtSink + ?Sized>(sink: &mut S, data: Triples<'_>, style: &Style) {
+    let count = match &data {
+        Triples::Numbers(d) => d.len() / 3,
+        Triples::F32(b) => b.len() / 12,
+    };
+    if count == 0 {
+        return;
+    }
+    let per = 500 / 3;
+    let mut opts = WriteOptions::default();
+    if count > per {
+        size_stmt(sink, ".n", count as u64, None, style);
+    } else {
+        opts.size = Some(count as u64);
+    }
+    let p = plug(".n");
+    for first in (0..count).step_by(per) {
+        let len = per.min(count - first);
+        let e = Elements {
+            type_name: "float3".into(),
+            typed: true,
+            ranges: vec![(first as u64, (first + len - 1) as u64)],
+            count: len,
+            width: 3,
+            columns: columns(ColumnKind::Float, 3),
+            data: Numbers::Float(Vec::new()),
+        };
+        element_stmts_with(sink, &p, &e, &opts, |sink, range| {
+            let (a, b) = (3 * (first + range.start), 3 * (first + range.end));
+            match &data {
+                Triples::F32(bytes) => {
+                    let bytes = bytes.get(4 * a..4 * b).unwrap_or_default();
+                    for c in bytes.chunks_exact(4) {
+                        sink.arg(Token::F32 {
+                            value: f32::from_be_bytes([c[0], c[1], c[2], c[3]]),
+                            point: false,
+                        });
+                    }
+                }
+                Triples::Numbers(Numbers::Float(v)) => {
+                    for x in v.get(a..b).unwrap_or_default() {
+                        sink.arg(Token::Float(*x));
+                    }
+                }
+                Triples::Numbers(_) => {}
+            }
+        });
+    }
+}
+
 impl Mesh {
     /// The shape's setAttr statements for this mesh, in Maya's order and split.
     pub fn statements(&self, style: &Style) -> Vec<Stmt> {
@@ -474,11 +532,11 @@ impl Mesh {
         self.write_with(None, sink, style);
     }
 
-    /// [`Self::write_into`], the vertices from `coordinates` (their bytes in the file)
-    /// when given, else from [`Self::vertices`].
+    /// [`Self::write_into`], the vertices and normals from `bytes` (their f32s in the
+    /// file) when given, else from [`Self::vertices`] and [`Self::normals`].
     fn write_with<S: StmtSink + ?Sized>(
         self,
-        coordinates: Option<&[u8]>,
+        bytes: Option<(&[u8], &[u8])>,
         sink: &mut S,
         style: &Style,
     ) {
@@ -487,11 +545,15 @@ impl Mesh {
             edges,
             faces,
             lists,
+            normals,
             ..
         } = self;
-        let vt = match coordinates {
-            Some(b) => Triples::F32(b),
-            None => Triples::Numbers(Numbers::Float(vertices)),
+        let (vt, n) = match bytes {
+            Some((v, n)) => (Triples::F32(v), Triples::F32(n)),
+            None => (
+                Triples::Numbers(Numbers::Float(vertices)),
+                Triples::Numbers(Numbers::Float(normals)),
+            ),
         };
         elements(sink, ".vt", "float3", vt, ColumnKind::Float, style);
         let ed: Vec<i64> = edges
@@ -506,6 +568,7 @@ impl Mesh {
             ColumnKind::Int,
             style,
         );
+        normal_stmts(sink, n, style);
         let count = faces.face_count();
         if count > 0 {
             let mut opts = WriteOptions::default();
@@ -539,7 +602,8 @@ impl Mesh {
 /// A `MESH` chunk's statements sent to `sink` (the converter's `.ma` bytes, the vertex
 /// coordinates written from their bytes; or only counted when the sink takes no tokens),
 /// or where and why it is not decoded (the converter reports it). A written mesh may
-/// come with where and what of it is not written (its unset normals), also reported.
+/// come with where and what of it is not written, also reported: nothing at present (every
+/// part of a decoded chunk is written).
 pub fn write_into<S: StmtSink + ?Sized>(
     chunk: &AttrChunk<'_>,
     unit: LinearUnit,
@@ -547,20 +611,11 @@ pub fn write_into<S: StmtSink + ?Sized>(
     style: &Style,
 ) -> std::result::Result<Option<(u64, String)>, (u64, String)> {
     match decode_with(chunk, unit, false) {
-        Ok((Decoded::Mesh(m), coordinates)) => {
-            let left = m.unset_normals.map(|(offset, n)| {
-                (
-                    offset,
-                    format!(
-                        "{n} normals at byte {offset}, all unset (1e20: Maya computes them), \
-                         whose .ma spelling is not confirmed"
-                    ),
-                )
-            });
-            m.write_with(Some(coordinates), sink, style);
-            Ok(left)
+        Ok((Decoded::Mesh(m), coordinates, normals)) => {
+            m.write_with(Some((coordinates, normals)), sink, style);
+            Ok(None)
         }
-        Ok((Decoded::Unconfirmed { offset, what }, _)) => Err((
+        Ok((Decoded::Unconfirmed { offset, what }, ..)) => Err((
             offset,
             format!("mesh data with {what} at byte {offset}, a layout not confirmed yet"),
         )),
@@ -729,6 +784,14 @@ mod tests {
         assert_eq!(at(&p), Some(164));
     }
 
+    /// A statement's text with its spacing and line breaks reduced to single spaces.
+    fn one_line(b: &[u8]) -> String {
+        String::from_utf8_lossy(b)
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
     /// The triangle with a normals block of 3 normals (`set`: the first one's x is 0).
     fn with_normals(set: bool) -> Vec<u8> {
         let good = triangle(16);
@@ -747,37 +810,52 @@ mod tests {
     }
 
     #[test]
-    fn unset_normals_decode_and_set_ones_stay_opaque() {
-        let m = mesh(&with_normals(false));
-        assert_eq!(m.unset_normals, Some((120 + 84, 3)));
-        // The statements are the mesh's without normals; the converter reports them.
+    fn normals_are_written_as_maya_writes_n() {
         let style = Style::default();
-        assert_eq!(m.statements(&style), mesh(&triangle(16)).statements(&style));
-        let mut out = Vec::new();
-        let left = write_into(
-            &chunk(&with_normals(false)),
-            LinearUnit::Centimeter,
-            &mut out,
-            &style,
-        );
+        let text = |p: &[u8]| -> Vec<String> {
+            let mut out = Vec::new();
+            let left = write_into(&chunk(p), LinearUnit::Centimeter, &mut out, &style);
+            assert_eq!(left, Ok(None));
+            out.iter().map(|s| one_line(&s.to_bytes(&style))).collect()
+        };
+        // Unset normals (1e20) are written as they are, between `.ed` and `.fc`.
+        let m = mesh(&with_normals(false));
+        assert_eq!(m.normals, vec![1e20; 9]);
+        let unset = text(&with_normals(false));
+        assert_eq!(unset.len(), 7, "{unset:?}");
         assert!(
-            matches!(left, Ok(Some((204, ref why))) if why.contains("3 normals")),
-            "{left:?}"
+            unset[2].starts_with("setAttr -s 3 \".n[0:2]\" -type \"float3\" 1e+20 1e+20"),
+            "{}",
+            unset[2]
         );
-        assert!(matches!(
-            decode(&chunk(&with_normals(true)), LinearUnit::Centimeter),
-            Ok(Decoded::Unconfirmed { offset: 204, .. })
-        ));
-        // The u32 after them not 0, a count not of triples, truncated: never a panic.
+        assert!(unset[3].contains(".fc[0]"), "{}", unset[3]);
+        // A set one: its f32 `%.8g`, the others unset; the values' statements equal the
+        // bytes' (`Mesh::statements` against the converter's path).
+        let set = text(&with_normals(true));
+        assert!(set[2].contains("float3\" 0 1e+20 1e+20 1e+20"), "{}", set[2]);
+        let m = mesh(&with_normals(true));
+        assert_eq!(m.normals[0], 0.0);
+        let from_values: Vec<String> = m
+            .statements(&style)
+            .iter()
+            .map(|s| one_line(&s.to_bytes(&style)))
+            .collect();
+        assert_eq!(from_values, set);
+        // Without normals: no `.n`.
+        assert!(text(&triangle(16)).iter().all(|s| !s.contains(".n")));
+        // The u32 after them not 0, a count not of triples: opaque, located at the word.
         let mut p = with_normals(false);
         p[84 + 40..84 + 44].copy_from_slice(&[0, 0, 0, 1]);
         assert!(matches!(
             decode(&chunk(&p), LinearUnit::Centimeter),
-            Ok(Decoded::Unconfirmed { .. })
+            Ok(Decoded::Unconfirmed { offset: 244, .. })
         ));
         let mut p = with_normals(false);
         p[84..88].copy_from_slice(&8u32.to_be_bytes());
-        assert!(decode(&chunk(&p), LinearUnit::Centimeter).is_ok());
+        assert!(matches!(
+            decode(&chunk(&p), LinearUnit::Centimeter),
+            Ok(Decoded::Unconfirmed { offset: 204, .. })
+        ));
         let p = with_normals(false);
         for n in 84..130 {
             let _ = decode(&chunk(&p[..n]), LinearUnit::Centimeter);
@@ -787,6 +865,32 @@ mod tests {
         p[84..88].copy_from_slice(&1_000_000_000u32.to_be_bytes());
         let e = decode(&chunk(&p), LinearUnit::Centimeter).unwrap_err();
         assert_eq!(e.location().map(|l| l.offset), Some(204));
+    }
+
+    /// 400 normals: `setAttr -s 400 ".n"`, then three statements of at most 166, each
+    /// with `-type "float3"` (Maya's split).
+    #[test]
+    fn many_normals_split_as_maya_does() {
+        let good = triangle(16);
+        let at = 4 + 36 + 4 + 24 + 4 + 12;
+        let mut p = good[..at].to_vec();
+        p.extend(be(&[1200]));
+        for i in 0..1200 {
+            p.extend((i as f32 * 0.5).to_be_bytes());
+        }
+        p.extend(be(&[0]));
+        p.extend(&good[at + 4..]);
+        let style = Style::default();
+        let mut out = Vec::new();
+        write_into(&chunk(&p), LinearUnit::Centimeter, &mut out, &style).unwrap();
+        let text: Vec<String> = out.iter().map(|s| one_line(&s.to_bytes(&style))).collect();
+        let n: Vec<&String> = text.iter().filter(|s| s.contains("\".n")).collect();
+        assert_eq!(n.len(), 4, "{n:?}");
+        assert_eq!(n[0], "setAttr -s 400 \".n\";");
+        assert!(n[1].starts_with("setAttr \".n[0:165]\" -type \"float3\" 0 0.5 1 "));
+        assert!(n[2].starts_with("setAttr \".n[166:331]\" -type \"float3\" 249 "));
+        assert!(n[3].starts_with("setAttr \".n[332:399]\" -type \"float3\" 498 "));
+        assert!(n[3].ends_with(" 599.5;"), "{}", n[3]);
     }
 
     #[test]
