@@ -23,9 +23,10 @@ use mayaio::binary::{MbFile, TypeIds};
 use mayaio::scene::Scene;
 
 /// Shared normals of a mesh: face-vertices at one vertex joined across soft edges (union
-/// find over face-vertices; a face-vertex touches its loop's edge in and edge out).
-/// Returns (shared normal count, face-vertex count).
-fn shared_normals(m: &Mesh) -> (usize, usize) {
+/// find over face-vertices; a face-vertex touches its loop's edge in and edge out),
+/// numbered in order of first use. Returns per face-vertex (face, vertex, shared normal)
+/// and the shared normal count.
+fn shared_normals(m: &Mesh) -> (Vec<(usize, u32, usize)>, usize) {
     let f = &m.faces;
     let edge_of = |e: i32| if e >= 0 { e as usize } else { (-e - 1) as usize };
     let start = |e: i32| {
@@ -36,13 +37,15 @@ fn shared_normals(m: &Mesh) -> (usize, usize) {
             b
         }
     };
-    // (vertex, edge in, edge out) per face-vertex, loop by loop.
+    // (face, vertex, edge in, edge out) per face-vertex, loop by loop.
     let mut fvs = Vec::new();
-    for l in f.loop_starts.windows(2) {
-        let es = &f.edges[l[0] as usize..l[1] as usize];
-        for (i, &e) in es.iter().enumerate() {
-            let before = es[(i + es.len() - 1) % es.len()];
-            fvs.push((start(e), edge_of(before), edge_of(e)));
+    for face in 0..f.face_count() {
+        for l in f.face_starts[face] as usize..f.face_starts[face + 1] as usize {
+            let es = &f.edges[f.loop_starts[l] as usize..f.loop_starts[l + 1] as usize];
+            for (i, &e) in es.iter().enumerate() {
+                let before = es[(i + es.len() - 1) % es.len()];
+                fvs.push((face, start(e), edge_of(before), edge_of(e)));
+            }
         }
     }
     let mut parent: Vec<usize> = (0..fvs.len()).collect();
@@ -54,7 +57,7 @@ fn shared_normals(m: &Mesh) -> (usize, usize) {
         x
     }
     let mut first: HashMap<(usize, u32), usize> = HashMap::new();
-    for (j, &(v, a, b)) in fvs.iter().enumerate() {
+    for (j, &(_, v, a, b)) in fvs.iter().enumerate() {
         for e in [a, b] {
             match first.get(&(e, v)) {
                 Some(&o) => {
@@ -69,9 +72,45 @@ fn shared_normals(m: &Mesh) -> (usize, usize) {
             }
         }
     }
-    let roots: std::collections::HashSet<usize> =
-        (0..fvs.len()).map(|j| find(&mut parent, j)).collect();
-    (roots.len(), fvs.len())
+    let mut number: HashMap<usize, usize> = HashMap::new();
+    let mut out = Vec::with_capacity(fvs.len());
+    for (j, &(face, v, ..)) in fvs.iter().enumerate() {
+        let root = find(&mut parent, j);
+        let next = number.len();
+        let id = *number.entry(root).or_insert(next);
+        out.push((face, v, id));
+    }
+    (out, number.len())
+}
+
+/// Each face's normal direction (Newell's sum over its boundary loop; not normalised).
+fn face_normals(m: &Mesh, fvs: &[(usize, u32, usize)]) -> Vec<[f64; 3]> {
+    let mut loops: Vec<Vec<u32>> = vec![Vec::new(); m.faces.face_count()];
+    for &(face, v, _) in fvs {
+        loops[face].push(v);
+    }
+    // The boundary loop only: its length is the first loop's.
+    let f = &m.faces;
+    loops
+        .iter()
+        .enumerate()
+        .map(|(face, vs)| {
+            let l = f.face_starts[face] as usize;
+            let len = (f.loop_starts[l + 1] - f.loop_starts[l]) as usize;
+            let p = |i: usize| {
+                let v = vs[i % len] as usize;
+                [m.vertices[3 * v], m.vertices[3 * v + 1], m.vertices[3 * v + 2]]
+            };
+            let mut n = [0.0; 3];
+            for i in 0..len {
+                let (a, b) = (p(i), p(i + 1));
+                n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+                n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+                n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+            }
+            n
+        })
+        .collect()
 }
 
 #[test]
@@ -81,7 +120,7 @@ fn normals_are_maya_n_arrays_and_survive_mb_to_ma() {
     };
     let files = common::corpus_mb_files(&shared, &["mb", "mb-more", "mb-pairs", "malware"]);
     assert!(files.len() >= 30, "{} files", files.len());
-    let (mut with, mut equal, mut set, mut normals) = (0, 0, 0, 0);
+    let (mut with, mut equal, mut set, mut normals, mut facing) = (0, 0, 0, 0, 0);
     let mut shorter = Vec::new();
     let mut reported = HashMap::<String, usize>::new();
     for p in &files {
@@ -121,7 +160,25 @@ fn normals_are_maya_n_arrays_and_survive_mb_to_ma() {
             let count = m.normals.len() / 3;
             normals += count;
             set += m.normals.iter().filter(|&&x| x != 1e20).count() / 3;
-            let (shared_count, face_vertices) = shared_normals(m);
+            let (fvs, shared_count) = shared_normals(m);
+            let face_vertices = fvs.len();
+            // Each set normal points to the side of the faces that share it (the file may
+            // have scaled them, never turned them over): the numbering is Maya's.
+            let faces = face_normals(m, &fvs);
+            for &(face, v, id) in &fvs {
+                let Some(n) = m.normals.get(3 * id..3 * id + 3) else {
+                    continue;
+                };
+                if n[0] == 1e20 {
+                    continue;
+                }
+                let d: f64 = (0..3).map(|k| n[k] * faces[face][k]).sum();
+                assert!(
+                    d > 0.0,
+                    "{name} {node}: normal {id} {n:?} at vertex {v} against face {face}"
+                );
+                facing += 1;
+            }
             assert!(
                 count <= shared_count,
                 "{name} {node}: {count} normals, more than its {shared_count} shared normals"
@@ -152,13 +209,15 @@ fn normals_are_maya_n_arrays_and_survive_mb_to_ma() {
     }
     shorter.sort();
     println!(
-        "meshes with normals: {with} ({normals} normals, {set} set), {equal} with exactly \
-         their shared-normal count; shorter: {shorter:?}; mesh skips: {reported:?}"
+        "meshes with normals: {with} ({normals} normals, {set} set; {facing} face-vertices \
+         whose set normal faces their face's side), {equal} with exactly their \
+         shared-normal count; shorter: {shorter:?}; mesh skips: {reported:?}"
     );
     // Elf.mb and Elf_run.mb (all unset), samurai_jet_graph.mb's spine, polySurfaceShape35
     // and two crosseyes; its swordblade stops 16 normals short (NOTES-mb.md "Phase 7r").
     assert!(with >= 7 && equal >= 6, "{with} {equal}");
     assert!(set >= 2700, "{set} set normals");
+    assert!(facing >= 3700, "{facing} face-vertices checked against their faces");
     assert!(
         !reported.contains_key("mesh normals"),
         "normals still reported: {reported:?}"
