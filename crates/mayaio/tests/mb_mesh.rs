@@ -227,10 +227,10 @@ fn corpus_meshes_decode_or_stay_reported() {
     for (what, n) in &reasons {
         println!("    {n} with {what}");
     }
-    // 113 MESH chunks in mb/, mb-more/, mb-pairs/: 112 decode (7 with normals, written
-    // as `.n`: tests/mb_normals.rs), 4 of them with Maya 2024 component tags; the one
-    // left is in a foot-unit file.
-    assert!(decoded >= 112, "{decoded} decoded");
+    // 113 MESH chunks in mb/, mb-more/, mb-pairs/: all decode (8 with normals, written
+    // as `.n`: tests/mb_normals.rs; one in a foot-unit file, printed in feet), 4 of them
+    // with Maya 2024 component tags.
+    assert!(decoded >= 113, "{decoded} decoded");
     assert!(tagged >= 4, "{tagged} meshes with component tags");
 }
 

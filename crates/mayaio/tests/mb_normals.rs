@@ -213,18 +213,18 @@ fn normals_are_maya_n_arrays_and_survive_mb_to_ma() {
          whose set normal faces their face's side), {equal} with exactly their \
          shared-normal count; shorter: {shorter:?}; mesh skips: {reported:?}"
     );
-    // Elf.mb and Elf_run.mb (all unset), samurai_jet_graph.mb's spine, polySurfaceShape35
-    // and two crosseyes; its swordblade stops 16 normals short (NOTES-mb.md "Phase 7r").
-    assert!(with >= 7 && equal >= 6, "{with} {equal}");
+    // Elf.mb, Elf_run.mb and RiggedElf_foot.mb (all unset), samurai_jet_graph.mb's spine,
+    // polySurfaceShape35 and two crosseyes; its swordblade stops 16 normals short, as a
+    // public Maya 2022 `.ma` stops 30 short (NOTES-mb.md "Phase 7r").
+    assert!(with >= 8 && equal >= 7, "{with} {equal}");
     assert!(set >= 2700, "{set} set normals");
     assert!(facing >= 3700, "{facing} face-vertices checked against their faces");
     assert!(
         !reported.contains_key("mesh normals"),
         "normals still reported: {reported:?}"
     );
-    // Left: RiggedElf_foot.mb, a mesh in a foot-unit file.
     assert!(
-        reported.get("mesh").copied().unwrap_or(0) <= 1,
+        !reported.contains_key("mesh"),
         "meshes still reported: {reported:?}"
     );
 }

@@ -25,8 +25,12 @@
 //! a normals count that is not of triples or a non-zero word after the normals,
 //! several or re-indexed UV sets, other face or edge bits (holes `h` are not confirmed),
 //! UV ids past the UVs, a tail that is neither all zero nor followed by component tags
-//! of confirmed kinds and in-range indices, and meshes of files whose linear unit is not centimetres (the unit of the floats is not
-//! confirmed). Every count is checked against the bytes left before anything is allocated;
+//! of confirmed kinds and in-range indices. The vertices are centimetres in the chunk (a
+//! foot-unit file's mesh is byte for byte its cm twin's) and printed in the file's linear
+//! unit, as Maya's `.ma` does (a Maya 2023 foot-unit `.ma`: its mesh's `.vt` + `.pt`
+//! bounding box is centred on the transform's `.rp`, a double in feet); the digits are a
+//! mesh point's of the f32 nearest the converted value (no non-cm twin confirms the last
+//! digit). Every count is checked against the bytes left before anything is allocated;
 //! errors name the payload offset.
 
 use crate::ascii::format::{Stmt, Style, Token};
@@ -45,8 +49,9 @@ use super::value::{maya_f32s, Reader};
 /// A decoded `MESH` chunk.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
-    /// x y z per vertex: the file's f32 values as the `.ma` reader gives Maya's spelling of
-    /// them (`2.34218884`, [`crate::ascii::text::format_f32_maya_into`]).
+    /// x y z per vertex in the file's linear unit (the chunk holds centimetres): the f32s
+    /// as the `.ma` reader gives Maya's spelling of them (`2.34218884`,
+    /// [`crate::ascii::text::format_f32_maya_into`]).
     pub vertices: Vec<f64>,
     /// Start vertex, end vertex and smooth flag (`.ed`'s third number) per edge.
     pub edges: Vec<(u32, u32, bool)>,
@@ -79,6 +84,16 @@ pub enum Decoded {
 }
 
 const END: u32 = 0x6000_0000;
+
+/// A coordinate in centimetres as the f32 of the file's unit (`k`: cm to that unit), the
+/// value Maya's `.ma` spells with a mesh point's digits.
+fn in_unit(x: f32, k: f64) -> f32 {
+    if k == 1.0 {
+        x
+    } else {
+        (f64::from(x) * k) as f32
+    }
+}
 const REVERSED: u32 = 0x8000_0000;
 
 /// A decoded chunk and the bytes of its vertex coordinates and normals (f32 x y z each).
@@ -135,19 +150,23 @@ fn decode_with<'c>(chunk: &AttrChunk<'c>, unit: LinearUnit, values: bool) -> Res
         pos: 0,
         base: chunk.payload_offset,
     };
-    if unit != LinearUnit::Centimeter {
-        return unconfirmed(
-            &r,
-            0,
-            "a mesh in a file whose linear unit is not centimetres".into(),
-        );
-    }
+    // The file holds centimetres (a foot-unit file's mesh is byte for byte its cm twin's);
+    // the `.ma` prints the file's unit.
+    let k = 1.0 / unit.to_cm();
     let n = grouped_count(&mut r, 3, "x y z vertex coordinates")?;
     let coordinates = r.take(n * 4, "vertex coordinates")?;
-    let vertices = if values {
+    let vertices = if !values {
+        Vec::new()
+    } else if k == 1.0 {
         maya_f32s(coordinates, true)
     } else {
-        Vec::new()
+        coordinates
+            .chunks_exact(4)
+            .map(|c| {
+                let x = in_unit(f32::from_be_bytes([c[0], c[1], c[2], c[3]]), k);
+                crate::ascii::text::maya_f32_value(x, true)
+            })
+            .collect()
     };
     let vertex_count = n / 3;
 
@@ -412,7 +431,8 @@ fn set<S: StmtSink + ?Sized>(
 /// (written from their bytes with Maya's digits, [`Token::F32`]).
 enum Triples<'a> {
     Numbers(Numbers),
-    F32(&'a [u8]),
+    /// The bytes and the factor from centimetres to the file's unit (1 for normals).
+    F32(&'a [u8], f64),
 }
 
 /// Triples (x y z, or start end smooth) at `name`, split as Maya does: one statement with
@@ -428,7 +448,7 @@ fn elements<S: StmtSink + ?Sized>(
     let width = 3;
     let (count, data, raw) = match data {
         Triples::Numbers(d) => (d.len() / width, d, None),
-        Triples::F32(b) => (b.len() / (4 * width), Numbers::Float(Vec::new()), Some(b)),
+        Triples::F32(b, k) => (b.len() / (4 * width), Numbers::Float(Vec::new()), Some((b, k))),
     };
     let per = 500 / width;
     let e = Elements {
@@ -452,11 +472,11 @@ fn elements<S: StmtSink + ?Sized>(
     match raw {
         None => set(sink, name, &Value::Elements(Box::new(e)), &opts, style),
         // What `set` writes for these elements, each value from its 4 bytes.
-        Some(b) => element_stmts_with(sink, &plug(name), &e, &opts, |sink, range| {
+        Some((b, k)) => element_stmts_with(sink, &plug(name), &e, &opts, |sink, range| {
             let bytes = b.get(range.start * 12..range.end * 12).unwrap_or_default();
             for c in bytes.chunks_exact(4) {
                 sink.arg(Token::F32 {
-                    value: f32::from_be_bytes([c[0], c[1], c[2], c[3]]),
+                    value: in_unit(f32::from_be_bytes([c[0], c[1], c[2], c[3]]), k),
                     point: true,
                 });
             }
@@ -471,7 +491,7 @@ fn elements<S: StmtSink + ?Sized>(
 fn normal_stmts<S: StmtSink + ?Sized>(sink: &mut S, data: Triples<'_>, style: &Style) {
     let count = match &data {
         Triples::Numbers(d) => d.len() / 3,
-        Triples::F32(b) => b.len() / 12,
+        Triples::F32(b, _) => b.len() / 12,
     };
     if count == 0 {
         return;
@@ -498,7 +518,7 @@ fn normal_stmts<S: StmtSink + ?Sized>(sink: &mut S, data: Triples<'_>, style: &S
         element_stmts_with(sink, &p, &e, &opts, |sink, range| {
             let (a, b) = (3 * (first + range.start), 3 * (first + range.end));
             match &data {
-                Triples::F32(bytes) => {
+                Triples::F32(bytes, _) => {
                     let bytes = bytes.get(4 * a..4 * b).unwrap_or_default();
                     for c in bytes.chunks_exact(4) {
                         sink.arg(Token::F32 {
@@ -533,10 +553,11 @@ impl Mesh {
     }
 
     /// [`Self::write_into`], the vertices and normals from `bytes` (their f32s in the
-    /// file) when given, else from [`Self::vertices`] and [`Self::normals`].
+    /// file, and the factor from centimetres to the file's unit for the vertices) when
+    /// given, else from [`Self::vertices`] and [`Self::normals`].
     fn write_with<S: StmtSink + ?Sized>(
         self,
-        bytes: Option<(&[u8], &[u8])>,
+        bytes: Option<(&[u8], &[u8], f64)>,
         sink: &mut S,
         style: &Style,
     ) {
@@ -549,7 +570,7 @@ impl Mesh {
             ..
         } = self;
         let (vt, n) = match bytes {
-            Some((v, n)) => (Triples::F32(v), Triples::F32(n)),
+            Some((v, n, k)) => (Triples::F32(v, k), Triples::F32(n, 1.0)),
             None => (
                 Triples::Numbers(Numbers::Float(vertices)),
                 Triples::Numbers(Numbers::Float(normals)),
@@ -612,7 +633,7 @@ pub fn write_into<S: StmtSink + ?Sized>(
 ) -> std::result::Result<Option<(u64, String)>, (u64, String)> {
     match decode_with(chunk, unit, false) {
         Ok((Decoded::Mesh(m), coordinates, normals)) => {
-            m.write_with(Some((coordinates, normals)), sink, style);
+            m.write_with(Some((coordinates, normals, 1.0 / unit.to_cm())), sink, style);
             Ok(None)
         }
         Ok((Decoded::Unconfirmed { offset, what }, ..)) => Err((
@@ -867,6 +888,27 @@ mod tests {
         assert_eq!(e.location().map(|l| l.offset), Some(204));
     }
 
+    /// In a file whose unit is not cm, the vertices are printed in it (the chunk holds cm).
+    #[test]
+    fn vertices_are_printed_in_the_files_unit() {
+        let p = triangle(16);
+        let m = match decode(&chunk(&p), LinearUnit::Meter).unwrap() {
+            Decoded::Mesh(m) => m,
+            other => panic!("{other:?}"),
+        };
+        // 1 cm in metres: the f32 0.0099999998 (its `%.8g`).
+        assert_eq!(m.vertices[3], 0.0099999998);
+        let style = Style::default();
+        let mut out = Vec::new();
+        write_into(&chunk(&p), LinearUnit::Foot, &mut out, &style).unwrap();
+        let vt = one_line(&out[0].to_bytes(&style));
+        // 1 cm in feet: the f32 0.0328084007, spelled `%.8g` (below 1).
+        assert!(
+            vt.ends_with("0 0 0 0.032808401 0 0 0 0.032808401 0;"),
+            "{vt}"
+        );
+    }
+
     /// 400 normals: `setAttr -s 400 ".n"`, then three statements of at most 166, each
     /// with `-type "float3"` (Maya's split).
     #[test]
@@ -898,7 +940,7 @@ mod tests {
         let good = triangle(16);
         let is_opaque =
             |p: &[u8], unit| matches!(decode(&chunk(p), unit), Ok(Decoded::Unconfirmed { .. }));
-        assert!(is_opaque(&good, LinearUnit::Meter));
+        assert!(!is_opaque(&good, LinearUnit::Meter));
         assert!(is_opaque(&triangle(12), LinearUnit::Centimeter));
         let mut tail = good.clone();
         let last = tail.len() - 1;
