@@ -104,6 +104,13 @@ mayaio repath scene.ma --map "sourceimages=//server/textures" -o "$out/scene_far
 diff scene.ma "$out/scene_farm.ma" || true
 echo "changes logged with sha256 before/after: $out/repath.jsonl"
 
+# --- .ma -> .mb: the example prop written as a Maya binary scene -----------------------------
+say "mayaio convert prop.ma prop.mb: a 64-bit Maya binary scene; what it cannot carry yet is listed (exit 1)"
+mayaio convert prop.ma "$out/prop.mb" || echo "exit status $? (1: something was not written, listed above)"
+mayaio iff check -v "$out/prop.mb"
+mayaio get "$out/prop.mb" crate.translate
+mayaio convert "$out/prop.mb" "$out/prop_from_mb.ma" || true
+
 # --- diff, textconv, requires: scene review and plug-in surgery --------------------------
 say "Semantic diff of the moved box against the original (exit 1: different)"
 mayaio diff scene.ma "$out/scene_moved.ma" || test $? -eq 1

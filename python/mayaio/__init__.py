@@ -31,6 +31,7 @@ __all__ += ["anim", "ascii", "iff", "image", "mov", "read"]
 __all__ += ["batch", "scene"]
 __all__ += ["inflate_limits", "io_options", "set_inflate_limits", "set_io_options"]
 __all__ += ["deps", "repath"]
+__all__ += ["convert"]
 
 
 def set_inflate_limits(
@@ -49,6 +50,15 @@ def set_inflate_limits(
 def inflate_limits() -> tuple[int, int]:
     """The current ``(max_inflate, max_ratio)`` (0: no limit); see :func:`set_inflate_limits`."""
     return _native.inflate_limits()
+
+
+def convert(src: Union[str, "os.PathLike[str]"], dst: Union[str, "os.PathLike[str]"]) -> dict[str, Any]:
+    """Writes the Maya ASCII scene ``src`` as the Maya binary scene ``dst`` (``mayaio
+    convert scene.ma scene.mb``: the same library function, the same bytes), atomically.
+    Returns the report: counts of what was written, and ``skipped`` (per kind: ``count``,
+    the ``first`` places, ``why``) of what the ``.mb`` could not carry; an empty
+    ``skipped`` means nothing was left out. Pictures: :func:`mayaio.image.convert`."""
+    return dict(_native.scene_ma_to_mb(src, dst))
 
 
 def read(path: Source) -> Any:

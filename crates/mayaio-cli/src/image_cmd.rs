@@ -71,7 +71,8 @@ pub enum CompressionChoice {
 }
 
 /// Convert between Maya IFF and PNG, TIFF, OpenEXR, PPM/PGM and JPEG (formats by
-/// content and by extension), or a Maya binary scene to Maya ASCII (`scene.mb scene.ma`).
+/// content and by extension), a Maya binary scene to Maya ASCII (`scene.mb scene.ma`), or a
+/// Maya ASCII scene to Maya binary (`scene.ma scene.mb`).
 /// Z becomes an EXR float channel named Z; rows stay top-down.
 #[derive(Args, Debug)]
 pub struct ConvertArgs {
@@ -441,6 +442,10 @@ pub fn convert_cmd(ctx: &Ctx, args: ConvertArgs) -> CmdResult {
     // Scenes: .mb -> .ma (dispatch by the output's kind).
     if crate::mb_cmd::wants_scene(&args.output, args.format.as_deref()) {
         return crate::mb_cmd::mb_to_ma(ctx, &args.input, &args.output, args.report.json);
+    }
+    // Scenes: .ma -> .mb.
+    if crate::mb_cmd::wants_mb(&args.output, args.format.as_deref()) {
+        return crate::mb_cmd::ma_to_mb(ctx, &args.input, &args.output, args.report.json);
     }
     let format = match &args.format {
         Some(f) => Some(FileFormat::parse(f).ok_or_else(|| {

@@ -82,7 +82,7 @@ enum Command {
     /// Maya IFF images: info, pixel values, previews (rows are always top-down).
     #[command(subcommand)]
     Image(image_cmd::ImageCommand),
-    /// Convert pictures: Maya IFF <-> PNG, TIFF, EXR, PPM/PGM, JPEG.
+    /// Convert pictures: Maya IFF <-> PNG, TIFF, EXR, PPM/PGM, JPEG; scenes: .mb <-> .ma.
     Convert(Sub<image_cmd::ConvertArgs>),
 
     /// Summarise a file: a scene's version, units, requires, references, nodes by type,

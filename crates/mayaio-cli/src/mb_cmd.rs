@@ -1,4 +1,5 @@
-//! `mayaio convert scene.mb scene.ma`: Maya binary to Maya ASCII through the library.
+//! `mayaio convert scene.mb scene.ma` (Maya binary to Maya ASCII) and `mayaio convert
+//! scene.ma scene.mb` (the other way) through the library.
 
 use mayaio::scene::report::SetMbReport;
 
@@ -7,6 +8,33 @@ use crate::common::{print_json, write_output, CmdResult, Ctx, Failure};
 /// True when `convert` is asked for a scene conversion (a `.ma` output).
 pub fn wants_scene(output: &str, format: Option<&str>) -> bool {
     format == Some("ma") || output.ends_with(".ma")
+}
+
+/// True when `convert` is asked for a Maya binary scene (a `.mb` output).
+pub fn wants_mb(output: &str, format: Option<&str>) -> bool {
+    format == Some("mb") || output.ends_with(".mb")
+}
+
+/// `mayaio convert scene.ma scene.mb`: the library's one `.ma` -> `.mb` function
+/// ([`mayaio::binary::write::convert`], atomic); what could not be written is listed on
+/// standard error (or in the JSON report) and makes the exit status 1.
+pub fn ma_to_mb(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
+    let report = mayaio::binary::write::convert(&ctx.opener, input, output)?;
+    if json {
+        print_json(&report)?;
+    } else {
+        for line in report.lines() {
+            eprintln!("mayaio: warning: {input}: {line}");
+        }
+        for note in &report.notes {
+            eprintln!("mayaio: note: {input}: {note}");
+        }
+    }
+    if report.is_complete() {
+        Ok(())
+    } else {
+        Err(Failure::Reported)
+    }
 }
 
 /// Converts an `.mb` (or `.mb.gz`) to `.ma`; what could not be written is listed on

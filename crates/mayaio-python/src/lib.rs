@@ -17,6 +17,7 @@ mod jobs2;
 mod limits;
 mod source;
 
+mod convert;
 mod image;
 mod scene;
 
@@ -38,5 +39,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     jobs::register(m)?;
     jobs2::register(m)?;
     audit::register(m)?;
+    convert::register(m)?;
     Ok(())
 }

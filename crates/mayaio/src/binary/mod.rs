@@ -22,7 +22,7 @@
 //!
 //! Entry points: [`MbFile::parse`] (any Maya-written .mb, `.mb.gz` after
 //! [`crate::io`] decompression), [`edit`] (byte-exact chunk edits with every enclosing
-//! size fixed).
+//! size fixed), [`write`] (a `.ma` scene written as a `.mb`).
 
 pub mod attr_def;
 pub mod convert;
@@ -36,6 +36,7 @@ pub mod refs;
 pub mod set;
 pub mod type_ids;
 pub mod value;
+pub mod write;
 
 pub use convert::{to_ma, to_ma_into, ConvertReport};
 pub use edit::{Edit, Edits};

@@ -1,0 +1,38 @@
+//! `mayaio.convert(src, dst)` for scenes: a thin face over the library's `.ma` -> `.mb`
+//! writer ([`mayaio::binary::write::convert`], the function `mayaio convert scene.ma
+//! scene.mb` calls), returning its report as a dict.
+
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+
+use crate::errors::IntoPyResult;
+use crate::source::{as_name, opener, target};
+
+fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// Writes the Maya ASCII scene `src` as the Maya binary scene `dst` (atomically); returns
+/// the report (what was written, what was not and why).
+#[pyfunction]
+fn scene_ma_to_mb<'py>(
+    py: Python<'py>,
+    src: &Bound<'py, PyAny>,
+    dst: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let src = as_name(src)?
+        .ok_or_else(|| PyTypeError::new_err("src must be a path (str or os.PathLike)"))?;
+    let dst = target(dst)?;
+    mayaio::io::ensure_not_input(&src, &dst).py_err()?;
+    let opener = opener();
+    let report = py
+        .detach(|| mayaio::binary::write::convert(&opener, &src, &dst))
+        .py_err()?;
+    json_to_py(py, &report)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(scene_ma_to_mb, m)?)?;
+    Ok(())
+}

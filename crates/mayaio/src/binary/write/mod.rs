@@ -1,0 +1,849 @@
+//! Maya ASCII -> Maya binary: a `.ma` scene written as the 64-bit `FOR8` `.mb` Maya
+//! 2014-2018 writes (`mayaio convert scene.ma scene.mb`, Python `mayaio.convert`).
+//!
+//! The scene's statements are walked in file order, which is the order Maya writes both
+//! forms of a scene in (every pair of `mb-pairs/`):
+//!
+//! - the header group ([`header`]) from the `.ma` header, `requires`, `currentUnit` and
+//!   `fileInfo`;
+//! - one group per `createNode` (group type: the node type's id, [`crate::binary::TypeIds`];
+//!   its `CREA` chunk, [`node`]) or `select -ne` (`SLCT`), holding the node's `addAttr`
+//!   definitions (`ATTR`, [`attr`]) and `setAttr` values ([`value`]) in statement order;
+//! - `LIS8 CONS` holding one `FOR8 CONN` with the `relationship` (`RELA`) and `connectAttr`
+//!   (`CWFL`) records in statement order;
+//! - the closing header group.
+//!
+//! A `setAttr` is one chunk (`plug NUL, flags, payload`); with `-s N` it is preceded by a
+//! `FLGS` chunk of the multi's plug holding N, and a `setAttr` with flags and no value is a
+//! `FLGS` chunk with no payload. The chunk flags: `0x20` always, `0x01` locked (`-l on`),
+//! `0x04` keyable (`-k`, else the schema's keyable of an attribute that is not a compound;
+//! never for a dynamic one), `0x08` the multi's size, `0x10` `-cb on`.
+//!
+//! Whatever has no `.mb` form here is listed in the [`WriteReport`] (a count per kind and
+//! the first places), never dropped silently: references (`file -r`), `lockNode`,
+//! `parent`, `disconnectAttr`, selections other than `select -ne`, values of types with
+//! no chunk layout (meshes' `polyFaces`, NURBS surfaces, plug-in data ...), node types with
+//! no known id. Every value chunk is read back by the `.mb` reader before it is written.
+
+pub mod attr;
+pub mod blocks;
+pub mod header;
+pub mod mesh;
+pub mod node;
+pub mod report;
+pub mod value;
+
+use crate::ascii::command::Command;
+use crate::ascii::value::{decode_set_attr, parse_add_attr};
+use crate::ascii::Statement;
+use crate::error::{Error, Result};
+use crate::iff::{Tag, Width};
+use crate::scene::Scene;
+use crate::schema::{AttrDef, AttrKind, Schema};
+use crate::units::Units;
+use crate::value::{DecodeContext, SetAttr};
+
+use super::value::ValueContext;
+use super::TypeIds;
+use blocks::Blocks;
+pub use report::{Skipped, WriteReport};
+
+/// Ticks a second Maya 2016+ writes in `TDUR`.
+const TDUR_TICKS: u64 = 141_120_000;
+
+/// One node group being written: its head chunk and its attribute chunks, flushed when
+/// the next block starts (a `rename -uid` later in the block changes the `CREA`).
+struct Group {
+    type_id: Tag,
+    selected: bool,
+    name: Vec<u8>,
+    parent: Option<Vec<u8>>,
+    shared: bool,
+    type_name: Option<String>,
+    uuid: Option<[u8; 16]>,
+    dynamic: Vec<AttrDef>,
+    chunks: Vec<(Tag, Vec<u8>)>,
+    /// A mesh's geometry statements, made one `MESH` chunk at the end of the block.
+    mesh: mesh::MeshParts,
+    /// (attribute, type) of the last value: the type a continuation statement
+    /// (`.fc[500:999]` after `.fc[0:499] -type "polyFaces"`) inherits.
+    last_type: Option<(Option<String>, String)>,
+}
+
+impl Group {
+    fn new(type_id: Tag, selected: bool, name: Vec<u8>) -> Group {
+        Group {
+            type_id,
+            selected,
+            name,
+            parent: None,
+            shared: false,
+            type_name: None,
+            uuid: None,
+            dynamic: Vec::new(),
+            chunks: Vec::new(),
+            mesh: mesh::MeshParts::default(),
+            last_type: None,
+        }
+    }
+
+    /// Adds a value chunk, merged into the one before when it continues its element range
+    /// (`uvst[0].uvsp[0:249]` then `[250:499]`: Maya's `.mb` has one `uvsp[0:2207]`).
+    fn push_value(&mut self, tag: Tag, data: Vec<u8>) {
+        if matches!(
+            &tag.0,
+            b"DBLE" | b"DBL2" | b"DBL3" | b"DBL4" | b"FLT2" | b"FLT3"
+        ) {
+            if let Some((t, prev)) = self.chunks.last_mut() {
+                if *t == tag {
+                    if let Some(merged) = merge_ranges(prev, &data) {
+                        *prev = merged;
+                        return;
+                    }
+                }
+            }
+        }
+        self.chunks.push((tag, data));
+    }
+}
+
+/// `plug NUL flags payload` of `X[a:b]` and `X[b+1:c]` with the same flags as one chunk
+/// `X[a:c]`; `None` when they are not such a pair.
+fn merge_ranges(prev: &[u8], next: &[u8]) -> Option<Vec<u8>> {
+    let split = |d: &[u8]| -> Option<(Vec<u8>, u64, u64, u8, usize)> {
+        let nul = d.iter().position(|&b| b == 0)?;
+        let plug = std::str::from_utf8(&d[..nul]).ok()?;
+        let body = plug.strip_suffix(']')?;
+        let open = body.rfind('[')?;
+        let (a, b) = body[open + 1..].split_once(':')?;
+        Some((
+            body[..open].as_bytes().to_vec(),
+            a.parse().ok()?,
+            b.parse().ok()?,
+            *d.get(nul + 1)?,
+            nul + 2,
+        ))
+    };
+    let (p1, a1, b1, f1, at1) = split(prev)?;
+    let (p2, a2, b2, f2, at2) = split(next)?;
+    if p1 != p2 || f1 != f2 || a2 != b1.checked_add(1)? || b2 < a2 || b1 < a1 {
+        return None;
+    }
+    let mut out = p1;
+    out.extend_from_slice(format!("[{a1}:{b2}]").as_bytes());
+    out.push(0);
+    out.push(f1);
+    out.extend_from_slice(&prev[at1..]);
+    out.extend_from_slice(&next[at2..]);
+    Some(out)
+}
+
+/// The writer's state over one scene.
+struct Writer<'s> {
+    scene: &'s Scene,
+    schema: &'s Schema,
+    types: &'s TypeIds,
+    units: Units,
+    year: u32,
+    report: WriteReport,
+    out: Blocks,
+    group: Option<Group>,
+    /// True while the statements of a node that is not written go by.
+    skipping: bool,
+    cons: Vec<(Tag, Vec<u8>)>,
+    created: usize,
+}
+
+/// The place of a statement for the report: `line N` and the node.
+fn place(stmt: &Statement<'_>, node: Option<&[u8]>) -> String {
+    let line = stmt.line().map_or(String::new(), |l| format!("line {l}"));
+    match node {
+        Some(n) => format!("{} ({line})", String::from_utf8_lossy(n)),
+        None => line,
+    }
+}
+
+impl<'s> Writer<'s> {
+    fn flush(&mut self) {
+        let Some(mut g) = self.group.take() else { return };
+        if !g.mesh.is_empty() {
+            match g.mesh.payload(self.units.linear, self.year) {
+                Ok(p) => {
+                    let at = g.mesh.at.unwrap_or(g.chunks.len()).min(g.chunks.len());
+                    let data = super::edit::attr_data(b"o", 0x20, &p);
+                    g.chunks.insert(at, (Tag::new(b"MESH"), data));
+                    self.report.values += 1;
+                }
+                Err(why) => {
+                    for place in &g.mesh.places {
+                        self.report.skip("mesh geometry statement", place.clone(), why.clone());
+                    }
+                }
+            }
+        }
+        self.out.open(false, g.type_id);
+        if g.selected {
+            self.out.chunk(Tag::new(b"SLCT"), &g.name);
+            self.report.selections += 1;
+        } else {
+            let t = g.type_name.as_deref().unwrap_or("");
+            let flags =
+                node::crea_flags(self.schema, t, g.shared, g.parent.is_some(), g.uuid.is_some());
+            let data = node::crea(flags, &g.name, g.parent.as_deref(), g.uuid.as_ref());
+            self.out.chunk(Tag::new(b"CREA"), &data);
+            self.report.nodes += 1;
+            self.created += 1;
+        }
+        for (tag, data) in &g.chunks {
+            self.out.chunk(*tag, data);
+        }
+        self.out.close();
+    }
+
+    fn statement(&mut self, stmt: &Statement<'s>) {
+        let cmd = stmt.command();
+        match cmd {
+            Command::Requires | Command::FileInfo => {}
+            Command::CurrentUnit => {
+                // The header's units are the first `currentUnit`'s; a later one that
+                // changes them has no `.mb` form.
+                let here = self.scene.units_at(stmt.id());
+                if here != self.units && self.group.is_some() {
+                    self.report.skip(
+                        "currentUnit change",
+                        place(stmt, None),
+                        "a .mb has one set of units (LUNI/AUNI/TUNI): values after it are written in the header's units",
+                    );
+                }
+            }
+            Command::CreateNode => self.create_node(stmt),
+            Command::Select => self.select(stmt),
+            Command::SetAttr | Command::AddAttr | Command::Rename if self.skipping => {
+                self.report.skip(
+                    "statement of a node not written",
+                    place(stmt, None),
+                    "its node has no .mb group (see the node's own entry)",
+                );
+            }
+            Command::SetAttr => self.set_attr(stmt),
+            Command::AddAttr => self.add_attr(stmt),
+            Command::Rename => self.rename(stmt),
+            Command::ConnectAttr => self.connect(stmt),
+            Command::Relationship => self.relationship(stmt),
+            Command::File => self.report.skip(
+                "file (reference)",
+                place(stmt, None),
+                "no .mb reference layout (FREF/REFE) is confirmed on any corpus file",
+            ),
+            Command::LockNode => self.report.skip(
+                "lockNode",
+                place(stmt, self.group.as_ref().map(|g| g.name.as_slice())),
+                "the .mb form of lockNode is not confirmed on any corpus pair",
+            ),
+            Command::Parent => self.report.skip(
+                "parent",
+                place(stmt, None),
+                "parent -add / -s (instances: PING/PRNT) is not written yet",
+            ),
+            Command::DisconnectAttr => self.report.skip(
+                "disconnectAttr",
+                place(stmt, None),
+                "no .mb form is confirmed",
+            ),
+            Command::DataStructure | Command::ApplyMetadata | Command::Instanceable => {
+                self.report.skip(
+                    &String::from_utf8_lossy(stmt.word()),
+                    place(stmt, None),
+                    "no .mb form is confirmed",
+                )
+            }
+            Command::Other => self.report.skip(
+                "other MEL statement",
+                place(stmt, None),
+                "a .mb holds no MEL outside script nodes",
+            ),
+        }
+    }
+
+    fn create_node(&mut self, stmt: &Statement<'s>) {
+        self.flush();
+        self.skipping = false;
+        let Ok(p) = stmt.parse() else {
+            self.skipping = true;
+            self.report
+                .skip("createNode", place(stmt, None), "the statement does not parse");
+            return;
+        };
+        let Some(t) = p.args.first().map(|a| a.bytes().into_owned()) else {
+            self.skipping = true;
+            self.report
+                .skip("createNode", place(stmt, None), "no node type");
+            return;
+        };
+        let type_name = String::from_utf8_lossy(&t).into_owned();
+        let name = p.flag_value("n").map(|a| a.bytes().into_owned());
+        let parent = p.flag_value("p").map(|a| a.bytes().into_owned());
+        let Some(name) = name else {
+            self.skipping = true;
+            self.report.skip(
+                "createNode without -n",
+                place(stmt, None),
+                "a .mb node needs its name",
+            );
+            return;
+        };
+        for f in &p.flags {
+            if !(f.is("n") || f.is("p") || f.is("s")) {
+                self.report.skip(
+                    &format!("createNode -{}", f.short()),
+                    place(stmt, Some(name.as_slice())),
+                    "no confirmed CREA bit for this flag",
+                );
+            }
+        }
+        let Some(type_id) = self.types.id(&type_name) else {
+            self.skipping = true;
+            self.report.skip(
+                &format!("node of type {type_name}"),
+                place(stmt, Some(name.as_slice())),
+                "the node type has no id in the type id table",
+            );
+            return;
+        };
+        let mut g = Group::new(type_id, false, name);
+        g.parent = parent;
+        g.shared = p.has_flag("s");
+        g.type_name = Some(type_name);
+        self.group = Some(g);
+    }
+
+    fn select(&mut self, stmt: &Statement<'s>) {
+        self.flush();
+        self.skipping = false;
+        let parsed = stmt.parse().ok();
+        let ne = parsed.as_ref().is_some_and(|p| p.has_flag("ne"));
+        let names: Vec<Vec<u8>> = parsed
+            .as_ref()
+            .map(|p| p.args.iter().map(|a| a.bytes().into_owned()).collect())
+            .unwrap_or_default();
+        let (true, [name]) = (ne, names.as_slice()) else {
+            self.skipping = true;
+            self.report.skip(
+                "select (other than select -ne NODE)",
+                place(stmt, None),
+                "only select -ne blocks have a .mb form (SLCT)",
+            );
+            return;
+        };
+        let found = self.scene.find(&String::from_utf8_lossy(name));
+        let type_name = found.as_ref().and_then(|n| n.type_name()).map(str::to_string);
+        let dynamic = found.map(|n| n.dynamic_attributes()).unwrap_or_default();
+        let mut g = Group::new(Tag::new(b"SLCT"), true, name.clone());
+        g.type_name = type_name;
+        g.dynamic = dynamic;
+        self.group = Some(g);
+    }
+
+    fn rename(&mut self, stmt: &Statement<'s>) {
+        let p = stmt.parse().ok();
+        let uid = p.as_ref().filter(|p| p.has_flag("uid"));
+        let Some(g) = self.group.as_mut().filter(|_| uid.is_some()) else {
+            self.report.skip(
+                "rename",
+                place(stmt, None),
+                "only rename -uid in a node block has a .mb form",
+            );
+            return;
+        };
+        let text = uid
+            .and_then(|p| p.args.last())
+            .map(|a| String::from_utf8_lossy(&a.bytes()).into_owned())
+            .unwrap_or_default();
+        match node::uuid_bytes(&text) {
+            Some(u) if !g.selected => g.uuid = Some(u),
+            _ => {
+                let n = g.name.clone();
+                self.report.skip(
+                    "rename -uid",
+                    place(stmt, Some(n.as_slice())),
+                    "not a UUID of a created node",
+                );
+            }
+        }
+    }
+
+    fn add_attr(&mut self, stmt: &Statement<'s>) {
+        let Some(g) = self.group.as_mut() else {
+            self.report
+                .skip("addAttr", place(stmt, None), "outside a node block");
+            return;
+        };
+        let node = g.name.clone();
+        let a = match parse_add_attr(stmt) {
+            Ok(a) => a,
+            Err(e) => {
+                self.report
+                    .skip("addAttr", place(stmt, Some(node.as_slice())), format!("{e}"));
+                return;
+            }
+        };
+        if !a.targets.is_empty() || !a.unknown_flags.is_empty() {
+            self.report.skip(
+                "addAttr",
+                place(stmt, Some(node.as_slice())),
+                "addAttr on named nodes or with unknown flags",
+            );
+            return;
+        }
+        let parsed = stmt.parse().ok();
+        let flag = |name: &str| {
+            parsed
+                .as_ref()
+                .and_then(|p| p.flag_value(name))
+                .map(|v| v.bytes().into_owned())
+        };
+        let truthy = |v: Option<Vec<u8>>| {
+            v.is_some_and(|b| matches!(b.as_slice(), b"true" | b"on" | b"yes" | b"1"))
+        };
+        let extra = attr::Extra {
+            internal_set: truthy(flag("is")),
+            cached_internally: truthy(flag("ci")),
+            disconnect_delete: flag("dcb").is_some_and(|b| b == b"0"),
+        };
+        match attr::encode(&a.def, extra, self.year) {
+            Some(data) => {
+                g.chunks.push((Tag::new(b"ATTR"), data));
+                g.dynamic.push(a.def);
+                self.report.definitions += 1;
+            }
+            None => {
+                let why = attr::unsupported(&a.def, self.year).unwrap_or_default();
+                let what = format!("{}.{}", String::from_utf8_lossy(&node), a.def.long);
+                g.dynamic.push(a.def);
+                self.report
+                    .skip("addAttr", format!("{what} ({})", place(stmt, None)), why);
+            }
+        }
+    }
+
+    fn set_attr(&mut self, stmt: &Statement<'s>) {
+        let Some(mut g) = self.group.take() else {
+            self.report
+                .skip("setAttr", place(stmt, None), "outside a node block");
+            return;
+        };
+        self.set_attr_in(&mut g, stmt);
+        self.group = Some(g);
+    }
+
+    /// [`Writer::set_attr`] with the node's group at hand.
+    fn set_attr_in(&mut self, g: &mut Group, stmt: &Statement<'s>) {
+        let node = g.name.clone();
+        let doc = stmt.document();
+        let ctx = DecodeContext::new(self.schema, &self.units)
+            .with_node_type(g.type_name.as_deref())
+            .with_dynamic(&g.dynamic)
+            .with_encoding(doc.encoding());
+        let mut s = match decode_set_attr(stmt, &ctx) {
+            Ok(s) => s,
+            Err(e) => {
+                self.report
+                    .skip("setAttr", place(stmt, Some(node.as_slice())), format!("does not decode: {e}"));
+                return;
+            }
+        };
+        // A continuation statement: the type of the statement before on the same
+        // attribute.
+        if let Some((attr, t)) = &g.last_type {
+            let untyped = matches!(s.value, Some(crate::value::Value::Untyped(_)) | None)
+                || s.type_source == crate::value::TypeSource::None;
+            if untyped && s.value.is_some() && *attr == s.attribute {
+                if let Ok(again) = decode_set_attr(stmt, &ctx.with_inherited_type(Some(t))) {
+                    s = again;
+                }
+            }
+        }
+        let at = || format!("{}.{} ({})", String::from_utf8_lossy(&node), s.plug.attribute_path(), place(stmt, None));
+        if s.plug.node.is_some() {
+            self.report.skip(
+                "setAttr of another node",
+                at(),
+                "a .mb value chunk belongs to its node's group",
+            );
+            return;
+        }
+        let def = ctx.resolve(&s.plug).map(|d| d.into_owned());
+        let mut vctx = ValueContext::new(self.schema, g.type_name.as_deref(), &self.units)
+            .with_ticks((self.year >= 2016).then_some(TDUR_TICKS));
+        vctx.encoding = doc.encoding();
+        for flag in unsupported_flags(&s) {
+            self.report.skip(
+                &format!("setAttr {flag}"),
+                at(),
+                "no chunk flag bit is confirmed for it: the value is written without it",
+            );
+        }
+        let plug = s.plug.attribute_path();
+        let flags = chunk_flags(&s, def.as_ref());
+        let last_type = s.type_name.clone().map(|t| (s.attribute.clone(), t));
+        if g.type_name.as_deref() == Some("mesh") && mesh_statement(g, &s, &at()) {
+            g.last_type = last_type;
+            return;
+        }
+        let mut chunks = Vec::new();
+        if let Some(n) = s.size {
+            let Ok(n) = u32::try_from(n) else {
+                self.report
+                    .skip("setAttr -s", at(), "a size past 2^32");
+                return;
+            };
+            let multi = strip_last_index(&plug);
+            chunks.push((
+                Tag::new(b"FLGS"),
+                super::edit::attr_data(multi.as_bytes(), flags | 0x08, &n.to_be_bytes()),
+            ));
+        }
+        match &s.value {
+            None if s.size.is_none() => chunks.push((
+                Tag::new(b"FLGS"),
+                super::edit::attr_data(plug.as_bytes(), flags, &[]),
+            )),
+            None => {}
+            Some(v) => {
+                match value::encode_checked(v, def.as_ref(), plug.as_bytes(), flags, &vctx) {
+                    Ok((tag, payload)) => chunks.push((
+                        tag,
+                        super::edit::attr_data(plug.as_bytes(), flags, &payload),
+                    )),
+                    Err(why) => {
+                        let what = format!("{} value", v.type_name());
+                        let why = match why {
+                            value::NotWritten::NoLayout => {
+                                "no .mb chunk layout for this data type here".to_string()
+                            }
+                            value::NotWritten::NoRoundTrip => {
+                                "the chunk made does not read back as the value".to_string()
+                            }
+                        };
+                        self.report.skip(&what, at(), why);
+                        return;
+                    }
+                }
+            }
+        }
+        self.report.values += 1;
+        g.last_type = last_type;
+        for (tag, data) in chunks {
+            g.push_value(tag, data);
+        }
+    }
+
+
+    fn connect(&mut self, stmt: &Statement<'s>) {
+        let Ok(p) = stmt.parse() else {
+            self.report
+                .skip("connectAttr", place(stmt, None), "does not parse");
+            return;
+        };
+        let [src, dst] = p.args.as_slice() else {
+            self.report
+                .skip("connectAttr", place(stmt, None), "needs a source and a destination");
+            return;
+        };
+        for f in &p.flags {
+            if !f.is("na") {
+                self.report.skip(
+                    &format!("connectAttr -{}", f.short()),
+                    place(stmt, None),
+                    "no confirmed CWFL bit for this flag: connected without it",
+                );
+            }
+        }
+        let mut d = vec![u8::from(p.has_flag("na"))];
+        for a in [src, dst] {
+            let b = a.bytes();
+            if b.contains(&0) {
+                self.report
+                    .skip("connectAttr", place(stmt, None), "a plug with a NUL byte");
+                return;
+            }
+            d.extend_from_slice(&b);
+            d.push(0);
+        }
+        self.cons.push((Tag::new(b"CWFL"), d));
+        self.report.connections += 1;
+    }
+
+    fn relationship(&mut self, stmt: &Statement<'s>) {
+        let Ok(p) = stmt.parse() else {
+            self.report
+                .skip("relationship", place(stmt, None), "does not parse");
+            return;
+        };
+        let args: Vec<Vec<u8>> = p.args.iter().map(|a| a.bytes().into_owned()).collect();
+        if args.len() < 2 || !p.flags.is_empty() || args.iter().any(|a| a.contains(&0)) {
+            self.report.skip(
+                "relationship",
+                place(stmt, None),
+                "only relationship \"name\" node plugs... has a RELA form",
+            );
+            return;
+        }
+        let mut d = Vec::new();
+        d.extend_from_slice(&args[0]);
+        d.push(0);
+        d.extend_from_slice(&args[1]);
+        d.push(0);
+        d.extend_from_slice(&((args.len() - 2) as u32).to_be_bytes());
+        for a in &args[2..] {
+            d.extend_from_slice(a);
+            d.push(0);
+        }
+        self.cons.push((Tag::new(b"RELA"), d));
+        self.report.relationships += 1;
+    }
+}
+
+/// Takes a mesh's geometry statement into its `MESH` chunk (true), or notes the UV set a
+/// `MESH` repeats and lets the statement be written (false).
+fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str) -> bool {
+    use crate::value::plug::Index;
+    use crate::value::Value;
+    let chunks = g.chunks.len();
+    let m = &mut g.mesh;
+    let start = match s.plug.last_index() {
+        Some(Index::Range(a, _)) | Some(Index::Single(a)) => Some(a),
+        _ => None,
+    };
+    let path = s.plug.attribute_path();
+    if path == "uvst[0].uvsn" {
+        if let Some(Value::String(t)) = &s.value {
+            m.uv_name = Some(t.bytes.clone());
+        }
+        return false;
+    }
+    if path.starts_with("uvst[0].uvsp") {
+        if let Some(v) = s.value.as_ref().and_then(|v| v.numbers()) {
+            if !mesh::MeshParts::append(&mut m.uvs, start, 2, &v) {
+                m.broken = Some("UV coordinates out of order".into());
+            }
+        }
+        return false;
+    }
+    let attr = s.attribute.as_deref().unwrap_or_default();
+    let kind = match attr {
+        "vrts" => 1,
+        "edge" => 2,
+        "face" => 3,
+        "creaseData" | "creaseVertexData" | "holeFaceData" | "pinData" => 4,
+        _ => return false,
+    };
+    m.at.get_or_insert(chunks);
+    m.places.push(at.to_string());
+    let ok = match (kind, &s.value) {
+        (_, None) => true,
+        (1, Some(v)) => v
+            .numbers()
+            .is_some_and(|v| mesh::MeshParts::append(&mut m.vertices, start, 3, &v)),
+        (2, Some(v)) => v
+            .numbers()
+            .is_some_and(|v| mesh::MeshParts::append(&mut m.edges, start, 3, &v)),
+        (3, Some(Value::PolyFaces(f))) => m.append_faces(f),
+        (4, Some(Value::DataPolyComponent(d))) => d.indices.is_empty() && d.values.is_empty(),
+        _ => false,
+    };
+    if !ok && m.broken.is_none() {
+        m.broken = Some(format!(
+            "the .{path} statement does not fit the MESH chunk (order, holes, colours or data)"
+        ));
+    }
+    true
+}
+
+/// `a[0].b[3]` -> `a[0].b`; a plug without a last index as it is.
+fn strip_last_index(plug: &str) -> String {
+    match plug.strip_suffix(']').and_then(|p| p.rfind('[')) {
+        Some(i) => plug[..i].to_string(),
+        None => plug.to_string(),
+    }
+}
+
+/// The chunk flags of a setAttr (see the module docs).
+fn chunk_flags(s: &SetAttr, def: Option<&AttrDef>) -> u8 {
+    let mut f = 0x20u8;
+    if s.lock == Some(true) {
+        f |= 0x01;
+    }
+    // Maya writes the bit on scalars and strings (`.v`, `.uvst[0].uvsn`), not on
+    // compounds (`.t`, `.cp[0:6]`) whose children carry it.
+    let scalar = |d: &AttrDef| !matches!(d.kind, AttrKind::NumericCompound | AttrKind::Compound);
+    let keyable = match s.keyable {
+        Some(k) => k,
+        None => def.is_some_and(|d| !d.dynamic && d.keyable && scalar(d)),
+    };
+    if keyable {
+        f |= 0x04;
+    }
+    if s.channel_box == Some(true) {
+        f |= 0x10;
+    }
+    f
+}
+
+/// setAttr flags a chunk has no bit for.
+fn unsupported_flags(s: &SetAttr) -> Vec<String> {
+    let mut v = Vec::new();
+    if s.altered {
+        v.push("-av".to_string());
+    }
+    if s.caching.is_some() {
+        v.push("-ca".to_string());
+    }
+    if s.clamp {
+        v.push("-c".to_string());
+    }
+    if s.lock == Some(false) {
+        v.push("-l off".to_string());
+    }
+    if s.channel_box == Some(false) {
+        v.push("-cb off".to_string());
+    }
+    for u in &s.unknown_flags {
+        v.push(format!("-{u}"));
+    }
+    v
+}
+
+/// The version a scene's `.mb` says (`VERS`): the `.ma` header's, else `requires maya`.
+fn version_of(scene: &Scene) -> String {
+    scene
+        .document()
+        .header()
+        .version
+        .clone()
+        .or_else(|| {
+            scene
+                .requires()
+                .iter()
+                .find(|r| r.plugin == "maya")
+                .map(|r| r.version.clone())
+        })
+        .unwrap_or_else(|| "2018".to_string())
+}
+
+/// Writes `scene` (a `.ma` scene) as `.mb` bytes; what could not be written is in the
+/// report. Errors only for a scene that is not a Maya ASCII one (a `.mb` scene: its
+/// bytes are already what is asked for).
+pub fn ma_to_mb(scene: &Scene) -> Result<(Vec<u8>, WriteReport)> {
+    ma_to_mb_with(scene, TypeIds::builtin())
+}
+
+/// [`ma_to_mb`] with a type id table (`--type-ids` user files).
+pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteReport)> {
+    if matches!(scene.layer(), crate::scene::layer::Layer::Binary(_)) {
+        return Err(Error::Invalid(
+            "the scene is a .mb already: ma -> mb takes a Maya ASCII scene".into(),
+        ));
+    }
+    let version = version_of(scene);
+    let year = header::year(&version);
+    let mut w = Writer {
+        scene,
+        schema: scene.schema(),
+        types,
+        units: scene.units(),
+        year,
+        report: WriteReport {
+            version: version.clone(),
+            width: "FOR8",
+            ..WriteReport::default()
+        },
+        out: Blocks::new(Width::Bits64),
+        group: None,
+        skipping: false,
+        cons: Vec::new(),
+        created: 0,
+    };
+    if year < 2014 {
+        w.report.notes.push(format!(
+            "Maya {version} wrote 32-bit FOR4 files: this one is the 64-bit FOR8 of Maya 2014 and later"
+        ));
+    }
+    let requires: Vec<header::Requires> = scene
+        .requires()
+        .iter()
+        .filter(|r| r.plugin != "maya")
+        .map(|r| header::Requires {
+            plugin: r.plugin.clone().into_bytes(),
+            version: r.version.clone().into_bytes(),
+            node_types: r.node_types.clone(),
+            data_types: r.data_types.clone(),
+            line: scene
+                .document()
+                .get(r.statement)
+                .and_then(|s| s.line())
+                .unwrap_or(0),
+        })
+        .collect();
+    let file_info: Vec<(Vec<u8>, Vec<u8>)> = scene
+        .file_info()
+        .iter()
+        .map(|f| (f.key.clone().into_bytes(), f.value.clone().into_bytes()))
+        .collect();
+    let header = scene.document().header().clone();
+    w.out.open(false, Tag::new(b"Maya"));
+    header::write_head(
+        &mut w.out,
+        &header::HeaderIn {
+            version: &version,
+            last_modified: header.last_modified.as_deref(),
+            units: &w.units,
+            file_info: &file_info,
+            requires: &requires,
+        },
+        types,
+        &mut w.report,
+    );
+    for stmt in scene.document().statements() {
+        w.statement(&stmt);
+    }
+    w.flush();
+    if !w.cons.is_empty() {
+        w.out.open(true, Tag::new(b"CONS"));
+        w.out.open(false, Tag::new(b"CONN"));
+        for (tag, data) in std::mem::take(&mut w.cons) {
+            w.out.chunk(tag, &data);
+        }
+        w.out.close();
+        w.out.close();
+    }
+    header::write_tail(&mut w.out, w.created);
+    w.out.close();
+    Ok((w.out.finish(), w.report))
+}
+
+/// `mayaio convert scene.ma scene.mb`: reads `input` (a Maya ASCII scene, `.ma.gz`
+/// decompressed), writes its `.mb` to `output` atomically (committed only when whole).
+/// The one function the CLI and Python call.
+pub fn convert(opener: &crate::io::Opener, input: &str, output: &str) -> Result<WriteReport> {
+    let data = opener.read(input)?;
+    if crate::binary::is_mb(&data) {
+        return Err(Error::Invalid(format!(
+            "{input} is a Maya binary scene already: ma -> mb takes a Maya ASCII scene"
+        )));
+    }
+    if !data.starts_with(b"//Maya") {
+        return Err(Error::format(
+            0,
+            "a Maya ASCII scene (starting //Maya ASCII)".to_string(),
+            crate::error::describe_bytes(data.get(..16).unwrap_or(&data)),
+        )
+        .with_source(input));
+    }
+    let scene = Scene::parse(data).map_err(|e| e.with_source(input))?;
+    let (bytes, report) = ma_to_mb(&scene)?;
+    let mut out = opener.create(output)?;
+    std::io::Write::write_all(&mut out, &bytes).map_err(|e| Error::io(output, e))?;
+    out.commit()?;
+    Ok(report)
+}
