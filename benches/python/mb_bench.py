@@ -17,6 +17,7 @@ before the first run (process + file bytes already read), over the file size; af
 the same without the built-in schema and type tables (a fixed cost per process, about 5 MB,
 shown when the probe reports it). `--probe` runs another build of mb_probe (an older
 commit's, for a before/after in the same conditions).
+Then ma -> mb: the whole `mayaio convert X.ma X.mb` process on the pairs' .ma twins.
 Prints Markdown rows for BENCHMARKS.md.
 """
 
@@ -70,13 +71,13 @@ def probe(mode: str, path: Path, runs: int) -> dict | None:
     return json.loads(out.stdout)
 
 
-def cli_convert(path: Path, runs: int, out_dir: Path) -> tuple[float, int]:
-    """Best wall seconds of `mayaio convert path OUT.ma` and its largest max RSS (bytes).
+def cli_convert(path: Path, runs: int, out_dir: Path, out: str = "out.ma") -> tuple[float, int]:
+    """Best wall seconds of `mayaio convert path OUT` and its largest max RSS (bytes).
 
     The max RSS comes from GNU time wrapping the process (a child forked from this Python
     process would count the Python process's pages from before its exec); 0 without it.
     """
-    cmd = [str(CLI), "convert", str(path), str(out_dir / "out.ma")]
+    cmd = [str(CLI), "convert", str(path), str(out_dir / out)]
     best, rss = float("inf"), 0
     for _ in range(max(1, runs)):
         t = time.perf_counter()
@@ -172,6 +173,22 @@ def main() -> None:
             f"| {mbs(c):.1f} ({mem(c)}) | {streamed} | {cli} "
             f"| {mbs(s):.1f} ({mem(s)}) | {mbs(v):.1f} ({mem(v)}) "
             f"| {mbs(f):.1f} | {tw} |"
+        )
+    # ma -> mb (binary/write): the whole `mayaio convert X.ma OUT.mb` process on the pairs'
+    # .ma twins, MB/s of .ma input (exit 1 is fine: something was listed as not written).
+    print()
+    print("| .ma twin | .ma bytes | `mayaio convert X.ma X.mb` MB/s (mem) | .mb bytes |")
+    print("|---|---:|---:|---:|")
+    for mb in largest(SHARED / "corpus/mb-pairs", args.top):
+        ma = mb.with_suffix(".ma")
+        if not ma.is_file():
+            continue
+        secs, rss = cli_convert(ma, args.runs, out_dir, "out.mb")
+        size = ma.stat().st_size
+        print(
+            f"| {ma.relative_to(SHARED / 'corpus')} | {size} "
+            f"| {size / secs / 1e6:.1f} ({max(0, rss - tiny_rss) / size:.2f}x) "
+            f"| {(out_dir / 'out.mb').stat().st_size} |"
         )
     print(f"load average after: {os.getloadavg()}")
 

@@ -152,6 +152,15 @@ struct Writer<'s> {
     skipping: bool,
     cons: Vec<(Tag, Vec<u8>)>,
     created: usize,
+    /// Names of the nodes not written: their connections are not written either.
+    not_written: std::collections::HashSet<Vec<u8>>,
+}
+
+/// The leaf name of a node in a plug (`|grp|a.t[0]` -> `a`, `:time1.o` -> `time1`).
+fn plug_leaf(plug: &[u8]) -> &[u8] {
+    let node = plug.split(|&b| b == b'.').next().unwrap_or_default();
+    let leaf = node.rsplit(|&b| b == b'|').next().unwrap_or_default();
+    leaf.strip_prefix(b":").unwrap_or(leaf)
 }
 
 /// The place of a statement for the report: `line N` and the node.
@@ -303,6 +312,7 @@ impl<'s> Writer<'s> {
         }
         let Some(type_id) = self.types.id(&type_name) else {
             self.skipping = true;
+            self.not_written.insert(plug_leaf(&name).to_vec());
             self.report.skip(
                 &format!("node of type {type_name}"),
                 place(stmt, Some(name.as_slice())),
@@ -473,7 +483,8 @@ impl<'s> Writer<'s> {
             return;
         }
         let def = ctx.resolve(&s.plug).map(|d| d.into_owned());
-        let mut vctx = ValueContext::new(self.schema, g.type_name.as_deref(), &self.units)
+        let node_type = g.type_name.clone();
+        let mut vctx = ValueContext::new(self.schema, node_type.as_deref(), &self.units)
             .with_ticks((self.year >= 2016).then_some(TDUR_TICKS));
         vctx.encoding = doc.encoding();
         for flag in unsupported_flags(&s) {
@@ -558,6 +569,17 @@ impl<'s> Writer<'s> {
                     "no confirmed CWFL bit for this flag: connected without it",
                 );
             }
+        }
+        if [src, dst]
+            .iter()
+            .any(|a| self.not_written.contains(plug_leaf(&a.bytes())))
+        {
+            self.report.skip(
+                "connectAttr of a node not written",
+                place(stmt, None),
+                "one of its nodes has no .mb group",
+            );
+            return;
         }
         let mut d = vec![u8::from(p.has_flag("na"))];
         for a in [src, dst] {
@@ -763,6 +785,7 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
         skipping: false,
         cons: Vec::new(),
         created: 0,
+        not_written: Default::default(),
     };
     if year < 2014 {
         w.report.notes.push(format!(
@@ -785,10 +808,19 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
                 .unwrap_or(0),
         })
         .collect();
+    // `FINF` holds the `.ma`'s text as written, escapes and all (`...(Build 9200)\n`).
+    let raw = |a: &crate::ascii::parse::Arg<'_>| a.pieces().flatten().copied().collect::<Vec<u8>>();
     let file_info: Vec<(Vec<u8>, Vec<u8>)> = scene
-        .file_info()
-        .iter()
-        .map(|f| (f.key.clone().into_bytes(), f.value.clone().into_bytes()))
+        .document()
+        .statements()
+        .filter(|st| st.command() == Command::FileInfo)
+        .filter_map(|st| {
+            let p = st.parse().ok()?;
+            match p.args.as_slice() {
+                [k, v] => Some((raw(k), raw(v))),
+                _ => None,
+            }
+        })
         .collect();
     let header = scene.document().header().clone();
     w.out.open(false, Tag::new(b"Maya"));

@@ -162,7 +162,10 @@ pub fn encode(value: &Value, def: Option<&AttrDef>, ctx: &ValueContext<'_>) -> O
                 .collect();
             let data = e.data.to_f64();
             let vals = data.iter().enumerate().map(|(i, x)| x * factors[i % w]);
-            let float = e.typed && e.type_name.starts_with("float");
+            // f32 elements (`.uvst[0].uvsp` float2, `.pt` float3) whether the statement
+            // said `-type` or the schema typed them.
+            let float = e.type_name.starts_with("float")
+                || def.is_some_and(|d| d.type_name.starts_with("float"));
             let tag: &[u8; 4] = match (w, float) {
                 (1, _) => b"DBLE",
                 (2, true) => b"FLT2",
