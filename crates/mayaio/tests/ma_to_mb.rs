@@ -121,7 +121,11 @@ fn node_groups(d: &[u8]) -> BTreeMap<(bool, Vec<u8>), (Vec<u8>, Chunks)> {
             let plug = if &c.tag == b"ATTR" {
                 b"ATTR".to_vec()
             } else {
-                c.data.split(|&x| x == 0).next().unwrap_or_default().to_vec()
+                c.data
+                    .split(|&x| x == 0)
+                    .next()
+                    .unwrap_or_default()
+                    .to_vec()
             };
             let n = seen.entry(plug.clone()).or_insert(0);
             chunks.insert((plug, *n), (c.tag, c.data.clone()));
@@ -182,11 +186,16 @@ fn agreement(ma: &Scene, mb: &Scene) -> Agreement {
         }
         a.nodes.1 += 1;
         let Some(n) = ours.get(&key(&m)) else {
-            a.mismatches.push(format!("node {} not in the .mb", m.name()));
+            a.mismatches
+                .push(format!("node {} not in the .mb", m.name()));
             continue;
         };
         a.nodes.0 += 1;
-        let theirs: Vec<_> = m.decoded().into_iter().filter_map(|(_, r)| r.ok()).collect();
+        let theirs: Vec<_> = m
+            .decoded()
+            .into_iter()
+            .filter_map(|(_, r)| r.ok())
+            .collect();
         let mine: HashMap<String, mayaio::value::Value> = n
             .values()
             .into_iter()
@@ -223,7 +232,8 @@ fn agreement(ma: &Scene, mb: &Scene) -> Agreement {
     let (x, y) = (conns(ma), conns(mb));
     a.connections = (x.intersection(&y).count(), x.len());
     for c in x.difference(&y).take(5) {
-        a.mismatches.push(format!("connection {c:?} not in the .mb"));
+        a.mismatches
+            .push(format!("connection {c:?} not in the .mb"));
     }
     a
 }
@@ -264,7 +274,9 @@ fn pairs_ma_to_mb_reads_back_and_matches_maya_s_chunks() {
             let ds = mine.get(k).map(|(_, d)| d);
             for (p, c) in cs {
                 if ds.and_then(|d| d.get(p)) != Some(c) {
-                    *unmatched.entry(String::from_utf8_lossy(&c.0).into_owned()).or_default() += 1;
+                    *unmatched
+                        .entry(String::from_utf8_lossy(&c.0).into_owned())
+                        .or_default() += 1;
                 }
             }
         }
@@ -334,7 +346,9 @@ fn every_corpus_ma_writes_a_mb_that_loads() {
         let ma = match Scene::read(&name) {
             Ok(s) => s,
             Err(e) => {
-                *reasons.entry(format!("the .ma does not load: {e:.60}")).or_default() += 1;
+                *reasons
+                    .entry(format!("the .ma does not load: {e:.60}"))
+                    .or_default() += 1;
                 continue;
             }
         };
@@ -461,7 +475,10 @@ fn odd_ma_input_gives_located_errors() {
     };
     // Not a Maya ASCII scene: an error at byte 0, nothing written.
     let e = run("garbage.ma", b"\x00\x01binary junk").unwrap_err();
-    assert!(format!("{e}").contains("byte 0") || format!("{e}").contains("offset 0"), "{e}");
+    assert!(
+        format!("{e}").contains("byte 0") || format!("{e}").contains("offset 0"),
+        "{e}"
+    );
     assert!(!dir.join("garbage.ma.mb").exists());
     // A .mb given as input.
     assert!(run("already.ma", b"FOR8\0\0\0\0\0\0\0\0\0\0\0\x04Maya").is_err());

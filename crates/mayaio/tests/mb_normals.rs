@@ -28,7 +28,13 @@ use mayaio::scene::Scene;
 /// and the shared normal count.
 fn shared_normals(m: &Mesh) -> (Vec<(usize, u32, usize)>, usize) {
     let f = &m.faces;
-    let edge_of = |e: i32| if e >= 0 { e as usize } else { (-e - 1) as usize };
+    let edge_of = |e: i32| {
+        if e >= 0 {
+            e as usize
+        } else {
+            (-e - 1) as usize
+        }
+    };
     let start = |e: i32| {
         let (a, b, _) = m.edges[edge_of(e)];
         if e >= 0 {
@@ -99,7 +105,11 @@ fn face_normals(m: &Mesh, fvs: &[(usize, u32, usize)]) -> Vec<[f64; 3]> {
             let len = (f.loop_starts[l + 1] - f.loop_starts[l]) as usize;
             let p = |i: usize| {
                 let v = vs[i % len] as usize;
-                [m.vertices[3 * v], m.vertices[3 * v + 1], m.vertices[3 * v + 2]]
+                [
+                    m.vertices[3 * v],
+                    m.vertices[3 * v + 1],
+                    m.vertices[3 * v + 2],
+                ]
             };
             let mut n = [0.0; 3];
             for i in 0..len {
@@ -218,7 +228,10 @@ fn normals_are_maya_n_arrays_and_survive_mb_to_ma() {
     // public Maya 2022 `.ma` stops 30 short (NOTES-mb.md "Phase 7r").
     assert!(with >= 8 && equal >= 7, "{with} {equal}");
     assert!(set >= 2700, "{set} set normals");
-    assert!(facing >= 3700, "{facing} face-vertices checked against their faces");
+    assert!(
+        facing >= 3700,
+        "{facing} face-vertices checked against their faces"
+    );
     assert!(
         !reported.contains_key("mesh normals"),
         "normals still reported: {reported:?}"

@@ -32,7 +32,10 @@ fn only_unknown_type_ids_are_left() {
             if kind.starts_with("node type ") {
                 unknown += n;
             } else {
-                let messages = report.problems.iter().map(|d| format!("{name}: {}", d.message));
+                let messages = report
+                    .problems
+                    .iter()
+                    .map(|d| format!("{name}: {}", d.message));
                 others.entry(kind.clone()).or_default().extend(messages);
             }
         }

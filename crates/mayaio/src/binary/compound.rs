@@ -163,8 +163,8 @@ impl Merge {
                 each(&c, None);
                 continue;
             };
-            let prefix = prefix_of(c.plug, &parent.children[at])
-                .filter(|p| !names_parent(p, &parent.short));
+            let prefix =
+                prefix_of(c.plug, &parent.children[at]).filter(|p| !names_parent(p, &parent.short));
             let Some(prefix) = prefix else {
                 each(&c, None);
                 continue;
@@ -256,7 +256,9 @@ fn sized_range(size: &AttrChunk<'_>, next: &AttrChunk<'_>) -> bool {
     let (Some(Some(a)), Some(Some(b))) = (bounds.next(), bounds.next()) else {
         return false;
     };
-    let Some(count) = b.checked_sub(a).and_then(|n| usize::try_from(n).ok()?.checked_add(1))
+    let Some(count) = b
+        .checked_sub(a)
+        .and_then(|n| usize::try_from(n).ok()?.checked_add(1))
     else {
         return false;
     };
@@ -269,8 +271,7 @@ fn sized_range(size: &AttrChunk<'_>, next: &AttrChunk<'_>) -> bool {
         _ => return false,
     };
     let numbers = next.payload.len() / bytes;
-    if !next.payload.len().is_multiple_of(bytes) || !numbers.is_multiple_of(count) || numbers == 0
-    {
+    if !next.payload.len().is_multiple_of(bytes) || !numbers.is_multiple_of(count) || numbers == 0 {
         return false;
     }
     width.is_none_or(|w| numbers == w * count) && numbers <= STATEMENT_NUMBERS

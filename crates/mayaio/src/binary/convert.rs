@@ -755,7 +755,16 @@ pub(crate) fn plan(
         let ctx = value_context(schema, type_name, &units, ticks);
         let defs = Definitions::of(&mut defs, type_name);
         merge.run(schema, type_name, file.chunks(node), |c, size| {
-            node_value(&mut count, &mut report, defs, &mut scratch, node, c, size, &ctx);
+            node_value(
+                &mut count,
+                &mut report,
+                defs,
+                &mut scratch,
+                node,
+                c,
+                size,
+                &ctx,
+            );
         });
         ends.push(count.members.len() as u32);
     }

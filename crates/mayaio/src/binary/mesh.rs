@@ -227,7 +227,11 @@ fn decode_with<'c>(chunk: &AttrChunk<'c>, unit: LinearUnit, values: bool) -> Res
     let n = r.count(4, "normal coordinates")?;
     let normal_bytes = r.take(n * 4, "normal coordinates")?;
     if n % 3 != 0 {
-        return unconfirmed(&r, at, format!("{n} normal coordinates (not x y z triples)"));
+        return unconfirmed(
+            &r,
+            at,
+            format!("{n} normal coordinates (not x y z triples)"),
+        );
     }
     if n > 0 {
         let after = r.pos;
@@ -448,7 +452,11 @@ fn elements<S: StmtSink + ?Sized>(
     let width = 3;
     let (count, data, raw) = match data {
         Triples::Numbers(d) => (d.len() / width, d, None),
-        Triples::F32(b, k) => (b.len() / (4 * width), Numbers::Float(Vec::new()), Some((b, k))),
+        Triples::F32(b, k) => (
+            b.len() / (4 * width),
+            Numbers::Float(Vec::new()),
+            Some((b, k)),
+        ),
     };
     let per = 500 / width;
     let e = Elements {
@@ -633,7 +641,11 @@ pub fn write_into<S: StmtSink + ?Sized>(
 ) -> std::result::Result<Option<(u64, String)>, (u64, String)> {
     match decode_with(chunk, unit, false) {
         Ok((Decoded::Mesh(m), coordinates, normals)) => {
-            m.write_with(Some((coordinates, normals, 1.0 / unit.to_cm())), sink, style);
+            m.write_with(
+                Some((coordinates, normals, 1.0 / unit.to_cm())),
+                sink,
+                style,
+            );
             Ok(None)
         }
         Ok((Decoded::Unconfirmed { offset, what }, ..)) => Err((
@@ -853,7 +865,11 @@ mod tests {
         // A set one: its f32 `%.8g`, the others unset; the values' statements equal the
         // bytes' (`Mesh::statements` against the converter's path).
         let set = text(&with_normals(true));
-        assert!(set[2].contains("float3\" 0 1e+20 1e+20 1e+20"), "{}", set[2]);
+        assert!(
+            set[2].contains("float3\" 0 1e+20 1e+20 1e+20"),
+            "{}",
+            set[2]
+        );
         let m = mesh(&with_normals(true));
         assert_eq!(m.normals[0], 0.0);
         let from_values: Vec<String> = m
@@ -933,7 +949,11 @@ mod tests {
         assert!(n[2].starts_with("setAttr \".n[166:331]\" -type \"float3\" 249 "));
         assert!(n[3].starts_with("setAttr \".n[332:399]\" -type \"float3\" 498 "));
         // (Maya ends these lists `599.5;`; the writer's typed float3 ends ` ;`: style.)
-        assert!(n[3].trim_end_matches(';').trim_end().ends_with("599.5"), "{}", n[3]);
+        assert!(
+            n[3].trim_end_matches(';').trim_end().ends_with("599.5"),
+            "{}",
+            n[3]
+        );
     }
 
     #[test]

@@ -102,7 +102,10 @@ mod tests {
         let d = b.finish();
         // FOR8 .... size Maya | FOR8 .... size HEAD | VERS .... 4 2018 pad
         assert_eq!(&d[..4], b"FOR8");
-        assert_eq!(u64::from_be_bytes(d[8..16].try_into().unwrap()), 4 + 20 + 24);
+        assert_eq!(
+            u64::from_be_bytes(d[8..16].try_into().unwrap()),
+            4 + 20 + 24
+        );
         assert_eq!(&d[16..20], b"Maya");
         assert_eq!(u64::from_be_bytes(d[28..36].try_into().unwrap()), 4 + 24);
         assert_eq!(&d[40..44], b"VERS");

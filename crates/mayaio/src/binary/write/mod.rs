@@ -174,7 +174,9 @@ fn place(stmt: &Statement<'_>, node: Option<&[u8]>) -> String {
 
 impl<'s> Writer<'s> {
     fn flush(&mut self) {
-        let Some(mut g) = self.group.take() else { return };
+        let Some(mut g) = self.group.take() else {
+            return;
+        };
         if !g.mesh.is_empty() {
             match g.mesh.payload(self.units.linear, self.year) {
                 Ok(p) => {
@@ -185,7 +187,8 @@ impl<'s> Writer<'s> {
                 }
                 Err(why) => {
                     for place in &g.mesh.places {
-                        self.report.skip("mesh geometry statement", place.clone(), why.clone());
+                        self.report
+                            .skip("mesh geometry statement", place.clone(), why.clone());
                     }
                 }
             }
@@ -196,8 +199,13 @@ impl<'s> Writer<'s> {
             self.report.selections += 1;
         } else {
             let t = g.type_name.as_deref().unwrap_or("");
-            let flags =
-                node::crea_flags(self.schema, t, g.shared, g.parent.is_some(), g.uuid.is_some());
+            let flags = node::crea_flags(
+                self.schema,
+                t,
+                g.shared,
+                g.parent.is_some(),
+                g.uuid.is_some(),
+            );
             let data = node::crea(flags, &g.name, g.parent.as_deref(), g.uuid.as_ref());
             self.out.chunk(Tag::new(b"CREA"), &data);
             self.report.nodes += 1;
@@ -279,8 +287,11 @@ impl<'s> Writer<'s> {
         self.skipping = false;
         let Ok(p) = stmt.parse() else {
             self.skipping = true;
-            self.report
-                .skip("createNode", place(stmt, None), "the statement does not parse");
+            self.report.skip(
+                "createNode",
+                place(stmt, None),
+                "the statement does not parse",
+            );
             return;
         };
         let Some(t) = p.args.first().map(|a| a.bytes().into_owned()) else {
@@ -346,7 +357,10 @@ impl<'s> Writer<'s> {
             return;
         };
         let found = self.scene.find(&String::from_utf8_lossy(name));
-        let type_name = found.as_ref().and_then(|n| n.type_name()).map(str::to_string);
+        let type_name = found
+            .as_ref()
+            .and_then(|n| n.type_name())
+            .map(str::to_string);
         let dynamic = found.map(|n| n.dynamic_attributes()).unwrap_or_default();
         let mut g = Group::new(Tag::new(b"SLCT"), true, name.clone());
         g.type_name = type_name;
@@ -392,8 +406,11 @@ impl<'s> Writer<'s> {
         let a = match parse_add_attr(stmt) {
             Ok(a) => a,
             Err(e) => {
-                self.report
-                    .skip("addAttr", place(stmt, Some(node.as_slice())), format!("{e}"));
+                self.report.skip(
+                    "addAttr",
+                    place(stmt, Some(node.as_slice())),
+                    format!("{e}"),
+                );
                 return;
             }
         };
@@ -457,8 +474,11 @@ impl<'s> Writer<'s> {
         let mut s = match decode_set_attr(stmt, &ctx) {
             Ok(s) => s,
             Err(e) => {
-                self.report
-                    .skip("setAttr", place(stmt, Some(node.as_slice())), format!("does not decode: {e}"));
+                self.report.skip(
+                    "setAttr",
+                    place(stmt, Some(node.as_slice())),
+                    format!("does not decode: {e}"),
+                );
                 return;
             }
         };
@@ -473,7 +493,14 @@ impl<'s> Writer<'s> {
                 }
             }
         }
-        let at = || format!("{}.{} ({})", String::from_utf8_lossy(&node), s.plug.attribute_path(), place(stmt, None));
+        let at = || {
+            format!(
+                "{}.{} ({})",
+                String::from_utf8_lossy(&node),
+                s.plug.attribute_path(),
+                place(stmt, None)
+            )
+        };
         if s.plug.node.is_some() {
             self.report.skip(
                 "setAttr of another node",
@@ -504,8 +531,7 @@ impl<'s> Writer<'s> {
         let mut chunks = Vec::new();
         if let Some(n) = s.size {
             let Ok(n) = u32::try_from(n) else {
-                self.report
-                    .skip("setAttr -s", at(), "a size past 2^32");
+                self.report.skip("setAttr -s", at(), "a size past 2^32");
                 return;
             };
             let multi = strip_last_index(&plug);
@@ -549,7 +575,6 @@ impl<'s> Writer<'s> {
         }
     }
 
-
     fn connect(&mut self, stmt: &Statement<'s>) {
         let Ok(p) = stmt.parse() else {
             self.report
@@ -557,8 +582,11 @@ impl<'s> Writer<'s> {
             return;
         };
         let [src, dst] = p.args.as_slice() else {
-            self.report
-                .skip("connectAttr", place(stmt, None), "needs a source and a destination");
+            self.report.skip(
+                "connectAttr",
+                place(stmt, None),
+                "needs a source and a destination",
+            );
             return;
         };
         for f in &p.flags {
