@@ -1022,17 +1022,26 @@ mod tests {
 
     #[test]
     fn a_lone_32_bit_double_chunk_is_a_tick_count() {
-        // `rigidSolver1.stm` (Maya 8.5 to 2010, no schema definition): 250 ticks of 1/6000 s,
-        // frame 1 at film; written in the file's time unit.
+        // `rigidSolver1.stm` (Maya 8.5 to 2010; the schema's `startTime`, a time): 250 ticks
+        // of 1/6000 s, frame 1 at film; written in the file's time unit.
         let ticks = 250u32.to_be_bytes();
         let c = chunk(b"DBLE", b"stm", &ticks);
-        assert_eq!(numbers_of(&c, "rigidSolver"), vec![1.0]);
-        // 6 or 12 bytes of an undefined attribute: not confirmed, kept as bytes.
         let units = Units::default();
         let ctx = ValueContext::new(Schema::builtin(), Some("rigidSolver"), &units);
+        match decode(&c, &ctx) {
+            Ok(Some(Value::Float { value, unit })) => {
+                assert_eq!((value, unit), (1.0, UnitKind::Time));
+            }
+            other => panic!("{other:?}"),
+        }
+        // Without a definition (an attribute no schema has) the same 4 bytes are a tick
+        // count too.
+        let c = chunk(b"DBLE", b"zzstm", &ticks);
+        assert_eq!(numbers_of(&c, "rigidSolver"), vec![1.0]);
+        // 6 or 12 bytes of an undefined attribute: not confirmed, kept as bytes.
         for n in [6, 12] {
             let p = vec![0u8; n];
-            let c = chunk(b"DBLE", b"stm", &p);
+            let c = chunk(b"DBLE", b"zzstm", &p);
             assert!(
                 matches!(decode(&c, &ctx), Ok(Some(Value::Opaque(_)))),
                 "{n}"

@@ -155,6 +155,16 @@ pub fn encode(value: &Value, def: Option<&AttrDef>, ctx: &ValueContext<'_>) -> O
                 _ => return None,
             }
         }
+        // An element of a compound multi given as bare numbers (a ramp's `.covm[0]  0 1 1`):
+        // Maya stores its children's numbers as they are in one `CMPD` per element. A range
+        // of several such elements has no single chunk here (not written, reported).
+        Value::Elements(e) if e.type_name == "compound" && !e.typed => {
+            if e.count != 1 {
+                return None;
+            }
+            f64s(e.data.to_f64(), &mut out);
+            b"CMPD"
+        }
         Value::Elements(e) => {
             let w = e.width.max(1);
             let factors: Vec<f64> = (0..w)
