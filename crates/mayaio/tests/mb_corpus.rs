@@ -737,6 +737,19 @@ fn mb_to_ma_reads_back_as_the_same_scene() {
 ///   4) or of bools (`.g[i]` 13); unindexed numeric compounds on one line (`.t` 181, `.r`
 ///   95, `.rsrr` 89, `.lr` 42, `.rst` 38, `.spt`, `.o`, `.jo` ...); no space after the plug
 ///   of polyFaces continuation chunks (`.fc[500:999]`, 17).
+///
+/// And again for the merge of mbschema12 and mbgeo12 over mbtwin12 (stop 29's branches),
+/// in 14 of the 37 files, statement by statement against mbtwin12's reviewed output
+/// (difflib over the statements; no class but these):
+/// - typed by the new schema entries: 1,354 bools as `yes`/`no` (were `1`/`0`: `.vir`
+///   `.vif` 541 each, `.uopa` 176, `.uwo`, `.iss`, `.erp`, `.hsh`, HIK `.Want*`), 691
+///   flags-only chunks as `setAttr -k off` (constraints' `.v .tx ... .sz`, shapes' `.v`:
+///   the keyable default of the schema; were a bare `setAttr ".v";`), HIK skeleton
+///   generator angles in degrees (doubleAngle; were the stored radians);
+/// - node types named: 8 `nodeGraphEditorInfo` (were `pasted__hyperShadePrimaryNodeEditor
+///   SavedTabsInfo`), 5 `aiStandardSurface` (were `unknown`; the `maya-requires` facts);
+/// - mbgeo12: mesh normals (`.n`, 55 statements in 8 files) and the meshes of non-cm
+///   files (RiggedElf_foot, samurai_jet_graph: `.vt .ed .n .fc`, new statements).
 #[test]
 fn mb_to_ma_bytes_are_unchanged() {
     use sha2::{Digest, Sha256};

@@ -1,8 +1,9 @@
 //! What mb -> ma still reports over the corpus `.mb` files (NOTES-mb.md "Phase 7r"): after
 //! the last skipped values (Phase 7l) and the mesh normals and the foot-unit mesh (7r),
 //! nothing but nodes of type ids the table does not name (`node type XXXXXXXX`, written as
-//! `createNode unknown`: the 10 Mayatomr ids of the 2008/2010 files and `00115d51`,
-//! Babylon's StandardArnold, whose names no public fact gives; NOTES-mb.md "Phase 7n").
+//! `createNode unknown`: the Mayatomr ids of the 2008/2010 files, whose names no public
+//! fact gives; NOTES-mb.md "Phase 7n"; `00115d51` is `aiStandardSurface` since the
+//! `maya-requires` facts, "Phase 7q").
 //! Every other class of skip is gone, and a new one fails here with its messages.
 
 mod common;
