@@ -441,7 +441,11 @@ fn mb_ma_mb_ma_is_a_fixed_point_on_the_pairs() {
             .filter(|l| !set2.contains(*l) && !finf(l) && !near(l))
             .collect();
         if report.is_complete() {
-            assert!(left.is_empty(), "{name}: not a fixed point: {:?}", &left[..left.len().min(3)]);
+            assert!(
+                left.is_empty(),
+                "{name}: not a fixed point: {:?}",
+                &left[..left.len().min(3)]
+            );
         }
         assert!(pct(kept, l1.len()) >= 95.0, "{name}");
     }

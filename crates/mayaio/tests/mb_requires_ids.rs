@@ -12,9 +12,12 @@ mod common;
 use mayaio::binary::{MbFile, TypeIds};
 use mayaio::iff::Tag;
 
+/// A PLUG record's names and its (type name, type id) pairs.
+type Plug = (Vec<String>, Vec<(String, [u8; 4])>);
+
 /// The (name, id) pairs after a `PLUG` record's flags; `None` when the bytes after the
 /// flags are not a whole number of pairs (then nothing is checked but the failure).
-fn pairs(payload: &[u8]) -> Option<(Vec<String>, Vec<(String, [u8; 4])>)> {
+fn pairs(payload: &[u8]) -> Option<Plug> {
     let mut parts = payload.splitn(4, |&b| b == 0);
     let (_plugin, _version, flags) = (parts.next()?, parts.next()?, parts.next()?);
     let node_types: Vec<String> = String::from_utf8_lossy(flags)

@@ -1213,7 +1213,7 @@ mod tests {
             for point in [false, true] {
                 let m = MayaF32::of(v, point).unwrap();
                 let mut digits = m.digits;
-                while digits >= 10 && digits % 10 == 0 {
+                while digits >= 10 && digits.is_multiple_of(10) {
                     digits /= 10;
                 }
                 assert_eq!(

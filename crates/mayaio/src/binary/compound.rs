@@ -25,13 +25,16 @@ use crate::schema::{AttrKind, DefaultValue, Schema, UnitKind};
 
 use super::file::AttrChunk;
 
+/// A child's short and long names.
+type ChildNames = (Box<[u8]>, Box<[u8]>);
+
 /// A numeric compound whose children come as chunks of their own.
 #[derive(Debug, Clone)]
 struct Parent {
     /// The parent's short name (the merged chunk's last segment).
     short: Box<[u8]>,
     /// Its children's short and long names, in the schema's order.
-    children: Vec<(Box<[u8]>, Box<[u8]>)>,
+    children: Vec<ChildNames>,
     /// Each child's value when its chunk is left out (the schema's default, in file units).
     defaults: Vec<f64>,
     /// `float3` (an f32 per child) or `double3`.

@@ -22,7 +22,7 @@
 //!
 //! Entry points: [`MbFile::parse`] (any Maya-written .mb, `.mb.gz` after
 //! [`crate::io`] decompression), [`edit`] (byte-exact chunk edits with every enclosing
-//! size fixed), [`write`] (a `.ma` scene written as a `.mb`).
+//! size fixed), [`mod@write`] (a `.ma` scene written as a `.mb`).
 
 pub mod attr_def;
 mod compound;

@@ -244,7 +244,10 @@ mod tests {
         assert_eq!(b.name(Tag([0, 0x11, 0x5d, 6])), Some("aiAOV"));
         // Named by a fact of Maya's own: the type id beside `aiStandardSurface` in the PLUG
         // records of the corpus `.mb` files (`maya-requires`, data/binary/README.md).
-        assert_eq!(b.name(Tag([0, 0x11, 0x5d, 0x51])), Some("aiStandardSurface"));
+        assert_eq!(
+            b.name(Tag([0, 0x11, 0x5d, 0x51])),
+            Some("aiStandardSurface")
+        );
         assert_eq!(
             describe(Tag([0x58, 0, 3, 0]), b),
             "58000300 decomposeMatrix"

@@ -41,7 +41,7 @@ impl MeshParts {
     /// Appends numbers of a range starting at element `start` of `width` numbers each.
     pub fn append(list: &mut Vec<f64>, start: Option<u64>, width: usize, v: &[f64]) -> bool {
         let expected = (list.len() / width) as u64;
-        if start != Some(expected) || v.len() % width != 0 {
+        if start != Some(expected) || !v.len().is_multiple_of(width) {
             return false;
         }
         list.extend_from_slice(v);

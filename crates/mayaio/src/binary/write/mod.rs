@@ -117,7 +117,7 @@ fn merge_ranges(prev: &[u8], next: &[u8]) -> Option<Vec<u8>> {
         let open = body.rfind('[')?;
         let (a, b) = body[open + 1..].split_once(':')?;
         Some((
-            body[..open].as_bytes().to_vec(),
+            body.as_bytes()[..open].to_vec(),
             a.parse().ok()?,
             b.parse().ok()?,
             *d.get(nul + 1)?,

@@ -296,7 +296,8 @@ fn component_list(l: &crate::value::ComponentList, out: &mut Vec<u8>) -> Option<
         .iter()
         .map(|c| component(&c.text))
         .collect::<Option<_>>()?;
-    let mut groups: Vec<(&[u8; 4], Vec<(i32, i32)>)> = Vec::new();
+    type Ranges = Vec<(i32, i32)>;
+    let mut groups: Vec<(&[u8; 4], Ranges)> = Vec::new();
     for (kind, a, b) in parts {
         match groups.last_mut() {
             Some((k, ranges)) if *k == kind => ranges.push((a, b)),
