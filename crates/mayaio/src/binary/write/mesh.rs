@@ -5,13 +5,15 @@
 //! is `o` (25 of the 30 corpus `MESH` chunks; `ci`, the other 5, is on meshes whose `.ma`
 //! has no geometry statements, whose data the `.ma` does not hold).
 //!
-//! Written only in the variant the reader confirms: centimetre files; one UV set (`mu 0`
+//! The vertices are centimetres in the chunk whatever the file's linear unit (the reader's
+//! [`crate::binary::mesh`]): `.vt` is converted from the unit of its statement.
+//!
+//! Written only in the variant the reader confirms: one UV set (`mu 0`
 //! on every face vertex, its name from `.uvst[0].uvsn`, its coordinates from
 //! `.uvst[0].uvsp`, which Maya also writes as their own chunks); no holes, colours or
 //! normals; the tail of 16 zero bytes (Maya 2014-2015) or 20 (2016+). Any other mesh is
 //! not written and each of its statements is reported.
 
-use crate::units::LinearUnit;
 use crate::value::data::PolyFaces;
 
 const REVERSED: u32 = 0x8000_0000;
@@ -78,12 +80,9 @@ impl MeshParts {
     }
 
     /// The `MESH` payload; `Err(why)` for a mesh this writer does not write.
-    pub fn payload(&self, unit: LinearUnit, year: u32) -> Result<Vec<u8>, String> {
+    pub fn payload(&self, year: u32) -> Result<Vec<u8>, String> {
         if let Some(b) = &self.broken {
             return Err(b.clone());
-        }
-        if unit != LinearUnit::Centimeter {
-            return Err("meshes of files whose linear unit is not cm are not confirmed".into());
         }
         let faces = self
             .faces

@@ -143,7 +143,11 @@ struct Writer<'s> {
     scene: &'s Scene,
     schema: &'s Schema,
     types: &'s TypeIds,
+    /// The units in effect at the statement being written (each `currentUnit` changes
+    /// them): every statement is decoded in its own units into Maya's internal ones.
     units: Units,
+    /// The header's units (`LUNI AUNI TUNI`): the first `currentUnit`'s.
+    header_units: Units,
     year: u32,
     report: WriteReport,
     out: Blocks,
@@ -178,7 +182,7 @@ impl<'s> Writer<'s> {
             return;
         };
         if !g.mesh.is_empty() {
-            match g.mesh.payload(self.units.linear, self.year) {
+            match g.mesh.payload(self.year) {
                 Ok(p) => {
                     let at = g.mesh.at.unwrap_or(g.chunks.len()).min(g.chunks.len());
                     let data = super::edit::attr_data(b"o", 0x20, &p);
@@ -222,14 +226,22 @@ impl<'s> Writer<'s> {
         match cmd {
             Command::Requires | Command::FileInfo => {}
             Command::CurrentUnit => {
-                // The header's units are the first `currentUnit`'s; a later one that
-                // changes them has no `.mb` form.
-                let here = self.scene.units_at(stmt.id());
-                if here != self.units && self.group.is_some() {
+                // The statements after it are decoded in its units (the chunks hold
+                // internal units); the header's units are the first `currentUnit`'s, so
+                // a later one that changes them has no `.mb` form.
+                if let Some((_, u)) = self
+                    .scene
+                    .unit_changes
+                    .iter()
+                    .find(|(s, _)| *s == stmt.id())
+                {
+                    self.units = u.clone();
+                }
+                if self.units != self.header_units {
                     self.report.skip(
                         "currentUnit change",
                         place(stmt, None),
-                        "a .mb has one set of units (LUNI/AUNI/TUNI): values after it are written in the header's units",
+                        "a .mb has one set of units (LUNI/AUNI/TUNI, the first currentUnit's): the values after it are stored in internal units and read back in the header's units",
                     );
                 }
             }
@@ -524,7 +536,9 @@ impl<'s> Writer<'s> {
         let plug = s.plug.attribute_path();
         let flags = chunk_flags(&s, def.as_ref());
         let last_type = s.type_name.clone().map(|t| (s.attribute.clone(), t));
-        if g.type_name.as_deref() == Some("mesh") && mesh_statement(g, &s, &at()) {
+        if g.type_name.as_deref() == Some("mesh")
+            && mesh_statement(g, &s, &at(), self.units.linear.to_cm())
+        {
             g.last_type = last_type;
             return;
         }
@@ -655,8 +669,9 @@ impl<'s> Writer<'s> {
 }
 
 /// Takes a mesh's geometry statement into its `MESH` chunk (true), or notes the UV set a
-/// `MESH` repeats and lets the statement be written (false).
-fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str) -> bool {
+/// `MESH` repeats and lets the statement be written (false). `to_cm`: the factor from the
+/// statement's linear unit to the centimetres the `MESH` holds.
+fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str, to_cm: f64) -> bool {
     use crate::value::plug::Index;
     use crate::value::Value;
     let chunks = g.chunks.len();
@@ -692,9 +707,10 @@ fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str) -> bool {
     m.places.push(at.to_string());
     let ok = match (kind, &s.value) {
         (_, None) => true,
-        (1, Some(v)) => v
-            .numbers()
-            .is_some_and(|v| mesh::MeshParts::append(&mut m.vertices, start, 3, &v)),
+        (1, Some(v)) => v.numbers().is_some_and(|v| {
+            let cm: Vec<f64> = v.iter().map(|x| x * to_cm).collect();
+            mesh::MeshParts::append(&mut m.vertices, start, 3, &cm)
+        }),
         (2, Some(v)) => v
             .numbers()
             .is_some_and(|v| mesh::MeshParts::append(&mut m.edges, start, 3, &v)),
@@ -801,7 +817,12 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
         scene,
         schema: scene.schema(),
         types,
-        units: scene.units(),
+        units: Units::default(),
+        header_units: scene
+            .unit_changes
+            .first()
+            .map(|(_, u)| u.clone())
+            .unwrap_or_default(),
         year,
         report: WriteReport {
             version: version.clone(),
@@ -857,7 +878,7 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
         &header::HeaderIn {
             version: &version,
             last_modified: header.last_modified.as_deref(),
-            units: &w.units,
+            units: &w.header_units,
             file_info: &file_info,
             requires: &requires,
         },
@@ -906,4 +927,43 @@ pub fn convert(opener: &crate::io::Opener, input: &str, output: &str) -> Result<
     std::io::Write::write_all(&mut out, &bytes).map_err(|e| Error::io(output, e))?;
     out.commit()?;
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `.ma` text (after a 2018 header) as `.mb` bytes and its report.
+    fn mb_of(body: &str) -> (Vec<u8>, WriteReport) {
+        let text = format!("//Maya ASCII 2018 scene\nrequires maya \"2018\";\n{body}");
+        let scene = Scene::parse(text.into_bytes()).unwrap();
+        ma_to_mb(&scene).unwrap()
+    }
+
+    /// The `.ma` our reader makes of `.mb` bytes.
+    fn ma_of(mb: &[u8]) -> String {
+        let file = crate::binary::MbFile::parse(mb).unwrap();
+        let (ma, _) =
+            crate::binary::to_ma(&file, "t.mb", Schema::builtin(), TypeIds::builtin()).unwrap();
+        String::from_utf8(ma).unwrap()
+    }
+
+    #[test]
+    fn each_statement_is_decoded_in_its_units_and_the_header_has_the_first() {
+        let (mb, report) = mb_of(
+            "currentUnit -l meter -a degree -t film;\n\
+             createNode transform -n \"a\";\n\
+             \tsetAttr \".t\" -type \"double3\" 1 2 3;\n\
+             currentUnit -l centimeter -a degree -t film;\n\
+             createNode transform -n \"b\";\n\
+             \tsetAttr \".t\" -type \"double3\" 1 2 3;\n",
+        );
+        let ma = ma_of(&mb);
+        assert!(ma.contains("currentUnit -l meter"), "{ma}");
+        let a = ma.find("\"a\"").unwrap();
+        let b = ma.find("\"b\"").unwrap();
+        assert!(ma[a..b].contains("1 2 3"), "{ma}");
+        assert!(ma[b..].contains("0.01 0.02 0.03"), "{ma}");
+        assert_eq!(report.skipped["currentUnit change"].count, 1);
+    }
 }
