@@ -797,6 +797,68 @@ fn version_of(scene: &Scene) -> String {
         .unwrap_or_else(|| "2018".to_string())
 }
 
+/// The `fileInfo` key/value pairs the header holds, in statement order (`fileInfo -rm
+/// "key"` removes the key set before), and the `requires` statements that are not
+/// `requires PLUGIN VERSION [flags]`; every `fileInfo` or `requires` statement not written
+/// is reported.
+fn file_info(
+    scene: &Scene,
+    report: &mut WriteReport,
+) -> (
+    Vec<(Vec<u8>, Vec<u8>)>,
+    std::collections::HashSet<crate::ascii::StatementId>,
+) {
+    let read: std::collections::HashSet<_> = scene.requires().iter().map(|r| r.statement).collect();
+    let mut bad = std::collections::HashSet::new();
+    // `FINF` holds the `.ma`'s text as written, escapes and all (`...(Build 9200)\n`).
+    let raw = |a: &crate::ascii::parse::Arg<'_>| a.pieces().flatten().copied().collect::<Vec<u8>>();
+    let mut out: Vec<(Vec<u8>, Vec<u8>)> = Vec::new();
+    for st in scene.document().statements() {
+        match st.command() {
+            Command::Requires => {
+                let ok = st.parse().is_ok_and(|p| p.args.len() == 2) && read.contains(&st.id());
+                if !ok {
+                    bad.insert(st.id());
+                    report.skip(
+                        "requires",
+                        place(&st, None),
+                        "not a requires PLUGIN VERSION statement",
+                    );
+                }
+            }
+            Command::FileInfo => {
+                let Ok(p) = st.parse() else {
+                    report.skip("fileInfo", place(&st, None), "the statement does not parse");
+                    continue;
+                };
+                let remove = p.flag_value("rm").map(raw);
+                match (remove, p.flags.len(), p.args.as_slice()) {
+                    (Some(k), 1, []) => out.retain(|(key, _)| *key != k),
+                    (None, 0, [k, v]) => {
+                        let (k, v) = (raw(k), raw(v));
+                        if k.contains(&0) || v.contains(&0) {
+                            report.skip(
+                                "fileInfo",
+                                place(&st, None),
+                                "a key or value with a NUL byte",
+                            );
+                        } else {
+                            out.push((k, v));
+                        }
+                    }
+                    _ => report.skip(
+                        "fileInfo",
+                        place(&st, None),
+                        "neither fileInfo KEY VALUE nor fileInfo -rm KEY",
+                    ),
+                }
+            }
+            _ => {}
+        }
+    }
+    (out, bad)
+}
+
 /// Writes `scene` (a `.ma` scene) as `.mb` bytes; what could not be written is in the
 /// report. Errors only for a scene that is not a Maya ASCII one (a `.mb` scene: its
 /// bytes are already what is asked for).
@@ -841,10 +903,11 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
             "Maya {version} wrote 32-bit FOR4 files: this one is the 64-bit FOR8 of Maya 2014 and later"
         ));
     }
+    let (file_info, bad_requires) = file_info(scene, &mut w.report);
     let requires: Vec<header::Requires> = scene
         .requires()
         .iter()
-        .filter(|r| r.plugin != "maya")
+        .filter(|r| r.plugin != "maya" && !bad_requires.contains(&r.statement))
         .map(|r| header::Requires {
             plugin: r.plugin.clone().into_bytes(),
             version: r.version.clone().into_bytes(),
@@ -855,20 +918,6 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
                 .get(r.statement)
                 .and_then(|s| s.line())
                 .unwrap_or(0),
-        })
-        .collect();
-    // `FINF` holds the `.ma`'s text as written, escapes and all (`...(Build 9200)\n`).
-    let raw = |a: &crate::ascii::parse::Arg<'_>| a.pieces().flatten().copied().collect::<Vec<u8>>();
-    let file_info: Vec<(Vec<u8>, Vec<u8>)> = scene
-        .document()
-        .statements()
-        .filter(|st| st.command() == Command::FileInfo)
-        .filter_map(|st| {
-            let p = st.parse().ok()?;
-            match p.args.as_slice() {
-                [k, v] => Some((raw(k), raw(v))),
-                _ => None,
-            }
         })
         .collect();
     let header = scene.document().header().clone();
@@ -965,5 +1014,23 @@ mod tests {
         assert!(ma[a..b].contains("1 2 3"), "{ma}");
         assert!(ma[b..].contains("0.01 0.02 0.03"), "{ma}");
         assert_eq!(report.skipped["currentUnit change"].count, 1);
+    }
+
+    #[test]
+    fn file_info_removal_is_honoured_and_bad_header_statements_reported() {
+        let (mb, report) = mb_of(
+            "requires;\n\
+             fileInfo \"a\" \"1\";\n\
+             fileInfo \"b\" \"2\";\n\
+             fileInfo -rm \"a\";\n\
+             fileInfo \"c\";\n\
+             createNode transform -n \"a\";\n",
+        );
+        let ma = ma_of(&mb);
+        assert!(ma.contains("fileInfo \"b\" \"2\""), "{ma}");
+        assert!(!ma.contains("fileInfo \"a\""), "{ma}");
+        assert_eq!(report.file_info, 1);
+        assert_eq!(report.skipped["fileInfo"].count, 1, "{:?}", report.lines());
+        assert_eq!(report.skipped["requires"].count, 1, "{:?}", report.lines());
     }
 }
