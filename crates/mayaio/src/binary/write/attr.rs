@@ -66,6 +66,15 @@ pub fn unsupported(def: &AttrDef, year: u32) -> Option<String> {
     if year < 2015 && !def.storable {
         return Some("-s false cannot be written in a Maya 2014 ATTR chunk".into());
     }
+    let nul = |s: &str| s.as_bytes().contains(&0);
+    if nul(&def.long)
+        || nul(&def.short)
+        || def.nice_name.as_deref().is_some_and(nul)
+        || def.parent.as_deref().is_some_and(nul)
+        || def.enum_names.iter().any(|(_, l)| nul(l))
+    {
+        return Some("a name with a NUL byte".into());
+    }
     None
 }
 

@@ -78,6 +78,19 @@ pub fn write_head(b: &mut Blocks, h: &HeaderIn<'_>, types: &TypeIds, report: &mu
         report.file_info += 1;
     }
     for r in h.requires {
+        let nul = |s: &str| s.contains('\0');
+        if r.plugin.contains(&0)
+            || r.version.contains(&0)
+            || r.node_types.iter().any(|n| nul(n))
+            || r.data_types.iter().any(|n| nul(n))
+        {
+            report.skip(
+                "requires",
+                format!("{} (line {})", String::from_utf8_lossy(&r.plugin), r.line),
+                "a plug-in, version or type name with a NUL byte",
+            );
+            continue;
+        }
         b.chunk(t(b"PLUG"), &plug(r, types, report));
         report.requires += 1;
     }

@@ -29,6 +29,7 @@ pub mod attr;
 pub mod blocks;
 pub mod header;
 pub mod mesh;
+pub mod names;
 pub mod node;
 pub mod report;
 pub mod value;
@@ -57,6 +58,8 @@ struct Group {
     type_id: Tag,
     selected: bool,
     name: Vec<u8>,
+    /// The node's full path ([`names::Names`]).
+    key: Vec<u8>,
     parent: Option<Vec<u8>>,
     shared: bool,
     type_name: Option<String>,
@@ -71,11 +74,12 @@ struct Group {
 }
 
 impl Group {
-    fn new(type_id: Tag, selected: bool, name: Vec<u8>) -> Group {
+    fn new(type_id: Tag, selected: bool, name: Vec<u8>, key: Vec<u8>) -> Group {
         Group {
             type_id,
             selected,
             name,
+            key,
             parent: None,
             shared: false,
             type_name: None,
@@ -156,15 +160,9 @@ struct Writer<'s> {
     skipping: bool,
     cons: Vec<(Tag, Vec<u8>)>,
     created: usize,
-    /// Names of the nodes not written: their connections are not written either.
-    not_written: std::collections::HashSet<Vec<u8>>,
-}
-
-/// The leaf name of a node in a plug (`|grp|a.t[0]` -> `a`, `:time1.o` -> `time1`).
-fn plug_leaf(plug: &[u8]) -> &[u8] {
-    let node = plug.split(|&b| b == b'.').next().unwrap_or_default();
-    let leaf = node.rsplit(|&b| b == b'|').next().unwrap_or_default();
-    leaf.strip_prefix(b":").unwrap_or(leaf)
+    /// The nodes met, written or not (by full path), and their dynamic attributes not
+    /// written: the statements on them are not written either.
+    names: names::Names,
 }
 
 /// The place of a statement for the report: `line N` and the node.
@@ -324,6 +322,36 @@ impl<'s> Writer<'s> {
             );
             return;
         };
+        // The node's full path, and whether its parent was written.
+        let (key, parent_written) = match &parent {
+            Some(pn) => match self.names.resolve(pn) {
+                Some((full, w)) => ([full, b"|", &names::normalize(&name)].concat(), w),
+                None => {
+                    let pn = names::normalize(pn);
+                    let bar = if pn.first() == Some(&b'|') { "" } else { "|" };
+                    (
+                        [bar.as_bytes(), &pn, b"|", &names::normalize(&name)].concat(),
+                        true,
+                    )
+                }
+            },
+            None if self.schema.is_a(&type_name, "dagNode") => {
+                ([b"|".as_slice(), &names::normalize(&name)].concat(), true)
+            }
+            None => (names::normalize(&name), true),
+        };
+        if !parent_written || name.contains(&0) || parent.as_ref().is_some_and(|p| p.contains(&0)) {
+            self.skipping = true;
+            self.names.add(key, false);
+            let why = if parent_written {
+                "a name or parent with a NUL byte"
+            } else {
+                "its parent (-p) is not written"
+            };
+            self.report
+                .skip("createNode", place(stmt, Some(name.as_slice())), why);
+            return;
+        }
         for f in &p.flags {
             if !(f.is("n") || f.is("p") || f.is("s")) {
                 self.report.skip(
@@ -335,7 +363,7 @@ impl<'s> Writer<'s> {
         }
         let Some(type_id) = self.types.id(&type_name) else {
             self.skipping = true;
-            self.not_written.insert(plug_leaf(&name).to_vec());
+            self.names.add(key, false);
             self.report.skip(
                 &format!("node of type {type_name}"),
                 place(stmt, Some(name.as_slice())),
@@ -343,7 +371,8 @@ impl<'s> Writer<'s> {
             );
             return;
         };
-        let mut g = Group::new(type_id, false, name);
+        self.names.add(key.clone(), true);
+        let mut g = Group::new(type_id, false, name, key);
         g.parent = parent;
         g.shared = p.has_flag("s");
         g.type_name = Some(type_name);
@@ -368,13 +397,25 @@ impl<'s> Writer<'s> {
             );
             return;
         };
+        if name.contains(&0) || self.names.is_not_written(name) {
+            self.skipping = true;
+            let why = if name.contains(&0) {
+                "a name with a NUL byte"
+            } else {
+                "its node is not written (see the node's own entry)"
+            };
+            self.report
+                .skip("select -ne", place(stmt, Some(name.as_slice())), why);
+            return;
+        }
+        let key = self.names.key(name);
         let found = self.scene.find(&String::from_utf8_lossy(name));
         let type_name = found
             .as_ref()
             .and_then(|n| n.type_name())
             .map(str::to_string);
         let dynamic = found.map(|n| n.dynamic_attributes()).unwrap_or_default();
-        let mut g = Group::new(Tag::new(b"SLCT"), true, name.clone());
+        let mut g = Group::new(Tag::new(b"SLCT"), true, name.clone(), key);
         g.type_name = type_name;
         g.dynamic = dynamic;
         self.group = Some(g);
@@ -418,6 +459,16 @@ impl<'s> Writer<'s> {
         let a = match parse_add_attr(stmt) {
             Ok(a) => a,
             Err(e) => {
+                // Its setAttrs and connections are not written either.
+                if let Ok(p) = stmt.parse() {
+                    let name = |f: &str| {
+                        p.flag_value(f)
+                            .map(|v| String::from_utf8_lossy(&v.bytes()).into_owned())
+                            .unwrap_or_default()
+                    };
+                    self.names
+                        .add_unwritten_attr(&g.key, [&name("ln"), &name("sn")]);
+                }
                 self.report.skip(
                     "addAttr",
                     place(stmt, Some(node.as_slice())),
@@ -427,6 +478,8 @@ impl<'s> Writer<'s> {
             }
         };
         if !a.targets.is_empty() || !a.unknown_flags.is_empty() {
+            self.names
+                .add_unwritten_attr(&g.key, [&a.def.long, &a.def.short]);
             self.report.skip(
                 "addAttr",
                 place(stmt, Some(node.as_slice())),
@@ -449,15 +502,34 @@ impl<'s> Writer<'s> {
             cached_internally: truthy(flag("ci")),
             disconnect_delete: flag("dcb").is_some_and(|b| b == b"0"),
         };
-        match attr::encode(&a.def, extra, self.year) {
+        // A child of a parent not written is not written either.
+        let orphan = a
+            .def
+            .parent
+            .as_ref()
+            .is_some_and(|p| self.names.unwritten_attr(&g.key, p.as_bytes()).is_some());
+        let data = if orphan {
+            None
+        } else {
+            attr::encode(&a.def, extra, self.year)
+        };
+        match data {
             Some(data) => {
                 g.chunks.push((Tag::new(b"ATTR"), data));
                 g.dynamic.push(a.def);
                 self.report.definitions += 1;
             }
             None => {
-                let why = attr::unsupported(&a.def, self.year).unwrap_or_default();
+                let why = if orphan {
+                    "its parent attribute (-p) is not written".to_string()
+                } else {
+                    attr::unsupported(&a.def, self.year)
+                        .unwrap_or_else(|| "no ATTR chunk for it".to_string())
+                };
                 let what = format!("{}.{}", String::from_utf8_lossy(&node), a.def.long);
+                // Kept for decoding the setAttrs on it, which are then reported.
+                self.names
+                    .add_unwritten_attr(&g.key, [&a.def.long, &a.def.short]);
                 g.dynamic.push(a.def);
                 self.report
                     .skip("addAttr", format!("{what} ({})", place(stmt, None)), why);
@@ -518,6 +590,17 @@ impl<'s> Writer<'s> {
                 "setAttr of another node",
                 at(),
                 "a .mb value chunk belongs to its node's group",
+            );
+            return;
+        }
+        if let Some(a) = self
+            .names
+            .unwritten_attr(&g.key, s.plug.attribute_path().as_bytes())
+        {
+            self.report.skip(
+                "setAttr of an attribute not written",
+                at(),
+                format!("its addAttr ({a}) has no ATTR chunk (see the addAttr entry)"),
             );
             return;
         }
@@ -614,7 +697,7 @@ impl<'s> Writer<'s> {
         }
         if [src, dst]
             .iter()
-            .any(|a| self.not_written.contains(plug_leaf(&a.bytes())))
+            .any(|a| self.names.is_not_written(names::plug_node(&a.bytes())))
         {
             self.report.skip(
                 "connectAttr of a node not written",
@@ -622,6 +705,19 @@ impl<'s> Writer<'s> {
                 "one of its nodes has no .mb group",
             );
             return;
+        }
+        for a in [src, dst] {
+            let b = a.bytes();
+            let node = names::plug_node(&b);
+            let path = b.get(node.len()..).unwrap_or_default();
+            if let Some(attr) = self.names.unwritten_attr(&self.names.key(node), path) {
+                self.report.skip(
+                    "connectAttr of an attribute not written",
+                    place(stmt, None),
+                    format!("its addAttr ({attr}) has no ATTR chunk (see the addAttr entry)"),
+                );
+                return;
+            }
         }
         let mut d = vec![u8::from(p.has_flag("na"))];
         for a in [src, dst] {
@@ -896,7 +992,7 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
         skipping: false,
         cons: Vec::new(),
         created: 0,
-        not_written: Default::default(),
+        names: Default::default(),
     };
     if year < 2014 {
         w.report.notes.push(format!(
@@ -1032,5 +1128,79 @@ mod tests {
         assert_eq!(report.file_info, 1);
         assert_eq!(report.skipped["fileInfo"].count, 1, "{:?}", report.lines());
         assert_eq!(report.skipped["requires"].count, 1, "{:?}", report.lines());
+    }
+
+    #[test]
+    fn statements_on_attributes_not_written_are_reported() {
+        let (mb, report) = mb_of(
+            "createNode transform -n \"a\";\n\
+             \taddAttr -ci true -sn \"w\" -ln \"weird\" -at \"doubleLinear\";\n\
+             \taddAttr -ci true -sn \"ok\" -ln \"okay\" -at \"double\";\n\
+             \tsetAttr \".w\" 5;\n\
+             \tsetAttr \".ok\" 6;\n\
+             connectAttr \"a.weird\" \"a.tx\";\n\
+             connectAttr \"a.ok\" \"a.ty\";\n",
+        );
+        let lines = report.lines();
+        assert_eq!(report.skipped["addAttr"].count, 1, "{lines:?}");
+        assert_eq!(
+            report.skipped["setAttr of an attribute not written"].count, 1,
+            "{lines:?}"
+        );
+        assert_eq!(
+            report.skipped["connectAttr of an attribute not written"].count, 1,
+            "{lines:?}"
+        );
+        assert_eq!(report.connections, 1);
+        let ma = ma_of(&mb);
+        assert!(!ma.contains("\".w\""), "{ma}");
+        assert!(ma.contains("\".ok\" 6"), "{ma}");
+    }
+
+    #[test]
+    fn nodes_under_or_selecting_nodes_not_written_are_reported_by_full_path() {
+        let (mb, report) = mb_of(
+            "createNode noSuchType -n \"x\";\n\
+             createNode transform -n \"c\";\n\
+             createNode noSuchType -n \"a\" -p \"c\";\n\
+             createNode transform -n \"b\";\n\
+             createNode transform -n \"a\" -p \"b\";\n\
+             createNode transform -n \"kid\" -p \"x\";\n\
+             select -ne x;\n\
+             \tsetAttr \".v\" no;\n\
+             connectAttr \"|b|a.tx\" \"b.ty\";\n\
+             connectAttr \"|c|a.tx\" \"b.tz\";\n",
+        );
+        let lines = report.lines();
+        assert_eq!(report.skipped["createNode"].count, 1, "{lines:?}");
+        assert_eq!(report.skipped["select -ne"].count, 1, "{lines:?}");
+        assert_eq!(
+            report.skipped["connectAttr of a node not written"].count, 1,
+            "{lines:?}"
+        );
+        assert_eq!(report.connections, 1, "{lines:?}");
+        assert_eq!(report.selections, 0);
+        assert_eq!(report.nodes, 3);
+        let ma = ma_of(&mb);
+        assert!(!ma.contains("kid"), "{ma}");
+        assert!(ma.contains("connectAttr \"|b|a.tx\""), "{ma}");
+    }
+
+    #[test]
+    fn names_with_nul_bytes_are_reported() {
+        let (_, report) = mb_of(
+            "requires \"pl\0g\" \"1\";\n\
+             fileInfo \"k\0\" \"v\";\n\
+             createNode transform -n \"n\0l\";\n\
+             createNode transform -n \"ok\";\n\
+             \taddAttr -ci true -sn \"a\0\" -ln \"a\0\" -at \"double\";\n\
+             select -ne \"s\0\";\n",
+        );
+        let lines = report.lines();
+        assert_eq!(report.nodes, 1, "{lines:?}");
+        for k in ["requires", "fileInfo", "createNode", "select -ne"] {
+            assert_eq!(report.skipped[k].count, 1, "{k}: {lines:?}");
+        }
+        assert_eq!(report.skipped["addAttr"].why, "a name with a NUL byte");
     }
 }
