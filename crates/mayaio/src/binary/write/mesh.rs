@@ -10,8 +10,8 @@
 //!
 //! Written only in the variant the reader confirms: one UV set (`mu 0`
 //! on every face vertex, its name from `.uvst[0].uvsn`, its coordinates from
-//! `.uvst[0].uvsp`, which Maya also writes as their own chunks); no holes, colours or
-//! normals; the tail of 16 zero bytes (Maya 2014-2015) or 20 (2016+). Any other mesh is
+//! `.uvst[0].uvsp`, which Maya also writes as their own chunks); no holes or colours;
+//! `.n` in the normals block (as the reader reads it back); the tail of 16 zero bytes (Maya 2014-2015) or 20 (2016+). Any other mesh is
 //! not written and each of its statements is reported.
 
 use crate::value::data::PolyFaces;
@@ -26,6 +26,8 @@ pub struct MeshParts {
     pub at: Option<usize>,
     pub vertices: Vec<f64>,
     pub edges: Vec<f64>,
+    /// `.n`: x y z per normal (the `MESH`'s normals block).
+    pub normals: Vec<f64>,
     pub faces: Option<PolyFaces>,
     pub uv_name: Option<Vec<u8>>,
     pub uvs: Vec<f64>,
@@ -96,6 +98,17 @@ impl MeshParts {
         }
         let vcount = self.vertices.len() / 3;
         let ecount = self.edges.len() / 3;
+        // Vertex ids share their word with the hard-edge bit 31, face edge ids theirs with
+        // bits 29-31.
+        if vcount > REVERSED as usize {
+            return Err("more than 2^31 vertices".into());
+        }
+        if ecount > (1usize << 29) {
+            return Err("more than 2^29 edges".into());
+        }
+        if self.normals.len() % 3 != 0 {
+            return Err("normals that are not x y z triples".into());
+        }
         let uv_name = self
             .uv_name
             .as_ref()
@@ -115,15 +128,24 @@ impl MeshParts {
             d.extend_from_slice(&(*x as f32).to_be_bytes());
         }
         d.extend_from_slice(&u32_of(ecount * 2)?.to_be_bytes());
+        // A vertex id: finite, integral, below the vertex count.
+        let vertex = |x: f64| -> Result<u32, String> {
+            if !x.is_finite() || x.fract() != 0.0 || x < 0.0 || x >= vcount as f64 {
+                return Err(format!(
+                    "an edge vertex {x} that is not one of the {vcount} vertex ids"
+                ));
+            }
+            Ok(x as u32)
+        };
         for e in self.edges.chunks_exact(3) {
-            let (a, b) = (e[0], e[1]);
-            if a < 0.0 || b < 0.0 || a as usize >= vcount || b as usize >= vcount {
-                return Err("an edge past the vertices".into());
+            let (a, b) = (vertex(e[0])?, vertex(e[1])?);
+            if e[2] != 0.0 && e[2] != 1.0 {
+                return Err(format!("an edge smooth flag {} that is not 0 or 1", e[2]));
             }
             let hard = e[2] == 0.0;
-            let start = a as u32 | if hard { REVERSED } else { 0 };
+            let start = a | if hard { REVERSED } else { 0 };
             d.extend_from_slice(&start.to_be_bytes());
-            d.extend_from_slice(&(b as u32).to_be_bytes());
+            d.extend_from_slice(&b.to_be_bytes());
         }
         d.extend_from_slice(&u32_of(faces.edges.len())?.to_be_bytes());
         for l in 0..faces.loop_count() {
@@ -143,7 +165,15 @@ impl MeshParts {
                 d.extend_from_slice(&(id as u32 | rev | last).to_be_bytes());
             }
         }
-        d.extend_from_slice(&0u32.to_be_bytes());
+        // Normals: float count, x y z f32 each, then (when there are any) a u32 0.
+        d.extend_from_slice(&u32_of(self.normals.len())?.to_be_bytes());
+        if !self.normals.is_empty() {
+            for x in &self.normals {
+                d.extend_from_slice(&(*x as f32).to_be_bytes());
+            }
+            d.extend_from_slice(&0u32.to_be_bytes());
+        }
+        // One UV set, of index 0.
         d.extend_from_slice(&1u32.to_be_bytes());
         d.extend_from_slice(&0u32.to_be_bytes());
         if uv_name.contains(&0) {
@@ -162,5 +192,84 @@ impl MeshParts {
         let tail = if year >= 2016 { 20 } else { 16 };
         d.resize(d.len() + tail, 0);
         Ok(d)
+    }
+
+    /// Reads `payload` back with the `.mb` reader ([`crate::binary::mesh::decode`]):
+    /// `Err(why)` unless it gives these parts' vertex, edge, face-vertex and normal
+    /// counts.
+    pub fn read_back(&self, payload: &[u8]) -> Result<(), String> {
+        use crate::binary::mesh::{decode, Decoded};
+        let data = crate::binary::edit::attr_data(b"o", 0x20, payload);
+        let chunk =
+            crate::binary::file::split_attr_data(crate::iff::Tag::new(b"MESH"), 0, 0, &data);
+        let m = match decode(&chunk, crate::units::LinearUnit::Centimeter) {
+            Ok(Decoded::Mesh(m)) => m,
+            Ok(Decoded::Unconfirmed { what, .. }) => {
+                return Err(format!(
+                    "the MESH chunk made reads back as unconfirmed: {what}"
+                ))
+            }
+            Err(e) => return Err(format!("the MESH chunk made does not read back: {e}")),
+        };
+        let face_vertices = self.faces.as_ref().map_or(0, |f| f.edges.len());
+        if m.vertices.len() != self.vertices.len()
+            || m.edges.len() * 3 != self.edges.len()
+            || m.faces.edges.len() != face_vertices
+            || Some(m.faces.face_count()) != self.faces.as_ref().map(|f| f.face_count())
+            || m.normals.len() != self.normals.len()
+        {
+            return Err("the MESH chunk made reads back with other counts".into());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A triangle's parts with edges `ed` (3 numbers an edge).
+    fn triangle(ed: &[f64]) -> MeshParts {
+        MeshParts {
+            vertices: vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            edges: ed.to_vec(),
+            faces: Some(PolyFaces {
+                edges: vec![0, 1, 2],
+                loop_starts: vec![0, 3],
+                face_starts: vec![0, 1],
+                uv_sets: vec![(0, vec![0, 1, 2])],
+                ..PolyFaces::default()
+            }),
+            uv_name: Some(b"map1".to_vec()),
+            uvs: vec![0.0, 0.0, 1.0, 0.0, 0.0, 1.0],
+            places: vec!["t".into()],
+            ..MeshParts::default()
+        }
+    }
+
+    #[test]
+    fn edge_ids_are_checked_before_they_are_written() {
+        let good = triangle(&[0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 2.0, 0.0, 0.0]);
+        let p = good.payload(2018).unwrap();
+        good.read_back(&p).unwrap();
+        for bad in [
+            [0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 2.0, f64::NAN, 0.0],
+            [0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 2.0, 1.7, 0.0],
+            [0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 2.0, -0.5, 0.0],
+            [0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 2.0, 0.0, 0.5],
+            [0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 2.0, 0.0, f64::INFINITY],
+        ] {
+            assert!(triangle(&bad).payload(2018).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn a_payload_that_does_not_read_back_is_refused() {
+        let m = triangle(&[0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 2.0, 0.0, 0.0]);
+        let mut p = m.payload(2018).unwrap();
+        // A face edge without its END bits: the reader sees an unmarked face.
+        let at = 4 + 9 * 4 + 4 + 6 * 4 + 4 + 2 * 4;
+        p[at] &= 0x9f;
+        assert!(m.read_back(&p).is_err());
     }
 }

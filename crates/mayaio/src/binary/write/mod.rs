@@ -180,7 +180,11 @@ impl<'s> Writer<'s> {
             return;
         };
         if !g.mesh.is_empty() {
-            match g.mesh.payload(self.year) {
+            match g
+                .mesh
+                .payload(self.year)
+                .and_then(|p| g.mesh.read_back(&p).map(|()| p))
+            {
                 Ok(p) => {
                     let at = g.mesh.at.unwrap_or(g.chunks.len()).min(g.chunks.len());
                     let data = super::edit::attr_data(b"o", 0x20, &p);
@@ -792,7 +796,9 @@ fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str, to_cm: f64) -> bool {
         return false;
     }
     let attr = s.attribute.as_deref().unwrap_or_default();
+    let normals = s.plug.segments.len() == 1 && matches!(s.plug.leaf(), "n" | "normals");
     let kind = match attr {
+        _ if normals => 5,
         "vrts" => 1,
         "edge" => 2,
         "face" => 3,
@@ -810,6 +816,9 @@ fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str, to_cm: f64) -> bool {
         (2, Some(v)) => v
             .numbers()
             .is_some_and(|v| mesh::MeshParts::append(&mut m.edges, start, 3, &v)),
+        (5, Some(v)) => v
+            .numbers()
+            .is_some_and(|v| mesh::MeshParts::append(&mut m.normals, start, 3, &v)),
         (3, Some(Value::PolyFaces(f))) => m.append_faces(f),
         (4, Some(Value::DataPolyComponent(d))) => d.indices.is_empty() && d.values.is_empty(),
         _ => false,
@@ -1202,5 +1211,46 @@ mod tests {
             assert_eq!(report.skipped[k].count, 1, "{k}: {lines:?}");
         }
         assert_eq!(report.skipped["addAttr"].why, "a name with a NUL byte");
+    }
+
+    /// A triangle mesh's statements: `.ed` and `.fc` as given, then `extra`.
+    fn triangle(units: &str, ed: &str, fc: &str, extra: &str) -> String {
+        format!(
+            "{units}createNode transform -n \"t\";\n\
+             createNode mesh -n \"tShape\" -p \"t\";\n\
+             \tsetAttr \".uvst[0].uvsn\" -type \"string\" \"map1\";\n\
+             \tsetAttr -s 3 \".uvst[0].uvsp[0:2]\" -type \"float2\" 0 0 1 0 0 1;\n\
+             \tsetAttr -s 3 \".vt[0:2]\"  0 0 0 1 0 0 0 1 0;\n\
+             \tsetAttr -s 3 \".ed[0:2]\"  {ed};\n\
+             {extra}\
+             \tsetAttr -s 1 \".fc[0]\" -type \"polyFaces\" {fc};\n"
+        )
+    }
+
+    const ED: &str = "0 1 0 1 2 0 2 0 0";
+    const FC: &str = "f 3 0 1 2 mu 0 3 0 1 2";
+
+    #[test]
+    fn a_triangle_is_one_mesh_chunk() {
+        let (mb, report) = mb_of(&triangle("", ED, FC, ""));
+        assert!(report.is_complete(), "{:?}", report.lines());
+        let ma = ma_of(&mb);
+        assert!(ma.contains("\".vt[0:2]\""), "{ma}");
+    }
+
+    #[test]
+    fn normals_go_in_the_mesh_chunk_and_vertices_are_converted_to_cm() {
+        let n = "\tsetAttr -s 3 \".n[0:2]\" -type \"float3\" 1e+20 1e+20 1e+20 0 0 1 0 0 1;\n";
+        let (mb, report) = mb_of(&triangle("currentUnit -l meter;\n", ED, FC, n));
+        assert!(report.is_complete(), "{:?}", report.lines());
+        let ma = ma_of(&mb);
+        assert!(
+            ma.contains("setAttr -s 3 \".n[0:2]\" -type \"float3\" 1e+20 1e+20 1e+20 0 0 1 0 0 1"),
+            "{ma}"
+        );
+        assert!(ma.contains("\".vt[0:2]\"  0 0 0 1 0 0 0 1 0"), "{ma}");
+        // The MESH holds centimetres and the normals: no `n[0:2]` chunk of its own.
+        assert!(!mb.windows(5).any(|w| w == b"n[0:2"));
+        assert!(mb.windows(4).any(|w| w == 100f32.to_be_bytes()));
     }
 }
