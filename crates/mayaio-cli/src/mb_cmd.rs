@@ -10,15 +10,21 @@ pub fn wants_scene(output: &str, format: Option<&str>) -> bool {
     format == Some("ma") || output.ends_with(".ma")
 }
 
-/// True when `convert` is asked for a Maya binary scene (a `.mb` output).
+/// True when `convert` is asked for a Maya binary scene (a `.mb` output, or `.mb.gz`:
+/// the output gzips it).
 pub fn wants_mb(output: &str, format: Option<&str>) -> bool {
-    format == Some("mb") || output.ends_with(".mb")
+    format == Some("mb") || output.ends_with(".mb") || output.ends_with(".mb.gz")
 }
 
 /// `mayaio convert scene.ma scene.mb`: the library's one `.ma` -> `.mb` function
 /// ([`mayaio::binary::write::convert`], atomic); what could not be written is listed on
 /// standard error (or in the JSON report) and makes the exit status 1.
 pub fn ma_to_mb(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
+    if json && output == "-" {
+        return Err(Failure::Usage(
+            "--json prints a report on stdout: write the .mb to a file".into(),
+        ));
+    }
     let report = mayaio::binary::write::convert(&ctx.opener, input, output)?;
     if json {
         print_json(&report)?;

@@ -508,6 +508,19 @@ fn odd_ma_input_gives_located_errors() {
     assert!(mayaio::iff::check(&out).is_valid());
     let back = Scene::parse(out).unwrap();
     assert!(back.find("a").is_some());
+    // The output is the input: refused, the input kept.
+    let same = dir.join("same.ma");
+    std::fs::write(&same, text).unwrap();
+    let same = same.to_str().unwrap();
+    assert!(write::convert(&opener, same, same).is_err());
+    assert_eq!(std::fs::read(same).unwrap(), text);
+    // A .mb.gz output is gzipped.
+    let gz = dir.join("bad.mb.gz");
+    write::convert(&opener, same, gz.to_str().unwrap()).unwrap();
+    let raw = std::fs::read(&gz).unwrap();
+    assert_eq!(raw.get(..2), Some(&[0x1f, 0x8b][..]));
+    let data = opener.read(gz.to_str().unwrap()).unwrap();
+    assert!(mayaio::binary::is_mb(&data));
     // Truncated everywhere: no panic.
     for n in (0..text.len()).step_by(7) {
         let _ = run("cut.ma", &text[..n]);

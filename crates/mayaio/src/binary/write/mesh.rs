@@ -45,7 +45,7 @@ impl MeshParts {
     /// Appends numbers of a range starting at element `start` of `width` numbers each.
     pub fn append(list: &mut Vec<f64>, start: Option<u64>, width: usize, v: &[f64]) -> bool {
         let expected = (list.len() / width) as u64;
-        if start != Some(expected) || v.len() % width != 0 {
+        if start != Some(expected) || !v.len().is_multiple_of(width) {
             return false;
         }
         list.extend_from_slice(v);
@@ -106,7 +106,7 @@ impl MeshParts {
         if ecount > (1usize << 29) {
             return Err("more than 2^29 edges".into());
         }
-        if self.normals.len() % 3 != 0 {
+        if !self.normals.len().is_multiple_of(3) {
             return Err("normals that are not x y z triples".into());
         }
         let uv_name = self

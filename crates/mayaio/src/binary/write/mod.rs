@@ -121,7 +121,7 @@ fn merge_ranges(prev: &[u8], next: &[u8]) -> Option<Vec<u8>> {
         let open = body.rfind('[')?;
         let (a, b) = body[open + 1..].split_once(':')?;
         Some((
-            body[..open].as_bytes().to_vec(),
+            body.as_bytes()[..open].to_vec(),
             a.parse().ok()?,
             b.parse().ok()?,
             *d.get(nul + 1)?,
@@ -902,6 +902,9 @@ fn version_of(scene: &Scene) -> String {
         .unwrap_or_else(|| "2018".to_string())
 }
 
+/// `fileInfo` key/value pairs.
+type FileInfo = Vec<(Vec<u8>, Vec<u8>)>;
+
 /// The `fileInfo` key/value pairs the header holds, in statement order (`fileInfo -rm
 /// "key"` removes the key set before), and the `requires` statements that are not
 /// `requires PLUGIN VERSION [flags]`; every `fileInfo` or `requires` statement not written
@@ -910,7 +913,7 @@ fn file_info(
     scene: &Scene,
     report: &mut WriteReport,
 ) -> (
-    Vec<(Vec<u8>, Vec<u8>)>,
+    FileInfo,
     std::collections::HashSet<crate::ascii::StatementId>,
 ) {
     let read: std::collections::HashSet<_> = scene.requires().iter().map(|r| r.statement).collect();
@@ -1058,9 +1061,11 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
 }
 
 /// `mayaio convert scene.ma scene.mb`: reads `input` (a Maya ASCII scene, `.ma.gz`
-/// decompressed), writes its `.mb` to `output` atomically (committed only when whole).
-/// The one function the CLI and Python call.
+/// decompressed), writes its `.mb` to `output` atomically (committed only when whole;
+/// `scene.mb.gz` gzipped). The one function the CLI and Python call. An output that is
+/// the input file is refused before anything is read.
 pub fn convert(opener: &crate::io::Opener, input: &str, output: &str) -> Result<WriteReport> {
+    crate::io::ensure_not_input(input, output)?;
     let data = opener.read(input)?;
     if crate::binary::is_mb(&data) {
         return Err(Error::Invalid(format!(
