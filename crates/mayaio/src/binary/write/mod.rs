@@ -66,6 +66,8 @@ struct Group {
     uuid: Option<[u8; 16]>,
     dynamic: Vec<AttrDef>,
     chunks: Vec<(Tag, Vec<u8>)>,
+    /// The last value chunk while it is an element range later statements may continue.
+    pending: Option<Pending>,
     /// A mesh's geometry statements, made one `MESH` chunk at the end of the block.
     mesh: mesh::MeshParts,
     /// (attribute, type) of the last value: the type a continuation statement
@@ -86,60 +88,94 @@ impl Group {
             uuid: None,
             dynamic: Vec::new(),
             chunks: Vec::new(),
+            pending: None,
             mesh: mesh::MeshParts::default(),
             last_type: None,
         }
     }
 
     /// Adds a value chunk, merged into the one before when it continues its element range
-    /// (`uvst[0].uvsp[0:249]` then `[250:499]`: Maya's `.mb` has one `uvsp[0:2207]`).
+    /// (`uvst[0].uvsp[0:249]` then `[250:499]`: Maya's `.mb` has one `uvsp[0:2207]`). The
+    /// open range is kept apart ([`Pending`]) and appended to, so that a run of N
+    /// statements costs the size of their values, not N copies of it.
     fn push_value(&mut self, tag: Tag, data: Vec<u8>) {
         if matches!(
             &tag.0,
             b"DBLE" | b"DBL2" | b"DBL3" | b"DBL4" | b"FLT2" | b"FLT3"
         ) {
-            if let Some((t, prev)) = self.chunks.last_mut() {
-                if *t == tag {
-                    if let Some(merged) = merge_ranges(prev, &data) {
-                        *prev = merged;
+            if let Some((base, a, b, flags, at)) = split_range(&data) {
+                if let Some(p) = &mut self.pending {
+                    if p.tag == tag
+                        && p.base == base
+                        && p.flags == flags
+                        && p.b.checked_add(1) == Some(a)
+                    {
+                        p.payload
+                            .extend_from_slice(data.get(at..).unwrap_or_default());
+                        p.b = b;
                         return;
                     }
                 }
+                self.settle();
+                self.pending = Some(Pending {
+                    tag,
+                    base,
+                    a,
+                    b,
+                    flags,
+                    payload: data.get(at..).unwrap_or_default().to_vec(),
+                });
+                return;
             }
         }
+        self.settle();
         self.chunks.push((tag, data));
+    }
+
+    /// Closes the open range: its chunk goes after the ones before it.
+    fn settle(&mut self) {
+        if let Some(p) = self.pending.take() {
+            let mut out = p.base;
+            out.extend_from_slice(format!("[{}:{}]", p.a, p.b).as_bytes());
+            out.push(0);
+            out.push(p.flags);
+            out.extend_from_slice(&p.payload);
+            self.chunks.push((p.tag, out));
+        }
     }
 }
 
-/// `plug NUL flags payload` of `X[a:b]` and `X[b+1:c]` with the same flags as one chunk
-/// `X[a:c]`; `None` when they are not such a pair.
-fn merge_ranges(prev: &[u8], next: &[u8]) -> Option<Vec<u8>> {
-    let split = |d: &[u8]| -> Option<(Vec<u8>, u64, u64, u8, usize)> {
-        let nul = d.iter().position(|&b| b == 0)?;
-        let plug = std::str::from_utf8(&d[..nul]).ok()?;
-        let body = plug.strip_suffix(']')?;
-        let open = body.rfind('[')?;
-        let (a, b) = body[open + 1..].split_once(':')?;
-        Some((
-            body.as_bytes()[..open].to_vec(),
-            a.parse().ok()?,
-            b.parse().ok()?,
-            *d.get(nul + 1)?,
-            nul + 2,
-        ))
-    };
-    let (p1, a1, b1, f1, at1) = split(prev)?;
-    let (p2, a2, b2, f2, at2) = split(next)?;
-    if p1 != p2 || f1 != f2 || a2 != b1.checked_add(1)? || b2 < a2 || b1 < a1 {
+/// A value chunk of an element range `X[a:b]` still open to the statements that continue
+/// it.
+struct Pending {
+    tag: Tag,
+    /// The plug without its last range (`uvst[0].uvsp`).
+    base: Vec<u8>,
+    a: u64,
+    b: u64,
+    flags: u8,
+    payload: Vec<u8>,
+}
+
+/// `plug NUL flags payload` of `X[a:b]` (a <= b): `X`, a, b, the flags and where the
+/// payload starts; `None` for any other chunk.
+fn split_range(d: &[u8]) -> Option<(Vec<u8>, u64, u64, u8, usize)> {
+    let nul = d.iter().position(|&b| b == 0)?;
+    let plug = std::str::from_utf8(d.get(..nul)?).ok()?;
+    let body = plug.strip_suffix(']')?;
+    let open = body.rfind('[')?;
+    let (a, b) = body.get(open + 1..)?.split_once(':')?;
+    let (a, b): (u64, u64) = (a.parse().ok()?, b.parse().ok()?);
+    if b < a {
         return None;
     }
-    let mut out = p1;
-    out.extend_from_slice(format!("[{a1}:{b2}]").as_bytes());
-    out.push(0);
-    out.push(f1);
-    out.extend_from_slice(&prev[at1..]);
-    out.extend_from_slice(&next[at2..]);
-    Some(out)
+    Some((
+        body.as_bytes().get(..open)?.to_vec(),
+        a,
+        b,
+        *d.get(nul + 1)?,
+        nul + 2,
+    ))
 }
 
 /// The writer's state over one scene.
@@ -179,6 +215,7 @@ impl<'s> Writer<'s> {
         let Some(mut g) = self.group.take() else {
             return;
         };
+        g.settle();
         if !g.mesh.is_empty() {
             match g
                 .mesh
@@ -519,6 +556,7 @@ impl<'s> Writer<'s> {
         };
         match data {
             Some(data) => {
+                g.settle();
                 g.chunks.push((Tag::new(b"ATTR"), data));
                 g.dynamic.push(a.def);
                 self.report.definitions += 1;
@@ -774,7 +812,6 @@ impl<'s> Writer<'s> {
 fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str, to_cm: f64) -> bool {
     use crate::value::plug::Index;
     use crate::value::Value;
-    let chunks = g.chunks.len();
     let m = &mut g.mesh;
     let start = match s.plug.last_index() {
         Some(Index::Range(a, _)) | Some(Index::Single(a)) => Some(a),
@@ -805,7 +842,12 @@ fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str, to_cm: f64) -> bool {
         "creaseData" | "creaseVertexData" | "holeFaceData" | "pinData" => 4,
         _ => return false,
     };
-    m.at.get_or_insert(chunks);
+    if m.at.is_none() {
+        // The MESH goes after the chunks before its first statement.
+        g.settle();
+        g.mesh.at = Some(g.chunks.len());
+    }
+    let m = &mut g.mesh;
     m.places.push(at.to_string());
     let ok = match (kind, &s.value) {
         (_, None) => true,
@@ -1257,5 +1299,26 @@ mod tests {
         // The MESH holds centimetres and the normals: no `n[0:2]` chunk of its own.
         assert!(!mb.windows(5).any(|w| w == b"n[0:2"));
         assert!(mb.windows(4).any(|w| w == 100f32.to_be_bytes()));
+    }
+
+    #[test]
+    fn continued_ranges_make_one_chunk_in_linear_time() {
+        let n = 150_000;
+        let mut body = String::from(
+            "createNode transform -n \"t\";\ncreateNode mesh -n \"tShape\" -p \"t\";\n",
+        );
+        for i in 0..n {
+            body.push_str(&format!(
+                "\tsetAttr \".uvst[0].uvsp[{i}:{i}]\" -type \"float2\" 0.5 {i};\n"
+            ));
+        }
+        let started = std::time::Instant::now();
+        let (mb, _) = mb_of(&body);
+        let took = started.elapsed();
+        let plug = format!("uvst[0].uvsp[0:{}]\0", n - 1);
+        assert!(mb.windows(plug.len()).any(|w| w == plug.as_bytes()));
+        assert!(!mb.windows(17).any(|w| w == b"uvst[0].uvsp[1:1]"));
+        // Copying the run per statement (n^2 / 2 * 8 bytes, ~90 GB) takes far longer.
+        assert!(took.as_secs() < 10, "{took:?}");
     }
 }
