@@ -1303,7 +1303,7 @@ mod tests {
 
     #[test]
     fn continued_ranges_make_one_chunk_in_linear_time() {
-        let n = 150_000;
+        let n = 300_000;
         let mut body = String::from(
             "createNode transform -n \"t\";\ncreateNode mesh -n \"tShape\" -p \"t\";\n",
         );
@@ -1318,7 +1318,31 @@ mod tests {
         let plug = format!("uvst[0].uvsp[0:{}]\0", n - 1);
         assert!(mb.windows(plug.len()).any(|w| w == plug.as_bytes()));
         assert!(!mb.windows(17).any(|w| w == b"uvst[0].uvsp[1:1]"));
-        // Copying the run per statement (n^2 / 2 * 8 bytes, ~90 GB) takes far longer.
-        assert!(took.as_secs() < 10, "{took:?}");
+        // Copying the run per statement (n^2 / 2 * 8 bytes) took 5 s for 150000.
+        assert!(took.as_secs() < 6, "{took:?}");
+    }
+
+    #[test]
+    fn a_continued_range_stays_open_until_another_chunk_comes() {
+        let mut g = Group::new(Tag::new(b"MESH"), false, b"m".to_vec(), b"|m".to_vec());
+        let flt2 = Tag::new(b"FLT2");
+        for i in 0..3u64 {
+            let plug = format!("uvst[0].uvsp[{i}:{i}]");
+            g.push_value(
+                flt2,
+                super::super::edit::attr_data(plug.as_bytes(), 0x20, &[1; 8]),
+            );
+        }
+        assert!(g.chunks.is_empty());
+        assert_eq!(g.pending.as_ref().map(|p| p.payload.len()), Some(24));
+        g.push_value(
+            Tag::new(b"DBLE"),
+            super::super::edit::attr_data(b"v", 0x20, &[0; 8]),
+        );
+        assert_eq!(g.chunks.len(), 2);
+        let (tag, data) = &g.chunks[0];
+        assert_eq!(*tag, flt2);
+        assert!(data.starts_with(b"uvst[0].uvsp[0:2]\0\x20"));
+        assert_eq!(data.len(), 17 + 2 + 24);
     }
 }
