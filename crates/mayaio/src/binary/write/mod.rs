@@ -29,6 +29,7 @@ pub mod attr;
 pub mod blocks;
 pub mod header;
 pub mod mesh;
+pub mod names;
 pub mod node;
 pub mod report;
 pub mod value;
@@ -57,12 +58,16 @@ struct Group {
     type_id: Tag,
     selected: bool,
     name: Vec<u8>,
+    /// The node's full path ([`names::Names`]).
+    key: Vec<u8>,
     parent: Option<Vec<u8>>,
     shared: bool,
     type_name: Option<String>,
     uuid: Option<[u8; 16]>,
     dynamic: Vec<AttrDef>,
     chunks: Vec<(Tag, Vec<u8>)>,
+    /// The last value chunk while it is an element range later statements may continue.
+    pending: Option<Pending>,
     /// A mesh's geometry statements, made one `MESH` chunk at the end of the block.
     mesh: mesh::MeshParts,
     /// (attribute, type) of the last value: the type a continuation statement
@@ -71,71 +76,106 @@ struct Group {
 }
 
 impl Group {
-    fn new(type_id: Tag, selected: bool, name: Vec<u8>) -> Group {
+    fn new(type_id: Tag, selected: bool, name: Vec<u8>, key: Vec<u8>) -> Group {
         Group {
             type_id,
             selected,
             name,
+            key,
             parent: None,
             shared: false,
             type_name: None,
             uuid: None,
             dynamic: Vec::new(),
             chunks: Vec::new(),
+            pending: None,
             mesh: mesh::MeshParts::default(),
             last_type: None,
         }
     }
 
     /// Adds a value chunk, merged into the one before when it continues its element range
-    /// (`uvst[0].uvsp[0:249]` then `[250:499]`: Maya's `.mb` has one `uvsp[0:2207]`).
+    /// (`uvst[0].uvsp[0:249]` then `[250:499]`: Maya's `.mb` has one `uvsp[0:2207]`). The
+    /// open range is kept apart ([`Pending`]) and appended to, so that a run of N
+    /// statements costs the size of their values, not N copies of it.
     fn push_value(&mut self, tag: Tag, data: Vec<u8>) {
         if matches!(
             &tag.0,
             b"DBLE" | b"DBL2" | b"DBL3" | b"DBL4" | b"FLT2" | b"FLT3"
         ) {
-            if let Some((t, prev)) = self.chunks.last_mut() {
-                if *t == tag {
-                    if let Some(merged) = merge_ranges(prev, &data) {
-                        *prev = merged;
+            if let Some((base, a, b, flags, at)) = split_range(&data) {
+                if let Some(p) = &mut self.pending {
+                    if p.tag == tag
+                        && p.base == base
+                        && p.flags == flags
+                        && p.b.checked_add(1) == Some(a)
+                    {
+                        p.payload
+                            .extend_from_slice(data.get(at..).unwrap_or_default());
+                        p.b = b;
                         return;
                     }
                 }
+                self.settle();
+                self.pending = Some(Pending {
+                    tag,
+                    base,
+                    a,
+                    b,
+                    flags,
+                    payload: data.get(at..).unwrap_or_default().to_vec(),
+                });
+                return;
             }
         }
+        self.settle();
         self.chunks.push((tag, data));
+    }
+
+    /// Closes the open range: its chunk goes after the ones before it.
+    fn settle(&mut self) {
+        if let Some(p) = self.pending.take() {
+            let mut out = p.base;
+            out.extend_from_slice(format!("[{}:{}]", p.a, p.b).as_bytes());
+            out.push(0);
+            out.push(p.flags);
+            out.extend_from_slice(&p.payload);
+            self.chunks.push((p.tag, out));
+        }
     }
 }
 
-/// `plug NUL flags payload` of `X[a:b]` and `X[b+1:c]` with the same flags as one chunk
-/// `X[a:c]`; `None` when they are not such a pair.
-fn merge_ranges(prev: &[u8], next: &[u8]) -> Option<Vec<u8>> {
-    let split = |d: &[u8]| -> Option<(Vec<u8>, u64, u64, u8, usize)> {
-        let nul = d.iter().position(|&b| b == 0)?;
-        let plug = std::str::from_utf8(&d[..nul]).ok()?;
-        let body = plug.strip_suffix(']')?;
-        let open = body.rfind('[')?;
-        let (a, b) = body[open + 1..].split_once(':')?;
-        Some((
-            body.as_bytes()[..open].to_vec(),
-            a.parse().ok()?,
-            b.parse().ok()?,
-            *d.get(nul + 1)?,
-            nul + 2,
-        ))
-    };
-    let (p1, a1, b1, f1, at1) = split(prev)?;
-    let (p2, a2, b2, f2, at2) = split(next)?;
-    if p1 != p2 || f1 != f2 || a2 != b1.checked_add(1)? || b2 < a2 || b1 < a1 {
+/// A value chunk of an element range `X[a:b]` still open to the statements that continue
+/// it.
+struct Pending {
+    tag: Tag,
+    /// The plug without its last range (`uvst[0].uvsp`).
+    base: Vec<u8>,
+    a: u64,
+    b: u64,
+    flags: u8,
+    payload: Vec<u8>,
+}
+
+/// `plug NUL flags payload` of `X[a:b]` (a <= b): `X`, a, b, the flags and where the
+/// payload starts; `None` for any other chunk.
+fn split_range(d: &[u8]) -> Option<(Vec<u8>, u64, u64, u8, usize)> {
+    let nul = d.iter().position(|&b| b == 0)?;
+    let plug = std::str::from_utf8(d.get(..nul)?).ok()?;
+    let body = plug.strip_suffix(']')?;
+    let open = body.rfind('[')?;
+    let (a, b) = body.get(open + 1..)?.split_once(':')?;
+    let (a, b): (u64, u64) = (a.parse().ok()?, b.parse().ok()?);
+    if b < a {
         return None;
     }
-    let mut out = p1;
-    out.extend_from_slice(format!("[{a1}:{b2}]").as_bytes());
-    out.push(0);
-    out.push(f1);
-    out.extend_from_slice(&prev[at1..]);
-    out.extend_from_slice(&next[at2..]);
-    Some(out)
+    Some((
+        body.as_bytes().get(..open)?.to_vec(),
+        a,
+        b,
+        *d.get(nul + 1)?,
+        nul + 2,
+    ))
 }
 
 /// The writer's state over one scene.
@@ -143,7 +183,11 @@ struct Writer<'s> {
     scene: &'s Scene,
     schema: &'s Schema,
     types: &'s TypeIds,
+    /// The units in effect at the statement being written (each `currentUnit` changes
+    /// them): every statement is decoded in its own units into Maya's internal ones.
     units: Units,
+    /// The header's units (`LUNI AUNI TUNI`): the first `currentUnit`'s.
+    header_units: Units,
     year: u32,
     report: WriteReport,
     out: Blocks,
@@ -152,15 +196,9 @@ struct Writer<'s> {
     skipping: bool,
     cons: Vec<(Tag, Vec<u8>)>,
     created: usize,
-    /// Names of the nodes not written: their connections are not written either.
-    not_written: std::collections::HashSet<Vec<u8>>,
-}
-
-/// The leaf name of a node in a plug (`|grp|a.t[0]` -> `a`, `:time1.o` -> `time1`).
-fn plug_leaf(plug: &[u8]) -> &[u8] {
-    let node = plug.split(|&b| b == b'.').next().unwrap_or_default();
-    let leaf = node.rsplit(|&b| b == b'|').next().unwrap_or_default();
-    leaf.strip_prefix(b":").unwrap_or(leaf)
+    /// The nodes met, written or not (by full path), and their dynamic attributes not
+    /// written: the statements on them are not written either.
+    names: names::Names,
 }
 
 /// The place of a statement for the report: `line N` and the node.
@@ -177,8 +215,13 @@ impl<'s> Writer<'s> {
         let Some(mut g) = self.group.take() else {
             return;
         };
+        g.settle();
         if !g.mesh.is_empty() {
-            match g.mesh.payload(self.units.linear, self.year) {
+            match g
+                .mesh
+                .payload(self.year)
+                .and_then(|p| g.mesh.read_back(&p).map(|()| p))
+            {
                 Ok(p) => {
                     let at = g.mesh.at.unwrap_or(g.chunks.len()).min(g.chunks.len());
                     let data = super::edit::attr_data(b"o", 0x20, &p);
@@ -222,14 +265,22 @@ impl<'s> Writer<'s> {
         match cmd {
             Command::Requires | Command::FileInfo => {}
             Command::CurrentUnit => {
-                // The header's units are the first `currentUnit`'s; a later one that
-                // changes them has no `.mb` form.
-                let here = self.scene.units_at(stmt.id());
-                if here != self.units && self.group.is_some() {
+                // The statements after it are decoded in its units (the chunks hold
+                // internal units); the header's units are the first `currentUnit`'s, so
+                // a later one that changes them has no `.mb` form.
+                if let Some((_, u)) = self
+                    .scene
+                    .unit_changes
+                    .iter()
+                    .find(|(s, _)| *s == stmt.id())
+                {
+                    self.units = u.clone();
+                }
+                if self.units != self.header_units {
                     self.report.skip(
                         "currentUnit change",
                         place(stmt, None),
-                        "a .mb has one set of units (LUNI/AUNI/TUNI): values after it are written in the header's units",
+                        "a .mb has one set of units (LUNI/AUNI/TUNI, the first currentUnit's): the values after it are stored in internal units and read back in the header's units",
                     );
                 }
             }
@@ -312,6 +363,36 @@ impl<'s> Writer<'s> {
             );
             return;
         };
+        // The node's full path, and whether its parent was written.
+        let (key, parent_written) = match &parent {
+            Some(pn) => match self.names.resolve(pn) {
+                Some((full, w)) => ([full, b"|", &names::normalize(&name)].concat(), w),
+                None => {
+                    let pn = names::normalize(pn);
+                    let bar = if pn.first() == Some(&b'|') { "" } else { "|" };
+                    (
+                        [bar.as_bytes(), &pn, b"|", &names::normalize(&name)].concat(),
+                        true,
+                    )
+                }
+            },
+            None if self.schema.is_a(&type_name, "dagNode") => {
+                ([b"|".as_slice(), &names::normalize(&name)].concat(), true)
+            }
+            None => (names::normalize(&name), true),
+        };
+        if !parent_written || name.contains(&0) || parent.as_ref().is_some_and(|p| p.contains(&0)) {
+            self.skipping = true;
+            self.names.add(key, false);
+            let why = if parent_written {
+                "a name or parent with a NUL byte"
+            } else {
+                "its parent (-p) is not written"
+            };
+            self.report
+                .skip("createNode", place(stmt, Some(name.as_slice())), why);
+            return;
+        }
         for f in &p.flags {
             if !(f.is("n") || f.is("p") || f.is("s")) {
                 self.report.skip(
@@ -323,7 +404,7 @@ impl<'s> Writer<'s> {
         }
         let Some(type_id) = self.types.id(&type_name) else {
             self.skipping = true;
-            self.not_written.insert(plug_leaf(&name).to_vec());
+            self.names.add(key, false);
             self.report.skip(
                 &format!("node of type {type_name}"),
                 place(stmt, Some(name.as_slice())),
@@ -331,7 +412,8 @@ impl<'s> Writer<'s> {
             );
             return;
         };
-        let mut g = Group::new(type_id, false, name);
+        self.names.add(key.clone(), true);
+        let mut g = Group::new(type_id, false, name, key);
         g.parent = parent;
         g.shared = p.has_flag("s");
         g.type_name = Some(type_name);
@@ -356,13 +438,25 @@ impl<'s> Writer<'s> {
             );
             return;
         };
+        if name.contains(&0) || self.names.is_not_written(name) {
+            self.skipping = true;
+            let why = if name.contains(&0) {
+                "a name with a NUL byte"
+            } else {
+                "its node is not written (see the node's own entry)"
+            };
+            self.report
+                .skip("select -ne", place(stmt, Some(name.as_slice())), why);
+            return;
+        }
+        let key = self.names.key(name);
         let found = self.scene.find(&String::from_utf8_lossy(name));
         let type_name = found
             .as_ref()
             .and_then(|n| n.type_name())
             .map(str::to_string);
         let dynamic = found.map(|n| n.dynamic_attributes()).unwrap_or_default();
-        let mut g = Group::new(Tag::new(b"SLCT"), true, name.clone());
+        let mut g = Group::new(Tag::new(b"SLCT"), true, name.clone(), key);
         g.type_name = type_name;
         g.dynamic = dynamic;
         self.group = Some(g);
@@ -406,6 +500,16 @@ impl<'s> Writer<'s> {
         let a = match parse_add_attr(stmt) {
             Ok(a) => a,
             Err(e) => {
+                // Its setAttrs and connections are not written either.
+                if let Ok(p) = stmt.parse() {
+                    let name = |f: &str| {
+                        p.flag_value(f)
+                            .map(|v| String::from_utf8_lossy(&v.bytes()).into_owned())
+                            .unwrap_or_default()
+                    };
+                    self.names
+                        .add_unwritten_attr(&g.key, [&name("ln"), &name("sn")]);
+                }
                 self.report.skip(
                     "addAttr",
                     place(stmt, Some(node.as_slice())),
@@ -415,6 +519,8 @@ impl<'s> Writer<'s> {
             }
         };
         if !a.targets.is_empty() || !a.unknown_flags.is_empty() {
+            self.names
+                .add_unwritten_attr(&g.key, [&a.def.long, &a.def.short]);
             self.report.skip(
                 "addAttr",
                 place(stmt, Some(node.as_slice())),
@@ -437,15 +543,35 @@ impl<'s> Writer<'s> {
             cached_internally: truthy(flag("ci")),
             disconnect_delete: flag("dcb").is_some_and(|b| b == b"0"),
         };
-        match attr::encode(&a.def, extra, self.year) {
+        // A child of a parent not written is not written either.
+        let orphan = a
+            .def
+            .parent
+            .as_ref()
+            .is_some_and(|p| self.names.unwritten_attr(&g.key, p.as_bytes()).is_some());
+        let data = if orphan {
+            None
+        } else {
+            attr::encode(&a.def, extra, self.year)
+        };
+        match data {
             Some(data) => {
+                g.settle();
                 g.chunks.push((Tag::new(b"ATTR"), data));
                 g.dynamic.push(a.def);
                 self.report.definitions += 1;
             }
             None => {
-                let why = attr::unsupported(&a.def, self.year).unwrap_or_default();
+                let why = if orphan {
+                    "its parent attribute (-p) is not written".to_string()
+                } else {
+                    attr::unsupported(&a.def, self.year)
+                        .unwrap_or_else(|| "no ATTR chunk for it".to_string())
+                };
                 let what = format!("{}.{}", String::from_utf8_lossy(&node), a.def.long);
+                // Kept for decoding the setAttrs on it, which are then reported.
+                self.names
+                    .add_unwritten_attr(&g.key, [&a.def.long, &a.def.short]);
                 g.dynamic.push(a.def);
                 self.report
                     .skip("addAttr", format!("{what} ({})", place(stmt, None)), why);
@@ -509,6 +635,17 @@ impl<'s> Writer<'s> {
             );
             return;
         }
+        if let Some(a) = self
+            .names
+            .unwritten_attr(&g.key, s.plug.attribute_path().as_bytes())
+        {
+            self.report.skip(
+                "setAttr of an attribute not written",
+                at(),
+                format!("its addAttr ({a}) has no ATTR chunk (see the addAttr entry)"),
+            );
+            return;
+        }
         let def = ctx.resolve(&s.plug).map(|d| d.into_owned());
         let node_type = g.type_name.clone();
         let mut vctx = ValueContext::new(self.schema, node_type.as_deref(), &self.units)
@@ -524,7 +661,9 @@ impl<'s> Writer<'s> {
         let plug = s.plug.attribute_path();
         let flags = chunk_flags(&s, def.as_ref());
         let last_type = s.type_name.clone().map(|t| (s.attribute.clone(), t));
-        if g.type_name.as_deref() == Some("mesh") && mesh_statement(g, &s, &at()) {
+        if g.type_name.as_deref() == Some("mesh")
+            && mesh_statement(g, &s, &at(), self.units.linear.to_cm())
+        {
             g.last_type = last_type;
             return;
         }
@@ -600,7 +739,7 @@ impl<'s> Writer<'s> {
         }
         if [src, dst]
             .iter()
-            .any(|a| self.not_written.contains(plug_leaf(&a.bytes())))
+            .any(|a| self.names.is_not_written(names::plug_node(&a.bytes())))
         {
             self.report.skip(
                 "connectAttr of a node not written",
@@ -608,6 +747,19 @@ impl<'s> Writer<'s> {
                 "one of its nodes has no .mb group",
             );
             return;
+        }
+        for a in [src, dst] {
+            let b = a.bytes();
+            let node = names::plug_node(&b);
+            let path = b.get(node.len()..).unwrap_or_default();
+            if let Some(attr) = self.names.unwritten_attr(&self.names.key(node), path) {
+                self.report.skip(
+                    "connectAttr of an attribute not written",
+                    place(stmt, None),
+                    format!("its addAttr ({attr}) has no ATTR chunk (see the addAttr entry)"),
+                );
+                return;
+            }
         }
         let mut d = vec![u8::from(p.has_flag("na"))];
         for a in [src, dst] {
@@ -655,11 +807,11 @@ impl<'s> Writer<'s> {
 }
 
 /// Takes a mesh's geometry statement into its `MESH` chunk (true), or notes the UV set a
-/// `MESH` repeats and lets the statement be written (false).
-fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str) -> bool {
+/// `MESH` repeats and lets the statement be written (false). `to_cm`: the factor from the
+/// statement's linear unit to the centimetres the `MESH` holds.
+fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str, to_cm: f64) -> bool {
     use crate::value::plug::Index;
     use crate::value::Value;
-    let chunks = g.chunks.len();
     let m = &mut g.mesh;
     let start = match s.plug.last_index() {
         Some(Index::Range(a, _)) | Some(Index::Single(a)) => Some(a),
@@ -681,23 +833,34 @@ fn mesh_statement(g: &mut Group, s: &SetAttr, at: &str) -> bool {
         return false;
     }
     let attr = s.attribute.as_deref().unwrap_or_default();
+    let normals = s.plug.segments.len() == 1 && matches!(s.plug.leaf(), "n" | "normals");
     let kind = match attr {
+        _ if normals => 5,
         "vrts" => 1,
         "edge" => 2,
         "face" => 3,
         "creaseData" | "creaseVertexData" | "holeFaceData" | "pinData" => 4,
         _ => return false,
     };
-    m.at.get_or_insert(chunks);
+    if m.at.is_none() {
+        // The MESH goes after the chunks before its first statement.
+        g.settle();
+        g.mesh.at = Some(g.chunks.len());
+    }
+    let m = &mut g.mesh;
     m.places.push(at.to_string());
     let ok = match (kind, &s.value) {
         (_, None) => true,
-        (1, Some(v)) => v
-            .numbers()
-            .is_some_and(|v| mesh::MeshParts::append(&mut m.vertices, start, 3, &v)),
+        (1, Some(v)) => v.numbers().is_some_and(|v| {
+            let cm: Vec<f64> = v.iter().map(|x| x * to_cm).collect();
+            mesh::MeshParts::append(&mut m.vertices, start, 3, &cm)
+        }),
         (2, Some(v)) => v
             .numbers()
             .is_some_and(|v| mesh::MeshParts::append(&mut m.edges, start, 3, &v)),
+        (5, Some(v)) => v
+            .numbers()
+            .is_some_and(|v| mesh::MeshParts::append(&mut m.normals, start, 3, &v)),
         (3, Some(Value::PolyFaces(f))) => m.append_faces(f),
         (4, Some(Value::DataPolyComponent(d))) => d.indices.is_empty() && d.values.is_empty(),
         _ => false,
@@ -781,6 +944,71 @@ fn version_of(scene: &Scene) -> String {
         .unwrap_or_else(|| "2018".to_string())
 }
 
+/// `fileInfo` key/value pairs.
+type FileInfo = Vec<(Vec<u8>, Vec<u8>)>;
+
+/// The `fileInfo` key/value pairs the header holds, in statement order (`fileInfo -rm
+/// "key"` removes the key set before), and the `requires` statements that are not
+/// `requires PLUGIN VERSION [flags]`; every `fileInfo` or `requires` statement not written
+/// is reported.
+fn file_info(
+    scene: &Scene,
+    report: &mut WriteReport,
+) -> (
+    FileInfo,
+    std::collections::HashSet<crate::ascii::StatementId>,
+) {
+    let read: std::collections::HashSet<_> = scene.requires().iter().map(|r| r.statement).collect();
+    let mut bad = std::collections::HashSet::new();
+    // `FINF` holds the `.ma`'s text as written, escapes and all (`...(Build 9200)\n`).
+    let raw = |a: &crate::ascii::parse::Arg<'_>| a.pieces().flatten().copied().collect::<Vec<u8>>();
+    let mut out: Vec<(Vec<u8>, Vec<u8>)> = Vec::new();
+    for st in scene.document().statements() {
+        match st.command() {
+            Command::Requires => {
+                let ok = st.parse().is_ok_and(|p| p.args.len() == 2) && read.contains(&st.id());
+                if !ok {
+                    bad.insert(st.id());
+                    report.skip(
+                        "requires",
+                        place(&st, None),
+                        "not a requires PLUGIN VERSION statement",
+                    );
+                }
+            }
+            Command::FileInfo => {
+                let Ok(p) = st.parse() else {
+                    report.skip("fileInfo", place(&st, None), "the statement does not parse");
+                    continue;
+                };
+                let remove = p.flag_value("rm").map(raw);
+                match (remove, p.flags.len(), p.args.as_slice()) {
+                    (Some(k), 1, []) => out.retain(|(key, _)| *key != k),
+                    (None, 0, [k, v]) => {
+                        let (k, v) = (raw(k), raw(v));
+                        if k.contains(&0) || v.contains(&0) {
+                            report.skip(
+                                "fileInfo",
+                                place(&st, None),
+                                "a key or value with a NUL byte",
+                            );
+                        } else {
+                            out.push((k, v));
+                        }
+                    }
+                    _ => report.skip(
+                        "fileInfo",
+                        place(&st, None),
+                        "neither fileInfo KEY VALUE nor fileInfo -rm KEY",
+                    ),
+                }
+            }
+            _ => {}
+        }
+    }
+    (out, bad)
+}
+
 /// Writes `scene` (a `.ma` scene) as `.mb` bytes; what could not be written is in the
 /// report. Errors only for a scene that is not a Maya ASCII one (a `.mb` scene: its
 /// bytes are already what is asked for).
@@ -801,7 +1029,12 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
         scene,
         schema: scene.schema(),
         types,
-        units: scene.units(),
+        units: Units::default(),
+        header_units: scene
+            .unit_changes
+            .first()
+            .map(|(_, u)| u.clone())
+            .unwrap_or_default(),
         year,
         report: WriteReport {
             version: version.clone(),
@@ -813,17 +1046,18 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
         skipping: false,
         cons: Vec::new(),
         created: 0,
-        not_written: Default::default(),
+        names: Default::default(),
     };
     if year < 2014 {
         w.report.notes.push(format!(
             "Maya {version} wrote 32-bit FOR4 files: this one is the 64-bit FOR8 of Maya 2014 and later"
         ));
     }
+    let (file_info, bad_requires) = file_info(scene, &mut w.report);
     let requires: Vec<header::Requires> = scene
         .requires()
         .iter()
-        .filter(|r| r.plugin != "maya")
+        .filter(|r| r.plugin != "maya" && !bad_requires.contains(&r.statement))
         .map(|r| header::Requires {
             plugin: r.plugin.clone().into_bytes(),
             version: r.version.clone().into_bytes(),
@@ -836,20 +1070,6 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
                 .unwrap_or(0),
         })
         .collect();
-    // `FINF` holds the `.ma`'s text as written, escapes and all (`...(Build 9200)\n`).
-    let raw = |a: &crate::ascii::parse::Arg<'_>| a.pieces().flatten().copied().collect::<Vec<u8>>();
-    let file_info: Vec<(Vec<u8>, Vec<u8>)> = scene
-        .document()
-        .statements()
-        .filter(|st| st.command() == Command::FileInfo)
-        .filter_map(|st| {
-            let p = st.parse().ok()?;
-            match p.args.as_slice() {
-                [k, v] => Some((raw(k), raw(v))),
-                _ => None,
-            }
-        })
-        .collect();
     let header = scene.document().header().clone();
     w.out.open(false, Tag::new(b"Maya"));
     header::write_head(
@@ -857,7 +1077,7 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
         &header::HeaderIn {
             version: &version,
             last_modified: header.last_modified.as_deref(),
-            units: &w.units,
+            units: &w.header_units,
             file_info: &file_info,
             requires: &requires,
         },
@@ -883,9 +1103,11 @@ pub fn ma_to_mb_with(scene: &Scene, types: &TypeIds) -> Result<(Vec<u8>, WriteRe
 }
 
 /// `mayaio convert scene.ma scene.mb`: reads `input` (a Maya ASCII scene, `.ma.gz`
-/// decompressed), writes its `.mb` to `output` atomically (committed only when whole).
-/// The one function the CLI and Python call.
+/// decompressed), writes its `.mb` to `output` atomically (committed only when whole;
+/// `scene.mb.gz` gzipped). The one function the CLI and Python call. An output that is
+/// the input file is refused before anything is read.
 pub fn convert(opener: &crate::io::Opener, input: &str, output: &str) -> Result<WriteReport> {
+    crate::io::ensure_not_input(input, output)?;
     let data = opener.read(input)?;
     if crate::binary::is_mb(&data) {
         return Err(Error::Invalid(format!(
@@ -906,4 +1128,221 @@ pub fn convert(opener: &crate::io::Opener, input: &str, output: &str) -> Result<
     std::io::Write::write_all(&mut out, &bytes).map_err(|e| Error::io(output, e))?;
     out.commit()?;
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `.ma` text (after a 2018 header) as `.mb` bytes and its report.
+    fn mb_of(body: &str) -> (Vec<u8>, WriteReport) {
+        let text = format!("//Maya ASCII 2018 scene\nrequires maya \"2018\";\n{body}");
+        let scene = Scene::parse(text.into_bytes()).unwrap();
+        ma_to_mb(&scene).unwrap()
+    }
+
+    /// The `.ma` our reader makes of `.mb` bytes.
+    fn ma_of(mb: &[u8]) -> String {
+        let file = crate::binary::MbFile::parse(mb).unwrap();
+        let (ma, _) =
+            crate::binary::to_ma(&file, "t.mb", Schema::builtin(), TypeIds::builtin()).unwrap();
+        String::from_utf8(ma).unwrap()
+    }
+
+    #[test]
+    fn each_statement_is_decoded_in_its_units_and_the_header_has_the_first() {
+        let (mb, report) = mb_of(
+            "currentUnit -l meter -a degree -t film;\n\
+             createNode transform -n \"a\";\n\
+             \tsetAttr \".t\" -type \"double3\" 1 2 3;\n\
+             currentUnit -l centimeter -a degree -t film;\n\
+             createNode transform -n \"b\";\n\
+             \tsetAttr \".t\" -type \"double3\" 1 2 3;\n",
+        );
+        let ma = ma_of(&mb);
+        assert!(ma.contains("currentUnit -l meter"), "{ma}");
+        let a = ma.find("\"a\"").unwrap();
+        let b = ma.find("\"b\"").unwrap();
+        assert!(ma[a..b].contains("1 2 3"), "{ma}");
+        assert!(ma[b..].contains("0.01 0.02 0.03"), "{ma}");
+        assert_eq!(report.skipped["currentUnit change"].count, 1);
+    }
+
+    #[test]
+    fn file_info_removal_is_honoured_and_bad_header_statements_reported() {
+        let (mb, report) = mb_of(
+            "requires;\n\
+             fileInfo \"a\" \"1\";\n\
+             fileInfo \"b\" \"2\";\n\
+             fileInfo -rm \"a\";\n\
+             fileInfo \"c\";\n\
+             createNode transform -n \"a\";\n",
+        );
+        let ma = ma_of(&mb);
+        assert!(ma.contains("fileInfo \"b\" \"2\""), "{ma}");
+        assert!(!ma.contains("fileInfo \"a\""), "{ma}");
+        assert_eq!(report.file_info, 1);
+        assert_eq!(report.skipped["fileInfo"].count, 1, "{:?}", report.lines());
+        assert_eq!(report.skipped["requires"].count, 1, "{:?}", report.lines());
+    }
+
+    #[test]
+    fn statements_on_attributes_not_written_are_reported() {
+        let (mb, report) = mb_of(
+            "createNode transform -n \"a\";\n\
+             \taddAttr -ci true -sn \"w\" -ln \"weird\" -at \"doubleLinear\";\n\
+             \taddAttr -ci true -sn \"ok\" -ln \"okay\" -at \"double\";\n\
+             \tsetAttr \".w\" 5;\n\
+             \tsetAttr \".ok\" 6;\n\
+             connectAttr \"a.weird\" \"a.tx\";\n\
+             connectAttr \"a.ok\" \"a.ty\";\n",
+        );
+        let lines = report.lines();
+        assert_eq!(report.skipped["addAttr"].count, 1, "{lines:?}");
+        assert_eq!(
+            report.skipped["setAttr of an attribute not written"].count, 1,
+            "{lines:?}"
+        );
+        assert_eq!(
+            report.skipped["connectAttr of an attribute not written"].count, 1,
+            "{lines:?}"
+        );
+        assert_eq!(report.connections, 1);
+        let ma = ma_of(&mb);
+        assert!(!ma.contains("\".w\""), "{ma}");
+        assert!(ma.contains("\".ok\" 6"), "{ma}");
+    }
+
+    #[test]
+    fn nodes_under_or_selecting_nodes_not_written_are_reported_by_full_path() {
+        let (mb, report) = mb_of(
+            "createNode noSuchType -n \"x\";\n\
+             createNode transform -n \"c\";\n\
+             createNode noSuchType -n \"a\" -p \"c\";\n\
+             createNode transform -n \"b\";\n\
+             createNode transform -n \"a\" -p \"b\";\n\
+             createNode transform -n \"kid\" -p \"x\";\n\
+             select -ne x;\n\
+             \tsetAttr \".v\" no;\n\
+             connectAttr \"|b|a.tx\" \"b.ty\";\n\
+             connectAttr \"|c|a.tx\" \"b.tz\";\n",
+        );
+        let lines = report.lines();
+        assert_eq!(report.skipped["createNode"].count, 1, "{lines:?}");
+        assert_eq!(report.skipped["select -ne"].count, 1, "{lines:?}");
+        assert_eq!(
+            report.skipped["connectAttr of a node not written"].count, 1,
+            "{lines:?}"
+        );
+        assert_eq!(report.connections, 1, "{lines:?}");
+        assert_eq!(report.selections, 0);
+        assert_eq!(report.nodes, 3);
+        let ma = ma_of(&mb);
+        assert!(!ma.contains("kid"), "{ma}");
+        assert!(ma.contains("connectAttr \"|b|a.tx\""), "{ma}");
+    }
+
+    #[test]
+    fn names_with_nul_bytes_are_reported() {
+        let (_, report) = mb_of(
+            "requires \"pl\0g\" \"1\";\n\
+             fileInfo \"k\0\" \"v\";\n\
+             createNode transform -n \"n\0l\";\n\
+             createNode transform -n \"ok\";\n\
+             \taddAttr -ci true -sn \"a\0\" -ln \"a\0\" -at \"double\";\n\
+             select -ne \"s\0\";\n",
+        );
+        let lines = report.lines();
+        assert_eq!(report.nodes, 1, "{lines:?}");
+        for k in ["requires", "fileInfo", "createNode", "select -ne"] {
+            assert_eq!(report.skipped[k].count, 1, "{k}: {lines:?}");
+        }
+        assert_eq!(report.skipped["addAttr"].why, "a name with a NUL byte");
+    }
+
+    /// A triangle mesh's statements: `.ed` and `.fc` as given, then `extra`.
+    fn triangle(units: &str, ed: &str, fc: &str, extra: &str) -> String {
+        format!(
+            "{units}createNode transform -n \"t\";\n\
+             createNode mesh -n \"tShape\" -p \"t\";\n\
+             \tsetAttr \".uvst[0].uvsn\" -type \"string\" \"map1\";\n\
+             \tsetAttr -s 3 \".uvst[0].uvsp[0:2]\" -type \"float2\" 0 0 1 0 0 1;\n\
+             \tsetAttr -s 3 \".vt[0:2]\"  0 0 0 1 0 0 0 1 0;\n\
+             \tsetAttr -s 3 \".ed[0:2]\"  {ed};\n\
+             {extra}\
+             \tsetAttr -s 1 \".fc[0]\" -type \"polyFaces\" {fc};\n"
+        )
+    }
+
+    const ED: &str = "0 1 0 1 2 0 2 0 0";
+    const FC: &str = "f 3 0 1 2 mu 0 3 0 1 2";
+
+    #[test]
+    fn a_triangle_is_one_mesh_chunk() {
+        let (mb, report) = mb_of(&triangle("", ED, FC, ""));
+        assert!(report.is_complete(), "{:?}", report.lines());
+        let ma = ma_of(&mb);
+        assert!(ma.contains("\".vt[0:2]\""), "{ma}");
+    }
+
+    #[test]
+    fn normals_go_in_the_mesh_chunk_and_vertices_are_converted_to_cm() {
+        let n = "\tsetAttr -s 3 \".n[0:2]\" -type \"float3\" 1e+20 1e+20 1e+20 0 0 1 0 0 1;\n";
+        let (mb, report) = mb_of(&triangle("currentUnit -l meter;\n", ED, FC, n));
+        assert!(report.is_complete(), "{:?}", report.lines());
+        let ma = ma_of(&mb);
+        assert!(
+            ma.contains("setAttr -s 3 \".n[0:2]\" -type \"float3\" 1e+20 1e+20 1e+20 0 0 1 0 0 1"),
+            "{ma}"
+        );
+        assert!(ma.contains("\".vt[0:2]\"  0 0 0 1 0 0 0 1 0"), "{ma}");
+        // The MESH holds centimetres and the normals: no `n[0:2]` chunk of its own.
+        assert!(!mb.windows(5).any(|w| w == b"n[0:2"));
+        assert!(mb.windows(4).any(|w| w == 100f32.to_be_bytes()));
+    }
+
+    #[test]
+    fn continued_ranges_make_one_chunk_in_linear_time() {
+        let n = 300_000;
+        let mut body = String::from(
+            "createNode transform -n \"t\";\ncreateNode mesh -n \"tShape\" -p \"t\";\n",
+        );
+        for i in 0..n {
+            body.push_str(&format!(
+                "\tsetAttr \".uvst[0].uvsp[{i}:{i}]\" -type \"float2\" 0.5 {i};\n"
+            ));
+        }
+        let started = std::time::Instant::now();
+        let (mb, _) = mb_of(&body);
+        let took = started.elapsed();
+        let plug = format!("uvst[0].uvsp[0:{}]\0", n - 1);
+        assert!(mb.windows(plug.len()).any(|w| w == plug.as_bytes()));
+        assert!(!mb.windows(17).any(|w| w == b"uvst[0].uvsp[1:1]"));
+        // Copying the run per statement (n^2 / 2 * 8 bytes) took 5 s for 150000.
+        assert!(took.as_secs() < 6, "{took:?}");
+    }
+
+    #[test]
+    fn a_continued_range_stays_open_until_another_chunk_comes() {
+        let mut g = Group::new(Tag::new(b"MESH"), false, b"m".to_vec(), b"|m".to_vec());
+        let flt2 = Tag::new(b"FLT2");
+        for i in 0..3u64 {
+            let plug = format!("uvst[0].uvsp[{i}:{i}]");
+            g.push_value(
+                flt2,
+                super::super::edit::attr_data(plug.as_bytes(), 0x20, &[1; 8]),
+            );
+        }
+        assert!(g.chunks.is_empty());
+        assert_eq!(g.pending.as_ref().map(|p| p.payload.len()), Some(24));
+        g.push_value(
+            Tag::new(b"DBLE"),
+            super::super::edit::attr_data(b"v", 0x20, &[0; 8]),
+        );
+        assert_eq!(g.chunks.len(), 2);
+        let (tag, data) = &g.chunks[0];
+        assert_eq!(*tag, flt2);
+        assert!(data.starts_with(b"uvst[0].uvsp[0:2]\0\x20"));
+        assert_eq!(data.len(), 17 + 2 + 24);
+    }
 }
