@@ -29,12 +29,28 @@ def test_python_and_cli_write_the_same_mb(tmp_path: Path) -> None:
     assert list(scene["crate"]["translate"]) == [0, 0.5, 0]
 
 
-def test_convert_refuses_a_mb_input(tmp_path: Path) -> None:
+def test_convert_refuses_the_same_form(tmp_path: Path) -> None:
     src = tmp_path / "a.mb"
     mayaio.convert(EXAMPLES / "prop.ma", src)
-    try:
-        mayaio.convert(src, tmp_path / "b.mb")
-    except (ValueError, mayaio.FormatError) as e:
-        assert "Maya ASCII" in str(e)
-    else:
-        raise AssertionError("a .mb input was accepted")
+    for a, b in [(src, tmp_path / "b.mb"), (EXAMPLES / "prop.ma", tmp_path / "c.ma")]:
+        try:
+            mayaio.convert(a, b)
+        except ValueError as e:
+            assert "already a Maya" in str(e)
+        else:
+            raise AssertionError(f"{a} -> {b} was accepted")
+        assert not b.exists()
+
+
+def test_python_and_cli_convert_mb_to_the_same_ma(tmp_path: Path) -> None:
+    mb = tmp_path / "a.mb"
+    mayaio.convert(EXAMPLES / "prop.ma", mb)
+    ours, cli = tmp_path / "py.ma", tmp_path / "cli.ma"
+    report = mayaio.convert(mb, ours)
+    r = run_mayaio("convert", mb, cli)
+    assert r.returncode == 0, r.stderr
+    assert report["nodes"] >= 2 and not report["skipped"] and not report["problems"]
+    # The same library function: the same text but the file name it writes in its header.
+    assert ours.read_bytes().replace(b"py.ma", b"cli.ma") == cli.read_bytes()
+    scene = mayaio.scene.read(ours)
+    assert list(scene["crate"]["translate"]) == [0, 0.5, 0]

@@ -52,12 +52,28 @@ def inflate_limits() -> tuple[int, int]:
     return _native.inflate_limits()
 
 
-def convert(src: Union[str, "os.PathLike[str]"], dst: Union[str, "os.PathLike[str]"]) -> dict[str, Any]:
-    """Writes the Maya ASCII scene ``src`` as the Maya binary scene ``dst`` (``mayaio
-    convert scene.ma scene.mb``: the same library function, the same bytes), atomically.
-    Returns the report: counts of what was written, and ``skipped`` (per kind: ``count``,
-    the ``first`` places, ``why``) of what the ``.mb`` could not carry; an empty
-    ``skipped`` means nothing was left out. Pictures: :func:`mayaio.image.convert`."""
+def convert(src: Union[str, os.PathLike[str]], dst: Union[str, os.PathLike[str]]) -> dict[str, Any]:
+    """Converts a Maya scene between its two forms, atomically, by the kind of ``src`` (its
+    content, not its name): a Maya binary scene (``.mb``, ``.mb.gz``) is written as the Maya
+    ASCII scene ``dst`` (``mayaio convert scene.mb scene.ma``), a Maya ASCII scene as the
+    64-bit Maya binary scene ``dst`` (``mayaio convert scene.ma scene.mb``): the same library
+    functions as the CLI, the same bytes. Returns the report: counts of what was written and
+    what could not be (``.ma`` -> ``.mb``: ``skipped`` per kind with ``count``, the ``first``
+    places and ``why``; ``.mb`` -> ``.ma``: ``skipped`` counts per kind and ``problems``); an
+    empty ``skipped`` means nothing was left out. Pictures: :func:`mayaio.image.convert`."""
+    kind, streamed = _native.sniff_kind(src)
+    if streamed is not None:
+        # A stream read to tell its kind cannot be read again by the converters.
+        raise ValueError(f"convert reads a file, not a stream: {os.fsdecode(src)}")
+    binary = kind == "maya-binary"
+    out = os.fsdecode(dst).lower()
+    if out.endswith((".mb", ".mb.gz") if binary else (".ma", ".ma.gz")):
+        form = "binary" if binary else "ASCII"
+        raise ValueError(
+            f"{os.fsdecode(src)} is already a Maya {form} scene: {out} names the same form"
+        )
+    if binary:
+        return dict(_native.scene_mb_to_ma(src, dst))
     return dict(_native.scene_ma_to_mb(src, dst))
 
 

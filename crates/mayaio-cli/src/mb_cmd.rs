@@ -17,7 +17,7 @@ pub fn wants_mb(output: &str, format: Option<&str>) -> bool {
 }
 
 /// `mayaio convert scene.ma scene.mb`: the library's one `.ma` -> `.mb` function
-/// ([`mayaio::binary::write::convert`], atomic); what could not be written is listed on
+/// ([`mayaio::scene::mb::write::convert`], atomic); what could not be written is listed on
 /// standard error (or in the JSON report) and makes the exit status 1.
 pub fn ma_to_mb(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
     if json && output == "-" {
@@ -25,7 +25,7 @@ pub fn ma_to_mb(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
             "--json prints a report on stdout: write the .mb to a file".into(),
         ));
     }
-    let report = mayaio::binary::write::convert(&ctx.opener, input, output)?;
+    let report = mayaio::scene::mb::write::convert(&ctx.opener, input, output)?;
     if json {
         print_json(&report)?;
     } else {
@@ -43,31 +43,16 @@ pub fn ma_to_mb(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
     }
 }
 
-/// Converts an `.mb` (or `.mb.gz`) to `.ma`; what could not be written is listed on
+/// Converts an `.mb` (or `.mb.gz`) to `.ma` through the library's one function
+/// ([`mayaio::binary::convert_file`], atomic); what could not be written is listed on
 /// standard error (or in the JSON report) and makes the exit status 1.
 pub fn mb_to_ma(ctx: &Ctx, input: &str, output: &str, json: bool) -> CmdResult {
-    // Mapped whatever its size, so that the pages the one pass is done with can go
-    // (`MbFile::parse_once`).
-    let data = ctx.opener.clone().mmap_threshold(0).read(input)?;
-    if !mayaio::binary::is_mb(&data) {
-        return Err(Failure::Usage(format!(
-            "{input} is not a Maya binary scene: convert writes .ma from .mb"
-        )));
+    if json && output == "-" {
+        return Err(Failure::Usage(
+            "--json prints a report on stdout: write the .ma to a file".into(),
+        ));
     }
-    let mb = mayaio::binary::MbFile::parse_once(&data).map_err(|e| e.with_source(input))?;
-    let name = std::path::Path::new(output)
-        .file_name()
-        .map_or_else(|| output.to_string(), |n| n.to_string_lossy().into_owned());
-    // The text goes to the output as it is made (committed only when whole).
-    let mut out = ctx.opener.create(output)?;
-    let report = mayaio::binary::to_ma_into(
-        &mb,
-        &name,
-        mayaio::ascii::schema::Schema::builtin(),
-        mayaio::binary::TypeIds::builtin(),
-        &mut out,
-    )?;
-    out.commit()?;
+    let report = mayaio::binary::convert_file(&ctx.opener, input, output)?;
     if json {
         print_json(&report)?;
     } else {

@@ -1,6 +1,7 @@
-//! `mayaio.convert(src, dst)` for scenes: a thin face over the library's `.ma` -> `.mb`
-//! writer ([`mayaio::binary::write::convert`], the function `mayaio convert scene.ma
-//! scene.mb` calls), returning its report as a dict.
+//! `mayaio.convert(src, dst)` for scenes: thin faces over the library's `.ma` -> `.mb`
+//! writer ([`mayaio::scene::mb::write::convert`], the function `mayaio convert scene.ma
+//! scene.mb` calls) and its `.mb` -> `.ma` converter ([`mayaio::binary::convert_file`],
+//! `mayaio convert scene.mb scene.ma`), returning their reports as dicts.
 
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -27,12 +28,31 @@ fn scene_ma_to_mb<'py>(
     mayaio::io::ensure_not_input(&src, &dst).py_err()?;
     let opener = opener();
     let report = py
-        .detach(|| mayaio::binary::write::convert(&opener, &src, &dst))
+        .detach(|| mayaio::scene::mb::write::convert(&opener, &src, &dst))
+        .py_err()?;
+    json_to_py(py, &report)
+}
+
+/// Writes the Maya binary scene `src` as the Maya ASCII scene `dst` (atomically); returns
+/// the report (counts written, `skipped` kinds, `problems`).
+#[pyfunction]
+fn scene_mb_to_ma<'py>(
+    py: Python<'py>,
+    src: &Bound<'py, PyAny>,
+    dst: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let src = as_name(src)?
+        .ok_or_else(|| PyTypeError::new_err("src must be a path (str or os.PathLike)"))?;
+    let dst = target(dst)?;
+    let opener = opener();
+    let report = py
+        .detach(|| mayaio::binary::convert_file(&opener, &src, &dst))
         .py_err()?;
     json_to_py(py, &report)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scene_ma_to_mb, m)?)?;
+    m.add_function(wrap_pyfunction!(scene_mb_to_ma, m)?)?;
     Ok(())
 }

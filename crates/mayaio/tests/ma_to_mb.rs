@@ -1,4 +1,4 @@
-//! `.ma` -> `.mb` (`mayaio::binary::write`) against real oracles:
+//! `.ma` -> `.mb` (`mayaio::scene::mb::write`) against real oracles:
 //!
 //! - every `mb-pairs/` twin `.ma`: our `.mb` of it, read back by our `.mb` reader, gives
 //!   the `.ma`'s scene (nodes, types, parents, connections, every value written);
@@ -17,8 +17,8 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
 use mayaio::ascii::schema::Schema;
-use mayaio::binary::write::{self, value::same, WriteReport};
 use mayaio::binary::{MbFile, TypeIds};
+use mayaio::scene::mb::write::{self, value::same, WriteReport};
 use mayaio::scene::Scene;
 
 fn read_ma(p: &Path) -> Scene {

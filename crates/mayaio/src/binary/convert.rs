@@ -452,6 +452,36 @@ pub fn to_ma(
     Ok((out.bytes, report))
 }
 
+/// `mayaio convert scene.mb scene.ma` and Python's `mayaio.convert` of a `.mb`: the Maya
+/// binary scene `input` (`.mb`, `.mb.gz`, any name the opener reads) written as the Maya
+/// ASCII scene `output`, atomically (the text goes to a temporary file beside `output` as
+/// it is made and replaces `output` only when whole). Refuses an `output` that is the input
+/// and an input that is not a Maya binary scene ([`crate::Error::Invalid`]). What could not
+/// be written is in the report ([`ConvertReport::is_complete`]).
+pub fn convert_file(
+    opener: &crate::io::Opener,
+    input: &str,
+    output: &str,
+) -> Result<ConvertReport> {
+    crate::io::ensure_not_input(input, output)?;
+    // Mapped whatever its size, so that the pages the one pass is done with can go
+    // (`MbFile::parse_once`).
+    let data = opener.clone().mmap_threshold(0).read(input)?;
+    if !super::is_mb(&data) {
+        return Err(crate::Error::Invalid(format!(
+            "{input} is not a Maya binary scene: convert writes .ma from .mb"
+        )));
+    }
+    let mb = MbFile::parse_once(&data).map_err(|e| e.with_source(input))?;
+    let name = std::path::Path::new(output)
+        .file_name()
+        .map_or_else(|| output.to_string(), |n| n.to_string_lossy().into_owned());
+    let mut out = opener.create(output)?;
+    let report = to_ma_into(&mb, &name, Schema::builtin(), TypeIds::builtin(), &mut out)?;
+    out.commit()?;
+    Ok(report)
+}
+
 /// Bytes of `.ma` text gathered before they go to the writer of [`to_ma_into`] (the
 /// buffer of [`crate::io::Output`]'s file: a piece this size is written through).
 const FLUSH_AT: usize = 64 * 1024;

@@ -22,7 +22,8 @@
 //!
 //! Entry points: [`MbFile::parse`] (any Maya-written .mb, `.mb.gz` after
 //! [`crate::io`] decompression), [`edit`] (byte-exact chunk edits with every enclosing
-//! size fixed), [`mod@write`] (a `.ma` scene written as a `.mb`).
+//! size fixed). A `.ma` scene written as a `.mb` is the scene model's side
+//! (`crate::scene::mb::write`): this layer knows nothing of the scene.
 
 pub mod attr_def;
 mod compound;
@@ -37,9 +38,8 @@ pub mod refs;
 pub mod set;
 pub mod type_ids;
 pub mod value;
-pub mod write;
 
-pub use convert::{to_ma, to_ma_into, ConvertReport};
+pub use convert::{convert_file, to_ma, to_ma_into, ConvertReport};
 pub use edit::{Edit, Edits};
 pub use file::{AttrChunk, Connection, Header, MbFile, MbNode, NodeKind, Relationship};
 pub use type_ids::{describe as describe_type_id, TypeEntry, TypeIds};

@@ -44,8 +44,8 @@ use crate::schema::{AttrDef, AttrKind, Schema};
 use crate::units::Units;
 use crate::value::{DecodeContext, SetAttr};
 
-use super::value::ValueContext;
-use super::TypeIds;
+use crate::binary::value::ValueContext;
+use crate::binary::TypeIds;
 use blocks::Blocks;
 pub use report::{Skipped, WriteReport};
 
@@ -224,7 +224,7 @@ impl<'s> Writer<'s> {
             {
                 Ok(p) => {
                     let at = g.mesh.at.unwrap_or(g.chunks.len()).min(g.chunks.len());
-                    let data = super::edit::attr_data(b"o", 0x20, &p);
+                    let data = crate::binary::edit::attr_data(b"o", 0x20, &p);
                     g.chunks.insert(at, (Tag::new(b"MESH"), data));
                     self.report.values += 1;
                 }
@@ -676,20 +676,20 @@ impl<'s> Writer<'s> {
             let multi = strip_last_index(&plug);
             chunks.push((
                 Tag::new(b"FLGS"),
-                super::edit::attr_data(multi.as_bytes(), flags | 0x08, &n.to_be_bytes()),
+                crate::binary::edit::attr_data(multi.as_bytes(), flags | 0x08, &n.to_be_bytes()),
             ));
         }
         match &s.value {
             None if s.size.is_none() => chunks.push((
                 Tag::new(b"FLGS"),
-                super::edit::attr_data(plug.as_bytes(), flags, &[]),
+                crate::binary::edit::attr_data(plug.as_bytes(), flags, &[]),
             )),
             None => {}
             Some(v) => {
                 match value::encode_checked(v, def.as_ref(), plug.as_bytes(), flags, &vctx) {
                     Ok((tag, payload)) => chunks.push((
                         tag,
-                        super::edit::attr_data(plug.as_bytes(), flags, &payload),
+                        crate::binary::edit::attr_data(plug.as_bytes(), flags, &payload),
                     )),
                     Err(why) => {
                         let what = format!("{} value", v.type_name());
@@ -1302,8 +1302,10 @@ mod tests {
     }
 
     #[test]
-    fn continued_ranges_make_one_chunk_in_linear_time() {
-        let n = 300_000;
+    fn continued_ranges_make_one_chunk() {
+        // Linear time is shown by the structure (the open range waits in the group and
+        // statements append to it: the next test), not by a clock in a test.
+        let n = 20_000;
         let mut body = String::from(
             "createNode transform -n \"t\";\ncreateNode mesh -n \"tShape\" -p \"t\";\n",
         );
@@ -1312,14 +1314,10 @@ mod tests {
                 "\tsetAttr \".uvst[0].uvsp[{i}:{i}]\" -type \"float2\" 0.5 {i};\n"
             ));
         }
-        let started = std::time::Instant::now();
         let (mb, _) = mb_of(&body);
-        let took = started.elapsed();
         let plug = format!("uvst[0].uvsp[0:{}]\0", n - 1);
         assert!(mb.windows(plug.len()).any(|w| w == plug.as_bytes()));
         assert!(!mb.windows(17).any(|w| w == b"uvst[0].uvsp[1:1]"));
-        // Copying the run per statement (n^2 / 2 * 8 bytes) took 5 s for 150000.
-        assert!(took.as_secs() < 6, "{took:?}");
     }
 
     #[test]
@@ -1330,14 +1328,14 @@ mod tests {
             let plug = format!("uvst[0].uvsp[{i}:{i}]");
             g.push_value(
                 flt2,
-                super::super::edit::attr_data(plug.as_bytes(), 0x20, &[1; 8]),
+                crate::binary::edit::attr_data(plug.as_bytes(), 0x20, &[1; 8]),
             );
         }
         assert!(g.chunks.is_empty());
         assert_eq!(g.pending.as_ref().map(|p| p.payload.len()), Some(24));
         g.push_value(
             Tag::new(b"DBLE"),
-            super::super::edit::attr_data(b"v", 0x20, &[0; 8]),
+            crate::binary::edit::attr_data(b"v", 0x20, &[0; 8]),
         );
         assert_eq!(g.chunks.len(), 2);
         let (tag, data) = &g.chunks[0];

@@ -1,5 +1,5 @@
 //! The IFF blocks of a written `.mb`: groups opened and closed around chunks, every size
-//! back-patched when its group closes. Chunks are encoded by [`super::super::edit`]'s
+//! back-patched when its group closes. Chunks are encoded by [`crate::binary::edit`]'s
 //! [`encode_chunk`] (the one chunk encoder of the `.mb` side), padded to the file's
 //! alignment; a 64-bit group is its 16-byte header, its 4-byte type and its children
 //! with no padding after it (its size is 4 mod 8), as Maya writes them.
@@ -7,7 +7,7 @@
 use crate::iff::header::RawHeader;
 use crate::iff::{Tag, Width};
 
-use super::super::edit::{attr_data, encode_chunk};
+use crate::binary::edit::{attr_data, encode_chunk};
 
 /// A growing `.mb` file.
 pub struct Blocks {

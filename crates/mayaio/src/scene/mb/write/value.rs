@@ -29,8 +29,8 @@ use crate::iff::Tag;
 use crate::schema::{AttrDef, UnitKind};
 use crate::value::{Numbers, Value};
 
-use super::super::file::split_attr_data;
-use super::super::value::{self as mbvalue, ValueContext};
+use crate::binary::file::split_attr_data;
+use crate::binary::value::{self as mbvalue, ValueContext};
 
 /// Tag and payload of a value.
 pub type Encoded = (Tag, Vec<u8>);
@@ -336,7 +336,7 @@ pub fn encode_checked(
     ctx: &ValueContext<'_>,
 ) -> Result<Encoded, NotWritten> {
     let (tag, payload) = encode(value, def, ctx).ok_or(NotWritten::NoLayout)?;
-    let data = super::super::edit::attr_data(plug, flags, &payload);
+    let data = crate::binary::edit::attr_data(plug, flags, &payload);
     let chunk = split_attr_data(tag, 0, 0, &data);
     let back = mbvalue::decode_as(&chunk, def, ctx).map_err(|_| NotWritten::NoRoundTrip)?;
     let f32 = matches!(&tag.0, b"FLT2" | b"FLT3");
