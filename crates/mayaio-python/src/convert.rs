@@ -14,6 +14,22 @@ fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound
     py.import("json")?.call_method1("loads", (text,))
 }
 
+/// `src` and `dst` as names, then `f(opener, src, dst)` without the GIL; its report as a
+/// dict.
+fn convert_with<'py, R: serde::Serialize + Send>(
+    py: Python<'py>,
+    src: &Bound<'py, PyAny>,
+    dst: &Bound<'py, PyAny>,
+    f: impl FnOnce(&mayaio::io::Opener, &str, &str) -> mayaio::Result<R> + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let src = as_name(src)?
+        .ok_or_else(|| PyTypeError::new_err("src must be a path (str or os.PathLike)"))?;
+    let dst = target(dst)?;
+    let opener = opener();
+    let report = py.detach(|| f(&opener, &src, &dst)).py_err()?;
+    json_to_py(py, &report)
+}
+
 /// Writes the Maya ASCII scene `src` as the Maya binary scene `dst` (atomically); returns
 /// the report (what was written, what was not and why).
 #[pyfunction]
@@ -22,15 +38,7 @@ fn scene_ma_to_mb<'py>(
     src: &Bound<'py, PyAny>,
     dst: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let src = as_name(src)?
-        .ok_or_else(|| PyTypeError::new_err("src must be a path (str or os.PathLike)"))?;
-    let dst = target(dst)?;
-    mayaio::io::ensure_not_input(&src, &dst).py_err()?;
-    let opener = opener();
-    let report = py
-        .detach(|| mayaio::scene::mb::write::convert(&opener, &src, &dst))
-        .py_err()?;
-    json_to_py(py, &report)
+    convert_with(py, src, dst, mayaio::scene::mb::write::convert)
 }
 
 /// Writes the Maya binary scene `src` as the Maya ASCII scene `dst` (atomically); returns
@@ -41,14 +49,7 @@ fn scene_mb_to_ma<'py>(
     src: &Bound<'py, PyAny>,
     dst: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let src = as_name(src)?
-        .ok_or_else(|| PyTypeError::new_err("src must be a path (str or os.PathLike)"))?;
-    let dst = target(dst)?;
-    let opener = opener();
-    let report = py
-        .detach(|| mayaio::binary::convert_file(&opener, &src, &dst))
-        .py_err()?;
-    json_to_py(py, &report)
+    convert_with(py, src, dst, mayaio::binary::convert_file)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

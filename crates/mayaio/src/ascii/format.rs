@@ -146,8 +146,8 @@ impl Default for Style {
     }
 }
 
-/// Types whose values Maya ends with ` ;` (numeric compounds and arrays).
-fn spaced_terminator(type_name: &[u8]) -> bool {
+/// The numeric compound types a `-type` names (`double3`, `float2`, `long3` ...).
+fn numeric_compound_type(type_name: &[u8]) -> bool {
     matches!(
         type_name,
         b"double2"
@@ -159,18 +159,26 @@ fn spaced_terminator(type_name: &[u8]) -> bool {
             | b"long3"
             | b"short2"
             | b"short3"
-            | b"Int32Array"
-            | b"doubleArray"
-            | b"floatArray"
-            | b"pointArray"
-            | b"vectorArray"
-            | b"stringArray"
-            | b"attributeAlias"
-            | b"dataPolyComponent"
-            | b"newParticles"
-            | b"reflectanceRGB"
-            | b"spectrumRGB"
     )
+}
+
+/// Types whose values Maya ends with ` ;` (numeric compounds and arrays).
+fn spaced_terminator(type_name: &[u8]) -> bool {
+    numeric_compound_type(type_name)
+        || matches!(
+            type_name,
+            b"Int32Array"
+                | b"doubleArray"
+                | b"floatArray"
+                | b"pointArray"
+                | b"vectorArray"
+                | b"stringArray"
+                | b"attributeAlias"
+                | b"dataPolyComponent"
+                | b"newParticles"
+                | b"reflectanceRGB"
+                | b"spectrumRGB"
+        )
 }
 
 impl Stmt {
@@ -374,20 +382,7 @@ impl Typing {
             typed: type_name.is_some(),
             spaced: type_name.is_some_and(spaced_terminator),
             string_array: type_name == Some(b"stringArray"),
-            compound: matches!(
-                type_name,
-                Some(
-                    b"double2"
-                        | b"double3"
-                        | b"double4"
-                        | b"float2"
-                        | b"float3"
-                        | b"long2"
-                        | b"long3"
-                        | b"short2"
-                        | b"short3"
-                )
-            ),
+            compound: type_name.is_some_and(numeric_compound_type),
         }
     }
 }

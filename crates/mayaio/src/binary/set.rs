@@ -155,16 +155,8 @@ fn tag_for(value: &Value) -> Option<Tag> {
     let t: &[u8; 4] = match value {
         Value::Bool(_) | Value::Int(_) | Value::Enum(_) | Value::Float { .. } => b"DBLE",
         Value::Untyped(v) if v.len() == 1 => b"DBLE",
-        Value::Numeric(n) => {
-            let float = n.kind.name().starts_with("float");
-            match (n.kind.len(), float) {
-                (2, true) => b"FLT2",
-                (3, true) => b"FLT3",
-                (2, false) => b"DBL2",
-                (3, false) => b"DBL3",
-                (4, false) => b"DBL4",
-                _ => return None,
-            }
+        Value::Numeric(n) if n.kind.len() > 1 => {
+            value::numeric_tag(n.kind.len(), n.kind.name().starts_with("float"))?
         }
         Value::String(_) => b"STR ",
         Value::StringArray(_) => b"STR#",

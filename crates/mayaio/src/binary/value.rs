@@ -330,6 +330,21 @@ pub fn definition<'a>(chunk: &AttrChunk<'_>, ctx: &ValueContext<'a>) -> Option<&
 }
 
 /// Internal units (cm, radians, seconds) to the file's, for one unit kind.
+/// The data tag of `width` numbers a value (or an element) of a numeric type holds: `DBLE`
+/// for one, `FLT2`/`FLT3` for floats, `DBL2`/`DBL3`/`DBL4` otherwise (doubles, longs, shorts
+/// as Maya stores them); `None` for a width no tag has.
+pub(crate) fn numeric_tag(width: usize, float: bool) -> Option<&'static [u8; 4]> {
+    Some(match (width, float) {
+        (1, _) => b"DBLE",
+        (2, true) => b"FLT2",
+        (3, true) => b"FLT3",
+        (2, false) => b"DBL2",
+        (3, false) => b"DBL3",
+        (4, false) => b"DBL4",
+        _ => return None,
+    })
+}
+
 fn to_file(u: UnitKind, units: &Units) -> f64 {
     1.0 / u.factor(units)
 }

@@ -131,29 +131,16 @@ pub fn encode(value: &Value, def: Option<&AttrDef>, ctx: &ValueContext<'_>) -> O
             let f = k(u);
             let vals = n.as_slice().iter().map(|x| x * f);
             let float = n.kind.name().starts_with("float");
-            match (n.kind.len(), float) {
-                (2, true) => {
-                    f32s(vals, &mut out);
-                    b"FLT2"
-                }
-                (3, true) => {
-                    f32s(vals, &mut out);
-                    b"FLT3"
-                }
-                (2, false) => {
-                    f64s(vals, &mut out);
-                    b"DBL2"
-                }
-                (3, false) => {
-                    f64s(vals, &mut out);
-                    b"DBL3"
-                }
-                (4, false) => {
-                    f64s(vals, &mut out);
-                    b"DBL4"
-                }
-                _ => return None,
+            if n.kind.len() < 2 {
+                return None;
             }
+            let tag = mbvalue::numeric_tag(n.kind.len(), float)?;
+            if float {
+                f32s(vals, &mut out);
+            } else {
+                f64s(vals, &mut out);
+            }
+            tag
         }
         // An element of a compound multi given as bare numbers (a ramp's `.covm[0]  0 1 1`):
         // Maya stores its children's numbers as they are in one `CMPD` per element. A range
@@ -176,15 +163,7 @@ pub fn encode(value: &Value, def: Option<&AttrDef>, ctx: &ValueContext<'_>) -> O
             // said `-type` or the schema typed them.
             let float = e.type_name.starts_with("float")
                 || def.is_some_and(|d| d.type_name.starts_with("float"));
-            let tag: &[u8; 4] = match (w, float) {
-                (1, _) => b"DBLE",
-                (2, true) => b"FLT2",
-                (3, true) => b"FLT3",
-                (2, false) => b"DBL2",
-                (3, false) => b"DBL3",
-                (4, false) => b"DBL4",
-                _ => return None,
-            };
+            let tag = mbvalue::numeric_tag(w, float)?;
             if float {
                 f32s(vals, &mut out);
             } else if matches!(e.data, Numbers::Int(_)) && w == 1 {
