@@ -70,6 +70,7 @@ fn candidate(c: &AttrChunk<'_>) -> bool {
 /// The plug's names without indices (`vclr.vfcl.vfcr` of `vclr[0].vfcl[3].vfcr`).
 fn names_of(plug: &[u8], out: &mut Vec<u8>) {
     out.clear();
+    // A byte loop: on these short plugs (~20 bytes) cheaper than memchr runs (measured).
     let mut depth = 0u32;
     for &b in plug {
         match b {
@@ -126,21 +127,24 @@ fn parent_of(schema: &Schema, node_type: &str, names: &[u8]) -> Option<(usize, P
 }
 
 impl Merge {
-    /// The compound `c` is a child of under an index, and the child's position.
-    fn child(&mut self, schema: &Schema, node_type: &str, c: &AttrChunk<'_>) -> Child {
+    /// The compound `c` is a child of under an index, and the child's position; `known`
+    /// is the node type's memo (looked up once a node, not once a chunk).
+    fn child(
+        names: &mut Vec<u8>,
+        known: &mut FxHashMap<Box<[u8]>, Child>,
+        schema: &Schema,
+        node_type: &str,
+        c: &AttrChunk<'_>,
+    ) -> Child {
         if !candidate(c) {
             return None;
         }
-        names_of(c.plug, &mut self.names);
-        if !self.known.contains_key(node_type) {
-            self.known.insert(node_type.into(), FxHashMap::default());
-        }
-        let known = self.known.get_mut(node_type)?;
-        if let Some(k) = known.get(self.names.as_slice()) {
+        names_of(c.plug, names);
+        if let Some(k) = known.get(names.as_slice()) {
             return k.clone();
         }
-        let found = parent_of(schema, node_type, &self.names).map(|(at, p)| (at, Rc::new(p)));
-        known.insert(self.names.as_slice().into(), found.clone());
+        let found = parent_of(schema, node_type, names).map(|(at, p)| (at, Rc::new(p)));
+        known.insert(names.as_slice().into(), found.clone());
         found
     }
 
@@ -156,13 +160,18 @@ impl Merge {
         mut each: impl FnMut(&AttrChunk<'_>, Option<&AttrChunk<'_>>),
     ) {
         let mut chunks = chunks.peekable();
+        // The node type's memo, taken out for the node's chunks and put back after.
+        let mut known = node_type.map(|t| (t, self.known.remove(t).unwrap_or_default()));
         while let Some(c) = chunks.next() {
             // A multi's size with the one range that sets it: one statement.
             if let Some(range) = chunks.next_if(|n| sized_range(&c, n)) {
                 each(&range, Some(&c));
                 continue;
             }
-            let Some((at, parent)) = node_type.and_then(|t| self.child(schema, t, &c)) else {
+            let found = known
+                .as_mut()
+                .and_then(|(t, k)| Self::child(&mut self.names, k, schema, t, &c));
+            let Some((at, parent)) = found else {
                 each(&c, None);
                 continue;
             };
@@ -224,6 +233,9 @@ impl Merge {
             };
             self.absorbed += n_taken;
             each(&merged, None);
+        }
+        if let Some((t, k)) = known {
+            self.known.insert(t.into(), k);
         }
     }
 }
@@ -296,4 +308,23 @@ fn names_parent(prefix: &[u8], parent: &[u8]) -> bool {
         .strip_suffix(b".")
         .and_then(|p| p.strip_suffix(parent))
         .is_some_and(|p| p.is_empty() || p.ends_with(b"."))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn names_of_drops_the_indices() {
+        let mut out = Vec::new();
+        for (plug, want) in [
+            (&b"vclr[0].vfcl[3].vfcr"[..], &b"vclr.vfcl.vfcr"[..]),
+            (b"tg[12].totx", b"tg.totx"),
+            (b"t", b"t"),
+            (b"a[1:5]", b"a"),
+            (b"a[0].b[", b"a.b"),
+            (b"", b""),
+        ] {
+            super::names_of(plug, &mut out);
+            assert_eq!(out, want, "{}", String::from_utf8_lossy(plug));
+        }
+    }
 }
