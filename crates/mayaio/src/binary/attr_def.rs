@@ -152,8 +152,32 @@ fn data_type(tag: &[u8]) -> Option<&'static str> {
 }
 
 /// Bits of `A` always set where `A` is not 0, and the two that vary.
-const A_SET: u8 = 0x98;
-const A_KNOWN: u8 = 0xf8;
+/// The `ATTR` flag bits (the module docs' table), named once for the reader here and the
+/// writer (`crate::scene::mb::write`).
+pub(crate) mod bits {
+    /// `A`: bits always set where `A` is not 0, and every bit `A` is known to use.
+    pub const A_SET: u8 = 0x98;
+    pub const A_KNOWN: u8 = 0xf8;
+    pub const A_STORABLE: u8 = 0x20;
+    pub const A_DISCONNECT_KEEP: u8 = 0x40;
+    pub const B_NICE_NAME: u8 = 0x80;
+    pub const B_KEYABLE: u8 = 0x40;
+    pub const B_HIDDEN: u8 = 0x20;
+    pub const B_SOFT_MAX: u8 = 0x10;
+    pub const B_SOFT_MIN: u8 = 0x08;
+    pub const B_USED_AS_COLOR: u8 = 0x04;
+    pub const B_ENUM: u8 = 0x02;
+    pub const B_UNKNOWN: u8 = 0x01;
+    pub const C_INTERNAL_SET: u8 = 0x80;
+    pub const C_CACHED_INTERNALLY: u8 = 0x40;
+    pub const C_PARENT: u8 = 0x20;
+    pub const C_COMPOUND: u8 = 0x10;
+    pub const C_DEFAULT: u8 = 0x08;
+    pub const C_MAX: u8 = 0x04;
+    pub const C_MIN: u8 = 0x02;
+    pub const C_MULTI: u8 = 0x01;
+}
+use bits::*;
 
 /// Parses an `ATTR` chunk's data (the class and the rest). `None` for layouts this
 /// module does not know (see the module doc).
@@ -177,7 +201,7 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
     }
     let enum_class = class == b"aENM";
     // B bit 0x01 and 0x02 outside an enum are not known.
-    if b & 0x01 != 0 || (b & 0x02 != 0) != enum_class {
+    if b & B_UNKNOWN != 0 || (b & B_ENUM != 0) != enum_class {
         return None;
     }
     let children = c.u32()?;
@@ -195,13 +219,13 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
             (Some(attribute_type(class)?), None)
         }
     };
-    let compound = f & 0x10 != 0;
+    let compound = f & C_COMPOUND != 0;
     if compound != (children != 1 || class == b"aCPD") {
         return None;
     }
     let long_name = c.cstr()?.to_vec();
     let short_name = c.cstr()?.to_vec();
-    let nice_name = if b & 0x80 != 0 {
+    let nice_name = if b & B_NICE_NAME != 0 {
         Some(c.cstr()?.to_vec())
     } else {
         None
@@ -211,17 +235,17 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
     } else {
         None
     };
-    let parent = if f & 0x20 != 0 {
+    let parent = if f & C_PARENT != 0 {
         Some(c.cstr()?.to_vec())
     } else {
         None
     };
     c.take(4)?;
-    let min = c.f64_if(f & 0x02 != 0)?;
-    let max = c.f64_if(f & 0x04 != 0)?;
-    let soft_min = c.f64_if(b & 0x08 != 0)?;
-    let soft_max = c.f64_if(b & 0x10 != 0)?;
-    let default = if f & 0x08 != 0 {
+    let min = c.f64_if(f & C_MIN != 0)?;
+    let max = c.f64_if(f & C_MAX != 0)?;
+    let soft_min = c.f64_if(b & B_SOFT_MIN != 0)?;
+    let soft_max = c.f64_if(b & B_SOFT_MAX != 0)?;
+    let default = if f & C_DEFAULT != 0 {
         if c.take(4)? != b"DBLE" {
             return None;
         }
@@ -241,14 +265,14 @@ pub fn parse(data: &[u8]) -> Option<DynamicAttr> {
         enum_names,
         parent,
         children: compound.then_some(children),
-        multi: f & 0x01 != 0,
-        keyable: b & 0x40 != 0,
-        storable: a == 0 || a & 0x20 != 0,
-        hidden: b & 0x20 != 0,
-        internal_set: f & 0x80 != 0,
-        cached_internally: f & 0x40 != 0,
-        used_as_color: b & 0x04 != 0,
-        disconnect_delete: a != 0 && a & 0x40 == 0,
+        multi: f & C_MULTI != 0,
+        keyable: b & B_KEYABLE != 0,
+        storable: a == 0 || a & A_STORABLE != 0,
+        hidden: b & B_HIDDEN != 0,
+        internal_set: f & C_INTERNAL_SET != 0,
+        cached_internally: f & C_CACHED_INTERNALLY != 0,
+        used_as_color: b & B_USED_AS_COLOR != 0,
+        disconnect_delete: a != 0 && a & A_DISCONNECT_KEEP == 0,
         pre_2015: a == 0,
         min,
         max,

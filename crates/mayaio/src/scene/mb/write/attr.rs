@@ -9,6 +9,7 @@
 //! data tags `FLT2 DBL2 LNG2 SRT2`, `FLT3 DBL3 SRT3 LNG3`, `DBL3 FLT3 SRT3 LNG3`; the
 //! scalars have a tag count of 0; `aTYP` one data tag, `aMSG` the tag `aMSG`.
 
+use crate::binary::attr_def::bits::*;
 use crate::schema::{AttrDef, DefaultValue};
 
 /// The class, the data tags of an attribute type (`-at`/`-dt`); `None` when this writer
@@ -98,61 +99,61 @@ pub fn encode(def: &AttrDef, extra: Extra, year: u32) -> Option<Vec<u8>> {
     let a = if year < 2015 {
         0u8
     } else {
-        let mut a = 0x98;
+        let mut a = A_SET;
         if def.storable {
-            a |= 0x20;
+            a |= A_STORABLE;
         }
         if !extra.disconnect_delete {
-            a |= 0x40;
+            a |= A_DISCONNECT_KEEP;
         }
         a
     };
     let mut b = 0u8;
     if def.nice_name.is_some() {
-        b |= 0x80;
+        b |= B_NICE_NAME;
     }
     if def.keyable {
-        b |= 0x40;
+        b |= B_KEYABLE;
     }
     if def.hidden {
-        b |= 0x20;
+        b |= B_HIDDEN;
     }
     if def.soft_max.is_some() {
-        b |= 0x10;
+        b |= B_SOFT_MAX;
     }
     if def.soft_min.is_some() {
-        b |= 0x08;
+        b |= B_SOFT_MIN;
     }
     if def.used_as_color {
-        b |= 0x04;
+        b |= B_USED_AS_COLOR;
     }
     if cls == b"aENM" {
-        b |= 0x02;
+        b |= B_ENUM;
     }
     let mut c = 0u8;
     if extra.internal_set {
-        c |= 0x80;
+        c |= C_INTERNAL_SET;
     }
     if extra.cached_internally {
-        c |= 0x40;
+        c |= C_CACHED_INTERNALLY;
     }
     if def.parent.is_some() {
-        c |= 0x20;
+        c |= C_PARENT;
     }
     if compound {
-        c |= 0x10;
+        c |= C_COMPOUND;
     }
     if numeric {
-        c |= 0x08;
+        c |= C_DEFAULT;
     }
     if def.max.is_some() {
-        c |= 0x04;
+        c |= C_MAX;
     }
     if def.min.is_some() {
-        c |= 0x02;
+        c |= C_MIN;
     }
     if def.multi {
-        c |= 0x01;
+        c |= C_MULTI;
     }
     let mut d = Vec::with_capacity(64);
     d.extend_from_slice(cls);
