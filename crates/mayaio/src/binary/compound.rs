@@ -23,6 +23,7 @@ use rustc_hash::FxHashMap;
 use crate::iff::Tag;
 use crate::schema::{AttrKind, DefaultValue, Schema, UnitKind};
 
+use super::bytes;
 use super::file::AttrChunk;
 
 /// A child's short and long names.
@@ -55,31 +56,26 @@ pub(crate) struct Merge {
     pub(crate) absorbed: usize,
 }
 
+/// Whether [`Merge::run`] hands on a chunk it made of children chunks: one of the
+/// parent's layout (`FLT3`/`DBL3`, as many numbers as children) whose plug is canonical
+/// ([`super::convert::PlugRead::Canonical`]) and names a numeric compound of the schema:
+/// one `setAttr` statement whatever the emitter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Merged {
+    /// A chunk of the file.
+    No,
+    /// A chunk made of children chunks.
+    Yes,
+}
+
 /// A leaf's compound and its position in it (`None`: not a child of a merged compound).
 type Child = Option<(usize, Rc<Parent>)>;
 
 /// Whether a chunk may be a child of a compound under an index: one `DBLE` double
-/// whose plug has an index and ends with a name.
+/// whose plug ends with a name (that it has an index is seen as its names are read:
+/// [`Merge::child`]; a chunk after a first child starts with the first's indexed prefix).
 fn candidate(c: &AttrChunk<'_>) -> bool {
-    &c.tag.0 == b"DBLE"
-        && c.payload.len() == 8
-        && c.plug.contains(&b'[')
-        && c.plug.last().is_some_and(|&b| b != b']')
-}
-
-/// The plug's names without indices (`vclr.vfcl.vfcr` of `vclr[0].vfcl[3].vfcr`).
-fn names_of(plug: &[u8], out: &mut Vec<u8>) {
-    out.clear();
-    // A byte loop: on these short plugs (~20 bytes) cheaper than memchr runs (measured).
-    let mut depth = 0u32;
-    for &b in plug {
-        match b {
-            b'[' => depth += 1,
-            b']' => depth = depth.saturating_sub(1),
-            _ if depth == 0 => out.push(b),
-            _ => {}
-        }
-    }
+    &c.tag.0 == b"DBLE" && c.payload.len() == 8 && c.plug.last().is_some_and(|&b| b != b']')
 }
 
 /// The compound `names`' leaf is a child of, if it is a `float3`/`double3` of numeric
@@ -139,12 +135,19 @@ impl Merge {
         if !candidate(c) {
             return None;
         }
-        names_of(c.plug, names);
-        if let Some(k) = known.get(names.as_slice()) {
+        // Only a plug as Maya writes them (`PlugRead::Canonical`) is merged: the merged
+        // chunk's plug (its prefix and the parent's name) is then one too, which the
+        // counting emitter relies on (`Merged::Yes`).
+        let (indexed, n) = super::convert::canonical_names(c.plug, names)?;
+        if !indexed {
+            return None;
+        }
+        let names = names.get(..n)?;
+        if let Some(k) = known.get(names) {
             return k.clone();
         }
         let found = parent_of(schema, node_type, names).map(|(at, p)| (at, Rc::new(p)));
-        known.insert(names.as_slice().into(), found.clone());
+        known.insert(names.into(), found.clone());
         found
     }
 
@@ -157,7 +160,7 @@ impl Merge {
         schema: &Schema,
         node_type: Option<&str>,
         chunks: impl Iterator<Item = AttrChunk<'a>>,
-        mut each: impl FnMut(&AttrChunk<'_>, Option<&AttrChunk<'_>>),
+        mut each: impl FnMut(&AttrChunk<'_>, Option<&AttrChunk<'_>>, Merged),
     ) {
         let mut chunks = chunks.peekable();
         // The node type's memo, taken out for the node's chunks and put back after.
@@ -165,20 +168,20 @@ impl Merge {
         while let Some(c) = chunks.next() {
             // A multi's size with the one range that sets it: one statement.
             if let Some(range) = chunks.next_if(|n| sized_range(&c, n)) {
-                each(&range, Some(&c));
+                each(&range, Some(&c), Merged::No);
                 continue;
             }
             let found = known
                 .as_mut()
                 .and_then(|(t, k)| Self::child(&mut self.names, k, schema, t, &c));
             let Some((at, parent)) = found else {
-                each(&c, None);
+                each(&c, None, Merged::No);
                 continue;
             };
             let prefix =
                 prefix_of(c.plug, &parent.children[at]).filter(|p| !names_parent(p, &parent.short));
             let Some(prefix) = prefix else {
-                each(&c, None);
+                each(&c, None, Merged::No);
                 continue;
             };
             let mut values = parent.defaults.clone();
@@ -189,13 +192,13 @@ impl Merge {
             let mut n_taken = 0;
             while let Some(n) = chunks.peek().filter(|_| n_taken < taken.len()) {
                 let next = (n.flags == c.flags && candidate(n))
-                    .then(|| n.plug.strip_prefix(prefix))
+                    .then(|| bytes::strip_prefix(n.plug, prefix))
                     .flatten()
                     .and_then(|leaf| {
                         parent
                             .children
                             .iter()
-                            .position(|(s, l)| **s == *leaf || **l == *leaf)
+                            .position(|(s, l)| bytes::eq(s, leaf) || bytes::eq(l, leaf))
                     })
                     .filter(|&i| i > last);
                 let Some(i) = next else { break };
@@ -206,9 +209,9 @@ impl Merge {
             }
             // An f32 compound's children are f32s widened: anything else stays as it is.
             if parent.floats && values.iter().any(|&x| f64::from(x as f32) != x) {
-                each(&c, None);
+                each(&c, None, Merged::No);
                 for t in taken.iter().flatten() {
-                    each(t, None);
+                    each(t, None, Merged::No);
                 }
                 continue;
             }
@@ -232,7 +235,7 @@ impl Merge {
                 payload_offset: c.payload_offset,
             };
             self.absorbed += n_taken;
-            each(&merged, None);
+            each(&merged, None, Merged::Yes);
         }
         if let Some((t, k)) = known {
             self.known.insert(t.into(), k);
@@ -256,7 +259,9 @@ fn sized_range(size: &AttrChunk<'_>, next: &AttrChunk<'_>) -> bool {
     }
     let Some(index) = next
         .plug
-        .strip_prefix(size.plug)
+        .get(..size.plug.len())
+        .filter(|p| bytes::eq(p, size.plug))
+        .and_then(|_| next.plug.get(size.plug.len()..))
         .and_then(|r| r.strip_prefix(b"["))
         .and_then(|r| r.strip_suffix(b"]"))
     else {
@@ -295,9 +300,7 @@ fn sized_range(size: &AttrChunk<'_>, next: &AttrChunk<'_>) -> bool {
 /// The plug before the child's name (`vclr[0].vfcl[3].` of `vclr[0].vfcl[3].vfcr`), when
 /// the plug ends with the child's short or long name after a `.`.
 fn prefix_of<'p>(plug: &'p [u8], (short, long): &(Box<[u8]>, Box<[u8]>)) -> Option<&'p [u8]> {
-    let rest = plug
-        .strip_suffix(&**short)
-        .or_else(|| plug.strip_suffix(&**long))?;
+    let rest = bytes::strip_suffix(plug, short).or_else(|| bytes::strip_suffix(plug, long))?;
     rest.ends_with(b".").then_some(rest)
 }
 
@@ -306,25 +309,9 @@ fn prefix_of<'p>(plug: &'p [u8], (short, long): &(Box<[u8]>, Box<[u8]>)) -> Opti
 fn names_parent(prefix: &[u8], parent: &[u8]) -> bool {
     prefix
         .strip_suffix(b".")
-        .and_then(|p| p.strip_suffix(parent))
+        .and_then(|p| bytes::strip_suffix(p, parent))
         .is_some_and(|p| p.is_empty() || p.ends_with(b"."))
 }
 
 #[cfg(test)]
-mod tests {
-    #[test]
-    fn names_of_drops_the_indices() {
-        let mut out = Vec::new();
-        for (plug, want) in [
-            (&b"vclr[0].vfcl[3].vfcr"[..], &b"vclr.vfcl.vfcr"[..]),
-            (b"tg[12].totx", b"tg.totx"),
-            (b"t", b"t"),
-            (b"a[1:5]", b"a"),
-            (b"a[0].b[", b"a.b"),
-            (b"", b""),
-        ] {
-            super::names_of(plug, &mut out);
-            assert_eq!(out, want, "{}", String::from_utf8_lossy(plug));
-        }
-    }
-}
+mod tests {}

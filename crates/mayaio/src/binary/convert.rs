@@ -24,7 +24,7 @@ use crate::schema::{AttrDef, Schema};
 use crate::value::plug::{Index, Segment};
 use crate::value::Value;
 
-use super::compound::Merge;
+use super::compound::{Merge, Merged};
 use super::file::{AttrChunk, MbFile, NodeKind};
 use super::type_ids::TypeIds;
 use super::value::{self, ValueContext};
@@ -237,7 +237,7 @@ impl<'s> Definitions<'s> {
             None => self.first?,
         };
         let e = self.entries.get(i as usize)?;
-        (self.names.get(e.names.clone())? == names).then_some(i)
+        super::bytes::eq(self.names.get(e.names.clone())?, names).then_some(i)
     }
 }
 
@@ -309,8 +309,8 @@ pub(crate) fn chunk_plug<'n>(
         None
     };
     match fast_plug(plug, names, segments) {
-        Some(false) => return Some((PlugRead::Canonical, plug)),
-        Some(true) => return Some((PlugRead::Canonical, names)),
+        Some((false, _)) => return Some((PlugRead::Canonical, plug)),
+        Some((true, n)) => return Some((PlugRead::Canonical, names.get(..n)?)),
         None => {}
     }
     names.clear();
@@ -325,6 +325,12 @@ pub(crate) fn chunk_plug<'n>(
     Some((PlugRead::Parsed, names))
 }
 
+/// Whether `plug` is [`PlugRead::Canonical`] (`None` when not) and has indices, and the
+/// length of its names joined by `.` at the start of `buf` (grown to the plug's length).
+pub(super) fn canonical_names(plug: &[u8], buf: &mut Vec<u8>) -> Option<(bool, usize)> {
+    fast_plug(plug, buf, None)
+}
+
 /// Bytes of attribute names in Maya's plugs: ASCII letters, digits and `_`.
 static NAME_BYTE: [bool; 256] = {
     let mut t = [false; 256];
@@ -337,24 +343,32 @@ static NAME_BYTE: [bool; 256] = {
     t
 };
 
-/// Whether `plug` is [`PlugRead::Canonical`] (`None` when not) and has indices; its names
-/// joined by `.` appended to `names` byte by byte as they are checked (plugs are short:
-/// no copy calls; without indices they are the plug itself, which the caller returns),
+/// Whether `plug` is [`PlugRead::Canonical`] (`None` when not) and has indices, and the
+/// length of its names joined by `.` written at the start of `names` (a buffer grown to the
+/// plug's length, never shrunk: each name byte is one store, no push or copy call on these
+/// short plugs; without indices the names are the plug itself, which the caller returns),
 /// and, with `segments`, its segments written over them.
 fn fast_plug(
     plug: &[u8],
     names: &mut Vec<u8>,
     mut segments: Option<&mut Vec<Segment>>,
-) -> Option<bool> {
-    names.clear();
-    names.reserve(plug.len());
+) -> Option<(bool, usize)> {
+    if names.len() < plug.len() {
+        names.resize(plug.len(), 0);
+    }
+    // At most `plug.len()` bytes are written: the names are the plug without its indices.
+    let out = names.get_mut(..plug.len())?;
     let mut indexed = false;
     let mut n = 0;
     let mut i = 0;
+    let mut k = 0;
     loop {
         let start = i;
         while let Some(&b) = plug.get(i).filter(|&&b| NAME_BYTE[usize::from(b)]) {
-            names.push(b);
+            if let Some(o) = out.get_mut(k) {
+                *o = b;
+            }
+            k += 1;
             i += 1;
         }
         if i == start {
@@ -405,7 +419,10 @@ fn fast_plug(
         match plug.get(i) {
             None => break,
             Some(b'.') => {
-                names.push(b'.');
+                if let Some(o) = out.get_mut(k) {
+                    *o = b'.';
+                }
+                k += 1;
                 i += 1;
             }
             Some(_) => return None,
@@ -414,7 +431,7 @@ fn fast_plug(
     if let Some(segs) = segments {
         segs.truncate(n);
     }
-    Some(indexed)
+    Some((indexed, k))
 }
 
 /// A decimal index as Maya writes it (digits, no leading zero, at most 19 of them: what
@@ -594,9 +611,19 @@ fn convert(
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
         let defs = Definitions::of(&mut defs, type_name);
-        merge.run(schema, type_name, file.chunks(node), |c, size| {
+        merge.run(schema, type_name, file.chunks(node), |c, size, merged| {
             let w = if script { &mut scripts } else { &mut *out };
-            node_value(w, &mut report, defs, &mut scratch, node, c, size, &ctx);
+            node_value(
+                w,
+                &mut report,
+                defs,
+                &mut scratch,
+                node,
+                c,
+                size,
+                merged,
+                &ctx,
+            );
             out.drain_at(FLUSH_AT);
         });
     }
@@ -784,7 +811,7 @@ pub(crate) fn plan(
         report.nodes += 1;
         let ctx = value_context(schema, type_name, &units, ticks);
         let defs = Definitions::of(&mut defs, type_name);
-        merge.run(schema, type_name, file.chunks(node), |c, size| {
+        merge.run(schema, type_name, file.chunks(node), |c, size, merged| {
             node_value(
                 &mut count,
                 &mut report,
@@ -793,6 +820,7 @@ pub(crate) fn plan(
                 node,
                 c,
                 size,
+                merged,
                 &ctx,
             );
         });
@@ -820,9 +848,19 @@ pub(crate) fn emit_node<'a, W: Emit>(
     let mut defs = Definitions::default();
     let mut scratch = Scratch::default();
     let mut merge = Merge::default();
-    merge.run(ctx.schema, type_name, chunks, |c, size| {
+    merge.run(ctx.schema, type_name, chunks, |c, size, merged| {
         w.chunk(size.map_or(c.offset, |s| s.offset));
-        node_value(w, &mut report, &mut defs, &mut scratch, node, c, size, &ctx);
+        node_value(
+            w,
+            &mut report,
+            &mut defs,
+            &mut scratch,
+            node,
+            c,
+            size,
+            merged,
+            &ctx,
+        );
     });
     report.values += merge.absorbed;
     report.finish()
@@ -841,6 +879,9 @@ pub(crate) trait Emit {
     /// Whether every chunk's plug path is built ([`chunk_plug`]); the counting emitter
     /// builds one only for a value it renders.
     const PATHS: bool;
+    /// Whether statements are only counted (nothing rendered, no value kept): a chunk
+    /// known to make one statement is then not read ([`Merged::Yes`]).
+    const COUNTS: bool = false;
     /// The sink and the style its statements are rendered in.
     fn sink(&mut self) -> (Self::Sink<'_>, &Style);
     /// Whether the next values' doubles are an f32's digits read back (`FLT2`/`FLT3`,
@@ -907,6 +948,7 @@ impl Emit for Count {
     type Sink<'a> = Kinds<'a>;
     type Value = value::Checked;
     const PATHS: bool = false;
+    const COUNTS: bool = true;
 
     fn sink(&mut self) -> (Kinds<'_>, &Style) {
         (Kinds(&mut self.members), &self.style)
@@ -1153,8 +1195,18 @@ fn node_value<'s, W: Emit>(
     node: &super::MbNode<'_>,
     c: &AttrChunk<'_>,
     size: Option<&AttrChunk<'_>>,
+    merged: Merged,
     ctx: &ValueContext<'s>,
 ) {
+    // A merged compound (canonical plug, the schema's numeric compound: one statement,
+    // `Merged::Yes`): nothing to read for an emitter that only counts statements.
+    if W::COUNTS && merged == Merged::Yes {
+        let (mut sink, _) = w.sink();
+        sink.begin("setAttr");
+        sink.end();
+        report.values += 1;
+        return;
+    }
     let Scratch {
         plug,
         names,

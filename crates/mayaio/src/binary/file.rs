@@ -666,8 +666,7 @@ pub(crate) fn attr_chunk_at(bytes: &[u8], width: Width, offset: u64) -> Option<A
 /// Splits an attribute chunk's data into plug, flags and payload (`offset`: the chunk
 /// header's, `data_offset`: the data's).
 pub fn split_attr_data(tag: Tag, offset: u64, data_offset: u64, data: &[u8]) -> AttrChunk<'_> {
-    // Plugs are short: a plain loop beats memchr's set-up.
-    let nul = data.iter().position(|&b| b == 0);
+    let nul = super::bytes::first_nul(data);
     let (plug, flags, payload, poff) = match nul {
         Some(i) if i + 1 < data.len() => (&data[..i], data[i + 1], &data[i + 2..], i + 2),
         Some(i) => (&data[..i], 0, &data[i + 1..], i + 1),
@@ -1083,8 +1082,6 @@ type Rela<'a> = (&'a [u8], &'a [u8], Vec<&'a [u8]>);
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     #[test]
     fn uuid_words_are_little_endian() {
         let b = [

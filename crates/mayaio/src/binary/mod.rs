@@ -26,6 +26,7 @@
 //! (`crate::scene::mb::write`): this layer knows nothing of the scene.
 
 pub mod attr_def;
+mod bytes;
 mod compound;
 pub mod convert;
 pub mod edit;
