@@ -10,6 +10,7 @@
 
 use crate::diagnostic::Code;
 use std::collections::BTreeMap;
+use std::hash::BuildHasher;
 
 use rustc_hash::FxHashMap;
 
@@ -436,21 +437,22 @@ fn fast_plug(
 
 /// A decimal index as Maya writes it (digits, no leading zero, at most 19 of them: what
 /// u64 holds for sure) after the byte at `*at` (`[` or `:`); `*at` is moved past it.
-/// One pass, digit by digit (a count first and a fold after cost more on 1-3 digits).
+/// One pass over the digits, the checks after it.
 fn number(b: &[u8], at: &mut usize) -> Option<u64> {
     let start = *at + 1;
     let mut i = start;
     let mut n = 0u64;
     while let Some(d) = b.get(i).map(|&c| c.wrapping_sub(b'0')).filter(|&d| d < 10) {
-        if i - start == 19 || (i > start && n == 0) {
-            // Past what u64 holds for sure, or a leading zero.
-            return None;
-        }
-        n = n * 10 + u64::from(d);
+        // Wraps only past 19 digits, refused below.
+        n = n.wrapping_mul(10).wrapping_add(u64::from(d));
         i += 1;
     }
+    let digits = i - start;
+    if digits == 0 || digits > 19 || (digits > 1 && b.get(start) == Some(&b'0')) {
+        return None;
+    }
     *at = i;
-    (i > start).then_some(n)
+    Some(n)
 }
 
 /// Converts a parsed `.mb` to `.ma` bytes named `name` (the `//Name:` line).
@@ -1007,16 +1009,43 @@ struct Scratch {
 struct SizedMultis {
     /// The offset of the node they belong to.
     node: u64,
-    plugs: rustc_hash::FxHashSet<Box<[u8]>>,
+    /// The plugs' bytes, one after another (no allocation a plug).
+    bytes: Vec<u8>,
+    /// Ranges of `bytes`, by the hash of their text (seeded: the plugs come from files).
+    plugs: hashbrown::HashTable<(usize, usize)>,
+    hasher: hashbrown::DefaultHashBuilder,
 }
 
 impl SizedMultis {
     fn add(&mut self, node: &super::MbNode<'_>, plug: &[u8]) {
         if self.node != node.offset {
             self.node = node.offset;
+            self.bytes.clear();
             self.plugs.clear();
         }
-        self.plugs.insert(plug.into());
+        let h = self.hasher.hash_one(plug);
+        if self.find(h, plug) {
+            return;
+        }
+        let start = self.bytes.len();
+        self.bytes.extend_from_slice(plug);
+        let Self {
+            bytes,
+            plugs,
+            hasher,
+            ..
+        } = self;
+        plugs.insert_unique(h, (start, bytes.len()), |&(a, b)| {
+            hasher.hash_one(bytes.get(a..b).unwrap_or_default())
+        });
+    }
+
+    /// Whether `plug` (of hash `h`) is one of the sized multis.
+    fn find(&self, h: u64, plug: &[u8]) -> bool {
+        let bytes = &self.bytes;
+        self.plugs
+            .find(h, |&(a, b)| bytes.get(a..b) == Some(plug))
+            .is_some()
     }
 
     /// Whether `plug` is one element (`wl[0].w[2]`) of a multi given a size statement in
@@ -1026,7 +1055,10 @@ impl SizedMultis {
             return false;
         }
         match plug.iter().rposition(|&b| b == b'[') {
-            Some(i) => !plug[i..].contains(&b':') && self.plugs.contains(&plug[..i]),
+            Some(i) => {
+                !plug[i..].contains(&b':')
+                    && self.find(self.hasher.hash_one(&plug[..i]), &plug[..i])
+            }
             None => false,
         }
     }

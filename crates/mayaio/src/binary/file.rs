@@ -1082,6 +1082,8 @@ type Rela<'a> = (&'a [u8], &'a [u8], Vec<&'a [u8]>);
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
     fn uuid_words_are_little_endian() {
         let b = [

@@ -30,6 +30,7 @@
 
 use crate::ascii::value::{Component, ComponentList, NurbsCurve, Opaque, Value};
 use crate::error::{Error, Result};
+use crate::value::Index;
 
 use super::file::AttrChunk;
 use super::value::{f64s, Reader};
@@ -138,10 +139,13 @@ pub(super) fn component_list(r: &mut Reader<'_>) -> Result<Option<ComponentList>
         for _ in 0..n {
             let at = r.pos;
             let (start, end) = (r.i32()?, r.i32()?);
-            let text = match (start, end) {
-                (-1, _) => format!("{name}[*]"),
-                (s, e) if s == e && s >= 0 => format!("{name}[{s}]"),
-                (s, e) if 0 <= s && s < e => format!("{name}[{s}:{e}]"),
+            // Made as `Component::parse` makes them of the text (tested), without the parse.
+            let (text, index) = match (start, end) {
+                (-1, _) => (format!("{name}[*]"), Index::All),
+                (s, e) if s == e && s >= 0 => (format!("{name}[{s}]"), Index::Single(s as u64)),
+                (s, e) if 0 <= s && s < e => {
+                    (format!("{name}[{s}:{e}]"), Index::Range(s as u64, e as u64))
+                }
                 _ => {
                     return Err(Error::format(
                         r.base + at as u64,
@@ -150,7 +154,11 @@ pub(super) fn component_list(r: &mut Reader<'_>) -> Result<Option<ComponentList>
                     ))
                 }
             };
-            components.push(Component::parse(&text));
+            components.push(Component {
+                text,
+                name: name.to_string(),
+                indices: vec![index],
+            });
         }
     }
     Ok(Some(ComponentList { components }))
@@ -234,6 +242,9 @@ mod tests {
         };
         let t: Vec<_> = l.components.iter().map(|c| c.text.as_str()).collect();
         assert_eq!(t, ["vtx[*]", "f[3:5]", "f[7]"]);
+        for c in &l.components {
+            assert_eq!(*c, Component::parse(&c.text), "{}", c.text);
+        }
         // A billion groups, a billion ranges, a reversed range, an unknown kind.
         assert!(decode(&chunk(b"CMP#", &be(&[1_000_000_000]))).is_err());
         let mut q = be(&[1]);
