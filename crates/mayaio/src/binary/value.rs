@@ -273,10 +273,14 @@ impl<'a> Reader<'a> {
 
     pub(super) fn cstr(&mut self) -> Result<&'a [u8]> {
         let rest = &self.data[self.pos..];
-        let n = rest
-            .iter()
-            .position(|&b| b == 0)
-            .ok_or_else(|| self.err("a NUL-terminated string"))?;
+        // Most strings are short (names, paths): a byte loop over the first bytes, then
+        // memchr for the rest (script nodes' text runs to kilobytes).
+        const SHORT: usize = 24;
+        let n = match rest.iter().take(SHORT).position(|&b| b == 0) {
+            Some(n) => Some(n),
+            None => memchr::memchr(0, rest.get(SHORT..).unwrap_or_default()).map(|n| n + SHORT),
+        }
+        .ok_or_else(|| self.err("a NUL-terminated string"))?;
         self.pos += n + 1;
         Ok(&rest[..n])
     }
