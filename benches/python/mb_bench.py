@@ -11,6 +11,7 @@ load before the direct loader, `parse_through_ma`), "+ .ma form" the direct load
 making the .ma form (what the first value query adds).
 
 Usage: python benches/python/mb_bench.py [--runs 7] [--top 4] [--no-build] [--probe PATH]
+       [--paired ROUNDS]
 Files: the largest .mb of corpus/mb-pairs (with their .ma twins) and of corpus/mb-more
 (no twins: .mb figures only). Memory: peak resident (VmHWM) minus the resident size
 before the first run (process + file bytes already read), over the file size; after the `;`
@@ -18,6 +19,8 @@ the same without the built-in schema and type tables (a fixed cost per process, 
 shown when the probe reports it). `--probe` runs another build of mb_probe (an older
 commit's, for a before/after in the same conditions).
 Then ma -> mb: the whole `mayaio convert X.ma X.mb` process on the pairs' .ma twins.
+`--paired ROUNDS` measures only the .mb scene load against its twin's, in paired rounds
+(the figure to trust on a noisy host; see `paired`).
 Prints Markdown rows for BENCHMARKS.md.
 """
 
@@ -26,6 +29,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import tempfile
 import time
@@ -117,6 +121,37 @@ def largest(folder: Path, n: int) -> list[Path]:
     return files[:n]
 
 
+def paired(files: list[Path], rounds: int, runs: int) -> None:
+    """The .mb scene load against the .ma load of its twin on a noisy host: each round is
+    one probe process of the .mb then one of the twin, back to back (the same host state
+    for both), each giving the best of its `runs` loads; reported are the median of the
+    rounds' figures, their best, the ratio of the medians and in how many rounds the .mb
+    was the faster (one pass per file cannot settle 15% on a host whose speed moves 1.5x
+    between passes)."""
+    print(f"paired rounds: {rounds} x ({runs} loads of the .mb, {runs} of the twin)")
+    print("| pair | .mb MB/s median (best) | .ma twin MB/s median (best) | ratio | .mb faster in |")
+    print("|---|---:|---:|---:|---:|")
+    for mb in files:
+        twin = mb.with_suffix(".ma")
+        if not twin.is_file():
+            continue
+        a: list[float] = []
+        b: list[float] = []
+        for _ in range(rounds):
+            for path, into in ((mb, a), (twin, b)):
+                r = probe("scene", path, runs)
+                if r is None:
+                    print(f"| {mb.stem} | the probe has no scene mode | | | |")
+                    return
+                into.append(mbs(r))
+        wins = sum(x > y for x, y in zip(a, b))
+        ma, mt = statistics.median(a), statistics.median(b)
+        print(
+            f"| {mb.stem} | {ma:.0f} ({max(a):.0f}) | {mt:.0f} ({max(b):.0f}) "
+            f"| {ma / mt:.2f}x | {wins} of {rounds} rounds |"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=7)
@@ -124,6 +159,12 @@ def main() -> None:
     ap.add_argument("--no-build", action="store_true")
     ap.add_argument("--probe", type=Path, help="another mb_probe binary (implies --no-build)")
     ap.add_argument("--cli", type=Path, help="another mayaio binary (implies --no-build)")
+    ap.add_argument(
+        "--paired",
+        type=int,
+        metavar="ROUNDS",
+        help="only the .mb scene load against its twin's, in ROUNDS paired rounds",
+    )
     args = ap.parse_args()
     global PROBE_USED, CLI
     if args.probe:
@@ -138,6 +179,10 @@ def main() -> None:
     if not args.no_build:
         build()
     print(f"load average before: {os.getloadavg()}")
+    if args.paired:
+        paired(largest(SHARED / "corpus/mb-pairs", args.top), args.paired, args.runs)
+        print(f"load average after: {os.getloadavg()}")
+        return
     out_dir = Path(tempfile.mkdtemp(prefix="mb_bench"))
     tiny = smallest(SHARED / "corpus")
     _, tiny_rss = cli_convert(tiny, args.runs, out_dir)

@@ -314,4 +314,54 @@ fn names_parent(prefix: &[u8], parent: &[u8]) -> bool {
 }
 
 #[cfg(test)]
-mod tests {}
+mod tests {
+    use super::*;
+
+    /// What `Merge::run` hands on for `DBLE` chunks of these plugs on a mesh: each chunk's
+    /// tag, plug and whether it was made of children.
+    fn handed(plugs: &[&[u8]]) -> Vec<(Vec<u8>, String, Merged)> {
+        let x = 0.5f64.to_be_bytes();
+        let chunks = plugs.iter().map(|p| AttrChunk {
+            offset: 0,
+            tag: Tag(*b"DBLE"),
+            plug: p,
+            flags: 0,
+            payload: &x,
+            payload_offset: 0,
+        });
+        let mut out = Vec::new();
+        Merge::default().run(Schema::builtin(), Some("mesh"), chunks, |c, _, merged| {
+            out.push((
+                c.tag.0.to_vec(),
+                String::from_utf8_lossy(c.plug).into(),
+                merged,
+            ))
+        });
+        out
+    }
+
+    #[test]
+    fn children_merge_only_under_a_canonical_plug() {
+        let got = handed(&[
+            b"vclr[0].vfcl[3].vfcr",
+            b"vclr[0].vfcl[3].vfcg",
+            b"vclr[0].vfcl[3].vfcb",
+        ]);
+        let want = (
+            b"FLT3".to_vec(),
+            "vclr[0].vfcl[3].frgb".to_string(),
+            Merged::Yes,
+        );
+        assert_eq!(got, [want]);
+        // A plug Maya does not write (a leading zero): the chunks as they are, none merged.
+        let got = handed(&[b"vclr[01].vfcl[3].vfcr", b"vclr[01].vfcl[3].vfcg"]);
+        assert_eq!(got.len(), 2, "{got:?}");
+        assert!(
+            got.iter().all(|(t, _, m)| t == b"DBLE" && *m == Merged::No),
+            "{got:?}"
+        );
+        // No index: no compound under one.
+        let got = handed(&[b"vfcr"]);
+        assert_eq!(got, [(b"DBLE".to_vec(), "vfcr".to_string(), Merged::No)]);
+    }
+}
