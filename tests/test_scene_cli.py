@@ -418,6 +418,39 @@ def test_refs_recursive_reports_the_cycle(tmp_path: Path) -> None:
     assert b"chr.ma:2:" in r.stderr
 
 
+def test_mb_references_load_recursively_like_ma_ones(tmp_path: Path) -> None:
+    # The asset as a Maya binary scene, made by our own ma -> mb writer; the shot (.ma)
+    # references it as Maya does (`-typ "mayaBinary"`), and a second level (.ma) under it.
+    (tmp_path / "assets").mkdir()
+    prop_ma = tmp_path / "prop_src.ma"
+    prop_ma.write_text(
+        "//Maya ASCII 2018 scene\n"
+        'createNode transform -n "lid";\n'
+        '\tsetAttr ".t" -type "double3" 1 2 3 ;\n'
+        'createNode transform -n "hinge" -p "lid";\n'
+    )
+    prop_mb = tmp_path / "assets" / "prop.mb"
+    ok("convert", prop_ma, prop_mb)
+    assert prop_mb.read_bytes()[:4] == b"FOR8"
+    shot = tmp_path / "shots" / "shot.ma"
+    shot.parent.mkdir()
+    shot.write_text(
+        "//Maya ASCII 2018 scene\n"
+        'file -r -ns "prop" -rfn "propRN" -typ "mayaBinary" "prop.mb";\n'
+        'createNode transform -n "cam";\n'
+    )
+    refs = ok_json("refs", shot, "--recursive", "--search-path", tmp_path / "assets")
+    assert refs[0]["status"] == "loaded", refs
+    assert refs[0]["resolved"] == str(prop_mb.resolve())
+    names = ok("ls", shot, "--references", "loaded", "--search-path", tmp_path / "assets")
+    assert {"prop:lid", "prop:hinge"} <= set(names.decode().split())
+    # The referenced .mb's values answer through the namespace, as a .ma reference's do.
+    got = ok_json(
+        "get", shot, "prop:lid.t", "--references", "loaded", "--search-path", tmp_path / "assets"
+    )
+    assert got["node"] == "prop:lid" and got["plain"] == [1.0, 2.0, 3.0], got
+
+
 def test_refs_clean_and_found_through_search_path(tmp_path: Path) -> None:
     (tmp_path / "assets").mkdir()
     (tmp_path / "assets" / "prop.ma").write_text(

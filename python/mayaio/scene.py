@@ -79,7 +79,7 @@ def read(
 
     ``references``: ``"none"`` lists them without reading (the default), ``"loaded"``
     reads those Maya loads on open (not deferred ones), ``"all"`` reads every one;
-    referenced .ma files are read recursively and their nodes are addressable through
+    referenced .ma and .mb files are read recursively and their nodes are addressable through
     their namespace. Paths resolve relative to the referencing file, then in
     ``search_paths``; ``root_mappings`` (``"C:/proj=/mnt/proj"``) rewrite path roots and
     ``variables`` give ``$VAR`` / ``%VAR%`` values before the environment.

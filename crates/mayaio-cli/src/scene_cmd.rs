@@ -112,7 +112,7 @@ pub struct UnitsArg {
 /// How a scene is loaded: shared by the scene commands.
 #[derive(Args, Debug, Clone, Default)]
 pub struct LoadArgs {
-    /// Read referenced .ma files so that their nodes are addressable through their
+    /// Read referenced .ma and .mb files so that their nodes are addressable through their
     /// namespace (directories of the global `--search-path` are searched too).
     #[arg(long, value_enum, default_value_t = RefChoice::None, value_name = "WHICH")]
     pub references: RefChoice,

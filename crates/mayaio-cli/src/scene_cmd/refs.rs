@@ -16,8 +16,9 @@ use crate::common::{print_json, CmdResult, Ctx};
 #[derive(Args, Debug)]
 pub struct RefsArgs {
     pub file: String,
-    /// Read the referenced .ma files (those Maya loads on open) and list their references
-    /// too. Directories of the global `--search-path` are searched after the scene's own.
+    /// Read the referenced .ma and .mb files (those Maya loads on open) and list their
+    /// references too. Directories of the global `--search-path` are searched after the
+    /// scene's own.
     #[arg(long, short = 'r')]
     pub recursive: bool,
     /// With `--recursive`: read deferred references as well.
