@@ -11,7 +11,7 @@ pub(crate) fn eq(a: &[u8], b: &[u8]) -> bool {
     }
     let (mut wa, mut wb) = (a.chunks_exact(8), b.chunks_exact(8));
     for (x, y) in wa.by_ref().zip(wb.by_ref()) {
-        if word(x) != word(y) {
+        if word_le(x) != word_le(y) {
             return false;
         }
     }
@@ -35,14 +35,16 @@ pub(crate) fn strip_suffix<'a>(s: &'a [u8], suffix: &[u8]) -> Option<&'a [u8]> {
     eq(tail, suffix).then_some(head)
 }
 
-/// The first NUL byte of `data`: eight bytes a step.
+/// The first NUL byte of `data`: eight bytes a step (for chunk data, whose plug ends
+/// within a few words; a string that may run to kilobytes is searched by memchr past its
+/// first bytes instead: `value::Reader::cstr`, measured both ways).
 pub(crate) fn first_nul(data: &[u8]) -> Option<usize> {
     const LOW: u64 = 0x0101_0101_0101_0101;
     const HIGH: u64 = 0x8080_8080_8080_8080;
     let mut words = data.chunks_exact(8);
     let mut at = 0;
     for w in words.by_ref() {
-        let v = u64::from_le_bytes(w.try_into().unwrap_or_default());
+        let v = word_le(w);
         // The lowest flagged byte is a zero byte (a borrow only flags bytes above one).
         let zero = v.wrapping_sub(LOW) & !v & HIGH;
         if zero != 0 {
@@ -57,10 +59,10 @@ pub(crate) fn first_nul(data: &[u8]) -> Option<usize> {
         .map(|i| at + i)
 }
 
-/// Eight bytes as one word (`w` has eight).
+/// Eight bytes as one little-endian word (`w` has eight).
 #[inline]
-fn word(w: &[u8]) -> u64 {
-    u64::from_ne_bytes(w.try_into().unwrap_or_default())
+fn word_le(w: &[u8]) -> u64 {
+    u64::from_le_bytes(w.try_into().unwrap_or_default())
 }
 
 #[cfg(test)]
@@ -104,9 +106,10 @@ mod tests {
 
     #[test]
     fn first_nul_is_the_byte_loops() {
-        // Every place of the first NUL (and none) in lengths 0..40, with bytes around it
+        // Every place of the first NUL (and none) in lengths 0..80 (past the word loop's
+        // bytes, into memchr's), with bytes around it
         // that trip a word test's borrows (0x01, 0x80, 0xff) before and after.
-        for len in 0..40usize {
+        for len in 0..80usize {
             for fill in [b'a', 0x01, 0x80, 0xff] {
                 let mut data = vec![fill; len];
                 assert_eq!(first_nul(&data), None, "{len} {fill}");

@@ -257,11 +257,7 @@ fn sized_range(size: &AttrChunk<'_>, next: &AttrChunk<'_>) -> bool {
     if &size.tag.0 != b"FLGS" || size.flags & 0x08 == 0 || size.payload.len() != 4 {
         return false;
     }
-    let Some(index) = next
-        .plug
-        .get(..size.plug.len())
-        .filter(|p| bytes::eq(p, size.plug))
-        .and_then(|_| next.plug.get(size.plug.len()..))
+    let Some(index) = bytes::strip_prefix(next.plug, size.plug)
         .and_then(|r| r.strip_prefix(b"["))
         .and_then(|r| r.strip_suffix(b"]"))
     else {

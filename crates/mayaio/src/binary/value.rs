@@ -274,7 +274,8 @@ impl<'a> Reader<'a> {
     pub(super) fn cstr(&mut self) -> Result<&'a [u8]> {
         let rest = &self.data[self.pos..];
         // Most strings are short (names, paths): a byte loop over the first bytes, then
-        // memchr for the rest (script nodes' text runs to kilobytes).
+        // memchr for the rest (script nodes' text runs to kilobytes). Not
+        // `bytes::first_nul`: through it rig_example_02's load took 0.7 M instructions more.
         const SHORT: usize = 24;
         let n = match rest.iter().take(SHORT).position(|&b| b == 0) {
             Some(n) => Some(n),
